@@ -1,0 +1,96 @@
+/* The ttail module: constructors and free functions from every binding file,
+ * the session options, and the Lua half of the library (lua/, embedded). */
+#include <string.h>
+#include <lua.h>
+#include <lauxlib.h>
+#include "config.h"
+#include "embedded.h"
+#include "lbind.h"
+
+static const struct tt_embedded *find_embedded(const char *name)
+{
+    for (const struct tt_embedded *e = tt_embedded_lua; e->module; e++)
+        if (strcmp(e->module, name) == 0) return e;
+    return NULL;
+}
+
+static int load_embedded(lua_State *L, const struct tt_embedded *e)
+{
+    const char *rel = strstr(e->path, "lua/");
+    lua_pushfstring(L, "@%s", rel ? rel : e->path);
+    int rc = luaL_loadbuffer(L, e->source, strlen(e->source), lua_tostring(L, -1));
+    lua_remove(L, -2);
+    return rc;
+}
+
+/* package.searchers entry: modules compiled into the binary. */
+static int search_embedded(lua_State *L)
+{
+    const char *name = luaL_checkstring(L, 1);
+    const struct tt_embedded *e = find_embedded(name);
+    if (!e) {
+        lua_pushfstring(L, "no embedded module '%s'", name);
+        return 1;
+    }
+    if (load_embedded(L, e) != LUA_OK) return lua_error(L);
+    lua_pushstring(L, e->path);
+    return 2;
+}
+
+static void add_searcher(lua_State *L)
+{
+    lua_getglobal(L, "package");
+    if (!lua_istable(L, -1)) { lua_pop(L, 1); return; }
+    lua_getfield(L, -1, "searchers");
+    /* Second place: after preload, before the file system, so the library
+     * always matches the binary. */
+    lua_Integer n = luaL_len(L, -1);
+    for (lua_Integer i = n; i >= 2; i--) {
+        lua_geti(L, -1, i);
+        lua_seti(L, -2, i + 1);
+    }
+    lua_pushcfunction(L, search_embedded);
+    lua_seti(L, -2, 2);
+    lua_pop(L, 2);
+}
+
+static void new_options(lua_State *L, int mod)
+{
+    /* Session toggles; the REPL commands and scripts change them. */
+    lua_newtable(L);
+    lua_pushboolean(L, 0); lua_setfield(L, -2, "floor");
+    lua_pushboolean(L, 1); lua_setfield(L, -2, "quadratic");
+    lua_pushboolean(L, 1); lua_setfield(L, -2, "chordwise");
+    lua_pushliteral(L, "dlm"); lua_setfield(L, -2, "method");
+    lua_pushliteral(L, "pk"); lua_setfield(L, -2, "solver");
+    lua_pushvalue(L, -1);
+    lua_setfield(L, LUA_REGISTRYINDEX, "ttail.options");
+    lua_setfield(L, mod, "options");
+}
+
+int luaopen_ttail(lua_State *L)
+{
+    add_searcher(L);
+    lua_newtable(L);
+    int mod = lua_gettop(L);
+    lua_pushliteral(L, PACKAGE_VERSION);
+    lua_setfield(L, mod, "version");
+    lua_pushliteral(L, TT_SRCDIR);
+    lua_setfield(L, mod, "srcdir");
+    lua_pushliteral(L, TT_DATADIR);
+    lua_setfield(L, mod, "datadir");
+    new_options(L, mod);
+    tt_l_matrix_open(L, mod);
+    tt_l_plot_open(L, mod);
+    tt_l_model_open(L, mod);
+    tt_l_flutter_open(L, mod);
+
+    const struct tt_embedded *init = find_embedded("ttail.init");
+    if (init) {
+        if (load_embedded(L, init) != LUA_OK) return lua_error(L);
+        lua_pushvalue(L, mod);
+        lua_call(L, 1, 0);
+    }
+    lua_settop(L, mod);
+    return 1;
+}

@@ -1,0 +1,329 @@
+#include <stdlib.h>
+#include <string.h>
+#include "linalg.h"
+
+/* Fortran LAPACK/BLAS entry points (checked at configure time). */
+void dgemm_(const char *, const char *, const int *, const int *, const int *, const double *,
+            const double *, const int *, const double *, const int *, const double *, double *,
+            const int *);
+void zgemm_(const char *, const char *, const int *, const int *, const int *,
+            const double complex *, const double complex *, const int *, const double complex *,
+            const int *, const double complex *, double complex *, const int *);
+void dgesv_(const int *, const int *, double *, const int *, int *, double *, const int *, int *);
+void zgesv_(const int *, const int *, double complex *, const int *, int *, double complex *,
+            const int *, int *);
+void dgetrf_(const int *, const int *, double *, const int *, int *, int *);
+void dgetri_(const int *, double *, const int *, const int *, double *, const int *, int *);
+void zgetrf_(const int *, const int *, double complex *, const int *, int *, int *);
+void zgetri_(const int *, double complex *, const int *, const int *, double complex *,
+             const int *, int *);
+void dsygvx_(const int *, const char *, const char *, const char *, const int *, double *,
+             const int *, double *, const int *, const double *, const double *, const int *,
+             const int *, const double *, int *, double *, double *, const int *, double *,
+             const int *, int *, int *, int *);
+void dgeev_(const char *, const char *, const int *, double *, const int *, double *, double *,
+            double *, const int *, double *, const int *, double *, const int *, int *);
+void zgeev_(const char *, const char *, const int *, double complex *, const int *,
+            double complex *, double complex *, const int *, double complex *, const int *,
+            double complex *, const int *, double *, int *);
+void zggev_(const char *, const char *, const int *, double complex *, const int *,
+            double complex *, const int *, double complex *, double complex *, double complex *,
+            const int *, double complex *, const int *, double complex *, const int *, double *,
+            int *);
+
+tt_mat *tt_mat_alloc(int rows, int cols)
+{
+    if (rows < 0 || cols < 0) return NULL;
+    tt_mat *A = malloc(sizeof *A);
+    if (!A) return NULL;
+    A->rows = rows;
+    A->cols = cols;
+    A->a = calloc((size_t)rows * (size_t)cols + 1, sizeof *A->a);
+    if (!A->a) { free(A); return NULL; }
+    return A;
+}
+
+void tt_mat_free(tt_mat *A)
+{
+    if (!A) return;
+    free(A->a);
+    free(A);
+}
+
+tt_mat *tt_mat_copy(const tt_mat *A)
+{
+    tt_mat *B = tt_mat_alloc(A->rows, A->cols);
+    if (B) memcpy(B->a, A->a, (size_t)A->rows * (size_t)A->cols * sizeof *A->a);
+    return B;
+}
+
+void tt_mat_zero(tt_mat *A) { memset(A->a, 0, (size_t)A->rows * (size_t)A->cols * sizeof *A->a); }
+
+tt_cmat *tt_cmat_alloc(int rows, int cols)
+{
+    if (rows < 0 || cols < 0) return NULL;
+    tt_cmat *A = malloc(sizeof *A);
+    if (!A) return NULL;
+    A->rows = rows;
+    A->cols = cols;
+    A->a = calloc((size_t)rows * (size_t)cols + 1, sizeof *A->a);
+    if (!A->a) { free(A); return NULL; }
+    return A;
+}
+
+void tt_cmat_free(tt_cmat *A)
+{
+    if (!A) return;
+    free(A->a);
+    free(A);
+}
+
+tt_cmat *tt_cmat_copy(const tt_cmat *A)
+{
+    tt_cmat *B = tt_cmat_alloc(A->rows, A->cols);
+    if (B) memcpy(B->a, A->a, (size_t)A->rows * (size_t)A->cols * sizeof *A->a);
+    return B;
+}
+
+void tt_cmat_zero(tt_cmat *A) { memset(A->a, 0, (size_t)A->rows * (size_t)A->cols * sizeof *A->a); }
+
+static int lda(int rows) { return rows > 0 ? rows : 1; }
+
+void tt_linalg_gemm(char ta, char tb, double alpha, const tt_mat *A, const tt_mat *B,
+                    double beta, tt_mat *C)
+{
+    int m = C->rows, n = C->cols, k = (ta == 'N') ? A->cols : A->rows;
+    int la = lda(A->rows), lb = lda(B->rows), lc = lda(C->rows);
+    if (m == 0 || n == 0) return;
+    dgemm_(&ta, &tb, &m, &n, &k, &alpha, A->a, &la, B->a, &lb, &beta, C->a, &lc);
+}
+
+void tt_linalg_zgemm(char ta, char tb, double complex alpha, const tt_cmat *A,
+                     const tt_cmat *B, double complex beta, tt_cmat *C)
+{
+    int m = C->rows, n = C->cols, k = (ta == 'N') ? A->cols : A->rows;
+    int la = lda(A->rows), lb = lda(B->rows), lc = lda(C->rows);
+    if (m == 0 || n == 0) return;
+    zgemm_(&ta, &tb, &m, &n, &k, &alpha, A->a, &la, B->a, &lb, &beta, C->a, &lc);
+}
+
+static int check_square(const char *who, int rows, int cols, tt_err *err)
+{
+    if (rows != cols)
+        return TT_ERR(err, TT_EINVAL, "%s: matrix is %d x %d, not square", who, rows, cols);
+    return TT_OK;
+}
+
+int tt_linalg_solve(tt_mat *A, tt_mat *B, tt_err *err)
+{
+    int n = A->rows, nrhs = B->cols, info, l = lda(n), lb = lda(B->rows);
+    if (check_square("solve", A->rows, A->cols, err)) return err->code;
+    if (B->rows != n) return TT_ERR(err, TT_EINVAL, "solve: right-hand side has %d rows, expected %d", B->rows, n);
+    if (n == 0) return TT_OK;
+    int *ipiv = malloc((size_t)n * sizeof *ipiv);
+    if (!ipiv) return TT_ERR(err, TT_ENOMEM, "solve: out of memory");
+    dgesv_(&n, &nrhs, A->a, &l, ipiv, B->a, &lb, &info);
+    free(ipiv);
+    if (info > 0) return TT_ERR(err, TT_ESING, "solve: matrix is singular (pivot %d is zero)", info);
+    if (info < 0) return TT_ERR(err, TT_ELAPACK, "solve: dgesv argument %d is illegal", -info);
+    return TT_OK;
+}
+
+int tt_linalg_csolve(tt_cmat *A, tt_cmat *B, tt_err *err)
+{
+    int n = A->rows, nrhs = B->cols, info, l = lda(n), lb = lda(B->rows);
+    if (check_square("solve", A->rows, A->cols, err)) return err->code;
+    if (B->rows != n) return TT_ERR(err, TT_EINVAL, "solve: right-hand side has %d rows, expected %d", B->rows, n);
+    if (n == 0) return TT_OK;
+    int *ipiv = malloc((size_t)n * sizeof *ipiv);
+    if (!ipiv) return TT_ERR(err, TT_ENOMEM, "solve: out of memory");
+    zgesv_(&n, &nrhs, A->a, &l, ipiv, B->a, &lb, &info);
+    free(ipiv);
+    if (info > 0) return TT_ERR(err, TT_ESING, "solve: matrix is singular (pivot %d is zero)", info);
+    if (info < 0) return TT_ERR(err, TT_ELAPACK, "solve: zgesv argument %d is illegal", -info);
+    return TT_OK;
+}
+
+int tt_linalg_inv(tt_mat *A, tt_err *err)
+{
+    int n = A->rows, info, l = lda(n), lwork = -1;
+    double q;
+    if (check_square("inverse", A->rows, A->cols, err)) return err->code;
+    if (n == 0) return TT_OK;
+    int *ipiv = malloc((size_t)n * sizeof *ipiv);
+    if (!ipiv) return TT_ERR(err, TT_ENOMEM, "inverse: out of memory");
+    dgetrf_(&n, &n, A->a, &l, ipiv, &info);
+    if (info > 0) { free(ipiv); return TT_ERR(err, TT_ESING, "inverse: matrix is singular"); }
+    dgetri_(&n, A->a, &l, ipiv, &q, &lwork, &info);
+    lwork = (int)q;
+    double *work = malloc((size_t)(lwork > 1 ? lwork : 1) * sizeof *work);
+    if (!work) { free(ipiv); return TT_ERR(err, TT_ENOMEM, "inverse: out of memory"); }
+    dgetri_(&n, A->a, &l, ipiv, work, &lwork, &info);
+    free(work);
+    free(ipiv);
+    if (info != 0) return TT_ERR(err, TT_ESING, "inverse: matrix is singular");
+    return TT_OK;
+}
+
+int tt_linalg_cinv(tt_cmat *A, tt_err *err)
+{
+    int n = A->rows, info, l = lda(n), lwork = -1;
+    double complex q;
+    if (check_square("inverse", A->rows, A->cols, err)) return err->code;
+    if (n == 0) return TT_OK;
+    int *ipiv = malloc((size_t)n * sizeof *ipiv);
+    if (!ipiv) return TT_ERR(err, TT_ENOMEM, "inverse: out of memory");
+    zgetrf_(&n, &n, A->a, &l, ipiv, &info);
+    if (info > 0) { free(ipiv); return TT_ERR(err, TT_ESING, "inverse: matrix is singular"); }
+    zgetri_(&n, A->a, &l, ipiv, &q, &lwork, &info);
+    lwork = (int)creal(q);
+    double complex *work = malloc((size_t)(lwork > 1 ? lwork : 1) * sizeof *work);
+    if (!work) { free(ipiv); return TT_ERR(err, TT_ENOMEM, "inverse: out of memory"); }
+    zgetri_(&n, A->a, &l, ipiv, work, &lwork, &info);
+    free(work);
+    free(ipiv);
+    if (info != 0) return TT_ERR(err, TT_ESING, "inverse: matrix is singular");
+    return TT_OK;
+}
+
+int tt_linalg_sygv_lowest(const tt_mat *K, const tt_mat *M, int n, double *w, tt_mat *V,
+                          tt_err *err)
+{
+    int N = K->rows, itype = 1, il = 1, iu = n, m = 0, info, l = lda(N), lwork = -1;
+    double vl = 0, vu = 0, abstol = 0, q;
+    if (check_square("eigen", K->rows, K->cols, err)) return err->code;
+    if (M->rows != N || M->cols != N)
+        return TT_ERR(err, TT_EINVAL, "eigen: mass matrix is %d x %d, stiffness %d x %d", M->rows, M->cols, N, N);
+    if (n < 1 || n > N) return TT_ERR(err, TT_EINVAL, "eigen: asked for %d pairs of a %d-DOF system", n, N);
+    if (V->rows != N || V->cols < n) return TT_ERR(err, TT_EINVAL, "eigen: vector matrix has the wrong size");
+    tt_mat *A = tt_mat_copy(K), *B = tt_mat_copy(M);
+    double *wall = malloc((size_t)N * sizeof *wall);
+    int *iwork = malloc((size_t)5 * N * sizeof *iwork), *ifail = malloc((size_t)N * sizeof *ifail);
+    double *work = NULL;
+    int rc = TT_OK;
+    if (!A || !B || !wall || !iwork || !ifail) { rc = TT_ERR(err, TT_ENOMEM, "eigen: out of memory"); goto done; }
+    dsygvx_(&itype, "V", "I", "U", &N, A->a, &l, B->a, &l, &vl, &vu, &il, &iu, &abstol, &m, wall,
+            V->a, &l, &q, &lwork, iwork, ifail, &info);
+    lwork = (int)q;
+    work = malloc((size_t)(lwork > 1 ? lwork : 1) * sizeof *work);
+    if (!work) { rc = TT_ERR(err, TT_ENOMEM, "eigen: out of memory"); goto done; }
+    dsygvx_(&itype, "V", "I", "U", &N, A->a, &l, B->a, &l, &vl, &vu, &il, &iu, &abstol, &m, wall,
+            V->a, &l, work, &lwork, iwork, ifail, &info);
+    if (info > N) rc = TT_ERR(err, TT_EINVAL, "eigen: mass matrix is not positive definite (minor %d)", info - N);
+    else if (info > 0) rc = TT_ERR(err, TT_ECONV, "eigen: %d eigenvectors failed to converge", info);
+    else if (info < 0) rc = TT_ERR(err, TT_ELAPACK, "eigen: dsygvx argument %d is illegal", -info);
+    else memcpy(w, wall, (size_t)n * sizeof *w);
+done:
+    tt_mat_free(A);
+    tt_mat_free(B);
+    free(wall);
+    free(iwork);
+    free(ifail);
+    free(work);
+    return rc;
+}
+
+int tt_linalg_eig(const tt_mat *A, double complex *w, tt_cmat *V, tt_err *err)
+{
+    int n = A->rows, info, l = lda(n), lwork = -1, one = 1;
+    double q;
+    if (check_square("eig", A->rows, A->cols, err)) return err->code;
+    if (n == 0) return TT_OK;
+    if (V && (V->rows != n || V->cols != n)) return TT_ERR(err, TT_EINVAL, "eig: vector matrix has the wrong size");
+    tt_mat *B = tt_mat_copy(A);
+    double *wr = malloc((size_t)n * sizeof *wr), *wi = malloc((size_t)n * sizeof *wi);
+    double *vr = V ? malloc((size_t)n * n * sizeof *vr) : NULL, *work = NULL;
+    int rc = TT_OK;
+    const char *jobv = V ? "V" : "N";
+    int ldv = V ? l : 1;
+    if (!B || !wr || !wi || (V && !vr)) { rc = TT_ERR(err, TT_ENOMEM, "eig: out of memory"); goto done; }
+    dgeev_("N", jobv, &n, B->a, &l, wr, wi, NULL, &one, vr, &ldv, &q, &lwork, &info);
+    lwork = (int)q;
+    work = malloc((size_t)(lwork > 1 ? lwork : 1) * sizeof *work);
+    if (!work) { rc = TT_ERR(err, TT_ENOMEM, "eig: out of memory"); goto done; }
+    dgeev_("N", jobv, &n, B->a, &l, wr, wi, NULL, &one, vr, &ldv, work, &lwork, &info);
+    if (info > 0) { rc = TT_ERR(err, TT_ECONV, "eig: QR algorithm failed to converge"); goto done; }
+    if (info < 0) { rc = TT_ERR(err, TT_ELAPACK, "eig: dgeev argument %d is illegal", -info); goto done; }
+    for (int j = 0; j < n; j++) w[j] = wr[j] + I * wi[j];
+    if (V) {
+        /* dgeev packs a conjugate pair as two real columns (re, im). */
+        for (int j = 0; j < n; j++) {
+            if (wi[j] != 0 && j + 1 < n) {
+                for (int i = 0; i < n; i++) {
+                    double re = vr[i + (size_t)j * n], im = vr[i + (size_t)(j + 1) * n];
+                    TT_AT(V, i, j) = re + I * im;
+                    TT_AT(V, i, j + 1) = re - I * im;
+                }
+                j++;
+            } else {
+                for (int i = 0; i < n; i++) TT_AT(V, i, j) = vr[i + (size_t)j * n];
+            }
+        }
+    }
+done:
+    tt_mat_free(B);
+    free(wr);
+    free(wi);
+    free(vr);
+    free(work);
+    return rc;
+}
+
+int tt_linalg_ceig(const tt_cmat *A, double complex *w, tt_cmat *V, tt_err *err)
+{
+    int n = A->rows, info, l = lda(n), lwork = -1, one = 1;
+    double complex q;
+    if (check_square("eig", A->rows, A->cols, err)) return err->code;
+    if (n == 0) return TT_OK;
+    if (V && (V->rows != n || V->cols != n)) return TT_ERR(err, TT_EINVAL, "eig: vector matrix has the wrong size");
+    tt_cmat *B = tt_cmat_copy(A);
+    double *rwork = malloc((size_t)2 * n * sizeof *rwork);
+    double complex *work = NULL;
+    const char *jobv = V ? "V" : "N";
+    int ldv = V ? l : 1, rc = TT_OK;
+    if (!B || !rwork) { rc = TT_ERR(err, TT_ENOMEM, "eig: out of memory"); goto done; }
+    zgeev_("N", jobv, &n, B->a, &l, w, NULL, &one, V ? V->a : NULL, &ldv, &q, &lwork, rwork, &info);
+    lwork = (int)creal(q);
+    work = malloc((size_t)(lwork > 1 ? lwork : 1) * sizeof *work);
+    if (!work) { rc = TT_ERR(err, TT_ENOMEM, "eig: out of memory"); goto done; }
+    zgeev_("N", jobv, &n, B->a, &l, w, NULL, &one, V ? V->a : NULL, &ldv, work, &lwork, rwork, &info);
+    if (info > 0) rc = TT_ERR(err, TT_ECONV, "eig: QR algorithm failed to converge");
+    else if (info < 0) rc = TT_ERR(err, TT_ELAPACK, "eig: zgeev argument %d is illegal", -info);
+done:
+    tt_cmat_free(B);
+    free(rwork);
+    free(work);
+    return rc;
+}
+
+int tt_linalg_cggev(const tt_cmat *A, const tt_cmat *B, double complex *alpha,
+                    double complex *beta, tt_cmat *V, tt_err *err)
+{
+    int n = A->rows, info, l = lda(n), lwork = -1, one = 1;
+    double complex q;
+    if (check_square("eig", A->rows, A->cols, err)) return err->code;
+    if (B->rows != n || B->cols != n) return TT_ERR(err, TT_EINVAL, "eig: B is %d x %d, A is %d x %d", B->rows, B->cols, n, n);
+    if (n == 0) return TT_OK;
+    if (V && (V->rows != n || V->cols != n)) return TT_ERR(err, TT_EINVAL, "eig: vector matrix has the wrong size");
+    tt_cmat *A2 = tt_cmat_copy(A), *B2 = tt_cmat_copy(B);
+    double *rwork = malloc((size_t)8 * n * sizeof *rwork);
+    double complex *work = NULL;
+    const char *jobv = V ? "V" : "N";
+    int ldv = V ? l : 1, rc = TT_OK;
+    if (!A2 || !B2 || !rwork) { rc = TT_ERR(err, TT_ENOMEM, "eig: out of memory"); goto done; }
+    zggev_("N", jobv, &n, A2->a, &l, B2->a, &l, alpha, beta, NULL, &one, V ? V->a : NULL, &ldv,
+           &q, &lwork, rwork, &info);
+    lwork = (int)creal(q);
+    work = malloc((size_t)(lwork > 1 ? lwork : 1) * sizeof *work);
+    if (!work) { rc = TT_ERR(err, TT_ENOMEM, "eig: out of memory"); goto done; }
+    zggev_("N", jobv, &n, A2->a, &l, B2->a, &l, alpha, beta, NULL, &one, V ? V->a : NULL, &ldv,
+           work, &lwork, rwork, &info);
+    if (info > 0) rc = TT_ERR(err, TT_ECONV, "eig: QZ iteration failed (info %d)", info);
+    else if (info < 0) rc = TT_ERR(err, TT_ELAPACK, "eig: zggev argument %d is illegal", -info);
+done:
+    tt_cmat_free(A2);
+    tt_cmat_free(B2);
+    free(rwork);
+    free(work);
+    return rc;
+}

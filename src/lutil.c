@@ -1,0 +1,156 @@
+#include <string.h>
+#include "lutil.h"
+
+void tt_l_checkopts(lua_State *L, int idx, const char *func, const char *const known[],
+                    int allow_array)
+{
+    idx = lua_absindex(L, idx);
+    luaL_checktype(L, idx, LUA_TTABLE);
+    lua_pushnil(L);
+    while (lua_next(L, idx)) {
+        lua_pop(L, 1);
+        if (lua_type(L, -1) == LUA_TSTRING) {
+            const char *k = lua_tostring(L, -1);
+            int ok = 0;
+            for (int i = 0; known[i]; i++)
+                if (strcmp(k, known[i]) == 0) { ok = 1; break; }
+            if (!ok) luaL_error(L, "%s: unknown option '%s'", func, k);
+        } else if (!allow_array || !lua_isinteger(L, -1)) {
+            luaL_error(L, "%s: option keys must be names", func);
+        }
+    }
+}
+
+static void field(lua_State *L, int idx, const char *key) { lua_getfield(L, idx, key); }
+
+double tt_l_optnum(lua_State *L, int idx, const char *func, const char *key, double def)
+{
+    double v = def;
+    field(L, idx, key);
+    if (!lua_isnil(L, -1)) {
+        if (!lua_isnumber(L, -1)) luaL_error(L, "%s: option '%s' must be a number", func, key);
+        v = lua_tonumber(L, -1);
+    }
+    lua_pop(L, 1);
+    return v;
+}
+
+double tt_l_reqnum(lua_State *L, int idx, const char *func, const char *key)
+{
+    field(L, idx, key);
+    if (lua_isnil(L, -1)) luaL_error(L, "%s: option '%s' is required", func, key);
+    if (!lua_isnumber(L, -1)) luaL_error(L, "%s: option '%s' must be a number", func, key);
+    double v = lua_tonumber(L, -1);
+    lua_pop(L, 1);
+    return v;
+}
+
+int tt_l_optint(lua_State *L, int idx, const char *func, const char *key, int def)
+{
+    int v = def;
+    field(L, idx, key);
+    if (!lua_isnil(L, -1)) {
+        if (!lua_isinteger(L, -1)) luaL_error(L, "%s: option '%s' must be an integer", func, key);
+        v = (int)lua_tointeger(L, -1);
+    }
+    lua_pop(L, 1);
+    return v;
+}
+
+int tt_l_optbool(lua_State *L, int idx, const char *func, const char *key, int def)
+{
+    int v = def;
+    field(L, idx, key);
+    if (!lua_isnil(L, -1)) {
+        if (!lua_isboolean(L, -1)) luaL_error(L, "%s: option '%s' must be true or false", func, key);
+        v = lua_toboolean(L, -1);
+    }
+    lua_pop(L, 1);
+    return v;
+}
+
+const char *tt_l_optstr(lua_State *L, int idx, const char *func, const char *key, const char *def)
+{
+    const char *v = def;
+    field(L, idx, key);
+    if (!lua_isnil(L, -1)) {
+        if (lua_type(L, -1) != LUA_TSTRING) luaL_error(L, "%s: option '%s' must be a string", func, key);
+        v = lua_tostring(L, -1);   /* anchored in the option table */
+    }
+    lua_pop(L, 1);
+    return v;
+}
+
+int tt_l_optvec3(lua_State *L, int idx, const char *func, const char *key, double v[3])
+{
+    field(L, idx, key);
+    if (lua_isnil(L, -1)) { lua_pop(L, 1); return 0; }
+    if (!lua_istable(L, -1) || luaL_len(L, -1) != 3)
+        luaL_error(L, "%s: option '%s' must be a point {x, y, z}", func, key);
+    for (int i = 0; i < 3; i++) {
+        lua_geti(L, -1, i + 1);
+        if (!lua_isnumber(L, -1)) luaL_error(L, "%s: option '%s' must be a point {x, y, z}", func, key);
+        v[i] = lua_tonumber(L, -1);
+        lua_pop(L, 1);
+    }
+    lua_pop(L, 1);
+    return 1;
+}
+
+void tt_l_pushvec3(lua_State *L, const double v[3])
+{
+    lua_createtable(L, 3, 0);
+    for (int i = 0; i < 3; i++) {
+        lua_pushnumber(L, v[i]);
+        lua_rawseti(L, -2, i + 1);
+    }
+}
+
+static int session_field(lua_State *L, const char *key)
+{
+    if (lua_getfield(L, LUA_REGISTRYINDEX, "ttail.options") != LUA_TTABLE) {
+        lua_pop(L, 1);
+        return 0;
+    }
+    lua_getfield(L, -1, key);
+    lua_remove(L, -2);
+    return 1;
+}
+
+int tt_l_session_bool(lua_State *L, const char *key, int def)
+{
+    int v = def;
+    if (session_field(L, key)) {
+        if (lua_isboolean(L, -1)) v = lua_toboolean(L, -1);
+        lua_pop(L, 1);
+    }
+    return v;
+}
+
+const char *tt_l_session_str(lua_State *L, const char *key, const char *def)
+{
+    const char *v = def;
+    if (session_field(L, key)) {
+        if (lua_type(L, -1) == LUA_TSTRING) v = lua_tostring(L, -1);  /* anchored in options */
+        lua_pop(L, 1);
+    }
+    return v;
+}
+
+int tt_l_fail(lua_State *L, const tt_err *err)
+{
+    if (err->code == TT_EINVAL || err->code == TT_ENOMEM) return luaL_error(L, "%s", err->msg);
+    if (err->code == TT_EINTR) return luaL_error(L, "interrupted");
+    luaL_pushfail(L);
+    lua_pushstring(L, err->msg);
+    return 2;
+}
+
+void tt_l_newclass(lua_State *L, const char *tname, const luaL_Reg *meta, const luaL_Reg *methods)
+{
+    luaL_newmetatable(L, tname);
+    luaL_setfuncs(L, meta, 0);
+    lua_newtable(L);
+    luaL_setfuncs(L, methods, 0);
+    lua_setfield(L, -2, "__index");
+}
