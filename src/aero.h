@@ -8,10 +8,29 @@
 #include "error.h"
 #include "linalg.h"
 
+#include "structure.h"
+
 struct tt_model;
-struct tt_modes;
 
 typedef struct tt_aero tt_aero;
+
+/* A trapezoidal lifting surface as the user defined it (CAERO1-like). Strips
+ * run from le[0] to le[1]; the normal is x cross (le[1]-le[0]). Other
+ * methods (UVLM) build their own lattices from this description. */
+typedef struct tt_surface {
+    char name[64];
+    double le[2][3];        /* leading-edge points of the two side edges */
+    double chord[2];        /* chords along +x at le[0] and le[1] */
+    int nspan, nchord;
+    double *span_frac;      /* nspan+1 strip edges in [0,1] */
+    double *chord_frac;     /* nchord+1 box edges in [0,1] */
+    tt_attach attach;       /* structure the surface follows */
+    int has_pivot;
+    double pivot[3];        /* incidence rotates about the spanwise axis through pivot */
+} tt_surface;
+
+int tt_aero_nsurfaces(const tt_aero *a);
+const tt_surface *tt_aero_surface(const tt_aero *a, int i);
 
 tt_aero *tt_aero_alloc(void);
 void tt_aero_free(tt_aero *a);

@@ -35,4 +35,9 @@ void tt_l_pushcmatrix(lua_State *L, struct tt_cmat *A);
 #define TT_MATRIX_MT "ttail.matrix"
 #define TT_CMATRIX_MT "ttail.cmatrix"
 
+/* Push a ttail.flutter result userdata taking ownership of r (l_flutter.c). */
+struct tt_flutter_result;
+void tt_l_pushflutter(lua_State *L, struct tt_flutter_result *r);
+#define TT_FLUTTER_MT "ttail.flutter"
+
 #endif
