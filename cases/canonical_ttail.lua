@@ -1,0 +1,59 @@
+-- Canonical "unconventional" T-tail of Murua, Martinez, Climent, van Zyl and
+-- Palacios (IFASD 2013, section 3.2, Table 1; the same case as SHARPy's
+-- Ttail_canonical template). Axes: x aft, y starboard, z up.
+--
+-- Fin: chord 2 m, height 6 m, leading edge at x = 0, elastic axis at 25 %
+-- chord (x = 0.5), clamped at the root; GJ = 1e6 N m2, out-of-plane EI =
+-- 1e7 N m2, in-plane bending and extension rigid; 35 kg/m, 8 kg m about the
+-- elastic axis, cg at 35 % chord (0.2 m aft of the elastic axis).
+-- HTP: chord 2 m, span 8 m at z = 6, rigid in every sense, same strip
+-- properties; its mass and inertia are lumped at the fin tip (computed
+-- below from the strips: 280 kg; roll 1493 kg m2; yaw 1557 kg m2, which
+-- includes the chordwise inertia 8 kg m x 8 m; cg 0.2 m aft).
+--
+-- In-vacuo modes of this model: fin torsion 1.635 Hz, fin bending 2.880 Hz,
+-- second fin bending 11.37 Hz. The paper quotes 1.7, 2.9 and 10.0 Hz: the
+-- first two agree within 4 %; the third is not reproducible from Table 1
+-- (no reading of the table found gives 10.0 Hz; without the chordwise part
+-- of the yaw inertia the torsion mode is 1.67 Hz).
+--
+-- Options (the `...` table): fin_elements (12), htp = "lumped" (default) or
+-- "beam" (the HTP as a rigid beam of 8 elements: an independent check).
+local opts = ... or {}
+local known = { fin_elements = true, htp = true, nspan = true, nchord = true, htp_nspan = true }
+for k in pairs(opts) do
+  if not known[k] then error(("canonical_ttail: unknown option '%s'"):format(tostring(k)), 2) end
+end
+
+local chord, height, semispan = 2.0, 6.0, 4.0
+local xea = 0.25 * chord                  -- elastic axis
+local cg = 0.35 * chord - xea             -- cg aft of the elastic axis
+local mass, inertia = 35.0, 8.0           -- kg/m, kg m about the elastic axis
+
+local m = ttail.model { name = "canonical_ttail", bref = 1.0 }
+m:beam { "fin", from = { xea, 0, 0 }, to = { xea, 0, height }, elements = opts.fin_elements or 12,
+  EA = math.huge, GJ = 1e6, EI_flap = 1e7, EI_chord = math.huge,
+  chord_axis = { 1, 0, 0 }, mass = mass, inertia = inertia, cg = cg }
+m:clamp("fin.root")
+
+local htp = opts.htp or "lumped"
+if htp == "lumped" then
+  -- Rigid strips from y = -4 to 4: mass, cg, and the inertia about the cg.
+  local span = 2 * semispan
+  local M = mass * span
+  local Ixx = mass * span ^ 3 / 12                -- roll: about x through the EA
+  local Iyy = inertia * span                      -- pitch: the strips' torsion
+  local Izz = Ixx + inertia * span                -- yaw: roll part + chordwise inertia
+  -- Shift pitch and yaw to the cg (parallel axes, offset cg along x).
+  m:mass { at = "fin.tip", mass = M, cg = { cg, 0, 0 },
+    inertia = { Ixx, Iyy - M * cg ^ 2, Izz - M * cg ^ 2 } }
+elseif htp == "beam" then
+  local inf = math.huge
+  m:beam { "htp", from = { xea, -semispan, height }, to = { xea, semispan, height }, elements = 8,
+    EA = inf, GJ = inf, EI_flap = inf, EI_chord = inf,
+    chord_axis = { 1, 0, 0 }, mass = mass, inertia = inertia, cg = cg }
+else
+  error("canonical_ttail: option 'htp' must be \"lumped\" or \"beam\"", 2)
+end
+
+return m

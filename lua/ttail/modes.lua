@@ -1,0 +1,168 @@
+-- Lua policy of the ttail.modes userdata: descriptions of the dominant
+-- motion, the printed table, CSV output and plots of the deformed structure.
+-- The C side (l_struct.c) calls the returned function once with the class's
+-- method table and metatable.
+
+local ordinals = { "", "2nd ", "3rd " }
+local function ordinal(k)
+  return ordinals[k] or (k .. "th ")
+end
+
+local function label(e)
+  return e.part .. " " .. e.kind
+end
+
+-- Descriptions are derived from the strain energy by part and deformation
+-- type: the largest share names the mode, a second share above `mix` is
+-- appended, and repeated names are numbered ("2nd fin bending").
+local cache = setmetatable({}, { __mode = "k" })
+
+local function descriptions(self, mix)
+  mix = mix or 0.25
+  local c = cache[self]
+  if c and c.mix == mix then return c.list end
+  local list, seen = {}, {}
+  for i = 1, self.n do
+    local d
+    if i <= self.nzero then
+      d = "zero frequency (mechanism)"
+    else
+      local es, total = self:energy(i), 0
+      for _, e in ipairs(es) do total = total + e.energy end
+      table.sort(es, function(a, b) return a.energy > b.energy end)
+      if #es == 0 or total <= 0 then
+        d = "rigid motion"
+      else
+        local base = label(es[1])
+        if es[2] and es[2].energy >= mix * total then
+          local second = es[2].part == es[1].part and es[2].kind or label(es[2])
+          base = base .. " + " .. second
+        end
+        seen[base] = (seen[base] or 0) + 1
+        d = ordinal(seen[base]) .. base
+      end
+    end
+    list[i] = d
+  end
+  cache[self] = { mix = mix, list = list }
+  return list
+end
+
+local function csv_escape(s)
+  s = tostring(s)
+  if s:find('[,"\n]') then s = '"' .. s:gsub('"', '""') .. '"' end
+  return s
+end
+
+return function(methods, mt)
+  --- modes:describe(i [, mix]) -> short description of mode i's dominant motion.
+  function methods.describe(self, i, mix)
+    if math.type(i) ~= "integer" or i < 1 or i > self.n then
+      error(("modes:describe: mode %s out of range 1..%d"):format(tostring(i), self.n), 2)
+    end
+    return descriptions(self, mix)[i]
+  end
+
+  --- modes:find(pattern) -> index of the first mode whose description matches.
+  function methods.find(self, pattern)
+    for i, d in ipairs(descriptions(self)) do
+      if d:find(pattern) then return i end
+    end
+    return nil
+  end
+
+  mt.__tostring = function(self)
+    local m = self.model
+    local out = { ("modes of '%s' (%d of %d DOF)"):format(m.name, self.n, self.ndof),
+      (" %4s %12s %12s %12s  %s"):format("mode", "Hz", "rad/s", "gen. mass", "description") }
+    local d = descriptions(self)
+    for i = 1, self.n do
+      out[#out + 1] = (" %4d %12.6g %12.6g %12.6g  %s"):format(i, self.frequency[i],
+        self.omega[i], self.genmass[i], d[i])
+    end
+    for _, w in ipairs(self.warnings) do out[#out + 1] = "warning: " .. w end
+    return table.concat(out, "\n")
+  end
+
+  --- modes:write(path [, what]): CSV; what = "summary" (default: one row per
+  --- mode) or "shapes" (one row per mode and node: position, u, theta).
+  function methods.write(self, path, what)
+    what = what or "summary"
+    if type(path) ~= "string" then error("modes:write: PATH must be a string", 2) end
+    if what ~= "summary" and what ~= "shapes" then
+      error("modes:write: WHAT must be \"summary\" or \"shapes\"", 2)
+    end
+    local f, err = io.open(path, "w")
+    if not f then return nil, err end
+    if what == "summary" then
+      f:write("mode,frequency_hz,omega_rad_s,genmass,description\n")
+      local d = descriptions(self)
+      for i = 1, self.n do
+        f:write(("%d,%.17g,%.17g,%.17g,%s\n"):format(i, self.frequency[i], self.omega[i],
+          self.genmass[i], csv_escape(d[i])))
+      end
+    else
+      f:write("mode,node,x,y,z,ux,uy,uz,rx,ry,rz\n")
+      local nodes = self.model:nodes()
+      for i = 1, self.n do
+        for _, nd in ipairs(nodes) do
+          local u, th = self:shape(i, nd.name)
+          f:write(("%d,%s,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g\n"):format(i,
+            csv_escape(nd.name), nd[1], nd[2], nd[3], u[1], u[2], u[3], th[1], th[2], th[3]))
+        end
+      end
+    end
+    f:close()
+    return true
+  end
+
+  --- modes:plot{ mode=, scale=, term=, output=, title= }: the undeformed and
+  --- deformed beams in 3-D through ttail.plot. scale defaults to a tip motion
+  --- of 15 % of the structure's size.
+  function methods.plot(self, opts)
+    opts = opts or {}
+    local known = { mode = true, scale = true, term = true, output = true, title = true }
+    for k in pairs(opts) do
+      if not known[k] then error(("modes:plot: unknown option '%s'"):format(tostring(k)), 2) end
+    end
+    if type(ttail.plot) ~= "function" then
+      return nil, "modes:plot: ttail.plot is not available"
+    end
+    local i = opts.mode or 1
+    if math.type(i) ~= "integer" or i < 1 or i > self.n then
+      error(("modes:plot: option 'mode' out of range 1..%d"):format(self.n), 2)
+    end
+    local beams, size, umax = self.model:beams(), 0, 0
+    local pts = {}
+    for _, b in ipairs(beams) do
+      for _, name in ipairs(b.nodes) do
+        if not pts[name] then
+          local nd = self.model:node(name)
+          local u = self:shape(i, name)
+          pts[name] = { nd, u }
+          for k = 1, 3 do size = math.max(size, math.abs(nd[k])) end
+          umax = math.max(umax, math.sqrt(u[1] ^ 2 + u[2] ^ 2 + u[3] ^ 2))
+        end
+      end
+    end
+    local scale = opts.scale or (umax > 0 and 0.15 * math.max(size, 1e-3) / umax or 1)
+    local series = {}
+    for _, b in ipairs(beams) do
+      for pass = 1, 2 do
+        local s = { x = {}, y = {}, z = {}, with = "lines",
+          title = pass == 1 and (b.name .. " undeformed") or (b.name .. " mode " .. i) }
+        for _, name in ipairs(b.nodes) do
+          local nd, u = pts[name][1], pts[name][2]
+          local f = pass == 1 and 0 or scale
+          s.x[#s.x + 1] = nd[1] + f * u[1]
+          s.y[#s.y + 1] = nd[2] + f * u[2]
+          s.z[#s.z + 1] = nd[3] + f * u[3]
+        end
+        series[#series + 1] = s
+      end
+    end
+    local title = opts.title or ("mode %d: %.4g Hz, %s"):format(i, self.frequency[i],
+      self:describe(i))
+    return ttail.plot { title = title, series = series, term = opts.term, output = opts.output }
+  end
+end

@@ -1,0 +1,78 @@
+/* Internals of the structure module shared by structure.c (model
+ * building), beam.c (element matrices and interpolation) and modes.c
+ * (assembly, eigen-solution, mode shapes). Not for other areas. */
+#ifndef TT_STRUCT_PRIV_H
+#define TT_STRUCT_PRIV_H
+
+#include "structure.h"
+
+typedef struct tt_node {
+    double x[3];
+    int beam, index;        /* creator: beam and position on it (beam -1: named node) */
+    char name[64];          /* named nodes only */
+} tt_node;
+
+typedef struct tt_beam {
+    char name[64];
+    double a[3], b[3];      /* ends of the elastic axis */
+    double L;               /* beam length */
+    int ne;                 /* elements */
+    int *node;              /* ne+1 node indices */
+    double EA, GJ, EIf, EIc;
+    double e[3][3];         /* rows: e1 axis, e2 chord, e3 flap */
+    double m, inertia, cg;
+} tt_beam;
+
+typedef struct tt_lmass {
+    int node;
+    double m, J[6], d[3];
+} tt_lmass;
+
+typedef struct tt_spring {
+    char name[64];
+    int node;
+    double k[6];
+} tt_spring;
+
+typedef struct tt_link { int master, slave; } tt_link;
+typedef struct tt_clampc { int node, mask; } tt_clampc;
+
+struct tt_struct {
+    tt_node *nodes;   int nnodes, capnodes;
+    tt_beam *beams;   int nbeams, capbeams;
+    tt_lmass *masses; int nmasses, capmasses;
+    tt_spring *springs; int nsprings, capsprings;
+    tt_link *links;   int nlinks, caplinks;
+    tt_clampc *clamps; int nclamps, capclamps;
+    unsigned long rev;       /* bumped by every edit; modes remember it */
+};
+
+/* beam.c: one element of beam b (length h = L/ne). Local DOF order per node
+ * u1 u2 u3 r1 r2 r3 (e1 e2 e3 axes), nodes a then b. */
+enum { TT_DEF_AXIAL = 0, TT_DEF_TORSION, TT_DEF_FLAP, TT_DEF_CHORD, TT_NDEF };
+/* Deformation rows: B[r] (12 local DOF) for r = 0..5: axial, torsion, chord
+ * end rotations a and b, flap end rotations a and b (relative to the chord
+ * line); their deformation types and the natural stiffness D (6x6). */
+void tt_beam_natural(const tt_beam *bm, double B[6][12], int type[6], double D[6][6]);
+/* Element stiffness (flexible deformations only) and consistent mass in
+ * global axes. */
+void tt_beam_element(const tt_beam *bm, double K[12][12], double M[12][12]);
+/* Rotation of local to global for one node's 6 DOF: q_local = R q_global. */
+void tt_beam_rot12(const tt_beam *bm, double R[12][12]);
+/* Section motion (global u, theta) at xi in [0,1] of an element from its
+ * nodal global DOF q[12]. */
+void tt_beam_section(const tt_beam *bm, const double q[12], double xi, double u[3],
+                     double th[3]);
+
+static inline void tt_cross(const double a[3], const double b[3], double c[3])
+{
+    double x = a[1] * b[2] - a[2] * b[1], y = a[2] * b[0] - a[0] * b[2],
+           z = a[0] * b[1] - a[1] * b[0];
+    c[0] = x; c[1] = y; c[2] = z;
+}
+static inline double tt_dot(const double a[3], const double b[3])
+{
+    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+}
+
+#endif
