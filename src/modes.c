@@ -472,6 +472,54 @@ done:
     return rc;
 }
 
+/* Dense solution of the inverse problem M x = mu (K - sigma M) x for the
+ * largest mu, lambda = sigma + 1/mu: the Cholesky factor is K's, so the
+ * lowest modes come out with full relative accuracy however stiff the
+ * highest ones are (dsygvx on K x = lambda M x loses eps*lambda_max). A
+ * mechanism needs sigma < 0: a first pass finds the first elastic
+ * eigenvalue, a second shifts by that amount. */
+static int dense_solve(const band *K, const band *M, int nmech, int n, double *lam, double *X,
+                       tt_err *err)
+{
+    int N = K->n, rc = TT_OK;
+    tt_mat *A = tt_mat_alloc(N, N), *B = tt_mat_alloc(N, N), *V = tt_mat_alloc(N, n);
+    double *nu = malloc((size_t)n * sizeof *nu), *tmp = malloc((size_t)N * sizeof *tmp);
+    if (!A || !B || !V || !nu || !tmp) { rc = TT_ERR(err, TT_ENOMEM, "m:modes: out of memory"); goto done; }
+    double sigma = 0;
+    if (nmech) {
+        double tk = 0, tm = 0;
+        for (int j = 0; j < N; j++) { tk += K->a[(size_t)j * (K->kd + 1)]; tm += M->a[(size_t)j * (M->kd + 1)]; }
+        sigma = -1e-6 * tk / tm;
+    }
+    for (int pass = 0; pass < (nmech ? 2 : 1); pass++) {
+        for (int j = 0; j < N; j++)
+            for (int i = j; i < N; i++) {
+                double k = *bref((band *)K, i, j), m = *bref((band *)M, i, j);
+                TT_AT(A, i, j) = TT_AT(A, j, i) = -m;
+                TT_AT(B, i, j) = TT_AT(B, j, i) = k - sigma * m;
+            }
+        if ((rc = tt_linalg_sygv_lowest(A, B, n, nu, V, err))) {
+            if (rc == TT_EINVAL)
+                rc = TT_ERR(err, TT_ESING, "m:modes: the stiffness matrix is not positive definite");
+            goto done;
+        }
+        for (int j = 0; j < n; j++) lam[j] = nu[j] < 0 ? sigma - 1 / nu[j] : INFINITY;
+        if (pass == 0 && nmech && nmech < n && lam[nmech] > 0) sigma = -lam[nmech];
+        else if (pass == 0 && nmech) break;
+    }
+    for (int j = 0; j < n; j++) {
+        double *x = &TT_AT(V, 0, j), gm = 0;
+        band_matvec(M, x, tmp);
+        for (int i = 0; i < N; i++) gm += x[i] * tmp[i];
+        for (int i = 0; i < N; i++) X[(size_t)j * N + i] = x[i] / sqrt(gm);
+    }
+done:
+    tt_mat_free(A); tt_mat_free(B); tt_mat_free(V);
+    free(nu);
+    free(tmp);
+    return rc;
+}
+
 static int quadratic_tables(const tt_struct *st, tt_modes *md, tt_err *err);
 
 int tt_struct_modes(tt_struct *st, int n, tt_modes **out, tt_err *err)
@@ -536,19 +584,7 @@ int tt_struct_modes_opts(tt_struct *st, int n, const tt_modes_opts *o, tt_modes 
     if (nmech > N) nmech = N;
     double sigma = 0;
     if (dense) {
-        tt_mat *Kd = tt_mat_alloc(N, N), *Md = tt_mat_alloc(N, N), *V = tt_mat_alloc(N, n);
-        if (!Kd || !Md || !V) rc = TT_ERR(err, TT_ENOMEM, "m:modes: out of memory");
-        else {
-            for (int j = 0; j < N; j++)
-                for (int i = j; i < N; i++) {
-                    TT_AT(Kd, i, j) = TT_AT(Kd, j, i) = *bref(&K, i, j);
-                    TT_AT(Md, i, j) = TT_AT(Md, j, i) = *bref(&M, i, j);
-                }
-            rc = tt_linalg_sygv_lowest(Kd, Md, n, lam, V, err);
-            if (!rc) memcpy(X, V->a, (size_t)n * N * sizeof *X);
-        }
-        tt_mat_free(Kd); tt_mat_free(Md); tt_mat_free(V);
-        if (rc) goto done;
+        if ((rc = dense_solve(&K, &M, nmech, n, lam, X, err))) goto done;
     } else {
         if (nmech) {
             /* Shift below zero so K - sigma M is positive definite. */
@@ -693,11 +729,13 @@ static void sym2(const double a[3], const double b[3], const double d[3], double
 
 /* Foreshortening of the axis over xi in [0, x] of an element for modes i, j:
  * integral of sym2(theta_i, theta_j, e1) ds (inextensible axis). */
+static const double gauss3x[3] = { 0.1127016653792583, 0.5, 0.8872983346207417 };
+static const double gauss3w[3] = { 5.0 / 18, 8.0 / 18, 5.0 / 18 };
+
 static void axis_integral(const tt_beam *bm, const double qi[12], const double qj[12],
                           double x, double out[3])
 {
-    static const double gx[3] = { 0.1127016653792583, 0.5, 0.8872983346207417 };
-    static const double gw[3] = { 5.0 / 18, 8.0 / 18, 5.0 / 18 };
+    const double *gx = gauss3x, *gw = gauss3w;
     double h = bm->L / bm->ne;
     out[0] = out[1] = out[2] = 0;
     for (int g = 0; g < 3; g++) {
@@ -776,35 +814,49 @@ static int quadratic_tables(const tt_struct *st, tt_modes *md, tt_err *err)
             }
         }
     }
+    /* Per tree edge: rotations of every mode at the Gauss points (or at the
+     * link's master), then the pair sums. */
+    double *th = malloc((size_t)9 * (n + 1) * sizeof *th);
+    if (!th) { rc = TT_ERR(err, TT_ENOMEM, "m:modes: out of memory"); goto done; }
     for (int t = 0; t < tail; t++) {
         int v = order[t];
         if (par[v] < 0) continue;
         int e = pe[v], u = par[v];
+        double tan[3], wgt[3];
+        int ng;
+        if (ebeam[e] >= 0) {
+            const tt_beam *bm = &st->beams[ebeam[e]];
+            double h = bm->L / bm->ne, sgn = ea[e] == u ? 1 : -1;
+            ng = 3;
+            for (int c = 0; c < 3; c++) {
+                tan[c] = sgn * bm->e[0][c];
+                wgt[c] = h * gauss3w[c];
+            }
+            for (int j = 0; j < n; j++) {
+                double q[12], uu[3];
+                elem_q(bm, md, eel[e], j, q);
+                for (int g = 0; g < 3; g++) tt_beam_section(bm, q, gauss3x[g], uu, th + 9 * j + 3 * g);
+            }
+        } else {
+            ng = 1;
+            wgt[0] = 1;
+            for (int c = 0; c < 3; c++) tan[c] = st->nodes[v].x[c] - st->nodes[u].x[c];
+            for (int j = 0; j < n; j++)
+                for (int c = 0; c < 3; c++) th[9 * j + c] = TT_AT(md->phi, 6 * u + 3 + c, j);
+        }
         for (int j = 0; j < n; j++)
             for (int i = 0; i <= j; i++) {
                 double *dst = pv->psi + ((size_t)pair_index(i, j) * nn + v) * 3;
                 const double *src = pv->psi + ((size_t)pair_index(i, j) * nn + u) * 3;
-                double add[3];
-                if (ebeam[e] >= 0) {
-                    const tt_beam *bm = &st->beams[ebeam[e]];
-                    double qi[12], qj[12];
-                    elem_q(bm, md, eel[e], i, qi);
-                    elem_q(bm, md, eel[e], j, qj);
-                    axis_integral(bm, qi, qj, 1.0, add);
-                    if (ea[e] != u)
-                        for (int c = 0; c < 3; c++) add[c] = -add[c];
-                } else {
-                    double d[3], ti[3], tj[3];
-                    for (int c = 0; c < 3; c++) {
-                        d[c] = st->nodes[v].x[c] - st->nodes[u].x[c];
-                        ti[c] = TT_AT(md->phi, 6 * u + 3 + c, i);
-                        tj[c] = TT_AT(md->phi, 6 * u + 3 + c, j);
-                    }
-                    sym2(ti, tj, d, add);
+                double add[3] = { 0, 0, 0 }, f[3];
+                for (int g = 0; g < ng; g++) {
+                    sym2(th + 9 * i + 3 * g, th + 9 * j + 3 * g, tan, f);
+                    for (int c = 0; c < 3; c++) add[c] += wgt[g] * f[c];
                 }
                 for (int c = 0; c < 3; c++) dst[c] = src[c] + add[c];
             }
     }
+    free(th);
 done:
     free(ea); free(eb); free(ebeam); free(eel); free(pe); free(order);
     return rc;
