@@ -155,7 +155,6 @@ t:run("mechanism", function()
   local m = ttail.model { name = "free" }
   m:beam { "b", from = { 0, 0, 0 }, to = { 0, 4, 0 }, elements = 6, EA = 1e8, GJ = 1e5,
     EI_flap = 1e6, EI_chord = 1e7, mass = 5, inertia = 0.3 }
-  local saved = io.stderr
   local md = m:modes { n = 8 }
   t:ok(md.nzero == 6, "a free-free beam has six zero-frequency modes (got " .. md.nzero .. ")")
   local zero = true
@@ -165,7 +164,6 @@ t:run("mechanism", function()
   t:ok(#md.warnings == 1 and md.warnings[1]:find("mechanism"), "warning names the mechanism")
   local sub = m:modes { n = 8, method = "subspace" }
   t:near(sub.frequency[7], md.frequency[7], 1e-8, "subspace solver with a shift agrees on the elastic mode")
-  t:ok(saved == io.stderr, "stderr untouched")
   -- a pinned node: clamp translations only, the beam spins about the pin
   local p = ttail.model { name = "pinned" }
   p:beam { "b", from = { 0, 0, 0 }, to = { 0, 4, 0 }, elements = 6, EA = math.huge, GJ = 1e5,

@@ -14,7 +14,8 @@ end
 
 -- Descriptions are derived from the strain energy by part and deformation
 -- type: the largest share names the mode, a second share above `mix` is
--- appended, and repeated names are numbered ("2nd fin bending").
+-- appended, and repeated names are numbered ("2nd fin bending"), counting
+-- the modes where that motion was first or second.
 local cache = setmetatable({}, { __mode = "k" })
 
 local function descriptions(self, mix)
@@ -33,13 +34,16 @@ local function descriptions(self, mix)
       if #es == 0 or total <= 0 then
         d = "rigid motion"
       else
-        local base = label(es[1])
+        local first = label(es[1])
+        local base = first
+        seen[first] = (seen[first] or 0) + 1
+        local k = seen[first]
         if es[2] and es[2].energy >= mix * total then
           local second = es[2].part == es[1].part and es[2].kind or label(es[2])
           base = base .. " + " .. second
+          seen[label(es[2])] = (seen[label(es[2])] or 0) + 1
         end
-        seen[base] = (seen[base] or 0) + 1
-        d = ordinal(seen[base]) .. base
+        d = ordinal(k) .. base
       end
     end
     list[i] = d
