@@ -1,3 +1,5 @@
+#include <float.h>
+#include <math.h>
 #include <stdlib.h>
 #include <string.h>
 #include "linalg.h"
@@ -186,39 +188,46 @@ int tt_linalg_cinv(tt_cmat *A, tt_err *err)
     return TT_OK;
 }
 
+/* The routines below make one allocation for their fixed-size scratch and one
+ * for the LAPACK workspace (sized by a single lwork = -1 query), so calling
+ * them in a loop costs two malloc/free pairs per call and no reallocations. */
+
 int tt_linalg_sygv_lowest(const tt_mat *K, const tt_mat *M, int n, double *w, tt_mat *V,
                           tt_err *err)
 {
     int N = K->rows, itype = 1, il = 1, iu = n, m = 0, info, l = lda(N), lwork = -1;
-    double vl = 0, vu = 0, abstol = 0, q;
+    /* abstol = 2 * safe minimum: the most accurate small eigenvalues
+     * (dsygvx documentation), which matter for low frequencies next to
+     * stiff local modes. */
+    double vl = 0, vu = 0, abstol = 2 * DBL_MIN, q;
     if (check_square("eigen", K->rows, K->cols, err)) return err->code;
     if (M->rows != N || M->cols != N)
         return TT_ERR(err, TT_EINVAL, "eigen: mass matrix is %d x %d, stiffness %d x %d", M->rows, M->cols, N, N);
     if (n < 1 || n > N) return TT_ERR(err, TT_EINVAL, "eigen: asked for %d pairs of a %d-DOF system", n, N);
     if (V->rows != N || V->cols < n) return TT_ERR(err, TT_EINVAL, "eigen: vector matrix has the wrong size");
-    tt_mat *A = tt_mat_copy(K), *B = tt_mat_copy(M);
-    double *wall = malloc((size_t)N * sizeof *wall);
-    int *iwork = malloc((size_t)5 * N * sizeof *iwork), *ifail = malloc((size_t)N * sizeof *ifail);
-    double *work = NULL;
+    size_t nn = (size_t)N * N;
+    double *blk = malloc((2 * nn + N) * sizeof *blk), *work = NULL;
+    int *iblk = malloc((size_t)6 * N * sizeof *iblk);
     int rc = TT_OK;
-    if (!A || !B || !wall || !iwork || !ifail) { rc = TT_ERR(err, TT_ENOMEM, "eigen: out of memory"); goto done; }
-    dsygvx_(&itype, "V", "I", "U", &N, A->a, &l, B->a, &l, &vl, &vu, &il, &iu, &abstol, &m, wall,
+    if (!blk || !iblk) { rc = TT_ERR(err, TT_ENOMEM, "eigen: out of memory"); goto done; }
+    double *A = blk, *B = blk + nn, *wall = blk + 2 * nn;
+    int *iwork = iblk, *ifail = iblk + 5 * N;
+    memcpy(A, K->a, nn * sizeof *A);
+    memcpy(B, M->a, nn * sizeof *B);
+    dsygvx_(&itype, "V", "I", "U", &N, A, &l, B, &l, &vl, &vu, &il, &iu, &abstol, &m, wall,
             V->a, &l, &q, &lwork, iwork, ifail, &info);
     lwork = (int)q;
     work = malloc((size_t)(lwork > 1 ? lwork : 1) * sizeof *work);
     if (!work) { rc = TT_ERR(err, TT_ENOMEM, "eigen: out of memory"); goto done; }
-    dsygvx_(&itype, "V", "I", "U", &N, A->a, &l, B->a, &l, &vl, &vu, &il, &iu, &abstol, &m, wall,
+    dsygvx_(&itype, "V", "I", "U", &N, A, &l, B, &l, &vl, &vu, &il, &iu, &abstol, &m, wall,
             V->a, &l, work, &lwork, iwork, ifail, &info);
     if (info > N) rc = TT_ERR(err, TT_EINVAL, "eigen: mass matrix is not positive definite (minor %d)", info - N);
     else if (info > 0) rc = TT_ERR(err, TT_ECONV, "eigen: %d eigenvectors failed to converge", info);
     else if (info < 0) rc = TT_ERR(err, TT_ELAPACK, "eigen: dsygvx argument %d is illegal", -info);
     else memcpy(w, wall, (size_t)n * sizeof *w);
 done:
-    tt_mat_free(A);
-    tt_mat_free(B);
-    free(wall);
-    free(iwork);
-    free(ifail);
+    free(blk);
+    free(iblk);
     free(work);
     return rc;
 }
@@ -230,18 +239,19 @@ int tt_linalg_eig(const tt_mat *A, double complex *w, tt_cmat *V, tt_err *err)
     if (check_square("eig", A->rows, A->cols, err)) return err->code;
     if (n == 0) return TT_OK;
     if (V && (V->rows != n || V->cols != n)) return TT_ERR(err, TT_EINVAL, "eig: vector matrix has the wrong size");
-    tt_mat *B = tt_mat_copy(A);
-    double *wr = malloc((size_t)n * sizeof *wr), *wi = malloc((size_t)n * sizeof *wi);
-    double *vr = V ? malloc((size_t)n * n * sizeof *vr) : NULL, *work = NULL;
+    size_t nn = (size_t)n * n;
+    double *blk = malloc(((V ? 2 : 1) * nn + 2 * (size_t)n) * sizeof *blk), *work = NULL;
     int rc = TT_OK;
     const char *jobv = V ? "V" : "N";
     int ldv = V ? l : 1;
-    if (!B || !wr || !wi || (V && !vr)) { rc = TT_ERR(err, TT_ENOMEM, "eig: out of memory"); goto done; }
-    dgeev_("N", jobv, &n, B->a, &l, wr, wi, NULL, &one, vr, &ldv, &q, &lwork, &info);
+    if (!blk) return TT_ERR(err, TT_ENOMEM, "eig: out of memory");
+    double *B = blk, *wr = blk + nn, *wi = wr + n, *vr = V ? wi + n : NULL;
+    memcpy(B, A->a, nn * sizeof *B);
+    dgeev_("N", jobv, &n, B, &l, wr, wi, NULL, &one, vr, &ldv, &q, &lwork, &info);
     lwork = (int)q;
     work = malloc((size_t)(lwork > 1 ? lwork : 1) * sizeof *work);
     if (!work) { rc = TT_ERR(err, TT_ENOMEM, "eig: out of memory"); goto done; }
-    dgeev_("N", jobv, &n, B->a, &l, wr, wi, NULL, &one, vr, &ldv, work, &lwork, &info);
+    dgeev_("N", jobv, &n, B, &l, wr, wi, NULL, &one, vr, &ldv, work, &lwork, &info);
     if (info > 0) { rc = TT_ERR(err, TT_ECONV, "eig: QR algorithm failed to converge"); goto done; }
     if (info < 0) { rc = TT_ERR(err, TT_ELAPACK, "eig: dgeev argument %d is illegal", -info); goto done; }
     for (int j = 0; j < n; j++) w[j] = wr[j] + I * wi[j];
@@ -261,10 +271,7 @@ int tt_linalg_eig(const tt_mat *A, double complex *w, tt_cmat *V, tt_err *err)
         }
     }
 done:
-    tt_mat_free(B);
-    free(wr);
-    free(wi);
-    free(vr);
+    free(blk);
     free(work);
     return rc;
 }
@@ -276,22 +283,23 @@ int tt_linalg_ceig(const tt_cmat *A, double complex *w, tt_cmat *V, tt_err *err)
     if (check_square("eig", A->rows, A->cols, err)) return err->code;
     if (n == 0) return TT_OK;
     if (V && (V->rows != n || V->cols != n)) return TT_ERR(err, TT_EINVAL, "eig: vector matrix has the wrong size");
-    tt_cmat *B = tt_cmat_copy(A);
-    double *rwork = malloc((size_t)2 * n * sizeof *rwork);
-    double complex *work = NULL;
+    size_t nn = (size_t)n * n;
+    /* One block: the copy of A, then 2n reals of rwork (n complex slots). */
+    double complex *B = malloc((nn + n) * sizeof *B), *work = NULL;
+    double *rwork = (double *)(B + nn);
     const char *jobv = V ? "V" : "N";
     int ldv = V ? l : 1, rc = TT_OK;
-    if (!B || !rwork) { rc = TT_ERR(err, TT_ENOMEM, "eig: out of memory"); goto done; }
-    zgeev_("N", jobv, &n, B->a, &l, w, NULL, &one, V ? V->a : NULL, &ldv, &q, &lwork, rwork, &info);
+    if (!B) return TT_ERR(err, TT_ENOMEM, "eig: out of memory");
+    memcpy(B, A->a, nn * sizeof *B);
+    zgeev_("N", jobv, &n, B, &l, w, NULL, &one, V ? V->a : NULL, &ldv, &q, &lwork, rwork, &info);
     lwork = (int)creal(q);
     work = malloc((size_t)(lwork > 1 ? lwork : 1) * sizeof *work);
     if (!work) { rc = TT_ERR(err, TT_ENOMEM, "eig: out of memory"); goto done; }
-    zgeev_("N", jobv, &n, B->a, &l, w, NULL, &one, V ? V->a : NULL, &ldv, work, &lwork, rwork, &info);
+    zgeev_("N", jobv, &n, B, &l, w, NULL, &one, V ? V->a : NULL, &ldv, work, &lwork, rwork, &info);
     if (info > 0) rc = TT_ERR(err, TT_ECONV, "eig: QR algorithm failed to converge");
     else if (info < 0) rc = TT_ERR(err, TT_ELAPACK, "eig: zgeev argument %d is illegal", -info);
 done:
-    tt_cmat_free(B);
-    free(rwork);
+    free(B);
     free(work);
     return rc;
 }
@@ -305,25 +313,40 @@ int tt_linalg_cggev(const tt_cmat *A, const tt_cmat *B, double complex *alpha,
     if (B->rows != n || B->cols != n) return TT_ERR(err, TT_EINVAL, "eig: B is %d x %d, A is %d x %d", B->rows, B->cols, n, n);
     if (n == 0) return TT_OK;
     if (V && (V->rows != n || V->cols != n)) return TT_ERR(err, TT_EINVAL, "eig: vector matrix has the wrong size");
-    tt_cmat *A2 = tt_cmat_copy(A), *B2 = tt_cmat_copy(B);
-    double *rwork = malloc((size_t)8 * n * sizeof *rwork);
-    double complex *work = NULL;
+    size_t nn = (size_t)n * n;
+    /* One block: copies of A and B, then 8n reals of rwork (4n complex). */
+    double complex *A2 = malloc((2 * nn + 4 * (size_t)n) * sizeof *A2), *work = NULL;
+    double complex *B2 = A2 + nn;
+    double *rwork = (double *)(A2 + 2 * nn);
     const char *jobv = V ? "V" : "N";
     int ldv = V ? l : 1, rc = TT_OK;
-    if (!A2 || !B2 || !rwork) { rc = TT_ERR(err, TT_ENOMEM, "eig: out of memory"); goto done; }
-    zggev_("N", jobv, &n, A2->a, &l, B2->a, &l, alpha, beta, NULL, &one, V ? V->a : NULL, &ldv,
+    if (!A2) return TT_ERR(err, TT_ENOMEM, "eig: out of memory");
+    memcpy(A2, A->a, nn * sizeof *A2);
+    memcpy(B2, B->a, nn * sizeof *B2);
+    zggev_("N", jobv, &n, A2, &l, B2, &l, alpha, beta, NULL, &one, V ? V->a : NULL, &ldv,
            &q, &lwork, rwork, &info);
     lwork = (int)creal(q);
     work = malloc((size_t)(lwork > 1 ? lwork : 1) * sizeof *work);
     if (!work) { rc = TT_ERR(err, TT_ENOMEM, "eig: out of memory"); goto done; }
-    zggev_("N", jobv, &n, A2->a, &l, B2->a, &l, alpha, beta, NULL, &one, V ? V->a : NULL, &ldv,
+    zggev_("N", jobv, &n, A2, &l, B2, &l, alpha, beta, NULL, &one, V ? V->a : NULL, &ldv,
            work, &lwork, rwork, &info);
-    if (info > 0) rc = TT_ERR(err, TT_ECONV, "eig: QZ iteration failed (info %d)", info);
-    else if (info < 0) rc = TT_ERR(err, TT_ELAPACK, "eig: zggev argument %d is illegal", -info);
+    if (info > 0) { rc = TT_ERR(err, TT_ECONV, "eig: QZ iteration failed (info %d)", info); goto done; }
+    if (info < 0) { rc = TT_ERR(err, TT_ELAPACK, "eig: zggev argument %d is illegal", -info); goto done; }
+    if (V) {
+        /* zggev scales each vector to |re| + |im| = 1 in its largest
+         * component; rescale to unit 2-norm like tt_linalg_eig. */
+        for (int j = 0; j < n; j++) {
+            double s = 0;
+            for (int i = 0; i < n; i++) s += creal(TT_AT(V, i, j)) * creal(TT_AT(V, i, j)) +
+                                             cimag(TT_AT(V, i, j)) * cimag(TT_AT(V, i, j));
+            if (s > 0) {
+                s = 1 / sqrt(s);
+                for (int i = 0; i < n; i++) TT_AT(V, i, j) *= s;
+            }
+        }
+    }
 done:
-    tt_cmat_free(A2);
-    tt_cmat_free(B2);
-    free(rwork);
+    free(A2);
     free(work);
     return rc;
 }

@@ -29,7 +29,8 @@ void tt_cmat_free(tt_cmat *A);
 tt_cmat *tt_cmat_copy(const tt_cmat *A);
 void tt_cmat_zero(tt_cmat *A);
 
-/* C = alpha op(A) op(B) + beta C, op = 'N' or 'T' ('C' conjugate-transposes complex). */
+/* C = alpha op(A) op(B) + beta C, op = 'N' or 'T' ('C' conjugate-transposes
+ * complex). The caller makes the shapes conform (C is rows(op A) x cols(op B)). */
 void tt_linalg_gemm(char ta, char tb, double alpha, const tt_mat *A, const tt_mat *B,
                     double beta, tt_mat *C);
 void tt_linalg_zgemm(char ta, char tb, double complex alpha, const tt_cmat *A,
@@ -51,7 +52,8 @@ int tt_linalg_sygv_lowest(const tt_mat *K, const tt_mat *M, int n, double *w, tt
  * right eigenvectors as complex columns, each of unit 2-norm. */
 int tt_linalg_eig(const tt_mat *A, double complex *w, tt_cmat *V, tt_err *err);
 int tt_linalg_ceig(const tt_cmat *A, double complex *w, tt_cmat *V, tt_err *err);
-/* A v = lambda B v: lambda = alpha/beta (beta may be 0 for infinite ones). */
+/* A v = lambda B v: lambda = alpha/beta (beta may be 0 for infinite ones);
+ * V as above (unit 2-norm columns) or NULL. */
 int tt_linalg_cggev(const tt_cmat *A, const tt_cmat *B, double complex *alpha,
                     double complex *beta, tt_cmat *V, tt_err *err);
 
