@@ -4,6 +4,7 @@
  * precomputed in structure-of-arrays form, one exponential per kernel point
  * for the exponential fit (the terms are its powers), rows assembled in
  * parallel. */
+#define _GNU_SOURCE   /* sincos */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -37,58 +38,84 @@ static void fit_init(fit *f, int quartic)
     f->base = quartic ? 2 * desm_b : laschka_c;
 }
 
-/* I1 and 3 I2 at u >= 0 (physics.md §1.5) without the factor e^{-i k1 u}. */
-static void integrals(const fit *f, double u, double k1, double complex *I1, double complex *I2x3)
-{
-    double q = exp(-f->base * u), qn = q;
-    double k12 = k1 * k1;
-    double complex I0 = 0, J0 = 0;
-    for (int n = 0; n < f->n; n++) {
-        double p = f->p[n], d = f->p2[n] + k12, inv = 1.0 / d;
-        double t = f->a[n] * qn * inv;
-        I0 += t * (p - I * k1);
-        J0 += t * inv * ((f->p2[n] - k12 + p * u * d) - I * k1 * (2 * p + u * d));
-        qn = f->quartic ? qn * qn : qn * q;
-    }
-    double s = sqrt(1 + u * u), g = 1 - u / s;
-    *I1 = g - I * k1 * I0;
-    *I2x3 = (2 + I * k1 * u) * g - u / (s * s * s) - I * k1 * I0 + k12 * J0;
-}
-
-/* Incremental kernel numerators P1, P2 at one doublet point (physics.md §1.4). */
-static void kernel(const fit *f, double x0, double yp, double zb, double T1, double T2,
-                   double k, double M, double b2, double complex *P1, double complex *P2)
+/* Incremental kernel numerators P1, P2 at one doublet point (physics.md
+ * §1.4-1.5), in real arithmetic. The phases are passed in factored form:
+ * ex = e^{-i k x0} and ph = e^{i k x0 / beta^2}, both products of a
+ * receiver and a sender factor, so e^{-i k1 u1} = ph e^{-i k M R / beta^2}
+ * needs no trigonometric call at M = 0. The fit terms e^{-p_n u} are powers
+ * of one exponential. */
+static inline void kernel(const fit *f, double x0, double yp, double zb, double T1, double T2,
+                          double k, double M, double b2, double exr, double exi,
+                          double phr, double phi, double P[4])
 {
     double r1sq = yp * yp + zb * zb, r1 = sqrt(r1sq);
-    double complex ex = cexp(-I * k * x0);
-    if (r1 < 1e-12 * (fabs(x0) + 1e-300) || r1 == 0) {
-        *P1 = x0 >= 0 ? 2 * T1 * (ex - 1) : 0;
-        *P2 = 0;
+    if (r1 <= 1e-12 * fabs(x0) || r1 == 0) {
+        P[0] = x0 >= 0 ? 2 * T1 * (exr - 1) : 0;
+        P[1] = x0 >= 0 ? 2 * T1 * exi : 0;
+        P[2] = P[3] = 0;
         return;
     }
     double R = sqrt(x0 * x0 + b2 * r1sq);
     double u1 = (M * R - x0) / (b2 * r1);
-    double k1 = k * r1, au = fabs(u1);
-    double complex I1, I2x3;
-    integrals(f, au, k1, &I1, &I2x3);
-    double complex E = cexp(-I * k1 * au);
-    I1 *= E;
-    I2x3 *= E;
-    if (u1 < 0) {
-        double complex I10, I20;
-        integrals(f, 0, k1, &I10, &I20);
-        I1 = 2 * creal(I10) - creal(I1) + I * cimag(I1);
-        I2x3 = 2 * creal(I20) - creal(I2x3) + I * cimag(I2x3);
-        E = conj(E);
+    double k1 = k * r1, k12 = k1 * k1, u = fabs(u1);
+    /* E = e^{-i k1 u1} */
+    double Er = phr, Ei = phi;
+    if (M != 0) {
+        double sn, cs;
+        sincos(k * M * R / b2, &sn, &cs);
+        Er = phr * cs + phi * sn;
+        Ei = phi * cs - phr * sn;
     }
-    double u2 = 1 + u1 * u1, su = sqrt(u2);
-    double complex K1 = I1 + M * r1 * E / (R * su);
-    double complex K2 = -I2x3 - I * k1 * M * M * r1sq * E / (R * R * su)
-        - M * r1 * E * (u2 * b2 * r1sq / (R * R) + 2 + M * r1 * u1 / R) / (R * u2 * su);
-    double K10 = 1 + x0 / R;
-    double K20 = -2 - (x0 / R) * (2 + b2 * r1sq / (R * R));
-    *P1 = (K1 * ex - K10) * T1;
-    *P2 = (K2 * ex - K20) * T2;
+    /* sums of the fit: S0 = sum t, S1 = sum t p, S2 = sum t (p^2-k1^2)/d,
+     * S3 = sum t p/d, t = a_n e^{-p_n u}/d, d = p_n^2 + k1^2; Z* at u = 0 */
+    double S0 = 0, S1 = 0, S2 = 0, S3 = 0, Z0 = 0, Z2 = 0;
+    double q = exp(-f->base * u), qn = q;
+    if (u1 >= 0) {
+        for (int n = 0; n < f->n; n++) {
+            double p = f->p[n], inv = 1.0 / (f->p2[n] + k12);
+            double t = f->a[n] * qn * inv;
+            S0 += t; S1 += t * p; S2 += t * inv * (f->p2[n] - k12); S3 += t * inv * p;
+            qn = f->quartic ? qn * qn : qn * q;
+        }
+    } else {
+        for (int n = 0; n < f->n; n++) {
+            double p = f->p[n], inv = 1.0 / (f->p2[n] + k12);
+            double t0 = f->a[n] * inv, t = t0 * qn, w = inv * (f->p2[n] - k12);
+            S0 += t; S1 += t * p; S2 += t * w; S3 += t * inv * p;
+            Z0 += t0; Z2 += t0 * w;
+            qn = f->quartic ? qn * qn : qn * q;
+        }
+    }
+    double s = sqrt(1 + u * u), g = 1 - u / s;
+    /* I1 = (g - i k1 I0) e^{-i k1 u}, I0 = S1 - i k1 S0 */
+    double a1r = g - k12 * S0, a1i = -k1 * S1;
+    /* 3 I2 = ((2 + i k1 u) g - u/s^3 - i k1 I0 + k1^2 J0) e^{-i k1 u},
+     * J0 = S2 + u S1 - i k1 (2 S3 + u S0) */
+    double a2r = 2 * g - u / (s * s * s) - k12 * S0 + k12 * (S2 + u * S1);
+    double a2i = k1 * u * g - k1 * S1 - k12 * k1 * (2 * S3 + u * S0);
+    /* e^{-i k1 |u1|} = E (u1 >= 0) or conj(E) */
+    double cr = Er, ci = u1 >= 0 ? Ei : -Ei;
+    double I1r = a1r * cr - a1i * ci, I1i = a1r * ci + a1i * cr;
+    double I2r = a2r * cr - a2i * ci, I2i = a2r * ci + a2i * cr;
+    if (u1 < 0) {   /* reflection (Rodden 1971 A.5, A.9) */
+        I1r = 2 * (1 - k12 * Z0) - I1r;
+        I2r = 2 * (2 - k12 * Z0 + k12 * Z2) - I2r;
+    }
+    double K1r = I1r, K1i = I1i, K2r = -I2r, K2i = -I2i;
+    if (M != 0) {
+        double u2 = 1 + u1 * u1, c1 = M * r1 / (R * s);
+        K1r += c1 * Er; K1i += c1 * Ei;
+        double c2 = k1 * M * M * r1sq / (R * R * s);       /* -i c2 E */
+        K2r += c2 * Ei; K2i -= c2 * Er;
+        double c3 = M * r1 * (u2 * b2 * r1sq / (R * R) + 2 + M * r1 * u1 / R) / (R * u2 * s);
+        K2r -= c3 * Er; K2i -= c3 * Ei;
+    }
+    double xr = x0 / R;
+    double K10 = 1 + xr, K20 = -2 - xr * (2 + b2 * r1sq / (R * R));
+    P[0] = (K1r * exr - K1i * exi - K10) * T1;
+    P[1] = (K1r * exi + K1i * exr) * T1;
+    P[2] = (K2r * exr - K2i * exi - K20) * T2;
+    P[3] = (K2r * exi + K2i * exr) * T2;
 }
 
 /* Per-sending-box data (the real boxes and their images). */
@@ -361,18 +388,32 @@ int tt_dlm_ajj(const tt_boxes *b, double kdim, const tt_aero_opts *o, tt_cmat *A
     int quartic = o && o->quartic;
     fit f;
     fit_init(&f, quartic);
-    /* receiver dihedral from its own doublet line */
-    double complex *row = malloc((size_t)n * (size_t)n * sizeof *row);
-    if (!row) { senders_free(&s); return TT_ERR(err, TT_ENOMEM, "aic: out of memory"); }
     int npt = quartic ? 5 : 3;
+    /* sender phase factors at the doublet points: e^{+i k xs}, e^{-i k xs/beta^2} */
+    double *ph = malloc((size_t)s.n * (size_t)npt * 4 * sizeof *ph);
+    double complex *row = malloc((size_t)n * (size_t)n * sizeof *row);
+    if (!row || !ph) {
+        free(row); free(ph); senders_free(&s);
+        return TT_ERR(err, TT_ENOMEM, "aic: out of memory");
+    }
+    for (int m = 0; m < s.n && kdim > 0; m++)
+        for (int i = 0; i < npt; i++) {
+            double eta = s.e[m] * (quartic ? -1 + 0.5 * i : -1 + i);
+            double xs = s.xs[m] + eta * s.tl[m], *q = ph + ((size_t)m * npt + i) * 4;
+            sincos(kdim * xs, &q[1], &q[0]);
+            sincos(-kdim * xs / b2, &q[3], &q[2]);
+        }
     #pragma omp parallel for schedule(dynamic, 4)
     for (int r = 0; r < n; r++) {
         double complex *Ar = row + (size_t)r * n;
         for (int j = 0; j < n; j++) Ar[j] = 0;
-        double er, cgr, sgr, tlr;
+        double er, cgr, sgr, tlr;   /* receiver dihedral from its own doublet line */
         line_data(b->P1[r], b->P3[r], &er, &cgr, &sgr, &tlr);
         const double *pr = b->ctrl[r];
         double ps[3] = { pr[0] * ib, pr[1], pr[2] };
+        double ers, erc, frs, frc;
+        sincos(-kdim * pr[0], &ers, &erc);
+        sincos(kdim * pr[0] / b2, &frs, &frc);
         for (int m = 0; m < s.n; m++) {
             double complex D = vlm_d0(&s, m, ps, b->normal[r], ib);
             if (kdim > 0) {
@@ -382,11 +423,15 @@ int tt_dlm_ajj(const tt_boxes *b, double kdim, const tt_aero_opts *o, tt_cmat *A
                 double cd = cgr * cg + sgr * sg;     /* cos(gr - gs) */
                 double sd = sgr * cg - cgr * sg;     /* sin(gr - gs) */
                 double complex P1[5], P2[5];
-                for (int i = 0; i < npt; i++) {
+                const double *q = ph + (size_t)m * npt * 4;
+                for (int i = 0; i < npt; i++, q += 4) {
                     double eta = e * (quartic ? -1 + 0.5 * i : -1 + i);
-                    double yp = yb - eta;
+                    double yp = yb - eta, P[4];
                     kernel(&f, dxr - eta * tl, yp, zb, cd, zb * (zb * cd - yp * sd), kdim, M, b2,
-                           &P1[i], &P2[i]);
+                           erc * q[0] - ers * q[1], erc * q[1] + ers * q[0],
+                           frc * q[2] - frs * q[3], frc * q[3] + frs * q[2], P);
+                    P1[i] = CMPLX(P[0], P[1]);
+                    P2[i] = CMPLX(P[2], P[3]);
                 }
                 D += quartic ? quart(yb, zb, e, s.dx[m], P1, P2) : para(yb, zb, e, s.dx[m], P1, P2);
             }
@@ -396,6 +441,7 @@ int tt_dlm_ajj(const tt_boxes *b, double kdim, const tt_aero_opts *o, tt_cmat *A
     for (int r = 0; r < n; r++)
         for (int j = 0; j < n; j++) TT_AT(A, r, j) = row[(size_t)r * n + j];
     free(row);
+    free(ph);
     senders_free(&s);
     return TT_OK;
 }

@@ -204,6 +204,133 @@ static void simplewing(void)
     tt_boxes_free(b);
 }
 
+/* Split a CSV line (double-quoted fields may hold commas) in place. */
+static int csv_split(char *line, char **f, int max)
+{
+    int n = 0;
+    char *p = line;
+    while (n < max && *p && *p != '\n') {
+        if (*p == '"') {
+            f[n++] = ++p;
+            while (*p && *p != '"') p++;
+            if (*p) *p++ = 0;
+            if (*p == ',') p++;
+        } else {
+            f[n++] = p;
+            while (*p && *p != ',' && *p != '\n') p++;
+            if (*p) *p++ = 0;
+        }
+    }
+    return n;
+}
+
+static tt_aero *regression_model(int ttail)
+{
+    tt_aero *a = tt_aero_alloc();
+    tt_err err = { 0 };
+    tt_surface s;
+    memset(&s, 0, sizeof s);
+    if (ttail) {
+        strcpy(s.name, "fin");
+        double fin[2][3] = { { 0, 0, 0 }, { 0, 0, 1.5 } };
+        memcpy(s.le, fin, sizeof fin);
+        s.chord[0] = s.chord[1] = 1;
+        s.nspan = 3; s.nchord = 3;
+        tt_aero_add_surface(a, &s, &err);
+        strcpy(s.name, "htp");
+        double htp[2][3] = { { 0.2, -1, 1.5 }, { 0.2, 1, 1.5 } };
+        memcpy(s.le, htp, sizeof htp);
+        s.nspan = 6; s.nchord = 3;
+    } else {
+        strcpy(s.name, "wing");
+        double w[2][3] = { { 0, -1, 0 }, { 0, 1, 0 } };
+        memcpy(s.le, w, sizeof w);
+        s.chord[0] = s.chord[1] = 1;
+        s.nspan = 8; s.nchord = 4;
+    }
+    tt_aero_add_surface(a, &s, &err);
+    return a;
+}
+
+static void regression(void)
+{
+    char path[1200];
+    snprintf(path, sizeof path, "%s/reference/dlm_regression_cases_computed.csv", vdir);
+    FILE *f = fopen(path, "r");
+    if (!f) { printf("ok %d - regression cases # SKIP no reference data\n", ++ntest); return; }
+    char line[8192];
+    if (!fgets(line, sizeof line, f)) { fclose(f); return; }
+    double worst[2] = { 0, 0 };
+    int rows[2] = { 0, 0 }, fails = 0;
+    while (fgets(line, sizeof line, f)) {
+        char *fl[16];
+        if (csv_split(line, fl, 16) < 11) continue;
+        int tt = strncmp(fl[0], "T-tail", 6) == 0;
+        double M = atof(fl[1]), kred = atof(fl[2]), kdim = kred / 0.5;
+        int quartic = strcmp(fl[3], "quartic") == 0;
+        tt_aero *a = regression_model(tt);
+        tt_aero_opts o = { 0 };
+        o.mach = M; o.quartic = quartic;
+        tt_boxes *b; tt_cmat *Q; tt_err err = { 0 };
+        if (tt_aero_boxes(a, &o, &b, &err) || tt_dlm_qjj(b, kdim, &o, &Q, &err)) {
+            ok(0, "regression %s: %s", fl[0], err.msg);
+            continue;
+        }
+        int n = b->n, nfin = tt ? 9 : 0;
+        double complex *w = calloc((size_t)n, sizeof *w), out[3] = { 0, 0, 0 };
+        for (int j = 0; j < n; j++) {
+            const char *x = fl[4];
+            if (!tt) {
+                if (strncmp(x, "alpha", 5) == 0) w[j] = 1;
+                else if (strncmp(x, "heave", 5) == 0) w[j] = -I * kred;
+                else w[j] = 1 + I * kdim * b->ctrl[j][0];
+            } else {
+                if (strncmp(x, "HTP w=1", 7) == 0) w[j] = j >= nfin;
+                else if (strncmp(x, "fin w=1", 7) == 0) w[j] = j < nfin;
+                else w[j] = j >= nfin ? b->ctrl[j][1] : 0;
+            }
+        }
+        for (int i = 0; i < n; i++) {
+            double complex dcp = 0;
+            for (int j = 0; j < n; j++) dcp += TT_AT(Q, i, j) * w[j];
+            double fA = b->area[i];
+            const double *N = b->normal[i], *l = b->load[i];
+            if (!tt) {
+                out[0] += dcp * fA / 2;
+                out[1] += -dcp * fA * l[0] / 2;
+            } else {
+                out[0] += dcp * fA * N[2];
+                out[1] += dcp * fA * N[1];
+                out[2] += dcp * fA * (l[1] * N[2] - l[2] * N[1]);
+            }
+        }
+        double sc = 0, d = 0;
+        for (int c = 0; c < 3; c++) {
+            if (!*fl[5 + 2 * c]) continue;
+            double complex r = atof(fl[5 + 2 * c]) + I * atof(fl[6 + 2 * c]);
+            sc = fmax(sc, cabs(r));
+            d = fmax(d, cabs(out[c] - r));
+        }
+        d = sc > 0 ? d / sc : d;
+        worst[tt] = fmax(worst[tt], d);
+        rows[tt]++;
+        if (!(d < 1e-6)) {
+            fails++;
+            printf("# %s M %g k %g %s %s: rel diff %.3g\n", fl[0], M, kred, fl[3], fl[4], d);
+        }
+        free(w);
+        tt_cmat_free(Q);
+        tt_boxes_free(b);
+        tt_aero_free(a);
+    }
+    fclose(f);
+    ok(rows[0] > 0 && worst[0] < 1e-6, "regression rect AR2 4x8: %d rows, parabolic and quartic, M 0 and 0.5 (max rel diff %.3g < 1e-6)",
+       rows[0], worst[0]);
+    ok(rows[1] > 0 && worst[1] < 1e-6, "regression T-tail fin3x3+HTP3x6: %d rows, non-planar parabolic and quartic (max rel diff %.3g < 1e-6)",
+       rows[1], worst[1]);
+    (void)fails;
+}
+
 int main(void)
 {
     const char *top = getenv("top_srcdir");
@@ -211,6 +338,7 @@ int main(void)
     panelaero_case("rect_AR2_8x4", 0.5);
     panelaero_case("ttail_4_4_4", 0.2125);
     simplewing();
+    regression();
     printf("1..%d\n", ntest);
     return nfail ? 1 : 0;
 }
