@@ -1,0 +1,140 @@
+-- Policy of the interactive REPL (src/repl.c is the mechanism): which lines
+-- are commands, the prompt, and tab completion.
+local ttail = require("ttail")
+local commands = require("ttail.commands")
+
+local R = {}
+
+--- The closure that runs `line` as a command, or nil when the line is Lua.
+--- A line is a command when its first word names one and it is not valid
+--- Lua, or when it is that bare word and no global of that name exists
+--- (so `help` is the command, but `m` after `m = ...` is the model).
+function R.command(line, compiles)
+  local word, rest = line:match("^%s*([%a_][%w_]*)%s*(.-)%s*$")
+  local c = word and commands.find(word)
+  if not c then return nil end
+  if compiles and (rest ~= "" or rawget(_G, word) ~= nil) then return nil end
+  return function() return commands.run(c, rest) end
+end
+
+--- True once the quit command ran.
+function R.done()
+  return commands.quit == true
+end
+
+-- Session values that differ from the defaults appear in the prompt, the
+-- way XFOIL shows its mode: quiet until something changed.
+local defaults = {}
+for k, v in pairs(ttail.options) do defaults[k] = v end
+
+--- The prompt for the first (level 1) or a continuation line; _PROMPT and
+--- _PROMPT2 override them as in lua.c.
+function R.prompt(level)
+  local custom = rawget(_G, level == 1 and "_PROMPT" or "_PROMPT2")
+  if custom ~= nil then return tostring(custom) end
+  if level ~= 1 then return ">> " end
+  local changed = {}
+  for _, c in ipairs(commands.list) do
+    local k = c.option
+    if k and ttail.options[k] ~= defaults[k] then
+      local v = ttail.options[k]
+      if type(v) == "boolean" then v = (v and "" or "no") .. k end
+      changed[#changed + 1] = tostring(v)
+    end
+  end
+  if #changed == 0 then return "ttail> " end
+  return "ttail(" .. table.concat(changed, " ") .. ")> "
+end
+
+local keywords = {
+  "and", "break", "do", "else", "elseif", "end", "false", "for", "function", "goto", "if",
+  "in", "local", "nil", "not", "or", "repeat", "return", "then", "true", "until", "while",
+}
+
+local function index(v, k)
+  local ok, r = pcall(function() return v[k] end)
+  if ok then return r end
+  return nil
+end
+
+-- Names reachable from v: its own keys when a table, then what its
+-- metatable offers (an __index table, or `methods` for classes whose
+-- __index is a function, such as ttail.model).
+local function names(v, out, depth)
+  if depth > 4 then return out end
+  if type(v) == "table" then
+    for k in pairs(v) do
+      if type(k) == "string" and k:match("^[%a_][%w_]*$") then out[k] = true end
+    end
+  end
+  local mt = getmetatable(v)
+  if type(mt) == "table" then
+    local idx = rawget(mt, "__index")
+    if type(idx) == "table" then names(idx, out, depth + 1) end
+    local methods = rawget(mt, "methods")
+    if type(methods) == "table" then names(methods, out, depth + 1) end
+  end
+  return out
+end
+
+local function suffix(v)
+  local t = type(v)
+  if t == "function" then return "(" end
+  if t == "table" then return "." end
+  return ""
+end
+
+--- Completions of `text`, the word under the cursor; `before` is the line
+--- before it. Returns a sorted list of whole replacement words.
+function R.complete(text, before)
+  before = before or ""
+  local out = {}
+  local function add(s)
+    out[#out + 1] = s
+  end
+  local function starts(s, p) return s:sub(1, #p) == p end
+  local first = before:match("^%s*$") ~= nil
+
+  local cmdword = before:match("^%s*([%a_][%w_]*)%s+$")
+  local c = cmdword and commands.find(cmdword)
+  if c and rawget(_G, cmdword) == nil then
+    if c.choices then
+      for _, w in ipairs(c.choices) do if starts(w, text) then add(w) end end
+    elseif c.name == "help" then
+      for _, d in ipairs(commands.list) do if starts(d.name, text) then add(d.name) end end
+    end
+    if c.choices or c.name == "help" then table.sort(out) return out end
+  end
+
+  local path, sep, last = text:match("^([%a_][%w_%.:]-)([%.:])([%w_]*)$")
+  if path then
+    local v = _G
+    for seg in path:gmatch("[^%.:]+") do
+      v = index(v, seg)
+      if v == nil then return out end
+    end
+    for k in pairs(names(v, {}, 0)) do
+      if starts(k, last) then
+        local val = index(v, k)
+        if sep == "." or type(val) == "function" then add(path .. sep .. k .. suffix(val)) end
+      end
+    end
+  elseif text:match("^[%a_]?[%w_]*$") then
+    for k in pairs(names(_G, {}, 0)) do
+      if starts(k, text) then add(k .. suffix(rawget(_G, k))) end
+    end
+    for _, k in ipairs(keywords) do if starts(k, text) then add(k) end end
+    if first then
+      for _, d in ipairs(commands.list) do
+        if starts(d.name, text) and rawget(_G, d.name) == nil then add(d.name) end
+      end
+    end
+  end
+  table.sort(out)
+  -- one entry per word: a command and a keyword may coincide
+  local uniq = {}
+  for _, s in ipairs(out) do if uniq[#uniq] ~= s then uniq[#uniq + 1] = s end end
+  return uniq
+end
+
+return R
