@@ -1,0 +1,57 @@
+-- Lua errors raised inside C bindings must not leak: temporaries belong to
+-- userdata. Many failing calls, then the process's resident memory must
+-- not have grown with them. (Under --enable-sanitizers, LeakSanitizer also
+-- checks every C allocation at exit.)
+local t = require("ttail.tap").new()
+
+local function rss_kib()
+  local f = io.open("/proc/self/status", "r")
+  if not f then return nil end
+  local s = f:read("a")
+  f:close()
+  return tonumber(s:match("VmRSS:%s*(%d+)"))
+end
+
+-- Each entry fails inside C after argument parsing started.
+local failing = {
+  { "ttail.model: unknown option", function() ttail.model{ name = "x", colour = 1 } end },
+  { "ttail.model: bref must be positive", function() ttail.model{ bref = -1 } end },
+  { "ttail.model: name of the wrong type", function() ttail.model{ name = {} } end },
+}
+if type(ttail.matrix) == "function" then
+  failing[#failing + 1] = { "ttail.matrix: ragged rows", function() ttail.matrix{ { 1, 2 }, { 3 } } end }
+  failing[#failing + 1] = { "ttail.matrix: non-number entry",
+    function() ttail.matrix{ { 1, 2 }, { 3, "x" } } end }
+end
+if type(ttail.cmatrix) == "function" then
+  failing[#failing + 1] = { "ttail.cmatrix: bad size", function() ttail.cmatrix(-1, 2) end }
+end
+
+for _, f in ipairs(failing) do
+  t:ok(not pcall(f[2]), f[1] .. " raises")
+end
+
+local function hammer(n)
+  for _ = 1, n do
+    for _, f in ipairs(failing) do pcall(f[2]) end
+  end
+  collectgarbage()
+  collectgarbage()
+end
+
+hammer(2000)          -- warm up allocator and Lua's own structures
+local before = rss_kib()
+if not before then
+  t:skip("memory stays flat over failing binding calls", "no /proc/self/status")
+else
+  local n = 100000
+  hammer(n)
+  local grown = rss_kib() - before
+  -- a leak of even 16 bytes per failing call would add 1.6 MB per entry
+  t:ok(grown < 1024, ("memory stays flat over %d failing binding calls"):format(n * #failing),
+    ("resident memory grew by %d KiB"):format(grown))
+end
+local lua_kib = collectgarbage("count")
+t:ok(lua_kib < 4096, "Lua heap stays small", ("%.0f KiB"):format(lua_kib))
+
+t:done()

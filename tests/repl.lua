@@ -1,0 +1,152 @@
+-- The REPL's policy, headless: which lines are commands, what the commands
+-- do to ttail.options, the prompt, and tab completion.
+local t = require("ttail.tap").new()
+local R = require("ttail.repl")
+local C = require("ttail.commands")
+
+-- Run fn with print captured; returns the printed text.
+local function captured(fn)
+  local lines, saved = {}, print
+  print = function(...)
+    local parts = table.pack(...)
+    for i = 1, parts.n do parts[i] = tostring(parts[i]) end
+    lines[#lines + 1] = table.concat(parts, "\t", 1, parts.n)
+  end
+  local ok, err = pcall(fn)
+  print = saved
+  if not ok then error(err, 0) end
+  return table.concat(lines, "\n")
+end
+
+local function has(list, s)
+  for _, v in ipairs(list) do if v == s then return true end end
+  return false
+end
+
+local saved_options = {}
+for k, v in pairs(ttail.options) do saved_options[k] = v end
+
+-- Which lines are commands
+t:ok(type(R.command("floor on", false)) == "function", "'floor on' is a command")
+t:ok(type(R.command("FL off", false)) == "function", "abbreviations, any case")
+t:ok(R.command("floor = 1", true) == nil, "'floor = 1' is Lua")
+t:ok(type(R.command("help", true)) == "function", "bare 'help' is the command while no global help")
+help = 1
+t:ok(R.command("help", true) == nil, "bare word is Lua once a global of that name exists")
+help = nil
+t:ok(R.command("x + 1", true) == nil and R.command("print(1)", true) == nil, "Lua lines stay Lua")
+t:ok(R.command("nosuchcmd arg", false) == nil, "unknown first word is not a command")
+
+-- Commands edit ttail.options
+local out = captured(R.command("method aim", false))
+t:ok(ttail.options.method == "aim" and out == "method aim", "method aim sets and shows the method")
+captured(R.command("me CSIR", false))
+t:ok(ttail.options.method == "csir", "method abbreviation, value case-insensitive")
+captured(R.command("solver k", false))
+t:ok(ttail.options.solver == "k", "solver k")
+captured(R.command("floor on", false))
+captured(R.command("qu off", false))
+captured(R.command("chordwise off", false))
+t:ok(ttail.options.floor == true and ttail.options.quadratic == false and ttail.options.chordwise == false,
+  "toggles floor, quadratic, chordwise")
+out = captured(R.command("floor", true))
+t:ok(ttail.options.floor == true and out == "floor on", "bare toggle shows, does not change")
+t:raises(R.command("method foo", false), "^method: expected dlm, aim, csir, uvlm %(got 'foo'%)$",
+  "bad method named")
+t:raises(R.command("floor maybe", false), "^floor: expected on or off", "bad toggle value named")
+t:raises(R.command("solver pk k", false), "^solver: too many arguments", "too many arguments")
+t:raises(R.command("case", true), "^case: missing argument", "case needs NAME")
+t:raises(R.command("help nosuch", false), "^help: no command 'nosuch'", "help on an unknown command")
+out = captured(R.command("options", true))
+t:ok(out:find("floor on", 1, true) and out:find("method csir", 1, true) and out:find("solver k", 1, true),
+  "options shows the toggles", out)
+
+-- The prompt shows what differs from the defaults
+t:ok(R.prompt(1) == "ttail(floor noquadratic nochordwise csir k)> ", "prompt lists changed toggles",
+  R.prompt(1))
+for k, v in pairs(saved_options) do ttail.options[k] = v end
+t:ok(R.prompt(1) == "ttail> " and R.prompt(2) == ">> ", "default prompts")
+_PROMPT = "custom> "
+t:ok(R.prompt(1) == "custom> ", "_PROMPT overrides the prompt")
+_PROMPT = nil
+
+-- case NAME loads into the global m
+m = nil
+out = captured(R.command("case demo", false))
+t:ok(getmetatable(m) and getmetatable(m).__name == "ttail.model" and out:find("ttail.model", 1, true),
+  "case demo sets the global m and prints it", out)
+m = nil
+
+-- quit
+t:ok(not R.done(), "not done before quit")
+captured(R.command("quit", true))
+t:ok(R.done(), "quit ends the REPL")
+C.quit = nil
+
+-- Help lists every command of the table
+out = captured(function() C.help() end)
+local all = true
+for _, c in ipairs(C.list) do
+  all = all and out:find("  " .. C.synopsis(c) .. " ", 1, true) ~= nil
+end
+t:ok(all, "help lists every command's synopsis", out)
+out = captured(function() C.help("so") end)
+t:ok(out:find("^solver %[pk|k|ke|g|eig%]") and out:find("Lua: ttail.options.solver", 1, true),
+  "help CMD describes one command", out)
+
+-- Completion
+local got = R.complete("ttail.ver", "")
+t:ok(#got == 1 and got[1] == "ttail.version", "ttail.ver completes to ttail.version", table.concat(got, " "))
+got = R.complete("ttail.ca", "")
+t:ok(has(got, "ttail.case(") and has(got, "ttail.case_path("), "functions complete with (")
+got = R.complete("ttai", "")
+t:ok(has(got, "ttail."), "a global table completes with a dot")
+got = R.complete("whi", "x = 1 ")
+t:ok(has(got, "while"), "keywords complete")
+got = R.complete("flo", "")
+t:ok(has(got, "floor"), "command names complete at the start of a line")
+got = R.complete("flo", "x = ")
+t:ok(not has(got, "floor"), "command names only at the start of a line")
+got = R.complete("a", "method ")
+t:ok(#got == 1 and got[1] == "aim", "a command's words complete", table.concat(got, " "))
+got = R.complete("", "so ")
+t:ok(#got == 5, "solver completes its five choices")
+got = R.complete("q", "help ")
+t:ok(#got == 2 and has(got, "quit") and has(got, "quadratic"), "help completes command names")
+s_demo = "text"
+got = R.complete("s_demo:up", "")
+t:ok(#got == 1 and got[1] == "s_demo:upper(", "string methods through the metatable __index")
+s_demo = nil
+obj_demo = setmetatable({ own = 1 }, { __index = { frob = function() end, level = 2 } })
+got = R.complete("obj_demo.", "")
+t:ok(has(got, "obj_demo.own") and has(got, "obj_demo.frob(") and has(got, "obj_demo.level"),
+  "table keys and __index keys complete", table.concat(got, " "))
+got = R.complete("obj_demo:", "")
+t:ok(#got == 1 and got[1] == "obj_demo:frob(", "after ':' only methods")
+obj_demo = nil
+local model = ttail.model{}
+local mt = getmetatable(model)
+t:ok(type(mt.__index) == "function" and type(mt.methods) == "table", "model class exposes methods")
+local name = next(mt.methods)
+if name then
+  mm_demo = model
+  got = R.complete("mm_demo:" .. name:sub(1, 1), "")
+  t:ok(has(got, "mm_demo:" .. name .. "("), "model methods complete from metatable.methods")
+  mm_demo = nil
+else
+  mt.methods.demo_probe = function() end
+  mm_demo = model
+  got = R.complete("mm_demo:demo_p", "")
+  t:ok(#got == 1 and got[1] == "mm_demo:demo_probe(", "model methods complete from metatable.methods")
+  mt.methods.demo_probe, mm_demo = nil, nil
+end
+t:ok(#R.complete("nosuch.x", "") == 0, "unknown table completes to nothing")
+t:ok(#R.complete("ttail.nosuch.x", "") == 0, "a missing field completes to nothing")
+
+-- The man page list comes from the same table
+local mdoc = C.mdoc()
+all = true
+for _, c in ipairs(C.list) do all = all and mdoc:find("\n.It Ic " .. c.name .. "[ \n]") ~= nil end
+t:ok(all and mdoc:match("^%.Bl") and mdoc:match("%.El\n$"), "mdoc list has every command")
+
+t:done()

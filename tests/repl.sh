@@ -1,0 +1,73 @@
+# An interactive REPL session on a terminal, driven through tmux: an
+# expression printed, a multi-line function defined and called, tab
+# completion, Ctrl-C in an endless loop and at the prompt, a command, the
+# history file.
+. "$top_srcdir/tests/tap.sh"
+T=${TTAIL:-./ttail}
+if [ -z "$TMUX_PROG" ] || [ "$TMUX_PROG" = no ] || ! command -v "$TMUX_PROG" >/dev/null 2>&1; then
+    skip "REPL on a terminal" "tmux not installed"
+    tap_done
+fi
+tmp=$(mktemp -d "${TMPDIR:-/tmp}/ttail-repl.XXXXXX")
+sock=ttail-test-$$
+tm() { "$TMUX_PROG" -L "$sock" -f /dev/null "$@"; }
+trap 'tm kill-server >/dev/null 2>&1; rm -rf "$tmp"' EXIT
+mkdir "$tmp/home"
+
+tm new-session -d -x 100 -y 50 \
+    "env HOME='$tmp/home' TERM=xterm INPUTRC=/dev/null '$T'; echo EXITED \$?; sleep 30"
+screen() { tm capture-pane -p -J -S - 2>/dev/null; }
+# wait_for PATTERN: poll the screen for up to 10 s.
+wait_for() {
+    i=0
+    while [ $i -lt 100 ]; do
+        screen | grep -q -e "$1" && return 0
+        sleep 0.1
+        i=$((i + 1))
+    done
+    return 1
+}
+type_line() { tm send-keys -l "$1"; tm send-keys Enter; }
+
+wait_for '^ttail> '; ok $? "the REPL starts with a prompt on a terminal"
+
+type_line '1000 + 234'
+wait_for '^1234$'; ok $? "an expression is printed"
+
+type_line 'function sq(x)'
+wait_for '^>> '; ok $? "unfinished input continues on the second prompt"
+type_line 'return x * x'
+type_line 'end'
+type_line 'sq(111)'
+wait_for '^12321$'; ok $? "a multi-line function is defined and called"
+
+tm send-keys -l 'ttail.ver'
+tm send-keys Tab
+sleep 0.3
+tm send-keys Enter
+wait_for "^$("$T" -e 'io.write(ttail.version)')\$"; ok $? "ttail.ver<Tab> completes to ttail.version"
+
+type_line 'while true do end'
+sleep 0.5
+tm send-keys C-c
+wait_for 'interrupted'; ok $? "Ctrl-C interrupts an endless loop"
+type_line '6000 + 7'
+wait_for '^6007$'; ok $? "the REPL still answers after Ctrl-C"
+
+tm send-keys -l 'discarded_line('
+sleep 0.2
+tm send-keys C-c
+sleep 0.2
+type_line '300 + 5'
+wait_for '^305$'; ok $? "Ctrl-C at the prompt discards the line"
+
+type_line 'floor on'
+wait_for '^ttail(floor)> '; ok $? "a command changes the toggle shown in the prompt"
+
+type_line 'quit'
+wait_for '^EXITED 0$'; ok $? "quit leaves with status 0"
+grep -q 'sq(111)' "$tmp/home/.ttail_history"; ok $? "history saved in ~/.ttail_history"
+screen | grep -q 'stdin:.*error\|attempt to' && { ok 1 "no unexpected errors"; screen | sed 's/^/# /'; } \
+    || ok 0 "no unexpected errors"
+
+tap_done
