@@ -17,8 +17,13 @@
 -- (no reading of the table found gives 10.0 Hz; without the chordwise part
 -- of the yaw inertia the torsion mode is 1.67 Hz).
 --
--- Options (the `...` table): fin_elements (12), htp = "lumped" (default) or
--- "beam" (the HTP as a rigid beam of 8 elements: an independent check).
+-- Lifting surfaces: the fin from root to tip (normal -y) on the fin beam,
+-- the HTP from left to right (normal up) moving with the fin tip, its
+-- incidence pivot on its elastic axis. bref = 1 m (the semi-chord).
+--
+-- Options (the `...` table): fin_elements (12); htp = "lumped" (default) or
+-- "beam" (the HTP as a rigid beam of 8 elements: an independent check);
+-- nchord (4 boxes per chord), nspan (6 fin strips), htp_nspan (8 HTP strips).
 local opts = ... or {}
 local known = { fin_elements = true, htp = true, nspan = true, nchord = true, htp_nspan = true }
 for k in pairs(opts) do
@@ -55,5 +60,12 @@ elseif htp == "beam" then
 else
   error("canonical_ttail: option 'htp' must be \"lumped\" or \"beam\"", 2)
 end
+
+local nchord = opts.nchord or 4
+m:surface { "fin", le = { { 0, 0, 0 }, { 0, 0, height } }, chord = { chord, chord },
+  nspan = opts.nspan or 6, nchord = nchord, structure = "fin" }
+m:surface { "htp", le = { { 0, -semispan, height }, { 0, semispan, height } }, chord = { chord, chord },
+  nspan = opts.htp_nspan or 8, nchord = nchord, structure = htp == "beam" and "htp" or "fin.tip",
+  pivot = { xea, 0, height } }
 
 return m

@@ -9,7 +9,8 @@
 -- kg/m3 in the flutter examples (strip theory about 137-141 m/s, 69-71
 -- rad/s). Reference semi-chord bref = 0.9144 m.
 --
--- Options (the `...` table): elements (20).
+-- Lifting surface "wing" on the beam. Options (the `...` table): elements
+-- (20), nspan (12 strips), nchord (6 boxes).
 local opts = ... or {}
 local known = { elements = true, nspan = true, nchord = true }
 for k in pairs(opts) do
@@ -23,4 +24,6 @@ m:beam { "wing", from = { xea, 0, 0 }, to = { xea, span, 0 }, elements = opts.el
   EA = math.huge, GJ = 0.987581e6, EI_flap = 9.77221e6, EI_chord = math.huge,
   chord_axis = { 1, 0, 0 }, mass = 35.71, inertia = 8.64, cg = xcg - xea }
 m:clamp("wing.root")
+m:surface { "wing", le = { { 0, 0, 0 }, { 0, span, 0 } }, chord = { chord, chord },
+  nspan = opts.nspan or 12, nchord = opts.nchord or 6, structure = "wing" }
 return m

@@ -10,7 +10,8 @@
 -- semi-chord bref = 0.5 m. In-vacuo modes: flap 2.24 rad/s, 2nd flap 14.1,
 -- torsion 31.0, chordwise bending 31.7 (closed form for a uniform beam).
 --
--- Options (the `...` table): elements (32).
+-- Lifting surface "wing" on the beam. Options (the `...` table): elements
+-- (32), nspan (16 strips), nchord (4 boxes).
 local opts = ... or {}
 local known = { elements = true, nspan = true, nchord = true }
 for k in pairs(opts) do
@@ -23,4 +24,6 @@ m:beam { "wing", from = { 0.5 * chord, 0, 0 }, to = { 0.5 * chord, span, 0 },
   elements = opts.elements or 32, EA = math.huge, GJ = 1e4, EI_flap = 2e4, EI_chord = 4e6,
   chord_axis = { 1, 0, 0 }, mass = 0.75, inertia = 0.1, cg = 0 }
 m:clamp("wing.root")
+m:surface { "wing", le = { { 0, 0, 0 }, { 0, span, 0 } }, chord = { chord, chord },
+  nspan = opts.nspan or 16, nchord = opts.nchord or 4, structure = "wing" }
 return m

@@ -17,14 +17,18 @@
 -- * HTP of uniform areal density 3.0 kg/m2 (1.19 kg), rigid, lumped at the
 --   fin tip with the mass, cg and inertia of its planform;
 -- * mounting: the fin root clamped except the roll rotation (about x),
---   which a grounded spring restrains.
+--   which a grounded spring restrains;
+-- * surfaces as the paper's panelling (fin 12 x 12, stabilisers 20 x 10:
+--   10 strips per side), the HTP halves moving with the fin tip, the
+--   incidence pivot at 25 % of the HTP root chord.
 -- Tuned to the measured frequencies by Newton iteration on the fin EI_flap,
 -- GJ and the roll spring (the other values above held fixed):
 --   EI_flap = 164.0 N m2, GJ = 107.0 N m2, k_roll = 258.7 N m/rad
 -- give 2.620 / 4.640 / 13.690 Hz (mode 1: mount roll with fin bending,
 -- mode 2: fin torsion, mode 3: second fin bending).
 local opts = ... or {}
-local known = { fin_elements = true, EI_flap = true, GJ = true, k_roll = true }
+local known = { fin_elements = true, EI_flap = true, GJ = true, k_roll = true,
+  nspan = true, nchord = true, htp_nspan = true, htp_nchord = true }
 for k in pairs(opts) do
   if not known[k] then error(("windtunnel_ttail: unknown option '%s'"):format(tostring(k)), 2) end
 end
@@ -83,5 +87,17 @@ do
   m:mass { at = "fin.tip", mass = M, cg = { cgx - tip[1], cgy - tip[2], z - tip[3] },
     inertia = { II.xx, II.yy, II.zz, II.xy, 0, 0 } }
 end
+
+m:surface { "fin", le = { { 0, 0, 0 }, { tipx, 0, fin.height } }, chord = { fin.chord, fin.chord },
+  nspan = opts.nspan or 12, nchord = opts.nchord or 12, structure = "fin" }
+local half = htp.span / 2
+local xtip = tipx + half * math.tan(htp.sweep * rad)
+local pivot = { tipx + 0.25 * htp.root, 0, fin.height }
+m:surface { "htp_left", le = { { xtip, -half, fin.height }, { tipx, 0, fin.height } },
+  chord = { htp.tip, htp.root }, nspan = opts.htp_nspan or 10, nchord = opts.htp_nchord or 10,
+  structure = "fin.tip", pivot = pivot }
+m:surface { "htp_right", le = { { tipx, 0, fin.height }, { xtip, half, fin.height } },
+  chord = { htp.root, htp.tip }, nspan = opts.htp_nspan or 10, nchord = opts.htp_nchord or 10,
+  structure = "fin.tip", pivot = pivot }
 
 return m
