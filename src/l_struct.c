@@ -33,7 +33,11 @@ static int node_arg(lua_State *L, int idx, const char *func, const tt_struct *st
             lua_pop(L, 1);
         }
         int n = tt_struct_node_at(st, x);
-        if (n < 0) luaL_error(L, "%s: no node at {%g, %g, %g} (attached to nothing)", func, x[0], x[1], x[2]);
+        if (n < 0) {
+            char buf[160];
+            snprintf(buf, sizeof buf, "no node at {%g, %g, %g} (attached to nothing)", x[0], x[1], x[2]);
+            luaL_error(L, "%s: %s", func, buf);
+        }
         return n;
     }
     return luaL_error(L, "%s: a node must be a name (\"fin.tip\") or a point {x, y, z}", func);

@@ -129,12 +129,12 @@ return function(methods, mt)
     for k in pairs(opts) do
       if not known[k] then error(("modes:plot: unknown option '%s'"):format(tostring(k)), 2) end
     end
-    if type(ttail.plot) ~= "function" then
-      return nil, "modes:plot: ttail.plot is not available"
-    end
     local i = opts.mode or 1
     if math.type(i) ~= "integer" or i < 1 or i > self.n then
       error(("modes:plot: option 'mode' out of range 1..%d"):format(self.n), 2)
+    end
+    if type(ttail.plot) ~= "function" then
+      return nil, "modes:plot: ttail.plot is not available"
     end
     local beams, size, umax = self.model:beams(), 0, 0
     local pts = {}
