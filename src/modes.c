@@ -33,10 +33,28 @@ static int srow_add(srow *r, int c, double v)
     return 0;
 }
 
+/* A list of row indices (the rows of T that refer to one variable). */
+typedef struct { int n, cap; int *r; } ilist;
+
+static int ilist_add(ilist *l, int r)
+{
+    if (l->n && l->r[l->n - 1] == r) return 0;
+    if (l->n == l->cap) {
+        int nc = l->cap ? 2 * l->cap : 2;
+        int *p = realloc(l->r, (size_t)nc * sizeof *p);
+        if (!p) return -1;
+        l->r = p;
+        l->cap = nc;
+    }
+    l->r[l->n++] = r;
+    return 0;
+}
+
 typedef struct reduction {
     int ndof, nfree;
     srow *T;                /* ndof rows over free indices (after renumbering) */
     int *dof;               /* nfree: original DOF of each free index */
+    ilist *users;           /* while eliminating: rows that may refer to each variable */
 } reduction;
 
 static void reduction_free(reduction *R)
@@ -44,7 +62,10 @@ static void reduction_free(reduction *R)
     if (!R) return;
     if (R->T)
         for (int i = 0; i < R->ndof; i++) { free(R->T[i].c); free(R->T[i].v); }
+    if (R->users)
+        for (int i = 0; i < R->ndof; i++) free(R->users[i].r);
     free(R->T);
+    free(R->users);
     free(R->dof);
     free(R);
 }
@@ -84,7 +105,9 @@ static int eliminate(reduction *R, const constraint *cn, double *g, int *mark, i
     if (piv >= 0) {
         double gp = g[piv];
         elim[piv] = 1;
-        for (int i = 0; i < R->ndof && rc == TT_OK; i++) {
+        ilist *us = &R->users[piv];
+        for (int ui = 0; ui < us->n && rc == TT_OK; ui++) {
+            int i = us->r[ui];
             srow *r = &R->T[i];
             int at = -1;
             for (int e = 0; e < r->n; e++)
@@ -97,7 +120,8 @@ static int eliminate(reduction *R, const constraint *cn, double *g, int *mark, i
             for (int e = 0; e < nl; e++) {
                 int f = list[e];
                 if (f == piv || g[f] == 0) continue;
-                if (srow_add(r, f, -a * g[f] / gp)) rc = TT_ERR(err, TT_ENOMEM, "m:modes: out of memory");
+                if (srow_add(r, f, -a * g[f] / gp) || ilist_add(&R->users[f], i))
+                    rc = TT_ERR(err, TT_ENOMEM, "m:modes: out of memory");
             }
             /* Drop exact cancellations so rows stay short. */
             for (int e = 0; e < r->n;)
@@ -120,9 +144,13 @@ static int build_reduction(const tt_struct *st, reduction **out, tt_err *err)
     if (!R || !g || !mark || !list || !elim) { rc = TT_ERR(err, TT_ENOMEM, "m:modes: out of memory"); goto done; }
     R->ndof = ndof;
     R->T = calloc((size_t)ndof + 1, sizeof *R->T);
-    if (!R->T) { rc = TT_ERR(err, TT_ENOMEM, "m:modes: out of memory"); goto done; }
+    R->users = calloc((size_t)ndof + 1, sizeof *R->users);
+    if (!R->T || !R->users) { rc = TT_ERR(err, TT_ENOMEM, "m:modes: out of memory"); goto done; }
     for (int i = 0; i < ndof; i++)
-        if (srow_add(&R->T[i], i, 1.0)) { rc = TT_ERR(err, TT_ENOMEM, "m:modes: out of memory"); goto done; }
+        if (srow_add(&R->T[i], i, 1.0) || ilist_add(&R->users[i], i)) {
+            rc = TT_ERR(err, TT_ENOMEM, "m:modes: out of memory");
+            goto done;
+        }
     for (int c = 0; c < st->nclamps; c++)
         for (int k = 0; k < 6; k++)
             if (st->clamps[c].mask & (1 << k)) {
@@ -152,9 +180,11 @@ static int build_reduction(const tt_struct *st, reduction **out, tt_err *err)
         int type[6];
         tt_beam_natural(bm, B, type, D);
         tt_beam_rot12(bm, Rt);
-        for (int r = 0; r < 6; r++) {
-            if (!isinf(D[r][r])) continue;
-            for (int e = 0; e < bm->ne; e++) {
+        /* Element by element, so each eliminated DOF depends on the previous
+         * node only and the rows of T stay short. */
+        for (int e = 0; e < bm->ne; e++)
+            for (int r = 0; r < 6; r++) {
+                if (!isinf(D[r][r])) continue;
                 constraint cn = { 12, { 0 }, { 0 } };
                 for (int a = 0; a < 12; a++) {
                     double s = 0;
@@ -164,7 +194,6 @@ static int build_reduction(const tt_struct *st, reduction **out, tt_err *err)
                 }
                 if ((rc = eliminate(R, &cn, g, mark, list, elim, err))) goto done;
             }
-        }
     }
     /* Renumber the surviving variables in DOF order. */
     int *map = mark;   /* reuse: old variable -> new index */
