@@ -668,8 +668,8 @@ int tt_struct_modes_opts(tt_struct *st, int n, const tt_modes_opts *o, tt_modes 
         char lab[128];
         dof_label(st, R->dof[which[0]], lab, sizeof lab);
         snprintf(md->warning, sizeof md->warning,
-                 "the structure is a mechanism: %d zero-frequency mode%s (unrestrained motion, "
-                 "first found at %s); clamp it or add springs", nmech, nmech == 1 ? "" : "s", lab);
+                 "the structure is a mechanism: %d zero-frequency mode%s (unrestrained motion "
+                 "involving %s); clamp it or add springs", nmech, nmech == 1 ? "" : "s", lab);
     }
     if ((rc = quadratic_tables(st, md, err))) goto done;
 done:
