@@ -151,6 +151,21 @@ static int build_reduction(const tt_struct *st, reduction **out, tt_err *err)
             rc = TT_ERR(err, TT_ENOMEM, "m:modes: out of memory");
             goto done;
         }
+    /* Nodes that nothing touches (a named node left unused) are held fixed. */
+    char *used = calloc((size_t)st->nnodes + 1, 1);
+    if (!used) { rc = TT_ERR(err, TT_ENOMEM, "m:modes: out of memory"); goto done; }
+    for (int b = 0; b < st->nbeams; b++)
+        for (int k = 0; k <= st->beams[b].ne; k++) used[st->beams[b].node[k]] = 1;
+    for (int i = 0; i < st->nmasses; i++) used[st->masses[i].node] = 1;
+    for (int i = 0; i < st->nsprings; i++) used[st->springs[i].node] = 1;
+    for (int i = 0; i < st->nlinks; i++) used[st->links[i].master] = used[st->links[i].slave] = 1;
+    for (int d = 0; d < ndof && rc == TT_OK; d++)
+        if (!used[d / 6]) {
+            constraint cn = { 1, { d }, { 1.0 } };
+            rc = eliminate(R, &cn, g, mark, list, elim, err);
+        }
+    free(used);
+    if (rc) goto done;
     for (int c = 0; c < st->nclamps; c++)
         for (int k = 0; k < 6; k++)
             if (st->clamps[c].mask & (1 << k)) {
@@ -450,7 +465,7 @@ static int subspace(band *F, const band *M, double sigma, int n, const tt_modes_
     for (int i = 0; i < p; i++) old[i] = 0;
     int it;
     for (it = 0; it < o->maxiter; it++) {
-        TT_CHECK_INTERRUPT(err);
+        if (tt_interrupt_pending()) { rc = TT_ERR(err, TT_EINTR, "interrupted"); goto done; }
         for (int j = 0; j < p; j++) {
             memcpy(&TT_AT(Xb, 0, j), &TT_AT(Y, 0, j), (size_t)N * sizeof(double));
             band_ldlt_solve(F, &TT_AT(Xb, 0, j));

@@ -31,6 +31,15 @@ for i = 1, 3 do
   t:near(lm.frequency[i], lumped.frequency[i], 1e-9, ("linked mass model mode %d matches the lumped model"):format(i))
 end
 
+-- A named node that nothing uses stays fixed and costs no DOF.
+local spare = ttail.case("canonical_ttail")
+local before = spare:modes { n = 2 }
+spare:node { "spare", at = { 9, 9, 9 } }
+local after = spare:modes { n = 2 }
+t:ok(after.ndof == before.ndof and after.frequency[1] == before.frequency[1], "unused node ignored")
+local us = after:shape(1, "spare")
+t:ok(us[1] == 0 and us[2] == 0 and us[3] == 0, "unused node does not move")
+
 -- Shapes: a point off the axis moves with the rigid arm of its section.
 local md = ttail.case("goland"):modes { n = 3 }
 local u0, th0 = md:shape(2, "wing.10")
