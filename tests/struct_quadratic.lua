@@ -154,6 +154,30 @@ for _, pr in ipairs { { 1, 1 }, { 1, 2 }, { 2, 3 } } do
   close(pn, fin, 1e-6, ("fin tip foreshortening: psi_%d%d vs exact axis"):format(i, j))
 end
 
+-- The same cantilever defined from tip to root (clamped at its `to` end):
+-- the tree reaches each element from its far node; psi must not change.
+local r = ttail.model { name = "reversed" }
+r:beam { "b", from = { 0.3, L, 0.1 }, to = { 0.3, 0, 0.1 }, elements = ne, EA = math.huge,
+  GJ = 3e5, EI_flap = 1e6, EI_chord = 2.5e6, chord_axis = { 1, 0, 0 },
+  mass = 20, inertia = 2, cg = 0.25 }
+r:clamp("b.tip")
+local rm = r:modes { n = 4 }
+for _, pr in ipairs { { 1, 2 }, { 2, 2 }, { 3, 4 } } do
+  local i, j = pr[1], pr[2]
+  -- mode signs may differ between the two models: compare psi_ij s_i s_j
+  local ua, ub = md:shape(i, "b.tip"), rm:shape(i, "b.root")
+  local va, vb = md:shape(j, "b.tip"), rm:shape(j, "b.root")
+  local function sgn(a, b)
+    local k = math.abs(a[1]) > math.abs(a[3]) and 1 or 3
+    return (a[k] > 0) == (b[k] > 0) and 1 or -1
+  end
+  local s = sgn(ua, ub) * sgn(va, vb)
+  local pa = md:quadratic(i, j, p, "b")
+  local pb = rm:quadratic(i, j, p, "b")
+  close({ s * pb[1], s * pb[2], s * pb[3] }, pa, 1e-9,
+    ("beam defined tip to root: same psi_%d%d at an off-axis point"):format(i, j))
+end
+
 t:ok(md:quadratic(1, 2, "b.root")[1] == 0 and md:quadratic(2, 1, "b.tip")[2] == md:quadratic(1, 2, "b.tip")[2],
   "psi vanishes at the clamp and is symmetric in i, j")
 
