@@ -154,6 +154,12 @@ int tt_plot_open(tt_plot **out, const char *program, double timeout, tt_err *err
         tt_plot_close(p);
         return err->code;
     }
+    /* print writes to stderr by default: send it to stdout from the start
+     * so sync returns what the caller printed. */
+    if (tt_plot_cmd(p, err, "set print \"-\"")) {
+        tt_plot_close(p);
+        return err->code;
+    }
     *out = p;
     return TT_OK;
 fail:

@@ -136,18 +136,16 @@ local function check(o)
   end
   if three and o.hlines then bad("option 'hlines' needs a 2-D plot") end
   if o.term == "window" and o.output then bad("term 'window' writes no file: drop option 'output'") end
-  return three
-end
-
-local function choose_term(o, console)
-  if o.term then return o.term end
-  if o.output then
+  local term = o.term
+  if not term and o.output then
     local ext = o.output:match("%.(%w+)$")
-    local t = ext and by_extension[ext:lower()]
-    if not t then bad("option 'output': cannot tell the terminal from '%s'; give term=", o.output) end
-    return t
+    term = ext and by_extension[ext:lower()]
+    if not term then bad("option 'output': cannot tell the terminal from '%s'; give term=", o.output) end
   end
-  return (console.display and console.tty) and "window" or "dumb"
+  if (term == "png" or term == "svg") and not o.output then
+    bad("term '%s' needs option 'output'", term)
+  end
+  return three, term
 end
 
 -- Sync and turn a gnuplot error into ours; warnings go to stderr.
@@ -164,16 +162,14 @@ local function sync(g)
 end
 
 local function run(o)
-  local three = check(o)
+  local three, term = check(o)
   local ttail = require("ttail")
   local g0, err = ttail.gnuplot{ program = o.program, timeout = o.timeout }
   if not g0 then bad("%s", err) end
   local g <close> = g0
   local console = g:console()
-  local term = choose_term(o, console)
-  if (term == "png" or term == "svg") and not o.output then
-    bad("term '%s' needs option 'output'", term)
-  end
+  -- Neither term nor output: a window for people at a display, else text.
+  term = term or ((console.display and console.tty) and "window" or "dumb")
   local enh = o.enhanced and "enhanced" or "noenhanced"
 
   -- Batch 1: the terminal, so a bad output path is reported as such.
@@ -201,8 +197,12 @@ local function run(o)
     if o.size then w, h = o.size[1], o.size[2] end
     g:send(("set term %s size %d,%d %s"):format(term == "png" and "pngcairo" or "svg", w, h, enh))
   end
-  if o.output then g:send("set output " .. quote(o.output)) end
   sync(g)
+  if o.output then
+    g:send("set output " .. quote(o.output))
+    local ok, e = g:sync()
+    if not ok then bad("gnuplot: cannot open output '%s': %s", o.output, (e:gsub("^gnuplot: ", ""))) end
+  end
 
   -- Batch 2: decorations, data, the user's own commands.
   for _, k in ipairs({ "title", "xlabel", "ylabel", "zlabel" }) do
