@@ -4,13 +4,16 @@
 #include <string.h>
 #include "linalg.h"
 
-/* Fortran LAPACK/BLAS entry points (checked at configure time). */
+/* Fortran LAPACK/BLAS entry points (checked at configure time). Character
+ * arguments carry gfortran's hidden length arguments (size_t, after the
+ * others): leaving them out is undefined behaviour that recent compilers
+ * really exploit in the Fortran callee. */
 void dgemm_(const char *, const char *, const int *, const int *, const int *, const double *,
             const double *, const int *, const double *, const int *, const double *, double *,
-            const int *);
+            const int *, size_t, size_t);
 void zgemm_(const char *, const char *, const int *, const int *, const int *,
             const double complex *, const double complex *, const int *, const double complex *,
-            const int *, const double complex *, double complex *, const int *);
+            const int *, const double complex *, double complex *, const int *, size_t, size_t);
 void dgesv_(const int *, const int *, double *, const int *, int *, double *, const int *, int *);
 void zgesv_(const int *, const int *, double complex *, const int *, int *, double complex *,
             const int *, int *);
@@ -22,16 +25,16 @@ void zgetri_(const int *, double complex *, const int *, const int *, double com
 void dsygvx_(const int *, const char *, const char *, const char *, const int *, double *,
              const int *, double *, const int *, const double *, const double *, const int *,
              const int *, const double *, int *, double *, double *, const int *, double *,
-             const int *, int *, int *, int *);
+             const int *, int *, int *, int *, size_t, size_t, size_t);
 void dgeev_(const char *, const char *, const int *, double *, const int *, double *, double *,
-            double *, const int *, double *, const int *, double *, const int *, int *);
+            double *, const int *, double *, const int *, double *, const int *, int *, size_t, size_t);
 void zgeev_(const char *, const char *, const int *, double complex *, const int *,
             double complex *, double complex *, const int *, double complex *, const int *,
-            double complex *, const int *, double *, int *);
+            double complex *, const int *, double *, int *, size_t, size_t);
 void zggev_(const char *, const char *, const int *, double complex *, const int *,
             double complex *, const int *, double complex *, double complex *, double complex *,
             const int *, double complex *, const int *, double complex *, const int *, double *,
-            int *);
+            int *, size_t, size_t);
 
 tt_mat *tt_mat_alloc(int rows, int cols)
 {
@@ -97,7 +100,7 @@ void tt_linalg_gemm(char ta, char tb, double alpha, const tt_mat *A, const tt_ma
     int m = C->rows, n = C->cols, k = (ta == 'N') ? A->cols : A->rows;
     int la = lda(A->rows), lb = lda(B->rows), lc = lda(C->rows);
     if (m == 0 || n == 0) return;
-    dgemm_(&ta, &tb, &m, &n, &k, &alpha, A->a, &la, B->a, &lb, &beta, C->a, &lc);
+    dgemm_(&ta, &tb, &m, &n, &k, &alpha, A->a, &la, B->a, &lb, &beta, C->a, &lc, 1, 1);
 }
 
 void tt_linalg_zgemm(char ta, char tb, double complex alpha, const tt_cmat *A,
@@ -106,7 +109,7 @@ void tt_linalg_zgemm(char ta, char tb, double complex alpha, const tt_cmat *A,
     int m = C->rows, n = C->cols, k = (ta == 'N') ? A->cols : A->rows;
     int la = lda(A->rows), lb = lda(B->rows), lc = lda(C->rows);
     if (m == 0 || n == 0) return;
-    zgemm_(&ta, &tb, &m, &n, &k, &alpha, A->a, &la, B->a, &lb, &beta, C->a, &lc);
+    zgemm_(&ta, &tb, &m, &n, &k, &alpha, A->a, &la, B->a, &lb, &beta, C->a, &lc, 1, 1);
 }
 
 static int check_square(const char *who, int rows, int cols, tt_err *err)
@@ -215,12 +218,12 @@ int tt_linalg_sygv_lowest(const tt_mat *K, const tt_mat *M, int n, double *w, tt
     memcpy(A, K->a, nn * sizeof *A);
     memcpy(B, M->a, nn * sizeof *B);
     dsygvx_(&itype, "V", "I", "U", &N, A, &l, B, &l, &vl, &vu, &il, &iu, &abstol, &m, wall,
-            V->a, &l, &q, &lwork, iwork, ifail, &info);
+            V->a, &l, &q, &lwork, iwork, ifail, &info, 1, 1, 1);
     lwork = (int)q;
     work = malloc((size_t)(lwork > 1 ? lwork : 1) * sizeof *work);
     if (!work) { rc = TT_ERR(err, TT_ENOMEM, "eigen: out of memory"); goto done; }
     dsygvx_(&itype, "V", "I", "U", &N, A, &l, B, &l, &vl, &vu, &il, &iu, &abstol, &m, wall,
-            V->a, &l, work, &lwork, iwork, ifail, &info);
+            V->a, &l, work, &lwork, iwork, ifail, &info, 1, 1, 1);
     if (info > N) rc = TT_ERR(err, TT_EINVAL, "eigen: mass matrix is not positive definite (minor %d)", info - N);
     else if (info > 0) rc = TT_ERR(err, TT_ECONV, "eigen: %d eigenvectors failed to converge", info);
     else if (info < 0) rc = TT_ERR(err, TT_ELAPACK, "eigen: dsygvx argument %d is illegal", -info);
@@ -247,11 +250,11 @@ int tt_linalg_eig(const tt_mat *A, double complex *w, tt_cmat *V, tt_err *err)
     if (!blk) return TT_ERR(err, TT_ENOMEM, "eig: out of memory");
     double *B = blk, *wr = blk + nn, *wi = wr + n, *vr = V ? wi + n : NULL;
     memcpy(B, A->a, nn * sizeof *B);
-    dgeev_("N", jobv, &n, B, &l, wr, wi, NULL, &one, vr, &ldv, &q, &lwork, &info);
+    dgeev_("N", jobv, &n, B, &l, wr, wi, NULL, &one, vr, &ldv, &q, &lwork, &info, 1, 1);
     lwork = (int)q;
     work = malloc((size_t)(lwork > 1 ? lwork : 1) * sizeof *work);
     if (!work) { rc = TT_ERR(err, TT_ENOMEM, "eig: out of memory"); goto done; }
-    dgeev_("N", jobv, &n, B, &l, wr, wi, NULL, &one, vr, &ldv, work, &lwork, &info);
+    dgeev_("N", jobv, &n, B, &l, wr, wi, NULL, &one, vr, &ldv, work, &lwork, &info, 1, 1);
     if (info > 0) { rc = TT_ERR(err, TT_ECONV, "eig: QR algorithm failed to converge"); goto done; }
     if (info < 0) { rc = TT_ERR(err, TT_ELAPACK, "eig: dgeev argument %d is illegal", -info); goto done; }
     for (int j = 0; j < n; j++) w[j] = wr[j] + I * wi[j];
@@ -291,11 +294,11 @@ int tt_linalg_ceig(const tt_cmat *A, double complex *w, tt_cmat *V, tt_err *err)
     int ldv = V ? l : 1, rc = TT_OK;
     if (!B) return TT_ERR(err, TT_ENOMEM, "eig: out of memory");
     memcpy(B, A->a, nn * sizeof *B);
-    zgeev_("N", jobv, &n, B, &l, w, NULL, &one, V ? V->a : NULL, &ldv, &q, &lwork, rwork, &info);
+    zgeev_("N", jobv, &n, B, &l, w, NULL, &one, V ? V->a : NULL, &ldv, &q, &lwork, rwork, &info, 1, 1);
     lwork = (int)creal(q);
     work = malloc((size_t)(lwork > 1 ? lwork : 1) * sizeof *work);
     if (!work) { rc = TT_ERR(err, TT_ENOMEM, "eig: out of memory"); goto done; }
-    zgeev_("N", jobv, &n, B, &l, w, NULL, &one, V ? V->a : NULL, &ldv, work, &lwork, rwork, &info);
+    zgeev_("N", jobv, &n, B, &l, w, NULL, &one, V ? V->a : NULL, &ldv, work, &lwork, rwork, &info, 1, 1);
     if (info > 0) rc = TT_ERR(err, TT_ECONV, "eig: QR algorithm failed to converge");
     else if (info < 0) rc = TT_ERR(err, TT_ELAPACK, "eig: zgeev argument %d is illegal", -info);
 done:
@@ -324,12 +327,12 @@ int tt_linalg_cggev(const tt_cmat *A, const tt_cmat *B, double complex *alpha,
     memcpy(A2, A->a, nn * sizeof *A2);
     memcpy(B2, B->a, nn * sizeof *B2);
     zggev_("N", jobv, &n, A2, &l, B2, &l, alpha, beta, NULL, &one, V ? V->a : NULL, &ldv,
-           &q, &lwork, rwork, &info);
+           &q, &lwork, rwork, &info, 1, 1);
     lwork = (int)creal(q);
     work = malloc((size_t)(lwork > 1 ? lwork : 1) * sizeof *work);
     if (!work) { rc = TT_ERR(err, TT_ENOMEM, "eig: out of memory"); goto done; }
     zggev_("N", jobv, &n, A2, &l, B2, &l, alpha, beta, NULL, &one, V ? V->a : NULL, &ldv,
-           work, &lwork, rwork, &info);
+           work, &lwork, rwork, &info, 1, 1);
     if (info > 0) { rc = TT_ERR(err, TT_ECONV, "eig: QZ iteration failed (info %d)", info); goto done; }
     if (info < 0) { rc = TT_ERR(err, TT_ELAPACK, "eig: zggev argument %d is illegal", -info); goto done; }
     if (V) {
