@@ -156,10 +156,10 @@ g:close()
 t:raises(function() g:sync() end, "closed", "a closed session refuses work")
 
 -- A program that is not gnuplot: silence times out, death is noticed.
-local t0 = os.clock()
+local t0 = os.time()
 t:raises(function() ttail.plot(with{ program = "/bin/cat", timeout = 0.3 }) end,
   "ttail.plot: gnuplot did not answer within 0.3 s", "timeout: a silent program does not hang ttail")
 t:raises(function() ttail.plot(with{ program = "/bin/true" }) end, "ttail.plot: gnuplot exited unexpectedly",
   "a program that exits is reported")
-t:ok(os.clock() - t0 < 5, "the failures were quick")
+t:ok(os.time() - t0 <= 5, "the failures were quick")
 t:done()

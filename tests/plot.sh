@@ -31,5 +31,17 @@ grep -q '^ttail: (command line):1: ttail.plot: gnuplot not found' "$tmp.err"
 ok $? "uncaught error: reported with the line of the call"
 diag "$(head -1 "$tmp.err")"
 
+# A window asked for without a display falls back to text.
+if GNUPLOT=${GNUPLOT:-gnuplot} "$TTAIL" -e 'os.exit(ttail.gnuplot() and 0 or 1)' 2>/dev/null; then
+    GNUPLOT=${GNUPLOT:-gnuplot} run env -u DISPLAY -u WAYLAND_DISPLAY "$TTAIL" -e '
+local s = ttail.plot{ term = "window", print = false, title = "fallback", series = { { y = { 1, 2, 3 } } } }
+io.write(type(s), "\n", s, "\n")' >"$tmp.out" 2>"$tmp.err"
+    head -1 "$tmp.out" | grep -q '^string$' && grep -q fallback "$tmp.out"
+    ok $? "term = window without a display gives dumb text"
+    [ -s "$tmp.err" ] && diag "$(cat "$tmp.err")"
+else
+    n=$((n + 1)); echo "ok $n - term = window without a display gives dumb text # SKIP gnuplot not installed"
+fi
+
 echo "1..$n"
 exit $fail

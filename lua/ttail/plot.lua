@@ -14,6 +14,8 @@
 --
 -- Terminal: term wins; else output's extension (.png, .svg, .txt); else a
 -- window when a display is there and stdout is a terminal; else dumb text.
+-- A window without a display, or from a gnuplot built without windows,
+-- falls back to dumb text.
 -- Returns the output path for a file, the text for dumb (printed unless
 -- print = false), true for a window. A gnuplot error raises
 -- "ttail.plot: gnuplot: MESSAGE". x defaults to 1..#y; NaN entries (0/0)
@@ -170,6 +172,7 @@ local function run(o)
   local console = g:console()
   -- Neither term nor output: a window for people at a display, else text.
   term = term or ((console.display and console.tty) and "window" or "dumb")
+  if term == "window" and not console.display then term = "dumb" end   -- e.g. over ssh
   local enh = o.enhanced and "enhanced" or "noenhanced"
 
   -- Batch 1: the terminal, so a bad output path is reported as such.
