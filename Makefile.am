@@ -57,7 +57,7 @@ AM_TESTS_ENVIRONMENT = TTAIL='$(abs_builddir)/ttail' MANDOC='$(MANDOC)' GNUPLOT=
 	TMUX_PROG='$(TMUX)' top_srcdir='$(abs_top_srcdir)' top_builddir='$(abs_top_builddir)' \
 	TTAIL_PATH='$(abs_top_srcdir)/cases' OMP_NUM_THREADS=2; \
 	export TTAIL MANDOC GNUPLOT TMUX_PROG top_srcdir top_builddir TTAIL_PATH OMP_NUM_THREADS;
-EXTRA_DIST += $(TESTS) tests/tap.sh $(BENCH_LUA)
+EXTRA_DIST += $(TESTS) $(BENCH_LUA)
 
 # Benchmarks print their figures; they are not part of make check.
 bench: ttail
