@@ -85,12 +85,14 @@ elseif (os.getenv("GNUPLOT") or "") == "" then
   t:skip("modes:plot draws through ttail.plot", "gnuplot not found")
 else
   local png = dir .. "/tests/struct_api_mode.png"
-  local ok, msg = cm:plot { mode = 2, term = "pngcairo", output = png }
+  local ok, msg = cm:plot { mode = 2, term = "png", output = png }
   local pf = io.open(png, "rb")
   local sig = pf and pf:read(4)
   if pf then pf:close() end
   t:ok(ok and sig == "\137PNG", "modes:plot wrote a PNG of the deformed structure", msg)
   os.remove(png)
+  local text = cm:plot { mode = 1, term = "dumb", print = false }
+  t:ok(type(text) == "string" and #text > 100, "modes:plot draws in text (dumb terminal)")
 end
 t:raises(function() cm:plot { mode = 9 } end, "out of range", "plot mode checked")
 t:raises(function() cm:plot { colour = 1 } end, "unknown option 'colour'", "plot options checked")

@@ -120,12 +120,14 @@ return function(methods, mt)
     return true
   end
 
-  --- modes:plot{ mode=, scale=, term=, output=, title= }: the undeformed and
-  --- deformed beams in 3-D through ttail.plot. scale defaults to a tip motion
-  --- of 15 % of the structure's size.
+  --- modes:plot{ mode=, scale=, term=, output=, title=, size=, print= }: the
+  --- undeformed and deformed beams in 3-D through ttail.plot (term, output,
+  --- size and print as there). scale defaults to a largest motion of 15 %
+  --- of the structure's size.
   function methods.plot(self, opts)
     opts = opts or {}
-    local known = { mode = true, scale = true, term = true, output = true, title = true }
+    local known = { mode = true, scale = true, term = true, output = true, title = true,
+      size = true, print = true }
     for k in pairs(opts) do
       if not known[k] then error(("modes:plot: unknown option '%s'"):format(tostring(k)), 2) end
     end
@@ -165,8 +167,26 @@ return function(methods, mt)
         series[#series + 1] = s
       end
     end
+    -- Equal ranges on the three axes, so the shape is not distorted.
+    local lo, hi = { math.huge, math.huge, math.huge }, { -math.huge, -math.huge, -math.huge }
+    for _, sr in ipairs(series) do
+      for k, c in ipairs { "x", "y", "z" } do
+        for _, v in ipairs(sr[c]) do lo[k], hi[k] = math.min(lo[k], v), math.max(hi[k], v) end
+      end
+    end
+    local half = 0
+    for k = 1, 3 do half = math.max(half, 0.5 * (hi[k] - lo[k])) end
+    half = 1.05 * math.max(half, 1e-6)
+    local ranges = {}
+    for k = 1, 3 do
+      local c = 0.5 * (lo[k] + hi[k])
+      ranges[k] = { c - half, c + half }
+    end
     local title = opts.title or ("mode %d: %.4g Hz, %s"):format(i, self.frequency[i],
       self:describe(i))
-    return ttail.plot { title = title, series = series, term = opts.term, output = opts.output }
+    return ttail.plot { title = title, series = series, term = opts.term, output = opts.output,
+      size = opts.size, print = opts.print, xlabel = "x [m]", ylabel = "y [m]", zlabel = "z [m]",
+      xrange = ranges[1], yrange = ranges[2], zrange = ranges[3],
+      commands = { "set view equal xyz", "set xyplane relative 0" } }
   end
 end
