@@ -75,4 +75,50 @@ static inline double tt_dot(const double a[3], const double b[3])
     return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
 }
 
+/* ---- reduce.c: constraint elimination and banded assembly ---- */
+typedef struct { int n, cap; int *c; double *v; } tt_srow;
+/* A list of row indices (the rows of T that refer to one variable). */
+typedef struct { int n, cap; int *r; } tt_ilist;
+
+typedef struct tt_reduction {
+    int ndof, nfree;
+    tt_srow *T;                /* ndof rows over free indices (after renumbering) */
+    int *dof;               /* nfree: original DOF of each free index */
+    tt_ilist *users;           /* while eliminating: rows that may refer to each variable */
+} tt_reduction;
+int tt_reduce_build(const tt_struct *st, tt_reduction **out, tt_err *err);
+void tt_reduce_free(tt_reduction *R);
+
+/* Banded symmetric storage (lower): A(i,j), i >= j, at a[(i-j) + j*(kd+1)]. */
+typedef struct { int n, kd; double *a; } tt_band;
+static inline double *tt_band_at(tt_band *B, int i, int j)
+{
+    return &B->a[(size_t)(i - j) + (size_t)j * (B->kd + 1)];
+}
+void tt_band_matvec(const tt_band *B, const double *x, double *y);
+/* LDL^T in place; returns the number of pivots below tol (mechanisms), the
+ * first maxwhich of them in which[]. */
+int tt_band_ldlt(tt_band *B, double tol, int *which, int maxwhich);
+void tt_band_solve(tt_band *F, double *x);
+
+/* Element, lumped-mass and spring contributions in full DOF. */
+typedef struct {
+    int nd;
+    int dof[12];
+    double K[12][12], M[12][12];
+} tt_contrib;
+int tt_reduce_ncontrib(const tt_struct *st);
+void tt_reduce_contrib(const tt_struct *st, int c, tt_contrib *out);
+int tt_reduce_contrib_band(const tt_reduction *R, const tt_contrib *c);
+void tt_reduce_assemble(const tt_reduction *R, const tt_contrib *c, tt_band *K, tt_band *M);
+
+/* ---- shapes.c: private part of tt_modes ---- */
+typedef struct tt_modes_priv {
+    unsigned long rev;
+    int nbeams, nnodes, npairs;
+    double *psi;            /* 3 per node per mode pair (i <= j: j(j+1)/2 + i) */
+    int *par;               /* spanning-tree parent of each node (-1 root) */
+} tt_modes_priv;
+int tt_modes_quadratic_tables(const tt_struct *st, tt_modes *md, tt_err *err);
+
 #endif

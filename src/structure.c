@@ -296,8 +296,8 @@ int tt_struct_clamp(tt_struct *st, int node, int mask, tt_err *err)
     return TT_OK;
 }
 
-/* Distance from p to the segment of beam b; also the axis parameter. */
-static double seg_dist(const tt_beam *bm, const double p[3], double *t)
+/* Distance from p to the elastic axis segment of a beam. */
+static double seg_dist(const tt_beam *bm, const double p[3])
 {
     double r[3] = { p[0] - bm->a[0], p[1] - bm->a[1], p[2] - bm->a[2] };
     double s = tt_dot(r, bm->e[0]) / bm->L;
@@ -307,7 +307,6 @@ static double seg_dist(const tt_beam *bm, const double p[3], double *t)
         double q = r[k] - s * bm->L * bm->e[0][k];
         dd += q * q;
     }
-    if (t) *t = s;
     return sqrt(dd);
 }
 
@@ -316,7 +315,7 @@ int tt_struct_nearest_beam(const tt_struct *st, const double p[3])
     int best = -1;
     double bd = INFINITY;
     for (int b = 0; b < st->nbeams; b++) {
-        double d = seg_dist(&st->beams[b], p, NULL);
+        double d = seg_dist(&st->beams[b], p);
         if (d < bd * (1 - 1e-12)) { bd = d; best = b; }
     }
     return best;
