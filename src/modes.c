@@ -9,8 +9,6 @@
 
 static const char *const dofname[6] = { "ux", "uy", "uz", "rx", "ry", "rz" };
 
-
-
 void tt_modes_opts_default(tt_modes_opts *o)
 {
     o->method = TT_MODES_AUTO;

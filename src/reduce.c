@@ -8,8 +8,6 @@
 #include <string.h>
 #include "struct_priv.h"
 
-
-
 static int srow_add(tt_srow *r, int c, double v)
 {
     for (int k = 0; k < r->n; k++)
@@ -29,7 +27,6 @@ static int srow_add(tt_srow *r, int c, double v)
     return 0;
 }
 
-
 static int ilist_add(tt_ilist *l, int r)
 {
     if (l->n && l->r[l->n - 1] == r) return 0;
@@ -43,7 +40,6 @@ static int ilist_add(tt_ilist *l, int r)
     l->r[l->n++] = r;
     return 0;
 }
-
 
 void tt_reduce_free(tt_reduction *R)
 {
@@ -229,8 +225,6 @@ int tt_struct_nfree(tt_struct *st, int *nfree, tt_err *err)
 
 /* ---- Banded symmetric storage (lower): A(i,j), i >= j, at a[(i-j) + j*(kd+1)] ---- */
 
-
-
 void tt_band_matvec(const tt_band *B, const double *x, double *y)
 {
     int n = B->n, w = B->kd + 1;
@@ -296,7 +290,6 @@ void tt_band_solve(tt_band *F, double *x)
 }
 
 /* ---- Assembly ------------------------------------------------------------ */
-
 
 /* Contribution c of the structure (elements, then masses, then springs). */
 int tt_reduce_ncontrib(const tt_struct *st)
