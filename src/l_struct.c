@@ -305,7 +305,18 @@ static int modes_gc(lua_State *L)
     modes_ud *u = luaL_checkudata(L, 1, TT_MODES_MT);
     tt_modes_free(u->md);
     u->md = NULL;
+    lua_pushnil(L);                 /* fields go too: a closed result reads as such */
+    lua_setiuservalue(L, 1, 2);
     return 0;
+}
+
+/* Replaced by the Lua table printer (modes.lua) once the policy is loaded. */
+static int modes_tostring(lua_State *L)
+{
+    modes_ud *u = luaL_checkudata(L, 1, TT_MODES_MT);
+    if (!u->md) lua_pushliteral(L, "ttail.modes (closed)");
+    else lua_pushfstring(L, "ttail.modes (%d modes)", u->md->n);
+    return 1;
 }
 
 static int modes_index(lua_State *L)
@@ -523,7 +534,8 @@ static int l_modes(lua_State *L)
 
 static void modes_class(lua_State *L)
 {
-    static const luaL_Reg meta[] = { { "__gc", modes_gc }, { "__close", modes_gc }, { NULL, NULL } };
+    static const luaL_Reg meta[] = { { "__gc", modes_gc }, { "__close", modes_gc },
+        { "__tostring", modes_tostring }, { NULL, NULL } };
     static const luaL_Reg methods[] = { { "shape", modes_shape }, { "quadratic", modes_quadratic },
         { "energy", modes_energy }, { NULL, NULL } };
     luaL_newmetatable(L, TT_MODES_MT);

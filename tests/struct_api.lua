@@ -94,6 +94,16 @@ else
   local text = cm:plot { mode = 1, term = "dumb", print = false }
   t:ok(type(text) == "string" and #text > 100, "modes:plot draws in text (dumb terminal)")
 end
+do
+  local cl = ttail.case("hale")
+  local x = cl:modes { n = 2 }
+  do local closing <close> = x end
+  t:ok(tostring(x) == "ttail.modes (closed)", "closed modes print as such")
+  t:raises(function() x:shape(1, "wing.tip") end, "modes are closed", "closed modes refuse queries")
+  local y = cl:modes { n = 2 }
+  do local closing <close> = cl end
+  t:raises(function() y:shape(1, "wing.tip") end, "model is closed", "modes of a closed model refuse queries")
+end
 t:raises(function() cm:plot { mode = 9 } end, "out of range", "plot mode checked")
 t:raises(function() cm:plot { colour = 1 } end, "unknown option 'colour'", "plot options checked")
 t:done()

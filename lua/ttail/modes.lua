@@ -76,6 +76,7 @@ return function(methods, mt)
   end
 
   mt.__tostring = function(self)
+    if self.n == nil then return "ttail.modes (closed)" end
     local m = self.model
     local out = { ("modes of '%s' (%d of %d DOF)"):format(m.name, self.n, self.ndof),
       (" %4s %12s %12s %12s  %s"):format("mode", "Hz", "rad/s", "gen. mass", "description") }
