@@ -117,6 +117,71 @@ static int eliminate(tt_reduction *R, const constraint *cn, double *g, int *mark
     return rc;
 }
 
+/* Reverse Cuthill-McKee order of the nodes over the graph of elements and
+ * links: breadth first from a far node of each component, neighbours by
+ * increasing degree, then reversed. */
+static int node_order(const tt_struct *st, int *order)
+{
+    int nn = st->nnodes, ne = st->nlinks;
+    for (int b = 0; b < st->nbeams; b++) ne += st->beams[b].ne;
+    int *deg = calloc((size_t)nn + 1, sizeof *deg), *start = malloc(((size_t)nn + 2) * sizeof *start);
+    int *adj = malloc(((size_t)2 * ne + 1) * sizeof *adj), *fill = calloc((size_t)nn + 1, sizeof *fill);
+    char *seen = calloc((size_t)nn + 1, 1);
+    if (!deg || !start || !adj || !fill || !seen) {
+        free(deg); free(start); free(adj); free(fill); free(seen);
+        return -1;
+    }
+    for (int pass = 0; pass < 2; pass++) {
+        for (int b = 0; b < st->nbeams; b++)
+            for (int e = 0; e < st->beams[b].ne; e++) {
+                int u = st->beams[b].node[e], v = st->beams[b].node[e + 1];
+                if (pass == 0) { deg[u]++; deg[v]++; }
+                else { adj[start[u] + fill[u]++] = v; adj[start[v] + fill[v]++] = u; }
+            }
+        for (int l = 0; l < st->nlinks; l++) {
+            int u = st->links[l].master, v = st->links[l].slave;
+            if (pass == 0) { deg[u]++; deg[v]++; }
+            else { adj[start[u] + fill[u]++] = v; adj[start[v] + fill[v]++] = u; }
+        }
+        if (pass == 0) {
+            start[0] = 0;
+            for (int i = 0; i < nn; i++) start[i + 1] = start[i] + deg[i];
+        }
+    }
+    int tail = 0;
+    for (int root = 0; root < nn; root++) {
+        if (seen[root]) continue;
+        /* A far node of this component: the last one reached from root. */
+        int head = tail, t = tail, far = root;
+        seen[root] = 1;
+        order[t++] = root;
+        while (head < t) {
+            int v = order[head++];
+            far = v;
+            for (int k = start[v]; k < start[v + 1]; k++)
+                if (!seen[adj[k]]) { seen[adj[k]] = 1; order[t++] = adj[k]; }
+        }
+        for (int k = tail; k < t; k++) seen[order[k]] = 0;
+        head = tail;
+        t = tail;
+        seen[far] = 1;
+        order[t++] = far;
+        while (head < t) {
+            int v = order[head++], first = t;
+            for (int k = start[v]; k < start[v + 1]; k++)
+                if (!seen[adj[k]]) { seen[adj[k]] = 1; order[t++] = adj[k]; }
+            for (int a = first + 1; a < t; a++)       /* by increasing degree */
+                for (int b2 = a; b2 > first && deg[order[b2]] < deg[order[b2 - 1]]; b2--) {
+                    int x = order[b2]; order[b2] = order[b2 - 1]; order[b2 - 1] = x;
+                }
+        }
+        tail = t;
+    }
+    for (int i = 0, j = nn - 1; i < j; i++, j--) { int x = order[i]; order[i] = order[j]; order[j] = x; }
+    free(deg); free(start); free(adj); free(fill); free(seen);
+    return 0;
+}
+
 int tt_reduce_build(const tt_struct *st, tt_reduction **out, tt_err *err)
 {
     int ndof = 6 * st->nnodes;
@@ -194,13 +259,24 @@ int tt_reduce_build(const tt_struct *st, tt_reduction **out, tt_err *err)
                 if ((rc = eliminate(R, &cn, g, mark, list, elim, err))) goto done;
             }
     }
-    /* Renumber the surviving variables in DOF order. */
+    /* Renumber the surviving variables node by node in reverse Cuthill-McKee
+     * order, so beams meeting anywhere (an HTP crossing the fin tip) keep
+     * the band narrow. */
     int *map = mark;   /* reuse: old variable -> new index */
+    int *order = malloc(((size_t)st->nnodes + 1) * sizeof *order);
     R->nfree = 0;
     R->dof = malloc(((size_t)ndof + 1) * sizeof *R->dof);
-    if (!R->dof) { rc = TT_ERR(err, TT_ENOMEM, "m:modes: out of memory"); goto done; }
-    for (int i = 0; i < ndof; i++)
-        if (!elim[i]) { map[i] = R->nfree; R->dof[R->nfree++] = i; }
+    if (!R->dof || !order || node_order(st, order)) {
+        free(order);
+        rc = TT_ERR(err, TT_ENOMEM, "m:modes: out of memory");
+        goto done;
+    }
+    for (int r = 0; r < st->nnodes; r++)
+        for (int k = 0; k < 6; k++) {
+            int i = 6 * order[r] + k;
+            if (!elim[i]) { map[i] = R->nfree; R->dof[R->nfree++] = i; }
+        }
+    free(order);
     for (int i = 0; i < ndof; i++)
         for (int e = 0; e < R->T[i].n; e++) R->T[i].c[e] = map[R->T[i].c[e]];
 done:
