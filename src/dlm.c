@@ -69,21 +69,26 @@ static inline void kernel(const fit *f, double x0, double yp, double zb, double 
     /* sums of the fit: S0 = sum t, S1 = sum t p, S2 = sum t (p^2-k1^2)/d,
      * S3 = sum t p/d, t = a_n e^{-p_n u}/d, d = p_n^2 + k1^2; Z* at u = 0 */
     double S0 = 0, S1 = 0, S2 = 0, S3 = 0, Z0 = 0, Z2 = 0;
-    double q = exp(-f->base * u), qn = q;
+    double qp[12], q = exp(-f->base * u);
+    qp[0] = q;
+    if (f->quartic)
+        for (int n = 1; n < f->n; n++) qp[n] = qp[n - 1] * qp[n - 1];
+    else
+        for (int n = 1; n < f->n; n++) qp[n] = qp[n - 1] * q;
     if (u1 >= 0) {
+        #pragma omp simd reduction(+:S0, S1, S2, S3)
         for (int n = 0; n < f->n; n++) {
             double p = f->p[n], inv = 1.0 / (f->p2[n] + k12);
-            double t = f->a[n] * qn * inv;
+            double t = f->a[n] * qp[n] * inv;
             S0 += t; S1 += t * p; S2 += t * inv * (f->p2[n] - k12); S3 += t * inv * p;
-            qn = f->quartic ? qn * qn : qn * q;
         }
     } else {
+        #pragma omp simd reduction(+:S0, S1, S2, S3, Z0, Z2)
         for (int n = 0; n < f->n; n++) {
             double p = f->p[n], inv = 1.0 / (f->p2[n] + k12);
-            double t0 = f->a[n] * inv, t = t0 * qn, w = inv * (f->p2[n] - k12);
+            double t0 = f->a[n] * inv, t = t0 * qp[n], w = inv * (f->p2[n] - k12);
             S0 += t; S1 += t * p; S2 += t * w; S3 += t * inv * p;
             Z0 += t0; Z2 += t0 * w;
-            qn = f->quartic ? qn * qn : qn * q;
         }
     }
     double s = sqrt(1 + u * u), g = 1 - u / s;

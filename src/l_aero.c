@@ -124,7 +124,7 @@ static void read_aero_opts(lua_State *L, int idx, const char *func, const tt_mod
     memset(o, 0, sizeof *o);
     o->mach = tt_l_optnum(L, idx, func, "mach", 0);
     if (!(o->mach >= 0 && o->mach < 1))
-        luaL_error(L, "%s: option 'mach' must be in [0, 1): subsonic only (got %g)", func, o->mach);
+        luaL_error(L, "%s: option 'mach' must be in [0, 1): subsonic only (got %f)", func, o->mach);
     o->floor = tt_l_optbool(L, idx, func, "floor", tt_l_session_bool(L, "floor", 0));
     const char *sch = tt_l_optstr(L, idx, func, "scheme", "parabolic");
     if (strcmp(sch, "quartic") == 0) o->quartic = 1;
@@ -211,10 +211,124 @@ static int l_boxes(lua_State *L)
     return 1;
 }
 
+/* st:loads(): one entry per box {surface=, point=, force=, dcp=}. */
+static int l_steady_loads(lua_State *L)
+{
+    luaL_checktype(L, 1, LUA_TTABLE);
+    lua_getfield(L, 1, "boxloads");
+    return 1;
+}
+
+static int l_steady(lua_State *L)
+{
+    static const char *const known[] = { "V", "rho", "mach", "incidence", "aoa", "floor", "sym",
+        NULL };
+    tt_model *m = tt_l_checkmodel(L, 1);
+    if (lua_isnoneornil(L, 2)) lua_newtable(L);
+    luaL_checktype(L, 2, LUA_TTABLE);
+    tt_l_checkopts(L, 2, "steady", known, 0);
+    tt_aero_opts o;
+    read_aero_opts(L, 2, "steady", m, &o);
+    double V = tt_l_optnum(L, 2, "steady", "V", 1);
+    double rho = tt_l_optnum(L, 2, "steady", "rho", 1.225);
+    if (!(V > 0)) luaL_error(L, "steady: option 'V' must be positive (got %f)", V);
+    if (!(rho > 0)) luaL_error(L, "steady: option 'rho' must be positive (got %f)", rho);
+    tt_steady *st;
+    tt_err err = { 0 };
+    if (tt_vlm_steady(m->aero, &o, V, rho, &st, &err)) return tt_l_fail(L, &err);
+    const tt_boxes *b = st->boxes;
+    lua_createtable(L, 0, 12);
+    lua_pushnumber(L, st->q); lua_setfield(L, -2, "q");
+    lua_pushnumber(L, V); lua_setfield(L, -2, "V");
+    lua_pushnumber(L, rho); lua_setfield(L, -2, "rho");
+    const char *tabs[] = { "CL", "lift", "area", "force", "moment", "strips" };
+    for (int t = 0; t < 6; t++) {
+        lua_createtable(L, 0, st->nsurf);
+        for (int i = 0; i < st->nsurf; i++) {
+            const tt_surface *s = tt_aero_surface(m->aero, i);
+            switch (t) {
+            case 0: lua_pushnumber(L, st->CL[i]); break;
+            case 1: lua_pushnumber(L, st->lift[i]); break;
+            case 2: lua_pushnumber(L, st->sarea[i]); break;
+            case 3: tt_l_pushvec3(L, st->sforce[i]); break;
+            case 4: tt_l_pushvec3(L, st->smoment[i]); break;
+            default: {
+                /* spanwise lift distribution: per strip lift, lift per unit span, cl */
+                lua_createtable(L, s->nspan, 0);
+                for (int k = 0; k < s->nspan; k++) {
+                    double lift = 0, area = 0, pos[3] = { 0, 0, 0 };
+                    int j0 = b->first[i] + k * s->nchord;
+                    for (int j = j0; j < j0 + s->nchord; j++) {
+                        for (int d = 0; d < 3; d++) lift += st->force[j][d] * st->liftdir[i][d];
+                        area += b->area[j];
+                    }
+                    for (int d = 0; d < 3; d++)
+                        pos[d] = 0.5 * (b->P1[j0][d] + b->P3[j0][d]);
+                    double dy = b->P3[j0][1] - b->P1[j0][1], dz = b->P3[j0][2] - b->P1[j0][2];
+                    double width = sqrt(dy * dy + dz * dz);
+                    lua_createtable(L, 0, 6);
+                    tt_l_pushvec3(L, pos); lua_setfield(L, -2, "pos");
+                    lua_pushnumber(L, 0.5 * (s->span_frac[k] + s->span_frac[k + 1]));
+                    lua_setfield(L, -2, "eta");
+                    lua_pushnumber(L, width); lua_setfield(L, -2, "width");
+                    lua_pushnumber(L, lift); lua_setfield(L, -2, "lift");
+                    lua_pushnumber(L, lift / width); lua_setfield(L, -2, "lift_per_span");
+                    lua_pushnumber(L, lift / (st->q * area)); lua_setfield(L, -2, "cl");
+                    lua_rawseti(L, -2, k + 1);
+                }
+            } }
+            lua_setfield(L, -2, s->name);
+        }
+        lua_setfield(L, -2, tabs[t]);
+    }
+    lua_createtable(L, b->n, 0);
+    lua_createtable(L, b->n, 0);
+    for (int j = 0; j < b->n; j++) {
+        lua_pushnumber(L, st->dcp[j]);
+        lua_rawseti(L, -3, j + 1);
+        lua_createtable(L, 0, 5);
+        lua_pushstring(L, tt_aero_surface(m->aero, b->surf[j])->name); lua_setfield(L, -2, "surface");
+        tt_l_pushvec3(L, b->load[j]); lua_setfield(L, -2, "point");
+        tt_l_pushvec3(L, st->force[j]); lua_setfield(L, -2, "force");
+        lua_pushnumber(L, st->dcp[j]); lua_setfield(L, -2, "dcp");
+        lua_pushnumber(L, st->gamma[j]); lua_setfield(L, -2, "gamma");
+        lua_rawseti(L, -2, j + 1);
+    }
+    lua_setfield(L, -3, "boxloads");
+    lua_setfield(L, -2, "dcp");
+    lua_pushcfunction(L, l_steady_loads);
+    lua_setfield(L, -2, "loads");
+    tt_steady_free(st);
+    return 1;
+}
+
+static int l_aic(lua_State *L)
+{
+    static const char *const known[] = { "k", "mach", "floor", "scheme", "sym", "incidence", "aoa",
+        NULL };
+    tt_model *m = tt_l_checkmodel(L, 1);
+    if (lua_isnoneornil(L, 2)) lua_newtable(L);
+    luaL_checktype(L, 2, LUA_TTABLE);
+    tt_l_checkopts(L, 2, "aic", known, 0);
+    tt_aero_opts o;
+    read_aero_opts(L, 2, "aic", m, &o);
+    double k = tt_l_optnum(L, 2, "aic", "k", 0);
+    if (!(k >= 0)) luaL_error(L, "aic: option 'k' must be >= 0 (got %f)", k);
+    tt_boxes *b;
+    tt_cmat *Q;
+    tt_err err = { 0 };
+    if (tt_aero_boxes(m->aero, &o, &b, &err)) return tt_l_fail(L, &err);
+    int rc = tt_dlm_qjj(b, k / m->bref, &o, &Q, &err);
+    tt_boxes_free(b);
+    if (rc) return tt_l_fail(L, &err);
+    tt_l_pushcmatrix(L, Q);
+    return 1;
+}
+
 void tt_l_aero_methods(lua_State *L)
 {
     static const luaL_Reg methods[] = {
-        { "surface", l_surface }, { "boxes", l_boxes },
+        { "surface", l_surface }, { "boxes", l_boxes }, { "steady", l_steady }, { "aic", l_aic },
         { NULL, NULL } };
     luaL_setfuncs(L, methods, 0);
 }

@@ -1,0 +1,82 @@
+/* Steady vortex-lattice solution (horseshoes on the 1/4-chord lines,
+ * Prandtl-Glauert), box and surface loads. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include "aero_priv.h"
+
+void tt_steady_free(tt_steady *s)
+{
+    if (!s) return;
+    tt_boxes_free(s->boxes);
+    free(s->w); free(s->dcp); free(s->gamma); free(s->force);
+    free(s->sforce); free(s->smoment); free(s->lift); free(s->sarea); free(s->CL);
+    free(s->liftdir);
+    free(s);
+}
+
+int tt_vlm_steady(const tt_aero *a, const tt_aero_opts *o, double V, double rho,
+                  tt_steady **out, tt_err *err)
+{
+    *out = NULL;
+    if (!(V > 0)) return TT_ERR(err, TT_EINVAL, "steady: V must be positive (got %g)", V);
+    if (!(rho > 0)) return TT_ERR(err, TT_EINVAL, "steady: rho must be positive (got %g)", rho);
+    tt_boxes *b;
+    if (tt_aero_boxes(a, o, &b, err)) return err->code;
+    int n = b->n, ns = b->nsurf;
+    tt_steady *s = calloc(1, sizeof *s);
+    tt_mat *D = tt_mat_alloc(n, n), *w = tt_mat_alloc(n, 1);
+    if (s) {
+        s->boxes = b;
+        s->w = calloc((size_t)n, sizeof(double));
+        s->dcp = calloc((size_t)n, sizeof(double));
+        s->gamma = calloc((size_t)n, sizeof(double));
+        s->force = calloc((size_t)n, sizeof *s->force);
+        s->sforce = calloc((size_t)ns, sizeof *s->sforce);
+        s->smoment = calloc((size_t)ns, sizeof *s->smoment);
+        s->lift = calloc((size_t)ns, sizeof(double));
+        s->sarea = calloc((size_t)ns, sizeof(double));
+        s->CL = calloc((size_t)ns, sizeof(double));
+        s->liftdir = calloc((size_t)ns, sizeof *s->liftdir);
+    }
+    if (!s || !D || !w || !s->w || !s->dcp || !s->gamma || !s->force || !s->sforce ||
+        !s->smoment || !s->lift || !s->sarea || !s->CL || !s->liftdir) {
+        if (s) tt_steady_free(s); else tt_boxes_free(b);
+        tt_mat_free(D); tt_mat_free(w);
+        return TT_ERR(err, TT_ENOMEM, "steady: out of memory");
+    }
+    s->n = n; s->nsurf = ns; s->V = V; s->rho = rho; s->q = 0.5 * rho * V * V;
+    /* D0 dcp = -w: the induced normalwash cancels the onset flow */
+    for (int j = 0; j < n; j++) { s->w[j] = b->normal[j][0]; w->a[j] = -s->w[j]; }
+    if (tt_vlm_d0(b, o, D, err) || tt_linalg_solve(D, w, err)) {
+        tt_steady_free(s); tt_mat_free(D); tt_mat_free(w);
+        return err->code;
+    }
+    for (int j = 0; j < n; j++) {
+        s->dcp[j] = w->a[j];
+        s->gamma[j] = s->dcp[j] * V * b->dx[j] / 2;
+        for (int d = 0; d < 3; d++) s->force[j][d] = s->q * s->dcp[j] * b->area[j] * b->normal[j][d];
+    }
+    for (int i = 0; i < ns; i++) {
+        double *ld = s->liftdir[i];
+        for (int j = b->first[i]; j < b->first[i + 1]; j++) {
+            double m[3];
+            tt_v3_cross(b->load[j], s->force[j], m);
+            for (int d = 0; d < 3; d++) {
+                s->sforce[i][d] += s->force[j][d];
+                s->smoment[i][d] += m[d];
+                ld[d] += b->area[j] * b->normal[j][d];
+            }
+            s->sarea[i] += b->area[j];
+        }
+        ld[0] = 0;   /* lift is normal to the free stream */
+        double nn = sqrt(tt_v3_dot(ld, ld));
+        if (nn > 0) for (int d = 1; d < 3; d++) ld[d] /= nn;
+        s->lift[i] = tt_v3_dot(s->sforce[i], ld);
+        s->CL[i] = s->lift[i] / (s->q * s->sarea[i]);
+    }
+    tt_mat_free(D);
+    tt_mat_free(w);
+    *out = s;
+    return TT_OK;
+}
