@@ -14,6 +14,7 @@ void tt_aero_free(tt_aero *a)
         free(a->s[i].chord_frac);
     }
     free(a->s);
+    tt_gaf_cache_free(a->cache);
     free(a);
 }
 

@@ -147,6 +147,7 @@ typedef struct tt_boxmodes {
     double (*uk)[3], (*tk)[3];
 } tt_boxmodes;
 
+tt_boxmodes *tt_boxmodes_alloc(int n, int nmodes);   /* zero-filled */
 int tt_aero_spline(const tt_aero *a, const struct tt_struct *st, const tt_boxes *b,
                    const struct tt_modes *md, int nmodes, tt_boxmodes **out, tt_err *err);
 void tt_boxmodes_free(tt_boxmodes *bm);
@@ -179,6 +180,8 @@ tt_gaf_table *tt_gaf_table_alloc(const double *k, int nk, tt_cmat *const *Q, int
  * intervals are extrapolated linearly. */
 int tt_gaf_table_eval(const tt_gaf_table *t, double k, tt_cmat *Q, tt_err *err);
 int tt_gaf_table_size(const tt_gaf_table *t);   /* nmodes */
+int tt_gaf_table_nk(const tt_gaf_table *t);
+double tt_gaf_table_k(const tt_gaf_table *t, int i);
 void tt_gaf_table_free(tt_gaf_table *t);
 
 #endif

@@ -4,10 +4,15 @@
 
 #include "aero.h"
 
+struct tt_gaf_cache;
+
 struct tt_aero {
     int n, cap;
     tt_surface *s;
+    struct tt_gaf_cache *cache;   /* GAFs already computed (gaf.c) */
 };
+
+void tt_gaf_cache_free(struct tt_gaf_cache *c);
 
 static inline void tt_v3_sub(const double a[3], const double b[3], double r[3])
 { r[0] = a[0] - b[0]; r[1] = a[1] - b[1]; r[2] = a[2] - b[2]; }

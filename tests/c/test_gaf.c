@@ -1,0 +1,156 @@
+/* GAFs from box motions (physics.md §1.9) with rigid modes built here:
+ * heave and pitch of a rectangular wing. Q(k -> 0) against the steady VLM
+ * derivatives, the regression CL/Cm of validation/reference, GAF tables. */
+#include <complex.h>
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include "aero.h"
+
+static int ntest, nfail;
+static void ok(int c, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
+static void ok(int c, const char *fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    printf("%s %d - ", c ? "ok" : "not ok", ++ntest);
+    vprintf(fmt, ap);
+    printf("\n");
+    va_end(ap);
+    if (!c) nfail++;
+}
+
+static tt_aero *wing(double AR, int ns, int nc)
+{
+    tt_aero *a = tt_aero_alloc();
+    tt_surface s;
+    memset(&s, 0, sizeof s);
+    strcpy(s.name, "wing");
+    double le[2][3] = { { 0, -AR / 2, 0 }, { 0, AR / 2, 0 } };
+    memcpy(s.le, le, sizeof le);
+    s.chord[0] = s.chord[1] = 1;
+    s.nspan = ns; s.nchord = nc;
+    s.has_pivot = 1;
+    s.pivot[0] = 0.25;
+    tt_err err = { 0 };
+    tt_aero_add_surface(a, &s, &err);
+    return a;
+}
+
+/* mode 0: heave +z (1 m); mode 1: pitch nose up (1 rad) about x = xp */
+static tt_boxmodes *rigid(const tt_boxes *b, double xp)
+{
+    tt_boxmodes *bm = tt_boxmodes_alloc(b->n, 2);
+    for (int j = 0; j < b->n; j++) {
+        const double *pts[3] = { b->ctrl[j], b->load[j], b->mid[j] };
+        double (*u[3])[3] = { bm->uj, bm->ul, bm->uk }, (*t[3])[3] = { bm->tj, bm->tl, bm->tk };
+        for (int p = 0; p < 3; p++) {
+            u[p][j][2] = 1;
+            t[p][b->n + j][1] = 1;
+            /* theta x (p - pivot) with theta = (0, 1, 0) */
+            u[p][b->n + j][0] = pts[p][2];
+            u[p][b->n + j][2] = -(pts[p][0] - xp);
+        }
+    }
+    return bm;
+}
+
+int main(void)
+{
+    tt_err err = { 0 };
+    /* Q(k -> 0) equals the steady VLM derivatives */
+    tt_aero *a = wing(4, 16, 4);
+    tt_aero_opts o = { 0 };
+    tt_boxes *b;
+    tt_aero_boxes(a, &o, &b, &err);
+    tt_boxmodes *bm = rigid(b, 0.25);
+    tt_cmat *Qjj, *Q0, *Qs;
+    tt_dlm_qjj(b, 0, &o, &Qjj, &err);
+    tt_aero_gaf_from_qjj(b, bm, Qjj, 0, &Q0, &err);
+    tt_cmat_free(Qjj);
+    tt_dlm_qjj(b, 1e-5, &o, &Qjj, &err);
+    tt_aero_gaf_from_qjj(b, bm, Qjj, 1e-5, &Qs, &err);
+    tt_cmat_free(Qjj);
+    double inc = 1e-3;           /* degrees: linear range */
+    o.incidence = &inc;
+    o.nincidence = 1;
+    tt_steady *st;
+    tt_vlm_steady(a, &o, 10, 1.2, &st, &err);
+    double d = inc * M_PI / 180, q = st->q;
+    /* moment about the pivot (0.25, 0, 0): M - pivot x F */
+    double Mp = st->smoment[0][1] - (0 * st->sforce[0][0] - 0.25 * st->sforce[0][2]);
+    double dL = st->sforce[0][2] / (q * d), dM = Mp / (q * d);
+    ok(fabs(creal(TT_AT(Q0, 0, 1)) - dL) < 1e-6 * fabs(dL),
+       "Q(0) heave force due to pitch = steady dL/dtheta / q: %.8f vs %.8f", creal(TT_AT(Q0, 0, 1)), dL);
+    ok(fabs(creal(TT_AT(Q0, 1, 1)) - dM) < 1e-6 * fabs(dL),
+       "Q(0) pitch moment due to pitch = steady dM/dtheta / q about the pivot: %.8f vs %.8f",
+       creal(TT_AT(Q0, 1, 1)), dM);
+    ok(cabs(TT_AT(Q0, 0, 0)) < 1e-14 && cabs(TT_AT(Q0, 1, 0)) < 1e-14, "Q(0): steady heave gives no force");
+    double dd = 0;
+    for (int i = 0; i < 4; i++) dd = fmax(dd, cabs(Qs->a[i] - Q0->a[i]));
+    ok(dd < 1e-4 * fabs(dL), "Q(k -> 0) tends to Q(0) (|Q(1e-5) - Q(0)| = %.2g)", dd);
+    tt_steady_free(st);
+    tt_cmat_free(Q0); tt_cmat_free(Qs);
+    tt_boxmodes_free(bm); tt_boxes_free(b); tt_aero_free(a);
+
+    /* regression: rect AR2 4x8, M = 0, k_red = 0.5: heave h = b and pitch about the LE */
+    a = wing(2, 8, 4);
+    memset(&o, 0, sizeof o);
+    tt_aero_boxes(a, &o, &b, &err);
+    bm = rigid(b, 0);
+    double kd = 0.5 / 0.5;
+    tt_dlm_qjj(b, kd, &o, &Qjj, &err);
+    tt_cmat *Q;
+    tt_aero_gaf_from_qjj(b, bm, Qjj, kd, &Q, &err);
+    double complex CLh = 0.5 * TT_AT(Q, 0, 0) / 2, CLp = TT_AT(Q, 0, 1) / 2, Cmp = TT_AT(Q, 1, 1) / 2;
+    double complex rCLh = 0.5202342399 - 1.234023161 * I, rCLp = 1.972311696 + 2.975564244 * I;
+    double complex rCmp = -0.2237633662 - 1.298509012 * I;
+    ok(cabs(CLh - rCLh) < 1e-8 && cabs(CLp - rCLp) < 1e-8 && cabs(Cmp - rCmp) < 1e-8,
+       "rect AR2 4x8 k 0.5: CL(heave h=b) %.6f%+.6fi, CL/Cm(pitch about LE) as the regression table",
+       creal(CLh), cimag(CLh));
+    tt_cmat_free(Q);
+
+    /* GAF tables over k */
+    double ks[6] = { 0, 0.1, 0.2, 0.4, 0.7, 1.0 };
+    tt_cmat *Qk[6];
+    for (int i = 0; i < 6; i++) {
+        tt_cmat *J;
+        tt_dlm_qjj(b, ks[i] / 0.5, &o, &J, &err);
+        tt_aero_gaf_from_qjj(b, bm, J, ks[i] / 0.5, &Qk[i], &err);
+        tt_cmat_free(J);
+    }
+    tt_gaf_table *tl = tt_gaf_table_alloc(ks, 6, Qk, TT_GAF_LINEAR, &err);
+    tt_gaf_table *ts = tt_gaf_table_alloc(ks, 6, Qk, TT_GAF_SPLINE, &err);
+    tt_cmat *E = tt_cmat_alloc(2, 2), *X;
+    tt_gaf_table_eval(ts, 0.4, E, &err);
+    dd = 0;
+    for (int i = 0; i < 4; i++) dd = fmax(dd, cabs(E->a[i] - Qk[3]->a[i]));
+    ok(dd < 1e-12, "spline table reproduces its nodes");
+    double kt = 0.55;
+    tt_cmat *J;
+    tt_dlm_qjj(b, kt / 0.5, &o, &J, &err);
+    tt_aero_gaf_from_qjj(b, bm, J, kt / 0.5, &X, &err);
+    tt_cmat_free(J);
+    double el = 0, es = 0, sc = 0;
+    tt_gaf_table_eval(tl, kt, E, &err);
+    for (int i = 0; i < 4; i++) el = fmax(el, cabs(E->a[i] - X->a[i]));
+    tt_gaf_table_eval(ts, kt, E, &err);
+    for (int i = 0; i < 4; i++) { es = fmax(es, cabs(E->a[i] - X->a[i])); sc = fmax(sc, cabs(X->a[i])); }
+    ok(es < el && es < 0.01 * sc, "between nodes the spline (err %.2g) beats linear (err %.2g)", es / sc, el / sc);
+    tt_gaf_table_eval(tl, 0.05, E, &err);
+    dd = 0;
+    for (int i = 0; i < 4; i++) dd = fmax(dd, cabs(E->a[i] - 0.5 * (Qk[0]->a[i] + Qk[1]->a[i])));
+    ok(dd < 1e-14, "linear table interpolates linearly");
+    double kbad[2] = { 0.2, 0.1 };
+    ok(tt_gaf_table_alloc(kbad, 2, Qk, TT_GAF_LINEAR, &err) == NULL && strstr(err.msg, "increase"),
+       "table refuses a decreasing k: %s", err.msg);
+    tt_gaf_table_free(tl); tt_gaf_table_free(ts);
+    tt_cmat_free(E); tt_cmat_free(X);
+    for (int i = 0; i < 6; i++) tt_cmat_free(Qk[i]);
+    tt_cmat_free(Qjj);
+    tt_boxmodes_free(bm); tt_boxes_free(b); tt_aero_free(a);
+    printf("1..%d\n", ntest);
+    return nfail ? 1 : 0;
+}
