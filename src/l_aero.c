@@ -7,6 +7,11 @@
 #include "lbind.h"
 #include "lutil.h"
 #include "aero.h"
+#include "structure.h"
+
+/* Until the structure area lands in main its placeholder lacks these. */
+#pragma weak tt_struct_modes
+#pragma weak tt_modes_free
 
 /* Reads a list of n+1 numbers at field key (NULL when absent). */
 static double *opt_fracs(lua_State *L, int idx, const char *key, int *n)
@@ -325,10 +330,155 @@ static int l_aic(lua_State *L)
     return 1;
 }
 
+/* ---- GAFs ------------------------------------------------------------------ */
+
+#define TT_GAFTABLE_MT "ttail.gaftable"
+
+typedef struct { tt_gaf_table *t; } gaftable_ud;
+
+static gaftable_ud *checkgaftable(lua_State *L, int idx)
+{
+    gaftable_ud *u = luaL_checkudata(L, idx, TT_GAFTABLE_MT);
+    if (!u->t) luaL_argerror(L, idx, "GAF table is closed");
+    return u;
+}
+
+static int gaftable_gc(lua_State *L)
+{
+    gaftable_ud *u = luaL_checkudata(L, 1, TT_GAFTABLE_MT);
+    tt_gaf_table_free(u->t);
+    u->t = NULL;
+    return 0;
+}
+
+static int gaftable_tostring(lua_State *L)
+{
+    gaftable_ud *u = luaL_checkudata(L, 1, TT_GAFTABLE_MT);
+    if (!u->t) { lua_pushliteral(L, "ttail.gaftable (closed)"); return 1; }
+    int nk = tt_gaf_table_nk(u->t);
+    lua_pushfstring(L, "ttail.gaftable (%d modes, %d values of k from %f to %f)",
+                    tt_gaf_table_size(u->t), nk, tt_gaf_table_k(u->t, 0), tt_gaf_table_k(u->t, nk - 1));
+    return 1;
+}
+
+/* T:eval(k) or T(k): the interpolated n x n cmatrix. */
+static int gaftable_eval(lua_State *L)
+{
+    gaftable_ud *u = checkgaftable(L, 1);
+    double k = luaL_checknumber(L, 2);
+    if (!(k >= 0)) luaL_error(L, "gaftable: k must be >= 0 (got %f)", k);
+    int n = tt_gaf_table_size(u->t);
+    tt_cmat *Q = tt_cmat_alloc(n, n);
+    if (!Q) return luaL_error(L, "gaftable: out of memory");
+    tt_err err = { 0 };
+    if (tt_gaf_table_eval(u->t, k, Q, &err)) { tt_cmat_free(Q); return tt_l_fail(L, &err); }
+    tt_l_pushcmatrix(L, Q);
+    return 1;
+}
+
+static int gaftable_k(lua_State *L)
+{
+    gaftable_ud *u = checkgaftable(L, 1);
+    int nk = tt_gaf_table_nk(u->t);
+    lua_createtable(L, nk, 0);
+    for (int i = 0; i < nk; i++) {
+        lua_pushnumber(L, tt_gaf_table_k(u->t, i));
+        lua_rawseti(L, -2, i + 1);
+    }
+    return 1;
+}
+
+static int gaftable_size(lua_State *L)
+{
+    lua_pushinteger(L, tt_gaf_table_size(checkgaftable(L, 1)->t));
+    return 1;
+}
+
+static void gaftable_class(lua_State *L)
+{
+    static const luaL_Reg meta[] = { { "__gc", gaftable_gc }, { "__close", gaftable_gc },
+        { "__tostring", gaftable_tostring }, { "__call", gaftable_eval }, { NULL, NULL } };
+    static const luaL_Reg methods[] = { { "eval", gaftable_eval }, { "kvalues", gaftable_k },
+        { "size", gaftable_size }, { NULL, NULL } };
+    if (luaL_getmetatable(L, TT_GAFTABLE_MT) != LUA_TNIL) { lua_pop(L, 1); return; }
+    lua_pop(L, 1);
+    tt_l_newclass(L, TT_GAFTABLE_MT, meta, methods);
+    lua_pop(L, 1);
+}
+
+static int l_gaf(lua_State *L)
+{
+    static const char *const known[] = { "method", "k", "nmodes", "mach", "floor", "scheme", "sym",
+        "incidence", "aoa", "interp", NULL };
+    tt_model *m = tt_l_checkmodel(L, 1);
+    luaL_checktype(L, 2, LUA_TTABLE);
+    tt_l_checkopts(L, 2, "gaf", known, 0);
+    const char *method = tt_l_optstr(L, 2, "gaf", "method", "dlm");
+    if (strcmp(method, "dlm") != 0)
+        luaL_error(L, "gaf: method '%s' is not available here (\"dlm\")", method);
+    tt_aero_opts o;
+    read_aero_opts(L, 2, "gaf", m, &o);
+    int nmodes = tt_l_optint(L, 2, "gaf", "nmodes", -1);
+    if (nmodes == -1) luaL_error(L, "gaf: option 'nmodes' is required");
+    if (nmodes < 1) luaL_error(L, "gaf: option 'nmodes' must be >= 1 (got %d)", nmodes);
+    const char *interp = tt_l_optstr(L, 2, "gaf", "interp", NULL);
+    int itype = -1;
+    if (interp) {
+        if (strcmp(interp, "linear") == 0) itype = TT_GAF_LINEAR;
+        else if (strcmp(interp, "spline") == 0) itype = TT_GAF_SPLINE;
+        else luaL_error(L, "gaf: option 'interp' must be \"linear\" or \"spline\" (got \"%s\")", interp);
+    }
+    int single = 0, nk;
+    int t = lua_getfield(L, 2, "k");
+    if (t == LUA_TNUMBER) { single = 1; nk = 1; }
+    else if (t == LUA_TTABLE) nk = (int)luaL_len(L, -1);
+    else return luaL_error(L, "gaf: option 'k' must be a number or a list of numbers");
+    if (nk < 1) luaL_error(L, "gaf: option 'k' is an empty list");
+    double *k = lua_newuserdatauv(L, (size_t)nk * sizeof *k, 0);
+    tt_cmat **Q = lua_newuserdatauv(L, (size_t)nk * sizeof *Q, 0);
+    for (int i = 0; i < nk; i++) {
+        if (single) k[i] = lua_tonumber(L, -3);
+        else {
+            lua_geti(L, -3, i + 1);
+            if (!lua_isnumber(L, -1)) luaL_error(L, "gaf: option 'k' must be a list of numbers");
+            k[i] = lua_tonumber(L, -1);
+            lua_pop(L, 1);
+        }
+        if (!(k[i] >= 0)) luaL_error(L, "gaf: option 'k' must be >= 0 (got %f)", k[i]);
+    }
+    tt_err err = { 0 };
+    if (tt_aero_nboxes(m->aero) == 0) luaL_error(L, "gaf: the model has no lifting surfaces");
+    if (tt_aero_resolve(m->aero, m->st, &err)) return tt_l_fail(L, &err);
+    tt_modes *md = NULL;
+    if (!tt_struct_modes) luaL_error(L, "gaf: structures are not available");
+    if (tt_struct_modes(m->st, nmodes, &md, &err)) return tt_l_fail(L, &err);
+    int rc = tt_aero_gaf(m, md, nmodes, k, nk, &o, Q, &err);
+    tt_modes_free(md);
+    if (rc) return tt_l_fail(L, &err);
+    if (itype >= 0) {
+        gaftable_class(L);
+        gaftable_ud *u = lua_newuserdatauv(L, sizeof *u, 0);
+        u->t = NULL;
+        luaL_setmetatable(L, TT_GAFTABLE_MT);
+        u->t = tt_gaf_table_alloc(k, nk, Q, itype, &err);
+        for (int i = 0; i < nk; i++) tt_cmat_free(Q[i]);
+        if (!u->t) return tt_l_fail(L, &err);
+        return 1;
+    }
+    if (single) { tt_l_pushcmatrix(L, Q[0]); return 1; }
+    lua_createtable(L, nk, 0);
+    for (int i = 0; i < nk; i++) {
+        tt_l_pushcmatrix(L, Q[i]);
+        lua_rawseti(L, -2, i + 1);
+    }
+    return 1;
+}
+
 void tt_l_aero_methods(lua_State *L)
 {
     static const luaL_Reg methods[] = {
         { "surface", l_surface }, { "boxes", l_boxes }, { "steady", l_steady }, { "aic", l_aic },
+        { "gaf", l_gaf },
         { NULL, NULL } };
     luaL_setfuncs(L, methods, 0);
 }
