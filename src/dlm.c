@@ -203,42 +203,41 @@ static int senders_build(const tt_boxes *b, const tt_aero_opts *o, senders *s, t
     return TT_OK;
 }
 
-/* Velocity at p induced by a unit vortex segment a->b (Biot-Savart). */
-static void seg(const double p[3], const double a[3], const double b[3], double v[3])
-{
-    double r1[3], r2[3], r0[3], c[3];
-    tt_v3_sub(p, a, r1); tt_v3_sub(p, b, r2); tt_v3_sub(b, a, r0);
-    tt_v3_cross(r1, r2, c);
-    double c2 = tt_v3_dot(c, c), l1 = sqrt(tt_v3_dot(r1, r1)), l2 = sqrt(tt_v3_dot(r2, r2));
-    double cut = 1e-5;
-    if (l1 < cut || l2 < cut || c2 < cut * cut * tt_v3_dot(r0, r0)) { v[0] = v[1] = v[2] = 0; return; }
-    double f = (tt_v3_dot(r0, r1) / l1 - tt_v3_dot(r0, r2) / l2) / (4 * M_PI * c2);
-    v[0] = f * c[0]; v[1] = f * c[1]; v[2] = f * c[2];
-}
-
-/* Unit semi-infinite vortex from a to +infinity along x. */
-static void leg(const double p[3], const double a[3], double v[3])
-{
-    double r[3];
-    tt_v3_sub(p, a, r);
-    double c2 = r[1] * r[1] + r[2] * r[2], l = sqrt(tt_v3_dot(r, r));
-    double cut = 1e-5;
-    if (c2 < cut * cut) { v[0] = v[1] = v[2] = 0; return; }
-    double f = (1 + r[0] / l) / (4 * M_PI * c2);
-    /* e_x cross r = (0, -r_z, r_y) */
-    v[0] = 0; v[1] = -f * r[2]; v[2] = f * r[1];
-}
-
-/* D0 of receiver point p (x already stretched), normal n, from sender m. */
+/* D0 of receiver point p (x already stretched), normal n, from sender m:
+ * the normalwash of a unit horseshoe (bound segment P1->P3 by Biot-Savart,
+ * trailing legs to +infinity along x) times dx/2 (physics.md §1.7). Only the
+ * y and z components of the velocity enter. Contributions of a segment
+ * closer than 1e-5 to the point are dropped, as in PanelAero. */
 static double vlm_d0(const senders *s, int m, const double p[3], const double n[3], double ib)
 {
-    double a[3] = { s->P1[m][0] * ib, s->P1[m][1], s->P1[m][2] };
-    double b[3] = { s->P3[m][0] * ib, s->P3[m][1], s->P3[m][2] };
-    double v1[3], v2[3], v3[3];
-    seg(p, a, b, v1);
-    leg(p, a, v2);
-    leg(p, b, v3);
-    double vy = v1[1] - v2[1] + v3[1], vz = v1[2] - v2[2] + v3[2];
+    const double cut = 1e-5;
+    double r1[3] = { p[0] - s->P1[m][0] * ib, p[1] - s->P1[m][1], p[2] - s->P1[m][2] };
+    double r2[3] = { p[0] - s->P3[m][0] * ib, p[1] - s->P3[m][1], p[2] - s->P3[m][2] };
+    double l1 = sqrt(tt_v3_dot(r1, r1)), l2 = sqrt(tt_v3_dot(r2, r2));
+    double vy = 0, vz = 0;
+    if (l1 >= cut && l2 >= cut) {
+        double c[3], r0[3];
+        tt_v3_cross(r1, r2, c);
+        tt_v3_sub(r1, r2, r0);     /* b - a */
+        double c2 = tt_v3_dot(c, c);
+        if (c2 >= cut * cut * tt_v3_dot(r0, r0)) {
+            double f = (tt_v3_dot(r0, r1) / l1 - tt_v3_dot(r0, r2) / l2) / (4 * M_PI * c2);
+            vy += f * c[1];
+            vz += f * c[2];
+        }
+    }
+    /* leg from a (incoming: minus the outgoing leg), leg from b; e_x x r = (0, -r_z, r_y) */
+    double ca = r1[1] * r1[1] + r1[2] * r1[2], cb = r2[1] * r2[1] + r2[2] * r2[2];
+    if (ca >= cut * cut) {
+        double f = (1 + r1[0] / l1) / (4 * M_PI * ca);
+        vy += f * r1[2];
+        vz -= f * r1[1];
+    }
+    if (cb >= cut * cut) {
+        double f = (1 + r2[0] / l2) / (4 * M_PI * cb);
+        vy -= f * r2[2];
+        vz += f * r2[1];
+    }
     return (vy * n[1] + vz * n[2]) * s->dx[m] / 2;
 }
 
@@ -381,6 +380,85 @@ static double complex quart(double yb, double zb, double e, double dx, const dou
     return D + dx / (8 * M_PI) * (c0 * J0 + c1 * J1 + c2 * J2 + c3 * J3 + c4 * J4);
 }
 
+/* Doublet points at which the kernel is evaluated. Adjacent boxes of a
+ * strip row share their doublet-line ends (P3 of one is P1 of the next,
+ * bit for bit) and, in the same plane, the kernel value there, so each
+ * receiver evaluates the kernel once per distinct point. */
+typedef struct dpoints {
+    int n;
+    double *x, *y, *z, *cg, *sg;
+    double *ph;             /* 4 per point: e^{+i k x} and e^{-i k x / beta^2} */
+    int *id;                /* per sender and scheme point: index of the point */
+} dpoints;
+
+typedef struct cand { double p[3]; int c; } cand;
+
+static int cmp_xyz(const void *a, const void *b)
+{
+    const double *p = ((const cand *)a)->p, *q = ((const cand *)b)->p;
+    for (int d = 0; d < 3; d++)
+        if (p[d] != q[d]) return p[d] < q[d] ? -1 : 1;
+    return 0;
+}
+
+static void dpoints_free(dpoints *d)
+{
+    free(d->x); free(d->y); free(d->z); free(d->cg); free(d->sg); free(d->ph); free(d->id);
+}
+
+static int dpoints_build(const senders *s, int npt, double kdim, double b2, dpoints *d)
+{
+    size_t nc = (size_t)s->n * npt;
+    memset(d, 0, sizeof *d);
+    d->x = malloc(nc * sizeof(double)); d->y = malloc(nc * sizeof(double));
+    d->z = malloc(nc * sizeof(double)); d->cg = malloc(nc * sizeof(double));
+    d->sg = malloc(nc * sizeof(double)); d->ph = malloc(4 * nc * sizeof(double));
+    d->id = malloc(nc * sizeof(int));
+    cand *ord = malloc(nc * sizeof *ord);
+    if (!d->x || !d->y || !d->z || !d->cg || !d->sg || !d->ph || !d->id || !ord) {
+        free(ord); dpoints_free(d);
+        return -1;
+    }
+    for (int m = 0; m < s->n; m++)
+        for (int i = 0; i < npt; i++) {
+            size_t c = (size_t)m * npt + i;
+            double *p = ord[c].p;
+            if (i == 0) memcpy(p, s->P1[m], 3 * sizeof(double));
+            else if (i == npt - 1) memcpy(p, s->P3[m], 3 * sizeof(double));
+            else {
+                double eta = s->e[m] * (npt == 5 ? -1 + 0.5 * i : 0);
+                p[0] = s->xs[m] + eta * s->tl[m];
+                p[1] = s->ys[m] + eta * s->cg[m];
+                p[2] = s->zs[m] + eta * s->sg[m];
+            }
+            ord[c].c = (int)c;
+        }
+    qsort(ord, nc, sizeof *ord, cmp_xyz);
+    for (size_t g = 0; g < nc;) {
+        size_t h = g + 1;
+        while (h < nc && cmp_xyz(&ord[g], &ord[h]) == 0) h++;
+        /* within a group of equal points, merge those of the same dihedral */
+        for (size_t i = g; i < h; i++) {
+            int c = ord[i].c, m = c / npt, found = -1;
+            for (size_t j = g; j < i && found < 0; j++) {
+                int u = d->id[ord[j].c];
+                if (fabs(d->cg[u] - s->cg[m]) < 1e-12 && fabs(d->sg[u] - s->sg[m]) < 1e-12) found = u;
+            }
+            if (found >= 0) { d->id[c] = found; continue; }
+            int u = d->n++;
+            d->id[c] = u;
+            d->x[u] = ord[i].p[0]; d->y[u] = ord[i].p[1]; d->z[u] = ord[i].p[2];
+            d->cg[u] = s->cg[m]; d->sg[u] = s->sg[m];
+            double *q = d->ph + 4 * (size_t)u;
+            sincos(kdim * d->x[u], &q[1], &q[0]);
+            sincos(-kdim * d->x[u] / b2, &q[3], &q[2]);
+        }
+        g = h;
+    }
+    free(ord);
+    return 0;
+}
+
 int tt_dlm_ajj(const tt_boxes *b, double kdim, const tt_aero_opts *o, tt_cmat *A, tt_err *err)
 {
     if (check_mach(o, err)) return err->code;
@@ -394,60 +472,74 @@ int tt_dlm_ajj(const tt_boxes *b, double kdim, const tt_aero_opts *o, tt_cmat *A
     fit f;
     fit_init(&f, quartic);
     int npt = quartic ? 5 : 3;
-    /* sender phase factors at the doublet points: e^{+i k xs}, e^{-i k xs/beta^2} */
-    double *ph = malloc((size_t)s.n * (size_t)npt * 4 * sizeof *ph);
+    dpoints dp;
+    memset(&dp, 0, sizeof dp);
     double complex *row = malloc((size_t)n * (size_t)n * sizeof *row);
-    if (!row || !ph) {
-        free(row); free(ph); senders_free(&s);
+    if (!row || (kdim > 0 && dpoints_build(&s, npt, kdim, b2, &dp))) {
+        free(row); senders_free(&s);
         return TT_ERR(err, TT_ENOMEM, "aic: out of memory");
     }
-    for (int m = 0; m < s.n && kdim > 0; m++)
-        for (int i = 0; i < npt; i++) {
-            double eta = s.e[m] * (quartic ? -1 + 0.5 * i : -1 + i);
-            double xs = s.xs[m] + eta * s.tl[m], *q = ph + ((size_t)m * npt + i) * 4;
-            sincos(kdim * xs, &q[1], &q[0]);
-            sincos(-kdim * xs / b2, &q[3], &q[2]);
+    int fail = 0;
+    #pragma omp parallel
+    {
+        double (*Pk)[4] = kdim > 0 ? malloc((size_t)(dp.n > 0 ? dp.n : 1) * sizeof *Pk) : NULL;
+        if (kdim > 0 && !Pk) {
+            #pragma omp atomic write
+            fail = 1;
         }
-    #pragma omp parallel for schedule(dynamic, 4)
-    for (int r = 0; r < n; r++) {
-        double complex *Ar = row + (size_t)r * n;
-        for (int j = 0; j < n; j++) Ar[j] = 0;
-        double er, cgr, sgr, tlr;   /* receiver dihedral from its own doublet line */
-        line_data(b->P1[r], b->P3[r], &er, &cgr, &sgr, &tlr);
-        const double *pr = b->ctrl[r];
-        double ps[3] = { pr[0] * ib, pr[1], pr[2] };
-        double ers, erc, frs, frc;
-        sincos(-kdim * pr[0], &ers, &erc);
-        sincos(kdim * pr[0] / b2, &frs, &frc);
-        for (int m = 0; m < s.n; m++) {
-            double complex D = vlm_d0(&s, m, ps, b->normal[r], ib);
+        #pragma omp for schedule(dynamic, 4)
+        for (int r = 0; r < n; r++) {
+            if (kdim > 0 && !Pk) continue;
+            double complex *Ar = row + (size_t)r * n;
+            for (int j = 0; j < n; j++) Ar[j] = 0;
+            double er, cgr, sgr, tlr;   /* receiver dihedral from its own doublet line */
+            line_data(b->P1[r], b->P3[r], &er, &cgr, &sgr, &tlr);
+            const double *pr = b->ctrl[r];
+            double ps[3] = { pr[0] * ib, pr[1], pr[2] };
             if (kdim > 0) {
-                double dxr = pr[0] - s.xs[m], dyr = pr[1] - s.ys[m], dzr = pr[2] - s.zs[m];
-                double cg = s.cg[m], sg = s.sg[m], e = s.e[m], tl = s.tl[m];
-                double yb = dyr * cg + dzr * sg, zb = dzr * cg - dyr * sg;
-                double cd = cgr * cg + sgr * sg;     /* cos(gr - gs) */
-                double sd = sgr * cg - cgr * sg;     /* sin(gr - gs) */
-                double complex P1[5], P2[5];
-                const double *q = ph + (size_t)m * npt * 4;
-                for (int i = 0; i < npt; i++, q += 4) {
-                    double eta = e * (quartic ? -1 + 0.5 * i : -1 + i);
-                    double yp = yb - eta, P[4];
-                    kernel(&f, dxr - eta * tl, yp, zb, cd, zb * (zb * cd - yp * sd), kdim, M, b2,
+                double ers, erc, frs, frc;
+                sincos(-kdim * pr[0], &ers, &erc);
+                sincos(kdim * pr[0] / b2, &frs, &frc);
+                for (int u = 0; u < dp.n; u++) {
+                    double dy = pr[1] - dp.y[u], dz = pr[2] - dp.z[u];
+                    double cg = dp.cg[u], sg = dp.sg[u];
+                    double yp = dy * cg + dz * sg, zb = dz * cg - dy * sg;
+                    double cd = cgr * cg + sgr * sg;     /* cos(gr - gs) */
+                    double sd = sgr * cg - cgr * sg;     /* sin(gr - gs) */
+                    const double *q = dp.ph + 4 * (size_t)u;
+                    kernel(&f, pr[0] - dp.x[u], yp, zb, cd, zb * (zb * cd - yp * sd), kdim, M, b2,
                            erc * q[0] - ers * q[1], erc * q[1] + ers * q[0],
-                           frc * q[2] - frs * q[3], frc * q[3] + frs * q[2], P);
-                    P1[i] = CMPLX(P[0], P[1]);
-                    P2[i] = CMPLX(P[2], P[3]);
+                           frc * q[2] - frs * q[3], frc * q[3] + frs * q[2], Pk[u]);
                 }
-                D += quartic ? quart(yb, zb, e, s.dx[m], P1, P2) : para(yb, zb, e, s.dx[m], P1, P2);
             }
-            Ar[s.owner[m]] += s.fac[m] * D;
+            for (int m = 0; m < s.n; m++) {
+                double complex D = vlm_d0(&s, m, ps, b->normal[r], ib);
+                if (kdim > 0) {
+                    double dyr = pr[1] - s.ys[m], dzr = pr[2] - s.zs[m];
+                    double cg = s.cg[m], sg = s.sg[m];
+                    double yb = dyr * cg + dzr * sg, zb = dzr * cg - dyr * sg;
+                    double complex P1[5], P2[5];
+                    const int *id = dp.id + (size_t)m * npt;
+                    for (int i = 0; i < npt; i++) {
+                        const double *P = Pk[id[i]];
+                        P1[i] = CMPLX(P[0], P[1]);
+                        P2[i] = CMPLX(P[2], P[3]);
+                    }
+                    D += quartic ? quart(yb, zb, s.e[m], s.dx[m], P1, P2)
+                                 : para(yb, zb, s.e[m], s.dx[m], P1, P2);
+                }
+                Ar[s.owner[m]] += s.fac[m] * D;
+            }
         }
+        free(Pk);
     }
-    for (int r = 0; r < n; r++)
-        for (int j = 0; j < n; j++) TT_AT(A, r, j) = row[(size_t)r * n + j];
+    if (!fail)
+        for (int r = 0; r < n; r++)
+            for (int j = 0; j < n; j++) TT_AT(A, r, j) = row[(size_t)r * n + j];
     free(row);
-    free(ph);
+    dpoints_free(&dp);
     senders_free(&s);
+    if (fail) return TT_ERR(err, TT_ENOMEM, "aic: out of memory");
     return TT_OK;
 }
 

@@ -1,5 +1,6 @@
 /* Lua bindings of the aero area: m:surface, m:boxes, m:steady, m:aic, m:gaf. */
 #include <math.h>
+#include <time.h>
 #include <stdlib.h>
 #include <string.h>
 #include <lua.h>
@@ -307,14 +308,25 @@ static int l_steady(lua_State *L)
     return 1;
 }
 
+static double wall(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return ts.tv_sec + 1e-9 * ts.tv_nsec;
+}
+
 static int l_aic(lua_State *L)
 {
     static const char *const known[] = { "k", "mach", "floor", "scheme", "sym", "incidence", "aoa",
-        NULL };
+        "matrix", NULL };
     tt_model *m = tt_l_checkmodel(L, 1);
     if (lua_isnoneornil(L, 2)) lua_newtable(L);
     luaL_checktype(L, 2, LUA_TTABLE);
     tt_l_checkopts(L, 2, "aic", known, 0);
+    /* matrix = "A": the influence matrix itself (w/U = A dcp), not inverted */
+    const char *which = tt_l_optstr(L, 2, "aic", "matrix", "Q");
+    if (strcmp(which, "Q") != 0 && strcmp(which, "A") != 0)
+        luaL_error(L, "aic: option 'matrix' must be \"Q\" or \"A\" (got \"%s\")", which);
     tt_aero_opts o;
     read_aero_opts(L, 2, "aic", m, &o);
     double k = tt_l_optnum(L, 2, "aic", "k", 0);
@@ -323,11 +335,26 @@ static int l_aic(lua_State *L)
     tt_cmat *Q;
     tt_err err = { 0 };
     if (tt_aero_boxes(m->aero, &o, &b, &err)) return tt_l_fail(L, &err);
-    int rc = tt_dlm_qjj(b, k / m->bref, &o, &Q, &err);
+    int n = b->n;
+    Q = tt_cmat_alloc(n, n);
+    if (!Q) { tt_boxes_free(b); return luaL_error(L, "aic: out of memory"); }
+    double t0 = wall(), t1, t2;
+    int rc = tt_dlm_ajj(b, k / m->bref, &o, Q, &err);
     tt_boxes_free(b);
-    if (rc) return tt_l_fail(L, &err);
+    t1 = wall();
+    if (!rc && which[0] == 'Q') {
+        rc = tt_linalg_cinv(Q, &err);
+        for (size_t i = 0; i < (size_t)n * n; i++) Q->a[i] = -Q->a[i];
+    }
+    t2 = wall();
+    if (rc) { tt_cmat_free(Q); return tt_l_fail(L, &err); }
     tt_l_pushcmatrix(L, Q);
-    return 1;
+    /* second result: wall-clock timings, for benchmarks */
+    lua_createtable(L, 0, 3);
+    lua_pushinteger(L, n); lua_setfield(L, -2, "boxes");
+    lua_pushnumber(L, t1 - t0); lua_setfield(L, -2, "assembly");
+    lua_pushnumber(L, t2 - t1); lua_setfield(L, -2, "inversion");
+    return 2;
 }
 
 /* ---- GAFs ------------------------------------------------------------------ */
