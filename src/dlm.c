@@ -38,89 +38,123 @@ static void fit_init(fit *f, int quartic)
     f->base = quartic ? 2 * desm_b : laschka_c;
 }
 
-/* Incremental kernel numerators P1, P2 at one doublet point (physics.md
- * §1.4-1.5), in real arithmetic. The phases are passed in factored form:
- * ex = e^{-i k x0} and ph = e^{i k x0 / beta^2}, both products of a
- * receiver and a sender factor, so e^{-i k1 u1} = ph e^{-i k M R / beta^2}
- * needs no trigonometric call at M = 0. The fit terms e^{-p_n u} are powers
- * of one exponential. */
-static inline void kernel(const fit *f, double x0, double yp, double zb, double T1, double T2,
-                          double k, double M, double b2, double exr, double exi,
-                          double phr, double phi, double P[4])
+/* Incremental kernel numerators P1, P2 (physics.md §1.4-1.5) at all the
+ * doublet points of one receiver, in three passes over structure-of-arrays
+ * work space: (1) geometry, square roots, the one exponential of the fit
+ * (the terms e^{-p_n u} are its powers) and the phases; (2) the fit sums
+ * and kernel functions, branch-free so the compiler vectorises it; (3) the
+ * points on the line of a doublet (r1 = 0). The phases come factored:
+ * e^{-i k x0} and e^{i k x0 / beta^2} are products of a receiver and a point
+ * factor, so e^{-i k1 u1} = e^{i k x0/beta^2} e^{-i k M R/beta^2} needs no
+ * trigonometric call at M = 0. */
+typedef struct kwork {
+    double *x0, *r1, *R, *u1, *s, *T1, *T2, *q, *Er, *Ei, *exr, *exi;
+    double *p1r, *p1i, *p2r, *p2i;
+    int *special;
+    int nspecial;
+} kwork;
+
+#define KWORK_ARRAYS 16
+
+static int kwork_alloc(kwork *w, int n)
 {
-    double r1sq = yp * yp + zb * zb, r1 = sqrt(r1sq);
-    if (r1 <= 1e-12 * fabs(x0) || r1 == 0) {
-        P[0] = x0 >= 0 ? 2 * T1 * (exr - 1) : 0;
-        P[1] = x0 >= 0 ? 2 * T1 * exi : 0;
-        P[2] = P[3] = 0;
-        return;
-    }
-    double R = sqrt(x0 * x0 + b2 * r1sq);
-    double u1 = (M * R - x0) / (b2 * r1);
-    double k1 = k * r1, k12 = k1 * k1, u = fabs(u1);
-    /* E = e^{-i k1 u1} */
-    double Er = phr, Ei = phi;
-    if (M != 0) {
-        double sn, cs;
-        sincos(k * M * R / b2, &sn, &cs);
-        Er = phr * cs + phi * sn;
-        Ei = phi * cs - phr * sn;
-    }
-    /* sums of the fit: S0 = sum t, S1 = sum t p, S2 = sum t (p^2-k1^2)/d,
-     * S3 = sum t p/d, t = a_n e^{-p_n u}/d, d = p_n^2 + k1^2; Z* at u = 0 */
-    double S0 = 0, S1 = 0, S2 = 0, S3 = 0, Z0 = 0, Z2 = 0;
-    double qp[12], q = exp(-f->base * u);
-    qp[0] = q;
-    if (f->quartic)
-        for (int n = 1; n < f->n; n++) qp[n] = qp[n - 1] * qp[n - 1];
-    else
-        for (int n = 1; n < f->n; n++) qp[n] = qp[n - 1] * q;
-    if (u1 >= 0) {
-        #pragma omp simd reduction(+:S0, S1, S2, S3)
-        for (int n = 0; n < f->n; n++) {
-            double p = f->p[n], inv = 1.0 / (f->p2[n] + k12);
-            double t = f->a[n] * qp[n] * inv;
-            S0 += t; S1 += t * p; S2 += t * inv * (f->p2[n] - k12); S3 += t * inv * p;
+    memset(w, 0, sizeof *w);
+    double *buf = malloc((size_t)KWORK_ARRAYS * (size_t)(n > 0 ? n : 1) * sizeof *buf);
+    w->special = malloc((size_t)(n > 0 ? n : 1) * sizeof(int));
+    if (!buf || !w->special) { free(buf); free(w->special); return -1; }
+    double **a[KWORK_ARRAYS] = { &w->x0, &w->r1, &w->R, &w->u1, &w->s, &w->T1, &w->T2, &w->q,
+        &w->Er, &w->Ei, &w->exr, &w->exi, &w->p1r, &w->p1i, &w->p2r, &w->p2i };
+    for (int i = 0; i < KWORK_ARRAYS; i++) *a[i] = buf + (size_t)i * (size_t)(n > 0 ? n : 1);
+    return 0;
+}
+
+static void kwork_free(kwork *w)
+{
+    free(w->x0);   /* the start of the shared buffer */
+    free(w->special);
+}
+
+/* Pass 2 for NT fit terms (Laschka 11 with powers q^n, Desmarais 12 with
+ * q^(2^n)); always inlined into the two clones below so NT is a constant. */
+#define KBLOCK 32
+
+static inline __attribute__((always_inline)) void
+kernel_sums(const fit *f, const int NT, const int quartic, int n, kwork *w, double k, double M,
+            double b2)
+{
+    for (int i0 = 0; i0 < n; i0 += KBLOCK) {
+        int nb = n - i0 < KBLOCK ? n - i0 : KBLOCK;
+        double S0[KBLOCK], S1[KBLOCK], S2[KBLOCK], S3[KBLOCK], Z0[KBLOCK], Z2[KBLOCK];
+        double qn[KBLOCK], k12[KBLOCK];
+        const double *q = w->q + i0, *r1 = w->r1 + i0;
+        #pragma omp simd
+        for (int i = 0; i < nb; i++) {
+            S0[i] = S1[i] = S2[i] = S3[i] = Z0[i] = Z2[i] = 0;
+            qn[i] = q[i];
+            k12[i] = k * k * r1[i] * r1[i];
         }
-    } else {
-        #pragma omp simd reduction(+:S0, S1, S2, S3, Z0, Z2)
-        for (int n = 0; n < f->n; n++) {
-            double p = f->p[n], inv = 1.0 / (f->p2[n] + k12);
-            double t0 = f->a[n] * inv, t = t0 * qp[n], w = inv * (f->p2[n] - k12);
-            S0 += t; S1 += t * p; S2 += t * w; S3 += t * inv * p;
-            Z0 += t0; Z2 += t0 * w;
+        for (int j = 0; j < NT; j++) {
+            double p = f->p[j], p2 = f->p2[j], a = f->a[j];
+            #pragma omp simd
+            for (int i = 0; i < nb; i++) {
+                double inv = 1.0 / (p2 + k12[i]);
+                double t0 = a * inv, t = t0 * qn[i], wv = inv * (p2 - k12[i]);
+                S0[i] += t; S1[i] += t * p; S2[i] += t * wv; S3[i] += t * inv * p;
+                Z0[i] += t0; Z2[i] += t0 * wv;
+                qn[i] = quartic ? qn[i] * qn[i] : qn[i] * q[i];
+            }
+        }
+        #pragma omp simd
+        for (int ii = 0; ii < nb; ii++) {
+            int i = i0 + ii;
+            double r1i = w->r1[i], R = w->R[i], u1 = w->u1[i], s = w->s[i];
+            double k1 = k * r1i, kk = k12[ii], u = fabs(u1);
+            double g = 1 - u / s;
+            /* I1 = (g - i k1 I0) e^{-i k1 u}, I0 = S1 - i k1 S0;
+             * 3 I2 = ((2 + i k1 u) g - u/s^3 - i k1 I0 + k1^2 J0) e^{-i k1 u},
+             * J0 = S2 + u S1 - i k1 (2 S3 + u S0) */
+            double a1r = g - kk * S0[ii], a1i = -k1 * S1[ii];
+            double a2r = 2 * g - u / (s * s * s) - kk * S0[ii] + kk * (S2[ii] + u * S1[ii]);
+            double a2i = k1 * u * g - k1 * S1[ii] - kk * k1 * (2 * S3[ii] + u * S0[ii]);
+            double Er = w->Er[i], Ei = w->Ei[i];
+            double sg = copysign(1.0, u1), pos = 0.5 * (1 + sg);   /* branch-free: vectorised */
+            double cr = Er, ci = sg * Ei;                  /* e^{-i k1 |u1|} */
+            double I1r = a1r * cr - a1i * ci, I1i = a1r * ci + a1i * cr;
+            double I2r = a2r * cr - a2i * ci, I2i = a2r * ci + a2i * cr;
+            /* u1 < 0: reflection (Rodden 1971 A.5, A.9) with the values at u = 0 */
+            I1r = pos * I1r + (1 - pos) * (2 * (1 - kk * Z0[ii]) - I1r);
+            I2r = pos * I2r + (1 - pos) * (2 * (2 - kk * Z0[ii] + kk * Z2[ii]) - I2r);
+            double u2 = 1 + u1 * u1, c1 = M * r1i / (R * s);
+            double c2 = k1 * M * M * r1i * r1i / (R * R * s);
+            double c3 = M * r1i * (u2 * b2 * r1i * r1i / (R * R) + 2 + M * r1i * u1 / R) / (R * u2 * s);
+            double K1r = I1r + c1 * Er, K1i = I1i + c1 * Ei;
+            double K2r = -I2r + c2 * Ei - c3 * Er, K2i = -I2i - c2 * Er - c3 * Ei;
+            double xr = w->x0[i] / R;
+            double K10 = 1 + xr, K20 = -2 - xr * (2 + b2 * r1i * r1i / (R * R));
+            double exr = w->exr[i], exi = w->exi[i], T1 = w->T1[i], T2 = w->T2[i];
+            w->p1r[i] = (K1r * exr - K1i * exi - K10) * T1;
+            w->p1i[i] = (K1r * exi + K1i * exr) * T1;
+            w->p2r[i] = (K2r * exr - K2i * exi - K20) * T2;
+            w->p2i[i] = (K2r * exi + K2i * exr) * T2;
         }
     }
-    double s = sqrt(1 + u * u), g = 1 - u / s;
-    /* I1 = (g - i k1 I0) e^{-i k1 u}, I0 = S1 - i k1 S0 */
-    double a1r = g - k12 * S0, a1i = -k1 * S1;
-    /* 3 I2 = ((2 + i k1 u) g - u/s^3 - i k1 I0 + k1^2 J0) e^{-i k1 u},
-     * J0 = S2 + u S1 - i k1 (2 S3 + u S0) */
-    double a2r = 2 * g - u / (s * s * s) - k12 * S0 + k12 * (S2 + u * S1);
-    double a2i = k1 * u * g - k1 * S1 - k12 * k1 * (2 * S3 + u * S0);
-    /* e^{-i k1 |u1|} = E (u1 >= 0) or conj(E) */
-    double cr = Er, ci = u1 >= 0 ? Ei : -Ei;
-    double I1r = a1r * cr - a1i * ci, I1i = a1r * ci + a1i * cr;
-    double I2r = a2r * cr - a2i * ci, I2i = a2r * ci + a2i * cr;
-    if (u1 < 0) {   /* reflection (Rodden 1971 A.5, A.9) */
-        I1r = 2 * (1 - k12 * Z0) - I1r;
-        I2r = 2 * (2 - k12 * Z0 + k12 * Z2) - I2r;
-    }
-    double K1r = I1r, K1i = I1i, K2r = -I2r, K2i = -I2i;
-    if (M != 0) {
-        double u2 = 1 + u1 * u1, c1 = M * r1 / (R * s);
-        K1r += c1 * Er; K1i += c1 * Ei;
-        double c2 = k1 * M * M * r1sq / (R * R * s);       /* -i c2 E */
-        K2r += c2 * Ei; K2i -= c2 * Er;
-        double c3 = M * r1 * (u2 * b2 * r1sq / (R * R) + 2 + M * r1 * u1 / R) / (R * u2 * s);
-        K2r -= c3 * Er; K2i -= c3 * Ei;
-    }
-    double xr = x0 / R;
-    double K10 = 1 + xr, K20 = -2 - xr * (2 + b2 * r1sq / (R * R));
-    P[0] = (K1r * exr - K1i * exi - K10) * T1;
-    P[1] = (K1r * exi + K1i * exr) * T1;
-    P[2] = (K2r * exr - K2i * exi - K20) * T2;
-    P[3] = (K2r * exi + K2i * exr) * T2;
+}
+
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
+#define TT_CLONES __attribute__((target_clones("avx2", "default")))
+#else
+#define TT_CLONES
+#endif
+
+TT_CLONES static void kernel_sums_laschka(const fit *f, int n, kwork *w, double k, double M, double b2)
+{
+    kernel_sums(f, 11, 0, n, w, k, M, b2);
+}
+
+TT_CLONES static void kernel_sums_desmarais(const fit *f, int n, kwork *w, double k, double M,
+                                            double b2)
+{
+    kernel_sums(f, 12, 1, n, w, k, M, b2);
 }
 
 /* Per-sending-box data (the real boxes and their images). */
@@ -482,14 +516,15 @@ int tt_dlm_ajj(const tt_boxes *b, double kdim, const tt_aero_opts *o, tt_cmat *A
     int fail = 0;
     #pragma omp parallel
     {
-        double (*Pk)[4] = kdim > 0 ? malloc((size_t)(dp.n > 0 ? dp.n : 1) * sizeof *Pk) : NULL;
-        if (kdim > 0 && !Pk) {
+        kwork kw;
+        int bad = kdim > 0 && kwork_alloc(&kw, dp.n);
+        if (bad) {
             #pragma omp atomic write
             fail = 1;
         }
         #pragma omp for schedule(dynamic, 4)
         for (int r = 0; r < n; r++) {
-            if (kdim > 0 && !Pk) continue;
+            if (bad) continue;
             double complex *Ar = row + (size_t)r * n;
             for (int j = 0; j < n; j++) Ar[j] = 0;
             double er, cgr, sgr, tlr;   /* receiver dihedral from its own doublet line */
@@ -500,16 +535,48 @@ int tt_dlm_ajj(const tt_boxes *b, double kdim, const tt_aero_opts *o, tt_cmat *A
                 double ers, erc, frs, frc;
                 sincos(-kdim * pr[0], &ers, &erc);
                 sincos(kdim * pr[0] / b2, &frs, &frc);
-                for (int u = 0; u < dp.n; u++) {
+                kw.nspecial = 0;
+                for (int u = 0; u < dp.n; u++) {   /* pass 1 */
                     double dy = pr[1] - dp.y[u], dz = pr[2] - dp.z[u];
                     double cg = dp.cg[u], sg = dp.sg[u];
                     double yp = dy * cg + dz * sg, zb = dz * cg - dy * sg;
                     double cd = cgr * cg + sgr * sg;     /* cos(gr - gs) */
                     double sd = sgr * cg - cgr * sg;     /* sin(gr - gs) */
                     const double *q = dp.ph + 4 * (size_t)u;
-                    kernel(&f, pr[0] - dp.x[u], yp, zb, cd, zb * (zb * cd - yp * sd), kdim, M, b2,
-                           erc * q[0] - ers * q[1], erc * q[1] + ers * q[0],
-                           frc * q[2] - frs * q[3], frc * q[3] + frs * q[2], Pk[u]);
+                    double x0 = pr[0] - dp.x[u], r1sq = yp * yp + zb * zb, r1 = sqrt(r1sq);
+                    kw.x0[u] = x0;
+                    kw.T1[u] = cd;
+                    kw.T2[u] = zb * (zb * cd - yp * sd);
+                    kw.exr[u] = erc * q[0] - ers * q[1];
+                    kw.exi[u] = erc * q[1] + ers * q[0];
+                    double phr = frc * q[2] - frs * q[3], phi = frc * q[3] + frs * q[2];
+                    if (r1 <= 1e-12 * fabs(x0) || r1 == 0) {
+                        /* on the doublet line: harmless values here, fixed in pass 3 */
+                        kw.special[kw.nspecial++] = u;
+                        r1 = 1; r1sq = 1;
+                    }
+                    double R = sqrt(x0 * x0 + b2 * r1sq), u1 = (M * R - x0) / (b2 * r1);
+                    kw.r1[u] = r1; kw.R[u] = R; kw.u1[u] = u1;
+                    kw.s[u] = sqrt(1 + u1 * u1);
+                    kw.q[u] = exp(-f.base * fabs(u1));
+                    if (M != 0) {
+                        double sn, cs;
+                        sincos(kdim * M * R / b2, &sn, &cs);
+                        kw.Er[u] = phr * cs + phi * sn;
+                        kw.Ei[u] = phi * cs - phr * sn;
+                    } else {
+                        kw.Er[u] = phr;
+                        kw.Ei[u] = phi;
+                    }
+                }
+                if (quartic) kernel_sums_desmarais(&f, dp.n, &kw, kdim, M, b2);   /* pass 2 */
+                else kernel_sums_laschka(&f, dp.n, &kw, kdim, M, b2);
+                for (int i = 0; i < kw.nspecial; i++) {   /* pass 3: r1 = 0 */
+                    int u = kw.special[i];
+                    int down = kw.x0[u] >= 0;
+                    kw.p1r[u] = down ? 2 * kw.T1[u] * (kw.exr[u] - 1) : 0;
+                    kw.p1i[u] = down ? 2 * kw.T1[u] * kw.exi[u] : 0;
+                    kw.p2r[u] = kw.p2i[u] = 0;
                 }
             }
             for (int m = 0; m < s.n; m++) {
@@ -521,9 +588,9 @@ int tt_dlm_ajj(const tt_boxes *b, double kdim, const tt_aero_opts *o, tt_cmat *A
                     double complex P1[5], P2[5];
                     const int *id = dp.id + (size_t)m * npt;
                     for (int i = 0; i < npt; i++) {
-                        const double *P = Pk[id[i]];
-                        P1[i] = CMPLX(P[0], P[1]);
-                        P2[i] = CMPLX(P[2], P[3]);
+                        int u = id[i];
+                        P1[i] = CMPLX(kw.p1r[u], kw.p1i[u]);
+                        P2[i] = CMPLX(kw.p2r[u], kw.p2i[u]);
                     }
                     D += quartic ? quart(yb, zb, s.e[m], s.dx[m], P1, P2)
                                  : para(yb, zb, s.e[m], s.dx[m], P1, P2);
@@ -531,7 +598,7 @@ int tt_dlm_ajj(const tt_boxes *b, double kdim, const tt_aero_opts *o, tt_cmat *A
                 Ar[s.owner[m]] += s.fac[m] * D;
             }
         }
-        free(Pk);
+        if (kdim > 0 && !bad) kwork_free(&kw);
     }
     if (!fail)
         for (int r = 0; r < n; r++)
