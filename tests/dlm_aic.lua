@@ -162,10 +162,10 @@ local function rotated(a)
   return m
 end
 for _, sch in ipairs{ "parabolic", "quartic" } do
-  local d = maxrel(rotated(25):aic{ k = 0.5, mach = 0.5, scheme = sch }, rotated(0):aic{ k = 0.5, mach = 0.5, scheme = sch })
+  local d = maxrel(rotated(25):aic{ k = 0.5, mach = 0.5, scheme = sch }, (rotated(0):aic{ k = 0.5, mach = 0.5, scheme = sch }))
   t:ok(d < 1e-10, ("%s AIC invariant under a rotation about x (max rel diff %.2g < 1e-10)"):format(sch, d))
 end
-local dq = maxrel(rotated(0):aic{ k = 0.5, scheme = "quartic" }, rotated(0):aic{ k = 0.5 })
+local dq = maxrel(rotated(0):aic{ k = 0.5, scheme = "quartic" }, (rotated(0):aic{ k = 0.5 }))
 t:ok(dq > 1e-6 and dq < 0.1, ("quartic and parabolic schemes differ slightly (%.3g)"):format(dq))
 
 -- Bad input
