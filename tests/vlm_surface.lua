@@ -69,4 +69,31 @@ t:raises(function() bad:surface{ "s", le = { { 0, 0, 0 }, { 0, 1, 0 } }, chord =
   "exists", "duplicate name")
 t:raises(function() bad:boxes{ incidence = { s = 2 } } end, "no pivot", "incidence needs a pivot")
 t:raises(function() bad:boxes{ incidence = { q = 2 } } end, "unknown surface 'q'", "incidence of an unknown surface")
+-- misaligned strips of surfaces in nearly the same plane: a warning on stderr, not an error
+local ttail_bin = os.getenv("TTAIL")
+if not ttail_bin then
+  t:skip("alignment warning", "TTAIL not set")
+else
+  local function run(tail_nspan, tail_z)
+    local name = os.tmpname()
+    local f = io.open(name, "w")
+    f:write(([[
+local m = ttail.model{}
+m:surface{ "wing", le = { { 0, -1, 0 }, { 0, 1, 0 } }, chord = { 1, 1 }, nspan = 8, nchord = 2 }
+m:surface{ "tail", le = { { 3, -1, %g }, { 3, 1, %g } }, chord = { 1, 1 }, nspan = %d, nchord = 2 }
+print("defined", #m:boxes())
+]]):format(tail_z, tail_z, tail_nspan))
+    f:close()
+    local p = io.popen(("%q %q 2>&1"):format(ttail_bin, name))
+    local out = p:read("a")
+    p:close()
+    os.remove(name)
+    return out
+  end
+  local out = run(5, 0)
+  t:ok(out:find("warning: surfaces 'tail' and 'wing'") and out:find("defined\t26"),
+    "misaligned strips in the same plane: warning, surface still defined", out)
+  t:ok(not run(8, 0):find("warning"), "aligned strips: no warning")
+  t:ok(not run(5, 0.5):find("warning"), "surfaces in different planes: no warning")
+end
 t:done()
