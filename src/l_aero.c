@@ -1,5 +1,6 @@
 /* Lua bindings of the aero area: m:surface, m:boxes, m:steady, m:aic, m:gaf. */
 #include <math.h>
+#include <time.h>
 #include <stdlib.h>
 #include <string.h>
 #include <lua.h>
@@ -7,6 +8,11 @@
 #include "lbind.h"
 #include "lutil.h"
 #include "aero.h"
+#include "structure.h"
+
+/* Until the structure area lands in main its placeholder lacks these. */
+#pragma weak tt_struct_modes
+#pragma weak tt_modes_free
 
 /* Reads a list of n+1 numbers at field key (NULL when absent). */
 static double *opt_fracs(lua_State *L, int idx, const char *key, int *n)
@@ -124,7 +130,7 @@ static void read_aero_opts(lua_State *L, int idx, const char *func, const tt_mod
     memset(o, 0, sizeof *o);
     o->mach = tt_l_optnum(L, idx, func, "mach", 0);
     if (!(o->mach >= 0 && o->mach < 1))
-        luaL_error(L, "%s: option 'mach' must be in [0, 1): subsonic only (got %g)", func, o->mach);
+        luaL_error(L, "%s: option 'mach' must be in [0, 1): subsonic only (got %f)", func, o->mach);
     o->floor = tt_l_optbool(L, idx, func, "floor", tt_l_session_bool(L, "floor", 0));
     const char *sch = tt_l_optstr(L, idx, func, "scheme", "parabolic");
     if (strcmp(sch, "quartic") == 0) o->quartic = 1;
@@ -211,10 +217,295 @@ static int l_boxes(lua_State *L)
     return 1;
 }
 
+/* st:loads(): one entry per box {surface=, point=, force=, dcp=}. */
+static int l_steady_loads(lua_State *L)
+{
+    luaL_checktype(L, 1, LUA_TTABLE);
+    lua_getfield(L, 1, "boxloads");
+    return 1;
+}
+
+static int l_steady(lua_State *L)
+{
+    static const char *const known[] = { "V", "rho", "mach", "incidence", "aoa", "floor", "sym",
+        NULL };
+    tt_model *m = tt_l_checkmodel(L, 1);
+    if (lua_isnoneornil(L, 2)) lua_newtable(L);
+    luaL_checktype(L, 2, LUA_TTABLE);
+    tt_l_checkopts(L, 2, "steady", known, 0);
+    tt_aero_opts o;
+    read_aero_opts(L, 2, "steady", m, &o);
+    double V = tt_l_optnum(L, 2, "steady", "V", 1);
+    double rho = tt_l_optnum(L, 2, "steady", "rho", 1.225);
+    if (!(V > 0)) luaL_error(L, "steady: option 'V' must be positive (got %f)", V);
+    if (!(rho > 0)) luaL_error(L, "steady: option 'rho' must be positive (got %f)", rho);
+    tt_steady *st;
+    tt_err err = { 0 };
+    if (tt_vlm_steady(m->aero, &o, V, rho, &st, &err)) return tt_l_fail(L, &err);
+    const tt_boxes *b = st->boxes;
+    lua_createtable(L, 0, 12);
+    lua_pushnumber(L, st->q); lua_setfield(L, -2, "q");
+    lua_pushnumber(L, V); lua_setfield(L, -2, "V");
+    lua_pushnumber(L, rho); lua_setfield(L, -2, "rho");
+    const char *tabs[] = { "CL", "lift", "area", "force", "moment", "strips" };
+    for (int t = 0; t < 6; t++) {
+        lua_createtable(L, 0, st->nsurf);
+        for (int i = 0; i < st->nsurf; i++) {
+            const tt_surface *s = tt_aero_surface(m->aero, i);
+            switch (t) {
+            case 0: lua_pushnumber(L, st->CL[i]); break;
+            case 1: lua_pushnumber(L, st->lift[i]); break;
+            case 2: lua_pushnumber(L, st->sarea[i]); break;
+            case 3: tt_l_pushvec3(L, st->sforce[i]); break;
+            case 4: tt_l_pushvec3(L, st->smoment[i]); break;
+            default: {
+                /* spanwise lift distribution: per strip lift, lift per unit span, cl */
+                lua_createtable(L, s->nspan, 0);
+                for (int k = 0; k < s->nspan; k++) {
+                    double lift = 0, area = 0, pos[3] = { 0, 0, 0 };
+                    int j0 = b->first[i] + k * s->nchord;
+                    for (int j = j0; j < j0 + s->nchord; j++) {
+                        for (int d = 0; d < 3; d++) lift += st->force[j][d] * st->liftdir[i][d];
+                        area += b->area[j];
+                    }
+                    for (int d = 0; d < 3; d++)
+                        pos[d] = 0.5 * (b->P1[j0][d] + b->P3[j0][d]);
+                    double dy = b->P3[j0][1] - b->P1[j0][1], dz = b->P3[j0][2] - b->P1[j0][2];
+                    double width = sqrt(dy * dy + dz * dz);
+                    lua_createtable(L, 0, 6);
+                    tt_l_pushvec3(L, pos); lua_setfield(L, -2, "pos");
+                    lua_pushnumber(L, 0.5 * (s->span_frac[k] + s->span_frac[k + 1]));
+                    lua_setfield(L, -2, "eta");
+                    lua_pushnumber(L, width); lua_setfield(L, -2, "width");
+                    lua_pushnumber(L, lift); lua_setfield(L, -2, "lift");
+                    lua_pushnumber(L, lift / width); lua_setfield(L, -2, "lift_per_span");
+                    lua_pushnumber(L, lift / (st->q * area)); lua_setfield(L, -2, "cl");
+                    lua_rawseti(L, -2, k + 1);
+                }
+            } }
+            lua_setfield(L, -2, s->name);
+        }
+        lua_setfield(L, -2, tabs[t]);
+    }
+    lua_createtable(L, b->n, 0);
+    lua_createtable(L, b->n, 0);
+    for (int j = 0; j < b->n; j++) {
+        lua_pushnumber(L, st->dcp[j]);
+        lua_rawseti(L, -3, j + 1);
+        lua_createtable(L, 0, 5);
+        lua_pushstring(L, tt_aero_surface(m->aero, b->surf[j])->name); lua_setfield(L, -2, "surface");
+        tt_l_pushvec3(L, b->load[j]); lua_setfield(L, -2, "point");
+        tt_l_pushvec3(L, st->force[j]); lua_setfield(L, -2, "force");
+        lua_pushnumber(L, st->dcp[j]); lua_setfield(L, -2, "dcp");
+        lua_pushnumber(L, st->gamma[j]); lua_setfield(L, -2, "gamma");
+        lua_rawseti(L, -2, j + 1);
+    }
+    lua_setfield(L, -3, "boxloads");
+    lua_setfield(L, -2, "dcp");
+    lua_pushcfunction(L, l_steady_loads);
+    lua_setfield(L, -2, "loads");
+    tt_steady_free(st);
+    return 1;
+}
+
+static double wall(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return ts.tv_sec + 1e-9 * ts.tv_nsec;
+}
+
+static int l_aic(lua_State *L)
+{
+    static const char *const known[] = { "k", "mach", "floor", "scheme", "sym", "incidence", "aoa",
+        "matrix", NULL };
+    tt_model *m = tt_l_checkmodel(L, 1);
+    if (lua_isnoneornil(L, 2)) lua_newtable(L);
+    luaL_checktype(L, 2, LUA_TTABLE);
+    tt_l_checkopts(L, 2, "aic", known, 0);
+    /* matrix = "A": the influence matrix itself (w/U = A dcp), not inverted */
+    const char *which = tt_l_optstr(L, 2, "aic", "matrix", "Q");
+    if (strcmp(which, "Q") != 0 && strcmp(which, "A") != 0)
+        luaL_error(L, "aic: option 'matrix' must be \"Q\" or \"A\" (got \"%s\")", which);
+    tt_aero_opts o;
+    read_aero_opts(L, 2, "aic", m, &o);
+    double k = tt_l_optnum(L, 2, "aic", "k", 0);
+    if (!(k >= 0)) luaL_error(L, "aic: option 'k' must be >= 0 (got %f)", k);
+    tt_boxes *b;
+    tt_cmat *Q;
+    tt_err err = { 0 };
+    if (tt_aero_boxes(m->aero, &o, &b, &err)) return tt_l_fail(L, &err);
+    int n = b->n;
+    Q = tt_cmat_alloc(n, n);
+    if (!Q) { tt_boxes_free(b); return luaL_error(L, "aic: out of memory"); }
+    double t0 = wall(), t1, t2;
+    int rc = tt_dlm_ajj(b, k / m->bref, &o, Q, &err);
+    tt_boxes_free(b);
+    t1 = wall();
+    if (!rc && which[0] == 'Q') {
+        rc = tt_linalg_cinv(Q, &err);
+        for (size_t i = 0; i < (size_t)n * n; i++) Q->a[i] = -Q->a[i];
+    }
+    t2 = wall();
+    if (rc) { tt_cmat_free(Q); return tt_l_fail(L, &err); }
+    tt_l_pushcmatrix(L, Q);
+    /* second result: wall-clock timings, for benchmarks */
+    lua_createtable(L, 0, 3);
+    lua_pushinteger(L, n); lua_setfield(L, -2, "boxes");
+    lua_pushnumber(L, t1 - t0); lua_setfield(L, -2, "assembly");
+    lua_pushnumber(L, t2 - t1); lua_setfield(L, -2, "inversion");
+    return 2;
+}
+
+/* ---- GAFs ------------------------------------------------------------------ */
+
+#define TT_GAFTABLE_MT "ttail.gaftable"
+
+typedef struct { tt_gaf_table *t; } gaftable_ud;
+
+static gaftable_ud *checkgaftable(lua_State *L, int idx)
+{
+    gaftable_ud *u = luaL_checkudata(L, idx, TT_GAFTABLE_MT);
+    if (!u->t) luaL_argerror(L, idx, "GAF table is closed");
+    return u;
+}
+
+static int gaftable_gc(lua_State *L)
+{
+    gaftable_ud *u = luaL_checkudata(L, 1, TT_GAFTABLE_MT);
+    tt_gaf_table_free(u->t);
+    u->t = NULL;
+    return 0;
+}
+
+static int gaftable_tostring(lua_State *L)
+{
+    gaftable_ud *u = luaL_checkudata(L, 1, TT_GAFTABLE_MT);
+    if (!u->t) { lua_pushliteral(L, "ttail.gaftable (closed)"); return 1; }
+    int nk = tt_gaf_table_nk(u->t);
+    lua_pushfstring(L, "ttail.gaftable (%d modes, %d values of k from %f to %f)",
+                    tt_gaf_table_size(u->t), nk, tt_gaf_table_k(u->t, 0), tt_gaf_table_k(u->t, nk - 1));
+    return 1;
+}
+
+/* T:eval(k) or T(k): the interpolated n x n cmatrix. */
+static int gaftable_eval(lua_State *L)
+{
+    gaftable_ud *u = checkgaftable(L, 1);
+    double k = luaL_checknumber(L, 2);
+    if (!(k >= 0)) luaL_error(L, "gaftable: k must be >= 0 (got %f)", k);
+    int n = tt_gaf_table_size(u->t);
+    tt_cmat *Q = tt_cmat_alloc(n, n);
+    if (!Q) return luaL_error(L, "gaftable: out of memory");
+    tt_err err = { 0 };
+    if (tt_gaf_table_eval(u->t, k, Q, &err)) { tt_cmat_free(Q); return tt_l_fail(L, &err); }
+    tt_l_pushcmatrix(L, Q);
+    return 1;
+}
+
+static int gaftable_k(lua_State *L)
+{
+    gaftable_ud *u = checkgaftable(L, 1);
+    int nk = tt_gaf_table_nk(u->t);
+    lua_createtable(L, nk, 0);
+    for (int i = 0; i < nk; i++) {
+        lua_pushnumber(L, tt_gaf_table_k(u->t, i));
+        lua_rawseti(L, -2, i + 1);
+    }
+    return 1;
+}
+
+static int gaftable_size(lua_State *L)
+{
+    lua_pushinteger(L, tt_gaf_table_size(checkgaftable(L, 1)->t));
+    return 1;
+}
+
+static void gaftable_class(lua_State *L)
+{
+    static const luaL_Reg meta[] = { { "__gc", gaftable_gc }, { "__close", gaftable_gc },
+        { "__tostring", gaftable_tostring }, { "__call", gaftable_eval }, { NULL, NULL } };
+    static const luaL_Reg methods[] = { { "eval", gaftable_eval }, { "kvalues", gaftable_k },
+        { "size", gaftable_size }, { NULL, NULL } };
+    if (luaL_getmetatable(L, TT_GAFTABLE_MT) != LUA_TNIL) { lua_pop(L, 1); return; }
+    lua_pop(L, 1);
+    tt_l_newclass(L, TT_GAFTABLE_MT, meta, methods);
+    lua_pop(L, 1);
+}
+
+static int l_gaf(lua_State *L)
+{
+    static const char *const known[] = { "method", "k", "nmodes", "mach", "floor", "scheme", "sym",
+        "incidence", "aoa", "interp", NULL };
+    tt_model *m = tt_l_checkmodel(L, 1);
+    luaL_checktype(L, 2, LUA_TTABLE);
+    tt_l_checkopts(L, 2, "gaf", known, 0);
+    const char *method = tt_l_optstr(L, 2, "gaf", "method", "dlm");
+    if (strcmp(method, "dlm") != 0)
+        luaL_error(L, "gaf: method '%s' is not available here (\"dlm\")", method);
+    tt_aero_opts o;
+    read_aero_opts(L, 2, "gaf", m, &o);
+    int nmodes = tt_l_optint(L, 2, "gaf", "nmodes", -1);
+    if (nmodes == -1) luaL_error(L, "gaf: option 'nmodes' is required");
+    if (nmodes < 1) luaL_error(L, "gaf: option 'nmodes' must be >= 1 (got %d)", nmodes);
+    const char *interp = tt_l_optstr(L, 2, "gaf", "interp", NULL);
+    int itype = -1;
+    if (interp) {
+        if (strcmp(interp, "linear") == 0) itype = TT_GAF_LINEAR;
+        else if (strcmp(interp, "spline") == 0) itype = TT_GAF_SPLINE;
+        else luaL_error(L, "gaf: option 'interp' must be \"linear\" or \"spline\" (got \"%s\")", interp);
+    }
+    int single = 0, nk;
+    int t = lua_getfield(L, 2, "k");
+    if (t == LUA_TNUMBER) { single = 1; nk = 1; }
+    else if (t == LUA_TTABLE) nk = (int)luaL_len(L, -1);
+    else return luaL_error(L, "gaf: option 'k' must be a number or a list of numbers");
+    if (nk < 1) luaL_error(L, "gaf: option 'k' is an empty list");
+    double *k = lua_newuserdatauv(L, (size_t)nk * sizeof *k, 0);
+    tt_cmat **Q = lua_newuserdatauv(L, (size_t)nk * sizeof *Q, 0);
+    for (int i = 0; i < nk; i++) {
+        if (single) k[i] = lua_tonumber(L, -3);
+        else {
+            lua_geti(L, -3, i + 1);
+            if (!lua_isnumber(L, -1)) luaL_error(L, "gaf: option 'k' must be a list of numbers");
+            k[i] = lua_tonumber(L, -1);
+            lua_pop(L, 1);
+        }
+        if (!(k[i] >= 0)) luaL_error(L, "gaf: option 'k' must be >= 0 (got %f)", k[i]);
+    }
+    tt_err err = { 0 };
+    if (tt_aero_nboxes(m->aero) == 0) luaL_error(L, "gaf: the model has no lifting surfaces");
+    if (tt_aero_resolve(m->aero, m->st, &err)) return tt_l_fail(L, &err);
+    tt_modes *md = NULL;
+    if (!tt_struct_modes) luaL_error(L, "gaf: structures are not available");
+    if (tt_struct_modes(m->st, nmodes, &md, &err)) return tt_l_fail(L, &err);
+    int rc = tt_aero_gaf(m, md, nmodes, k, nk, &o, Q, &err);
+    tt_modes_free(md);
+    if (rc) return tt_l_fail(L, &err);
+    if (itype >= 0) {
+        gaftable_class(L);
+        gaftable_ud *u = lua_newuserdatauv(L, sizeof *u, 0);
+        u->t = NULL;
+        luaL_setmetatable(L, TT_GAFTABLE_MT);
+        u->t = tt_gaf_table_alloc(k, nk, Q, itype, &err);
+        for (int i = 0; i < nk; i++) tt_cmat_free(Q[i]);
+        if (!u->t) return tt_l_fail(L, &err);
+        return 1;
+    }
+    if (single) { tt_l_pushcmatrix(L, Q[0]); return 1; }
+    lua_createtable(L, nk, 0);
+    for (int i = 0; i < nk; i++) {
+        tt_l_pushcmatrix(L, Q[i]);
+        lua_rawseti(L, -2, i + 1);
+    }
+    return 1;
+}
+
 void tt_l_aero_methods(lua_State *L)
 {
     static const luaL_Reg methods[] = {
-        { "surface", l_surface }, { "boxes", l_boxes },
+        { "surface", l_surface }, { "boxes", l_boxes }, { "steady", l_steady }, { "aic", l_aic },
+        { "gaf", l_gaf },
         { NULL, NULL } };
     luaL_setfuncs(L, methods, 0);
 }
