@@ -1,0 +1,54 @@
+/* Internals shared by the flutter solver files (not a contract). */
+#ifndef TT_FLUTTER_INT_H
+#define TT_FLUTTER_INT_H
+
+#include "flutter.h"
+
+/* Workspace of one flutter solution: aerodynamic scratch, eigen scratch and
+ * the in-vacuo reference modes. */
+typedef struct tt_flws {
+    const tt_flutter_sys *sys;
+    const tt_flutter_opts *o;
+    int n;
+    tt_cmat *Q, *dQ, *Qh;       /* Q(k), dQ/dk, scratch for differences */
+    tt_mat *Minv;
+    tt_mat *Ceq;                /* K, KE: structural equivalent of the viscous damping */
+    tt_mat *A;                  /* 2n x 2n real (p-k) */
+    tt_cmat *Ac, *Bc;           /* 2n x 2n or n x n complex */
+    tt_cmat *X;                 /* eigenvectors */
+    double complex *w, *wb;
+    double *omega0;             /* in-vacuo circular frequencies, ascending */
+    double complex *phi0;       /* in-vacuo modes, n x n, unit norm */
+    double kfloor;              /* smallest positive tabulated k (Q_I/k below it) */
+    double kmin, kmax;          /* reduced-frequency range of the aerodynamics */
+    /* candidate roots of the last solve */
+    int ncand;
+    double complex *cand;       /* roots p [rad/s] */
+    double complex *cvec;       /* n x ncand displacement parts, unit norm */
+    double *cextra;             /* per candidate: method-specific value (k-methods: V) */
+    double *cg;                 /* per candidate damping g (k-methods) */
+} tt_flws;
+
+int tt_flws_init(tt_flws *w, const tt_flutter_sys *sys, const tt_flutter_opts *o, tt_err *err);
+void tt_flws_free(tt_flws *w);
+/* Q at k into w->Q (and dQ/dk into w->dQ when deriv). */
+int tt_flws_gaf(tt_flws *w, double k, int deriv, tt_err *err);
+
+/* Damping of a root, g = 2 Re p / Im p; a real root gets Nastran's
+ * 2 p b / (V ln 2). */
+double tt_fl_damping(double complex p, double V, double b);
+
+/* Tracking: modal assurance criterion and the combined score of a candidate
+ * against a reference vector and a predicted root. */
+double tt_track_mac(const double complex *a, const double complex *b, int n);
+double tt_track_score(const double complex *vref, const double complex *v, int n,
+                      double complex ppred, double complex p, double scale);
+/* Greedy assignment of nc candidates to nm references by descending score
+ * (score[i + j*nm], reference i, candidate j); assign[i] = candidate. */
+void tt_track_assign(const double *score, int nm, int nc, int *assign, int *used);
+
+/* Sweeps (pk.c, kmethod.c). */
+int tt_flutter_vsweep(tt_flws *w, tt_flutter_result *r, tt_err *err);
+int tt_flutter_ksweep(tt_flws *w, tt_flutter_result *r, tt_err *err);
+
+#endif

@@ -1,0 +1,153 @@
+/* Unit tests of the flutter solvers on the Hodges & Pierce typical section
+ * with exact Theodorsen aerodynamics (physics.md 6.6): every solver must
+ * find U_F/(b omega_theta) = 2.1839, omega_F/omega_theta = 0.6490. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include "flutter.h"
+
+static int ntest, nfail;
+
+static void ok(int cond, const char *fmt, double got, double want)
+{
+    ntest++;
+    if (!cond) nfail++;
+    printf("%s %d - ", cond ? "ok" : "not ok", ntest);
+    printf(fmt, got, want);
+    printf("\n");
+}
+
+static void near(double got, double want, double tol, const char *name)
+{
+    char fmt[200];
+    snprintf(fmt, sizeof fmt, "%s: got %%.6g want %%.6g", name);
+    ok(fabs(got - want) <= tol * fabs(want), fmt, got, want);
+}
+
+/* Section: a = -1/5 (elastic axis), x_theta = e - a = 0.1, mu = 20,
+ * r^2 = 6/25, sigma = 2/5; b = rho = omega_theta = 1; xi = (h/b, theta). */
+#define A_EA (-0.2)
+#define XT 0.1
+#define MU 20.0
+#define R2 0.24
+#define SIGMA 0.4
+
+static int theodorsen_q(void *ctx, double k, tt_cmat *Q, tt_err *err)
+{
+    (void)ctx; (void)err;
+    double complex C = tt_theodorsen(k), ik = I * k, a = A_EA;
+    double complex w = 1 + ik * (0.5 - a);            /* 3/4-chord downwash factor of theta */
+    double p2 = 2 * M_PI, p4 = 4 * M_PI;
+    /* rows: -L b (plunge, h down), M_ea (pitch, nose up); per unit q */
+    TT_AT(Q, 0, 0) = p2 * k * k - p4 * C * ik;
+    TT_AT(Q, 0, 1) = -(p2 * (ik + a * k * k) + p4 * C * w);
+    TT_AT(Q, 1, 0) = -p2 * a * k * k + p4 * (a + 0.5) * C * ik;
+    TT_AT(Q, 1, 1) = p2 * (-ik * (0.5 - a) + (0.125 + a * a) * k * k) + p4 * (a + 0.5) * C * w;
+    return TT_OK;
+}
+
+static void section(tt_mat *M, tt_mat *K)
+{
+    double m = MU * M_PI;
+    TT_AT(M, 0, 0) = m; TT_AT(M, 0, 1) = TT_AT(M, 1, 0) = m * XT; TT_AT(M, 1, 1) = m * R2;
+    TT_AT(K, 0, 0) = m * SIGMA * SIGMA; TT_AT(K, 1, 1) = m * R2;
+}
+
+static const tt_flutter_point *first_flutter(const tt_flutter_result *r)
+{
+    const tt_flutter_point *best = NULL;
+    for (int i = 0; i < r->npoints; i++) {
+        const tt_flutter_point *p = &r->points[i];
+        if (p->kind == TT_POINT_FLUTTER && !p->restabilising && (!best || p->speed < best->speed)) best = p;
+    }
+    return best;
+}
+
+static void run(int solver, int tabulate, int spline)
+{
+    tt_mat *M = tt_mat_alloc(2, 2), *K = tt_mat_alloc(2, 2);
+    section(M, K);
+    double V[60];
+    for (int i = 0; i < 60; i++) V[i] = 0.5 + 0.05 * i;
+    double kt[] = { 0, 0.02, 0.05, 0.1, 0.15, 0.2, 0.25, 0.3, 0.35, 0.4, 0.5, 0.6, 0.8, 1.0, 1.5, 2.0, 3.0 };
+    int nk = sizeof kt / sizeof kt[0];
+    tt_gaf_table *tab = NULL;
+    tt_err err = { 0 };
+    if (tabulate) {
+        tt_cmat *Q[17];
+        for (int i = 0; i < nk; i++) { Q[i] = tt_cmat_alloc(2, 2); theodorsen_q(NULL, kt[i], Q[i], &err); }
+        tab = tt_gaf_table_alloc(2, nk, kt, Q, spline, &err);
+        for (int i = 0; i < nk; i++) tt_cmat_free(Q[i]);
+    }
+    tt_flutter_sys sys = { .n = 2, .M = M, .K = K, .bref = 1, .rho = 1, .tab = tab,
+                           .fn = theodorsen_q };
+    tt_flutter_opts o;
+    tt_flutter_opts_init(&o);
+    o.solver = solver;
+    o.V = V;
+    o.nV = 60;
+    o.klo = 0.01;
+    o.khi = 3;
+    tt_flutter_result *r = NULL;
+    int rc = tt_flutter_solve(&sys, &o, &r, &err);
+    char name[120];
+    snprintf(name, sizeof name, "%s%s: solve (%%g, %%g)", tt_flutter_solver_name(solver),
+             tabulate ? (spline ? " spline table" : " linear table") : " exact");
+    ok(rc == 0, name, rc, 0);
+    if (rc) { printf("# %s\n", err.msg); goto out; }
+    const tt_flutter_point *p = first_flutter(r);
+    ok(p != NULL, "flutter point found (%g of %g)", p != NULL, 1);
+    if (!p) goto out;
+    /* spline tables of 17 entries are good to about 0.1 %; linear ones less */
+    double tol = tabulate && !spline ? 0.01 : 0.005;
+    snprintf(name, sizeof name, "%s%s U_F/(b w_theta)", tt_flutter_solver_name(solver),
+             tabulate ? (spline ? " spline" : " linear") : " exact");
+    near(p->speed, 2.1839, tol, name);
+    snprintf(name, sizeof name, "%s%s w_F/w_theta", tt_flutter_solver_name(solver),
+             tabulate ? (spline ? " spline" : " linear") : " exact");
+    near(2 * M_PI * p->frequency, 0.6490, tol, name);
+    snprintf(name, sizeof name, "%s%s k_F", tt_flutter_solver_name(solver),
+             tabulate ? (spline ? " spline" : " linear") : " exact");
+    near(p->k, 0.2972, tol, name);
+    ok(p->converged, "flutter point converged (%g of %g)", p->converged, 1);
+    if (solver == TT_SOLVER_PK && !tabulate) {
+        /* static divergence: K_theta = q 4 pi b^2 (a + 1/2), U_D = 2 sqrt 2 */
+        const tt_flutter_point *d = NULL;
+        for (int i = 0; i < r->npoints; i++)
+            if (r->points[i].kind == TT_POINT_DIVERGENCE) d = &r->points[i];
+        ok(d != NULL, "pk: divergence found (%g of %g)", d != NULL, 1);
+        if (d) near(d->speed, 2 * sqrt(2), 1e-3, "pk divergence speed");
+    }
+    for (int i = 0; i < r->npoints; i++) printf("#   point mode %d V=%.5f f=%.5f k=%.5f kind=%d restab=%d conv=%d\n", r->points[i].mode, r->points[i].speed, r->points[i].frequency, r->points[i].k, r->points[i].kind, r->points[i].restabilising, r->points[i].converged);
+    printf("# %s: %d points, first flutter V=%.6f w=%.6f k=%.6f; nonconverged entries %d\n",
+           tt_flutter_solver_name(solver), r->npoints, p->speed, 2 * M_PI * p->frequency, p->k,
+           r->nonconverged);
+out:
+    tt_flutter_result_free(r);
+    tt_gaf_table_free(tab);
+    tt_mat_free(M);
+    tt_mat_free(K);
+}
+
+int main(void)
+{
+    near(creal(tt_theodorsen(0.1)), 0.831924, 1e-5, "Re C(0.1)");
+    near(cimag(tt_theodorsen(0.1)), -0.172302, 1e-5, "Im C(0.1)");
+    tt_isa a;
+    tt_err err;
+    tt_isa_eval(0, &a, &err);
+    near(a.rho, 1.225, 1e-4, "ISA rho(0)");
+    near(a.a, 340.294, 1e-5, "ISA a(0)");
+    tt_isa_eval(11000, &a, &err);
+    near(a.p, 22632.1, 1e-5, "ISA p(11 km)");
+    tt_isa_eval(20000, &a, &err);
+    near(a.rho, 0.0880349, 1e-4, "ISA rho(20 km)");
+    int solvers[] = { TT_SOLVER_PK, TT_SOLVER_PKB, TT_SOLVER_K, TT_SOLVER_KE, TT_SOLVER_G };
+    for (int s = 0; s < 5; s++) {
+        run(solvers[s], 0, 0);
+        run(solvers[s], 1, 1);
+    }
+    run(TT_SOLVER_PK, 1, 0);
+    printf("1..%d\n", ntest);
+    return nfail ? 1 : 0;
+}
