@@ -1,0 +1,297 @@
+-- Flutter results for people and for other programs: the printed summary,
+-- CSV and Nastran FLUTTER SUMMARY (.f06) files, an .f06 reader, and V-g,
+-- V-f and root-locus plots through ttail.plot. The solvers are in C
+-- (src/flutter.c and friends); this file is policy only.
+local F = { methods = {} }
+local methods = F.methods
+local ttail          -- the module table, set by attach()
+
+local function is_k_solver(r)
+  return r.solver == "k" or r.solver == "ke"
+end
+
+local function fmt_speed_range(r)
+  local lo, hi = math.huge, -math.huge
+  for _, c in ipairs(r.curves) do
+    for _, v in ipairs(c.V) do
+      if v == v then lo = math.min(lo, v); hi = math.max(hi, v) end
+    end
+  end
+  if lo > hi then return "no speeds" end
+  return ("%.4g .. %.4g m/s"):format(lo, hi)
+end
+
+--- Indices of at most n entries spread evenly over 1..len.
+local function sample(len, n)
+  local idx = {}
+  if len <= n then
+    for i = 1, len do idx[#idx + 1] = i end
+  else
+    for s = 0, n - 1 do idx[#idx + 1] = 1 + math.floor(s * (len - 1) / (n - 1) + 0.5) end
+  end
+  return idx
+end
+
+--- The summary printed by print(r): method, toggles, mesh, conditions,
+--- every crossing, then a compact V-g-f table per mode.
+function F.summary(r)
+  local out = {}
+  local function add(...) out[#out + 1] = string.format(...) end
+  add("flutter: method %s, solver %s", r.method, r.solver)
+  if r.toggles ~= "" then add("  toggles   %s", r.toggles) end
+  if r.mesh ~= "" then add("  mesh      %s", r.mesh) end
+  add("  density   %.5g kg/m3, Mach %.3g, bref %.4g m; %d modes, %s", r.rho, r.mach, r.bref,
+    r.nmodes, fmt_speed_range(r))
+  local pts = r.points
+  if #pts == 0 then
+    add("  no damping sign change in the range: stable throughout")
+  else
+    add("  %-5s %-24s %12s %11s %9s", "mode", "crossing", "speed [m/s]", "freq [Hz]", "k")
+    local sorted = {}
+    for i, p in ipairs(pts) do sorted[i] = p end
+    table.sort(sorted, function(a, b) return a.speed < b.speed end)
+    for _, p in ipairs(sorted) do
+      local kind = p.kind
+      if p.restabilising then kind = kind .. " (re-stabilising)" end
+      if not p.converged then kind = kind .. " NOT CONVERGED" end
+      add("  %-5d %-24s %12.5g %11.5g %9.5f", p.mode, kind, p.speed, p.frequency, p.k)
+    end
+  end
+  if r.speed then
+    add("  first flutter: mode %d at %.5g m/s, %.5g Hz, k = %.5f", r.mode, r.speed, r.frequency, r.k)
+  end
+  if r.nonconverged > 0 then
+    add("  warning: %d root iterations did not converge (values kept, see r.curves)", r.nonconverged)
+  end
+  -- the V-g-f table: a few entries per mode
+  local curves = r.curves
+  if #curves > 0 and r.nV > 0 then
+    local idx = sample(r.nV, 12)
+    if is_k_solver(r) then
+      add("  V-g-f by reduced frequency (V [m/s]  g  f [Hz])")
+    else
+      add("  V-g-f (g, f [Hz] per mode)")
+    end
+    for m0 = 1, #curves, 4 do
+      local m1 = math.min(#curves, m0 + 3)
+      local head = is_k_solver(r) and { ("  %8s"):format("k") } or { ("  %8s"):format("V") }
+      for m = m0, m1 do
+        head[#head + 1] = (is_k_solver(r) and "  %26s" or "  %18s"):format("mode " .. m)
+      end
+      add("%s", table.concat(head))
+      for _, i in ipairs(idx) do
+        local row = { ("  %8.4g"):format(is_k_solver(r) and curves[m0].k[i] or curves[m0].V[i]) }
+        for m = m0, m1 do
+          local c = curves[m]
+          if is_k_solver(r) then
+            row[#row + 1] = ("  %8.4g %9.2e %7.4g"):format(c.V[i], c.g[i], c.f[i])
+          else
+            row[#row + 1] = ("  %10.3e %7.4g"):format(c.g[i], c.f[i])
+          end
+        end
+        add("%s", table.concat(row))
+      end
+    end
+  end
+  return table.concat(out, "\n")
+end
+
+-- ---- files ----
+
+local function csv(r, f)
+  f:write(("# ttail flutter: method=%s solver=%s rho=%.17g mach=%.17g bref=%.17g\n"):format(
+    r.method, r.solver, r.rho, r.mach, r.bref))
+  for _, p in ipairs(r.points) do
+    f:write(("# point mode=%d kind=%s restabilising=%s converged=%s speed=%.17g frequency=%.17g k=%.17g\n")
+      :format(p.mode, p.kind, tostring(p.restabilising), tostring(p.converged), p.speed, p.frequency, p.k))
+  end
+  f:write("mode,index,V,g,f,k,re,im\n")
+  for m, c in ipairs(r.curves) do
+    for i = 1, r.nV do
+      f:write(("%d,%d,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g\n"):format(
+        m, i, c.V[i], c.g[i], c.f[i], c.k[i], c.re[i], c.im[i]))
+    end
+  end
+end
+
+local function e5(x) return ("%12.5E"):format(x) end
+
+--- Nastran SOL 145 FLUTTER SUMMARY (physics.md 5.6): one page per mode
+--- ("POINT"); the PKNL layout (density and Mach in every row, p in rad/s)
+--- for the p-k family and the g method, the KE layout for K and KE.
+local function f06(r, f)
+  local config = ("TTAIL-%s-%s"):format(r.method, r.solver):upper():gsub("%s", "")
+  local ksolver = is_k_solver(r)
+  f:write("1    TTAIL FLUTTER ANALYSIS (SI UNITS: M, KG, S; REFC = 2 BREF = ",
+    ("%.6g"):format(2 * r.bref), " M)\n")
+  for m, c in ipairs(r.curves) do
+    -- page header: readers take the subcase from beyond column 109
+    f:write(("0%108s  SUBCASE 1\n"):format(""))
+    f:write(("%51sFLUTTER  SUMMARY\n"):format(""))
+    f:write(("     CONFIGURATION = %-12s XY-SYMMETRY = ASYMMETRIC     XZ-SYMMETRY = ASYMMETRIC\n")
+      :format(config))
+    if ksolver then
+      f:write(("     POINT = %4d     MACH NUMBER = %6.4f     DENSITY RATIO = %10.4E     METHOD = KE\n")
+        :format(m, r.mach, r.rho))
+      f:write("\n\n")
+      f:write("     KFREQ       1./KFREQ       VELOCITY          DAMPING       FREQUENCY"
+        .. "          COMPLEX   EIGENVALUE\n")
+      for i = 1, r.nV do
+        local V, g = c.V[i], c.g[i]
+        if V == V and g == g then
+          -- printed eigenvalue i V / sqrt(1 + i g) (physics.md 5.2)
+          local mod = (1 + g * g) ^ 0.25
+          local arg = -0.5 * math.atan(g, 1)
+          local re, im = -(V / mod) * math.sin(arg), (V / mod) * math.cos(arg)
+          local k = c.k[i]
+          f:write(("    %7.4f %15.7E %15.7E %15.7E %15.7E %15.7E %15.7E\n"):format(
+            k, k > 0 and 1 / k or 1e25, V, g, c.f[i], re, im))
+        end
+      end
+    else
+      f:write(("     POINT = %4d     METHOD = PKNL\n"):format(m))
+      f:write("\n\n")
+      f:write("  KFREQ       1./KFREQ      DENSITY     MACH NO.     VELOCITY      DAMPING"
+        .. "    FREQUENCY      COMPLEX   EIGENVALUE\n")
+      for i = 1, r.nV do
+        local k = c.k[i]
+        f:write(("  %7.4f %s %s %s %s %s %s %s %s\n"):format(k, e5(k > 0 and 1 / k or 1e25),
+          e5(r.rho), e5(r.mach), e5(c.V[i]), e5(c.g[i]), e5(c.f[i]), e5(c.re[i]), e5(c.im[i])))
+      end
+    end
+    f:write("\n")
+  end
+  f:write("                                        * * * END OF JOB * * *\n")
+end
+
+--- r:write(path [, format]): "csv" (default, full precision) or "f06".
+function methods.write(r, path, format)
+  if type(path) ~= "string" then error("r:write: PATH must be a string", 2) end
+  format = format or (path:match("%.f06$") and "f06" or "csv")
+  local writer = ({ csv = csv, f06 = f06 })[format]
+  if not writer then
+    error(("r:write: format must be \"csv\" or \"f06\" (got %q)"):format(tostring(format)), 2)
+  end
+  local f, err = io.open(path, "w")
+  if not f then return nil, "r:write: " .. err end
+  writer(r, f)
+  f:close()
+  return path
+end
+
+local function words(line)
+  local w = {}
+  for s in line:gmatch("%S+") do w[#w + 1] = s end
+  return w
+end
+
+--- ttail.read_f06(path): every FLUTTER SUMMARY block of a Nastran-style
+--- .f06 as {mode=, method=, configuration=, mach=, density_ratio=,
+--- rows = {{kfreq=, inv_kfreq=, density=, mach=, velocity=, damping=,
+--- frequency=, re=, im=}}} plus column lists V, g, f, k.
+function F.read_f06(path)
+  if type(path) ~= "string" then error("ttail.read_f06: PATH must be a string", 2) end
+  local f, err = io.open(path, "r")
+  if not f then return nil, "ttail.read_f06: " .. err end
+  local lines = {}
+  for l in f:lines() do lines[#lines + 1] = l end
+  f:close()
+  local blocks = {}
+  local i = 1
+  while i <= #lines do
+    if lines[i]:find("FLUTTER  SUMMARY", 1, true) then
+      local conf = words(lines[i + 1] or "")
+      local pw = words(lines[i + 2] or "")
+      local b = { configuration = conf[3], mode = tonumber(pw[3]), method = pw[#pw], rows = {},
+                  V = {}, g = {}, f = {}, k = {} }
+      if b.method == "KE" or b.method == "K" or b.method == "PK" then
+        for j = 1, #pw do
+          if pw[j] == "NUMBER" then b.mach = tonumber(pw[j + 2]) end
+          if pw[j] == "RATIO" then b.density_ratio = tonumber(pw[j + 2]) end
+        end
+      end
+      local j = i + 3
+      while j <= #lines and not lines[j]:find("KFREQ", 1, true) do j = j + 1 end
+      j = j + 1
+      while j <= #lines do
+        local w = words(lines[j])
+        local v = {}
+        for n, s in ipairs(w) do v[n] = tonumber(s) end
+        local row
+        if #w == 9 and v[9] then
+          row = { kfreq = v[1], inv_kfreq = v[2], density = v[3], mach = v[4], velocity = v[5],
+                  damping = v[6], frequency = v[7], re = v[8], im = v[9] }
+        elseif #w == 7 and v[7] then
+          row = { kfreq = v[1], inv_kfreq = v[2], velocity = v[3], damping = v[4], frequency = v[5],
+                  re = v[6], im = v[7] }
+        else
+          break
+        end
+        b.rows[#b.rows + 1] = row
+        b.V[#b.V + 1], b.g[#b.g + 1] = row.velocity, row.damping
+        b.f[#b.f + 1], b.k[#b.k + 1] = row.frequency, row.kfreq
+        j = j + 1
+      end
+      blocks[#blocks + 1] = b
+      i = j
+    else
+      i = i + 1
+    end
+  end
+  return blocks
+end
+
+-- ---- plots ----
+
+local plot_opts = { kind = true, term = true, output = true, size = true, title = true }
+
+--- r:plot{kind = "vg"|"vf"|"root", term=, output=, size=, title=}: one
+--- labelled curve per tracked mode, the g = 0 line, the flutter point marked.
+function methods.plot(r, opts)
+  opts = opts or {}
+  if type(opts) ~= "table" then error("r:plot: options must be a table", 2) end
+  for k in pairs(opts) do
+    if not plot_opts[k] then error(("r:plot: unknown option '%s'"):format(tostring(k)), 2) end
+  end
+  local kind = opts.kind or "vg"
+  local axes = {
+    vg = { "V [m/s]", "damping g", function(c, i) return c.V[i], c.g[i] end },
+    vf = { "V [m/s]", "frequency [Hz]", function(c, i) return c.V[i], c.f[i] end },
+    root = { "Re p [rad/s]", "Im p [rad/s]", function(c, i) return c.re[i], c.im[i] end },
+  }
+  local ax = axes[kind]
+  if not ax then error(("r:plot: kind must be \"vg\", \"vf\" or \"root\" (got %q)"):format(tostring(kind)), 2) end
+  local series, labels = {}, {}
+  local with = is_k_solver(r) and "lines" or "linespoints"
+  for m, c in ipairs(r.curves) do
+    local x, y = {}, {}
+    for i = 1, r.nV do
+      local a, b = ax[3](c, i)
+      if a == a and b == b then x[#x + 1], y[#y + 1] = a, b end
+    end
+    series[#series + 1] = { x = x, y = y, title = "mode " .. m, with = with }
+  end
+  if r.speed then
+    local px, py
+    if kind == "vg" then px, py = r.speed, 0
+    elseif kind == "vf" then px, py = r.speed, r.frequency
+    else px, py = 0, 2 * math.pi * r.frequency end
+    series[#series + 1] = { x = { px }, y = { py }, title = "flutter", with = "points" }
+    labels[#labels + 1] = { x = px, y = py,
+      text = ("flutter %.4g m/s, %.3g Hz"):format(r.speed, r.frequency) }
+  end
+  return ttail.plot{
+    title = opts.title or ("%s %s: %s"):format(r.method, r.solver, kind),
+    xlabel = ax[1], ylabel = ax[2], series = series,
+    hlines = kind ~= "vf" and { 0 } or nil, labels = labels,
+    term = opts.term, output = opts.output, size = opts.size,
+  }
+end
+
+--- Called once by the C half with the module table.
+function F.attach(mod)
+  ttail = mod
+  mod.read_f06 = F.read_f06
+end
+
+return F
