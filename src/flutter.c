@@ -1,6 +1,7 @@
 /* Flutter results, modal damping, the solver workspace and the entry point
  * that validates a modal system and dispatches to the sweeps. */
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include "flutter_int.h"
@@ -240,7 +241,7 @@ static int gaf_fn(tt_flws *w, double k, tt_cmat *Q, tt_err *err)
 int tt_flws_gaf(tt_flws *w, double k, int deriv, tt_err *err)
 {
     if (w->sys->tab) {
-        tt_gaf_table_eval(w->sys->tab, k, w->Q, deriv ? w->dQ : NULL);
+        tt_qtab_eval(w->sys->tab, k, w->Q, deriv ? w->dQ : NULL);
         return TT_OK;
     }
     int rc = gaf_fn(w, k, w->Q, err);

@@ -3,6 +3,7 @@
  * and m:flutter (l_flutter_model.c). Printing, files and plots are policy,
  * in lua/ttail/flutter.lua. */
 #include <math.h>
+#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -14,6 +15,17 @@
 #include "lutil.h"
 #include "flutter.h"
 #include "l_flutter.h"
+
+/* luaL_error without its format limits (%g). */
+int tt_l_flutter_error(lua_State *L, const char *fmt, ...)
+{
+    char buf[512];
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(buf, sizeof buf, fmt, ap);
+    va_end(ap);
+    return luaL_error(L, "%s", buf);
+}
 
 /* ---- the result userdata ---- */
 
@@ -228,7 +240,7 @@ int tt_l_flutter_list(lua_State *L, int opt, const char *func, const char *key, 
         else if (nn >= 2) { n = nn; st = (b - a) / (nn - 1); }
         else return luaL_error(L, "%s: option '%s' needs step > 0 or n >= 2", func, key);
         if (!(b >= a) || n < 1 || n > 1000000)
-            return luaL_error(L, "%s: option '%s': empty range from %g to %g", func, key, a, b);
+            return tt_l_flutter_error(L, "%s: option '%s': empty range from %g to %g", func, key, a, b);
         v = lua_newuserdatauv(L, (size_t)n * sizeof *v, 0);
         for (int i = 0; i < n; i++) v[i] = a + i * st;
     } else {
@@ -296,7 +308,7 @@ void tt_l_flutter_damping(lua_State *L, int opt, const char *func, tt_flutter_da
         if (d->kind) luaL_error(L, "%s: option 'damping': give one of zeta, g or alpha/beta", func);
         if (n < 1) luaL_error(L, "%s: option 'damping': empty %s list", func, key);
         for (int i = 0; i < n; i++)
-            if (!(v[i] >= 0)) luaL_error(L, "%s: option 'damping': %s[%d] = %g must be >= 0", func, key, i + 1, v[i]);
+            if (!(v[i] >= 0)) tt_l_flutter_error(L, "%s: option 'damping': %s[%d] = %g must be >= 0", func, key, i + 1, v[i]);
         lua_setfield(L, LUA_REGISTRYINDEX, "ttail.flutter.damping");
         d->kind = w ? TT_DAMP_G : TT_DAMP_ZETA;
         d->val = v;
@@ -381,21 +393,21 @@ int tt_l_flutter_run(lua_State *L, const char *func, const tt_flutter_sys *sys0,
 
 /* ---- Q tables owned by Lua (freed by __gc, so errors cannot leak them) ---- */
 
-#define GAFTAB_MT "ttail.gaftable"
+#define QTAB_MT "ttail.qtable"
 
-static int gaftab_gc(lua_State *L)
+static int qtab_gc(lua_State *L)
 {
-    tt_gaf_table **t = luaL_checkudata(L, 1, GAFTAB_MT);
-    tt_gaf_table_free(*t);
+    tt_qtab **t = luaL_checkudata(L, 1, QTAB_MT);
+    tt_qtab_free(*t);
     *t = NULL;
     return 0;
 }
 
-tt_gaf_table **tt_l_flutter_newtable(lua_State *L)
+tt_qtab **tt_l_flutter_newtable(lua_State *L)
 {
-    tt_gaf_table **t = lua_newuserdatauv(L, sizeof *t, 0);
+    tt_qtab **t = lua_newuserdatauv(L, sizeof *t, 0);
     *t = NULL;
-    luaL_setmetatable(L, GAFTAB_MT);
+    luaL_setmetatable(L, QTAB_MT);
     return t;
 }
 
@@ -487,7 +499,7 @@ static int l_flutter(lua_State *L)
     if (sys.C && (sys.C->rows != n || sys.C->cols != n))
         luaL_error(L, "%s: option 'C' is %dx%d, expected %dx%d like M", func, sys.C->rows, sys.C->cols, n, n);
     sys.bref = tt_l_optnum(L, 1, func, "bref", 1);
-    if (!(sys.bref > 0)) luaL_error(L, "%s: option 'bref' must be positive (got %g)", func, sys.bref);
+    if (!(sys.bref > 0)) tt_l_flutter_error(L, "%s: option 'bref' must be positive (got %g)", func, sys.bref);
     lua_getfield(L, 1, "altitude");
     int has_alt = !lua_isnil(L, -1);
     lua_pop(L, 1);
@@ -503,7 +515,7 @@ static int l_flutter(lua_State *L)
     } else {
         sys.rho = tt_l_reqnum(L, 1, func, "rho");
     }
-    if (!(sys.rho > 0)) luaL_error(L, "%s: option 'rho' must be positive (got %g)", func, sys.rho);
+    if (!(sys.rho > 0)) tt_l_flutter_error(L, "%s: option 'rho' must be positive (got %g)", func, sys.rho);
     sys.mach = tt_l_optnum(L, 1, func, "mach", 0);
     const char *sname = tt_l_optstr(L, 1, func, "solver", tt_l_session_str(L, "solver", "pk"));
     if ((o.solver = tt_flutter_solver_from_name(sname)) < 0)
@@ -515,7 +527,7 @@ static int l_flutter(lua_State *L)
     if (nV == 0) luaL_error(L, "%s: option 'V': empty speed list", func);
     if (nV > 0) {
         for (int i = 0; i < nV; i++)
-            if (!(V[i] > 0)) luaL_error(L, "%s: option 'V': speed %g must be positive", func, V[i]);
+            if (!(V[i] > 0)) tt_l_flutter_error(L, "%s: option 'V': speed %g must be positive", func, V[i]);
         nV = tt_l_flutter_sortspeeds(V, nV);
         o.V = V;
         o.nV = nV;
@@ -525,7 +537,7 @@ static int l_flutter(lua_State *L)
     if (nk == 0) luaL_error(L, "%s: option 'kref': empty list", func);
     if (nk < 0) { kref = (double *)default_k; nk = sizeof default_k / sizeof default_k[0]; }
     for (int i = 0; i < nk; i++)
-        if (!(kref[i] >= 0)) luaL_error(L, "%s: option 'kref': k = %g must be >= 0", func, kref[i]);
+        if (!(kref[i] >= 0)) tt_l_flutter_error(L, "%s: option 'kref': k = %g must be >= 0", func, kref[i]);
     int exact = tt_l_optbool(L, 1, func, "exact", 0);
     const char *interp = tt_l_optstr(L, 1, func, "interp", "linear");
     if (strcmp(interp, "linear") && strcmp(interp, "spline"))
@@ -562,7 +574,6 @@ static int l_flutter(lua_State *L)
         if (nq < 1) luaL_error(L, "%s: option 'Q': empty table", func);
         Qs = lua_newuserdatauv(L, (size_t)nq * sizeof *Qs, 0);
         ks = lua_newuserdatauv(L, (size_t)nq * sizeof *ks, 0);
-        int base = lua_gettop(L);
         for (int i = 0; i < nq; i++) {
             tt_cmat *Q = tt_cmat_alloc(n, n);
             if (!Q) luaL_error(L, "%s: out of memory", func);
@@ -577,7 +588,7 @@ static int l_flutter(lua_State *L)
                 if (lua_geti(L, qidx, i + 1) != LUA_TTABLE)
                     luaL_error(L, "%s: option 'Q': entry %d must be {k=, Q=}", func, i + 1);
                 ks[i] = tt_l_reqnum(L, -1, func, "k");
-                if (!(ks[i] >= 0)) luaL_error(L, "%s: option 'Q': entry %d has k = %g < 0", func, i + 1, ks[i]);
+                if (!(ks[i] >= 0)) tt_l_flutter_error(L, "%s: option 'Q': entry %d has k = %g < 0", func, i + 1, ks[i]);
                 lua_getfield(L, -1, "Q");
                 lua_remove(L, -2);
             }
@@ -585,7 +596,6 @@ static int l_flutter(lua_State *L)
             if (toq(L, -1, n, ks[i], Q, msg, sizeof msg)) luaL_error(L, "%s: %s", func, msg);
             lua_pop(L, 1);
         }
-        (void)base;
         if (qt == LUA_TTABLE) {     /* the table's range is the K-sweep range */
             double lo = INFINITY, hi = 0;
             for (int i = 0; i < nq; i++) {
@@ -602,8 +612,8 @@ static int l_flutter(lua_State *L)
     }
     if (Qs) {
         tt_err err = { 0 };
-        tt_gaf_table **tab = tt_l_flutter_newtable(L);
-        if (!(*tab = tt_gaf_table_alloc(n, nq, ks, Qs, interp[0] == 's', &err)))
+        tt_qtab **tab = tt_l_flutter_newtable(L);
+        if (!(*tab = tt_qtab_alloc(n, nq, ks, Qs, interp[0] == 's', &err)))
             luaL_error(L, "%s: %s", func, err.msg);
         sys.tab = *tab;
     }
@@ -661,8 +671,8 @@ void tt_l_flutter_open(lua_State *L, int mod)
     lua_pushcclosure(L, result_index, 1);
     lua_setfield(L, -2, "__index");
     lua_pop(L, 1);
-    luaL_newmetatable(L, GAFTAB_MT);
-    lua_pushcfunction(L, gaftab_gc);
+    luaL_newmetatable(L, QTAB_MT);
+    lua_pushcfunction(L, qtab_gc);
     lua_setfield(L, -2, "__gc");
     lua_pop(L, 1);
     lua_pushcfunction(L, l_flutter);
@@ -683,5 +693,5 @@ void tt_l_flutter_open(lua_State *L, int mod)
 
 void tt_l_flutter_methods(lua_State *L)
 {
-    tt_l_flutter_model_methods(L);
+    (void)L;   /* m:flutter (l_flutter_model.c) waits for tt_struct_modes and tt_aero_gaf in main */
 }

@@ -5,6 +5,8 @@
 #include <lua.h>
 #include "flutter.h"
 
+/* luaL_error with printf formats (%g). */
+int tt_l_flutter_error(lua_State *L, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
 /* A list option ({v1, ...} or {from=, to=, step=|n=}, or one number) read
  * into a userdata buffer left on the stack; -1 when absent (nothing pushed). */
 int tt_l_flutter_list(lua_State *L, int opt, const char *func, const char *key, double **out);
@@ -13,7 +15,7 @@ int tt_l_flutter_sortspeeds(double *v, int n);
 /* The damping / damping_as options (values anchored in the registry). */
 void tt_l_flutter_damping(lua_State *L, int opt, const char *func, tt_flutter_damping *d);
 /* A Lua-owned slot for a Q table (freed by __gc), pushed on the stack. */
-tt_gaf_table **tt_l_flutter_newtable(lua_State *L);
+tt_qtab **tt_l_flutter_newtable(lua_State *L);
 /* Apply the damping, solve with a progress bar on a terminal. Returns 0
  * with *out set, or 2 with nil, message pushed; raises on misuse. */
 int tt_l_flutter_run(lua_State *L, const char *func, const tt_flutter_sys *sys,

@@ -126,7 +126,7 @@ local function f06(r, f)
     ("%.6g"):format(2 * r.bref), " M)\n")
   for m, c in ipairs(r.curves) do
     -- page header: readers take the subcase from beyond column 109
-    f:write(("0%108s  SUBCASE 1\n"):format(""))
+    f:write("0", (" "):rep(108), "  SUBCASE 1\n")
     f:write(("%51sFLUTTER  SUMMARY\n"):format(""))
     f:write(("     CONFIGURATION = %-12s XY-SYMMETRY = ASYMMETRIC     XZ-SYMMETRY = ASYMMETRIC\n")
       :format(config))

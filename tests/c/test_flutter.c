@@ -71,12 +71,12 @@ static void run(int solver, int tabulate, int spline)
     for (int i = 0; i < 60; i++) V[i] = 0.5 + 0.05 * i;
     double kt[] = { 0, 0.02, 0.05, 0.1, 0.15, 0.2, 0.25, 0.3, 0.35, 0.4, 0.5, 0.6, 0.8, 1.0, 1.5, 2.0, 3.0 };
     int nk = sizeof kt / sizeof kt[0];
-    tt_gaf_table *tab = NULL;
+    tt_qtab *tab = NULL;
     tt_err err = { 0 };
     if (tabulate) {
         tt_cmat *Q[17];
         for (int i = 0; i < nk; i++) { Q[i] = tt_cmat_alloc(2, 2); theodorsen_q(NULL, kt[i], Q[i], &err); }
-        tab = tt_gaf_table_alloc(2, nk, kt, Q, spline, &err);
+        tab = tt_qtab_alloc(2, nk, kt, Q, spline, &err);
         for (int i = 0; i < nk; i++) tt_cmat_free(Q[i]);
     }
     tt_flutter_sys sys = { .n = 2, .M = M, .K = K, .bref = 1, .rho = 1, .tab = tab,
@@ -124,7 +124,7 @@ static void run(int solver, int tabulate, int spline)
            r->nonconverged);
 out:
     tt_flutter_result_free(r);
-    tt_gaf_table_free(tab);
+    tt_qtab_free(tab);
     tt_mat_free(M);
     tt_mat_free(K);
 }

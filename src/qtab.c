@@ -4,7 +4,7 @@
 #include <string.h>
 #include "flutter.h"
 
-void tt_gaf_table_free(tt_gaf_table *t)
+void tt_qtab_free(tt_qtab *t)
 {
     if (!t) return;
     free(t->k);
@@ -15,7 +15,7 @@ void tt_gaf_table_free(tt_gaf_table *t)
 
 /* Natural-spline second derivatives of every entry: one tridiagonal system
  * in k, many right-hand sides. */
-static int spline_init(tt_gaf_table *t, tt_err *err)
+static int spline_init(tt_qtab *t, tt_err *err)
 {
     int nk = t->nk, nn = t->n * t->n;
     t->d2 = calloc((size_t)nk * nn, sizeof *t->d2);
@@ -46,7 +46,7 @@ static int spline_init(tt_gaf_table *t, tt_err *err)
     return TT_OK;
 }
 
-tt_gaf_table *tt_gaf_table_alloc(int n, int nk, const double *k, tt_cmat *const *Q, int spline,
+tt_qtab *tt_qtab_alloc(int n, int nk, const double *k, tt_cmat *const *Q, int spline,
                                  tt_err *err)
 {
     if (nk < 1) {
@@ -54,7 +54,7 @@ tt_gaf_table *tt_gaf_table_alloc(int n, int nk, const double *k, tt_cmat *const 
         return NULL;
     }
     int nn = n * n;
-    tt_gaf_table *t = calloc(1, sizeof *t);
+    tt_qtab *t = calloc(1, sizeof *t);
     int *ord = malloc((size_t)nk * sizeof *ord);
     if (t) {
         t->k = malloc((size_t)nk * sizeof *t->k);
@@ -62,7 +62,7 @@ tt_gaf_table *tt_gaf_table_alloc(int n, int nk, const double *k, tt_cmat *const 
     }
     if (!t || !ord || !t->k || !t->q) {
         free(ord);
-        tt_gaf_table_free(t);
+        tt_qtab_free(t);
         TT_ERR(err, TT_ENOMEM, "Q table: out of memory");
         return NULL;
     }
@@ -81,13 +81,13 @@ tt_gaf_table *tt_gaf_table_alloc(int n, int nk, const double *k, tt_cmat *const 
             TT_ERR(err, TT_EINVAL, "Q table: Q at k = %g is %dx%d, expected %dx%d",
                    k[ord[i]], A->rows, A->cols, n, n);
             free(ord);
-            tt_gaf_table_free(t);
+            tt_qtab_free(t);
             return NULL;
         }
         if (i > 0 && !(k[ord[i]] > t->k[i - 1])) {
             TT_ERR(err, TT_EINVAL, "Q table: reduced frequency %g appears twice", k[ord[i]]);
             free(ord);
-            tt_gaf_table_free(t);
+            tt_qtab_free(t);
             return NULL;
         }
         t->k[i] = k[ord[i]];
@@ -95,13 +95,13 @@ tt_gaf_table *tt_gaf_table_alloc(int n, int nk, const double *k, tt_cmat *const 
     }
     free(ord);
     if (t->spline && spline_init(t, err)) {
-        tt_gaf_table_free(t);
+        tt_qtab_free(t);
         return NULL;
     }
     return t;
 }
 
-void tt_gaf_table_eval(const tt_gaf_table *t, double k, tt_cmat *Q, tt_cmat *dQ)
+void tt_qtab_eval(const tt_qtab *t, double k, tt_cmat *Q, tt_cmat *dQ)
 {
     int nn = t->n * t->n, nk = t->nk;
     if (nk == 1) {
