@@ -2,6 +2,7 @@
 #ifndef TT_FLUTTER_INT_H
 #define TT_FLUTTER_INT_H
 
+#include <math.h>
 #include "flutter.h"
 
 /* Workspace of one flutter solution: aerodynamic scratch, eigen scratch and
@@ -37,6 +38,13 @@ int tt_flws_gaf(tt_flws *w, double k, int deriv, tt_err *err);
 /* Damping of a root, g = 2 Re p / Im p; a real root gets Nastran's
  * 2 p b / (V ln 2). */
 double tt_fl_damping(double complex p, double V, double b);
+
+/* A damping sign change between two sweep entries; g at round-off level
+ * on both sides (an undamped mode untouched by the air) is not one. */
+static inline int tt_fl_sign_change(double ga, double gb)
+{
+    return isfinite(ga) && isfinite(gb) && (ga < 0) != (gb < 0) && fmax(fabs(ga), fabs(gb)) > 1e-9;
+}
 
 /* Tracking: modal assurance criterion and the combined score of a candidate
  * against a reference vector and a predicted root. */

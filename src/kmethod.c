@@ -184,7 +184,7 @@ int tt_flutter_ksweep(tt_flws *w, tt_flutter_result *r, tt_err *err)
     for (int j = 0; j < n; j++) {
         const tt_flutter_curve *cv = &r->curves[j];
         for (int i = 0; i + 1 < nk; i++)
-            if (isfinite(cv->g[i]) && isfinite(cv->g[i + 1]) && (cv->g[i] < 0) != (cv->g[i + 1] < 0))
+            if (tt_fl_sign_change(cv->g[i], cv->g[i + 1]))
                 if ((rc = refine(w, r, j, i, err))) goto out;
     }
 out:

@@ -252,7 +252,7 @@ int tt_flutter_vsweep(tt_flws *w, tt_flutter_result *r, tt_err *err)
     }
     for (int j = 0; j < n; j++)
         for (int iv = 0; iv + 1 < o->nV; iv++)
-            if ((r->curves[j].g[iv] < 0) != (r->curves[j].g[iv + 1] < 0))
+            if (tt_fl_sign_change(r->curves[j].g[iv], r->curves[j].g[iv + 1]))
                 if ((rc = refine(w, r, j, iv, err))) goto out;
 out:
     free(claimed);
