@@ -56,4 +56,33 @@ for _, solver in ipairs{ "pk", "g" } do
     if div then t:near(div.speed, Vd, 1e-3, "pk: divergence speed of mode 3") end
   end
 end
+
+-- A hump mode: one degree of freedom (M = K = 1, b = rho = 1) whose
+-- aerodynamic damping turns negative in a band of reduced frequency,
+-- Q = i k h(k), h = 2 exp(-((k - 1/2)/0.1)^2) - 1. At g = 0 the root is
+-- p = i exactly, so flutter starts at V = 1/k+ and ends at V = 1/k-, with
+-- k+- = 1/2 +- 0.1 sqrt(ln 2).
+local function hump(k)
+  local h = 2 * math.exp(-((k - 0.5) / 0.1) ^ 2) - 1
+  return ttail.cmatrix{ { { 0, k * h } } }
+end
+local one = ttail.matrix{ { 1 } }
+local kp, km = 0.5 + 0.1 * math.sqrt(math.log(2)), 0.5 - 0.1 * math.sqrt(math.log(2))
+-- (Not the g method: its first-order term k h'(k) is large for so sharp a
+-- band, and its damping away from g = 0 legitimately differs.)
+for _, solver in ipairs{ "pk", "pkb", "k", "ke" } do
+  local r = ttail.flutter{ M = one, K = one, Q = hump, rho = 1, V = { from = 1, to = 4, step = 0.1 },
+                           solver = solver, exact = true, kref = { 0.1, 1.5 } }
+  local on, off
+  for _, p in ipairs(r.points) do
+    if p.restabilising then off = p else on = p end
+  end
+  t:ok(on and off and #r.points == 2, solver .. ": onset and re-stabilisation both reported", #r.points)
+  if on and off then
+    t:near(on.speed, 1 / kp, 1e-3, solver .. ": hump onset speed")
+    t:near(off.speed, 1 / km, 1e-3, solver .. ": hump end speed")
+    t:ok(on.converged and off.converged and on.kind == "flutter", solver .. ": both converged")
+    t:near(r.speed, 1 / kp, 1e-3, solver .. ": r.speed is the onset")
+  end
+end
 t:done()
