@@ -155,6 +155,11 @@ static int flutter_dlm(lua_State *L, tt_model *m)
     if (tt_aero_nsurfaces(m->aero) < 1) luaL_error(L, "%s: the model has no lifting surfaces", func);
 
     tt_err err = { 0 };
+    int nfree;
+    if (tt_struct_nfree(m->st, &nfree, &err)) luaL_error(L, "%s: %s", func, err.msg);
+    if (nmodes > nfree)
+        luaL_error(L, "%s: option 'nmodes' = %d is more than the %d modes the structure has "
+                   "(its free degrees of freedom)", func, nmodes, nfree);
     tt_modes **md = new_modes_slot(L);
     if (tt_struct_modes(m->st, nmodes, md, &err)) {
         if (err.code == TT_EINVAL || err.code == TT_ENOMEM) luaL_error(L, "%s: %s", func, err.msg);
@@ -197,7 +202,7 @@ static int flutter_dlm(lua_State *L, tt_model *m)
     int nret = tt_l_flutter_run(L, func, &sys, &o, &damp, prog, &r);
     if (nret) return nret;
     snprintf(r->method, sizeof r->method, "dlm");
-    char mesh[256];
+    char mesh[96];
     tt_aero_describe(m->aero, mesh, sizeof mesh);
     snprintf(r->mesh, sizeof r->mesh, "%s; %d modes; Q at %d k (%s)", mesh, n, nk, interp);
     int len = snprintf(r->toggles, sizeof r->toggles, "floor=%s scheme=%s aoa=%g",
