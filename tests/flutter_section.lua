@@ -167,11 +167,18 @@ t:raises(function() r:plot{ kind = "xy" } end, "kind", "r:plot: unknown kind")
 
 -- plots through ttail.plot, in the terminal
 if type(ttail.plot) == "function" and (os.getenv("GNUPLOT") or "") ~= "" then
-  local txt = r:plot{ kind = "vg", term = "dumb" }
-  t:ok(type(txt) == "string" and txt:find("mode 1", 1, true), "r:plot vg in the terminal", txt)
-  txt = r:plot{ kind = "vf", term = "dumb" }
+  local txt = r:plot{ kind = "vg", term = "dumb", print = false, yrange = { -0.5, 0.5 } }
+  t:ok(type(txt) == "string" and txt:find("V [m/s]", 1, true) and txt:find("mode 1", 1, true),
+    "r:plot vg in the terminal", txt)
+  local png = os.tmpname() .. ".png"
+  t:ok(r:plot{ kind = "vg", output = png } == png, "r:plot to a PNG file")
+  local f = io.open(png, "rb")
+  t:ok(f and f:read(4) == "\137PNG", "the PNG file has its signature")
+  if f then f:close() end
+  os.remove(png)
+  txt = r:plot{ kind = "vf", term = "dumb", print = false }
   t:ok(type(txt) == "string" and #txt > 100, "r:plot vf in the terminal")
-  txt = r:plot{ kind = "root", term = "dumb" }
+  txt = r:plot{ kind = "root", term = "dumb", print = false }
   t:ok(type(txt) == "string" and #txt > 100, "r:plot root locus in the terminal")
 else
   t:skip("r:plot", "ttail.plot or gnuplot not available")

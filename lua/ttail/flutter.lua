@@ -243,9 +243,11 @@ end
 
 -- ---- plots ----
 
-local plot_opts = { kind = true, term = true, output = true, size = true, title = true }
+local plot_opts = { kind = true, term = true, output = true, size = true, title = true, print = true,
+                    xrange = true, yrange = true }
 
---- r:plot{kind = "vg"|"vf"|"root", term=, output=, size=, title=}: one
+--- r:plot{kind = "vg"|"vf"|"root", term=, output=, size=, title=, print=,
+--- xrange=, yrange=}: one
 --- labelled curve per tracked mode, the g = 0 line, the flutter point marked.
 function methods.plot(r, opts)
   opts = opts or {}
@@ -284,7 +286,8 @@ function methods.plot(r, opts)
     title = opts.title or ("%s %s: %s"):format(r.method, r.solver, kind),
     xlabel = ax[1], ylabel = ax[2], series = series,
     hlines = kind ~= "vf" and { 0 } or nil, labels = labels,
-    term = opts.term, output = opts.output, size = opts.size,
+    term = opts.term, output = opts.output, size = opts.size, print = opts.print,
+    xrange = opts.xrange, yrange = opts.yrange,
   }
 end
 
