@@ -30,6 +30,27 @@ local function Q(k)
   return ttail.cmatrix{ { q11, q12 }, { q21, q22 } }
 end
 
+-- Theodorsen's function against the mpmath table of the reference data
+local csv = (os.getenv("top_srcdir") or ".") .. "/../shared/validation/reference/theodorsen_function.csv"
+local fh = io.open(csv)
+if fh then
+  local n, worst = 0, 0
+  for line in fh:lines() do
+    local k, F, G = line:match("^([%d.eE+-]+),([%d.eE+-]+),([%d.eE+-]+)")
+    if k then
+      local re, im = ttail.theodorsen(tonumber(k))
+      worst = math.max(worst, math.abs(re - tonumber(F)), math.abs(im - tonumber(G)))
+      n = n + 1
+    end
+  end
+  fh:close()
+  t:ok(n >= 10 and worst < 2e-6, ("theodorsen(k) matches %d reference values to 6 digits"):format(n), worst)
+else
+  t:skip("theodorsen(k) against the reference table", csv .. " not found")
+end
+local c0r, c0i = ttail.theodorsen(0)
+t:ok(c0r == 1 and c0i == 0, "C(0) = 1")
+
 local kref = { 0, 0.02, 0.05, 0.1, 0.15, 0.2, 0.25, 0.3, 0.35, 0.4, 0.5, 0.6, 0.8, 1.0, 1.5, 2.0, 3.0 }
 local V = { from = 0.5, to = 3.45, step = 0.05 }
 
@@ -135,6 +156,15 @@ local isa = ttail.isa(0)
 t:near(isa.rho, 1.225, 1e-4, "ttail.isa(0).rho")
 t:near(ttail.isa(20000).rho, 0.0880349, 1e-4, "ttail.isa(20 km).rho")
 t:raises(function() ttail.isa(1e6) end, "altitude", "isa: altitude out of range")
+-- a density sweep over altitude: each entry is the analysis at ISA density
+local sweep = ttail.density_sweep{ altitude = { 0, 5000 }, run = function(rho)
+  return ttail.flutter{ M = M, K = K, Q = Q, rho = rho, V = { from = 0.5, to = 6, step = 0.1 } }
+end }
+local direct = ttail.flutter{ M = M, K = K, Q = Q, rho = ttail.isa(5000).rho, V = { from = 0.5, to = 6, step = 0.1 } }
+t:ok(#sweep == 2 and sweep[2].altitude == 5000 and sweep[2].rho == ttail.isa(5000).rho, "density_sweep entries")
+t:near(sweep[2].speed, direct.speed, 1e-12, "density_sweep: same as the analysis at that density")
+t:ok(sweep[2].speed > sweep[1].speed, "thinner air: higher flutter speed (true airspeed)")
+t:raises(function() ttail.density_sweep{ rho = {}, run = print } end, "non%-empty list", "density_sweep: empty list")
 
 -- stable throughout: no point, r.speed is nil
 local r0 = ttail.flutter{ M = M, K = K, Q = Q, rho = 1, V = { 0.5, 1, 1.5 } }

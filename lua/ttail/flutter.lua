@@ -291,10 +291,43 @@ function methods.plot(r, opts)
   }
 end
 
+--- ttail.density_sweep{ altitude = {h, ...} | rho = {rho, ...}, run = fn }:
+--- a flutter boundary over density. fn(rho, atm) runs one analysis (atm is
+--- ttail.isa(h), nil for a plain density) and returns a flutter result;
+--- the sweep returns one entry per density {altitude=, rho=, speed=,
+--- frequency=, k=, mode=, result=} (speed nil when stable), in input order.
+function F.density_sweep(opts)
+  if type(opts) ~= "table" then error("ttail.density_sweep: options must be a table", 2) end
+  for k in pairs(opts) do
+    if k ~= "altitude" and k ~= "rho" and k ~= "run" then
+      error(("ttail.density_sweep: unknown option '%s'"):format(tostring(k)), 2)
+    end
+  end
+  if type(opts.run) ~= "function" then error("ttail.density_sweep: option 'run' must be a function", 2) end
+  if (opts.altitude == nil) == (opts.rho == nil) then
+    error("ttail.density_sweep: give one of 'altitude' or 'rho' (a list)", 2)
+  end
+  local list = opts.altitude or opts.rho
+  if type(list) ~= "table" or #list == 0 then
+    error(("ttail.density_sweep: option '%s' must be a non-empty list"):format(opts.altitude and "altitude" or "rho"), 2)
+  end
+  local out = {}
+  for i, v in ipairs(list) do
+    local atm = opts.altitude and ttail.isa(v) or nil
+    local rho = atm and atm.rho or v
+    local r, err = opts.run(rho, atm)
+    if not r then return nil, ("ttail.density_sweep: entry %d: %s"):format(i, tostring(err)) end
+    out[i] = { altitude = opts.altitude and v or nil, rho = rho, speed = r.speed, frequency = r.frequency,
+               k = r.k, mode = r.mode, result = r }
+  end
+  return out
+end
+
 --- Called once by the C half with the module table.
 function F.attach(mod)
   ttail = mod
   mod.read_f06 = F.read_f06
+  mod.density_sweep = F.density_sweep
 end
 
 return F
