@@ -6,6 +6,8 @@ local F = { methods = {} }
 local methods = F.methods
 local ttail          -- the module table, set by attach()
 
+local function finite(x) return x == x and x ~= math.huge and x ~= -math.huge end
+
 local function is_k_solver(r)
   return r.solver == "k" or r.solver == "ke"
 end
@@ -14,7 +16,7 @@ local function fmt_speed_range(r)
   local lo, hi = math.huge, -math.huge
   for _, c in ipairs(r.curves) do
     for _, v in ipairs(c.V) do
-      if v == v then lo = math.min(lo, v); hi = math.max(hi, v) end
+      if finite(v) then lo = math.min(lo, v); hi = math.max(hi, v) end
     end
   end
   if lo > hi then return "no speeds" end
@@ -138,7 +140,7 @@ local function f06(r, f)
         .. "          COMPLEX   EIGENVALUE\n")
       for i = 1, r.nV do
         local V, g = c.V[i], c.g[i]
-        if V == V and g == g then
+        if finite(V) and finite(g) then
           -- printed eigenvalue i V / sqrt(1 + i g) (physics.md 5.2)
           local mod = (1 + g * g) ^ 0.25
           local arg = -0.5 * math.atan(g, 1)
@@ -155,8 +157,10 @@ local function f06(r, f)
         .. "    FREQUENCY      COMPLEX   EIGENVALUE\n")
       for i = 1, r.nV do
         local k = c.k[i]
-        f:write(("  %7.4f %s %s %s %s %s %s %s %s\n"):format(k, e5(k > 0 and 1 / k or 1e25),
-          e5(r.rho), e5(r.mach), e5(c.V[i]), e5(c.g[i]), e5(c.f[i]), e5(c.re[i]), e5(c.im[i])))
+        if finite(c.g[i]) and finite(c.V[i]) then
+          f:write(("  %7.4f %s %s %s %s %s %s %s %s\n"):format(k, e5(k > 0 and 1 / k or 1e25),
+            e5(r.rho), e5(r.mach), e5(c.V[i]), e5(c.g[i]), e5(c.f[i]), e5(c.re[i]), e5(c.im[i])))
+        end
       end
     end
     f:write("\n")
@@ -269,7 +273,7 @@ function methods.plot(r, opts)
     local x, y = {}, {}
     for i = 1, r.nV do
       local a, b = ax[3](c, i)
-      if a == a and b == b then x[#x + 1], y[#y + 1] = a, b end
+      if finite(a) and finite(b) then x[#x + 1], y[#y + 1] = a, b end
     end
     series[#series + 1] = { x = x, y = y, title = "mode " .. m, with = with }
   end
