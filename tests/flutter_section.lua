@@ -124,6 +124,45 @@ for _, solver in ipairs{ "pk", "ke" } do
   t:ok(worst < 1e-3, solver .. ": f06 parses back to the same numbers (printed precision)", worst)
   t:ok(blocks[1].method == (solver == "pk" and "PKNL" or "KE"), solver .. ": f06 method")
 end
+-- the reader takes Nastran's own layouts (rows quoted in physics.md 5.6 from
+-- public MSC Nastran files): PKNL with p in rad/s, KE with i V / sqrt(1 + i g)
+local nas = os.tmpname()
+local fw = io.open(nas, "w")
+fw:write([[
+1    MSC.NASTRAN JOB                                                                                            SUBCASE 1
+                                    FLUTTER  SUMMARY
+        CONFIGURATION = AEROSG2D     XY-SYMMETRY = ASYMMETRIC     XZ-SYMMETRY = ASYMMETRIC
+   POINT =    2     METHOD = PKNL
+
+
+KFREQ   1./KFREQ    DENSITY    MACH NO.   VELOCITY    DAMPING    FREQUENCY    COMPLEX   EIGENVALUE
+0.2167  4.61383E+00 1.79037E-02 5.00000E-01 1.52383E+02 -5.20488E-03 1.05129E+01 -1.71903E-01 6.60547E+01
+
+                                    FLUTTER  SUMMARY
+        CONFIGURATION = AEROSG2D     XY-SYMMETRY = ASYMMETRIC     XZ-SYMMETRY = ASYMMETRIC
+   POINT =    2     MACH NUMBER =  0.4500     DENSITY RATIO =  9.6700E-01     METHOD = KE
+
+
+KFREQ   1./KFREQ   VELOCITY   DAMPING   FREQUENCY   COMPLEX   EIGENVALUE
+0.1000 1.0000000E+01 6.4385398E+03 1.3658872E-01 9.8978600E+01 4.3466290E+02 6.3940982E+03
+]])
+fw:close()
+local nb = ttail.read_f06(nas)
+os.remove(nas)
+t:ok(#nb == 2 and nb[1].method == "PKNL" and nb[2].method == "KE" and nb[1].mode == 2, "read_f06: Nastran blocks")
+local row = nb[1].rows[1]
+t:near(row.damping, 2 * row.re / row.im, 1e-5, "read_f06: PKNL damping = 2 Re p / Im p")
+t:near(row.frequency, row.im / (2 * math.pi), 1e-5, "read_f06: PKNL frequency = Im p / 2 pi")
+local ke = nb[2].rows[1]
+t:near(nb[2].mach, 0.45, 1e-12, "read_f06: KE Mach from the POINT line")
+-- i V / sqrt(1 + i g): modulus V / (1 + g^2)^(1/4)
+t:near(math.sqrt(ke.re ^ 2 + ke.im ^ 2), ke.velocity / (1 + ke.damping ^ 2) ^ 0.25, 1e-6,
+  "read_f06: KE eigenvalue i V / sqrt(1 + i g)")
+local ph = 0.5 * math.atan(ke.damping, 1)
+local md = ke.velocity / (1 + ke.damping ^ 2) ^ 0.25
+t:near(ke.re, md * math.sin(ph), 1e-6, "KE eigenvalue: real part as ttail writes it")
+t:near(ke.im, md * math.cos(ph), 1e-6, "KE eigenvalue: imaginary part as ttail writes it")
+
 -- csv at full precision
 t:ok(r:write(tmp, "csv") == tmp, "csv written")
 local f = io.open(tmp)
