@@ -262,6 +262,59 @@ double tt_fl_damping(double complex p, double V, double b)
     return 2 * creal(p) / im;
 }
 
+/* ---- static divergence ---- */
+
+/* The solvers that keep Q whole (British p-k, g) or sweep k (K, KE) do not
+ * follow the aperiodic roots, so their divergence speeds come from the
+ * static problem K v = q Q_R(0) v: V_D = sqrt(2 q / rho) for every real
+ * positive q, reported on the tracked mode whose shape is closest. */
+static int static_divergence(tt_flws *w, tt_flutter_result *r, tt_err *err)
+{
+    const tt_flutter_sys *s = w->sys;
+    int n = w->n, rc;
+    double lo = INFINITY, hi = 0;
+    for (int j = 0; j < r->nmodes; j++)
+        for (int i = 0; i < r->nV; i++)
+            if (isfinite(r->curves[j].V[i])) {
+                lo = fmin(lo, r->curves[j].V[i]);
+                hi = fmax(hi, r->curves[j].V[i]);
+            }
+    if (w->o->nV > 0) { lo = w->o->V[0]; hi = w->o->V[w->o->nV - 1]; }
+    if ((rc = tt_flws_gaf(w, 0, 0, err))) return rc;
+    tt_cmat *A = tt_cmat_alloc(n, n), *B = tt_cmat_alloc(n, n), *X = tt_cmat_alloc(n, n);
+    double complex *al = malloc((size_t)2 * n * sizeof *al), *be = al ? al + n : NULL;
+    if (!A || !B || !X || !al) { rc = TT_ERR(err, TT_ENOMEM, "flutter: out of memory"); goto out; }
+    for (int j = 0; j < n; j++)
+        for (int i = 0; i < n; i++) {
+            TT_AT(A, i, j) = TT_AT(s->K, i, j);
+            TT_AT(B, i, j) = creal(TT_AT(w->Q, i, j));
+        }
+    if ((rc = tt_linalg_cggev(A, B, al, be, X, err))) goto out;
+    for (int c = 0; c < n; c++) {
+        if (cabs(be[c]) == 0) continue;
+        double complex q = al[c] / be[c];
+        if (!(creal(q) > 0) || fabs(cimag(q)) > 1e-8 * cabs(q)) continue;
+        double Vd = sqrt(2 * creal(q) / s->rho);
+        if (!(Vd >= lo && Vd <= hi)) continue;
+        int best = 0, bi = 0;
+        double bm = -1, bd = INFINITY;
+        for (int j = 0; j < r->nmodes; j++)
+            for (int i = 0; i < r->nV; i++) {
+                double d = fabs(r->curves[j].V[i] - Vd);
+                if (j == 0 && d < bd) { bd = d; bi = i; }
+            }
+        for (int j = 0; j < r->nmodes; j++) {
+            double mac = tt_track_mac(r->curves[j].vec + (size_t)bi * n, X->a + (size_t)c * n, n);
+            if (mac > bm) { bm = mac; best = j; }
+        }
+        tt_flutter_point pt = { .speed = Vd, .mode = best, .kind = TT_POINT_DIVERGENCE, .converged = 1 };
+        if ((rc = tt_flutter_result_add_point(r, &pt, err))) goto out;
+    }
+out:
+    tt_cmat_free(A); tt_cmat_free(B); tt_cmat_free(X); free(al);
+    return rc;
+}
+
 /* ---- entry point ---- */
 
 static int check_square(const tt_mat *A, int n, const char *name, tt_err *err)
@@ -312,6 +365,7 @@ int tt_flutter_solve(const tt_flutter_sys *sys, const tt_flutter_opts *o,
         r->mach = sys->mach;
         r->bref = sys->bref;
         rc = ksw ? tt_flutter_ksweep(&w, r, err) : tt_flutter_vsweep(&w, r, err);
+        if (!rc && o->solver != TT_SOLVER_PK) rc = static_divergence(&w, r, err);
     }
     tt_flws_free(&w);
     if (rc) { tt_flutter_result_free(r); return rc; }

@@ -66,6 +66,11 @@ for _, solver in ipairs{ "pk", "pkb", "k", "ke", "g" } do
     t:near(r.k, 0.2972, 0.005, solver .. ": k_F")
     t:ok(r.mode == 2, solver .. ": the pitch-dominated mode flutters", r.mode)
   end
+  -- static divergence, K_theta = q 4 pi b^2 (a + 1/2): U_D = 2 sqrt 2
+  local div
+  for _, p in ipairs(r.points) do if p.kind == "divergence" then div = p end end
+  t:ok(div ~= nil, solver .. ": divergence found")
+  if div then t:near(div.speed, 2 * math.sqrt(2), 1e-3, solver .. ": divergence speed 2 sqrt 2") end
 end
 
 -- exact = true calls Q directly
