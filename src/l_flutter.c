@@ -518,6 +518,7 @@ static int l_flutter(lua_State *L)
     if (!(sys.rho > 0)) tt_l_flutter_error(L, "%s: option 'rho' must be positive (got %g)", func, sys.rho);
     sys.mach = tt_l_optnum(L, 1, func, "mach", 0);
     const char *sname = tt_l_optstr(L, 1, func, "solver", tt_l_session_str(L, "solver", "pk"));
+    if (!strcmp(sname, "eig")) sname = "pk";    /* the session solver of "uvlm" */
     if ((o.solver = tt_flutter_solver_from_name(sname)) < 0)
         luaL_error(L, "%s: option 'solver' must be \"pk\", \"pkb\", \"k\", \"ke\" or \"g\" (got \"%s\")", func, sname);
     int ksw = tt_flutter_solver_is_ksweep(o.solver);

@@ -210,6 +210,11 @@ t:near(sweep[2].speed, direct.speed, 1e-12, "density_sweep: same as the analysis
 t:ok(sweep[2].speed > sweep[1].speed, "thinner air: higher flutter speed (true airspeed)")
 t:raises(function() ttail.density_sweep{ rho = {}, run = print } end, "non%-empty list", "density_sweep: empty list")
 
+-- the session solver is the default
+ttail.options.solver = "k"
+t:ok(ttail.flutter{ M = M, K = K, Q = Q, rho = 1, V = V }.solver == "k", "solver defaults to ttail.options.solver")
+ttail.options.solver = "pk"
+
 -- stable throughout: no point, r.speed is nil
 local r0 = ttail.flutter{ M = M, K = K, Q = Q, rho = 1, V = { 0.5, 1, 1.5 } }
 t:ok(r0.speed == nil and #r0.points == 0, "stable range: r.speed is nil")
