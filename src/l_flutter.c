@@ -575,6 +575,7 @@ static int l_flutter(lua_State *L)
         if (nq < 1) luaL_error(L, "%s: option 'Q': empty table", func);
         Qs = lua_newuserdatauv(L, (size_t)nq * sizeof *Qs, 0);
         ks = lua_newuserdatauv(L, (size_t)nq * sizeof *ks, 0);
+        luaL_checkstack(L, nq + 8, "too many reduced frequencies");   /* one cmatrix each */
         for (int i = 0; i < nq; i++) {
             tt_cmat *Q = tt_cmat_alloc(n, n);
             if (!Q) luaL_error(L, "%s: out of memory", func);
