@@ -1,0 +1,155 @@
+/* Loaded steady state of the lattice: circulation with a wake of constant
+ * strength per strip, total velocity field and Kutta-Joukowski forces. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include "uvlm.h"
+
+/* Trailing-edge ring of global strip t. */
+int tt_uvlm_te_ring(const tt_uvlm_lattice *lat, int t)
+{
+    int s = 0;
+    while (s + 1 < lat->nsurf && lat->s[s + 1].t0 <= t) s++;
+    const tt_uvlm_surf *ls = &lat->s[s];
+    return ls->r0 + (ls->M - 1) * ls->N + (t - ls->t0);
+}
+
+static void poly_vel(double q[][3], int nq, const double p[3], double core, int floor, double u[3])
+{
+    for (int e = 0; e < nq; e++) tt_uvlm_segment(q[e], q[(e + 1) % nq], p, core, u);
+    if (!floor) return;
+    double pm[3] = {p[0], p[1], -p[2]}, v[3] = {0, 0, 0};
+    for (int e = 0; e < nq; e++) tt_uvlm_segment(q[e], q[(e + 1) % nq], pm, core, v);
+    u[0] += v[0];
+    u[1] += v[1];
+    u[2] -= v[2];
+}
+
+void tt_uvlm_steady_vel(const tt_uvlm_lattice *lat, const double *zeta, const double *gamma,
+                        const double p[3], double u[3])
+{
+    for (int k = 0; k < 3; k++) u[k] = lat->uinf[k];
+    for (int r = 0; r < lat->K; r++) {
+        if (gamma[r] == 0.0) continue;
+        int c[4];
+        double q[4][3], v[3] = {0, 0, 0};
+        tt_uvlm_ring_corners(lat, r, c);
+        for (int e = 0; e < 4; e++) memcpy(q[e], zeta + 3 * c[e], sizeof q[e]);
+        tt_uvlm_ring_vel(q, p, lat->core, lat->floor, v);
+        for (int k = 0; k < 3; k++) u[k] += gamma[r] * v[k];
+    }
+    /* A steady wake of mw equal rings is one polygon: the inner transverse
+     * segments cancel. */
+    for (int t = 0; t < lat->nstrip; t++) {
+        double g = gamma[tt_uvlm_te_ring(lat, t)];
+        if (g == 0.0) continue;
+        double w0[4][3], wl[4][3], q[6][3], v[3] = {0, 0, 0};
+        tt_uvlm_wake_ring(lat, zeta, 0, t, w0);
+        tt_uvlm_wake_ring(lat, zeta, lat->mw - 1, t, wl);
+        memcpy(q[0], w0[0], sizeof q[0]);
+        memcpy(q[1], w0[1], sizeof q[0]);
+        memcpy(q[2], w0[2], sizeof q[0]);
+        memcpy(q[3], wl[2], sizeof q[0]);
+        memcpy(q[4], wl[3], sizeof q[0]);
+        memcpy(q[5], w0[3], sizeof q[0]);
+        poly_vel(q, 6, p, lat->core, lat->floor, v);
+        for (int k = 0; k < 3; k++) u[k] += g * v[k];
+    }
+}
+
+void tt_uvlm_kj_forces(const tt_uvlm_lattice *lat, const double *zeta, const double *gamma,
+                       double *f)
+{
+    memset(f, 0, sizeof(double) * 3 * (size_t)lat->nv);
+    for (int s = 0; s < lat->nsurf; s++) {
+        const tt_uvlm_surf *ls = &lat->s[s];
+        int M = ls->M, N = ls->N, N1 = N + 1;
+        const double *G = gamma + ls->r0;
+        /* spanwise segments (i,j)->(i,j+1), i < M (the trailing edge carries
+         * no net circulation in a steady wake), then chordwise (i,j)->(i+1,j) */
+        int nseg = M * N + M * N1;
+#pragma omp parallel for schedule(dynamic, 4)
+        for (int e = 0; e < nseg; e++) {
+            int va, vb;
+            double gs;
+            if (e < M * N) {
+                int i = e / N, j = e % N;
+                va = ls->v0 + i * N1 + j;
+                vb = va + 1;
+                gs = G[i * N + j] - (i > 0 ? G[(i - 1) * N + j] : 0.0);
+            } else {
+                int i = (e - M * N) / N1, j = (e - M * N) % N1;
+                va = ls->v0 + i * N1 + j;
+                vb = va + N1;
+                gs = (j > 0 ? G[i * N + j - 1] : 0.0) - (j < N ? G[i * N + j] : 0.0);
+            }
+            if (gs == 0.0) continue;
+            const double *a = zeta + 3 * va, *b = zeta + 3 * vb;
+            double mid[3], l[3], v[3], fx[3];
+            for (int k = 0; k < 3; k++) {
+                mid[k] = 0.5 * (a[k] + b[k]);
+                l[k] = b[k] - a[k];
+            }
+            tt_uvlm_steady_vel(lat, zeta, gamma, mid, v);
+            fx[0] = gs * (v[1] * l[2] - v[2] * l[1]);
+            fx[1] = gs * (v[2] * l[0] - v[0] * l[2]);
+            fx[2] = gs * (v[0] * l[1] - v[1] * l[0]);
+            for (int k = 0; k < 3; k++) {
+#pragma omp atomic
+                f[3 * va + k] += 0.5 * fx[k];
+#pragma omp atomic
+                f[3 * vb + k] += 0.5 * fx[k];
+            }
+        }
+    }
+}
+
+void tt_uvlm_steady_free(tt_uvlm_steady *s)
+{
+    if (!s) return;
+    free(s->gamma);
+    free(s->f);
+    free(s);
+}
+
+int tt_uvlm_steady_solve(const tt_uvlm_lattice *lat, const tt_mat *A0, const tt_mat *A0w,
+                         tt_uvlm_steady **out, tt_err *err)
+{
+    int K = lat->K, N = lat->nstrip, rc;
+    tt_uvlm_steady *st = calloc(1, sizeof *st);
+    tt_mat *A = tt_mat_copy(A0), *b = tt_mat_alloc(K, 1);
+    if (!st || !A || !b) { rc = TT_ERR(err, TT_ENOMEM, "uvlm: out of memory"); goto fail; }
+    st->gamma = malloc(sizeof(double) * (size_t)K);
+    st->f = malloc(sizeof(double) * 3 * (size_t)lat->nv);
+    if (!st->gamma || !st->f) { rc = TT_ERR(err, TT_ENOMEM, "uvlm: out of memory"); goto fail; }
+    for (int t = 0; t < N; t++) {
+        int r = tt_uvlm_te_ring(lat, t);
+        for (int m = 0; m < lat->mw; m++)
+            for (int i = 0; i < K; i++) TT_AT(A, i, r) += TT_AT(A0w, i, m * N + t);
+    }
+    for (int i = 0; i < K; i++) {
+        double c[3], n[3];
+        tt_uvlm_ring_geom(lat, lat->zeta, i, c, n, NULL);
+        TT_AT(b, i, 0) = -(n[0] * lat->uinf[0] + n[1] * lat->uinf[1] + n[2] * lat->uinf[2]);
+    }
+    if ((rc = tt_linalg_solve(A, b, err))) goto fail;
+    st->loaded = 0;
+    for (int i = 0; i < K; i++) {
+        st->gamma[i] = TT_AT(b, i, 0);
+        if (fabs(st->gamma[i]) > 1e-12 * lat->cref) st->loaded = 1;
+        else st->gamma[i] = 0.0;
+    }
+    tt_uvlm_kj_forces(lat, lat->zeta, st->gamma, st->f);
+    for (int k = 0; k < 3; k++) st->force[k] = 0;
+    for (int v = 0; v < lat->nv; v++)
+        for (int k = 0; k < 3; k++) st->force[k] += st->f[3 * v + k];
+    tt_mat_free(A);
+    tt_mat_free(b);
+    *out = st;
+    return TT_OK;
+fail:
+    tt_mat_free(A);
+    tt_mat_free(b);
+    tt_uvlm_steady_free(st);
+    return rc;
+}

@@ -1,0 +1,221 @@
+/* UVLM core on surfaces and modes filled directly in C: steady lift slope,
+ * Wagner indicial lift, equivalence of the z-domain Newton roots with the
+ * dense generalised eigenvalues of the discrete-time state space, typical
+ * section flutter, the fin-HTP junction, bad input. */
+#include <complex.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include "uvlm.h"
+#include "test_uvlm_tap.h"
+
+static tt_surface wing(const char *name, double y0, double y1, double z, double c, int nspan, int nchord)
+{
+    tt_surface s;
+    memset(&s, 0, sizeof s);
+    snprintf(s.name, sizeof s.name, "%s", name);
+    s.le[0][1] = y0;
+    s.le[1][1] = y1;
+    s.le[0][2] = s.le[1][2] = z;
+    s.chord[0] = s.chord[1] = c;
+    s.nspan = nspan;
+    s.nchord = nchord;
+    return s;
+}
+
+/* Jones' approximation of Wagner's function, s in semichords. */
+static double wagner(double s) { return 1 - 0.165 * exp(-0.0455 * s) - 0.335 * exp(-0.3 * s); }
+
+/* Typical section (Hodges & Pierce: a = -1/5, e = -1/10, mu = 20, r2 = 6/25,
+ * sigma = 2/5) spread uniformly over a wing of span L and semichord b:
+ * two mass-normalised modes of plunge h (down) and pitch (nose up) about the EA. */
+static tt_uvlm_modal *section_modes(const tt_uvlm_lattice *lat, double b, double L, double rho,
+                                    double wth, double xle)
+{
+    double a = -0.2, xth = 0.1, mu = 20, r2 = 6.0 / 25, sig = 0.4;
+    double m = mu * M_PI * rho * b * b * L;
+    double M11 = m, M12 = m * b * xth, M22 = m * b * b * r2;
+    double K11 = m * sig * sig * wth * wth, K22 = M22 * wth * wth;
+    /* det(K - w M) = 0 */
+    double A = M11 * M22 - M12 * M12, B = -(K11 * M22 + K22 * M11), C = K11 * K22;
+    double w[2] = {(-B - sqrt(B * B - 4 * A * C)) / (2 * A), (-B + sqrt(B * B - 4 * A * C)) / (2 * A)};
+    tt_uvlm_modal *md = tt_uvlm_modal_alloc(2, lat->nv, 0);
+    double xea = xle + b * (1 + a);
+    for (int j = 0; j < 2; j++) {
+        /* (K - w M) phi = 0: phi = (-(K12 - w M12), K11 - w M11) */
+        double ph = w[j] * M12, pt = K11 - w[j] * M11;
+        double nm = sqrt(ph * ph * M11 + 2 * ph * pt * M12 + pt * pt * M22);
+        ph /= nm;
+        pt /= nm;
+        md->omega[j] = sqrt(w[j]);
+        for (int v = 0; v < lat->nv; v++) md->u[3 * (j * lat->nv + v) + 2] = -ph - (lat->zeta[3 * v] - xea) * pt;
+    }
+    return md;
+}
+
+int main(void)
+{
+    tt_err err;
+    tt_uvlm_opts o;
+    tt_uvlm_lattice *lat;
+    tt_mat *A0, *A0w;
+    tt_uvlm_steady *st;
+
+    /* steady lift slope of a rectangular wing of aspect ratio 8 */
+    tt_surface w8 = wing("wing", -4, 4, 0, 1, 24, 6);
+    const tt_surface *ws[] = {&w8};
+    tt_uvlm_opts_default(&o);
+    o.aoa = 1.0;
+    o.wake = 200;
+    tt_err_clear(&err);
+    int rc = tt_uvlm_lattice_build(ws, 1, NULL, &o, &lat, &err);
+    OK(rc == 0, "lattice of a rectangular wing");
+    rc = tt_uvlm_aic(lat, &A0, &A0w, &err) || tt_uvlm_steady_solve(lat, A0, A0w, &st, &err);
+    OK(rc == 0, "steady solve");
+    double CL = (st->force[2] * cos(M_PI / 180) - st->force[0] * sin(M_PI / 180)) / (0.5 * 8.0) / (M_PI / 180);
+    /* horseshoe VLM on the same mesh (validation/reference/vlm_rectangular_wing_CLalpha_computed.csv) */
+    NEAR(CL, 4.69916, 0.005, "lift slope of an AR 8 wing, 6 x 24 boxes");
+    double D = st->force[0] * cos(M_PI / 180) + st->force[2] * sin(M_PI / 180);
+    OK(D > 0 && D < st->force[2] * st->force[2] / (0.5 * M_PI * 64) * 1.2, "induced drag positive, near elliptic (%g)", D);
+    tt_uvlm_steady_free(st);
+    tt_mat_free(A0);
+    tt_mat_free(A0w);
+    tt_uvlm_lattice_free(lat);
+
+    /* Wagner: step in angle of attack on a wing of aspect ratio 200 */
+    {
+        int M = 8, N = 41;
+        tt_surface wb = wing("wide", -100, 100, 0, 1, N, M);
+        const tt_surface *wp[] = {&wb};
+        tt_uvlm_opts_default(&o);
+        o.wake = 12;
+        rc = tt_uvlm_lattice_build(wp, 1, NULL, &o, &lat, &err) || tt_uvlm_aic(lat, &A0, &A0w, &err);
+        OK(rc == 0, "Wagner lattice");
+        double *wn = malloc(sizeof(double) * lat->K), alpha = 0.01, dir[3] = {0, 0, 1}, F[64];
+        int rings[8];
+        for (int i = 0; i < lat->K; i++) {
+            double c[3], n[3];
+            tt_uvlm_ring_geom(lat, lat->zeta, i, c, n, NULL);
+            wn[i] = alpha * n[2];
+        }
+        for (int i = 0; i < M; i++) rings[i] = i * N + N / 2;
+        rc = tt_uvlm_march_step(lat, A0, A0w, wn, 2, 48, dir, rings, M, F, &err);
+        OK(rc == 0, "march");
+        double dy = 200.0 / N, Lss = M_PI * alpha * dy;
+        for (int chords = 2; chords <= 6; chords += 2) {
+            int step = chords * M - 1;
+            NEAR(F[step] / Lss, wagner(2.0 * chords), 0.02, "Wagner lift after %d chords", chords);
+        }
+        free(wn);
+        tt_mat_free(A0);
+        tt_mat_free(A0w);
+        tt_uvlm_lattice_free(lat);
+    }
+
+    /* Typical-section modes on a small wing: z-domain Newton roots against
+     * the dense generalised eigenvalues of E x(n+1) = A x(n). */
+    {
+        double b = 1, L = 6, rho = 1, V = 15;
+        tt_surface ww = wing("wing", -L / 2, L / 2, 0, 2 * b, 4, 4);
+        const tt_surface *wp[] = {&ww};
+        tt_uvlm_opts_default(&o);
+        o.scheme = TT_UVLM_DISCRETE;
+        o.wake = 4;
+        o.aoa = 3;   /* loaded: exercises every steady-load term */
+        rc = tt_uvlm_lattice_build(wp, 1, NULL, &o, &lat, &err);
+        tt_uvlm_modal *md = section_modes(lat, b, L, rho, 10.0, 0.0);
+        tt_uvlm_sys *S = NULL;
+        rc = rc || tt_uvlm_linearise(lat, md, &o, &S, &err);
+        OK(rc == 0, "linearised small wing (%s)", err.msg);
+        tt_mat *E, *A;
+        rc = tt_uvlm_statespace(S, V, rho, &E, &A, &err);
+        int ns = tt_uvlm_ss_size(S);
+        tt_cmat *Ec = tt_cmat_alloc(ns, ns), *Ac = tt_cmat_alloc(ns, ns);
+        for (int q = 0; q < ns * ns; q++) { Ec->a[q] = E->a[q]; Ac->a[q] = A->a[q]; }
+        double complex *al = malloc(sizeof *al * ns), *be = malloc(sizeof *be * ns);
+        rc = rc || tt_linalg_cggev(Ac, Ec, al, be, NULL, &err);
+        OK(rc == 0, "dense eigenvalues of %d states", ns);
+        double dt = lat->dxw / V;
+        for (int j = 0; j < 2; j++) {
+            double complex p = I * md->omega[j];
+            rc = tt_uvlm_root(S, V, rho, &p, &err);
+            double best = INFINITY;
+            for (int q = 0; q < ns; q++) {
+                if (cabs(be[q]) == 0) continue;
+                double complex pz = clog(al[q] / be[q]) / dt;
+                if (cabs(pz - p) < best) best = cabs(pz - p);
+            }
+            OK(rc == 0 && best < 1e-8 * cabs(p), "mode %d: Newton root %.10g%+.10gi matches dense eigenvalue (diff %.2g)",
+               j + 1, creal(p), cimag(p), best / cabs(p));
+        }
+        free(al);
+        free(be);
+        tt_cmat_free(Ec);
+        tt_cmat_free(Ac);
+        tt_mat_free(E);
+        tt_mat_free(A);
+        tt_uvlm_sys_free(S);
+        tt_uvlm_modal_free(md);
+        tt_uvlm_lattice_free(lat);
+    }
+
+    /* Typical-section flutter on a wing of aspect ratio 40 (3-D: a few per
+     * cent above the 2-D U_F = 2.1839 b w_theta, w_F = 0.6490 w_theta) */
+    {
+        double b = 1, L = 80, rho = 1, wth = 10;
+        tt_surface ww = wing("wing", -L / 2, L / 2, 0, 2 * b, 20, 8);
+        const tt_surface *wp[] = {&ww};
+        tt_uvlm_opts_default(&o);
+        rc = tt_uvlm_lattice_build(wp, 1, NULL, &o, &lat, &err);
+        tt_uvlm_modal *md = section_modes(lat, b, L, rho, wth, 0.0);
+        tt_uvlm_sys *S = NULL;
+        rc = rc || tt_uvlm_linearise(lat, md, &o, &S, &err);
+        double Vs[] = {10, 15, 20, 25, 30};
+        tt_uvlm_sweep *sw = NULL;
+        rc = rc || tt_uvlm_flutter(S, Vs, 5, rho, b, &sw, &err);
+        OK(rc == 0 && sw->npoints > 0, "typical section flutters (%s)", rc ? err.msg : "");
+        if (sw && sw->npoints) {
+            NEAR(sw->pt[0].V / (b * wth), 2.1839, 0.06, "flutter speed near the 2-D value");
+            NEAR(sw->pt[0].f * 2 * M_PI / wth, 0.6490, 0.05, "flutter frequency near the 2-D value");
+        }
+        tt_uvlm_sweep_free(sw);
+        tt_uvlm_sys_free(S);
+        tt_uvlm_modal_free(md);
+        tt_uvlm_lattice_free(lat);
+    }
+
+    /* fin-HTP junction: the fin is extended onto the rotated HTP */
+    {
+        tt_surface fin = wing("fin", 0, 0, 0, 2, 6, 4), htp = wing("htp", -4, 4, 6, 2, 8, 4);
+        fin.le[1][2] = 6;
+        htp.has_pivot = 1;
+        htp.pivot[0] = 0.5;
+        htp.pivot[2] = 6;
+        const tt_surface *tp[] = {&fin, &htp};
+        double inc[2] = {0, 6};
+        tt_uvlm_opts_default(&o);
+        rc = tt_uvlm_lattice_build(tp, 2, inc, &o, &lat, &err);
+        OK(rc == 0, "T-tail lattice at 6 deg HTP incidence");
+        double gap = 0;
+        for (int i = 0; i <= 4; i++) {
+            const double *a = lat->zeta + 3 * (lat->s[0].v0 + i * 7 + 6), *h = lat->zeta + 3 * (lat->s[1].v0 + i * 9 + 4);
+            for (int k = 0; k < 3; k++) gap = fmax(gap, fabs(a[k] - h[k]));
+        }
+        OK(gap < 1e-12, "fin tip vertices lie on the HTP root (gap %.3g m)", gap);
+        const double *le = lat->zeta + 3 * (lat->s[1].v0 + 4);
+        OK(le[2] > 6, "positive incidence raises the HTP leading edge");
+        tt_uvlm_lattice_free(lat);
+
+        /* a fin that pierces the HTP */
+        fin.le[1][2] = 7;
+        inc[1] = 0;
+        rc = tt_uvlm_lattice_build(tp, 2, inc, &o, &lat, &err);
+        OK(rc == TT_EINVAL && strstr(err.msg, "intersect") && strstr(err.msg, "fin") && strstr(err.msg, "htp"),
+           "intersecting surfaces named: %s", err.msg);
+        fin.le[1][2] = 6;
+        o.wake = 1.5;
+        rc = tt_uvlm_lattice_build(tp, 2, inc, &o, &lat, &err);
+        OK(rc == TT_EINVAL && strstr(err.msg, "shorter than two chords"), "short wake named: %s", err.msg);
+    }
+    return DONE();
+}
