@@ -39,10 +39,23 @@ local function hammer(n)
   collectgarbage()
 end
 
+-- AddressSanitizer keeps freed memory in quarantine, so resident memory
+-- grows without a leak; its LeakSanitizer checks at exit instead.
+local function asan()
+  local f = io.open("/proc/self/maps", "r")
+  if not f then return false end
+  local s = f:read("a")
+  f:close()
+  return s:find("libasan", 1, true) ~= nil
+end
+
 hammer(2000)          -- warm up allocator and Lua's own structures
 local before = rss_kib()
 if not before then
   t:skip("memory stays flat over failing binding calls", "no /proc/self/status")
+elseif asan() then
+  hammer(2000)
+  t:skip("memory stays flat over failing binding calls", "AddressSanitizer build: LeakSanitizer checks")
 else
   local n = 100000
   hammer(n)

@@ -46,8 +46,9 @@ local solvers = { "pk", "k", "ke", "g", "eig" }
 --- The table itself, in the order help lists it. Fields: name, abbrev (the
 --- short form accepted besides the name), arg (placeholder of a free
 --- argument) or choices (its accepted words), optional (the argument may be
---- left out), help (one line), lua (the equivalent Lua), option (the
---- ttail.options key it edits), run(arg).
+--- left out), help (one line), doc (more, for help CMD and the man page),
+--- lua (the equivalent Lua), option (the ttail.options key it edits),
+--- run(arg).
 C.list = {
   { name = "help", abbrev = "h", arg = "CMD", optional = true,
     help = "list the commands, or describe CMD",
@@ -62,21 +63,28 @@ C.list = {
     end },
   { name = "floor", abbrev = "fl", choices = { "on", "off" }, optional = true, option = "floor",
     help = "mirror image in the floor plane z = 0",
+    doc = "The image models a wind-tunnel floor or wall under the tail.",
     lua = "ttail.options.floor = true|false", run = toggle("floor") },
   { name = "quadratic", abbrev = "qu", choices = { "on", "off" }, optional = true,
     option = "quadratic",
     help = "quadratic mode-shape components in the T-tail terms",
+    doc = "Second-order displacements of the tailplane as the fin bends and twists.",
     lua = "ttail.options.quadratic = true|false", run = toggle("quadratic") },
   { name = "chordwise", abbrev = "ch", choices = { "on", "off" }, optional = true,
     option = "chordwise",
     help = "chordwise (in-plane) aerodynamic forces",
+    doc = "The in-plane loads on the tailplane that the standard DLM leaves out.",
     lua = "ttail.options.chordwise = true|false", run = toggle("chordwise") },
   { name = "method", abbrev = "me", choices = methods, optional = true, option = "method",
     help = "aerodynamic method for m:flutter and m:gaf",
+    doc = "dlm: doublet lattice; aim: DLM with appended T-tail terms; csir: enhanced DLM; "
+      .. "uvlm: linearised unsteady vortex lattice in discrete-time state space.",
     lua = "ttail.options.method = \"" .. table.concat(methods, "|") .. "\"",
     run = choose("method", methods) },
   { name = "solver", abbrev = "so", choices = solvers, optional = true, option = "solver",
     help = "flutter solver for m:flutter",
+    doc = "pk: p-k; k: k method (V-g); ke: Nastran KE; g: g method; eig: eigenvalues of the "
+      .. "state-space system (the solver for uvlm).",
     lua = "ttail.options.solver = \"" .. table.concat(solvers, "|") .. "\"",
     run = choose("solver", solvers) },
   { name = "case", abbrev = "ca", arg = "NAME",
@@ -116,6 +124,14 @@ function C.help(word)
     if not c then error(("help: no command '%s' (type help for the list)"):format(word), 0) end
     print(C.synopsis(c))
     print("  " .. c.help .. ".")
+    if c.doc then
+      local line = " "
+      for w in c.doc:gmatch("%S+") do
+        if #line + #w > 76 then print(line) line = " " end
+        line = line .. " " .. w
+      end
+      print(line)
+    end
     if c.abbrev then print("  Abbreviation: " .. c.abbrev) end
     if c.option then
       local v = ttail.options[c.option]
@@ -166,6 +182,7 @@ function C.mdoc()
     out[#out + 1] = head
     local text = c.help:sub(1, 1):upper() .. c.help:sub(2)
     out[#out + 1] = roff(text) .. "."
+    if c.doc then out[#out + 1] = roff(c.doc) end
     if c.option then
       local v = ttail.options[c.option]
       if type(v) == "boolean" then v = v and "on" or "off" end

@@ -41,11 +41,15 @@ type_line 'end'
 type_line 'sq(111)'
 wait_for '^12321$'; ok $? "a multi-line function is defined and called"
 
-tm send-keys -l 'ttail.ver'
-tm send-keys Tab
-sleep 0.3
-tm send-keys Enter
-wait_for "^$("$T" -e 'io.write(ttail.version)')\$"; ok $? "ttail.ver<Tab> completes to ttail.version"
+if grep -q '^#define HAVE_READLINE 1' "$top_builddir/config.h" 2>/dev/null; then
+    tm send-keys -l 'ttail.ver'
+    tm send-keys Tab
+    sleep 0.3
+    tm send-keys Enter
+    wait_for "^$("$T" -e 'io.write(ttail.version)')\$"; ok $? "ttail.ver<Tab> completes to ttail.version"
+else
+    skip "ttail.ver<Tab> completes to ttail.version" "built without readline"
+fi
 
 type_line 'while true do end'
 sleep 0.5
@@ -66,7 +70,11 @@ wait_for '^ttail(floor)> '; ok $? "a command changes the toggle shown in the pro
 
 type_line 'quit'
 wait_for '^EXITED 0$'; ok $? "quit leaves with status 0"
-grep -q 'sq(111)' "$tmp/home/.ttail_history"; ok $? "history saved in ~/.ttail_history"
+if grep -q '^#define HAVE_READLINE 1' "$top_builddir/config.h" 2>/dev/null; then
+    grep -q 'sq(111)' "$tmp/home/.ttail_history"; ok $? "history saved in ~/.ttail_history"
+else
+    skip "history saved in ~/.ttail_history" "built without readline"
+fi
 screen | grep -q 'stdin:.*error\|attempt to' && { ok 1 "no unexpected errors"; screen | sed 's/^/# /'; } \
     || ok 0 "no unexpected errors"
 
