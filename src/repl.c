@@ -302,6 +302,17 @@ static int as_command(lua_State *L, const char *line, int compiles)
     return 1;
 }
 
+/* On a terminal, repl.note may have a word about the chunk (a local that
+ * will not survive the line). */
+static void note(lua_State *L, const char *chunk, int terminal)
+{
+    if (!terminal || !repl_fn(L, "note")) return;
+    lua_pushstring(L, chunk);
+    if (lua_pcall(L, 1, 1, 0) == LUA_OK && lua_type(L, -1) == LUA_TSTRING)
+        fprintf(stderr, "%s: %s\n", tt_progname, lua_tostring(L, -1));
+    lua_pop(L, 1);
+}
+
 static void remember(const char *chunk, int terminal)
 {
 #ifdef HAVE_READLINE
@@ -364,6 +375,7 @@ static int load_chunk(lua_State *L, int terminal, int *traceback)
         status = luaL_loadbuffer(L, line, strlen(line), "=stdin");
     }
     remember(line, terminal);
+    if (status == LUA_OK) note(L, line, terminal);
     free(line);
     return status;
 }

@@ -77,6 +77,11 @@ t:ok(getmetatable(m) and getmetatable(m).__name == "ttail.model" and out:find("t
   "case demo sets the global m and prints it", out)
 m = nil
 
+-- A note for locals, which do not survive the line
+t:ok((R.note("local x = 1") or ""):find("'x' is local to this line", 1, true), "note for a local")
+t:ok((R.note("  local function f() end") or ""):find("'f' is local", 1, true), "note for a local function")
+t:ok(R.note("x = 1") == nil and R.note("print('local y')") == nil, "no note otherwise")
+
 -- quit
 t:ok(not R.done(), "not done before quit")
 captured(R.command("quit", true))

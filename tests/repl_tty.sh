@@ -55,6 +55,7 @@ type_line 'while true do end'
 sleep 0.5
 tm send-keys C-c
 wait_for 'interrupted'; ok $? "Ctrl-C interrupts an endless loop"
+wait_for '^stack traceback:'; ok $? "errors show a traceback"
 type_line '6000 + 7'
 wait_for '^6007$'; ok $? "the REPL still answers after Ctrl-C"
 
@@ -64,6 +65,9 @@ tm send-keys C-c
 sleep 0.2
 type_line '300 + 5'
 wait_for '^305$'; ok $? "Ctrl-C at the prompt discards the line"
+
+type_line 'local lv = 1'
+wait_for "note: 'lv' is local to this line"; ok $? "a local on a line gets a note"
 
 type_line 'floor on'
 wait_for '^ttail(floor)> '; ok $? "a command changes the toggle shown in the prompt"

@@ -17,6 +17,15 @@ function R.command(line, compiles)
   return function() return commands.run(c, rest) end
 end
 
+--- A note for a line that declares a local: each REPL line is a chunk of
+--- its own, so the local is gone on the next line.
+function R.note(line)
+  local name = line:match("^%s*local%s+function%s+([%a_][%w_]*)") or
+    line:match("^%s*local%s+([%a_][%w_]*)")
+  if not name then return nil end
+  return ("note: '%s' is local to this line; leave out 'local' to keep it"):format(name)
+end
+
 --- True once the quit command ran.
 function R.done()
   return commands.quit == true
