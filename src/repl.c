@@ -195,20 +195,21 @@ static char **ed_complete(const char *text, int start, int end)
 }
 
 /* The callback interface, so Ctrl-C at the prompt can drop the line
- * cleanly instead of leaving readline half-way through a read. */
+ * cleanly instead of leaving readline half-way through a read. SIGINT is
+ * blocked except inside pselect, so a Ctrl-C cannot slip in between the
+ * check of the flag and the wait. */
 static char *ed_get(const char *prompt, int *intr)
 {
     int fd = fileno(rl_instream ? rl_instream : stdin);
+    sigset_t block, orig;
+    sigemptyset(&block);
+    sigaddset(&block, SIGINT);
+    sigprocmask(SIG_BLOCK, &block, &orig);
     ed_have = 0;
     ed_result = NULL;
     rl_callback_handler_install(prompt, ed_take);
     while (!ed_have) {
-        fd_set fds;
-        FD_ZERO(&fds);
-        FD_SET(fd, &fds);
-        int r = select(fd + 1, &fds, NULL, NULL, NULL);
-        if (r < 0 && errno == EINTR) {
-            if (!sig_prompt) continue;
+        if (sig_prompt) {
             sig_prompt = 0;
             rl_free_line_state();
             rl_callback_sigcleanup();
@@ -216,14 +217,22 @@ static char *ed_get(const char *prompt, int *intr)
             fputs("\n", stdout);
             fflush(stdout);
             *intr = 1;
-            return NULL;
+            break;
         }
+        fd_set fds;
+        FD_ZERO(&fds);
+        FD_SET(fd, &fds);
+        int r = pselect(fd + 1, &fds, NULL, NULL, NULL, &orig);
+        if (r < 0 && errno == EINTR) continue;
         if (r < 0) {
             rl_callback_handler_remove();
-            return NULL;
+            break;
         }
+        sigprocmask(SIG_SETMASK, &orig, NULL);
         rl_callback_read_char();
+        sigprocmask(SIG_BLOCK, &block, NULL);
     }
+    sigprocmask(SIG_SETMASK, &orig, NULL);
     return ed_result;
 }
 #endif

@@ -63,6 +63,16 @@ out=$(printf 'quit\nprint("after quit")\n' | "$T" -i 2>&1); is "$?:$out" "0:" "q
 out=$(printf 'function g()\n  return 1\n' | "$T" -i 2>&1); rc=$?
 like "$rc:$out" "^1:ttail: stdin:2: 'end' expected" "unfinished chunk at end of input is reported"
 
+mkdir cases
+echo 'x = 1' > cases/empty.lua
+printf 'print("own demo")\nreturn ttail.model{ name = "mine" }\n' > cases/demo.lua
+out=$(echo 'case empty' | TTAIL_PATH=$tmp/cases "$T" -i 2>&1); rc=$?
+is "$rc:$out" "1:ttail: case: case 'empty' returned no model" "case command: a case must return a model"
+out=$(printf 'case demo\nm.name\n' | TTAIL_PATH=/nonexistent:$tmp/cases "$T" -i 2>&1); rc=$?
+is "$rc:$(printf '%s\n' "$out" | sed -n '1p;3p' | tr '\n' ' ')" "0:own demo mine " \
+    "case NAME searches TTAIL_PATH first and sets the global m"
+like "$out" "^ttail.model 'mine'" "case NAME prints the model"
+
 home=$tmp/home; mkdir "$home"
 echo 'print(1)' | HOME=$home "$T" -i >/dev/null 2>&1
 test ! -e "$home/.ttail_history"; ok $? "no history file when stdin is not a terminal"

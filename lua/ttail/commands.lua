@@ -92,7 +92,9 @@ C.list = {
     lua = "m = ttail.case(\"NAME\")",
     run = function(arg)
       if arg == nil then error("case: NAME is missing", 0) end
-      local m = ttail.case((arg:gsub("^[\"'](.*)[\"']$", "%1")))
+      local name = arg:gsub("^[\"'](.*)[\"']$", "%1")
+      local m = ttail.case(name)
+      if m == nil then error(("case: case '%s' returned no model"):format(name), 0) end
       rawset(_G, "m", m)
       print(m)
     end },
