@@ -322,6 +322,19 @@ static void note(lua_State *L, const char *chunk, int terminal)
     lua_pop(L, 1);
 }
 
+/* Append repl.hint's suggestion (a mistyped command) to the syntax error
+ * on top of the stack. */
+static void hint(lua_State *L, const char *chunk)
+{
+    if (!repl_fn(L, "hint")) return;
+    lua_pushstring(L, chunk);
+    if (lua_pcall(L, 1, 1, 0) == LUA_OK && lua_type(L, -1) == LUA_TSTRING) {
+        lua_pushfstring(L, "%s\n%s", lua_tostring(L, -2), lua_tostring(L, -1));
+        lua_replace(L, -3);
+    }
+    lua_pop(L, 1);
+}
+
 static void remember(const char *chunk, int terminal)
 {
 #ifdef HAVE_READLINE
@@ -385,6 +398,7 @@ static int load_chunk(lua_State *L, int terminal, int *traceback)
     }
     remember(line, terminal);
     if (status == LUA_OK) note(L, line, terminal);
+    else if (status == LUA_ERRSYNTAX) hint(L, line);
     free(line);
     return status;
 }

@@ -77,6 +77,14 @@ t:ok(getmetatable(m) and getmetatable(m).__name == "ttail.model" and out:find("t
   "case demo sets the global m and prints it", out)
 m = nil
 
+-- "?" is help; a mistyped command gets a suggestion
+t:ok(captured(R.command("?", false)):find("floor [on|off]", 1, true), "? lists the commands")
+t:ok(captured(R.command("? so", false)):find("^solver"), "? CMD describes a command")
+t:ok((R.hint("flor on") or ""):find("did you mean floor?", 1, true), "flor on: did you mean floor")
+t:ok((R.hint("METHD aim") or ""):find("did you mean method?", 1, true), "any case")
+t:ok(R.hint("x y") == nil and R.hint("print 5") == nil and R.hint("floor on") == nil,
+  "no hint for Lua mistakes or real commands")
+
 -- A note for locals, which do not survive the line
 t:ok((R.note("local x = 1") or ""):find("'x' is local to this line", 1, true), "note for a local")
 t:ok((R.note("  local function f() end") or ""):find("'f' is local", 1, true), "note for a local function")

@@ -51,7 +51,7 @@ local solvers = { "pk", "k", "ke", "g", "eig" }
 --- run(arg).
 C.list = {
   { name = "help", abbrev = "h", arg = "CMD", optional = true,
-    help = "list the commands, or describe CMD",
+    help = "list the commands, or describe CMD (also ?)",
     run = function(arg) C.help(arg) end },
   { name = "options", abbrev = "o",
     help = "show the session toggles",

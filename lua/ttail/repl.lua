@@ -11,10 +11,42 @@ local R = {}
 --- (so `help` is the command, but `m` after `m = ...` is the model).
 function R.command(line, compiles)
   local word, rest = line:match("^%s*([%a_][%w_]*)%s*(.-)%s*$")
+  if not word and line:match("^%s*%?") then      -- XFOIL's "?" for help
+    word, rest = "help", line:match("^%s*%?%s*(.-)%s*$")
+  end
   local c = word and commands.find(word)
   if not c then return nil end
   if compiles and (rest ~= "" or rawget(_G, word) ~= nil) then return nil end
   return function() return commands.run(c, rest) end
+end
+
+-- Edit distance, for suggesting a command close to a mistyped word.
+local function distance(a, b)
+  local prev = {}
+  for j = 0, #b do prev[j] = j end
+  for i = 1, #a do
+    local cur = { [0] = i }
+    for j = 1, #b do
+      local cost = a:sub(i, i) == b:sub(j, j) and 0 or 1
+      cur[j] = math.min(prev[j] + 1, cur[j - 1] + 1, prev[j - 1] + cost)
+    end
+    prev = cur
+  end
+  return prev[#b]
+end
+
+--- A hint for a line that is not valid Lua and looks like a mistyped
+--- command ("flor on"), or nil.
+function R.hint(line)
+  local word = line:match("^%s*([%a_][%w_]*)%s+[^%s=]")
+  if not word or commands.find(word) then return nil end
+  local best, bd
+  for _, c in ipairs(commands.list) do
+    local d = distance(word:lower(), c.name)
+    if d <= 2 and d < #c.name and (not bd or d < bd) then best, bd = c.name, d end
+  end
+  if not best then return nil end
+  return ("'%s' is not a command; did you mean %s? (help lists them)"):format(word, best)
 end
 
 --- A note for a line that declares a local: each REPL line is a chunk of
