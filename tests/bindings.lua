@@ -27,6 +27,19 @@ if type(ttail.cmatrix) == "function" then
   failing[#failing + 1] = { "ttail.cmatrix: bad size", function() ttail.cmatrix(-1, 2) end }
 end
 
+local methods = getmetatable(ttail.model{}).methods
+if methods.surface then
+  local m = ttail.model{}
+  local le = { { 0, 0, 0 }, { 0, 1, 0 } }
+  failing[#failing + 1] = { "m:surface: fractions of the wrong length", function()
+    m:surface{ "s", le = le, chord = { 1, 1 }, nspan = 4, nchord = 2, span_frac = { 0, 0.5, 1 } } end }
+  failing[#failing + 1] = { "m:surface: a fraction that is not a number", function()
+    m:surface{ "s", le = le, chord = { 1, 1 }, nspan = 2, nchord = 2, chord_frac = { 0, "x", 1 } } end }
+  failing[#failing + 1] = { "m:surface: cosine spacing and fractions", function()
+    m:surface{ "s", le = le, chord = { 1, 1 }, nspan = 2, nchord = 2, span_frac = { 0, 0.5, 1 },
+      span_spacing = "cosine" } end }
+end
+
 for _, f in ipairs(failing) do
   t:ok(not pcall(f[2]), f[1] .. " raises")
 end
