@@ -695,5 +695,5 @@ void tt_l_flutter_open(lua_State *L, int mod)
 
 void tt_l_flutter_methods(lua_State *L)
 {
-    (void)L;   /* m:flutter (l_flutter_model.c) waits for tt_struct_modes and tt_aero_gaf in main */
+    tt_l_flutter_model_methods(L);
 }

@@ -5,15 +5,8 @@
 -- instead of 6 move the speed by about 2 %.
 local t = require("ttail.tap").new()
 
-local m = ttail.case("canonical_ttail")
-if #m:boxes() == 0 then
-  -- the case defines the structure only: the lifting surfaces of the paper
-  -- (fin 2 m x 6 m on the fin beam, HTP 2 m x 8 m moving with the fin tip)
-  m:surface{ "fin", le = { { 0, 0, 0 }, { 0, 0, 6 } }, chord = { 2, 2 }, nspan = 12, nchord = 8,
-             structure = "fin" }
-  m:surface{ "htp", le = { { 0, -4, 6 }, { 0, 4, 6 } }, chord = { 2, 2 }, nspan = 16, nchord = 8,
-             structure = "fin.tip" }
-end
+-- the reference mesh: fin 12 x 8 boxes, HTP 16 x 8
+local m = ttail.case("canonical_ttail", { nspan = 12, htp_nspan = 16, nchord = 8 })
 local V = { from = 100, to = 300, step = 5 }
 
 local on = m:flutter{ method = "dlm", rho = 1.225, V = V, floor = true }
@@ -45,6 +38,13 @@ for i = 0, 50 do dense[#dense + 1] = 0.004 * i end
 for _, k in ipairs{ 0.25, 0.3, 0.4, 0.5, 0.7, 1.0 } do dense[#dense + 1] = k end
 local rk = m:flutter{ rho = 1.225, V = V, floor = true, kref = dense, interp = "spline" }
 t:near(rk.speed, on.speed, 0.002, "57 reduced frequencies, spline: the default list is converged")
+
+-- the reference mesh is within 2 % of one twice as fine spanwise (the
+-- spanwise convergence is slow: 6 x 4 + 8 x 4 boxes give 4 % less)
+local fine = ttail.case("canonical_ttail", { nspan = 24, htp_nspan = 32, nchord = 8 })
+local rf = fine:flutter{ rho = 1.225, V = { from = 150, to = 220, step = 5 }, floor = true }
+t:near(on.speed, rf.speed, 0.02, "mesh: 12x8 + 16x8 boxes within 2 % of 24x8 + 32x8")
+print(("# mesh: %.2f m/s with 24x8 + 32x8 boxes"):format(rf.speed))
 
 -- the result names its method, toggles and mesh
 local s = tostring(on)

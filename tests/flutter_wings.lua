@@ -12,11 +12,7 @@ local function report(name, r)
 end
 
 -- Goland wing (physics.md 6.3): strip theory 137-141 m/s, 69-71 rad/s.
-local g = ttail.case("goland")
-if #g:boxes() == 0 then
-  g:surface{ "wing", le = { { 0, 0, 0 }, { 0, 6.096, 0 } }, chord = { 1.8288, 1.8288 },
-             nspan = 16, nchord = 8, structure = "wing" }
-end
+local g = ttail.case("goland", { nspan = 16, nchord = 8 })
 local rg = g:flutter{ method = "dlm", rho = 1.02, V = { from = 50, to = 300, step = 5 } }
 report("Goland DLM p-k", rg)
 t:near(rg.speed, 165.66, 0.003, "Goland: DLM flutter speed (regression)")
@@ -27,11 +23,9 @@ t:near(rgk.speed, rg.speed, 0.01, "Goland: K agrees with p-k")
 
 -- Patil-Hodges-Cesnik HALE wing at 20 km (physics.md 6.4): strip theory
 -- 32.21 m/s at 22.61 rad/s, divergence 37.29 m/s.
-local h = ttail.case("hale")
-if #h:boxes() == 0 then
-  h:surface{ "wing", le = { { 0, 0, 0 }, { 0, 16, 0 } }, chord = { 1, 1 }, nspan = 64, nchord = 8,
-             structure = "wing" }
-end
+-- 64 x 8 boxes: the spanwise convergence of this AR-32 wing is slow
+-- (16 x 4 gives 10 % less)
+local h = ttail.case("hale", { nspan = 64, nchord = 8 })
 local rh = h:flutter{ method = "dlm", altitude = 20000, V = { from = 5, to = 60, step = 1 } }
 report("HALE DLM p-k", rh)
 t:near(rh.speed, 31.568, 0.003, "HALE: DLM flutter speed (regression)")

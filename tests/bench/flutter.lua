@@ -9,13 +9,7 @@ local function wall()
 end
 
 local t0, c0 = wall(), os.clock()
-local m = ttail.case("canonical_ttail")
-if #m:boxes() == 0 then   -- the case defines the structure only
-  m:surface{ "fin", le = { { 0, 0, 0 }, { 0, 0, 6 } }, chord = { 2, 2 }, nspan = 12, nchord = 8,
-             structure = "fin" }
-  m:surface{ "htp", le = { { 0, -4, 6 }, { 0, 4, 6 } }, chord = { 2, 2 }, nspan = 16, nchord = 8,
-             structure = "fin.tip" }
-end
+local m = ttail.case("canonical_ttail", { nspan = 12, htp_nspan = 16, nchord = 8 })
 local kref = { 0, 0.01, 0.02, 0.04, 0.06, 0.08, 0.1, 0.15, 0.2, 0.3, 0.5, 1.0 }
 local r = m:flutter{ method = "dlm", solver = "pk", nmodes = 3, kref = kref, rho = 1.225,
                      V = { from = 5, to = 300, step = 5 }, floor = false, progress = false }
