@@ -70,7 +70,12 @@ t:raises(function() m:flutter{ rho = -1, V = V } end, "'rho' must be positive", 
 t:raises(function() m:flutter{ rho = 1.225, V = V, method = "xyz" } end, "unknown method 'xyz' %(available: dlm",
   "unknown method lists the available ones")
 if getmetatable(m).methods._flutter_uvlm then
-  t:skip("uvlm not available message", "the UVLM method is registered")
+  -- dispatched to the UVLM binding, which returns the same result type
+  local ru = m:flutter{ method = "uvlm", rho = 1.225, V = { 150, 190 }, floor = true }
+  t:ok(getmetatable(ru) == getmetatable(on) and ru.method == "uvlm" and #ru.curves > 0,
+    "method uvlm: dispatched, a ttail.flutter result")
+  t:raises(function() m:flutter{ rho = 1.225, V = V, method = "xyz" } end, "available: dlm, uvlm",
+    "unknown method lists dlm and uvlm")
 else
   t:raises(function() m:flutter{ rho = 1.225, V = V, method = "uvlm" } end, "method 'uvlm' is not available",
     "uvlm absent: named")
