@@ -585,7 +585,8 @@ static int l_flutter(lua_State *L)
                 ks[i] = kref[i];
                 lua_pushvalue(L, qidx);
                 lua_pushnumber(L, ks[i]);
-                lua_call(L, 1, 1);
+                if (lua_pcall(L, 1, 1, 0) != LUA_OK)
+                    tt_l_flutter_error(L, "%s: option 'Q': Q(%g) raised: %s", func, ks[i], lua_tostring(L, -1));
             } else {
                 if (lua_geti(L, qidx, i + 1) != LUA_TTABLE)
                     luaL_error(L, "%s: option 'Q': entry %d must be {k=, Q=}", func, i + 1);

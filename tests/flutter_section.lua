@@ -235,6 +235,8 @@ t:raises(function() ttail.flutter(with{ Q = function() return ttail.cmatrix(3, 3
   "Q%(.-%) is 3x3, expected 2x2", "Q of the wrong size")
 t:raises(function() ttail.flutter(with{ Q = function() return ttail.cmatrix(3, 3) end, exact = true }) end,
   "Q%(.-%) is 3x3, expected 2x2", "Q of the wrong size, exact")
+t:raises(function() ttail.flutter(with{ Q = function() error("no data") end }) end, "option 'Q': Q%(0%) raised: .*no data",
+  "an error in Q is named")
 t:raises(function() ttail.flutter(with{ solver = "x" }) end, "option 'solver'", "unknown solver")
 t:raises(function() ttail.flutter(with{ bogus = 1 }) end, "unknown option 'bogus'", "unknown option")
 t:raises(function() ttail.flutter(with{ K = ttail.matrix(3, 3) }) end, "'K' is 3x3", "K of the wrong size")
