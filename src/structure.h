@@ -59,7 +59,8 @@ typedef struct tt_attach {
 /* Resolve a beam name ("fin") or a node name ("fin.tip", "fin.3"). */
 int tt_struct_attach(const tt_struct *st, const char *name, tt_attach *at, tt_err *err);
 
-/* Motion of material point p (global coordinates, undeformed) for mode j:
+/* Motion of material point p (global coordinates, undeformed) for mode j
+ * (O(1): the element follows from p's projection on the straight beam):
  * on a beam, p is carried by a rigid arm from its projection on the
  * elastic axis, interpolated with the beam's shape functions; on a node it
  * moves rigidly with the node; TT_ATTACH_NONE gives zero. */
@@ -67,7 +68,14 @@ int tt_modes_point(const tt_struct *st, const tt_modes *md, int j, tt_attach at,
                    const double p[3], double u[3], double theta[3], tt_err *err);
 
 /* Second-order displacement psi_ij of point p when modes i and j act
- * together (rigid arm, beam foreshortening, torsion of off-axis fibres). */
+ * together (rigid arm, beam foreshortening, torsion of off-axis fibres):
+ * x(xi) = x0 + sum_i phi_i xi_i + 1/2 sum_ij psi_ij xi_i xi_j, so psi_ij is
+ * d2x/dxi_i dxi_j at xi = 0 (symmetric; psi_ii = theta x (theta x d) for a
+ * rigid arm, -integral of phi_i'phi_j' for the axial foreshortening). The
+ * exact kinematics behind it: the section rotation vector theta(s) turns
+ * the axis tangent and the arm by the exact (Rodrigues) rotation; the axis
+ * is inextensible and integrated along a spanning tree from the clamped
+ * nodes (node 0 when nothing is clamped), through beams and rigid links. */
 int tt_modes_quadratic(const tt_struct *st, const tt_modes *md, int i, int j, tt_attach at,
                        const double p[3], double psi[3], tt_err *err);
 
