@@ -21,6 +21,19 @@ t:run("canonical T-tail", function()
   local u2 = beam:shape(2, { 0.5, 4, 6 }, "htp")
   t:near(u2[3], u1[3], 1e-6, "HTP tip motion identical in both models")
   t:ok(beam.ndof == lumped.ndof, "rigid HTP beam adds no degree of freedom")
+  -- quadratic components at the HTP tips agree too (up to the modes' signs)
+  for _, q in ipairs { { 0.5, -4, 6 }, { 1.5, 4, 6 } } do
+    for _, pr in ipairs { { 1, 1 }, { 1, 2 }, { 2, 3 } } do
+      local i, j = pr[1], pr[2]
+      local si = lumped:shape(i, "fin.tip")[2] * beam:shape(i, "fin.tip")[2] > 0 and 1 or -1
+      local sj = lumped:shape(j, "fin.tip")[2] * beam:shape(j, "fin.tip")[2] > 0 and 1 or -1
+      local a = lumped:quadratic(i, j, q, "fin.tip")
+      local b = beam:quadratic(i, j, q, "htp")
+      local ok = true
+      for k = 1, 3 do ok = ok and math.abs(a[k] - si * sj * b[k]) <= 1e-6 * math.max(1e-9, math.abs(a[k])) end
+      t:ok(ok, ("psi_%d%d at {%g, %g, %g}: lumped HTP and rigid HTP beam agree"):format(i, j, q[1], q[2], q[3]))
+    end
+  end
 end)
 
 t:run("CSIR wind-tunnel T-tail", function()
