@@ -195,20 +195,21 @@ static char **ed_complete(const char *text, int start, int end)
 }
 
 /* The callback interface, so Ctrl-C at the prompt can drop the line
- * cleanly instead of leaving readline half-way through a read. */
+ * cleanly instead of leaving readline half-way through a read. SIGINT is
+ * blocked except inside pselect, so a Ctrl-C cannot slip in between the
+ * check of the flag and the wait. */
 static char *ed_get(const char *prompt, int *intr)
 {
     int fd = fileno(rl_instream ? rl_instream : stdin);
+    sigset_t block, orig;
+    sigemptyset(&block);
+    sigaddset(&block, SIGINT);
+    sigprocmask(SIG_BLOCK, &block, &orig);
     ed_have = 0;
     ed_result = NULL;
     rl_callback_handler_install(prompt, ed_take);
     while (!ed_have) {
-        fd_set fds;
-        FD_ZERO(&fds);
-        FD_SET(fd, &fds);
-        int r = select(fd + 1, &fds, NULL, NULL, NULL);
-        if (r < 0 && errno == EINTR) {
-            if (!sig_prompt) continue;
+        if (sig_prompt) {
             sig_prompt = 0;
             rl_free_line_state();
             rl_callback_sigcleanup();
@@ -216,14 +217,22 @@ static char *ed_get(const char *prompt, int *intr)
             fputs("\n", stdout);
             fflush(stdout);
             *intr = 1;
-            return NULL;
+            break;
         }
+        fd_set fds;
+        FD_ZERO(&fds);
+        FD_SET(fd, &fds);
+        int r = pselect(fd + 1, &fds, NULL, NULL, NULL, &orig);
+        if (r < 0 && errno == EINTR) continue;
         if (r < 0) {
             rl_callback_handler_remove();
-            return NULL;
+            break;
         }
+        sigprocmask(SIG_SETMASK, &orig, NULL);
         rl_callback_read_char();
+        sigprocmask(SIG_BLOCK, &block, NULL);
     }
+    sigprocmask(SIG_SETMASK, &orig, NULL);
     return ed_result;
 }
 #endif
@@ -302,6 +311,30 @@ static int as_command(lua_State *L, const char *line, int compiles)
     return 1;
 }
 
+/* On a terminal, repl.note may have a word about the chunk (a local that
+ * will not survive the line). */
+static void note(lua_State *L, const char *chunk, int terminal)
+{
+    if (!terminal || !repl_fn(L, "note")) return;
+    lua_pushstring(L, chunk);
+    if (lua_pcall(L, 1, 1, 0) == LUA_OK && lua_type(L, -1) == LUA_TSTRING)
+        fprintf(stderr, "%s: %s\n", tt_progname, lua_tostring(L, -1));
+    lua_pop(L, 1);
+}
+
+/* Append repl.hint's suggestion (a mistyped command) to the syntax error
+ * on top of the stack. */
+static void hint(lua_State *L, const char *chunk)
+{
+    if (!repl_fn(L, "hint")) return;
+    lua_pushstring(L, chunk);
+    if (lua_pcall(L, 1, 1, 0) == LUA_OK && lua_type(L, -1) == LUA_TSTRING) {
+        lua_pushfstring(L, "%s\n%s", lua_tostring(L, -2), lua_tostring(L, -1));
+        lua_replace(L, -3);
+    }
+    lua_pop(L, 1);
+}
+
 static void remember(const char *chunk, int terminal)
 {
 #ifdef HAVE_READLINE
@@ -364,6 +397,8 @@ static int load_chunk(lua_State *L, int terminal, int *traceback)
         status = luaL_loadbuffer(L, line, strlen(line), "=stdin");
     }
     remember(line, terminal);
+    if (status == LUA_OK) note(L, line, terminal);
+    else if (status == LUA_ERRSYNTAX) hint(L, line);
     free(line);
     return status;
 }
