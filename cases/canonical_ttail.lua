@@ -23,7 +23,9 @@
 --
 -- Options (the `...` table): fin_elements (12); htp = "lumped" (default) or
 -- "beam" (the HTP as a rigid beam of 8 elements: an independent check);
--- nchord (4 boxes per chord), nspan (6 fin strips), htp_nspan (8 HTP strips).
+-- nchord (8 boxes per chord), nspan (12 fin strips), htp_nspan (16 HTP
+-- strips): with these the standard DLM gives the paper's zero-incidence
+-- flutter points within 1 % (tests/struct_ttail_flutter.lua).
 local opts = ... or {}
 local known = { fin_elements = true, htp = true, nspan = true, nchord = true, htp_nspan = true }
 for k in pairs(opts) do
@@ -61,11 +63,11 @@ else
   error("canonical_ttail: option 'htp' must be \"lumped\" or \"beam\"", 2)
 end
 
-local nchord = opts.nchord or 4
+local nchord = opts.nchord or 8
 m:surface { "fin", le = { { 0, 0, 0 }, { 0, 0, height } }, chord = { chord, chord },
-  nspan = opts.nspan or 6, nchord = nchord, structure = "fin" }
+  nspan = opts.nspan or 12, nchord = nchord, structure = "fin" }
 m:surface { "htp", le = { { 0, -semispan, height }, { 0, semispan, height } }, chord = { chord, chord },
-  nspan = opts.htp_nspan or 8, nchord = nchord, structure = htp == "beam" and "htp" or "fin.tip",
+  nspan = opts.htp_nspan or 16, nchord = nchord, structure = htp == "beam" and "htp" or "fin.tip",
   pivot = { xea, 0, height } }
 
 return m

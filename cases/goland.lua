@@ -10,7 +10,7 @@
 -- rad/s). Reference semi-chord bref = 0.9144 m.
 --
 -- Lifting surface "wing" on the beam. Options (the `...` table): elements
--- (20), nspan (12 strips), nchord (6 boxes).
+-- (20), nspan (16 strips), nchord (8 boxes).
 local opts = ... or {}
 local known = { elements = true, nspan = true, nchord = true }
 for k in pairs(opts) do
@@ -25,5 +25,5 @@ m:beam { "wing", from = { xea, 0, 0 }, to = { xea, span, 0 }, elements = opts.el
   chord_axis = { 1, 0, 0 }, mass = 35.71, inertia = 8.64, cg = xcg - xea }
 m:clamp("wing.root")
 m:surface { "wing", le = { { 0, 0, 0 }, { 0, span, 0 } }, chord = { chord, chord },
-  nspan = opts.nspan or 12, nchord = opts.nchord or 6, structure = "wing" }
+  nspan = opts.nspan or 16, nchord = opts.nchord or 8, structure = "wing" }
 return m

@@ -11,7 +11,7 @@
 -- torsion 31.0, chordwise bending 31.7 (closed form for a uniform beam).
 --
 -- Lifting surface "wing" on the beam. Options (the `...` table): elements
--- (32), nspan (16 strips), nchord (4 boxes).
+-- (32), nspan (64 strips), nchord (8 boxes).
 local opts = ... or {}
 local known = { elements = true, nspan = true, nchord = true }
 for k in pairs(opts) do
@@ -25,5 +25,5 @@ m:beam { "wing", from = { 0.5 * chord, 0, 0 }, to = { 0.5 * chord, span, 0 },
   chord_axis = { 1, 0, 0 }, mass = 0.75, inertia = 0.1, cg = 0 }
 m:clamp("wing.root")
 m:surface { "wing", le = { { 0, 0, 0 }, { 0, span, 0 } }, chord = { chord, chord },
-  nspan = opts.nspan or 16, nchord = opts.nchord or 4, structure = "wing" }
+  nspan = opts.nspan or 64, nchord = opts.nchord or 8, structure = "wing" }
 return m
