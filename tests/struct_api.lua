@@ -60,6 +60,8 @@ local s = tostring(cm)
 t:ok(s:find("modes of 'canonical_ttail'") and s:find("Hz") and s:find("rad/s") and s:find("gen. mass"),
   "printed table has its header", s)
 t:ok(s:find("\n +1 +1%.635%d* +10%.27%d* +1 +fin torsion"), "printed row: mode, Hz, rad/s, mass, description", s)
+t:ok(cm:find("^fin bending") == 2 and cm:find("^2nd fin bending") == 3 and cm:find("htp") == nil,
+  "modes:find by description")
 local dir = os.getenv("top_builddir") or "."
 local path = dir .. "/tests/struct_api_modes.csv"
 t:ok(cm:write(path), "summary CSV written")
