@@ -4,7 +4,6 @@
 -- their DLM results are printed and held as regression values; the
 -- wind-tunnel model must flutter between 30 and 60 m/s (measured range).
 local t = require("ttail.tap").new()
-local rad = math.pi / 180
 
 local function report(name, r)
   print(("# %s: %s"):format(name, r.speed and ("flutter %.3f m/s, %.3f rad/s (%.4f Hz), mode %d"):format(
@@ -42,18 +41,6 @@ end
 -- CSIR wind-tunnel T-tail (VALIDATION.md 1b): first three modes, 2.1 %
 -- damping each, rho = 1.0757; panels fin 12 x 12, stabilisers 20 x 10.
 local w = ttail.case("windtunnel_ttail")
-if #w:boxes() == 0 then
-  local hgt, c, tipx = 0.497, 0.425, 0.497 * math.tan(33.1 * rad)
-  local root, tip = 0.425, 0.425 * 0.276
-  local span = 5.4 * (root + tip) / 2
-  local dx = span / 2 * math.tan(36.5 * rad)
-  w:surface{ "fin", le = { { 0, 0, 0 }, { tipx, 0, hgt } }, chord = { c, c }, nspan = 12, nchord = 12,
-             structure = "fin" }
-  w:surface{ "htp_left", le = { { tipx + dx, -span / 2, hgt }, { tipx, 0, hgt } }, chord = { tip, root },
-             nspan = 10, nchord = 10, structure = "fin.tip" }
-  w:surface{ "htp_right", le = { { tipx, 0, hgt }, { tipx + dx, span / 2, hgt } }, chord = { root, tip },
-             nspan = 10, nchord = 10, structure = "fin.tip" }
-end
 for _, floor in ipairs{ true, false } do
   local r = w:flutter{ method = "dlm", rho = 1.0757, V = { from = 5, to = 100, step = 1 }, nmodes = 3,
                        damping = { zeta = { 0.021 } }, floor = floor }
