@@ -57,6 +57,35 @@ for _, solver in ipairs{ "pk", "g" } do
   end
 end
 
+-- Veering: an aerodynamic stiffness pulls DOF 1 (1.5 rad/s) down through
+-- DOF 2 (1.01 rad/s) near V = 1, coupled by c. Nearly uncoupled (c small)
+-- it is a crossing and each curve keeps its shape; with real coupling the
+-- roots repel and each curve follows its own continuous branch.
+local I2 = ttail.matrix{ { 1, 0 }, { 0, 1 } }
+local Kv = ttail.matrix{ { 1.5, 0 }, { 0, 1.0201 } }
+for _, c in ipairs{ 0.002, 0.02, 0.1 } do
+  local function Qv(k)
+    return ttail.cmatrix{ { { 0.6, -0.2 * k }, { c, 0 } }, { { c, 0 }, { 0, -0.2 * k } } }
+  end
+  local r = ttail.flutter{ M = I2, K = Kv, Q = Qv, rho = 1, V = { from = 0.5, to = 1.5, step = 0.02 },
+                           exact = true }
+  local jump, ordered = 0, true
+  for i = 1, r.nV do
+    if i > 1 then
+      for j = 1, 2 do jump = math.max(jump, math.abs(r.curves[j].f[i] - r.curves[j].f[i - 1])) end
+    end
+    ordered = ordered and r.curves[1].f[i] < r.curves[2].f[i]
+  end
+  t:ok(jump < 0.003, ("c = %g: no jump along the curves"):format(c), jump)
+  if c < 0.01 then
+    local _, _, v = r:eigen(2, r.nV)
+    local re, im = v:get(1, 1)
+    t:ok(not ordered and re * re + im * im > 0.99, "weak coupling: a crossing, shapes followed")
+  else
+    t:ok(ordered, ("c = %g: veering, the branches do not swap"):format(c))
+  end
+end
+
 -- A hump mode: one degree of freedom (M = K = 1, b = rho = 1) whose
 -- aerodynamic damping turns negative in a band of reduced frequency,
 -- Q = i k h(k), h = 2 exp(-((k - 1/2)/0.1)^2) - 1. At g = 0 the root is
