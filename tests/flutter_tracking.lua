@@ -114,4 +114,17 @@ for _, solver in ipairs{ "pk", "pkb", "k", "ke" } do
     t:near(r.speed, 1 / kp, 1e-3, solver .. ": r.speed is the onset")
   end
 end
+
+-- A jump of damping is no root: aerodynamic damping that changes sign
+-- abruptly at k = 0.6 gives a crossing that cannot
+-- converge; it is reported and flagged, not dropped.
+local function step(k)
+  return ttail.cmatrix{ { { 0, k * ((k > 0.4 and k < 0.6) and 1 or -1) } } }
+end
+local rj = ttail.flutter{ M = one, K = one, Q = step, rho = 1, V = { from = 1, to = 2, step = 0.1 }, exact = true }
+local pj
+for _, p in ipairs(rj.points) do if not p.restabilising then pj = p end end
+t:ok(pj ~= nil and pj.converged == false, "a damping jump is reported with converged = false")
+if pj then t:near(pj.k, 0.6, 1e-3, "and located at the jump, k = 0.6") end
+t:ok(tostring(rj):find("NOT CONVERGED", 1, true), "print(r) flags it")
 t:done()
