@@ -19,6 +19,9 @@ static const double desm_a[12] = { 0.000319759140, -0.000055461471, 0.0027260743
     -0.417749229098, 0.077480713894, -0.012677284771, 0.001787032960 };
 static const double desm_b = 0.009054814793;
 
+/* 1 for x >= 0, 0 for x < 0, without a branch (vectorises) */
+static inline double step(double x) { return 0.5 * (1 + copysign(1.0, x)); }
+
 typedef struct fit {
     int n;
     int quartic;            /* powers 2^n (Desmarais) instead of n (Laschka) */
@@ -49,12 +52,12 @@ static void fit_init(fit *f, int quartic)
  * trigonometric call at M = 0. */
 typedef struct kwork {
     double *x0, *r1, *R, *u1, *s, *T1, *T2, *q, *Er, *Ei, *exr, *exi;
-    double *p1r, *p1i, *p2r, *p2i;
+    double *p1r, *p1i, *p2r, *p2i, *spec;
     int *special;
     int nspecial;
 } kwork;
 
-#define KWORK_ARRAYS 16
+#define KWORK_ARRAYS 17
 
 static int kwork_alloc(kwork *w, int n)
 {
@@ -63,7 +66,7 @@ static int kwork_alloc(kwork *w, int n)
     w->special = malloc((size_t)(n > 0 ? n : 1) * sizeof(int));
     if (!buf || !w->special) { free(buf); free(w->special); return -1; }
     double **a[KWORK_ARRAYS] = { &w->x0, &w->r1, &w->R, &w->u1, &w->s, &w->T1, &w->T2, &w->q,
-        &w->Er, &w->Ei, &w->exr, &w->exi, &w->p1r, &w->p1i, &w->p2r, &w->p2i };
+        &w->Er, &w->Ei, &w->exr, &w->exi, &w->p1r, &w->p1i, &w->p2r, &w->p2i, &w->spec };
     for (int i = 0; i < KWORK_ARRAYS; i++) *a[i] = buf + (size_t)i * (size_t)(n > 0 ? n : 1);
     return 0;
 }
@@ -140,6 +143,7 @@ kernel_sums(const fit *f, const int NT, const int quartic, int n, kwork *w, doub
     }
 }
 
+typedef struct dpoints dpoints;
 #if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
 #define TT_CLONES __attribute__((target_clones("avx2", "default")))
 #else
@@ -165,12 +169,14 @@ typedef struct senders {
     double *xs, *ys, *zs;           /* sending point (doublet-line midpoint) */
     double *e, *cg, *sg, *tl, *dx;  /* semi-width, cos/sin dihedral, tan sweep, chord */
     double (*P1)[3], (*P3)[3];      /* doublet-line ends */
+    double *ax, *ay, *az, *bx, *by, *bz;   /* the same with x / beta (Prandtl-Glauert), SoA */
 } senders;
 
 static void senders_free(senders *s)
 {
     free(s->owner); free(s->fac); free(s->xs); free(s->ys); free(s->zs); free(s->e);
     free(s->cg); free(s->sg); free(s->tl); free(s->dx); free(s->P1); free(s->P3);
+    free(s->ax); free(s->ay); free(s->az); free(s->bx); free(s->by); free(s->bz);
 }
 
 static void line_data(const double P1[3], const double P3[3], double *e, double *cg, double *sg,
@@ -194,7 +200,8 @@ static int senders_build(const tt_boxes *b, const tt_aero_opts *o, senders *s, t
     s->n = n;
     s->owner = malloc((size_t)n * sizeof(int));
     s->fac = malloc((size_t)n * sizeof(double));
-    double **arr[] = { &s->xs, &s->ys, &s->zs, &s->e, &s->cg, &s->sg, &s->tl, &s->dx };
+    double **arr[] = { &s->xs, &s->ys, &s->zs, &s->e, &s->cg, &s->sg, &s->tl, &s->dx,
+        &s->ax, &s->ay, &s->az, &s->bx, &s->by, &s->bz };
     int bad = !s->owner || !s->fac;
     for (size_t i = 0; i < sizeof arr / sizeof arr[0]; i++) {
         *arr[i] = malloc((size_t)n * sizeof(double));
@@ -206,6 +213,7 @@ static int senders_build(const tt_boxes *b, const tt_aero_opts *o, senders *s, t
         senders_free(s);
         return TT_ERR(err, TT_ENOMEM, "aic: out of memory");
     }
+    double M = o ? o->mach : 0, ib = 1 / sqrt(1 - M * M);
     int m = 0;
     for (int iz = 0; iz < nz; iz++)
         for (int iy = 0; iy < ny; iy++)
@@ -228,6 +236,8 @@ static int senders_build(const tt_boxes *b, const tt_aero_opts *o, senders *s, t
                 s->zs[m] = 0.5 * (P1[2] + P3[2]);
                 line_data(P1, P3, &s->e[m], &s->cg[m], &s->sg[m], &s->tl[m]);
                 s->dx[m] = b->dx[j];
+                s->ax[m] = P1[0] * ib; s->ay[m] = P1[1]; s->az[m] = P1[2];
+                s->bx[m] = P3[0] * ib; s->by[m] = P3[1]; s->bz[m] = P3[2];
                 if (!(s->e[m] > 0)) {
                     senders_free(s);
                     return TT_ERR(err, TT_EINVAL, "box %d: doublet line of zero span in the y-z plane",
@@ -237,42 +247,43 @@ static int senders_build(const tt_boxes *b, const tt_aero_opts *o, senders *s, t
     return TT_OK;
 }
 
-/* D0 of receiver point p (x already stretched), normal n, from sender m:
- * the normalwash of a unit horseshoe (bound segment P1->P3 by Biot-Savart,
- * trailing legs to +infinity along x) times dx/2 (physics.md §1.7). Only the
- * y and z components of the velocity enter. Contributions of a segment
- * closer than 1e-5 to the point are dropped, as in PanelAero. */
-static double vlm_d0(const senders *s, int m, const double p[3], const double n[3], double ib)
+/* D0 of receiver point p (x already stretched), normal n, from every
+ * sender: the normalwash of a unit horseshoe (bound segment P1->P3 by
+ * Biot-Savart, trailing legs to +infinity along x) times dx/2 (physics.md
+ * §1.7). Only the y and z components of the velocity enter. Contributions
+ * of a segment closer than 1e-5 to the point are dropped, as in PanelAero.
+ * Branch-free over the senders so that it vectorises. */
+TT_CLONES static void vlm_row(const senders *s, const double p[3], const double n[3], double *d0)
 {
-    const double cut = 1e-5;
-    double r1[3] = { p[0] - s->P1[m][0] * ib, p[1] - s->P1[m][1], p[2] - s->P1[m][2] };
-    double r2[3] = { p[0] - s->P3[m][0] * ib, p[1] - s->P3[m][1], p[2] - s->P3[m][2] };
-    double l1 = sqrt(tt_v3_dot(r1, r1)), l2 = sqrt(tt_v3_dot(r2, r2));
-    double vy = 0, vz = 0;
-    if (l1 >= cut && l2 >= cut) {
-        double c[3], r0[3];
-        tt_v3_cross(r1, r2, c);
-        tt_v3_sub(r1, r2, r0);     /* b - a */
-        double c2 = tt_v3_dot(c, c);
-        if (c2 >= cut * cut * tt_v3_dot(r0, r0)) {
-            double f = (tt_v3_dot(r0, r1) / l1 - tt_v3_dot(r0, r2) / l2) / (4 * M_PI * c2);
-            vy += f * c[1];
-            vz += f * c[2];
-        }
+    const double cut2 = 1e-10, f4 = 1 / (4 * M_PI);
+    const double px = p[0], py = p[1], pz = p[2], ny = n[1], nz = n[2];
+    const double *ax = s->ax, *ay = s->ay, *az = s->az, *bx = s->bx, *by = s->by, *bz = s->bz;
+    const double *dx = s->dx;
+    #pragma omp simd
+    for (int m = 0; m < s->n; m++) {
+        double r1x = px - ax[m], r1y = py - ay[m], r1z = pz - az[m];
+        double r2x = px - bx[m], r2y = py - by[m], r2z = pz - bz[m];
+        double q1 = r1x * r1x + r1y * r1y + r1z * r1z, q2 = r2x * r2x + r2y * r2y + r2z * r2z;
+        double ok12 = step(q1 - cut2) * step(q2 - cut2);
+        double l1 = sqrt(q1 + (1 - ok12)), l2 = sqrt(q2 + (1 - ok12));   /* no 0/0 when cut */
+        double cx = r1y * r2z - r1z * r2y, cy = r1z * r2x - r1x * r2z, cz = r1x * r2y - r1y * r2x;
+        double r0x = r1x - r2x, r0y = r1y - r2y, r0z = r1z - r2z;
+        double c2 = cx * cx + cy * cy + cz * cz, r02 = r0x * r0x + r0y * r0y + r0z * r0z;
+        double okb = ok12 * step(c2 - cut2 * r02);
+        double fb = okb * f4 * ((r0x * r1x + r0y * r1y + r0z * r1z) / l1
+                                - (r0x * r2x + r0y * r2y + r0z * r2z) / l2) / (c2 + (1 - okb));
+        double vy = fb * cy, vz = fb * cz;
+        /* leg from P1 (incoming: minus the outgoing leg), leg from P3;
+         * e_x x r = (0, -r_z, r_y) */
+        double ca = r1y * r1y + r1z * r1z, cb = r2y * r2y + r2z * r2z;
+        double oka = step(ca - cut2), okc = step(cb - cut2);
+        double la = sqrt(q1 + (1 - oka)), lb = sqrt(q2 + (1 - okc));
+        double fa = oka * f4 * (1 + r1x / la) / (ca + (1 - oka));
+        double fc = okc * f4 * (1 + r2x / lb) / (cb + (1 - okc));
+        vy += fa * r1z - fc * r2z;
+        vz += fc * r2y - fa * r1y;
+        d0[m] = (vy * ny + vz * nz) * dx[m] / 2;
     }
-    /* leg from a (incoming: minus the outgoing leg), leg from b; e_x x r = (0, -r_z, r_y) */
-    double ca = r1[1] * r1[1] + r1[2] * r1[2], cb = r2[1] * r2[1] + r2[2] * r2[2];
-    if (ca >= cut * cut) {
-        double f = (1 + r1[0] / l1) / (4 * M_PI * ca);
-        vy += f * r1[2];
-        vz -= f * r1[1];
-    }
-    if (cb >= cut * cut) {
-        double f = (1 + r2[0] / l2) / (4 * M_PI * cb);
-        vy -= f * r2[2];
-        vz += f * r2[1];
-    }
-    return (vy * n[1] + vz * n[2]) * s->dx[m] / 2;
 }
 
 static int check_mach(const tt_aero_opts *o, tt_err *err)
@@ -293,12 +304,24 @@ int tt_vlm_d0(const tt_boxes *b, const tt_aero_opts *o, tt_mat *D0, tt_err *err)
     double M = o ? o->mach : 0, ib = 1 / sqrt(1 - M * M);
     int n = b->n;
     tt_mat_zero(D0);
-    #pragma omp parallel for schedule(dynamic, 4)
-    for (int r = 0; r < n; r++) {
-        double p[3] = { b->ctrl[r][0] * ib, b->ctrl[r][1], b->ctrl[r][2] };
-        for (int m = 0; m < s.n; m++)
-            TT_AT(D0, r, s.owner[m]) += s.fac[m] * vlm_d0(&s, m, p, b->normal[r], ib);
+    int fail = 0;
+    #pragma omp parallel
+    {
+        double *d0 = malloc((size_t)s.n * sizeof *d0);
+        if (!d0) {
+            #pragma omp atomic write
+            fail = 1;
+        }
+        #pragma omp for schedule(dynamic, 4)
+        for (int r = 0; r < n; r++) {
+            if (!d0) continue;
+            double p[3] = { b->ctrl[r][0] * ib, b->ctrl[r][1], b->ctrl[r][2] };
+            vlm_row(&s, p, b->normal[r], d0);
+            for (int m = 0; m < s.n; m++) TT_AT(D0, r, s.owner[m]) += s.fac[m] * d0[m];
+        }
+        free(d0);
     }
+    if (fail) { senders_free(&s); return TT_ERR(err, TT_ENOMEM, "vlm: out of memory"); }
     senders_free(&s);
     return TT_OK;
 }
@@ -418,12 +441,48 @@ static double complex quart(double yb, double zb, double e, double dx, const dou
  * strip row share their doublet-line ends (P3 of one is P1 of the next,
  * bit for bit) and, in the same plane, the kernel value there, so each
  * receiver evaluates the kernel once per distinct point. */
-typedef struct dpoints {
+struct dpoints {
     int n;
     double *x, *y, *z, *cg, *sg;
     double *ph;             /* 4 per point: e^{+i k x} and e^{-i k x / beta^2} */
     int *id;                /* per sender and scheme point: index of the point */
-} dpoints;
+};
+
+/* Pass 1 of the kernel for receiver rc = {x, y, z, cos gr, sin gr, cos, sin
+ * of -k x} and rf = {cos, sin of k x / beta^2}: local coordinates, square
+ * roots and phases at every doublet point, branch-free. Points on the line
+ * of a doublet (r1 = 0) are flagged in spec and get harmless values. */
+TT_CLONES static void kernel_geometry(const dpoints *dp, const double rc[7], const double rf[2],
+                                      double b2, double M, kwork *w)
+{
+    const double xr = rc[0], yr = rc[1], zr = rc[2], cgr = rc[3], sgr = rc[4];
+    const double erc = rc[5], ers = rc[6], frc = rf[0], frs = rf[1];
+    const double *px = dp->x, *py = dp->y, *pz = dp->z, *pcg = dp->cg, *psg = dp->sg, *ph = dp->ph;
+    #pragma omp simd
+    for (int u = 0; u < dp->n; u++) {
+        double dy = yr - py[u], dz = zr - pz[u], cg = pcg[u], sg = psg[u];
+        double yp = dy * cg + dz * sg, zb = dz * cg - dy * sg;
+        double cd = cgr * cg + sgr * sg;     /* cos(gr - gs) */
+        double sd = sgr * cg - cgr * sg;     /* sin(gr - gs) */
+        const double *q = ph + 4 * u;
+        double x0 = xr - px[u], r1sq = yp * yp + zb * zb, r1 = sqrt(r1sq);
+        double sp = step(1e-12 * fabs(x0) - r1);   /* r1 <= 1e-12 |x0|, r1 = 0 included */
+        r1 = sp + (1 - sp) * r1;
+        r1sq = sp + (1 - sp) * r1sq;
+        double R = sqrt(x0 * x0 + b2 * r1sq);
+        double u1 = (M * R - x0) / (b2 * r1);
+        w->spec[u] = sp;
+        w->x0[u] = x0;
+        w->T1[u] = cd;
+        w->T2[u] = zb * (zb * cd - yp * sd);
+        w->exr[u] = erc * q[0] - ers * q[1];
+        w->exi[u] = erc * q[1] + ers * q[0];
+        w->Er[u] = frc * q[2] - frs * q[3];
+        w->Ei[u] = frc * q[3] + frs * q[2];
+        w->r1[u] = r1; w->R[u] = R; w->u1[u] = u1;
+        w->s[u] = sqrt(1 + u1 * u1);
+    }
+}
 
 typedef struct cand { double p[3]; int c; } cand;
 
@@ -517,7 +576,8 @@ int tt_dlm_ajj(const tt_boxes *b, double kdim, const tt_aero_opts *o, tt_cmat *A
     #pragma omp parallel
     {
         kwork kw;
-        int bad = kdim > 0 && kwork_alloc(&kw, dp.n);
+        double *d0 = malloc((size_t)s.n * sizeof *d0);
+        int bad = !d0 || (kdim > 0 && kwork_alloc(&kw, dp.n));
         if (bad) {
             #pragma omp atomic write
             fail = 1;
@@ -531,42 +591,24 @@ int tt_dlm_ajj(const tt_boxes *b, double kdim, const tt_aero_opts *o, tt_cmat *A
             line_data(b->P1[r], b->P3[r], &er, &cgr, &sgr, &tlr);
             const double *pr = b->ctrl[r];
             double ps[3] = { pr[0] * ib, pr[1], pr[2] };
+            vlm_row(&s, ps, b->normal[r], d0);
             if (kdim > 0) {
                 double ers, erc, frs, frc;
                 sincos(-kdim * pr[0], &ers, &erc);
                 sincos(kdim * pr[0] / b2, &frs, &frc);
                 kw.nspecial = 0;
-                for (int u = 0; u < dp.n; u++) {   /* pass 1 */
-                    double dy = pr[1] - dp.y[u], dz = pr[2] - dp.z[u];
-                    double cg = dp.cg[u], sg = dp.sg[u];
-                    double yp = dy * cg + dz * sg, zb = dz * cg - dy * sg;
-                    double cd = cgr * cg + sgr * sg;     /* cos(gr - gs) */
-                    double sd = sgr * cg - cgr * sg;     /* sin(gr - gs) */
-                    const double *q = dp.ph + 4 * (size_t)u;
-                    double x0 = pr[0] - dp.x[u], r1sq = yp * yp + zb * zb, r1 = sqrt(r1sq);
-                    kw.x0[u] = x0;
-                    kw.T1[u] = cd;
-                    kw.T2[u] = zb * (zb * cd - yp * sd);
-                    kw.exr[u] = erc * q[0] - ers * q[1];
-                    kw.exi[u] = erc * q[1] + ers * q[0];
-                    double phr = frc * q[2] - frs * q[3], phi = frc * q[3] + frs * q[2];
-                    if (r1 <= 1e-12 * fabs(x0) || r1 == 0) {
-                        /* on the doublet line: harmless values here, fixed in pass 3 */
-                        kw.special[kw.nspecial++] = u;
-                        r1 = 1; r1sq = 1;
-                    }
-                    double R = sqrt(x0 * x0 + b2 * r1sq), u1 = (M * R - x0) / (b2 * r1);
-                    kw.r1[u] = r1; kw.R[u] = R; kw.u1[u] = u1;
-                    kw.s[u] = sqrt(1 + u1 * u1);
-                    kw.q[u] = exp(-f.base * fabs(u1));
+                const double rc[7] = { pr[0], pr[1], pr[2], cgr, sgr, erc, ers };
+                const double rf[2] = { frc, frs };
+                kernel_geometry(&dp, rc, rf, b2, M, &kw);   /* pass 1 */
+                kw.nspecial = 0;
+                for (int u = 0; u < dp.n; u++) {
+                    if (kw.spec[u] != 0) kw.special[kw.nspecial++] = u;
+                    kw.q[u] = exp(-f.base * fabs(kw.u1[u]));
                     if (M != 0) {
-                        double sn, cs;
-                        sincos(kdim * M * R / b2, &sn, &cs);
+                        double sn, cs, phr = kw.Er[u], phi = kw.Ei[u];
+                        sincos(kdim * M * kw.R[u] / b2, &sn, &cs);
                         kw.Er[u] = phr * cs + phi * sn;
                         kw.Ei[u] = phi * cs - phr * sn;
-                    } else {
-                        kw.Er[u] = phr;
-                        kw.Ei[u] = phi;
                     }
                 }
                 if (quartic) kernel_sums_desmarais(&f, dp.n, &kw, kdim, M, b2);   /* pass 2 */
@@ -580,7 +622,7 @@ int tt_dlm_ajj(const tt_boxes *b, double kdim, const tt_aero_opts *o, tt_cmat *A
                 }
             }
             for (int m = 0; m < s.n; m++) {
-                double complex D = vlm_d0(&s, m, ps, b->normal[r], ib);
+                double complex D = d0[m];
                 if (kdim > 0) {
                     double dyr = pr[1] - s.ys[m], dzr = pr[2] - s.zs[m];
                     double cg = s.cg[m], sg = s.sg[m];
@@ -599,6 +641,7 @@ int tt_dlm_ajj(const tt_boxes *b, double kdim, const tt_aero_opts *o, tt_cmat *A
             }
         }
         if (kdim > 0 && !bad) kwork_free(&kw);
+        free(d0);
     }
     if (!fail)
         for (int r = 0; r < n; r++)
