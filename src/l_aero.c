@@ -217,14 +217,6 @@ static int l_boxes(lua_State *L)
     return 1;
 }
 
-/* st:loads(): one entry per box {surface=, point=, force=, dcp=}. */
-static int l_steady_loads(lua_State *L)
-{
-    luaL_checktype(L, 1, LUA_TTABLE);
-    lua_getfield(L, 1, "boxloads");
-    return 1;
-}
-
 static int l_steady(lua_State *L)
 {
     static const char *const known[] = { "V", "rho", "mach", "incidence", "aoa", "floor", "sym",
@@ -302,9 +294,14 @@ static int l_steady(lua_State *L)
     }
     lua_setfield(L, -3, "boxloads");
     lua_setfield(L, -2, "dcp");
-    lua_pushcfunction(L, l_steady_loads);
-    lua_setfield(L, -2, "loads");
     tt_steady_free(st);
+    /* methods and printing: lua/ttail/aero.lua */
+    lua_getglobal(L, "require");
+    lua_pushliteral(L, "ttail.aero");
+    lua_call(L, 1, 1);
+    lua_getfield(L, -1, "steady");
+    lua_pushvalue(L, -3);
+    lua_call(L, 1, 1);
     return 1;
 }
 
