@@ -45,18 +45,12 @@ void tt_aero_describe(const tt_aero *a, char *buf, size_t n)
     snprintf(buf, n, "%d surface%s, %d boxes", ns, ns == 1 ? "" : "s", tt_aero_nboxes(a));
 }
 
-/* Until the structure area lands in main its placeholder lacks these; a
- * weak reference keeps the aerodynamics usable meanwhile. */
-#pragma weak tt_struct_attach
-
 int tt_aero_resolve(tt_aero *a, const struct tt_struct *st, tt_err *err)
 {
     for (int i = 0; i < a->n; i++) {
         tt_surface *s = &a->s[i];
         if (!s->structure[0]) { s->attach.kind = TT_ATTACH_NONE; continue; }
         tt_err e2 = { 0 };
-        if (!tt_struct_attach)
-            return TT_ERR(err, TT_EINVAL, "surface '%s': structures are not available", s->name);
         if (tt_struct_attach(st, s->structure, &s->attach, &e2))
             return TT_ERR(err, TT_EINVAL, "surface '%s': unknown structure '%s'", s->name,
                           s->structure);

@@ -10,10 +10,6 @@
 #include "aero.h"
 #include "structure.h"
 
-/* Until the structure area lands in main its placeholder lacks these. */
-#pragma weak tt_struct_modes
-#pragma weak tt_modes_free
-
 /* Reads a list of n+1 numbers at field key (NULL when absent). */
 static double *opt_fracs(lua_State *L, int idx, const char *key, int *n)
 {
@@ -474,7 +470,6 @@ static int l_gaf(lua_State *L)
     if (tt_aero_nboxes(m->aero) == 0) luaL_error(L, "gaf: the model has no lifting surfaces");
     if (tt_aero_resolve(m->aero, m->st, &err)) return tt_l_fail(L, &err);
     tt_modes *md = NULL;
-    if (!tt_struct_modes) luaL_error(L, "gaf: structures are not available");
     if (tt_struct_modes(m->st, nmodes, &md, &err)) return tt_l_fail(L, &err);
     int rc = tt_aero_gaf(m, md, nmodes, k, nk, &o, Q, &err);
     tt_modes_free(md);

@@ -6,9 +6,6 @@
 #include <string.h>
 #include "aero_priv.h"
 
-/* Until the structure area lands in main its placeholder lacks this. */
-#pragma weak tt_modes_point
-
 void tt_boxmodes_free(tt_boxmodes *bm)
 {
     if (!bm) return;
@@ -38,7 +35,6 @@ int tt_aero_spline(const tt_aero *a, const struct tt_struct *st, const tt_boxes 
     if (nmodes < 1 || nmodes > md->n)
         return TT_ERR(err, TT_EINVAL, "nmodes must be in 1..%d (got %d)", md->n, nmodes);
     if (b->nsurf != a->n) return TT_ERR(err, TT_EINVAL, "spline: boxes do not belong to this model");
-    if (!tt_modes_point) return TT_ERR(err, TT_EINVAL, "spline: structures are not available");
     tt_boxmodes *bm = tt_boxmodes_alloc(b->n, nmodes);
     if (!bm) return TT_ERR(err, TT_ENOMEM, "spline: out of memory");
     for (int h = 0; h < nmodes; h++)
