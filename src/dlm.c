@@ -567,9 +567,8 @@ int tt_dlm_ajj(const tt_boxes *b, double kdim, const tt_aero_opts *o, tt_cmat *A
     int npt = quartic ? 5 : 3;
     dpoints dp;
     memset(&dp, 0, sizeof dp);
-    double complex *row = malloc((size_t)n * (size_t)n * sizeof *row);
-    if (!row || (kdim > 0 && dpoints_build(&s, npt, kdim, b2, &dp))) {
-        free(row); senders_free(&s);
+    if (kdim > 0 && dpoints_build(&s, npt, kdim, b2, &dp)) {
+        senders_free(&s);
         return TT_ERR(err, TT_ENOMEM, "aic: out of memory");
     }
     int fail = 0;
@@ -577,7 +576,8 @@ int tt_dlm_ajj(const tt_boxes *b, double kdim, const tt_aero_opts *o, tt_cmat *A
     {
         kwork kw;
         double *d0 = malloc((size_t)s.n * sizeof *d0);
-        int bad = !d0 || (kdim > 0 && kwork_alloc(&kw, dp.n));
+        double complex *Ar = malloc((size_t)n * sizeof *Ar);   /* one row, then into A */
+        int bad = !d0 || !Ar || (kdim > 0 && kwork_alloc(&kw, dp.n));
         if (bad) {
             #pragma omp atomic write
             fail = 1;
@@ -585,7 +585,6 @@ int tt_dlm_ajj(const tt_boxes *b, double kdim, const tt_aero_opts *o, tt_cmat *A
         #pragma omp for schedule(dynamic, 4)
         for (int r = 0; r < n; r++) {
             if (bad) continue;
-            double complex *Ar = row + (size_t)r * n;
             for (int j = 0; j < n; j++) Ar[j] = 0;
             double er, cgr, sgr, tlr;   /* receiver dihedral from its own doublet line */
             line_data(b->P1[r], b->P3[r], &er, &cgr, &sgr, &tlr);
@@ -639,14 +638,13 @@ int tt_dlm_ajj(const tt_boxes *b, double kdim, const tt_aero_opts *o, tt_cmat *A
                 }
                 Ar[s.owner[m]] += s.fac[m] * D;
             }
+            /* rows in chunks of 4 fill whole cache lines of the column-major A */
+            for (int j = 0; j < n; j++) TT_AT(A, r, j) = Ar[j];
         }
         if (kdim > 0 && !bad) kwork_free(&kw);
         free(d0);
+        free(Ar);
     }
-    if (!fail)
-        for (int r = 0; r < n; r++)
-            for (int j = 0; j < n; j++) TT_AT(A, r, j) = row[(size_t)r * n + j];
-    free(row);
     dpoints_free(&dp);
     senders_free(&s);
     if (fail) return TT_ERR(err, TT_ENOMEM, "aic: out of memory");
