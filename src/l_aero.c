@@ -10,10 +10,6 @@
 #include "aero.h"
 #include "structure.h"
 
-/* Until the structure area lands in main its placeholder lacks these. */
-#pragma weak tt_struct_modes
-#pragma weak tt_modes_free
-
 /* Reads a list of n+1 numbers at field key (NULL when absent). */
 static double *opt_fracs(lua_State *L, int idx, const char *key, int *n)
 {
@@ -217,14 +213,6 @@ static int l_boxes(lua_State *L)
     return 1;
 }
 
-/* st:loads(): one entry per box {surface=, point=, force=, dcp=}. */
-static int l_steady_loads(lua_State *L)
-{
-    luaL_checktype(L, 1, LUA_TTABLE);
-    lua_getfield(L, 1, "boxloads");
-    return 1;
-}
-
 static int l_steady(lua_State *L)
 {
     static const char *const known[] = { "V", "rho", "mach", "incidence", "aoa", "floor", "sym",
@@ -302,9 +290,14 @@ static int l_steady(lua_State *L)
     }
     lua_setfield(L, -3, "boxloads");
     lua_setfield(L, -2, "dcp");
-    lua_pushcfunction(L, l_steady_loads);
-    lua_setfield(L, -2, "loads");
     tt_steady_free(st);
+    /* methods and printing: lua/ttail/aero.lua */
+    lua_getglobal(L, "require");
+    lua_pushliteral(L, "ttail.aero");
+    lua_call(L, 1, 1);
+    lua_getfield(L, -1, "steady");
+    lua_pushvalue(L, -3);
+    lua_call(L, 1, 1);
     return 1;
 }
 
@@ -477,7 +470,6 @@ static int l_gaf(lua_State *L)
     if (tt_aero_nboxes(m->aero) == 0) luaL_error(L, "gaf: the model has no lifting surfaces");
     if (tt_aero_resolve(m->aero, m->st, &err)) return tt_l_fail(L, &err);
     tt_modes *md = NULL;
-    if (!tt_struct_modes) luaL_error(L, "gaf: structures are not available");
     if (tt_struct_modes(m->st, nmodes, &md, &err)) return tt_l_fail(L, &err);
     int rc = tt_aero_gaf(m, md, nmodes, k, nk, &o, Q, &err);
     tt_modes_free(md);
