@@ -124,19 +124,15 @@ static int repl_fn(lua_State *L, const char *name)
     return 0;
 }
 
-/* The prompt for level 1 or 2, as a malloc'd string. */
-static char *prompt_text(lua_State *L, int level)
+/* Push the prompt for level 1 or 2. */
+static const char *push_prompt(lua_State *L, int level)
 {
-    const char *p = level == 1 ? "ttail> " : ">> ";
-    char *s;
-    int top = lua_gettop(L);
     if (repl_fn(L, "prompt")) {
         lua_pushinteger(L, level);
-        if (lua_pcall(L, 1, 1, 0) == LUA_OK && lua_type(L, -1) == LUA_TSTRING) p = lua_tostring(L, -1);
+        if (lua_pcall(L, 1, 1, 0) == LUA_OK && lua_type(L, -1) == LUA_TSTRING) return lua_tostring(L, -1);
+        lua_pop(L, 1);
     }
-    s = strdup(p);
-    lua_settop(L, top);
-    return s;
+    return lua_pushstring(L, level == 1 ? "ttail> " : ">> ");
 }
 
 /* ---- reading lines ---- */
@@ -237,9 +233,11 @@ static char *ed_get(const char *prompt, int *intr)
 }
 #endif
 
-/* One line without its newline (malloc'd), or NULL at the end of input or
- * when Ctrl-C dropped it (*intr set). Prompts only on a terminal. */
-static char *read_line(lua_State *L, int level, int terminal, int *intr)
+/* Push one line without its newline and return 1; return 0 (pushing
+ * nothing) at the end of input or when Ctrl-C dropped the line (*intr
+ * set). Prompts only on a terminal. The C buffer is freed at once, so a
+ * Lua error cannot leak it. */
+static int push_line(lua_State *L, int level, int terminal, int *intr)
 {
     char *line = NULL;
     *intr = 0;
@@ -247,17 +245,18 @@ static char *read_line(lua_State *L, int level, int terminal, int *intr)
     if (!terminal) {
         size_t cap = 0;
         ssize_t n = getline(&line, &cap, stdin);
-        if (n < 0) { free(line); return NULL; }
-        if (n > 0 && line[n - 1] == '\n') line[n - 1] = '\0';
-        return line;
+        if (n > 0 && line[n - 1] == '\n') line[--n] = '\0';
+        if (n >= 0) lua_pushlstring(L, line, (size_t)n);
+        free(line);
+        return n >= 0;
     }
-    char *prompt = prompt_text(L, level);
+    const char *prompt = push_prompt(L, level);
 #ifdef HAVE_READLINE
-    line = ed_get(prompt ? prompt : "> ", intr);
+    line = ed_get(prompt, intr);
 #else
     for (;;) {
         size_t cap = 0;
-        fputs(prompt ? prompt : "> ", stdout);
+        fputs(prompt, stdout);
         fflush(stdout);
         ssize_t n = getline(&line, &cap, stdin);
         if (n >= 0) {
@@ -277,8 +276,11 @@ static char *read_line(lua_State *L, int level, int terminal, int *intr)
         clearerr(stdin);
     }
 #endif
-    free(prompt);
-    return line;
+    lua_pop(L, 1);
+    if (!line) return 0;
+    lua_pushstring(L, line);
+    free(line);
+    return 1;
 }
 
 /* ---- compiling ---- */
@@ -354,8 +356,9 @@ enum { CHUNK_EOF = -1, CHUNK_DROPPED = -2 };
 static int load_chunk(lua_State *L, int terminal, int *traceback)
 {
     int intr;
-    char *line = read_line(L, 1, terminal, &intr);
-    if (!line) return intr ? CHUNK_DROPPED : CHUNK_EOF;
+    if (!push_line(L, 1, terminal, &intr)) return intr ? CHUNK_DROPPED : CHUNK_EOF;
+    int src = lua_gettop(L);            /* the chunk's text, kept until the end */
+    const char *line = lua_tostring(L, src);
     *traceback = 1;
 
     const char *ret = lua_pushfstring(L, "return %s;", line);
@@ -368,38 +371,32 @@ static int load_chunk(lua_State *L, int terminal, int *traceback)
     if (as_command(L, line, status == LUA_OK)) {
         *traceback = 0;
         remember(line, terminal);
-        free(line);
+        lua_remove(L, src);
         return LUA_OK;
     }
 
-    luaL_Buffer b;
     while (incomplete(L, status)) {
-        char *more = read_line(L, 2, terminal, &intr);
-        if (!more) {
+        lua_pop(L, 1);
+        if (!push_line(L, 2, terminal, &intr)) {
             if (intr) {
                 lua_pop(L, 1);
-                free(line);
                 return CHUNK_DROPPED;
             }
-            break;      /* end of input: report the unfinished chunk */
+            /* end of input: compile again to report the unfinished chunk */
+            line = lua_tostring(L, src);
+            status = luaL_loadbuffer(L, line, strlen(line), "=stdin");
+            break;
         }
-        lua_pop(L, 1);
-        luaL_buffinit(L, &b);
-        luaL_addstring(&b, line);
-        luaL_addchar(&b, '\n');
-        luaL_addstring(&b, more);
-        luaL_pushresult(&b);
-        free(more);
-        free(line);
-        line = strdup(lua_tostring(L, -1));
-        lua_pop(L, 1);
-        if (!line) return luaL_error(L, "out of memory");
+        lua_pushliteral(L, "\n");
+        lua_insert(L, -2);
+        lua_concat(L, 3);               /* src .. "\n" .. more replaces src */
+        line = lua_tostring(L, src);
         status = luaL_loadbuffer(L, line, strlen(line), "=stdin");
     }
     remember(line, terminal);
     if (status == LUA_OK) note(L, line, terminal);
     else if (status == LUA_ERRSYNTAX) hint(L, line);
-    free(line);
+    lua_remove(L, src);
     return status;
 }
 
