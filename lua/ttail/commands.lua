@@ -68,12 +68,14 @@ C.list = {
   { name = "quadratic", abbrev = "qu", choices = { "on", "off" }, optional = true,
     option = "quadratic",
     help = "quadratic mode-shape components in the T-tail terms",
-    doc = "Second-order displacements of the tailplane as the fin bends and twists.",
+    doc = "An extended modal model with second-order displacement terms, so the tailplane "
+      .. "moves kinematically right as the fin bends and twists.",
     lua = "ttail.options.quadratic = true|false", run = toggle("quadratic") },
   { name = "chordwise", abbrev = "ch", choices = { "on", "off" }, optional = true,
     option = "chordwise",
-    help = "chordwise (in-plane) aerodynamic forces",
-    doc = "The in-plane loads on the tailplane that the standard DLM leaves out.",
+    help = "forces on the chordwise vortex segments",
+    doc = "The Kutta-Joukowski forces on the chordwise (trailing) segments of the lattice, "
+      .. "which the standard DLM leaves out.",
     lua = "ttail.options.chordwise = true|false", run = toggle("chordwise") },
   { name = "method", abbrev = "me", choices = methods, optional = true, option = "method",
     help = "aerodynamic method for m:flutter and m:gaf",
