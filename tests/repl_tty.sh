@@ -51,8 +51,8 @@ else
     skip "ttail.ver<Tab> completes to ttail.version" "built without readline"
 fi
 
-type_line 'while true do end'
-sleep 0.5
+type_line 'print("spin" .. "ning") while true do end'
+wait_for '^spinning$'
 tm send-keys C-c
 wait_for 'interrupted'; ok $? "Ctrl-C interrupts an endless loop"
 wait_for '^stack traceback:'; ok $? "errors show a traceback"
@@ -60,7 +60,7 @@ type_line '6000 + 7'
 wait_for '^6007$'; ok $? "the REPL still answers after Ctrl-C"
 
 tm send-keys -l 'discarded_line('
-sleep 0.2
+wait_for 'discarded_line($'
 tm send-keys C-c
 sleep 0.2
 type_line '300 + 5'
