@@ -400,13 +400,14 @@ static int load_chunk(lua_State *L, int terminal, int *traceback)
     return status;
 }
 
-/* Print the results above base with the global print, as lua.c does. */
+/* Print the results above base: repl.print passes them to the global
+ * print, as lua.c does, showing plain tables by their contents. */
 static void print_results(lua_State *L, int base)
 {
     int n = lua_gettop(L) - base;
     if (n <= 0) return;
     luaL_checkstack(L, LUA_MINSTACK, "too many results to print");
-    lua_getglobal(L, "print");
+    if (!repl_fn(L, "print")) lua_getglobal(L, "print");
     lua_insert(L, base + 1);
     if (tt_repl_docall(L, n, 0, 1) != LUA_OK) {
         fprintf(stderr, "%s: error calling print (%s)\n", tt_progname, lua_tostring(L, -1));

@@ -85,6 +85,19 @@ t:ok((R.hint("METHD aim") or ""):find("did you mean method?", 1, true), "any cas
 t:ok(R.hint("x y") == nil and R.hint("print 5") == nil and R.hint("floor on") == nil,
   "no hint for Lua mistakes or real commands")
 
+-- Results: plain tables by their contents, the rest through tostring
+t:ok(captured(function() R.print({ 1, "a", { x = 2 } }) end) == '{ 1, "a", { x = 2 } }', "a table is shown by its contents")
+t:ok(captured(function() R.print(ttail.options) end):find('method = "dlm"', 1, true), "ttail.options shown")
+local cyc = {}
+cyc.self = cyc
+t:ok(captured(function() R.print(cyc) end) == "{ self = <cycle> }", "cycles are cut")
+local big = {}
+for i = 1, 100 do big[i] = i end
+t:ok(captured(function() R.print(big) end):find("... (60 more) }", 1, true), "long tables are cut")
+t:ok(captured(function() R.print(setmetatable({}, { __tostring = function() return "mine" end }), 7, nil) end)
+  == "mine\t7\tnil", "__tostring and other values through print")
+t:ok(captured(function() R.print({ { { { 1 } } } }) end) == "{ { { {...} } } }", "nesting is cut")
+
 -- A note for locals, which do not survive the line
 t:ok((R.note("local x = 1") or ""):find("'x' is local to this line", 1, true), "note for a local")
 t:ok((R.note("  local function f() end") or ""):find("'f' is local", 1, true), "note for a local function")

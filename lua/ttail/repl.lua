@@ -58,6 +58,60 @@ function R.note(line)
   return ("note: '%s' is local to this line; leave out 'local' to keep it"):format(name)
 end
 
+-- How much of a table the REPL shows: nesting depth and entries per table.
+R.show_depth, R.show_items = 3, 40
+
+local function is_plain(v)
+  if type(v) ~= "table" then return false end
+  local mt = getmetatable(v)
+  return mt == nil or (type(mt) == "table" and rawget(mt, "__tostring") == nil
+    and rawget(mt, "__name") == nil)
+end
+
+local function key_order(a, b)
+  local ta, tb = type(a), type(b)
+  if ta ~= tb then return ta < tb end
+  if ta == "number" or ta == "string" then return a < b end
+  return tostring(a) < tostring(b)
+end
+
+local function render(v, depth, seen)
+  if type(v) == "string" then return ("%q"):format(v) end
+  if not is_plain(v) then return tostring(v) end
+  if seen[v] then return "<cycle>" end
+  if depth > R.show_depth then return "{...}" end
+  seen[v] = true
+  local parts, n = {}, #v
+  for i = 1, math.min(n, R.show_items) do parts[#parts + 1] = render(v[i], depth + 1, seen) end
+  local keys = {}
+  for k in pairs(v) do
+    if not (math.type(k) == "integer" and k >= 1 and k <= n) then keys[#keys + 1] = k end
+  end
+  table.sort(keys, key_order)
+  for _, k in ipairs(keys) do
+    if #parts >= R.show_items then break end
+    local name = type(k) == "string" and k:match("^[%a_][%w_]*$") and k
+      or "[" .. render(k, depth + 1, seen) .. "]"
+    parts[#parts + 1] = name .. " = " .. render(v[k], depth + 1, seen)
+  end
+  seen[v] = nil
+  local more = n + #keys - #parts
+  if more > 0 then parts[#parts + 1] = ("... (%d more)"):format(more) end
+  if #parts == 0 then return "{}" end
+  return "{ " .. table.concat(parts, ", ") .. " }"
+end
+
+--- Print REPL results through the global print; plain tables (no
+--- __tostring) are shown as Lua constructors, R.show_depth levels deep and
+--- R.show_items entries wide, instead of "table: 0x...".
+function R.print(...)
+  local out = table.pack(...)
+  for i = 1, out.n do
+    if is_plain(out[i]) then out[i] = render(out[i], 1, {}) end
+  end
+  return print(table.unpack(out, 1, out.n))
+end
+
 --- True once the quit command ran.
 function R.done()
   return commands.quit == true
