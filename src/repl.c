@@ -7,6 +7,7 @@
  * "interrupted" at the next Lua instruction and raises the engine's
  * interrupt flag so C loops unwind with TT_EINTR; at the prompt it discards
  * the line. In the REPL it never ends the program. */
+#include <dirent.h>
 #include <errno.h>
 #include <signal.h>
 #include <stdio.h>
@@ -111,6 +112,45 @@ int tt_repl_report(lua_State *L, int status)
 /* ---- the Lua half: lua/ttail/repl.lua ---- */
 
 static int repl_ref = LUA_NOREF;
+
+/* A directory handle owned by a userdata, closed by __gc even when a Lua
+ * error unwinds the listing. */
+static int dir_close(lua_State *L)
+{
+    DIR **d = luaL_checkudata(L, 1, "ttail.dir");
+    if (*d) closedir(*d);
+    *d = NULL;
+    return 0;
+}
+
+/* repl.listdir(DIR): the names in a directory (an empty list when it
+ * cannot be read), for completing case names. */
+static int l_listdir(lua_State *L)
+{
+    const char *path = luaL_checkstring(L, 1);
+    DIR **d = lua_newuserdatauv(L, sizeof *d, 0);
+    *d = NULL;
+    if (luaL_newmetatable(L, "ttail.dir")) {
+        lua_pushcfunction(L, dir_close);
+        lua_setfield(L, -2, "__gc");
+        lua_pushcfunction(L, dir_close);
+        lua_setfield(L, -2, "__close");
+    }
+    lua_setmetatable(L, -2);
+    lua_newtable(L);
+    *d = opendir(path);
+    if (!*d) return 1;
+    lua_Integer n = 0;
+    struct dirent *e;
+    while ((e = readdir(*d)) != NULL) {
+        if (e->d_name[0] == '.') continue;
+        lua_pushstring(L, e->d_name);
+        lua_rawseti(L, -2, ++n);
+    }
+    closedir(*d);
+    *d = NULL;
+    return 1;
+}
 
 /* Push repl[name]; returns 0 (pushing nothing) when it is missing. */
 static int repl_fn(lua_State *L, const char *name)
@@ -446,6 +486,8 @@ int tt_repl_run(lua_State *L, int terminal)
         free(hist);
         return 1;
     }
+    lua_pushcfunction(L, l_listdir);
+    lua_setfield(L, -2, "listdir");
     repl_ref = luaL_ref(L, LUA_REGISTRYINDEX);
 #ifdef HAVE_READLINE
     ed_L = L;

@@ -166,6 +166,14 @@ else
   t:ok(#got == 1 and got[1] == "mm_demo:demo_probe(", "model methods complete from metatable.methods")
   mt.methods.demo_probe, mm_demo = nil, nil
 end
+R.listdir = function(dir)
+  return dir == ttail.case_path()[1] and { "wing.lua", "wind.lua", "notes.txt", "demo.lua" } or { "demo.lua" }
+end
+got = R.complete("win", "case ")
+t:ok(#got == 2 and got[1] == "wind" and got[2] == "wing", "case completes case names", table.concat(got, " "))
+got = R.complete("", "ca ")
+t:ok(#got == 3 and has(got, "demo"), "case names once each, .lua files only", table.concat(got, " "))
+R.listdir = nil
 t:ok(#R.complete("nosuch.x", "") == 0, "unknown table completes to nothing")
 t:ok(#R.complete("ttail.nosuch.x", "") == 0, "a missing field completes to nothing")
 

@@ -15,7 +15,7 @@ trap 'tm kill-server >/dev/null 2>&1; rm -rf "$tmp"' EXIT
 mkdir "$tmp/home"
 
 tm new-session -d -x 100 -y 50 \
-    "env HOME='$tmp/home' TERM=xterm INPUTRC=/dev/null '$T'; echo EXITED \$?; sleep 30"
+    "env HOME='$tmp/home' TTAIL_PATH='$top_srcdir/cases' TERM=xterm INPUTRC=/dev/null '$T'; echo EXITED \$?; sleep 30"
 screen() { tm capture-pane -p -J -S - 2>/dev/null; }
 # wait_for PATTERN: poll the screen for up to 10 s.
 wait_for() {
@@ -47,8 +47,14 @@ if grep -q '^#define HAVE_READLINE 1' "$top_builddir/config.h" 2>/dev/null; then
     sleep 0.3
     tm send-keys Enter
     wait_for "^$("$T" -e 'io.write(ttail.version)')\$"; ok $? "ttail.ver<Tab> completes to ttail.version"
+    tm send-keys -l 'case dem'
+    tm send-keys Tab
+    sleep 0.3
+    tm send-keys Enter
+    wait_for "^ttail.model 'demo'"; ok $? "case dem<Tab> completes the case name"
 else
     skip "ttail.ver<Tab> completes to ttail.version" "built without readline"
+    skip "case dem<Tab> completes the case name" "built without readline"
 fi
 
 type_line 'print("spin" .. "ning") while true do end'

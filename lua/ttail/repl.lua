@@ -179,6 +179,9 @@ local function suffix(v)
   return ""
 end
 
+--- R.listdir(DIR) -> names, set by the program (src/repl.c), lists the
+--- case directories for `case <Tab>`.
+
 --- Completions of `text`, the word under the cursor; `before` is the line
 --- before it. Returns a sorted list of whole replacement words.
 function R.complete(text, before)
@@ -197,8 +200,20 @@ function R.complete(text, before)
       for _, w in ipairs(c.choices) do if starts(w, text) then add(w) end end
     elseif c.name == "help" then
       for _, d in ipairs(commands.list) do if starts(d.name, text) then add(d.name) end end
+    elseif c.name == "case" and R.listdir then
+      for _, dir in ipairs(ttail.case_path()) do
+        for _, f in ipairs(R.listdir(dir)) do
+          local name = f:match("^(.+)%.lua$")
+          if name and starts(name, text) then add(name) end
+        end
+      end
     end
-    if c.choices or c.name == "help" then table.sort(out) return out end
+    if c.choices or c.name == "help" or c.name == "case" then
+      table.sort(out)
+      local uniq = {}
+      for _, s in ipairs(out) do if uniq[#uniq] ~= s then uniq[#uniq + 1] = s end end
+      return uniq
+    end
   end
 
   local path, sep, last = text:match("^([%a_][%w_%.:]-)([%.:])([%w_]*)$")
