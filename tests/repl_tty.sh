@@ -15,7 +15,7 @@ trap 'tm kill-server >/dev/null 2>&1; rm -rf "$tmp"' EXIT
 mkdir "$tmp/home"
 
 tm new-session -d -x 100 -y 50 \
-    "env HOME='$tmp/home' TERM=xterm INPUTRC=/dev/null '$T'; echo EXITED \$?; sleep 30"
+    "env HOME='$tmp/home' TTAIL_PATH='$top_srcdir/cases' TERM=xterm INPUTRC=/dev/null '$T'; echo EXITED \$?; sleep 30"
 screen() { tm capture-pane -p -J -S - 2>/dev/null; }
 # wait_for PATTERN: poll the screen for up to 10 s.
 wait_for() {
@@ -47,12 +47,18 @@ if grep -q '^#define HAVE_READLINE 1' "$top_builddir/config.h" 2>/dev/null; then
     sleep 0.3
     tm send-keys Enter
     wait_for "^$("$T" -e 'io.write(ttail.version)')\$"; ok $? "ttail.ver<Tab> completes to ttail.version"
+    tm send-keys -l 'case dem'
+    tm send-keys Tab
+    sleep 0.3
+    tm send-keys Enter
+    wait_for "^ttail.model 'demo'"; ok $? "case dem<Tab> completes the case name"
 else
     skip "ttail.ver<Tab> completes to ttail.version" "built without readline"
+    skip "case dem<Tab> completes the case name" "built without readline"
 fi
 
-type_line 'while true do end'
-sleep 0.5
+type_line 'print("spin" .. "ning") while true do end'
+wait_for '^spinning$'
 tm send-keys C-c
 wait_for 'interrupted'; ok $? "Ctrl-C interrupts an endless loop"
 wait_for '^stack traceback:'; ok $? "errors show a traceback"
@@ -60,7 +66,7 @@ type_line '6000 + 7'
 wait_for '^6007$'; ok $? "the REPL still answers after Ctrl-C"
 
 tm send-keys -l 'discarded_line('
-sleep 0.2
+wait_for 'discarded_line($'
 tm send-keys C-c
 sleep 0.2
 type_line '300 + 5'
