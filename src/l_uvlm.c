@@ -17,20 +17,28 @@
 
 /* Options shared by every UVLM entry point (m:flutter passes its whole table). */
 static const char *const common_opts[] = {
-    "method", "solver", "V", "rho", "mach", "nmodes", "damping", "floor", "quadratic", "chordwise",
-    "incidence", "aoa", "wake", "scheme", "order", "newmark", "core", "k", NULL };
+    "method", "solver", "V", "rho", "altitude", "mach", "nmodes", "damping", "damping_as", "floor",
+    "quadratic", "chordwise", "incidence", "aoa", "wake", "convection", "order", "newmark", "core",
+    "vtol", "progress", "k", "kref", "interp", "nk", "scheme", "sym", NULL };
+/* m:flutter's DLM-only options, rejected by name */
+static const char *const dlm_only[] = { "kref", "interp", "nk", "scheme", "sym", NULL };
 
 typedef struct {
     tt_uvlm_opts o;
     int nmodes;
     double *inc;            /* per surface, anchored as userdata on the stack */
-    double rho;
+    double rho, vtol;
+    int structural;         /* damping values are structural g (complex stiffness) */
 } uvlm_args;
 
 static void read_args(lua_State *L, int idx, const char *func, tt_model *m, uvlm_args *a,
                       tt_uvlm_scheme def_scheme)
 {
     tt_l_checkopts(L, idx, func, common_opts, 0);
+    for (int i = 0; dlm_only[i]; i++)
+        if (lua_getfield(L, idx, dlm_only[i]) != LUA_TNIL)
+            luaL_error(L, "%s: option '%s' does not apply to the UVLM", func, dlm_only[i]);
+        else lua_pop(L, 1);
     tt_uvlm_opts_default(&a->o);
     const char *meth = tt_l_optstr(L, idx, func, "method", "uvlm");
     if (strcmp(meth, "uvlm") != 0) luaL_error(L, "%s: option 'method' must be \"uvlm\" (got \"%s\")", func, meth);
@@ -48,14 +56,33 @@ static void read_args(lua_State *L, int idx, const char *func, tt_model *m, uvlm
     if (!(a->o.newmark_damp >= 0 && a->o.newmark_damp < 0.5)) luaL_error(L, "%s: option 'newmark' must be in [0, 0.5)", func);
     a->o.core = tt_l_optnum(L, idx, func, "core", a->o.core);
     if (!(a->o.core > 0 && a->o.core < 0.1)) luaL_error(L, "%s: option 'core' must be in (0, 0.1)", func);
-    const char *sch = tt_l_optstr(L, idx, func, "scheme", def_scheme == TT_UVLM_EXACT ? "exact" : "discrete");
+    const char *sch = tt_l_optstr(L, idx, func, "convection", def_scheme == TT_UVLM_EXACT ? "exact" : "discrete");
     if (strcmp(sch, "exact") == 0) a->o.scheme = TT_UVLM_EXACT;
     else if (strcmp(sch, "discrete") == 0) a->o.scheme = TT_UVLM_DISCRETE;
-    else luaL_error(L, "%s: option 'scheme' must be \"exact\" or \"discrete\" (got \"%s\")", func, sch);
+    else luaL_error(L, "%s: option 'convection' must be \"exact\" or \"discrete\" (got \"%s\")", func, sch);
     a->nmodes = tt_l_optint(L, idx, func, "nmodes", 4);
     if (a->nmodes < 1) luaL_error(L, "%s: option 'nmodes' must be at least 1", func);
-    a->rho = tt_l_optnum(L, idx, func, "rho", 1.225);
+    int alt = lua_getfield(L, idx, "altitude") != LUA_TNIL;
+    lua_pop(L, 1);
+    if (alt) {
+        if (lua_getfield(L, idx, "rho") != LUA_TNIL) luaL_error(L, "%s: give 'rho' or 'altitude', not both", func);
+        lua_pop(L, 1);
+        tt_isa isa;
+        tt_err e;
+        tt_err_clear(&e);
+        if (tt_isa_eval(tt_l_reqnum(L, idx, func, "altitude"), &isa, &e)) luaL_error(L, "%s: %s", func, e.msg);
+        a->rho = isa.rho;
+    } else
+        a->rho = tt_l_optnum(L, idx, func, "rho", 1.225);
     if (!(a->rho > 0)) luaL_error(L, "%s: option 'rho' must be positive", func);
+    a->vtol = tt_l_optnum(L, idx, func, "vtol", 1e-6);
+    if (!(a->vtol > 0 && a->vtol < 0.1)) luaL_error(L, "%s: option 'vtol' must be in (0, 0.1)", func);
+    /* the sweep takes seconds, so there is no progress output to switch */
+    (void)tt_l_optbool(L, idx, func, "progress", 0);
+    const char *das = tt_l_optstr(L, idx, func, "damping_as", "viscous");
+    if (strcmp(das, "viscous") == 0) a->structural = 0;
+    else if (strcmp(das, "structural") == 0) a->structural = 1;
+    else luaL_error(L, "%s: option 'damping_as' must be \"viscous\" or \"structural\" (got \"%s\")", func, das);
     const char *solver = tt_l_optstr(L, idx, func, "solver", "eig");
     if (strcmp(solver, "eig") != 0)
         luaL_error(L, "%s: option 'solver': the UVLM uses \"eig\" (got \"%s\")", func, solver);
@@ -135,14 +162,17 @@ static void read_damping(lua_State *L, int idx, const char *func, damp_spec *d)
     lua_pop(L, 1);
 }
 
-static void apply_damping(const damp_spec *d, tt_uvlm_sys *S)
+/* Viscous ratios (or structural g = 2 zeta with damping_as = "structural");
+ * the last listed value repeats for further modes. */
+static void apply_damping(const damp_spec *d, int structural, tt_uvlm_sys *S)
 {
     for (int j = 0; j < S->n; j++) {
         double z = 0;
         if (d->kind == 1) z = d->z;
         else if (d->kind == 2) z = d->al / (2 * S->omega[j]) + d->be * S->omega[j] / 2;
-        else if (d->kind >= 3 && j < d->nl) z = d->list[j];
-        S->damp[j] = z;
+        else if (d->kind >= 3 && d->nl > 0) z = d->list[j < d->nl ? j : d->nl - 1];
+        S->damp[j] = structural ? 0.0 : z;
+        S->gstruct[j] = structural ? 2.0 * z : 0.0;
     }
 }
 
@@ -152,7 +182,7 @@ static tt_uvlm_model *build(lua_State *L, tt_model *m, int idx, const char *func
     damp_spec d;
     read_damping(L, idx, func, &d);
     if (tt_uvlm_model_build(m, a->nmodes, a->inc, NULL, &a->o, &um, err)) return NULL;
-    apply_damping(&d, um->sys);
+    apply_damping(&d, a->structural, um->sys);
     return um;
 }
 
@@ -227,7 +257,7 @@ static int l_flutter_uvlm(lua_State *L)
     tt_uvlm_model *um = build(L, m, 2, func, &a, &err);
     if (!um) return tt_l_fail(L, &err);
     tt_uvlm_sweep *sw = NULL;
-    if (tt_uvlm_flutter(um->sys, V, nV, a.rho, m->bref, &sw, &err)) {
+    if (tt_uvlm_flutter(um->sys, V, nV, a.rho, m->bref, a.vtol, &sw, &err)) {
         tt_uvlm_model_free(um);
         return tt_l_fail(L, &err);
     }
@@ -240,7 +270,7 @@ static int l_flutter_uvlm(lua_State *L)
     }
     snprintf(r->method, sizeof r->method, "uvlm");
     snprintf(r->solver, sizeof r->solver, "eig");
-    snprintf(r->toggles, sizeof r->toggles, "floor=%s quadratic=%s chordwise=%s scheme=%s",
+    snprintf(r->toggles, sizeof r->toggles, "floor=%s quadratic=%s chordwise=%s convection=%s",
              a.o.floor ? "on" : "off", a.o.quadratic ? "on" : "off", a.o.chordwise ? "on" : "off",
              a.o.scheme == TT_UVLM_EXACT ? "exact" : "discrete");
     mesh_text(um->lat, &a.o, r->mesh, sizeof r->mesh);
@@ -395,6 +425,7 @@ static int l_statespace(lua_State *L)
     if (!(V > 0)) luaL_error(L, "%s: option 'V' must be positive", func);
     tt_err err;
     tt_err_clear(&err);
+    if (a.structural) luaL_error(L, "%s: structural damping has no real discrete-time form", func);
     tt_uvlm_model *um = build(L, m, 2, func, &a, &err);
     if (!um) return tt_l_fail(L, &err);
     tt_mat *E, *A;

@@ -147,7 +147,8 @@ typedef struct tt_uvlm_sys {
     tt_uvlm_opts opt;
     int n, K, Kw, N, mw;
     tt_mat *A0, *A0w, *Bz, *Bv, *Fg, *Fw, *Fd, *Fz, *Fv;
-    double *omega, *damp;
+    double *omega, *damp;   /* in-vacuo rad/s, viscous damping ratios */
+    double *gstruct;        /* structural damping g (complex stiffness; Laplace/z-domain only) */
     tt_uvlm_steady *st;
     /* reduced pieces */
     tt_mat *SY;             /* N x (N*mw): S A0^-1 A0w, row block m */
@@ -198,8 +199,9 @@ typedef struct tt_uvlm_sweep {
     struct { double V, f, k; int mode, divergence, restab, converged; } pt[32];
 } tt_uvlm_sweep;
 
+/* vtol: relative speed tolerance of the refined crossings. */
 int tt_uvlm_flutter(const tt_uvlm_sys *s, const double *V, int nV, double rho, double bref,
-                    tt_uvlm_sweep **out, tt_err *err);
+                    double vtol, tt_uvlm_sweep **out, tt_err *err);
 void tt_uvlm_sweep_free(tt_uvlm_sweep *w);
 
 #endif

@@ -112,7 +112,8 @@ static int flutter_matrix(const tt_uvlm_sys *S, double V, double rho, double com
     for (int j = 0; j < n; j++)
         for (int k = 0; k < n; k++) TT_AT(T, j, k) *= -rho * V * V;
     for (int j = 0; j < n; j++)
-        TT_AT(T, j, j) += acc + 2 * S->damp[j] * S->omega[j] * vel + S->omega[j] * S->omega[j];
+        TT_AT(T, j, j) += acc + 2 * S->damp[j] * S->omega[j] * vel +
+                          S->omega[j] * S->omega[j] * (1.0 + I * S->gstruct[j]);
     return TT_OK;
 }
 
@@ -192,7 +193,7 @@ static int track(const tt_uvlm_sys *S, double rho, double V0, double complex p0,
 }
 
 int tt_uvlm_flutter(const tt_uvlm_sys *S, const double *V, int nV, double rho, double bref,
-                    tt_uvlm_sweep **out, tt_err *err)
+                    double vtol, tt_uvlm_sweep **out, tt_err *err)
 {
     int n = S->n, rc = TT_OK;
     *out = NULL;
@@ -239,7 +240,7 @@ int tt_uvlm_flutter(const tt_uvlm_sys *S, const double *V, int nV, double rho, d
                 pc = pg;
                 if ((rc = track(S, rho, Va, pa, Vc, &pc, err))) goto fail;
                 double fc = creal(pc);
-                if (fabs(fc) < 1e-9 * cabs(pc) || Vb - Va < 1e-7 * Vb) { conv = 1; break; }
+                if (fabs(fc) < 1e-9 * cabs(pc) || Vb - Va < vtol * Vb) { conv = 1; break; }
                 if ((fc > 0) == (fb > 0)) {
                     Vb = Vc; pb = pc; fb = fc;
                     if (side == -1) fa *= 0.5;

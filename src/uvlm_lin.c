@@ -100,6 +100,7 @@ void tt_uvlm_sys_free(tt_uvlm_sys *s)
     for (size_t i = 0; i < sizeof m / sizeof m[0]; i++) tt_mat_free(m[i]);
     free(s->omega);
     free(s->damp);
+    free(s->gstruct);
     free(s->te);
     tt_uvlm_steady_free(s->st);
     free(s);
@@ -141,7 +142,8 @@ int tt_uvlm_linearise(const tt_uvlm_lattice *lat, const tt_uvlm_modal *md, const
     S->omega = malloc(sizeof(double) * ((size_t)n + 1));
     S->damp = malloc(sizeof(double) * ((size_t)n + 1));
     S->te = malloc(sizeof(int) * ((size_t)N + 1));
-    if (!S->omega || !S->damp || !S->te) goto nomem;
+    S->gstruct = calloc((size_t)n + 1, sizeof(double));
+    if (!S->omega || !S->damp || !S->te || !S->gstruct) goto nomem;
     memcpy(S->omega, md->omega, sizeof(double) * n);
     memcpy(S->damp, md->damp, sizeof(double) * n);
     for (int t = 0; t < N; t++) S->te[t] = tt_uvlm_te_ring(lat, t);

@@ -19,6 +19,9 @@ int tt_uvlm_statespace(const tt_uvlm_sys *S, double V, double rho, tt_mat **Ep, 
     int K = S->K, Kw = S->Kw, N = S->N, n = S->n, ns = tt_uvlm_ss_size(S);
     int og = 0, ow = K, op = K + Kw, ox = op + (S->opt.order == 2 ? K : 0), ov = ox + n, oa = ov + n;
     if (!(V > 0) || !(rho > 0)) return TT_ERR(err, TT_EINVAL, "statespace: V and rho must be positive");
+    for (int j = 0; j < n; j++)
+        if (S->gstruct[j] != 0)
+            return TT_ERR(err, TT_EINVAL, "statespace: structural damping has no real discrete-time form");
     tt_mat *E = tt_mat_alloc(ns, ns), *A = tt_mat_alloc(ns, ns);
     if (!E || !A) {
         tt_mat_free(E);

@@ -172,7 +172,7 @@ int main(void)
         rc = rc || tt_uvlm_linearise(lat, md, &o, &S, &err);
         double Vs[] = {10, 15, 20, 25, 30};
         tt_uvlm_sweep *sw = NULL;
-        rc = rc || tt_uvlm_flutter(S, Vs, 5, rho, b, &sw, &err);
+        rc = rc || tt_uvlm_flutter(S, Vs, 5, rho, b, 1e-7, &sw, &err);
         OK(rc == 0 && sw->npoints > 0, "typical section flutters (%s)", rc ? err.msg : "");
         if (sw && sw->npoints) {
             NEAR(sw->pt[0].V / (b * wth), 2.1839, 0.06, "flutter speed near the 2-D value");
