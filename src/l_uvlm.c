@@ -43,13 +43,13 @@ static void read_args(lua_State *L, int idx, const char *func, tt_model *m, uvlm
     const char *meth = tt_l_optstr(L, idx, func, "method", "uvlm");
     if (strcmp(meth, "uvlm") != 0) luaL_error(L, "%s: option 'method' must be \"uvlm\" (got \"%s\")", func, meth);
     double mach = tt_l_optnum(L, idx, func, "mach", 0);
-    if (mach != 0) luaL_error(L, "%s: option 'mach': the UVLM is incompressible (got %g)", func, mach);
+    if (mach != 0) luaL_error(L, "%s: option 'mach': the UVLM is incompressible (got %f)", func, mach);
     a->o.floor = tt_l_optbool(L, idx, func, "floor", tt_l_session_bool(L, "floor", 0));
     a->o.quadratic = tt_l_optbool(L, idx, func, "quadratic", tt_l_session_bool(L, "quadratic", 1));
     a->o.chordwise = tt_l_optbool(L, idx, func, "chordwise", tt_l_session_bool(L, "chordwise", 1));
     a->o.aoa = tt_l_optnum(L, idx, func, "aoa", 0);
     a->o.wake = tt_l_optnum(L, idx, func, "wake", a->o.wake);
-    if (!(a->o.wake >= 2)) luaL_error(L, "%s: option 'wake': %g chords is shorter than two chords", func, a->o.wake);
+    if (!(a->o.wake >= 2)) luaL_error(L, "%s: option 'wake': %f chords is shorter than two chords", func, a->o.wake);
     a->o.order = tt_l_optint(L, idx, func, "order", 2);
     if (a->o.order != 1 && a->o.order != 2) luaL_error(L, "%s: option 'order' must be 1 or 2", func);
     a->o.newmark_damp = tt_l_optnum(L, idx, func, "newmark", 0);
@@ -60,7 +60,7 @@ static void read_args(lua_State *L, int idx, const char *func, tt_model *m, uvlm
     if (strcmp(sch, "exact") == 0) a->o.scheme = TT_UVLM_EXACT;
     else if (strcmp(sch, "discrete") == 0) a->o.scheme = TT_UVLM_DISCRETE;
     else luaL_error(L, "%s: option 'convection' must be \"exact\" or \"discrete\" (got \"%s\")", func, sch);
-    a->nmodes = tt_l_optint(L, idx, func, "nmodes", 4);
+    a->nmodes = tt_l_optint(L, idx, func, "nmodes", 6);
     if (a->nmodes < 1) luaL_error(L, "%s: option 'nmodes' must be at least 1", func);
     int alt = lua_getfield(L, idx, "altitude") != LUA_TNIL;
     lua_pop(L, 1);
@@ -236,7 +236,7 @@ static int read_speeds(lua_State *L, int idx, const char *func, double **out)
     } else
         luaL_error(L, "%s: option 'V' (speeds) is required: a list or {from=, to=, step=}", func);
     for (int i = 0; i < n; i++) {
-        if (!(v[i] > 0)) luaL_error(L, "%s: option 'V': speeds must be positive (got %g)", func, v[i]);
+        if (!(v[i] > 0)) luaL_error(L, "%s: option 'V': speeds must be positive (got %f)", func, v[i]);
         if (i && !(v[i] > v[i - 1])) luaL_error(L, "%s: option 'V': speeds must increase", func);
     }
     *out = v;

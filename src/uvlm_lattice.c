@@ -104,25 +104,42 @@ static void quad_normal(const double q[4][3], double n[3])
     for (int k = 0; k < 3; k++) n[k] /= l;
 }
 
-/* Does a segment of grid A cross the interior of flat surface B? */
+/* Does surface A pass through the interior of flat surface B? A must have
+ * grid points strictly on both sides of B's plane, and one of the points
+ * where A meets that plane must lie strictly inside B (a junction along
+ * B's edge, or A ending on B, is no crossing). */
 static int crosses(const double *GA, int MA, int NA, const double *GB, int MB, int NB, double tol)
 {
-    double q[4][3], n[3];
+    double q[4][3], n[3], dmin = 0, dmax = 0;
     outline(GB, MB, NB, q);
     quad_normal(q, n);
+    int np = (MA + 1) * (NA + 1);
+    for (int v = 0; v < np; v++) {
+        double d[3];
+        sub3(GA + 3 * v, q[0], d);
+        double s = dot3(d, n);
+        dmin = fmin(dmin, s);
+        dmax = fmax(dmax, s);
+    }
+    if (!(dmax > tol && dmin < -tol)) return 0;
     for (int i = 0; i <= MA; i++)
         for (int j = 0; j <= NA; j++)
-            for (int dir = 0; dir < 2; dir++) {
-                int i2 = i + (dir == 0), j2 = j + (dir == 1);
+            for (int dir = 0; dir < 3; dir++) {
+                int i2 = i + (dir == 1), j2 = j + (dir == 2);
                 if (i2 > MA || j2 > NA) continue;
                 const double *a = GA + 3 * (i * (NA + 1) + j), *b = GA + 3 * (i2 * (NA + 1) + j2);
-                double da[3], db[3];
+                double da[3], db[3], p[3];
                 sub3(a, q[0], da);
                 sub3(b, q[0], db);
                 double sa = dot3(da, n), sb = dot3(db, n);
-                if (!((sa > tol && sb < -tol) || (sa < -tol && sb > tol))) continue;
-                double t = sa / (sa - sb), p[3];
-                for (int k = 0; k < 3; k++) p[k] = a[k] + t * (b[k] - a[k]);
+                if (dir == 0) {            /* the grid point itself */
+                    if (fabs(sa) > tol) continue;
+                    for (int k = 0; k < 3; k++) p[k] = a[k];
+                } else {
+                    if (!((sa > tol && sb < -tol) || (sa < -tol && sb > tol))) continue;
+                    double t = sa / (sa - sb);
+                    for (int k = 0; k < 3; k++) p[k] = a[k] + t * (b[k] - a[k]);
+                }
                 if (inside_quad(q, n, p, tol)) return 1;
             }
     return 0;
