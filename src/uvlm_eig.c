@@ -93,9 +93,9 @@ static void newmark_va(double damp, double dt, double complex z, double complex 
     *v = dt * r * *a;
 }
 
-/* Flutter matrix T(p) (n x n). */
-static int flutter_matrix(const tt_uvlm_sys *S, double V, double rho, double complex p, tt_cmat *T,
-                          tt_err *err)
+/* Flutter matrix T(p) (n x n), aerodynamic part scaled by lam. */
+static int flutter_matrix_scaled(const tt_uvlm_sys *S, double V, double rho, double lam, double complex p,
+                                 tt_cmat *T, tt_err *err)
 {
     int n = S->n, rc;
     double complex s = p / V, vel, acc, sigma;
@@ -110,14 +110,17 @@ static int flutter_matrix(const tt_uvlm_sys *S, double V, double rho, double com
     }
     if ((rc = tt_uvlm_transfer(S, s, sigma, T, err))) return rc;
     for (int j = 0; j < n; j++)
-        for (int k = 0; k < n; k++) TT_AT(T, j, k) *= -rho * V * V;
+        for (int k = 0; k < n; k++) TT_AT(T, j, k) *= -lam * rho * V * V;
     for (int j = 0; j < n; j++)
         TT_AT(T, j, j) += acc + 2 * S->damp[j] * S->omega[j] * vel +
                           S->omega[j] * S->omega[j] * (1.0 + I * S->gstruct[j]);
     return TT_OK;
 }
 
-int tt_uvlm_root(const tt_uvlm_sys *S, double V, double rho, double complex *p, tt_err *err)
+/* Newton's method of successive linear problems: T(p) x = mu T'(p) x,
+ * p <- p - mu with the smallest |mu|. */
+static int root_newton(const tt_uvlm_sys *S, double V, double rho, double lam, double complex *p,
+                       tt_err *err)
 {
     int n = S->n, rc = TT_OK;
     tt_cmat *T = tt_cmat_alloc(n, n), *Tp = tt_cmat_alloc(n, n), *Tm = tt_cmat_alloc(n, n);
@@ -127,8 +130,9 @@ int tt_uvlm_root(const tt_uvlm_sys *S, double V, double rho, double complex *p, 
     int it;
     for (it = 0; it < 60; it++) {
         double h = 1e-6 * cabs(z) + 1e-9;
-        if ((rc = flutter_matrix(S, V, rho, z, T, err)) || (rc = flutter_matrix(S, V, rho, z + h, Tp, err)) ||
-            (rc = flutter_matrix(S, V, rho, z - h, Tm, err)))
+        if ((rc = flutter_matrix_scaled(S, V, rho, lam, z, T, err)) ||
+            (rc = flutter_matrix_scaled(S, V, rho, lam, z + h, Tp, err)) ||
+            (rc = flutter_matrix_scaled(S, V, rho, lam, z - h, Tm, err)))
             goto done;
         for (int q = 0; q < n * n; q++) Tp->a[q] = (Tp->a[q] - Tm->a[q]) / (2 * h);
         if ((rc = tt_linalg_cggev(T, Tp, al, be, NULL, err))) goto done;
@@ -153,6 +157,11 @@ done:
     free(al);
     free(be);
     return rc;
+}
+
+int tt_uvlm_root(const tt_uvlm_sys *S, double V, double rho, double complex *p, tt_err *err)
+{
+    return root_newton(S, V, rho, 1.0, p, err);
 }
 
 void tt_uvlm_sweep_free(tt_uvlm_sweep *w)
@@ -208,15 +217,29 @@ int tt_uvlm_flutter(const tt_uvlm_sys *S, const double *V, int nV, double rho, d
     w->p = malloc(sizeof(double complex) * (size_t)nV * n);
     if (!w->V || !w->p) { tt_uvlm_sweep_free(w); return TT_ERR(err, TT_ENOMEM, "uvlm: out of memory"); }
     memcpy(w->V, V, sizeof(double) * nV);
+    double complex *start = malloc(sizeof *start * (size_t)n);
+    if (!start) { tt_uvlm_sweep_free(w); return TT_ERR(err, TT_ENOMEM, "uvlm: out of memory"); }
     for (int j = 0; j < n; j++) {
-        /* start at a low speed where the aerodynamic load is small */
-        double V0 = 0.1 * V[0], om = S->omega[j], ze = S->damp[j];
+        /* start from the in-vacuo root at the first speed: a much lower speed
+         * would put the high modes at reduced frequencies the wake rows cannot
+         * resolve */
+        double V0 = V[0], om = S->omega[j], ze = S->damp[j];
         double complex p = -ze * om + I * om * sqrt(fmax(0, 1 - ze * ze));
         if (S->opt.scheme == TT_UVLM_DISCRETE) {
             double dt = S->lat->dxw / V0;
             p = I * 2.0 / dt * atan(om * dt / 2) - ze * om;
         }
-        if ((rc = tt_uvlm_root(S, V0, rho, &p, err))) goto fail;
+        /* Switch the aerodynamics on gradually at the first speed, so every
+         * root is followed continuously from its in-vacuo value. */
+        for (int step = 1; step <= 8; step++)
+            if ((rc = root_newton(S, V0, rho, step / 8.0, &p, err))) goto fail;
+        for (int i = 0; i < j; i++)
+            if (cabs(start[i] - p) < 1e-8 * cabs(p)) {
+                rc = TT_ERR(err, TT_ECONV, "uvlm: modes %d and %d converge to the same root at %g m/s", i + 1,
+                            j + 1, V0);
+                goto fail;
+            }
+        start[j] = p;
         double Vp = V0;
         for (int i = 0; i < nV; i++) {
             if ((rc = track(S, rho, Vp, p, V[i], &p, err))) goto fail;
@@ -224,6 +247,8 @@ int tt_uvlm_flutter(const tt_uvlm_sys *S, const double *V, int nV, double rho, d
             Vp = V[i];
         }
     }
+    free(start);
+    start = NULL;
     /* crossings of Re p = 0, refined by regula falsi (Illinois) in V */
     for (int j = 0; j < n; j++)
         for (int i = 0; i + 1 < nV; i++) {
@@ -271,6 +296,7 @@ int tt_uvlm_flutter(const tt_uvlm_sys *S, const double *V, int nV, double rho, d
     *out = w;
     return TT_OK;
 fail:
+    free(start);
     tt_uvlm_sweep_free(w);
     return rc;
 }
