@@ -65,6 +65,26 @@ wait_for '^stack traceback:'; ok $? "errors show a traceback"
 type_line '6000 + 7'
 wait_for '^6007$'; ok $? "the REPL still answers after Ctrl-C"
 
+# An engine loop in C (the subspace iteration of m:modes, told never to
+# converge): only the engine's interrupt flag can stop it.
+endless="mm:modes{ n = 4, method = 'subspace', tol = 1e-300, maxiter = 2000000000 }"
+if "$T" -e "local mm = ttail.case('canonical_ttail', { fin_elements = 40 })
+            mm:modes{ n = 4, method = 'subspace', tol = 1e-300, maxiter = 1 }" >/dev/null 2>&1; then
+    type_line "mm = ttail.case('canonical_ttail', { fin_elements = 200 })"
+    type_line "print('engine' .. 'loop') $endless"
+    wait_for '^engineloop$'
+    sleep 0.5
+    tm send-keys C-c
+    i=0
+    while [ "$(screen | grep -c 'interrupted')" -lt 2 ] && [ $i -lt 100 ]; do sleep 0.1; i=$((i + 1)); done
+    [ $i -lt 100 ]; ok $? "Ctrl-C stops an engine loop in C (TT_CHECK_INTERRUPT)"
+    type_line '7000 + 8'
+    wait_for '^7008$'; ok $? "the REPL still answers after interrupting the engine"
+else
+    skip "Ctrl-C stops an engine loop in C (TT_CHECK_INTERRUPT)" "m:modes or the canonical case missing"
+    skip "the REPL still answers after interrupting the engine" "m:modes or the canonical case missing"
+fi
+
 tm send-keys -l 'discarded_line('
 wait_for 'discarded_line($'
 tm send-keys C-c
