@@ -1,5 +1,5 @@
 -- Policy of the interactive REPL (src/repl.c is the mechanism): which lines
--- are commands, the prompt, and tab completion.
+-- are commands, the prompt, tab completion and how results are shown.
 local ttail = require("ttail")
 local commands = require("ttail.commands")
 
