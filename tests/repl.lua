@@ -72,9 +72,9 @@ _PROMPT = nil
 
 -- case NAME loads into the global m
 m = nil
-out = captured(R.command("case demo", false))
+out = captured(R.command("case canonical_ttail", false))
 t:ok(getmetatable(m) and getmetatable(m).__name == "ttail.model" and out:find("ttail.model", 1, true),
-  "case demo sets the global m and prints it", out)
+  "case canonical_ttail sets the global m and prints it", out)
 m = nil
 
 -- "?" is help; a mistyped command gets a suggestion

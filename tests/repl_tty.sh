@@ -47,14 +47,14 @@ if grep -q '^#define HAVE_READLINE 1' "$top_builddir/config.h" 2>/dev/null; then
     sleep 0.3
     tm send-keys Enter
     wait_for "^$("$T" -e 'io.write(ttail.version)')\$"; ok $? "ttail.ver<Tab> completes to ttail.version"
-    tm send-keys -l 'case dem'
+    tm send-keys -l 'case canon'
     tm send-keys Tab
     sleep 0.3
     tm send-keys Enter
-    wait_for "^ttail.model 'demo'"; ok $? "case dem<Tab> completes the case name"
+    wait_for "^ttail.model 'canonical_ttail'"; ok $? "case canon<Tab> completes the case name"
 else
     skip "ttail.ver<Tab> completes to ttail.version" "built without readline"
-    skip "case dem<Tab> completes the case name" "built without readline"
+    skip "case canon<Tab> completes the case name" "built without readline"
 fi
 
 type_line 'print("spin" .. "ning") while true do end'
