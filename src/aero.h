@@ -148,12 +148,16 @@ typedef struct tt_boxmodes {
 } tt_boxmodes;
 
 tt_boxmodes *tt_boxmodes_alloc(int n, int nmodes);   /* zero-filled */
+/* Fill the motions of boxes b (from tt_aero_boxes of the same model) for
+ * modes 0..nmodes-1 with tt_modes_point; call tt_aero_resolve first. Boxes
+ * of fixed surfaces stay at zero. */
 int tt_aero_spline(const tt_aero *a, const struct tt_struct *st, const tt_boxes *b,
                    const struct tt_modes *md, int nmodes, tt_boxmodes **out, tt_err *err);
 void tt_boxmodes_free(tt_boxmodes *bm);
 
 /* Normalwash of the modes at the control points: w = W1 + i (k/bref) W2
- * (n x nmodes each): W1 = N . (x cross theta) (slope), W2 = -N . u (velocity). */
+ * (n x nmodes each, preallocated): W1 = N . (e_x cross theta) (slope),
+ * W2 = -N . u (velocity). Returns TT_EINVAL on wrong sizes. */
 int tt_aero_normalwash(const tt_boxes *b, const tt_boxmodes *bm, tt_mat *W1, tt_mat *W2);
 
 /* GAFs from a Qjj: Q_hh = Phi_l^T N^T A Qjj (W1 + i kdim W2), nmodes x nmodes
@@ -164,7 +168,10 @@ int tt_aero_gaf_from_qjj(const tt_boxes *b, const tt_boxmodes *bm, const tt_cmat
 /* Generalised aerodynamic forces per unit dynamic pressure,
  * force = q Q(k) xi, for the first nmodes modes at each reduced frequency
  * k[i] = omega bref / V (Q[i] is nmodes x nmodes, allocated by the callee).
- * Results are cached per model (revision), modes, Mach and toggles. */
+ * Resolves the surfaces' structures (tt_aero_resolve), splines the modes,
+ * Qjj per k (standard DLM, opts->quartic for the quartic scheme); results
+ * are cached per model revision, modes (a hash of omega and phi), nmodes,
+ * Mach, toggles (floor, ysym, scheme), incidences, aoa and k. */
 int tt_aero_gaf(const struct tt_model *m, const struct tt_modes *md, int nmodes,
                 const double *k, int nk, const tt_aero_opts *opts, tt_cmat **Q, tt_err *err);
 
