@@ -571,7 +571,7 @@ int tt_dlm_ajj(const tt_boxes *b, double kdim, const tt_aero_opts *o, tt_cmat *A
         senders_free(&s);
         return TT_ERR(err, TT_ENOMEM, "aic: out of memory");
     }
-    int fail = 0;
+    int fail = 0, stop = 0;
     #pragma omp parallel
     {
         kwork kw;
@@ -584,7 +584,15 @@ int tt_dlm_ajj(const tt_boxes *b, double kdim, const tt_aero_opts *o, tt_cmat *A
         }
         #pragma omp for schedule(dynamic, 4)
         for (int r = 0; r < n; r++) {
-            if (bad) continue;
+            int stopped;
+            #pragma omp atomic read
+            stopped = stop;
+            if (bad || stopped) continue;
+            if (tt_interrupt_pending()) {   /* Ctrl-C: skip the remaining rows */
+                #pragma omp atomic write
+                stop = 1;
+                continue;
+            }
             for (int j = 0; j < n; j++) Ar[j] = 0;
             double er, cgr, sgr, tlr;   /* receiver dihedral from its own doublet line */
             line_data(b->P1[r], b->P3[r], &er, &cgr, &sgr, &tlr);
@@ -648,6 +656,7 @@ int tt_dlm_ajj(const tt_boxes *b, double kdim, const tt_aero_opts *o, tt_cmat *A
     dpoints_free(&dp);
     senders_free(&s);
     if (fail) return TT_ERR(err, TT_ENOMEM, "aic: out of memory");
+    TT_CHECK_INTERRUPT(err);
     return TT_OK;
 }
 
