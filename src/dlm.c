@@ -552,6 +552,22 @@ static int dpoints_build(const senders *s, int npt, double kdim, double b2, dpoi
     return 0;
 }
 
+/* In-place transpose of a square matrix, in cache-sized blocks (a plain
+ * strided loop costs more than the whole VLM part). */
+static void transpose(double complex *a, int n)
+{
+    const int B = 32;
+    #pragma omp parallel for schedule(dynamic, 1)
+    for (int ib = 0; ib < n; ib += B)
+        for (int jb = ib; jb < n; jb += B)
+            for (int i = ib; i < ib + B && i < n; i++)
+                for (int j = (jb == ib ? i + 1 : jb); j < jb + B && j < n; j++) {
+                    double complex t = a[(size_t)i * n + j];
+                    a[(size_t)i * n + j] = a[(size_t)j * n + i];
+                    a[(size_t)j * n + i] = t;
+                }
+}
+
 int tt_dlm_ajj(const tt_boxes *b, double kdim, const tt_aero_opts *o, tt_cmat *A, tt_err *err)
 {
     if (check_mach(o, err)) return err->code;
@@ -646,8 +662,8 @@ int tt_dlm_ajj(const tt_boxes *b, double kdim, const tt_aero_opts *o, tt_cmat *A
                 }
                 Ar[s.owner[m]] += s.fac[m] * D;
             }
-            /* rows in chunks of 4 fill whole cache lines of the column-major A */
-            for (int j = 0; j < n; j++) TT_AT(A, r, j) = Ar[j];
+            /* row r stored contiguously (A transposed), transposed at the end */
+            memcpy(A->a + (size_t)r * n, Ar, (size_t)n * sizeof *Ar);
         }
         if (kdim > 0 && !bad) kwork_free(&kw);
         free(d0);
@@ -657,6 +673,7 @@ int tt_dlm_ajj(const tt_boxes *b, double kdim, const tt_aero_opts *o, tt_cmat *A
     senders_free(&s);
     if (fail) return TT_ERR(err, TT_ENOMEM, "aic: out of memory");
     TT_CHECK_INTERRUPT(err);
+    transpose(A->a, n);
     return TT_OK;
 }
 
