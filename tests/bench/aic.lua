@@ -15,10 +15,12 @@ print(("OMP_NUM_THREADS=%s"):format(os.getenv("OMP_NUM_THREADS") or "(default)")
 for _, c in ipairs{ { 20, 10 }, { 40, 16 }, { 50, 20 } } do
   local m = wing(c[1], c[2])
   local ta, ti, tv = math.huge, math.huge, math.huge
-  for _ = 1, 5 do
+  for _ = 1, 6 do
     collectgarbage("collect")
     local _, info = m:aic{ k = 0.5 }
     ta, ti = math.min(ta, info.assembly), math.min(ti, info.inversion)
+  end
+  for _ = 1, 6 do
     collectgarbage("collect")
     local _, i0 = m:aic{ k = 0, matrix = "A" }
     tv = math.min(tv, i0.assembly)
