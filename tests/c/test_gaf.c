@@ -57,6 +57,97 @@ static tt_boxmodes *rigid(const tt_boxes *b, double xp)
     return bm;
 }
 
+/* The PanelAero T-tail ttail_10_12_8 (validation/panelaero/README.md):
+ * fin 10 x 8, HTP 2 x 12 x 8, five rigid modes, GAF tables at k 0, 0.1, 0.5. */
+static void ttail_gaf(void)
+{
+    const double d2r = M_PI / 180, h = 0.497, cr = 0.425, lam = 0.276;
+    const double xt = h * tan(33.1 * d2r), bh = 5.4 * cr * (1 + lam) / 2;
+    const double xht = xt + bh / 2 * tan(36.5 * d2r);
+    tt_aero *a = tt_aero_alloc();
+    tt_err err = { 0 };
+    tt_surface s;
+    memset(&s, 0, sizeof s);
+    strcpy(s.name, "fin");
+    double fin[2][3] = { { 0, 0, 0 }, { xt, 0, h } };
+    memcpy(s.le, fin, sizeof fin);
+    s.chord[0] = s.chord[1] = cr;
+    s.nspan = 10; s.nchord = 8;
+    tt_aero_add_surface(a, &s, &err);
+    strcpy(s.name, "htp_left");
+    double hl[2][3] = { { xht, -bh / 2, h }, { xt, 0, h } };
+    memcpy(s.le, hl, sizeof hl);
+    s.chord[0] = lam * cr; s.chord[1] = cr;
+    s.nspan = 12;
+    tt_aero_add_surface(a, &s, &err);
+    strcpy(s.name, "htp_right");
+    double hr[2][3] = { { xt, 0, h }, { xht, bh / 2, h } };
+    memcpy(s.le, hr, sizeof hr);
+    s.chord[0] = cr; s.chord[1] = lam * cr;
+    tt_aero_add_surface(a, &s, &err);
+    tt_aero_opts o = { 0 };
+    tt_boxes *b;
+    tt_aero_boxes(a, &o, &b, &err);
+    int n = b->n, nfin = 80;
+    tt_boxmodes *bm = tt_boxmodes_alloc(n, 5);
+    const double pref[3] = { 0.43024, 0, h }, yref[3] = { 0.10625, 0, 0 }, org[3] = { 0, 0, 0 };
+    for (int j = 0; j < n; j++) {
+        const double *pts[3] = { b->ctrl[j], b->load[j], b->mid[j] };
+        double (*u[3])[3] = { bm->uj, bm->ul, bm->uk }, (*t[3])[3] = { bm->tj, bm->tl, bm->tk };
+        for (int p = 0; p < 3; p++) {
+            const double *x = pts[p];
+            u[p][j][2] = 1;                                   /* heave_z */
+            if (j >= nfin) {                                  /* pitch_htp */
+                t[p][n + j][1] = 1;
+                u[p][n + j][0] = x[2] - pref[2];
+                u[p][n + j][2] = -(x[0] - pref[0]);
+            }
+            u[p][2 * n + j][1] = 1;                           /* sway_y */
+            t[p][3 * n + j][0] = 1;                           /* roll_x about the origin */
+            u[p][3 * n + j][1] = -(x[2] - org[2]);
+            u[p][3 * n + j][2] = x[1] - org[1];
+            t[p][4 * n + j][2] = 1;                           /* yaw_z */
+            u[p][4 * n + j][0] = -(x[1] - yref[1]);
+            u[p][4 * n + j][1] = x[0] - yref[0];
+        }
+    }
+    /* README tables, rows i = generalised force, columns j = excitation */
+    static const double ref[3][5][10] = {
+        { { 0, 0, 1.58336, 0, 0, 0, 0, 0, 0, 0 }, { 0, 0, -0.32624, 0, 0, 0, 0, 0, -0.00000, 0 },
+          { 0, 0, 0, 0, 0, 0, 0, 0, -0.50799, 0 }, { 0, 0, 0, 0, 0, 0, 0, 0, 0.21876, 0 },
+          { 0, 0, 0, 0, 0, 0, 0, 0, -0.09145, 0 } },
+        { { -0.01361, -0.73134, 1.56158, 0.22315, 0, 0, 0, 0, 0, 0 },
+          { 0.00273, 0.15044, -0.32096, -0.05694, 0, 0, 0, 0, 0, 0 },
+          { 0, 0, 0, 0, 0.01427, -0.23775, -0.00355, 0.07891, -0.50189, -0.12625 },
+          { 0, 0, 0, 0, 0.00181, 0.10148, 0.00067, -0.11307, 0.21677, 0.03889 },
+          { 0, 0, 0, 0, 0.00424, -0.04276, -0.00133, 0.01769, -0.08955, -0.03283 } },
+        { { 0.31464, -3.13363, 1.30262, 1.22189, 0, 0, 0, 0, 0, 0 },
+          { -0.07918, 0.63498, -0.25291, -0.30820, 0, 0, 0, 0, 0, 0 },
+          { 0, 0, 0, 0, 0.42614, -1.10224, -0.11460, 0.36197, -0.35811, -0.62637 },
+          { 0, 0, 0, 0, -0.04360, 0.40885, 0.05660, -0.51295, 0.16735, 0.19313 },
+          { 0, 0, 0, 0, 0.12120, -0.19459, -0.03893, 0.08095, -0.04415, -0.16277 } } };
+    const double kr[3] = { 0, 0.1, 0.5 };
+    for (int c = 0; c < 3; c++) {
+        tt_cmat *Qjj, *Q;
+        double kd = kr[c] / 0.2125;
+        tt_dlm_qjj(b, kd, &o, &Qjj, &err);
+        tt_aero_gaf_from_qjj(b, bm, Qjj, kd, &Q, &err);
+        double d = 0;
+        for (int i = 0; i < 5; i++)
+            for (int j = 0; j < 5; j++) {
+                double complex r = ref[c][i][2 * j] + I * ref[c][i][2 * j + 1];
+                d = fmax(d, cabs(TT_AT(Q, i, j) - r));
+            }
+        ok(d < 1e-5 + 1e-9, "T-tail 272 boxes, rigid modes, k_red %.1f: GAFs as the PanelAero table "
+           "(max abs diff %.2g, table printed to 5 decimals)", kr[c], d);
+        tt_cmat_free(Qjj);
+        tt_cmat_free(Q);
+    }
+    tt_boxmodes_free(bm);
+    tt_boxes_free(b);
+    tt_aero_free(a);
+}
+
 int main(void)
 {
     tt_err err = { 0 };
@@ -151,6 +242,7 @@ int main(void)
     for (int i = 0; i < 6; i++) tt_cmat_free(Qk[i]);
     tt_cmat_free(Qjj);
     tt_boxmodes_free(bm); tt_boxes_free(b); tt_aero_free(a);
+    ttail_gaf();
     printf("1..%d\n", ntest);
     return nfail ? 1 : 0;
 }
