@@ -585,7 +585,8 @@ static int l_flutter(lua_State *L)
                 ks[i] = kref[i];
                 lua_pushvalue(L, qidx);
                 lua_pushnumber(L, ks[i]);
-                lua_call(L, 1, 1);
+                if (lua_pcall(L, 1, 1, 0) != LUA_OK)
+                    tt_l_flutter_error(L, "%s: option 'Q': Q(%g) raised: %s", func, ks[i], lua_tostring(L, -1));
             } else {
                 if (lua_geti(L, qidx, i + 1) != LUA_TTABLE)
                     luaL_error(L, "%s: option 'Q': entry %d must be {k=, Q=}", func, i + 1);
@@ -695,5 +696,5 @@ void tt_l_flutter_open(lua_State *L, int mod)
 
 void tt_l_flutter_methods(lua_State *L)
 {
-    (void)L;   /* m:flutter (l_flutter_model.c) waits for tt_struct_modes and tt_aero_gaf in main */
+    tt_l_flutter_model_methods(L);
 }

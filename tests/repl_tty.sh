@@ -15,7 +15,7 @@ trap 'tm kill-server >/dev/null 2>&1; rm -rf "$tmp"' EXIT
 mkdir "$tmp/home"
 
 tm new-session -d -x 100 -y 50 \
-    "env HOME='$tmp/home' TERM=xterm INPUTRC=/dev/null '$T'; echo EXITED \$?; sleep 30"
+    "env HOME='$tmp/home' TTAIL_PATH='$top_srcdir/cases' TERM=xterm INPUTRC=/dev/null '$T'; echo EXITED \$?; sleep 30"
 screen() { tm capture-pane -p -J -S - 2>/dev/null; }
 # wait_for PATTERN: poll the screen for up to 10 s.
 wait_for() {
@@ -47,20 +47,46 @@ if grep -q '^#define HAVE_READLINE 1' "$top_builddir/config.h" 2>/dev/null; then
     sleep 0.3
     tm send-keys Enter
     wait_for "^$("$T" -e 'io.write(ttail.version)')\$"; ok $? "ttail.ver<Tab> completes to ttail.version"
+    tm send-keys -l 'case dem'
+    tm send-keys Tab
+    sleep 0.3
+    tm send-keys Enter
+    wait_for "^ttail.model 'demo'"; ok $? "case dem<Tab> completes the case name"
 else
     skip "ttail.ver<Tab> completes to ttail.version" "built without readline"
+    skip "case dem<Tab> completes the case name" "built without readline"
 fi
 
-type_line 'while true do end'
-sleep 0.5
+type_line 'print("spin" .. "ning") while true do end'
+wait_for '^spinning$'
 tm send-keys C-c
 wait_for 'interrupted'; ok $? "Ctrl-C interrupts an endless loop"
 wait_for '^stack traceback:'; ok $? "errors show a traceback"
 type_line '6000 + 7'
 wait_for '^6007$'; ok $? "the REPL still answers after Ctrl-C"
 
+# An engine loop in C (the subspace iteration of m:modes, told never to
+# converge): only the engine's interrupt flag can stop it.
+endless="mm:modes{ n = 4, method = 'subspace', tol = 1e-300, maxiter = 2000000000 }"
+if "$T" -e "local mm = ttail.case('canonical_ttail', { fin_elements = 40 })
+            mm:modes{ n = 4, method = 'subspace', tol = 1e-300, maxiter = 1 }" >/dev/null 2>&1; then
+    type_line "mm = ttail.case('canonical_ttail', { fin_elements = 200 })"
+    type_line "print('engine' .. 'loop') $endless"
+    wait_for '^engineloop$'
+    sleep 0.5
+    tm send-keys C-c
+    i=0
+    while [ "$(screen | grep -c 'interrupted')" -lt 2 ] && [ $i -lt 100 ]; do sleep 0.1; i=$((i + 1)); done
+    [ $i -lt 100 ]; ok $? "Ctrl-C stops an engine loop in C (TT_CHECK_INTERRUPT)"
+    type_line '7000 + 8'
+    wait_for '^7008$'; ok $? "the REPL still answers after interrupting the engine"
+else
+    skip "Ctrl-C stops an engine loop in C (TT_CHECK_INTERRUPT)" "m:modes or the canonical case missing"
+    skip "the REPL still answers after interrupting the engine" "m:modes or the canonical case missing"
+fi
+
 tm send-keys -l 'discarded_line('
-sleep 0.2
+wait_for 'discarded_line($'
 tm send-keys C-c
 sleep 0.2
 type_line '300 + 5'
