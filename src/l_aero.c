@@ -426,6 +426,37 @@ static void gaftable_class(lua_State *L)
     lua_pop(L, 1);
 }
 
+/* Other methods register their GAFs as model methods _gaf_<method> (the
+ * UVLM in l_uvlm.c, for example); m:gaf hands the same arguments over. */
+static int gaf_other(lua_State *L, const char *method)
+{
+    luaL_Buffer avail;
+    if (luaL_getmetafield(L, 1, "methods") != LUA_TTABLE)
+        return luaL_error(L, "gaf: method '%s' is not available (\"dlm\")", method);
+    int mt = lua_gettop(L);
+    lua_pushfstring(L, "_gaf_%s", method);
+    if (lua_rawget(L, mt) == LUA_TFUNCTION) {
+        lua_pushvalue(L, 1);
+        lua_pushvalue(L, 2);
+        lua_call(L, 2, LUA_MULTRET);
+        return lua_gettop(L) - mt;
+    }
+    luaL_buffinit(L, &avail);
+    luaL_addstring(&avail, "\"dlm\"");
+    lua_pushnil(L);
+    while (lua_next(L, mt)) {
+        lua_pop(L, 1);
+        const char *k = lua_type(L, -1) == LUA_TSTRING ? lua_tostring(L, -1) : "";
+        if (strncmp(k, "_gaf_", 5) == 0) {
+            luaL_addstring(&avail, ", \"");
+            luaL_addstring(&avail, k + 5);
+            luaL_addstring(&avail, "\"");
+        }
+    }
+    luaL_pushresult(&avail);
+    return luaL_error(L, "gaf: method '%s' is not available (%s)", method, lua_tostring(L, -1));
+}
+
 static int l_gaf(lua_State *L)
 {
     static const char *const known[] = { "method", "k", "nmodes", "mach", "floor", "scheme", "sym",
@@ -434,8 +465,7 @@ static int l_gaf(lua_State *L)
     luaL_checktype(L, 2, LUA_TTABLE);
     tt_l_checkopts(L, 2, "gaf", known, 0);
     const char *method = tt_l_optstr(L, 2, "gaf", "method", "dlm");
-    if (strcmp(method, "dlm") != 0)
-        luaL_error(L, "gaf: method '%s' is not available here (\"dlm\")", method);
+    if (strcmp(method, "dlm") != 0) return gaf_other(L, method);
     tt_aero_opts o;
     read_aero_opts(L, 2, "gaf", m, &o);
     int nmodes = tt_l_optint(L, 2, "gaf", "nmodes", -1);
