@@ -552,6 +552,22 @@ static int dpoints_build(const senders *s, int npt, double kdim, double b2, dpoi
     return 0;
 }
 
+/* In-place transpose of a square matrix, in cache-sized blocks (a plain
+ * strided loop costs more than the whole VLM part). */
+static void transpose(double complex *a, int n)
+{
+    const int B = 32;
+    #pragma omp parallel for schedule(dynamic, 1)
+    for (int ib = 0; ib < n; ib += B)
+        for (int jb = ib; jb < n; jb += B)
+            for (int i = ib; i < ib + B && i < n; i++)
+                for (int j = (jb == ib ? i + 1 : jb); j < jb + B && j < n; j++) {
+                    double complex t = a[(size_t)i * n + j];
+                    a[(size_t)i * n + j] = a[(size_t)j * n + i];
+                    a[(size_t)j * n + i] = t;
+                }
+}
+
 int tt_dlm_ajj(const tt_boxes *b, double kdim, const tt_aero_opts *o, tt_cmat *A, tt_err *err)
 {
     if (check_mach(o, err)) return err->code;
@@ -571,7 +587,7 @@ int tt_dlm_ajj(const tt_boxes *b, double kdim, const tt_aero_opts *o, tt_cmat *A
         senders_free(&s);
         return TT_ERR(err, TT_ENOMEM, "aic: out of memory");
     }
-    int fail = 0;
+    int fail = 0, stop = 0;
     #pragma omp parallel
     {
         kwork kw;
@@ -584,7 +600,15 @@ int tt_dlm_ajj(const tt_boxes *b, double kdim, const tt_aero_opts *o, tt_cmat *A
         }
         #pragma omp for schedule(dynamic, 4)
         for (int r = 0; r < n; r++) {
-            if (bad) continue;
+            int stopped;
+            #pragma omp atomic read
+            stopped = stop;
+            if (bad || stopped) continue;
+            if (tt_interrupt_pending()) {   /* Ctrl-C: skip the remaining rows */
+                #pragma omp atomic write
+                stop = 1;
+                continue;
+            }
             for (int j = 0; j < n; j++) Ar[j] = 0;
             double er, cgr, sgr, tlr;   /* receiver dihedral from its own doublet line */
             line_data(b->P1[r], b->P3[r], &er, &cgr, &sgr, &tlr);
@@ -638,8 +662,8 @@ int tt_dlm_ajj(const tt_boxes *b, double kdim, const tt_aero_opts *o, tt_cmat *A
                 }
                 Ar[s.owner[m]] += s.fac[m] * D;
             }
-            /* rows in chunks of 4 fill whole cache lines of the column-major A */
-            for (int j = 0; j < n; j++) TT_AT(A, r, j) = Ar[j];
+            /* row r stored contiguously (A transposed), transposed at the end */
+            memcpy(A->a + (size_t)r * n, Ar, (size_t)n * sizeof *Ar);
         }
         if (kdim > 0 && !bad) kwork_free(&kw);
         free(d0);
@@ -648,6 +672,8 @@ int tt_dlm_ajj(const tt_boxes *b, double kdim, const tt_aero_opts *o, tt_cmat *A
     dpoints_free(&dp);
     senders_free(&s);
     if (fail) return TT_ERR(err, TT_ENOMEM, "aic: out of memory");
+    TT_CHECK_INTERRUPT(err);
+    transpose(A->a, n);
     return TT_OK;
 }
 
