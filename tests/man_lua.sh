@@ -24,21 +24,25 @@ for s in MODULE MATRICES PLOTS MODELS STRUCTURE MODES AERODYNAMICS FLUTTER UVLM 
     grep -q "^\.Ss $s\$" "$page"; ok $? "subsection $s"
 done
 
-# What the program has, one "PREFIX:NAME" or "ttail.NAME" a line. Each object
-# is made small, so this takes well under a second. Methods come from the
+# What the program has, one "PREFIX:NAME" or "ttail.NAME" a line. One small
+# object of each kind is made (well under a second), so the classes that are
+# created on first use exist; then every ttail.* metatable in the registry is
+# listed, under the prefix the page uses for it, or under its own name when
+# it is new (so it shows up as undocumented). Methods come from the
 # metatable's `methods`, a table __index, or the tables a closure __index
 # looks methods up in (its upvalues); names starting with _ are internal.
 cat > "$tmp/list.lua" <<'EOF'
-local out = {}
-local function put(name) out[#out + 1] = name end
-local function methods_of(mt, prefix, extra)
-  local seen = {}
+local prefix = { ["ttail.model"] = "m", ["ttail.matrix"] = "A", ["ttail.cmatrix"] = "A",
+  ["ttail.modes"] = "modes", ["ttail.gaftable"] = "T", ["ttail.statespace"] = "ss",
+  ["ttail.gnuplot"] = "g", ["ttail.flutter"] = "r" }
+local extra = { ["ttail.flutter"] = require("ttail.flutter").methods }
+local names = {}
+local function methods_of(mt, p, more)
   local function add(t)
     if type(t) ~= "table" then return end
     for k, v in pairs(t) do
-      if type(k) == "string" and type(v) == "function" and k:sub(1, 1) ~= "_" and not seen[k] then
-        seen[k] = true
-        put(prefix .. ":" .. k)
+      if type(k) == "string" and type(v) == "function" and k:sub(1, 1) ~= "_" then
+        names[p .. ":" .. k] = true
       end
     end
   end
@@ -52,32 +56,35 @@ local function methods_of(mt, prefix, extra)
       add(v)
     end
   end
-  add(extra)
+  add(more)
 end
-local function object(prefix, make, extra)
-  local ok, v = pcall(make)
+local function make(what, fn)
+  local ok, v = pcall(fn)
   if not ok or v == nil then
-    io.stderr:write(("cannot make an object for %s: methods: %s\n"):format(prefix, tostring(v)))
-    put("?" .. prefix)
-    return
+    io.stderr:write(("cannot make %s: %s\n"):format(what, tostring(v)))
+    names["?" .. what] = true
   end
-  methods_of(getmetatable(v), prefix, extra)
+  return ok and v or nil
 end
-for k, v in pairs(ttail) do put("ttail." .. k) end
+for k in pairs(ttail) do names["ttail." .. k] = true end
 local m = ttail.case("canonical_ttail", { nspan = 2, htp_nspan = 2, nchord = 2 })
-methods_of(getmetatable(m), "m")
-object("A", function() return ttail.matrix(2) end)
-object("A", function() return ttail.cmatrix(2) end)
-object("modes", function() return assert(m:modes{ n = 2 }) end)
-object("st", function() return assert(m:steady{ V = 10 }) end)
-object("T", function() return assert(m:gaf{ k = { 0, 0.1 }, nmodes = 2, interp = "linear" }) end)
-object("ss", function() return assert(m:statespace{ V = 50, nmodes = 2 }) end)
-object("g", function() return setmetatable({}, debug.getregistry()["ttail.gnuplot"]) end)
-object("r", function()
+make("modes", function() return assert(m:modes{ n = 2 }) end)
+make("a GAF table", function() return assert(m:gaf{ k = { 0, 0.1 }, nmodes = 2, interp = "linear" }) end)
+make("a state space", function() return assert(m:statespace{ V = 50, nmodes = 2 }) end)
+make("a flutter result", function()
   local I = ttail.matrix{ { 1, 0 }, { 0, 1 } }
   return assert(ttail.flutter{ M = I, K = ttail.matrix{ { 1, 0 }, { 0, 4 } }, rho = 1, V = { 1, 2 },
     Q = function() return ttail.cmatrix(2) end, progress = false })
-end, require("ttail.flutter").methods)
+end)
+local st = make("a steady result", function() return assert(m:steady{ V = 10 }) end)
+if st then methods_of(getmetatable(st), "st") end
+for class, mt in pairs(debug.getregistry()) do
+  if type(class) == "string" and class:find("^ttail%.") and type(mt) == "table" and mt.__name == class then
+    methods_of(mt, prefix[class] or class, extra[class])
+  end
+end
+local out = {}
+for n in pairs(names) do out[#out + 1] = n end
 table.sort(out)
 print(table.concat(out, "\n"))
 EOF
@@ -98,8 +105,10 @@ awk '/^\.It / {
 sort -u "$tmp/code" > "$tmp/code.sorted"
 undocumented=$(comm -23 "$tmp/code.sorted" "$tmp/page" | tr '\n' ' ' | sed 's/ $//')
 stale=$(comm -13 "$tmp/code.sorted" "$tmp/page" | tr '\n' ' ' | sed 's/ $//')
-is "$undocumented" "" "every function and method of the program is in man/ttail-lua.3"
-is "$stale" "" "every function and method in man/ttail-lua.3 exists"
+[ -z "$undocumented" ]; ok $? "every function and method of the program is in man/ttail-lua.3"
+[ -z "$undocumented" ] || echo "# undocumented (add an .It Fn or .It Va entry): $undocumented"
+[ -z "$stale" ]; ok $? "every function and method in man/ttail-lua.3 exists"
+[ -z "$stale" ] || echo "# documented but not in the program (remove or rename): $stale"
 
 # SESSION OPTIONS lists every toggle with its default.
 "$T" -e 'for k, v in pairs(ttail.options) do print(k, type(v) == "string" and "Qq " .. v or "(" .. tostring(v) .. ")") end' \
