@@ -28,6 +28,40 @@ static void wake_factors(const tt_uvlm_sys *S, double complex s, double complex 
     }
 }
 
+/* Small dense complex solve A X = B (A n x n overwritten), partial
+ * pivoting. Written out because it runs thousands of times per sweep on
+ * matrices of a few dozen rows, inside the per-mode threads, where a
+ * threaded BLAS costs far more than the arithmetic. */
+static int small_csolve(tt_cmat *A, tt_cmat *B, tt_err *err)
+{
+    int n = A->rows, m = B->cols;
+    for (int k = 0; k < n; k++) {
+        int piv = k;
+        double big = cabs(TT_AT(A, k, k));
+        for (int i = k + 1; i < n; i++)
+            if (cabs(TT_AT(A, i, k)) > big) { big = cabs(TT_AT(A, i, k)); piv = i; }
+        if (big == 0) return TT_ERR(err, TT_ESING, "uvlm: singular wake system (column %d)", k + 1);
+        if (piv != k) {
+            for (int j = 0; j < n; j++) { double complex t = TT_AT(A, k, j); TT_AT(A, k, j) = TT_AT(A, piv, j); TT_AT(A, piv, j) = t; }
+            for (int j = 0; j < m; j++) { double complex t = TT_AT(B, k, j); TT_AT(B, k, j) = TT_AT(B, piv, j); TT_AT(B, piv, j) = t; }
+        }
+        double complex d = 1.0 / TT_AT(A, k, k);
+        for (int i = k + 1; i < n; i++) {
+            double complex f = TT_AT(A, i, k) * d;
+            if (f == 0) continue;
+            for (int j = k + 1; j < n; j++) TT_AT(A, i, j) -= f * TT_AT(A, k, j);
+            for (int j = 0; j < m; j++) TT_AT(B, i, j) -= f * TT_AT(B, k, j);
+        }
+    }
+    for (int j = 0; j < m; j++)
+        for (int k = n - 1; k >= 0; k--) {
+            double complex v = TT_AT(B, k, j);
+            for (int i = k + 1; i < n; i++) v -= TT_AT(A, k, i) * TT_AT(B, i, j);
+            TT_AT(B, k, j) = v / TT_AT(A, k, k);
+        }
+    return TT_OK;
+}
+
 int tt_uvlm_transfer(const tt_uvlm_sys *S, double complex sv, double complex sigma, tt_cmat *H,
                      tt_err *err)
 {
@@ -56,7 +90,7 @@ int tt_uvlm_transfer(const tt_uvlm_sys *S, double complex sv, double complex sig
     }
     for (int q = 0; q < 2 * n; q++)
         for (int t = 0; t < N; t++) TT_AT(Z, t, q) = TT_AT(S->SX, t, q);
-    if ((rc = tt_linalg_csolve(HN, Z, err))) goto done;
+    if ((rc = small_csolve(HN, Z, err))) goto done;
     for (int j = 0; j < n; j++)
         for (int k = 0; k < n; k++) {
             double complex hz = 0, hv = 0;
@@ -205,6 +239,9 @@ int tt_uvlm_flutter(const tt_uvlm_sys *S, const double *V, int nV, double rho, d
                     double vtol, tt_uvlm_sweep **out, tt_err *err)
 {
     int n = S->n, rc = TT_OK;
+    double complex *start = NULL;
+    int *mrc = NULL;
+    tt_err *merr = NULL;
     *out = NULL;
     for (int i = 0; i < nV; i++)
         if (!(V[i] > 0) || (i && V[i] <= V[i - 1]))
@@ -217,8 +254,12 @@ int tt_uvlm_flutter(const tt_uvlm_sys *S, const double *V, int nV, double rho, d
     w->p = malloc(sizeof(double complex) * (size_t)nV * n);
     if (!w->V || !w->p) { tt_uvlm_sweep_free(w); return TT_ERR(err, TT_ENOMEM, "uvlm: out of memory"); }
     memcpy(w->V, V, sizeof(double) * nV);
-    double complex *start = malloc(sizeof *start * (size_t)n);
-    if (!start) { tt_uvlm_sweep_free(w); return TT_ERR(err, TT_ENOMEM, "uvlm: out of memory"); }
+    start = malloc(sizeof *start * (size_t)n);
+    mrc = calloc((size_t)n, sizeof *mrc);
+    merr = calloc((size_t)n, sizeof *merr);
+    if (!start || !mrc || !merr) { rc = TT_ERR(err, TT_ENOMEM, "uvlm: out of memory"); goto fail; }
+    /* every mode is tracked on its own, so the modes run in parallel */
+#pragma omp parallel for schedule(dynamic, 1)
     for (int j = 0; j < n; j++) {
         /* start from the in-vacuo root at the first speed: a much lower speed
          * would put the high modes at reduced frequencies the wake rows cannot
@@ -229,26 +270,33 @@ int tt_uvlm_flutter(const tt_uvlm_sys *S, const double *V, int nV, double rho, d
             double dt = S->lat->dxw / V0;
             p = I * 2.0 / dt * atan(om * dt / 2) - ze * om;
         }
-        /* Switch the aerodynamics on gradually at the first speed, so every
-         * root is followed continuously from its in-vacuo value. */
-        for (int step = 1; step <= 8; step++)
-            if ((rc = root_newton(S, V0, rho, step / 8.0, &p, err))) goto fail;
-        for (int i = 0; i < j; i++)
-            if (cabs(start[i] - p) < 1e-8 * cabs(p)) {
-                rc = TT_ERR(err, TT_ECONV, "uvlm: modes %d and %d converge to the same root at %g m/s", i + 1,
-                            j + 1, V0);
-                goto fail;
-            }
+        tt_err_clear(&merr[j]);
+        /* switch the aerodynamics on gradually at the first speed, so every
+         * root is followed continuously from its in-vacuo value */
+        for (int step = 1; step <= 4 && !mrc[j]; step++) mrc[j] = root_newton(S, V0, rho, step / 4.0, &p, &merr[j]);
         start[j] = p;
         double Vp = V0;
-        for (int i = 0; i < nV; i++) {
-            if ((rc = track(S, rho, Vp, p, V[i], &p, err))) goto fail;
+        for (int i = 0; i < nV && !mrc[j]; i++) {
+            mrc[j] = track(S, rho, Vp, p, V[i], &p, &merr[j]);
             w->p[(size_t)j * nV + i] = p;
             Vp = V[i];
         }
     }
+    for (int j = 0; j < n; j++)
+        if (mrc[j]) { rc = mrc[j]; *err = merr[j]; goto fail; }
+    for (int j = 0; j < n; j++)
+        for (int i = 0; i < j; i++)
+            if (cabs(start[i] - start[j]) < 1e-8 * cabs(start[j])) {
+                rc = TT_ERR(err, TT_ECONV, "uvlm: modes %d and %d converge to the same root at %g m/s", i + 1,
+                            j + 1, V[0]);
+                goto fail;
+            }
     free(start);
+    free(mrc);
+    free(merr);
     start = NULL;
+    mrc = NULL;
+    merr = NULL;
     /* crossings of Re p = 0, refined by regula falsi (Illinois) in V */
     for (int j = 0; j < n; j++)
         for (int i = 0; i + 1 < nV; i++) {
@@ -297,6 +345,8 @@ int tt_uvlm_flutter(const tt_uvlm_sys *S, const double *V, int nV, double rho, d
     return TT_OK;
 fail:
     free(start);
+    free(mrc);
+    free(merr);
     tt_uvlm_sweep_free(w);
     return rc;
 }
