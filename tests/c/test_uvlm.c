@@ -184,6 +184,64 @@ int main(void)
         tt_uvlm_lattice_free(lat);
     }
 
+    /* Loaded state: for a rigid pitch mode the quasi-steady generalised
+     * force H(0) (boundary-condition geometry terms times Gamma0, rotated
+     * loaded segments, follower term of the steady loads) must equal the
+     * derivative of the steady pitching moment with angle of attack. */
+    {
+        double alpha = 5, da = 0.25, x0 = 0.5;
+        tt_surface wl = wing("wing", -3, 3, 0, 1, 12, 6);
+        const tt_surface *wp[] = {&wl};
+        double My[2], Lz[2];
+        for (int q = 0; q < 2; q++) {
+            tt_uvlm_opts_default(&o);
+            o.aoa = alpha + (q ? da : -da);
+            o.wake = 40;
+            rc = tt_uvlm_lattice_build(wp, 1, NULL, &o, &lat, &err) || tt_uvlm_aic(lat, &A0, &A0w, &err) ||
+                 tt_uvlm_steady_solve(lat, A0, A0w, &st, &err);
+            My[q] = 0;
+            for (int v = 0; v < lat->nv; v++) {
+                const double *r = lat->zeta + 3 * v, *f = st->f + 3 * v;
+                My[q] += r[2] * f[0] - (r[0] - x0) * f[2];
+            }
+            Lz[q] = st->force[2];
+            tt_uvlm_steady_free(st);
+            tt_mat_free(A0);
+            tt_mat_free(A0w);
+            tt_uvlm_lattice_free(lat);
+        }
+        double dMda = (My[1] - My[0]) / (2 * da * M_PI / 180), dLda = (Lz[1] - Lz[0]) / (2 * da * M_PI / 180);
+        tt_uvlm_opts_default(&o);
+        o.aoa = alpha;
+        o.wake = 40;
+        o.quadratic = 1;
+        rc = tt_uvlm_lattice_build(wp, 1, NULL, &o, &lat, &err);
+        tt_uvlm_modal *md = tt_uvlm_modal_alloc(2, lat->nv, 1);
+        md->omega[0] = md->omega[1] = 1;
+        for (int v = 0; v < lat->nv; v++) {
+            const double *r = lat->zeta + 3 * v;
+            double dx = r[0] - x0, dz = r[2];
+            double *u0 = md->u + 3 * v, *u1 = md->u + 3 * (lat->nv + v);
+            u0[0] = dz; u0[2] = -dx;          /* pitch nose up about y through x0 */
+            u1[2] = 1;                        /* heave */
+            double *p00 = md->psi + 3 * v;    /* d2x/dtheta2 of the rigid rotation */
+            p00[0] = -dx; p00[2] = -dz;
+        }
+        tt_uvlm_sys *S = NULL;
+        rc = rc || tt_uvlm_linearise(lat, md, &o, &S, &err);
+        tt_cmat *H = tt_cmat_alloc(2, 2);
+        rc = rc || tt_uvlm_transfer(S, 0, 0, H, &err);
+        OK(rc == 0 && S->st->loaded, "loaded linearisation (%s)", err.msg);
+        NEAR(creal(TT_AT(H, 0, 0)), dMda, 0.01, "loaded wing: H(0) pitch = dM/dalpha of the steady solution");
+        /* the wake behind the first row stays where the steady solution put it */
+        OK(cabs(TT_AT(H, 1, 1)) < 0.01 * fabs(dLda), "loaded wing: heave force under 1 %% of dL/dalpha per chord (%g, %g)",
+           cabs(TT_AT(H, 1, 1)), dLda);
+        tt_cmat_free(H);
+        tt_uvlm_sys_free(S);
+        tt_uvlm_modal_free(md);
+        tt_uvlm_lattice_free(lat);
+    }
+
     /* fin-HTP junction: the fin is extended onto the rotated HTP */
     {
         tt_surface fin = wing("fin", 0, 0, 0, 2, 6, 4), htp = wing("htp", -4, 4, 6, 2, 8, 4);
