@@ -35,6 +35,10 @@ static void read_args(lua_State *L, int idx, const char *func, tt_model *m, uvlm
                       tt_uvlm_scheme def_scheme)
 {
     tt_l_checkopts(L, idx, func, common_opts, 0);
+    if (strcmp(func, "gaf") != 0) {
+        if (lua_getfield(L, idx, "k") != LUA_TNIL) luaL_error(L, "%s: unknown option 'k'", func);
+        lua_pop(L, 1);
+    }
     for (int i = 0; dlm_only[i]; i++)
         if (lua_getfield(L, idx, dlm_only[i]) != LUA_TNIL)
             luaL_error(L, "%s: option '%s' does not apply to the UVLM", func, dlm_only[i]);
