@@ -36,7 +36,7 @@ typedef struct tt_uvlm_opts {
     int order;              /* dGamma/dt backward difference order (1 or 2) */
     tt_uvlm_scheme scheme;
     double newmark_damp;    /* Newmark gamma = 1/2 + this (0: trapezoidal rule) */
-    double core;            /* vortex core radius as a fraction of the shortest box size */
+    double core;            /* vortex core radius as a fraction of the longest chord */
 } tt_uvlm_opts;
 
 void tt_uvlm_opts_default(tt_uvlm_opts *o);

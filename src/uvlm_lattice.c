@@ -201,8 +201,9 @@ int tt_uvlm_lattice_build(const tt_surface *const *surf, int nsurf, const double
     }
     if (!(dxw > 0)) { rc = TT_ERR(err, TT_EINVAL, "uvlm: a surface has a box of zero chord"); goto fail; }
     double tol = 1e-9 * cref;
-    /* Incidence rotates about the span axis oriented so that positive
-     * incidence raises the leading edge (nose up) on horizontal surfaces. */
+    /* Incidence rotates about the surface's own span axis le[0] -> le[1]
+     * (the convention of tt_aero_boxes): positive moves the trailing edge
+     * against the normal, nose up for a wing defined left to right. */
     int *rot = calloc((size_t)nsurf, sizeof *rot);
     if (!rot) { rc = TT_ERR(err, TT_ENOMEM, "uvlm: out of memory"); goto fail; }
     double (*G0)[4][3] = malloc(sizeof *G0 * (size_t)nsurf);   /* unrotated outlines */
@@ -214,7 +215,6 @@ int tt_uvlm_lattice_build(const tt_surface *const *surf, int nsurf, const double
         if (th == 0.0 || !S->has_pivot) continue;
         double sd[3], nd[3];
         surface_axes(S, sd, nd);
-        if (nd[2] < 0) for (int k = 0; k < 3; k++) sd[k] = -sd[k];
         int nvs = (S->nchord + 1) * (S->nspan + 1);
         for (int v = 0; v < nvs; v++) rotate(G[s] + 3 * v, S->pivot, sd, th * M_PI / 180.0);
         rot[s] = 1;
@@ -232,8 +232,7 @@ int tt_uvlm_lattice_build(const tt_surface *const *surf, int nsurf, const double
             double n0[3], sd[3], nd[3];
             quad_normal(G0[b], n0);
             surface_axes(SB, sd, nd);
-            if (nd[2] < 0) for (int k = 0; k < 3; k++) sd[k] = -sd[k];
-            for (int side = 0; side < 2; side++) {
+                for (int side = 0; side < 2; side++) {
                 int j = side ? N : 0, touch = 1;
                 for (int i = 0; i <= M && touch; i++) {
                     const double *g = G[a] + 3 * (i * (N + 1) + j);

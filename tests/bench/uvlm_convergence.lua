@@ -6,11 +6,13 @@
 --             Newmark structure: the established discrete-time model;
 --   exact:    continuous time, each wake row delayed by the convection time
 --             to its centre ((m + 3/4) box chords behind the trailing edge).
--- For each pair of meshes the local order p = log2(dV(M/2, M) / dV(M, 2M));
--- the limit is estimated by fitting V = Vinf + a/M + b/sqrt(M) to the three
--- finest meshes of each scheme (the exact delay leaves a small error of
--- order sqrt(1/M) from the trailing-edge near wake besides the 1/M one, so
--- its local order overstates the asymptotic one).
+-- For each triple of meshes the local order p = log2(dV(M/2, M) / dV(M, 2M)).
+-- Limits: the discrete scheme by Richardson extrapolation with its local
+-- order on the finest triple; the exact scheme by fitting V = Vinf + a/M +
+-- b/sqrt(M) to its three finest meshes (its row-centre delay leaves, besides
+-- the 1/M error, a small one of order sqrt(1/M) from the trailing-edge near
+-- wake, so its local order overstates the asymptotic one). The errors are
+-- against the mean of the two limits.
 local V = { from = 120, to = 260, step = 10 }
 local function speed(nchord, conv, wake)
   local m = ttail.case("canonical_ttail", { nchord = nchord, nspan = 12, htp_nspan = 24 })
@@ -48,7 +50,10 @@ local res = {}
 for _, conv in ipairs{ "discrete", "exact" } do
   local v, f, t = {}, {}, {}
   for i, M in ipairs(Ms) do v[i], f[i], t[i] = speed(M, conv) end
-  res[conv] = { v = v, f = f, t = t, inf = fit(Ms, v) }
+  local n = #Ms
+  local p = math.log(math.abs(v[n - 2] - v[n - 1]) / math.abs(v[n - 1] - v[n]), 2)
+  local rich = v[n] + (v[n] - v[n - 1]) / (2 ^ p - 1)
+  res[conv] = { v = v, f = f, t = t, inf = conv == "discrete" and rich or fit(Ms, v) }
 end
 local inf = 0.5 * (res.discrete.inf + res.exact.inf)
 print(("limit estimates: discrete %.1f m/s, exact %.1f m/s; reference %.1f m/s"):format(res.discrete.inf,
