@@ -4,7 +4,7 @@
 -- (VALIDATION.md 4: 3-D methods report side by side).
 local t = require("ttail.tap").new()
 
-local g = ttail.case("goland", { nchord = 12 })
+local g = ttail.case("goland", { nchord = 12, nspan = 16 })
 local nm = 4
 for _, k in ipairs{ 0.02, 0.05 } do
   local Qd = g:gaf{ k = k, nmodes = nm }
@@ -38,7 +38,7 @@ t:ok(math.abs(im0) < 1e-12, "gaf: k = 0 is real (steady)", im0)
 -- flutter: UVLM beside the DLM (same model), regression values
 local V = { from = 100, to = 220, step = 5 }
 local r = g:_flutter_uvlm{ V = V, rho = 1.02 }
-print(("# Goland UVLM (12 boxes, exact wake): %.3f m/s, %.3f rad/s"):format(r.speed, 2 * math.pi * r.frequency))
+print(("# Goland UVLM (12 x 16 boxes, exact wake): %.3f m/s, %.3f rad/s"):format(r.speed, 2 * math.pi * r.frequency))
 local d
 if g.flutter then
   d = g:flutter{ method = "dlm", V = V, rho = 1.02, nmodes = 6 }
@@ -57,7 +57,7 @@ else
 end
 print(("# Goland DLM (same mesh): %.3f m/s, %.3f rad/s"):format(d.speed, 2 * math.pi * d.frequency))
 t:near(r.speed, d.speed, 0.03, "Goland: UVLM within 3 % of the DLM")
-t:near(r.speed, 165.120, 0.003, "Goland: UVLM flutter speed (regression)")
-t:near(2 * math.pi * r.frequency, 70.687, 0.003, "Goland: UVLM flutter frequency [rad/s] (regression)")
+t:near(r.speed, 166.141, 0.003, "Goland: UVLM flutter speed (regression)")
+t:near(2 * math.pi * r.frequency, 70.544, 0.003, "Goland: UVLM flutter frequency [rad/s] (regression)")
 t:ok(r.speed > 141, "Goland: above the strip-theory value, like the DLM")
 t:done()
