@@ -196,7 +196,7 @@ typedef struct tt_uvlm_sweep {
     double *V;              /* nV */
     double complex *p;      /* p[j*nV + i]: root of tracked mode j at V[i] */
     int npoints;
-    struct { double V, f, k; int mode, divergence, restab, converged; } pt[32];
+    struct { double V, f, k; int mode, divergence, restab, converged; } pt[32];   /* first 32 crossings */
 } tt_uvlm_sweep;
 
 /* vtol: relative speed tolerance of the refined crossings. */
