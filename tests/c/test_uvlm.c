@@ -232,7 +232,8 @@ int main(void)
         tt_cmat *H = tt_cmat_alloc(2, 2);
         rc = rc || tt_uvlm_transfer(S, 0, 0, H, &err);
         OK(rc == 0 && S->st->loaded, "loaded linearisation (%s)", err.msg);
-        NEAR(creal(TT_AT(H, 0, 0)), dMda, 0.01, "loaded wing: H(0) pitch = dM/dalpha of the steady solution");
+        /* 0.3 %: without the follower term of the steady loads the error is 0.9 % */
+        NEAR(creal(TT_AT(H, 0, 0)), dMda, 0.003, "loaded wing: H(0) pitch = dM/dalpha of the steady solution");
         /* the wake behind the first row stays where the steady solution put it */
         OK(cabs(TT_AT(H, 1, 1)) < 0.01 * fabs(dLda), "loaded wing: heave force under 1 %% of dL/dalpha per chord (%g, %g)",
            cabs(TT_AT(H, 1, 1)), dLda);
