@@ -84,22 +84,22 @@ int main(void)
 
     /* Wagner: step in angle of attack on a wing of aspect ratio 200 */
     {
-        int M = 8, N = 41;
+        int M = 16, N = 41;
         tt_surface wb = wing("wide", -100, 100, 0, 1, N, M);
         const tt_surface *wp[] = {&wb};
         tt_uvlm_opts_default(&o);
         o.wake = 12;
         rc = tt_uvlm_lattice_build(wp, 1, NULL, &o, &lat, &err) || tt_uvlm_aic(lat, &A0, &A0w, &err);
         OK(rc == 0, "Wagner lattice");
-        double *wn = malloc(sizeof(double) * lat->K), alpha = 0.01, dir[3] = {0, 0, 1}, F[64];
-        int rings[8];
+        double *wn = malloc(sizeof(double) * lat->K), alpha = 0.01, dir[3] = {0, 0, 1}, F[128];
+        int rings[16];
         for (int i = 0; i < lat->K; i++) {
             double c[3], n[3];
             tt_uvlm_ring_geom(lat, lat->zeta, i, c, n, NULL);
             wn[i] = alpha * n[2];
         }
         for (int i = 0; i < M; i++) rings[i] = i * N + N / 2;
-        rc = tt_uvlm_march_step(lat, A0, A0w, wn, 2, 48, dir, rings, M, F, &err);
+        rc = tt_uvlm_march_step(lat, A0, A0w, wn, 2, 96, dir, rings, M, F, &err);
         OK(rc == 0, "march");
         double dy = 200.0 / N, Lss = M_PI * alpha * dy;
         for (int chords = 2; chords <= 6; chords += 2) {
