@@ -240,6 +240,25 @@ int main(void)
         tt_cmat_free(H);
         tt_uvlm_sys_free(S);
         tt_uvlm_modal_free(md);
+        /* surge along the free stream of the loaded wing: quasi-steady
+         * dF = -2 F0 xdot / V, half from the in-plane velocity of the loaded
+         * segments, half from the change of circulation (s small, sigma = s) */
+        md = tt_uvlm_modal_alloc(2, lat->nv, 0);
+        md->omega[0] = md->omega[1] = 1;
+        for (int v = 0; v < lat->nv; v++) {
+            for (int k = 0; k < 3; k++) md->u[3 * v + k] = lat->uinf[k];
+            md->u[3 * (lat->nv + v) + 2] = 1;
+        }
+        o.quadratic = 0;
+        rc = tt_uvlm_linearise(lat, md, &o, &S, &err);
+        H = tt_cmat_alloc(2, 2);
+        double sm = 1e-4;
+        rc = rc || tt_uvlm_transfer(S, I * sm, I * sm, H, &err);
+        NEAR(cimag(TT_AT(H, 1, 0)) / sm, -2 * S->st->force[2], 1e-3,
+             "loaded wing: normal force due to surge velocity = -2 F0 / V");
+        tt_cmat_free(H);
+        tt_uvlm_sys_free(S);
+        tt_uvlm_modal_free(md);
         tt_uvlm_lattice_free(lat);
     }
 
