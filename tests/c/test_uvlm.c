@@ -256,6 +256,18 @@ int main(void)
         rc = rc || tt_uvlm_transfer(S, I * sm, I * sm, H, &err);
         NEAR(cimag(TT_AT(H, 1, 0)) / sm, -2 * S->st->force[2], 1e-3,
              "loaded wing: normal force due to surge velocity = -2 F0 / V");
+        double hx = cabs(TT_AT(H, 0, 0)) + cabs(TT_AT(H, 0, 1));
+        tt_uvlm_sys_free(S);
+        /* chordwise = false: no force along the chord, so a mode moving
+         * along x (the chord) receives none */
+        for (int v = 0; v < lat->nv; v++) {
+            md->u[3 * v] = 1;
+            md->u[3 * v + 2] = 0;
+        }
+        o.chordwise = 0;
+        rc = tt_uvlm_linearise(lat, md, &o, &S, &err) || tt_uvlm_transfer(S, I * 0.1, I * 0.1, H, &err);
+        OK(rc == 0 && hx > 1e-4 && cabs(TT_AT(H, 0, 0)) + cabs(TT_AT(H, 0, 1)) < 1e-12,
+           "chordwise = false: no generalised force on a chordwise mode (%g with chordwise forces)", hx);
         tt_cmat_free(H);
         tt_uvlm_sys_free(S);
         tt_uvlm_modal_free(md);
