@@ -23,9 +23,12 @@
 --
 -- Options (the `...` table): fin_elements (12); htp = "lumped" (default) or
 -- "beam" (the HTP as a rigid beam of 8 elements: an independent check);
--- nchord (8 boxes per chord), nspan (12 fin strips), htp_nspan (16 HTP
--- strips): with these the standard DLM gives the paper's zero-incidence
--- flutter points within 1 % (tests/struct_ttail_flutter.lua).
+-- nchord (8 boxes per chord), nspan (12 fin strips), htp_nspan (24 HTP
+-- strips). This default mesh comes from the convergence studies: the
+-- standard DLM is within 2 % of a mesh twice as fine (200.8 m/s floor off,
+-- 182.2 m/s floor on), and the UVLM with exact wake convection is within
+-- 1 % of its extrapolated limit at 8 chordwise boxes (202.6 and 184.3 m/s;
+-- tests/bench/uvlm_convergence.lua).
 local opts = ... or {}
 local known = { fin_elements = true, htp = true, nspan = true, nchord = true, htp_nspan = true }
 for k in pairs(opts) do
@@ -67,7 +70,7 @@ local nchord = opts.nchord or 8
 m:surface { "fin", le = { { 0, 0, 0 }, { 0, 0, height } }, chord = { chord, chord },
   nspan = opts.nspan or 12, nchord = nchord, structure = "fin" }
 m:surface { "htp", le = { { 0, -semispan, height }, { 0, semispan, height } }, chord = { chord, chord },
-  nspan = opts.htp_nspan or 16, nchord = nchord, structure = htp == "beam" and "htp" or "fin.tip",
+  nspan = opts.htp_nspan or 24, nchord = nchord, structure = htp == "beam" and "htp" or "fin.tip",
   pivot = { xea, 0, height } }
 
 return m
