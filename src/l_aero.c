@@ -118,31 +118,13 @@ static int l_surface(lua_State *L)
     return 0;
 }
 
-/* Shared analysis options: mach, floor, scheme, sym, incidence, aoa. The
- * incidence array lives in a userdata left on the stack. */
-static void read_aero_opts(lua_State *L, int idx, const char *func, const tt_model *m,
-                           tt_aero_opts *o)
+/* incidence = deg (every surface with a pivot) | {SURFACE = deg}: one value
+ * per surface, in a userdata left on the stack to own the array. */
+double *tt_l_incidence(lua_State *L, int idx, const char *func, const tt_model *m)
 {
-    memset(o, 0, sizeof *o);
-    o->mach = tt_l_optnum(L, idx, func, "mach", 0);
-    if (!(o->mach >= 0 && o->mach < 1))
-        luaL_error(L, "%s: option 'mach' must be in [0, 1): subsonic only (got %f)", func, o->mach);
-    o->floor = tt_l_optbool(L, idx, func, "floor", tt_l_session_bool(L, "floor", 0));
-    const char *sch = tt_l_optstr(L, idx, func, "scheme", "parabolic");
-    if (strcmp(sch, "quartic") == 0) o->quartic = 1;
-    else if (strcmp(sch, "parabolic") != 0)
-        luaL_error(L, "%s: option 'scheme' must be \"parabolic\" or \"quartic\" (got \"%s\")", func, sch);
-    const char *sym = tt_l_optstr(L, idx, func, "sym", "none");
-    if (strcmp(sym, "symmetric") == 0) o->ysym = 1;
-    else if (strcmp(sym, "antisymmetric") == 0) o->ysym = -1;
-    else if (strcmp(sym, "none") != 0)
-        luaL_error(L, "%s: option 'sym' must be \"none\", \"symmetric\" or \"antisymmetric\"", func);
-    o->aoa = tt_l_optnum(L, idx, func, "aoa", 0);
     int ns = tt_aero_nsurfaces(m->aero);
     double *inc = lua_newuserdatauv(L, (size_t)(ns > 0 ? ns : 1) * sizeof *inc, 0);
     for (int i = 0; i < ns; i++) inc[i] = 0;
-    o->incidence = inc;
-    o->nincidence = ns;
     int t = lua_getfield(L, idx, "incidence");
     if (t == LUA_TNUMBER) {
         double v = lua_tonumber(L, -1);
@@ -164,6 +146,31 @@ static void read_aero_opts(lua_State *L, int idx, const char *func, const tt_mod
         luaL_error(L, "%s: option 'incidence' must be a number or a table {SURFACE = deg}", func);
     }
     lua_pop(L, 1);
+    return inc;
+}
+
+/* Shared analysis options: mach, floor, scheme, sym, incidence, aoa. The
+ * incidence array lives in a userdata left on the stack. */
+static void read_aero_opts(lua_State *L, int idx, const char *func, const tt_model *m,
+                           tt_aero_opts *o)
+{
+    memset(o, 0, sizeof *o);
+    o->mach = tt_l_optnum(L, idx, func, "mach", 0);
+    if (!(o->mach >= 0 && o->mach < 1))
+        luaL_error(L, "%s: option 'mach' must be in [0, 1): subsonic only (got %f)", func, o->mach);
+    o->floor = tt_l_optbool(L, idx, func, "floor", tt_l_session_bool(L, "floor", 0));
+    const char *sch = tt_l_optstr(L, idx, func, "scheme", "parabolic");
+    if (strcmp(sch, "quartic") == 0) o->quartic = 1;
+    else if (strcmp(sch, "parabolic") != 0)
+        luaL_error(L, "%s: option 'scheme' must be \"parabolic\" or \"quartic\" (got \"%s\")", func, sch);
+    const char *sym = tt_l_optstr(L, idx, func, "sym", "none");
+    if (strcmp(sym, "symmetric") == 0) o->ysym = 1;
+    else if (strcmp(sym, "antisymmetric") == 0) o->ysym = -1;
+    else if (strcmp(sym, "none") != 0)
+        luaL_error(L, "%s: option 'sym' must be \"none\", \"symmetric\" or \"antisymmetric\"", func);
+    o->aoa = tt_l_optnum(L, idx, func, "aoa", 0);
+    o->incidence = tt_l_incidence(L, idx, func, m);
+    o->nincidence = tt_aero_nsurfaces(m->aero);
 }
 
 static void push_box(lua_State *L, const tt_boxes *b, const tt_aero *a, int j)

@@ -90,30 +90,7 @@ static void read_args(lua_State *L, int idx, const char *func, tt_model *m, uvlm
     const char *solver = tt_l_optstr(L, idx, func, "solver", "eig");
     if (strcmp(solver, "eig") != 0)
         luaL_error(L, "%s: option 'solver': the UVLM uses \"eig\" (got \"%s\")", func, solver);
-    int ns = tt_aero_nsurfaces(m->aero);
-    a->inc = lua_newuserdatauv(L, sizeof(double) * (size_t)(ns > 0 ? ns : 1), 0);
-    for (int i = 0; i < ns; i++) a->inc[i] = 0;
-    int t = lua_getfield(L, idx, "incidence");
-    if (t == LUA_TNUMBER) {
-        double v = lua_tonumber(L, -1);
-        for (int i = 0; i < ns; i++)
-            if (tt_aero_surface(m->aero, i)->has_pivot) a->inc[i] = v;
-    } else if (t == LUA_TTABLE) {
-        lua_pushnil(L);
-        while (lua_next(L, -2)) {
-            const char *k = lua_type(L, -2) == LUA_TSTRING ? lua_tostring(L, -2) : NULL;
-            int i = k ? tt_aero_find(m->aero, k) : -1;
-            if (i < 0) luaL_error(L, "%s: incidence: unknown surface '%s'", func, k ? k : "?");
-            if (!lua_isnumber(L, -1)) luaL_error(L, "%s: incidence of '%s' must be a number", func, k);
-            if (!tt_aero_surface(m->aero, i)->has_pivot)
-                luaL_error(L, "%s: incidence: surface '%s' has no pivot", func, k);
-            a->inc[i] = lua_tonumber(L, -1);
-            lua_pop(L, 1);
-        }
-    } else if (t != LUA_TNIL) {
-        luaL_error(L, "%s: option 'incidence' must be a number or a table {SURFACE = deg}", func);
-    }
-    lua_pop(L, 1);
+    a->inc = tt_l_incidence(L, idx, func, m);
 }
 
 /* damping = zeta | {zeta={...}} | {g={...}} | {alpha=, beta=}, read before

@@ -20,6 +20,10 @@ void tt_l_aero_methods(lua_State *L);            /* m:surface, m:steady, m:boxes
 void tt_l_flutter_methods(lua_State *L);         /* m:flutter                    (l_flutter.c) */
 void tt_l_uvlm_methods(lua_State *L);            /* m:statespace                 (l_uvlm.c) */
 
+/* The incidence option of an analysis (l_aero.c): one angle per surface
+ * [deg], owned by a userdata left on the stack. */
+double *tt_l_incidence(lua_State *L, int idx, const char *func, const tt_model *m);
+
 /* The model userdata: raises a type error naming the argument otherwise. */
 tt_model *tt_l_checkmodel(lua_State *L, int idx);
 #define TT_MODEL_MT "ttail.model"
