@@ -120,6 +120,25 @@ while IFS="$(printf '\t')" read -r key def; do
 done < "$tmp/options"
 is "$missing" "" "SESSION OPTIONS gives every toggle and its default"
 
+# CASES has every case file and each case's options (its `known` table).
+missing= nkeys=0
+for f in "$top_srcdir"/cases/*.lua; do
+    name=$(basename "$f" .lua)
+    block=$(sed -n '/^\.Ss CASES$/,/^\.Ss /p' "$page" | sed -n "/^\.It Cm $name\$/,/^\.It \|^\.El/p")
+    if [ -z "$block" ]; then missing="$missing $name"; continue; fi
+    keys=$(CASE_FILE=$f "$T" -e 'local f = assert(io.open(os.getenv("CASE_FILE")))
+        local s = f:read("a"); f:close()
+        for k in (s:match("local known = (%b{})") or ""):gmatch("([%w_]+) = true") do print(k) end') ||
+        missing="$missing $name(unreadable)"
+    nkeys=$((nkeys + $(printf '%s' "$keys" | grep -c .)))
+    for key in $keys; do
+        printf '%s\n' "$block" | grep -Eq "^\.Cm (.* )?$key( |\$)" || missing="$missing $name.$key"
+    done
+done
+[ "$nkeys" -ge 10 ]; ok $? "the case files declare their options ($nkeys)"
+[ -z "$missing" ]; ok $? "CASES documents every case and its options"
+[ -z "$missing" ] || echo "# missing in CASES:$missing"
+
 # The EXAMPLES run as printed.
 sed -n '/^\.Sh EXAMPLES$/,/^\.Sh /p' "$page" | awk -v dir="$tmp" '
     /^\.Bd -literal/ { n++; f = dir "/example" n ".lua"; on = 1; next }
