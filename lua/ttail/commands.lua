@@ -41,7 +41,7 @@ local function choose(key, names)
 end
 
 local methods = { "dlm", "aim", "csir", "uvlm" }
-local solvers = { "pk", "k", "ke", "g", "eig" }
+local solvers = { "pk", "pkb", "k", "ke", "g", "eig" }
 
 --- The table itself, in the order help lists it. Fields: name, abbrev (the
 --- short form accepted besides the name), arg (placeholder of a free
@@ -85,7 +85,7 @@ C.list = {
     run = choose("method", methods) },
   { name = "solver", abbrev = "so", choices = solvers, optional = true, option = "solver",
     help = "flutter solver for m:flutter",
-    doc = "pk: p-k; k: k method (V-g); ke: Nastran KE; g: g method; eig: eigenvalues of the "
+    doc = "pk: p-k (Nastran, split Q); pkb: British p-k; k: k method (V-g); ke: Nastran KE; g: g method; eig: eigenvalues of the "
       .. "state-space system (the solver for uvlm).",
     lua = "ttail.options.solver = \"" .. table.concat(solvers, "|") .. "\"",
     run = choose("solver", solvers) },
