@@ -1,11 +1,6 @@
 -- m:gaf: splines to a node and to a beam, Q(k -> 0) against the steady VLM
 -- derivatives, caching, GAF tables, bad input.
 local t = require("ttail.tap").new()
-if not ttail.model{}.beam then
-  t:skip("m:gaf", "the structure area is not in this build (m:beam missing)")
-  t:done()
-  return
-end
 
 -- A rigid wing on a node with heave and pitch springs: two rigid modes.
 local function hub_wing()

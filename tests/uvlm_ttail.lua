@@ -9,13 +9,9 @@ local t = require("ttail.tap").new()
 local m = ttail.case("canonical_ttail", { nchord = 8, nspan = 12, htp_nspan = 24 })
 local V = { from = 120, to = 260, step = 10 }
 
--- m:flutter dispatches method = "uvlm" to m:_flutter_uvlm once the solver
--- area registers m:flutter; the test exercises whichever path exists.
 local function uvlm(o)
   o.method = "uvlm"
-  if m.flutter then return m:flutter(o) end
-  o.method = nil
-  return m:_flutter_uvlm(o)
+  return m:flutter(o)
 end
 
 local on = uvlm{ V = V, rho = 1.225, floor = true }
@@ -37,18 +33,7 @@ t:ok(s:find("floor=on", 1, true) and s:find("fin", 1, true) and s:find("wake", 1
 
 -- the same model with the standard DLM (zero incidence: no steady load)
 local function dlm(floor)
-  if m.flutter then return m:flutter{ method = "dlm", V = V, rho = 1.225, floor = floor, nmodes = 6 } end
-  local md = m:modes{ n = 6 }
-  local M, K = {}, {}
-  for i = 1, 6 do
-    M[i], K[i] = {}, {}
-    for j = 1, 6 do M[i][j] = i == j and 1 or 0; K[i][j] = i == j and md.omega[i] ^ 2 or 0 end
-  end
-  local ks = { 0, 0.02, 0.04, 0.06, 0.08, 0.1, 0.15, 0.2, 0.3 }
-  local Q = m:gaf{ k = ks, nmodes = 6, floor = floor }
-  local tab = {}
-  for i, k in ipairs(ks) do tab[i] = { k = k, Q = Q[i] } end
-  return ttail.flutter{ M = ttail.matrix(M), K = ttail.matrix(K), Q = tab, bref = 1, rho = 1.225, V = V }
+  return m:flutter{ method = "dlm", V = V, rho = 1.225, floor = floor, nmodes = 6 }
 end
 for _, fl in ipairs{ true, false } do
   local d = dlm(fl)
