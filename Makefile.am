@@ -35,6 +35,7 @@ include $(srcdir)/mk/structure.am
 include $(srcdir)/mk/aero.am
 include $(srcdir)/mk/flutter.am
 include $(srcdir)/mk/uvlm.am
+include $(srcdir)/mk/csir.am
 
 # The Lua library is compiled into the binary (the program works uninstalled,
 # from any directory) and also installed for reading and reuse.

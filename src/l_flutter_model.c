@@ -1,7 +1,8 @@
 /* m:flutter: flutter of a ttail model. "dlm": mass-normalised modes of the
  * structure (M = I, K = diag(omega^2)) and doublet-lattice GAFs tabulated
- * at the reduced frequencies kref, then the solvers of flutter.c. "uvlm"
- * is dispatched to the UVLM binding's _flutter_uvlm model method. */
+ * at the reduced frequencies kref, then the solvers of flutter.c; "aim"
+ * and "csir" the same with the T-tail terms of csir.h added to the GAFs.
+ * "uvlm" is dispatched to the UVLM binding's _flutter_uvlm model method. */
 #include <stdio.h>
 #include <string.h>
 #include <lua.h>
@@ -13,6 +14,7 @@
 #include "aero.h"
 #include "flutter.h"
 #include "l_flutter.h"
+#include "csir.h"
 
 #define MODES_MT "ttail.flutter.modes"
 
@@ -90,13 +92,21 @@ static void aero_opts(lua_State *L, int idx, const char *func, const tt_model *m
     lua_pop(L, 1);
 }
 
-static int flutter_dlm(lua_State *L, tt_model *m)
+/* tmethod: 0 for the standard DLM, else TT_TTERMS_AIM / TT_TTERMS_CSIR. */
+static int flutter_dlm(lua_State *L, tt_model *m, int tmethod)
 {
     const char *func = "m:flutter";
     static const char *const known[] = { "method", "solver", "V", "rho", "altitude", "mach",
         "nmodes", "damping", "damping_as", "floor", "quadratic", "chordwise", "incidence", "aoa",
-        "kref", "interp", "nk", "vtol", "progress", "scheme", "sym", NULL };
+        "kref", "interp", "nk", "vtol", "progress", "scheme", "sym", "cv", NULL };
     tt_l_checkopts(L, 2, func, known, 0);
+    lua_getfield(L, 2, "cv");
+    if (!lua_isnil(L, -1) && tmethod != TT_TTERMS_AIM)
+        luaL_error(L, "%s: option 'cv' applies to method \"aim\" only", func);
+    lua_pop(L, 1);
+    tt_tterms_opts tto;
+    tt_tterms_opts_init(&tto, tmethod);
+    tto.cv = tt_l_optnum(L, 2, func, "cv", tto.cv);
     tt_flutter_opts o;
     tt_flutter_opts_init(&o);
     const char *sname = tt_l_optstr(L, 2, func, "solver", tt_l_session_str(L, "solver", "pk"));
@@ -182,7 +192,12 @@ static int flutter_dlm(lua_State *L, tt_model *m)
     tt_cmat **Q = lua_newuserdatauv(L, (size_t)nk * sizeof *Q, 0);
     memset(Q, 0, (size_t)nk * sizeof *Q);
     tt_qtab **tab = tt_l_flutter_newtable(L);
-    int rc = tt_aero_gaf(m, *md, n, kref, nk, &ao, Q, &err);
+    tto.quadratic = quad;
+    tto.chordwise = chord;
+    if (tmethod && ao.ysym) luaL_error(L, "%s: option 'sym': half models are not supported by method \"%s\"",
+                                       func, tmethod == TT_TTERMS_AIM ? "aim" : "csir");
+    int rc = tmethod ? tt_tterms_gaf(m, *md, n, kref, nk, &ao, &tto, Q, &err)
+                     : tt_aero_gaf(m, *md, n, kref, nk, &ao, Q, &err);
     if (!rc) *tab = tt_qtab_alloc(n, nk, kref, Q, interp[0] == 's', &err);
     for (int i = 0; i < nk; i++) tt_cmat_free(Q[i]);
     if (rc || !*tab) {
@@ -201,7 +216,8 @@ static int flutter_dlm(lua_State *L, tt_model *m)
     tt_flutter_result *r;
     int nret = tt_l_flutter_run(L, func, &sys, &o, &damp, prog, &r);
     if (nret) return nret;
-    snprintf(r->method, sizeof r->method, "dlm");
+    snprintf(r->method, sizeof r->method, "%s",
+             tmethod == TT_TTERMS_AIM ? "aim" : tmethod == TT_TTERMS_CSIR ? "csir" : "dlm");
     char mesh[96];
     tt_aero_describe(m->aero, mesh, sizeof mesh);
     snprintf(r->mesh, sizeof r->mesh, "%s; %d modes; Q at %d k (%s)", mesh, n, nk, interp);
@@ -211,7 +227,16 @@ static int flutter_dlm(lua_State *L, tt_model *m)
         if (ao.incidence[i] != 0)
             len += snprintf(r->toggles + len, sizeof r->toggles - len, " %s=%gdeg",
                             tt_aero_surface(m->aero, i)->name, ao.incidence[i]);
-    if (len < (int)sizeof r->toggles)
+    /* the terms each reconstruction adds (csir.h, tterms.c) */
+    if (len < (int)sizeof r->toggles && tmethod == TT_TTERMS_AIM)
+        len += snprintf(r->toggles + len, sizeof r->toggles - len,
+                        " quadratic=%s chordwise=%s cv=%g terms=tilt,qvel,sideslip%s",
+                        quad ? "on" : "off", chord ? "on" : "off", tto.cv, quad ? ",quad" : "");
+    else if (len < (int)sizeof r->toggles && tmethod == TT_TTERMS_CSIR)
+        len += snprintf(r->toggles + len, sizeof r->toggles - len,
+                        " quadratic=%s chordwise=%s terms=bc(v0,grad),kj(bound,chord)%s",
+                        quad ? "on" : "off", chord ? "on" : "off", quad ? ",quad" : "");
+    else if (len < (int)sizeof r->toggles)
         len += snprintf(r->toggles + len, sizeof r->toggles - len, " (quadratic=%s chordwise=%s: no effect on dlm)",
                         quad ? "on" : "off", chord ? "on" : "off");
     if (damp.kind && len < (int)sizeof r->toggles)
@@ -242,7 +267,9 @@ static int m_flutter(lua_State *L)
     luaL_checktype(L, 2, LUA_TTABLE);
     lua_settop(L, 2);
     const char *method = tt_l_optstr(L, 2, "m:flutter", "method", tt_l_session_str(L, "method", "dlm"));
-    if (!strcmp(method, "dlm")) return flutter_dlm(L, m);
+    if (!strcmp(method, "dlm")) return flutter_dlm(L, m, 0);
+    if (!strcmp(method, "aim")) return flutter_dlm(L, m, TT_TTERMS_AIM);
+    if (!strcmp(method, "csir")) return flutter_dlm(L, m, TT_TTERMS_CSIR);
     int top = lua_gettop(L);
     int have_uvlm = uvlm_method(L);
     if (!strcmp(method, "uvlm")) {
@@ -253,7 +280,7 @@ static int m_flutter(lua_State *L)
         return lua_gettop(L) - top;
     }
     return luaL_error(L, "m:flutter: unknown method '%s' (available: %s)", method,
-                      have_uvlm ? "dlm, uvlm" : "dlm");
+                      have_uvlm ? "dlm, uvlm, aim, csir" : "dlm, aim, csir");
 }
 
 void tt_l_flutter_model_methods(lua_State *L)

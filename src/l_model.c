@@ -81,6 +81,7 @@ void tt_l_model_open(lua_State *L, int mod)
     tt_l_aero_methods(L);
     tt_l_flutter_methods(L);
     tt_l_uvlm_methods(L);
+    tt_l_csir_methods(L);
     lua_pushvalue(L, -1);
     lua_setfield(L, -3, "methods");       /* for completion and help */
     lua_pushcclosure(L, model_index, 1);

@@ -19,6 +19,7 @@ void tt_l_struct_methods(lua_State *L);          /* m:beam, m:mass, m:clamp, m:m
 void tt_l_aero_methods(lua_State *L);            /* m:surface, m:steady, m:boxes, m:aic, m:gaf (l_aero.c) */
 void tt_l_flutter_methods(lua_State *L);         /* m:flutter                    (l_flutter.c) */
 void tt_l_uvlm_methods(lua_State *L);            /* m:statespace                 (l_uvlm.c) */
+void tt_l_csir_methods(lua_State *L);            /* m:_gaf_aim, m:_gaf_csir       (l_csir.c) */
 
 /* The model userdata: raises a type error naming the argument otherwise. */
 tt_model *tt_l_checkmodel(lua_State *L, int idx);

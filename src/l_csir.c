@@ -1,0 +1,190 @@
+/* Lua bindings of the csir area: the model methods _gaf_aim and _gaf_csir
+ * (m:gaf dispatches method = "aim" / "csir" to them), and
+ * _steady_gforce, the finite-difference consistency check of the T-tail
+ * terms (tests only). */
+#include <string.h>
+#include <lua.h>
+#include <lauxlib.h>
+#include "lbind.h"
+#include "lutil.h"
+#include "model.h"
+#include "structure.h"
+#include "aero.h"
+#include "csir.h"
+
+/* mach, floor, scheme, sym, aoa, incidence (number: every surface with a
+ * pivot; table {SURFACE = deg}), as m:gaf reads them; the incidence array
+ * is left on the Lua stack. */
+static void read_aero_opts(lua_State *L, int idx, const char *func, const tt_model *m,
+                           tt_aero_opts *o)
+{
+    memset(o, 0, sizeof *o);
+    o->mach = tt_l_optnum(L, idx, func, "mach", 0);
+    if (!(o->mach >= 0 && o->mach < 1))
+        luaL_error(L, "%s: option 'mach' must be in [0, 1): subsonic only (got %f)", func, o->mach);
+    o->floor = tt_l_optbool(L, idx, func, "floor", tt_l_session_bool(L, "floor", 0));
+    const char *sch = tt_l_optstr(L, idx, func, "scheme", "parabolic");
+    if (strcmp(sch, "quartic") == 0) o->quartic = 1;
+    else if (strcmp(sch, "parabolic") != 0)
+        luaL_error(L, "%s: option 'scheme' must be \"parabolic\" or \"quartic\" (got \"%s\")", func, sch);
+    const char *sym = tt_l_optstr(L, idx, func, "sym", "none");
+    if (strcmp(sym, "none") != 0)
+        luaL_error(L, "%s: option 'sym': half models are not supported by the T-tail terms", func);
+    o->aoa = tt_l_optnum(L, idx, func, "aoa", 0);
+    int ns = tt_aero_nsurfaces(m->aero);
+    double *inc = lua_newuserdatauv(L, (size_t)(ns > 0 ? ns : 1) * sizeof *inc, 0);
+    for (int i = 0; i < ns; i++) inc[i] = 0;
+    o->incidence = inc;
+    o->nincidence = ns;
+    int t = lua_getfield(L, idx, "incidence");
+    if (t == LUA_TNUMBER) {
+        double v = lua_tonumber(L, -1);
+        for (int i = 0; i < ns; i++)
+            if (tt_aero_surface(m->aero, i)->has_pivot) inc[i] = v;
+    } else if (t == LUA_TTABLE) {
+        lua_pushnil(L);
+        while (lua_next(L, -2)) {
+            const char *k = lua_type(L, -2) == LUA_TSTRING ? lua_tostring(L, -2) : NULL;
+            int i = k ? tt_aero_find(m->aero, k) : -1;
+            if (i < 0) luaL_error(L, "%s: incidence: unknown surface '%s'", func, k ? k : "?");
+            if (!lua_isnumber(L, -1)) luaL_error(L, "%s: incidence of '%s' must be a number", func, k);
+            if (!tt_aero_surface(m->aero, i)->has_pivot)
+                luaL_error(L, "%s: incidence: surface '%s' has no pivot", func, k);
+            inc[i] = lua_tonumber(L, -1);
+            lua_pop(L, 1);
+        }
+    } else if (t != LUA_TNIL) {
+        luaL_error(L, "%s: option 'incidence' must be a number or a table {SURFACE = deg}", func);
+    }
+    lua_pop(L, 1);
+}
+
+/* Modes of the model in a userdata slot freed by __gc (errors may unwind). */
+#define MODES_MT "ttail.csir.modes"
+static int modes_gc(lua_State *L)
+{
+    tt_modes **md = luaL_checkudata(L, 1, MODES_MT);
+    tt_modes_free(*md);
+    *md = NULL;
+    return 0;
+}
+
+static tt_modes *push_modes(lua_State *L, tt_model *m, int nmodes, const char *func)
+{
+    tt_modes **md = lua_newuserdatauv(L, sizeof *md, 0);
+    *md = NULL;
+    if (luaL_newmetatable(L, MODES_MT)) {
+        lua_pushcfunction(L, modes_gc);
+        lua_setfield(L, -2, "__gc");
+    }
+    lua_setmetatable(L, -2);
+    tt_err err = { 0 };
+    if (tt_aero_nboxes(m->aero) == 0) luaL_error(L, "%s: the model has no lifting surfaces", func);
+    if (tt_aero_resolve(m->aero, m->st, &err) || tt_struct_modes(m->st, nmodes, md, &err)) {
+        tt_l_fail(L, &err);
+        return NULL;
+    }
+    if ((*md)->n < nmodes)
+        luaL_error(L, "%s: option 'nmodes' = %d is more than the %d modes the structure has", func,
+                   nmodes, (*md)->n);
+    return *md;
+}
+
+/* m:_gaf_aim{ k=, nmodes=, quadratic=, chordwise=, cv=, mach=, floor=,
+ * scheme=, incidence=, aoa= } -> cmatrix (k a number) or a list of them. */
+static int gaf_tterms(lua_State *L, int method)
+{
+    const char *func = method == TT_TTERMS_AIM ? "gaf (aim)" : "gaf (csir)";
+    static const char *const known[] = { "method", "k", "nmodes", "mach", "floor", "scheme", "sym",
+        "incidence", "aoa", "quadratic", "chordwise", "cv", NULL };
+    tt_model *m = tt_l_checkmodel(L, 1);
+    luaL_checktype(L, 2, LUA_TTABLE);
+    lua_settop(L, 2);
+    tt_l_checkopts(L, 2, func, known, 0);
+    tt_tterms_opts t;
+    tt_tterms_opts_init(&t, method);
+    t.quadratic = tt_l_optbool(L, 2, func, "quadratic", tt_l_session_bool(L, "quadratic", 1));
+    t.chordwise = tt_l_optbool(L, 2, func, "chordwise", tt_l_session_bool(L, "chordwise", 1));
+    lua_getfield(L, 2, "cv");
+    int has_cv = !lua_isnil(L, -1);
+    lua_pop(L, 1);
+    if (has_cv && method != TT_TTERMS_AIM) luaL_error(L, "%s: option 'cv' applies to method \"aim\" only", func);
+    t.cv = tt_l_optnum(L, 2, func, "cv", t.cv);
+    tt_aero_opts o;
+    read_aero_opts(L, 2, func, m, &o);
+    int nmodes = tt_l_optint(L, 2, func, "nmodes", -1);
+    if (nmodes == -1) luaL_error(L, "%s: option 'nmodes' is required", func);
+    if (nmodes < 1) luaL_error(L, "%s: option 'nmodes' must be >= 1 (got %d)", func, nmodes);
+    int single = 0, nk;
+    int ty = lua_getfield(L, 2, "k");
+    if (ty == LUA_TNUMBER) { single = 1; nk = 1; }
+    else if (ty == LUA_TTABLE) nk = (int)luaL_len(L, -1);
+    else return luaL_error(L, "%s: option 'k' must be a number or a list of numbers", func);
+    if (nk < 1) luaL_error(L, "%s: option 'k' is an empty list", func);
+    int kidx = lua_gettop(L);
+    double *k = lua_newuserdatauv(L, (size_t)nk * sizeof *k, 0);
+    tt_cmat **Q = lua_newuserdatauv(L, (size_t)nk * sizeof *Q, 0);
+    for (int i = 0; i < nk; i++) {
+        if (single) k[i] = lua_tonumber(L, kidx);
+        else {
+            lua_geti(L, kidx, i + 1);
+            if (!lua_isnumber(L, -1)) luaL_error(L, "%s: option 'k' must be a list of numbers", func);
+            k[i] = lua_tonumber(L, -1);
+            lua_pop(L, 1);
+        }
+        if (!(k[i] >= 0)) luaL_error(L, "%s: option 'k' must be >= 0 (got %f)", func, k[i]);
+    }
+    tt_modes *md = push_modes(L, m, nmodes, func);
+    if (!md) return 2;
+    tt_err err = { 0 };
+    if (tt_tterms_gaf(m, md, nmodes, k, nk, &o, &t, Q, &err)) return tt_l_fail(L, &err);
+    if (single) { tt_l_pushcmatrix(L, Q[0]); return 1; }
+    lua_createtable(L, nk, 0);
+    for (int i = 0; i < nk; i++) {
+        tt_l_pushcmatrix(L, Q[i]);
+        lua_rawseti(L, -2, i + 1);
+    }
+    return 1;
+}
+
+static int l_gaf_aim(lua_State *L) { return gaf_tterms(L, TT_TTERMS_AIM); }
+static int l_gaf_csir(lua_State *L) { return gaf_tterms(L, TT_TTERMS_CSIR); }
+
+/* m:_steady_gforce{ mode=, eps=, nmodes=, floor=, incidence=, aoa=, mach= }
+ * -> list of nmodes generalised steady forces per unit q with the boxes
+ * displaced by eps * mode (tt_tterms_steady_gforce). */
+static int l_steady_gforce(lua_State *L)
+{
+    const char *func = "_steady_gforce";
+    static const char *const known[] = { "mode", "eps", "nmodes", "mach", "floor", "scheme", "sym",
+        "incidence", "aoa", NULL };
+    tt_model *m = tt_l_checkmodel(L, 1);
+    luaL_checktype(L, 2, LUA_TTABLE);
+    lua_settop(L, 2);
+    tt_l_checkopts(L, 2, func, known, 0);
+    tt_aero_opts o;
+    read_aero_opts(L, 2, func, m, &o);
+    int nmodes = tt_l_optint(L, 2, func, "nmodes", -1);
+    int mode = tt_l_optint(L, 2, func, "mode", -1);
+    double eps = tt_l_reqnum(L, 2, func, "eps");
+    if (nmodes < 1) luaL_error(L, "%s: option 'nmodes' is required (>= 1)", func);
+    if (mode < 1 || mode > nmodes) luaL_error(L, "%s: option 'mode' must be in 1..nmodes", func);
+    double *G = lua_newuserdatauv(L, (size_t)nmodes * sizeof *G, 0);
+    tt_modes *md = push_modes(L, m, nmodes, func);
+    if (!md) return 2;
+    tt_err err = { 0 };
+    if (tt_tterms_steady_gforce(m, md, nmodes, &o, mode - 1, eps, G, &err)) return tt_l_fail(L, &err);
+    lua_createtable(L, nmodes, 0);
+    for (int j = 0; j < nmodes; j++) {
+        lua_pushnumber(L, G[j]);
+        lua_rawseti(L, -2, j + 1);
+    }
+    return 1;
+}
+
+void tt_l_csir_methods(lua_State *L)
+{
+    static const luaL_Reg methods[] = { { "_gaf_aim", l_gaf_aim }, { "_gaf_csir", l_gaf_csir },
+        { "_steady_gforce", l_steady_gforce }, { NULL, NULL } };
+    luaL_setfuncs(L, methods, 0);
+}

@@ -1,0 +1,535 @@
+/* T-tail terms of the loaded equilibrium on top of the standard DLM
+ * (physics.md §2.2 and §3.2, both unconfirmed reconstructions).
+ *
+ * Common ingredients: the steady VLM at the requested incidences/aoa per
+ * unit dynamic pressure (box loads F0_p = dcp0 A N at the 1/4-chord load
+ * points; horseshoe circulations gamma0 = Gamma0/U = dcp0 dx/2); the
+ * chordwise vortex segments along the strip edges between consecutive
+ * bound vortices (and from the last one to the trailing edge), carrying the
+ * summed gamma0 of the upstream boxes of their strip (the wake beyond the
+ * trailing edge is force-free and carries no load); the box modal motion.
+ * Per unit q, Kutta-Joukowski reads f = 2 gamma (V/U x l).
+ *
+ * AiM = Q_DLM + Q_TT with
+ *   (1) tilting of the steady box loads: theta_i(l_p) x F0_p (real);
+ *   (2) fore-aft velocity changing the dynamic pressure of the loaded boxes:
+ *       dF = F0 (cv - 1)(-i k/bref u_x): of the total factor cv (2: q ~ V^2,
+ *       circulation adapting) the DLM on the inclined boxes already supplies
+ *       one unit through the normalwash -N.u (N_x u_x), so only cv - 1 is
+ *       appended (the frozen-circulation Kutta-Joukowski part);
+ *   (3) sideslip on the loaded surfaces: Kutta-Joukowski force on the
+ *       chordwise segments from the in-plane velocity across the segment
+ *       and the rotation about the box normal (yaw), its component along
+ *       the normal only (the lift-dependent rolling moment; the dihedral
+ *       effect is already in the DLM);
+ *   (4) quadratic modes (toggle): sum_p F0_p . psi_ij(l_p).
+ *   Not included: static aeroelastic change of dihedral (physics.md §3.2 4).
+ *
+ * CSIR = DLM AIC with the enhanced boundary condition and loads:
+ *   boundary condition at the control points: the standard DLM normalwash
+ *   plus v0.(theta x n) (rotation in the steady induced flow, all three
+ *   components of the horseshoe velocity) plus ((grad v0) u).n (control
+ *   point moving through the non-uniform steady flow) plus the change of v0
+ *   at the control point when the steady horseshoes move with the mode
+ *   (geometric AIC change times Gamma0, physics.md §4.6 item 4: without it
+ *   a rigid rotation of a loaded surface is not load-neutral);
+ *   loads: the DLM pressure load q dcp A n of the enhanced dcp, plus on every
+ *   bound and chordwise segment 2 dgamma (v0 x l), 2 gamma0 ((-i k/bref u) x l)
+ *   and 2 gamma0 ((x + v0) x (theta x l)); quadratic modes (toggle) as (4).
+ *   Not included: the change of the induced velocity at the segments
+ *   (Gamma0 x dv_induced), the gradient term at the segments (singular on the
+ *   lattice), and geometric changes of the unsteady (DLM) part of the AIC.
+ *
+ * chordwise = 0 drops the x components of every added force (including F0
+ * in the quadratic term); the DLM part is untouched. The steady induced
+ * velocity v0 is incompressible Biot-Savart (Mach enters through the DLM
+ * and the Prandtl-Glauert steady solution). Everything added is
+ * proportional to the steady load, so at zero load Q is the DLM's. */
+#include <complex.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include "aero_priv.h"
+#include "csir.h"
+#include "model.h"
+
+#define FOUR_PI (4 * 3.14159265358979323846)
+#define CUTOFF 1e-5     /* field points this close to a vortex line get nothing from it */
+
+void tt_tterms_opts_init(tt_tterms_opts *t, int method)
+{
+    t->method = method;
+    t->quadratic = 1;
+    t->chordwise = 1;
+    t->cv = 2;
+}
+
+/* ---- steady induced velocity ----------------------------------------------- */
+
+/* Unit-circulation velocity of the finite segment a -> b at p. */
+static void seg_vel(const double a[3], const double b[3], const double p[3], double v[3])
+{
+    double r0[3], r1[3], r2[3], c[3];
+    tt_v3_sub(b, a, r0); tt_v3_sub(p, a, r1); tt_v3_sub(p, b, r2);
+    tt_v3_cross(r1, r2, c);
+    double c2 = tt_v3_dot(c, c), l1 = sqrt(tt_v3_dot(r1, r1)), l2 = sqrt(tt_v3_dot(r2, r2));
+    if (c2 < CUTOFF * CUTOFF * tt_v3_dot(r0, r0) || l1 < CUTOFF || l2 < CUTOFF) {
+        v[0] = v[1] = v[2] = 0;
+        return;
+    }
+    double f = (tt_v3_dot(r0, r1) / l1 - tt_v3_dot(r0, r2) / l2) / (FOUR_PI * c2);
+    for (int d = 0; d < 3; d++) v[d] = f * c[d];
+}
+
+/* Unit-circulation velocity at p of the semi-infinite line from a along +x. */
+static void leg_vel(const double a[3], const double p[3], double v[3])
+{
+    double r[3];
+    tt_v3_sub(p, a, r);
+    /* x cross r = (0, -r_z, r_y) */
+    double h2 = r[1] * r[1] + r[2] * r[2], l = sqrt(tt_v3_dot(r, r));
+    if (h2 < CUTOFF * CUTOFF) { v[0] = v[1] = v[2] = 0; return; }
+    double f = (1 + r[0] / l) / (FOUR_PI * h2);
+    v[0] = 0; v[1] = -f * r[2]; v[2] = f * r[1];
+}
+
+/* Unit horseshoe: in from +infinity to P1, bound P1 -> P3, out to +infinity. */
+static void hs_vel(const double P1[3], const double P3[3], const double p[3], double v[3])
+{
+    double a[3], c[3];
+    seg_vel(P1, P3, p, v);
+    leg_vel(P1, p, a);
+    leg_vel(P3, p, c);
+    for (int d = 0; d < 3; d++) v[d] += c[d] - a[d];
+}
+
+/* v0/U at p of the horseshoes P1[s] -> P3[s] (gamma0 = Gamma0/U) and of
+ * their floor images (reflected in z = 0 with the sides swapped, as in the
+ * DLM). */
+static void hs_field(int n, const double (*P1)[3], const double (*P3)[3], const double *g0,
+                     int floor, const double p[3], double v[3])
+{
+    v[0] = v[1] = v[2] = 0;
+    for (int s = 0; s < n; s++) {
+        if (g0[s] == 0) continue;
+        double w[3];
+        hs_vel(P1[s], P3[s], p, w);
+        for (int d = 0; d < 3; d++) v[d] += g0[s] * w[d];
+        if (floor) {
+            double A[3] = { P3[s][0], P3[s][1], -P3[s][2] };
+            double B[3] = { P1[s][0], P1[s][1], -P1[s][2] };
+            hs_vel(A, B, p, w);
+            for (int d = 0; d < 3; d++) v[d] += g0[s] * w[d];
+        }
+    }
+}
+
+static void v0_at(const tt_boxes *b, const double *g0, int floor, const double p[3], double v[3])
+{
+    hs_field(b->n, (const double (*)[3])b->P1, (const double (*)[3])b->P3, g0, floor, p, v);
+}
+
+/* ---- the loaded equilibrium and the kinematics ------------------------------- */
+
+typedef struct tctx {
+    int n, nm, nseg;
+    tt_steady *s;           /* steady VLM at q = 1 (owns the boxes) */
+    tt_boxmodes *bm;
+    double *g0;             /* gamma0 per box */
+    /* chordwise segments: 2 per box, left (2p) and right (2p+1) strip edge */
+    double (*sl)[3];        /* segment vector along the vortex */
+    double (*smid)[3];
+    double *sg0;            /* summed gamma0 of the strip up to the box */
+    double (*su)[3], (*st)[3];      /* motion at the midpoints [(mode*nseg + seg)] */
+    double (*v0c)[3], (*v0l)[3], (*v0s)[3];   /* v0/U at control, load, segment points */
+    double *dw;             /* CSIR: added normalwash, n x nm column-major */
+} tctx;
+
+static void tctx_free(tctx *c)
+{
+    tt_steady_free(c->s);
+    tt_boxmodes_free(c->bm);
+    free(c->g0); free(c->sl); free(c->smid); free(c->sg0); free(c->su); free(c->st);
+    free(c->v0c); free(c->v0l); free(c->v0s); free(c->dw);
+}
+
+static int tctx_build(const tt_model *m, const tt_modes *md, int nm, const tt_aero_opts *o,
+                      int csir, tctx *c, tt_err *err)
+{
+    memset(c, 0, sizeof *c);
+    if (tt_aero_resolve(m->aero, m->st, err) || tt_vlm_steady(m->aero, o, 1, 2, &c->s, err))
+        return err->code;
+    const tt_boxes *b = c->s->boxes;
+    int n = c->n = b->n;
+    c->nm = nm;
+    c->nseg = 2 * n;
+    if (tt_aero_spline(m->aero, m->st, b, md, nm, &c->bm, err)) { tctx_free(c); return err->code; }
+    size_t ns = (size_t)c->nseg;
+    c->g0 = malloc((size_t)n * sizeof *c->g0);
+    c->sl = malloc(ns * sizeof *c->sl);
+    c->smid = malloc(ns * sizeof *c->smid);
+    c->sg0 = malloc(ns * sizeof *c->sg0);
+    c->su = calloc(ns * (size_t)nm, sizeof *c->su);
+    c->st = calloc(ns * (size_t)nm, sizeof *c->st);
+    c->v0c = malloc((size_t)n * sizeof *c->v0c);
+    c->v0l = malloc((size_t)n * sizeof *c->v0l);
+    c->v0s = malloc(ns * sizeof *c->v0s);
+    c->dw = calloc((size_t)n * (size_t)nm, sizeof *c->dw);
+    if (!c->g0 || !c->sl || !c->smid || !c->sg0 || !c->su || !c->st || !c->v0c || !c->v0l ||
+        !c->v0s || !c->dw) {
+        tctx_free(c);
+        return TT_ERR(err, TT_ENOMEM, "T-tail terms: out of memory");
+    }
+    for (int p = 0; p < n; p++) c->g0[p] = c->s->dcp[p] * b->dx[p] / 2;
+    for (int p = 0; p < n; p++) {
+        int last = p + 1 >= n || b->surf[p + 1] != b->surf[p] || b->strip[p + 1] != b->strip[p];
+        const double *eL = last ? b->corner[p][1] : b->P1[p + 1];
+        const double *eR = last ? b->corner[p][2] : b->P3[p + 1];
+        /* left edge: the vortex runs upstream into P1; right edge: downstream from P3 */
+        tt_v3_sub(b->P1[p], eL, c->sl[2 * p]);
+        tt_v3_sub(eR, b->P3[p], c->sl[2 * p + 1]);
+        double sum = c->g0[p] + (b->row[p] > 0 ? c->sg0[2 * (p - 1)] : 0);
+        c->sg0[2 * p] = c->sg0[2 * p + 1] = sum;
+        for (int d = 0; d < 3; d++) {
+            c->smid[2 * p][d] = 0.5 * (b->P1[p][d] + eL[d]);
+            c->smid[2 * p + 1][d] = 0.5 * (b->P3[p][d] + eR[d]);
+        }
+    }
+    for (int h = 0; h < nm; h++)
+        for (int g = 0; g < c->nseg; g++) {
+            tt_attach at = tt_aero_surface(m->aero, b->surf[g / 2])->attach;
+            size_t i = (size_t)h * ns + g;
+            if (at.kind != TT_ATTACH_NONE &&
+                tt_modes_point(m->st, md, h, at, c->smid[g], c->su[i], c->st[i], err)) {
+                tctx_free(c);
+                return err->code;
+            }
+        }
+    for (int p = 0; p < n; p++) {
+        v0_at(b, c->g0, o->floor, b->ctrl[p], c->v0c[p]);
+        v0_at(b, c->g0, o->floor, b->load[p], c->v0l[p]);
+    }
+    for (int g = 0; g < c->nseg; g++) v0_at(b, c->g0, o->floor, c->smid[g], c->v0s[g]);
+    if (!csir) return TT_OK;
+    /* the steady horseshoes carried by each mode (bound ends displaced, the
+     * legs stay along the free stream), by central differences: the change
+     * of v0 at the fixed control points */
+    double (*Pp)[3] = malloc(4 * (size_t)n * sizeof *Pp);
+    if (!Pp) { tctx_free(c); return TT_ERR(err, TT_ENOMEM, "csir: out of memory"); }
+    double (*Pm)[3] = Pp + n, (*Qp)[3] = Pp + 2 * n, (*Qm)[3] = Pp + 3 * n;
+    const double hg = 1e-3;
+    for (int h = 0; h < nm; h++) {
+        for (int p = 0; p < n; p++) {
+            tt_attach at = tt_aero_surface(m->aero, b->surf[p])->attach;
+            double u1[3] = { 0, 0, 0 }, u3[3] = { 0, 0, 0 }, t[3];
+            if (at.kind != TT_ATTACH_NONE &&
+                (tt_modes_point(m->st, md, h, at, b->P1[p], u1, t, err) ||
+                 tt_modes_point(m->st, md, h, at, b->P3[p], u3, t, err))) {
+                free(Pp);
+                tctx_free(c);
+                return err->code;
+            }
+            for (int d = 0; d < 3; d++) {
+                Pp[p][d] = b->P1[p][d] + hg * u1[d]; Pm[p][d] = b->P1[p][d] - hg * u1[d];
+                Qp[p][d] = b->P3[p][d] + hg * u3[d]; Qm[p][d] = b->P3[p][d] - hg * u3[d];
+            }
+        }
+        for (int p = 0; p < n; p++) {
+            double vp[3], vm[3];
+            hs_field(n, (const double (*)[3])Pp, (const double (*)[3])Qp, c->g0, o->floor, b->ctrl[p], vp);
+            hs_field(n, (const double (*)[3])Pm, (const double (*)[3])Qm, c->g0, o->floor, b->ctrl[p], vm);
+            double w = 0;
+            for (int d = 0; d < 3; d++) w += b->normal[p][d] * (vp[d] - vm[d]) / (2 * hg);
+            c->dw[(size_t)h * n + p] = w;
+        }
+    }
+    free(Pp);
+    /* enhanced boundary condition: dw += v0.(theta x n) + ((grad v0) u).n,
+     * the gradient by central differences at the control points */
+    for (int p = 0; p < n; p++) {
+        double G[3][3], hd = 1e-4 * fabs(b->dx[p]);
+        for (int e = 0; e < 3; e++) {
+            double xp[3], xm[3], vp[3], vm[3];
+            memcpy(xp, b->ctrl[p], sizeof xp); memcpy(xm, b->ctrl[p], sizeof xm);
+            xp[e] += hd; xm[e] -= hd;
+            v0_at(b, c->g0, o->floor, xp, vp);
+            v0_at(b, c->g0, o->floor, xm, vm);
+            for (int d = 0; d < 3; d++) G[d][e] = (vp[d] - vm[d]) / (2 * hd);
+        }
+        const double *N = b->normal[p];
+        for (int h = 0; h < nm; h++) {
+            size_t i = (size_t)h * n + p;
+            const double *u = c->bm->uj[i], *t = c->bm->tj[i];
+            double tn[3];
+            tt_v3_cross(t, N, tn);
+            double w = tt_v3_dot(c->v0c[p], tn);
+            for (int d = 0; d < 3; d++)
+                w += N[d] * (G[d][0] * u[0] + G[d][1] * u[1] + G[d][2] * u[2]);
+            c->dw[i] += w;
+        }
+    }
+    return TT_OK;
+}
+
+/* ---- complex 3-vectors --------------------------------------------------------- */
+
+static void ccross(const double complex a[3], const double b[3], double complex r[3])
+{
+    r[0] = a[1] * b[2] - a[2] * b[1];
+    r[1] = a[2] * b[0] - a[0] * b[2];
+    r[2] = a[0] * b[1] - a[1] * b[0];
+}
+
+/* Kutta-Joukowski change on a segment l at a point with steady v0/U, moving
+ * with (u, theta), per unit q:
+ *   2 dgam (v0 x l) + 2 gam0 [ (-i kd u) x l + (x + v0) x (theta x l) ]. */
+static void kj_seg(double complex dgam, double gam0, const double v0[3], const double l[3],
+                   const double u[3], const double th[3], double kd, double complex f[3])
+{
+    double vl[3], tl[3], V0[3] = { 1 + v0[0], v0[1], v0[2] }, rot[3];
+    tt_v3_cross(v0, l, vl);
+    tt_v3_cross(th, l, tl);
+    tt_v3_cross(V0, tl, rot);
+    double complex vel[3] = { -I * kd * u[0], -I * kd * u[1], -I * kd * u[2] }, ul[3];
+    ccross(vel, l, ul);
+    for (int d = 0; d < 3; d++) f[d] = 2 * dgam * vl[d] + 2 * gam0 * (ul[d] + rot[d]);
+}
+
+/* Q[j][i] += phi_j(point) . f (f the force of mode i). */
+static void gen_add(tt_cmat *Q, int i, const double (*u)[3], size_t stride, size_t idx,
+                    const double complex f[3], int chordwise)
+{
+    for (int j = 0; j < Q->rows; j++) {
+        const double *phi = u[(size_t)j * stride + idx];
+        double complex s = (chordwise ? phi[0] * f[0] : 0) + phi[1] * f[1] + phi[2] * f[2];
+        TT_AT(Q, j, i) += s;
+    }
+}
+
+static int add_quadratic(const tt_model *m, const tt_modes *md, const tctx *c, int chordwise,
+                         tt_cmat *Q, tt_err *err)
+{
+    const tt_steady *s = c->s;
+    const tt_boxes *b = s->boxes;
+    for (int p = 0; p < c->n; p++) {
+        if (c->g0[p] == 0) continue;
+        tt_attach at = tt_aero_surface(m->aero, b->surf[p])->attach;
+        if (at.kind == TT_ATTACH_NONE) continue;
+        for (int i = 0; i < c->nm; i++)
+            for (int j = i; j < c->nm; j++) {
+                double psi[3];
+                if (tt_modes_quadratic(m->st, md, i, j, at, b->load[p], psi, err)) return err->code;
+                double v = (chordwise ? s->force[p][0] * psi[0] : 0) + s->force[p][1] * psi[1] +
+                           s->force[p][2] * psi[2];
+                TT_AT(Q, i, j) += v;
+                if (j != i) TT_AT(Q, j, i) += v;
+            }
+    }
+    return TT_OK;
+}
+
+/* The AiM terms (1)-(3) at kd = k/bref. */
+static void add_aim(const tctx *c, double kd, double cv, int chordwise, tt_cmat *Q)
+{
+    const tt_boxes *b = c->s->boxes;
+    int n = c->n;
+    size_t ns = (size_t)c->nseg;
+    for (int i = 0; i < c->nm; i++) {
+        for (int p = 0; p < n; p++) {
+            const double *F0 = c->s->force[p];
+            if (c->g0[p] == 0) continue;
+            size_t ix = (size_t)i * n + p;
+            const double *u = c->bm->ul[ix], *t = c->bm->tl[ix];
+            double tilt[3];
+            tt_v3_cross(t, F0, tilt);
+            double complex f[3];
+            for (int d = 0; d < 3; d++) f[d] = tilt[d] + F0[d] * (cv - 1) * (-I * kd * u[0]);
+            gen_add(Q, i, c->bm->ul, (size_t)n, (size_t)p, f, chordwise);
+        }
+        for (int g = 0; g < c->nseg; g++) {
+            if (c->sg0[g] == 0) continue;
+            size_t ix = (size_t)i * ns + g;
+            const double *N = b->normal[g / 2], *l = c->sl[g], *u = c->su[ix], *t = c->st[ix];
+            /* sideslip: the change of the relative flow in the surface's axes,
+             * -i kd u - theta x e_x, across the segment (unit s = N x l / |l|) */
+            double sv[3], ll = sqrt(tt_v3_dot(l, l)), tx[3], e_x[3] = { 1, 0, 0 }, sl[3];
+            tt_v3_cross(N, l, sv);
+            for (int d = 0; d < 3; d++) sv[d] /= ll;
+            tt_v3_cross(t, e_x, tx);
+            double complex beta = 0;
+            for (int d = 0; d < 3; d++) beta += (-I * kd * u[d] - tx[d]) * sv[d];
+            tt_v3_cross(sv, l, sl);
+            double complex fn = 2 * c->sg0[g] * beta * tt_v3_dot(sl, N), f[3];
+            for (int d = 0; d < 3; d++) f[d] = fn * N[d];
+            gen_add(Q, i, c->su, ns, (size_t)g, f, chordwise);
+        }
+    }
+}
+
+/* The CSIR terms at kd given the Qjj of that k. */
+static int add_csir(const tctx *c, const tt_cmat *Qjj, double kd, int chordwise, tt_cmat *Q,
+                    tt_err *err)
+{
+    const tt_boxes *b = c->s->boxes;
+    int n = c->n, nm = c->nm;
+    size_t ns = (size_t)c->nseg;
+    tt_mat *W1 = tt_mat_alloc(n, nm), *W2 = tt_mat_alloc(n, nm);
+    tt_cmat *W = tt_cmat_alloc(n, nm), *dW = tt_cmat_alloc(n, nm);
+    tt_cmat *P = tt_cmat_alloc(n, nm), *dP = tt_cmat_alloc(n, nm);
+    double complex *dg = malloc(ns * sizeof *dg);
+    if (!W1 || !W2 || !W || !dW || !P || !dP || !dg) {
+        tt_mat_free(W1); tt_mat_free(W2); tt_cmat_free(W); tt_cmat_free(dW);
+        tt_cmat_free(P); tt_cmat_free(dP); free(dg);
+        return TT_ERR(err, TT_ENOMEM, "csir: out of memory");
+    }
+    tt_aero_normalwash(b, c->bm, W1, W2);
+    for (int h = 0; h < nm; h++)
+        for (int p = 0; p < n; p++) {
+            TT_AT(W, p, h) = TT_AT(W1, p, h) + I * kd * TT_AT(W2, p, h) + c->dw[(size_t)h * n + p];
+            TT_AT(dW, p, h) = c->dw[(size_t)h * n + p];
+        }
+    tt_linalg_zgemm('N', 'N', 1, Qjj, W, 0, P);     /* dcp of the enhanced condition */
+    tt_linalg_zgemm('N', 'N', 1, Qjj, dW, 0, dP);   /* its part beyond the DLM */
+    for (int i = 0; i < nm; i++) {
+        for (int p = 0; p < n; p++) {
+            size_t ix = (size_t)i * n + p;
+            /* pressure load of the added dcp */
+            double complex f[3], g[3];
+            for (int d = 0; d < 3; d++) f[d] = TT_AT(dP, p, i) * b->area[p] * b->normal[p][d];
+            /* chordwise = 0 keeps the DLM-type pressure load whole */
+            gen_add(Q, i, c->bm->ul, (size_t)n, (size_t)p, f, 1);
+            double complex dgam = TT_AT(P, p, i) * b->dx[p] / 2;
+            double lb[3];
+            tt_v3_sub(b->P3[p], b->P1[p], lb);
+            kj_seg(dgam, c->g0[p], c->v0l[p], lb, c->bm->ul[ix], c->bm->tl[ix], kd, g);
+            gen_add(Q, i, c->bm->ul, (size_t)n, (size_t)p, g, chordwise);
+            dg[2 * p] = dgam + (b->row[p] > 0 ? dg[2 * (p - 1)] : 0);
+            dg[2 * p + 1] = dg[2 * p];
+        }
+        for (int gi = 0; gi < c->nseg; gi++) {
+            size_t ix = (size_t)i * ns + gi;
+            double complex f[3];
+            kj_seg(dg[gi], c->sg0[gi], c->v0s[gi], c->sl[gi], c->su[ix], c->st[ix], kd, f);
+            gen_add(Q, i, c->su, ns, (size_t)gi, f, chordwise);
+        }
+    }
+    tt_mat_free(W1); tt_mat_free(W2); tt_cmat_free(W); tt_cmat_free(dW);
+    tt_cmat_free(P); tt_cmat_free(dP); free(dg);
+    return TT_OK;
+}
+
+int tt_tterms_gaf(const struct tt_model *m, const struct tt_modes *md, int nmodes,
+                  const double *k, int nk, const tt_aero_opts *o, const tt_tterms_opts *t,
+                  tt_cmat **Q, tt_err *err)
+{
+    for (int i = 0; i < nk; i++) Q[i] = NULL;
+    if (t->method != TT_TTERMS_AIM && t->method != TT_TTERMS_CSIR)
+        return TT_ERR(err, TT_EINVAL, "T-tail terms: unknown method %d", t->method);
+    const char *name = t->method == TT_TTERMS_AIM ? "aim" : "csir";
+    if (nmodes < 1 || nmodes > md->n)
+        return TT_ERR(err, TT_EINVAL, "%s: nmodes must be in 1..%d (got %d)", name, md->n, nmodes);
+    if (o->ysym) return TT_ERR(err, TT_EINVAL, "%s: half models (sym) are not supported", name);
+    if (!(o->mach >= 0 && o->mach < 1))
+        return TT_ERR(err, TT_EINVAL, "%s: mach must be in [0, 1): subsonic only (got %g)", name, o->mach);
+    for (int i = 0; i < nk; i++)
+        if (!(k[i] >= 0)) return TT_ERR(err, TT_EINVAL, "%s: k must be >= 0 (got %g)", name, k[i]);
+    tctx c;
+    if (tctx_build(m, md, nmodes, o, t->method == TT_TTERMS_CSIR, &c, err)) return err->code;
+    tt_cmat *Qq = tt_cmat_alloc(nmodes, nmodes);
+    if (!Qq) { tctx_free(&c); return TT_ERR(err, TT_ENOMEM, "%s: out of memory", name); }
+    if (t->quadratic && add_quadratic(m, md, &c, t->chordwise, Qq, err)) goto fail;
+    for (int i = 0; i < nk; i++) {
+        if (tt_interrupt_pending()) { TT_ERR(err, TT_EINTR, "interrupted"); goto fail; }
+        double kd = k[i] / m->bref;
+        tt_cmat *Qjj;
+        if (tt_dlm_qjj(c.s->boxes, kd, o, &Qjj, err)) goto fail;
+        int rc = tt_aero_gaf_from_qjj(c.s->boxes, c.bm, Qjj, kd, &Q[i], err);
+        if (!rc) {
+            if (t->method == TT_TTERMS_AIM) add_aim(&c, kd, t->cv, t->chordwise, Q[i]);
+            else rc = add_csir(&c, Qjj, kd, t->chordwise, Q[i], err);
+        }
+        tt_cmat_free(Qjj);
+        if (rc) goto fail;
+        if (t->quadratic)
+            for (size_t e = 0; e < (size_t)nmodes * nmodes; e++) Q[i]->a[e] += Qq->a[e];
+    }
+    tt_cmat_free(Qq);
+    tctx_free(&c);
+    return TT_OK;
+fail:
+    tt_cmat_free(Qq);
+    tctx_free(&c);
+    for (int i = 0; i < nk; i++) { tt_cmat_free(Q[i]); Q[i] = NULL; }
+    return err->code;
+}
+
+int tt_aim_gaf(const struct tt_model *m, const struct tt_modes *md, int nmodes,
+               const double *k, int nk, const tt_aero_opts *o, int quadratic, int chordwise,
+               tt_cmat **Q, tt_err *err)
+{
+    tt_tterms_opts t;
+    tt_tterms_opts_init(&t, TT_TTERMS_AIM);
+    t.quadratic = quadratic;
+    t.chordwise = chordwise;
+    return tt_tterms_gaf(m, md, nmodes, k, nk, o, &t, Q, err);
+}
+
+int tt_csir_gaf(const struct tt_model *m, const struct tt_modes *md, int nmodes,
+                const double *k, int nk, const tt_aero_opts *o, int quadratic, int chordwise,
+                tt_cmat **Q, tt_err *err)
+{
+    tt_tterms_opts t;
+    tt_tterms_opts_init(&t, TT_TTERMS_CSIR);
+    t.quadratic = quadratic;
+    t.chordwise = chordwise;
+    return tt_tterms_gaf(m, md, nmodes, k, nk, o, &t, Q, err);
+}
+
+/* ---- steady consistency check ------------------------------------------------- */
+
+int tt_tterms_steady_gforce(const struct tt_model *m, const struct tt_modes *md, int nmodes,
+                            const tt_aero_opts *o, int mode, double eps, double *G, tt_err *err)
+{
+    if (nmodes < 1 || nmodes > md->n || mode < 0 || mode >= md->n)
+        return TT_ERR(err, TT_EINVAL, "steady gforce: mode %d / nmodes %d out of range 1..%d",
+                      mode + 1, nmodes, md->n);
+    if (tt_aero_resolve(m->aero, m->st, err)) return err->code;
+    tt_boxes *b0 = NULL, *b = NULL;
+    tt_boxmodes *bm = NULL;
+    int rc;
+    if ((rc = tt_aero_boxes(m->aero, o, &b0, err)) || (rc = tt_aero_boxes(m->aero, o, &b, err)) ||
+        (rc = tt_aero_spline(m->aero, m->st, b0, md, nmodes, &bm, err)))
+        goto done;
+    for (int p = 0; p < b->n; p++) {
+        tt_attach at = tt_aero_surface(m->aero, b->surf[p])->attach;
+        if (at.kind == TT_ATTACH_NONE) continue;
+        for (int q = 0; q < 4; q++) {
+            double u[3], th[3];
+            if ((rc = tt_modes_point(m->st, md, mode, at, b0->corner[p][q], u, th, err))) goto done;
+            for (int d = 0; d < 3; d++) b->corner[p][q][d] += eps * u[d];
+        }
+    }
+    if ((rc = tt_boxes_finish(b, err))) goto done;
+    int n = b->n;
+    tt_mat *D = tt_mat_alloc(n, n), *w = tt_mat_alloc(n, 1);
+    if (!D || !w) {
+        tt_mat_free(D); tt_mat_free(w);
+        rc = TT_ERR(err, TT_ENOMEM, "steady gforce: out of memory");
+        goto done;
+    }
+    for (int p = 0; p < n; p++) w->a[p] = -b->normal[p][0];
+    if (!(rc = tt_vlm_d0(b, o, D, err)) && !(rc = tt_linalg_solve(D, w, err))) {
+        for (int j = 0; j < nmodes; j++) {
+            G[j] = 0;
+            for (int p = 0; p < n; p++)
+                G[j] += w->a[p] * b->area[p] * tt_v3_dot(b->normal[p], bm->ul[(size_t)j * n + p]);
+        }
+    }
+    tt_mat_free(D);
+    tt_mat_free(w);
+done:
+    tt_boxes_free(b0);
+    tt_boxes_free(b);
+    tt_boxmodes_free(bm);
+    return rc;
+}
