@@ -50,4 +50,16 @@ for _, meth in ipairs{ "csir", "aim" } do
   t:ok(up and down, meth .. ": flutter speed not monotonic in HTP incidence (-9..+9 deg)")
   print(("# %s, floor on:%s"):format(meth, line:sub(2)))
 end
+-- paper 3.2.4: without chordwise forces and quadratic modes the flutter
+-- mode switches to a much higher-frequency one below about -3 deg; with
+-- chordwise forces it does not
+local function f6(chord)
+  local rr = c:flutter{ method = "csir", rho = 1.225, V = Vc, floor = true, incidence = -6, quadratic = false,
+    chordwise = chord, progress = false }
+  return rr.frequency or 0
+end
+local hi, lo = f6(false), f6(true)
+t:ok(hi > 10, "csir, -6 deg, no hij, no Fx: a high-frequency flutter mode", hi)
+t:ok(lo > 0 and lo < 3, "csir, -6 deg, no hij, with Fx: fin flutter (about 1.3 Hz)", lo)
+print(("# csir -6 deg without quadratic modes: %.2f Hz without chordwise forces, %.2f Hz with"):format(hi, lo))
 t:done()

@@ -1,0 +1,55 @@
+-- AiM supplementary terms (src/tterms.c, physics.md 3.2): structure of the
+-- appended matrix Q_TT = Q_aim - Q_dlm on the loaded canonical T-tail.
+-- Tilting, the yaw part of the sideslip term and the quadratic modes are
+-- real and independent of k; the velocity terms (fore-aft dynamic
+-- pressure, lateral velocity) are imaginary and proportional to k; the
+-- fore-aft term scales with cv - 1 (the DLM on the inclined boxes already
+-- holds one unit of it).
+local t = require("ttail.tap").new()
+local m = ttail.case("canonical_ttail", { nspan = 6, htp_nspan = 8, nchord = 4 })
+local ks = { 0, 0.1, 0.5 }
+local o = { k = ks, nmodes = 3, incidence = 5, floor = true }
+local d = m:gaf(o)
+local function aim(extra)
+  local p = {}
+  for k, v in pairs(o) do p[k] = v end
+  for k, v in pairs(extra or {}) do p[k] = v end
+  return m:_gaf_aim(p)
+end
+local a = aim()
+local function delta(A, B, i, j) local r, im = A:get(i, j); local r2, i2 = B:get(i, j); return r - r2, im - i2 end
+local reerr, imerr, lin, scale = 0, 0, 0, 0
+for i = 1, 3 do for j = 1, 3 do
+  local r0, i0 = delta(a[1], d[1], i, j)
+  local r1, i1 = delta(a[2], d[2], i, j)
+  local r5, i5 = delta(a[3], d[3], i, j)
+  scale = math.max(scale, math.abs(r0), math.abs(i5))
+  reerr = math.max(reerr, math.abs(r1 - r0), math.abs(r5 - r0))
+  imerr = math.max(imerr, math.abs(i0))
+  lin = math.max(lin, math.abs(i5 - 5 * i1))
+end end
+t:ok(scale > 0, "the terms are present at 5 deg", scale)
+t:ok(reerr <= 1e-12 * scale, "Re(Q_TT) does not depend on k", reerr)
+t:ok(imerr <= 1e-12 * scale, "Q_TT(k = 0) is real", imerr)
+t:ok(lin <= 1e-12 * scale, "Im(Q_TT) is proportional to k", lin)
+
+-- cv: Q(cv) - Q(1) is imaginary and proportional to cv - 1
+local q1, q3 = aim{ cv = 1, k = 0.1 }, aim{ cv = 3, k = 0.1 }
+local q2 = a[2]
+local re, prop, size = 0, 0, 0
+for i = 1, 3 do for j = 1, 3 do
+  local r31, i31 = delta(q3, q1, i, j)
+  local _, i21 = delta(q2, q1, i, j)
+  re = math.max(re, math.abs(r31)); prop = math.max(prop, math.abs(i31 - 2 * i21))
+  size = math.max(size, math.abs(i31))
+end end
+t:ok(size > 0 and re <= 1e-14 and prop <= 1e-12 * size, "cv term: imaginary, proportional to cv - 1", size)
+
+-- quadratic = false removes a real symmetric matrix; chordwise = false the
+-- x force components (the pitch tilting of the lift among them)
+local nq = aim{ quadratic = false }
+local nc = aim{ quadratic = false, chordwise = false }
+local dx = 0
+for i = 1, 3 do for j = 1, 3 do dx = math.max(dx, math.abs((delta(nq[2], nc[2], i, j)))) end end
+t:ok(dx > 0, "chordwise = false changes the tilting terms", dx)
+t:done()
