@@ -19,7 +19,8 @@ typedef struct tt_tterms_opts {
     int quadratic;          /* add sum_p F0_p . psi_ij(p) (quadratic mode components) */
     int chordwise;          /* 0: drop the x (chordwise) components of the added forces */
     double cv;              /* AiM: total quasi-steady factor of the load change with
-                             * fore-aft velocity, dL = L0 cv (-u_x')/U (default 2, q ~ V^2) */
+                             * fore-aft velocity, dL = L0 cv (-u_x')/U (default 2, q ~ V^2);
+                             * cv - 1 is appended: the DLM on the inclined boxes holds one */
 } tt_tterms_opts;
 
 /* Defaults: quadratic and chordwise on, cv = 2. */
@@ -27,19 +28,12 @@ void tt_tterms_opts_init(tt_tterms_opts *t, int method);
 
 /* Q(k) = Q_DLM(k) + T-tail terms, per unit dynamic pressure, for the first
  * nmodes modes at k[i] = omega bref / V (Q[i] nmodes x nmodes, allocated
- * here). The steady load is the VLM solution at o's incidences and aoa.
- * o->ysym (half models) is refused. */
+ * here): tt_aero_gaf's signature plus the method and toggles in t. The
+ * steady load is the VLM solution at o's incidences and aoa. o->ysym (half
+ * models) is refused. Not cached (tt_aero_gaf's cache is the aero area's). */
 int tt_tterms_gaf(const struct tt_model *m, const struct tt_modes *md, int nmodes,
                   const double *k, int nk, const tt_aero_opts *o, const tt_tterms_opts *t,
                   tt_cmat **Q, tt_err *err);
-
-/* The same signature as tt_aero_gaf plus the toggles (cv = 2 for AiM). */
-int tt_aim_gaf(const struct tt_model *m, const struct tt_modes *md, int nmodes,
-               const double *k, int nk, const tt_aero_opts *o, int quadratic, int chordwise,
-               tt_cmat **Q, tt_err *err);
-int tt_csir_gaf(const struct tt_model *m, const struct tt_modes *md, int nmodes,
-                const double *k, int nk, const tt_aero_opts *o, int quadratic, int chordwise,
-                tt_cmat **Q, tt_err *err);
 
 /* Consistency check: generalised steady forces per unit dynamic pressure,
  * G[j] = sum_p phi_j(l_p) . dcp_p A_p N_p (j < nmodes), of the steady VLM

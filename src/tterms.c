@@ -463,28 +463,6 @@ fail:
     return err->code;
 }
 
-int tt_aim_gaf(const struct tt_model *m, const struct tt_modes *md, int nmodes,
-               const double *k, int nk, const tt_aero_opts *o, int quadratic, int chordwise,
-               tt_cmat **Q, tt_err *err)
-{
-    tt_tterms_opts t;
-    tt_tterms_opts_init(&t, TT_TTERMS_AIM);
-    t.quadratic = quadratic;
-    t.chordwise = chordwise;
-    return tt_tterms_gaf(m, md, nmodes, k, nk, o, &t, Q, err);
-}
-
-int tt_csir_gaf(const struct tt_model *m, const struct tt_modes *md, int nmodes,
-                const double *k, int nk, const tt_aero_opts *o, int quadratic, int chordwise,
-                tt_cmat **Q, tt_err *err)
-{
-    tt_tterms_opts t;
-    tt_tterms_opts_init(&t, TT_TTERMS_CSIR);
-    t.quadratic = quadratic;
-    t.chordwise = chordwise;
-    return tt_tterms_gaf(m, md, nmodes, k, nk, o, &t, Q, err);
-}
-
 /* ---- steady consistency check ------------------------------------------------- */
 
 int tt_tterms_steady_gforce(const struct tt_model *m, const struct tt_modes *md, int nmodes,
