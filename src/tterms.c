@@ -8,6 +8,11 @@
  * bound vortices (and from the last one to the trailing edge), carrying the
  * summed gamma0 of the upstream boxes of their strip (the wake beyond the
  * trailing edge is force-free and carries no load); the box modal motion.
+ * The steady induced velocity v0 of these terms comes from horseshoes whose
+ * legs follow the strip edges (in the surface's plane, the small-angle wake
+ * of the DLM) rather than +x: then the chordwise segments lie on the legs
+ * and no vortex line passes close to a point where a load is evaluated,
+ * whatever the incidence.
  * Per unit q, Kutta-Joukowski reads f = 2 gamma (V/U x l).
  *
  * AiM = Q_DLM + Q_TT with
@@ -34,11 +39,14 @@
  *   (geometric AIC change times Gamma0, physics.md §4.6 item 4: without it
  *   a rigid rotation of a loaded surface is not load-neutral);
  *   loads: the DLM pressure load q dcp A n of the enhanced dcp, plus on every
- *   bound and chordwise segment 2 dgamma (v0 x l), 2 gamma0 ((-i k/bref u) x l)
- *   and 2 gamma0 ((x + v0) x (theta x l)); quadratic modes (toggle) as (4).
- *   Not included: the change of the induced velocity at the segments
- *   (Gamma0 x dv_induced), the gradient term at the segments (singular on the
- *   lattice), and geometric changes of the unsteady (DLM) part of the AIC.
+ *   bound and chordwise segment 2 dgamma (v0 x l), 2 gamma0 ((x + v0) x
+ *   (theta x l)) and 2 gamma0 (dV x l) with dV = -i k/bref u + dv_induced +
+ *   the change of v0 at the segment when it and the steady horseshoes move
+ *   with the mode (gradient and geometric terms together, so that the
+ *   segment's own bound vortex moves with it); dv_induced is the velocity of
+ *   the circulation change dgamma through quasi-steady horseshoes (the
+ *   unsteady wake's own lag is not in it); quadratic modes (toggle) as (4).
+ *   Not included: geometric changes of the unsteady (DLM) part of the AIC.
  *
  * chordwise = 0 drops the x components of every added force (including F0
  * in the quadratic term); the DLM part is untouched. The steady induced
@@ -81,52 +89,95 @@ static void seg_vel(const double a[3], const double b[3], const double p[3], dou
     for (int d = 0; d < 3; d++) v[d] = f * c[d];
 }
 
-/* Unit-circulation velocity at p of the semi-infinite line from a along +x. */
-static void leg_vel(const double a[3], const double p[3], double v[3])
+/* Unit-circulation velocity at p of the semi-infinite line from a along
+ * the unit vector e. */
+static void leg_vel(const double a[3], const double e[3], const double p[3], double v[3])
 {
-    double r[3];
+    double r[3], c[3];
     tt_v3_sub(p, a, r);
-    /* x cross r = (0, -r_z, r_y) */
-    double h2 = r[1] * r[1] + r[2] * r[2], l = sqrt(tt_v3_dot(r, r));
+    tt_v3_cross(e, r, c);
+    double h2 = tt_v3_dot(c, c), l = sqrt(tt_v3_dot(r, r));
     if (h2 < CUTOFF * CUTOFF) { v[0] = v[1] = v[2] = 0; return; }
-    double f = (1 + r[0] / l) / (FOUR_PI * h2);
-    v[0] = 0; v[1] = -f * r[2]; v[2] = f * r[1];
+    double f = (1 + tt_v3_dot(e, r) / l) / (FOUR_PI * h2);
+    for (int d = 0; d < 3; d++) v[d] = f * c[d];
 }
 
-/* Unit horseshoe: in from +infinity to P1, bound P1 -> P3, out to +infinity. */
-static void hs_vel(const double P1[3], const double P3[3], const double p[3], double v[3])
+/* Is p0 on the line of the segment a -> b, or of the leg from a along e? */
+static int on_segment_line(const double a[3], const double b[3], const double p0[3])
 {
-    double a[3], c[3];
-    seg_vel(P1, P3, p, v);
-    leg_vel(P1, p, a);
-    leg_vel(P3, p, c);
-    for (int d = 0; d < 3; d++) v[d] += c[d] - a[d];
+    double r0[3], r1[3], c[3];
+    tt_v3_sub(b, a, r0); tt_v3_sub(p0, a, r1);
+    tt_v3_cross(r1, r0, c);
+    return tt_v3_dot(c, c) < CUTOFF * CUTOFF * tt_v3_dot(r0, r0);
+}
+static int on_leg_line(const double a[3], const double e[3], const double p0[3])
+{
+    double r[3], c[3];
+    tt_v3_sub(p0, a, r);
+    tt_v3_cross(e, r, c);
+    return tt_v3_dot(c, c) < CUTOFF * CUTOFF;
 }
 
-/* v0/U at p of the horseshoes P1[s] -> P3[s] (gamma0 = Gamma0/U) and of
- * their floor images (reflected in z = 0 with the sides swapped, as in the
- * DLM). */
-static void hs_field(int n, const double (*P1)[3], const double (*P3)[3], const double *g0,
-                     int floor, const double p[3], double v[3])
+/* Unit chordwise direction of box s's left (side 0) or right (side 1) edge. */
+static void edge_dir(const tt_boxes *b, int s, int side, double e[3])
+{
+    const double (*c)[3] = (const double (*)[3])b->corner[s];
+    tt_v3_sub(side ? c[2] : c[1], side ? c[3] : c[0], e);
+    double l = sqrt(tt_v3_dot(e, e));
+    for (int d = 0; d < 3; d++) e[d] /= l;
+}
+
+/* v0/U at p of the steady horseshoes of the lattice b (gamma0 = Gamma0/U),
+ * bound ends at P1[s], P3[s] (b's own, or displaced by a mode), legs along
+ * the chord of their strip edge: on a surface at incidence the legs stay in
+ * its plane and on the lines of the chordwise segments, so no vortex line
+ * passes near a load point off its own line (small-angle wake, as the DLM
+ * has it). Floor images are reflected in z = 0 with the sides swapped. When
+ * p0 is given, vortex lines of b that pass through p0 are left out (a
+ * segment's own vortex and those collinear with it: cut off there, and so
+ * is the change of their velocity when p moves with them). */
+static void hs_field(const tt_boxes *b, const double (*P1)[3], const double (*P3)[3],
+                     const double (*EL)[3], const double (*ER)[3], const double *g0, int floor,
+                     const double p[3], const double *p0, double v[3])
 {
     v[0] = v[1] = v[2] = 0;
-    for (int s = 0; s < n; s++) {
+    for (int s = 0; s < b->n; s++) {
         if (g0[s] == 0) continue;
-        double w[3];
-        hs_vel(P1[s], P3[s], p, w);
-        for (int d = 0; d < 3; d++) v[d] += g0[s] * w[d];
-        if (floor) {
-            double A[3] = { P3[s][0], P3[s][1], -P3[s][2] };
-            double B[3] = { P1[s][0], P1[s][1], -P1[s][2] };
-            hs_vel(A, B, p, w);
-            for (int d = 0; d < 3; d++) v[d] += g0[s] * w[d];
+        double eL[3], eR[3], eL0[3], eR0[3];
+        edge_dir(b, s, 0, eL0);
+        edge_dir(b, s, 1, eR0);
+        memcpy(eL, EL ? EL[s] : eL0, sizeof eL);
+        memcpy(eR, ER ? ER[s] : eR0, sizeof eR);
+        for (int im = 0; im <= (floor ? 1 : 0); im++) {
+            double A[3], B[3], A0[3], B0[3], eA[3], eB[3], eA0[3], eB0[3], w[3];
+            memcpy(A, im ? P3[s] : P1[s], sizeof A); memcpy(B, im ? P1[s] : P3[s], sizeof B);
+            memcpy(A0, im ? b->P3[s] : b->P1[s], sizeof A0); memcpy(B0, im ? b->P1[s] : b->P3[s], sizeof B0);
+            memcpy(eA, im ? eR : eL, sizeof eA); memcpy(eB, im ? eL : eR, sizeof eB);
+            memcpy(eA0, im ? eR0 : eL0, sizeof eA); memcpy(eB0, im ? eL0 : eR0, sizeof eB);
+            if (im) {
+                A[2] = -A[2]; B[2] = -B[2]; A0[2] = -A0[2]; B0[2] = -B0[2];
+                eA[2] = -eA[2]; eB[2] = -eB[2]; eA0[2] = -eA0[2]; eB0[2] = -eB0[2];
+            }
+            if (!p0 || !on_segment_line(A0, B0, p0)) {
+                seg_vel(A, B, p, w);
+                for (int d = 0; d < 3; d++) v[d] += g0[s] * w[d];
+            }
+            /* in from infinity to A, out from B */
+            if (!p0 || !on_leg_line(A0, eA0, p0)) {
+                leg_vel(A, eA, p, w);
+                for (int d = 0; d < 3; d++) v[d] -= g0[s] * w[d];
+            }
+            if (!p0 || !on_leg_line(B0, eB0, p0)) {
+                leg_vel(B, eB, p, w);
+                for (int d = 0; d < 3; d++) v[d] += g0[s] * w[d];
+            }
         }
     }
 }
 
 static void v0_at(const tt_boxes *b, const double *g0, int floor, const double p[3], double v[3])
 {
-    hs_field(b->n, (const double (*)[3])b->P1, (const double (*)[3])b->P3, g0, floor, p, v);
+    hs_field(b, (const double (*)[3])b->P1, (const double (*)[3])b->P3, NULL, NULL, g0, floor, p, NULL, v);
 }
 
 /* ---- the loaded equilibrium and the kinematics ------------------------------- */
@@ -136,13 +187,19 @@ typedef struct tctx {
     tt_steady *s;           /* steady VLM at q = 1 (owns the boxes) */
     tt_boxmodes *bm;
     double *g0;             /* gamma0 per box */
-    /* chordwise segments: 2 per box, left (2p) and right (2p+1) strip edge */
+    /* chordwise segments: 2 per box, left (2p) and right (2p+1) strip edge
+     * from its bound vortex to the next one (or the trailing edge) */
     double (*sl)[3];        /* segment vector along the vortex */
     double (*smid)[3];
-    double *sg0;            /* summed gamma0 of the strip up to the box */
+    double *sg0;            /* summed gamma0 of the strip's horseshoes up to the box */
     double (*su)[3], (*st)[3];      /* motion at the midpoints [(mode*nseg + seg)] */
     double (*v0c)[3], (*v0l)[3], (*v0s)[3];   /* v0/U at control, load, segment points */
     double *dw;             /* CSIR: added normalwash, n x nm column-major */
+    /* CSIR: change of v0 at the load and segment points when the points
+     * and the steady horseshoes move with mode h [(h*n + p)], [(h*nseg + g)],
+     * and the unit-circulation horseshoe velocities there [(e*n + s)*3 + d] */
+    double (*dvl)[3], (*dvs)[3];
+    double *vinfl, *vinfs;
 } tctx;
 
 static void tctx_free(tctx *c)
@@ -151,6 +208,7 @@ static void tctx_free(tctx *c)
     tt_boxmodes_free(c->bm);
     free(c->g0); free(c->sl); free(c->smid); free(c->sg0); free(c->su); free(c->st);
     free(c->v0c); free(c->v0l); free(c->v0s); free(c->dw);
+    free(c->dvl); free(c->dvs); free(c->vinfl); free(c->vinfs);
 }
 
 static int tctx_build(const tt_model *m, const tt_modes *md, int nm, const tt_aero_opts *o,
@@ -182,6 +240,8 @@ static int tctx_build(const tt_model *m, const tt_modes *md, int nm, const tt_ae
     }
     for (int p = 0; p < n; p++) c->g0[p] = c->s->dcp[p] * b->dx[p] / 2;
     for (int p = 0; p < n; p++) {
+        /* the strip edges between consecutive bound vortices (the last one to
+         * the trailing edge), on the lines of the horseshoe legs */
         int last = p + 1 >= n || b->surf[p + 1] != b->surf[p] || b->strip[p + 1] != b->strip[p];
         const double *eL = last ? b->corner[p][1] : b->P1[p + 1];
         const double *eR = last ? b->corner[p][2] : b->P3[p + 1];
@@ -211,36 +271,98 @@ static int tctx_build(const tt_model *m, const tt_modes *md, int nm, const tt_ae
     }
     for (int g = 0; g < c->nseg; g++) v0_at(b, c->g0, o->floor, c->smid[g], c->v0s[g]);
     if (!csir) return TT_OK;
+    c->dvl = calloc((size_t)n * (size_t)nm, sizeof *c->dvl);
+    c->dvs = calloc(ns * (size_t)nm, sizeof *c->dvs);
+    c->vinfl = malloc((size_t)n * (size_t)n * 3 * sizeof *c->vinfl);
+    c->vinfs = malloc(ns * (size_t)n * 3 * sizeof *c->vinfs);
+    if (!c->dvl || !c->dvs || !c->vinfl || !c->vinfs) {
+        tctx_free(c);
+        return TT_ERR(err, TT_ENOMEM, "csir: out of memory");
+    }
+    {
+        double *one = malloc((size_t)n * sizeof *one);
+        if (!one) { tctx_free(c); return TT_ERR(err, TT_ENOMEM, "csir: out of memory"); }
+        for (int s = 0; s < n; s++) one[s] = 0;
+        for (int s = 0; s < n; s++) {
+            one[s] = 1;
+            for (int e = 0; e < n; e++)
+                hs_field(b, (const double (*)[3])b->P1, (const double (*)[3])b->P3, NULL, NULL, one,
+                         o->floor,
+                         b->load[e], NULL, c->vinfl + ((size_t)e * n + s) * 3);
+            for (int g = 0; g < c->nseg; g++)
+                hs_field(b, (const double (*)[3])b->P1, (const double (*)[3])b->P3, NULL, NULL, one,
+                         o->floor,
+                         c->smid[g], NULL, c->vinfs + ((size_t)g * n + s) * 3);
+            one[s] = 0;
+        }
+        free(one);
+    }
     /* the steady horseshoes carried by each mode (bound ends displaced, the
-     * legs stay along the free stream), by central differences: the change
-     * of v0 at the fixed control points */
-    double (*Pp)[3] = malloc(4 * (size_t)n * sizeof *Pp);
+     * legs turned with the surface), by central differences: the change of
+     * v0 at the fixed control points */
+    double (*Pp)[3] = malloc(8 * (size_t)n * sizeof *Pp);
     if (!Pp) { tctx_free(c); return TT_ERR(err, TT_ENOMEM, "csir: out of memory"); }
     double (*Pm)[3] = Pp + n, (*Qp)[3] = Pp + 2 * n, (*Qm)[3] = Pp + 3 * n;
+    double (*Lp)[3] = Pp + 4 * n, (*Lm)[3] = Pp + 5 * n, (*Rp)[3] = Pp + 6 * n, (*Rm)[3] = Pp + 7 * n;
     const double hg = 1e-3;
     for (int h = 0; h < nm; h++) {
         for (int p = 0; p < n; p++) {
             tt_attach at = tt_aero_surface(m->aero, b->surf[p])->attach;
-            double u1[3] = { 0, 0, 0 }, u3[3] = { 0, 0, 0 }, t[3];
+            double u1[3] = { 0, 0, 0 }, u3[3] = { 0, 0, 0 }, t1[3] = { 0, 0, 0 }, t3[3] = { 0, 0, 0 };
             if (at.kind != TT_ATTACH_NONE &&
-                (tt_modes_point(m->st, md, h, at, b->P1[p], u1, t, err) ||
-                 tt_modes_point(m->st, md, h, at, b->P3[p], u3, t, err))) {
+                (tt_modes_point(m->st, md, h, at, b->P1[p], u1, t1, err) ||
+                 tt_modes_point(m->st, md, h, at, b->P3[p], u3, t3, err))) {
                 free(Pp);
                 tctx_free(c);
                 return err->code;
             }
+            /* the legs turn with the surface (they lie in its plane) */
+            double eL[3], eR[3], tL[3], tR[3];
+            edge_dir(b, p, 0, eL);
+            edge_dir(b, p, 1, eR);
+            tt_v3_cross(t1, eL, tL);
+            tt_v3_cross(t3, eR, tR);
             for (int d = 0; d < 3; d++) {
                 Pp[p][d] = b->P1[p][d] + hg * u1[d]; Pm[p][d] = b->P1[p][d] - hg * u1[d];
                 Qp[p][d] = b->P3[p][d] + hg * u3[d]; Qm[p][d] = b->P3[p][d] - hg * u3[d];
+                Lp[p][d] = eL[d] + hg * tL[d]; Lm[p][d] = eL[d] - hg * tL[d];
+                Rp[p][d] = eR[d] + hg * tR[d]; Rm[p][d] = eR[d] - hg * tR[d];
             }
         }
         for (int p = 0; p < n; p++) {
             double vp[3], vm[3];
-            hs_field(n, (const double (*)[3])Pp, (const double (*)[3])Qp, c->g0, o->floor, b->ctrl[p], vp);
-            hs_field(n, (const double (*)[3])Pm, (const double (*)[3])Qm, c->g0, o->floor, b->ctrl[p], vm);
+            hs_field(b, (const double (*)[3])Pp, (const double (*)[3])Qp, (const double (*)[3])Lp,
+                     (const double (*)[3])Rp, c->g0, o->floor, b->ctrl[p], NULL, vp);
+            hs_field(b, (const double (*)[3])Pm, (const double (*)[3])Qm, (const double (*)[3])Lm,
+                     (const double (*)[3])Rm, c->g0, o->floor, b->ctrl[p], NULL, vm);
             double w = 0;
             for (int d = 0; d < 3; d++) w += b->normal[p][d] * (vp[d] - vm[d]) / (2 * hg);
             c->dw[(size_t)h * n + p] = w;
+        }
+        /* at the load and segment points moving with the mode as well */
+        for (int p = 0; p < n; p++) {
+            double xp[3], xm[3], vp[3], vm[3];
+            const double *u = c->bm->ul[(size_t)h * n + p];
+            for (int d = 0; d < 3; d++) { xp[d] = b->load[p][d] + hg * u[d]; xm[d] = b->load[p][d] - hg * u[d]; }
+            hs_field(b, (const double (*)[3])Pp, (const double (*)[3])Qp, (const double (*)[3])Lp,
+                     (const double (*)[3])Rp, c->g0, o->floor, xp,
+                           b->load[p], vp);
+            hs_field(b, (const double (*)[3])Pm, (const double (*)[3])Qm, (const double (*)[3])Lm,
+                     (const double (*)[3])Rm, c->g0, o->floor, xm,
+                           b->load[p], vm);
+            for (int d = 0; d < 3; d++) c->dvl[(size_t)h * n + p][d] = (vp[d] - vm[d]) / (2 * hg);
+        }
+        for (int g = 0; g < c->nseg; g++) {
+            double xp[3], xm[3], vp[3], vm[3];
+            const double *u = c->su[(size_t)h * ns + g];
+            for (int d = 0; d < 3; d++) { xp[d] = c->smid[g][d] + hg * u[d]; xm[d] = c->smid[g][d] - hg * u[d]; }
+            hs_field(b, (const double (*)[3])Pp, (const double (*)[3])Qp, (const double (*)[3])Lp,
+                     (const double (*)[3])Rp, c->g0, o->floor, xp,
+                           c->smid[g], vp);
+            hs_field(b, (const double (*)[3])Pm, (const double (*)[3])Qm, (const double (*)[3])Lm,
+                     (const double (*)[3])Rm, c->g0, o->floor, xm,
+                           c->smid[g], vm);
+            for (int d = 0; d < 3; d++) c->dvs[(size_t)h * ns + g][d] = (vp[d] - vm[d]) / (2 * hg);
         }
     }
     free(Pp);
@@ -281,18 +403,31 @@ static void ccross(const double complex a[3], const double b[3], double complex 
 }
 
 /* Kutta-Joukowski change on a segment l at a point with steady v0/U, moving
- * with (u, theta), per unit q:
- *   2 dgam (v0 x l) + 2 gam0 [ (-i kd u) x l + (x + v0) x (theta x l) ]. */
+ * with (u, theta), per unit q, dv the change of the induced velocity there:
+ *   2 dgam (v0 x l) + 2 gam0 [ (-i kd u + dv) x l + (x + v0) x (theta x l) ]. */
 static void kj_seg(double complex dgam, double gam0, const double v0[3], const double l[3],
-                   const double u[3], const double th[3], double kd, double complex f[3])
+                   const double u[3], const double th[3], const double complex dv[3], double kd,
+                   double complex f[3])
 {
     double vl[3], tl[3], V0[3] = { 1 + v0[0], v0[1], v0[2] }, rot[3];
     tt_v3_cross(v0, l, vl);
     tt_v3_cross(th, l, tl);
     tt_v3_cross(V0, tl, rot);
-    double complex vel[3] = { -I * kd * u[0], -I * kd * u[1], -I * kd * u[2] }, ul[3];
+    double complex vel[3], ul[3];
+    for (int d = 0; d < 3; d++) vel[d] = -I * kd * u[d] + dv[d];
     ccross(vel, l, ul);
     for (int d = 0; d < 3; d++) f[d] = 2 * dgam * vl[d] + 2 * gam0 * (ul[d] + rot[d]);
+}
+
+/* dv = (change of v0 moving with the mode) + sum_s vinf[s] dgam_s. */
+static void dv_at(const double *vinf, int n, const double complex *dgam, const double dmove[3],
+                  double complex dv[3])
+{
+    for (int d = 0; d < 3; d++) dv[d] = dmove[d];
+    for (int s = 0; s < n; s++) {
+        if (dgam[s] == 0) continue;
+        for (int d = 0; d < 3; d++) dv[d] += vinf[(size_t)s * 3 + d] * dgam[s];
+    }
 }
 
 /* Q[j][i] += phi_j(point) . f (f the force of mode i). */
@@ -376,7 +511,7 @@ static int add_csir(const tctx *c, const tt_cmat *Qjj, double kd, int chordwise,
     tt_mat *W1 = tt_mat_alloc(n, nm), *W2 = tt_mat_alloc(n, nm);
     tt_cmat *W = tt_cmat_alloc(n, nm), *dW = tt_cmat_alloc(n, nm);
     tt_cmat *P = tt_cmat_alloc(n, nm), *dP = tt_cmat_alloc(n, nm);
-    double complex *dg = malloc(ns * sizeof *dg);
+    double complex *dg = malloc((ns + (size_t)n) * sizeof *dg), *db = dg + ns;
     if (!W1 || !W2 || !W || !dW || !P || !dP || !dg) {
         tt_mat_free(W1); tt_mat_free(W2); tt_cmat_free(W); tt_cmat_free(dW);
         tt_cmat_free(P); tt_cmat_free(dP); free(dg);
@@ -391,25 +526,32 @@ static int add_csir(const tctx *c, const tt_cmat *Qjj, double kd, int chordwise,
     tt_linalg_zgemm('N', 'N', 1, Qjj, W, 0, P);     /* dcp of the enhanced condition */
     tt_linalg_zgemm('N', 'N', 1, Qjj, dW, 0, dP);   /* its part beyond the DLM */
     for (int i = 0; i < nm; i++) {
+        /* circulation changes: per horseshoe, summed along the strips */
+        for (int p = 0; p < n; p++) {
+            db[p] = TT_AT(P, p, i) * b->dx[p] / 2;
+            dg[2 * p] = db[p] + (b->row[p] > 0 ? dg[2 * (p - 1)] : 0);
+            dg[2 * p + 1] = dg[2 * p];
+        }
         for (int p = 0; p < n; p++) {
             size_t ix = (size_t)i * n + p;
             /* pressure load of the added dcp */
-            double complex f[3], g[3];
+            double complex f[3], g[3], dv[3];
             for (int d = 0; d < 3; d++) f[d] = TT_AT(dP, p, i) * b->area[p] * b->normal[p][d];
             /* chordwise = 0 keeps the DLM-type pressure load whole */
             gen_add(Q, i, c->bm->ul, (size_t)n, (size_t)p, f, 1);
-            double complex dgam = TT_AT(P, p, i) * b->dx[p] / 2;
+            if (c->g0[p] == 0 && db[p] == 0) continue;
             double lb[3];
             tt_v3_sub(b->P3[p], b->P1[p], lb);
-            kj_seg(dgam, c->g0[p], c->v0l[p], lb, c->bm->ul[ix], c->bm->tl[ix], kd, g);
+            dv_at(c->vinfl + (size_t)p * n * 3, n, db, c->dvl[ix], dv);
+            kj_seg(db[p], c->g0[p], c->v0l[p], lb, c->bm->ul[ix], c->bm->tl[ix], dv, kd, g);
             gen_add(Q, i, c->bm->ul, (size_t)n, (size_t)p, g, chordwise);
-            dg[2 * p] = dgam + (b->row[p] > 0 ? dg[2 * (p - 1)] : 0);
-            dg[2 * p + 1] = dg[2 * p];
         }
         for (int gi = 0; gi < c->nseg; gi++) {
+            if (c->sg0[gi] == 0 && dg[gi] == 0) continue;
             size_t ix = (size_t)i * ns + gi;
-            double complex f[3];
-            kj_seg(dg[gi], c->sg0[gi], c->v0s[gi], c->sl[gi], c->su[ix], c->st[ix], kd, f);
+            double complex f[3], dv[3];
+            dv_at(c->vinfs + (size_t)gi * n * 3, n, db, c->dvs[ix], dv);
+            kj_seg(dg[gi], c->sg0[gi], c->v0s[gi], c->sl[gi], c->su[ix], c->st[ix], dv, kd, f);
             gen_add(Q, i, c->su, ns, (size_t)gi, f, chordwise);
         }
     }

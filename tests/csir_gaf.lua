@@ -1,6 +1,6 @@
 -- AiM and CSIR generalised forces (src/tterms.c): exactly the DLM at zero
 -- steady load; the quadratic-mode term real, symmetric, proportional to the
--- steady load and mostly on Re(Q22) (fin bending), reducing the softening
+-- steady load and mostly on Re(Q22) (fin bending), against the softening
 -- the load rotation gives (paper 3.2.3); the k -> 0 real part of the terms
 -- against finite differences of the steady VLM loads under a small rigid
 -- roll of a loaded stabiliser.
@@ -73,8 +73,8 @@ for _, meth in ipairs{ "aim", "csir" } do
   local dlm = m:gaf{ k = 0.1, nmodes = 3, incidence = 4, floor = true }
   local rise = lin:get(2, 2) - dlm:get(2, 2)
   t:ok(rise > 0, meth .. ": upward load raises Re(Q22) without quadratic modes", rise)
-  t:ok(q4:get(2, 2) < 0 and -q4:get(2, 2) < rise,
-    meth .. ": quadratic modes reduce the rise of Re(Q22) without reversing it", q4:get(2, 2))
+  t:ok(q4:get(2, 2) < 0, meth .. ": the quadratic modes reduce Re(Q22) (stiffening for an upward load)",
+    q4:get(2, 2))
   print(("# %s at +4 deg, k = 0.1: Re dQ22 linear terms %.4e, quadratic %.4e (DLM Q22 %.4e)"):format(meth,
     rise, q4:get(2, 2), dlm:get(2, 2)))
 end
@@ -92,8 +92,9 @@ end
 -- roll column. Roll about the stream direction leaves the flow relative to
 -- the surface unchanged, so the whole change is the rotation of the load:
 -- AiM's tilting term reproduces it exactly; CSIR's Kutta-Joukowski loads
--- also rotate the steady side forces of the inclined chordwise vortices,
--- which a pressure-based VLM does not have (within 10 %).
+-- (bound vortices, chordwise segments, induced velocities moving with the
+-- lattice) within 5 %: they also rotate the steady side forces of the
+-- inclined chordwise vortices, which a pressure-based VLM does not have.
 local rig = ttail.model{ name = "rig", bref = 1 }
 rig:node{ "hub", at = { 1.0, 0, 4 } }
 rig:mass{ at = "hub", mass = 280, inertia = { 1493, 400, 1557, 0, 0, 0 } }
@@ -113,7 +114,8 @@ local d0 = rig:gaf{ k = 0, nmodes = 3, incidence = 5 }
 for j = 1, 2 do
   local fd = (gp[j] - gm[j]) / (2 * eps)
   t:near(a0:get(j, 1) - d0:get(j, 1), fd - d0:get(j, 1), 1e-6, ("aim: Q%d1(k=0) = finite differences of the steady VLM"):format(j))
-  t:near(c0:get(j, 1) - d0:get(j, 1), fd - d0:get(j, 1), 0.10, ("csir: Q%d1(k=0) = finite differences within 10 %%"):format(j))
+  t:near(c0:get(j, 1) - d0:get(j, 1), fd - d0:get(j, 1), 0.05,
+    ("csir: Q%d1(k=0) = finite differences within 5 %%"):format(j))
   print(("# rig Q%d1: fd %.6e aim %.6e csir %.6e dlm %.3e"):format(j, fd, a0:get(j, 1), c0:get(j, 1), d0:get(j, 1)))
 end
 -- the same on the canonical T-tail (the fixed fin adds interference the

@@ -3,19 +3,20 @@
 -- without quadratic modes and chordwise forces, and the linearised UVLM
 -- (VALIDATION.md 1a: CSIR and UVLM agree well at negative incidence, within
 -- 10 % at +9 deg). Printed for comparison, not asserted. Arguments: fin
--- strips, HTP strips, chordwise boxes (default 6 8 4).
+-- strips, HTP strips, chordwise boxes, modes (default 6 8 4 6).
 local a = arg or {}
 local mesh = { nspan = tonumber(a[1]) or 6, htp_nspan = tonumber(a[2]) or 8, nchord = tonumber(a[3]) or 4 }
+local nmodes = tonumber(a[4]) or 6
 local m = ttail.case("canonical_ttail", mesh)
 local V = { from = 80, to = 400, step = 10 }
 local function fmt(r)
   return r and r.speed and ("%6.1f m/s %5.2f Hz"):format(r.speed, r.frequency) or "      stable     "
 end
-print(("canonical T-tail, fin %dx%d, HTP %dx%d, floor on"):format(mesh.nspan, mesh.nchord,
-  mesh.htp_nspan, mesh.nchord))
+print(("canonical T-tail, fin %dx%d, HTP %dx%d, floor on, %d modes"):format(mesh.nspan, mesh.nchord,
+  mesh.htp_nspan, mesh.nchord, nmodes))
 print("  inc   csir                aim                 csir (no hij, no Fx)  uvlm")
 for _, inc in ipairs{ -9, -6, -3, 0, 3, 6, 9 } do
-  local o = { rho = 1.225, V = V, floor = true, incidence = inc, progress = false }
+  local o = { rho = 1.225, V = V, floor = true, incidence = inc, progress = false, nmodes = nmodes }
   local function run(meth, extra)
     local p = {}
     for k, v in pairs(o) do p[k] = v end
