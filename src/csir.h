@@ -19,8 +19,7 @@ typedef struct tt_tterms_opts {
     int quadratic;          /* add sum_p F0_p . psi_ij(p) (quadratic mode components) */
     int chordwise;          /* 0: drop the x (chordwise) components of the added forces */
     double cv;              /* AiM: total quasi-steady factor of the load change with
-                             * fore-aft velocity, dL = L0 cv (-u_x')/U (default 2, q ~ V^2);
-                             * cv - 1 is appended: the DLM on the inclined boxes holds one */
+                             * fore-aft velocity, dL = L0 cv (-u_x')/U (default 2, q ~ V^2) */
 } tt_tterms_opts;
 
 /* Defaults: quadratic and chordwise on, cv = 2. */
@@ -29,8 +28,10 @@ void tt_tterms_opts_init(tt_tterms_opts *t, int method);
 /* Q(k) = Q_DLM(k) + T-tail terms, per unit dynamic pressure, for the first
  * nmodes modes at k[i] = omega bref / V (Q[i] nmodes x nmodes, allocated
  * here): tt_aero_gaf's signature plus the method and toggles in t. The
- * steady load is the VLM solution at o's incidences and aoa. o->ysym (half
- * models) is refused. Not cached (tt_aero_gaf's cache is the aero area's). */
+ * steady load is the VLM solution at o's incidences and aoa; Q_DLM and the
+ * terms use the boxes without incidence and aoa (small-angle frame), so
+ * Q_DLM is tt_aero_gaf at zero incidence. o->ysym (half models) is refused.
+ * Not cached. */
 int tt_tterms_gaf(const struct tt_model *m, const struct tt_modes *md, int nmodes,
                   const double *k, int nk, const tt_aero_opts *o, const tt_tterms_opts *t,
                   tt_cmat **Q, tt_err *err);

@@ -2,26 +2,26 @@
  * (physics.md §2.2 and §3.2, both unconfirmed reconstructions).
  *
  * Common ingredients: the steady VLM at the requested incidences/aoa per
- * unit dynamic pressure (box loads F0_p = dcp0 A N at the 1/4-chord load
- * points; horseshoe circulations gamma0 = Gamma0/U = dcp0 dx/2); the
- * chordwise vortex segments along the strip edges between consecutive
- * bound vortices (and from the last one to the trailing edge), carrying the
+ * unit dynamic pressure gives dcp0 per box; everything else lives on the
+ * boxes without incidence and aoa (the small-angle frame of the DLM, in
+ * which the paper's standard DLM gives one flutter speed for every
+ * incidence): the DLM part is exactly m:gaf at zero incidence, the steady
+ * box loads are F0_p = dcp0 A n at the 1/4-chord load points, the
+ * horseshoe circulations gamma0 = Gamma0/U = dcp0 dx/2; the chordwise
+ * vortex segments run along the strip edges between consecutive bound
+ * vortices (and from the last one to the trailing edge), carrying the
  * summed gamma0 of the upstream boxes of their strip (the wake beyond the
- * trailing edge is force-free and carries no load); the box modal motion.
- * The steady induced velocity v0 of these terms comes from horseshoes whose
- * legs follow the strip edges (in the surface's plane, the small-angle wake
- * of the DLM) rather than +x: then the chordwise segments lie on the legs
- * and no vortex line passes close to a point where a load is evaluated,
- * whatever the incidence.
- * Per unit q, Kutta-Joukowski reads f = 2 gamma (V/U x l).
+ * trailing edge is force-free and carries no load). The steady induced
+ * velocity v0 comes from the horseshoes with their legs along the strip
+ * edges, so the chordwise segments lie on the legs. Per unit q,
+ * Kutta-Joukowski reads f = 2 gamma (V/U x l).
  *
  * AiM = Q_DLM + Q_TT with
  *   (1) tilting of the steady box loads: theta_i(l_p) x F0_p (real);
  *   (2) fore-aft velocity changing the dynamic pressure of the loaded boxes:
- *       dF = F0 (cv - 1)(-i k/bref u_x): of the total factor cv (2: q ~ V^2,
- *       circulation adapting) the DLM on the inclined boxes already supplies
- *       one unit through the normalwash -N.u (N_x u_x), so only cv - 1 is
- *       appended (the frozen-circulation Kutta-Joukowski part);
+ *       dF = F0 cv (-i k/bref u_x), cv = 2 by default (q ~ V^2: one unit
+ *       from Kutta-Joukowski with frozen circulation, one from the
+ *       circulation adapting to the slower relative flow);
  *   (3) sideslip on the loaded surfaces: Kutta-Joukowski force on the
  *       chordwise segments from the in-plane velocity across the segment
  *       and the rotation about the box normal (yaw), its component along
@@ -31,7 +31,9 @@
  *   Not included: static aeroelastic change of dihedral (physics.md §3.2 4).
  *
  * CSIR = DLM AIC with the enhanced boundary condition and loads:
- *   boundary condition at the control points: the standard DLM normalwash
+ *   boundary condition at the control points: the standard DLM normalwash,
+ *   -w0 u_x' (the steady normal flow w0 of the inclined surface scales with
+ *   the relative airspeed: the circulation part of the fore-aft term)
  *   plus v0.(theta x n) (rotation in the steady induced flow, all three
  *   components of the horseshoe velocity) plus ((grad v0) u).n (control
  *   point moving through the non-uniform steady flow) plus the change of v0
@@ -129,10 +131,9 @@ static void edge_dir(const tt_boxes *b, int s, int side, double e[3])
 
 /* v0/U at p of the steady horseshoes of the lattice b (gamma0 = Gamma0/U),
  * bound ends at P1[s], P3[s] (b's own, or displaced by a mode), legs along
- * the chord of their strip edge: on a surface at incidence the legs stay in
- * its plane and on the lines of the chordwise segments, so no vortex line
- * passes near a load point off its own line (small-angle wake, as the DLM
- * has it). Floor images are reflected in z = 0 with the sides swapped. When
+ * the chord of their strip edge (the small-angle wake, as the DLM has it):
+ * they stay on the lines of the chordwise segments, and turn with the
+ * surface when the lattice moves with a mode. Floor images are reflected in z = 0 with the sides swapped. When
  * p0 is given, vortex lines of b that pass through p0 are left out (a
  * segment's own vortex and those collinear with it: cut off there, and so
  * is the change of their velocity when p moves with them). */
@@ -184,7 +185,9 @@ static void v0_at(const tt_boxes *b, const double *g0, int floor, const double p
 
 typedef struct tctx {
     int n, nm, nseg;
-    tt_steady *s;           /* steady VLM at q = 1 (owns the boxes) */
+    tt_steady *s;           /* steady VLM at q = 1 at the incidences (owns its boxes) */
+    tt_boxes *fb;           /* the boxes without incidence and aoa: every term lives here */
+    double (*F0)[3];        /* steady box loads dcp0 A n on fb, per unit q */
     tt_boxmodes *bm;
     double *g0;             /* gamma0 per box */
     /* chordwise segments: 2 per box, left (2p) and right (2p+1) strip edge
@@ -205,6 +208,8 @@ typedef struct tctx {
 static void tctx_free(tctx *c)
 {
     tt_steady_free(c->s);
+    tt_boxes_free(c->fb);
+    free(c->F0);
     tt_boxmodes_free(c->bm);
     free(c->g0); free(c->sl); free(c->smid); free(c->sg0); free(c->su); free(c->st);
     free(c->v0c); free(c->v0l); free(c->v0s); free(c->dw);
@@ -215,9 +220,14 @@ static int tctx_build(const tt_model *m, const tt_modes *md, int nm, const tt_ae
                       int csir, tctx *c, tt_err *err)
 {
     memset(c, 0, sizeof *c);
+    tt_aero_opts flat = *o;
+    flat.aoa = 0;
+    flat.nincidence = 0;
+    flat.incidence = NULL;
     if (tt_aero_resolve(m->aero, m->st, err) || tt_vlm_steady(m->aero, o, 1, 2, &c->s, err))
         return err->code;
-    const tt_boxes *b = c->s->boxes;
+    if (tt_aero_boxes(m->aero, &flat, &c->fb, err)) { tctx_free(c); return err->code; }
+    const tt_boxes *b = c->fb;
     int n = c->n = b->n;
     c->nm = nm;
     c->nseg = 2 * n;
@@ -233,12 +243,16 @@ static int tctx_build(const tt_model *m, const tt_modes *md, int nm, const tt_ae
     c->v0l = malloc((size_t)n * sizeof *c->v0l);
     c->v0s = malloc(ns * sizeof *c->v0s);
     c->dw = calloc((size_t)n * (size_t)nm, sizeof *c->dw);
-    if (!c->g0 || !c->sl || !c->smid || !c->sg0 || !c->su || !c->st || !c->v0c || !c->v0l ||
+    c->F0 = malloc((size_t)n * sizeof *c->F0);
+    if (!c->F0 || !c->g0 || !c->sl || !c->smid || !c->sg0 || !c->su || !c->st || !c->v0c || !c->v0l ||
         !c->v0s || !c->dw) {
         tctx_free(c);
         return TT_ERR(err, TT_ENOMEM, "T-tail terms: out of memory");
     }
-    for (int p = 0; p < n; p++) c->g0[p] = c->s->dcp[p] * b->dx[p] / 2;
+    for (int p = 0; p < n; p++) {
+        c->g0[p] = c->s->dcp[p] * b->dx[p] / 2;
+        for (int d = 0; d < 3; d++) c->F0[p][d] = c->s->dcp[p] * b->area[p] * b->normal[p][d];
+    }
     for (int p = 0; p < n; p++) {
         /* the strip edges between consecutive bound vortices (the last one to
          * the trailing edge), on the lines of the horseshoe legs */
@@ -444,8 +458,7 @@ static void gen_add(tt_cmat *Q, int i, const double (*u)[3], size_t stride, size
 static int add_quadratic(const tt_model *m, const tt_modes *md, const tctx *c, int chordwise,
                          tt_cmat *Q, tt_err *err)
 {
-    const tt_steady *s = c->s;
-    const tt_boxes *b = s->boxes;
+    const tt_boxes *b = c->fb;
     for (int p = 0; p < c->n; p++) {
         if (c->g0[p] == 0) continue;
         tt_attach at = tt_aero_surface(m->aero, b->surf[p])->attach;
@@ -454,8 +467,8 @@ static int add_quadratic(const tt_model *m, const tt_modes *md, const tctx *c, i
             for (int j = i; j < c->nm; j++) {
                 double psi[3];
                 if (tt_modes_quadratic(m->st, md, i, j, at, b->load[p], psi, err)) return err->code;
-                double v = (chordwise ? s->force[p][0] * psi[0] : 0) + s->force[p][1] * psi[1] +
-                           s->force[p][2] * psi[2];
+                double v = (chordwise ? c->F0[p][0] * psi[0] : 0) + c->F0[p][1] * psi[1] +
+                           c->F0[p][2] * psi[2];
                 TT_AT(Q, i, j) += v;
                 if (j != i) TT_AT(Q, j, i) += v;
             }
@@ -466,19 +479,19 @@ static int add_quadratic(const tt_model *m, const tt_modes *md, const tctx *c, i
 /* The AiM terms (1)-(3) at kd = k/bref. */
 static void add_aim(const tctx *c, double kd, double cv, int chordwise, tt_cmat *Q)
 {
-    const tt_boxes *b = c->s->boxes;
+    const tt_boxes *b = c->fb;
     int n = c->n;
     size_t ns = (size_t)c->nseg;
     for (int i = 0; i < c->nm; i++) {
         for (int p = 0; p < n; p++) {
-            const double *F0 = c->s->force[p];
+            const double *F0 = c->F0[p];
             if (c->g0[p] == 0) continue;
             size_t ix = (size_t)i * n + p;
             const double *u = c->bm->ul[ix], *t = c->bm->tl[ix];
             double tilt[3];
             tt_v3_cross(t, F0, tilt);
             double complex f[3];
-            for (int d = 0; d < 3; d++) f[d] = tilt[d] + F0[d] * (cv - 1) * (-I * kd * u[0]);
+            for (int d = 0; d < 3; d++) f[d] = tilt[d] + F0[d] * cv * (-I * kd * u[0]);
             gen_add(Q, i, c->bm->ul, (size_t)n, (size_t)p, f, chordwise);
         }
         for (int g = 0; g < c->nseg; g++) {
@@ -505,7 +518,7 @@ static void add_aim(const tctx *c, double kd, double cv, int chordwise, tt_cmat 
 static int add_csir(const tctx *c, const tt_cmat *Qjj, double kd, int chordwise, tt_cmat *Q,
                     tt_err *err)
 {
-    const tt_boxes *b = c->s->boxes;
+    const tt_boxes *b = c->fb;
     int n = c->n, nm = c->nm;
     size_t ns = (size_t)c->nseg;
     tt_mat *W1 = tt_mat_alloc(n, nm), *W2 = tt_mat_alloc(n, nm);
@@ -520,8 +533,11 @@ static int add_csir(const tctx *c, const tt_cmat *Qjj, double kd, int chordwise,
     tt_aero_normalwash(b, c->bm, W1, W2);
     for (int h = 0; h < nm; h++)
         for (int p = 0; p < n; p++) {
-            TT_AT(W, p, h) = TT_AT(W1, p, h) + I * kd * TT_AT(W2, p, h) + c->dw[(size_t)h * n + p];
-            TT_AT(dW, p, h) = c->dw[(size_t)h * n + p];
+            /* the steady normal flow w0 of the inclined surface scales with the
+             * relative airspeed U - u_x' (fore-aft motion, circulation part) */
+            double wx = -c->s->w[p] * c->bm->uj[(size_t)h * n + p][0];
+            TT_AT(W, p, h) = TT_AT(W1, p, h) + I * kd * (TT_AT(W2, p, h) + wx) + c->dw[(size_t)h * n + p];
+            TT_AT(dW, p, h) = I * kd * wx + c->dw[(size_t)h * n + p];
         }
     tt_linalg_zgemm('N', 'N', 1, Qjj, W, 0, P);     /* dcp of the enhanced condition */
     tt_linalg_zgemm('N', 'N', 1, Qjj, dW, 0, dP);   /* its part beyond the DLM */
@@ -584,8 +600,8 @@ int tt_tterms_gaf(const struct tt_model *m, const struct tt_modes *md, int nmode
         if (tt_interrupt_pending()) { TT_ERR(err, TT_EINTR, "interrupted"); goto fail; }
         double kd = k[i] / m->bref;
         tt_cmat *Qjj;
-        if (tt_dlm_qjj(c.s->boxes, kd, o, &Qjj, err)) goto fail;
-        int rc = tt_aero_gaf_from_qjj(c.s->boxes, c.bm, Qjj, kd, &Q[i], err);
+        if (tt_dlm_qjj(c.fb, kd, o, &Qjj, err)) goto fail;
+        int rc = tt_aero_gaf_from_qjj(c.fb, c.bm, Qjj, kd, &Q[i], err);
         if (!rc) {
             if (t->method == TT_TTERMS_AIM) add_aim(&c, kd, t->cv, t->chordwise, Q[i]);
             else rc = add_csir(&c, Qjj, kd, t->chordwise, Q[i], err);

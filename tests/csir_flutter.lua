@@ -34,46 +34,54 @@ t:ok(ra.method == "aim" and tostring(ra):find("cv=1 terms=tilt,qvel,sideslip,qua
 t:raises(function() c:flutter{ method = "csir", rho = 1.225, V = Vc, cv = 2 } end, "'cv' applies to method",
   "cv only with aim")
 
--- Flutter against HTP incidence (coarse mesh, floor on). With the first 4
--- modes, an upward HTP load lowers the fin-torsion flutter speed steadily
--- (about 175 -> 111 m/s from 0 to +9 deg, still about 1.75 Hz), a downward
--- one removes it below 400 m/s (AiM at -9 deg: a 3.4 Hz flutter at 387 m/s). With the default 6 modes a branch of modes
--- 5-6 (about 60 Hz, k about 2, where 4 boxes per chord are coarse) flutters
--- at negative incidence, which makes the speed curve non-monotonic
--- (VALIDATION.md 1a asks for a non-monotonic curve; here that is its cause).
-for _, meth in ipairs{ "csir", "aim" } do
-  local sp4, sp6, line = {}, {}, ""
-  local f4 = {}
-  for i, inc in ipairs{ -9, -6, -3, 0, 3, 6, 9 } do
-    local r4 = c:flutter{ method = meth, rho = 1.225, V = Vc, floor = true, incidence = inc, nmodes = 4,
-      progress = false }
-    local r6 = c:flutter{ method = meth, rho = 1.225, V = Vc, floor = true, incidence = inc, progress = false }
-    sp4[i] = r4.speed or math.huge
-    f4[i] = r4.frequency or 0
-    sp6[i] = r6.speed or math.huge
-    line = line .. (" %+d:%s/%s"):format(inc, r4.speed and ("%.0f"):format(r4.speed) or "stable",
-      r6.speed and ("%.0f m/s %.1f Hz"):format(r6.speed, r6.frequency) or "stable")
-  end
-  t:ok(sp4[5] < sp4[4] and sp4[6] < sp4[5] and sp4[7] < sp4[6] and sp4[7] < 0.8 * sp4[4],
-    meth .. ", 4 modes: an upward HTP load lowers the flutter speed", ("%.0f %.0f %.0f %.0f"):format(sp4[4],
-      sp4[5], sp4[6], sp4[7]))
-  t:ok(f4[7] > 1.5 and f4[7] < 2.0, meth .. ", 4 modes, +9 deg: still fin-torsion flutter", f4[7])
-  t:ok(sp4[1] > 300 and sp4[2] > 300 and sp4[3] > 300,
-    meth .. ", 4 modes: a downward load raises it above 300 m/s or removes it (-9..-3 deg)")
-  local up, down = false, false
-  for i = 2, #sp6 do
-    if sp6[i] > sp6[i - 1] then up = true elseif sp6[i] < sp6[i - 1] then down = true end
-  end
-  t:ok(up and down, meth .. ", 6 modes: flutter speed not monotonic in HTP incidence (-9..+9 deg)")
-  print(("# %s, floor on, 4 modes / 6 modes:%s"):format(meth, line))
+-- Flutter against HTP incidence (coarse mesh, 4 modes, floor on): CSIR
+-- gives a non-monotonic curve (about 155 m/s at -6 deg, 177 at 0, 216 at
+-- +6, 202 at +9), the fin-torsion flutter frequency rising with an upward
+-- load (1.74 -> 2.3 Hz; the UVLM gives 1.90, 2.11, 2.31 Hz at +3, +6, +9
+-- deg, tests/bench/tterms.lua); without quadratic modes and chordwise
+-- forces it comes close to AiM (paper 3.2.4).
+local sp, fr, line = {}, {}, ""
+for i, inc in ipairs{ -9, -6, -3, 0, 3, 6, 9 } do
+  local rr = c:flutter{ method = "csir", rho = 1.225, V = Vc, floor = true, incidence = inc, nmodes = 4,
+    progress = false }
+  sp[i] = rr.speed or math.huge
+  fr[i] = rr.frequency or 0
+  line = line .. (" %+d:%s"):format(inc, rr.speed and ("%.0f m/s %.2f Hz"):format(rr.speed, rr.frequency) or "stable")
 end
--- paper 3.2.4 (without chordwise forces and quadratic modes the flutter mode
--- switches to a much higher-frequency one below about -3 deg; with chordwise
--- forces it does not): printed, not reproduced here (see the report)
-for _, chord in ipairs{ false, true } do
+print("# csir, 4 modes, floor on:" .. line)
+t:ok(sp[2] < sp[4] and sp[6] > sp[4] and sp[7] < sp[6],
+  "csir: flutter speed not monotonic in HTP incidence (down at -6, up at +6, down again at +9)")
+t:ok(fr[7] > 2.1 and fr[7] < 2.5 and fr[5] > fr[4] and fr[6] > fr[5],
+  "csir: flutter frequency rises with an upward load (about 2.3 Hz at +9 deg)", fr[7])
+local function run(meth, inc, extra)
+  local o = { method = meth, rho = 1.225, V = Vc, floor = true, incidence = inc, nmodes = 4, progress = false }
+  for k, v in pairs(extra or {}) do o[k] = v end
+  return c:flutter(o)
+end
+for _, inc in ipairs{ -3, 3, 9 } do
+  local a = run("aim", inc)
+  local n = run("csir", inc, { quadratic = false, chordwise = false })
+  t:near(n.speed, a.speed, 0.10, ("%+d deg: csir without quadratic modes and chordwise forces within 10 %% of aim"):format(inc))
+  print(("# %+d deg: aim %.1f m/s, csir (no hij, no Fx) %.1f m/s"):format(inc, a.speed, n.speed))
+end
+-- quadratic modes: dropping them is conservative on one side of zero
+-- incidence and not on the other (paper 3.2.3)
+local q3, n3 = run("csir", 6), run("csir", 6, { quadratic = false })
+local qm, nm = run("csir", -6), run("csir", -6, { quadratic = false })
+print(("# csir +6 deg: %.1f m/s with hij, %.1f without; -6 deg: %.1f with, %.1f without"):format(q3.speed,
+  n3.speed, qm.speed, nm.speed))
+t:ok(n3.speed < q3.speed and nm.speed > qm.speed,
+  "csir: without quadratic modes conservative at +6 deg, non-conservative at -6 deg")
+-- paper 3.2.4: without chordwise forces and quadratic modes the flutter
+-- mode switches to a much higher-frequency one below about -3 deg; with
+-- chordwise forces it does not (6 modes, as in the default)
+local function f6(chord)
   local rr = c:flutter{ method = "csir", rho = 1.225, V = Vc, floor = true, incidence = -6, quadratic = false,
     chordwise = chord, progress = false }
-  print(("# csir -6 deg, no hij, chordwise %s: %s"):format(chord and "on" or "off",
-    rr.speed and ("%.0f m/s %.2f Hz"):format(rr.speed, rr.frequency) or "stable"))
+  return rr.frequency or 0
 end
+local hi, lo = f6(false), f6(true)
+t:ok(hi > 10, "csir, -6 deg, no hij, no Fx: a high-frequency flutter mode", hi)
+t:ok(lo > 0 and lo < 3, "csir, -6 deg, no hij, with Fx: fin flutter", lo)
+print(("# csir -6 deg without quadratic modes: %.2f Hz without chordwise forces, %.2f Hz with"):format(hi, lo))
 t:done()

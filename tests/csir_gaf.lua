@@ -70,7 +70,7 @@ for _, meth in ipairs{ "aim", "csir" } do
   -- paper 3.2.3: an upward trim load raises Re(Q22) (softening) through the
   -- rotation of the load; the quadratic modes reduce that slope
   local q4, lin = quad(meth, 4)
-  local dlm = m:gaf{ k = 0.1, nmodes = 3, incidence = 4, floor = true }
+  local dlm = m:gaf{ k = 0.1, nmodes = 3, floor = true }   -- the DLM part: no incidence
   local rise = lin:get(2, 2) - dlm:get(2, 2)
   t:ok(rise > 0, meth .. ": upward load raises Re(Q22) without quadratic modes", rise)
   t:ok(q4:get(2, 2) < 0, meth .. ": the quadratic modes reduce Re(Q22) (stiffening for an upward load)",
@@ -91,7 +91,8 @@ end
 -- +-eps gives, by central differences, the k -> 0 generalised forces of the
 -- roll column. Roll about the stream direction leaves the flow relative to
 -- the surface unchanged, so the whole change is the rotation of the load:
--- AiM's tilting term reproduces it exactly; CSIR's Kutta-Joukowski loads
+-- AiM's tilting term reproduces it (within 1 %: the terms use the box
+-- geometry without incidence, loads along its normals); CSIR's Kutta-Joukowski loads
 -- (bound vortices, chordwise segments, induced velocities moving with the
 -- lattice) within 5 %: they also rotate the steady side forces of the
 -- inclined chordwise vortices, which a pressure-based VLM does not have.
@@ -110,10 +111,11 @@ local gp = rig:_steady_gforce{ mode = 1, eps = eps, nmodes = 3, incidence = 5 }
 local gm = rig:_steady_gforce{ mode = 1, eps = -eps, nmodes = 3, incidence = 5 }
 local a0 = rig:_gaf_aim{ k = 0, nmodes = 3, incidence = 5, quadratic = false }
 local c0 = rig:_gaf_csir{ k = 0, nmodes = 3, incidence = 5, quadratic = false }
-local d0 = rig:gaf{ k = 0, nmodes = 3, incidence = 5 }
+local d0 = rig:gaf{ k = 0, nmodes = 3 }
 for j = 1, 2 do
   local fd = (gp[j] - gm[j]) / (2 * eps)
-  t:near(a0:get(j, 1) - d0:get(j, 1), fd - d0:get(j, 1), 1e-6, ("aim: Q%d1(k=0) = finite differences of the steady VLM"):format(j))
+  t:near(a0:get(j, 1) - d0:get(j, 1), fd - d0:get(j, 1), 0.01,
+    ("aim: Q%d1(k=0) = finite differences of the steady VLM within 1 %%"):format(j))
   t:near(c0:get(j, 1) - d0:get(j, 1), fd - d0:get(j, 1), 0.05,
     ("csir: Q%d1(k=0) = finite differences within 5 %%"):format(j))
   print(("# rig Q%d1: fd %.6e aim %.6e csir %.6e dlm %.3e"):format(j, fd, a0:get(j, 1), c0:get(j, 1), d0:get(j, 1)))
