@@ -133,8 +133,8 @@ static void edge_dir(const tt_boxes *b, int s, int side, double e[3])
  * bound ends at P1[s], P3[s] (b's own, or displaced by a mode), legs along
  * the chord of their strip edge (the small-angle wake, as the DLM has it):
  * they stay on the lines of the chordwise segments, and turn with the
- * surface when the lattice moves with a mode. Floor images are reflected in z = 0 with the sides swapped. When
- * p0 is given, vortex lines of b that pass through p0 are left out (a
+ * surface when the lattice moves with a mode. Floor images are reflected
+ * in z = 0 with the sides swapped. When p0 is given, vortex lines of b that pass through p0 are left out (a
  * segment's own vortex and those collinear with it: cut off there, and so
  * is the change of their velocity when p moves with them). */
 static void hs_field(const tt_boxes *b, const double (*P1)[3], const double (*P3)[3],
