@@ -188,6 +188,8 @@ typedef struct tctx {
     tt_steady *s;           /* steady VLM at q = 1 at the incidences (owns its boxes) */
     tt_boxes *fb;           /* the boxes without incidence and aoa: every term lives here */
     double (*F0)[3];        /* steady box loads dcp0 A n on fb, per unit q */
+    double (*vinf)[3];      /* free stream / U in body axes (aoa), per box */
+    double (*dN)[3];        /* normal with the incidences (not aoa) minus the fb normal */
     tt_boxmodes *bm;
     double *g0;             /* gamma0 per box */
     /* chordwise segments: 2 per box, left (2p) and right (2p+1) strip edge
@@ -209,7 +211,7 @@ static void tctx_free(tctx *c)
 {
     tt_steady_free(c->s);
     tt_boxes_free(c->fb);
-    free(c->F0);
+    free(c->F0); free(c->vinf); free(c->dN);
     tt_boxmodes_free(c->bm);
     free(c->g0); free(c->sl); free(c->smid); free(c->sg0); free(c->su); free(c->st);
     free(c->v0c); free(c->v0l); free(c->v0s); free(c->dw);
@@ -244,7 +246,9 @@ static int tctx_build(const tt_model *m, const tt_modes *md, int nm, const tt_ae
     c->v0s = malloc(ns * sizeof *c->v0s);
     c->dw = calloc((size_t)n * (size_t)nm, sizeof *c->dw);
     c->F0 = malloc((size_t)n * sizeof *c->F0);
-    if (!c->F0 || !c->g0 || !c->sl || !c->smid || !c->sg0 || !c->su || !c->st || !c->v0c || !c->v0l ||
+    c->vinf = malloc((size_t)n * sizeof *c->vinf);
+    c->dN = malloc((size_t)n * sizeof *c->dN);
+    if (!c->F0 || !c->vinf || !c->dN || !c->g0 || !c->sl || !c->smid || !c->sg0 || !c->su || !c->st || !c->v0c || !c->v0l ||
         !c->v0s || !c->dw) {
         tctx_free(c);
         return TT_ERR(err, TT_ENOMEM, "T-tail terms: out of memory");
@@ -252,6 +256,24 @@ static int tctx_build(const tt_model *m, const tt_modes *md, int nm, const tt_ae
     for (int p = 0; p < n; p++) {
         c->g0[p] = c->s->dcp[p] * b->dx[p] / 2;
         for (int d = 0; d < 3; d++) c->F0[p][d] = c->s->dcp[p] * b->area[p] * b->normal[p][d];
+    }
+    /* The free stream in body axes: the aoa turns the whole model (the
+     * structure with it), so in the frame of the boxes without aoa it comes
+     * at (cos a, 0, sin a), along the fin's span as well. An incidence turns
+     * a surface on the structure: the free stream stays along x, the surface
+     * normal differs from b's by dN (used in the boundary condition). */
+    {
+        tt_boxes *bi = NULL;
+        tt_aero_opts inc = *o;
+        inc.aoa = 0;
+        if (tt_aero_boxes(m->aero, &inc, &bi, err)) { tctx_free(c); return err->code; }
+        double a = o->aoa * 3.14159265358979323846 / 180;
+        for (int p = 0; p < n; p++)
+            for (int d = 0; d < 3; d++) {
+                c->vinf[p][d] = d == 0 ? cos(a) : d == 2 ? sin(a) : 0;
+                c->dN[p][d] = bi->normal[p][d] - b->normal[p][d];
+            }
+        tt_boxes_free(bi);
     }
     for (int p = 0; p < n; p++) {
         /* the strip edges between consecutive bound vortices (the last one to
@@ -380,7 +402,7 @@ static int tctx_build(const tt_model *m, const tt_modes *md, int nm, const tt_ae
         }
     }
     free(Pp);
-    /* enhanced boundary condition: dw += v0.(theta x n) + ((grad v0) u).n,
+    /* enhanced boundary condition: dw += (v0 + V - x).(theta x n) + ((grad v0) u).n,
      * the gradient by central differences at the control points */
     for (int p = 0; p < n; p++) {
         double G[3][3], hd = 1e-4 * fabs(b->dx[p]);
@@ -398,7 +420,11 @@ static int tctx_build(const tt_model *m, const tt_modes *md, int nm, const tt_ae
             const double *u = c->bm->uj[i], *t = c->bm->tj[i];
             double tn[3];
             tt_v3_cross(t, N, tn);
-            double w = tt_v3_dot(c->v0c[p], tn);
+            /* the steady flow beyond U x: induced, and the free stream's own
+             * components in the surface's axes (aoa: along the fin's span) */
+            double V[3] = { c->v0c[p][0] + c->vinf[p][0] - 1, c->v0c[p][1] + c->vinf[p][1],
+                            c->v0c[p][2] + c->vinf[p][2] };
+            double w = tt_v3_dot(V, tn);
             for (int d = 0; d < 3; d++)
                 w += N[d] * (G[d][0] * u[0] + G[d][1] * u[1] + G[d][2] * u[2]);
             c->dw[i] += w;
@@ -416,15 +442,18 @@ static void ccross(const double complex a[3], const double b[3], double complex 
     r[2] = a[0] * b[1] - a[1] * b[0];
 }
 
-/* Kutta-Joukowski change on a segment l at a point with steady v0/U, moving
- * with (u, theta), per unit q, dv the change of the induced velocity there:
- *   2 dgam (v0 x l) + 2 gam0 [ (-i kd u + dv) x l + (x + v0) x (theta x l) ]. */
-static void kj_seg(double complex dgam, double gam0, const double v0[3], const double l[3],
-                   const double u[3], const double th[3], const double complex dv[3], double kd,
-                   double complex f[3])
+/* Kutta-Joukowski change on a segment l at a point with steady flow
+ * (vi + v0)/U (vi the free stream in the surface's axes, v0 induced),
+ * moving with (u, theta), per unit q, dv the change of the induced velocity
+ * there; the part 2 dgam (x x l) is the DLM's pressure load:
+ *   2 dgam ((vi - x + v0) x l) + 2 gam0 [ (-i kd u + dv) x l + (vi + v0) x (theta x l) ]. */
+static void kj_seg(double complex dgam, double gam0, const double vi[3], const double v0[3],
+                   const double l[3], const double u[3], const double th[3],
+                   const double complex dv[3], double kd, double complex f[3])
 {
-    double vl[3], tl[3], V0[3] = { 1 + v0[0], v0[1], v0[2] }, rot[3];
-    tt_v3_cross(v0, l, vl);
+    double vl[3], tl[3], V0[3], V1[3], rot[3];
+    for (int d = 0; d < 3; d++) { V0[d] = vi[d] + v0[d]; V1[d] = V0[d] - (d == 0); }
+    tt_v3_cross(V1, l, vl);
     tt_v3_cross(th, l, tl);
     tt_v3_cross(V0, tl, rot);
     double complex vel[3], ul[3];
@@ -499,11 +528,11 @@ static void add_aim(const tctx *c, double kd, double cv, int chordwise, tt_cmat 
             size_t ix = (size_t)i * ns + g;
             const double *N = b->normal[g / 2], *l = c->sl[g], *u = c->su[ix], *t = c->st[ix];
             /* sideslip: the change of the relative flow in the surface's axes,
-             * -i kd u - theta x e_x, across the segment (unit s = N x l / |l|) */
-            double sv[3], ll = sqrt(tt_v3_dot(l, l)), tx[3], e_x[3] = { 1, 0, 0 }, sl[3];
+             * -i kd u - theta x V, across the segment (unit s = N x l / |l|) */
+            double sv[3], ll = sqrt(tt_v3_dot(l, l)), tx[3], sl[3];
             tt_v3_cross(N, l, sv);
             for (int d = 0; d < 3; d++) sv[d] /= ll;
-            tt_v3_cross(t, e_x, tx);
+            tt_v3_cross(t, c->vinf[g / 2], tx);
             double complex beta = 0;
             for (int d = 0; d < 3; d++) beta += (-I * kd * u[d] - tx[d]) * sv[d];
             tt_v3_cross(sv, l, sl);
@@ -533,9 +562,10 @@ static int add_csir(const tctx *c, const tt_cmat *Qjj, double kd, int chordwise,
     tt_aero_normalwash(b, c->bm, W1, W2);
     for (int h = 0; h < nm; h++)
         for (int p = 0; p < n; p++) {
-            /* the steady normal flow w0 of the inclined surface scales with the
-             * relative airspeed U - u_x' (fore-aft motion, circulation part) */
-            double wx = -c->s->w[p] * c->bm->uj[(size_t)h * n + p][0];
+            /* the surface inclined on the structure by its incidence: the
+             * motion's normal component -u'.(N_inc - n) (fore-aft motion
+             * through the inclined surface, the circulation part) */
+            double wx = -tt_v3_dot(c->dN[p], c->bm->uj[(size_t)h * n + p]);
             TT_AT(W, p, h) = TT_AT(W1, p, h) + I * kd * (TT_AT(W2, p, h) + wx) + c->dw[(size_t)h * n + p];
             TT_AT(dW, p, h) = I * kd * wx + c->dw[(size_t)h * n + p];
         }
@@ -559,7 +589,7 @@ static int add_csir(const tctx *c, const tt_cmat *Qjj, double kd, int chordwise,
             double lb[3];
             tt_v3_sub(b->P3[p], b->P1[p], lb);
             dv_at(c->vinfl + (size_t)p * n * 3, n, db, c->dvl[ix], dv);
-            kj_seg(db[p], c->g0[p], c->v0l[p], lb, c->bm->ul[ix], c->bm->tl[ix], dv, kd, g);
+            kj_seg(db[p], c->g0[p], c->vinf[p], c->v0l[p], lb, c->bm->ul[ix], c->bm->tl[ix], dv, kd, g);
             gen_add(Q, i, c->bm->ul, (size_t)n, (size_t)p, g, chordwise);
         }
         for (int gi = 0; gi < c->nseg; gi++) {
@@ -567,7 +597,7 @@ static int add_csir(const tctx *c, const tt_cmat *Qjj, double kd, int chordwise,
             size_t ix = (size_t)i * ns + gi;
             double complex f[3], dv[3];
             dv_at(c->vinfs + (size_t)gi * n * 3, n, db, c->dvs[ix], dv);
-            kj_seg(dg[gi], c->sg0[gi], c->v0s[gi], c->sl[gi], c->su[ix], c->st[ix], dv, kd, f);
+            kj_seg(dg[gi], c->sg0[gi], c->vinf[gi / 2], c->v0s[gi], c->sl[gi], c->su[ix], c->st[ix], dv, kd, f);
             gen_add(Q, i, c->su, ns, (size_t)gi, f, chordwise);
         }
     }
