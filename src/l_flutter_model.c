@@ -234,7 +234,7 @@ static int flutter_dlm(lua_State *L, tt_model *m, int tmethod)
                         quad ? "on" : "off", chord ? "on" : "off", tto.cv, quad ? ",quad" : "");
     else if (len < (int)sizeof r->toggles && tmethod == TT_TTERMS_CSIR)
         len += snprintf(r->toggles + len, sizeof r->toggles - len,
-                        " quadratic=%s chordwise=%s terms=bc(v0,grad),kj(bound,chord)%s",
+                        " quadratic=%s chordwise=%s terms=bc(v0,grad,geom),kj(bound,chord,dv)%s",
                         quad ? "on" : "off", chord ? "on" : "off", quad ? ",quad" : "");
     else if (len < (int)sizeof r->toggles)
         len += snprintf(r->toggles + len, sizeof r->toggles - len, " (quadratic=%s chordwise=%s: no effect on dlm)",
