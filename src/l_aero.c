@@ -118,31 +118,13 @@ static int l_surface(lua_State *L)
     return 0;
 }
 
-/* Shared analysis options: mach, floor, scheme, sym, incidence, aoa. The
- * incidence array lives in a userdata left on the stack. */
-static void read_aero_opts(lua_State *L, int idx, const char *func, const tt_model *m,
-                           tt_aero_opts *o)
+/* incidence = deg (every surface with a pivot) | {SURFACE = deg}: one value
+ * per surface, in a userdata left on the stack to own the array. */
+double *tt_l_incidence(lua_State *L, int idx, const char *func, const tt_model *m)
 {
-    memset(o, 0, sizeof *o);
-    o->mach = tt_l_optnum(L, idx, func, "mach", 0);
-    if (!(o->mach >= 0 && o->mach < 1))
-        luaL_error(L, "%s: option 'mach' must be in [0, 1): subsonic only (got %f)", func, o->mach);
-    o->floor = tt_l_optbool(L, idx, func, "floor", tt_l_session_bool(L, "floor", 0));
-    const char *sch = tt_l_optstr(L, idx, func, "scheme", "parabolic");
-    if (strcmp(sch, "quartic") == 0) o->quartic = 1;
-    else if (strcmp(sch, "parabolic") != 0)
-        luaL_error(L, "%s: option 'scheme' must be \"parabolic\" or \"quartic\" (got \"%s\")", func, sch);
-    const char *sym = tt_l_optstr(L, idx, func, "sym", "none");
-    if (strcmp(sym, "symmetric") == 0) o->ysym = 1;
-    else if (strcmp(sym, "antisymmetric") == 0) o->ysym = -1;
-    else if (strcmp(sym, "none") != 0)
-        luaL_error(L, "%s: option 'sym' must be \"none\", \"symmetric\" or \"antisymmetric\"", func);
-    o->aoa = tt_l_optnum(L, idx, func, "aoa", 0);
     int ns = tt_aero_nsurfaces(m->aero);
     double *inc = lua_newuserdatauv(L, (size_t)(ns > 0 ? ns : 1) * sizeof *inc, 0);
     for (int i = 0; i < ns; i++) inc[i] = 0;
-    o->incidence = inc;
-    o->nincidence = ns;
     int t = lua_getfield(L, idx, "incidence");
     if (t == LUA_TNUMBER) {
         double v = lua_tonumber(L, -1);
@@ -164,6 +146,31 @@ static void read_aero_opts(lua_State *L, int idx, const char *func, const tt_mod
         luaL_error(L, "%s: option 'incidence' must be a number or a table {SURFACE = deg}", func);
     }
     lua_pop(L, 1);
+    return inc;
+}
+
+/* Shared analysis options: mach, floor, scheme, sym, incidence, aoa. The
+ * incidence array lives in a userdata left on the stack. */
+static void read_aero_opts(lua_State *L, int idx, const char *func, const tt_model *m,
+                           tt_aero_opts *o)
+{
+    memset(o, 0, sizeof *o);
+    o->mach = tt_l_optnum(L, idx, func, "mach", 0);
+    if (!(o->mach >= 0 && o->mach < 1))
+        luaL_error(L, "%s: option 'mach' must be in [0, 1): subsonic only (got %f)", func, o->mach);
+    o->floor = tt_l_optbool(L, idx, func, "floor", tt_l_session_bool(L, "floor", 0));
+    const char *sch = tt_l_optstr(L, idx, func, "scheme", "parabolic");
+    if (strcmp(sch, "quartic") == 0) o->quartic = 1;
+    else if (strcmp(sch, "parabolic") != 0)
+        luaL_error(L, "%s: option 'scheme' must be \"parabolic\" or \"quartic\" (got \"%s\")", func, sch);
+    const char *sym = tt_l_optstr(L, idx, func, "sym", "none");
+    if (strcmp(sym, "symmetric") == 0) o->ysym = 1;
+    else if (strcmp(sym, "antisymmetric") == 0) o->ysym = -1;
+    else if (strcmp(sym, "none") != 0)
+        luaL_error(L, "%s: option 'sym' must be \"none\", \"symmetric\" or \"antisymmetric\"", func);
+    o->aoa = tt_l_optnum(L, idx, func, "aoa", 0);
+    o->incidence = tt_l_incidence(L, idx, func, m);
+    o->nincidence = tt_aero_nsurfaces(m->aero);
 }
 
 static void push_box(lua_State *L, const tt_boxes *b, const tt_aero *a, int j)
@@ -426,6 +433,37 @@ static void gaftable_class(lua_State *L)
     lua_pop(L, 1);
 }
 
+/* Other methods register their GAFs as model methods _gaf_<method> (the
+ * UVLM in l_uvlm.c, for example); m:gaf hands the same arguments over. */
+static int gaf_other(lua_State *L, const char *method)
+{
+    luaL_Buffer avail;
+    if (luaL_getmetafield(L, 1, "methods") != LUA_TTABLE)
+        return luaL_error(L, "gaf: method '%s' is not available (\"dlm\")", method);
+    int mt = lua_gettop(L);
+    lua_pushfstring(L, "_gaf_%s", method);
+    if (lua_rawget(L, mt) == LUA_TFUNCTION) {
+        lua_pushvalue(L, 1);
+        lua_pushvalue(L, 2);
+        lua_call(L, 2, LUA_MULTRET);
+        return lua_gettop(L) - mt;
+    }
+    luaL_buffinit(L, &avail);
+    luaL_addstring(&avail, "\"dlm\"");
+    lua_pushnil(L);
+    while (lua_next(L, mt)) {
+        lua_pop(L, 1);
+        const char *k = lua_type(L, -1) == LUA_TSTRING ? lua_tostring(L, -1) : "";
+        if (strncmp(k, "_gaf_", 5) == 0) {
+            luaL_addstring(&avail, ", \"");
+            luaL_addstring(&avail, k + 5);
+            luaL_addstring(&avail, "\"");
+        }
+    }
+    luaL_pushresult(&avail);
+    return luaL_error(L, "gaf: method '%s' is not available (%s)", method, lua_tostring(L, -1));
+}
+
 static int l_gaf(lua_State *L)
 {
     static const char *const known[] = { "method", "k", "nmodes", "mach", "floor", "scheme", "sym",
@@ -434,8 +472,7 @@ static int l_gaf(lua_State *L)
     luaL_checktype(L, 2, LUA_TTABLE);
     tt_l_checkopts(L, 2, "gaf", known, 0);
     const char *method = tt_l_optstr(L, 2, "gaf", "method", "dlm");
-    if (strcmp(method, "dlm") != 0)
-        luaL_error(L, "gaf: method '%s' is not available here (\"dlm\")", method);
+    if (strcmp(method, "dlm") != 0) return gaf_other(L, method);
     tt_aero_opts o;
     read_aero_opts(L, 2, "gaf", m, &o);
     int nmodes = tt_l_optint(L, 2, "gaf", "nmodes", -1);

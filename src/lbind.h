@@ -21,6 +21,10 @@ void tt_l_flutter_methods(lua_State *L);         /* m:flutter                   
 void tt_l_uvlm_methods(lua_State *L);            /* m:statespace                 (l_uvlm.c) */
 void tt_l_csir_methods(lua_State *L);            /* m:_gaf_aim, m:_gaf_csir       (l_csir.c) */
 
+/* The incidence option of an analysis (l_aero.c): one angle per surface
+ * [deg], owned by a userdata left on the stack. */
+double *tt_l_incidence(lua_State *L, int idx, const char *func, const tt_model *m);
+
 /* The model userdata: raises a type error naming the argument otherwise. */
 tt_model *tt_l_checkmodel(lua_State *L, int idx);
 #define TT_MODEL_MT "ttail.model"

@@ -84,22 +84,22 @@ int main(void)
 
     /* Wagner: step in angle of attack on a wing of aspect ratio 200 */
     {
-        int M = 8, N = 41;
+        int M = 16, N = 41;
         tt_surface wb = wing("wide", -100, 100, 0, 1, N, M);
         const tt_surface *wp[] = {&wb};
         tt_uvlm_opts_default(&o);
         o.wake = 12;
         rc = tt_uvlm_lattice_build(wp, 1, NULL, &o, &lat, &err) || tt_uvlm_aic(lat, &A0, &A0w, &err);
         OK(rc == 0, "Wagner lattice");
-        double *wn = malloc(sizeof(double) * lat->K), alpha = 0.01, dir[3] = {0, 0, 1}, F[64];
-        int rings[8];
+        double *wn = malloc(sizeof(double) * lat->K), alpha = 0.01, dir[3] = {0, 0, 1}, F[128];
+        int rings[16];
         for (int i = 0; i < lat->K; i++) {
             double c[3], n[3];
             tt_uvlm_ring_geom(lat, lat->zeta, i, c, n, NULL);
             wn[i] = alpha * n[2];
         }
         for (int i = 0; i < M; i++) rings[i] = i * N + N / 2;
-        rc = tt_uvlm_march_step(lat, A0, A0w, wn, 2, 48, dir, rings, M, F, &err);
+        rc = tt_uvlm_march_step(lat, A0, A0w, wn, 2, 96, dir, rings, M, F, &err);
         OK(rc == 0, "march");
         double dy = 200.0 / N, Lss = M_PI * alpha * dy;
         for (int chords = 2; chords <= 6; chords += 2) {
@@ -179,6 +179,96 @@ int main(void)
             NEAR(sw->pt[0].f * 2 * M_PI / wth, 0.6490, 0.05, "flutter frequency near the 2-D value");
         }
         tt_uvlm_sweep_free(sw);
+        tt_uvlm_sys_free(S);
+        tt_uvlm_modal_free(md);
+        tt_uvlm_lattice_free(lat);
+    }
+
+    /* Loaded state: for a rigid pitch mode the quasi-steady generalised
+     * force H(0) (boundary-condition geometry terms times Gamma0, rotated
+     * loaded segments, follower term of the steady loads) must equal the
+     * derivative of the steady pitching moment with angle of attack. */
+    {
+        double alpha = 5, da = 0.25, x0 = 0.5;
+        tt_surface wl = wing("wing", -3, 3, 0, 1, 12, 6);
+        const tt_surface *wp[] = {&wl};
+        double My[2], Lz[2];
+        for (int q = 0; q < 2; q++) {
+            tt_uvlm_opts_default(&o);
+            o.aoa = alpha + (q ? da : -da);
+            o.wake = 40;
+            rc = tt_uvlm_lattice_build(wp, 1, NULL, &o, &lat, &err) || tt_uvlm_aic(lat, &A0, &A0w, &err) ||
+                 tt_uvlm_steady_solve(lat, A0, A0w, &st, &err);
+            My[q] = 0;
+            for (int v = 0; v < lat->nv; v++) {
+                const double *r = lat->zeta + 3 * v, *f = st->f + 3 * v;
+                My[q] += r[2] * f[0] - (r[0] - x0) * f[2];
+            }
+            Lz[q] = st->force[2];
+            tt_uvlm_steady_free(st);
+            tt_mat_free(A0);
+            tt_mat_free(A0w);
+            tt_uvlm_lattice_free(lat);
+        }
+        double dMda = (My[1] - My[0]) / (2 * da * M_PI / 180), dLda = (Lz[1] - Lz[0]) / (2 * da * M_PI / 180);
+        tt_uvlm_opts_default(&o);
+        o.aoa = alpha;
+        o.wake = 40;
+        o.quadratic = 1;
+        rc = tt_uvlm_lattice_build(wp, 1, NULL, &o, &lat, &err);
+        tt_uvlm_modal *md = tt_uvlm_modal_alloc(2, lat->nv, 1);
+        md->omega[0] = md->omega[1] = 1;
+        for (int v = 0; v < lat->nv; v++) {
+            const double *r = lat->zeta + 3 * v;
+            double dx = r[0] - x0, dz = r[2];
+            double *u0 = md->u + 3 * v, *u1 = md->u + 3 * (lat->nv + v);
+            u0[0] = dz; u0[2] = -dx;          /* pitch nose up about y through x0 */
+            u1[2] = 1;                        /* heave */
+            double *p00 = md->psi + 3 * v;    /* d2x/dtheta2 of the rigid rotation */
+            p00[0] = -dx; p00[2] = -dz;
+        }
+        tt_uvlm_sys *S = NULL;
+        rc = rc || tt_uvlm_linearise(lat, md, &o, &S, &err);
+        tt_cmat *H = tt_cmat_alloc(2, 2);
+        rc = rc || tt_uvlm_transfer(S, 0, 0, H, &err);
+        OK(rc == 0 && S->st->loaded, "loaded linearisation (%s)", err.msg);
+        /* 0.3 %: without the follower term of the steady loads the error is 0.9 % */
+        NEAR(creal(TT_AT(H, 0, 0)), dMda, 0.003, "loaded wing: H(0) pitch = dM/dalpha of the steady solution");
+        /* the wake behind the first row stays where the steady solution put it */
+        OK(cabs(TT_AT(H, 1, 1)) < 0.01 * fabs(dLda), "loaded wing: heave force under 1 %% of dL/dalpha per chord (%g, %g)",
+           cabs(TT_AT(H, 1, 1)), dLda);
+        tt_cmat_free(H);
+        tt_uvlm_sys_free(S);
+        tt_uvlm_modal_free(md);
+        /* surge along the free stream of the loaded wing: quasi-steady
+         * dF = -2 F0 xdot / V, half from the in-plane velocity of the loaded
+         * segments, half from the change of circulation (s small, sigma = s) */
+        md = tt_uvlm_modal_alloc(2, lat->nv, 0);
+        md->omega[0] = md->omega[1] = 1;
+        for (int v = 0; v < lat->nv; v++) {
+            for (int k = 0; k < 3; k++) md->u[3 * v + k] = lat->uinf[k];
+            md->u[3 * (lat->nv + v) + 2] = 1;
+        }
+        o.quadratic = 0;
+        rc = tt_uvlm_linearise(lat, md, &o, &S, &err);
+        H = tt_cmat_alloc(2, 2);
+        double sm = 1e-4;
+        rc = rc || tt_uvlm_transfer(S, I * sm, I * sm, H, &err);
+        NEAR(cimag(TT_AT(H, 1, 0)) / sm, -2 * S->st->force[2], 1e-3,
+             "loaded wing: normal force due to surge velocity = -2 F0 / V");
+        double hx = cabs(TT_AT(H, 0, 0)) + cabs(TT_AT(H, 0, 1));
+        tt_uvlm_sys_free(S);
+        /* chordwise = false: no force along the chord, so a mode moving
+         * along x (the chord) receives none */
+        for (int v = 0; v < lat->nv; v++) {
+            md->u[3 * v] = 1;
+            md->u[3 * v + 2] = 0;
+        }
+        o.chordwise = 0;
+        rc = tt_uvlm_linearise(lat, md, &o, &S, &err) || tt_uvlm_transfer(S, I * 0.1, I * 0.1, H, &err);
+        OK(rc == 0 && hx > 1e-4 && cabs(TT_AT(H, 0, 0)) + cabs(TT_AT(H, 0, 1)) < 1e-12,
+           "chordwise = false: no generalised force on a chordwise mode (%g with chordwise forces)", hx);
+        tt_cmat_free(H);
         tt_uvlm_sys_free(S);
         tt_uvlm_modal_free(md);
         tt_uvlm_lattice_free(lat);
