@@ -31,32 +31,8 @@ static void read_aero_opts(lua_State *L, int idx, const char *func, const tt_mod
     if (strcmp(sym, "none") != 0)
         luaL_error(L, "%s: option 'sym': half models are not supported by the T-tail terms", func);
     o->aoa = tt_l_optnum(L, idx, func, "aoa", 0);
-    int ns = tt_aero_nsurfaces(m->aero);
-    double *inc = lua_newuserdatauv(L, (size_t)(ns > 0 ? ns : 1) * sizeof *inc, 0);
-    for (int i = 0; i < ns; i++) inc[i] = 0;
-    o->incidence = inc;
-    o->nincidence = ns;
-    int t = lua_getfield(L, idx, "incidence");
-    if (t == LUA_TNUMBER) {
-        double v = lua_tonumber(L, -1);
-        for (int i = 0; i < ns; i++)
-            if (tt_aero_surface(m->aero, i)->has_pivot) inc[i] = v;
-    } else if (t == LUA_TTABLE) {
-        lua_pushnil(L);
-        while (lua_next(L, -2)) {
-            const char *k = lua_type(L, -2) == LUA_TSTRING ? lua_tostring(L, -2) : NULL;
-            int i = k ? tt_aero_find(m->aero, k) : -1;
-            if (i < 0) luaL_error(L, "%s: incidence: unknown surface '%s'", func, k ? k : "?");
-            if (!lua_isnumber(L, -1)) luaL_error(L, "%s: incidence of '%s' must be a number", func, k);
-            if (!tt_aero_surface(m->aero, i)->has_pivot)
-                luaL_error(L, "%s: incidence: surface '%s' has no pivot", func, k);
-            inc[i] = lua_tonumber(L, -1);
-            lua_pop(L, 1);
-        }
-    } else if (t != LUA_TNIL) {
-        luaL_error(L, "%s: option 'incidence' must be a number or a table {SURFACE = deg}", func);
-    }
-    lua_pop(L, 1);
+    o->incidence = tt_l_incidence(L, idx, func, m);
+    o->nincidence = tt_aero_nsurfaces(m->aero);
 }
 
 /* Modes of the model in a userdata slot freed by __gc (errors may unwind). */

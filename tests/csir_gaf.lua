@@ -136,6 +136,13 @@ do
   end
 end
 
+-- m:gaf{ method = "aim" | "csir" } is m:_gaf_aim / m:_gaf_csir
+for _, meth in ipairs{ "aim", "csir" } do
+  local a = m:gaf{ method = meth, k = 0.1, nmodes = 3, incidence = 3, floor = true }
+  local b = m["_gaf_" .. meth](m, { k = 0.1, nmodes = 3, incidence = 3, floor = true })
+  t:ok(maxdiff(a, b) == 0, ("m:gaf{method = '%s'} dispatches to m:_gaf_%s"):format(meth, meth))
+end
+
 -- misuse is named
 t:raises(function() m:_gaf_csir{ k = 0.1, nmodes = 2, cv = 1 } end, "'cv' applies to method \"aim\" only",
   "cv is an AiM option")
