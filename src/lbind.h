@@ -19,6 +19,7 @@ void tt_l_struct_methods(lua_State *L);          /* m:beam, m:mass, m:clamp, m:m
 void tt_l_aero_methods(lua_State *L);            /* m:surface, m:steady, m:boxes, m:aic, m:gaf (l_aero.c) */
 void tt_l_flutter_methods(lua_State *L);         /* m:flutter                    (l_flutter.c) */
 void tt_l_uvlm_methods(lua_State *L);            /* m:statespace                 (l_uvlm.c) */
+void tt_l_csir_methods(lua_State *L);            /* m:_gaf_aim, m:_gaf_csir       (l_csir.c) */
 
 /* The incidence option of an analysis (l_aero.c): one angle per surface
  * [deg], owned by a userdata left on the stack. */

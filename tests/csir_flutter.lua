@@ -1,0 +1,106 @@
+-- m:flutter with method "aim" and "csir" on the canonical T-tail
+-- (VALIDATION.md 1a): at zero incidence exactly the DLM flutter point
+-- (targets CSIR 180 m/s floor on, 199 off; AiM 182 / 201; 5 %); trends
+-- with HTP incidence; the result names the method, the toggles and the terms.
+local t = require("ttail.tap").new()
+
+local m = ttail.case("canonical_ttail", { nspan = 12, htp_nspan = 16, nchord = 8 })
+local V = { from = 100, to = 300, step = 5 }
+local target = { csir = { on = 180, off = 199 }, aim = { on = 182, off = 201 } }
+for _, floor in ipairs{ true, false } do
+  local d = m:flutter{ method = "dlm", rho = 1.225, V = V, floor = floor, progress = false }
+  local key = floor and "on" or "off"
+  for _, meth in ipairs{ "aim", "csir" } do
+    local r = m:flutter{ method = meth, rho = 1.225, V = V, floor = floor, progress = false }
+    t:near(r.speed, d.speed, 1e-9, ("%s, zero incidence, floor %s: the DLM flutter speed"):format(meth, key))
+    t:near(r.speed, target[meth][key], 0.05, ("%s, floor %s: %g m/s within 5 %%"):format(meth, key,
+      target[meth][key]))
+    print(("# %s floor %s: %.2f m/s %.4f Hz (dlm %.2f)"):format(meth, key, r.speed, r.frequency, d.speed))
+  end
+end
+
+-- CSIR against the linearised UVLM at positive HTP incidence (reference
+-- mesh, 4 modes, floor on; VALIDATION.md 1a: within 10 % at +9 deg). At
+-- negative incidence they part (CSIR about 165 m/s at -3 and -6 deg, the
+-- UVLM 137 and 108; tests/bench/tterms.lua prints the whole sweep).
+if getmetatable(m).methods._flutter_uvlm then
+  for _, inc in ipairs{ 3, 6, 9 } do
+    local u = m:flutter{ method = "uvlm", rho = 1.225, V = { from = 100, to = 340, step = 20 }, incidence = inc,
+      floor = true, nmodes = 4, progress = false }
+    local r = m:flutter{ method = "csir", rho = 1.225, V = { from = 80, to = 400, step = 10 }, incidence = inc,
+      floor = true, nmodes = 4, progress = false }
+    t:near(r.speed, u.speed, 0.05, ("%+d deg: csir flutter speed within 5 %% of the UVLM"):format(inc))
+    t:near(r.frequency, u.frequency, 0.06, ("%+d deg: csir flutter frequency within 6 %% of the UVLM"):format(inc))
+    print(("# %+d deg: csir %.1f m/s %.3f Hz, uvlm %.1f m/s %.3f Hz"):format(inc, r.speed, r.frequency, u.speed,
+      u.frequency))
+  end
+else
+  t:skip("csir against the UVLM", "method uvlm not available")
+end
+
+-- toggles and terms in the result
+local c = ttail.case("canonical_ttail", { nspan = 6, htp_nspan = 8, nchord = 4 })
+local Vc = { from = 80, to = 400, step = 10 }
+local r = c:flutter{ method = "csir", rho = 1.225, V = Vc, floor = true, incidence = 3, quadratic = false,
+  progress = false }
+t:ok(r.method == "csir", "r.method is csir")
+local s = tostring(r)
+t:ok(s:find("quadratic=off", 1, true) and s:find("chordwise=on", 1, true) and s:find("terms=bc", 1, true)
+  and s:find("htp=3deg", 1, true), "print(r): toggles and terms of csir", s)
+local ra = c:flutter{ method = "aim", rho = 1.225, V = Vc, floor = true, incidence = 3, cv = 1, progress = false }
+t:ok(ra.method == "aim" and tostring(ra):find("cv=1 terms=tilt,qvel,sideslip,quad", 1, true),
+  "print(r): toggles and terms of aim")
+t:raises(function() c:flutter{ method = "csir", rho = 1.225, V = Vc, cv = 2 } end, "'cv' applies to method",
+  "cv only with aim")
+
+-- Flutter against HTP incidence (coarse mesh, 4 modes, floor on): CSIR
+-- gives a non-monotonic curve (about 155 m/s at -6 deg, 177 at 0, 216 at
+-- +6, 202 at +9), the fin-torsion flutter frequency rising with an upward
+-- load (1.74 -> 2.3 Hz; the UVLM gives 1.90, 2.11, 2.31 Hz at +3, +6, +9
+-- deg, tests/bench/tterms.lua); without quadratic modes and chordwise
+-- forces it comes close to AiM (paper 3.2.4).
+local sp, fr, line = {}, {}, ""
+for i, inc in ipairs{ -9, -6, -3, 0, 3, 6, 9 } do
+  local rr = c:flutter{ method = "csir", rho = 1.225, V = Vc, floor = true, incidence = inc, nmodes = 4,
+    progress = false }
+  sp[i] = rr.speed or math.huge
+  fr[i] = rr.frequency or 0
+  line = line .. (" %+d:%s"):format(inc, rr.speed and ("%.0f m/s %.2f Hz"):format(rr.speed, rr.frequency) or "stable")
+end
+print("# csir, 4 modes, floor on:" .. line)
+t:ok(sp[2] < sp[4] and sp[6] > sp[4] and sp[7] < sp[6],
+  "csir: flutter speed not monotonic in HTP incidence (down at -6, up at +6, down again at +9)")
+t:ok(fr[7] > 2.1 and fr[7] < 2.5 and fr[5] > fr[4] and fr[6] > fr[5],
+  "csir: flutter frequency rises with an upward load (about 2.3 Hz at +9 deg)", fr[7])
+local function run(meth, inc, extra)
+  local o = { method = meth, rho = 1.225, V = Vc, floor = true, incidence = inc, nmodes = 4, progress = false }
+  for k, v in pairs(extra or {}) do o[k] = v end
+  return c:flutter(o)
+end
+for _, inc in ipairs{ -3, 3, 9 } do
+  local a = run("aim", inc)
+  local n = run("csir", inc, { quadratic = false, chordwise = false })
+  t:near(n.speed, a.speed, 0.10, ("%+d deg: csir without quadratic modes and chordwise forces within 10 %% of aim"):format(inc))
+  print(("# %+d deg: aim %.1f m/s, csir (no hij, no Fx) %.1f m/s"):format(inc, a.speed, n.speed))
+end
+-- quadratic modes: dropping them is conservative on one side of zero
+-- incidence and not on the other (paper 3.2.3)
+local q3, n3 = run("csir", 6), run("csir", 6, { quadratic = false })
+local qm, nm = run("csir", -6), run("csir", -6, { quadratic = false })
+print(("# csir +6 deg: %.1f m/s with hij, %.1f without; -6 deg: %.1f with, %.1f without"):format(q3.speed,
+  n3.speed, qm.speed, nm.speed))
+t:ok(n3.speed < q3.speed and nm.speed > qm.speed,
+  "csir: without quadratic modes conservative at +6 deg, non-conservative at -6 deg")
+-- paper 3.2.4: without chordwise forces and quadratic modes the flutter
+-- mode switches to a much higher-frequency one below about -3 deg; with
+-- chordwise forces it does not (6 modes, as in the default)
+local function f6(chord)
+  local rr = c:flutter{ method = "csir", rho = 1.225, V = Vc, floor = true, incidence = -6, quadratic = false,
+    chordwise = chord, progress = false }
+  return rr.frequency or 0
+end
+local hi, lo = f6(false), f6(true)
+t:ok(hi > 10, "csir, -6 deg, no hij, no Fx: a high-frequency flutter mode", hi)
+t:ok(lo > 0 and lo < 3, "csir, -6 deg, no hij, with Fx: fin flutter", lo)
+print(("# csir -6 deg without quadratic modes: %.2f Hz without chordwise forces, %.2f Hz with"):format(hi, lo))
+t:done()
