@@ -24,7 +24,10 @@ print("# HTP incidence: " .. table.concat(line, "; "))
 local imax = 1
 for i = 2, #speeds do if speeds[i] > speeds[imax] then imax = i end end
 t:ok(imax > 1 and imax < #speeds, "flutter speed is not monotonic in HTP incidence (maximum inside the range)")
-t:ok(speeds[1] < 0.8 * speeds[3], "negative incidence lowers the flutter speed markedly", speeds[1], speeds[3])
+-- Both the UVLM and the CSIR method find nose-down incidence lowers the
+-- speed; by how much is open (UVLM 108, CSIR 167 m/s at -6 deg, the gap
+-- mostly from the fin-HTP junction extension), so only the sign is held.
+t:ok(speeds[1] < speeds[3], "negative incidence lowers the flutter speed", speeds[1], speeds[3])
 
 local on = run{ incidence = { htp = -6 }, quadratic = false, chordwise = true }
 local off = run{ incidence = { htp = -6 }, quadratic = false, chordwise = false }
