@@ -470,9 +470,10 @@ static int l_gaf(lua_State *L)
         "incidence", "aoa", "interp", NULL };
     tt_model *m = tt_l_checkmodel(L, 1);
     luaL_checktype(L, 2, LUA_TTABLE);
-    tt_l_checkopts(L, 2, "gaf", known, 0);
+    /* other methods check their own options */
     const char *method = tt_l_optstr(L, 2, "gaf", "method", "dlm");
     if (strcmp(method, "dlm") != 0) return gaf_other(L, method);
+    tt_l_checkopts(L, 2, "gaf", known, 0);
     tt_aero_opts o;
     read_aero_opts(L, 2, "gaf", m, &o);
     int nmodes = tt_l_optint(L, 2, "gaf", "nmodes", -1);

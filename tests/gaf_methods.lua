@@ -22,4 +22,8 @@ t:ok(same, "m:gaf{method='uvlm'} is m:_gaf_uvlm")
 t:ok(close, "UVLM and DLM GAFs of the Goland wing within 5 % of max|Q| at k = 0.05")
 t:raises(function() m:gaf{ method = "xyz", k = 0.1, nmodes = 2 } end,
   "gaf: method 'xyz' is not available %(\"dlm\".*\"uvlm\"", "unknown method lists the available ones")
+local Qw = m:gaf{ method = "uvlm", k = k, nmodes = 2, wake = 5 }
+t:ok(Qw.rows == 2, "m:gaf passes the UVLM's own options (wake) through")
+t:raises(function() m:gaf{ method = "uvlm", k = k, nmodes = 2, wak = 5 } end, "unknown option 'wak'",
+  "the dispatched method still rejects unknown options")
 t:done()
