@@ -7,6 +7,7 @@
 #include <lua.h>
 #include <lauxlib.h>
 #include "lbind.h"
+#include "l_flutter.h"
 #include "lutil.h"
 #include "aero.h"
 #include "flutter.h"
@@ -177,51 +178,16 @@ static void mesh_text(const tt_uvlm_lattice *lat, const tt_uvlm_opts *o, char *b
     if (used < n) snprintf(buf + used, n - used, "; wake %g chords", o->wake);
 }
 
-/* Speeds: a list, a number or {from=, to=, step= | n=}. Anchored userdata. */
+/* Speeds as for the DLM methods (l_flutter.h): sorted, repeats dropped;
+ * the buffer is a userdata left on the stack. */
 static int read_speeds(lua_State *L, int idx, const char *func, double **out)
 {
-    int t = lua_getfield(L, idx, "V");
-    int n = 0;
-    double *v = NULL;
-    if (t == LUA_TNUMBER) {
-        v = lua_newuserdatauv(L, sizeof *v, 0);
-        v[0] = lua_tonumber(L, -2);
-        n = 1;
-    } else if (t == LUA_TTABLE) {
-        int tab = lua_gettop(L);
-        if (lua_getfield(L, tab, "from") != LUA_TNIL) {
-            lua_pop(L, 1);
-            static const char *const known[] = { "from", "to", "step", "n", NULL };
-            tt_l_checkopts(L, tab, func, known, 0);
-            double a = tt_l_reqnum(L, tab, func, "from"), b = tt_l_reqnum(L, tab, func, "to");
-            double st = tt_l_optnum(L, tab, func, "step", 0);
-            int nn = tt_l_optint(L, tab, func, "n", 0);
-            if (st > 0) n = (int)floor((b - a) / st * (1 + 1e-12)) + 1;
-            else if (nn >= 2) { n = nn; st = (b - a) / (nn - 1); }
-            else luaL_error(L, "%s: option 'V' needs step > 0 or n >= 2", func);
-            if (!(b >= a) || n < 1 || n > 100000) luaL_error(L, "%s: option 'V': empty range", func);
-            v = lua_newuserdatauv(L, sizeof *v * (size_t)n, 0);
-            for (int i = 0; i < n; i++) v[i] = a + i * st;
-        } else {
-            lua_pop(L, 1);
-            n = (int)luaL_len(L, tab);
-            if (n < 1) luaL_error(L, "%s: option 'V' is an empty list", func);
-            v = lua_newuserdatauv(L, sizeof *v * (size_t)n, 0);
-            for (int i = 0; i < n; i++) {
-                lua_geti(L, tab, i + 1);
-                if (!lua_isnumber(L, -1)) luaL_error(L, "%s: option 'V': entry %d is not a number", func, i + 1);
-                v[i] = lua_tonumber(L, -1);
-                lua_pop(L, 1);
-            }
-        }
-    } else
-        luaL_error(L, "%s: option 'V' (speeds) is required: a list or {from=, to=, step=}", func);
-    for (int i = 0; i < n; i++) {
-        if (!(v[i] > 0)) luaL_error(L, "%s: option 'V': speeds must be positive (got %f)", func, v[i]);
-        if (i && !(v[i] > v[i - 1])) luaL_error(L, "%s: option 'V': speeds must increase", func);
-    }
-    *out = v;
-    return n;
+    int n = tt_l_flutter_list(L, idx, func, "V", out);
+    if (n < 0) luaL_error(L, "%s: option 'V' (speeds) is required: a list or {from=, to=, step=}", func);
+    if (n == 0) luaL_error(L, "%s: option 'V': empty speed list", func);
+    for (int i = 0; i < n; i++)
+        if (!((*out)[i] > 0)) luaL_error(L, "%s: option 'V': speeds must be positive (got %f)", func, (*out)[i]);
+    return tt_l_flutter_sortspeeds(*out, n);
 }
 
 static int l_flutter_uvlm(lua_State *L)

@@ -46,7 +46,10 @@ t:raises(function() g:_flutter_uvlm{ V = { 100 }, kref = { 0.1 } } end, "does no
   "DLM-only option named")
 t:raises(function() g:_flutter_uvlm{ V = { 100 }, mach = 0.5 } end, "incompressible", "mach rejected")
 t:raises(function() g:statespace{ rho = 1 } end, "'V'", "V is required")
-t:raises(function() g:_flutter_uvlm{ V = { 120, 110 } } end, "increase", "speeds must increase")
+local rs = g:_flutter_uvlm{ V = { 120, 110, 120 }, rho = 1.225 }
+t:ok(#rs.curves[1].V == 2 and rs.curves[1].V[1] == 110 and rs.curves[1].V[2] == 120,
+  "speeds are sorted and repeats dropped, as for the DLM methods")
+t:raises(function() g:_flutter_uvlm{ V = {} } end, "empty speed list", "empty speed list named")
 
 local x = ttail.model{ name = "crossing", bref = 1 }
 x:surface{ "wing", le = { { 0, -3, 1 }, { 0, 3, 1 } }, chord = { 2, 2 }, nspan = 6, nchord = 4 }
