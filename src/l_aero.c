@@ -151,8 +151,7 @@ double *tt_l_incidence(lua_State *L, int idx, const char *func, const tt_model *
 
 /* Shared analysis options: mach, floor, scheme, sym, incidence, aoa. The
  * incidence array lives in a userdata left on the stack. */
-static void read_aero_opts(lua_State *L, int idx, const char *func, const tt_model *m,
-                           tt_aero_opts *o)
+void tt_l_aero_opts(lua_State *L, int idx, const char *func, const tt_model *m, tt_aero_opts *o)
 {
     memset(o, 0, sizeof *o);
     o->mach = tt_l_optnum(L, idx, func, "mach", 0);
@@ -205,7 +204,7 @@ static int l_boxes(lua_State *L)
     memset(&o, 0, sizeof o);
     if (!lua_isnoneornil(L, 2)) {
         tt_l_checkopts(L, 2, "boxes", known, 0);
-        read_aero_opts(L, 2, "boxes", m, &o);
+        tt_l_aero_opts(L, 2, "boxes", m, &o);
     }
     tt_boxes *b;
     tt_err err = { 0 };
@@ -229,7 +228,7 @@ static int l_steady(lua_State *L)
     luaL_checktype(L, 2, LUA_TTABLE);
     tt_l_checkopts(L, 2, "steady", known, 0);
     tt_aero_opts o;
-    read_aero_opts(L, 2, "steady", m, &o);
+    tt_l_aero_opts(L, 2, "steady", m, &o);
     double V = tt_l_optnum(L, 2, "steady", "V", 1);
     double rho = tt_l_optnum(L, 2, "steady", "rho", 1.225);
     if (!(V > 0)) luaL_error(L, "steady: option 'V' must be positive (got %f)", V);
@@ -328,7 +327,7 @@ static int l_aic(lua_State *L)
     if (strcmp(which, "Q") != 0 && strcmp(which, "A") != 0)
         luaL_error(L, "aic: option 'matrix' must be \"Q\" or \"A\" (got \"%s\")", which);
     tt_aero_opts o;
-    read_aero_opts(L, 2, "aic", m, &o);
+    tt_l_aero_opts(L, 2, "aic", m, &o);
     double k = tt_l_optnum(L, 2, "aic", "k", 0);
     if (!(k >= 0)) luaL_error(L, "aic: option 'k' must be >= 0 (got %f)", k);
     tt_boxes *b;
@@ -475,7 +474,7 @@ static int l_gaf(lua_State *L)
     if (strcmp(method, "dlm") != 0) return gaf_other(L, method);
     tt_l_checkopts(L, 2, "gaf", known, 0);
     tt_aero_opts o;
-    read_aero_opts(L, 2, "gaf", m, &o);
+    tt_l_aero_opts(L, 2, "gaf", m, &o);
     int nmodes = tt_l_optint(L, 2, "gaf", "nmodes", -1);
     if (nmodes == -1) luaL_error(L, "gaf: option 'nmodes' is required");
     if (nmodes < 1) luaL_error(L, "gaf: option 'nmodes' must be >= 1 (got %d)", nmodes);

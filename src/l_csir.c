@@ -12,27 +12,13 @@
 #include "aero.h"
 #include "csir.h"
 
-/* mach, floor, scheme, sym, aoa, incidence (number: every surface with a
- * pivot; table {SURFACE = deg}), as m:gaf reads them; the incidence array
- * is left on the Lua stack. */
+/* The analysis options as m:gaf reads them; half models do not apply. */
 static void read_aero_opts(lua_State *L, int idx, const char *func, const tt_model *m,
                            tt_aero_opts *o)
 {
-    memset(o, 0, sizeof *o);
-    o->mach = tt_l_optnum(L, idx, func, "mach", 0);
-    if (!(o->mach >= 0 && o->mach < 1))
-        luaL_error(L, "%s: option 'mach' must be in [0, 1): subsonic only (got %f)", func, o->mach);
-    o->floor = tt_l_optbool(L, idx, func, "floor", tt_l_session_bool(L, "floor", 0));
-    const char *sch = tt_l_optstr(L, idx, func, "scheme", "parabolic");
-    if (strcmp(sch, "quartic") == 0) o->quartic = 1;
-    else if (strcmp(sch, "parabolic") != 0)
-        luaL_error(L, "%s: option 'scheme' must be \"parabolic\" or \"quartic\" (got \"%s\")", func, sch);
-    const char *sym = tt_l_optstr(L, idx, func, "sym", "none");
-    if (strcmp(sym, "none") != 0)
+    tt_l_aero_opts(L, idx, func, m, o);
+    if (o->ysym != 0)
         luaL_error(L, "%s: option 'sym': half models are not supported by the T-tail terms", func);
-    o->aoa = tt_l_optnum(L, idx, func, "aoa", 0);
-    o->incidence = tt_l_incidence(L, idx, func, m);
-    o->nincidence = tt_aero_nsurfaces(m->aero);
 }
 
 /* Modes of the model in a userdata slot freed by __gc (errors may unwind). */

@@ -45,52 +45,6 @@ static tt_modes **new_modes_slot(lua_State *L)
     return md;
 }
 
-/* mach, floor, scheme, sym, aoa, incidence (number: every surface with a
- * pivot; table: {SURFACE = deg}); the incidence array is left on the stack. */
-static void aero_opts(lua_State *L, int idx, const char *func, const tt_model *m, tt_aero_opts *o)
-{
-    memset(o, 0, sizeof *o);
-    o->mach = tt_l_optnum(L, idx, func, "mach", 0);
-    if (!(o->mach >= 0 && o->mach < 1))
-        tt_l_flutter_error(L, "%s: option 'mach' must be in [0, 1): subsonic only (got %g)", func, o->mach);
-    o->floor = tt_l_optbool(L, idx, func, "floor", tt_l_session_bool(L, "floor", 0));
-    const char *sch = tt_l_optstr(L, idx, func, "scheme", "parabolic");
-    if (!strcmp(sch, "quartic")) o->quartic = 1;
-    else if (strcmp(sch, "parabolic"))
-        luaL_error(L, "%s: option 'scheme' must be \"parabolic\" or \"quartic\" (got \"%s\")", func, sch);
-    const char *sym = tt_l_optstr(L, idx, func, "sym", "none");
-    if (!strcmp(sym, "symmetric")) o->ysym = 1;
-    else if (!strcmp(sym, "antisymmetric")) o->ysym = -1;
-    else if (strcmp(sym, "none"))
-        luaL_error(L, "%s: option 'sym' must be \"none\", \"symmetric\" or \"antisymmetric\"", func);
-    o->aoa = tt_l_optnum(L, idx, func, "aoa", 0);
-    int ns = tt_aero_nsurfaces(m->aero);
-    double *inc = lua_newuserdatauv(L, (size_t)(ns > 0 ? ns : 1) * sizeof *inc, 0);
-    for (int i = 0; i < ns; i++) inc[i] = 0;
-    o->incidence = inc;
-    o->nincidence = ns;
-    int t = lua_getfield(L, idx, "incidence");
-    if (t == LUA_TNUMBER) {
-        double v = lua_tonumber(L, -1);
-        for (int i = 0; i < ns; i++)
-            if (tt_aero_surface(m->aero, i)->has_pivot) inc[i] = v;
-    } else if (t == LUA_TTABLE) {
-        lua_pushnil(L);
-        while (lua_next(L, -2)) {
-            const char *k = lua_type(L, -2) == LUA_TSTRING ? lua_tostring(L, -2) : NULL;
-            int i = k ? tt_aero_find(m->aero, k) : -1;
-            if (i < 0) luaL_error(L, "%s: incidence: unknown surface '%s'", func, k ? k : "?");
-            if (!lua_isnumber(L, -1)) luaL_error(L, "%s: incidence of '%s' must be a number", func, k);
-            if (!tt_aero_surface(m->aero, i)->has_pivot)
-                luaL_error(L, "%s: incidence: surface '%s' has no pivot", func, k);
-            inc[i] = lua_tonumber(L, -1);
-            lua_pop(L, 1);
-        }
-    } else if (t != LUA_TNIL) {
-        luaL_error(L, "%s: option 'incidence' must be a number or a table {SURFACE = deg}", func);
-    }
-    lua_pop(L, 1);
-}
 
 /* tmethod: 0 for the standard DLM, else TT_TTERMS_AIM / TT_TTERMS_CSIR. */
 static int flutter_dlm(lua_State *L, tt_model *m, int tmethod)
@@ -161,7 +115,7 @@ static int flutter_dlm(lua_State *L, tt_model *m, int tmethod)
     tt_flutter_damping damp;
     tt_l_flutter_damping(L, 2, func, &damp);
     tt_aero_opts ao;
-    aero_opts(L, 2, func, m, &ao);
+    tt_l_aero_opts(L, 2, func, m, &ao);
     if (tt_aero_nsurfaces(m->aero) < 1) luaL_error(L, "%s: the model has no lifting surfaces", func);
 
     tt_err err = { 0 };

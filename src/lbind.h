@@ -25,6 +25,13 @@ void tt_l_csir_methods(lua_State *L);            /* m:_gaf_aim, m:_gaf_csir     
  * [deg], owned by a userdata left on the stack. */
 double *tt_l_incidence(lua_State *L, int idx, const char *func, const tt_model *m);
 
+/* The analysis options mach, floor, scheme, sym, aoa, incidence, as every
+ * aerodynamic method reads them (l_aero.c); the incidence array is left on
+ * the stack. */
+struct tt_aero_opts;
+void tt_l_aero_opts(lua_State *L, int idx, const char *func, const tt_model *m,
+                    struct tt_aero_opts *o);
+
 /* The model userdata: raises a type error naming the argument otherwise. */
 tt_model *tt_l_checkmodel(lua_State *L, int idx);
 #define TT_MODEL_MT "ttail.model"
