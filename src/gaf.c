@@ -135,15 +135,15 @@ int tt_aero_gaf(const struct tt_model *m, const struct tt_modes *md, int nmodes,
         if (!(k[i] >= 0)) return TT_ERR(err, TT_EINVAL, "gaf: k must be >= 0 (got %g)", k[i]);
     if (tt_aero_resolve(a, m->st, err)) return err->code;
     unsigned long long mh = modes_hash(md, nmodes);
-    int todo = 0;
+    int uncached = 0;
     for (int i = 0; i < nk; i++) {
         gaf_entry key;
         const tt_cmat *c = key_fill(&key, m->revision, mh, nmodes, opts, k[i])
                                ? cache_find(a, &key, m->revision) : NULL;
         if (c && !(Q[i] = tt_cmat_copy(c))) goto nomem;
-        if (!c) todo++;
+        if (!c) uncached++;
     }
-    if (todo) {
+    if (uncached) {
         tt_boxes *b = NULL;
         tt_boxmodes *bm = NULL;
         if (tt_aero_boxes(a, opts, &b, err) || tt_aero_spline(a, m->st, b, md, nmodes, &bm, err)) {
