@@ -6,20 +6,8 @@
 #include <stdlib.h>
 #include <string.h>
 #include "aero.h"
+#include "tap.h"
 
-static int ntest, nfail;
-static void ok(int c, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
-#include <stdarg.h>
-static void ok(int c, const char *fmt, ...)
-{
-    va_list ap;
-    va_start(ap, fmt);
-    printf("%s %d - ", c ? "ok" : "not ok", ++ntest);
-    vprintf(fmt, ap);
-    printf("\n");
-    va_end(ap);
-    if (!c) nfail++;
-}
 
 static char vdir[1024];
 
@@ -82,9 +70,9 @@ static void panelaero_case(const char *name, double bref)
 {
     double *cols;
     tt_boxes *b = read_panels(name, &cols);
-    if (!b) { printf("ok %d - %s # SKIP no reference data\n", ++ntest, name); return; }
+    if (!b) { tap_skip("no reference data", "%s", name); return; }
     tt_err err = { 0 };
-    ok(tt_boxes_finish(b, &err) == 0, "%s: %d boxes", name, b->n);
+    tap_ok(tt_boxes_finish(b, &err) == 0, "%s: %d boxes", name, b->n);
     double g = 0;
     for (int j = 0; j < b->n; j++) {
         const double *v = cols + 24 * j;
@@ -96,15 +84,15 @@ static void panelaero_case(const char *name, double bref)
         g = fmax(g, fabs(b->area[j] - v[16]));
         g = fmax(g, fabs(b->dx[j] - v[17]));
     }
-    ok(g < 1e-9, "%s: normals, areas, chords, control and load points (max diff %.2g)", name, g);
+    tap_ok(g < 1e-9, "%s: normals, areas, chords, control and load points (max diff %.2g)", name, g);
     const double kr[3] = { 0.0, 0.1, 0.5 };
     for (int i = 0; i < 3; i++) {
         tt_cmat *Qr = read_q(name, kr[i], b->n), *Q = NULL;
-        if (!Qr) { printf("ok %d - %s k %.1f # SKIP no reference data\n", ++ntest, name, kr[i]); continue; }
+        if (!Qr) { tap_skip("no reference data", "%s k %.1f", name, kr[i]); continue; }
         tt_aero_opts o = { 0 };
         int rc = tt_dlm_qjj(b, kr[i] / bref, &o, &Q, &err);
         double d = rc ? 1 : maxrel(Q, Qr);
-        ok(rc == 0 && d < 1e-6, "%s k_red %.1f: Qjj max relative difference %.3g (< 1e-6)", name, kr[i], d);
+        tap_ok(rc == 0 && d < 1e-6, "%s k_red %.1f: Qjj max relative difference %.3g (< 1e-6)", name, kr[i], d);
         tt_cmat_free(Q);
         tt_cmat_free(Qr);
     }
@@ -121,7 +109,7 @@ static void simplewing(void)
     snprintf(path, sizeof path, "%s/reference/panelaero_simplewing_geometry_and_Qjj_diagonal.csv", vdir);
     FILE *fd = fopen(path, "r");
     if (!f || !fd) {
-        printf("ok %d - simplewing # SKIP no reference data\n", ++ntest);
+        tap_skip("no reference data", "simplewing");
         if (f) fclose(f);
         if (fd) fclose(fd);
         return;
@@ -155,7 +143,7 @@ static void simplewing(void)
         g = fmax(g, fabs(b->P3[j][0] - dg[j][7]) + fabs(b->P3[j][1] - dg[j][8]));
         g = fmax(g, fabs(b->dx[j] - dg[j][9]) + fabs(b->area[j] - dg[j][10]));
     }
-    ok(g < 1e-12, "simplewing: box geometry (max diff %.2g)", g);
+    tap_ok(g < 1e-12, "simplewing: box geometry (max diff %.2g)", g);
     if (!fgets(line, sizeof line, f)) return;
     for (int cs = 0; cs < 6 && fgets(line, sizeof line, f); cs++) {
         char name[128];
@@ -172,7 +160,7 @@ static void simplewing(void)
         o.quartic = strstr(name, "quartic") != NULL;
         tt_cmat *Q = NULL;
         int rc = tt_dlm_qjj(b, v[1], &o, &Q, &err);
-        if (rc) { ok(0, "%s: %s", name, err.msg); continue; }
+        if (rc) { tap_ok(0, "%s: %s", name, err.msg); continue; }
         double complex CL = 0, Cm = 0, S = 0;
         for (int j = 0; j < n; j++) S += b->area[j];
         for (int i = 0; i < n; i++) {
@@ -187,7 +175,7 @@ static void simplewing(void)
                                   TT_AT(Q, 5, 205) };
         double d = 0;
         for (int i = 0; i < 6; i++) d = fmax(d, cabs(got[i] - ref[i]) / cabs(ref[i]));
-        ok(d < 1e-6, "%s: CL %.10f%+.10fi, Cm, Q00, Q01, Q199, Q5_205 (max rel diff %.3g < 1e-6)",
+        tap_ok(d < 1e-6, "%s: CL %.10f%+.10fi, Cm, Q00, Q01, Q199, Q5_205 (max rel diff %.3g < 1e-6)",
            name, creal(CL), cimag(CL), d);
         int col = 11 + 2 * cs;
         double dd = 0, sc = 0;
@@ -196,7 +184,7 @@ static void simplewing(void)
             dd = fmax(dd, cabs(TT_AT(Q, j, j) - r));
             sc = fmax(sc, cabs(r));
         }
-        ok(dd / sc < 1e-6, "%s: Qjj diagonal (max rel diff %.3g < 1e-6)", name, dd / sc);
+        tap_ok(dd / sc < 1e-6, "%s: Qjj diagonal (max rel diff %.3g < 1e-6)", name, dd / sc);
         tt_cmat_free(Q);
     }
     fclose(f);
@@ -257,7 +245,7 @@ static void regression(void)
     char path[1200];
     snprintf(path, sizeof path, "%s/reference/dlm_regression_cases_computed.csv", vdir);
     FILE *f = fopen(path, "r");
-    if (!f) { printf("ok %d - regression cases # SKIP no reference data\n", ++ntest); return; }
+    if (!f) { tap_skip("no reference data", "regression cases"); return; }
     char line[8192];
     if (!fgets(line, sizeof line, f)) { fclose(f); return; }
     double worst[2] = { 0, 0 };
@@ -273,7 +261,7 @@ static void regression(void)
         o.mach = M; o.quartic = quartic;
         tt_boxes *b; tt_cmat *Q; tt_err err = { 0 };
         if (tt_aero_boxes(a, &o, &b, &err) || tt_dlm_qjj(b, kdim, &o, &Q, &err)) {
-            ok(0, "regression %s: %s", fl[0], err.msg);
+            tap_ok(0, "regression %s: %s", fl[0], err.msg);
             continue;
         }
         int n = b->n, nfin = tt ? 9 : 0;
@@ -324,9 +312,9 @@ static void regression(void)
         tt_aero_free(a);
     }
     fclose(f);
-    ok(rows[0] > 0 && worst[0] < 1e-6, "regression rect AR2 4x8: %d rows, parabolic and quartic, M 0 and 0.5 (max rel diff %.3g < 1e-6)",
+    tap_ok(rows[0] > 0 && worst[0] < 1e-6, "regression rect AR2 4x8: %d rows, parabolic and quartic, M 0 and 0.5 (max rel diff %.3g < 1e-6)",
        rows[0], worst[0]);
-    ok(rows[1] > 0 && worst[1] < 1e-6, "regression T-tail fin3x3+HTP3x6: %d rows, non-planar parabolic and quartic (max rel diff %.3g < 1e-6)",
+    tap_ok(rows[1] > 0 && worst[1] < 1e-6, "regression T-tail fin3x3+HTP3x6: %d rows, non-planar parabolic and quartic (max rel diff %.3g < 1e-6)",
        rows[1], worst[1]);
     (void)fails;
 }
@@ -339,6 +327,5 @@ int main(void)
     panelaero_case("ttail_4_4_4", 0.2125);
     simplewing();
     regression();
-    printf("1..%d\n", ntest);
-    return nfail ? 1 : 0;
+    return tap_done();
 }

@@ -8,19 +8,8 @@
 #include <stdlib.h>
 #include <string.h>
 #include "aero.h"
+#include "tap.h"
 
-static int ntest, nfail;
-static void ok(int c, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
-static void ok(int c, const char *fmt, ...)
-{
-    va_list ap;
-    va_start(ap, fmt);
-    printf("%s %d - ", c ? "ok" : "not ok", ++ntest);
-    vprintf(fmt, ap);
-    printf("\n");
-    va_end(ap);
-    if (!c) nfail++;
-}
 
 static tt_aero *wing(double AR, int ns, int nc)
 {
@@ -138,7 +127,7 @@ static void ttail_gaf(void)
                 double complex r = ref[c][i][2 * j] + I * ref[c][i][2 * j + 1];
                 d = fmax(d, cabs(TT_AT(Q, i, j) - r));
             }
-        ok(d < 1e-5 + 1e-9, "T-tail 272 boxes, rigid modes, k_red %.1f: GAFs as the PanelAero table "
+        tap_ok(d < 1e-5 + 1e-9, "T-tail 272 boxes, rigid modes, k_red %.1f: GAFs as the PanelAero table "
            "(max abs diff %.2g, table printed to 5 decimals)", kr[c], d);
         tt_cmat_free(Qjj);
         tt_cmat_free(Q);
@@ -173,15 +162,15 @@ int main(void)
     /* moment about the pivot (0.25, 0, 0): M - pivot x F */
     double Mp = st->smoment[0][1] - (0 * st->sforce[0][0] - 0.25 * st->sforce[0][2]);
     double dL = st->sforce[0][2] / (q * d), dM = Mp / (q * d);
-    ok(fabs(creal(TT_AT(Q0, 0, 1)) - dL) < 1e-6 * fabs(dL),
+    tap_ok(fabs(creal(TT_AT(Q0, 0, 1)) - dL) < 1e-6 * fabs(dL),
        "Q(0) heave force due to pitch = steady dL/dtheta / q: %.8f vs %.8f", creal(TT_AT(Q0, 0, 1)), dL);
-    ok(fabs(creal(TT_AT(Q0, 1, 1)) - dM) < 1e-6 * fabs(dL),
+    tap_ok(fabs(creal(TT_AT(Q0, 1, 1)) - dM) < 1e-6 * fabs(dL),
        "Q(0) pitch moment due to pitch = steady dM/dtheta / q about the pivot: %.8f vs %.8f",
        creal(TT_AT(Q0, 1, 1)), dM);
-    ok(cabs(TT_AT(Q0, 0, 0)) < 1e-14 && cabs(TT_AT(Q0, 1, 0)) < 1e-14, "Q(0): steady heave gives no force");
+    tap_ok(cabs(TT_AT(Q0, 0, 0)) < 1e-14 && cabs(TT_AT(Q0, 1, 0)) < 1e-14, "Q(0): steady heave gives no force");
     double dd = 0;
     for (int i = 0; i < 4; i++) dd = fmax(dd, cabs(Qs->a[i] - Q0->a[i]));
-    ok(dd < 1e-4 * fabs(dL), "Q(k -> 0) tends to Q(0) (|Q(1e-5) - Q(0)| = %.2g)", dd);
+    tap_ok(dd < 1e-4 * fabs(dL), "Q(k -> 0) tends to Q(0) (|Q(1e-5) - Q(0)| = %.2g)", dd);
     tt_steady_free(st);
     tt_cmat_free(Q0); tt_cmat_free(Qs);
     tt_boxmodes_free(bm); tt_boxes_free(b); tt_aero_free(a);
@@ -198,7 +187,7 @@ int main(void)
     double complex CLh = 0.5 * TT_AT(Q, 0, 0) / 2, CLp = TT_AT(Q, 0, 1) / 2, Cmp = TT_AT(Q, 1, 1) / 2;
     double complex rCLh = 0.5202342399 - 1.234023161 * I, rCLp = 1.972311696 + 2.975564244 * I;
     double complex rCmp = -0.2237633662 - 1.298509012 * I;
-    ok(cabs(CLh - rCLh) < 1e-8 && cabs(CLp - rCLp) < 1e-8 && cabs(Cmp - rCmp) < 1e-8,
+    tap_ok(cabs(CLh - rCLh) < 1e-8 && cabs(CLp - rCLp) < 1e-8 && cabs(Cmp - rCmp) < 1e-8,
        "rect AR2 4x8 k 0.5: CL(heave h=b) %.6f%+.6fi, CL/Cm(pitch about LE) as the regression table",
        creal(CLh), cimag(CLh));
     tt_cmat_free(Q);
@@ -218,7 +207,7 @@ int main(void)
     tt_gaf_table_eval(ts, 0.4, E, &err);
     dd = 0;
     for (int i = 0; i < 4; i++) dd = fmax(dd, cabs(E->a[i] - Qk[3]->a[i]));
-    ok(dd < 1e-12, "spline table reproduces its nodes");
+    tap_ok(dd < 1e-12, "spline table reproduces its nodes");
     double kt = 0.55;
     tt_cmat *J;
     tt_dlm_qjj(b, kt / 0.5, &o, &J, &err);
@@ -229,13 +218,13 @@ int main(void)
     for (int i = 0; i < 4; i++) el = fmax(el, cabs(E->a[i] - X->a[i]));
     tt_gaf_table_eval(ts, kt, E, &err);
     for (int i = 0; i < 4; i++) { es = fmax(es, cabs(E->a[i] - X->a[i])); sc = fmax(sc, cabs(X->a[i])); }
-    ok(es < el && es < 0.01 * sc, "between nodes the spline (err %.2g) beats linear (err %.2g)", es / sc, el / sc);
+    tap_ok(es < el && es < 0.01 * sc, "between nodes the spline (err %.2g) beats linear (err %.2g)", es / sc, el / sc);
     tt_gaf_table_eval(tl, 0.05, E, &err);
     dd = 0;
     for (int i = 0; i < 4; i++) dd = fmax(dd, cabs(E->a[i] - 0.5 * (Qk[0]->a[i] + Qk[1]->a[i])));
-    ok(dd < 1e-14, "linear table interpolates linearly");
+    tap_ok(dd < 1e-14, "linear table interpolates linearly");
     double kbad[2] = { 0.2, 0.1 };
-    ok(tt_gaf_table_alloc(kbad, 2, Qk, TT_GAF_LINEAR, &err) == NULL && strstr(err.msg, "increase"),
+    tap_ok(tt_gaf_table_alloc(kbad, 2, Qk, TT_GAF_LINEAR, &err) == NULL && strstr(err.msg, "increase"),
        "table refuses a decreasing k: %s", err.msg);
     tt_gaf_table_free(tl); tt_gaf_table_free(ts);
     tt_cmat_free(E); tt_cmat_free(X);
@@ -243,6 +232,5 @@ int main(void)
     tt_cmat_free(Qjj);
     tt_boxmodes_free(bm); tt_boxes_free(b); tt_aero_free(a);
     ttail_gaf();
-    printf("1..%d\n", ntest);
-    return nfail ? 1 : 0;
+    return tap_done();
 }

@@ -7,7 +7,13 @@
 #include <stdlib.h>
 #include <string.h>
 #include "uvlm.h"
-#include "test_uvlm_tap.h"
+#include "tap.h"
+
+/* NEAR is relative to |want| with no floor (tap_near floors the scale at 1). */
+#define OK(cond, ...) tap_ok((cond), __VA_ARGS__)
+#define NEAR(got, want, rel, ...) do { double g_ = (got), w_ = (want); \
+    OK(fabs(g_ - w_) <= (rel) * fabs(w_), __VA_ARGS__); \
+    tap_diag("  got %.10g want %.10g (rel %.3g)", g_, w_, fabs(g_ - w_) / fabs(w_)); } while (0)
 
 static tt_surface wing(const char *name, double y0, double y1, double z, double c, int nspan, int nchord)
 {
@@ -307,5 +313,5 @@ int main(void)
         rc = tt_uvlm_lattice_build(tp, 2, inc, &o, &lat, &err);
         OK(rc == TT_EINVAL && strstr(err.msg, "shorter than two chords"), "short wake named: %s", err.msg);
     }
-    return DONE();
+    return tap_done();
 }
