@@ -432,6 +432,45 @@ static void gaftable_class(lua_State *L)
     lua_pop(L, 1);
 }
 
+/* k = number | {k1, ...}: reduced frequencies >= 0 in a userdata left on
+ * the stack; *single tells a number from a list. */
+int tt_l_gaf_klist(lua_State *L, int idx, const char *func, double **out, int *single)
+{
+    int nk, t = lua_getfield(L, idx, "k");
+    *single = 0;
+    if (t == LUA_TNUMBER) { *single = 1; nk = 1; }
+    else if (t == LUA_TTABLE) nk = (int)luaL_len(L, -1);
+    else return luaL_error(L, "%s: option 'k' (reduced frequency) must be a number or a list of numbers", func);
+    if (nk < 1) luaL_error(L, "%s: option 'k' is an empty list", func);
+    int kidx = lua_gettop(L);
+    double *k = lua_newuserdatauv(L, (size_t)nk * sizeof *k, 0);
+    for (int i = 0; i < nk; i++) {
+        if (*single) k[i] = lua_tonumber(L, kidx);
+        else {
+            lua_geti(L, kidx, i + 1);
+            if (!lua_isnumber(L, -1)) luaL_error(L, "%s: option 'k': entry %d is not a number", func, i + 1);
+            k[i] = lua_tonumber(L, -1);
+            lua_pop(L, 1);
+        }
+        if (!(k[i] >= 0)) luaL_error(L, "%s: option 'k' must be >= 0 (got %f)", func, k[i]);
+    }
+    lua_remove(L, kidx);
+    *out = k;
+    return nk;
+}
+
+/* One cmatrix for a single k, else a list; the userdata take ownership. */
+int tt_l_gaf_push(lua_State *L, tt_cmat **Q, int nk, int single)
+{
+    if (single) { tt_l_pushcmatrix(L, Q[0]); return 1; }
+    lua_createtable(L, nk, 0);
+    for (int i = 0; i < nk; i++) {
+        tt_l_pushcmatrix(L, Q[i]);
+        lua_rawseti(L, -2, i + 1);
+    }
+    return 1;
+}
+
 /* Other methods register their GAFs as model methods _gaf_<method> (the
  * UVLM in l_uvlm.c, for example); m:gaf hands the same arguments over. */
 static int gaf_other(lua_State *L, const char *method)
@@ -485,24 +524,10 @@ static int l_gaf(lua_State *L)
         else if (strcmp(interp, "spline") == 0) itype = TT_GAF_SPLINE;
         else luaL_error(L, "gaf: option 'interp' must be \"linear\" or \"spline\" (got \"%s\")", interp);
     }
-    int single = 0, nk;
-    int t = lua_getfield(L, 2, "k");
-    if (t == LUA_TNUMBER) { single = 1; nk = 1; }
-    else if (t == LUA_TTABLE) nk = (int)luaL_len(L, -1);
-    else return luaL_error(L, "gaf: option 'k' must be a number or a list of numbers");
-    if (nk < 1) luaL_error(L, "gaf: option 'k' is an empty list");
-    double *k = lua_newuserdatauv(L, (size_t)nk * sizeof *k, 0);
+    int single;
+    double *k;
+    int nk = tt_l_gaf_klist(L, 2, "gaf", &k, &single);
     tt_cmat **Q = lua_newuserdatauv(L, (size_t)nk * sizeof *Q, 0);
-    for (int i = 0; i < nk; i++) {
-        if (single) k[i] = lua_tonumber(L, -3);
-        else {
-            lua_geti(L, -3, i + 1);
-            if (!lua_isnumber(L, -1)) luaL_error(L, "gaf: option 'k' must be a list of numbers");
-            k[i] = lua_tonumber(L, -1);
-            lua_pop(L, 1);
-        }
-        if (!(k[i] >= 0)) luaL_error(L, "gaf: option 'k' must be >= 0 (got %f)", k[i]);
-    }
     tt_err err = { 0 };
     if (tt_aero_nboxes(m->aero) == 0) luaL_error(L, "gaf: the model has no lifting surfaces");
     if (tt_aero_resolve(m->aero, m->st, &err)) return tt_l_fail(L, &err);
@@ -521,13 +546,7 @@ static int l_gaf(lua_State *L)
         if (!u->t) return tt_l_fail(L, &err);
         return 1;
     }
-    if (single) { tt_l_pushcmatrix(L, Q[0]); return 1; }
-    lua_createtable(L, nk, 0);
-    for (int i = 0; i < nk; i++) {
-        tt_l_pushcmatrix(L, Q[i]);
-        lua_rawseti(L, -2, i + 1);
-    }
-    return 1;
+    return tt_l_gaf_push(L, Q, nk, single);
 }
 
 void tt_l_aero_methods(lua_State *L)

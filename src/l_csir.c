@@ -77,36 +77,15 @@ static int gaf_tterms(lua_State *L, int method)
     int nmodes = tt_l_optint(L, 2, func, "nmodes", -1);
     if (nmodes == -1) luaL_error(L, "%s: option 'nmodes' is required", func);
     if (nmodes < 1) luaL_error(L, "%s: option 'nmodes' must be >= 1 (got %d)", func, nmodes);
-    int single = 0, nk;
-    int ty = lua_getfield(L, 2, "k");
-    if (ty == LUA_TNUMBER) { single = 1; nk = 1; }
-    else if (ty == LUA_TTABLE) nk = (int)luaL_len(L, -1);
-    else return luaL_error(L, "%s: option 'k' must be a number or a list of numbers", func);
-    if (nk < 1) luaL_error(L, "%s: option 'k' is an empty list", func);
-    int kidx = lua_gettop(L);
-    double *k = lua_newuserdatauv(L, (size_t)nk * sizeof *k, 0);
+    int single;
+    double *k;
+    int nk = tt_l_gaf_klist(L, 2, func, &k, &single);
     tt_cmat **Q = lua_newuserdatauv(L, (size_t)nk * sizeof *Q, 0);
-    for (int i = 0; i < nk; i++) {
-        if (single) k[i] = lua_tonumber(L, kidx);
-        else {
-            lua_geti(L, kidx, i + 1);
-            if (!lua_isnumber(L, -1)) luaL_error(L, "%s: option 'k' must be a list of numbers", func);
-            k[i] = lua_tonumber(L, -1);
-            lua_pop(L, 1);
-        }
-        if (!(k[i] >= 0)) luaL_error(L, "%s: option 'k' must be >= 0 (got %f)", func, k[i]);
-    }
     tt_modes *md = push_modes(L, m, nmodes, func);
     if (!md) return 2;
     tt_err err = { 0 };
     if (tt_tterms_gaf(m, md, nmodes, k, nk, &o, &t, Q, &err)) return tt_l_fail(L, &err);
-    if (single) { tt_l_pushcmatrix(L, Q[0]); return 1; }
-    lua_createtable(L, nk, 0);
-    for (int i = 0; i < nk; i++) {
-        tt_l_pushcmatrix(L, Q[i]);
-        lua_rawseti(L, -2, i + 1);
-    }
-    return 1;
+    return tt_l_gaf_push(L, Q, nk, single);
 }
 
 static int l_gaf_aim(lua_State *L) { return gaf_tterms(L, TT_TTERMS_AIM); }

@@ -265,25 +265,16 @@ static int l_gaf_uvlm(lua_State *L)
     luaL_checktype(L, 2, LUA_TTABLE);
     uvlm_args a;
     read_args(L, 2, func, m, &a, TT_UVLM_EXACT);
-    int t = lua_getfield(L, 2, "k"), list = (t == LUA_TTABLE), nk = 1;
-    if (t != LUA_TNUMBER && !list) luaL_error(L, "%s: option 'k' (reduced frequency) is required", func);
-    if (list) nk = (int)luaL_len(L, -1);
-    int kidx = lua_gettop(L);
+    int single;
+    double *kl;
+    int nk = tt_l_gaf_klist(L, 2, func, &kl, &single);
     tt_err err;
     tt_err_clear(&err);
     tt_uvlm_model *um = build(L, m, 2, func, &a, &err);
     if (!um) return tt_l_fail(L, &err);
-    if (list) lua_createtable(L, nk, 0);
+    if (!single) lua_createtable(L, nk, 0);
     for (int i = 0; i < nk; i++) {
-        double k;
-        if (list) {
-            lua_geti(L, kidx, i + 1);
-            if (!lua_isnumber(L, -1)) { tt_uvlm_model_free(um); return luaL_error(L, "%s: option 'k': entry %d is not a number", func, i + 1); }
-            k = lua_tonumber(L, -1);
-            lua_pop(L, 1);
-        } else
-            k = lua_tonumber(L, kidx);
-        if (!(k >= 0)) { tt_uvlm_model_free(um); return luaL_error(L, "%s: option 'k' must be >= 0", func); }
+        double k = kl[i];
         int n = um->sys->n;
         tt_cmat *Q = tt_cmat_alloc(n, n);
         double complex s = I * k / m->bref, sig = s;
@@ -299,7 +290,7 @@ static int l_gaf_uvlm(lua_State *L)
         }
         for (int q = 0; q < n * n; q++) Q->a[q] *= 2.0;
         tt_l_pushcmatrix(L, Q);
-        if (list) lua_rawseti(L, -2, i + 1);
+        if (!single) lua_rawseti(L, -2, i + 1);
     }
     tt_uvlm_model_free(um);
     return 1;

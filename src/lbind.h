@@ -32,6 +32,11 @@ struct tt_aero_opts;
 void tt_l_aero_opts(lua_State *L, int idx, const char *func, const tt_model *m,
                     struct tt_aero_opts *o);
 
+struct tt_cmat;
+/* The k option of m:gaf and its methods, and their results (l_aero.c). */
+int tt_l_gaf_klist(lua_State *L, int idx, const char *func, double **k, int *single);
+int tt_l_gaf_push(lua_State *L, struct tt_cmat **Q, int nk, int single);
+
 /* The model userdata: raises a type error naming the argument otherwise. */
 tt_model *tt_l_checkmodel(lua_State *L, int idx);
 #define TT_MODEL_MT "ttail.model"
