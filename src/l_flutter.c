@@ -265,6 +265,28 @@ static int cmp_double(const void *a, const void *b)
 }
 
 /* Sort the speeds and drop repeats. */
+double tt_l_flutter_density(lua_State *L, int opt, const char *func, double def)
+{
+    int has_alt = lua_getfield(L, opt, "altitude") != LUA_TNIL;
+    int has_rho = lua_getfield(L, opt, "rho") != LUA_TNIL;
+    lua_pop(L, 2);
+    if (has_alt && has_rho) luaL_error(L, "%s: give 'rho' or 'altitude', not both", func);
+    double rho;
+    if (has_alt) {
+        tt_isa a;
+        tt_err err;
+        tt_err_clear(&err);
+        if (tt_isa_eval(tt_l_reqnum(L, opt, func, "altitude"), &a, &err)) luaL_error(L, "%s: %s", func, err.msg);
+        rho = a.rho;
+    } else if (def > 0) {
+        rho = tt_l_optnum(L, opt, func, "rho", def);
+    } else {
+        rho = tt_l_reqnum(L, opt, func, "rho");
+    }
+    if (!(rho > 0)) tt_l_flutter_error(L, "%s: option 'rho' must be positive (got %g)", func, rho);
+    return rho;
+}
+
 int tt_l_flutter_sortspeeds(double *v, int n)
 {
     qsort(v, (size_t)n, sizeof *v, cmp_double);
@@ -500,22 +522,7 @@ static int l_flutter(lua_State *L)
         luaL_error(L, "%s: option 'C' is %dx%d, expected %dx%d like M", func, sys.C->rows, sys.C->cols, n, n);
     sys.bref = tt_l_optnum(L, 1, func, "bref", 1);
     if (!(sys.bref > 0)) tt_l_flutter_error(L, "%s: option 'bref' must be positive (got %g)", func, sys.bref);
-    lua_getfield(L, 1, "altitude");
-    int has_alt = !lua_isnil(L, -1);
-    lua_pop(L, 1);
-    lua_getfield(L, 1, "rho");
-    int has_rho = !lua_isnil(L, -1);
-    lua_pop(L, 1);
-    if (has_alt && has_rho) luaL_error(L, "%s: give 'rho' or 'altitude', not both", func);
-    if (has_alt) {
-        tt_isa a;
-        tt_err err;
-        if (tt_isa_eval(tt_l_reqnum(L, 1, func, "altitude"), &a, &err)) luaL_error(L, "%s: %s", func, err.msg);
-        sys.rho = a.rho;
-    } else {
-        sys.rho = tt_l_reqnum(L, 1, func, "rho");
-    }
-    if (!(sys.rho > 0)) tt_l_flutter_error(L, "%s: option 'rho' must be positive (got %g)", func, sys.rho);
+    sys.rho = tt_l_flutter_density(L, 1, func, -1);
     sys.mach = tt_l_optnum(L, 1, func, "mach", 0);
     const char *sname = tt_l_optstr(L, 1, func, "solver", tt_l_session_str(L, "solver", "pk"));
     if (!strcmp(sname, "eig")) sname = "pk";    /* the session solver of "uvlm" */

@@ -10,6 +10,9 @@ int tt_l_flutter_error(lua_State *L, const char *fmt, ...) __attribute__((format
 /* A list option ({v1, ...} or {from=, to=, step=|n=}, or one number) read
  * into a userdata buffer left on the stack; -1 when absent (nothing pushed). */
 int tt_l_flutter_list(lua_State *L, int opt, const char *func, const char *key, double **out);
+/* Density from rho= or altitude= (ISA), not both; rho is required when
+ * def <= 0, else def is its default. */
+double tt_l_flutter_density(lua_State *L, int opt, const char *func, double def);
 /* Sort ascending and drop repeats; returns the new length. */
 int tt_l_flutter_sortspeeds(double *v, int n);
 /* The damping / damping_as options (values anchored in the registry). */

@@ -78,22 +78,7 @@ static int flutter_dlm(lua_State *L, tt_model *m, int tmethod)
         o.nV = tt_l_flutter_sortspeeds(V, nV);
         o.V = V;
     }
-    lua_getfield(L, 2, "altitude");
-    int has_alt = !lua_isnil(L, -1);
-    lua_pop(L, 1);
-    double rho;
-    if (has_alt) {
-        lua_getfield(L, 2, "rho");
-        if (!lua_isnil(L, -1)) luaL_error(L, "%s: give 'rho' or 'altitude', not both", func);
-        lua_pop(L, 1);
-        tt_isa a;
-        tt_err e;
-        if (tt_isa_eval(tt_l_reqnum(L, 2, func, "altitude"), &a, &e)) luaL_error(L, "%s: %s", func, e.msg);
-        rho = a.rho;
-    } else {
-        rho = tt_l_reqnum(L, 2, func, "rho");
-    }
-    if (!(rho > 0)) tt_l_flutter_error(L, "%s: option 'rho' must be positive (got %g)", func, rho);
+    double rho = tt_l_flutter_density(L, 2, func, -1);
     int nmodes = tt_l_optint(L, 2, func, "nmodes", DLM_DEFAULT_NMODES);
     if (nmodes < 1) luaL_error(L, "%s: option 'nmodes' must be at least 1 (got %d)", func, nmodes);
     double *kref;

@@ -67,19 +67,7 @@ static void read_args(lua_State *L, int idx, const char *func, tt_model *m, uvlm
     else luaL_error(L, "%s: option 'convection' must be \"exact\" or \"discrete\" (got \"%s\")", func, sch);
     a->nmodes = tt_l_optint(L, idx, func, "nmodes", 6);
     if (a->nmodes < 1) luaL_error(L, "%s: option 'nmodes' must be at least 1", func);
-    int alt = lua_getfield(L, idx, "altitude") != LUA_TNIL;
-    lua_pop(L, 1);
-    if (alt) {
-        if (lua_getfield(L, idx, "rho") != LUA_TNIL) luaL_error(L, "%s: give 'rho' or 'altitude', not both", func);
-        lua_pop(L, 1);
-        tt_isa isa;
-        tt_err e;
-        tt_err_clear(&e);
-        if (tt_isa_eval(tt_l_reqnum(L, idx, func, "altitude"), &isa, &e)) luaL_error(L, "%s: %s", func, e.msg);
-        a->rho = isa.rho;
-    } else
-        a->rho = tt_l_optnum(L, idx, func, "rho", 1.225);
-    if (!(a->rho > 0)) luaL_error(L, "%s: option 'rho' must be positive", func);
+    a->rho = tt_l_flutter_density(L, idx, func, 1.225);
     a->vtol = tt_l_optnum(L, idx, func, "vtol", 1e-6);
     if (!(a->vtol > 0 && a->vtol < 0.1)) luaL_error(L, "%s: option 'vtol' must be in (0, 0.1)", func);
     /* the sweep takes seconds, so there is no progress output to switch */
