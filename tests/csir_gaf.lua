@@ -105,7 +105,8 @@ rig:surface{ "htp", le = { { 0, -4, 6 }, { 0, 4, 6 } }, chord = { 2, 2 }, nspan 
   structure = "hub", pivot = { 0.5, 0, 6 } }
 local md = rig:modes{ n = 3 }
 local u, th = md:shape(1, "hub")
-t:ok(math.abs(th[1]) > 0 and th[2] == 0 and th[3] == 0, "rig: mode 1 is a pure roll")
+t:ok(math.abs(th[1]) > 0.01 and math.abs(th[2]) < 1e-12 * math.abs(th[1]) and math.abs(th[3]) < 1e-12 * math.abs(th[1]),
+  "rig: mode 1 is a pure roll")
 local eps = 1e-3
 local gp = rig:_steady_gforce{ mode = 1, eps = eps, nmodes = 3, incidence = 5 }
 local gm = rig:_steady_gforce{ mode = 1, eps = -eps, nmodes = 3, incidence = 5 }

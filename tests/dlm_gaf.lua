@@ -36,10 +36,28 @@ t:near(re, ah * ap * dL, 1e-4, "Q(k -> 0) tends to the steady derivative")
 local hr, hi = m:gaf{ k = 0.2, nmodes = 2 }:get(1, 1)
 t:ok(hi * ah * ah < 0, "heave damping: Im Q11 < 0 (force opposes velocity)")
 
--- a list of k, the cache, and model edits
-local big = hub_wing()
-big:surface{ "tail", le = { { 4, -1, 0.5 }, { 4, 1, 0.5 } }, chord = { 1, 1 }, nspan = 40, nchord = 8,
-  structure = "hub" }
+-- a list of k, the cache, and model edits. The cache model's wing sits
+-- above the floor plane and its tail is off the hub, so that the floor
+-- toggle and the edit below each move Q(1,2) by a large, known amount: a
+-- stale cache cannot pass on rounding.
+local function cache_model(with_canard)
+  local c = ttail.model{ bref = 0.5 }
+  c:node{ "hub", at = { 0.25, 0, 1 } }
+  c:mass{ at = "hub", mass = 10, inertia = { 1, 2, 3, 0, 0, 0 } }
+  c:spring{ at = "hub", k = { 0, 0, 1000, 0, 500, 0 } }
+  c:clamp("hub", "1246")
+  c:surface{ "wing", le = { { 0, -2, 1 }, { 0, 2, 1 } }, chord = { 1, 1 }, nspan = 16, nchord = 4,
+    structure = "hub", pivot = { 0.25, 0, 1 } }
+  c:surface{ "tail", le = { { 4, -1, 1.5 }, { 4, 1, 1.5 } }, chord = { 1, 1 }, nspan = 40, nchord = 8,
+    structure = "hub" }
+  if with_canard then
+    c:surface{ "canard", le = { { -3, -1, 1.2 }, { -3, 1, 1.2 } }, chord = { 0.5, 0.5 }, nspan = 8,
+      nchord = 2, structure = "hub" }
+  end
+  return c
+end
+local function rel(x, y) return math.abs(x - y) / math.abs(y) end
+local big = cache_model(false)
 local t0 = os.clock()
 local L1 = big:gaf{ k = { 0.1, 0.3 }, nmodes = 2, mach = 0.3 }
 local t1 = os.clock()
@@ -49,10 +67,16 @@ local a, b = L1[1]:get(1, 2)
 local c, e = L2[2]:get(1, 2)
 t:ok(#L1 == 2 and a == c and b == e, "a list of k gives a list of matrices; cached values are identical")
 t:ok(t2 - t1 < 0.5 * (t1 - t0), ("cached call is faster (%.4f s vs %.4f s)"):format(t2 - t1, t1 - t0))
-local Qf = big:gaf{ k = 0.1, nmodes = 2, mach = 0.3, floor = true }
-t:ok(Qf:get(1, 2) ~= a, "the floor toggle is part of the cache key")
-big:surface{ "fin", le = { { 4, 0, 0.5 }, { 4, 0, 1.5 } }, chord = { 1, 1 }, nspan = 2, nchord = 2, structure = "hub" }
-t:ok(big:gaf{ k = 0.1, nmodes = 2, mach = 0.3 }:get(1, 2) ~= a, "a model edit invalidates the cache")
+local Qf = big:gaf{ k = 0.1, nmodes = 2, mach = 0.3, floor = true }:get(1, 2)
+local Qf_fresh = cache_model(false):gaf{ k = 0.1, nmodes = 2, mach = 0.3, floor = true }:get(1, 2)
+t:ok(rel(Qf, a) > 0.01 and rel(Qf, Qf_fresh) < 1e-12,
+  ("the floor toggle is part of the cache key (Q12 %.6g without, %.6g with)"):format(a, Qf))
+big:surface{ "canard", le = { { -3, -1, 1.2 }, { -3, 1, 1.2 } }, chord = { 0.5, 0.5 }, nspan = 8,
+  nchord = 2, structure = "hub" }
+local edited = big:gaf{ k = 0.1, nmodes = 2, mach = 0.3 }:get(1, 2)
+local fresh = cache_model(true):gaf{ k = 0.1, nmodes = 2, mach = 0.3 }:get(1, 2)
+t:ok(rel(edited, a) > 0.01 and rel(edited, fresh) < 1e-12,
+  ("a model edit invalidates the cache (Q12 %.6g before, %.6g after, %.6g fresh)"):format(a, edited, fresh))
 
 -- GAF tables
 local T = m:gaf{ k = { 0, 0.1, 0.2, 0.4, 0.8 }, nmodes = 2, interp = "spline" }

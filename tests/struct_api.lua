@@ -36,7 +36,8 @@ local spare = ttail.case("canonical_ttail")
 local before = spare:modes { n = 2 }
 spare:node { "spare", at = { 9, 9, 9 } }
 local after = spare:modes { n = 2 }
-t:ok(after.ndof == before.ndof and after.frequency[1] == before.frequency[1], "unused node ignored")
+t:ok(after.ndof == before.ndof, "unused node adds no DOF")
+t:near(after.frequency[1], before.frequency[1], 1e-12, "unused node leaves the frequencies")
 local us = after:shape(1, "spare")
 t:ok(us[1] == 0 and us[2] == 0 and us[3] == 0, "unused node does not move")
 

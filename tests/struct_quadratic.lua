@@ -178,7 +178,7 @@ for _, pr in ipairs { { 1, 2 }, { 2, 2 }, { 3, 4 } } do
     ("beam defined tip to root: same psi_%d%d at an off-axis point"):format(i, j))
 end
 
-t:ok(md:quadratic(1, 2, "b.root")[1] == 0 and md:quadratic(2, 1, "b.tip")[2] == md:quadratic(1, 2, "b.tip")[2],
-  "psi vanishes at the clamp and is symmetric in i, j")
+t:near(md:quadratic(1, 2, "b.root")[1], 0, 1e-14, "psi vanishes at the clamp", true)
+t:near(md:quadratic(2, 1, "b.tip")[2], md:quadratic(1, 2, "b.tip")[2], 1e-12, "psi is symmetric in i, j")
 
 t:done()
