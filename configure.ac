@@ -1,6 +1,6 @@
 AC_PREREQ([2.69])
 AC_INIT([ttail], [0.1.0], [], [ttail])
-AC_CONFIG_SRCDIR([src/main.c])
+AC_CONFIG_SRCDIR([src/app/main.c])
 AC_CONFIG_AUX_DIR([build-aux])
 AC_CONFIG_HEADERS([config.h])
 AM_INIT_AUTOMAKE([foreign subdir-objects -Wall -Werror parallel-tests])

@@ -1,4 +1,4 @@
--- AiM and CSIR generalised forces (src/tterms.c): exactly the DLM at zero
+-- AiM and CSIR generalised forces (src/tterms/tterms.c): exactly the DLM at zero
 -- steady load; the quadratic-mode term real, symmetric, proportional to the
 -- steady load and mostly on Re(Q22) (fin bending), against the softening
 -- the load rotation gives (paper 3.2.3); the k -> 0 real part of the terms

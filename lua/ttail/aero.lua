@@ -1,5 +1,5 @@
 -- Policy of the aero area in Lua: presentation of steady VLM results.
--- m:steady (src/l_aero.c) builds the result table and passes it through
+-- m:steady (src/lua/l_aero.c) builds the result table and passes it through
 -- aero.steady, which gives it its methods and printing.
 local aero = {}
 

@@ -1,7 +1,7 @@
 -- Flutter results for people and for other programs: the printed summary,
 -- CSV and Nastran FLUTTER SUMMARY (.f06) files, an .f06 reader, and V-g,
 -- V-f and root-locus plots through ttail.plot. The solvers are in C
--- (src/flutter.c and friends); this file is policy only.
+-- (src/flutter/flutter.c and friends); this file is policy only.
 local F = { methods = {} }
 local methods = F.methods
 local ttail          -- the module table, set by attach()

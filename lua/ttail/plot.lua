@@ -1,5 +1,5 @@
 -- ttail.plot{...}: line plots through a gnuplot session (ttail.gnuplot, the
--- mechanism in src/l_plot.c). The policy lives here: strict options, the
+-- mechanism in src/lua/l_plot.c). The policy lives here: strict options, the
 -- choice of terminal and the gnuplot script.
 --
 --   ttail.plot{ title=, xlabel=, ylabel=, zlabel=,

@@ -1,4 +1,4 @@
--- Policy of the interactive REPL (src/repl.c is the mechanism): which lines
+-- Policy of the interactive REPL (src/app/repl.c is the mechanism): which lines
 -- are commands, the prompt, tab completion and how results are shown.
 local ttail = require("ttail")
 local commands = require("ttail.commands")
@@ -179,7 +179,7 @@ local function suffix(v)
   return ""
 end
 
---- R.listdir(DIR) -> names, set by the program (src/repl.c), lists the
+--- R.listdir(DIR) -> names, set by the program (src/app/repl.c), lists the
 --- case directories for `case <Tab>`.
 
 --- Completions of `text`, the word under the cursor; `before` is the line

@@ -4,7 +4,7 @@
  * components' rigid-arm term. */
 #include <math.h>
 #include <string.h>
-#include "structure.h"
+#include "structure/structure.h"
 #include "tap.h"
 
 int main(void)

@@ -4,7 +4,7 @@
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
-#include "flutter.h"
+#include "flutter/flutter.h"
 
 static int ntest, nfail;
 

@@ -7,7 +7,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include "aero.h"
+#include "aero/aero.h"
 #include "tap.h"
 
 

@@ -9,9 +9,9 @@
 #include <lua.h>
 #include <lauxlib.h>
 #include <lualib.h>
-#include "error.h"
-#include "lutil.h"
-#include "repl.h"
+#include "core/error.h"
+#include "lua/lutil.h"
+#include "app/repl.h"
 
 static int n_test, n_failed;
 

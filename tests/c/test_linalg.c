@@ -1,9 +1,9 @@
-/* Unit tests of src/linalg.c against matrices with known answers. */
+/* Unit tests of src/core/linalg.c against matrices with known answers. */
 #include <complex.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
-#include "linalg.h"
+#include "core/linalg.h"
 #include "tap.h"
 
 static const double PI = 3.14159265358979323846;

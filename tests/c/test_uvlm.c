@@ -6,7 +6,7 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
-#include "uvlm.h"
+#include "uvlm/uvlm.h"
 #include "tap.h"
 
 /* NEAR is relative to |want| with no floor (tap_near floors the scale at 1). */

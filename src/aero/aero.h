@@ -1,0 +1,194 @@
+/* Lifting surfaces, box geometry, steady VLM, DLM AICs, splines to the
+ * structure and generalised aerodynamic forces.
+ * Owner: the aero area (aero.c, surface.c, vlm.c, dlm.c, spline.c, gaf.c, l_aero.c).
+ *
+ * Conventions (docs/physics.md §1): x aft, y right, z up; boxes numbered
+ * surface by surface, strip by strip from le[0] to le[1], chordwise from the
+ * leading to the trailing edge (box = first + nchord*strip + row);
+ * dcp = Qjj w with w the onset normal-flow ratio at the 3/4-chord control
+ * points, Qjj = -(D0 + D1 + D2)^-1, force on box j = q dcp_j A_j N_j at its
+ * 1/4-chord load point. */
+#ifndef TT_AERO_H
+#define TT_AERO_H
+
+#include <stddef.h>
+#include <complex.h>
+#include "core/error.h"
+#include "core/linalg.h"
+
+#include "structure/structure.h"
+
+struct tt_model;
+
+typedef struct tt_aero tt_aero;
+
+/* A trapezoidal lifting surface as the user defined it (CAERO1-like). Strips
+ * run from le[0] to le[1]; the normal is x cross (le[1]-le[0]). Other
+ * methods (UVLM) build their own lattices from this description. */
+typedef struct tt_surface {
+    char name[64];
+    double le[2][3];        /* leading-edge points of the two side edges */
+    double chord[2];        /* chords along +x at le[0] and le[1] */
+    int nspan, nchord;
+    double *span_frac;      /* nspan+1 strip edges in [0,1] */
+    double *chord_frac;     /* nchord+1 box edges in [0,1] */
+    tt_attach attach;       /* structure the surface follows (filled by tt_aero_resolve) */
+    int has_pivot;
+    double pivot[3];        /* incidence rotates about the spanwise axis through pivot */
+    char structure[64];     /* beam or node name the user gave, "" = fixed surface */
+} tt_surface;
+
+int tt_aero_nsurfaces(const tt_aero *a);
+const tt_surface *tt_aero_surface(const tt_aero *a, int i);
+/* Index of the surface called name, -1 when there is none. */
+int tt_aero_find(const tt_aero *a, const char *name);
+/* Total number of boxes of all surfaces. */
+int tt_aero_nboxes(const tt_aero *a);
+
+tt_aero *tt_aero_alloc(void);
+void tt_aero_free(tt_aero *a);
+/* One line for print(model): "2 surfaces, 48 boxes". */
+void tt_aero_describe(const tt_aero *a, char *buf, size_t n);
+
+/* Add a copy of s (span_frac/chord_frac copied; NULL means uniform).
+ * Checks the name (unique, non-empty), nspan, nchord >= 1, fractions
+ * strictly increasing from 0 to 1 and that no box has zero area. Prints a
+ * warning on stderr when the strip edges of s do not line up with those of
+ * an existing surface in nearly the same plane. */
+int tt_aero_add_surface(tt_aero *a, const tt_surface *s, tt_err *err);
+
+/* Resolve each surface's structure name into its attach (beam or node) with
+ * tt_struct_attach; error "surface 'htp': unknown structure 'x'". Called at
+ * analysis time, so surfaces may be defined before the structure. */
+int tt_aero_resolve(tt_aero *a, const struct tt_struct *st, tt_err *err);
+
+/* Options of an aerodynamic evaluation. Zero-initialise, then set fields. */
+typedef struct tt_aero_opts {
+    double mach;
+    int floor;              /* image system in z = 0 */
+    int quartic;            /* quartic spanwise scheme (Desmarais) instead of parabolic */
+    double aoa;             /* whole-model angle of attack [deg] */
+    int nincidence;         /* incidences per surface [deg], by surface index */
+    const double *incidence;
+    int ysym;               /* half model in y >= 0: +1 symmetric, -1 antisymmetric, 0 none */
+} tt_aero_opts;
+
+/* Box geometry of all surfaces (or of raw corners, tt_boxes_alloc +
+ * tt_boxes_finish). Points per physics.md §1.2. */
+typedef struct tt_boxes {
+    int n;                  /* boxes */
+    int nsurf;              /* surfaces (0 for raw boxes) */
+    int *first;             /* nsurf+1: surface i owns boxes first[i] .. first[i+1]-1 */
+    int *surf, *strip, *row;/* per box: surface index, strip within it, chordwise row */
+    double (*corner)[4][3]; /* 1 LE left, 2 TE left, 3 TE right, 4 LE right */
+    double (*P1)[3], (*P3)[3];  /* doublet line / bound vortex on the 1/4-chord line */
+    double (*ctrl)[3];      /* j: 3/4 chord, mid-span (normalwash) */
+    double (*load)[3];      /* l: 1/4 chord, mid-span (force) */
+    double (*mid)[3];       /* k: mid chord, mid-span */
+    double (*normal)[3];    /* N, unit */
+    double *area;           /* A */
+    double *dx;             /* chord at mid-span (x component of the mean chord vector) */
+} tt_boxes;
+
+tt_boxes *tt_boxes_alloc(int n);     /* zero-filled, nsurf = 0 */
+void tt_boxes_free(tt_boxes *b);
+/* Derived quantities (P1, P3, points, normal, area, dx) from the corners. */
+int tt_boxes_finish(tt_boxes *b, tt_err *err);
+
+/* Boxes of the model's surfaces with each surface's incidence (rotation
+ * about its own spanwise axis le[0]->le[1] through its pivot; positive =
+ * trailing edge moves against the normal, nose up for a wing) and then the
+ * model's angle of attack (rotation of everything about the y axis through
+ * the origin, nose up) applied; the free stream stays along +x. */
+int tt_aero_boxes(const tt_aero *a, const tt_aero_opts *o, tt_boxes **out, tt_err *err);
+
+/* Steady horseshoe VLM part D0 (n x n, w/U = D0 dcp), images included per
+ * o->floor and o->ysym (physics.md §1.7). */
+int tt_vlm_d0(const tt_boxes *b, const tt_aero_opts *o, tt_mat *D0, tt_err *err);
+
+/* Full AIC A = D0 + D1 + D2 at k = omega/U [1/m] (kdim = 0: VLM only),
+ * parabolic or quartic increment (physics.md §1.4-1.6), images included.
+ * Parallel over receiving boxes with OpenMP. */
+int tt_dlm_ajj(const tt_boxes *b, double kdim, const tt_aero_opts *o, tt_cmat *A, tt_err *err);
+/* Qjj = -A^-1 (n x n, allocated here): dcp = Qjj w. Checks mach in [0,1),
+ * kdim >= 0. */
+int tt_dlm_qjj(const tt_boxes *b, double kdim, const tt_aero_opts *o, tt_cmat **Q, tt_err *err);
+
+/* Steady VLM solution at the geometry of o (incidence, aoa): onset normal
+ * flow w_j = N_j . x (free stream along +x after the rotations). */
+typedef struct tt_steady {
+    int n, nsurf;
+    tt_boxes *boxes;        /* geometry used (owned) */
+    double V, rho, q;
+    double *w;              /* onset normal-flow ratio per box */
+    double *dcp;            /* pressure jump per box */
+    double *gamma;          /* horseshoe circulation Gamma0 = dcp V dx / 2 [m2/s] */
+    double (*force)[3];     /* box force q dcp A N at the load point [N] */
+    double (*sforce)[3];    /* per surface total force [N] */
+    double (*smoment)[3];   /* per surface moment about the origin [N m] */
+    double *lift;           /* per surface force along its lift direction [N] */
+    double *sarea;          /* per surface area [m2] */
+    double *CL;             /* lift / (q area) */
+    double (*liftdir)[3];   /* per surface: mean normal made perpendicular to x */
+} tt_steady;
+
+int tt_vlm_steady(const tt_aero *a, const tt_aero_opts *o, double V, double rho,
+                  tt_steady **out, tt_err *err);
+void tt_steady_free(tt_steady *s);
+
+/* Motion of the box points for a set of modes (splines, physics.md §1.9):
+ * translation u and rotation theta (3-D, global axes) at the control (j),
+ * load (l) and mid (k) point of every box, for every mode. Index
+ * [(mode * n + box)][xyz]. */
+typedef struct tt_boxmodes {
+    int n, nmodes;
+    double (*uj)[3], (*tj)[3];
+    double (*ul)[3], (*tl)[3];
+    double (*uk)[3], (*tk)[3];
+} tt_boxmodes;
+
+tt_boxmodes *tt_boxmodes_alloc(int n, int nmodes);   /* zero-filled */
+/* Fill the motions of boxes b (from tt_aero_boxes of the same model) for
+ * modes 0..nmodes-1 with tt_modes_point; call tt_aero_resolve first. Boxes
+ * of fixed surfaces stay at zero. */
+int tt_aero_spline(const tt_aero *a, const struct tt_struct *st, const tt_boxes *b,
+                   const struct tt_modes *md, int nmodes, tt_boxmodes **out, tt_err *err);
+void tt_boxmodes_free(tt_boxmodes *bm);
+
+/* Normalwash of the modes at the control points: w = W1 + i (k/bref) W2
+ * (n x nmodes each, preallocated): W1 = N . (e_x cross theta) (slope),
+ * W2 = -N . u (velocity). Returns TT_EINVAL on wrong sizes. */
+int tt_aero_normalwash(const tt_boxes *b, const tt_boxmodes *bm, tt_mat *W1, tt_mat *W2);
+
+/* GAFs from a Qjj: Q_hh = Phi_l^T N^T A Qjj (W1 + i kdim W2), nmodes x nmodes
+ * (Q allocated here). */
+int tt_aero_gaf_from_qjj(const tt_boxes *b, const tt_boxmodes *bm, const tt_cmat *Qjj,
+                         double kdim, tt_cmat **Q, tt_err *err);
+
+/* Generalised aerodynamic forces per unit dynamic pressure,
+ * force = q Q(k) xi, for the first nmodes modes at each reduced frequency
+ * k[i] = omega bref / V (Q[i] is nmodes x nmodes, allocated by the callee).
+ * Resolves the surfaces' structures (tt_aero_resolve), splines the modes,
+ * Qjj per k (standard DLM, opts->quartic for the quartic scheme); results
+ * are cached per model revision, modes (a hash of omega and phi), nmodes,
+ * Mach, toggles (floor, ysym, scheme), incidences, aoa and k. */
+int tt_aero_gaf(const struct tt_model *m, const struct tt_modes *md, int nmodes,
+                const double *k, int nk, const tt_aero_opts *opts, tt_cmat **Q, tt_err *err);
+
+/* A table of GAFs over reduced frequency, interpolated element by element:
+ * linear or natural cubic spline in k. The table owns copies of Q. */
+typedef struct tt_gaf_table tt_gaf_table;
+enum { TT_GAF_LINEAR = 0, TT_GAF_SPLINE = 1 };
+/* k strictly increasing, nk >= 2 (nk >= 1 for linear with a single point:
+ * constant). */
+tt_gaf_table *tt_gaf_table_alloc(const double *k, int nk, tt_cmat *const *Q, int interp,
+                                 tt_err *err);
+/* Q (nmodes x nmodes, preallocated) at k; outside [k0, kn] the end
+ * intervals are extrapolated linearly. */
+int tt_gaf_table_eval(const tt_gaf_table *t, double k, tt_cmat *Q, tt_err *err);
+int tt_gaf_table_size(const tt_gaf_table *t);   /* nmodes */
+int tt_gaf_table_nk(const tt_gaf_table *t);
+double tt_gaf_table_k(const tt_gaf_table *t, int i);
+void tt_gaf_table_free(tt_gaf_table *t);
+
+#endif

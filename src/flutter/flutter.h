@@ -1,0 +1,142 @@
+/* Flutter solutions and their results. The result type is shared by every
+ * method (DLM-based solvers here, the UVLM eigen-analysis in uvlm.c).
+ * Owner: the flutter area (flutter.c, qtab.c, pk.c, kmethod.c, track.c,
+ * theodorsen.c, atmos.c, l_flutter.c, lua/ttail/flutter.lua). */
+#ifndef TT_FLUTTER_H
+#define TT_FLUTTER_H
+
+#include <complex.h>
+#include "core/error.h"
+#include "core/linalg.h"
+
+/* One tracked mode along the speed sweep. */
+typedef struct tt_flutter_curve {
+    double *V, *g, *f, *k;      /* speed [m/s], damping g = 2Re(p)/Im(p), Hz, k = omega bref/V */
+    double complex *p;          /* root [rad/s] */
+    int nvec;                   /* length of each eigenvector in vec (0: none kept) */
+    double complex *vec;        /* nvec x nV eigenvectors (modal coordinates), or NULL */
+} tt_flutter_curve;
+
+typedef enum { TT_POINT_FLUTTER = 0, TT_POINT_DIVERGENCE } tt_point_kind;
+
+typedef struct tt_flutter_point {
+    double speed, frequency, k;
+    int mode;                   /* 0-based tracked-mode index */
+    tt_point_kind kind;
+    int restabilising;          /* damping goes from + to - (hump mode ending) */
+    int converged;              /* refinement met its tolerance */
+} tt_flutter_point;
+
+typedef struct tt_flutter_result {
+    char method[16], solver[16];
+    char toggles[128];          /* "floor=on quadratic=off chordwise=on" */
+    char mesh[128];             /* "fin 12x8, htp 24x8; wake 10 chords" */
+    double rho, mach, bref;
+    int nmodes, nV;             /* curves[nmodes], each with nV entries */
+    tt_flutter_curve *curves;
+    int npoints;
+    tt_flutter_point *points;
+    int nonconverged;           /* curve entries whose root iteration did not converge */
+} tt_flutter_result;
+
+tt_flutter_result *tt_flutter_result_alloc(int nmodes, int nV);
+void tt_flutter_result_free(tt_flutter_result *r);
+int tt_flutter_result_add_point(tt_flutter_result *r, const tt_flutter_point *pt, tt_err *err);
+/* Give every curve room for nvec-long eigenvectors (zeroed). */
+int tt_flutter_result_keep_vectors(tt_flutter_result *r, int nvec, tt_err *err);
+
+/* ---- Aerodynamics as a function of reduced frequency ------------------ */
+
+/* Q(k) per unit dynamic pressure (force = q Q(k) xi), n x n, written into Q. */
+typedef int (*tt_qfun)(void *ctx, double k, tt_cmat *Q, tt_err *err);
+
+/* A table of Q at nk reduced frequencies (ascending, distinct), interpolated
+ * entry by entry: piecewise linear, or a natural cubic spline. Outside the
+ * table the end segments (linear) or end cubics' tangents (spline) extend it. */
+typedef struct tt_qtab {
+    int n, nk, spline;
+    double *k;
+    double complex *q;          /* nk blocks of n*n, column-major */
+    double complex *d2;         /* spline second derivatives (NULL when linear) */
+} tt_qtab;
+
+/* Copies k and Q; the k list is sorted here. */
+tt_qtab *tt_qtab_alloc(int n, int nk, const double *k, tt_cmat *const *Q, int spline,
+                                 tt_err *err);
+void tt_qtab_free(tt_qtab *t);
+/* Q(k) and, when dQ is not NULL, dQ/dk. */
+void tt_qtab_eval(const tt_qtab *t, double k, tt_cmat *Q, tt_cmat *dQ);
+
+/* ---- The modal system and the solvers ----------------------------------- */
+
+typedef enum {
+    TT_SOLVER_PK = 0,           /* Nastran / Rodden p-k: Q split into stiffness and damping */
+    TT_SOLVER_PKB,              /* British p-k (Hassig): Q kept whole, complex */
+    TT_SOLVER_K,                /* K method (V-g): artificial structural damping */
+    TT_SOLVER_KE,               /* Nastran KE */
+    TT_SOLVER_G                 /* g method (Chen): first-order damping term in Q */
+} tt_flutter_solver;
+
+/* Name <-> solver ("pk", "pkb", "k", "ke", "g"); -1 for an unknown name. */
+int tt_flutter_solver_from_name(const char *name);
+const char *tt_flutter_solver_name(int solver);
+/* 1 for the methods that sweep reduced frequency (K, KE). */
+int tt_flutter_solver_is_ksweep(int solver);
+
+/* M xi'' + C xi' + (K + i KI) xi = q Q(k) xi. */
+typedef struct tt_flutter_sys {
+    int n;
+    const tt_mat *M, *K;
+    const tt_mat *C;            /* viscous damping, or NULL */
+    const tt_mat *KI;           /* structural damping as imaginary stiffness, or NULL */
+    double bref, rho, mach;
+    const tt_qtab *tab;    /* aerodynamics from a table ... */
+    tt_qfun fn;               /* ... or from a function (used when tab is NULL) */
+    void *ctx;
+} tt_flutter_sys;
+
+typedef struct tt_flutter_opts {
+    int solver;                 /* tt_flutter_solver */
+    const double *V;            /* speeds, ascending (p-k, g); range filter for K, KE */
+    int nV;
+    int nksweep;                /* K, KE: reduced frequencies swept (default 200) */
+    double klo, khi;            /* K, KE sweep range (0: from the aerodynamics and V) */
+    double vtol;                /* relative speed tolerance of refined crossings (1e-4) */
+    double ktol;                /* k iteration tolerance (1e-7, relative) */
+    int maxit;                  /* root iterations (default 60) */
+    void (*progress)(void *ctx, int done, int total);
+    void *pctx;
+} tt_flutter_opts;
+
+void tt_flutter_opts_init(tt_flutter_opts *o);
+
+/* Solve the sweep, track the modes, locate and refine every crossing. */
+int tt_flutter_solve(const tt_flutter_sys *sys, const tt_flutter_opts *o,
+                     tt_flutter_result **out, tt_err *err);
+
+/* Modal damping: per-mode zeta (damping ratio) or g (= 2 zeta), or Rayleigh
+ * alpha M + beta K, made into a viscous matrix C or an imaginary stiffness KI
+ * (structural). Mode i has omega_i = sqrt(K_ii/M_ii) (exact for modal M, K). */
+typedef enum { TT_DAMP_NONE = 0, TT_DAMP_ZETA, TT_DAMP_G, TT_DAMP_RAYLEIGH } tt_damp_kind;
+typedef struct tt_flutter_damping {
+    tt_damp_kind kind;
+    int nval;                   /* zeta or g values (the last repeats for further modes) */
+    const double *val;
+    double alpha, beta;
+    int structural;             /* 1: complex stiffness, 0: viscous */
+} tt_flutter_damping;
+/* Adds the damping to *C or *KI (allocated when NULL). */
+int tt_flutter_damping_apply(const tt_flutter_damping *d, const tt_mat *M, const tt_mat *K,
+                             tt_mat **C, tt_mat **KI, tt_err *err);
+
+/* ---- Helpers ------------------------------------------------------------ */
+
+/* Theodorsen's C(k) = H1(k) / (H1(k) + i H0(k)), Hankel functions of the
+ * second kind; C(0) = 1. */
+double complex tt_theodorsen(double k);
+
+/* International Standard Atmosphere (ICAO 1993) to 86 km geopotential. */
+typedef struct tt_isa { double rho, T, p, a; } tt_isa;
+int tt_isa_eval(double h, tt_isa *out, tt_err *err);
+
+#endif

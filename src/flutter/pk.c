@@ -1,0 +1,261 @@
+/* Speed-sweep solvers: Nastran/Rodden p-k (Q split into aerodynamic
+ * stiffness and damping), British p-k (Q kept whole) and the g method
+ * (first-order damping term of Q). At each speed every tracked root is
+ * iterated to a consistent reduced frequency k = Im(p) b / V, starting from
+ * its own solution at the previous speed. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include "flutter_priv.h"
+
+/* Keep the displacement half of an eigenvector, unit norm. */
+static void take_vec(const tt_cmat *X, int col, int n, double complex *v)
+{
+    double s = 0;
+    for (int i = 0; i < n; i++) {
+        v[i] = TT_AT(X, i, col);
+        s += creal(v[i] * conj(v[i]));
+    }
+    s = s > 0 ? 1 / sqrt(s) : 1;
+    for (int i = 0; i < n; i++) v[i] *= s;
+}
+
+/* Roots of the flutter equation at speed V with the aerodynamics frozen at k:
+ * fills w->cand / w->cvec. */
+static int roots_at(tt_flws *w, double V, double k, tt_err *err)
+{
+    const tt_flutter_sys *s = w->sys;
+    int n = w->n, n2 = 2 * n, solver = w->o->solver;
+    double b = s->bref, q = 0.5 * s->rho * V * V, vb = V / b;
+    int rc;
+    w->ncand = 0;
+    if (solver == TT_SOLVER_PK) {
+        /* Q_I/k is finite as k -> 0; below the first tabulated k it is held
+         * there, while the stiffness part keeps Q_R(k) */
+        double ke = k > w->kfloor ? k : w->kfloor;
+        int nn = n * n;
+        if ((rc = tt_flws_gaf(w, ke, 0, err))) return rc;
+        for (int e = 0; e < nn; e++) w->Qh->a[e] = cimag(w->Q->a[e]) / ke;
+        if (ke != k && (rc = tt_flws_gaf(w, k, 0, err))) return rc;
+        double om = ke * vb;
+        tt_mat *A = w->A;
+        tt_mat_zero(A);
+        for (int i = 0; i < n; i++) TT_AT(A, i, n + i) = 1;
+        for (int j = 0; j < n; j++) {
+            for (int i = 0; i < n; i++) {
+                double ks = 0, ds = 0;
+                for (int l = 0; l < n; l++) {
+                    double kk = TT_AT(s->K, l, j) - q * creal(TT_AT(w->Q, l, j));
+                    double dd = -s->rho * b * V * creal(TT_AT(w->Qh, l, j)) / 2;
+                    if (s->C) dd += TT_AT(s->C, l, j);
+                    if (s->KI) dd += TT_AT(s->KI, l, j) / om;   /* i g K = (g K / omega) d/dt */
+                    ks += TT_AT(w->Minv, i, l) * kk;
+                    ds += TT_AT(w->Minv, i, l) * dd;
+                }
+                TT_AT(A, n + i, j) = -ks;
+                TT_AT(A, n + i, n + j) = -ds;
+            }
+        }
+        if ((rc = tt_linalg_eig(A, w->w, w->X, err))) return rc;
+        for (int c = 0; c < n2; c++) {
+            if (cimag(w->w[c]) < 0) continue;
+            w->cand[w->ncand] = w->w[c];
+            take_vec(w->X, c, n, w->cvec + (size_t)w->ncand * n);
+            w->ncand++;
+        }
+        return TT_OK;
+    }
+    /* A2 x^2 + A1 x + A0 = 0 with A2 = (V/b)^2 M, as a companion system */
+    int g = solver == TT_SOLVER_G;
+    if ((rc = tt_flws_gaf(w, k, g, err))) return rc;
+    tt_cmat *Ac = w->Ac;
+    tt_cmat_zero(Ac);
+    for (int i = 0; i < n; i++) TT_AT(Ac, i, n + i) = 1;
+    double complex *A0 = w->Bc->a, *A1 = w->Bc->a + (size_t)n * n;   /* two n x n blocks */
+    for (int j = 0; j < n; j++)
+        for (int i = 0; i < n; i++) {
+            size_t e = i + (size_t)j * n;
+            double c = s->C ? TT_AT(s->C, i, j) : 0;
+            double complex a0 = TT_AT(s->K, i, j) - q * TT_AT(w->Q, i, j);
+            if (s->KI) a0 += I * TT_AT(s->KI, i, j);
+            double complex a1 = vb * c;
+            if (g) {
+                double m = TT_AT(s->M, i, j);
+                a0 += -k * k * vb * vb * m + I * k * vb * c;
+                a1 += 2 * I * k * vb * vb * m + q * I * TT_AT(w->dQ, i, j);   /* Q' = -i dQ/dk */
+            }
+            A0[e] = a0;
+            A1[e] = a1;
+        }
+    for (int j = 0; j < n; j++)
+        for (int i = 0; i < n; i++) {
+            double complex s0 = 0, s1 = 0;
+            for (int l = 0; l < n; l++) {
+                double mi = TT_AT(w->Minv, i, l) / (vb * vb);
+                s0 += mi * A0[l + (size_t)j * n];
+                s1 += mi * A1[l + (size_t)j * n];
+            }
+            TT_AT(Ac, n + i, j) = -s0;
+            TT_AT(Ac, n + i, n + j) = -s1;
+        }
+    if ((rc = tt_linalg_ceig(Ac, w->w, w->X, err))) return rc;
+    for (int c = 0; c < n2; c++) {
+        double complex x = w->w[c];
+        w->cand[w->ncand] = vb * (g ? x + I * k : x);
+        take_vec(w->X, c, n, w->cvec + (size_t)w->ncand * n);
+        w->ncand++;
+    }
+    return TT_OK;
+}
+
+typedef struct root {
+    double V, k, g;
+    double complex p;
+    double complex *vec;        /* n, owned by the caller */
+    int converged;
+} root;
+
+/* Iterate one tracked root at speed V from a predicted root and shape.
+ * Candidates equal to roots already claimed at this speed are penalised
+ * so two tracked modes do not collapse onto one root. */
+static int iterate(tt_flws *w, double V, double complex ppred, const double complex *vref,
+                   const double complex *claimed, int nclaimed, root *out, tt_err *err)
+{
+    int n = w->n;
+    double b = w->sys->bref;
+    double scale = fmax(cabs(ppred), w->omega0[0]);
+    double k = fabs(cimag(ppred)) * b / V;
+    out->converged = 0;
+    for (int it = 0; it < w->o->maxit; it++) {
+        TT_CHECK_INTERRUPT(err);
+        int rc = roots_at(w, V, k, err);
+        if (rc) return rc;
+        int best = -1;
+        double bs = -INFINITY;
+        for (int c = 0; c < w->ncand; c++) {
+            double complex p = w->cand[c];
+            double sc = tt_track_score(vref, w->cvec + (size_t)c * n, n, ppred, p, scale);
+            for (int l = 0; l < nclaimed; l++)
+                if (cabs(p - claimed[l]) <= 1e-6 * (cabs(p) + w->omega0[0])) sc -= 2;
+            if (sc > bs) { bs = sc; best = c; }
+        }
+        if (best < 0) return TT_ERR(err, TT_ECONV, "flutter: no root at V = %g", V);
+        out->p = w->cand[best];
+        memcpy(out->vec, w->cvec + (size_t)best * n, (size_t)n * sizeof *out->vec);
+        double knew = fabs(cimag(out->p)) * b / V;
+        int done = fabs(knew - k) <= w->o->ktol * fmax(k, w->kfloor);
+        /* damp the fixed-point iteration if it has not settled quickly */
+        k = it < 20 ? knew : 0.5 * (k + knew);
+        if (done) { out->converged = 1; k = knew; break; }
+        ppred = out->p;     /* follow the root as k changes */
+    }
+    out->V = V;
+    out->k = k;
+    out->g = tt_fl_damping(out->p, V, b);
+    return TT_OK;
+}
+
+static void store(tt_flutter_result *r, int j, int iv, const root *rt)
+{
+    tt_flutter_curve *c = &r->curves[j];
+    c->V[iv] = rt->V;
+    c->g[iv] = rt->g;
+    c->f[iv] = fabs(cimag(rt->p)) / (2 * M_PI);
+    c->k[iv] = rt->k;
+    c->p[iv] = rt->p;
+    memcpy(c->vec + (size_t)iv * c->nvec, rt->vec, (size_t)c->nvec * sizeof *c->vec);
+    if (!rt->converged) r->nonconverged++;
+}
+
+/* Locate g = 0 of mode j between speeds ia and ia+1 (Illinois false position,
+ * each trial speed solved afresh) and record the point. */
+static int refine(tt_flws *w, tt_flutter_result *r, int j, int ia, tt_err *err)
+{
+    int n = w->n, rc = TT_OK;
+    const tt_flutter_curve *c = &r->curves[j];
+    double complex *va = malloc((size_t)3 * n * sizeof *va);
+    if (!va) return TT_ERR(err, TT_ENOMEM, "flutter: out of memory");
+    double complex *vb = va + n, *vm = vb + n;
+    memcpy(va, c->vec + (size_t)ia * n, (size_t)n * sizeof *va);
+    memcpy(vb, c->vec + (size_t)(ia + 1) * n, (size_t)n * sizeof *vb);
+    double Va = c->V[ia], Vb = c->V[ia + 1], ga = c->g[ia], gb = c->g[ia + 1];
+    double complex pa = c->p[ia], pb = c->p[ia + 1];
+    double fa = ga, fb = gb;            /* Illinois-weighted values */
+    double jump0 = fabs(ga - gb);
+    int side = 0, allconv = 1;
+    root m = { .vec = vm };
+    for (int it = 0; it < 100 && Vb - Va > w->o->vtol * Va; it++) {
+        double Vm = Vb - fb * (Vb - Va) / (fb - fa);
+        if (!(Vm > Va && Vm < Vb)) Vm = 0.5 * (Va + Vb);
+        double t = (Vm - Va) / (Vb - Va);
+        double complex pp = pa + t * (pb - pa);
+        if ((rc = iterate(w, Vm, pp, t < 0.5 ? va : vb, NULL, 0, &m, err))) goto out;
+        allconv &= m.converged;
+        if ((m.g < 0) == (ga < 0)) {
+            Va = Vm; ga = fa = m.g; pa = m.p;
+            memcpy(va, vm, (size_t)n * sizeof *va);
+            if (side == -1) fb *= 0.5;
+            side = -1;
+        } else {
+            Vb = Vm; gb = fb = m.g; pb = m.p;
+            memcpy(vb, vm, (size_t)n * sizeof *vb);
+            if (side == 1) fa *= 0.5;
+            side = 1;
+        }
+        if (m.g == 0) { Va = Vb = Vm; break; }
+    }
+    double Vs = Va == Vb ? Va : Va - ga * (Vb - Va) / (gb - ga);
+    double t = Va == Vb ? 0 : (Vs - Va) / (Vb - Va);
+    if ((rc = iterate(w, Vs, pa + t * (pb - pa), t < 0.5 ? va : vb, NULL, 0, &m, err))) goto out;
+    tt_flutter_point pt = {
+        .speed = Vs, .frequency = fabs(cimag(m.p)) / (2 * M_PI), .k = m.k, .mode = j,
+        .kind = fabs(cimag(m.p)) <= 1e-6 * w->omega0[0] ? TT_POINT_DIVERGENCE : TT_POINT_FLUTTER,
+        .restabilising = c->g[ia] >= 0 && c->g[ia + 1] < 0,
+        /* a jump of g that does not shrink with the bracket is a branch switch, not a root */
+        .converged = allconv && m.converged && Vb - Va <= w->o->vtol * Va * 1.0001
+                     && fabs(ga - gb) <= 0.05 * jump0 + 1e-9,
+    };
+    rc = tt_flutter_result_add_point(r, &pt, err);
+out:
+    free(va);
+    return rc;
+}
+
+int tt_flutter_vsweep(tt_flws *w, tt_flutter_result *r, tt_err *err)
+{
+    const tt_flutter_opts *o = w->o;
+    int n = w->n, rc = TT_OK;
+    double complex *claimed = malloc((size_t)n * sizeof *claimed);
+    double complex *vec = malloc((size_t)n * sizeof *vec);
+    if (!claimed || !vec) { rc = TT_ERR(err, TT_ENOMEM, "flutter: out of memory"); goto out; }
+    for (int iv = 0; iv < o->nV; iv++) {
+        double V = o->V[iv];
+        for (int j = 0; j < n; j++) {
+            const tt_flutter_curve *c = &r->curves[j];
+            double complex pp;
+            const double complex *vref;
+            if (iv == 0) {
+                pp = I * w->omega0[j];
+                vref = w->phi0 + (size_t)j * n;
+            } else {
+                pp = c->p[iv - 1];
+                if (iv >= 2)    /* linear extrapolation in speed */
+                    pp += (c->p[iv - 1] - c->p[iv - 2]) * (V - c->V[iv - 1]) / (c->V[iv - 1] - c->V[iv - 2]);
+                vref = c->vec + (size_t)(iv - 1) * n;
+            }
+            root rt = { .vec = vec };
+            if ((rc = iterate(w, V, pp, vref, claimed, j, &rt, err))) goto out;
+            claimed[j] = rt.p;
+            store(r, j, iv, &rt);
+        }
+        if (o->progress) o->progress(o->pctx, iv + 1, o->nV);
+    }
+    for (int j = 0; j < n; j++)
+        for (int iv = 0; iv + 1 < o->nV; iv++)
+            if (tt_fl_sign_change(r->curves[j].g[iv], r->curves[j].g[iv + 1]))
+                if ((rc = refine(w, r, j, iv, err))) goto out;
+out:
+    free(claimed);
+    free(vec);
+    return rc;
+}

@@ -1,0 +1,131 @@
+/* Lua bindings of the csir area: the model methods _gaf_aim and _gaf_csir
+ * (m:gaf dispatches method = "aim" / "csir" to them), and
+ * _steady_gforce, the finite-difference consistency check of the T-tail
+ * terms (tests only). */
+#include <string.h>
+#include <lua.h>
+#include <lauxlib.h>
+#include "lbind.h"
+#include "lutil.h"
+#include "core/model.h"
+#include "structure/structure.h"
+#include "aero/aero.h"
+#include "tterms/tterms.h"
+
+/* The analysis options as m:gaf reads them; half models do not apply. */
+static void read_aero_opts(lua_State *L, int idx, const char *func, const tt_model *m,
+                           tt_aero_opts *o)
+{
+    tt_l_aero_opts(L, idx, func, m, o);
+    if (o->ysym != 0)
+        luaL_error(L, "%s: option 'sym': half models are not supported by the T-tail terms", func);
+}
+
+/* Modes of the model in a userdata slot freed by __gc (errors may unwind). */
+#define MODES_MT "ttail.csir.modes"
+static int modes_gc(lua_State *L)
+{
+    tt_modes **md = luaL_checkudata(L, 1, MODES_MT);
+    tt_modes_free(*md);
+    *md = NULL;
+    return 0;
+}
+
+static tt_modes *push_modes(lua_State *L, tt_model *m, int nmodes, const char *func)
+{
+    tt_modes **md = lua_newuserdatauv(L, sizeof *md, 0);
+    *md = NULL;
+    if (luaL_newmetatable(L, MODES_MT)) {
+        lua_pushcfunction(L, modes_gc);
+        lua_setfield(L, -2, "__gc");
+    }
+    lua_setmetatable(L, -2);
+    tt_err err = { 0 };
+    if (tt_aero_nboxes(m->aero) == 0) luaL_error(L, "%s: the model has no lifting surfaces", func);
+    if (tt_aero_resolve(m->aero, m->st, &err) || tt_struct_modes(m->st, nmodes, md, &err)) {
+        tt_l_fail(L, &err);
+        return NULL;
+    }
+    if ((*md)->n < nmodes)
+        luaL_error(L, "%s: option 'nmodes' = %d is more than the %d modes the structure has", func,
+                   nmodes, (*md)->n);
+    return *md;
+}
+
+/* m:_gaf_aim{ k=, nmodes=, quadratic=, chordwise=, cv=, mach=, floor=,
+ * scheme=, incidence=, aoa= } -> cmatrix (k a number) or a list of them. */
+static int gaf_tterms(lua_State *L, int method)
+{
+    const char *func = method == TT_TTERMS_AIM ? "gaf (aim)" : "gaf (csir)";
+    static const char *const known[] = { "method", "k", "nmodes", "mach", "floor", "scheme", "sym",
+        "incidence", "aoa", "quadratic", "chordwise", "cv", NULL };
+    tt_model *m = tt_l_checkmodel(L, 1);
+    luaL_checktype(L, 2, LUA_TTABLE);
+    lua_settop(L, 2);
+    tt_l_checkopts(L, 2, func, known, 0);
+    tt_tterms_opts t;
+    tt_tterms_opts_init(&t, method);
+    t.quadratic = tt_l_optbool(L, 2, func, "quadratic", tt_l_session_bool(L, "quadratic", 1));
+    t.chordwise = tt_l_optbool(L, 2, func, "chordwise", tt_l_session_bool(L, "chordwise", 1));
+    lua_getfield(L, 2, "cv");
+    int has_cv = !lua_isnil(L, -1);
+    lua_pop(L, 1);
+    if (has_cv && method != TT_TTERMS_AIM) luaL_error(L, "%s: option 'cv' applies to method \"aim\" only", func);
+    t.cv = tt_l_optnum(L, 2, func, "cv", t.cv);
+    tt_aero_opts o;
+    read_aero_opts(L, 2, func, m, &o);
+    int nmodes = tt_l_optint(L, 2, func, "nmodes", -1);
+    if (nmodes == -1) luaL_error(L, "%s: option 'nmodes' is required", func);
+    if (nmodes < 1) luaL_error(L, "%s: option 'nmodes' must be >= 1 (got %d)", func, nmodes);
+    int single;
+    double *k;
+    int nk = tt_l_gaf_klist(L, 2, func, &k, &single);
+    tt_cmat **Q = lua_newuserdatauv(L, (size_t)nk * sizeof *Q, 0);
+    tt_modes *md = push_modes(L, m, nmodes, func);
+    if (!md) return 2;
+    tt_err err = { 0 };
+    if (tt_tterms_gaf(m, md, nmodes, k, nk, &o, &t, Q, &err)) return tt_l_fail(L, &err);
+    return tt_l_gaf_push(L, Q, nk, single);
+}
+
+static int l_gaf_aim(lua_State *L) { return gaf_tterms(L, TT_TTERMS_AIM); }
+static int l_gaf_csir(lua_State *L) { return gaf_tterms(L, TT_TTERMS_CSIR); }
+
+/* m:_steady_gforce{ mode=, eps=, nmodes=, floor=, incidence=, aoa=, mach= }
+ * -> list of nmodes generalised steady forces per unit q with the boxes
+ * displaced by eps * mode (tt_tterms_steady_gforce). */
+static int l_steady_gforce(lua_State *L)
+{
+    const char *func = "_steady_gforce";
+    static const char *const known[] = { "mode", "eps", "nmodes", "mach", "floor", "scheme", "sym",
+        "incidence", "aoa", NULL };
+    tt_model *m = tt_l_checkmodel(L, 1);
+    luaL_checktype(L, 2, LUA_TTABLE);
+    lua_settop(L, 2);
+    tt_l_checkopts(L, 2, func, known, 0);
+    tt_aero_opts o;
+    read_aero_opts(L, 2, func, m, &o);
+    int nmodes = tt_l_optint(L, 2, func, "nmodes", -1);
+    int mode = tt_l_optint(L, 2, func, "mode", -1);
+    double eps = tt_l_reqnum(L, 2, func, "eps");
+    if (nmodes < 1) luaL_error(L, "%s: option 'nmodes' is required (>= 1)", func);
+    if (mode < 1 || mode > nmodes) luaL_error(L, "%s: option 'mode' must be in 1..nmodes", func);
+    double *G = lua_newuserdatauv(L, (size_t)nmodes * sizeof *G, 0);
+    tt_modes *md = push_modes(L, m, nmodes, func);
+    if (!md) return 2;
+    tt_err err = { 0 };
+    if (tt_tterms_steady_gforce(m, md, nmodes, &o, mode - 1, eps, G, &err)) return tt_l_fail(L, &err);
+    lua_createtable(L, nmodes, 0);
+    for (int j = 0; j < nmodes; j++) {
+        lua_pushnumber(L, G[j]);
+        lua_rawseti(L, -2, j + 1);
+    }
+    return 1;
+}
+
+void tt_l_csir_methods(lua_State *L)
+{
+    static const luaL_Reg methods[] = { { "_gaf_aim", l_gaf_aim }, { "_gaf_csir", l_gaf_csir },
+        { "_steady_gforce", l_steady_gforce }, { NULL, NULL } };
+    luaL_setfuncs(L, methods, 0);
+}

@@ -1,0 +1,707 @@
+/* Lua binding of the flutter solvers: ttail.flutter (any modal system with a
+ * user Q(k)), ttail.theodorsen, ttail.isa, the ttail.flutter result userdata
+ * and m:flutter (l_flutter_model.c). Printing, files and plots are policy,
+ * in lua/ttail/flutter.lua. */
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+#include <unistd.h>
+#include <lua.h>
+#include <lauxlib.h>
+#include "lbind.h"
+#include "lutil.h"
+#include "flutter/flutter.h"
+#include "l_flutter.h"
+
+/* luaL_error without its format limits (%g). */
+int tt_l_flutter_error(lua_State *L, const char *fmt, ...)
+{
+    char buf[512];
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(buf, sizeof buf, fmt, ap);
+    va_end(ap);
+    return luaL_error(L, "%s", buf);
+}
+
+/* ---- the result userdata ---- */
+
+typedef struct { tt_flutter_result *r; } flutter_ud;
+
+void tt_l_pushflutter(lua_State *L, struct tt_flutter_result *r)
+{
+    flutter_ud *u = lua_newuserdatauv(L, sizeof *u, 1);
+    u->r = r;
+    lua_newtable(L);                 /* cache of the tables built for fields */
+    lua_setiuservalue(L, -2, 1);
+    luaL_setmetatable(L, TT_FLUTTER_MT);
+}
+
+static tt_flutter_result *checkresult(lua_State *L, int idx)
+{
+    flutter_ud *u = luaL_checkudata(L, idx, TT_FLUTTER_MT);
+    if (!u->r) luaL_argerror(L, idx, "flutter result is closed");
+    return u->r;
+}
+
+static int result_gc(lua_State *L)
+{
+    flutter_ud *u = luaL_checkudata(L, 1, TT_FLUTTER_MT);
+    tt_flutter_result_free(u->r);
+    u->r = NULL;
+    return 0;
+}
+
+/* The first flutter onset in the range: lowest speed, not a re-stabilisation. */
+static const tt_flutter_point *first_flutter(const tt_flutter_result *r)
+{
+    const tt_flutter_point *best = NULL;
+    for (int i = 0; i < r->npoints; i++) {
+        const tt_flutter_point *p = &r->points[i];
+        if (p->kind == TT_POINT_FLUTTER && !p->restabilising && (!best || p->speed < best->speed))
+            best = p;
+    }
+    return best;
+}
+
+static void numlist(lua_State *L, const double *v, int n)
+{
+    lua_createtable(L, n, 0);
+    for (int i = 0; i < n; i++) {
+        lua_pushnumber(L, v[i]);
+        lua_rawseti(L, -2, i + 1);
+    }
+}
+
+static void push_points(lua_State *L, const tt_flutter_result *r)
+{
+    lua_createtable(L, r->npoints, 0);
+    for (int i = 0; i < r->npoints; i++) {
+        const tt_flutter_point *p = &r->points[i];
+        lua_createtable(L, 0, 7);
+        lua_pushnumber(L, p->speed); lua_setfield(L, -2, "speed");
+        lua_pushnumber(L, p->frequency); lua_setfield(L, -2, "frequency");
+        lua_pushnumber(L, p->k); lua_setfield(L, -2, "k");
+        lua_pushinteger(L, p->mode + 1); lua_setfield(L, -2, "mode");
+        lua_pushstring(L, p->kind == TT_POINT_DIVERGENCE ? "divergence" : "flutter");
+        lua_setfield(L, -2, "kind");
+        lua_pushboolean(L, p->restabilising); lua_setfield(L, -2, "restabilising");
+        lua_pushboolean(L, p->converged); lua_setfield(L, -2, "converged");
+        lua_rawseti(L, -2, i + 1);
+    }
+}
+
+static void push_curves(lua_State *L, const tt_flutter_result *r)
+{
+    lua_createtable(L, r->nmodes, 0);
+    for (int j = 0; j < r->nmodes; j++) {
+        const tt_flutter_curve *c = &r->curves[j];
+        lua_createtable(L, 0, 6);
+        numlist(L, c->V, r->nV); lua_setfield(L, -2, "V");
+        numlist(L, c->g, r->nV); lua_setfield(L, -2, "g");
+        numlist(L, c->f, r->nV); lua_setfield(L, -2, "f");
+        numlist(L, c->k, r->nV); lua_setfield(L, -2, "k");
+        lua_createtable(L, r->nV, 0);
+        lua_createtable(L, r->nV, 0);
+        for (int i = 0; i < r->nV; i++) {
+            lua_pushnumber(L, creal(c->p[i])); lua_rawseti(L, -3, i + 1);
+            lua_pushnumber(L, cimag(c->p[i])); lua_rawseti(L, -2, i + 1);
+        }
+        lua_setfield(L, -3, "im");
+        lua_setfield(L, -2, "re");
+        lua_rawseti(L, -2, j + 1);
+    }
+}
+
+/* Fields are built once and cached so r.curves == r.curves. */
+static int result_index(lua_State *L)
+{
+    tt_flutter_result *r = checkresult(L, 1);
+    const char *k = lua_tostring(L, 2);
+    if (!k) { lua_pushnil(L); return 1; }
+    const tt_flutter_point *p = first_flutter(r);
+    if (!strcmp(k, "speed") || !strcmp(k, "frequency") || !strcmp(k, "k") || !strcmp(k, "mode")) {
+        if (!p) lua_pushnil(L);
+        else if (k[0] == 's') lua_pushnumber(L, p->speed);
+        else if (k[0] == 'f') lua_pushnumber(L, p->frequency);
+        else if (k[0] == 'k') lua_pushnumber(L, p->k);
+        else lua_pushinteger(L, p->mode + 1);
+        return 1;
+    }
+    if (!strcmp(k, "method")) { lua_pushstring(L, r->method); return 1; }
+    if (!strcmp(k, "solver")) { lua_pushstring(L, r->solver); return 1; }
+    if (!strcmp(k, "toggles")) { lua_pushstring(L, r->toggles); return 1; }
+    if (!strcmp(k, "mesh")) { lua_pushstring(L, r->mesh); return 1; }
+    if (!strcmp(k, "rho")) { lua_pushnumber(L, r->rho); return 1; }
+    if (!strcmp(k, "mach")) { lua_pushnumber(L, r->mach); return 1; }
+    if (!strcmp(k, "bref")) { lua_pushnumber(L, r->bref); return 1; }
+    if (!strcmp(k, "nmodes")) { lua_pushinteger(L, r->nmodes); return 1; }
+    if (!strcmp(k, "nV")) { lua_pushinteger(L, r->nV); return 1; }
+    if (!strcmp(k, "nonconverged")) { lua_pushinteger(L, r->nonconverged); return 1; }
+    if (!strcmp(k, "points") || !strcmp(k, "curves")) {
+        lua_getiuservalue(L, 1, 1);
+        if (lua_getfield(L, -1, k) != LUA_TNIL) return 1;
+        lua_pop(L, 1);
+        if (k[0] == 'p') push_points(L, r); else push_curves(L, r);
+        lua_pushvalue(L, -1);
+        lua_setfield(L, -3, k);
+        return 1;
+    }
+    /* methods: the C ones, then the Lua ones of ttail.flutter */
+    lua_pushvalue(L, 2);
+    if (lua_rawget(L, lua_upvalueindex(1)) != LUA_TNIL) return 1;
+    lua_pop(L, 1);
+    lua_getglobal(L, "require");
+    lua_pushliteral(L, "ttail.flutter");
+    lua_call(L, 1, 1);
+    lua_getfield(L, -1, "methods");
+    lua_pushvalue(L, 2);
+    lua_gettable(L, -2);
+    return 1;
+}
+
+/* r:eigen(mode, i) -> re, im of the root [rad/s], cmatrix n x 1 eigenvector. */
+static int result_eigen(lua_State *L)
+{
+    tt_flutter_result *r = checkresult(L, 1);
+    lua_Integer j = luaL_checkinteger(L, 2), i = luaL_checkinteger(L, 3);
+    luaL_argcheck(L, j >= 1 && j <= r->nmodes, 2, "mode out of range");
+    luaL_argcheck(L, i >= 1 && i <= r->nV, 3, "index out of range");
+    const tt_flutter_curve *c = &r->curves[j - 1];
+    lua_pushnumber(L, creal(c->p[i - 1]));
+    lua_pushnumber(L, cimag(c->p[i - 1]));
+    if (!c->vec) return 2;
+    tt_cmat *v = tt_cmat_alloc(c->nvec, 1);
+    if (!v) return luaL_error(L, "r:eigen: out of memory");
+    memcpy(v->a, c->vec + (size_t)(i - 1) * c->nvec, (size_t)c->nvec * sizeof *v->a);
+    tt_l_pushcmatrix(L, v);
+    return 3;
+}
+
+static int call_lua_method(lua_State *L, const char *name)
+{
+    int n = lua_gettop(L);
+    lua_getglobal(L, "require");
+    lua_pushliteral(L, "ttail.flutter");
+    lua_call(L, 1, 1);
+    lua_getfield(L, -1, name);
+    lua_remove(L, -2);
+    lua_insert(L, 1);
+    lua_call(L, n, LUA_MULTRET);
+    return lua_gettop(L);
+}
+
+static int result_tostring(lua_State *L)
+{
+    flutter_ud *u = luaL_checkudata(L, 1, TT_FLUTTER_MT);
+    if (!u->r) {
+        lua_pushliteral(L, "ttail.flutter (closed)");
+        return 1;
+    }
+    lua_settop(L, 1);
+    return call_lua_method(L, "summary");
+}
+
+/* ---- reading the options ---- */
+
+/* A speed or k list: {v1, v2, ...} or {from=, to=, step=}, into a userdata
+ * buffer (so errors raised later cannot leak it); returns its length. */
+int tt_l_flutter_list(lua_State *L, int opt, const char *func, const char *key, double **out)
+{
+    *out = NULL;
+    int t = lua_getfield(L, opt, key);
+    if (t == LUA_TNIL) { lua_pop(L, 1); return -1; }
+    if (t == LUA_TNUMBER) {
+        double *v = lua_newuserdatauv(L, sizeof *v, 0);
+        *v = lua_tonumber(L, -2);
+        lua_remove(L, -2);
+        *out = v;
+        return 1;
+    }
+    if (t != LUA_TTABLE) luaL_error(L, "%s: option '%s' must be a list or {from=, to=, step=}", func, key);
+    int idx = lua_gettop(L);
+    int n;
+    double *v;
+    lua_getfield(L, idx, "from");
+    int range = !lua_isnil(L, -1);
+    lua_pop(L, 1);
+    if (range) {
+        static const char *const known[] = { "from", "to", "step", "n", NULL };
+        char who[96];
+        snprintf(who, sizeof who, "%s: option '%s'", func, key);
+        tt_l_checkopts(L, idx, who, known, 0);
+        double a = tt_l_reqnum(L, idx, func, "from"), b = tt_l_reqnum(L, idx, func, "to");
+        double st = tt_l_optnum(L, idx, func, "step", 0);
+        int nn = tt_l_optint(L, idx, func, "n", 0);
+        if (st > 0) n = (int)floor((b - a) / st * (1 + 1e-12)) + 1;
+        else if (nn >= 2) { n = nn; st = (b - a) / (nn - 1); }
+        else return luaL_error(L, "%s: option '%s' needs step > 0 or n >= 2", func, key);
+        if (!(b >= a) || n < 1 || n > 1000000)
+            return tt_l_flutter_error(L, "%s: option '%s': empty range from %g to %g", func, key, a, b);
+        v = lua_newuserdatauv(L, (size_t)n * sizeof *v, 0);
+        for (int i = 0; i < n; i++) v[i] = a + i * st;
+    } else {
+        n = (int)luaL_len(L, idx);
+        v = lua_newuserdatauv(L, (size_t)(n > 0 ? n : 1) * sizeof *v, 0);
+        for (int i = 0; i < n; i++) {
+            lua_geti(L, idx, i + 1);
+            if (!lua_isnumber(L, -1)) luaL_error(L, "%s: option '%s': entry %d is not a number", func, key, i + 1);
+            v[i] = lua_tonumber(L, -1);
+            lua_pop(L, 1);
+        }
+    }
+    lua_remove(L, idx);
+    *out = v;
+    return n;
+}
+
+static int cmp_double(const void *a, const void *b)
+{
+    double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
+/* Sort the speeds and drop repeats. */
+double tt_l_flutter_density(lua_State *L, int opt, const char *func, double def)
+{
+    int has_alt = lua_getfield(L, opt, "altitude") != LUA_TNIL;
+    int has_rho = lua_getfield(L, opt, "rho") != LUA_TNIL;
+    lua_pop(L, 2);
+    if (has_alt && has_rho) luaL_error(L, "%s: give 'rho' or 'altitude', not both", func);
+    double rho;
+    if (has_alt) {
+        tt_isa a;
+        tt_err err;
+        tt_err_clear(&err);
+        if (tt_isa_eval(tt_l_reqnum(L, opt, func, "altitude"), &a, &err)) luaL_error(L, "%s: %s", func, err.msg);
+        rho = a.rho;
+    } else if (def > 0) {
+        rho = tt_l_optnum(L, opt, func, "rho", def);
+    } else {
+        rho = tt_l_reqnum(L, opt, func, "rho");
+    }
+    if (!(rho > 0)) tt_l_flutter_error(L, "%s: option 'rho' must be positive (got %g)", func, rho);
+    return rho;
+}
+
+int tt_l_flutter_sortspeeds(double *v, int n)
+{
+    qsort(v, (size_t)n, sizeof *v, cmp_double);
+    int m = 0;
+    for (int i = 0; i < n; i++)
+        if (m == 0 || v[i] > v[m - 1]) v[m++] = v[i];
+    return m;
+}
+
+/* damping = zeta | {zeta={...}} | {g={...}} | {alpha=, beta=}; damping_as. */
+void tt_l_flutter_damping(lua_State *L, int opt, const char *func, tt_flutter_damping *d)
+{
+    memset(d, 0, sizeof *d);
+    const char *as = tt_l_optstr(L, opt, func, "damping_as", "viscous");
+    if (strcmp(as, "viscous") && strcmp(as, "structural"))
+        luaL_error(L, "%s: option 'damping_as' must be \"viscous\" or \"structural\" (got \"%s\")", func, as);
+    d->structural = as[0] == 's';
+    int t = lua_getfield(L, opt, "damping");
+    if (t == LUA_TNIL) { lua_pop(L, 1); return; }
+    if (t == LUA_TNUMBER) {
+        double *v = lua_newuserdatauv(L, sizeof *v, 0);
+        *v = lua_tonumber(L, -2);
+        lua_replace(L, -2);
+        lua_setfield(L, LUA_REGISTRYINDEX, "ttail.flutter.damping");   /* anchor until the next call */
+        d->kind = TT_DAMP_ZETA;
+        d->nval = 1;
+        d->val = v;
+        return;
+    }
+    if (t != LUA_TTABLE) luaL_error(L, "%s: option 'damping' must be a number or a table", func);
+    int idx = lua_gettop(L);
+    static const char *const known[] = { "zeta", "g", "alpha", "beta", NULL };
+    char who[64];
+    snprintf(who, sizeof who, "%s: option 'damping'", func);
+    tt_l_checkopts(L, idx, who, known, 0);
+    for (int w = 0; w < 2; w++) {
+        const char *key = w ? "g" : "zeta";
+        double *v;
+        int n = tt_l_flutter_list(L, idx, func, key, &v);
+        if (n < 0) continue;
+        if (d->kind) luaL_error(L, "%s: option 'damping': give one of zeta, g or alpha/beta", func);
+        if (n < 1) luaL_error(L, "%s: option 'damping': empty %s list", func, key);
+        for (int i = 0; i < n; i++)
+            if (!(v[i] >= 0)) tt_l_flutter_error(L, "%s: option 'damping': %s[%d] = %g must be >= 0", func, key, i + 1, v[i]);
+        lua_setfield(L, LUA_REGISTRYINDEX, "ttail.flutter.damping");
+        d->kind = w ? TT_DAMP_G : TT_DAMP_ZETA;
+        d->val = v;
+        d->nval = n;
+    }
+    lua_getfield(L, idx, "alpha");
+    lua_getfield(L, idx, "beta");
+    int ray = !lua_isnil(L, -1) || !lua_isnil(L, -2);
+    lua_pop(L, 2);
+    if (ray) {
+        if (d->kind) luaL_error(L, "%s: option 'damping': give one of zeta, g or alpha/beta", func);
+        d->kind = TT_DAMP_RAYLEIGH;
+        d->alpha = tt_l_optnum(L, idx, func, "alpha", 0);
+        d->beta = tt_l_optnum(L, idx, func, "beta", 0);
+    }
+    lua_pop(L, 1);
+}
+
+/* ---- progress bar: only for a terminal and only when it takes a while ---- */
+
+typedef struct { double t0; int shown, tty; } progress_state;
+
+static double now(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return ts.tv_sec + 1e-9 * ts.tv_nsec;
+}
+
+static void progress(void *ctx, int done, int total)
+{
+    progress_state *s = ctx;
+    if (!s->tty || (!s->shown && now() - s->t0 < 0.5)) return;
+    int w = 40, fill = total > 0 ? done * w / total : w;
+    fprintf(stderr, "\rflutter [%.*s%*s] %3d%%", fill, "########################################",
+            w - fill, "", total > 0 ? 100 * done / total : 100);
+    s->shown = 1;
+    if (done >= total) { fputs("\n", stderr); s->shown = 0; s->t0 = now(); }
+    fflush(stderr);
+}
+
+/* ---- the common solve ---- */
+
+static void fail_prefixed(lua_State *L, const char *func, const tt_err *err)
+{
+    if (err->code == TT_EINVAL || err->code == TT_ENOMEM) luaL_error(L, "%s: %s", func, err->msg);
+    if (err->code == TT_EINTR) luaL_error(L, "interrupted");
+}
+
+int tt_l_flutter_run(lua_State *L, const char *func, const tt_flutter_sys *sys0,
+                     const tt_flutter_opts *o0, const tt_flutter_damping *d, int show_progress,
+                     tt_flutter_result **out)
+{
+    tt_flutter_sys sys = *sys0;
+    tt_flutter_opts o = *o0;
+    tt_err err = { 0 };
+    int n = sys.n;
+    *out = NULL;
+    if (d && d->kind) {
+        /* the damping matrix is a userdata: collected whatever happens */
+        const tt_mat *given = d->structural ? sys.KI : sys.C;
+        tt_mat *D = given ? tt_mat_copy(given) : tt_mat_alloc(n, n);
+        if (!D) luaL_error(L, "%s: out of memory", func);
+        tt_l_pushmatrix(L, D);
+        tt_mat *C = d->structural ? NULL : D, *KI = d->structural ? D : NULL;
+        if (tt_flutter_damping_apply(d, sys.M, sys.K, &C, &KI, &err)) luaL_error(L, "%s: %s", func, err.msg);
+        if (d->structural) sys.KI = D; else sys.C = D;
+    }
+    progress_state ps = { now(), 0, show_progress && isatty(fileno(stderr)) };
+    o.progress = progress;
+    o.pctx = &ps;
+    int rc = tt_flutter_solve(&sys, &o, out, &err);
+    if (ps.shown) fputs("\n", stderr);
+    if (rc) {
+        fail_prefixed(L, func, &err);
+        luaL_pushfail(L);
+        lua_pushfstring(L, "%s: %s", func, err.msg);
+        return 2;
+    }
+    return 0;
+}
+
+/* ---- Q tables owned by Lua (freed by __gc, so errors cannot leak them) ---- */
+
+#define QTAB_MT "ttail.qtable"
+
+static int qtab_gc(lua_State *L)
+{
+    tt_qtab **t = luaL_checkudata(L, 1, QTAB_MT);
+    tt_qtab_free(*t);
+    *t = NULL;
+    return 0;
+}
+
+tt_qtab **tt_l_flutter_newtable(lua_State *L)
+{
+    tt_qtab **t = lua_newuserdatauv(L, sizeof *t, 0);
+    *t = NULL;
+    luaL_setmetatable(L, QTAB_MT);
+    return t;
+}
+
+/* ---- ttail.flutter{...} ---- */
+
+static const tt_mat *optmatrix(lua_State *L, int opt, const char *func, const char *key, int req)
+{
+    lua_getfield(L, opt, key);
+    if (lua_isnil(L, -1)) {
+        lua_pop(L, 1);
+        if (req) luaL_error(L, "%s: option '%s' is required", func, key);
+        return NULL;
+    }
+    if (!luaL_testudata(L, -1, TT_MATRIX_MT))
+        luaL_error(L, "%s: option '%s' must be a ttail.matrix (got %s)", func, key, luaL_typename(L, -1));
+    const tt_mat *A = tt_l_checkmatrix(L, -1);
+    lua_pop(L, 1);   /* still referenced by the option table */
+    return A;
+}
+
+/* A Q value from Lua: a cmatrix (or a real matrix) of the right size. */
+static int toq(lua_State *L, int idx, int n, double k, tt_cmat *Q, char *msg, size_t nmsg)
+{
+    int cplx = luaL_testudata(L, idx, TT_CMATRIX_MT) != NULL;
+    if (!cplx && !luaL_testudata(L, idx, TT_MATRIX_MT)) {
+        snprintf(msg, nmsg, "option 'Q': Q(%g) is a %s, expected a %dx%d ttail.cmatrix", k,
+                 luaL_typename(L, idx), n, n);
+        return -1;
+    }
+    int rows, cols;
+    if (cplx) { tt_cmat *A = tt_l_checkcmatrix(L, idx); rows = A->rows; cols = A->cols; }
+    else { tt_mat *A = tt_l_checkmatrix(L, idx); rows = A->rows; cols = A->cols; }
+    if (rows != n || cols != n) {
+        snprintf(msg, nmsg, "option 'Q': Q(%g) is %dx%d, expected %dx%d (the size of M)", k, rows, cols, n, n);
+        return -1;
+    }
+    if (cplx) memcpy(Q->a, tt_l_checkcmatrix(L, idx)->a, (size_t)n * n * sizeof *Q->a);
+    else {
+        tt_mat *A = tt_l_checkmatrix(L, idx);
+        for (int e = 0; e < n * n; e++) Q->a[e] = A->a[e];
+    }
+    return 0;
+}
+
+/* Direct calls of the user's Q (exact = true): protected, so an error in it
+ * unwinds through the solver as a tt_err. */
+typedef struct { lua_State *L; int fn; } luaq_ctx;
+
+static int luaq_call(void *ctx, double k, tt_cmat *Q, tt_err *err)
+{
+    luaq_ctx *c = ctx;
+    lua_State *L = c->L;
+    lua_pushvalue(L, c->fn);
+    lua_pushnumber(L, k);
+    if (lua_pcall(L, 1, 1, 0) != LUA_OK) {
+        TT_ERR(err, TT_EINVAL, "option 'Q': Q(%g) raised: %s", k, lua_tostring(L, -1));
+        lua_pop(L, 1);
+        return err->code;
+    }
+    char msg[256];
+    int bad = toq(L, -1, Q->rows, k, Q, msg, sizeof msg);
+    lua_pop(L, 1);
+    if (bad) return TT_ERR(err, TT_EINVAL, "%s", msg);
+    return TT_OK;
+}
+
+static const double default_k[] = { 0, 0.001, 0.005, 0.01, 0.02, 0.05, 0.1, 0.15, 0.2, 0.3,
+                                     0.4, 0.5, 0.6, 0.8, 1.0, 1.5, 2.0 };
+
+static int l_flutter(lua_State *L)
+{
+    const char *func = "ttail.flutter";
+    static const char *const known[] = { "M", "K", "C", "Q", "bref", "rho", "altitude", "V", "mach",
+        "solver", "kref", "damping", "damping_as", "exact", "interp", "nk", "vtol", "progress",
+        "method", NULL };
+    luaL_checktype(L, 1, LUA_TTABLE);
+    tt_l_checkopts(L, 1, func, known, 0);
+    lua_settop(L, 1);
+    tt_flutter_sys sys = { 0 };
+    tt_flutter_opts o;
+    tt_flutter_opts_init(&o);
+    sys.M = optmatrix(L, 1, func, "M", 1);
+    sys.K = optmatrix(L, 1, func, "K", 1);
+    sys.C = optmatrix(L, 1, func, "C", 0);
+    int n = sys.n = sys.M->rows;
+    if (sys.M->cols != n) luaL_error(L, "%s: option 'M' must be square (got %dx%d)", func, n, sys.M->cols);
+    if (sys.K->rows != n || sys.K->cols != n)
+        luaL_error(L, "%s: option 'K' is %dx%d, expected %dx%d like M", func, sys.K->rows, sys.K->cols, n, n);
+    if (sys.C && (sys.C->rows != n || sys.C->cols != n))
+        luaL_error(L, "%s: option 'C' is %dx%d, expected %dx%d like M", func, sys.C->rows, sys.C->cols, n, n);
+    sys.bref = tt_l_optnum(L, 1, func, "bref", 1);
+    if (!(sys.bref > 0)) tt_l_flutter_error(L, "%s: option 'bref' must be positive (got %g)", func, sys.bref);
+    sys.rho = tt_l_flutter_density(L, 1, func, -1);
+    sys.mach = tt_l_optnum(L, 1, func, "mach", 0);
+    const char *sname = tt_l_optstr(L, 1, func, "solver", tt_l_session_str(L, "solver", "pk"));
+    if (!strcmp(sname, "eig")) sname = "pk";    /* the session solver of "uvlm" */
+    if ((o.solver = tt_flutter_solver_from_name(sname)) < 0)
+        luaL_error(L, "%s: option 'solver' must be \"pk\", \"pkb\", \"k\", \"ke\" or \"g\" (got \"%s\")", func, sname);
+    int ksw = tt_flutter_solver_is_ksweep(o.solver);
+    double *V;
+    int nV = tt_l_flutter_list(L, 1, func, "V", &V);     /* buffer at the stack top */
+    if (nV < 0 && !ksw) luaL_error(L, "%s: option 'V' is required", func);
+    if (nV == 0) luaL_error(L, "%s: option 'V': empty speed list", func);
+    if (nV > 0) {
+        for (int i = 0; i < nV; i++)
+            if (!(V[i] > 0)) tt_l_flutter_error(L, "%s: option 'V': speed %g must be positive", func, V[i]);
+        nV = tt_l_flutter_sortspeeds(V, nV);
+        o.V = V;
+        o.nV = nV;
+    }
+    double *kref;
+    int nk = tt_l_flutter_list(L, 1, func, "kref", &kref);
+    if (nk == 0) luaL_error(L, "%s: option 'kref': empty list", func);
+    if (nk < 0) { kref = (double *)default_k; nk = sizeof default_k / sizeof default_k[0]; }
+    for (int i = 0; i < nk; i++)
+        if (!(kref[i] >= 0)) tt_l_flutter_error(L, "%s: option 'kref': k = %g must be >= 0", func, kref[i]);
+    int exact = tt_l_optbool(L, 1, func, "exact", 0);
+    const char *interp = tt_l_optstr(L, 1, func, "interp", "linear");
+    if (strcmp(interp, "linear") && strcmp(interp, "spline"))
+        luaL_error(L, "%s: option 'interp' must be \"linear\" or \"spline\" (got \"%s\")", func, interp);
+    o.nksweep = tt_l_optint(L, 1, func, "nk", o.nksweep);
+    if (o.nksweep < 2) luaL_error(L, "%s: option 'nk' must be at least 2", func);
+    o.vtol = tt_l_optnum(L, 1, func, "vtol", o.vtol);
+    if (!(o.vtol > 0 && o.vtol < 0.1)) luaL_error(L, "%s: option 'vtol' must be in (0, 0.1)", func);
+    int prog = tt_l_optbool(L, 1, func, "progress", 1);
+    const char *label = tt_l_optstr(L, 1, func, "method", "user");
+    tt_flutter_damping damp;
+    tt_l_flutter_damping(L, 1, func, &damp);
+    /* K, KE sweep the range of the reduced frequencies given */
+    double klo = INFINITY, khi = 0;
+    for (int i = 0; i < nk; i++) {
+        if (kref[i] > 0 && kref[i] < klo) klo = kref[i];
+        if (kref[i] > khi) khi = kref[i];
+    }
+    o.klo = isfinite(klo) ? klo : 0;
+    o.khi = khi;
+
+    /* Q: a function (tabulated at kref, or called directly) or a table of {k=, Q=} */
+    int qt = lua_getfield(L, 1, "Q");
+    int qidx = lua_gettop(L);
+    tt_cmat **Qs = NULL;
+    double *ks = NULL;
+    int nq = 0;
+    luaq_ctx qc = { L, qidx };
+    if (qt == LUA_TFUNCTION && exact) {
+        sys.fn = luaq_call;
+        sys.ctx = &qc;
+    } else if (qt == LUA_TFUNCTION || qt == LUA_TTABLE) {
+        nq = qt == LUA_TFUNCTION ? nk : (int)luaL_len(L, qidx);
+        if (nq < 1) luaL_error(L, "%s: option 'Q': empty table", func);
+        Qs = lua_newuserdatauv(L, (size_t)nq * sizeof *Qs, 0);
+        ks = lua_newuserdatauv(L, (size_t)nq * sizeof *ks, 0);
+        luaL_checkstack(L, nq + 8, "too many reduced frequencies");   /* one cmatrix each */
+        for (int i = 0; i < nq; i++) {
+            tt_cmat *Q = tt_cmat_alloc(n, n);
+            if (!Q) luaL_error(L, "%s: out of memory", func);
+            tt_l_pushcmatrix(L, Q);          /* owned by Lua until the table copies it */
+            Qs[i] = Q;
+            if (qt == LUA_TFUNCTION) {
+                ks[i] = kref[i];
+                lua_pushvalue(L, qidx);
+                lua_pushnumber(L, ks[i]);
+                if (lua_pcall(L, 1, 1, 0) != LUA_OK)
+                    tt_l_flutter_error(L, "%s: option 'Q': Q(%g) raised: %s", func, ks[i], lua_tostring(L, -1));
+            } else {
+                if (lua_geti(L, qidx, i + 1) != LUA_TTABLE)
+                    luaL_error(L, "%s: option 'Q': entry %d must be {k=, Q=}", func, i + 1);
+                ks[i] = tt_l_reqnum(L, -1, func, "k");
+                if (!(ks[i] >= 0)) tt_l_flutter_error(L, "%s: option 'Q': entry %d has k = %g < 0", func, i + 1, ks[i]);
+                lua_getfield(L, -1, "Q");
+                lua_remove(L, -2);
+            }
+            char msg[256];
+            if (toq(L, -1, n, ks[i], Q, msg, sizeof msg)) luaL_error(L, "%s: %s", func, msg);
+            lua_pop(L, 1);
+        }
+        if (qt == LUA_TTABLE) {     /* the table's range is the K-sweep range */
+            double lo = INFINITY, hi = 0;
+            for (int i = 0; i < nq; i++) {
+                if (ks[i] > 0 && ks[i] < lo) lo = ks[i];
+                if (ks[i] > hi) hi = ks[i];
+            }
+            lua_getfield(L, 1, "kref");
+            int given = !lua_isnil(L, -1);
+            lua_pop(L, 1);
+            if (!given) { o.klo = isfinite(lo) ? lo : 0; o.khi = hi; }
+        }
+    } else {
+        luaL_error(L, "%s: option 'Q' must be a function(k) or a list of {k=, Q=}", func);
+    }
+    if (Qs) {
+        tt_err err = { 0 };
+        tt_qtab **tab = tt_l_flutter_newtable(L);
+        if (!(*tab = tt_qtab_alloc(n, nq, ks, Qs, interp[0] == 's', &err)))
+            luaL_error(L, "%s: %s", func, err.msg);
+        sys.tab = *tab;
+    }
+    tt_flutter_result *r;
+    int nret = tt_l_flutter_run(L, func, &sys, &o, &damp, prog, &r);
+    if (nret) return nret;
+    snprintf(r->method, sizeof r->method, "%s", label);
+    if (damp.kind) {
+        static const char *kinds[] = { "", "zeta", "g", "rayleigh" };
+        snprintf(r->toggles, sizeof r->toggles, "damping=%s (%s)", kinds[damp.kind],
+                 damp.structural ? "structural" : "viscous");
+    }
+    snprintf(r->mesh, sizeof r->mesh, "%d modes; Q %s", n,
+             exact ? "called directly" : Qs && qt == LUA_TTABLE ? "from a table" : "tabulated");
+    tt_l_pushflutter(L, r);
+    return 1;
+}
+
+/* ---- small functions ---- */
+
+static int l_theodorsen(lua_State *L)
+{
+    double k = luaL_checknumber(L, 1);
+    luaL_argcheck(L, k >= 0, 1, "reduced frequency must be >= 0");
+    double complex c = tt_theodorsen(k);
+    lua_pushnumber(L, creal(c));
+    lua_pushnumber(L, cimag(c));
+    return 2;
+}
+
+static int l_isa(lua_State *L)
+{
+    double h = luaL_checknumber(L, 1);
+    tt_isa a;
+    tt_err err;
+    if (tt_isa_eval(h, &a, &err)) return luaL_error(L, "%s", err.msg);
+    lua_createtable(L, 0, 4);
+    lua_pushnumber(L, a.rho); lua_setfield(L, -2, "rho");
+    lua_pushnumber(L, a.T); lua_setfield(L, -2, "T");
+    lua_pushnumber(L, a.p); lua_setfield(L, -2, "p");
+    lua_pushnumber(L, a.a); lua_setfield(L, -2, "a");
+    return 1;
+}
+
+void tt_l_flutter_open(lua_State *L, int mod)
+{
+    static const luaL_Reg meta[] = {
+        { "__gc", result_gc }, { "__close", result_gc }, { "__tostring", result_tostring },
+        { NULL, NULL } };
+    static const luaL_Reg methods[] = { { "eigen", result_eigen }, { NULL, NULL } };
+    luaL_newmetatable(L, TT_FLUTTER_MT);
+    luaL_setfuncs(L, meta, 0);
+    lua_newtable(L);
+    luaL_setfuncs(L, methods, 0);
+    lua_pushcclosure(L, result_index, 1);
+    lua_setfield(L, -2, "__index");
+    lua_pop(L, 1);
+    luaL_newmetatable(L, QTAB_MT);
+    lua_pushcfunction(L, qtab_gc);
+    lua_setfield(L, -2, "__gc");
+    lua_pop(L, 1);
+    lua_pushcfunction(L, l_flutter);
+    lua_setfield(L, mod, "flutter");
+    lua_pushcfunction(L, l_theodorsen);
+    lua_setfield(L, mod, "theodorsen");
+    lua_pushcfunction(L, l_isa);
+    lua_setfield(L, mod, "isa");
+    /* the Lua half adds its module functions (ttail.read_f06, ...) */
+    lua_getglobal(L, "require");
+    lua_pushliteral(L, "ttail.flutter");
+    lua_call(L, 1, 1);
+    lua_getfield(L, -1, "attach");
+    lua_pushvalue(L, mod);
+    lua_call(L, 1, 0);
+    lua_pop(L, 1);
+}
+
+void tt_l_flutter_methods(lua_State *L)
+{
+    tt_l_flutter_model_methods(L);
+}

@@ -1,0 +1,92 @@
+/* The ttail.model userdata. Its methods come from each engine area's
+ * binding file (structure, aero, flutter, uvlm), collected here. */
+#include <string.h>
+#include <lua.h>
+#include <lauxlib.h>
+#include "lbind.h"
+#include "lutil.h"
+#include "structure/structure.h"
+#include "aero/aero.h"
+
+typedef struct { tt_model *m; } model_ud;
+
+tt_model *tt_l_checkmodel(lua_State *L, int idx)
+{
+    model_ud *u = luaL_checkudata(L, idx, TT_MODEL_MT);
+    if (!u->m) luaL_argerror(L, idx, "model is closed");
+    return u->m;
+}
+
+static int model_new(lua_State *L)
+{
+    static const char *const known[] = { "name", "bref", NULL };
+    const char *name = "model";
+    double bref = 1.0;
+    if (!lua_isnoneornil(L, 1)) {
+        tt_l_checkopts(L, 1, "ttail.model", known, 0);
+        name = tt_l_optstr(L, 1, "ttail.model", "name", name);
+        bref = tt_l_optnum(L, 1, "ttail.model", "bref", bref);
+        if (!(bref > 0)) luaL_error(L, "ttail.model: option 'bref' must be positive (got %g)", bref);
+    }
+    model_ud *u = lua_newuserdatauv(L, sizeof *u, 1);
+    u->m = NULL;
+    luaL_setmetatable(L, TT_MODEL_MT);
+    u->m = tt_model_alloc(name, bref);
+    if (!u->m) return luaL_error(L, "ttail.model: out of memory");
+    return 1;
+}
+
+static int model_gc(lua_State *L)
+{
+    model_ud *u = luaL_checkudata(L, 1, TT_MODEL_MT);
+    tt_model_free(u->m);
+    u->m = NULL;
+    return 0;
+}
+
+static int model_tostring(lua_State *L)
+{
+    model_ud *u = luaL_checkudata(L, 1, TT_MODEL_MT);
+    if (!u->m) {
+        lua_pushliteral(L, "ttail.model (closed)");
+        return 1;
+    }
+    char s[256], a[256];
+    tt_struct_describe(u->m->st, s, sizeof s);
+    tt_aero_describe(u->m->aero, a, sizeof a);
+    lua_pushfstring(L, "ttail.model '%s' (%s; %s; bref %f m)", u->m->name, s, a, u->m->bref);
+    return 1;
+}
+
+static int model_index(lua_State *L)
+{
+    tt_model *m = tt_l_checkmodel(L, 1);
+    const char *k = lua_tostring(L, 2);
+    if (k && strcmp(k, "name") == 0) { lua_pushstring(L, m->name); return 1; }
+    if (k && strcmp(k, "bref") == 0) { lua_pushnumber(L, m->bref); return 1; }
+    lua_pushvalue(L, 2);
+    lua_rawget(L, lua_upvalueindex(1));
+    return 1;
+}
+
+void tt_l_model_open(lua_State *L, int mod)
+{
+    static const luaL_Reg meta[] = {
+        { "__gc", model_gc }, { "__close", model_gc }, { "__tostring", model_tostring },
+        { NULL, NULL } };
+    luaL_newmetatable(L, TT_MODEL_MT);
+    luaL_setfuncs(L, meta, 0);
+    lua_newtable(L);
+    tt_l_struct_methods(L);
+    tt_l_aero_methods(L);
+    tt_l_flutter_methods(L);
+    tt_l_uvlm_methods(L);
+    tt_l_csir_methods(L);
+    lua_pushvalue(L, -1);
+    lua_setfield(L, -3, "methods");       /* for completion and help */
+    lua_pushcclosure(L, model_index, 1);
+    lua_setfield(L, -2, "__index");
+    lua_pop(L, 1);
+    lua_pushcfunction(L, model_new);
+    lua_setfield(L, mod, "model");
+}

@@ -1,0 +1,559 @@
+/* Lua binding of the structure: m:beam, m:mass, m:spring, m:link, m:clamp,
+ * m:node, m:nodes, m:beams, m:modes, and the ttail.modes userdata (its
+ * printing, CSV and plots are Lua policy in lua/ttail/modes.lua). */
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+#include <lua.h>
+#include <lauxlib.h>
+#include "lbind.h"
+#include "lutil.h"
+#include "core/model.h"
+#include "structure/structure.h"
+
+#define TT_MODES_MT "ttail.modes"
+
+static void raise_err(lua_State *L, const tt_err *err) { luaL_error(L, "%s", err->msg); }
+
+/* A node given by name or by its position {x,y,z}. */
+static int node_arg(lua_State *L, int idx, const char *func, const tt_struct *st)
+{
+    tt_err err;
+    if (lua_type(L, idx) == LUA_TSTRING) {
+        int n = tt_struct_find_node(st, lua_tostring(L, idx), &err);
+        if (n < 0) luaL_error(L, "%s: %s", func, err.msg);
+        return n;
+    }
+    if (lua_istable(L, idx) && luaL_len(L, idx) == 3) {
+        double x[3];
+        for (int k = 0; k < 3; k++) {
+            lua_geti(L, idx, k + 1);
+            if (!lua_isnumber(L, -1)) luaL_error(L, "%s: a point must be {x, y, z}", func);
+            x[k] = lua_tonumber(L, -1);
+            lua_pop(L, 1);
+        }
+        int n = tt_struct_node_at(st, x);
+        if (n < 0) {
+            char buf[160];
+            snprintf(buf, sizeof buf, "no node at {%g, %g, %g} (attached to nothing)", x[0], x[1], x[2]);
+            luaL_error(L, "%s: %s", func, buf);
+        }
+        return n;
+    }
+    return luaL_error(L, "%s: a node must be a name (\"fin.tip\") or a point {x, y, z}", func);
+}
+
+/* Field key of the table at idx as a node (required). */
+static int node_field(lua_State *L, int idx, const char *func, const char *key, const tt_struct *st)
+{
+    lua_getfield(L, idx, key);
+    if (lua_isnil(L, -1)) luaL_error(L, "%s: option '%s' is required", func, key);
+    int n = node_arg(L, lua_gettop(L), func, st);
+    lua_pop(L, 1);
+    return n;
+}
+
+/* A beam end: a node name or a point. */
+static void end_field(lua_State *L, int idx, const char *key, const tt_struct *st, double x[3])
+{
+    lua_getfield(L, idx, key);
+    if (lua_isnil(L, -1)) luaL_error(L, "m:beam: option '%s' is required", key);
+    if (lua_type(L, -1) == LUA_TSTRING) {
+        tt_err err;
+        int n = tt_struct_find_node(st, lua_tostring(L, -1), &err);
+        if (n < 0) luaL_error(L, "m:beam: option '%s': %s", key, err.msg);
+        tt_struct_node_pos(st, n, x);
+        lua_pop(L, 1);
+        return;
+    }
+    lua_pop(L, 1);
+    tt_l_optvec3(L, idx, "m:beam", key, x);
+}
+
+static int l_beam(lua_State *L)
+{
+    static const char *const known[] = { "from", "to", "elements", "EA", "GJ", "EI_flap",
+        "EI_chord", "chord_axis", "mass", "inertia", "cg", NULL };
+    const char *F = "m:beam";
+    tt_model *m = tt_l_checkmodel(L, 1);
+    luaL_checktype(L, 2, LUA_TTABLE);
+    tt_l_checkopts(L, 2, F, known, 1);
+    lua_geti(L, 2, 1);
+    if (lua_type(L, -1) != LUA_TSTRING) luaL_error(L, "m:beam: the first entry must be the beam's name");
+    tt_beam_def d;
+    memset(&d, 0, sizeof d);
+    d.name = lua_tostring(L, -1);   /* anchored in the option table */
+    lua_pop(L, 1);
+    end_field(L, 2, "from", m->st, d.from);
+    end_field(L, 2, "to", m->st, d.to);
+    d.elements = tt_l_optint(L, 2, F, "elements", 10);
+    d.EA = tt_l_optnum(L, 2, F, "EA", HUGE_VAL);
+    d.GJ = tt_l_reqnum(L, 2, F, "GJ");
+    d.EI_flap = tt_l_reqnum(L, 2, F, "EI_flap");
+    d.EI_chord = tt_l_reqnum(L, 2, F, "EI_chord");
+    d.mass = tt_l_reqnum(L, 2, F, "mass");
+    d.inertia = tt_l_reqnum(L, 2, F, "inertia");
+    d.cg = tt_l_optnum(L, 2, F, "cg", 0.0);
+    double c[3] = { 1, 0, 0 };
+    if (!tt_l_optvec3(L, 2, F, "chord_axis", c)) {
+        double ax[3] = { d.to[0] - d.from[0], d.to[1] - d.from[1], d.to[2] - d.from[2] };
+        double l = sqrt(ax[0] * ax[0] + ax[1] * ax[1] + ax[2] * ax[2]);
+        if (l > 0 && fabs(ax[0]) > 0.99 * l)
+            luaL_error(L, "m:beam '%s': option 'chord_axis' is required for a beam along x", d.name);
+    }
+    memcpy(d.chord_axis, c, sizeof c);
+    tt_err err;
+    if (tt_struct_add_beam(m->st, &d, &err)) raise_err(L, &err);
+    tt_model_touch(m);
+    return 0;
+}
+
+static void inertia_field(lua_State *L, int idx, const char *func, double J[6])
+{
+    for (int k = 0; k < 6; k++) J[k] = 0;
+    lua_getfield(L, idx, "inertia");
+    if (!lua_isnil(L, -1)) {
+        int n = lua_istable(L, -1) ? (int)luaL_len(L, -1) : -1;
+        if (n != 3 && n != 6)
+            luaL_error(L, "%s: option 'inertia' must be {Ixx, Iyy, Izz [, Ixy, Ixz, Iyz]}", func);
+        for (int k = 0; k < n; k++) {
+            lua_geti(L, -1, k + 1);
+            if (!lua_isnumber(L, -1)) luaL_error(L, "%s: option 'inertia' must hold numbers", func);
+            J[k] = lua_tonumber(L, -1);
+            lua_pop(L, 1);
+        }
+    }
+    lua_pop(L, 1);
+}
+
+static int l_mass(lua_State *L)
+{
+    static const char *const known[] = { "at", "mass", "inertia", "cg", NULL };
+    const char *F = "m:mass";
+    tt_model *m = tt_l_checkmodel(L, 1);
+    tt_l_checkopts(L, 2, F, known, 0);
+    int node = node_field(L, 2, F, "at", m->st);
+    double mass = tt_l_reqnum(L, 2, F, "mass"), J[6], cg[3] = { 0, 0, 0 };
+    inertia_field(L, 2, F, J);
+    tt_l_optvec3(L, 2, F, "cg", cg);
+    tt_err err;
+    if (tt_struct_add_mass(m->st, node, mass, J, cg, &err)) raise_err(L, &err);
+    tt_model_touch(m);
+    return 0;
+}
+
+static int l_spring(lua_State *L)
+{
+    static const char *const known[] = { "at", "k", NULL };
+    const char *F = "m:spring";
+    tt_model *m = tt_l_checkmodel(L, 1);
+    tt_l_checkopts(L, 2, F, known, 1);
+    lua_geti(L, 2, 1);
+    const char *name = lua_type(L, -1) == LUA_TSTRING ? lua_tostring(L, -1) : NULL;
+    lua_pop(L, 1);
+    int node = node_field(L, 2, F, "at", m->st);
+    double k[6];
+    lua_getfield(L, 2, "k");
+    if (!lua_istable(L, -1) || luaL_len(L, -1) != 6)
+        luaL_error(L, "m:spring: option 'k' must be {kx, ky, kz, krx, kry, krz}");
+    for (int i = 0; i < 6; i++) {
+        lua_geti(L, -1, i + 1);
+        if (!lua_isnumber(L, -1)) luaL_error(L, "m:spring: option 'k' must hold numbers");
+        k[i] = lua_tonumber(L, -1);
+        lua_pop(L, 1);
+    }
+    lua_pop(L, 1);
+    tt_err err;
+    if (tt_struct_add_spring(m->st, name, node, k, &err)) raise_err(L, &err);
+    tt_model_touch(m);
+    return 0;
+}
+
+/* m:link(MASTER, SLAVE) or m:link{MASTER, SLAVE}: SLAVE moves rigidly with MASTER. */
+static int l_link(lua_State *L)
+{
+    tt_model *m = tt_l_checkmodel(L, 1);
+    int a, b;
+    if (lua_istable(L, 2) && lua_gettop(L) == 2 && luaL_len(L, 2) == 2) {
+        lua_geti(L, 2, 1);
+        lua_geti(L, 2, 2);
+        a = node_arg(L, 3, "m:link", m->st);
+        b = node_arg(L, 4, "m:link", m->st);
+    } else {
+        a = node_arg(L, 2, "m:link", m->st);
+        b = node_arg(L, 3, "m:link", m->st);
+    }
+    tt_err err;
+    if (tt_struct_add_link(m->st, a, b, &err)) raise_err(L, &err);
+    tt_model_touch(m);
+    return 0;
+}
+
+/* m:clamp(NODE [, DOFS]): DOFS a string of Nastran component digits,
+ * 1-3 translations, 4-6 rotations (default "123456"). */
+static int l_clamp(lua_State *L)
+{
+    tt_model *m = tt_l_checkmodel(L, 1);
+    int node = node_arg(L, 2, "m:clamp", m->st);
+    const char *dofs = luaL_optstring(L, 3, "123456");
+    int mask = 0;
+    for (const char *c = dofs; *c; c++) {
+        if (*c < '1' || *c > '6') luaL_argerror(L, 3, "components must be digits 1 to 6");
+        mask |= 1 << (*c - '1');
+    }
+    tt_err err;
+    if (tt_struct_clamp(m->st, node, mask, &err)) raise_err(L, &err);
+    tt_model_touch(m);
+    return 0;
+}
+
+static void push_node(lua_State *L, const tt_struct *st, int n)
+{
+    double x[3];
+    char nm[96];
+    tt_struct_node_pos(st, n, x);
+    tt_struct_node_name(st, n, nm, sizeof nm);
+    lua_createtable(L, 3, 2);
+    for (int k = 0; k < 3; k++) {
+        lua_pushnumber(L, x[k]);
+        lua_rawseti(L, -2, k + 1);
+    }
+    lua_pushstring(L, nm);
+    lua_setfield(L, -2, "name");
+    lua_pushinteger(L, n + 1);
+    lua_setfield(L, -2, "index");
+}
+
+/* m:node(NAME) -> {x, y, z, name=, index=}; m:node{NAME, at={x,y,z}} creates one. */
+static int l_node(lua_State *L)
+{
+    tt_model *m = tt_l_checkmodel(L, 1);
+    if (lua_istable(L, 2) && luaL_len(L, 2) < 3) {
+        static const char *const known[] = { "at", NULL };
+        tt_l_checkopts(L, 2, "m:node", known, 1);
+        lua_geti(L, 2, 1);
+        if (lua_type(L, -1) != LUA_TSTRING) luaL_error(L, "m:node: the first entry must be the node's name");
+        const char *name = lua_tostring(L, -1);
+        lua_pop(L, 1);
+        double x[3];
+        if (!tt_l_optvec3(L, 2, "m:node", "at", x)) luaL_error(L, "m:node: option 'at' is required");
+        tt_err err;
+        int n = tt_struct_add_node(m->st, name, x, &err);
+        if (n < 0) raise_err(L, &err);
+        tt_model_touch(m);
+        push_node(L, m->st, n);
+        return 1;
+    }
+    push_node(L, m->st, node_arg(L, 2, "m:node", m->st));
+    return 1;
+}
+
+static int l_nodes(lua_State *L)
+{
+    tt_model *m = tt_l_checkmodel(L, 1);
+    int n = tt_struct_nnodes(m->st);
+    lua_createtable(L, n, 0);
+    for (int i = 0; i < n; i++) {
+        push_node(L, m->st, i);
+        lua_rawseti(L, -2, i + 1);
+    }
+    return 1;
+}
+
+static int l_beams(lua_State *L)
+{
+    tt_model *m = tt_l_checkmodel(L, 1);
+    int nb = tt_struct_nbeams(m->st);
+    lua_createtable(L, nb, 0);
+    for (int b = 0; b < nb; b++) {
+        int ne = tt_struct_beam_elements(m->st, b);
+        lua_createtable(L, 0, 3);
+        lua_pushstring(L, tt_struct_beam_name(m->st, b));
+        lua_setfield(L, -2, "name");
+        lua_pushinteger(L, ne);
+        lua_setfield(L, -2, "elements");
+        lua_createtable(L, ne + 1, 0);
+        for (int k = 0; k <= ne; k++) {
+            char nm[96];
+            tt_struct_node_name(m->st, tt_struct_beam_node(m->st, b, k), nm, sizeof nm);
+            lua_pushstring(L, nm);
+            lua_rawseti(L, -2, k + 1);
+        }
+        lua_setfield(L, -2, "nodes");
+        lua_rawseti(L, -2, b + 1);
+    }
+    return 1;
+}
+
+/* ---- ttail.modes ------------------------------------------------------------ */
+
+typedef struct { tt_modes *md; tt_model *m; } modes_ud;
+
+static modes_ud *checkmodes(lua_State *L, int idx)
+{
+    modes_ud *u = luaL_checkudata(L, idx, TT_MODES_MT);
+    if (!u->md) luaL_argerror(L, idx, "modes are closed");
+    /* The model is kept alive by the user value; make sure it is still open. */
+    lua_getiuservalue(L, idx, 1);
+    tt_l_checkmodel(L, -1);
+    lua_pop(L, 1);
+    return u;
+}
+
+static int modes_gc(lua_State *L)
+{
+    modes_ud *u = luaL_checkudata(L, 1, TT_MODES_MT);
+    tt_modes_free(u->md);
+    u->md = NULL;
+    lua_pushnil(L);                 /* fields go too: a closed result reads as such */
+    lua_setiuservalue(L, 1, 2);
+    return 0;
+}
+
+/* Replaced by the Lua table printer (modes.lua) once the policy is loaded. */
+static int modes_tostring(lua_State *L)
+{
+    modes_ud *u = luaL_checkudata(L, 1, TT_MODES_MT);
+    if (!u->md) lua_pushliteral(L, "ttail.modes (closed)");
+    else lua_pushfstring(L, "ttail.modes (%d modes)", u->md->n);
+    return 1;
+}
+
+static int modes_index(lua_State *L)
+{
+    luaL_checkudata(L, 1, TT_MODES_MT);
+    lua_getiuservalue(L, 1, 2);
+    if (lua_istable(L, -1)) {
+        lua_pushvalue(L, 2);
+        if (lua_rawget(L, -2) != LUA_TNIL) return 1;
+        lua_pop(L, 1);
+    }
+    lua_pushvalue(L, 2);
+    lua_rawget(L, lua_upvalueindex(1));
+    return 1;
+}
+
+static int mode_arg(lua_State *L, int idx, const tt_modes *md)
+{
+    lua_Integer i = luaL_checkinteger(L, idx);
+    if (i < 1 || i > md->n) luaL_argerror(L, idx, lua_pushfstring(L, "mode %d out of range 1..%d", (int)i, md->n));
+    return (int)i - 1;
+}
+
+/* Where a query point sits: (point, attach) from args at idx, idx+1. */
+static void where_arg(lua_State *L, int idx, const tt_struct *st, double p[3], tt_attach *at)
+{
+    tt_err err;
+    if (lua_type(L, idx) == LUA_TSTRING) {
+        if (tt_struct_attach(st, lua_tostring(L, idx), at, &err) || at->kind != TT_ATTACH_NODE)
+            luaL_argerror(L, idx, lua_pushfstring(L, "unknown node '%s'", lua_tostring(L, idx)));
+        tt_struct_node_pos(st, at->id, p);
+        return;
+    }
+    if (!lua_istable(L, idx) || luaL_len(L, idx) != 3) luaL_argerror(L, idx, "a point {x, y, z} or a node name");
+    for (int k = 0; k < 3; k++) {
+        lua_geti(L, idx, k + 1);
+        if (!lua_isnumber(L, -1)) luaL_argerror(L, idx, "a point {x, y, z} or a node name");
+        p[k] = lua_tonumber(L, -1);
+        lua_pop(L, 1);
+    }
+    if (lua_isnoneornil(L, idx + 1)) {
+        int b = tt_struct_nearest_beam(st, p);
+        if (b < 0) luaL_argerror(L, idx + 1, "no beam to attach the point to: name a node");
+        at->kind = TT_ATTACH_BEAM;
+        at->id = b;
+        return;
+    }
+    const char *on = luaL_checkstring(L, idx + 1);
+    if (tt_struct_attach(st, on, at, &err)) luaL_argerror(L, idx + 1, err.msg);
+}
+
+/* modes:shape(i, POINT|NODE [, BEAM|NODE]) -> u{3}, theta{3} */
+static int modes_shape(lua_State *L)
+{
+    modes_ud *u = checkmodes(L, 1);
+    int j = mode_arg(L, 2, u->md);
+    double p[3], d[3], th[3];
+    tt_attach at;
+    where_arg(L, 3, u->m->st, p, &at);
+    tt_err err;
+    if (tt_modes_point(u->m->st, u->md, j, at, p, d, th, &err)) raise_err(L, &err);
+    tt_l_pushvec3(L, d);
+    tt_l_pushvec3(L, th);
+    return 2;
+}
+
+/* modes:quadratic(i, j, POINT|NODE [, BEAM|NODE]) -> psi{3} */
+static int modes_quadratic(lua_State *L)
+{
+    modes_ud *u = checkmodes(L, 1);
+    int i = mode_arg(L, 2, u->md), j = mode_arg(L, 3, u->md);
+    double p[3], psi[3];
+    tt_attach at;
+    where_arg(L, 4, u->m->st, p, &at);
+    tt_err err;
+    if (tt_modes_quadratic(u->m->st, u->md, i, j, at, p, psi, &err)) raise_err(L, &err);
+    tt_l_pushvec3(L, psi);
+    return 1;
+}
+
+/* modes:energy(i) -> list of {part=, kind=, energy=} with nonzero strain energy. */
+static int modes_energy(lua_State *L)
+{
+    static const char *const kinds[4] = { "extension", "torsion", "bending", "chordwise bending" };
+    static const char *const springk[6] = { "x", "y", "z", "roll", "pitch", "yaw" };
+    modes_ud *u = checkmodes(L, 1);
+    int j = mode_arg(L, 2, u->md);
+    const tt_struct *st = u->m->st;
+    int nb = tt_struct_nbeams(st), ns = tt_struct_nsprings(st), ne = 4 * nb + 6 * ns;
+    double *E = lua_newuserdatauv(L, (size_t)(ne + 1) * sizeof(double), 0);
+    tt_err err;
+    if (tt_modes_energy(st, u->md, j, E, &err)) raise_err(L, &err);
+    lua_newtable(L);
+    int k = 0;
+    for (int i = 0; i < ne; i++) {
+        if (!(E[i] > 0)) continue;
+        lua_createtable(L, 0, 4);
+        if (i < 4 * nb) {
+            lua_pushstring(L, tt_struct_beam_name(st, i / 4));
+            lua_setfield(L, -2, "part");
+            lua_pushstring(L, kinds[i % 4]);
+        } else {
+            lua_pushstring(L, tt_struct_spring_name(st, (i - 4 * nb) / 6));
+            lua_setfield(L, -2, "part");
+            lua_pushstring(L, springk[(i - 4 * nb) % 6]);
+            lua_pushboolean(L, 1);
+            lua_setfield(L, -3, "spring");
+        }
+        lua_setfield(L, -2, "kind");
+        lua_pushnumber(L, E[i]);
+        lua_setfield(L, -2, "energy");
+        lua_rawseti(L, -2, ++k);
+    }
+    return 1;
+}
+
+static void push_numbers(lua_State *L, const double *v, int n)
+{
+    lua_createtable(L, n, 0);
+    for (int i = 0; i < n; i++) {
+        lua_pushnumber(L, v[i]);
+        lua_rawseti(L, -2, i + 1);
+    }
+}
+
+/* The Lua half (printing, CSV, plots) installs itself once into the class. */
+static void load_policy(lua_State *L)
+{
+    luaL_getmetatable(L, TT_MODES_MT);
+    if (lua_getfield(L, -1, "policy") == LUA_TNIL) {
+        lua_pop(L, 1);
+        lua_getglobal(L, "require");
+        lua_pushliteral(L, "ttail.modes");
+        lua_call(L, 1, 1);
+        lua_getfield(L, -2, "methods");
+        lua_pushvalue(L, -3);
+        lua_call(L, 2, 0);
+        lua_pushboolean(L, 1);
+        lua_setfield(L, -2, "policy");
+    } else {
+        lua_pop(L, 1);
+    }
+    lua_pop(L, 1);
+}
+
+static int l_modes(lua_State *L)
+{
+    static const char *const known[] = { "n", "method", "dense_limit", "tol", "maxiter", NULL };
+    static const char *const methods[] = { "auto", "dense", "subspace", NULL };
+    const char *F = "m:modes";
+    tt_model *m = tt_l_checkmodel(L, 1);
+    tt_modes_opts o;
+    tt_modes_opts_default(&o);
+    int n = 10, nfree = 0;
+    tt_err err;
+    if (tt_struct_nfree(m->st, &nfree, &err)) raise_err(L, &err);
+    if (!lua_isnoneornil(L, 2)) {
+        tt_l_checkopts(L, 2, F, known, 0);
+        lua_getfield(L, 2, "n");
+        int given = !lua_isnil(L, -1);
+        lua_pop(L, 1);
+        if (!given && n > nfree) n = nfree;
+        n = tt_l_optint(L, 2, F, "n", n);
+        lua_getfield(L, 2, "method");
+        if (!lua_isnil(L, -1)) {
+            lua_pop(L, 1);
+            const char *s = tt_l_optstr(L, 2, F, "method", "auto");
+            int k;
+            for (k = 0; methods[k] && strcmp(methods[k], s); k++) {}
+            if (!methods[k]) luaL_error(L, "m:modes: option 'method' must be \"auto\", \"dense\" or \"subspace\" (got '%s')", s);
+            o.method = k;
+        } else lua_pop(L, 1);
+        o.dense_limit = tt_l_optint(L, 2, F, "dense_limit", o.dense_limit);
+        o.tol = tt_l_optnum(L, 2, F, "tol", o.tol);
+        o.maxiter = tt_l_optint(L, 2, F, "maxiter", o.maxiter);
+        if (!(o.tol > 0) || o.maxiter < 1) luaL_error(L, "m:modes: options 'tol' and 'maxiter' must be positive");
+    } else if (n > nfree) {
+        n = nfree;
+    }
+    load_policy(L);
+    modes_ud *u = lua_newuserdatauv(L, sizeof *u, 2);
+    u->md = NULL;
+    u->m = m;
+    luaL_setmetatable(L, TT_MODES_MT);
+    int ud = lua_gettop(L);
+    lua_pushvalue(L, 1);
+    lua_setiuservalue(L, ud, 1);
+    if (tt_struct_modes_opts(m->st, n, &o, &u->md, &err)) return tt_l_fail(L, &err);
+    const tt_modes *md = u->md;
+    lua_createtable(L, 0, 8);
+    lua_pushinteger(L, md->n);
+    lua_setfield(L, -2, "n");
+    lua_pushinteger(L, md->nzero);
+    lua_setfield(L, -2, "nzero");
+    lua_pushinteger(L, nfree);
+    lua_setfield(L, -2, "ndof");
+    push_numbers(L, md->freq, md->n);
+    lua_setfield(L, -2, "frequency");
+    push_numbers(L, md->omega, md->n);
+    lua_setfield(L, -2, "omega");
+    push_numbers(L, md->genmass, md->n);
+    lua_setfield(L, -2, "genmass");
+    lua_pushvalue(L, 1);
+    lua_setfield(L, -2, "model");
+    lua_newtable(L);
+    if (md->warning[0]) {
+        fprintf(stderr, "ttail: warning: m:modes: %s\n", md->warning);
+        lua_pushstring(L, md->warning);
+        lua_rawseti(L, -2, 1);
+    }
+    lua_setfield(L, -2, "warnings");
+    lua_setiuservalue(L, ud, 2);
+    return 1;
+}
+
+static void modes_class(lua_State *L)
+{
+    static const luaL_Reg meta[] = { { "__gc", modes_gc }, { "__close", modes_gc },
+        { "__tostring", modes_tostring }, { NULL, NULL } };
+    static const luaL_Reg methods[] = { { "shape", modes_shape }, { "quadratic", modes_quadratic },
+        { "energy", modes_energy }, { NULL, NULL } };
+    luaL_newmetatable(L, TT_MODES_MT);
+    luaL_setfuncs(L, meta, 0);
+    lua_newtable(L);
+    luaL_setfuncs(L, methods, 0);
+    lua_pushvalue(L, -1);
+    lua_setfield(L, -3, "methods");
+    lua_pushcclosure(L, modes_index, 1);
+    lua_setfield(L, -2, "__index");
+    lua_pop(L, 1);
+}
+
+void tt_l_struct_methods(lua_State *L)
+{
+    static const luaL_Reg fns[] = { { "beam", l_beam }, { "mass", l_mass }, { "spring", l_spring },
+        { "link", l_link }, { "clamp", l_clamp }, { "node", l_node }, { "nodes", l_nodes },
+        { "beams", l_beams }, { "modes", l_modes }, { NULL, NULL } };
+    modes_class(L);
+    luaL_setfuncs(L, fns, 0);
+}

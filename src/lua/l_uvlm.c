@@ -1,0 +1,411 @@
+/* Lua bindings of the UVLM: m:statespace, m:_flutter_uvlm (called by
+ * m:flutter{method="uvlm"}) and m:_gaf_uvlm (m:gaf{method="uvlm"}). */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <lua.h>
+#include <lauxlib.h>
+#include "lbind.h"
+#include "l_flutter.h"
+#include "lutil.h"
+#include "aero/aero.h"
+#include "flutter/flutter.h"
+#include "uvlm/uvlm.h"
+#include "uvlm/uvlm_model.h"
+
+#define TT_SS_MT "ttail.statespace"
+
+/* Options shared by every UVLM entry point (m:flutter passes its whole table). */
+static const char *const common_opts[] = {
+    "method", "solver", "V", "rho", "altitude", "mach", "nmodes", "damping", "damping_as", "floor",
+    "quadratic", "chordwise", "incidence", "aoa", "wake", "convection", "order", "newmark", "core",
+    "vtol", "progress", "k", "kref", "interp", "nk", "scheme", "sym", NULL };
+/* m:flutter's DLM-only options, rejected by name */
+static const char *const dlm_only[] = { "kref", "interp", "nk", "scheme", "sym", NULL };
+
+typedef struct {
+    tt_uvlm_opts o;
+    int nmodes;
+    double *inc;            /* per surface, anchored as userdata on the stack */
+    double rho, vtol;
+    int structural;         /* damping values are structural g (complex stiffness) */
+} uvlm_args;
+
+static void read_args(lua_State *L, int idx, const char *func, tt_model *m, uvlm_args *a,
+                      tt_uvlm_scheme def_scheme)
+{
+    tt_l_checkopts(L, idx, func, common_opts, 0);
+    if (strcmp(func, "gaf") != 0) {
+        if (lua_getfield(L, idx, "k") != LUA_TNIL) luaL_error(L, "%s: unknown option 'k'", func);
+        lua_pop(L, 1);
+    }
+    for (int i = 0; dlm_only[i]; i++)
+        if (lua_getfield(L, idx, dlm_only[i]) != LUA_TNIL)
+            luaL_error(L, "%s: option '%s' does not apply to the UVLM", func, dlm_only[i]);
+        else lua_pop(L, 1);
+    tt_uvlm_opts_default(&a->o);
+    const char *meth = tt_l_optstr(L, idx, func, "method", "uvlm");
+    if (strcmp(meth, "uvlm") != 0) luaL_error(L, "%s: option 'method' must be \"uvlm\" (got \"%s\")", func, meth);
+    double mach = tt_l_optnum(L, idx, func, "mach", 0);
+    if (mach != 0) luaL_error(L, "%s: option 'mach': the UVLM is incompressible (got %f)", func, mach);
+    a->o.floor = tt_l_optbool(L, idx, func, "floor", tt_l_session_bool(L, "floor", 0));
+    a->o.quadratic = tt_l_optbool(L, idx, func, "quadratic", tt_l_session_bool(L, "quadratic", 1));
+    a->o.chordwise = tt_l_optbool(L, idx, func, "chordwise", tt_l_session_bool(L, "chordwise", 1));
+    a->o.aoa = tt_l_optnum(L, idx, func, "aoa", 0);
+    a->o.wake = tt_l_optnum(L, idx, func, "wake", a->o.wake);
+    if (!(a->o.wake >= 2)) luaL_error(L, "%s: option 'wake': %f chords is shorter than two chords", func, a->o.wake);
+    a->o.order = tt_l_optint(L, idx, func, "order", 2);
+    if (a->o.order != 1 && a->o.order != 2) luaL_error(L, "%s: option 'order' must be 1 or 2", func);
+    a->o.newmark_damp = tt_l_optnum(L, idx, func, "newmark", 0);
+    if (!(a->o.newmark_damp >= 0 && a->o.newmark_damp < 0.5)) luaL_error(L, "%s: option 'newmark' must be in [0, 0.5)", func);
+    a->o.core = tt_l_optnum(L, idx, func, "core", a->o.core);
+    if (!(a->o.core > 0 && a->o.core < 0.1)) luaL_error(L, "%s: option 'core' must be in (0, 0.1)", func);
+    const char *sch = tt_l_optstr(L, idx, func, "convection", def_scheme == TT_UVLM_EXACT ? "exact" : "discrete");
+    if (strcmp(sch, "exact") == 0) a->o.scheme = TT_UVLM_EXACT;
+    else if (strcmp(sch, "discrete") == 0) a->o.scheme = TT_UVLM_DISCRETE;
+    else luaL_error(L, "%s: option 'convection' must be \"exact\" or \"discrete\" (got \"%s\")", func, sch);
+    a->nmodes = tt_l_optint(L, idx, func, "nmodes", 6);
+    if (a->nmodes < 1) luaL_error(L, "%s: option 'nmodes' must be at least 1", func);
+    a->rho = tt_l_flutter_density(L, idx, func, 1.225);
+    a->vtol = tt_l_optnum(L, idx, func, "vtol", 1e-6);
+    if (!(a->vtol > 0 && a->vtol < 0.1)) luaL_error(L, "%s: option 'vtol' must be in (0, 0.1)", func);
+    /* the sweep takes seconds, so there is no progress output to switch */
+    (void)tt_l_optbool(L, idx, func, "progress", 0);
+    const char *das = tt_l_optstr(L, idx, func, "damping_as", "viscous");
+    if (strcmp(das, "viscous") == 0) a->structural = 0;
+    else if (strcmp(das, "structural") == 0) a->structural = 1;
+    else luaL_error(L, "%s: option 'damping_as' must be \"viscous\" or \"structural\" (got \"%s\")", func, das);
+    const char *solver = tt_l_optstr(L, idx, func, "solver", "eig");
+    if (strcmp(solver, "eig") != 0)
+        luaL_error(L, "%s: option 'solver': the UVLM uses \"eig\" (got \"%s\")", func, solver);
+    a->inc = tt_l_incidence(L, idx, func, m);
+}
+
+/* damping = zeta | {zeta={...}} | {g={...}} | {alpha=, beta=}, read before
+ * anything is allocated and turned into viscous ratios once the modes are known. */
+typedef struct { int kind; double z, al, be; int nl; double *list; } damp_spec;
+
+static void read_damping(lua_State *L, int idx, const char *func, damp_spec *d)
+{
+    memset(d, 0, sizeof *d);
+    int t = lua_getfield(L, idx, "damping");
+    if (t == LUA_TNUMBER) {
+        d->kind = 1;
+        d->z = lua_tonumber(L, -1);
+        if (!(d->z >= 0)) luaL_error(L, "%s: option 'damping' must be >= 0", func);
+    } else if (t == LUA_TTABLE) {
+        static const char *const known[] = { "zeta", "g", "alpha", "beta", NULL };
+        int dt = lua_gettop(L);
+        tt_l_checkopts(L, dt, "damping", known, 0);
+        int has_ab = lua_getfield(L, dt, "alpha") != LUA_TNIL;
+        has_ab |= lua_getfield(L, dt, "beta") != LUA_TNIL;
+        lua_pop(L, 2);
+        if (has_ab) {
+            d->kind = 2;
+            d->al = tt_l_optnum(L, dt, func, "alpha", 0);
+            d->be = tt_l_optnum(L, dt, func, "beta", 0);
+        } else {
+            for (int q = 0; q < 2; q++) {
+                const char *key = q ? "g" : "zeta";
+                int tt = lua_getfield(L, dt, key);
+                if (tt == LUA_TTABLE) {
+                    d->kind = q ? 4 : 3;
+                    d->nl = (int)luaL_len(L, -1);
+                    d->list = lua_newuserdatauv(L, sizeof(double) * (size_t)(d->nl + 1), 0);
+                    for (int j = 0; j < d->nl; j++) {
+                        lua_geti(L, -2, j + 1);
+                        double v = lua_tonumber(L, -1);
+                        if (!lua_isnumber(L, -1) || !(v >= 0))
+                            luaL_error(L, "%s: option 'damping': %s[%d] must be a number >= 0", func, key, j + 1);
+                        d->list[j] = q ? 0.5 * v : v;
+                        lua_pop(L, 1);
+                    }
+                    lua_setfield(L, LUA_REGISTRYINDEX, "ttail.uvlm.damping");   /* anchor */
+                } else if (tt != LUA_TNIL)
+                    luaL_error(L, "%s: option 'damping': %s must be a list", func, key);
+                lua_pop(L, 1);
+            }
+        }
+    } else if (t != LUA_TNIL)
+        luaL_error(L, "%s: option 'damping' must be a number or a table", func);
+    lua_pop(L, 1);
+}
+
+/* Viscous ratios (or structural g = 2 zeta with damping_as = "structural");
+ * the last listed value repeats for further modes. */
+static void apply_damping(const damp_spec *d, int structural, tt_uvlm_sys *S)
+{
+    for (int j = 0; j < S->n; j++) {
+        double z = 0;
+        if (d->kind == 1) z = d->z;
+        else if (d->kind == 2) z = d->al / (2 * S->omega[j]) + d->be * S->omega[j] / 2;
+        else if (d->kind >= 3 && d->nl > 0) z = d->list[j < d->nl ? j : d->nl - 1];
+        S->damp[j] = structural ? 0.0 : z;
+        S->gstruct[j] = structural ? 2.0 * z : 0.0;
+    }
+}
+
+static tt_uvlm_model *build(lua_State *L, tt_model *m, int idx, const char *func, uvlm_args *a, tt_err *err)
+{
+    tt_uvlm_model *um = NULL;
+    damp_spec d;
+    read_damping(L, idx, func, &d);
+    if (tt_uvlm_model_build(m, a->nmodes, a->inc, NULL, &a->o, &um, err)) return NULL;
+    apply_damping(&d, a->structural, um->sys);
+    return um;
+}
+
+static void mesh_text(const tt_uvlm_lattice *lat, const tt_uvlm_opts *o, char *buf, size_t n)
+{
+    size_t used = 0;
+    buf[0] = 0;
+    for (int s = 0; s < lat->nsurf && used < n; s++)
+        used += (size_t)snprintf(buf + used, n - used, "%s%s %dx%d", s ? ", " : "", lat->s[s].name,
+                                 lat->s[s].N, lat->s[s].M);
+    if (used < n) snprintf(buf + used, n - used, "; wake %g chords", o->wake);
+}
+
+/* Speeds as for the DLM methods (l_flutter.h): sorted, repeats dropped;
+ * the buffer is a userdata left on the stack. */
+static int read_speeds(lua_State *L, int idx, const char *func, double **out)
+{
+    int n = tt_l_flutter_list(L, idx, func, "V", out);
+    if (n < 0) luaL_error(L, "%s: option 'V' (speeds) is required: a list or {from=, to=, step=}", func);
+    if (n == 0) luaL_error(L, "%s: option 'V': empty speed list", func);
+    for (int i = 0; i < n; i++)
+        if (!((*out)[i] > 0)) luaL_error(L, "%s: option 'V': speeds must be positive (got %f)", func, (*out)[i]);
+    return tt_l_flutter_sortspeeds(*out, n);
+}
+
+static int l_flutter_uvlm(lua_State *L)
+{
+    const char *func = "flutter";
+    tt_model *m = tt_l_checkmodel(L, 1);
+    luaL_checktype(L, 2, LUA_TTABLE);
+    uvlm_args a;
+    read_args(L, 2, func, m, &a, TT_UVLM_EXACT);
+    double *V;
+    int nV = read_speeds(L, 2, func, &V);
+    tt_err err;
+    tt_err_clear(&err);
+    tt_uvlm_model *um = build(L, m, 2, func, &a, &err);
+    if (!um) return tt_l_fail(L, &err);
+    tt_uvlm_sweep *sw = NULL;
+    if (tt_uvlm_flutter(um->sys, V, nV, a.rho, m->bref, a.vtol, &sw, &err)) {
+        tt_uvlm_model_free(um);
+        return tt_l_fail(L, &err);
+    }
+    int n = sw->n;
+    tt_flutter_result *r = tt_flutter_result_alloc(n, nV);
+    if (!r) {
+        tt_uvlm_sweep_free(sw);
+        tt_uvlm_model_free(um);
+        return luaL_error(L, "flutter: out of memory");
+    }
+    snprintf(r->method, sizeof r->method, "uvlm");
+    snprintf(r->solver, sizeof r->solver, "eig");
+    snprintf(r->toggles, sizeof r->toggles, "floor=%s quadratic=%s chordwise=%s convection=%s",
+             a.o.floor ? "on" : "off", a.o.quadratic ? "on" : "off", a.o.chordwise ? "on" : "off",
+             a.o.scheme == TT_UVLM_EXACT ? "exact" : "discrete");
+    mesh_text(um->lat, &a.o, r->mesh, sizeof r->mesh);
+    r->rho = a.rho;
+    r->mach = 0;
+    r->bref = m->bref;
+    for (int j = 0; j < n; j++)
+        for (int i = 0; i < nV; i++) {
+            double complex p = sw->p[(size_t)j * nV + i];
+            tt_flutter_curve *c = &r->curves[j];
+            c->V[i] = V[i];
+            c->p[i] = p;
+            c->g[i] = cimag(p) != 0 ? 2 * creal(p) / cimag(p) : (creal(p) > 0 ? INFINITY : -INFINITY);
+            c->f[i] = cimag(p) / (2 * M_PI);
+            c->k[i] = cimag(p) * m->bref / V[i];
+        }
+    for (int q = 0; q < sw->npoints; q++) {
+        tt_flutter_point pt;
+        memset(&pt, 0, sizeof pt);
+        pt.speed = sw->pt[q].V;
+        pt.frequency = sw->pt[q].f;
+        pt.k = sw->pt[q].k;
+        pt.mode = sw->pt[q].mode;
+        pt.kind = sw->pt[q].divergence ? TT_POINT_DIVERGENCE : TT_POINT_FLUTTER;
+        pt.restabilising = sw->pt[q].restab;
+        pt.converged = sw->pt[q].converged;
+        if (tt_flutter_result_add_point(r, &pt, &err)) {
+            tt_flutter_result_free(r);
+            tt_uvlm_sweep_free(sw);
+            tt_uvlm_model_free(um);
+            return tt_l_fail(L, &err);
+        }
+    }
+    tt_uvlm_sweep_free(sw);
+    tt_uvlm_model_free(um);
+    tt_l_pushflutter(L, r);
+    return 1;
+}
+
+/* Q(k) per unit dynamic pressure, force = q Q xi: Q = 2 H(s = i k / bref). */
+static int l_gaf_uvlm(lua_State *L)
+{
+    const char *func = "gaf";
+    tt_model *m = tt_l_checkmodel(L, 1);
+    luaL_checktype(L, 2, LUA_TTABLE);
+    uvlm_args a;
+    read_args(L, 2, func, m, &a, TT_UVLM_EXACT);
+    int single;
+    double *kl;
+    int nk = tt_l_gaf_klist(L, 2, func, &kl, &single);
+    tt_err err;
+    tt_err_clear(&err);
+    tt_uvlm_model *um = build(L, m, 2, func, &a, &err);
+    if (!um) return tt_l_fail(L, &err);
+    if (!single) lua_createtable(L, nk, 0);
+    for (int i = 0; i < nk; i++) {
+        double k = kl[i];
+        int n = um->sys->n;
+        tt_cmat *Q = tt_cmat_alloc(n, n);
+        double complex s = I * k / m->bref, sig = s;
+        if (a.o.scheme == TT_UVLM_DISCRETE) {
+            /* trapezoidal modal velocity, as in the coupled discrete system */
+            double complex z = cexp(s * um->lat->dxw);
+            sig = 2.0 / um->lat->dxw * (z - 1) / (z + 1);
+        }
+        if (!Q || tt_uvlm_transfer(um->sys, s, sig, Q, &err)) {
+            tt_cmat_free(Q);
+            tt_uvlm_model_free(um);
+            return Q ? tt_l_fail(L, &err) : luaL_error(L, "%s: out of memory", func);
+        }
+        for (int q = 0; q < n * n; q++) Q->a[q] *= 2.0;
+        tt_l_pushcmatrix(L, Q);
+        if (!single) lua_rawseti(L, -2, i + 1);
+    }
+    tt_uvlm_model_free(um);
+    return 1;
+}
+
+/* ---- state space ------------------------------------------------------ */
+
+static int ss_write(lua_State *L)
+{
+    luaL_checktype(L, 1, LUA_TTABLE);
+    const char *path = luaL_checkstring(L, 2);
+    lua_getfield(L, 1, "E");
+    tt_mat *E = tt_l_checkmatrix(L, -1);
+    lua_getfield(L, 1, "A");
+    tt_mat *A = tt_l_checkmatrix(L, -1);
+    lua_getfield(L, 1, "dt");
+    double dt = lua_tonumber(L, -1);
+    FILE *f = fopen(path, "w");
+    if (!f) {
+        luaL_pushfail(L);
+        lua_pushfstring(L, "statespace:write: cannot open '%s'", path);
+        return 2;
+    }
+    /* Matrix Market coordinate format, E then A in one file. */
+    const tt_mat *M[2] = {E, A};
+    const char *name[2] = {"E", "A"};
+    fprintf(f, "%% ttail UVLM discrete-time state space E x(n+1) = A x(n), dt = %.17g s\n", dt);
+    for (int q = 0; q < 2; q++) {
+        size_t nz = 0;
+        for (size_t i = 0; i < (size_t)M[q]->rows * M[q]->cols; i++) nz += M[q]->a[i] != 0;
+        fprintf(f, "%%%%MatrixMarket matrix coordinate real general\n%% %s\n%d %d %zu\n", name[q],
+                M[q]->rows, M[q]->cols, nz);
+        for (int j = 0; j < M[q]->cols; j++)
+            for (int i = 0; i < M[q]->rows; i++)
+                if (TT_AT(M[q], i, j) != 0) fprintf(f, "%d %d %.17g\n", i + 1, j + 1, TT_AT(M[q], i, j));
+    }
+    if (fclose(f) != 0) {
+        luaL_pushfail(L);
+        lua_pushfstring(L, "statespace:write: error writing '%s'", path);
+        return 2;
+    }
+    lua_pushboolean(L, 1);
+    return 1;
+}
+
+static int ss_tostring(lua_State *L)
+{
+    lua_getfield(L, 1, "nstates");
+    lua_getfield(L, 1, "nmodes");
+    lua_getfield(L, 1, "dt");
+    lua_getfield(L, 1, "V");
+    lua_pushfstring(L, "UVLM state space: %d states (%d modes), dt = %f s at V = %f m/s",
+                    (int)lua_tointeger(L, -4), (int)lua_tointeger(L, -3), lua_tonumber(L, -2), lua_tonumber(L, -1));
+    return 1;
+}
+
+static void setint(lua_State *L, const char *k, int v) { lua_pushinteger(L, v); lua_setfield(L, -2, k); }
+static void setnum(lua_State *L, const char *k, double v) { lua_pushnumber(L, v); lua_setfield(L, -2, k); }
+
+static int l_statespace(lua_State *L)
+{
+    const char *func = "statespace";
+    tt_model *m = tt_l_checkmodel(L, 1);
+    luaL_checktype(L, 2, LUA_TTABLE);
+    uvlm_args a;
+    read_args(L, 2, func, m, &a, TT_UVLM_DISCRETE);
+    if (a.o.scheme != TT_UVLM_DISCRETE)
+        luaL_error(L, "%s: option 'scheme': the state space is discrete-time", func);
+    double V = tt_l_reqnum(L, 2, func, "V");
+    if (!(V > 0)) luaL_error(L, "%s: option 'V' must be positive", func);
+    tt_err err;
+    tt_err_clear(&err);
+    if (a.structural) luaL_error(L, "%s: structural damping has no real discrete-time form", func);
+    tt_uvlm_model *um = build(L, m, 2, func, &a, &err);
+    if (!um) return tt_l_fail(L, &err);
+    tt_mat *E, *A;
+    if (tt_uvlm_statespace(um->sys, V, a.rho, &E, &A, &err)) {
+        tt_uvlm_model_free(um);
+        return tt_l_fail(L, &err);
+    }
+    const tt_uvlm_sys *S = um->sys;
+    lua_createtable(L, 0, 16);
+    tt_l_pushmatrix(L, E);
+    lua_setfield(L, -2, "E");
+    tt_l_pushmatrix(L, A);
+    lua_setfield(L, -2, "A");
+    setint(L, "nstates", tt_uvlm_ss_size(S));
+    setint(L, "ngamma", S->K);
+    setint(L, "nwake", S->Kw);
+    setint(L, "nprevious", S->opt.order == 2 ? S->K : 0);
+    setint(L, "nmodes", S->n);
+    setnum(L, "dt", um->lat->dxw / V);
+    setnum(L, "V", V);
+    setnum(L, "rho", a.rho);
+    lua_createtable(L, S->n, 0);
+    for (int j = 0; j < S->n; j++) {
+        lua_pushnumber(L, S->omega[j]);
+        lua_rawseti(L, -2, j + 1);
+    }
+    lua_setfield(L, -2, "omega");
+    /* state layout, 1-based first index of each block */
+    lua_createtable(L, 0, 6);
+    int off = 1;
+    setint(L, "gamma", off); off += S->K;
+    setint(L, "wake", off); off += S->Kw;
+    if (S->opt.order == 2) { setint(L, "previous", off); off += S->K; }
+    setint(L, "xi", off); off += S->n;
+    setint(L, "xidot", off); off += S->n;
+    setint(L, "xiddot", off);
+    lua_setfield(L, -2, "blocks");
+    tt_uvlm_model_free(um);
+    if (luaL_newmetatable(L, TT_SS_MT)) {
+        lua_createtable(L, 0, 1);
+        lua_pushcfunction(L, ss_write);
+        lua_setfield(L, -2, "write");
+        lua_setfield(L, -2, "__index");
+        lua_pushcfunction(L, ss_tostring);
+        lua_setfield(L, -2, "__tostring");
+    }
+    lua_setmetatable(L, -2);
+    return 1;
+}
+
+void tt_l_uvlm_methods(lua_State *L)
+{
+    static const luaL_Reg methods[] = {
+        { "statespace", l_statespace }, { "_flutter_uvlm", l_flutter_uvlm }, { "_gaf_uvlm", l_gaf_uvlm },
+        { NULL, NULL } };
+    luaL_setfuncs(L, methods, 0);
+}

@@ -1,0 +1,60 @@
+/* Registration hooks of the Lua binding files. luaopen_ttail (l_ttail.c)
+ * calls each *_open with the module table at index `mod`; the model class
+ * collects its methods from every area's *_methods, called with the method
+ * table on top of the stack. */
+#ifndef TT_LBIND_H
+#define TT_LBIND_H
+
+#include <lua.h>
+#include "core/model.h"
+
+int luaopen_ttail(lua_State *L);
+
+void tt_l_matrix_open(lua_State *L, int mod);    /* ttail.matrix, ttail.cmatrix  (l_matrix.c) */
+void tt_l_plot_open(lua_State *L, int mod);      /* ttail.plot                   (l_plot.c) */
+void tt_l_model_open(lua_State *L, int mod);     /* ttail.model                  (l_model.c) */
+void tt_l_flutter_open(lua_State *L, int mod);   /* ttail.flutter, ttail.theodorsen (l_flutter.c) */
+
+void tt_l_struct_methods(lua_State *L);          /* m:beam, m:mass, m:clamp, m:modes (l_struct.c) */
+void tt_l_aero_methods(lua_State *L);            /* m:surface, m:steady, m:boxes, m:aic, m:gaf (l_aero.c) */
+void tt_l_flutter_methods(lua_State *L);         /* m:flutter                    (l_flutter.c) */
+void tt_l_uvlm_methods(lua_State *L);            /* m:statespace                 (l_uvlm.c) */
+void tt_l_csir_methods(lua_State *L);            /* m:_gaf_aim, m:_gaf_csir       (l_csir.c) */
+
+/* The incidence option of an analysis (l_aero.c): one angle per surface
+ * [deg], owned by a userdata left on the stack. */
+double *tt_l_incidence(lua_State *L, int idx, const char *func, const tt_model *m);
+
+/* The analysis options mach, floor, scheme, sym, aoa, incidence, as every
+ * aerodynamic method reads them (l_aero.c); the incidence array is left on
+ * the stack. */
+struct tt_aero_opts;
+void tt_l_aero_opts(lua_State *L, int idx, const char *func, const tt_model *m,
+                    struct tt_aero_opts *o);
+
+struct tt_cmat;
+/* The k option of m:gaf and its methods, and their results (l_aero.c). */
+int tt_l_gaf_klist(lua_State *L, int idx, const char *func, double **k, int *single);
+int tt_l_gaf_push(lua_State *L, struct tt_cmat **Q, int nk, int single);
+
+/* The model userdata: raises a type error naming the argument otherwise. */
+tt_model *tt_l_checkmodel(lua_State *L, int idx);
+#define TT_MODEL_MT "ttail.model"
+
+/* Matrices cross the binding boundary as userdata owning a tt_mat/tt_cmat. */
+struct tt_mat;
+struct tt_cmat;
+struct tt_mat *tt_l_checkmatrix(lua_State *L, int idx);
+struct tt_cmat *tt_l_checkcmatrix(lua_State *L, int idx);
+/* Push a new userdata that takes ownership of A (freed by __gc). */
+void tt_l_pushmatrix(lua_State *L, struct tt_mat *A);
+void tt_l_pushcmatrix(lua_State *L, struct tt_cmat *A);
+#define TT_MATRIX_MT "ttail.matrix"
+#define TT_CMATRIX_MT "ttail.cmatrix"
+
+/* Push a ttail.flutter result userdata taking ownership of r (l_flutter.c). */
+struct tt_flutter_result;
+void tt_l_pushflutter(lua_State *L, struct tt_flutter_result *r);
+#define TT_FLUTTER_MT "ttail.flutter"
+
+#endif

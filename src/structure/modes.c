@@ -1,0 +1,296 @@
+/* Modal analysis: the lowest eigenpairs of the reduced problem by dense
+ * LAPACK (small models) or by subspace iteration over the banded LDL^T
+ * factor (large ones); zero-frequency modes of mechanisms with a warning. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include "structure_priv.h"
+
+static const char *const dofname[6] = { "ux", "uy", "uz", "rx", "ry", "rz" };
+
+void tt_modes_opts_default(tt_modes_opts *o)
+{
+    o->method = TT_MODES_AUTO;
+    o->dense_limit = 600;
+    o->tol = 1e-12;
+    o->maxiter = 500;
+}
+
+void tt_modes_free(tt_modes *md)
+{
+    if (!md) return;
+    free(md->omega);
+    free(md->freq);
+    free(md->genmass);
+    tt_mat_free(md->phi);
+    if (md->priv) {
+        free(((tt_modes_priv *)md->priv)->psi);
+        free(((tt_modes_priv *)md->priv)->par);
+    }
+    free(md->priv);
+    free(md);
+}
+
+static void dof_label(const tt_struct *st, int dof, char *buf, size_t n)
+{
+    char nm[80];
+    tt_struct_node_name(st, dof / 6, nm, sizeof nm);
+    snprintf(buf, n, "node '%s' %s", nm, dofname[dof % 6]);
+}
+
+/* Subspace iteration on (K - sigma M)^-1 M with the factor F of K - sigma M. */
+static int subspace(tt_band *F, const tt_band *M, double sigma, int n, const tt_modes_opts *o,
+                    double *lam, double *X, tt_err *err)
+{
+    int N = M->n, p = 2 * n > n + 8 ? 2 * n : n + 8;
+    if (p > N) p = N;
+    int rc = TT_OK;
+    tt_mat *Xb = tt_mat_alloc(N, p), *Y = tt_mat_alloc(N, p), *MX = tt_mat_alloc(N, p);
+    tt_mat *Kp = tt_mat_alloc(p, p), *Mp = tt_mat_alloc(p, p), *Q = tt_mat_alloc(p, p);
+    tt_mat *Xn = tt_mat_alloc(N, p);
+    double *mu = malloc((size_t)p * sizeof *mu), *old = malloc((size_t)p * sizeof *old);
+    if (!Xb || !Y || !MX || !Kp || !Mp || !Q || !Xn || !mu || !old) {
+        rc = TT_ERR(err, TT_ENOMEM, "m:modes: out of memory");
+        goto done;
+    }
+    /* Deterministic pseudo-random start. */
+    unsigned long s = 12345;
+    for (int j = 0; j < p; j++)
+        for (int i = 0; i < N; i++) {
+            s = s * 6364136223846793005UL + 1442695040888963407UL;
+            TT_AT(Xn, i, j) = (double)(s >> 11) / 9007199254740992.0 - 0.5;
+        }
+    for (int j = 0; j < p; j++) tt_band_matvec(M, &TT_AT(Xn, 0, j), &TT_AT(Y, 0, j));
+    for (int i = 0; i < p; i++) old[i] = 0;
+    int it;
+    for (it = 0; it < o->maxiter; it++) {
+        if (tt_interrupt_pending()) { rc = TT_ERR(err, TT_EINTR, "interrupted"); goto done; }
+        for (int j = 0; j < p; j++) {
+            memcpy(&TT_AT(Xb, 0, j), &TT_AT(Y, 0, j), (size_t)N * sizeof(double));
+            tt_band_solve(F, &TT_AT(Xb, 0, j));
+        }
+        /* Scale columns to unit M-norm so the projected mass stays well conditioned. */
+        for (int j = 0; j < p; j++) {
+            tt_band_matvec(M, &TT_AT(Xb, 0, j), &TT_AT(MX, 0, j));
+            double nn = 0;
+            for (int i = 0; i < N; i++) nn += TT_AT(Xb, i, j) * TT_AT(MX, i, j);
+            double sc = nn > 0 ? 1 / sqrt(nn) : 1;
+            for (int i = 0; i < N; i++) {
+                TT_AT(Xb, i, j) *= sc;
+                TT_AT(MX, i, j) *= sc;
+                TT_AT(Y, i, j) *= sc;
+            }
+        }
+        tt_linalg_gemm('T', 'N', 1.0, Xb, Y, 0.0, Kp);
+        tt_linalg_gemm('T', 'N', 1.0, Xb, MX, 0.0, Mp);
+        for (int i = 0; i < p; i++)
+            for (int j = 0; j < i; j++) {
+                double a = 0.5 * (TT_AT(Kp, i, j) + TT_AT(Kp, j, i));
+                double b = 0.5 * (TT_AT(Mp, i, j) + TT_AT(Mp, j, i));
+                TT_AT(Kp, i, j) = TT_AT(Kp, j, i) = a;
+                TT_AT(Mp, i, j) = TT_AT(Mp, j, i) = b;
+            }
+        if ((rc = tt_linalg_sygv_lowest(Kp, Mp, p, mu, Q, err))) goto done;
+        tt_linalg_gemm('N', 'N', 1.0, Xb, Q, 0.0, Xn);
+        tt_linalg_gemm('N', 'N', 1.0, MX, Q, 0.0, Y);
+        int conv = 1;
+        for (int i = 0; i < n; i++)
+            if (!(fabs(mu[i] - old[i]) <= o->tol * fabs(mu[i]))) conv = 0;
+        memcpy(old, mu, (size_t)p * sizeof *mu);
+        if (conv && it > 0) break;
+    }
+    if (it == o->maxiter) {
+        rc = TT_ERR(err, TT_ECONV, "m:modes: subspace iteration did not converge in %d iterations", o->maxiter);
+        goto done;
+    }
+    for (int i = 0; i < n; i++) {
+        lam[i] = mu[i] + sigma;
+        memcpy(X + (size_t)i * N, &TT_AT(Xn, 0, i), (size_t)N * sizeof(double));
+    }
+done:
+    tt_mat_free(Xb); tt_mat_free(Y); tt_mat_free(MX);
+    tt_mat_free(Kp); tt_mat_free(Mp); tt_mat_free(Q); tt_mat_free(Xn);
+    free(mu);
+    free(old);
+    return rc;
+}
+
+/* Dense solution of the inverse problem M x = mu (K - sigma M) x for the
+ * largest mu, lambda = sigma + 1/mu: the Cholesky factor is K's, so the
+ * lowest modes come out with full relative accuracy however stiff the
+ * highest ones are (dsygvx on K x = lambda M x loses eps*lambda_max). A
+ * mechanism needs sigma < 0: a first pass finds the first elastic
+ * eigenvalue, a second shifts by that amount. */
+static int dense_solve(const tt_band *K, const tt_band *M, int nmech, int n, double *lam, double *X,
+                       tt_err *err)
+{
+    int N = K->n, rc = TT_OK;
+    tt_mat *A = tt_mat_alloc(N, N), *B = tt_mat_alloc(N, N), *V = tt_mat_alloc(N, n);
+    double *nu = malloc((size_t)n * sizeof *nu), *tmp = malloc((size_t)N * sizeof *tmp);
+    if (!A || !B || !V || !nu || !tmp) { rc = TT_ERR(err, TT_ENOMEM, "m:modes: out of memory"); goto done; }
+    double sigma = 0;
+    if (nmech) {
+        double tk = 0, tm = 0;
+        for (int j = 0; j < N; j++) { tk += K->a[(size_t)j * (K->kd + 1)]; tm += M->a[(size_t)j * (M->kd + 1)]; }
+        sigma = -1e-6 * tk / tm;
+    }
+    for (int pass = 0; pass < (nmech ? 2 : 1); pass++) {
+        for (int j = 0; j < N; j++)
+            for (int i = j; i < N; i++) {
+                double k = *tt_band_at((tt_band *)K, i, j), m = *tt_band_at((tt_band *)M, i, j);
+                TT_AT(A, i, j) = TT_AT(A, j, i) = -m;
+                TT_AT(B, i, j) = TT_AT(B, j, i) = k - sigma * m;
+            }
+        if ((rc = tt_linalg_sygv_lowest(A, B, n, nu, V, err))) {
+            if (rc == TT_EINVAL)
+                rc = TT_ERR(err, TT_ESING, "m:modes: the stiffness matrix is not positive definite");
+            goto done;
+        }
+        for (int j = 0; j < n; j++) lam[j] = nu[j] < 0 ? sigma - 1 / nu[j] : INFINITY;
+        if (pass == 0 && nmech && nmech < n && lam[nmech] > 0) sigma = -lam[nmech];
+        else if (pass == 0 && nmech) break;
+    }
+    for (int j = 0; j < n; j++) {
+        double *x = &TT_AT(V, 0, j), gm = 0;
+        tt_band_matvec(M, x, tmp);
+        for (int i = 0; i < N; i++) gm += x[i] * tmp[i];
+        for (int i = 0; i < N; i++) X[(size_t)j * N + i] = x[i] / sqrt(gm);
+    }
+done:
+    tt_mat_free(A); tt_mat_free(B); tt_mat_free(V);
+    free(nu);
+    free(tmp);
+    return rc;
+}
+
+int tt_struct_modes(tt_struct *st, int n, tt_modes **out, tt_err *err)
+{
+    tt_modes_opts o;
+    tt_modes_opts_default(&o);
+    return tt_struct_modes_opts(st, n, &o, out, err);
+}
+
+int tt_struct_modes_opts(tt_struct *st, int n, const tt_modes_opts *o, tt_modes **out,
+                         tt_err *err)
+{
+    *out = NULL;
+    if (st->nnodes == 0 || st->nbeams + st->nmasses == 0)
+        return TT_ERR(err, TT_EINVAL, "m:modes: the model has no structure (define beams first)");
+    tt_reduction *R = NULL;
+    tt_band K = { 0, 0, NULL }, M = { 0, 0, NULL }, F = { 0, 0, NULL };
+    tt_modes *md = NULL;
+    double *lam = NULL, *X = NULL;
+    int rc = tt_reduce_build(st, &R, err);
+    if (rc) return rc;
+    int N = R->nfree;
+    if (n < 1) { rc = TT_ERR(err, TT_EINVAL, "m:modes: 'n' must be at least 1 (got %d)", n); goto done; }
+    if (n > N) {
+        rc = TT_ERR(err, TT_EINVAL, "m:modes: asked for %d modes but the model has only %d degrees of freedom", n, N);
+        goto done;
+    }
+    int nc = tt_reduce_ncontrib(st), kd = 0;
+    tt_contrib c;
+    for (int i = 0; i < nc; i++) {
+        tt_reduce_contrib(st, i, &c);
+        int w = tt_reduce_contrib_band(R, &c);
+        if (w > kd) kd = w;
+    }
+    int dense = o->method == TT_MODES_DENSE || (o->method == TT_MODES_AUTO && N <= o->dense_limit);
+    if (dense) kd = N - 1;
+    K.n = M.n = F.n = N;
+    K.kd = M.kd = F.kd = kd;
+    size_t sz = (size_t)(kd + 1) * N;
+    K.a = calloc(sz, sizeof(double));
+    M.a = calloc(sz, sizeof(double));
+    F.a = malloc(sz * sizeof(double));
+    lam = malloc((size_t)n * sizeof *lam);
+    X = malloc((size_t)n * N * sizeof *X);
+    if (!K.a || !M.a || !F.a || !lam || !X) { rc = TT_ERR(err, TT_ENOMEM, "m:modes: out of memory (%d DOF, tt_band %d)", N, kd); goto done; }
+    for (int i = 0; i < nc; i++) {
+        tt_reduce_contrib(st, i, &c);
+        tt_reduce_assemble(R, &c, &K, &M);
+    }
+    double mmax = 0;
+    for (int j = 0; j < N; j++) mmax = fmax(mmax, *tt_band_at(&M, j, j));
+    for (int j = 0; j < N; j++)
+        if (!(*tt_band_at(&M, j, j) > 1e-14 * mmax)) {
+            char lab[128];
+            dof_label(st, R->dof[j], lab, sizeof lab);
+            rc = TT_ERR(err, TT_EINVAL, "m:modes: %s has no mass (give the beam an inertia or add a mass)", lab);
+            goto done;
+        }
+    memcpy(F.a, K.a, sz * sizeof(double));
+    int which[4];
+    int nmech = tt_band_ldlt(&F, 1e-11, which, 4);
+    if (nmech > N) nmech = N;
+    double sigma = 0;
+    if (dense) {
+        if ((rc = dense_solve(&K, &M, nmech, n, lam, X, err))) goto done;
+    } else {
+        if (nmech) {
+            /* Shift below zero so K - sigma M is positive definite. */
+            double tk = 0, tm = 0;
+            for (int j = 0; j < N; j++) { tk += *tt_band_at(&K, j, j); tm += *tt_band_at(&M, j, j); }
+            sigma = -1e-6 * tk / tm;
+            for (size_t i = 0; i < sz; i++) F.a[i] = K.a[i] - sigma * M.a[i];
+            int w2[1];
+            tt_band_ldlt(&F, 1e-14, w2, 1);
+        }
+        if ((rc = subspace(&F, &M, sigma, n, o, lam, X, err))) goto done;
+    }
+    md = calloc(1, sizeof *md);
+    if (!md) { rc = TT_ERR(err, TT_ENOMEM, "m:modes: out of memory"); goto done; }
+    md->n = n;
+    md->nnodes = st->nnodes;
+    md->omega = malloc((size_t)n * sizeof(double));
+    md->freq = malloc((size_t)n * sizeof(double));
+    md->genmass = malloc((size_t)n * sizeof(double));
+    md->phi = tt_mat_alloc(6 * st->nnodes, n);
+    double *tmp = malloc((size_t)N * sizeof *tmp);
+    if (!md->omega || !md->freq || !md->genmass || !md->phi || !tmp) {
+        free(tmp);
+        rc = TT_ERR(err, TT_ENOMEM, "m:modes: out of memory");
+        goto done;
+    }
+    md->nzero = nmech < n ? nmech : n;
+    for (int j = 0; j < n; j++) {
+        double l = j < nmech ? 0 : fmax(lam[j], 0);
+        md->omega[j] = sqrt(l);
+        md->freq[j] = md->omega[j] / (2 * M_PI);
+        double *x = X + (size_t)j * N;
+        tt_band_matvec(&M, x, tmp);
+        double gm = 0;
+        for (int i = 0; i < N; i++) gm += x[i] * tmp[i];
+        md->genmass[j] = gm;
+        /* phi = T x, sign fixed by the largest component. */
+        double big = 0;
+        for (int d = 0; d < R->ndof; d++) {
+            double v = 0;
+            const tt_srow *r = &R->T[d];
+            for (int e = 0; e < r->n; e++) v += r->v[e] * x[r->c[e]];
+            TT_AT(md->phi, d, j) = v;
+            if (fabs(v) > fabs(big) * (1 + 1e-9)) big = v;
+        }
+        if (big < 0)
+            for (int d = 0; d < R->ndof; d++) TT_AT(md->phi, d, j) = -TT_AT(md->phi, d, j);
+    }
+    free(tmp);
+    md->warning[0] = '\0';
+    if (nmech) {
+        char lab[128];
+        dof_label(st, R->dof[which[0]], lab, sizeof lab);
+        snprintf(md->warning, sizeof md->warning,
+                 "the structure is a mechanism: %d zero-frequency mode%s (unrestrained motion "
+                 "involving %s); clamp it or add springs", nmech, nmech == 1 ? "" : "s", lab);
+    }
+    if ((rc = tt_modes_quadratic_tables(st, md, err))) goto done;
+done:
+    tt_reduce_free(R);
+    free(K.a); free(M.a); free(F.a);
+    free(lam);
+    free(X);
+    if (rc) { tt_modes_free(md); md = NULL; }
+    *out = md;
+    return rc;
+}

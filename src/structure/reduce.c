@@ -1,0 +1,451 @@
+/* Constraint elimination and assembly for the modal analysis: clamps,
+ * rigid links and rigid beam deformations become a sparse transformation
+ * q = T q_free; the reduced stiffness and mass are assembled in banded
+ * storage; a banded LDL^T factorisation flags mechanisms. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include "structure_priv.h"
+
+static int srow_add(tt_srow *r, int c, double v)
+{
+    for (int k = 0; k < r->n; k++)
+        if (r->c[k] == c) { r->v[k] += v; return 0; }
+    if (r->n == r->cap) {
+        int nc = r->cap ? 2 * r->cap : 4;
+        int *ci = realloc(r->c, (size_t)nc * sizeof *ci);
+        if (!ci) return -1;
+        r->c = ci;
+        double *vi = realloc(r->v, (size_t)nc * sizeof *vi);
+        if (!vi) return -1;
+        r->v = vi;
+        r->cap = nc;
+    }
+    r->c[r->n] = c;
+    r->v[r->n++] = v;
+    return 0;
+}
+
+static int ilist_add(tt_ilist *l, int r)
+{
+    if (l->n && l->r[l->n - 1] == r) return 0;
+    if (l->n == l->cap) {
+        int nc = l->cap ? 2 * l->cap : 2;
+        int *p = realloc(l->r, (size_t)nc * sizeof *p);
+        if (!p) return -1;
+        l->r = p;
+        l->cap = nc;
+    }
+    l->r[l->n++] = r;
+    return 0;
+}
+
+void tt_reduce_free(tt_reduction *R)
+{
+    if (!R) return;
+    if (R->T)
+        for (int i = 0; i < R->ndof; i++) { free(R->T[i].c); free(R->T[i].v); }
+    if (R->users)
+        for (int i = 0; i < R->ndof; i++) free(R->users[i].r);
+    free(R->T);
+    free(R->users);
+    free(R->dof);
+    free(R);
+}
+
+/* One linear constraint sum c_k q_{d_k} = 0 on the full DOF. */
+typedef struct { int n; int d[12]; double c[12]; } constraint;
+
+/* Eliminate one constraint: express it in the current free variables and
+ * solve it for the variable with a large coefficient (the latest one among
+ * those within a factor 2 of the largest, so tip-ward DOF follow root-ward
+ * ones and the tt_band stays narrow). Redundant constraints are skipped. */
+static int eliminate(tt_reduction *R, const constraint *cn, double *g, int *mark, int *list,
+                     char *elim, tt_err *err)
+{
+    int nl = 0;
+    double cref = 0;
+    for (int k = 0; k < cn->n; k++) {
+        const tt_srow *r = &R->T[cn->d[k]];
+        double rmax = 0;
+        for (int e = 0; e < r->n; e++) {
+            int f = r->c[e];
+            if (!mark[f]) { mark[f] = 1; g[f] = 0; list[nl++] = f; }
+            g[f] += cn->c[k] * r->v[e];
+            rmax = fmax(rmax, fabs(r->v[e]));
+        }
+        cref = fmax(cref, fabs(cn->c[k]) * fmax(rmax, 1.0));
+    }
+    double gmax = 0;
+    for (int e = 0; e < nl; e++) gmax = fmax(gmax, fabs(g[list[e]]));
+    int piv = -1;
+    if (gmax > 1e-9 * cref)
+        for (int e = 0; e < nl; e++) {
+            int f = list[e];
+            if (fabs(g[f]) >= 0.5 * gmax && f > piv) piv = f;
+        }
+    int rc = TT_OK;
+    if (piv >= 0) {
+        double gp = g[piv];
+        elim[piv] = 1;
+        tt_ilist *us = &R->users[piv];
+        for (int ui = 0; ui < us->n && rc == TT_OK; ui++) {
+            int i = us->r[ui];
+            tt_srow *r = &R->T[i];
+            int at = -1;
+            for (int e = 0; e < r->n; e++)
+                if (r->c[e] == piv) { at = e; break; }
+            if (at < 0) continue;
+            double a = r->v[at];
+            r->c[at] = r->c[r->n - 1];
+            r->v[at] = r->v[r->n - 1];
+            r->n--;
+            for (int e = 0; e < nl; e++) {
+                int f = list[e];
+                if (f == piv || g[f] == 0) continue;
+                if (srow_add(r, f, -a * g[f] / gp) || ilist_add(&R->users[f], i))
+                    rc = TT_ERR(err, TT_ENOMEM, "m:modes: out of memory");
+            }
+            /* Drop exact cancellations so rows stay short. */
+            for (int e = 0; e < r->n;)
+                if (fabs(r->v[e]) < 1e-15) { r->c[e] = r->c[r->n - 1]; r->v[e] = r->v[r->n - 1]; r->n--; }
+                else e++;
+        }
+    }
+    for (int e = 0; e < nl; e++) mark[list[e]] = 0;
+    return rc;
+}
+
+/* Reverse Cuthill-McKee order of the nodes over the graph of elements and
+ * links: breadth first from a far node of each component, neighbours by
+ * increasing degree, then reversed. */
+static int node_order(const tt_struct *st, int *order)
+{
+    int nn = st->nnodes, ne = st->nlinks;
+    for (int b = 0; b < st->nbeams; b++) ne += st->beams[b].ne;
+    int *deg = calloc((size_t)nn + 1, sizeof *deg), *start = malloc(((size_t)nn + 2) * sizeof *start);
+    int *adj = malloc(((size_t)2 * ne + 1) * sizeof *adj), *fill = calloc((size_t)nn + 1, sizeof *fill);
+    char *seen = calloc((size_t)nn + 1, 1);
+    if (!deg || !start || !adj || !fill || !seen) {
+        free(deg); free(start); free(adj); free(fill); free(seen);
+        return -1;
+    }
+    for (int pass = 0; pass < 2; pass++) {
+        for (int b = 0; b < st->nbeams; b++)
+            for (int e = 0; e < st->beams[b].ne; e++) {
+                int u = st->beams[b].node[e], v = st->beams[b].node[e + 1];
+                if (pass == 0) { deg[u]++; deg[v]++; }
+                else { adj[start[u] + fill[u]++] = v; adj[start[v] + fill[v]++] = u; }
+            }
+        for (int l = 0; l < st->nlinks; l++) {
+            int u = st->links[l].master, v = st->links[l].slave;
+            if (pass == 0) { deg[u]++; deg[v]++; }
+            else { adj[start[u] + fill[u]++] = v; adj[start[v] + fill[v]++] = u; }
+        }
+        if (pass == 0) {
+            start[0] = 0;
+            for (int i = 0; i < nn; i++) start[i + 1] = start[i] + deg[i];
+        }
+    }
+    int tail = 0;
+    for (int root = 0; root < nn; root++) {
+        if (seen[root]) continue;
+        /* A far node of this component: the last one reached from root. */
+        int head = tail, t = tail, far = root;
+        seen[root] = 1;
+        order[t++] = root;
+        while (head < t) {
+            int v = order[head++];
+            far = v;
+            for (int k = start[v]; k < start[v + 1]; k++)
+                if (!seen[adj[k]]) { seen[adj[k]] = 1; order[t++] = adj[k]; }
+        }
+        for (int k = tail; k < t; k++) seen[order[k]] = 0;
+        head = tail;
+        t = tail;
+        seen[far] = 1;
+        order[t++] = far;
+        while (head < t) {
+            int v = order[head++], first = t;
+            for (int k = start[v]; k < start[v + 1]; k++)
+                if (!seen[adj[k]]) { seen[adj[k]] = 1; order[t++] = adj[k]; }
+            for (int a = first + 1; a < t; a++)       /* by increasing degree */
+                for (int b2 = a; b2 > first && deg[order[b2]] < deg[order[b2 - 1]]; b2--) {
+                    int x = order[b2]; order[b2] = order[b2 - 1]; order[b2 - 1] = x;
+                }
+        }
+        tail = t;
+    }
+    for (int i = 0, j = nn - 1; i < j; i++, j--) { int x = order[i]; order[i] = order[j]; order[j] = x; }
+    free(deg); free(start); free(adj); free(fill); free(seen);
+    return 0;
+}
+
+int tt_reduce_build(const tt_struct *st, tt_reduction **out, tt_err *err)
+{
+    int ndof = 6 * st->nnodes;
+    tt_reduction *R = calloc(1, sizeof *R);
+    double *g = calloc((size_t)ndof + 1, sizeof *g);
+    int *mark = calloc((size_t)ndof + 1, sizeof *mark), *list = calloc((size_t)ndof + 1, sizeof *list);
+    char *elim = calloc((size_t)ndof + 1, 1);
+    int rc = TT_OK;
+    if (!R || !g || !mark || !list || !elim) { rc = TT_ERR(err, TT_ENOMEM, "m:modes: out of memory"); goto done; }
+    R->ndof = ndof;
+    R->T = calloc((size_t)ndof + 1, sizeof *R->T);
+    R->users = calloc((size_t)ndof + 1, sizeof *R->users);
+    if (!R->T || !R->users) { rc = TT_ERR(err, TT_ENOMEM, "m:modes: out of memory"); goto done; }
+    for (int i = 0; i < ndof; i++)
+        if (srow_add(&R->T[i], i, 1.0) || ilist_add(&R->users[i], i)) {
+            rc = TT_ERR(err, TT_ENOMEM, "m:modes: out of memory");
+            goto done;
+        }
+    /* Nodes that nothing touches (a named node left unused) are held fixed. */
+    char *used = calloc((size_t)st->nnodes + 1, 1);
+    if (!used) { rc = TT_ERR(err, TT_ENOMEM, "m:modes: out of memory"); goto done; }
+    for (int b = 0; b < st->nbeams; b++)
+        for (int k = 0; k <= st->beams[b].ne; k++) used[st->beams[b].node[k]] = 1;
+    for (int i = 0; i < st->nmasses; i++) used[st->masses[i].node] = 1;
+    for (int i = 0; i < st->nsprings; i++) used[st->springs[i].node] = 1;
+    for (int i = 0; i < st->nlinks; i++) used[st->links[i].master] = used[st->links[i].slave] = 1;
+    for (int d = 0; d < ndof && rc == TT_OK; d++)
+        if (!used[d / 6]) {
+            constraint cn = { 1, { d }, { 1.0 } };
+            rc = eliminate(R, &cn, g, mark, list, elim, err);
+        }
+    free(used);
+    if (rc) goto done;
+    for (int c = 0; c < st->nclamps; c++)
+        for (int k = 0; k < 6; k++)
+            if (st->clamps[c].mask & (1 << k)) {
+                int d = 6 * st->clamps[c].node + k;
+                if (!elim[d]) {
+                    constraint cn = { 1, { d }, { 1.0 } };
+                    if ((rc = eliminate(R, &cn, g, mark, list, elim, err))) goto done;
+                }
+            }
+    for (int l = 0; l < st->nlinks; l++) {
+        int m = st->links[l].master, s = st->links[l].slave;
+        double d[3];
+        for (int k = 0; k < 3; k++) d[k] = st->nodes[s].x[k] - st->nodes[m].x[k];
+        for (int k = 0; k < 3; k++) {
+            /* u_s - u_m - (theta_m x d) = 0, theta_s - theta_m = 0 */
+            int k1 = (k + 1) % 3, k2 = (k + 2) % 3;
+            constraint cu = { 4, { 6 * s + k, 6 * m + k, 6 * m + 3 + k1, 6 * m + 3 + k2 },
+                              { 1.0, -1.0, -d[k2], d[k1] } };
+            constraint cr = { 2, { 6 * s + 3 + k, 6 * m + 3 + k }, { 1.0, -1.0 } };
+            if ((rc = eliminate(R, &cu, g, mark, list, elim, err))) goto done;
+            if ((rc = eliminate(R, &cr, g, mark, list, elim, err))) goto done;
+        }
+    }
+    for (int b = 0; b < st->nbeams; b++) {
+        const tt_beam *bm = &st->beams[b];
+        double B[6][12], D[6][6], Rt[12][12];
+        int type[6];
+        tt_beam_natural(bm, B, type, D);
+        tt_beam_rot12(bm, Rt);
+        /* Element by element, so each eliminated DOF depends on the previous
+         * node only and the rows of T stay short. */
+        for (int e = 0; e < bm->ne; e++)
+            for (int r = 0; r < 6; r++) {
+                if (!isinf(D[r][r])) continue;
+                constraint cn = { 12, { 0 }, { 0 } };
+                for (int a = 0; a < 12; a++) {
+                    double s = 0;
+                    for (int k = 0; k < 12; k++) s += B[r][k] * Rt[k][a];
+                    cn.d[a] = 6 * bm->node[e + a / 6] + a % 6;
+                    cn.c[a] = s;
+                }
+                if ((rc = eliminate(R, &cn, g, mark, list, elim, err))) goto done;
+            }
+    }
+    /* Renumber the surviving variables node by node in reverse Cuthill-McKee
+     * order, so beams meeting anywhere (an HTP crossing the fin tip) keep
+     * the band narrow. */
+    int *map = mark;   /* reuse: old variable -> new index */
+    int *order = malloc(((size_t)st->nnodes + 1) * sizeof *order);
+    R->nfree = 0;
+    R->dof = malloc(((size_t)ndof + 1) * sizeof *R->dof);
+    if (!R->dof || !order || node_order(st, order)) {
+        free(order);
+        rc = TT_ERR(err, TT_ENOMEM, "m:modes: out of memory");
+        goto done;
+    }
+    for (int r = 0; r < st->nnodes; r++)
+        for (int k = 0; k < 6; k++) {
+            int i = 6 * order[r] + k;
+            if (!elim[i]) { map[i] = R->nfree; R->dof[R->nfree++] = i; }
+        }
+    free(order);
+    for (int i = 0; i < ndof; i++)
+        for (int e = 0; e < R->T[i].n; e++) R->T[i].c[e] = map[R->T[i].c[e]];
+done:
+    free(g);
+    free(mark);
+    free(list);
+    free(elim);
+    if (rc) { tt_reduce_free(R); R = NULL; }
+    *out = R;
+    return rc;
+}
+
+int tt_struct_nfree(tt_struct *st, int *nfree, tt_err *err)
+{
+    tt_reduction *R;
+    int rc = tt_reduce_build(st, &R, err);
+    if (rc) return rc;
+    *nfree = R->nfree;
+    tt_reduce_free(R);
+    return TT_OK;
+}
+
+/* ---- Banded symmetric storage (lower): A(i,j), i >= j, at a[(i-j) + j*(kd+1)] ---- */
+
+void tt_band_matvec(const tt_band *B, const double *x, double *y)
+{
+    int n = B->n, w = B->kd + 1;
+    for (int i = 0; i < n; i++) y[i] = 0;
+    for (int j = 0; j < n; j++) {
+        const double *c = B->a + (size_t)j * w;
+        y[j] += c[0] * x[j];
+        int top = j + B->kd < n - 1 ? j + B->kd : n - 1;
+        for (int i = j + 1; i <= top; i++) {
+            y[i] += c[i - j] * x[j];
+            y[j] += c[i - j] * x[i];
+        }
+    }
+}
+
+/* In-place LDL^T without pivoting. A pivot below tol times the original
+ * diagonal is a mechanism: it is replaced by the largest diagonal (a ground
+ * spring on that DOF), counted and reported in which[]. */
+int tt_band_ldlt(tt_band *B, double tol, int *which, int maxwhich)
+{
+    int n = B->n, kd = B->kd, nz = 0;
+    double dmax = 0;
+    for (int j = 0; j < n; j++) dmax = fmax(dmax, *tt_band_at(B, j, j));
+    if (!(dmax > 0)) dmax = 1;
+    for (int j = 0; j < n; j++) {
+        int lo = j - kd > 0 ? j - kd : 0;
+        double orig = *tt_band_at(B, j, j), d = orig;
+        for (int k = lo; k < j; k++) {
+            double l = *tt_band_at(B, j, k);
+            d -= l * l * *tt_band_at(B, k, k);
+        }
+        if (!(d > tol * orig) || orig <= 0) {
+            if (nz < maxwhich) which[nz] = j;
+            nz++;
+            d = dmax;
+        }
+        *tt_band_at(B, j, j) = d;
+        int hi = j + kd < n - 1 ? j + kd : n - 1;
+        for (int i = j + 1; i <= hi; i++) {
+            double s = *tt_band_at(B, i, j);
+            int lo2 = i - kd > lo ? i - kd : lo;
+            for (int k = lo2; k < j; k++) s -= *tt_band_at(B, i, k) * *tt_band_at(B, j, k) * *tt_band_at(B, k, k);
+            *tt_band_at(B, i, j) = s / d;
+        }
+    }
+    return nz;
+}
+
+void tt_band_solve(tt_band *F, double *x)
+{
+    int n = F->n, kd = F->kd;
+    for (int j = 0; j < n; j++) {
+        int hi = j + kd < n - 1 ? j + kd : n - 1;
+        for (int i = j + 1; i <= hi; i++) x[i] -= *tt_band_at(F, i, j) * x[j];
+    }
+    for (int j = 0; j < n; j++) x[j] /= *tt_band_at(F, j, j);
+    for (int j = n - 1; j >= 0; j--) {
+        int hi = j + kd < n - 1 ? j + kd : n - 1;
+        double s = x[j];
+        for (int i = j + 1; i <= hi; i++) s -= *tt_band_at(F, i, j) * x[i];
+        x[j] = s;
+    }
+}
+
+/* ---- Assembly ------------------------------------------------------------ */
+
+/* Contribution c of the structure (elements, then masses, then springs). */
+int tt_reduce_ncontrib(const tt_struct *st)
+{
+    int n = st->nmasses + st->nsprings;
+    for (int b = 0; b < st->nbeams; b++) n += st->beams[b].ne;
+    return n;
+}
+
+void tt_reduce_contrib(const tt_struct *st, int c, tt_contrib *out)
+{
+    memset(out, 0, sizeof *out);
+    for (int b = 0; b < st->nbeams; b++) {
+        const tt_beam *bm = &st->beams[b];
+        if (c < bm->ne) {
+            out->nd = 12;
+            for (int a = 0; a < 12; a++) out->dof[a] = 6 * bm->node[c + a / 6] + a % 6;
+            tt_beam_element(bm, out->K, out->M);
+            return;
+        }
+        c -= bm->ne;
+    }
+    out->nd = 6;
+    if (c < st->nmasses) {
+        const tt_lmass *lm = &st->masses[c];
+        for (int a = 0; a < 6; a++) out->dof[a] = 6 * lm->node + a;
+        /* u_cg = u + theta x d = u - [d]x theta. */
+        double dx[3][3] = { { 0, -lm->d[2], lm->d[1] }, { lm->d[2], 0, -lm->d[0] },
+                            { -lm->d[1], lm->d[0], 0 } };
+        double J[3][3] = { { lm->J[0], lm->J[3], lm->J[4] }, { lm->J[3], lm->J[1], lm->J[5] },
+                           { lm->J[4], lm->J[5], lm->J[2] } };
+        for (int i = 0; i < 3; i++) {
+            out->M[i][i] = lm->m;
+            for (int j = 0; j < 3; j++) {
+                out->M[i][3 + j] = -lm->m * dx[i][j];
+                out->M[3 + j][i] = -lm->m * dx[i][j];
+                double s = 0;
+                for (int k = 0; k < 3; k++) s += dx[k][i] * dx[k][j];
+                out->M[3 + i][3 + j] = lm->m * s + J[i][j];
+            }
+        }
+        return;
+    }
+    c -= st->nmasses;
+    const tt_spring *sp = &st->springs[c];
+    for (int a = 0; a < 6; a++) {
+        out->dof[a] = 6 * sp->node + a;
+        out->K[a][a] = sp->k[a];
+    }
+}
+
+int tt_reduce_contrib_band(const tt_reduction *R, const tt_contrib *c)
+{
+    int lo = R->nfree, hi = -1;
+    for (int a = 0; a < c->nd; a++) {
+        const tt_srow *r = &R->T[c->dof[a]];
+        for (int e = 0; e < r->n; e++) {
+            if (r->c[e] < lo) lo = r->c[e];
+            if (r->c[e] > hi) hi = r->c[e];
+        }
+    }
+    return hi >= lo ? hi - lo : 0;
+}
+
+void tt_reduce_assemble(const tt_reduction *R, const tt_contrib *c, tt_band *K, tt_band *M)
+{
+    for (int a = 0; a < c->nd; a++) {
+        const tt_srow *ra = &R->T[c->dof[a]];
+        for (int b = 0; b < c->nd; b++) {
+            double k = c->K[a][b], m = c->M[a][b];
+            if (k == 0 && m == 0) continue;
+            const tt_srow *rb = &R->T[c->dof[b]];
+            for (int ea = 0; ea < ra->n; ea++)
+                for (int eb = 0; eb < rb->n; eb++) {
+                    int i = ra->c[ea], j = rb->c[eb];
+                    if (i < j) continue;
+                    double w = ra->v[ea] * rb->v[eb];
+                    *tt_band_at(K, i, j) += w * k;
+                    *tt_band_at(M, i, j) += w * m;
+                }
+        }
+    }
+}

@@ -1,0 +1,338 @@
+/* Building the structural model: nodes (merged where beams meet), beams,
+ * lumped masses, grounded springs, rigid links and clamps; name lookup. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include "structure_priv.h"
+
+/* Grow a dynamic array to hold one more element. */
+static int grow(void **p, int *cap, int n, size_t size)
+{
+    if (n < *cap) return 0;
+    int nc = *cap ? 2 * *cap : 8;
+    void *q = realloc(*p, (size_t)nc * size);
+    if (!q) return -1;
+    *p = q;
+    *cap = nc;
+    return 0;
+}
+#define GROW(st, arr, n, cap) grow((void **)&(st)->arr, &(st)->cap, (st)->n, sizeof *(st)->arr)
+
+tt_struct *tt_struct_alloc(void) { return calloc(1, sizeof(tt_struct)); }
+
+void tt_struct_free(tt_struct *st)
+{
+    if (!st) return;
+    for (int b = 0; b < st->nbeams; b++) free(st->beams[b].node);
+    free(st->nodes);
+    free(st->beams);
+    free(st->masses);
+    free(st->springs);
+    free(st->links);
+    free(st->clamps);
+    free(st);
+}
+
+void tt_struct_describe(const tt_struct *st, char *buf, size_t n)
+{
+    int nfree = -1;
+    tt_err err;
+    tt_struct_nfree((tt_struct *)st, &nfree, &err);
+    snprintf(buf, n, "%d nodes, %d beam%s, %d mass%s, %d DOF", st->nnodes, st->nbeams,
+             st->nbeams == 1 ? "" : "s", st->nmasses, st->nmasses == 1 ? "" : "es",
+             nfree < 0 ? 6 * st->nnodes : nfree);
+}
+
+int tt_struct_nnodes(const tt_struct *st) { return st->nnodes; }
+int tt_struct_nbeams(const tt_struct *st) { return st->nbeams; }
+int tt_struct_nsprings(const tt_struct *st) { return st->nsprings; }
+const char *tt_struct_spring_name(const tt_struct *st, int s) { return st->springs[s].name; }
+const char *tt_struct_beam_name(const tt_struct *st, int b) { return st->beams[b].name; }
+int tt_struct_beam_elements(const tt_struct *st, int b) { return st->beams[b].ne; }
+int tt_struct_beam_node(const tt_struct *st, int b, int k) { return st->beams[b].node[k]; }
+
+void tt_struct_node_pos(const tt_struct *st, int node, double x[3])
+{
+    memcpy(x, st->nodes[node].x, sizeof st->nodes[node].x);
+}
+
+void tt_struct_node_name(const tt_struct *st, int node, char *buf, size_t n)
+{
+    const tt_node *nd = &st->nodes[node];
+    if (nd->beam < 0) snprintf(buf, n, "%s", nd->name);
+    else snprintf(buf, n, "%s.%d", st->beams[nd->beam].name, nd->index);
+}
+
+int tt_struct_find_beam(const tt_struct *st, const char *name)
+{
+    for (int b = 0; b < st->nbeams; b++)
+        if (strcmp(st->beams[b].name, name) == 0) return b;
+    return -1;
+}
+
+static double extent(const tt_struct *st)
+{
+    double s = 1.0;
+    for (int i = 0; i < st->nnodes; i++)
+        for (int k = 0; k < 3; k++) s = fmax(s, fabs(st->nodes[i].x[k]));
+    return s;
+}
+
+int tt_struct_node_at(const tt_struct *st, const double x[3])
+{
+    double tol = 1e-9 * fmax(extent(st), fmax(fabs(x[0]), fmax(fabs(x[1]), fabs(x[2]))));
+    for (int i = 0; i < st->nnodes; i++) {
+        const double *y = st->nodes[i].x;
+        if (fabs(y[0] - x[0]) <= tol && fabs(y[1] - x[1]) <= tol && fabs(y[2] - x[2]) <= tol)
+            return i;
+    }
+    return -1;
+}
+
+int tt_struct_find_node(const tt_struct *st, const char *name, tt_err *err)
+{
+    for (int i = 0; i < st->nnodes; i++)
+        if (st->nodes[i].beam < 0 && strcmp(st->nodes[i].name, name) == 0) return i;
+    const char *dot = strrchr(name, '.');
+    if (dot && dot != name) {
+        char bname[64];
+        size_t l = (size_t)(dot - name);
+        if (l < sizeof bname) {
+            memcpy(bname, name, l);
+            bname[l] = '\0';
+            int b = tt_struct_find_beam(st, bname);
+            if (b >= 0) {
+                const tt_beam *bm = &st->beams[b];
+                const char *suf = dot + 1;
+                char *end;
+                if (strcmp(suf, "root") == 0) return bm->node[0];
+                if (strcmp(suf, "tip") == 0) return bm->node[bm->ne];
+                long k = strtol(suf, &end, 10);
+                if (*suf && !*end) {
+                    if (k >= 0 && k <= bm->ne) return bm->node[k];
+                    TT_ERR(err, TT_EINVAL, "unknown node '%s' (beam '%s' has nodes 0 to %d)",
+                           name, bname, bm->ne);
+                    return -1;
+                }
+            }
+        }
+    }
+    TT_ERR(err, TT_EINVAL, "unknown node '%s'", name);
+    return -1;
+}
+
+static int new_node(tt_struct *st, const double x[3], int beam, int index, const char *name,
+                    tt_err *err)
+{
+    if (GROW(st, nodes, nnodes, capnodes)) return TT_ERR(err, TT_ENOMEM, "out of memory"), -1;
+    tt_node *nd = &st->nodes[st->nnodes];
+    memcpy(nd->x, x, sizeof nd->x);
+    nd->beam = beam;
+    nd->index = index;
+    snprintf(nd->name, sizeof nd->name, "%s", name ? name : "");
+    return st->nnodes++;
+}
+
+static int check_name(const char *what, const char *name, tt_err *err)
+{
+    if (!name || !*name) return TT_ERR(err, TT_EINVAL, "%s: a name is required", what);
+    if (strlen(name) >= 64) return TT_ERR(err, TT_EINVAL, "%s: name '%s' is too long", what, name);
+    return TT_OK;
+}
+
+int tt_struct_add_node(tt_struct *st, const char *name, const double x[3], tt_err *err)
+{
+    if (check_name("m:node", name, err)) return -1;
+    if (strchr(name, '.')) return TT_ERR(err, TT_EINVAL, "m:node: name '%s' must not contain '.'", name), -1;
+    for (int i = 0; i < st->nnodes; i++)
+        if (st->nodes[i].beam < 0 && strcmp(st->nodes[i].name, name) == 0)
+            return TT_ERR(err, TT_EINVAL, "m:node: node '%s' already exists", name), -1;
+    if (tt_struct_find_beam(st, name) >= 0)
+        return TT_ERR(err, TT_EINVAL, "m:node: '%s' is a beam name", name), -1;
+    if (tt_struct_node_at(st, x) >= 0)
+        return TT_ERR(err, TT_EINVAL, "m:node: a node already exists at {%g, %g, %g}", x[0], x[1], x[2]), -1;
+    st->rev++;
+    return new_node(st, x, -1, 0, name, err);
+}
+
+static int positive(const char *what, const char *key, double v, tt_err *err)
+{
+    if (!(v > 0)) return TT_ERR(err, TT_EINVAL, "%s: '%s' must be positive (got %g)", what, key, v);
+    return TT_OK;
+}
+
+int tt_struct_add_beam(tt_struct *st, const tt_beam_def *d, tt_err *err)
+{
+    const char *W = "m:beam";
+    if (check_name(W, d->name, err)) return err->code;
+    if (strchr(d->name, '.')) return TT_ERR(err, TT_EINVAL, "m:beam: name '%s' must not contain '.'", d->name);
+    if (tt_struct_find_beam(st, d->name) >= 0)
+        return TT_ERR(err, TT_EINVAL, "m:beam: beam '%s' already exists", d->name);
+    for (int i = 0; i < st->nnodes; i++)
+        if (st->nodes[i].beam < 0 && strcmp(st->nodes[i].name, d->name) == 0)
+            return TT_ERR(err, TT_EINVAL, "m:beam: '%s' is a node name", d->name);
+    if (d->elements < 1)
+        return TT_ERR(err, TT_EINVAL, "m:beam '%s': 'elements' must be at least 1 (got %d)", d->name, d->elements);
+    if (positive(W, "EA", d->EA, err) || positive(W, "GJ", d->GJ, err) ||
+        positive(W, "EI_flap", d->EI_flap, err) || positive(W, "EI_chord", d->EI_chord, err) ||
+        positive(W, "mass", d->mass, err))
+        return err->code;
+    if (!(d->inertia >= 0) || isinf(d->inertia))
+        return TT_ERR(err, TT_EINVAL, "m:beam '%s': 'inertia' must be zero or positive (got %g)", d->name, d->inertia);
+    if (!isfinite(d->mass) || !isfinite(d->cg))
+        return TT_ERR(err, TT_EINVAL, "m:beam '%s': 'mass' and 'cg' must be finite", d->name);
+    double ax[3] = { d->to[0] - d->from[0], d->to[1] - d->from[1], d->to[2] - d->from[2] };
+    double L = sqrt(tt_v3_dot(ax, ax));
+    double scale = fmax(extent(st), sqrt(tt_v3_dot(d->from, d->from)));
+    if (!(L > 1e-9 * scale))
+        return TT_ERR(err, TT_EINVAL, "m:beam '%s': zero length (from and to coincide)", d->name);
+    tt_beam bm;
+    memset(&bm, 0, sizeof bm);
+    snprintf(bm.name, sizeof bm.name, "%s", d->name);
+    memcpy(bm.a, d->from, sizeof bm.a);
+    memcpy(bm.b, d->to, sizeof bm.b);
+    bm.L = L;
+    bm.ne = d->elements;
+    bm.EA = d->EA; bm.GJ = d->GJ; bm.EIf = d->EI_flap; bm.EIc = d->EI_chord;
+    bm.m = d->mass; bm.inertia = d->inertia; bm.cg = d->cg;
+    for (int k = 0; k < 3; k++) bm.e[0][k] = ax[k] / L;
+    /* Chord axis made normal to the beam axis (Gram-Schmidt). */
+    double c[3];
+    memcpy(c, d->chord_axis, sizeof c);
+    double cn = sqrt(tt_v3_dot(c, c)), p = tt_v3_dot(c, bm.e[0]);
+    for (int k = 0; k < 3; k++) c[k] -= p * bm.e[0][k];
+    double cl = sqrt(tt_v3_dot(c, c));
+    if (!(cl > 1e-6 * cn))
+        return TT_ERR(err, TT_EINVAL, "m:beam '%s': 'chord_axis' must not be parallel to the beam", d->name);
+    for (int k = 0; k < 3; k++) bm.e[1][k] = c[k] / cl;
+    tt_v3_cross(bm.e[0], bm.e[1], bm.e[2]);
+    bm.node = malloc((size_t)(bm.ne + 1) * sizeof *bm.node);
+    if (!bm.node || GROW(st, beams, nbeams, capbeams)) {
+        free(bm.node);
+        return TT_ERR(err, TT_ENOMEM, "out of memory");
+    }
+    int b = st->nbeams, n0 = st->nnodes;
+    for (int k = 0; k <= bm.ne; k++) {
+        double x[3], t = (double)k / bm.ne;
+        for (int i = 0; i < 3; i++) x[i] = (1 - t) * bm.a[i] + t * bm.b[i];
+        int id = tt_struct_node_at(st, x);
+        if (id >= 0 && id >= n0) id = -1;   /* never merge a beam with itself */
+        if (id < 0) id = new_node(st, x, b, k, NULL, err);
+        if (id < 0) {
+            st->nnodes = n0;
+            free(bm.node);
+            return err->code;
+        }
+        bm.node[k] = id;
+    }
+    st->beams[st->nbeams++] = bm;
+    st->rev++;
+    return TT_OK;
+}
+
+static int check_node(const tt_struct *st, const char *what, int node, tt_err *err)
+{
+    if (node < 0 || node >= st->nnodes) return TT_ERR(err, TT_EINVAL, "%s: unknown node %d", what, node);
+    return TT_OK;
+}
+
+int tt_struct_add_mass(tt_struct *st, int node, double mass, const double J[6],
+                       const double cg[3], tt_err *err)
+{
+    if (check_node(st, "m:mass", node, err)) return err->code;
+    if (!(mass > 0) || isinf(mass)) return TT_ERR(err, TT_EINVAL, "m:mass: 'mass' must be positive (got %g)", mass);
+    for (int k = 0; k < 3; k++)
+        if (!(J[k] >= 0) || isinf(J[k]))
+            return TT_ERR(err, TT_EINVAL, "m:mass: 'inertia' moments must be zero or positive (got %g)", J[k]);
+    if (GROW(st, masses, nmasses, capmasses)) return TT_ERR(err, TT_ENOMEM, "out of memory");
+    tt_lmass *lm = &st->masses[st->nmasses++];
+    lm->node = node;
+    lm->m = mass;
+    memcpy(lm->J, J, sizeof lm->J);
+    memcpy(lm->d, cg, sizeof lm->d);
+    st->rev++;
+    return TT_OK;
+}
+
+int tt_struct_add_spring(tt_struct *st, const char *name, int node, const double k[6],
+                         tt_err *err)
+{
+    if (check_node(st, "m:spring", node, err)) return err->code;
+    int any = 0;
+    for (int i = 0; i < 6; i++) {
+        if (!(k[i] >= 0) || isinf(k[i]))
+            return TT_ERR(err, TT_EINVAL, "m:spring: stiffness %d must be zero or positive and finite (got %g)", i + 1, k[i]);
+        any |= k[i] > 0;
+    }
+    if (!any) return TT_ERR(err, TT_EINVAL, "m:spring: every stiffness is zero");
+    if (GROW(st, springs, nsprings, capsprings)) return TT_ERR(err, TT_ENOMEM, "out of memory");
+    tt_spring *s = &st->springs[st->nsprings++];
+    if (name) snprintf(s->name, sizeof s->name, "%s", name);
+    else tt_struct_node_name(st, node, s->name, sizeof s->name);
+    s->node = node;
+    memcpy(s->k, k, sizeof s->k);
+    st->rev++;
+    return TT_OK;
+}
+
+int tt_struct_add_link(tt_struct *st, int master, int slave, tt_err *err)
+{
+    if (check_node(st, "m:link", master, err) || check_node(st, "m:link", slave, err)) return err->code;
+    if (master == slave) return TT_ERR(err, TT_EINVAL, "m:link: a node cannot be linked to itself");
+    if (GROW(st, links, nlinks, caplinks)) return TT_ERR(err, TT_ENOMEM, "out of memory");
+    st->links[st->nlinks++] = (tt_link){ master, slave };
+    st->rev++;
+    return TT_OK;
+}
+
+int tt_struct_clamp(tt_struct *st, int node, int mask, tt_err *err)
+{
+    if (check_node(st, "m:clamp", node, err)) return err->code;
+    if (mask <= 0 || mask > 63) return TT_ERR(err, TT_EINVAL, "m:clamp: no degree of freedom selected");
+    if (GROW(st, clamps, nclamps, capclamps)) return TT_ERR(err, TT_ENOMEM, "out of memory");
+    st->clamps[st->nclamps++] = (tt_clampc){ node, mask };
+    st->rev++;
+    return TT_OK;
+}
+
+/* Distance from p to the elastic axis segment of a beam. */
+static double seg_dist(const tt_beam *bm, const double p[3])
+{
+    double r[3] = { p[0] - bm->a[0], p[1] - bm->a[1], p[2] - bm->a[2] };
+    double s = tt_v3_dot(r, bm->e[0]) / bm->L;
+    s = s < 0 ? 0 : s > 1 ? 1 : s;
+    double dd = 0;
+    for (int k = 0; k < 3; k++) {
+        double q = r[k] - s * bm->L * bm->e[0][k];
+        dd += q * q;
+    }
+    return sqrt(dd);
+}
+
+int tt_struct_nearest_beam(const tt_struct *st, const double p[3])
+{
+    int best = -1;
+    double bd = INFINITY;
+    for (int b = 0; b < st->nbeams; b++) {
+        double d = seg_dist(&st->beams[b], p);
+        if (d < bd * (1 - 1e-12)) { bd = d; best = b; }
+    }
+    return best;
+}
+
+int tt_struct_attach(const tt_struct *st, const char *name, tt_attach *at, tt_err *err)
+{
+    int b = tt_struct_find_beam(st, name);
+    if (b >= 0) {
+        at->kind = TT_ATTACH_BEAM;
+        at->id = b;
+        return TT_OK;
+    }
+    tt_err e2;
+    int n = tt_struct_find_node(st, name, &e2);
+    if (n < 0) return TT_ERR(err, TT_EINVAL, "unknown beam or node '%s'", name);
+    at->kind = TT_ATTACH_NODE;
+    at->id = n;
+    return TT_OK;
+}

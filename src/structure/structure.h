@@ -1,0 +1,143 @@
+/* Structural model: nodes, 3-D beams, lumped masses, rigid links, clamps;
+ * modal analysis, mode shapes at any point and quadratic mode components.
+ * Owner: the structure area (structure.c, beam.c, modes.c, l_struct.c). */
+#ifndef TT_STRUCTURE_H
+#define TT_STRUCTURE_H
+
+#include <stddef.h>
+#include "core/error.h"
+#include "core/linalg.h"
+
+typedef struct tt_struct tt_struct;
+
+tt_struct *tt_struct_alloc(void);
+void tt_struct_free(tt_struct *st);
+/* One line for print(model): "41 nodes, 2 beams, 240 DOF". */
+void tt_struct_describe(const tt_struct *st, char *buf, size_t n);
+
+/* Modes: mass-normalised, ascending. phi holds 6 DOF per node (ux uy uz
+ * rx ry rz, global axes) for every node, constrained DOF included as zero,
+ * so any module can read shapes without knowing the constraint set. */
+typedef struct tt_modes {
+    int n;                  /* number of modes */
+    int nnodes;
+    double *omega;          /* rad/s */
+    double *freq;           /* Hz */
+    double *genmass;        /* generalised masses (1 when mass-normalised) */
+    tt_mat *phi;            /* (6*nnodes) x n */
+    int nzero;              /* leading zero-frequency modes of a mechanism */
+    char warning[512];      /* "" or why the result needs care (mechanism) */
+    void *priv;             /* structure module only: quadratic tables */
+} tt_modes;
+
+/* Mode indices j are 0-based in C (1-based at the Lua level). */
+int tt_struct_modes(tt_struct *st, int n, tt_modes **out, tt_err *err);
+void tt_modes_free(tt_modes *md);
+
+/* Eigensolver choice: dense LAPACK (dsygvx) on the reduced matrices, or
+ * subspace iteration over a banded LDL^T factorisation (large models).
+ * AUTO takes dense up to dense_limit reduced DOF. */
+enum { TT_MODES_AUTO = 0, TT_MODES_DENSE, TT_MODES_SUBSPACE };
+typedef struct tt_modes_opts {
+    int method;
+    int dense_limit;        /* AUTO: dense when nfree <= this (default 600) */
+    double tol;             /* subspace: relative change of eigenvalues (1e-12) */
+    int maxiter;            /* subspace: iteration limit (500) */
+} tt_modes_opts;
+void tt_modes_opts_default(tt_modes_opts *o);
+int tt_struct_modes_opts(tt_struct *st, int n, const tt_modes_opts *o, tt_modes **out,
+                         tt_err *err);
+/* Reduced (free) degrees of freedom after clamps and rigid constraints. */
+int tt_struct_nfree(tt_struct *st, int *nfree, tt_err *err);
+
+/* Where an aerodynamic surface (or any point) is attached. */
+typedef struct tt_attach {
+    enum { TT_ATTACH_NONE = 0, TT_ATTACH_BEAM, TT_ATTACH_NODE } kind;
+    int id;                 /* beam or node index */
+} tt_attach;
+
+/* Resolve a beam name ("fin") or a node name ("fin.tip", "fin.3"). */
+int tt_struct_attach(const tt_struct *st, const char *name, tt_attach *at, tt_err *err);
+
+/* Motion of material point p (global coordinates, undeformed) for mode j
+ * (O(1): the element follows from p's projection on the straight beam):
+ * on a beam, p is carried by a rigid arm from its projection on the
+ * elastic axis, interpolated with the beam's shape functions; on a node it
+ * moves rigidly with the node; TT_ATTACH_NONE gives zero. */
+int tt_modes_point(const tt_struct *st, const tt_modes *md, int j, tt_attach at,
+                   const double p[3], double u[3], double theta[3], tt_err *err);
+
+/* Second-order displacement psi_ij of point p when modes i and j act
+ * together (rigid arm, beam foreshortening, torsion of off-axis fibres):
+ * x(xi) = x0 + sum_i phi_i xi_i + 1/2 sum_ij psi_ij xi_i xi_j, so psi_ij is
+ * d2x/dxi_i dxi_j at xi = 0 (symmetric; psi_ii = theta x (theta x d) for a
+ * rigid arm, -integral of phi_i'phi_j' for the axial foreshortening). The
+ * exact kinematics behind it: the section rotation vector theta(s) turns
+ * the axis tangent and the arm by the exact (Rodrigues) rotation; the axis
+ * is inextensible and integrated along a spanning tree from the clamped
+ * nodes (node 0 when nothing is clamped), through beams and rigid links. */
+int tt_modes_quadratic(const tt_struct *st, const tt_modes *md, int i, int j, tt_attach at,
+                       const double p[3], double psi[3], tt_err *err);
+
+/* ---- Building a structure (the m:beam, m:mass... bindings call these). ----
+ * Nodes are named BEAM.K, K = 0 (the beam's `from` end, alias BEAM.root) to
+ * K = elements (`to` end, alias BEAM.tip), or by the name given to
+ * tt_struct_add_node. A new beam node that coincides with an existing node
+ * (within 1e-9 of the structure's size) is merged with it, so beams joined
+ * end to end, or a beam crossing another one's node, share that node.
+ *
+ * Beam local axes: e1 along the beam (from -> to), e2 = chord_axis made
+ * normal to e1 (towards the trailing edge), e3 = e1 x e2, the flap
+ * direction. EI_flap bends the beam in the e1-e3 plane (displacement along
+ * e3), EI_chord in the e1-e2 plane. The section is a thin plate in the
+ * e1-e2 plane: its inertia per unit length about the elastic axis acts in
+ * torsion and in chordwise (in-plane) rotation; the cg lies at cg*e2. A
+ * stiffness of INFINITY makes that deformation rigid by eliminating it. */
+typedef struct tt_beam_def {
+    const char *name;
+    double from[3], to[3];
+    int elements;
+    double EA, GJ, EI_flap, EI_chord;   /* INFINITY = rigid */
+    double chord_axis[3];
+    double mass, inertia, cg;           /* kg/m, kg m, m */
+} tt_beam_def;
+
+int tt_struct_add_beam(tt_struct *st, const tt_beam_def *d, tt_err *err);
+/* A named free node (for springs, masses, links); returns its index. */
+int tt_struct_add_node(tt_struct *st, const char *name, const double x[3], tt_err *err);
+/* Lumped mass at node: inertia J = {Jxx,Jyy,Jzz,Jxy,Jxz,Jyz} is the tensor
+ * about the mass's own cg in global axes (Jxy = -integral of x y dm), cg the
+ * offset of the cg from the node. */
+int tt_struct_add_mass(tt_struct *st, int node, double mass, const double J[6],
+                       const double cg[3], tt_err *err);
+/* Grounded spring with stiffness k[6] along/about the global axes. */
+int tt_struct_add_spring(tt_struct *st, const char *name, int node, const double k[6],
+                         tt_err *err);
+/* Node `slave` moves rigidly with node `master`. */
+int tt_struct_add_link(tt_struct *st, int master, int slave, tt_err *err);
+/* Constrain the DOF in mask (bit k = DOF k: ux uy uz rx ry rz) to zero. */
+int tt_struct_clamp(tt_struct *st, int node, int mask, tt_err *err);
+
+/* Queries. Node names: buf receives the primary name. */
+int tt_struct_nnodes(const tt_struct *st);
+int tt_struct_nbeams(const tt_struct *st);
+int tt_struct_find_node(const tt_struct *st, const char *name, tt_err *err);   /* -1 + err */
+int tt_struct_node_at(const tt_struct *st, const double x[3]);                /* -1: none */
+void tt_struct_node_pos(const tt_struct *st, int node, double x[3]);
+void tt_struct_node_name(const tt_struct *st, int node, char *buf, size_t n);
+const char *tt_struct_beam_name(const tt_struct *st, int beam);
+int tt_struct_find_beam(const tt_struct *st, const char *name);               /* -1: none */
+int tt_struct_beam_elements(const tt_struct *st, int beam);
+int tt_struct_beam_node(const tt_struct *st, int beam, int k);               /* k = 0..elements */
+/* Beam whose elastic axis passes nearest to p (-1 when there is none). */
+int tt_struct_nearest_beam(const tt_struct *st, const double p[3]);
+int tt_struct_nsprings(const tt_struct *st);
+const char *tt_struct_spring_name(const tt_struct *st, int s);
+
+/* Strain energy of mode j split by beam and deformation, plus springs:
+ * E[4*b + t] for beam b, t = 0 extension, 1 torsion, 2 flap bending,
+ * 3 chordwise bending; then E[4*nbeams + 6*s + k] for spring s, DOF k.
+ * Sum = omega^2/2 for a mass-normalised mode. */
+int tt_modes_energy(const tt_struct *st, const tt_modes *md, int j, double *E, tt_err *err);
+
+#endif

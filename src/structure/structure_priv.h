@@ -1,0 +1,114 @@
+/* Internals of the structure module shared by structure.c (model
+ * building), beam.c (element matrices and interpolation) and modes.c
+ * (assembly, eigen-solution, mode shapes). Not for other areas. */
+#ifndef TT_STRUCT_PRIV_H
+#define TT_STRUCT_PRIV_H
+
+#include "structure.h"
+#include "core/vec3.h"
+
+typedef struct tt_node {
+    double x[3];
+    int beam, index;        /* creator: beam and position on it (beam -1: named node) */
+    char name[64];          /* named nodes only */
+} tt_node;
+
+typedef struct tt_beam {
+    char name[64];
+    double a[3], b[3];      /* ends of the elastic axis */
+    double L;               /* beam length */
+    int ne;                 /* elements */
+    int *node;              /* ne+1 node indices */
+    double EA, GJ, EIf, EIc;
+    double e[3][3];         /* rows: e1 axis, e2 chord, e3 flap */
+    double m, inertia, cg;
+} tt_beam;
+
+typedef struct tt_lmass {
+    int node;
+    double m, J[6], d[3];
+} tt_lmass;
+
+typedef struct tt_spring {
+    char name[64];
+    int node;
+    double k[6];
+} tt_spring;
+
+typedef struct tt_link { int master, slave; } tt_link;
+typedef struct tt_clampc { int node, mask; } tt_clampc;
+
+struct tt_struct {
+    tt_node *nodes;   int nnodes, capnodes;
+    tt_beam *beams;   int nbeams, capbeams;
+    tt_lmass *masses; int nmasses, capmasses;
+    tt_spring *springs; int nsprings, capsprings;
+    tt_link *links;   int nlinks, caplinks;
+    tt_clampc *clamps; int nclamps, capclamps;
+    unsigned long rev;       /* bumped by every edit; modes remember it */
+};
+
+/* beam.c: one element of beam b (length h = L/ne). Local DOF order per node
+ * u1 u2 u3 r1 r2 r3 (e1 e2 e3 axes), nodes a then b. */
+enum { TT_DEF_AXIAL = 0, TT_DEF_TORSION, TT_DEF_FLAP, TT_DEF_CHORD, TT_NDEF };
+/* Deformation rows: B[r] (12 local DOF) for r = 0..5: axial, torsion, chord
+ * end rotations a and b, flap end rotations a and b (relative to the chord
+ * line); their deformation types and the natural stiffness D (6x6). */
+void tt_beam_natural(const tt_beam *bm, double B[6][12], int type[6], double D[6][6]);
+/* Element stiffness (flexible deformations only) and consistent mass in
+ * global axes. */
+void tt_beam_element(const tt_beam *bm, double K[12][12], double M[12][12]);
+/* Rotation of local to global for one node's 6 DOF: q_local = R q_global. */
+void tt_beam_rot12(const tt_beam *bm, double R[12][12]);
+/* Section motion (global u, theta) at xi in [0,1] of an element from its
+ * nodal global DOF q[12]. */
+void tt_beam_section(const tt_beam *bm, const double q[12], double xi, double u[3],
+                     double th[3]);
+
+/* ---- reduce.c: constraint elimination and banded assembly ---- */
+typedef struct { int n, cap; int *c; double *v; } tt_srow;
+/* A list of row indices (the rows of T that refer to one variable). */
+typedef struct { int n, cap; int *r; } tt_ilist;
+
+typedef struct tt_reduction {
+    int ndof, nfree;
+    tt_srow *T;                /* ndof rows over free indices (after renumbering) */
+    int *dof;               /* nfree: original DOF of each free index */
+    tt_ilist *users;           /* while eliminating: rows that may refer to each variable */
+} tt_reduction;
+int tt_reduce_build(const tt_struct *st, tt_reduction **out, tt_err *err);
+void tt_reduce_free(tt_reduction *R);
+
+/* Banded symmetric storage (lower): A(i,j), i >= j, at a[(i-j) + j*(kd+1)]. */
+typedef struct { int n, kd; double *a; } tt_band;
+static inline double *tt_band_at(tt_band *B, int i, int j)
+{
+    return &B->a[(size_t)(i - j) + (size_t)j * (B->kd + 1)];
+}
+void tt_band_matvec(const tt_band *B, const double *x, double *y);
+/* LDL^T in place; returns the number of pivots below tol (mechanisms), the
+ * first maxwhich of them in which[]. */
+int tt_band_ldlt(tt_band *B, double tol, int *which, int maxwhich);
+void tt_band_solve(tt_band *F, double *x);
+
+/* Element, lumped-mass and spring contributions in full DOF. */
+typedef struct {
+    int nd;
+    int dof[12];
+    double K[12][12], M[12][12];
+} tt_contrib;
+int tt_reduce_ncontrib(const tt_struct *st);
+void tt_reduce_contrib(const tt_struct *st, int c, tt_contrib *out);
+int tt_reduce_contrib_band(const tt_reduction *R, const tt_contrib *c);
+void tt_reduce_assemble(const tt_reduction *R, const tt_contrib *c, tt_band *K, tt_band *M);
+
+/* ---- shapes.c: private part of tt_modes ---- */
+typedef struct tt_modes_priv {
+    unsigned long rev;
+    int nbeams, nnodes, npairs;
+    double *psi;            /* 3 per node per mode pair (i <= j: j(j+1)/2 + i) */
+    int *par;               /* spanning-tree parent of each node (-1 root) */
+} tt_modes_priv;
+int tt_modes_quadratic_tables(const tt_struct *st, tt_modes *md, tt_err *err);
+
+#endif

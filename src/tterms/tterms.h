@@ -1,0 +1,47 @@
+/* T-tail aerodynamic terms of a loaded equilibrium added to the standard
+ * DLM: the "AiM" supplementary terms (physics.md §3.2) and the CSIR
+ * enhanced DLM (physics.md §2.2). Both are reconstructions (the original
+ * papers were not available); tterms.c lists which terms each includes.
+ * Both reduce exactly to the DLM (tt_aero_gaf) when the steady load is
+ * zero. Owner: the csir area (tterms.c, l_csir.c). */
+#ifndef TT_CSIR_H
+#define TT_CSIR_H
+
+#include "aero/aero.h"
+
+struct tt_model;
+struct tt_modes;
+
+enum { TT_TTERMS_AIM = 1, TT_TTERMS_CSIR = 2 };
+
+typedef struct tt_tterms_opts {
+    int method;             /* TT_TTERMS_AIM or TT_TTERMS_CSIR */
+    int quadratic;          /* add sum_p F0_p . psi_ij(p) (quadratic mode components) */
+    int chordwise;          /* 0: drop the x (chordwise) components of the added forces */
+    double cv;              /* AiM: total quasi-steady factor of the load change with
+                             * fore-aft velocity, dL = L0 cv (-u_x')/U (default 2, q ~ V^2) */
+} tt_tterms_opts;
+
+/* Defaults: quadratic and chordwise on, cv = 2. */
+void tt_tterms_opts_init(tt_tterms_opts *t, int method);
+
+/* Q(k) = Q_DLM(k) + T-tail terms, per unit dynamic pressure, for the first
+ * nmodes modes at k[i] = omega bref / V (Q[i] nmodes x nmodes, allocated
+ * here): tt_aero_gaf's signature plus the method and toggles in t. The
+ * steady load is the VLM solution at o's incidences and aoa; Q_DLM and the
+ * terms use the boxes without incidence and aoa (small-angle frame), so
+ * Q_DLM is tt_aero_gaf at zero incidence. o->ysym (half models) is refused.
+ * Not cached. */
+int tt_tterms_gaf(const struct tt_model *m, const struct tt_modes *md, int nmodes,
+                  const double *k, int nk, const tt_aero_opts *o, const tt_tterms_opts *t,
+                  tt_cmat **Q, tt_err *err);
+
+/* Consistency check: generalised steady forces per unit dynamic pressure,
+ * G[j] = sum_p phi_j(l_p) . dcp_p A_p N_p (j < nmodes), of the steady VLM
+ * solved on the boxes with every corner displaced by eps * phi_mode
+ * (linear kinematics, loads along the displaced normals). Central
+ * differences in eps give the k -> 0 GAF of a fully linearised steady VLM. */
+int tt_tterms_steady_gforce(const struct tt_model *m, const struct tt_modes *md, int nmodes,
+                            const tt_aero_opts *o, int mode, double eps, double *G, tt_err *err);
+
+#endif

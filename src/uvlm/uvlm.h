@@ -1,0 +1,207 @@
+/* Linearised unsteady vortex lattice method (physics.md section 4).
+ *
+ * Modules: uvlm_lattice.c (vortex rings from tt_surface, incidence, the
+ * fin-HTP junction, wake geometry, intersection check), uvlm_biot.c
+ * (Biot-Savart, AICs, floor images), uvlm_steady.c (loaded steady state and
+ * vertex forces), uvlm_lin.c (linearisation about the loaded state, projected
+ * on the structural modes), uvlm_ss.c (discrete-time state space, time
+ * marching), uvlm_eig.c (z/Laplace-domain reduced eigenproblem, Newton,
+ * speed sweep), uvlm_couple.c (modes at the lattice vertices).
+ *
+ * Everything aerodynamic is assembled at V = 1 m/s, rho = 1 kg/m3 with
+ * lengths in metres: circulations scale with V, forces with rho V^2, and
+ * the Laplace variable enters as s = p/V. One assembly serves every speed.
+ * Owner: the uvlm area. */
+#ifndef TT_UVLM_H
+#define TT_UVLM_H
+
+#include <complex.h>
+#include "core/error.h"
+#include "core/linalg.h"
+#include "aero/aero.h"
+
+/* Wake and time treatment of the linear model. */
+typedef enum {
+    TT_UVLM_DISCRETE = 0,   /* CFL-1 delay line, backward-difference dGamma/dt, Newmark */
+    TT_UVLM_EXACT           /* same lattice; wake rings delayed by their exact convection
+                               time and continuous time (Laplace domain) */
+} tt_uvlm_scheme;
+
+typedef struct tt_uvlm_opts {
+    double wake;            /* wake length in chords of the longest surface chord (>= 2) */
+    int floor;              /* image lattice in z = 0 */
+    double aoa;             /* whole-model angle of attack [deg]: rotates the free stream */
+    int chordwise;          /* keep chordwise (induced-drag) force components */
+    int quadratic;          /* follower-force stiffness of steady loads via quadratic modes */
+    int order;              /* dGamma/dt backward difference order (1 or 2) */
+    tt_uvlm_scheme scheme;
+    double newmark_damp;    /* Newmark gamma = 1/2 + this (0: trapezoidal rule) */
+    double core;            /* vortex core radius as a fraction of the longest chord */
+} tt_uvlm_opts;
+
+void tt_uvlm_opts_default(tt_uvlm_opts *o);
+
+/* ---- lattice ---------------------------------------------------------- */
+
+typedef struct tt_uvlm_surf {
+    char name[64];
+    int M, N;               /* chordwise, spanwise rings */
+    int v0, r0, t0;         /* first vertex, ring and trailing-edge strip */
+    double cdir[3];         /* chordwise unit vector of the steady geometry */
+    int src;                /* index of the tt_surface it was built from */
+} tt_uvlm_surf;
+
+/* Vertex (i, j) of surface s (i = 0..M chordwise, j = 0..N spanwise) is
+ * v0 + i*(N+1) + j; ring (i, j) is r0 + i*N + j with corners (i,j),
+ * (i,j+1), (i+1,j+1), (i+1,j) in the sense of positive circulation, so a
+ * positive circulation lifts along the surface normal. Wake ring (m, j) of
+ * a surface sits m rows behind its trailing strip j; all wake rows have the
+ * length dxw = V dt (CFL 1). */
+typedef struct tt_uvlm_lattice {
+    int nsurf;
+    tt_uvlm_surf *s;
+    int nv, K, nstrip, mw;  /* vertices, bound rings, strips, wake rows */
+    double *zeta;           /* 3*nv steady vertex positions */
+    double dxw;             /* wake row length = time step at V = 1 */
+    double cref;            /* longest chord (wake length unit) */
+    double uinf[3];         /* free-stream direction */
+    double core;            /* vortex core radius [m] */
+    int floor;
+} tt_uvlm_lattice;
+
+/* Build the lattice. incidence[i] (deg, may be NULL) rotates surface i
+ * about its pivot; surfaces whose side edge met a rotated surface are
+ * extended to meet it again. Rejects wakes under two chords and surfaces
+ * that cross each other (the message names both). */
+int tt_uvlm_lattice_build(const tt_surface *const *surf, int nsurf, const double *incidence,
+                          const tt_uvlm_opts *o, tt_uvlm_lattice **out, tt_err *err);
+void tt_uvlm_lattice_free(tt_uvlm_lattice *lat);
+int tt_uvlm_nwake(const tt_uvlm_lattice *lat);     /* mw * nstrip */
+int tt_uvlm_te_ring(const tt_uvlm_lattice *lat, int t);   /* trailing ring of strip t */
+/* Corner vertex indices of bound ring r. */
+void tt_uvlm_ring_corners(const tt_uvlm_lattice *lat, int r, int c[4]);
+/* Corner points of wake ring (row m, global strip t) for steady vertices zeta. */
+void tt_uvlm_wake_ring(const tt_uvlm_lattice *lat, const double *zeta, int m, int t, double q[4][3]);
+/* Collocation point (ring centre), unit normal and area of bound ring r. */
+void tt_uvlm_ring_geom(const tt_uvlm_lattice *lat, const double *zeta, int r, double c[3],
+                       double n[3], double *area);
+
+/* ---- Biot-Savart ------------------------------------------------------ */
+
+/* Velocity at p of a straight segment a->b of unit circulation (zero inside
+ * the core); adds to u. */
+void tt_uvlm_segment(const double a[3], const double b[3], const double p[3], double core,
+                     double u[3]);
+/* Velocity of a unit ring (corners q in circulation order), floor image included. */
+void tt_uvlm_ring_vel(const double q[4][3], const double p[3], double core, int floor, double u[3]);
+/* Normal-wash AICs at the collocation points: A0 (K x K) of the bound
+ * rings, A0w (K x mw*nstrip) of the wake rings (column m*nstrip + t). */
+int tt_uvlm_aic(const tt_uvlm_lattice *lat, tt_mat **A0, tt_mat **A0w, tt_err *err);
+
+/* ---- steady state ----------------------------------------------------- */
+
+typedef struct tt_uvlm_steady {
+    double *gamma;          /* K bound circulations at V = 1 */
+    double *f;              /* 3*nv vertex forces at V = 1, rho = 1 */
+    double force[3];        /* total */
+    int loaded;             /* any non-zero circulation */
+} tt_uvlm_steady;
+
+/* Steady circulation (wake rows all carry the trailing-edge circulation)
+ * and the Kutta-Joukowski vertex forces. */
+int tt_uvlm_steady_solve(const tt_uvlm_lattice *lat, const tt_mat *A0, const tt_mat *A0w,
+                         tt_uvlm_steady **out, tt_err *err);
+void tt_uvlm_steady_free(tt_uvlm_steady *s);
+/* Quasi-steady Kutta-Joukowski vertex forces (rho = 1) for circulation
+ * gamma on the lattice with vertices zeta, steady wake, free stream uinf. */
+void tt_uvlm_kj_forces(const tt_uvlm_lattice *lat, const double *zeta, const double *gamma,
+                       double *f);
+/* Total velocity (free stream + bound rings + steady wake) at p. */
+void tt_uvlm_steady_vel(const tt_uvlm_lattice *lat, const double *zeta, const double *gamma,
+                        const double p[3], double u[3]);
+
+/* ---- modes at the lattice --------------------------------------------- */
+
+typedef struct tt_uvlm_modal {
+    int n, nv;
+    double *omega;          /* n, rad/s */
+    double *damp;           /* n viscous damping ratios */
+    double *u;              /* displacement of vertex v in mode j: u[3*(j*nv + v) + c] */
+    double *psi;            /* quadratic components, psi[3*((j*n + k)*nv + v) + c], or NULL */
+} tt_uvlm_modal;
+
+tt_uvlm_modal *tt_uvlm_modal_alloc(int n, int nv, int quadratic);
+void tt_uvlm_modal_free(tt_uvlm_modal *md);
+
+/* ---- linear model ----------------------------------------------------- */
+
+/* The linearised aerodynamics projected on the modes, at V = 1, rho = 1:
+ *   A0 g + A0w gw + Bz xi + Bv sigma xi = 0               (boundary condition)
+ *   f = Fg g + Fw gw + Fd dg/dt + (Fz + Fv sigma) xi        (generalised force)
+ * with sigma xi the modal velocity divided by V, gw the wake circulations
+ * and dg/dt per unit length of travel. The reduced-order pieces for the
+ * z/Laplace-domain evaluation are precomputed once (wake eliminated via
+ * Woodbury: the wake only depends on the trailing-edge circulations). */
+typedef struct tt_uvlm_sys {
+    const tt_uvlm_lattice *lat;
+    tt_uvlm_opts opt;
+    int n, K, Kw, N, mw;
+    tt_mat *A0, *A0w, *Bz, *Bv, *Fg, *Fw, *Fd, *Fz, *Fv;
+    double *omega, *damp;   /* in-vacuo rad/s, viscous damping ratios */
+    double *gstruct;        /* structural damping g (complex stiffness; Laplace/z-domain only) */
+    tt_uvlm_steady *st;
+    /* reduced pieces */
+    tt_mat *SY;             /* N x (N*mw): S A0^-1 A0w, row block m */
+    tt_mat *FgY, *FdY;      /* n x (N*mw) */
+    tt_mat *FwS;            /* n x (N*mw): Fw by row (acts on the trailing-edge circulation) */
+    tt_mat *SX, *FgX, *FdX; /* N x 2n, n x 2n, n x 2n: on [Bz Bv] */
+    int *te;                /* N: ring index of each trailing strip */
+} tt_uvlm_sys;
+
+int tt_uvlm_linearise(const tt_uvlm_lattice *lat, const tt_uvlm_modal *md, const tt_uvlm_opts *o,
+                      tt_uvlm_sys **out, tt_err *err);
+void tt_uvlm_sys_free(tt_uvlm_sys *s);
+
+/* Aerodynamic transfer H(s) (n x n, per rho V^2) at s = p/V (1/m):
+ * generalised force = rho V^2 H xi. In the discrete scheme z = exp(s dxw)
+ * and the modal velocity factor sigma is given (Newmark: v(z)/V);
+ * sigma = s in the exact scheme (pass NAN to use that). */
+int tt_uvlm_transfer(const tt_uvlm_sys *s, double complex sv, double complex sigma,
+                     tt_cmat *H, tt_err *err);
+
+/* ---- discrete-time state space ---------------------------------------- */
+
+/* E x(n+1) = A x(n) of the coupled aeroelastic system at speed V, density rho:
+ * x = [g, gw, g(n-1) (order 2 only), xi, xidot, xiddot]. dt = dxw / V. */
+int tt_uvlm_statespace(const tt_uvlm_sys *s, double V, double rho, tt_mat **E, tt_mat **A,
+                       tt_err *err);
+int tt_uvlm_ss_size(const tt_uvlm_sys *s);
+
+/* March the rigid lattice in time for a step normal wash w (K values, per
+ * unit V, applied from step 1): total normal force coefficient per step
+ * (sum of vertex forces along dir, rho = V = 1). */
+int tt_uvlm_march_step(const tt_uvlm_lattice *lat, const tt_mat *A0, const tt_mat *A0w,
+                       const double *w, int order, int nsteps, const double dir[3],
+                       const int *rings, int nrings, double *F, tt_err *err);
+
+/* ---- stability -------------------------------------------------------- */
+
+/* Roots p (rad/s) of det(p^2 I + C p + K - rho V^2 H) = 0 (exact scheme)
+ * or of the discrete system mapped by p = ln(z)/dt, by Newton iteration on
+ * the small modal eigenproblem (successive linear problems). */
+int tt_uvlm_root(const tt_uvlm_sys *s, double V, double rho, double complex *p, tt_err *err);
+
+typedef struct tt_uvlm_sweep {
+    int n, nV;
+    double *V;              /* nV */
+    double complex *p;      /* p[j*nV + i]: root of tracked mode j at V[i] */
+    int npoints;
+    struct { double V, f, k; int mode, divergence, restab, converged; } pt[32];   /* first 32 crossings */
+} tt_uvlm_sweep;
+
+/* vtol: relative speed tolerance of the refined crossings. */
+int tt_uvlm_flutter(const tt_uvlm_sys *s, const double *V, int nV, double rho, double bref,
+                    double vtol, tt_uvlm_sweep **out, tt_err *err);
+void tt_uvlm_sweep_free(tt_uvlm_sweep *w);
+
+#endif

@@ -1,0 +1,24 @@
+/* The UVLM of a whole ttail model (uvlm_couple.c): lattice, modes at the
+ * lattice vertices and the linear model, built together. */
+#ifndef TT_UVLM_MODEL_H
+#define TT_UVLM_MODEL_H
+
+#include "structure/structure.h"
+#include "uvlm.h"
+
+struct tt_model;
+
+typedef struct tt_uvlm_model {
+    tt_uvlm_lattice *lat;
+    tt_modes *modes;
+    tt_uvlm_modal *md;
+    tt_uvlm_sys *sys;
+} tt_uvlm_model;
+
+/* incidence: per surface [deg] or NULL; damp: viscous damping ratio per
+ * mode (nmodes values) or NULL. */
+int tt_uvlm_model_build(struct tt_model *m, int nmodes, const double *incidence, const double *damp,
+                        const tt_uvlm_opts *o, tt_uvlm_model **out, tt_err *err);
+void tt_uvlm_model_free(tt_uvlm_model *um);
+
+#endif
