@@ -113,7 +113,7 @@ static int l_surface(lua_State *L)
     }
     s.has_pivot = tt_l_optvec3(L, 2, "surface", "pivot", s.pivot);
     tt_err err = { 0 };
-    if (tt_aero_add_surface(m->aero, &s, &err)) return tt_l_fail(L, &err);
+    if (tt_aero_add_surface(m->aero, &s, &err)) return tt_l_fail(L, NULL, &err);
     tt_model_touch(m);
     return 0;
 }
@@ -209,7 +209,7 @@ static int l_boxes(lua_State *L)
     tt_boxes *b;
     tt_err err = { 0 };
     if (tt_aero_nboxes(m->aero) == 0) { lua_newtable(L); return 1; }
-    if (tt_aero_boxes(m->aero, &o, &b, &err)) return tt_l_fail(L, &err);
+    if (tt_aero_boxes(m->aero, &o, &b, &err)) return tt_l_fail(L, NULL, &err);
     lua_createtable(L, b->n, 0);
     for (int j = 0; j < b->n; j++) {
         push_box(L, b, m->aero, j);
@@ -235,7 +235,7 @@ static int l_steady(lua_State *L)
     if (!(rho > 0)) luaL_error(L, "steady: option 'rho' must be positive (got %f)", rho);
     tt_steady *st;
     tt_err err = { 0 };
-    if (tt_vlm_steady(m->aero, &o, V, rho, &st, &err)) return tt_l_fail(L, &err);
+    if (tt_vlm_steady(m->aero, &o, V, rho, &st, &err)) return tt_l_fail(L, NULL, &err);
     const tt_boxes *b = st->boxes;
     lua_createtable(L, 0, 12);
     lua_pushnumber(L, st->q); lua_setfield(L, -2, "q");
@@ -333,7 +333,7 @@ static int l_aic(lua_State *L)
     tt_boxes *b;
     tt_cmat *Q;
     tt_err err = { 0 };
-    if (tt_aero_boxes(m->aero, &o, &b, &err)) return tt_l_fail(L, &err);
+    if (tt_aero_boxes(m->aero, &o, &b, &err)) return tt_l_fail(L, NULL, &err);
     int n = b->n;
     Q = tt_cmat_alloc(n, n);
     if (!Q) { tt_boxes_free(b); return luaL_error(L, "aic: out of memory"); }
@@ -346,7 +346,7 @@ static int l_aic(lua_State *L)
         for (size_t i = 0; i < (size_t)n * n; i++) Q->a[i] = -Q->a[i];
     }
     t2 = wall();
-    if (rc) { tt_cmat_free(Q); return tt_l_fail(L, &err); }
+    if (rc) { tt_cmat_free(Q); return tt_l_fail(L, NULL, &err); }
     tt_l_pushcmatrix(L, Q);
     /* second result: wall-clock timings, for benchmarks */
     lua_createtable(L, 0, 3);
@@ -397,7 +397,7 @@ static int gaftable_eval(lua_State *L)
     tt_cmat *Q = tt_cmat_alloc(n, n);
     if (!Q) return luaL_error(L, "gaftable: out of memory");
     tt_err err = { 0 };
-    if (tt_gaf_table_eval(u->t, k, Q, &err)) { tt_cmat_free(Q); return tt_l_fail(L, &err); }
+    if (tt_gaf_table_eval(u->t, k, Q, &err)) { tt_cmat_free(Q); return tt_l_fail(L, NULL, &err); }
     tt_l_pushcmatrix(L, Q);
     return 1;
 }
@@ -530,12 +530,12 @@ static int l_gaf(lua_State *L)
     tt_cmat **Q = lua_newuserdatauv(L, (size_t)nk * sizeof *Q, 0);
     tt_err err = { 0 };
     if (tt_aero_nboxes(m->aero) == 0) luaL_error(L, "gaf: the model has no lifting surfaces");
-    if (tt_aero_resolve(m->aero, m->st, &err)) return tt_l_fail(L, &err);
+    if (tt_aero_resolve(m->aero, m->st, &err)) return tt_l_fail(L, NULL, &err);
     tt_modes *md = NULL;
-    if (tt_struct_modes(m->st, nmodes, &md, &err)) return tt_l_fail(L, &err);
+    if (tt_struct_modes(m->st, nmodes, &md, &err)) return tt_l_fail(L, NULL, &err);
     int rc = tt_aero_gaf(m, md, nmodes, k, nk, &o, Q, &err);
     tt_modes_free(md);
-    if (rc) return tt_l_fail(L, &err);
+    if (rc) return tt_l_fail(L, NULL, &err);
     if (itype >= 0) {
         gaftable_class(L);
         gaftable_ud *u = lua_newuserdatauv(L, sizeof *u, 0);
@@ -543,7 +543,7 @@ static int l_gaf(lua_State *L)
         luaL_setmetatable(L, TT_GAFTABLE_MT);
         u->t = tt_gaf_table_alloc(k, nk, Q, itype, &err);
         for (int i = 0; i < nk; i++) tt_cmat_free(Q[i]);
-        if (!u->t) return tt_l_fail(L, &err);
+        if (!u->t) return tt_l_fail(L, NULL, &err);
         return 1;
     }
     return tt_l_gaf_push(L, Q, nk, single);

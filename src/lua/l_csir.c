@@ -43,7 +43,7 @@ static tt_modes *push_modes(lua_State *L, tt_model *m, int nmodes, const char *f
     tt_err err = { 0 };
     if (tt_aero_nboxes(m->aero) == 0) luaL_error(L, "%s: the model has no lifting surfaces", func);
     if (tt_aero_resolve(m->aero, m->st, &err) || tt_struct_modes(m->st, nmodes, md, &err)) {
-        tt_l_fail(L, &err);
+        tt_l_fail(L, NULL, &err);
         return NULL;
     }
     if ((*md)->n < nmodes)
@@ -84,7 +84,7 @@ static int gaf_tterms(lua_State *L, int method)
     tt_modes *md = push_modes(L, m, nmodes, func);
     if (!md) return 2;
     tt_err err = { 0 };
-    if (tt_tterms_gaf(m, md, nmodes, k, nk, &o, &t, Q, &err)) return tt_l_fail(L, &err);
+    if (tt_tterms_gaf(m, md, nmodes, k, nk, &o, &t, Q, &err)) return tt_l_fail(L, NULL, &err);
     return tt_l_gaf_push(L, Q, nk, single);
 }
 
@@ -114,7 +114,7 @@ static int l_steady_gforce(lua_State *L)
     tt_modes *md = push_modes(L, m, nmodes, func);
     if (!md) return 2;
     tt_err err = { 0 };
-    if (tt_tterms_steady_gforce(m, md, nmodes, &o, mode - 1, eps, G, &err)) return tt_l_fail(L, &err);
+    if (tt_tterms_steady_gforce(m, md, nmodes, &o, mode - 1, eps, G, &err)) return tt_l_fail(L, NULL, &err);
     lua_createtable(L, nmodes, 0);
     for (int j = 0; j < nmodes; j++) {
         lua_pushnumber(L, G[j]);

@@ -541,7 +541,7 @@ static int fail(lua_State *L, const char *who, const tt_err *e)
     tt_err m = *e;
     snprintf(m.msg, sizeof m.msg, "%s: ", who);
     strncat(m.msg, e->msg, sizeof m.msg - strlen(m.msg) - 1);
-    return tt_l_fail(L, &m);
+    return tt_l_fail(L, NULL, &m);
 }
 
 static int matrix_inv(lua_State *L)

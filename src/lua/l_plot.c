@@ -48,7 +48,7 @@ static int gp_new(lua_State *L)
     u->p = NULL;
     luaL_setmetatable(L, TT_GNUPLOT_MT);
     tt_err err;
-    if (tt_plot_open(&u->p, program, timeout, &err)) return tt_l_fail(L, &err);
+    if (tt_plot_open(&u->p, program, timeout, &err)) return tt_l_fail(L, NULL, &err);
     return 1;
 }
 
@@ -76,7 +76,7 @@ static int gp_send(lua_State *L)
     for (int i = 2; i <= n; i++) {
         size_t len;
         const char *s = luaL_checklstring(L, i, &len);
-        if (tt_plot_write(p, s, len, &err) || tt_plot_write(p, "\n", 1, &err)) return tt_l_fail(L, &err);
+        if (tt_plot_write(p, s, len, &err) || tt_plot_write(p, "\n", 1, &err)) return tt_l_fail(L, NULL, &err);
     }
     lua_settop(L, 1);
     return 1;
@@ -115,7 +115,7 @@ static int gp_data(lua_State *L)
         }
     }
     tt_err err;
-    if (tt_plot_datablock(p, name, ncols, cols, (size_t)nrows, &err)) return tt_l_fail(L, &err);
+    if (tt_plot_datablock(p, name, ncols, cols, (size_t)nrows, &err)) return tt_l_fail(L, NULL, &err);
     lua_settop(L, 1);
     return 1;
 }
@@ -124,7 +124,7 @@ static int gp_sync(lua_State *L)
 {
     tt_plot *p = checkgp(L, 1);
     tt_err err;
-    if (tt_plot_sync(p, &err)) return tt_l_fail(L, &err);
+    if (tt_plot_sync(p, &err)) return tt_l_fail(L, NULL, &err);
     size_t len;
     const char *s = tt_plot_output(p, &len);
     lua_pushlstring(L, s, len);

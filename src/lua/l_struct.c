@@ -504,7 +504,7 @@ static int l_modes(lua_State *L)
     int ud = lua_gettop(L);
     lua_pushvalue(L, 1);
     lua_setiuservalue(L, ud, 1);
-    if (tt_struct_modes_opts(m->st, n, &o, &u->md, &err)) return tt_l_fail(L, &err);
+    if (tt_struct_modes_opts(m->st, n, &o, &u->md, &err)) return tt_l_fail(L, NULL, &err);
     const tt_modes *md = u->md;
     lua_createtable(L, 0, 8);
     lua_pushinteger(L, md->n);

@@ -190,11 +190,11 @@ static int l_flutter_uvlm(lua_State *L)
     tt_err err;
     tt_err_clear(&err);
     tt_uvlm_model *um = build(L, m, 2, func, &a, &err);
-    if (!um) return tt_l_fail(L, &err);
+    if (!um) return tt_l_fail(L, NULL, &err);
     tt_uvlm_sweep *sw = NULL;
     if (tt_uvlm_flutter(um->sys, V, nV, a.rho, m->bref, a.vtol, &sw, &err)) {
         tt_uvlm_model_free(um);
-        return tt_l_fail(L, &err);
+        return tt_l_fail(L, NULL, &err);
     }
     int n = sw->n;
     tt_flutter_result *r = tt_flutter_result_alloc(n, nV);
@@ -236,7 +236,7 @@ static int l_flutter_uvlm(lua_State *L)
             tt_flutter_result_free(r);
             tt_uvlm_sweep_free(sw);
             tt_uvlm_model_free(um);
-            return tt_l_fail(L, &err);
+            return tt_l_fail(L, NULL, &err);
         }
     }
     tt_uvlm_sweep_free(sw);
@@ -259,7 +259,7 @@ static int l_gaf_uvlm(lua_State *L)
     tt_err err;
     tt_err_clear(&err);
     tt_uvlm_model *um = build(L, m, 2, func, &a, &err);
-    if (!um) return tt_l_fail(L, &err);
+    if (!um) return tt_l_fail(L, NULL, &err);
     if (!single) lua_createtable(L, nk, 0);
     for (int i = 0; i < nk; i++) {
         double k = kl[i];
@@ -274,7 +274,7 @@ static int l_gaf_uvlm(lua_State *L)
         if (!Q || tt_uvlm_transfer(um->sys, s, sig, Q, &err)) {
             tt_cmat_free(Q);
             tt_uvlm_model_free(um);
-            return Q ? tt_l_fail(L, &err) : luaL_error(L, "%s: out of memory", func);
+            return Q ? tt_l_fail(L, NULL, &err) : luaL_error(L, "%s: out of memory", func);
         }
         for (int q = 0; q < n * n; q++) Q->a[q] *= 2.0;
         tt_l_pushcmatrix(L, Q);
@@ -353,11 +353,11 @@ static int l_statespace(lua_State *L)
     tt_err_clear(&err);
     if (a.structural) luaL_error(L, "%s: structural damping has no real discrete-time form", func);
     tt_uvlm_model *um = build(L, m, 2, func, &a, &err);
-    if (!um) return tt_l_fail(L, &err);
+    if (!um) return tt_l_fail(L, NULL, &err);
     tt_mat *E, *A;
     if (tt_uvlm_statespace(um->sys, V, a.rho, &E, &A, &err)) {
         tt_uvlm_model_free(um);
-        return tt_l_fail(L, &err);
+        return tt_l_fail(L, NULL, &err);
     }
     const tt_uvlm_sys *S = um->sys;
     lua_createtable(L, 0, 16);

@@ -137,12 +137,14 @@ const char *tt_l_session_str(lua_State *L, const char *key, const char *def)
     return v;
 }
 
-int tt_l_fail(lua_State *L, const tt_err *err)
+int tt_l_fail(lua_State *L, const char *func, const tt_err *err)
 {
-    if (err->code == TT_EINVAL || err->code == TT_ENOMEM) return luaL_error(L, "%s", err->msg);
     if (err->code == TT_EINTR) return luaL_error(L, "interrupted");
+    if (func) lua_pushfstring(L, "%s: %s", func, err->msg);
+    else lua_pushstring(L, err->msg);
+    if (err->code == TT_EINVAL || err->code == TT_ENOMEM) return lua_error(L);
     luaL_pushfail(L);
-    lua_pushstring(L, err->msg);
+    lua_insert(L, -2);
     return 2;
 }
 

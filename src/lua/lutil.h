@@ -27,9 +27,12 @@ void tt_l_pushvec3(lua_State *L, const double v[3]);
 int tt_l_session_bool(lua_State *L, const char *key, int def);
 const char *tt_l_session_str(lua_State *L, const char *key, const char *def);
 
-/* Map an engine error to Lua: TT_EINVAL (misuse) raises; numerical
- * failures push nil, message and return 2. TT_EINTR raises "interrupted". */
-int tt_l_fail(lua_State *L, const tt_err *err);
+/* The one mapper of engine errors to Lua. The message becomes "FUNC: msg"
+ * (the engine's messages are neutral; the binding names the Lua function,
+ * e.g. "m:flutter"). TT_EINVAL (misuse) and TT_ENOMEM raise; numerical
+ * failures push nil, message and return 2; TT_EINTR raises "interrupted".
+ * func is NULL only while an engine message still carries its own prefix. */
+int tt_l_fail(lua_State *L, const char *func, const tt_err *err);
 
 /* Standard userdata metatable set-up: methods table as __index, plus the
  * given metamethods. Leaves the metatable on the stack. */

@@ -44,7 +44,7 @@ static int l_sweep(lua_State *L)
 {
     tt_err err;
     tt_err_clear(&err);
-    if (engine_sweep((long)luaL_checkinteger(L, 1), &err) != TT_OK) return tt_l_fail(L, &err);
+    if (engine_sweep((long)luaL_checkinteger(L, 1), &err) != TT_OK) return tt_l_fail(L, "sweep", &err);
     lua_pushboolean(L, 1);
     return 1;
 }
