@@ -532,7 +532,7 @@ static int l_gaf(lua_State *L)
     if (tt_aero_nboxes(m->aero) == 0) luaL_error(L, "gaf: the model has no lifting surfaces");
     if (tt_aero_resolve(m->aero, m->st, &err)) return tt_l_fail(L, NULL, &err);
     tt_modes *md = NULL;
-    if (tt_struct_modes(m->st, nmodes, &md, &err)) return tt_l_fail(L, NULL, &err);
+    if (tt_modes_compute(m->st, nmodes, &md, &err)) return tt_l_fail(L, NULL, &err);
     int rc = tt_aero_gaf(m, md, nmodes, k, nk, &o, Q, &err);
     tt_modes_free(md);
     if (rc) return tt_l_fail(L, NULL, &err);

@@ -42,7 +42,7 @@ static tt_modes *push_modes(lua_State *L, tt_model *m, int nmodes, const char *f
     lua_setmetatable(L, -2);
     tt_err err = { 0 };
     if (tt_aero_nboxes(m->aero) == 0) luaL_error(L, "%s: the model has no lifting surfaces", func);
-    if (tt_aero_resolve(m->aero, m->st, &err) || tt_struct_modes(m->st, nmodes, md, &err)) {
+    if (tt_aero_resolve(m->aero, m->st, &err) || tt_modes_compute(m->st, nmodes, md, &err)) {
         tt_l_fail(L, NULL, &err);
         return NULL;
     }

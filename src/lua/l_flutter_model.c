@@ -105,12 +105,12 @@ static int flutter_dlm(lua_State *L, tt_model *m, int tmethod)
 
     tt_err err = { 0 };
     int nfree;
-    if (tt_struct_nfree(m->st, &nfree, &err)) luaL_error(L, "%s: %s", func, err.msg);
+    if (tt_reduce_nfree(m->st, &nfree, &err)) luaL_error(L, "%s: %s", func, err.msg);
     if (nmodes > nfree)
         luaL_error(L, "%s: option 'nmodes' = %d is more than the %d modes the structure has "
                    "(its free degrees of freedom)", func, nmodes, nfree);
     tt_modes **md = new_modes_slot(L);
-    if (tt_struct_modes(m->st, nmodes, md, &err)) {
+    if (tt_modes_compute(m->st, nmodes, md, &err)) {
         if (err.code == TT_EINVAL || err.code == TT_ENOMEM) luaL_error(L, "%s: %s", func, err.msg);
         return tt_l_fail(L, NULL, &err);
     }

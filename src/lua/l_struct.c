@@ -469,10 +469,10 @@ static int l_modes(lua_State *L)
     const char *F = "m:modes";
     tt_model *m = tt_l_checkmodel(L, 1);
     tt_modes_opts o;
-    tt_modes_opts_default(&o);
+    tt_modes_opts_init(&o);
     int n = 10, nfree = 0;
     tt_err err;
-    if (tt_struct_nfree(m->st, &nfree, &err)) raise_err(L, &err);
+    if (tt_reduce_nfree(m->st, &nfree, &err)) raise_err(L, &err);
     if (!lua_isnoneornil(L, 2)) {
         tt_l_checkopts(L, 2, F, known, 0);
         lua_getfield(L, 2, "n");
@@ -504,7 +504,7 @@ static int l_modes(lua_State *L)
     int ud = lua_gettop(L);
     lua_pushvalue(L, 1);
     lua_setiuservalue(L, ud, 1);
-    if (tt_struct_modes_opts(m->st, n, &o, &u->md, &err)) return tt_l_fail(L, NULL, &err);
+    if (tt_modes_compute_opts(m->st, n, &o, &u->md, &err)) return tt_l_fail(L, NULL, &err);
     const tt_modes *md = u->md;
     lua_createtable(L, 0, 8);
     lua_pushinteger(L, md->n);

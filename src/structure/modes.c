@@ -9,7 +9,7 @@
 
 static const char *const dofname[6] = { "ux", "uy", "uz", "rx", "ry", "rz" };
 
-void tt_modes_opts_default(tt_modes_opts *o)
+void tt_modes_opts_init(tt_modes_opts *o)
 {
     o->method = TT_MODES_AUTO;
     o->dense_limit = 600;
@@ -24,11 +24,7 @@ void tt_modes_free(tt_modes *md)
     free(md->freq);
     free(md->genmass);
     tt_mat_free(md->phi);
-    if (md->priv) {
-        free(((tt_modes_priv *)md->priv)->psi);
-        free(((tt_modes_priv *)md->priv)->par);
-    }
-    free(md->priv);
+    tt_modes_quad_free(md->quad);
     free(md);
 }
 
@@ -164,83 +160,81 @@ done:
     return rc;
 }
 
-int tt_struct_modes(tt_struct *st, int n, tt_modes **out, tt_err *err)
+int tt_modes_compute(tt_struct *st, int n, tt_modes **out, tt_err *err)
 {
     tt_modes_opts o;
-    tt_modes_opts_default(&o);
-    return tt_struct_modes_opts(st, n, &o, out, err);
+    tt_modes_opts_init(&o);
+    return tt_modes_compute_opts(st, n, &o, out, err);
 }
 
-int tt_struct_modes_opts(tt_struct *st, int n, const tt_modes_opts *o, tt_modes **out,
-                         tt_err *err)
+/* K and M of the reduced problem in banded storage (full when dense), and
+ * F, a copy of K for the factorisation; checks that every DOF has mass. */
+static int assemble(const tt_struct *st, const tt_reduction *R, int dense, tt_band *K, tt_band *M,
+                    tt_band *F, tt_err *err)
 {
-    *out = NULL;
-    if (st->nnodes == 0 || st->nbeams + st->nmasses == 0)
-        return TT_ERR(err, TT_EINVAL, "m:modes: the model has no structure (define beams first)");
-    tt_reduction *R = NULL;
-    tt_band K = { 0, 0, NULL }, M = { 0, 0, NULL }, F = { 0, 0, NULL };
-    tt_modes *md = NULL;
-    double *lam = NULL, *X = NULL;
-    int rc = tt_reduce_build(st, &R, err);
-    if (rc) return rc;
-    int N = R->nfree;
-    if (n < 1) { rc = TT_ERR(err, TT_EINVAL, "m:modes: 'n' must be at least 1 (got %d)", n); goto done; }
-    if (n > N) {
-        rc = TT_ERR(err, TT_EINVAL, "m:modes: asked for %d modes but the model has only %d degrees of freedom", n, N);
-        goto done;
-    }
-    int nc = tt_reduce_ncontrib(st), kd = 0;
+    int N = R->nfree, nc = tt_reduce_ncontrib(st), kd = 0;
     tt_contrib c;
     for (int i = 0; i < nc; i++) {
         tt_reduce_contrib(st, i, &c);
         int w = tt_reduce_contrib_band(R, &c);
         if (w > kd) kd = w;
     }
-    int dense = o->method == TT_MODES_DENSE || (o->method == TT_MODES_AUTO && N <= o->dense_limit);
     if (dense) kd = N - 1;
-    K.n = M.n = F.n = N;
-    K.kd = M.kd = F.kd = kd;
+    K->n = M->n = F->n = N;
+    K->kd = M->kd = F->kd = kd;
     size_t sz = (size_t)(kd + 1) * N;
-    K.a = calloc(sz, sizeof(double));
-    M.a = calloc(sz, sizeof(double));
-    F.a = malloc(sz * sizeof(double));
-    lam = malloc((size_t)n * sizeof *lam);
-    X = malloc((size_t)n * N * sizeof *X);
-    if (!K.a || !M.a || !F.a || !lam || !X) { rc = TT_ERR(err, TT_ENOMEM, "m:modes: out of memory (%d DOF, tt_band %d)", N, kd); goto done; }
+    K->a = calloc(sz, sizeof(double));
+    M->a = calloc(sz, sizeof(double));
+    F->a = malloc(sz * sizeof(double));
+    if (!K->a || !M->a || !F->a)
+        return TT_ERR(err, TT_ENOMEM, "m:modes: out of memory (%d DOF, tt_band %d)", N, kd);
     for (int i = 0; i < nc; i++) {
         tt_reduce_contrib(st, i, &c);
-        tt_reduce_assemble(R, &c, &K, &M);
+        tt_reduce_assemble(R, &c, K, M);
     }
     double mmax = 0;
-    for (int j = 0; j < N; j++) mmax = fmax(mmax, *tt_band_at(&M, j, j));
+    for (int j = 0; j < N; j++) mmax = fmax(mmax, *tt_band_at(M, j, j));
     for (int j = 0; j < N; j++)
-        if (!(*tt_band_at(&M, j, j) > 1e-14 * mmax)) {
+        if (!(*tt_band_at(M, j, j) > 1e-14 * mmax)) {
             char lab[128];
             dof_label(st, R->dof[j], lab, sizeof lab);
-            rc = TT_ERR(err, TT_EINVAL, "m:modes: %s has no mass (give the beam an inertia or add a mass)", lab);
-            goto done;
+            return TT_ERR(err, TT_EINVAL, "m:modes: %s has no mass (give the beam an inertia or add a mass)", lab);
         }
-    memcpy(F.a, K.a, sz * sizeof(double));
-    int which[4];
-    int nmech = tt_band_ldlt(&F, 1e-11, which, 4);
-    if (nmech > N) nmech = N;
+    memcpy(F->a, K->a, sz * sizeof(double));
+    return TT_OK;
+}
+
+/* The n lowest eigenpairs (lam, X column by column); *nmech mechanisms
+ * found by the factorisation of F = K, the first ones in which[4]. */
+static int eigenpairs(const tt_band *K, const tt_band *M, tt_band *F, int dense, int n,
+                      const tt_modes_opts *o, double *lam, double *X, int *nmech, int which[4],
+                      tt_err *err)
+{
+    int N = K->n;
+    *nmech = tt_band_ldlt(F, 1e-11, which, 4);
+    if (*nmech > N) *nmech = N;
+    if (dense) return dense_solve(K, M, *nmech, n, lam, X, err);
     double sigma = 0;
-    if (dense) {
-        if ((rc = dense_solve(&K, &M, nmech, n, lam, X, err))) goto done;
-    } else {
-        if (nmech) {
-            /* Shift below zero so K - sigma M is positive definite. */
-            double tk = 0, tm = 0;
-            for (int j = 0; j < N; j++) { tk += *tt_band_at(&K, j, j); tm += *tt_band_at(&M, j, j); }
-            sigma = -1e-6 * tk / tm;
-            for (size_t i = 0; i < sz; i++) F.a[i] = K.a[i] - sigma * M.a[i];
-            int w2[1];
-            tt_band_ldlt(&F, 1e-14, w2, 1);
-        }
-        if ((rc = subspace(&F, &M, sigma, n, o, lam, X, err))) goto done;
+    if (*nmech) {
+        /* Shift below zero so K - sigma M is positive definite. */
+        double tk = 0, tm = 0;
+        for (int j = 0; j < N; j++) { tk += *tt_band_at((tt_band *)K, j, j); tm += *tt_band_at((tt_band *)M, j, j); }
+        sigma = -1e-6 * tk / tm;
+        size_t sz = (size_t)(K->kd + 1) * N;
+        for (size_t i = 0; i < sz; i++) F->a[i] = K->a[i] - sigma * M->a[i];
+        int w2[1];
+        tt_band_ldlt(F, 1e-14, w2, 1);
     }
-    md = calloc(1, sizeof *md);
-    if (!md) { rc = TT_ERR(err, TT_ENOMEM, "m:modes: out of memory"); goto done; }
+    return subspace(F, M, sigma, n, o, lam, X, err);
+}
+
+/* The result: frequencies, generalised masses, phi = T x over all DOF (sign
+ * fixed by the largest component), the mechanism warning. */
+static int fill_modes(const tt_struct *st, const tt_reduction *R, const tt_band *M, int n,
+                      int nmech, const int which[4], const double *lam, const double *X,
+                      tt_modes *md, tt_err *err)
+{
+    int N = R->nfree;
     md->n = n;
     md->nnodes = st->nnodes;
     md->omega = malloc((size_t)n * sizeof(double));
@@ -250,20 +244,18 @@ int tt_struct_modes_opts(tt_struct *st, int n, const tt_modes_opts *o, tt_modes 
     double *tmp = malloc((size_t)N * sizeof *tmp);
     if (!md->omega || !md->freq || !md->genmass || !md->phi || !tmp) {
         free(tmp);
-        rc = TT_ERR(err, TT_ENOMEM, "m:modes: out of memory");
-        goto done;
+        return TT_ERR(err, TT_ENOMEM, "m:modes: out of memory");
     }
     md->nzero = nmech < n ? nmech : n;
     for (int j = 0; j < n; j++) {
         double l = j < nmech ? 0 : fmax(lam[j], 0);
         md->omega[j] = sqrt(l);
         md->freq[j] = md->omega[j] / (2 * M_PI);
-        double *x = X + (size_t)j * N;
-        tt_band_matvec(&M, x, tmp);
+        const double *x = X + (size_t)j * N;
+        tt_band_matvec(M, x, tmp);
         double gm = 0;
         for (int i = 0; i < N; i++) gm += x[i] * tmp[i];
         md->genmass[j] = gm;
-        /* phi = T x, sign fixed by the largest component. */
         double big = 0;
         for (int d = 0; d < R->ndof; d++) {
             double v = 0;
@@ -284,7 +276,35 @@ int tt_struct_modes_opts(tt_struct *st, int n, const tt_modes_opts *o, tt_modes 
                  "the structure is a mechanism: %d zero-frequency mode%s (unrestrained motion "
                  "involving %s); clamp it or add springs", nmech, nmech == 1 ? "" : "s", lab);
     }
-    if ((rc = tt_modes_quadratic_tables(st, md, err))) goto done;
+    return tt_modes_quadratic_tables(st, md, err);
+}
+
+int tt_modes_compute_opts(tt_struct *st, int n, const tt_modes_opts *o, tt_modes **out,
+                          tt_err *err)
+{
+    *out = NULL;
+    if (st->nnodes == 0 || st->nbeams + st->nmasses == 0)
+        return TT_ERR(err, TT_EINVAL, "m:modes: the model has no structure (define beams first)");
+    tt_reduction *R = NULL;
+    tt_band K = { 0, 0, NULL }, M = { 0, 0, NULL }, F = { 0, 0, NULL };
+    tt_modes *md = NULL;
+    double *lam = NULL, *X = NULL;
+    int rc = tt_reduce_build(st, &R, err);
+    if (rc) return rc;
+    int N = R->nfree, nmech = 0, which[4];
+    int dense = o->method == TT_MODES_DENSE || (o->method == TT_MODES_AUTO && N <= o->dense_limit);
+    if (n < 1) { rc = TT_ERR(err, TT_EINVAL, "m:modes: 'n' must be at least 1 (got %d)", n); goto done; }
+    if (n > N) {
+        rc = TT_ERR(err, TT_EINVAL, "m:modes: asked for %d modes but the model has only %d degrees of freedom", n, N);
+        goto done;
+    }
+    if ((rc = assemble(st, R, dense, &K, &M, &F, err))) goto done;
+    lam = malloc((size_t)n * sizeof *lam);
+    X = malloc((size_t)n * N * sizeof *X);
+    md = calloc(1, sizeof *md);
+    if (!lam || !X || !md) { rc = TT_ERR(err, TT_ENOMEM, "m:modes: out of memory"); goto done; }
+    if ((rc = eigenpairs(&K, &M, &F, dense, n, o, lam, X, &nmech, which, err))) goto done;
+    rc = fill_modes(st, R, &M, n, nmech, which, lam, X, md, err);
 done:
     tt_reduce_free(R);
     free(K.a); free(M.a); free(F.a);

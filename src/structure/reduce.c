@@ -1,7 +1,7 @@
 /* Constraint elimination and assembly for the modal analysis: clamps,
  * rigid links and rigid beam deformations become a sparse transformation
  * q = T q_free; the reduced stiffness and mass are assembled in banded
- * storage; a banded LDL^T factorisation flags mechanisms. */
+ * storage (band.c). */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -54,16 +54,24 @@ void tt_reduce_free(tt_reduction *R)
     free(R);
 }
 
+/* Scratch of the elimination, one slot per full DOF. */
+typedef struct {
+    double *g;
+    int *mark, *list;
+    char *elim;             /* DOF already eliminated */
+} elim_ws;
+
 /* One linear constraint sum c_k q_{d_k} = 0 on the full DOF. */
 typedef struct { int n; int d[12]; double c[12]; } constraint;
 
 /* Eliminate one constraint: express it in the current free variables and
  * solve it for the variable with a large coefficient (the latest one among
  * those within a factor 2 of the largest, so tip-ward DOF follow root-ward
- * ones and the tt_band stays narrow). Redundant constraints are skipped. */
-static int eliminate(tt_reduction *R, const constraint *cn, double *g, int *mark, int *list,
-                     char *elim, tt_err *err)
+ * ones and the band stays narrow). Redundant constraints are skipped. */
+static int eliminate(tt_reduction *R, const constraint *cn, elim_ws *w, tt_err *err)
 {
+    double *g = w->g;
+    int *mark = w->mark, *list = w->list;
     int nl = 0;
     double cref = 0;
     for (int k = 0; k < cn->n; k++) {
@@ -88,7 +96,7 @@ static int eliminate(tt_reduction *R, const constraint *cn, double *g, int *mark
     int rc = TT_OK;
     if (piv >= 0) {
         double gp = g[piv];
-        elim[piv] = 1;
+        w->elim[piv] = 1;
         tt_ilist *us = &R->users[piv];
         for (int ui = 0; ui < us->n && rc == TT_OK; ui++) {
             int i = us->r[ui];
@@ -182,46 +190,33 @@ static int node_order(const tt_struct *st, int *order)
     return 0;
 }
 
-int tt_reduce_build(const tt_struct *st, tt_reduction **out, tt_err *err)
+/* Unused nodes, clamps, rigid links and rigid beam deformations, in that
+ * order, eliminated one constraint at a time. */
+static int eliminate_all(tt_reduction *R, const tt_struct *st, elim_ws *w, tt_err *err)
 {
-    int ndof = 6 * st->nnodes;
-    tt_reduction *R = calloc(1, sizeof *R);
-    double *g = calloc((size_t)ndof + 1, sizeof *g);
-    int *mark = calloc((size_t)ndof + 1, sizeof *mark), *list = calloc((size_t)ndof + 1, sizeof *list);
-    char *elim = calloc((size_t)ndof + 1, 1);
     int rc = TT_OK;
-    if (!R || !g || !mark || !list || !elim) { rc = TT_ERR(err, TT_ENOMEM, "m:modes: out of memory"); goto done; }
-    R->ndof = ndof;
-    R->T = calloc((size_t)ndof + 1, sizeof *R->T);
-    R->users = calloc((size_t)ndof + 1, sizeof *R->users);
-    if (!R->T || !R->users) { rc = TT_ERR(err, TT_ENOMEM, "m:modes: out of memory"); goto done; }
-    for (int i = 0; i < ndof; i++)
-        if (srow_add(&R->T[i], i, 1.0) || ilist_add(&R->users[i], i)) {
-            rc = TT_ERR(err, TT_ENOMEM, "m:modes: out of memory");
-            goto done;
-        }
     /* Nodes that nothing touches (a named node left unused) are held fixed. */
     char *used = calloc((size_t)st->nnodes + 1, 1);
-    if (!used) { rc = TT_ERR(err, TT_ENOMEM, "m:modes: out of memory"); goto done; }
+    if (!used) return TT_ERR(err, TT_ENOMEM, "m:modes: out of memory");
     for (int b = 0; b < st->nbeams; b++)
         for (int k = 0; k <= st->beams[b].ne; k++) used[st->beams[b].node[k]] = 1;
     for (int i = 0; i < st->nmasses; i++) used[st->masses[i].node] = 1;
     for (int i = 0; i < st->nsprings; i++) used[st->springs[i].node] = 1;
     for (int i = 0; i < st->nlinks; i++) used[st->links[i].master] = used[st->links[i].slave] = 1;
-    for (int d = 0; d < ndof && rc == TT_OK; d++)
+    for (int d = 0; d < R->ndof && rc == TT_OK; d++)
         if (!used[d / 6]) {
             constraint cn = { 1, { d }, { 1.0 } };
-            rc = eliminate(R, &cn, g, mark, list, elim, err);
+            rc = eliminate(R, &cn, w, err);
         }
     free(used);
-    if (rc) goto done;
+    if (rc) return rc;
     for (int c = 0; c < st->nclamps; c++)
         for (int k = 0; k < 6; k++)
             if (st->clamps[c].mask & (1 << k)) {
                 int d = 6 * st->clamps[c].node + k;
-                if (!elim[d]) {
+                if (!w->elim[d]) {
                     constraint cn = { 1, { d }, { 1.0 } };
-                    if ((rc = eliminate(R, &cn, g, mark, list, elim, err))) goto done;
+                    if ((rc = eliminate(R, &cn, w, err))) return rc;
                 }
             }
     for (int l = 0; l < st->nlinks; l++) {
@@ -234,8 +229,8 @@ int tt_reduce_build(const tt_struct *st, tt_reduction **out, tt_err *err)
             constraint cu = { 4, { 6 * s + k, 6 * m + k, 6 * m + 3 + k1, 6 * m + 3 + k2 },
                               { 1.0, -1.0, -d[k2], d[k1] } };
             constraint cr = { 2, { 6 * s + 3 + k, 6 * m + 3 + k }, { 1.0, -1.0 } };
-            if ((rc = eliminate(R, &cu, g, mark, list, elim, err))) goto done;
-            if ((rc = eliminate(R, &cr, g, mark, list, elim, err))) goto done;
+            if ((rc = eliminate(R, &cu, w, err))) return rc;
+            if ((rc = eliminate(R, &cr, w, err))) return rc;
         }
     }
     for (int b = 0; b < st->nbeams; b++) {
@@ -256,20 +251,23 @@ int tt_reduce_build(const tt_struct *st, tt_reduction **out, tt_err *err)
                     cn.d[a] = 6 * bm->node[e + a / 6] + a % 6;
                     cn.c[a] = s;
                 }
-                if ((rc = eliminate(R, &cn, g, mark, list, elim, err))) goto done;
+                if ((rc = eliminate(R, &cn, w, err))) return rc;
             }
     }
-    /* Renumber the surviving variables node by node in reverse Cuthill-McKee
-     * order, so beams meeting anywhere (an HTP crossing the fin tip) keep
-     * the band narrow. */
-    int *map = mark;   /* reuse: old variable -> new index */
+    return TT_OK;
+}
+
+/* Renumber the surviving variables node by node in reverse Cuthill-McKee
+ * order, so beams meeting anywhere (an HTP crossing the fin tip) keep the
+ * band narrow; map is scratch of ndof slots. */
+static int renumber(tt_reduction *R, const tt_struct *st, const char *elim, int *map, tt_err *err)
+{
     int *order = malloc(((size_t)st->nnodes + 1) * sizeof *order);
     R->nfree = 0;
-    R->dof = malloc(((size_t)ndof + 1) * sizeof *R->dof);
+    R->dof = malloc(((size_t)R->ndof + 1) * sizeof *R->dof);
     if (!R->dof || !order || node_order(st, order)) {
         free(order);
-        rc = TT_ERR(err, TT_ENOMEM, "m:modes: out of memory");
-        goto done;
+        return TT_ERR(err, TT_ENOMEM, "m:modes: out of memory");
     }
     for (int r = 0; r < st->nnodes; r++)
         for (int k = 0; k < 6; k++) {
@@ -277,19 +275,44 @@ int tt_reduce_build(const tt_struct *st, tt_reduction **out, tt_err *err)
             if (!elim[i]) { map[i] = R->nfree; R->dof[R->nfree++] = i; }
         }
     free(order);
-    for (int i = 0; i < ndof; i++)
+    for (int i = 0; i < R->ndof; i++)
         for (int e = 0; e < R->T[i].n; e++) R->T[i].c[e] = map[R->T[i].c[e]];
+    return TT_OK;
+}
+
+int tt_reduce_build(const tt_struct *st, tt_reduction **out, tt_err *err)
+{
+    int ndof = 6 * st->nnodes;
+    tt_reduction *R = calloc(1, sizeof *R);
+    elim_ws w;
+    w.g = calloc((size_t)ndof + 1, sizeof *w.g);
+    w.mark = calloc((size_t)ndof + 1, sizeof *w.mark);
+    w.list = calloc((size_t)ndof + 1, sizeof *w.list);
+    w.elim = calloc((size_t)ndof + 1, 1);
+    int rc = TT_OK;
+    if (!R || !w.g || !w.mark || !w.list || !w.elim) { rc = TT_ERR(err, TT_ENOMEM, "m:modes: out of memory"); goto done; }
+    R->ndof = ndof;
+    R->T = calloc((size_t)ndof + 1, sizeof *R->T);
+    R->users = calloc((size_t)ndof + 1, sizeof *R->users);
+    if (!R->T || !R->users) { rc = TT_ERR(err, TT_ENOMEM, "m:modes: out of memory"); goto done; }
+    for (int i = 0; i < ndof; i++)
+        if (srow_add(&R->T[i], i, 1.0) || ilist_add(&R->users[i], i)) {
+            rc = TT_ERR(err, TT_ENOMEM, "m:modes: out of memory");
+            goto done;
+        }
+    if ((rc = eliminate_all(R, st, &w, err))) goto done;
+    rc = renumber(R, st, w.elim, w.mark, err);   /* mark is free again: reused as the map */
 done:
-    free(g);
-    free(mark);
-    free(list);
-    free(elim);
+    free(w.g);
+    free(w.mark);
+    free(w.list);
+    free(w.elim);
     if (rc) { tt_reduce_free(R); R = NULL; }
     *out = R;
     return rc;
 }
 
-int tt_struct_nfree(tt_struct *st, int *nfree, tt_err *err)
+int tt_reduce_nfree(tt_struct *st, int *nfree, tt_err *err)
 {
     tt_reduction *R;
     int rc = tt_reduce_build(st, &R, err);
@@ -297,72 +320,6 @@ int tt_struct_nfree(tt_struct *st, int *nfree, tt_err *err)
     *nfree = R->nfree;
     tt_reduce_free(R);
     return TT_OK;
-}
-
-/* ---- Banded symmetric storage (lower): A(i,j), i >= j, at a[(i-j) + j*(kd+1)] ---- */
-
-void tt_band_matvec(const tt_band *B, const double *x, double *y)
-{
-    int n = B->n, w = B->kd + 1;
-    for (int i = 0; i < n; i++) y[i] = 0;
-    for (int j = 0; j < n; j++) {
-        const double *c = B->a + (size_t)j * w;
-        y[j] += c[0] * x[j];
-        int top = j + B->kd < n - 1 ? j + B->kd : n - 1;
-        for (int i = j + 1; i <= top; i++) {
-            y[i] += c[i - j] * x[j];
-            y[j] += c[i - j] * x[i];
-        }
-    }
-}
-
-/* In-place LDL^T without pivoting. A pivot below tol times the original
- * diagonal is a mechanism: it is replaced by the largest diagonal (a ground
- * spring on that DOF), counted and reported in which[]. */
-int tt_band_ldlt(tt_band *B, double tol, int *which, int maxwhich)
-{
-    int n = B->n, kd = B->kd, nz = 0;
-    double dmax = 0;
-    for (int j = 0; j < n; j++) dmax = fmax(dmax, *tt_band_at(B, j, j));
-    if (!(dmax > 0)) dmax = 1;
-    for (int j = 0; j < n; j++) {
-        int lo = j - kd > 0 ? j - kd : 0;
-        double orig = *tt_band_at(B, j, j), d = orig;
-        for (int k = lo; k < j; k++) {
-            double l = *tt_band_at(B, j, k);
-            d -= l * l * *tt_band_at(B, k, k);
-        }
-        if (!(d > tol * orig) || orig <= 0) {
-            if (nz < maxwhich) which[nz] = j;
-            nz++;
-            d = dmax;
-        }
-        *tt_band_at(B, j, j) = d;
-        int hi = j + kd < n - 1 ? j + kd : n - 1;
-        for (int i = j + 1; i <= hi; i++) {
-            double s = *tt_band_at(B, i, j);
-            int lo2 = i - kd > lo ? i - kd : lo;
-            for (int k = lo2; k < j; k++) s -= *tt_band_at(B, i, k) * *tt_band_at(B, j, k) * *tt_band_at(B, k, k);
-            *tt_band_at(B, i, j) = s / d;
-        }
-    }
-    return nz;
-}
-
-void tt_band_solve(tt_band *F, double *x)
-{
-    int n = F->n, kd = F->kd;
-    for (int j = 0; j < n; j++) {
-        int hi = j + kd < n - 1 ? j + kd : n - 1;
-        for (int i = j + 1; i <= hi; i++) x[i] -= *tt_band_at(F, i, j) * x[j];
-    }
-    for (int j = 0; j < n; j++) x[j] /= *tt_band_at(F, j, j);
-    for (int j = n - 1; j >= 0; j--) {
-        int hi = j + kd < n - 1 ? j + kd : n - 1;
-        double s = x[j];
-        for (int i = j + 1; i <= hi; i++) s -= *tt_band_at(F, i, j) * x[i];
-        x[j] = s;
-    }
 }
 
 /* ---- Assembly ------------------------------------------------------------ */

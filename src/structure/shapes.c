@@ -11,8 +11,8 @@
 
 static int check_modes(const tt_struct *st, const tt_modes *md, int j, tt_err *err)
 {
-    const tt_modes_priv *pv = md->priv;
-    if (!pv || pv->rev != st->rev)
+    const tt_modes_quad *qt = md->quad;
+    if (!qt || qt->rev != st->rev)
         return TT_ERR(err, TT_EINVAL, "modes: the structure changed since these modes were computed");
     if (j < 0 || j >= md->n) return TT_ERR(err, TT_EINVAL, "modes: mode %d out of range 1..%d", j + 1, md->n);
     return TT_OK;
@@ -101,56 +101,66 @@ static void axis_integral(const tt_beam *bm, const double qi[12], const double q
     }
 }
 
+void tt_modes_quad_free(tt_modes_quad *qt)
+{
+    if (!qt) return;
+    free(qt->psi);
+    free(qt->par);
+    free(qt);
+}
+
 static int pair_index(int i, int j) { return i <= j ? j * (j + 1) / 2 + i : i * (i + 1) / 2 + j; }
 
-/* Second-order node displacements along a spanning tree grown from the
- * clamped nodes (node 0 when nothing is clamped): each node inherits its
- * parent's and adds the foreshortening of the element (or the rigid-arm
- * term of the link) that joins them. */
-int tt_modes_quadratic_tables(const tt_struct *st, tt_modes *md, tt_err *err)
+/* The structure's graph as edges: elements (beam >= 0, element el) and
+ * links (beam -1, link el). */
+typedef struct {
+    int ne;
+    int *a, *b, *beam, *el;
+    int *pe;                /* per node: the edge to its tree parent */
+    int *order;             /* nodes in the order the tree reached them */
+    int nreached;
+} tree;
+
+static void tree_free(tree *t)
 {
-    int nn = st->nnodes, n = md->n;
-    tt_modes_priv *pv = calloc(1, sizeof *pv);
-    if (!pv) return TT_ERR(err, TT_ENOMEM, "m:modes: out of memory");
-    md->priv = pv;
-    pv->rev = st->rev;
-    pv->nbeams = st->nbeams;
-    pv->nnodes = nn;
-    pv->npairs = n * (n + 1) / 2;
-    pv->psi = calloc((size_t)3 * nn * pv->npairs, sizeof(double));
-    /* Adjacency as edges: elements (kind 0) and links (kind 1). */
-    int ne = st->nlinks;
+    free(t->a); free(t->b); free(t->beam); free(t->el); free(t->pe); free(t->order);
+}
+
+/* Spanning tree grown from the clamped nodes, then one root per remaining
+ * free component; par[] receives each node's parent (-1 for a root). */
+static int tree_build(const tt_struct *st, int *par, tree *t)
+{
+    int nn = st->nnodes, ne = st->nlinks;
     for (int b = 0; b < st->nbeams; b++) ne += st->beams[b].ne;
-    int *ea = malloc((size_t)(ne + 1) * sizeof(int)), *eb = malloc((size_t)(ne + 1) * sizeof(int));
-    int *ebeam = malloc((size_t)(ne + 1) * sizeof(int)), *eel = malloc((size_t)(ne + 1) * sizeof(int));
-    int *par = pv->par = malloc((size_t)(nn + 1) * sizeof(int)), *pe = malloc((size_t)(nn + 1) * sizeof(int));
-    int *order = malloc((size_t)(nn + 1) * sizeof(int));
-    int rc = TT_OK;
-    if (!pv->psi || !ea || !eb || !ebeam || !eel || !par || !pe || !order) {
-        rc = TT_ERR(err, TT_ENOMEM, "m:modes: out of memory");
-        goto done;
-    }
+    t->ne = ne;
+    t->a = malloc((size_t)(ne + 1) * sizeof(int));
+    t->b = malloc((size_t)(ne + 1) * sizeof(int));
+    t->beam = malloc((size_t)(ne + 1) * sizeof(int));
+    t->el = malloc((size_t)(ne + 1) * sizeof(int));
+    t->pe = malloc((size_t)(nn + 1) * sizeof(int));
+    t->order = malloc((size_t)(nn + 1) * sizeof(int));
+    if (!t->a || !t->b || !t->beam || !t->el || !t->pe || !t->order) return -1;
     int k = 0;
     for (int b = 0; b < st->nbeams; b++)
         for (int e = 0; e < st->beams[b].ne; e++, k++) {
-            ea[k] = st->beams[b].node[e];
-            eb[k] = st->beams[b].node[e + 1];
-            ebeam[k] = b;
-            eel[k] = e;
+            t->a[k] = st->beams[b].node[e];
+            t->b[k] = st->beams[b].node[e + 1];
+            t->beam[k] = b;
+            t->el[k] = e;
         }
     for (int l = 0; l < st->nlinks; l++, k++) {
-        ea[k] = st->links[l].master;
-        eb[k] = st->links[l].slave;
-        ebeam[k] = -1;
-        eel[k] = l;
+        t->a[k] = st->links[l].master;
+        t->b[k] = st->links[l].slave;
+        t->beam[k] = -1;
+        t->el[k] = l;
     }
+    int *order = t->order;
     for (int i = 0; i < nn; i++) par[i] = -2;
     int head = 0, tail = 0;
     for (int c = 0; c < st->nclamps; c++) {
         int nd = st->clamps[c].node;
         if (par[nd] == -2) { par[nd] = -1; order[tail++] = nd; }
     }
-    /* Clamped roots first, then one root per remaining free component. */
     for (int start = -1; start < nn; start++) {
         if (start >= 0) {
             if (par[start] != -2) continue;
@@ -160,59 +170,87 @@ int tt_modes_quadratic_tables(const tt_struct *st, tt_modes *md, tt_err *err)
         while (head < tail) {
             int v = order[head++];
             for (int e = 0; e < ne; e++) {
-                int w = ea[e] == v ? eb[e] : eb[e] == v ? ea[e] : -1;
+                int w = t->a[e] == v ? t->b[e] : t->b[e] == v ? t->a[e] : -1;
                 if (w < 0 || par[w] != -2) continue;
                 par[w] = v;
-                pe[w] = e;
+                t->pe[w] = e;
                 order[tail++] = w;
             }
         }
     }
-    /* Per tree edge: rotations of every mode at the Gauss points (or at the
-     * link's master), then the pair sums. */
-    double *th = malloc((size_t)9 * (n + 1) * sizeof *th);
-    if (!th) { rc = TT_ERR(err, TT_ENOMEM, "m:modes: out of memory"); goto done; }
-    for (int t = 0; t < tail; t++) {
-        int v = order[t];
-        if (par[v] < 0) continue;
-        int e = pe[v], u = par[v];
-        double tan[3], wgt[3];
-        int ng;
-        if (ebeam[e] >= 0) {
-            const tt_beam *bm = &st->beams[ebeam[e]];
-            double h = bm->L / bm->ne, sgn = ea[e] == u ? 1 : -1;
-            ng = 3;
-            for (int c = 0; c < 3; c++) {
-                tan[c] = sgn * bm->e[0][c];
-                wgt[c] = h * gauss3w[c];
-            }
-            for (int j = 0; j < n; j++) {
-                double q[12], uu[3];
-                elem_q(bm, md, eel[e], j, q);
-                for (int g = 0; g < 3; g++) tt_beam_section(bm, q, gauss3x[g], uu, th + 9 * j + 3 * g);
-            }
-        } else {
-            ng = 1;
-            wgt[0] = 1;
-            for (int c = 0; c < 3; c++) tan[c] = st->nodes[v].x[c] - st->nodes[u].x[c];
-            for (int j = 0; j < n; j++)
-                for (int c = 0; c < 3; c++) th[9 * j + c] = TT_AT(md->phi, 6 * u + 3 + c, j);
+    t->nreached = tail;
+    return 0;
+}
+
+/* Node v inherits the tables of its parent u and adds the foreshortening
+ * of the tree edge e between them: rotations th of every mode at the Gauss
+ * points (or at the link's master), then the pair sums. */
+static void tree_edge(const tt_struct *st, const tt_modes *md, const tree *t, int e, int u, int v,
+                      double *th)
+{
+    int n = md->n, nn = st->nnodes, ng;
+    double tan[3], wgt[3];
+    if (t->beam[e] >= 0) {
+        const tt_beam *bm = &st->beams[t->beam[e]];
+        double h = bm->L / bm->ne, sgn = t->a[e] == u ? 1 : -1;
+        ng = 3;
+        for (int c = 0; c < 3; c++) {
+            tan[c] = sgn * bm->e[0][c];
+            wgt[c] = h * gauss3w[c];
         }
+        for (int j = 0; j < n; j++) {
+            double q[12], uu[3];
+            elem_q(bm, md, t->el[e], j, q);
+            for (int g = 0; g < 3; g++) tt_beam_section(bm, q, gauss3x[g], uu, th + 9 * j + 3 * g);
+        }
+    } else {
+        ng = 1;
+        wgt[0] = 1;
+        for (int c = 0; c < 3; c++) tan[c] = st->nodes[v].x[c] - st->nodes[u].x[c];
         for (int j = 0; j < n; j++)
-            for (int i = 0; i <= j; i++) {
-                double *dst = pv->psi + ((size_t)pair_index(i, j) * nn + v) * 3;
-                const double *src = pv->psi + ((size_t)pair_index(i, j) * nn + u) * 3;
-                double add[3] = { 0, 0, 0 }, f[3];
-                for (int g = 0; g < ng; g++) {
-                    sym2(th + 9 * i + 3 * g, th + 9 * j + 3 * g, tan, f);
-                    for (int c = 0; c < 3; c++) add[c] += wgt[g] * f[c];
-                }
-                for (int c = 0; c < 3; c++) dst[c] = src[c] + add[c];
+            for (int c = 0; c < 3; c++) th[9 * j + c] = TT_AT(md->phi, 6 * u + 3 + c, j);
+    }
+    double *psi = md->quad->psi;
+    for (int j = 0; j < n; j++)
+        for (int i = 0; i <= j; i++) {
+            double *dst = psi + ((size_t)pair_index(i, j) * nn + v) * 3;
+            const double *src = psi + ((size_t)pair_index(i, j) * nn + u) * 3;
+            double add[3] = { 0, 0, 0 }, f[3];
+            for (int g = 0; g < ng; g++) {
+                sym2(th + 9 * i + 3 * g, th + 9 * j + 3 * g, tan, f);
+                for (int c = 0; c < 3; c++) add[c] += wgt[g] * f[c];
             }
+            for (int c = 0; c < 3; c++) dst[c] = src[c] + add[c];
+        }
+}
+
+/* Second-order node displacements along a spanning tree grown from the
+ * clamped nodes (node 0 when nothing is clamped): each node inherits its
+ * parent's and adds the foreshortening of the element (or the rigid-arm
+ * term of the link) that joins them. */
+int tt_modes_quadratic_tables(const tt_struct *st, tt_modes *md, tt_err *err)
+{
+    int nn = st->nnodes, n = md->n;
+    tt_modes_quad *qt = calloc(1, sizeof *qt);
+    if (!qt) return TT_ERR(err, TT_ENOMEM, "m:modes: out of memory");
+    md->quad = qt;
+    qt->rev = st->rev;
+    qt->nbeams = st->nbeams;
+    qt->nnodes = nn;
+    qt->npairs = n * (n + 1) / 2;
+    qt->psi = calloc((size_t)3 * nn * qt->npairs, sizeof(double));
+    qt->par = malloc((size_t)(nn + 1) * sizeof(int));
+    tree t = { 0 };
+    double *th = malloc((size_t)9 * (n + 1) * sizeof *th);
+    int rc = TT_OK;
+    if (!qt->psi || !qt->par || !th || tree_build(st, qt->par, &t))
+        rc = TT_ERR(err, TT_ENOMEM, "m:modes: out of memory");
+    for (int k = 0; rc == TT_OK && k < t.nreached; k++) {
+        int v = t.order[k];
+        if (qt->par[v] >= 0) tree_edge(st, md, &t, t.pe[v], qt->par[v], v, th);
     }
     free(th);
-done:
-    free(ea); free(eb); free(ebeam); free(eel); free(pe); free(order);
+    tree_free(&t);
     return rc;
 }
 
@@ -220,8 +258,8 @@ int tt_modes_quadratic(const tt_struct *st, const tt_modes *md, int i, int j, tt
                        const double p[3], double psi[3], tt_err *err)
 {
     if (check_modes(st, md, i, err) || check_modes(st, md, j, err)) return err->code;
-    const tt_modes_priv *pv = md->priv;
-    const double *tab = pv->psi + (size_t)pair_index(i, j) * pv->nnodes * 3;
+    const tt_modes_quad *qt = md->quad;
+    const double *tab = qt->psi + (size_t)pair_index(i, j) * qt->nnodes * 3;
     double x0[3], ti[3], tj[3], base[3];
     if (at.kind == TT_ATTACH_BEAM) {
         if (at.id < 0 || at.id >= st->nbeams) return TT_ERR(err, TT_EINVAL, "modes: unknown beam %d", at.id);
@@ -235,7 +273,7 @@ int tt_modes_quadratic(const tt_struct *st, const tt_modes *md, int i, int j, tt
         /* Integrate from whichever end the tree reached first. */
         int na = bm->node[e], nb = bm->node[e + 1];
         axis_integral(bm, qi, qj, xi, part);
-        if (pv->par[na] == nb) {
+        if (qt->par[na] == nb) {
             double full[3];
             axis_integral(bm, qi, qj, 1.0, full);
             for (int c = 0; c < 3; c++) base[c] = tab[3 * nb + c] - (full[c] - part[c]);

@@ -38,7 +38,7 @@ void tt_struct_describe(const tt_struct *st, char *buf, size_t n)
 {
     int nfree = -1;
     tt_err err;
-    tt_struct_nfree((tt_struct *)st, &nfree, &err);
+    tt_reduce_nfree((tt_struct *)st, &nfree, &err);
     snprintf(buf, n, "%d nodes, %d beam%s, %d mass%s, %d DOF", st->nnodes, st->nbeams,
              st->nbeams == 1 ? "" : "s", st->nmasses, st->nmasses == 1 ? "" : "es",
              nfree < 0 ? 6 * st->nnodes : nfree);

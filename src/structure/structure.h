@@ -1,6 +1,9 @@
 /* Structural model: nodes, 3-D beams, lumped masses, rigid links, clamps;
  * modal analysis, mode shapes at any point and quadratic mode components.
- * Owner: the structure area (structure.c, beam.c, modes.c, l_struct.c). */
+ * Owner: the structure area (structure.c, beam.c, band.c, reduce.c, modes.c,
+ * shapes.c; binding l_struct.c). Each file's functions carry its prefix:
+ * tt_struct_ (structure.c), tt_reduce_ (reduce.c), tt_modes_ (modes.c and
+ * shapes.c, which work on a tt_modes). */
 #ifndef TT_STRUCTURE_H
 #define TT_STRUCTURE_H
 
@@ -27,11 +30,11 @@ typedef struct tt_modes {
     tt_mat *phi;            /* (6*nnodes) x n */
     int nzero;              /* leading zero-frequency modes of a mechanism */
     char warning[512];      /* "" or why the result needs care (mechanism) */
-    void *priv;             /* structure module only: quadratic tables */
+    struct tt_modes_quad *quad; /* quadratic-component tables (shapes.c, private) */
 } tt_modes;
 
 /* Mode indices j are 0-based in C (1-based at the Lua level). */
-int tt_struct_modes(tt_struct *st, int n, tt_modes **out, tt_err *err);
+int tt_modes_compute(tt_struct *st, int n, tt_modes **out, tt_err *err);
 void tt_modes_free(tt_modes *md);
 
 /* Eigensolver choice: dense LAPACK (dsygvx) on the reduced matrices, or
@@ -44,11 +47,11 @@ typedef struct tt_modes_opts {
     double tol;             /* subspace: relative change of eigenvalues (1e-12) */
     int maxiter;            /* subspace: iteration limit (500) */
 } tt_modes_opts;
-void tt_modes_opts_default(tt_modes_opts *o);
-int tt_struct_modes_opts(tt_struct *st, int n, const tt_modes_opts *o, tt_modes **out,
+void tt_modes_opts_init(tt_modes_opts *o);
+int tt_modes_compute_opts(tt_struct *st, int n, const tt_modes_opts *o, tt_modes **out,
                          tt_err *err);
 /* Reduced (free) degrees of freedom after clamps and rigid constraints. */
-int tt_struct_nfree(tt_struct *st, int *nfree, tt_err *err);
+int tt_reduce_nfree(tt_struct *st, int *nfree, tt_err *err);
 
 /* Where an aerodynamic surface (or any point) is attached. */
 typedef struct tt_attach {

@@ -1,6 +1,7 @@
-/* Internals of the structure module shared by structure.c (model
- * building), beam.c (element matrices and interpolation) and modes.c
- * (assembly, eigen-solution, mode shapes). Not for other areas. */
+/* Internals of the structure area shared by structure.c (model building),
+ * beam.c (element matrices and interpolation), band.c (banded matrices),
+ * reduce.c (constraints, assembly), modes.c (eigen-solution) and shapes.c
+ * (mode shapes, quadratic components). Not for other areas. */
 #ifndef TT_STRUCT_PRIV_H
 #define TT_STRUCT_PRIV_H
 
@@ -65,6 +66,18 @@ void tt_beam_rot12(const tt_beam *bm, double R[12][12]);
 void tt_beam_section(const tt_beam *bm, const double q[12], double xi, double u[3],
                      double th[3]);
 
+/* ---- band.c: banded symmetric storage (lower): A(i,j), i >= j, at a[(i-j) + j*(kd+1)]. */
+typedef struct { int n, kd; double *a; } tt_band;
+static inline double *tt_band_at(tt_band *B, int i, int j)
+{
+    return &B->a[(size_t)(i - j) + (size_t)j * (B->kd + 1)];
+}
+void tt_band_matvec(const tt_band *B, const double *x, double *y);
+/* LDL^T in place; returns the number of pivots below tol (mechanisms), the
+ * first maxwhich of them in which[]. */
+int tt_band_ldlt(tt_band *B, double tol, int *which, int maxwhich);
+void tt_band_solve(tt_band *F, double *x);
+
 /* ---- reduce.c: constraint elimination and banded assembly ---- */
 typedef struct { int n, cap; int *c; double *v; } tt_srow;
 /* A list of row indices (the rows of T that refer to one variable). */
@@ -79,18 +92,6 @@ typedef struct tt_reduction {
 int tt_reduce_build(const tt_struct *st, tt_reduction **out, tt_err *err);
 void tt_reduce_free(tt_reduction *R);
 
-/* Banded symmetric storage (lower): A(i,j), i >= j, at a[(i-j) + j*(kd+1)]. */
-typedef struct { int n, kd; double *a; } tt_band;
-static inline double *tt_band_at(tt_band *B, int i, int j)
-{
-    return &B->a[(size_t)(i - j) + (size_t)j * (B->kd + 1)];
-}
-void tt_band_matvec(const tt_band *B, const double *x, double *y);
-/* LDL^T in place; returns the number of pivots below tol (mechanisms), the
- * first maxwhich of them in which[]. */
-int tt_band_ldlt(tt_band *B, double tol, int *which, int maxwhich);
-void tt_band_solve(tt_band *F, double *x);
-
 /* Element, lumped-mass and spring contributions in full DOF. */
 typedef struct {
     int nd;
@@ -103,12 +104,13 @@ int tt_reduce_contrib_band(const tt_reduction *R, const tt_contrib *c);
 void tt_reduce_assemble(const tt_reduction *R, const tt_contrib *c, tt_band *K, tt_band *M);
 
 /* ---- shapes.c: private part of tt_modes ---- */
-typedef struct tt_modes_priv {
-    unsigned long rev;
+typedef struct tt_modes_quad {
+    unsigned long rev;      /* structure revision the modes belong to */
     int nbeams, nnodes, npairs;
     double *psi;            /* 3 per node per mode pair (i <= j: j(j+1)/2 + i) */
     int *par;               /* spanning-tree parent of each node (-1 root) */
-} tt_modes_priv;
+} tt_modes_quad;
 int tt_modes_quadratic_tables(const tt_struct *st, tt_modes *md, tt_err *err);
+void tt_modes_quad_free(tt_modes_quad *qt);
 
 #endif

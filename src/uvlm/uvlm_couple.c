@@ -34,7 +34,7 @@ int tt_uvlm_model_build(tt_model *m, int nmodes, const double *incidence, const 
     if (!um || !sp) { free(um); free(sp); return TT_ERR(err, TT_ENOMEM, "uvlm: out of memory"); }
     for (int i = 0; i < ns; i++) sp[i] = tt_aero_surface(m->aero, i);
     if ((rc = tt_uvlm_lattice_build(sp, ns, incidence, o, &um->lat, err))) goto fail;
-    if ((rc = tt_struct_modes(m->st, nmodes, &um->modes, err))) goto fail;
+    if ((rc = tt_modes_compute(m->st, nmodes, &um->modes, err))) goto fail;
     const tt_uvlm_lattice *lat = um->lat;
     int n = um->modes->n, nv = lat->nv;
     int loaded = o->aoa != 0.0;

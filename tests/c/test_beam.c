@@ -23,7 +23,7 @@ int main(void)
     tap_ok(tt_struct_clamp(st, root, 63, &err) == TT_OK, "root clamped");
 
     tt_modes *md = NULL;
-    int rc = tt_struct_modes(st, 3, &md, &err);
+    int rc = tt_modes_compute(st, 3, &md, &err);
     tap_ok(rc == TT_OK && md && md->n == 3 && md->nnodes == 7, "three modes of a 7-node structure");
     if (!md) return tap_done();
     tap_ok(md->phi->rows == 42 && md->phi->cols == 3, "phi is 6*nnodes x n");
