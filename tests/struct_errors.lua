@@ -19,7 +19,7 @@ local function model()
 end
 
 for _, k in ipairs { "GJ", "EI_flap", "EI_chord", "EA" } do
-  t:raises(function() ttail.model():beam(with(k, 0)) end, "'" .. k .. "' must be positive",
+  t:raises(function() ttail.model():beam(with(k, 0)) end, "m:beam: beam 'fin': '" .. k .. "' must be positive",
     "zero " .. k .. " refused")
   t:raises(function() ttail.model():beam(with(k, -5)) end, "'" .. k .. "' must be positive",
     "negative " .. k .. " refused")
@@ -31,25 +31,25 @@ t:raises(function() ttail.model():beam(with("inertia", -1)) end, "'inertia' must
 t:raises(function() ttail.model():beam(with("to", { 0.5, 0, 0 })) end, "zero length", "zero-length beam refused")
 t:raises(function() ttail.model():beam(with("chord_axis", { 0, 0, 2 })) end, "chord_axis.*parallel",
   "chord axis along the beam refused")
-t:raises(function() ttail.model():beam(with("elements", 0)) end, "'elements' must be at least 1",
+t:raises(function() ttail.model():beam(with("elements", 0)) end, "m:beam: beam 'fin': 'elements' must be at least 1 %(got 0%)",
   "no elements refused")
 t:raises(function() ttail.model():beam(with("EJ", 1)) end, "unknown option 'EJ'", "unknown option named")
 t:raises(function() ttail.model():beam(with("GJ", nil)) end, "option 'GJ' is required", "missing stiffness named")
 t:raises(function() ttail.model():beam(with(1, nil)) end, "first entry must be the beam's name", "beam name required")
-t:raises(function() local m = model(); m:beam(base()) end, "beam 'fin' already exists", "duplicate beam refused")
+t:raises(function() local m = model(); m:beam(base()) end, "m:beam: beam 'fin' already exists", "duplicate beam refused")
 t:raises(function() ttail.model():beam(with(1, "a.b")) end, "must not contain '%.'", "dotted beam name refused")
 t:raises(function() ttail.model():beam(with("from", "wing.tip")) end, "option 'from': unknown node 'wing.tip'",
   "beam from an unknown node")
 
 -- nodes
-t:raises(function() model():clamp("fin.9") end, "unknown node 'fin.9' %(beam 'fin' has nodes 0 to 4%)",
+t:raises(function() model():clamp("fin.9") end, "m:clamp: unknown node 'fin.9' %(beam 'fin' has nodes 0 to 4%)",
   "node index out of range named")
 t:raises(function() model():clamp("wing.tip") end, "unknown node 'wing.tip'", "unknown node named")
 t:raises(function() model():clamp("fin.root", "127") end, "digits 1 to 6", "bad clamp components")
-t:raises(function() model():link("fin.tip", "fin.tip") end, "linked to itself", "self link refused")
+t:raises(function() model():link("fin.tip", "fin.tip") end, "m:link: a node cannot be linked to itself", "self link refused")
 
 -- masses
-t:raises(function() model():mass { at = "fin.tip", mass = 0 } end, "'mass' must be positive", "zero lumped mass")
+t:raises(function() model():mass { at = "fin.tip", mass = 0 } end, "m:mass: 'mass' must be positive %(got 0%)", "zero lumped mass")
 t:raises(function() model():mass { at = "fin.tip", mass = -3 } end, "'mass' must be positive", "negative lumped mass")
 t:raises(function() model():mass { at = { 3, 3, 3 }, mass = 3 } end, "no node at {3, 3, 3} %(attached to nothing%)",
   "mass attached to nothing")
@@ -57,24 +57,24 @@ t:raises(function() model():mass { at = "htp.3", mass = 3 } end, "unknown node '
 t:raises(function() model():mass { mass = 3 } end, "option 'at' is required", "mass without a node")
 t:raises(function() model():mass { at = "fin.tip", mass = 1, inertia = { -1, 0, 0 } } end,
   "moments must be zero or positive", "negative moment of inertia")
-t:raises(function() model():spring { at = "fin.tip", k = { 0, 0, 0, 0, 0, 0 } } end, "every stiffness is zero",
+t:raises(function() model():spring { at = "fin.tip", k = { 0, 0, 0, 0, 0, 0 } } end, "m:spring: every stiffness is zero",
   "empty spring")
 t:raises(function() model():spring { at = "fin.tip", k = { 0, 0, -1, 0, 0, 0 } } end, "stiffness 3 must be zero or positive",
   "negative spring")
-t:raises(function() model():node { "x", at = { 0.5, 0, 6 } } end, "a node already exists", "node on top of a node")
+t:raises(function() model():node { "x", at = { 0.5, 0, 6 } } end, "m:node: a node already exists at {0.5, 0, 6}", "node on top of a node")
 
 -- modes
 local m = model()
-t:raises(function() m:modes { n = 1000 } end, "asked for 1000 modes but the model has only 12 degrees of freedom",
+t:raises(function() m:modes { n = 1000 } end, "m:modes: asked for 1000 modes but the model has only 12 degrees of freedom",
   "more modes than DOF")
-t:raises(function() m:modes { n = 0 } end, "'n' must be at least 1", "no modes asked")
+t:raises(function() m:modes { n = 0 } end, "m:modes: 'n' must be at least 1 %(got 0%)", "no modes asked")
 t:raises(function() m:modes { n = 2, method = "qr" } end, "option 'method' must be", "unknown solver named")
 t:raises(function() m:modes { k = 2 } end, "unknown option 'k'", "unknown modes option")
-t:raises(function() ttail.model():modes { n = 2 } end, "no structure", "modes of an empty model")
+t:raises(function() ttail.model():modes { n = 2 } end, "m:modes: the model has no structure", "modes of an empty model")
 local nomass = ttail.model()
 nomass:beam(with("inertia", 0))
 nomass:clamp("fin.root")
-t:raises(function() nomass:modes { n = 2 } end, "node 'fin.1' rz has no mass", "massless torsion named")
+t:raises(function() nomass:modes { n = 2 } end, "m:modes: node 'fin.1' rz has no mass", "massless torsion named")
 local md = m:modes { n = 3 }
 t:raises(function() md:shape(4, "fin.tip") end, "mode 4 out of range 1..3", "mode index checked")
 t:raises(function() md:shape(1, "fin.77") end, "unknown node 'fin.77'", "shape at an unknown node")

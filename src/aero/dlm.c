@@ -211,7 +211,7 @@ static int senders_build(const tt_boxes *b, const tt_aero_opts *o, senders *s, t
     s->P3 = malloc((size_t)n * sizeof *s->P3);
     if (bad || !s->P1 || !s->P3) {
         senders_free(s);
-        return TT_ERR(err, TT_ENOMEM, "aic: out of memory");
+        return TT_ERR(err, TT_ENOMEM, "out of memory");
     }
     double M = o ? o->mach : 0, ib = 1 / sqrt(1 - M * M);
     int m = 0;
@@ -298,7 +298,7 @@ int tt_vlm_d0(const tt_boxes *b, const tt_aero_opts *o, tt_mat *D0, tt_err *err)
 {
     if (check_mach(o, err)) return err->code;
     if (D0->rows != b->n || D0->cols != b->n)
-        return TT_ERR(err, TT_EINVAL, "vlm: D0 must be %d x %d", b->n, b->n);
+        return TT_ERR(err, TT_EINVAL, "D0 must be %d x %d", b->n, b->n);
     senders s;
     if (senders_build(b, o, &s, err)) return err->code;
     double M = o ? o->mach : 0, ib = 1 / sqrt(1 - M * M);
@@ -321,7 +321,7 @@ int tt_vlm_d0(const tt_boxes *b, const tt_aero_opts *o, tt_mat *D0, tt_err *err)
         }
         free(d0);
     }
-    if (fail) { senders_free(&s); return TT_ERR(err, TT_ENOMEM, "vlm: out of memory"); }
+    if (fail) { senders_free(&s); return TT_ERR(err, TT_ENOMEM, "out of memory"); }
     senders_free(&s);
     return TT_OK;
 }
@@ -573,7 +573,7 @@ int tt_dlm_ajj(const tt_boxes *b, double kdim, const tt_aero_opts *o, tt_cmat *A
     if (check_mach(o, err)) return err->code;
     if (!(kdim >= 0)) return TT_ERR(err, TT_EINVAL, "k must be >= 0 (got %g)", kdim);
     int n = b->n;
-    if (A->rows != n || A->cols != n) return TT_ERR(err, TT_EINVAL, "aic: A must be %d x %d", n, n);
+    if (A->rows != n || A->cols != n) return TT_ERR(err, TT_EINVAL, "A must be %d x %d", n, n);
     senders s;
     if (senders_build(b, o, &s, err)) return err->code;
     double M = o ? o->mach : 0, b2 = 1 - M * M, ib = 1 / sqrt(b2);
@@ -585,7 +585,7 @@ int tt_dlm_ajj(const tt_boxes *b, double kdim, const tt_aero_opts *o, tt_cmat *A
     memset(&dp, 0, sizeof dp);
     if (kdim > 0 && dpoints_build(&s, npt, kdim, b2, &dp)) {
         senders_free(&s);
-        return TT_ERR(err, TT_ENOMEM, "aic: out of memory");
+        return TT_ERR(err, TT_ENOMEM, "out of memory");
     }
     int fail = 0, stop = 0;
     #pragma omp parallel
@@ -671,7 +671,7 @@ int tt_dlm_ajj(const tt_boxes *b, double kdim, const tt_aero_opts *o, tt_cmat *A
     }
     dpoints_free(&dp);
     senders_free(&s);
-    if (fail) return TT_ERR(err, TT_ENOMEM, "aic: out of memory");
+    if (fail) return TT_ERR(err, TT_ENOMEM, "out of memory");
     TT_CHECK_INTERRUPT(err);
     transpose(A->a, n);
     return TT_OK;
@@ -681,7 +681,7 @@ int tt_dlm_qjj(const tt_boxes *b, double kdim, const tt_aero_opts *o, tt_cmat **
 {
     *Q = NULL;
     tt_cmat *A = tt_cmat_alloc(b->n, b->n);
-    if (!A) return TT_ERR(err, TT_ENOMEM, "aic: out of memory");
+    if (!A) return TT_ERR(err, TT_ENOMEM, "out of memory");
     if (tt_dlm_ajj(b, kdim, o, A, err) || tt_linalg_cinv(A, err)) {
         tt_cmat_free(A);
         return err->code;

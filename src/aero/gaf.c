@@ -127,12 +127,12 @@ int tt_aero_gaf(const struct tt_model *m, const struct tt_modes *md, int nmodes,
     for (int i = 0; i < nk; i++) Q[i] = NULL;
     tt_aero *a = m->aero;
     if (nmodes < 1 || nmodes > md->n)
-        return TT_ERR(err, TT_EINVAL, "gaf: nmodes must be in 1..%d (got %d)", md->n, nmodes);
+        return TT_ERR(err, TT_EINVAL, "nmodes must be in 1..%d (got %d)", md->n, nmodes);
     double M = opts ? opts->mach : 0;
     if (!(M >= 0 && M < 1))
-        return TT_ERR(err, TT_EINVAL, "gaf: mach must be in [0, 1): subsonic only (got %g)", M);
+        return TT_ERR(err, TT_EINVAL, "mach must be in [0, 1): subsonic only (got %g)", M);
     for (int i = 0; i < nk; i++)
-        if (!(k[i] >= 0)) return TT_ERR(err, TT_EINVAL, "gaf: k must be >= 0 (got %g)", k[i]);
+        if (!(k[i] >= 0)) return TT_ERR(err, TT_EINVAL, "k must be >= 0 (got %g)", k[i]);
     if (tt_aero_resolve(a, m->st, err)) return err->code;
     unsigned long long mh = modes_hash(md, nmodes);
     int uncached = 0;
@@ -165,7 +165,7 @@ int tt_aero_gaf(const struct tt_model *m, const struct tt_modes *md, int nmodes,
     }
     return TT_OK;
 nomem:
-    TT_ERR(err, TT_ENOMEM, "gaf: out of memory");
+    TT_ERR(err, TT_ENOMEM, "out of memory");
 fail:
     for (int i = 0; i < nk; i++) { tt_cmat_free(Q[i]); Q[i] = NULL; }
     return err->code;

@@ -34,9 +34,9 @@ int tt_aero_spline(const tt_aero *a, const struct tt_struct *st, const tt_boxes 
     *out = NULL;
     if (nmodes < 1 || nmodes > md->n)
         return TT_ERR(err, TT_EINVAL, "nmodes must be in 1..%d (got %d)", md->n, nmodes);
-    if (b->nsurf != a->n) return TT_ERR(err, TT_EINVAL, "spline: boxes do not belong to this model");
+    if (b->nsurf != a->n) return TT_ERR(err, TT_EINVAL, "boxes do not belong to this model");
     tt_boxmodes *bm = tt_boxmodes_alloc(b->n, nmodes);
-    if (!bm) return TT_ERR(err, TT_ENOMEM, "spline: out of memory");
+    if (!bm) return TT_ERR(err, TT_ENOMEM, "out of memory");
     for (int h = 0; h < nmodes; h++)
         for (int j = 0; j < b->n; j++) {
             tt_attach at = a->s[b->surf[j]].attach;
@@ -73,14 +73,14 @@ int tt_aero_gaf_from_qjj(const tt_boxes *b, const tt_boxmodes *bm, const tt_cmat
 {
     *Q = NULL;
     int n = b->n, nm = bm->nmodes;
-    if (Qjj->rows != n || Qjj->cols != n) return TT_ERR(err, TT_EINVAL, "gaf: Qjj must be %d x %d", n, n);
+    if (Qjj->rows != n || Qjj->cols != n) return TT_ERR(err, TT_EINVAL, "Qjj must be %d x %d", n, n);
     tt_mat *W1 = tt_mat_alloc(n, nm), *W2 = tt_mat_alloc(n, nm);
     tt_cmat *W = tt_cmat_alloc(n, nm), *T = tt_cmat_alloc(n, nm), *L = tt_cmat_alloc(n, nm);
     tt_cmat *R = tt_cmat_alloc(nm, nm);
     if (!W1 || !W2 || !W || !T || !L || !R) {
         tt_mat_free(W1); tt_mat_free(W2); tt_cmat_free(W); tt_cmat_free(T); tt_cmat_free(L);
         tt_cmat_free(R);
-        return TT_ERR(err, TT_ENOMEM, "gaf: out of memory");
+        return TT_ERR(err, TT_ENOMEM, "out of memory");
     }
     tt_aero_normalwash(b, bm, W1, W2);
     for (int h = 0; h < nm; h++)

@@ -115,7 +115,7 @@ static void check_alignment(const tt_aero *a, const tt_surface *s)
 
 int tt_aero_add_surface(tt_aero *a, const tt_surface *in, tt_err *err)
 {
-    if (!in->name[0]) return TT_ERR(err, TT_EINVAL, "surface: a name is required");
+    if (!in->name[0]) return TT_ERR(err, TT_EINVAL, "a name is required");
     if (tt_aero_find(a, in->name) >= 0)
         return TT_ERR(err, TT_EINVAL, "surface '%s': a surface of that name exists", in->name);
     if (in->nspan < 1) return TT_ERR(err, TT_EINVAL, "surface '%s': nspan must be >= 1 (got %d)",
@@ -256,10 +256,10 @@ int tt_aero_boxes(const tt_aero *a, const tt_aero_opts *o, tt_boxes **out, tt_er
     if (o && o->nincidence > a->n)
         return TT_ERR(err, TT_EINVAL, "incidence: %d values for %d surfaces", o->nincidence, a->n);
     tt_boxes *b = tt_boxes_alloc(n);
-    if (!b) return TT_ERR(err, TT_ENOMEM, "boxes: out of memory");
+    if (!b) return TT_ERR(err, TT_ENOMEM, "out of memory");
     free(b->first);
     b->first = malloc((size_t)(a->n + 1) * sizeof(int));
-    if (!b->first) { tt_boxes_free(b); return TT_ERR(err, TT_ENOMEM, "boxes: out of memory"); }
+    if (!b->first) { tt_boxes_free(b); return TT_ERR(err, TT_ENOMEM, "out of memory"); }
     b->nsurf = a->n;
     double Raoa[3][3], yax[3] = { 0, 1, 0 }, org[3] = { 0, 0, 0 };
     double aoa = o ? o->aoa : 0;

@@ -19,8 +19,8 @@ int tt_vlm_steady(const tt_aero *a, const tt_aero_opts *o, double V, double rho,
                   tt_steady **out, tt_err *err)
 {
     *out = NULL;
-    if (!(V > 0)) return TT_ERR(err, TT_EINVAL, "steady: V must be positive (got %g)", V);
-    if (!(rho > 0)) return TT_ERR(err, TT_EINVAL, "steady: rho must be positive (got %g)", rho);
+    if (!(V > 0)) return TT_ERR(err, TT_EINVAL, "V must be positive (got %g)", V);
+    if (!(rho > 0)) return TT_ERR(err, TT_EINVAL, "rho must be positive (got %g)", rho);
     tt_boxes *b;
     if (tt_aero_boxes(a, o, &b, err)) return err->code;
     int n = b->n, ns = b->nsurf;
@@ -43,7 +43,7 @@ int tt_vlm_steady(const tt_aero *a, const tt_aero_opts *o, double V, double rho,
         !s->smoment || !s->lift || !s->sarea || !s->CL || !s->liftdir) {
         if (s) tt_steady_free(s); else tt_boxes_free(b);
         tt_mat_free(D); tt_mat_free(w);
-        return TT_ERR(err, TT_ENOMEM, "steady: out of memory");
+        return TT_ERR(err, TT_ENOMEM, "out of memory");
     }
     s->n = n; s->nsurf = ns; s->V = V; s->rho = rho; s->q = 0.5 * rho * V * V;
     /* D0 dcp = -w: the induced normalwash cancels the onset flow */

@@ -14,13 +14,13 @@
 static double *opt_fracs(lua_State *L, int idx, const char *key, int *n)
 {
     if (lua_getfield(L, idx, key) == LUA_TNIL) { lua_pop(L, 1); return NULL; }
-    if (!lua_istable(L, -1)) luaL_error(L, "surface: option '%s' must be a list of numbers", key);
+    if (!lua_istable(L, -1)) luaL_error(L, "m:surface: option '%s' must be a list of numbers", key);
     int m = (int)luaL_len(L, -1);
-    if (m < 2) luaL_error(L, "surface: option '%s' needs at least 2 values", key);
+    if (m < 2) luaL_error(L, "m:surface: option '%s' needs at least 2 values", key);
     double *f = lua_newuserdatauv(L, (size_t)m * sizeof *f, 0);  /* freed by the GC */
     for (int i = 0; i < m; i++) {
         lua_geti(L, -2, i + 1);
-        if (!lua_isnumber(L, -1)) luaL_error(L, "surface: option '%s' must be a list of numbers", key);
+        if (!lua_isnumber(L, -1)) luaL_error(L, "m:surface: option '%s' must be a list of numbers", key);
         f[i] = lua_tonumber(L, -1);
         lua_pop(L, 1);
     }
@@ -32,11 +32,11 @@ static double *opt_fracs(lua_State *L, int idx, const char *key, int *n)
 
 static void spacing(lua_State *L, int idx, const char *key, int n, double **f)
 {
-    const char *sp = tt_l_optstr(L, idx, "surface", key, "uniform");
+    const char *sp = tt_l_optstr(L, idx, "m:surface", key, "uniform");
     if (strcmp(sp, "uniform") == 0) return;
     if (strcmp(sp, "cosine") != 0)
-        luaL_error(L, "surface: option '%s' must be \"uniform\" or \"cosine\" (got \"%s\")", key, sp);
-    if (*f) luaL_error(L, "surface: option '%s' conflicts with explicit fractions", key);
+        luaL_error(L, "m:surface: option '%s' must be \"uniform\" or \"cosine\" (got \"%s\")", key, sp);
+    if (*f) luaL_error(L, "m:surface: option '%s' conflicts with explicit fractions", key);
     double *r = lua_newuserdatauv(L, (size_t)(n + 1) * sizeof *r, 0);
     for (int i = 0; i <= n; i++) r[i] = 0.5 * (1 - cos(M_PI * i / n));
     r[0] = 0; r[n] = 1;
@@ -46,14 +46,14 @@ static void spacing(lua_State *L, int idx, const char *key, int n, double **f)
 static void read_le(lua_State *L, int idx, tt_surface *s)
 {
     if (lua_getfield(L, idx, "le") != LUA_TTABLE || luaL_len(L, -1) != 2)
-        luaL_error(L, "surface '%s': option 'le' must be {{x,y,z},{x,y,z}}", s->name);
+        luaL_error(L, "m:surface: surface '%s': option 'le' must be {{x,y,z},{x,y,z}}", s->name);
     for (int k = 0; k < 2; k++) {
         if (lua_geti(L, -1, k + 1) != LUA_TTABLE || luaL_len(L, -1) != 3)
-            luaL_error(L, "surface '%s': option 'le' must be {{x,y,z},{x,y,z}}", s->name);
+            luaL_error(L, "m:surface: surface '%s': option 'le' must be {{x,y,z},{x,y,z}}", s->name);
         for (int d = 0; d < 3; d++) {
             lua_geti(L, -1, d + 1);
             if (!lua_isnumber(L, -1))
-                luaL_error(L, "surface '%s': option 'le' must be {{x,y,z},{x,y,z}}", s->name);
+                luaL_error(L, "m:surface: surface '%s': option 'le' must be {{x,y,z},{x,y,z}}", s->name);
             s->le[k][d] = lua_tonumber(L, -1);
             lua_pop(L, 1);
         }
@@ -68,22 +68,22 @@ static int l_surface(lua_State *L)
         "span_spacing", "chord_spacing", "span_frac", "chord_frac", NULL };
     tt_model *m = tt_l_checkmodel(L, 1);
     luaL_checktype(L, 2, LUA_TTABLE);
-    tt_l_checkopts(L, 2, "surface", known, 1);
+    tt_l_checkopts(L, 2, "m:surface", known, 1);
     tt_surface s;
     memset(&s, 0, sizeof s);
-    if (lua_geti(L, 2, 1) != LUA_TSTRING) luaL_error(L, "surface: the first entry must be the name");
+    if (lua_geti(L, 2, 1) != LUA_TSTRING) luaL_error(L, "m:surface: the first entry must be the name");
     size_t len;
     const char *name = lua_tolstring(L, -1, &len);
-    if (len == 0 || len >= sizeof s.name) luaL_error(L, "surface: name must have 1 to %d characters",
+    if (len == 0 || len >= sizeof s.name) luaL_error(L, "m:surface: name must have 1 to %d characters",
                                                     (int)sizeof s.name - 1);
     memcpy(s.name, name, len + 1);
     lua_pop(L, 1);
     read_le(L, 2, &s);
     if (lua_getfield(L, 2, "chord") != LUA_TTABLE || luaL_len(L, -1) != 2)
-        luaL_error(L, "surface '%s': option 'chord' must be {c1, c2}", s.name);
+        luaL_error(L, "m:surface: surface '%s': option 'chord' must be {c1, c2}", s.name);
     for (int k = 0; k < 2; k++) {
         lua_geti(L, -1, k + 1);
-        if (!lua_isnumber(L, -1)) luaL_error(L, "surface '%s': option 'chord' must be {c1, c2}", s.name);
+        if (!lua_isnumber(L, -1)) luaL_error(L, "m:surface: surface '%s': option 'chord' must be {c1, c2}", s.name);
         s.chord[k] = lua_tonumber(L, -1);
         lua_pop(L, 1);
     }
@@ -91,29 +91,29 @@ static int l_surface(lua_State *L)
     int nsf = -1, ncf = -1;
     double *sf = opt_fracs(L, 2, "span_frac", &nsf);
     double *cf = opt_fracs(L, 2, "chord_frac", &ncf);
-    s.nspan = tt_l_optint(L, 2, "surface", "nspan", sf ? nsf : -1);
-    s.nchord = tt_l_optint(L, 2, "surface", "nchord", cf ? ncf : -1);
-    if (s.nspan == -1 && !sf) luaL_error(L, "surface '%s': option 'nspan' is required", s.name);
-    if (s.nchord == -1 && !cf) luaL_error(L, "surface '%s': option 'nchord' is required", s.name);
-    if (s.nspan < 1) luaL_error(L, "surface '%s': nspan must be >= 1 (got %d)", s.name, s.nspan);
-    if (s.nchord < 1) luaL_error(L, "surface '%s': nchord must be >= 1 (got %d)", s.name, s.nchord);
+    s.nspan = tt_l_optint(L, 2, "m:surface", "nspan", sf ? nsf : -1);
+    s.nchord = tt_l_optint(L, 2, "m:surface", "nchord", cf ? ncf : -1);
+    if (s.nspan == -1 && !sf) luaL_error(L, "m:surface: surface '%s': option 'nspan' is required", s.name);
+    if (s.nchord == -1 && !cf) luaL_error(L, "m:surface: surface '%s': option 'nchord' is required", s.name);
+    if (s.nspan < 1) luaL_error(L, "m:surface: surface '%s': nspan must be >= 1 (got %d)", s.name, s.nspan);
+    if (s.nchord < 1) luaL_error(L, "m:surface: surface '%s': nchord must be >= 1 (got %d)", s.name, s.nchord);
     if (sf && nsf != s.nspan)
-        luaL_error(L, "surface '%s': span_frac needs nspan+1 = %d values", s.name, s.nspan + 1);
+        luaL_error(L, "m:surface: surface '%s': span_frac needs nspan+1 = %d values", s.name, s.nspan + 1);
     if (cf && ncf != s.nchord)
-        luaL_error(L, "surface '%s': chord_frac needs nchord+1 = %d values", s.name, s.nchord + 1);
+        luaL_error(L, "m:surface: surface '%s': chord_frac needs nchord+1 = %d values", s.name, s.nchord + 1);
     spacing(L, 2, "span_spacing", s.nspan, &sf);
     spacing(L, 2, "chord_spacing", s.nchord, &cf);
     s.span_frac = sf;
     s.chord_frac = cf;
-    const char *st = tt_l_optstr(L, 2, "surface", "structure", NULL);
+    const char *st = tt_l_optstr(L, 2, "m:surface", "structure", NULL);
     if (st) {
         if (strlen(st) >= sizeof s.structure)
-            luaL_error(L, "surface '%s': structure name too long", s.name);
+            luaL_error(L, "m:surface: surface '%s': structure name too long", s.name);
         strcpy(s.structure, st);
     }
-    s.has_pivot = tt_l_optvec3(L, 2, "surface", "pivot", s.pivot);
+    s.has_pivot = tt_l_optvec3(L, 2, "m:surface", "pivot", s.pivot);
     tt_err err = { 0 };
-    if (tt_aero_add_surface(m->aero, &s, &err)) return tt_l_fail(L, NULL, &err);
+    if (tt_aero_add_surface(m->aero, &s, &err)) return tt_l_fail(L, "m:surface", &err);
     tt_model_touch(m);
     return 0;
 }
@@ -203,13 +203,13 @@ static int l_boxes(lua_State *L)
     tt_aero_opts o;
     memset(&o, 0, sizeof o);
     if (!lua_isnoneornil(L, 2)) {
-        tt_l_checkopts(L, 2, "boxes", known, 0);
-        tt_l_aero_opts(L, 2, "boxes", m, &o);
+        tt_l_checkopts(L, 2, "m:boxes", known, 0);
+        tt_l_aero_opts(L, 2, "m:boxes", m, &o);
     }
     tt_boxes *b;
     tt_err err = { 0 };
     if (tt_aero_nboxes(m->aero) == 0) { lua_newtable(L); return 1; }
-    if (tt_aero_boxes(m->aero, &o, &b, &err)) return tt_l_fail(L, NULL, &err);
+    if (tt_aero_boxes(m->aero, &o, &b, &err)) return tt_l_fail(L, "m:boxes", &err);
     lua_createtable(L, b->n, 0);
     for (int j = 0; j < b->n; j++) {
         push_box(L, b, m->aero, j);
@@ -226,16 +226,16 @@ static int l_steady(lua_State *L)
     tt_model *m = tt_l_checkmodel(L, 1);
     if (lua_isnoneornil(L, 2)) lua_newtable(L);
     luaL_checktype(L, 2, LUA_TTABLE);
-    tt_l_checkopts(L, 2, "steady", known, 0);
+    tt_l_checkopts(L, 2, "m:steady", known, 0);
     tt_aero_opts o;
-    tt_l_aero_opts(L, 2, "steady", m, &o);
-    double V = tt_l_optnum(L, 2, "steady", "V", 1);
-    double rho = tt_l_optnum(L, 2, "steady", "rho", 1.225);
-    if (!(V > 0)) luaL_error(L, "steady: option 'V' must be positive (got %f)", V);
-    if (!(rho > 0)) luaL_error(L, "steady: option 'rho' must be positive (got %f)", rho);
+    tt_l_aero_opts(L, 2, "m:steady", m, &o);
+    double V = tt_l_optnum(L, 2, "m:steady", "V", 1);
+    double rho = tt_l_optnum(L, 2, "m:steady", "rho", 1.225);
+    if (!(V > 0)) luaL_error(L, "m:steady: option 'V' must be positive (got %f)", V);
+    if (!(rho > 0)) luaL_error(L, "m:steady: option 'rho' must be positive (got %f)", rho);
     tt_steady *st;
     tt_err err = { 0 };
-    if (tt_vlm_steady(m->aero, &o, V, rho, &st, &err)) return tt_l_fail(L, NULL, &err);
+    if (tt_vlm_steady(m->aero, &o, V, rho, &st, &err)) return tt_l_fail(L, "m:steady", &err);
     const tt_boxes *b = st->boxes;
     lua_createtable(L, 0, 12);
     lua_pushnumber(L, st->q); lua_setfield(L, -2, "q");
@@ -321,22 +321,22 @@ static int l_aic(lua_State *L)
     tt_model *m = tt_l_checkmodel(L, 1);
     if (lua_isnoneornil(L, 2)) lua_newtable(L);
     luaL_checktype(L, 2, LUA_TTABLE);
-    tt_l_checkopts(L, 2, "aic", known, 0);
+    tt_l_checkopts(L, 2, "m:aic", known, 0);
     /* matrix = "A": the influence matrix itself (w/U = A dcp), not inverted */
-    const char *which = tt_l_optstr(L, 2, "aic", "matrix", "Q");
+    const char *which = tt_l_optstr(L, 2, "m:aic", "matrix", "Q");
     if (strcmp(which, "Q") != 0 && strcmp(which, "A") != 0)
-        luaL_error(L, "aic: option 'matrix' must be \"Q\" or \"A\" (got \"%s\")", which);
+        luaL_error(L, "m:aic: option 'matrix' must be \"Q\" or \"A\" (got \"%s\")", which);
     tt_aero_opts o;
-    tt_l_aero_opts(L, 2, "aic", m, &o);
-    double k = tt_l_optnum(L, 2, "aic", "k", 0);
-    if (!(k >= 0)) luaL_error(L, "aic: option 'k' must be >= 0 (got %f)", k);
+    tt_l_aero_opts(L, 2, "m:aic", m, &o);
+    double k = tt_l_optnum(L, 2, "m:aic", "k", 0);
+    if (!(k >= 0)) luaL_error(L, "m:aic: option 'k' must be >= 0 (got %f)", k);
     tt_boxes *b;
     tt_cmat *Q;
     tt_err err = { 0 };
-    if (tt_aero_boxes(m->aero, &o, &b, &err)) return tt_l_fail(L, NULL, &err);
+    if (tt_aero_boxes(m->aero, &o, &b, &err)) return tt_l_fail(L, "m:aic", &err);
     int n = b->n;
     Q = tt_cmat_alloc(n, n);
-    if (!Q) { tt_boxes_free(b); return luaL_error(L, "aic: out of memory"); }
+    if (!Q) { tt_boxes_free(b); return luaL_error(L, "m:aic: out of memory"); }
     double t0 = wall(), t1, t2;
     int rc = tt_dlm_ajj(b, k / m->bref, &o, Q, &err);
     tt_boxes_free(b);
@@ -346,7 +346,7 @@ static int l_aic(lua_State *L)
         for (size_t i = 0; i < (size_t)n * n; i++) Q->a[i] = -Q->a[i];
     }
     t2 = wall();
-    if (rc) { tt_cmat_free(Q); return tt_l_fail(L, NULL, &err); }
+    if (rc) { tt_cmat_free(Q); return tt_l_fail(L, "m:aic", &err); }
     tt_l_pushcmatrix(L, Q);
     /* second result: wall-clock timings, for benchmarks */
     lua_createtable(L, 0, 3);
@@ -530,12 +530,12 @@ static int l_gaf(lua_State *L)
     tt_cmat **Q = lua_newuserdatauv(L, (size_t)nk * sizeof *Q, 0);
     tt_err err = { 0 };
     if (tt_aero_nboxes(m->aero) == 0) luaL_error(L, "gaf: the model has no lifting surfaces");
-    if (tt_aero_resolve(m->aero, m->st, &err)) return tt_l_fail(L, NULL, &err);
+    if (tt_aero_resolve(m->aero, m->st, &err)) return tt_l_fail(L, "m:gaf", &err);
     tt_modes *md = NULL;
-    if (tt_modes_compute(m->st, nmodes, &md, &err)) return tt_l_fail(L, NULL, &err);
+    if (tt_modes_compute(m->st, nmodes, &md, &err)) return tt_l_fail(L, "m:gaf", &err);
     int rc = tt_aero_gaf(m, md, nmodes, k, nk, &o, Q, &err);
     tt_modes_free(md);
-    if (rc) return tt_l_fail(L, NULL, &err);
+    if (rc) return tt_l_fail(L, "m:gaf", &err);
     if (itype >= 0) {
         gaftable_class(L);
         gaftable_ud *u = lua_newuserdatauv(L, sizeof *u, 0);
@@ -543,7 +543,7 @@ static int l_gaf(lua_State *L)
         luaL_setmetatable(L, TT_GAFTABLE_MT);
         u->t = tt_gaf_table_alloc(k, nk, Q, itype, &err);
         for (int i = 0; i < nk; i++) tt_cmat_free(Q[i]);
-        if (!u->t) return tt_l_fail(L, NULL, &err);
+        if (!u->t) return tt_l_fail(L, "m:gaf", &err);
         return 1;
     }
     return tt_l_gaf_push(L, Q, nk, single);

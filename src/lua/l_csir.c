@@ -43,7 +43,7 @@ static tt_modes *push_modes(lua_State *L, tt_model *m, int nmodes, const char *f
     tt_err err = { 0 };
     if (tt_aero_nboxes(m->aero) == 0) luaL_error(L, "%s: the model has no lifting surfaces", func);
     if (tt_aero_resolve(m->aero, m->st, &err) || tt_modes_compute(m->st, nmodes, md, &err)) {
-        tt_l_fail(L, NULL, &err);
+        tt_l_fail(L, func, &err);
         return NULL;
     }
     if ((*md)->n < nmodes)

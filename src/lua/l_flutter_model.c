@@ -112,7 +112,7 @@ static int flutter_dlm(lua_State *L, tt_model *m, int tmethod)
     tt_modes **md = new_modes_slot(L);
     if (tt_modes_compute(m->st, nmodes, md, &err)) {
         if (err.code == TT_EINVAL || err.code == TT_ENOMEM) luaL_error(L, "%s: %s", func, err.msg);
-        return tt_l_fail(L, NULL, &err);
+        return tt_l_fail(L, func, &err);
     }
     if ((*md)->n < nmodes)
         luaL_error(L, "%s: option 'nmodes' = %d is more than the %d modes the structure has", func,
@@ -141,7 +141,7 @@ static int flutter_dlm(lua_State *L, tt_model *m, int tmethod)
     for (int i = 0; i < nk; i++) tt_cmat_free(Q[i]);
     if (rc || !*tab) {
         if (err.code == TT_EINVAL || err.code == TT_ENOMEM) luaL_error(L, "%s: %s", func, err.msg);
-        return tt_l_fail(L, NULL, &err);
+        return tt_l_fail(L, func, &err);
     }
     double klo = 0, khi = 0;
     for (int i = 0; i < nk; i++) {

@@ -13,15 +13,13 @@
 
 #define TT_MODES_MT "ttail.modes"
 
-static void raise_err(lua_State *L, const tt_err *err) { luaL_error(L, "%s", err->msg); }
-
 /* A node given by name or by its position {x,y,z}. */
 static int node_arg(lua_State *L, int idx, const char *func, const tt_struct *st)
 {
     tt_err err;
     if (lua_type(L, idx) == LUA_TSTRING) {
         int n = tt_struct_find_node(st, lua_tostring(L, idx), &err);
-        if (n < 0) luaL_error(L, "%s: %s", func, err.msg);
+        if (n < 0) tt_l_fail(L, func, &err);   /* TT_EINVAL: raises */
         return n;
     }
     if (lua_istable(L, idx) && luaL_len(L, idx) == 3) {
@@ -61,7 +59,7 @@ static void end_field(lua_State *L, int idx, const char *key, const tt_struct *s
     if (lua_type(L, -1) == LUA_TSTRING) {
         tt_err err;
         int n = tt_struct_find_node(st, lua_tostring(L, -1), &err);
-        if (n < 0) luaL_error(L, "m:beam: option '%s': %s", key, err.msg);
+        if (n < 0) tt_l_fail(L, lua_pushfstring(L, "m:beam: option '%s'", key), &err);   /* raises */
         tt_struct_node_pos(st, n, x);
         lua_pop(L, 1);
         return;
@@ -103,7 +101,7 @@ static int l_beam(lua_State *L)
     }
     memcpy(d.chord_axis, c, sizeof c);
     tt_err err;
-    if (tt_struct_add_beam(m->st, &d, &err)) raise_err(L, &err);
+    if (tt_struct_add_beam(m->st, &d, &err)) return tt_l_fail(L, F, &err);
     tt_model_touch(m);
     return 0;
 }
@@ -137,7 +135,7 @@ static int l_mass(lua_State *L)
     inertia_field(L, 2, F, J);
     tt_l_optvec3(L, 2, F, "cg", cg);
     tt_err err;
-    if (tt_struct_add_mass(m->st, node, mass, J, cg, &err)) raise_err(L, &err);
+    if (tt_struct_add_mass(m->st, node, mass, J, cg, &err)) return tt_l_fail(L, F, &err);
     tt_model_touch(m);
     return 0;
 }
@@ -164,7 +162,7 @@ static int l_spring(lua_State *L)
     }
     lua_pop(L, 1);
     tt_err err;
-    if (tt_struct_add_spring(m->st, name, node, k, &err)) raise_err(L, &err);
+    if (tt_struct_add_spring(m->st, name, node, k, &err)) return tt_l_fail(L, F, &err);
     tt_model_touch(m);
     return 0;
 }
@@ -184,7 +182,7 @@ static int l_link(lua_State *L)
         b = node_arg(L, 3, "m:link", m->st);
     }
     tt_err err;
-    if (tt_struct_add_link(m->st, a, b, &err)) raise_err(L, &err);
+    if (tt_struct_add_link(m->st, a, b, &err)) return tt_l_fail(L, "m:link", &err);
     tt_model_touch(m);
     return 0;
 }
@@ -202,7 +200,7 @@ static int l_clamp(lua_State *L)
         mask |= 1 << (*c - '1');
     }
     tt_err err;
-    if (tt_struct_clamp(m->st, node, mask, &err)) raise_err(L, &err);
+    if (tt_struct_clamp(m->st, node, mask, &err)) return tt_l_fail(L, "m:clamp", &err);
     tt_model_touch(m);
     return 0;
 }
@@ -239,7 +237,7 @@ static int l_node(lua_State *L)
         if (!tt_l_optvec3(L, 2, "m:node", "at", x)) luaL_error(L, "m:node: option 'at' is required");
         tt_err err;
         int n = tt_struct_add_node(m->st, name, x, &err);
-        if (n < 0) raise_err(L, &err);
+        if (n < 0) return tt_l_fail(L, "m:node", &err);
         tt_model_touch(m);
         push_node(L, m->st, n);
         return 1;
@@ -377,7 +375,7 @@ static int modes_shape(lua_State *L)
     tt_attach at;
     where_arg(L, 3, u->m->st, p, &at);
     tt_err err;
-    if (tt_modes_point(u->m->st, u->md, j, at, p, d, th, &err)) raise_err(L, &err);
+    if (tt_modes_point(u->m->st, u->md, j, at, p, d, th, &err)) return tt_l_fail(L, "modes:shape", &err);
     tt_l_pushvec3(L, d);
     tt_l_pushvec3(L, th);
     return 2;
@@ -392,7 +390,8 @@ static int modes_quadratic(lua_State *L)
     tt_attach at;
     where_arg(L, 4, u->m->st, p, &at);
     tt_err err;
-    if (tt_modes_quadratic(u->m->st, u->md, i, j, at, p, psi, &err)) raise_err(L, &err);
+    if (tt_modes_quadratic(u->m->st, u->md, i, j, at, p, psi, &err))
+        return tt_l_fail(L, "modes:quadratic", &err);
     tt_l_pushvec3(L, psi);
     return 1;
 }
@@ -408,7 +407,7 @@ static int modes_energy(lua_State *L)
     int nb = tt_struct_nbeams(st), ns = tt_struct_nsprings(st), ne = 4 * nb + 6 * ns;
     double *E = lua_newuserdatauv(L, (size_t)(ne + 1) * sizeof(double), 0);
     tt_err err;
-    if (tt_modes_energy(st, u->md, j, E, &err)) raise_err(L, &err);
+    if (tt_modes_energy(st, u->md, j, E, &err)) return tt_l_fail(L, "modes:energy", &err);
     lua_newtable(L);
     int k = 0;
     for (int i = 0; i < ne; i++) {
@@ -472,7 +471,7 @@ static int l_modes(lua_State *L)
     tt_modes_opts_init(&o);
     int n = 10, nfree = 0;
     tt_err err;
-    if (tt_reduce_nfree(m->st, &nfree, &err)) raise_err(L, &err);
+    if (tt_reduce_nfree(m->st, &nfree, &err)) return tt_l_fail(L, F, &err);
     if (!lua_isnoneornil(L, 2)) {
         tt_l_checkopts(L, 2, F, known, 0);
         lua_getfield(L, 2, "n");
@@ -504,7 +503,7 @@ static int l_modes(lua_State *L)
     int ud = lua_gettop(L);
     lua_pushvalue(L, 1);
     lua_setiuservalue(L, ud, 1);
-    if (tt_modes_compute_opts(m->st, n, &o, &u->md, &err)) return tt_l_fail(L, NULL, &err);
+    if (tt_modes_compute_opts(m->st, n, &o, &u->md, &err)) return tt_l_fail(L, F, &err);
     const tt_modes *md = u->md;
     lua_createtable(L, 0, 8);
     lua_pushinteger(L, md->n);

@@ -47,7 +47,7 @@ static int subspace(tt_band *F, const tt_band *M, double sigma, int n, const tt_
     tt_mat *Xn = tt_mat_alloc(N, p);
     double *mu = malloc((size_t)p * sizeof *mu), *old = malloc((size_t)p * sizeof *old);
     if (!Xb || !Y || !MX || !Kp || !Mp || !Q || !Xn || !mu || !old) {
-        rc = TT_ERR(err, TT_ENOMEM, "m:modes: out of memory");
+        rc = TT_ERR(err, TT_ENOMEM, "out of memory");
         goto done;
     }
     /* Deterministic pseudo-random start. */
@@ -97,7 +97,7 @@ static int subspace(tt_band *F, const tt_band *M, double sigma, int n, const tt_
         if (conv && it > 0) break;
     }
     if (it == o->maxiter) {
-        rc = TT_ERR(err, TT_ECONV, "m:modes: subspace iteration did not converge in %d iterations", o->maxiter);
+        rc = TT_ERR(err, TT_ECONV, "subspace iteration did not converge in %d iterations", o->maxiter);
         goto done;
     }
     for (int i = 0; i < n; i++) {
@@ -124,7 +124,7 @@ static int dense_solve(const tt_band *K, const tt_band *M, int nmech, int n, dou
     int N = K->n, rc = TT_OK;
     tt_mat *A = tt_mat_alloc(N, N), *B = tt_mat_alloc(N, N), *V = tt_mat_alloc(N, n);
     double *nu = malloc((size_t)n * sizeof *nu), *tmp = malloc((size_t)N * sizeof *tmp);
-    if (!A || !B || !V || !nu || !tmp) { rc = TT_ERR(err, TT_ENOMEM, "m:modes: out of memory"); goto done; }
+    if (!A || !B || !V || !nu || !tmp) { rc = TT_ERR(err, TT_ENOMEM, "out of memory"); goto done; }
     double sigma = 0;
     if (nmech) {
         double tk = 0, tm = 0;
@@ -140,7 +140,7 @@ static int dense_solve(const tt_band *K, const tt_band *M, int nmech, int n, dou
             }
         if ((rc = tt_linalg_sygv_lowest(A, B, n, nu, V, err))) {
             if (rc == TT_EINVAL)
-                rc = TT_ERR(err, TT_ESING, "m:modes: the stiffness matrix is not positive definite");
+                rc = TT_ERR(err, TT_ESING, "the stiffness matrix is not positive definite");
             goto done;
         }
         for (int j = 0; j < n; j++) lam[j] = nu[j] < 0 ? sigma - 1 / nu[j] : INFINITY;
@@ -187,7 +187,7 @@ static int assemble(const tt_struct *st, const tt_reduction *R, int dense, tt_ba
     M->a = calloc(sz, sizeof(double));
     F->a = malloc(sz * sizeof(double));
     if (!K->a || !M->a || !F->a)
-        return TT_ERR(err, TT_ENOMEM, "m:modes: out of memory (%d DOF, tt_band %d)", N, kd);
+        return TT_ERR(err, TT_ENOMEM, "out of memory (%d DOF, bandwidth %d)", N, kd);
     for (int i = 0; i < nc; i++) {
         tt_reduce_contrib(st, i, &c);
         tt_reduce_assemble(R, &c, K, M);
@@ -198,7 +198,7 @@ static int assemble(const tt_struct *st, const tt_reduction *R, int dense, tt_ba
         if (!(*tt_band_at(M, j, j) > 1e-14 * mmax)) {
             char lab[128];
             dof_label(st, R->dof[j], lab, sizeof lab);
-            return TT_ERR(err, TT_EINVAL, "m:modes: %s has no mass (give the beam an inertia or add a mass)", lab);
+            return TT_ERR(err, TT_EINVAL, "%s has no mass (give the beam an inertia or add a mass)", lab);
         }
     memcpy(F->a, K->a, sz * sizeof(double));
     return TT_OK;
@@ -244,7 +244,7 @@ static int fill_modes(const tt_struct *st, const tt_reduction *R, const tt_band 
     double *tmp = malloc((size_t)N * sizeof *tmp);
     if (!md->omega || !md->freq || !md->genmass || !md->phi || !tmp) {
         free(tmp);
-        return TT_ERR(err, TT_ENOMEM, "m:modes: out of memory");
+        return TT_ERR(err, TT_ENOMEM, "out of memory");
     }
     md->nzero = nmech < n ? nmech : n;
     for (int j = 0; j < n; j++) {
@@ -284,7 +284,7 @@ int tt_modes_compute_opts(tt_struct *st, int n, const tt_modes_opts *o, tt_modes
 {
     *out = NULL;
     if (st->nnodes == 0 || st->nbeams + st->nmasses == 0)
-        return TT_ERR(err, TT_EINVAL, "m:modes: the model has no structure (define beams first)");
+        return TT_ERR(err, TT_EINVAL, "the model has no structure (define beams first)");
     tt_reduction *R = NULL;
     tt_band K = { 0, 0, NULL }, M = { 0, 0, NULL }, F = { 0, 0, NULL };
     tt_modes *md = NULL;
@@ -293,16 +293,16 @@ int tt_modes_compute_opts(tt_struct *st, int n, const tt_modes_opts *o, tt_modes
     if (rc) return rc;
     int N = R->nfree, nmech = 0, which[4];
     int dense = o->method == TT_MODES_DENSE || (o->method == TT_MODES_AUTO && N <= o->dense_limit);
-    if (n < 1) { rc = TT_ERR(err, TT_EINVAL, "m:modes: 'n' must be at least 1 (got %d)", n); goto done; }
+    if (n < 1) { rc = TT_ERR(err, TT_EINVAL, "'n' must be at least 1 (got %d)", n); goto done; }
     if (n > N) {
-        rc = TT_ERR(err, TT_EINVAL, "m:modes: asked for %d modes but the model has only %d degrees of freedom", n, N);
+        rc = TT_ERR(err, TT_EINVAL, "asked for %d modes but the model has only %d degrees of freedom", n, N);
         goto done;
     }
     if ((rc = assemble(st, R, dense, &K, &M, &F, err))) goto done;
     lam = malloc((size_t)n * sizeof *lam);
     X = malloc((size_t)n * N * sizeof *X);
     md = calloc(1, sizeof *md);
-    if (!lam || !X || !md) { rc = TT_ERR(err, TT_ENOMEM, "m:modes: out of memory"); goto done; }
+    if (!lam || !X || !md) { rc = TT_ERR(err, TT_ENOMEM, "out of memory"); goto done; }
     if ((rc = eigenpairs(&K, &M, &F, dense, n, o, lam, X, &nmech, which, err))) goto done;
     rc = fill_modes(st, R, &M, n, nmech, which, lam, X, md, err);
 done:

@@ -113,7 +113,7 @@ static int eliminate(tt_reduction *R, const constraint *cn, elim_ws *w, tt_err *
                 int f = list[e];
                 if (f == piv || g[f] == 0) continue;
                 if (srow_add(r, f, -a * g[f] / gp) || ilist_add(&R->users[f], i))
-                    rc = TT_ERR(err, TT_ENOMEM, "m:modes: out of memory");
+                    rc = TT_ERR(err, TT_ENOMEM, "out of memory");
             }
             /* Drop exact cancellations so rows stay short. */
             for (int e = 0; e < r->n;)
@@ -197,7 +197,7 @@ static int eliminate_all(tt_reduction *R, const tt_struct *st, elim_ws *w, tt_er
     int rc = TT_OK;
     /* Nodes that nothing touches (a named node left unused) are held fixed. */
     char *used = calloc((size_t)st->nnodes + 1, 1);
-    if (!used) return TT_ERR(err, TT_ENOMEM, "m:modes: out of memory");
+    if (!used) return TT_ERR(err, TT_ENOMEM, "out of memory");
     for (int b = 0; b < st->nbeams; b++)
         for (int k = 0; k <= st->beams[b].ne; k++) used[st->beams[b].node[k]] = 1;
     for (int i = 0; i < st->nmasses; i++) used[st->masses[i].node] = 1;
@@ -267,7 +267,7 @@ static int renumber(tt_reduction *R, const tt_struct *st, const char *elim, int 
     R->dof = malloc(((size_t)R->ndof + 1) * sizeof *R->dof);
     if (!R->dof || !order || node_order(st, order)) {
         free(order);
-        return TT_ERR(err, TT_ENOMEM, "m:modes: out of memory");
+        return TT_ERR(err, TT_ENOMEM, "out of memory");
     }
     for (int r = 0; r < st->nnodes; r++)
         for (int k = 0; k < 6; k++) {
@@ -290,14 +290,14 @@ int tt_reduce_build(const tt_struct *st, tt_reduction **out, tt_err *err)
     w.list = calloc((size_t)ndof + 1, sizeof *w.list);
     w.elim = calloc((size_t)ndof + 1, 1);
     int rc = TT_OK;
-    if (!R || !w.g || !w.mark || !w.list || !w.elim) { rc = TT_ERR(err, TT_ENOMEM, "m:modes: out of memory"); goto done; }
+    if (!R || !w.g || !w.mark || !w.list || !w.elim) { rc = TT_ERR(err, TT_ENOMEM, "out of memory"); goto done; }
     R->ndof = ndof;
     R->T = calloc((size_t)ndof + 1, sizeof *R->T);
     R->users = calloc((size_t)ndof + 1, sizeof *R->users);
-    if (!R->T || !R->users) { rc = TT_ERR(err, TT_ENOMEM, "m:modes: out of memory"); goto done; }
+    if (!R->T || !R->users) { rc = TT_ERR(err, TT_ENOMEM, "out of memory"); goto done; }
     for (int i = 0; i < ndof; i++)
         if (srow_add(&R->T[i], i, 1.0) || ilist_add(&R->users[i], i)) {
-            rc = TT_ERR(err, TT_ENOMEM, "m:modes: out of memory");
+            rc = TT_ERR(err, TT_ENOMEM, "out of memory");
             goto done;
         }
     if ((rc = eliminate_all(R, st, &w, err))) goto done;

@@ -13,8 +13,8 @@ static int check_modes(const tt_struct *st, const tt_modes *md, int j, tt_err *e
 {
     const tt_modes_quad *qt = md->quad;
     if (!qt || qt->rev != st->rev)
-        return TT_ERR(err, TT_EINVAL, "modes: the structure changed since these modes were computed");
-    if (j < 0 || j >= md->n) return TT_ERR(err, TT_EINVAL, "modes: mode %d out of range 1..%d", j + 1, md->n);
+        return TT_ERR(err, TT_EINVAL, "the structure changed since these modes were computed");
+    if (j < 0 || j >= md->n) return TT_ERR(err, TT_EINVAL, "mode %d out of range 1..%d", j + 1, md->n);
     return TT_OK;
 }
 
@@ -42,14 +42,14 @@ int tt_modes_point(const tt_struct *st, const tt_modes *md, int j, tt_attach at,
     if (check_modes(st, md, j, err)) return err->code;
     double x0[3], th[3], u0[3];
     if (at.kind == TT_ATTACH_BEAM) {
-        if (at.id < 0 || at.id >= st->nbeams) return TT_ERR(err, TT_EINVAL, "modes: unknown beam %d", at.id);
+        if (at.id < 0 || at.id >= st->nbeams) return TT_ERR(err, TT_EINVAL, "unknown beam %d", at.id);
         const tt_beam *bm = &st->beams[at.id];
         double xi, q[12];
         int e = locate(bm, p, &xi, x0);
         elem_q(bm, md, e, j, q);
         tt_beam_section(bm, q, xi, u0, th);
     } else if (at.kind == TT_ATTACH_NODE) {
-        if (at.id < 0 || at.id >= st->nnodes) return TT_ERR(err, TT_EINVAL, "modes: unknown node %d", at.id);
+        if (at.id < 0 || at.id >= st->nnodes) return TT_ERR(err, TT_EINVAL, "unknown node %d", at.id);
         memcpy(x0, st->nodes[at.id].x, sizeof x0);
         for (int k = 0; k < 3; k++) {
             u0[k] = TT_AT(md->phi, 6 * at.id + k, j);
@@ -232,7 +232,7 @@ int tt_modes_quadratic_tables(const tt_struct *st, tt_modes *md, tt_err *err)
 {
     int nn = st->nnodes, n = md->n;
     tt_modes_quad *qt = calloc(1, sizeof *qt);
-    if (!qt) return TT_ERR(err, TT_ENOMEM, "m:modes: out of memory");
+    if (!qt) return TT_ERR(err, TT_ENOMEM, "out of memory");
     md->quad = qt;
     qt->rev = st->rev;
     qt->nbeams = st->nbeams;
@@ -244,7 +244,7 @@ int tt_modes_quadratic_tables(const tt_struct *st, tt_modes *md, tt_err *err)
     double *th = malloc((size_t)9 * (n + 1) * sizeof *th);
     int rc = TT_OK;
     if (!qt->psi || !qt->par || !th || tree_build(st, qt->par, &t))
-        rc = TT_ERR(err, TT_ENOMEM, "m:modes: out of memory");
+        rc = TT_ERR(err, TT_ENOMEM, "out of memory");
     for (int k = 0; rc == TT_OK && k < t.nreached; k++) {
         int v = t.order[k];
         if (qt->par[v] >= 0) tree_edge(st, md, &t, t.pe[v], qt->par[v], v, th);
@@ -262,7 +262,7 @@ int tt_modes_quadratic(const tt_struct *st, const tt_modes *md, int i, int j, tt
     const double *tab = qt->psi + (size_t)pair_index(i, j) * qt->nnodes * 3;
     double x0[3], ti[3], tj[3], base[3];
     if (at.kind == TT_ATTACH_BEAM) {
-        if (at.id < 0 || at.id >= st->nbeams) return TT_ERR(err, TT_EINVAL, "modes: unknown beam %d", at.id);
+        if (at.id < 0 || at.id >= st->nbeams) return TT_ERR(err, TT_EINVAL, "unknown beam %d", at.id);
         const tt_beam *bm = &st->beams[at.id];
         double xi, qi[12], qj[12], u[3], part[3];
         int e = locate(bm, p, &xi, x0);
@@ -281,7 +281,7 @@ int tt_modes_quadratic(const tt_struct *st, const tt_modes *md, int i, int j, tt
             for (int c = 0; c < 3; c++) base[c] = tab[3 * na + c] + part[c];
         }
     } else if (at.kind == TT_ATTACH_NODE) {
-        if (at.id < 0 || at.id >= st->nnodes) return TT_ERR(err, TT_EINVAL, "modes: unknown node %d", at.id);
+        if (at.id < 0 || at.id >= st->nnodes) return TT_ERR(err, TT_EINVAL, "unknown node %d", at.id);
         memcpy(x0, st->nodes[at.id].x, sizeof x0);
         for (int c = 0; c < 3; c++) {
             ti[c] = TT_AT(md->phi, 6 * at.id + 3 + c, i);

@@ -134,59 +134,58 @@ static int new_node(tt_struct *st, const double x[3], int beam, int index, const
     return st->nnodes++;
 }
 
-static int check_name(const char *what, const char *name, tt_err *err)
+static int check_name(const char *name, tt_err *err)
 {
-    if (!name || !*name) return TT_ERR(err, TT_EINVAL, "%s: a name is required", what);
-    if (strlen(name) >= 64) return TT_ERR(err, TT_EINVAL, "%s: name '%s' is too long", what, name);
+    if (!name || !*name) return TT_ERR(err, TT_EINVAL, "a name is required");
+    if (strlen(name) >= 64) return TT_ERR(err, TT_EINVAL, "name '%s' is too long", name);
     return TT_OK;
 }
 
 int tt_struct_add_node(tt_struct *st, const char *name, const double x[3], tt_err *err)
 {
-    if (check_name("m:node", name, err)) return -1;
-    if (strchr(name, '.')) return TT_ERR(err, TT_EINVAL, "m:node: name '%s' must not contain '.'", name), -1;
+    if (check_name(name, err)) return -1;
+    if (strchr(name, '.')) return TT_ERR(err, TT_EINVAL, "name '%s' must not contain '.'", name), -1;
     for (int i = 0; i < st->nnodes; i++)
         if (st->nodes[i].beam < 0 && strcmp(st->nodes[i].name, name) == 0)
-            return TT_ERR(err, TT_EINVAL, "m:node: node '%s' already exists", name), -1;
+            return TT_ERR(err, TT_EINVAL, "node '%s' already exists", name), -1;
     if (tt_struct_find_beam(st, name) >= 0)
-        return TT_ERR(err, TT_EINVAL, "m:node: '%s' is a beam name", name), -1;
+        return TT_ERR(err, TT_EINVAL, "'%s' is a beam name", name), -1;
     if (tt_struct_node_at(st, x) >= 0)
-        return TT_ERR(err, TT_EINVAL, "m:node: a node already exists at {%g, %g, %g}", x[0], x[1], x[2]), -1;
+        return TT_ERR(err, TT_EINVAL, "a node already exists at {%g, %g, %g}", x[0], x[1], x[2]), -1;
     st->rev++;
     return new_node(st, x, -1, 0, name, err);
 }
 
-static int positive(const char *what, const char *key, double v, tt_err *err)
+static int positive(const char *beam, const char *key, double v, tt_err *err)
 {
-    if (!(v > 0)) return TT_ERR(err, TT_EINVAL, "%s: '%s' must be positive (got %g)", what, key, v);
+    if (!(v > 0)) return TT_ERR(err, TT_EINVAL, "beam '%s': '%s' must be positive (got %g)", beam, key, v);
     return TT_OK;
 }
 
 int tt_struct_add_beam(tt_struct *st, const tt_beam_def *d, tt_err *err)
 {
-    const char *W = "m:beam";
-    if (check_name(W, d->name, err)) return err->code;
-    if (strchr(d->name, '.')) return TT_ERR(err, TT_EINVAL, "m:beam: name '%s' must not contain '.'", d->name);
+    if (check_name(d->name, err)) return err->code;
+    if (strchr(d->name, '.')) return TT_ERR(err, TT_EINVAL, "name '%s' must not contain '.'", d->name);
     if (tt_struct_find_beam(st, d->name) >= 0)
-        return TT_ERR(err, TT_EINVAL, "m:beam: beam '%s' already exists", d->name);
+        return TT_ERR(err, TT_EINVAL, "beam '%s' already exists", d->name);
     for (int i = 0; i < st->nnodes; i++)
         if (st->nodes[i].beam < 0 && strcmp(st->nodes[i].name, d->name) == 0)
-            return TT_ERR(err, TT_EINVAL, "m:beam: '%s' is a node name", d->name);
+            return TT_ERR(err, TT_EINVAL, "'%s' is a node name", d->name);
     if (d->elements < 1)
-        return TT_ERR(err, TT_EINVAL, "m:beam '%s': 'elements' must be at least 1 (got %d)", d->name, d->elements);
-    if (positive(W, "EA", d->EA, err) || positive(W, "GJ", d->GJ, err) ||
-        positive(W, "EI_flap", d->EI_flap, err) || positive(W, "EI_chord", d->EI_chord, err) ||
-        positive(W, "mass", d->mass, err))
+        return TT_ERR(err, TT_EINVAL, "beam '%s': 'elements' must be at least 1 (got %d)", d->name, d->elements);
+    if (positive(d->name, "EA", d->EA, err) || positive(d->name, "GJ", d->GJ, err) ||
+        positive(d->name, "EI_flap", d->EI_flap, err) || positive(d->name, "EI_chord", d->EI_chord, err) ||
+        positive(d->name, "mass", d->mass, err))
         return err->code;
     if (!(d->inertia >= 0) || isinf(d->inertia))
-        return TT_ERR(err, TT_EINVAL, "m:beam '%s': 'inertia' must be zero or positive (got %g)", d->name, d->inertia);
+        return TT_ERR(err, TT_EINVAL, "beam '%s': 'inertia' must be zero or positive (got %g)", d->name, d->inertia);
     if (!isfinite(d->mass) || !isfinite(d->cg))
-        return TT_ERR(err, TT_EINVAL, "m:beam '%s': 'mass' and 'cg' must be finite", d->name);
+        return TT_ERR(err, TT_EINVAL, "beam '%s': 'mass' and 'cg' must be finite", d->name);
     double ax[3] = { d->to[0] - d->from[0], d->to[1] - d->from[1], d->to[2] - d->from[2] };
     double L = sqrt(tt_v3_dot(ax, ax));
     double scale = fmax(extent(st), sqrt(tt_v3_dot(d->from, d->from)));
     if (!(L > 1e-9 * scale))
-        return TT_ERR(err, TT_EINVAL, "m:beam '%s': zero length (from and to coincide)", d->name);
+        return TT_ERR(err, TT_EINVAL, "beam '%s': zero length (from and to coincide)", d->name);
     tt_beam bm;
     memset(&bm, 0, sizeof bm);
     snprintf(bm.name, sizeof bm.name, "%s", d->name);
@@ -204,7 +203,7 @@ int tt_struct_add_beam(tt_struct *st, const tt_beam_def *d, tt_err *err)
     for (int k = 0; k < 3; k++) c[k] -= p * bm.e[0][k];
     double cl = sqrt(tt_v3_dot(c, c));
     if (!(cl > 1e-6 * cn))
-        return TT_ERR(err, TT_EINVAL, "m:beam '%s': 'chord_axis' must not be parallel to the beam", d->name);
+        return TT_ERR(err, TT_EINVAL, "beam '%s': 'chord_axis' must not be parallel to the beam", d->name);
     for (int k = 0; k < 3; k++) bm.e[1][k] = c[k] / cl;
     tt_v3_cross(bm.e[0], bm.e[1], bm.e[2]);
     bm.node = malloc((size_t)(bm.ne + 1) * sizeof *bm.node);
@@ -231,20 +230,20 @@ int tt_struct_add_beam(tt_struct *st, const tt_beam_def *d, tt_err *err)
     return TT_OK;
 }
 
-static int check_node(const tt_struct *st, const char *what, int node, tt_err *err)
+static int check_node(const tt_struct *st, int node, tt_err *err)
 {
-    if (node < 0 || node >= st->nnodes) return TT_ERR(err, TT_EINVAL, "%s: unknown node %d", what, node);
+    if (node < 0 || node >= st->nnodes) return TT_ERR(err, TT_EINVAL, "unknown node %d", node);
     return TT_OK;
 }
 
 int tt_struct_add_mass(tt_struct *st, int node, double mass, const double J[6],
                        const double cg[3], tt_err *err)
 {
-    if (check_node(st, "m:mass", node, err)) return err->code;
-    if (!(mass > 0) || isinf(mass)) return TT_ERR(err, TT_EINVAL, "m:mass: 'mass' must be positive (got %g)", mass);
+    if (check_node(st, node, err)) return err->code;
+    if (!(mass > 0) || isinf(mass)) return TT_ERR(err, TT_EINVAL, "'mass' must be positive (got %g)", mass);
     for (int k = 0; k < 3; k++)
         if (!(J[k] >= 0) || isinf(J[k]))
-            return TT_ERR(err, TT_EINVAL, "m:mass: 'inertia' moments must be zero or positive (got %g)", J[k]);
+            return TT_ERR(err, TT_EINVAL, "'inertia' moments must be zero or positive (got %g)", J[k]);
     if (GROW(st, masses, nmasses, capmasses)) return TT_ERR(err, TT_ENOMEM, "out of memory");
     tt_lmass *lm = &st->masses[st->nmasses++];
     lm->node = node;
@@ -258,14 +257,14 @@ int tt_struct_add_mass(tt_struct *st, int node, double mass, const double J[6],
 int tt_struct_add_spring(tt_struct *st, const char *name, int node, const double k[6],
                          tt_err *err)
 {
-    if (check_node(st, "m:spring", node, err)) return err->code;
+    if (check_node(st, node, err)) return err->code;
     int any = 0;
     for (int i = 0; i < 6; i++) {
         if (!(k[i] >= 0) || isinf(k[i]))
-            return TT_ERR(err, TT_EINVAL, "m:spring: stiffness %d must be zero or positive and finite (got %g)", i + 1, k[i]);
+            return TT_ERR(err, TT_EINVAL, "stiffness %d must be zero or positive and finite (got %g)", i + 1, k[i]);
         any |= k[i] > 0;
     }
-    if (!any) return TT_ERR(err, TT_EINVAL, "m:spring: every stiffness is zero");
+    if (!any) return TT_ERR(err, TT_EINVAL, "every stiffness is zero");
     if (GROW(st, springs, nsprings, capsprings)) return TT_ERR(err, TT_ENOMEM, "out of memory");
     tt_spring *s = &st->springs[st->nsprings++];
     if (name) snprintf(s->name, sizeof s->name, "%s", name);
@@ -278,8 +277,8 @@ int tt_struct_add_spring(tt_struct *st, const char *name, int node, const double
 
 int tt_struct_add_link(tt_struct *st, int master, int slave, tt_err *err)
 {
-    if (check_node(st, "m:link", master, err) || check_node(st, "m:link", slave, err)) return err->code;
-    if (master == slave) return TT_ERR(err, TT_EINVAL, "m:link: a node cannot be linked to itself");
+    if (check_node(st, master, err) || check_node(st, slave, err)) return err->code;
+    if (master == slave) return TT_ERR(err, TT_EINVAL, "a node cannot be linked to itself");
     if (GROW(st, links, nlinks, caplinks)) return TT_ERR(err, TT_ENOMEM, "out of memory");
     st->links[st->nlinks++] = (tt_link){ master, slave };
     st->rev++;
@@ -288,8 +287,8 @@ int tt_struct_add_link(tt_struct *st, int master, int slave, tt_err *err)
 
 int tt_struct_clamp(tt_struct *st, int node, int mask, tt_err *err)
 {
-    if (check_node(st, "m:clamp", node, err)) return err->code;
-    if (mask <= 0 || mask > 63) return TT_ERR(err, TT_EINVAL, "m:clamp: no degree of freedom selected");
+    if (check_node(st, node, err)) return err->code;
+    if (mask <= 0 || mask > 63) return TT_ERR(err, TT_EINVAL, "no degree of freedom selected");
     if (GROW(st, clamps, nclamps, capclamps)) return TT_ERR(err, TT_ENOMEM, "out of memory");
     st->clamps[st->nclamps++] = (tt_clampc){ node, mask };
     st->rev++;
