@@ -534,22 +534,12 @@ static int cmatrix_norm(lua_State *L)
     return 1;
 }
 
-/* Engine errors: misuse raises, numerical failure gives nil, message; both
- * say where they come from. */
-static int fail(lua_State *L, const char *who, const tt_err *e)
-{
-    tt_err m = *e;
-    snprintf(m.msg, sizeof m.msg, "%s: ", who);
-    strncat(m.msg, e->msg, sizeof m.msg - strlen(m.msg) - 1);
-    return tt_l_fail(L, NULL, &m);
-}
-
 static int matrix_inv(lua_State *L)
 {
     tt_mat *A = tt_l_checkmatrix(L, 1), *B = newmat(L, A->rows, A->cols);
     tt_err err;
     memcpy(B->a, A->a, (size_t)A->rows * A->cols * sizeof *B->a);
-    if (tt_linalg_inv(B, &err)) return fail(L, "ttail.matrix", &err);
+    if (tt_linalg_inv(B, &err)) return tt_l_fail(L, "ttail.matrix", &err);
     return 1;
 }
 
@@ -558,7 +548,7 @@ static int cmatrix_inv(lua_State *L)
     tt_cmat *A = tt_l_checkcmatrix(L, 1), *B = newcmat(L, A->rows, A->cols);
     tt_err err;
     memcpy(B->a, A->a, (size_t)A->rows * A->cols * sizeof *B->a);
-    if (tt_linalg_cinv(B, &err)) return fail(L, "ttail.cmatrix", &err);
+    if (tt_linalg_cinv(B, &err)) return tt_l_fail(L, "ttail.cmatrix", &err);
     return 1;
 }
 
@@ -576,7 +566,7 @@ static int m_solve(lua_State *L)
         tt_mat *LU = newmat(L, ra->rows, ra->cols), *X = newmat(L, rb->rows, rb->cols);
         memcpy(LU->a, ra->a, (size_t)ra->rows * ra->cols * sizeof *LU->a);
         memcpy(X->a, rb->a, (size_t)rb->rows * rb->cols * sizeof *X->a);
-        if (tt_linalg_solve(LU, X, &err)) return fail(L, who, &err);
+        if (tt_linalg_solve(LU, X, &err)) return tt_l_fail(L, who, &err);
         return 1;
     }
     tt_cmat *LU = ka == K_REAL ? tocomplex(L, ra) : NULL;
@@ -589,7 +579,7 @@ static int m_solve(lua_State *L)
         X = newcmat(L, cb->rows, cb->cols);
         memcpy(X->a, cb->a, (size_t)cb->rows * cb->cols * sizeof *X->a);
     }
-    if (tt_linalg_csolve(LU, X, &err)) return fail(L, who, &err);
+    if (tt_linalg_csolve(LU, X, &err)) return tt_l_fail(L, who, &err);
     return 1;
 }
 
@@ -636,7 +626,7 @@ static int m_eig(lua_State *L)
         }
         tt_mat *w = newmat(L, n, 1), *V = newmat(L, N, n);
         int vidx = lua_gettop(L);
-        if (tt_linalg_sygv_lowest(ra, rb, n, w->a, V, &err)) return fail(L, who, &err);
+        if (tt_linalg_sygv_lowest(ra, rb, n, w->a, V, &err)) return tt_l_fail(L, who, &err);
         lua_createtable(L, n, 0);
         for (int j = 0; j < n; j++) {
             lua_pushnumber(L, w->a[j]);
@@ -656,13 +646,13 @@ static int m_eig(lua_State *L)
     if (kb == K_OTHER) {
         W = newcmat(L, N, 1);
         int rc = ka == K_REAL ? tt_linalg_eig(ra, W->a, V, &err) : tt_linalg_ceig(ca, W->a, V, &err);
-        if (rc) return fail(L, who, &err);
+        if (rc) return tt_l_fail(L, who, &err);
     } else {
         if (ka == K_REAL) ca = tocomplex(L, ra);
         if (kb == K_REAL) cb = tocomplex(L, rb);
         tt_cmat *AB = newcmat(L, N, 2);
         W = AB;
-        if (tt_linalg_cggev(ca, cb, AB->a, AB->a + N, V, &err)) return fail(L, who, &err);
+        if (tt_linalg_cggev(ca, cb, AB->a, AB->a + N, V, &err)) return tt_l_fail(L, who, &err);
         for (int j = 0; j < N; j++) {
             double complex al = AB->a[j], be = AB->a[N + j];
             W->a[j] = be != 0 ? al / be : al != 0 ? HUGE_VAL : NAN;
