@@ -21,25 +21,10 @@ static void read_aero_opts(lua_State *L, int idx, const char *func, const tt_mod
         luaL_error(L, "%s: option 'sym': half models are not supported by the T-tail terms", func);
 }
 
-/* Modes of the model in a userdata slot freed by __gc (errors may unwind). */
-#define MODES_MT "ttail.csir.modes"
-static int modes_gc(lua_State *L)
-{
-    tt_modes **md = luaL_checkudata(L, 1, MODES_MT);
-    tt_modes_free(*md);
-    *md = NULL;
-    return 0;
-}
-
+/* Modes of the model in a box (errors may unwind). */
 static tt_modes *push_modes(lua_State *L, tt_model *m, int nmodes, const char *func)
 {
-    tt_modes **md = lua_newuserdatauv(L, sizeof *md, 0);
-    *md = NULL;
-    if (luaL_newmetatable(L, MODES_MT)) {
-        lua_pushcfunction(L, modes_gc);
-        lua_setfield(L, -2, "__gc");
-    }
-    lua_setmetatable(L, -2);
+    tt_modes **md = tt_l_newbox(L, tt_l_modes_release);
     tt_err err = { 0 };
     if (tt_aero_nboxes(m->aero) == 0) luaL_error(L, "%s: the model has no lifting surfaces", func);
     if (tt_aero_resolve(m->aero, m->st, &err) || tt_modes_compute(m->st, nmodes, md, &err)) {

@@ -415,23 +415,14 @@ int tt_l_flutter_run(lua_State *L, const char *func, const tt_flutter_sys *sys0,
 
 /* ---- Q tables owned by Lua (freed by __gc, so errors cannot leak them) ---- */
 
-#define QTAB_MT "ttail.qtable"
-
-static int qtab_gc(lua_State *L)
+static void qtab_release(void *slot)
 {
-    tt_qtab **t = luaL_checkudata(L, 1, QTAB_MT);
+    tt_qtab **t = slot;
     tt_qtab_free(*t);
     *t = NULL;
-    return 0;
 }
 
-tt_qtab **tt_l_flutter_newtable(lua_State *L)
-{
-    tt_qtab **t = lua_newuserdatauv(L, sizeof *t, 0);
-    *t = NULL;
-    luaL_setmetatable(L, QTAB_MT);
-    return t;
-}
+tt_qtab **tt_l_flutter_newtable(lua_State *L) { return tt_l_newbox(L, qtab_release); }
 
 /* ---- ttail.flutter{...} ---- */
 
@@ -680,10 +671,6 @@ void tt_l_flutter_open(lua_State *L, int mod)
     luaL_setfuncs(L, methods, 0);
     lua_pushcclosure(L, result_index, 1);
     lua_setfield(L, -2, "__index");
-    lua_pop(L, 1);
-    luaL_newmetatable(L, QTAB_MT);
-    lua_pushcfunction(L, qtab_gc);
-    lua_setfield(L, -2, "__gc");
     lua_pop(L, 1);
     lua_pushcfunction(L, l_flutter);
     lua_setfield(L, mod, "flutter");

@@ -671,7 +671,7 @@ static int m_eig(lua_State *L)
 void tt_l_matrix_open(lua_State *L, int mod)
 {
     static const luaL_Reg rmeta[] = {
-        { "__gc", matrix_gc }, { "__close", matrix_gc }, { "__tostring", matrix_tostring },
+        { "__gc", matrix_gc }, { "__tostring", matrix_tostring }, { "__index", matrix_index },
         { "__add", m_add }, { "__sub", m_sub }, { "__mul", m_mul }, { "__unm", m_unm },
         { NULL, NULL } };
     static const luaL_Reg rmethods[] = {
@@ -680,7 +680,7 @@ void tt_l_matrix_open(lua_State *L, int mod)
         { "totable", matrix_totable }, { "inv", matrix_inv }, { "solve", m_solve }, { "eig", m_eig },
         { NULL, NULL } };
     static const luaL_Reg cmeta[] = {
-        { "__gc", cmatrix_gc }, { "__close", cmatrix_gc }, { "__tostring", cmatrix_tostring },
+        { "__gc", cmatrix_gc }, { "__tostring", cmatrix_tostring }, { "__index", cmatrix_index },
         { "__add", m_add }, { "__sub", m_sub }, { "__mul", m_mul }, { "__unm", m_unm },
         { NULL, NULL } };
     static const luaL_Reg cmethods[] = {
@@ -689,19 +689,9 @@ void tt_l_matrix_open(lua_State *L, int mod)
         { "totable", cmatrix_totable }, { "inv", cmatrix_inv }, { "solve", m_solve }, { "eig", m_eig },
         { NULL, NULL } };
 
-    luaL_newmetatable(L, TT_MATRIX_MT);
-    luaL_setfuncs(L, rmeta, 0);
-    luaL_newlib(L, rmethods);
-    lua_pushcclosure(L, matrix_index, 1);
-    lua_setfield(L, -2, "__index");
-    lua_pop(L, 1);
-
-    luaL_newmetatable(L, TT_CMATRIX_MT);
-    luaL_setfuncs(L, cmeta, 0);
-    luaL_newlib(L, cmethods);
-    lua_pushcclosure(L, cmatrix_index, 1);
-    lua_setfield(L, -2, "__index");
-    lua_pop(L, 1);
+    tt_l_newclass(L, TT_MATRIX_MT, rmeta, rmethods);
+    tt_l_newclass(L, TT_CMATRIX_MT, cmeta, cmethods);
+    lua_pop(L, 2);
 
     lua_pushcfunction(L, matrix_new);
     lua_setfield(L, mod, "matrix");

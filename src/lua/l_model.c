@@ -72,21 +72,16 @@ static int model_index(lua_State *L)
 void tt_l_model_open(lua_State *L, int mod)
 {
     static const luaL_Reg meta[] = {
-        { "__gc", model_gc }, { "__close", model_gc }, { "__tostring", model_tostring },
+        { "__gc", model_gc }, { "__tostring", model_tostring }, { "__index", model_index },
         { NULL, NULL } };
-    luaL_newmetatable(L, TT_MODEL_MT);
-    luaL_setfuncs(L, meta, 0);
-    lua_newtable(L);
+    tt_l_newclass(L, TT_MODEL_MT, meta, NULL);
+    lua_getfield(L, -1, "methods");       /* each area adds its own */
     tt_l_struct_methods(L);
     tt_l_aero_methods(L);
     tt_l_flutter_methods(L);
     tt_l_uvlm_methods(L);
     tt_l_csir_methods(L);
-    lua_pushvalue(L, -1);
-    lua_setfield(L, -3, "methods");       /* for completion and help */
-    lua_pushcclosure(L, model_index, 1);
-    lua_setfield(L, -2, "__index");
-    lua_pop(L, 1);
+    lua_pop(L, 2);
     lua_pushcfunction(L, model_new);
     lua_setfield(L, mod, "model");
 }

@@ -168,7 +168,7 @@ static int gp_console(lua_State *L)
 void tt_l_plot_open(lua_State *L, int mod)
 {
     static const luaL_Reg meta[] = {
-        { "__gc", gp_close }, { "__close", gp_close }, { "__tostring", gp_tostring }, { NULL, NULL } };
+        { "__gc", gp_close }, { "__tostring", gp_tostring }, { NULL, NULL } };
     static const luaL_Reg methods[] = {
         { "send", gp_send }, { "data", gp_data }, { "sync", gp_sync }, { "errors", gp_errors },
         { "console", gp_console }, { "close", gp_close }, { NULL, NULL } };

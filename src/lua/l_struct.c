@@ -308,6 +308,13 @@ static int modes_gc(lua_State *L)
     return 0;
 }
 
+void tt_l_modes_release(void *slot)
+{
+    tt_modes **md = slot;
+    tt_modes_free(*md);
+    *md = NULL;
+}
+
 /* Replaced by the Lua table printer (modes.lua) once the policy is loaded. */
 static int modes_tostring(lua_State *L)
 {
@@ -533,18 +540,11 @@ static int l_modes(lua_State *L)
 
 static void modes_class(lua_State *L)
 {
-    static const luaL_Reg meta[] = { { "__gc", modes_gc }, { "__close", modes_gc },
-        { "__tostring", modes_tostring }, { NULL, NULL } };
+    static const luaL_Reg meta[] = { { "__gc", modes_gc }, { "__tostring", modes_tostring },
+        { "__index", modes_index }, { NULL, NULL } };
     static const luaL_Reg methods[] = { { "shape", modes_shape }, { "quadratic", modes_quadratic },
         { "energy", modes_energy }, { NULL, NULL } };
-    luaL_newmetatable(L, TT_MODES_MT);
-    luaL_setfuncs(L, meta, 0);
-    lua_newtable(L);
-    luaL_setfuncs(L, methods, 0);
-    lua_pushvalue(L, -1);
-    lua_setfield(L, -3, "methods");
-    lua_pushcclosure(L, modes_index, 1);
-    lua_setfield(L, -2, "__index");
+    tt_l_newclass(L, TT_MODES_MT, meta, methods);
     lua_pop(L, 1);
 }
 

@@ -37,6 +37,9 @@ struct tt_cmat;
 int tt_l_gaf_klist(lua_State *L, int idx, const char *func, double **k, int *single);
 int tt_l_gaf_push(lua_State *L, struct tt_cmat **Q, int nk, int single);
 
+/* Release function of a box (lutil.h) that owns a tt_modes (l_struct.c). */
+void tt_l_modes_release(void *slot);
+
 /* The model userdata: raises a type error naming the argument otherwise. */
 tt_model *tt_l_checkmodel(lua_State *L, int idx);
 #define TT_MODEL_MT "ttail.model"

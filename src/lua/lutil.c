@@ -150,9 +150,51 @@ int tt_l_fail(lua_State *L, const char *func, const tt_err *err)
 
 void tt_l_newclass(lua_State *L, const char *tname, const luaL_Reg *meta, const luaL_Reg *methods)
 {
-    luaL_newmetatable(L, tname);
-    luaL_setfuncs(L, meta, 0);
+    if (!luaL_newmetatable(L, tname)) return;
+    int mt = lua_gettop(L);
+    lua_CFunction index = NULL, gc = NULL;
+    for (const luaL_Reg *r = meta; r && r->name; r++) {
+        if (strcmp(r->name, "__index") == 0) { index = r->func; continue; }
+        if (strcmp(r->name, "__gc") == 0) gc = r->func;
+        lua_pushcfunction(L, r->func);
+        lua_setfield(L, mt, r->name);
+    }
+    if (gc) {
+        if (lua_getfield(L, mt, "__close") == LUA_TNIL) {
+            lua_pushcfunction(L, gc);
+            lua_setfield(L, mt, "__close");
+        }
+        lua_pop(L, 1);
+    }
     lua_newtable(L);
-    luaL_setfuncs(L, methods, 0);
-    lua_setfield(L, -2, "__index");
+    if (methods) luaL_setfuncs(L, methods, 0);
+    lua_pushvalue(L, -1);
+    lua_setfield(L, mt, "methods");
+    if (index) lua_pushcclosure(L, index, 1);
+    lua_setfield(L, mt, "__index");
+}
+
+#define TT_BOX_MT "ttail.box"
+
+typedef struct {
+    void (*release)(void *slot);
+    void *slot;             /* holds the owner's T *; only its address is handed out */
+} box_ud;
+
+static int box_gc(lua_State *L)
+{
+    box_ud *b = luaL_checkudata(L, 1, TT_BOX_MT);
+    b->release(&b->slot);
+    return 0;
+}
+
+void *tt_l_newbox(lua_State *L, void (*release)(void *slot))
+{
+    static const luaL_Reg meta[] = { { "__gc", box_gc }, { NULL, NULL } };
+    box_ud *b = lua_newuserdatauv(L, sizeof *b, 0);
+    b->release = release;
+    memset(&b->slot, 0, sizeof b->slot);
+    tt_l_newclass(L, TT_BOX_MT, meta, NULL);
+    lua_setmetatable(L, -2);
+    return &b->slot;
 }

@@ -34,8 +34,38 @@ const char *tt_l_session_str(lua_State *L, const char *key, const char *def);
  * func is NULL only while an engine message still carries its own prefix. */
 int tt_l_fail(lua_State *L, const char *func, const tt_err *err);
 
-/* Standard userdata metatable set-up: methods table as __index, plus the
- * given metamethods. Leaves the metatable on the stack. */
+/* ---- Userdata classes ----
+ * The one class constructor: creates the metatable tname (luaL_newmetatable
+ * also sets __name, which luaL_checkudata's messages and Lua's default
+ * tostring use) with the metamethods in meta (__gc, __close, __tostring,
+ * __call, operators ...). __close defaults to __gc, so every class that
+ * owns memory can be closed. The methods table goes into the metatable's
+ * "methods" field (for help, completion and Lua policy files) and serves as
+ * __index; an "__index" entry in meta is a C function that computes fields
+ * first: it is installed as a closure with the methods table as upvalue 1.
+ * meta and methods may be NULL. An existing class is left as it is. Leaves
+ * the metatable on the stack.
+ *
+ * Converting a hand-made metatable (l_flutter.c's ttail.flutter,
+ * l_uvlm.c's ttail.statespace, l_flutter_model.c's modes slot):
+ *     static const luaL_Reg meta[] = { { "__gc", result_gc },
+ *         { "__tostring", result_tostring }, { "__index", result_index },
+ *         { NULL, NULL } };
+ *     static const luaL_Reg methods[] = { { "eigen", result_eigen }, { NULL, NULL } };
+ *     tt_l_newclass(L, TT_FLUTTER_MT, meta, methods);
+ *     lua_pop(L, 1);
+ * A userdata that only owns one C pointer needs no class of its own: use
+ * the box below. */
 void tt_l_newclass(lua_State *L, const char *tname, const luaL_Reg *meta, const luaL_Reg *methods);
+
+/* The box: a userdata ("ttail.box") that owns one C object through a
+ * pointer slot, so that an error raised while the object is in use cannot
+ * leak it. tt_l_newbox pushes a box and returns the slot's address, NULL
+ * filled; the caller stores its pointer there (T **slot). __gc and __close
+ * call release(slot), which frees *slot and sets it to NULL, e.g.
+ *     static void qtab_release(void *slot) { tt_qtab **t = slot; tt_qtab_free(*t); *t = NULL; }
+ *     tt_qtab **t = tt_l_newbox(L, qtab_release);
+ * tt_l_modes_release (lbind.h) releases a tt_modes. */
+void *tt_l_newbox(lua_State *L, void (*release)(void *slot));
 
 #endif
