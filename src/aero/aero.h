@@ -110,6 +110,9 @@ int tt_vlm_d0(const tt_boxes *b, const tt_aero_opts *o, tt_mat *D0, tt_err *err)
  * parabolic or quartic increment (physics.md §1.4-1.6), images included.
  * Parallel over receiving boxes with OpenMP. */
 int tt_dlm_ajj(const tt_boxes *b, double kdim, const tt_aero_opts *o, tt_cmat *A, tt_err *err);
+/* Qjj = -A^-1 in place, from the A of tt_dlm_ajj: the one place the AIC is
+ * inverted (m:aic times the two steps apart). */
+int tt_dlm_qjj_from_ajj(tt_cmat *A, tt_err *err);
 /* Qjj = -A^-1 (n x n, allocated here): dcp = Qjj w. Checks mach in [0,1),
  * kdim >= 0. */
 int tt_dlm_qjj(const tt_boxes *b, double kdim, const tt_aero_opts *o, tt_cmat **Q, tt_err *err);

@@ -677,17 +677,23 @@ int tt_dlm_ajj(const tt_boxes *b, double kdim, const tt_aero_opts *o, tt_cmat *A
     return TT_OK;
 }
 
+int tt_dlm_qjj_from_ajj(tt_cmat *A, tt_err *err)
+{
+    if (tt_linalg_cinv(A, err)) return err->code;
+    size_t nn = (size_t)A->rows * (size_t)A->cols;
+    for (size_t i = 0; i < nn; i++) A->a[i] = -A->a[i];
+    return TT_OK;
+}
+
 int tt_dlm_qjj(const tt_boxes *b, double kdim, const tt_aero_opts *o, tt_cmat **Q, tt_err *err)
 {
     *Q = NULL;
     tt_cmat *A = tt_cmat_alloc(b->n, b->n);
     if (!A) return TT_ERR(err, TT_ENOMEM, "out of memory");
-    if (tt_dlm_ajj(b, kdim, o, A, err) || tt_linalg_cinv(A, err)) {
+    if (tt_dlm_ajj(b, kdim, o, A, err) || tt_dlm_qjj_from_ajj(A, err)) {
         tt_cmat_free(A);
         return err->code;
     }
-    size_t nn = (size_t)b->n * (size_t)b->n;
-    for (size_t i = 0; i < nn; i++) A->a[i] = -A->a[i];
     *Q = A;
     return TT_OK;
 }

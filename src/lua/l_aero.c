@@ -341,10 +341,7 @@ static int l_aic(lua_State *L)
     int rc = tt_dlm_ajj(b, k / m->bref, &o, Q, &err);
     tt_boxes_free(b);
     t1 = wall();
-    if (!rc && which[0] == 'Q') {
-        rc = tt_linalg_cinv(Q, &err);
-        for (size_t i = 0; i < (size_t)n * n; i++) Q->a[i] = -Q->a[i];
-    }
+    if (!rc && which[0] == 'Q') rc = tt_dlm_qjj_from_ajj(Q, &err);
     t2 = wall();
     if (rc) { tt_cmat_free(Q); return tt_l_fail(L, "m:aic", &err); }
     tt_l_pushcmatrix(L, Q);
