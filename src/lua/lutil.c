@@ -188,9 +188,16 @@ static int box_gc(lua_State *L)
     return 0;
 }
 
+static int box_tostring(lua_State *L)
+{
+    luaL_checkudata(L, 1, TT_BOX_MT);
+    lua_pushliteral(L, TT_BOX_MT " (owns a C object until collected or closed)");
+    return 1;
+}
+
 void *tt_l_newbox(lua_State *L, void (*release)(void *slot))
 {
-    static const luaL_Reg meta[] = { { "__gc", box_gc }, { NULL, NULL } };
+    static const luaL_Reg meta[] = { { "__gc", box_gc }, { "__tostring", box_tostring }, { NULL, NULL } };
     box_ud *b = lua_newuserdatauv(L, sizeof *b, 0);
     b->release = release;
     memset(&b->slot, 0, sizeof b->slot);
