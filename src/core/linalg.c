@@ -2,7 +2,18 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
+#include "config.h"
 #include "linalg.h"
+
+#ifdef HAVE_OPENBLAS
+/* Threaded OpenBLAS rounds differently for each thread count (LU, solves
+ * and products alike), and takes its count from OMP_NUM_THREADS: results
+ * would change with it. One BLAS thread keeps every result independent of
+ * the thread count; the engine's parallelism is its own OpenMP loops, and
+ * the large DLM inversion is no slower for it on a loaded two-core host. */
+void openblas_set_num_threads(int);
+__attribute__((constructor)) static void blas_single_thread(void) { openblas_set_num_threads(1); }
+#endif
 
 /* Fortran LAPACK/BLAS entry points (checked at configure time). Character
  * arguments carry gfortran's hidden length arguments (size_t, after the
