@@ -248,6 +248,15 @@ static void rotate(double p[3], const double R[3][3], const double o[3])
     for (int i = 0; i < 3; i++) p[i] = o[i] + r[i];
 }
 
+void tt_surface_incline(const tt_surface *s, double inc, double (*p)[3], int n)
+{
+    double ax[3], R[3][3];
+    tt_v3_sub(s->le[1], s->le[0], ax);
+    unit(ax);
+    rotmat(ax, inc * DEG, R);
+    for (int i = 0; i < n; i++) rotate(p[i], R, s->pivot);
+}
+
 int tt_aero_boxes(const tt_aero *a, const tt_aero_opts *o, tt_boxes **out, tt_err *err)
 {
     *out = NULL;
@@ -273,19 +282,16 @@ int tt_aero_boxes(const tt_aero *a, const tt_aero_opts *o, tt_boxes **out, tt_er
             tt_boxes_free(b);
             return TT_ERR(err, TT_EINVAL, "incidence: surface '%s' has no pivot", s->name);
         }
-        double ax[3], Rinc[3][3];
-        tt_v3_sub(s->le[1], s->le[0], ax);
-        unit(ax);
-        rotmat(ax, inc * DEG, Rinc);
         for (int i = 0; i < s->nspan; i++)
             for (int r = 0; r < s->nchord; r++, j++) {
                 b->surf[j] = is; b->strip[j] = i; b->row[j] = r;
-                for (int c = 0; c < 4; c++) {
-                    corner(s, i, r, c, b->corner[j][c]);
-                    if (inc != 0) rotate(b->corner[j][c], Rinc, s->pivot);
-                    if (aoa != 0) rotate(b->corner[j][c], Raoa, org);
-                }
+                for (int c = 0; c < 4; c++) corner(s, i, r, c, b->corner[j][c]);
             }
+        double (*pts)[3] = b->corner[b->first[is]];
+        int npts = 4 * (j - b->first[is]);
+        if (inc != 0) tt_surface_incline(s, inc, pts, npts);
+        if (aoa != 0)
+            for (int q = 0; q < npts; q++) rotate(pts[q], Raoa, org);
     }
     b->first[a->n] = j;
     if (tt_boxes_finish(b, err)) { tt_boxes_free(b); return err->code; }

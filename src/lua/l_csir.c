@@ -64,7 +64,8 @@ static int gaf_tterms(lua_State *L, int method)
     lua_settop(L, 2);
     tt_l_checkopts(L, 2, func, known, 0);
     tt_tterms_opts t;
-    tt_tterms_opts_init(&t, method);
+    tt_tterms_opts_init(&t);
+    t.method = method;
     t.quadratic = tt_l_optbool(L, 2, func, "quadratic", tt_l_session_bool(L, "quadratic", 1));
     t.chordwise = tt_l_optbool(L, 2, func, "chordwise", tt_l_session_bool(L, "chordwise", 1));
     lua_getfield(L, 2, "cv");

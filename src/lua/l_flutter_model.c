@@ -59,7 +59,8 @@ static int flutter_dlm(lua_State *L, tt_model *m, int tmethod)
         luaL_error(L, "%s: option 'cv' applies to method \"aim\" only", func);
     lua_pop(L, 1);
     tt_tterms_opts tto;
-    tt_tterms_opts_init(&tto, tmethod);
+    tt_tterms_opts_init(&tto);
+    tto.method = tmethod;
     tto.cv = tt_l_optnum(L, 2, func, "cv", tto.cv);
     tt_flutter_opts o;
     tt_flutter_opts_init(&o);

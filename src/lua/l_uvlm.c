@@ -33,7 +33,7 @@ typedef struct {
 } uvlm_args;
 
 static void read_args(lua_State *L, int idx, const char *func, tt_model *m, uvlm_args *a,
-                      tt_uvlm_scheme def_scheme)
+                      tt_uvlm_convection def_convection)
 {
     tt_l_checkopts(L, idx, func, common_opts, 0);
     if (strcmp(func, "gaf") != 0) {
@@ -44,7 +44,7 @@ static void read_args(lua_State *L, int idx, const char *func, tt_model *m, uvlm
         if (lua_getfield(L, idx, dlm_only[i]) != LUA_TNIL)
             luaL_error(L, "%s: option '%s' does not apply to the UVLM", func, dlm_only[i]);
         else lua_pop(L, 1);
-    tt_uvlm_opts_default(&a->o);
+    tt_uvlm_opts_init(&a->o);
     const char *meth = tt_l_optstr(L, idx, func, "method", "uvlm");
     if (strcmp(meth, "uvlm") != 0) luaL_error(L, "%s: option 'method' must be \"uvlm\" (got \"%s\")", func, meth);
     double mach = tt_l_optnum(L, idx, func, "mach", 0);
@@ -61,9 +61,9 @@ static void read_args(lua_State *L, int idx, const char *func, tt_model *m, uvlm
     if (!(a->o.newmark_damp >= 0 && a->o.newmark_damp < 0.5)) luaL_error(L, "%s: option 'newmark' must be in [0, 0.5)", func);
     a->o.core = tt_l_optnum(L, idx, func, "core", a->o.core);
     if (!(a->o.core > 0 && a->o.core < 0.1)) luaL_error(L, "%s: option 'core' must be in (0, 0.1)", func);
-    const char *sch = tt_l_optstr(L, idx, func, "convection", def_scheme == TT_UVLM_EXACT ? "exact" : "discrete");
-    if (strcmp(sch, "exact") == 0) a->o.scheme = TT_UVLM_EXACT;
-    else if (strcmp(sch, "discrete") == 0) a->o.scheme = TT_UVLM_DISCRETE;
+    const char *sch = tt_l_optstr(L, idx, func, "convection", def_convection == TT_UVLM_EXACT ? "exact" : "discrete");
+    if (strcmp(sch, "exact") == 0) a->o.convection = TT_UVLM_EXACT;
+    else if (strcmp(sch, "discrete") == 0) a->o.convection = TT_UVLM_DISCRETE;
     else luaL_error(L, "%s: option 'convection' must be \"exact\" or \"discrete\" (got \"%s\")", func, sch);
     a->nmodes = tt_l_optint(L, idx, func, "nmodes", 6);
     if (a->nmodes < 1) luaL_error(L, "%s: option 'nmodes' must be at least 1", func);
@@ -207,7 +207,7 @@ static int l_flutter_uvlm(lua_State *L)
     snprintf(r->solver, sizeof r->solver, "eig");
     snprintf(r->toggles, sizeof r->toggles, "floor=%s quadratic=%s chordwise=%s convection=%s",
              a.o.floor ? "on" : "off", a.o.quadratic ? "on" : "off", a.o.chordwise ? "on" : "off",
-             a.o.scheme == TT_UVLM_EXACT ? "exact" : "discrete");
+             a.o.convection == TT_UVLM_EXACT ? "exact" : "discrete");
     mesh_text(um->lat, &a.o, r->mesh, sizeof r->mesh);
     r->rho = a.rho;
     r->mach = 0;
@@ -266,7 +266,7 @@ static int l_gaf_uvlm(lua_State *L)
         int n = um->sys->n;
         tt_cmat *Q = tt_cmat_alloc(n, n);
         double complex s = I * k / m->bref, sig = s;
-        if (a.o.scheme == TT_UVLM_DISCRETE) {
+        if (a.o.convection == TT_UVLM_DISCRETE) {
             /* trapezoidal modal velocity, as in the coupled discrete system */
             double complex z = cexp(s * um->lat->dxw);
             sig = 2.0 / um->lat->dxw * (z - 1) / (z + 1);
@@ -345,7 +345,7 @@ static int l_statespace(lua_State *L)
     luaL_checktype(L, 2, LUA_TTABLE);
     uvlm_args a;
     read_args(L, 2, func, m, &a, TT_UVLM_DISCRETE);
-    if (a.o.scheme != TT_UVLM_DISCRETE)
+    if (a.o.convection != TT_UVLM_DISCRETE)
         luaL_error(L, "%s: option 'scheme': the state space is discrete-time", func);
     double V = tt_l_reqnum(L, 2, func, "V");
     if (!(V > 0)) luaL_error(L, "%s: option 'V' must be positive", func);

@@ -59,6 +59,7 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
+#include "core/biot.h"
 #include "core/vec3.h"
 #include "aero/aero.h"
 #include "tterms.h"
@@ -67,30 +68,15 @@
 #define FOUR_PI (4 * 3.14159265358979323846)
 #define CUTOFF 1e-5     /* field points this close to a vortex line get nothing from it */
 
-void tt_tterms_opts_init(tt_tterms_opts *t, int method)
+void tt_tterms_opts_init(tt_tterms_opts *o)
 {
-    t->method = method;
-    t->quadratic = 1;
-    t->chordwise = 1;
-    t->cv = 2;
+    o->method = TT_TTERMS_CSIR;
+    o->quadratic = 1;
+    o->chordwise = 1;
+    o->cv = 2;
 }
 
 /* ---- steady induced velocity ----------------------------------------------- */
-
-/* Unit-circulation velocity of the finite segment a -> b at p. */
-static void seg_vel(const double a[3], const double b[3], const double p[3], double v[3])
-{
-    double r0[3], r1[3], r2[3], c[3];
-    tt_v3_sub(b, a, r0); tt_v3_sub(p, a, r1); tt_v3_sub(p, b, r2);
-    tt_v3_cross(r1, r2, c);
-    double c2 = tt_v3_dot(c, c), l1 = sqrt(tt_v3_dot(r1, r1)), l2 = sqrt(tt_v3_dot(r2, r2));
-    if (c2 < CUTOFF * CUTOFF * tt_v3_dot(r0, r0) || l1 < CUTOFF || l2 < CUTOFF) {
-        v[0] = v[1] = v[2] = 0;
-        return;
-    }
-    double f = (tt_v3_dot(r0, r1) / l1 - tt_v3_dot(r0, r2) / l2) / (FOUR_PI * c2);
-    for (int d = 0; d < 3; d++) v[d] = f * c[d];
-}
 
 /* Unit-circulation velocity at p of the semi-infinite line from a along
  * the unit vector e. */
@@ -161,7 +147,8 @@ static void hs_field(const tt_boxes *b, const double (*P1)[3], const double (*P3
                 eA[2] = -eA[2]; eB[2] = -eB[2]; eA0[2] = -eA0[2]; eB0[2] = -eB0[2];
             }
             if (!p0 || !on_segment_line(A0, B0, p0)) {
-                seg_vel(A, B, p, w);
+                w[0] = w[1] = w[2] = 0;
+                tt_biot_segment(A, B, p, CUTOFF, w);
                 for (int d = 0; d < 3; d++) v[d] += g0[s] * w[d];
             }
             /* in from infinity to A, out from B */
@@ -252,7 +239,7 @@ static int tctx_build(const tt_model *m, const tt_modes *md, int nm, const tt_ae
     if (!c->F0 || !c->vinf || !c->dN || !c->g0 || !c->sl || !c->smid || !c->sg0 || !c->su || !c->st || !c->v0c || !c->v0l ||
         !c->v0s || !c->dw) {
         tctx_free(c);
-        return TT_ERR(err, TT_ENOMEM, "T-tail terms: out of memory");
+        return TT_ERR(err, TT_ENOMEM, "out of memory");
     }
     for (int p = 0; p < n; p++) {
         c->g0[p] = c->s->dcp[p] * b->dx[p] / 2;
@@ -314,11 +301,11 @@ static int tctx_build(const tt_model *m, const tt_modes *md, int nm, const tt_ae
     c->vinfs = malloc(ns * (size_t)n * 3 * sizeof *c->vinfs);
     if (!c->dvl || !c->dvs || !c->vinfl || !c->vinfs) {
         tctx_free(c);
-        return TT_ERR(err, TT_ENOMEM, "csir: out of memory");
+        return TT_ERR(err, TT_ENOMEM, "out of memory");
     }
     {
         double *one = malloc((size_t)n * sizeof *one);
-        if (!one) { tctx_free(c); return TT_ERR(err, TT_ENOMEM, "csir: out of memory"); }
+        if (!one) { tctx_free(c); return TT_ERR(err, TT_ENOMEM, "out of memory"); }
         for (int s = 0; s < n; s++) one[s] = 0;
         for (int s = 0; s < n; s++) {
             one[s] = 1;
@@ -338,7 +325,7 @@ static int tctx_build(const tt_model *m, const tt_modes *md, int nm, const tt_ae
      * legs turned with the surface), by central differences: the change of
      * v0 at the fixed control points */
     double (*Pp)[3] = malloc(8 * (size_t)n * sizeof *Pp);
-    if (!Pp) { tctx_free(c); return TT_ERR(err, TT_ENOMEM, "csir: out of memory"); }
+    if (!Pp) { tctx_free(c); return TT_ERR(err, TT_ENOMEM, "out of memory"); }
     double (*Pm)[3] = Pp + n, (*Qp)[3] = Pp + 2 * n, (*Qm)[3] = Pp + 3 * n;
     double (*Lp)[3] = Pp + 4 * n, (*Lm)[3] = Pp + 5 * n, (*Rp)[3] = Pp + 6 * n, (*Rm)[3] = Pp + 7 * n;
     const double hg = 1e-3;
@@ -558,7 +545,7 @@ static int add_csir(const tctx *c, const tt_cmat *Qjj, double kd, int chordwise,
     if (!W1 || !W2 || !W || !dW || !P || !dP || !dg) {
         tt_mat_free(W1); tt_mat_free(W2); tt_cmat_free(W); tt_cmat_free(dW);
         tt_cmat_free(P); tt_cmat_free(dP); free(dg);
-        return TT_ERR(err, TT_ENOMEM, "csir: out of memory");
+        return TT_ERR(err, TT_ENOMEM, "out of memory");
     }
     tt_aero_normalwash(b, c->bm, W1, W2);
     for (int h = 0; h < nm; h++)
@@ -613,19 +600,18 @@ int tt_tterms_gaf(const struct tt_model *m, const struct tt_modes *md, int nmode
 {
     for (int i = 0; i < nk; i++) Q[i] = NULL;
     if (t->method != TT_TTERMS_AIM && t->method != TT_TTERMS_CSIR)
-        return TT_ERR(err, TT_EINVAL, "T-tail terms: unknown method %d", t->method);
-    const char *name = t->method == TT_TTERMS_AIM ? "aim" : "csir";
+        return TT_ERR(err, TT_EINVAL, "unknown T-tail terms method %d", t->method);
     if (nmodes < 1 || nmodes > md->n)
-        return TT_ERR(err, TT_EINVAL, "%s: nmodes must be in 1..%d (got %d)", name, md->n, nmodes);
-    if (o->ysym) return TT_ERR(err, TT_EINVAL, "%s: half models (sym) are not supported", name);
+        return TT_ERR(err, TT_EINVAL, "nmodes must be in 1..%d (got %d)", md->n, nmodes);
+    if (o->ysym) return TT_ERR(err, TT_EINVAL, "half models (sym) are not supported");
     if (!(o->mach >= 0 && o->mach < 1))
-        return TT_ERR(err, TT_EINVAL, "%s: mach must be in [0, 1): subsonic only (got %g)", name, o->mach);
+        return TT_ERR(err, TT_EINVAL, "mach must be in [0, 1): subsonic only (got %g)", o->mach);
     for (int i = 0; i < nk; i++)
-        if (!(k[i] >= 0)) return TT_ERR(err, TT_EINVAL, "%s: k must be >= 0 (got %g)", name, k[i]);
+        if (!(k[i] >= 0)) return TT_ERR(err, TT_EINVAL, "k must be >= 0 (got %g)", k[i]);
     tctx c;
     if (tctx_build(m, md, nmodes, o, t->method == TT_TTERMS_CSIR, &c, err)) return err->code;
     tt_cmat *Qq = tt_cmat_alloc(nmodes, nmodes);
-    if (!Qq) { tctx_free(&c); return TT_ERR(err, TT_ENOMEM, "%s: out of memory", name); }
+    if (!Qq) { tctx_free(&c); return TT_ERR(err, TT_ENOMEM, "out of memory"); }
     if (t->quadratic && add_quadratic(m, md, &c, t->chordwise, Qq, err)) goto fail;
     for (int i = 0; i < nk; i++) {
         if (tt_interrupt_pending()) { TT_ERR(err, TT_EINTR, "interrupted"); goto fail; }
@@ -658,7 +644,7 @@ int tt_tterms_steady_gforce(const struct tt_model *m, const struct tt_modes *md,
                             const tt_aero_opts *o, int mode, double eps, double *G, tt_err *err)
 {
     if (nmodes < 1 || nmodes > md->n || mode < 0 || mode >= md->n)
-        return TT_ERR(err, TT_EINVAL, "steady gforce: mode %d / nmodes %d out of range 1..%d",
+        return TT_ERR(err, TT_EINVAL, "mode %d / nmodes %d out of range 1..%d",
                       mode + 1, nmodes, md->n);
     if (tt_aero_resolve(m->aero, m->st, err)) return err->code;
     tt_boxes *b0 = NULL, *b = NULL;
@@ -681,7 +667,7 @@ int tt_tterms_steady_gforce(const struct tt_model *m, const struct tt_modes *md,
     tt_mat *D = tt_mat_alloc(n, n), *w = tt_mat_alloc(n, 1);
     if (!D || !w) {
         tt_mat_free(D); tt_mat_free(w);
-        rc = TT_ERR(err, TT_ENOMEM, "steady gforce: out of memory");
+        rc = TT_ERR(err, TT_ENOMEM, "out of memory");
         goto done;
     }
     for (int p = 0; p < n; p++) w->a[p] = -b->normal[p][0];

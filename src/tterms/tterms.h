@@ -22,8 +22,8 @@ typedef struct tt_tterms_opts {
                              * fore-aft velocity, dL = L0 cv (-u_x')/U (default 2, q ~ V^2) */
 } tt_tterms_opts;
 
-/* Defaults: quadratic and chordwise on, cv = 2. */
-void tt_tterms_opts_init(tt_tterms_opts *t, int method);
+/* Defaults: CSIR, quadratic and chordwise on, cv = 2. */
+void tt_tterms_opts_init(tt_tterms_opts *o);
 
 /* Q(k) = Q_DLM(k) + T-tail terms, per unit dynamic pressure, for the first
  * nmodes modes at k[i] = omega bref / V (Q[i] nmodes x nmodes, allocated

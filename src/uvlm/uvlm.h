@@ -1,8 +1,9 @@
 /* Linearised unsteady vortex lattice method (physics.md section 4).
  *
  * Modules: uvlm_lattice.c (vortex rings from tt_surface, incidence, the
- * fin-HTP junction, wake geometry, intersection check), uvlm_biot.c
- * (Biot-Savart, AICs, floor images), uvlm_steady.c (loaded steady state and
+ * fin-HTP junction, wake geometry, intersection check, the vortex
+ * segments), uvlm_biot.c (rings and polygons with their floor images,
+ * AICs; the segment kernel is core/biot.h), uvlm_steady.c (loaded steady state and
  * vertex forces), uvlm_lin.c (linearisation about the loaded state, projected
  * on the structural modes), uvlm_ss.c (discrete-time state space, time
  * marching), uvlm_eig.c (z/Laplace-domain reduced eigenproblem, Newton,
@@ -20,12 +21,12 @@
 #include "core/linalg.h"
 #include "aero/aero.h"
 
-/* Wake and time treatment of the linear model. */
+/* Wake convection and time treatment of the linear model. */
 typedef enum {
     TT_UVLM_DISCRETE = 0,   /* CFL-1 delay line, backward-difference dGamma/dt, Newmark */
     TT_UVLM_EXACT           /* same lattice; wake rings delayed by their exact convection
                                time and continuous time (Laplace domain) */
-} tt_uvlm_scheme;
+} tt_uvlm_convection;
 
 typedef struct tt_uvlm_opts {
     double wake;            /* wake length in chords of the longest surface chord (>= 2) */
@@ -34,12 +35,12 @@ typedef struct tt_uvlm_opts {
     int chordwise;          /* keep chordwise (induced-drag) force components */
     int quadratic;          /* follower-force stiffness of steady loads via quadratic modes */
     int order;              /* dGamma/dt backward difference order (1 or 2) */
-    tt_uvlm_scheme scheme;
+    tt_uvlm_convection convection;
     double newmark_damp;    /* Newmark gamma = 1/2 + this (0: trapezoidal rule) */
     double core;            /* vortex core radius as a fraction of the longest chord */
 } tt_uvlm_opts;
 
-void tt_uvlm_opts_default(tt_uvlm_opts *o);
+void tt_uvlm_opts_init(tt_uvlm_opts *o);
 
 /* ---- lattice ---------------------------------------------------------- */
 
@@ -51,12 +52,23 @@ typedef struct tt_uvlm_surf {
     int src;                /* index of the tt_surface it was built from */
 } tt_uvlm_surf;
 
+/* A vortex segment va -> vb of the lattice and the rings whose circulation
+ * it carries, with their signs: ring[q] >= 0 is a bound ring, -1 - t the
+ * first wake row of strip t. */
+typedef struct tt_uvlm_seg {
+    int va, vb, nring;
+    int ring[2];
+    double sign[2];
+} tt_uvlm_seg;
+
 /* Vertex (i, j) of surface s (i = 0..M chordwise, j = 0..N spanwise) is
  * v0 + i*(N+1) + j; ring (i, j) is r0 + i*N + j with corners (i,j),
  * (i,j+1), (i+1,j+1), (i+1,j) in the sense of positive circulation, so a
  * positive circulation lifts along the surface normal. Wake ring (m, j) of
  * a surface sits m rows behind its trailing strip j; all wake rows have the
- * length dxw = V dt (CFL 1). */
+ * length dxw = V dt (CFL 1). The segments run per surface: the spanwise
+ * ones (i, j) -> (i, j+1) for i = 0..M (i = M the trailing edge), then the
+ * chordwise ones (i, j) -> (i+1, j). */
 typedef struct tt_uvlm_lattice {
     int nsurf;
     tt_uvlm_surf *s;
@@ -67,6 +79,8 @@ typedef struct tt_uvlm_lattice {
     double uinf[3];         /* free-stream direction */
     double core;            /* vortex core radius [m] */
     int floor;
+    int nseg;
+    tt_uvlm_seg *seg;       /* nseg bound segments */
 } tt_uvlm_lattice;
 
 /* Build the lattice. incidence[i] (deg, may be NULL) rotates surface i
@@ -85,13 +99,18 @@ void tt_uvlm_wake_ring(const tt_uvlm_lattice *lat, const double *zeta, int m, in
 /* Collocation point (ring centre), unit normal and area of bound ring r. */
 void tt_uvlm_ring_geom(const tt_uvlm_lattice *lat, const double *zeta, int r, double c[3],
                        double n[3], double *area);
+/* Circulation of segment g for bound circulations gamma, the wake carrying
+ * the trailing-edge circulation (so the trailing edge itself carries none). */
+double tt_uvlm_seg_gamma(const tt_uvlm_lattice *lat, const tt_uvlm_seg *g, const double *gamma);
+/* Midpoint and vector vb - va of segment g for vertices zeta. */
+void tt_uvlm_seg_geom(const tt_uvlm_seg *g, const double *zeta, double mid[3], double l[3]);
 
 /* ---- Biot-Savart ------------------------------------------------------ */
 
-/* Velocity at p of a straight segment a->b of unit circulation (zero inside
- * the core); adds to u. */
-void tt_uvlm_segment(const double a[3], const double b[3], const double p[3], double core,
-                     double u[3]);
+/* Velocity of a closed unit-circulation polygon (corners q in circulation
+ * order), floor image included; adds to u. */
+void tt_uvlm_polygon_vel(const double (*q)[3], int nq, const double p[3], double core, int floor,
+                         double u[3]);
 /* Velocity of a unit ring (corners q in circulation order), floor image included. */
 void tt_uvlm_ring_vel(const double q[4][3], const double p[3], double core, int floor, double u[3]);
 /* Normal-wash AICs at the collocation points: A0 (K x K) of the bound
@@ -113,9 +132,11 @@ int tt_uvlm_steady_solve(const tt_uvlm_lattice *lat, const tt_mat *A0, const tt_
                          tt_uvlm_steady **out, tt_err *err);
 void tt_uvlm_steady_free(tt_uvlm_steady *s);
 /* Quasi-steady Kutta-Joukowski vertex forces (rho = 1) for circulation
- * gamma on the lattice with vertices zeta, steady wake, free stream uinf. */
+ * gamma on the lattice with vertices zeta, steady wake, free stream uinf.
+ * fseg: workspace of 3 * lat->nseg doubles (the segment forces, computed
+ * in parallel and summed at the vertices in segment order). */
 void tt_uvlm_kj_forces(const tt_uvlm_lattice *lat, const double *zeta, const double *gamma,
-                       double *f);
+                       double *fseg, double *f);
 /* Total velocity (free stream + bound rings + steady wake) at p. */
 void tt_uvlm_steady_vel(const tt_uvlm_lattice *lat, const double *zeta, const double *gamma,
                         const double p[3], double u[3]);
@@ -163,9 +184,9 @@ int tt_uvlm_linearise(const tt_uvlm_lattice *lat, const tt_uvlm_modal *md, const
 void tt_uvlm_sys_free(tt_uvlm_sys *s);
 
 /* Aerodynamic transfer H(s) (n x n, per rho V^2) at s = p/V (1/m):
- * generalised force = rho V^2 H xi. In the discrete scheme z = exp(s dxw)
+ * generalised force = rho V^2 H xi. With discrete convection z = exp(s dxw)
  * and the modal velocity factor sigma is given (Newmark: v(z)/V);
- * sigma = s in the exact scheme (pass NAN to use that). */
+ * sigma = s with exact convection (pass NAN to use that). */
 int tt_uvlm_transfer(const tt_uvlm_sys *s, double complex sv, double complex sigma,
                      tt_cmat *H, tt_err *err);
 
@@ -186,7 +207,7 @@ int tt_uvlm_march_step(const tt_uvlm_lattice *lat, const tt_mat *A0, const tt_ma
 
 /* ---- stability -------------------------------------------------------- */
 
-/* Roots p (rad/s) of det(p^2 I + C p + K - rho V^2 H) = 0 (exact scheme)
+/* Roots p (rad/s) of det(p^2 I + C p + K - rho V^2 H) = 0 (exact convection)
  * or of the discrete system mapped by p = ln(z)/dt, by Newton iteration on
  * the small modal eigenproblem (successive linear problems). */
 int tt_uvlm_root(const tt_uvlm_sys *s, double V, double rho, double complex *p, tt_err *err);

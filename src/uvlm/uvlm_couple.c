@@ -26,12 +26,12 @@ int tt_uvlm_model_build(tt_model *m, int nmodes, const double *incidence, const 
     int rc;
     *out = NULL;
     int ns = tt_aero_nsurfaces(m->aero);
-    if (ns <= 0) return TT_ERR(err, TT_EINVAL, "uvlm: the model has no surfaces");
-    if (nmodes < 1) return TT_ERR(err, TT_EINVAL, "uvlm: nmodes must be at least 1 (got %d)", nmodes);
+    if (ns <= 0) return TT_ERR(err, TT_EINVAL, "the model has no surfaces");
+    if (nmodes < 1) return TT_ERR(err, TT_EINVAL, "nmodes must be at least 1 (got %d)", nmodes);
     if ((rc = tt_aero_resolve(m->aero, m->st, err))) return rc;
     tt_uvlm_model *um = calloc(1, sizeof *um);
     const tt_surface **sp = malloc(sizeof *sp * (size_t)ns);
-    if (!um || !sp) { free(um); free(sp); return TT_ERR(err, TT_ENOMEM, "uvlm: out of memory"); }
+    if (!um || !sp) { free(um); free(sp); return TT_ERR(err, TT_ENOMEM, "out of memory"); }
     for (int i = 0; i < ns; i++) sp[i] = tt_aero_surface(m->aero, i);
     if ((rc = tt_uvlm_lattice_build(sp, ns, incidence, o, &um->lat, err))) goto fail;
     if ((rc = tt_struct_modes(m->st, nmodes, &um->modes, err))) goto fail;
@@ -40,7 +40,7 @@ int tt_uvlm_model_build(tt_model *m, int nmodes, const double *incidence, const 
     int loaded = o->aoa != 0.0;
     for (int i = 0; incidence && i < ns; i++) loaded |= incidence[i] != 0.0;
     um->md = tt_uvlm_modal_alloc(n, nv, o->quadratic && loaded);
-    if (!um->md) { rc = TT_ERR(err, TT_ENOMEM, "uvlm: out of memory"); goto fail; }
+    if (!um->md) { rc = TT_ERR(err, TT_ENOMEM, "out of memory"); goto fail; }
     for (int j = 0; j < n; j++) {
         um->md->omega[j] = um->modes->omega[j];
         um->md->damp[j] = damp ? damp[j] : 0.0;

@@ -16,7 +16,7 @@ static void wake_factors(const tt_uvlm_sys *S, double complex s, double complex 
 {
     const tt_uvlm_lattice *lat = S->lat;
     double dx = lat->dxw;
-    if (S->opt.scheme == TT_UVLM_EXACT) {
+    if (S->opt.convection == TT_UVLM_EXACT) {
         /* row m spans (m + 1/4 .. m + 5/4) dx behind the trailing edge: its
          * circulation was shed (m + 3/4) dx / V ago */
         for (int m = 0; m < S->mw; m++) c[m] = cexp(-s * (m + 0.75) * dx);
@@ -40,7 +40,7 @@ static int small_csolve(tt_cmat *A, tt_cmat *B, tt_err *err)
         double big = cabs(TT_AT(A, k, k));
         for (int i = k + 1; i < n; i++)
             if (cabs(TT_AT(A, i, k)) > big) { big = cabs(TT_AT(A, i, k)); piv = i; }
-        if (big == 0) return TT_ERR(err, TT_ESING, "uvlm: singular wake system (column %d)", k + 1);
+        if (big == 0) return TT_ERR(err, TT_ESING, "singular wake system (column %d)", k + 1);
         if (piv != k) {
             for (int j = 0; j < n; j++) { double complex t = TT_AT(A, k, j); TT_AT(A, k, j) = TT_AT(A, piv, j); TT_AT(A, piv, j) = t; }
             for (int j = 0; j < m; j++) { double complex t = TT_AT(B, k, j); TT_AT(B, k, j) = TT_AT(B, piv, j); TT_AT(B, piv, j) = t; }
@@ -70,7 +70,7 @@ int tt_uvlm_transfer(const tt_uvlm_sys *S, double complex sv, double complex sig
     tt_cmat *HN = tt_cmat_alloc(N, N), *Z = tt_cmat_alloc(N, 2 * n);
     double complex *FgY = calloc((size_t)n * N, sizeof *FgY), *FdY = calloc((size_t)n * N, sizeof *FdY),
                    *FwS = calloc((size_t)n * N, sizeof *FwS);
-    if (!c || !HN || !Z || !FgY || !FdY || !FwS) { rc = TT_ERR(err, TT_ENOMEM, "uvlm: out of memory"); goto done; }
+    if (!c || !HN || !Z || !FgY || !FdY || !FwS) { rc = TT_ERR(err, TT_ENOMEM, "out of memory"); goto done; }
     if (isnan(creal(sigma))) sigma = sv;
     wake_factors(S, sv, c, &dfac);
     for (int t = 0; t < N; t++) TT_AT(HN, t, t) = 1.0;
@@ -133,7 +133,7 @@ static int flutter_matrix_scaled(const tt_uvlm_sys *S, double V, double rho, dou
 {
     int n = S->n, rc;
     double complex s = p / V, vel, acc, sigma;
-    if (S->opt.scheme == TT_UVLM_EXACT) {
+    if (S->opt.convection == TT_UVLM_EXACT) {
         vel = p;
         acc = p * p;
         sigma = s;
@@ -159,7 +159,7 @@ static int root_newton(const tt_uvlm_sys *S, double V, double rho, double lam, d
     int n = S->n, rc = TT_OK;
     tt_cmat *T = tt_cmat_alloc(n, n), *Tp = tt_cmat_alloc(n, n), *Tm = tt_cmat_alloc(n, n);
     double complex *al = malloc(sizeof *al * (size_t)n), *be = malloc(sizeof *be * (size_t)n);
-    if (!T || !Tp || !Tm || !al || !be) { rc = TT_ERR(err, TT_ENOMEM, "uvlm: out of memory"); goto done; }
+    if (!T || !Tp || !Tm || !al || !be) { rc = TT_ERR(err, TT_ENOMEM, "out of memory"); goto done; }
     double complex z = *p;
     int it;
     for (it = 0; it < 60; it++) {
@@ -177,11 +177,11 @@ static int root_newton(const tt_uvlm_sys *S, double V, double rho, double lam, d
             double complex m = al[q] / be[q];
             if (cabs(m) < best) { best = cabs(m); mu = m; }
         }
-        if (!isfinite(best)) { rc = TT_ERR(err, TT_ESING, "uvlm: flutter matrix derivative is singular"); goto done; }
+        if (!isfinite(best)) { rc = TT_ERR(err, TT_ESING, "flutter matrix derivative is singular"); goto done; }
         z -= mu;
         if (best < 1e-12 * cabs(z)) break;
     }
-    if (it == 60) rc = TT_ERR(err, TT_ECONV, "uvlm: root at V = %g m/s did not converge", V);
+    if (it == 60) rc = TT_ERR(err, TT_ECONV, "root at V = %g m/s did not converge", V);
     if (cimag(z) < 0) z = conj(z);
     *p = z;
 done:
@@ -223,7 +223,7 @@ static int track(const tt_uvlm_sys *S, double rho, double V0, double complex p0,
         if (rc == TT_EINTR || rc == TT_ENOMEM) { *err = e2; return rc; }
         if (rc || cabs(pb - pa) > 0.25 * cabs(pa) + 1e-9) {
             step *= 0.5;
-            if (step < 1e-6 * V1) { *err = e2; if (!rc) TT_ERR(err, TT_ECONV, "uvlm: mode lost at %g m/s", Vb); return err->code; }
+            if (step < 1e-6 * V1) { *err = e2; if (!rc) TT_ERR(err, TT_ECONV, "mode lost at %g m/s", Vb); return err->code; }
             continue;
         }
         Va = Vb;
@@ -245,19 +245,19 @@ int tt_uvlm_flutter(const tt_uvlm_sys *S, const double *V, int nV, double rho, d
     *out = NULL;
     for (int i = 0; i < nV; i++)
         if (!(V[i] > 0) || (i && V[i] <= V[i - 1]))
-            return TT_ERR(err, TT_EINVAL, "uvlm: speeds must be positive and increasing");
+            return TT_ERR(err, TT_EINVAL, "speeds must be positive and increasing");
     tt_uvlm_sweep *w = calloc(1, sizeof *w);
-    if (!w) return TT_ERR(err, TT_ENOMEM, "uvlm: out of memory");
+    if (!w) return TT_ERR(err, TT_ENOMEM, "out of memory");
     w->n = n;
     w->nV = nV;
     w->V = malloc(sizeof(double) * (size_t)nV);
     w->p = malloc(sizeof(double complex) * (size_t)nV * n);
-    if (!w->V || !w->p) { tt_uvlm_sweep_free(w); return TT_ERR(err, TT_ENOMEM, "uvlm: out of memory"); }
+    if (!w->V || !w->p) { tt_uvlm_sweep_free(w); return TT_ERR(err, TT_ENOMEM, "out of memory"); }
     memcpy(w->V, V, sizeof(double) * nV);
     start = malloc(sizeof *start * (size_t)n);
     mrc = calloc((size_t)n, sizeof *mrc);
     merr = calloc((size_t)n, sizeof *merr);
-    if (!start || !mrc || !merr) { rc = TT_ERR(err, TT_ENOMEM, "uvlm: out of memory"); goto fail; }
+    if (!start || !mrc || !merr) { rc = TT_ERR(err, TT_ENOMEM, "out of memory"); goto fail; }
     /* every mode is tracked on its own, so the modes run in parallel */
 #pragma omp parallel for schedule(dynamic, 1)
     for (int j = 0; j < n; j++) {
@@ -266,7 +266,7 @@ int tt_uvlm_flutter(const tt_uvlm_sys *S, const double *V, int nV, double rho, d
          * resolve */
         double V0 = V[0], om = S->omega[j], ze = S->damp[j];
         double complex p = -ze * om + I * om * sqrt(fmax(0, 1 - ze * ze));
-        if (S->opt.scheme == TT_UVLM_DISCRETE) {
+        if (S->opt.convection == TT_UVLM_DISCRETE) {
             double dt = S->lat->dxw / V0;
             p = I * 2.0 / dt * atan(om * dt / 2) - ze * om;
         }
@@ -287,7 +287,7 @@ int tt_uvlm_flutter(const tt_uvlm_sys *S, const double *V, int nV, double rho, d
     for (int j = 0; j < n; j++)
         for (int i = 0; i < j; i++)
             if (cabs(start[i] - start[j]) < 1e-8 * cabs(start[j])) {
-                rc = TT_ERR(err, TT_ECONV, "uvlm: modes %d and %d converge to the same root at %g m/s", i + 1,
+                rc = TT_ERR(err, TT_ECONV, "modes %d and %d converge to the same root at %g m/s", i + 1,
                             j + 1, V[0]);
                 goto fail;
             }

@@ -8,7 +8,7 @@
 #include "core/vec3.h"
 #include "uvlm.h"
 
-void tt_uvlm_opts_default(tt_uvlm_opts *o)
+void tt_uvlm_opts_init(tt_uvlm_opts *o)
 {
     o->wake = 10.0;
     o->floor = 0;
@@ -16,21 +16,9 @@ void tt_uvlm_opts_default(tt_uvlm_opts *o)
     o->chordwise = 1;
     o->quadratic = 0;
     o->order = 2;
-    o->scheme = TT_UVLM_EXACT;
+    o->convection = TT_UVLM_EXACT;
     o->newmark_damp = 0.0;
     o->core = 1e-6;
-}
-
-
-/* Rodrigues rotation of p about the axis (unit e) through o by angle t. */
-static void rotate(double p[3], const double o[3], const double e[3], double t)
-{
-    double d[3], exd[3], r[3], c = cos(t), s = sin(t);
-    tt_v3_sub(p, o, d);
-    tt_v3_cross(e, d, exd);
-    double ed = tt_v3_dot(e, d);
-    for (int k = 0; k < 3; k++) r[k] = d[k] * c + exd[k] * s + e[k] * ed * (1 - c);
-    for (int k = 0; k < 3; k++) p[k] = o[k] + r[k];
 }
 
 static double frac(const double *f, int i, int n) { return f ? f[i] : (double)i / n; }
@@ -50,18 +38,6 @@ static void surface_grid(const tt_surface *s, double *G)
             g[2] = le[2];
         }
     }
-}
-
-/* Unit span direction and normal (x cross span) of a surface description. */
-static void surface_axes(const tt_surface *s, double sd[3], double nd[3])
-{
-    static const double ex[3] = {1, 0, 0};
-    tt_v3_sub(s->le[1], s->le[0], sd);
-    double l = tt_v3_norm(sd);
-    for (int k = 0; k < 3; k++) sd[k] /= l;
-    tt_v3_cross(ex, sd, nd);
-    l = tt_v3_norm(nd);
-    for (int k = 0; k < 3; k++) nd[k] /= l;
 }
 
 /* Is p inside the planar quad q (corners in order, plane normal nrm) with margin tol? */
@@ -142,41 +118,38 @@ void tt_uvlm_lattice_free(tt_uvlm_lattice *lat)
     if (!lat) return;
     free(lat->s);
     free(lat->zeta);
+    free(lat->seg);
     free(lat);
 }
 
 int tt_uvlm_nwake(const tt_uvlm_lattice *lat) { return lat->mw * lat->nstrip; }
 
-int tt_uvlm_lattice_build(const tt_surface *const *surf, int nsurf, const double *incidence,
-                          const tt_uvlm_opts *o, tt_uvlm_lattice **out, tt_err *err)
+static int check_opts(int nsurf, const tt_uvlm_opts *o, tt_err *err)
 {
-    *out = NULL;
-    if (nsurf <= 0) return TT_ERR(err, TT_EINVAL, "uvlm: the model has no surfaces");
+    if (nsurf <= 0) return TT_ERR(err, TT_EINVAL, "the model has no surfaces");
     if (!(o->wake >= 2.0))
-        return TT_ERR(err, TT_EINVAL, "uvlm: wake of %g chords is shorter than two chords", o->wake);
+        return TT_ERR(err, TT_EINVAL, "wake of %g chords is shorter than two chords", o->wake);
     if (o->order != 1 && o->order != 2)
-        return TT_ERR(err, TT_EINVAL, "uvlm: order must be 1 or 2, not %d", o->order);
-    tt_uvlm_lattice *lat = calloc(1, sizeof *lat);
-    double **G = calloc((size_t)nsurf, sizeof *G);
-    int rc = TT_OK;
-    if (!lat || !G) { rc = TT_ERR(err, TT_ENOMEM, "uvlm: out of memory"); goto fail; }
-    lat->nsurf = nsurf;
-    lat->floor = o->floor;
-    lat->s = calloc((size_t)nsurf, sizeof *lat->s);
-    if (!lat->s) { rc = TT_ERR(err, TT_ENOMEM, "uvlm: out of memory"); goto fail; }
-    double cref = 0, dxw = INFINITY;
-    for (int s = 0; s < nsurf; s++) {
+        return TT_ERR(err, TT_EINVAL, "order must be 1 or 2, not %d", o->order);
+    return TT_OK;
+}
+
+/* Vertex, ring and strip numbering of every surface; the longest chord
+ * cref and the shortest box chord dxw. */
+static int number_surfaces(const tt_surface *const *surf, tt_uvlm_lattice *lat, double *cref,
+                           double *dxw, tt_err *err)
+{
+    *cref = 0;
+    *dxw = INFINITY;
+    for (int s = 0; s < lat->nsurf; s++) {
         const tt_surface *S = surf[s];
         int M = S->nchord, N = S->nspan;
-        if (M < 1 || N < 1) { rc = TT_ERR(err, TT_EINVAL, "uvlm: surface '%s' has no boxes", S->name); goto fail; }
-        G[s] = malloc(sizeof(double) * 3 * (size_t)(M + 1) * (N + 1));
-        if (!G[s]) { rc = TT_ERR(err, TT_ENOMEM, "uvlm: out of memory"); goto fail; }
-        surface_grid(S, G[s]);
+        if (M < 1 || N < 1) return TT_ERR(err, TT_EINVAL, "surface '%s' has no boxes", S->name);
         for (int k = 0; k < 2; k++) {
-            if (S->chord[k] > cref) cref = S->chord[k];
+            if (S->chord[k] > *cref) *cref = S->chord[k];
             for (int i = 0; i < M; i++) {
                 double d = S->chord[k] * (frac(S->chord_frac, i + 1, M) - frac(S->chord_frac, i, M));
-                if (d < dxw) dxw = d;
+                if (d < *dxw) *dxw = d;
             }
         }
         tt_uvlm_surf *ls = &lat->s[s];
@@ -190,82 +163,160 @@ int tt_uvlm_lattice_build(const tt_surface *const *surf, int nsurf, const double
         lat->nv += (M + 1) * (N + 1);
         lat->K += M * N;
         lat->nstrip += N;
+        lat->nseg += (M + 1) * N + M * (N + 1);
     }
-    if (!(dxw > 0)) { rc = TT_ERR(err, TT_EINVAL, "uvlm: a surface has a box of zero chord"); goto fail; }
-    double tol = 1e-9 * cref;
-    /* Incidence rotates about the surface's own span axis le[0] -> le[1]
-     * (the convention of tt_aero_boxes): positive moves the trailing edge
-     * against the normal, nose up for a wing defined left to right. */
+    if (!(*dxw > 0)) return TT_ERR(err, TT_EINVAL, "a surface has a box of zero chord");
+    return TT_OK;
+}
+
+/* The paper's remedy for the gap a rotated surface opens at a junction:
+ * a side edge of unrotated surface a that lay on surface b before b's
+ * rotation (outline q0) is carried along by it, so it meets the rotated
+ * surface again vertex for vertex. */
+static void follow_junction(const tt_surface *SA, double *GA, const tt_surface *SB, double incb,
+                            const double q0[4][3], double tol)
+{
+    int M = SA->nchord, N = SA->nspan;
+    double n0[3];
+    quad_normal(q0, n0);
+    for (int side = 0; side < 2; side++) {
+        int j = side ? N : 0, touch = 1;
+        for (int i = 0; i <= M && touch; i++) {
+            const double *g = GA + 3 * (i * (N + 1) + j);
+            double d[3];
+            tt_v3_sub(g, q0[0], d);
+            if (fabs(tt_v3_dot(d, n0)) > 1e3 * tol || !inside_quad(q0, n0, g, -1e3 * tol)) touch = 0;
+        }
+        if (!touch) continue;
+        for (int i = 0; i <= M; i++)
+            tt_surface_incline(SB, incb, (double (*)[3])(GA + 3 * (i * (N + 1) + j)), 1);
+    }
+}
+
+/* Incidence of every surface with a pivot, then the junction remedy.
+ * G holds the box grids of all surfaces, surface s from 3 * v0. */
+static int incline_surfaces(const tt_surface *const *surf, const tt_uvlm_lattice *lat,
+                            const double *incidence, double *G, double tol, tt_err *err)
+{
+    int nsurf = lat->nsurf;
     int *rot = calloc((size_t)nsurf, sizeof *rot);
-    if (!rot) { rc = TT_ERR(err, TT_ENOMEM, "uvlm: out of memory"); goto fail; }
-    double (*G0)[4][3] = malloc(sizeof *G0 * (size_t)nsurf);   /* unrotated outlines */
-    if (!G0) { free(rot); rc = TT_ERR(err, TT_ENOMEM, "uvlm: out of memory"); goto fail; }
-    for (int s = 0; s < nsurf; s++) outline(G[s], surf[s]->nchord, surf[s]->nspan, G0[s]);
+    double (*q0)[4][3] = malloc(sizeof *q0 * (size_t)nsurf);   /* unrotated outlines */
+    if (!rot || !q0) {
+        free(rot);
+        free(q0);
+        return TT_ERR(err, TT_ENOMEM, "out of memory");
+    }
     for (int s = 0; s < nsurf; s++) {
         const tt_surface *S = surf[s];
+        double *Gs = G + 3 * lat->s[s].v0;
+        outline(Gs, S->nchord, S->nspan, q0[s]);
         double th = incidence ? incidence[s] : 0.0;
         if (th == 0.0 || !S->has_pivot) continue;
-        double sd[3], nd[3];
-        surface_axes(S, sd, nd);
-        int nvs = (S->nchord + 1) * (S->nspan + 1);
-        for (int v = 0; v < nvs; v++) rotate(G[s] + 3 * v, S->pivot, sd, th * M_PI / 180.0);
+        tt_surface_incline(S, th, (double (*)[3])Gs, (S->nchord + 1) * (S->nspan + 1));
         rot[s] = 1;
     }
-    /* The paper's remedy for the gap a rotated surface opens at a junction:
-     * a side edge that lay on the unrotated surface is carried along by the
-     * rotation, so it meets the rotated surface again vertex for vertex. */
-    for (int a = 0; a < nsurf; a++) {
-        if (rot[a]) continue;
-        const tt_surface *SA = surf[a];
-        int M = SA->nchord, N = SA->nspan;
-        for (int b = 0; b < nsurf; b++) {
-            if (!rot[b] || b == a) continue;
-            const tt_surface *SB = surf[b];
-            double n0[3], sd[3], nd[3];
-            quad_normal(G0[b], n0);
-            surface_axes(SB, sd, nd);
-                for (int side = 0; side < 2; side++) {
-                int j = side ? N : 0, touch = 1;
-                for (int i = 0; i <= M && touch; i++) {
-                    const double *g = G[a] + 3 * (i * (N + 1) + j);
-                    double d[3];
-                    tt_v3_sub(g, G0[b][0], d);
-                    if (fabs(tt_v3_dot(d, n0)) > 1e3 * tol || !inside_quad(G0[b], n0, g, -1e3 * tol)) touch = 0;
-                }
-                if (!touch) continue;
-                for (int i = 0; i <= M; i++)
-                    rotate(G[a] + 3 * (i * (N + 1) + j), SB->pivot, sd, incidence[b] * M_PI / 180.0);
-            }
-        }
-    }
-    free(rot);
-    free(G0);
     for (int a = 0; a < nsurf; a++)
-        for (int b = 0; b < nsurf; b++)
-            if (a != b && crosses(G[a], surf[a]->nchord, surf[a]->nspan, G[b], surf[b]->nchord,
-                                  surf[b]->nspan, tol)) {
-                rc = TT_ERR(err, TT_EINVAL, "uvlm: surfaces '%s' and '%s' intersect", surf[a]->name,
-                            surf[b]->name);
-                goto fail;
-            }
-    lat->zeta = malloc(sizeof(double) * 3 * (size_t)lat->nv);
-    if (!lat->zeta) { rc = TT_ERR(err, TT_ENOMEM, "uvlm: out of memory"); goto fail; }
-    for (int s = 0; s < nsurf; s++) {
+        for (int b = 0; b < nsurf && !rot[a]; b++)
+            if (rot[b] && b != a)
+                follow_junction(surf[a], G + 3 * lat->s[a].v0, surf[b], incidence[b], q0[b], tol);
+    free(rot);
+    free(q0);
+    return TT_OK;
+}
+
+static int check_crossings(const tt_surface *const *surf, const tt_uvlm_lattice *lat,
+                           const double *G, double tol, tt_err *err)
+{
+    for (int a = 0; a < lat->nsurf; a++)
+        for (int b = 0; b < lat->nsurf; b++)
+            if (a != b && crosses(G + 3 * lat->s[a].v0, surf[a]->nchord, surf[a]->nspan,
+                                  G + 3 * lat->s[b].v0, surf[b]->nchord, surf[b]->nspan, tol))
+                return TT_ERR(err, TT_EINVAL, "surfaces '%s' and '%s' intersect", surf[a]->name,
+                              surf[b]->name);
+    return TT_OK;
+}
+
+/* Ring vertices a quarter box aft of the grid (the last row a quarter box
+ * behind the trailing edge), and each surface's chordwise direction. */
+static void place_rings(tt_uvlm_lattice *lat, const double *G)
+{
+    for (int s = 0; s < lat->nsurf; s++) {
         tt_uvlm_surf *ls = &lat->s[s];
         int M = ls->M, N = ls->N;
+        const double *Gs = G + 3 * ls->v0;
         for (int i = 0; i <= M; i++)
             for (int j = 0; j <= N; j++) {
-                const double *g = G[s] + 3 * (i * (N + 1) + j);
+                const double *g = Gs + 3 * (i * (N + 1) + j);
                 const double *h = (i < M) ? g + 3 * (N + 1) : g - 3 * (N + 1);
                 double w = (i < M) ? 0.25 : -0.25;
                 double *z = lat->zeta + 3 * (ls->v0 + i * (N + 1) + j);
                 for (int k = 0; k < 3; k++) z[k] = g[k] + w * (h[k] - g[k]);
             }
         double d[3];
-        tt_v3_sub(G[s] + 3 * (M * (N + 1)), G[s], d);
+        tt_v3_sub(Gs + 3 * (M * (N + 1)), Gs, d);
         double l = tt_v3_norm(d);
         for (int k = 0; k < 3; k++) ls->cdir[k] = d[k] / l;
     }
+}
+
+static void add_seg(tt_uvlm_seg *g, int va, int vb)
+{
+    g->va = va;
+    g->vb = vb;
+    g->nring = 0;
+}
+
+static void add_ring(tt_uvlm_seg *g, int ring, double sign)
+{
+    g->ring[g->nring] = ring;
+    g->sign[g->nring++] = sign;
+}
+
+/* The segments in the order of tt_uvlm_lattice's comment. */
+static void number_segments(tt_uvlm_lattice *lat)
+{
+    tt_uvlm_seg *g = lat->seg;
+    for (int s = 0; s < lat->nsurf; s++) {
+        const tt_uvlm_surf *ls = &lat->s[s];
+        int M = ls->M, N = ls->N, N1 = N + 1;
+        for (int i = 0; i <= M; i++)
+            for (int j = 0; j < N; j++, g++) {
+                add_seg(g, ls->v0 + i * N1 + j, ls->v0 + i * N1 + j + 1);
+                add_ring(g, i < M ? ls->r0 + i * N + j : -1 - (ls->t0 + j), 1);
+                if (i > 0) add_ring(g, ls->r0 + (i - 1) * N + j, -1);
+            }
+        for (int i = 0; i < M; i++)
+            for (int j = 0; j <= N; j++, g++) {
+                add_seg(g, ls->v0 + i * N1 + j, ls->v0 + (i + 1) * N1 + j);
+                if (j > 0) add_ring(g, ls->r0 + i * N + j - 1, 1);
+                if (j < N) add_ring(g, ls->r0 + i * N + j, -1);
+            }
+    }
+}
+
+int tt_uvlm_lattice_build(const tt_surface *const *surf, int nsurf, const double *incidence,
+                          const tt_uvlm_opts *o, tt_uvlm_lattice **out, tt_err *err)
+{
+    *out = NULL;
+    int rc;
+    if ((rc = check_opts(nsurf, o, err))) return rc;
+    tt_uvlm_lattice *lat = calloc(1, sizeof *lat);
+    double *G = NULL, cref, dxw;
+    if (!lat || !(lat->s = calloc((size_t)nsurf, sizeof *lat->s))) goto nomem;
+    lat->nsurf = nsurf;
+    lat->floor = o->floor;
+    if ((rc = number_surfaces(surf, lat, &cref, &dxw, err))) goto fail;
+    G = malloc(sizeof(double) * 3 * (size_t)lat->nv);
+    lat->zeta = malloc(sizeof(double) * 3 * (size_t)lat->nv);
+    lat->seg = malloc(sizeof *lat->seg * (size_t)lat->nseg);
+    if (!G || !lat->zeta || !lat->seg) goto nomem;
+    for (int s = 0; s < nsurf; s++) surface_grid(surf[s], G + 3 * lat->s[s].v0);
+    double tol = 1e-9 * cref;
+    if ((rc = incline_surfaces(surf, lat, incidence, G, tol, err)) ||
+        (rc = check_crossings(surf, lat, G, tol, err)))
+        goto fail;
+    place_rings(lat, G);
+    number_segments(lat);
     double al = o->aoa * M_PI / 180.0;
     lat->uinf[0] = cos(al);
     lat->uinf[1] = 0;
@@ -274,12 +325,12 @@ int tt_uvlm_lattice_build(const tt_surface *const *surf, int nsurf, const double
     lat->dxw = dxw;
     lat->mw = (int)ceil(o->wake * cref / dxw - 1e-9);
     lat->core = o->core * cref;
-    for (int s = 0; s < nsurf; s++) free(G[s]);
     free(G);
     *out = lat;
     return TT_OK;
+nomem:
+    rc = TT_ERR(err, TT_ENOMEM, "out of memory");
 fail:
-    if (G) for (int s = 0; s < nsurf; s++) free(G[s]);
     free(G);
     tt_uvlm_lattice_free(lat);
     return rc;
@@ -330,4 +381,21 @@ void tt_uvlm_ring_geom(const tt_uvlm_lattice *lat, const double *zeta, int r, do
     double l = tt_v3_norm(x);
     for (int k = 0; k < 3; k++) n[k] = x[k] / l;
     if (area) *area = 0.5 * l;
+}
+
+double tt_uvlm_seg_gamma(const tt_uvlm_lattice *lat, const tt_uvlm_seg *g, const double *gamma)
+{
+    double v = 0;
+    for (int q = 0; q < g->nring; q++)
+        v += g->sign[q] * gamma[g->ring[q] >= 0 ? g->ring[q] : tt_uvlm_te_ring(lat, -1 - g->ring[q])];
+    return v;
+}
+
+void tt_uvlm_seg_geom(const tt_uvlm_seg *g, const double *zeta, double mid[3], double l[3])
+{
+    const double *a = zeta + 3 * g->va, *b = zeta + 3 * g->vb;
+    for (int k = 0; k < 3; k++) {
+        mid[k] = 0.5 * (a[k] + b[k]);
+        l[k] = b[k] - a[k];
+    }
 }

@@ -47,45 +47,6 @@ void tt_uvlm_modal_free(tt_uvlm_modal *md)
     free(md);
 }
 
-/* Segment e of surface s: end vertices and the rings whose circulation it
- * carries (ring index, or -1-w for wake ring w of the first row). */
-typedef struct { int va, vb, nr, r[2]; double sg[2]; } seg_t;
-
-static int nseg_surf(const tt_uvlm_surf *ls) { return (ls->M + 1) * ls->N + ls->M * (ls->N + 1); }
-
-static void seg_info(const tt_uvlm_lattice *lat, int s, int e, seg_t *g)
-{
-    const tt_uvlm_surf *ls = &lat->s[s];
-    int M = ls->M, N = ls->N, N1 = N + 1;
-    g->nr = 0;
-    if (e < (M + 1) * N) {
-        int i = e / N, j = e % N;
-        g->va = ls->v0 + i * N1 + j;
-        g->vb = g->va + 1;
-        if (i < M) { g->r[g->nr] = ls->r0 + i * N + j; g->sg[g->nr++] = 1; }
-        else { g->r[g->nr] = -1 - (ls->t0 + j); g->sg[g->nr++] = 1; }
-        if (i > 0) { g->r[g->nr] = ls->r0 + (i - 1) * N + j; g->sg[g->nr++] = -1; }
-    } else {
-        e -= (M + 1) * N;
-        int i = e / N1, j = e % N1;
-        g->va = ls->v0 + i * N1 + j;
-        g->vb = g->va + N1;
-        if (j > 0) { g->r[g->nr] = ls->r0 + i * N + j - 1; g->sg[g->nr++] = 1; }
-        if (j < N) { g->r[g->nr] = ls->r0 + i * N + j; g->sg[g->nr++] = -1; }
-    }
-}
-
-/* Steady circulation of a segment; the first wake row carries the
- * trailing-edge circulation, so the trailing edge itself carries none. */
-static double seg_gamma0(const tt_uvlm_lattice *lat, const seg_t *g, const double *gamma0)
-{
-    double v = 0;
-    for (int q = 0; q < g->nr; q++)
-        v += g->sg[q] * gamma0[g->r[q] >= 0 ? g->r[q] : tt_uvlm_te_ring(lat, -1 - g->r[q])];
-    return v;
-}
-
-
 void tt_uvlm_sys_free(tt_uvlm_sys *s)
 {
     if (!s) return;
@@ -98,6 +59,76 @@ void tt_uvlm_sys_free(tt_uvlm_sys *s)
     free(s->te);
     tt_uvlm_steady_free(s->st);
     free(s);
+}
+
+/* Scratch of one linearisation. */
+typedef struct lin_ws {
+    double *Pu;             /* modal displacements seen by the forces, as md->u */
+    double *zeta;           /* 3*nv displaced vertices */
+    double *bc[2];          /* K boundary-condition residuals at +eps, -eps */
+    double *f[2];           /* 3*nv vertex forces at +eps, -eps */
+    double *fseg;           /* 3*nseg segment forces */
+    double *U0;             /* 3*nseg steady velocity at the segment midpoints */
+    double *W;              /* 3*nseg*n: Gamma0 (l x u_j) of the loaded segments */
+} lin_ws;
+
+static void lin_ws_free(lin_ws *w)
+{
+    free(w->Pu);
+    free(w->zeta);
+    free(w->bc[0]);
+    free(w->bc[1]);
+    free(w->f[0]);
+    free(w->f[1]);
+    free(w->fseg);
+    free(w->U0);
+    free(w->W);
+}
+
+static int lin_ws_alloc(lin_ws *w, const tt_uvlm_lattice *lat, int n)
+{
+    size_t nv3 = 3 * (size_t)lat->nv, ns3 = 3 * (size_t)lat->nseg;
+    memset(w, 0, sizeof *w);
+    w->Pu = malloc(sizeof(double) * nv3 * (size_t)n);
+    w->zeta = malloc(sizeof(double) * nv3);
+    w->fseg = malloc(sizeof(double) * ns3);
+    w->U0 = malloc(sizeof(double) * ns3);
+    w->W = calloc(ns3 * (size_t)n + 1, sizeof(double));
+    int ok = w->Pu && w->zeta && w->fseg && w->U0 && w->W;
+    for (int q = 0; q < 2; q++) {
+        w->bc[q] = malloc(sizeof(double) * (size_t)lat->K);
+        w->f[q] = malloc(sizeof(double) * nv3);
+        ok = ok && w->bc[q] && w->f[q];
+    }
+    if (!ok) lin_ws_free(w);
+    return ok;
+}
+
+#define UV(arr, j, v) ((arr) + 3 * ((size_t)(j) * nv + (v)))
+
+/* Surface of vertex v. */
+static const tt_uvlm_surf *vertex_surf(const tt_uvlm_lattice *lat, int v)
+{
+    const tt_uvlm_surf *ls = lat->s;
+    for (int s = 0; s < lat->nsurf; s++)
+        if (v >= lat->s[s].v0) ls = &lat->s[s];
+    return ls;
+}
+
+/* Drops the component along the surface's chord (option chordwise = 0). */
+static void drop_chordwise(const tt_uvlm_surf *ls, double u[3])
+{
+    double d = tt_v3_dot(u, ls->cdir);
+    for (int k = 0; k < 3; k++) u[k] -= d * ls->cdir[k];
+}
+
+static void force_modes(const tt_uvlm_lattice *lat, const tt_uvlm_modal *md, int chordwise, double *Pu)
+{
+    int n = md->n, nv = lat->nv;
+    memcpy(Pu, md->u, sizeof(double) * 3 * (size_t)n * nv);
+    if (chordwise) return;
+    for (int j = 0; j < n; j++)
+        for (int v = 0; v < nv; v++) drop_chordwise(vertex_surf(lat, v), UV(Pu, j, v));
 }
 
 /* Boundary-condition residual n . U at every collocation point for vertices zeta. */
@@ -114,71 +145,13 @@ static void bc_residual(const tt_uvlm_lattice *lat, const double *zeta, const do
     }
 }
 
-int tt_uvlm_linearise(const tt_uvlm_lattice *lat, const tt_uvlm_modal *md, const tt_uvlm_opts *o,
-                      tt_uvlm_sys **out, tt_err *err)
+/* Normal wash of the modal velocities (Bv) and the dGamma/dt force along
+ * the ring normals (Fd). */
+static void modal_velocity_terms(tt_uvlm_sys *S, const tt_uvlm_modal *md, const double *Pu)
 {
-    int rc = TT_OK;
-    *out = NULL;
-    if (md->nv != lat->nv)
-        return TT_ERR(err, TT_EINVAL, "uvlm: modes given at %d vertices, lattice has %d", md->nv, lat->nv);
-    tt_uvlm_sys *S = calloc(1, sizeof *S);
-    if (!S) return TT_ERR(err, TT_ENOMEM, "uvlm: out of memory");
-    int n = md->n, K = lat->K, Kw = tt_uvlm_nwake(lat), N = lat->nstrip, mw = lat->mw, nv = lat->nv;
-    S->lat = lat;
-    S->opt = *o;
-    S->n = n;
-    S->K = K;
-    S->Kw = Kw;
-    S->N = N;
-    S->mw = mw;
-    double *Pu = NULL, *zp = NULL, *ga = NULL, *gb = NULL, *fa = NULL, *fb = NULL, *U0 = NULL;
-    tt_mat *X = NULL;
-    S->omega = malloc(sizeof(double) * ((size_t)n + 1));
-    S->damp = malloc(sizeof(double) * ((size_t)n + 1));
-    S->te = malloc(sizeof(int) * ((size_t)N + 1));
-    S->gstruct = calloc((size_t)n + 1, sizeof(double));
-    if (!S->omega || !S->damp || !S->te || !S->gstruct) goto nomem;
-    memcpy(S->omega, md->omega, sizeof(double) * n);
-    memcpy(S->damp, md->damp, sizeof(double) * n);
-    for (int t = 0; t < N; t++) S->te[t] = tt_uvlm_te_ring(lat, t);
-    if ((rc = tt_uvlm_aic(lat, &S->A0, &S->A0w, err))) goto fail;
-    if ((rc = tt_uvlm_steady_solve(lat, S->A0, S->A0w, &S->st, err))) goto fail;
-    const double *g0 = S->st->gamma;
-    int loaded = S->st->loaded;
-
-    S->Bz = tt_mat_alloc(K, n);
-    S->Bv = tt_mat_alloc(K, n);
-    S->Fg = tt_mat_alloc(n, K);
-    S->Fw = tt_mat_alloc(n, Kw);
-    S->Fd = tt_mat_alloc(n, K);
-    S->Fz = tt_mat_alloc(n, n);
-    S->Fv = tt_mat_alloc(n, n);
-    Pu = malloc(sizeof(double) * 3 * (size_t)n * nv);
-    zp = malloc(sizeof(double) * 3 * (size_t)nv);
-    ga = malloc(sizeof(double) * (size_t)K);
-    gb = malloc(sizeof(double) * (size_t)K);
-    fa = malloc(sizeof(double) * 3 * (size_t)nv);
-    fb = malloc(sizeof(double) * 3 * (size_t)nv);
-    if (!S->Bz || !S->Bv || !S->Fg || !S->Fw || !S->Fd || !S->Fz || !S->Fv || !Pu || !zp || !ga ||
-        !gb || !fa || !fb)
-        goto nomem;
-
-    /* modal displacements seen by the forces (chordwise part dropped on request) */
-    memcpy(Pu, md->u, sizeof(double) * 3 * (size_t)n * nv);
-    if (!o->chordwise)
-        for (int s = 0; s < lat->nsurf; s++) {
-            const tt_uvlm_surf *ls = &lat->s[s];
-            int nvs = (ls->M + 1) * (ls->N + 1);
-            for (int j = 0; j < n; j++)
-                for (int v = ls->v0; v < ls->v0 + nvs; v++) {
-                    double *u = Pu + 3 * ((size_t)j * nv + v), d = tt_v3_dot(u, ls->cdir);
-                    for (int k = 0; k < 3; k++) u[k] -= d * ls->cdir[k];
-                }
-        }
-#define UV(arr, j, v) ((arr) + 3 * ((size_t)(j) * nv + (v)))
-
-    /* boundary condition: modal velocity and geometry */
-    for (int i = 0; i < K; i++) {
+    const tt_uvlm_lattice *lat = S->lat;
+    int n = S->n, nv = lat->nv;
+    for (int i = 0; i < S->K; i++) {
         double c[3], nn[3], area;
         int cv[4];
         tt_uvlm_ring_geom(lat, lat->zeta, i, c, nn, &area);
@@ -194,135 +167,166 @@ int tt_uvlm_linearise(const tt_uvlm_lattice *lat, const tt_uvlm_modal *md, const
             TT_AT(S->Fd, j, i) = area * tt_v3_dot(nn, pc);
         }
     }
+}
+
+/* Change of the boundary condition (Bz) and of the loaded vertex forces
+ * (Fz) with the geometry, by central differences along each mode. */
+static void geometry_terms(tt_uvlm_sys *S, const tt_uvlm_modal *md, lin_ws *w)
+{
+    const tt_uvlm_lattice *lat = S->lat;
+    const double *g0 = S->st->gamma;
+    int n = S->n, nv = lat->nv, loaded = S->st->loaded;
     for (int j = 0; j < n; j++) {
         double umax = 0;
         for (int v = 0; v < nv; v++)
             for (int k = 0; k < 3; k++) umax = fmax(umax, fabs(UV(md->u, j, v)[k]));
         if (umax == 0) continue;
         double eps = 1e-5 * lat->cref / umax;
-        for (int sgn = 0; sgn < 2; sgn++) {
-            double e = sgn ? -eps : eps;
-            for (int v = 0; v < 3 * nv; v++) zp[v] = lat->zeta[v] + e * md->u[3 * (size_t)j * nv + v];
-            bc_residual(lat, zp, g0, loaded, sgn ? gb : ga);
-            if (loaded) tt_uvlm_kj_forces(lat, zp, g0, sgn ? fb : fa);
+        for (int q = 0; q < 2; q++) {
+            double e = q ? -eps : eps;
+            for (int v = 0; v < 3 * nv; v++) w->zeta[v] = lat->zeta[v] + e * md->u[3 * (size_t)j * nv + v];
+            bc_residual(lat, w->zeta, g0, loaded, w->bc[q]);
+            if (loaded) tt_uvlm_kj_forces(lat, w->zeta, g0, w->fseg, w->f[q]);
         }
-        for (int i = 0; i < K; i++) TT_AT(S->Bz, i, j) = (ga[i] - gb[i]) / (2 * eps);
-        if (loaded)
-            for (int jj = 0; jj < n; jj++) {
-                double q = 0;
-                for (int v = 0; v < nv; v++)
-                    for (int k = 0; k < 3; k++) q += (fa[3 * v + k] - fb[3 * v + k]) * UV(Pu, jj, v)[k];
-                TT_AT(S->Fz, jj, j) = q / (2 * eps);
-            }
+        for (int i = 0; i < S->K; i++) TT_AT(S->Bz, i, j) = (w->bc[0][i] - w->bc[1][i]) / (2 * eps);
+        if (!loaded) continue;
+        for (int jj = 0; jj < n; jj++) {
+            double q = 0;
+            for (int v = 0; v < nv; v++)
+                for (int k = 0; k < 3; k++) q += (w->f[0][3 * v + k] - w->f[1][3 * v + k]) * UV(w->Pu, jj, v)[k];
+            TT_AT(S->Fz, jj, j) = q / (2 * eps);
+        }
     }
-    /* follower-force stiffness of the steady loads */
-    if (loaded && o->quadratic && md->psi)
-        for (int j = 0; j < n; j++)
-            for (int k = 0; k < n; k++) {
-                double q = 0;
-                for (int v = 0; v < nv; v++) {
-                    const double *ps = md->psi + 3 * (((size_t)j * n + k) * nv + v);
-                    double pp[3];
-                    memcpy(pp, ps, sizeof pp);
-                    if (!o->chordwise) {
-                        const tt_uvlm_surf *ls = lat->s;
-                        for (int s = 0; s < lat->nsurf; s++)
-                            if (v >= lat->s[s].v0) ls = &lat->s[s];
-                        double d = tt_v3_dot(pp, ls->cdir);
-                        for (int c = 0; c < 3; c++) pp[c] -= d * ls->cdir[c];
-                    }
-                    q += tt_v3_dot(S->st->f + 3 * v, pp);
-                }
-                TT_AT(S->Fz, j, k) += q;
-            }
+}
 
-    /* Kutta-Joukowski: per segment, with the steady total velocity U0 at its midpoint */
-    int nsegt = 0;
-    for (int s = 0; s < lat->nsurf; s++) nsegt += nseg_surf(&lat->s[s]);
-    seg_t *sg = malloc(sizeof *sg * (size_t)nsegt);
-    U0 = malloc(sizeof(double) * 3 * (size_t)nsegt);
-    double *W = loaded ? malloc(sizeof(double) * 3 * (size_t)nsegt * n) : NULL;
-    if (!sg || !U0 || (loaded && !W)) { free(sg); free(W); goto nomem; }
-    for (int s = 0, e0 = 0; s < lat->nsurf; s++) {
-        int ns = nseg_surf(&lat->s[s]);
-        for (int e = 0; e < ns; e++) seg_info(lat, s, e, &sg[e0 + e]);
-        e0 += ns;
-    }
+/* Follower-force stiffness of the steady vertex loads through the
+ * quadratic mode components. */
+static void follower_terms(tt_uvlm_sys *S, const tt_uvlm_modal *md, int chordwise)
+{
+    const tt_uvlm_lattice *lat = S->lat;
+    int n = S->n, nv = lat->nv;
+    for (int j = 0; j < n; j++)
+        for (int k = 0; k < n; k++) {
+            double q = 0;
+            for (int v = 0; v < nv; v++) {
+                double pp[3];
+                memcpy(pp, md->psi + 3 * (((size_t)j * n + k) * nv + v), sizeof pp);
+                if (!chordwise) drop_chordwise(vertex_surf(lat, v), pp);
+                q += tt_v3_dot(S->st->f + 3 * v, pp);
+            }
+            TT_AT(S->Fz, j, k) += q;
+        }
+}
+
+/* Steady total velocity at every segment midpoint. */
+static void segment_velocities(const tt_uvlm_sys *S, double *U0)
+{
+    const tt_uvlm_lattice *lat = S->lat;
 #pragma omp parallel for schedule(dynamic, 8)
-    for (int e = 0; e < nsegt; e++) {
-        const double *a = lat->zeta + 3 * sg[e].va, *b = lat->zeta + 3 * sg[e].vb;
-        double mid[3] = {0.5 * (a[0] + b[0]), 0.5 * (a[1] + b[1]), 0.5 * (a[2] + b[2])};
-        if (loaded) tt_uvlm_steady_vel(lat, lat->zeta, g0, mid, U0 + 3 * e);
+    for (int e = 0; e < lat->nseg; e++) {
+        double mid[3], l[3];
+        tt_uvlm_seg_geom(&lat->seg[e], lat->zeta, mid, l);
+        if (S->st->loaded) tt_uvlm_steady_vel(lat, lat->zeta, S->st->gamma, mid, U0 + 3 * e);
         else memcpy(U0 + 3 * e, lat->uinf, 3 * sizeof(double));
     }
-    for (int e = 0; e < nsegt; e++) {
-        const seg_t *g = &sg[e];
-        const double *a = lat->zeta + 3 * g->va, *b = lat->zeta + 3 * g->vb;
-        double l[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]}, vl[3];
-        tt_v3_cross(U0 + 3 * e, l, vl);
-        double gs0 = seg_gamma0(lat, g, g0);
+}
+
+/* Kutta-Joukowski per segment in the steady velocity U0: perturbation
+ * circulation (Fg, Fw), velocity of the loaded segment (Fv), and W, the
+ * weights of the perturbation velocity induced at the loaded segments. */
+static void segment_terms(tt_uvlm_sys *S, const tt_uvlm_modal *md, lin_ws *w)
+{
+    const tt_uvlm_lattice *lat = S->lat;
+    int n = S->n, nv = lat->nv;
+    for (int e = 0; e < lat->nseg; e++) {
+        const tt_uvlm_seg *g = &lat->seg[e];
+        double mid[3], l[3], vl[3];
+        tt_uvlm_seg_geom(g, lat->zeta, mid, l);
+        tt_v3_cross(w->U0 + 3 * e, l, vl);
+        double gs0 = tt_uvlm_seg_gamma(lat, g, S->st->gamma);
         for (int j = 0; j < n; j++) {
             double ub[3];
-            for (int k = 0; k < 3; k++) ub[k] = 0.5 * (UV(Pu, j, g->va)[k] + UV(Pu, j, g->vb)[k]);
+            for (int k = 0; k < 3; k++) ub[k] = 0.5 * (UV(w->Pu, j, g->va)[k] + UV(w->Pu, j, g->vb)[k]);
             double q = tt_v3_dot(vl, ub);
-            for (int c = 0; c < g->nr; c++) {
-                if (g->r[c] >= 0) TT_AT(S->Fg, j, g->r[c]) += g->sg[c] * q;
-                else TT_AT(S->Fw, j, -1 - g->r[c]) += g->sg[c] * q;
+            for (int c = 0; c < g->nring; c++) {
+                if (g->ring[c] >= 0) TT_AT(S->Fg, j, g->ring[c]) += g->sign[c] * q;
+                else TT_AT(S->Fw, j, -1 - g->ring[c]) += g->sign[c] * q;
             }
-            if (gs0 != 0.0) {
-                double lu[3];
-                tt_v3_cross(l, ub, lu);
-                for (int k = 0; k < 3; k++) W[3 * ((size_t)e * n + j) + k] = gs0 * lu[k];
-                /* in-plane (and any) velocity of the loaded segment: -Gamma0 (v x l) */
-                for (int jk = 0; jk < n; jk++) {
-                    double vk[3], vkl[3];
-                    for (int k = 0; k < 3; k++) vk[k] = 0.5 * (UV(md->u, jk, g->va)[k] + UV(md->u, jk, g->vb)[k]);
-                    tt_v3_cross(vk, l, vkl);
-                    TT_AT(S->Fv, j, jk) -= gs0 * tt_v3_dot(vkl, ub);
-                }
-            } else if (loaded)
-                for (int k = 0; k < 3; k++) W[3 * ((size_t)e * n + j) + k] = 0;
+            if (gs0 == 0.0) continue;
+            double lu[3];
+            tt_v3_cross(l, ub, lu);
+            for (int k = 0; k < 3; k++) w->W[3 * ((size_t)e * n + j) + k] = gs0 * lu[k];
+            /* in-plane (and any) velocity of the loaded segment: -Gamma0 (v x l) */
+            for (int jk = 0; jk < n; jk++) {
+                double vk[3], vkl[3];
+                for (int k = 0; k < 3; k++) vk[k] = 0.5 * (UV(md->u, jk, g->va)[k] + UV(md->u, jk, g->vb)[k]);
+                tt_v3_cross(vk, l, vkl);
+                TT_AT(S->Fv, j, jk) -= gs0 * tt_v3_dot(vkl, ub);
+            }
         }
     }
-    /* steady circulation in the velocity induced by perturbation rings */
-    if (loaded) {
-#pragma omp parallel for schedule(dynamic, 4)
-        for (int r = 0; r < K + Kw; r++) {
+}
+
+/* Steady circulation in the velocity induced at the loaded segments by
+ * every perturbation ring (bound, then wake): one column of Fg or Fw per
+ * ring, each written by one thread. */
+static int induced_terms(tt_uvlm_sys *S, const lin_ws *w, tt_err *err)
+{
+    const tt_uvlm_lattice *lat = S->lat;
+    int n = S->n, K = S->K, N = S->N, fail = 0;
+#pragma omp parallel
+    {
+        double *acc = malloc(sizeof(double) * ((size_t)n + 1));
+        if (!acc) {
+#pragma omp atomic write
+            fail = 1;
+        }
+#pragma omp for schedule(dynamic, 4)
+        for (int r = 0; r < K + S->Kw; r++) {
+            if (!acc) continue;
             double q[4][3];
             if (r < K) {
                 int cv[4];
                 tt_uvlm_ring_corners(lat, r, cv);
                 for (int c = 0; c < 4; c++) memcpy(q[c], lat->zeta + 3 * cv[c], sizeof q[c]);
             } else tt_uvlm_wake_ring(lat, lat->zeta, (r - K) / N, (r - K) % N, q);
-            double *acc = calloc((size_t)n, sizeof(double));
-            if (!acc) continue;
-            for (int e = 0; e < nsegt; e++) {
-                if (seg_gamma0(lat, &sg[e], g0) == 0.0) continue;
-                const double *a = lat->zeta + 3 * sg[e].va, *b = lat->zeta + 3 * sg[e].vb;
-                double mid[3] = {0.5 * (a[0] + b[0]), 0.5 * (a[1] + b[1]), 0.5 * (a[2] + b[2])}, u[3] = {0, 0, 0};
+            memset(acc, 0, sizeof(double) * (size_t)n);
+            for (int e = 0; e < lat->nseg; e++) {
+                if (tt_uvlm_seg_gamma(lat, &lat->seg[e], S->st->gamma) == 0.0) continue;
+                double mid[3], l[3], u[3] = {0, 0, 0};
+                tt_uvlm_seg_geom(&lat->seg[e], lat->zeta, mid, l);
                 tt_uvlm_ring_vel(q, mid, lat->core, lat->floor, u);
-                for (int j = 0; j < n; j++) acc[j] += tt_v3_dot(W + 3 * ((size_t)e * n + j), u);
+                for (int j = 0; j < n; j++) acc[j] += tt_v3_dot(w->W + 3 * ((size_t)e * n + j), u);
             }
             for (int j = 0; j < n; j++) {
                 if (r < K) TT_AT(S->Fg, j, r) += acc[j];
                 else TT_AT(S->Fw, j, r - K) += acc[j];
             }
-            free(acc);
         }
+        free(acc);
     }
-    free(sg);
-    free(W);
+    if (fail) return TT_ERR(err, TT_ENOMEM, "out of memory");
+    return TT_OK;
+}
+#undef UV
 
-    /* Reduced pieces: X = A0^-1 [Bz Bv A0w] */
-    X = tt_mat_alloc(K, 2 * n + Kw);
-    tt_mat *LU = tt_mat_copy(S->A0);
-    if (!X || !LU) { tt_mat_free(LU); goto nomem; }
+/* Reduced pieces: X = A0^-1 [Bz Bv A0w], its trailing-edge rows and the
+ * force matrices applied to it. */
+static int reduce(tt_uvlm_sys *S, tt_err *err)
+{
+    int n = S->n, K = S->K, Kw = S->Kw, N = S->N, rc;
+    tt_mat *X = tt_mat_alloc(K, 2 * n + Kw), *LU = tt_mat_copy(S->A0);
+    if (!X || !LU) {
+        tt_mat_free(X);
+        tt_mat_free(LU);
+        return TT_ERR(err, TT_ENOMEM, "out of memory");
+    }
     memcpy(X->a, S->Bz->a, sizeof(double) * (size_t)K * n);
     memcpy(X->a + (size_t)K * n, S->Bv->a, sizeof(double) * (size_t)K * n);
     memcpy(X->a + (size_t)2 * K * n, S->A0w->a, sizeof(double) * (size_t)K * Kw);
     rc = tt_linalg_solve(LU, X, err);
     tt_mat_free(LU);
-    if (rc) goto fail;
+    if (rc) { tt_mat_free(X); return rc; }
     S->SY = tt_mat_alloc(N, Kw);
     S->FgY = tt_mat_alloc(n, Kw);
     S->FdY = tt_mat_alloc(n, Kw);
@@ -330,30 +334,96 @@ int tt_uvlm_linearise(const tt_uvlm_lattice *lat, const tt_uvlm_modal *md, const
     S->SX = tt_mat_alloc(N, 2 * n);
     S->FgX = tt_mat_alloc(n, 2 * n);
     S->FdX = tt_mat_alloc(n, 2 * n);
-    if (!S->SY || !S->FgY || !S->FdY || !S->FwS || !S->SX || !S->FgX || !S->FdX) goto nomem;
+    if (!S->SY || !S->FgY || !S->FdY || !S->FwS || !S->SX || !S->FgX || !S->FdX) {
+        tt_mat_free(X);
+        return TT_ERR(err, TT_ENOMEM, "out of memory");
+    }
     for (int c = 0; c < 2 * n + Kw; c++)
         for (int t = 0; t < N; t++) {
             double v = TT_AT(X, S->te[t], c);
             if (c < 2 * n) TT_AT(S->SX, t, c) = v;
             else TT_AT(S->SY, t, c - 2 * n) = v;
         }
-    {
-        tt_mat Xx = {K, 2 * n, X->a}, Xy = {K, Kw, X->a + (size_t)2 * K * n};
-        tt_linalg_gemm('N', 'N', 1.0, S->Fg, &Xx, 0.0, S->FgX);
-        tt_linalg_gemm('N', 'N', 1.0, S->Fd, &Xx, 0.0, S->FdX);
-        tt_linalg_gemm('N', 'N', 1.0, S->Fg, &Xy, 0.0, S->FgY);
-        tt_linalg_gemm('N', 'N', 1.0, S->Fd, &Xy, 0.0, S->FdY);
-    }
+    tt_mat Xx = {K, 2 * n, X->a}, Xy = {K, Kw, X->a + (size_t)2 * K * n};
+    tt_linalg_gemm('N', 'N', 1.0, S->Fg, &Xx, 0.0, S->FgX);
+    tt_linalg_gemm('N', 'N', 1.0, S->Fd, &Xx, 0.0, S->FdX);
+    tt_linalg_gemm('N', 'N', 1.0, S->Fg, &Xy, 0.0, S->FgY);
+    tt_linalg_gemm('N', 'N', 1.0, S->Fd, &Xy, 0.0, S->FdY);
     tt_mat_free(X);
-    free(Pu); free(zp); free(ga); free(gb); free(fa); free(fb); free(U0);
+    return TT_OK;
+}
+
+/* The system with its sizes, modal data, AICs and steady state; the
+ * linear matrices allocated (zero). */
+static int sys_alloc(const tt_uvlm_lattice *lat, const tt_uvlm_modal *md, const tt_uvlm_opts *o,
+                     tt_uvlm_sys **out, tt_err *err)
+{
+    int rc;
+    tt_uvlm_sys *S = calloc(1, sizeof *S);
+    if (!S) return TT_ERR(err, TT_ENOMEM, "out of memory");
+    int n = md->n, K = lat->K, Kw = tt_uvlm_nwake(lat), N = lat->nstrip;
+    S->lat = lat;
+    S->opt = *o;
+    S->n = n;
+    S->K = K;
+    S->Kw = Kw;
+    S->N = N;
+    S->mw = lat->mw;
+    S->omega = malloc(sizeof(double) * ((size_t)n + 1));
+    S->damp = malloc(sizeof(double) * ((size_t)n + 1));
+    S->te = malloc(sizeof(int) * ((size_t)N + 1));
+    S->gstruct = calloc((size_t)n + 1, sizeof(double));
+    S->Bz = tt_mat_alloc(K, n);
+    S->Bv = tt_mat_alloc(K, n);
+    S->Fg = tt_mat_alloc(n, K);
+    S->Fw = tt_mat_alloc(n, Kw);
+    S->Fd = tt_mat_alloc(n, K);
+    S->Fz = tt_mat_alloc(n, n);
+    S->Fv = tt_mat_alloc(n, n);
+    if (!S->omega || !S->damp || !S->te || !S->gstruct || !S->Bz || !S->Bv || !S->Fg || !S->Fw ||
+        !S->Fd || !S->Fz || !S->Fv) {
+        tt_uvlm_sys_free(S);
+        return TT_ERR(err, TT_ENOMEM, "out of memory");
+    }
+    memcpy(S->omega, md->omega, sizeof(double) * n);
+    memcpy(S->damp, md->damp, sizeof(double) * n);
+    for (int t = 0; t < N; t++) S->te[t] = tt_uvlm_te_ring(lat, t);
+    if ((rc = tt_uvlm_aic(lat, &S->A0, &S->A0w, err)) ||
+        (rc = tt_uvlm_steady_solve(lat, S->A0, S->A0w, &S->st, err))) {
+        tt_uvlm_sys_free(S);
+        return rc;
+    }
     *out = S;
     return TT_OK;
-nomem:
-    rc = TT_ERR(err, TT_ENOMEM, "uvlm: out of memory");
-fail:
-    tt_mat_free(X);
-    free(Pu); free(zp); free(ga); free(gb); free(fa); free(fb); free(U0);
-    tt_uvlm_sys_free(S);
-    return rc;
 }
-#undef UV
+
+int tt_uvlm_linearise(const tt_uvlm_lattice *lat, const tt_uvlm_modal *md, const tt_uvlm_opts *o,
+                      tt_uvlm_sys **out, tt_err *err)
+{
+    int rc;
+    *out = NULL;
+    if (md->nv != lat->nv)
+        return TT_ERR(err, TT_EINVAL, "modes given at %d vertices, lattice has %d", md->nv, lat->nv);
+    tt_uvlm_sys *S = NULL;
+    if ((rc = sys_alloc(lat, md, o, &S, err))) return rc;
+    lin_ws w;
+    if (!lin_ws_alloc(&w, lat, S->n)) {
+        tt_uvlm_sys_free(S);
+        return TT_ERR(err, TT_ENOMEM, "out of memory");
+    }
+    force_modes(lat, md, o->chordwise, w.Pu);
+    modal_velocity_terms(S, md, w.Pu);
+    geometry_terms(S, md, &w);
+    if (S->st->loaded && o->quadratic && md->psi) follower_terms(S, md, o->chordwise);
+    segment_velocities(S, w.U0);
+    segment_terms(S, md, &w);
+    if (S->st->loaded) rc = induced_terms(S, &w, err);
+    if (!rc) rc = reduce(S, err);
+    lin_ws_free(&w);
+    if (rc) {
+        tt_uvlm_sys_free(S);
+        return rc;
+    }
+    *out = S;
+    return TT_OK;
+}

@@ -18,15 +18,15 @@ int tt_uvlm_statespace(const tt_uvlm_sys *S, double V, double rho, tt_mat **Ep, 
 {
     int K = S->K, Kw = S->Kw, N = S->N, n = S->n, ns = tt_uvlm_ss_size(S);
     int og = 0, ow = K, op = K + Kw, ox = op + (S->opt.order == 2 ? K : 0), ov = ox + n, oa = ov + n;
-    if (!(V > 0) || !(rho > 0)) return TT_ERR(err, TT_EINVAL, "statespace: V and rho must be positive");
+    if (!(V > 0) || !(rho > 0)) return TT_ERR(err, TT_EINVAL, "V and rho must be positive");
     for (int j = 0; j < n; j++)
         if (S->gstruct[j] != 0)
-            return TT_ERR(err, TT_EINVAL, "statespace: structural damping has no real discrete-time form");
+            return TT_ERR(err, TT_EINVAL, "structural damping has no real discrete-time form");
     tt_mat *E = tt_mat_alloc(ns, ns), *A = tt_mat_alloc(ns, ns);
     if (!E || !A) {
         tt_mat_free(E);
         tt_mat_free(A);
-        return TT_ERR(err, TT_ENOMEM, "statespace: out of memory for %d states", ns);
+        return TT_ERR(err, TT_ENOMEM, "out of memory for %d states", ns);
     }
     double dt = S->lat->dxw / V, q = rho * V * V, dx = S->lat->dxw;
     double gm = 0.5 + S->opt.newmark_damp, be = 0.25 * (gm + 0.5) * (gm + 0.5);
@@ -96,7 +96,7 @@ int tt_uvlm_march_step(const tt_uvlm_lattice *lat, const tt_mat *A0, const tt_ma
     double *g = calloc((size_t)K, sizeof *g), *gp = calloc((size_t)K, sizeof *gp),
            *gpp = calloc((size_t)K, sizeof *gpp), *gw = calloc((size_t)Kw + 1, sizeof *gw),
            *rhs = malloc(sizeof(double) * (size_t)K);
-    if (!Ai || !g || !gp || !gpp || !gw || !rhs) { rc = TT_ERR(err, TT_ENOMEM, "uvlm: out of memory"); goto done; }
+    if (!Ai || !g || !gp || !gpp || !gw || !rhs) { rc = TT_ERR(err, TT_ENOMEM, "out of memory"); goto done; }
     if ((rc = tt_linalg_inv(Ai, err))) goto done;
     for (int step = 0; step < nsteps; step++) {
         memcpy(gpp, gp, sizeof(double) * K);

@@ -3,6 +3,7 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
+#include "core/vec3.h"
 #include "uvlm.h"
 
 /* Trailing-edge ring of global strip t. */
@@ -12,17 +13,6 @@ int tt_uvlm_te_ring(const tt_uvlm_lattice *lat, int t)
     while (s + 1 < lat->nsurf && lat->s[s + 1].t0 <= t) s++;
     const tt_uvlm_surf *ls = &lat->s[s];
     return ls->r0 + (ls->M - 1) * ls->N + (t - ls->t0);
-}
-
-static void poly_vel(double q[][3], int nq, const double p[3], double core, int floor, double u[3])
-{
-    for (int e = 0; e < nq; e++) tt_uvlm_segment(q[e], q[(e + 1) % nq], p, core, u);
-    if (!floor) return;
-    double pm[3] = {p[0], p[1], -p[2]}, v[3] = {0, 0, 0};
-    for (int e = 0; e < nq; e++) tt_uvlm_segment(q[e], q[(e + 1) % nq], pm, core, v);
-    u[0] += v[0];
-    u[1] += v[1];
-    u[2] -= v[2];
 }
 
 void tt_uvlm_steady_vel(const tt_uvlm_lattice *lat, const double *zeta, const double *gamma,
@@ -52,54 +42,38 @@ void tt_uvlm_steady_vel(const tt_uvlm_lattice *lat, const double *zeta, const do
         memcpy(q[3], wl[2], sizeof q[0]);
         memcpy(q[4], wl[3], sizeof q[0]);
         memcpy(q[5], w0[3], sizeof q[0]);
-        poly_vel(q, 6, p, lat->core, lat->floor, v);
+        tt_uvlm_polygon_vel((const double (*)[3])q, 6, p, lat->core, lat->floor, v);
         for (int k = 0; k < 3; k++) u[k] += g * v[k];
     }
 }
 
 void tt_uvlm_kj_forces(const tt_uvlm_lattice *lat, const double *zeta, const double *gamma,
-                       double *f)
+                       double *fseg, double *f)
 {
-    memset(f, 0, sizeof(double) * 3 * (size_t)lat->nv);
-    for (int s = 0; s < lat->nsurf; s++) {
-        const tt_uvlm_surf *ls = &lat->s[s];
-        int M = ls->M, N = ls->N, N1 = N + 1;
-        const double *G = gamma + ls->r0;
-        /* spanwise segments (i,j)->(i,j+1), i < M (the trailing edge carries
-         * no net circulation in a steady wake), then chordwise (i,j)->(i+1,j) */
-        int nseg = M * N + M * N1;
+    /* The trailing edge carries no net circulation in a steady wake: its
+     * segments have gs = 0. Each segment's force is computed by one thread
+     * and summed at its end vertices in segment order, so the sums do not
+     * depend on the thread count. */
 #pragma omp parallel for schedule(dynamic, 4)
-        for (int e = 0; e < nseg; e++) {
-            int va, vb;
-            double gs;
-            if (e < M * N) {
-                int i = e / N, j = e % N;
-                va = ls->v0 + i * N1 + j;
-                vb = va + 1;
-                gs = G[i * N + j] - (i > 0 ? G[(i - 1) * N + j] : 0.0);
-            } else {
-                int i = (e - M * N) / N1, j = (e - M * N) % N1;
-                va = ls->v0 + i * N1 + j;
-                vb = va + N1;
-                gs = (j > 0 ? G[i * N + j - 1] : 0.0) - (j < N ? G[i * N + j] : 0.0);
-            }
-            if (gs == 0.0) continue;
-            const double *a = zeta + 3 * va, *b = zeta + 3 * vb;
-            double mid[3], l[3], v[3], fx[3];
-            for (int k = 0; k < 3; k++) {
-                mid[k] = 0.5 * (a[k] + b[k]);
-                l[k] = b[k] - a[k];
-            }
-            tt_uvlm_steady_vel(lat, zeta, gamma, mid, v);
-            fx[0] = gs * (v[1] * l[2] - v[2] * l[1]);
-            fx[1] = gs * (v[2] * l[0] - v[0] * l[2]);
-            fx[2] = gs * (v[0] * l[1] - v[1] * l[0]);
-            for (int k = 0; k < 3; k++) {
-#pragma omp atomic
-                f[3 * va + k] += 0.5 * fx[k];
-#pragma omp atomic
-                f[3 * vb + k] += 0.5 * fx[k];
-            }
+    for (int e = 0; e < lat->nseg; e++) {
+        const tt_uvlm_seg *g = &lat->seg[e];
+        double gs = tt_uvlm_seg_gamma(lat, g, gamma), mid[3], l[3], v[3], vl[3];
+        double *fx = fseg + 3 * e;
+        if (gs == 0.0) {
+            fx[0] = fx[1] = fx[2] = 0;
+            continue;
+        }
+        tt_uvlm_seg_geom(g, zeta, mid, l);
+        tt_uvlm_steady_vel(lat, zeta, gamma, mid, v);
+        tt_v3_cross(v, l, vl);
+        for (int k = 0; k < 3; k++) fx[k] = gs * vl[k];
+    }
+    memset(f, 0, sizeof(double) * 3 * (size_t)lat->nv);
+    for (int e = 0; e < lat->nseg; e++) {
+        const tt_uvlm_seg *g = &lat->seg[e];
+        for (int k = 0; k < 3; k++) {
+            f[3 * g->va + k] += 0.5 * fseg[3 * e + k];
+            f[3 * g->vb + k] += 0.5 * fseg[3 * e + k];
         }
     }
 }
@@ -118,10 +92,11 @@ int tt_uvlm_steady_solve(const tt_uvlm_lattice *lat, const tt_mat *A0, const tt_
     int K = lat->K, N = lat->nstrip, rc;
     tt_uvlm_steady *st = calloc(1, sizeof *st);
     tt_mat *A = tt_mat_copy(A0), *b = tt_mat_alloc(K, 1);
-    if (!st || !A || !b) { rc = TT_ERR(err, TT_ENOMEM, "uvlm: out of memory"); goto fail; }
+    double *fseg = malloc(sizeof(double) * 3 * (size_t)lat->nseg);
+    if (!st || !A || !b || !fseg) { rc = TT_ERR(err, TT_ENOMEM, "out of memory"); goto fail; }
     st->gamma = malloc(sizeof(double) * (size_t)K);
     st->f = malloc(sizeof(double) * 3 * (size_t)lat->nv);
-    if (!st->gamma || !st->f) { rc = TT_ERR(err, TT_ENOMEM, "uvlm: out of memory"); goto fail; }
+    if (!st->gamma || !st->f) { rc = TT_ERR(err, TT_ENOMEM, "out of memory"); goto fail; }
     for (int t = 0; t < N; t++) {
         int r = tt_uvlm_te_ring(lat, t);
         for (int m = 0; m < lat->mw; m++)
@@ -139,17 +114,19 @@ int tt_uvlm_steady_solve(const tt_uvlm_lattice *lat, const tt_mat *A0, const tt_
         if (fabs(st->gamma[i]) > 1e-12 * lat->cref) st->loaded = 1;
         else st->gamma[i] = 0.0;
     }
-    tt_uvlm_kj_forces(lat, lat->zeta, st->gamma, st->f);
+    tt_uvlm_kj_forces(lat, lat->zeta, st->gamma, fseg, st->f);
     for (int k = 0; k < 3; k++) st->force[k] = 0;
     for (int v = 0; v < lat->nv; v++)
         for (int k = 0; k < 3; k++) st->force[k] += st->f[3 * v + k];
     tt_mat_free(A);
     tt_mat_free(b);
+    free(fseg);
     *out = st;
     return TT_OK;
 fail:
     tt_mat_free(A);
     tt_mat_free(b);
+    free(fseg);
     tt_uvlm_steady_free(st);
     return rc;
 }

@@ -70,7 +70,7 @@ int main(void)
     /* steady lift slope of a rectangular wing of aspect ratio 8 */
     tt_surface w8 = wing("wing", -4, 4, 0, 1, 24, 6);
     const tt_surface *ws[] = {&w8};
-    tt_uvlm_opts_default(&o);
+    tt_uvlm_opts_init(&o);
     o.aoa = 1.0;
     o.wake = 200;
     tt_err_clear(&err);
@@ -93,7 +93,7 @@ int main(void)
         int M = 16, N = 41;
         tt_surface wb = wing("wide", -100, 100, 0, 1, N, M);
         const tt_surface *wp[] = {&wb};
-        tt_uvlm_opts_default(&o);
+        tt_uvlm_opts_init(&o);
         o.wake = 12;
         rc = tt_uvlm_lattice_build(wp, 1, NULL, &o, &lat, &err) || tt_uvlm_aic(lat, &A0, &A0w, &err);
         OK(rc == 0, "Wagner lattice");
@@ -124,8 +124,8 @@ int main(void)
         double b = 1, L = 6, rho = 1, V = 15;
         tt_surface ww = wing("wing", -L / 2, L / 2, 0, 2 * b, 4, 4);
         const tt_surface *wp[] = {&ww};
-        tt_uvlm_opts_default(&o);
-        o.scheme = TT_UVLM_DISCRETE;
+        tt_uvlm_opts_init(&o);
+        o.convection = TT_UVLM_DISCRETE;
         o.wake = 4;
         o.aoa = 3;   /* loaded: exercises every steady-load term */
         rc = tt_uvlm_lattice_build(wp, 1, NULL, &o, &lat, &err);
@@ -171,7 +171,7 @@ int main(void)
         double b = 1, L = 80, rho = 1, wth = 10;
         tt_surface ww = wing("wing", -L / 2, L / 2, 0, 2 * b, 20, 8);
         const tt_surface *wp[] = {&ww};
-        tt_uvlm_opts_default(&o);
+        tt_uvlm_opts_init(&o);
         rc = tt_uvlm_lattice_build(wp, 1, NULL, &o, &lat, &err);
         tt_uvlm_modal *md = section_modes(lat, b, L, rho, wth, 0.0);
         tt_uvlm_sys *S = NULL;
@@ -200,7 +200,7 @@ int main(void)
         const tt_surface *wp[] = {&wl};
         double My[2], Lz[2];
         for (int q = 0; q < 2; q++) {
-            tt_uvlm_opts_default(&o);
+            tt_uvlm_opts_init(&o);
             o.aoa = alpha + (q ? da : -da);
             o.wake = 40;
             rc = tt_uvlm_lattice_build(wp, 1, NULL, &o, &lat, &err) || tt_uvlm_aic(lat, &A0, &A0w, &err) ||
@@ -217,7 +217,7 @@ int main(void)
             tt_uvlm_lattice_free(lat);
         }
         double dMda = (My[1] - My[0]) / (2 * da * M_PI / 180), dLda = (Lz[1] - Lz[0]) / (2 * da * M_PI / 180);
-        tt_uvlm_opts_default(&o);
+        tt_uvlm_opts_init(&o);
         o.aoa = alpha;
         o.wake = 40;
         o.quadratic = 1;
@@ -289,7 +289,7 @@ int main(void)
         htp.pivot[2] = 6;
         const tt_surface *tp[] = {&fin, &htp};
         double inc[2] = {0, 6};
-        tt_uvlm_opts_default(&o);
+        tt_uvlm_opts_init(&o);
         rc = tt_uvlm_lattice_build(tp, 2, inc, &o, &lat, &err);
         OK(rc == 0, "T-tail lattice at 6 deg HTP incidence");
         double gap = 0;

@@ -1,0 +1,13 @@
+/* The Biot-Savart law of a straight vortex segment: the one kernel of the
+ * vortex lattices (UVLM rings and wakes, the steady horseshoes of the
+ * T-tail terms). */
+#ifndef TT_BIOT_H
+#define TT_BIOT_H
+
+/* Adds to u the velocity at p of the segment a -> b of unit circulation.
+ * Points within core of the segment's line (or of an end point) get
+ * nothing: the kernel is singular there. */
+void tt_biot_segment(const double a[3], const double b[3], const double p[3], double core,
+                     double u[3]);
+
+#endif
