@@ -116,16 +116,22 @@ static void edge_dir(const tt_boxes *b, int s, int side, double e[3])
     for (int d = 0; d < 3; d++) e[d] /= l;
 }
 
-/* v0/U at p of the steady horseshoes of the lattice b (gamma0 = Gamma0/U),
- * bound ends at P1[s], P3[s] (b's own, or displaced by a mode), legs along
- * the chord of their strip edge (the small-angle wake, as the DLM has it):
- * they stay on the lines of the chordwise segments, and turn with the
- * surface when the lattice moves with a mode. Floor images are reflected
- * in z = 0 with the sides swapped. When p0 is given, vortex lines of b that pass through p0 are left out (a
- * segment's own vortex and those collinear with it: cut off there, and so
- * is the change of their velocity when p moves with them). */
-static void hs_field(const tt_boxes *b, const double (*P1)[3], const double (*P3)[3],
-                     const double (*EL)[3], const double (*ER)[3], const double *g0, int floor,
+/* Bound ends and leg directions of the steady horseshoes: the boxes' own
+ * (legs NULL: along the strip edges) or displaced by a mode. */
+typedef struct horseshoes {
+    const double (*P1)[3], (*P3)[3];
+    const double (*EL)[3], (*ER)[3];
+} horseshoes;
+
+/* v0/U at p of the steady horseshoes h on the boxes b (gamma0 = Gamma0/U),
+ * legs along the chord of their strip edge (the small-angle wake, as the
+ * DLM has it): they stay on the lines of the chordwise segments, and turn
+ * with the surface when the lattice moves with a mode. Floor images are
+ * reflected in z = 0 with the sides swapped. When p0 is given, vortex lines
+ * of b that pass through p0 are left out (a segment's own vortex and those
+ * collinear with it: cut off there, and so is the change of their velocity
+ * when p moves with them). */
+static void hs_field(const tt_boxes *b, const horseshoes *h, const double *g0, int floor,
                      const double p[3], const double *p0, double v[3])
 {
     v[0] = v[1] = v[2] = 0;
@@ -134,14 +140,18 @@ static void hs_field(const tt_boxes *b, const double (*P1)[3], const double (*P3
         double eL[3], eR[3], eL0[3], eR0[3];
         edge_dir(b, s, 0, eL0);
         edge_dir(b, s, 1, eR0);
-        memcpy(eL, EL ? EL[s] : eL0, sizeof eL);
-        memcpy(eR, ER ? ER[s] : eR0, sizeof eR);
+        memcpy(eL, h->EL ? h->EL[s] : eL0, sizeof eL);
+        memcpy(eR, h->ER ? h->ER[s] : eR0, sizeof eR);
         for (int im = 0; im <= (floor ? 1 : 0); im++) {
             double A[3], B[3], A0[3], B0[3], eA[3], eB[3], eA0[3], eB0[3], w[3];
-            memcpy(A, im ? P3[s] : P1[s], sizeof A); memcpy(B, im ? P1[s] : P3[s], sizeof B);
-            memcpy(A0, im ? b->P3[s] : b->P1[s], sizeof A0); memcpy(B0, im ? b->P1[s] : b->P3[s], sizeof B0);
-            memcpy(eA, im ? eR : eL, sizeof eA); memcpy(eB, im ? eL : eR, sizeof eB);
-            memcpy(eA0, im ? eR0 : eL0, sizeof eA); memcpy(eB0, im ? eL0 : eR0, sizeof eB);
+            memcpy(A, im ? h->P3[s] : h->P1[s], sizeof A);
+            memcpy(B, im ? h->P1[s] : h->P3[s], sizeof B);
+            memcpy(A0, im ? b->P3[s] : b->P1[s], sizeof A0);
+            memcpy(B0, im ? b->P1[s] : b->P3[s], sizeof B0);
+            memcpy(eA, im ? eR : eL, sizeof eA);
+            memcpy(eB, im ? eL : eR, sizeof eB);
+            memcpy(eA0, im ? eR0 : eL0, sizeof eA);
+            memcpy(eB0, im ? eL0 : eR0, sizeof eB);
             if (im) {
                 A[2] = -A[2]; B[2] = -B[2]; A0[2] = -A0[2]; B0[2] = -B0[2];
                 eA[2] = -eA[2]; eB[2] = -eB[2]; eA0[2] = -eA0[2]; eB0[2] = -eB0[2];
@@ -166,259 +176,331 @@ static void hs_field(const tt_boxes *b, const double (*P1)[3], const double (*P3
 
 static void v0_at(const tt_boxes *b, const double *g0, int floor, const double p[3], double v[3])
 {
-    hs_field(b, (const double (*)[3])b->P1, (const double (*)[3])b->P3, NULL, NULL, g0, floor, p, NULL, v);
+    horseshoes own = { (const double (*)[3])b->P1, (const double (*)[3])b->P3, NULL, NULL };
+    hs_field(b, &own, g0, floor, p, NULL, v);
 }
 
 /* ---- the loaded equilibrium and the kinematics ------------------------------- */
 
-typedef struct tctx {
-    int n, nm, nseg;
-    tt_steady *s;           /* steady VLM at q = 1 at the incidences (owns its boxes) */
-    tt_boxes *fb;           /* the boxes without incidence and aoa: every term lives here */
-    double (*F0)[3];        /* steady box loads dcp0 A n on fb, per unit q */
-    double (*vinf)[3];      /* free stream / U in body axes (aoa), per box */
-    double (*dN)[3];        /* normal with the incidences (not aoa) minus the fb normal */
+typedef struct equilibrium {
+    int nbox, nmodes, nseg;
+    tt_steady *steady;      /* steady VLM at q = 1 at the incidences (owns its boxes) */
+    tt_boxes *boxes;        /* the boxes without incidence and aoa: every term lives here */
     tt_boxmodes *bm;
+    double *block;          /* one allocation holding every array below */
+    double (*F0)[3];        /* steady box loads dcp0 A n, per unit q */
+    double (*free_stream)[3];   /* free stream / U in body axes (aoa), per box */
+    double (*dN)[3];        /* normal with the incidences (not aoa) minus the box normal */
     double *g0;             /* gamma0 per box */
     /* chordwise segments: 2 per box, left (2p) and right (2p+1) strip edge
      * from its bound vortex to the next one (or the trailing edge) */
-    double (*sl)[3];        /* segment vector along the vortex */
-    double (*smid)[3];
-    double *sg0;            /* summed gamma0 of the strip's horseshoes up to the box */
-    double (*su)[3], (*st)[3];      /* motion at the midpoints [(mode*nseg + seg)] */
-    double (*v0c)[3], (*v0l)[3], (*v0s)[3];   /* v0/U at control, load, segment points */
-    double *dw;             /* CSIR: added normalwash, n x nm column-major */
+    double (*seg_l)[3];     /* segment vector along the vortex */
+    double (*seg_mid)[3];
+    double *seg_g0;         /* summed gamma0 of the strip's horseshoes up to the box */
+    double (*seg_u)[3], (*seg_theta)[3];    /* motion at the midpoints [(mode*nseg + seg)] */
+    double (*v0_ctrl)[3], (*v0_load)[3], (*v0_seg)[3];   /* v0/U at control, load, segment points */
+    double *dw;             /* CSIR: added normalwash, nbox x nmodes column-major */
     /* CSIR: change of v0 at the load and segment points when the points
-     * and the steady horseshoes move with mode h [(h*n + p)], [(h*nseg + g)],
-     * and the unit-circulation horseshoe velocities there [(e*n + s)*3 + d] */
-    double (*dvl)[3], (*dvs)[3];
-    double *vinfl, *vinfs;
-} tctx;
+     * and the steady horseshoes move with mode h [(h*nbox + p)], [(h*nseg + g)],
+     * and the unit-circulation horseshoe velocities there [(e*nbox + s)*3 + d] */
+    double (*dv0_load)[3], (*dv0_seg)[3];
+    double *unit_load, *unit_seg;
+} equilibrium;
 
-static void tctx_free(tctx *c)
+static void equilibrium_free(equilibrium *eq)
 {
-    tt_steady_free(c->s);
-    tt_boxes_free(c->fb);
-    free(c->F0); free(c->vinf); free(c->dN);
-    tt_boxmodes_free(c->bm);
-    free(c->g0); free(c->sl); free(c->smid); free(c->sg0); free(c->su); free(c->st);
-    free(c->v0c); free(c->v0l); free(c->v0s); free(c->dw);
-    free(c->dvl); free(c->dvs); free(c->vinfl); free(c->vinfs);
+    tt_steady_free(eq->steady);
+    tt_boxes_free(eq->boxes);
+    tt_boxmodes_free(eq->bm);
+    free(eq->block);
 }
 
-static int tctx_build(const tt_model *m, const tt_modes *md, int nm, const tt_aero_opts *o,
-                      int csir, tctx *c, tt_err *err)
+/* Next n doubles of the block. */
+static double *carve(double **p, size_t n)
 {
-    memset(c, 0, sizeof *c);
+    double *r = *p;
+    *p += n;
+    return r;
+}
+
+/* The arrays of eq in one zero-filled block (the CSIR ones only for csir). */
+static int equilibrium_alloc(equilibrium *eq, int csir)
+{
+    size_t n = (size_t)eq->nbox, ns = (size_t)eq->nseg, nm = (size_t)eq->nmodes;
+    size_t total = n * (1 + 3 * 6 + nm) + ns * (3 * 3 + 1 + 6 * nm);
+    if (csir) total += 3 * nm * (n + ns) + 3 * n * (n + ns);
+    double *p = eq->block = calloc(total, sizeof(double));
+    if (!p) return 0;
+    eq->F0 = (double (*)[3])carve(&p, 3 * n);
+    eq->free_stream = (double (*)[3])carve(&p, 3 * n);
+    eq->dN = (double (*)[3])carve(&p, 3 * n);
+    eq->g0 = carve(&p, n);
+    eq->v0_ctrl = (double (*)[3])carve(&p, 3 * n);
+    eq->v0_load = (double (*)[3])carve(&p, 3 * n);
+    eq->dw = carve(&p, n * nm);
+    eq->seg_l = (double (*)[3])carve(&p, 3 * ns);
+    eq->seg_mid = (double (*)[3])carve(&p, 3 * ns);
+    eq->v0_seg = (double (*)[3])carve(&p, 3 * ns);
+    eq->seg_g0 = carve(&p, ns);
+    eq->seg_u = (double (*)[3])carve(&p, 3 * ns * nm);
+    eq->seg_theta = (double (*)[3])carve(&p, 3 * ns * nm);
+    if (!csir) return 1;
+    eq->dv0_load = (double (*)[3])carve(&p, 3 * n * nm);
+    eq->dv0_seg = (double (*)[3])carve(&p, 3 * ns * nm);
+    eq->unit_load = carve(&p, 3 * n * n);
+    eq->unit_seg = carve(&p, 3 * ns * n);
+    return 1;
+}
+
+/* Steady VLM at the incidences, the boxes without incidence and aoa with
+ * the modes on them, and the arrays. */
+static int equilibrium_open(const tt_model *m, const tt_modes *md, int nm, const tt_aero_opts *o,
+                            int csir, equilibrium *eq, tt_err *err)
+{
     tt_aero_opts flat = *o;
     flat.aoa = 0;
     flat.nincidence = 0;
     flat.incidence = NULL;
-    if (tt_aero_resolve(m->aero, m->st, err) || tt_vlm_steady(m->aero, o, 1, 2, &c->s, err))
+    if (tt_aero_resolve(m->aero, m->st, err) || tt_vlm_steady(m->aero, o, 1, 2, &eq->steady, err) ||
+        tt_aero_boxes(m->aero, &flat, &eq->boxes, err))
         return err->code;
-    if (tt_aero_boxes(m->aero, &flat, &c->fb, err)) { tctx_free(c); return err->code; }
-    const tt_boxes *b = c->fb;
-    int n = c->n = b->n;
-    c->nm = nm;
-    c->nseg = 2 * n;
-    if (tt_aero_spline(m->aero, m->st, b, md, nm, &c->bm, err)) { tctx_free(c); return err->code; }
-    size_t ns = (size_t)c->nseg;
-    c->g0 = malloc((size_t)n * sizeof *c->g0);
-    c->sl = malloc(ns * sizeof *c->sl);
-    c->smid = malloc(ns * sizeof *c->smid);
-    c->sg0 = malloc(ns * sizeof *c->sg0);
-    c->su = calloc(ns * (size_t)nm, sizeof *c->su);
-    c->st = calloc(ns * (size_t)nm, sizeof *c->st);
-    c->v0c = malloc((size_t)n * sizeof *c->v0c);
-    c->v0l = malloc((size_t)n * sizeof *c->v0l);
-    c->v0s = malloc(ns * sizeof *c->v0s);
-    c->dw = calloc((size_t)n * (size_t)nm, sizeof *c->dw);
-    c->F0 = malloc((size_t)n * sizeof *c->F0);
-    c->vinf = malloc((size_t)n * sizeof *c->vinf);
-    c->dN = malloc((size_t)n * sizeof *c->dN);
-    if (!c->F0 || !c->vinf || !c->dN || !c->g0 || !c->sl || !c->smid || !c->sg0 || !c->su || !c->st || !c->v0c || !c->v0l ||
-        !c->v0s || !c->dw) {
-        tctx_free(c);
-        return TT_ERR(err, TT_ENOMEM, "out of memory");
+    eq->nbox = eq->boxes->n;
+    eq->nmodes = nm;
+    eq->nseg = 2 * eq->nbox;
+    if (tt_aero_spline(m->aero, m->st, eq->boxes, md, nm, &eq->bm, err)) return err->code;
+    if (!equilibrium_alloc(eq, csir)) return TT_ERR(err, TT_ENOMEM, "out of memory");
+    return TT_OK;
+}
+
+/* Steady loads and horseshoe circulations; the free stream in body axes:
+ * the aoa turns the whole model (the structure with it), so in the frame
+ * of the boxes without aoa it comes at (cos a, 0, sin a), along the fin's
+ * span as well. An incidence turns a surface on the structure: the free
+ * stream stays along x, the surface normal differs from the boxes' by dN
+ * (used in the boundary condition). */
+static int steady_flow(const tt_model *m, const tt_aero_opts *o, equilibrium *eq, tt_err *err)
+{
+    const tt_boxes *b = eq->boxes;
+    for (int p = 0; p < eq->nbox; p++) {
+        eq->g0[p] = eq->steady->dcp[p] * b->dx[p] / 2;
+        for (int d = 0; d < 3; d++) eq->F0[p][d] = eq->steady->dcp[p] * b->area[p] * b->normal[p][d];
     }
+    tt_boxes *bi = NULL;
+    tt_aero_opts inc = *o;
+    inc.aoa = 0;
+    if (tt_aero_boxes(m->aero, &inc, &bi, err)) return err->code;
+    double a = o->aoa * 3.14159265358979323846 / 180;
+    for (int p = 0; p < eq->nbox; p++)
+        for (int d = 0; d < 3; d++) {
+            eq->free_stream[p][d] = d == 0 ? cos(a) : d == 2 ? sin(a) : 0;
+            eq->dN[p][d] = bi->normal[p][d] - b->normal[p][d];
+        }
+    tt_boxes_free(bi);
+    return TT_OK;
+}
+
+/* The strip edges between consecutive bound vortices (the last one to the
+ * trailing edge), on the lines of the horseshoe legs. */
+static void chordwise_segments(equilibrium *eq)
+{
+    const tt_boxes *b = eq->boxes;
+    int n = eq->nbox;
     for (int p = 0; p < n; p++) {
-        c->g0[p] = c->s->dcp[p] * b->dx[p] / 2;
-        for (int d = 0; d < 3; d++) c->F0[p][d] = c->s->dcp[p] * b->area[p] * b->normal[p][d];
-    }
-    /* The free stream in body axes: the aoa turns the whole model (the
-     * structure with it), so in the frame of the boxes without aoa it comes
-     * at (cos a, 0, sin a), along the fin's span as well. An incidence turns
-     * a surface on the structure: the free stream stays along x, the surface
-     * normal differs from b's by dN (used in the boundary condition). */
-    {
-        tt_boxes *bi = NULL;
-        tt_aero_opts inc = *o;
-        inc.aoa = 0;
-        if (tt_aero_boxes(m->aero, &inc, &bi, err)) { tctx_free(c); return err->code; }
-        double a = o->aoa * 3.14159265358979323846 / 180;
-        for (int p = 0; p < n; p++)
-            for (int d = 0; d < 3; d++) {
-                c->vinf[p][d] = d == 0 ? cos(a) : d == 2 ? sin(a) : 0;
-                c->dN[p][d] = bi->normal[p][d] - b->normal[p][d];
-            }
-        tt_boxes_free(bi);
-    }
-    for (int p = 0; p < n; p++) {
-        /* the strip edges between consecutive bound vortices (the last one to
-         * the trailing edge), on the lines of the horseshoe legs */
         int last = p + 1 >= n || b->surf[p + 1] != b->surf[p] || b->strip[p + 1] != b->strip[p];
         const double *eL = last ? b->corner[p][1] : b->P1[p + 1];
         const double *eR = last ? b->corner[p][2] : b->P3[p + 1];
         /* left edge: the vortex runs upstream into P1; right edge: downstream from P3 */
-        tt_v3_sub(b->P1[p], eL, c->sl[2 * p]);
-        tt_v3_sub(eR, b->P3[p], c->sl[2 * p + 1]);
-        double sum = c->g0[p] + (b->row[p] > 0 ? c->sg0[2 * (p - 1)] : 0);
-        c->sg0[2 * p] = c->sg0[2 * p + 1] = sum;
+        tt_v3_sub(b->P1[p], eL, eq->seg_l[2 * p]);
+        tt_v3_sub(eR, b->P3[p], eq->seg_l[2 * p + 1]);
+        double sum = eq->g0[p] + (b->row[p] > 0 ? eq->seg_g0[2 * (p - 1)] : 0);
+        eq->seg_g0[2 * p] = eq->seg_g0[2 * p + 1] = sum;
         for (int d = 0; d < 3; d++) {
-            c->smid[2 * p][d] = 0.5 * (b->P1[p][d] + eL[d]);
-            c->smid[2 * p + 1][d] = 0.5 * (b->P3[p][d] + eR[d]);
+            eq->seg_mid[2 * p][d] = 0.5 * (b->P1[p][d] + eL[d]);
+            eq->seg_mid[2 * p + 1][d] = 0.5 * (b->P3[p][d] + eR[d]);
         }
     }
-    for (int h = 0; h < nm; h++)
-        for (int g = 0; g < c->nseg; g++) {
+}
+
+/* Modal motion at the segment midpoints, and v0 at the control, load and
+ * segment points. */
+static int segment_motion(const tt_model *m, const tt_modes *md, const tt_aero_opts *o,
+                          equilibrium *eq, tt_err *err)
+{
+    const tt_boxes *b = eq->boxes;
+    size_t ns = (size_t)eq->nseg;
+    for (int h = 0; h < eq->nmodes; h++)
+        for (int g = 0; g < eq->nseg; g++) {
             tt_attach at = tt_aero_surface(m->aero, b->surf[g / 2])->attach;
             size_t i = (size_t)h * ns + g;
             if (at.kind != TT_ATTACH_NONE &&
-                tt_modes_point(m->st, md, h, at, c->smid[g], c->su[i], c->st[i], err)) {
-                tctx_free(c);
+                tt_modes_point(m->st, md, h, at, eq->seg_mid[g], eq->seg_u[i], eq->seg_theta[i], err))
                 return err->code;
-            }
         }
+    for (int p = 0; p < eq->nbox; p++) {
+        v0_at(b, eq->g0, o->floor, b->ctrl[p], eq->v0_ctrl[p]);
+        v0_at(b, eq->g0, o->floor, b->load[p], eq->v0_load[p]);
+    }
+    for (int g = 0; g < eq->nseg; g++) v0_at(b, eq->g0, o->floor, eq->seg_mid[g], eq->v0_seg[g]);
+    return TT_OK;
+}
+
+/* CSIR: velocity of each unit-circulation horseshoe at the load and segment points. */
+static int unit_velocities(const tt_aero_opts *o, equilibrium *eq, tt_err *err)
+{
+    const tt_boxes *b = eq->boxes;
+    int n = eq->nbox;
+    double *one = calloc((size_t)n, sizeof *one);
+    if (!one) return TT_ERR(err, TT_ENOMEM, "out of memory");
+    horseshoes own = { (const double (*)[3])b->P1, (const double (*)[3])b->P3, NULL, NULL };
+    for (int s = 0; s < n; s++) {
+        one[s] = 1;
+        for (int e = 0; e < n; e++)
+            hs_field(b, &own, one, o->floor, b->load[e], NULL, eq->unit_load + ((size_t)e * n + s) * 3);
+        for (int g = 0; g < eq->nseg; g++)
+            hs_field(b, &own, one, o->floor, eq->seg_mid[g], NULL, eq->unit_seg + ((size_t)g * n + s) * 3);
+        one[s] = 0;
+    }
+    free(one);
+    return TT_OK;
+}
+
+/* The steady horseshoes carried by mode h by +hg and -hg: bound ends
+ * displaced, the legs turned with the surface (they lie in its plane).
+ * pts: 8 nbox points for the two. */
+static int move_horseshoes(const tt_model *m, const tt_modes *md, const equilibrium *eq, int h,
+                           double hg, double (*pts)[3], horseshoes hs[2], tt_err *err)
+{
+    const tt_boxes *b = eq->boxes;
+    int n = eq->nbox;
+    for (int q = 0; q < 2; q++) {
+        hs[q].P1 = (const double (*)[3])(pts + (4 * q) * n);
+        hs[q].P3 = (const double (*)[3])(pts + (4 * q + 1) * n);
+        hs[q].EL = (const double (*)[3])(pts + (4 * q + 2) * n);
+        hs[q].ER = (const double (*)[3])(pts + (4 * q + 3) * n);
+    }
     for (int p = 0; p < n; p++) {
-        v0_at(b, c->g0, o->floor, b->ctrl[p], c->v0c[p]);
-        v0_at(b, c->g0, o->floor, b->load[p], c->v0l[p]);
-    }
-    for (int g = 0; g < c->nseg; g++) v0_at(b, c->g0, o->floor, c->smid[g], c->v0s[g]);
-    if (!csir) return TT_OK;
-    c->dvl = calloc((size_t)n * (size_t)nm, sizeof *c->dvl);
-    c->dvs = calloc(ns * (size_t)nm, sizeof *c->dvs);
-    c->vinfl = malloc((size_t)n * (size_t)n * 3 * sizeof *c->vinfl);
-    c->vinfs = malloc(ns * (size_t)n * 3 * sizeof *c->vinfs);
-    if (!c->dvl || !c->dvs || !c->vinfl || !c->vinfs) {
-        tctx_free(c);
-        return TT_ERR(err, TT_ENOMEM, "out of memory");
-    }
-    {
-        double *one = malloc((size_t)n * sizeof *one);
-        if (!one) { tctx_free(c); return TT_ERR(err, TT_ENOMEM, "out of memory"); }
-        for (int s = 0; s < n; s++) one[s] = 0;
-        for (int s = 0; s < n; s++) {
-            one[s] = 1;
-            for (int e = 0; e < n; e++)
-                hs_field(b, (const double (*)[3])b->P1, (const double (*)[3])b->P3, NULL, NULL, one,
-                         o->floor,
-                         b->load[e], NULL, c->vinfl + ((size_t)e * n + s) * 3);
-            for (int g = 0; g < c->nseg; g++)
-                hs_field(b, (const double (*)[3])b->P1, (const double (*)[3])b->P3, NULL, NULL, one,
-                         o->floor,
-                         c->smid[g], NULL, c->vinfs + ((size_t)g * n + s) * 3);
-            one[s] = 0;
-        }
-        free(one);
-    }
-    /* the steady horseshoes carried by each mode (bound ends displaced, the
-     * legs turned with the surface), by central differences: the change of
-     * v0 at the fixed control points */
-    double (*Pp)[3] = malloc(8 * (size_t)n * sizeof *Pp);
-    if (!Pp) { tctx_free(c); return TT_ERR(err, TT_ENOMEM, "out of memory"); }
-    double (*Pm)[3] = Pp + n, (*Qp)[3] = Pp + 2 * n, (*Qm)[3] = Pp + 3 * n;
-    double (*Lp)[3] = Pp + 4 * n, (*Lm)[3] = Pp + 5 * n, (*Rp)[3] = Pp + 6 * n, (*Rm)[3] = Pp + 7 * n;
-    const double hg = 1e-3;
-    for (int h = 0; h < nm; h++) {
-        for (int p = 0; p < n; p++) {
-            tt_attach at = tt_aero_surface(m->aero, b->surf[p])->attach;
-            double u1[3] = { 0, 0, 0 }, u3[3] = { 0, 0, 0 }, t1[3] = { 0, 0, 0 }, t3[3] = { 0, 0, 0 };
-            if (at.kind != TT_ATTACH_NONE &&
-                (tt_modes_point(m->st, md, h, at, b->P1[p], u1, t1, err) ||
-                 tt_modes_point(m->st, md, h, at, b->P3[p], u3, t3, err))) {
-                free(Pp);
-                tctx_free(c);
-                return err->code;
-            }
-            /* the legs turn with the surface (they lie in its plane) */
-            double eL[3], eR[3], tL[3], tR[3];
-            edge_dir(b, p, 0, eL);
-            edge_dir(b, p, 1, eR);
-            tt_v3_cross(t1, eL, tL);
-            tt_v3_cross(t3, eR, tR);
+        tt_attach at = tt_aero_surface(m->aero, b->surf[p])->attach;
+        double u1[3] = { 0, 0, 0 }, u3[3] = { 0, 0, 0 }, t1[3] = { 0, 0, 0 }, t3[3] = { 0, 0, 0 };
+        if (at.kind != TT_ATTACH_NONE &&
+            (tt_modes_point(m->st, md, h, at, b->P1[p], u1, t1, err) ||
+             tt_modes_point(m->st, md, h, at, b->P3[p], u3, t3, err)))
+            return err->code;
+        double eL[3], eR[3], tL[3], tR[3];
+        edge_dir(b, p, 0, eL);
+        edge_dir(b, p, 1, eR);
+        tt_v3_cross(t1, eL, tL);
+        tt_v3_cross(t3, eR, tR);
+        for (int q = 0; q < 2; q++) {
+            double e = q ? -hg : hg;
+            double *P1 = pts[4 * q * n + p], *P3 = pts[(4 * q + 1) * n + p];
+            double *EL = pts[(4 * q + 2) * n + p], *ER = pts[(4 * q + 3) * n + p];
             for (int d = 0; d < 3; d++) {
-                Pp[p][d] = b->P1[p][d] + hg * u1[d]; Pm[p][d] = b->P1[p][d] - hg * u1[d];
-                Qp[p][d] = b->P3[p][d] + hg * u3[d]; Qm[p][d] = b->P3[p][d] - hg * u3[d];
-                Lp[p][d] = eL[d] + hg * tL[d]; Lm[p][d] = eL[d] - hg * tL[d];
-                Rp[p][d] = eR[d] + hg * tR[d]; Rm[p][d] = eR[d] - hg * tR[d];
+                P1[d] = b->P1[p][d] + e * u1[d];
+                P3[d] = b->P3[p][d] + e * u3[d];
+                EL[d] = eL[d] + e * tL[d];
+                ER[d] = eR[d] + e * tR[d];
             }
         }
-        for (int p = 0; p < n; p++) {
-            double vp[3], vm[3];
-            hs_field(b, (const double (*)[3])Pp, (const double (*)[3])Qp, (const double (*)[3])Lp,
-                     (const double (*)[3])Rp, c->g0, o->floor, b->ctrl[p], NULL, vp);
-            hs_field(b, (const double (*)[3])Pm, (const double (*)[3])Qm, (const double (*)[3])Lm,
-                     (const double (*)[3])Rm, c->g0, o->floor, b->ctrl[p], NULL, vm);
-            double w = 0;
-            for (int d = 0; d < 3; d++) w += b->normal[p][d] * (vp[d] - vm[d]) / (2 * hg);
-            c->dw[(size_t)h * n + p] = w;
-        }
-        /* at the load and segment points moving with the mode as well */
-        for (int p = 0; p < n; p++) {
-            double xp[3], xm[3], vp[3], vm[3];
-            const double *u = c->bm->ul[(size_t)h * n + p];
-            for (int d = 0; d < 3; d++) { xp[d] = b->load[p][d] + hg * u[d]; xm[d] = b->load[p][d] - hg * u[d]; }
-            hs_field(b, (const double (*)[3])Pp, (const double (*)[3])Qp, (const double (*)[3])Lp,
-                     (const double (*)[3])Rp, c->g0, o->floor, xp,
-                           b->load[p], vp);
-            hs_field(b, (const double (*)[3])Pm, (const double (*)[3])Qm, (const double (*)[3])Lm,
-                     (const double (*)[3])Rm, c->g0, o->floor, xm,
-                           b->load[p], vm);
-            for (int d = 0; d < 3; d++) c->dvl[(size_t)h * n + p][d] = (vp[d] - vm[d]) / (2 * hg);
-        }
-        for (int g = 0; g < c->nseg; g++) {
-            double xp[3], xm[3], vp[3], vm[3];
-            const double *u = c->su[(size_t)h * ns + g];
-            for (int d = 0; d < 3; d++) { xp[d] = c->smid[g][d] + hg * u[d]; xm[d] = c->smid[g][d] - hg * u[d]; }
-            hs_field(b, (const double (*)[3])Pp, (const double (*)[3])Qp, (const double (*)[3])Lp,
-                     (const double (*)[3])Rp, c->g0, o->floor, xp,
-                           c->smid[g], vp);
-            hs_field(b, (const double (*)[3])Pm, (const double (*)[3])Qm, (const double (*)[3])Lm,
-                     (const double (*)[3])Rm, c->g0, o->floor, xm,
-                           c->smid[g], vm);
-            for (int d = 0; d < 3; d++) c->dvs[(size_t)h * ns + g][d] = (vp[d] - vm[d]) / (2 * hg);
-        }
     }
-    free(Pp);
-    /* enhanced boundary condition: dw += (v0 + V - x).(theta x n) + ((grad v0) u).n,
-     * the gradient by central differences at the control points */
+    return TT_OK;
+}
+
+/* Central difference of v0 at x moving by u (NULL: fixed) while the
+ * horseshoes move as hs[0] (+hg) and hs[1] (-hg); p0 as for hs_field. */
+static void dv0_moving(const equilibrium *eq, const horseshoes hs[2], int floor, double hg,
+                       const double x[3], const double *u, const double *p0, double dv[3])
+{
+    double xq[2][3], v[2][3];
+    for (int q = 0; q < 2; q++) {
+        for (int d = 0; d < 3; d++) xq[q][d] = u ? x[d] + (q ? -hg : hg) * u[d] : x[d];
+        hs_field(eq->boxes, &hs[q], eq->g0, floor, xq[q], p0, v[q]);
+    }
+    for (int d = 0; d < 3; d++) dv[d] = (v[0][d] - v[1][d]) / (2 * hg);
+}
+
+/* CSIR: the change of v0 when the steady horseshoes move with each mode:
+ * at the fixed control points (normalwash dw) and at the load and segment
+ * points moving with the mode as well (dv0_load, dv0_seg). */
+static int moving_horseshoes(const tt_model *m, const tt_modes *md, const tt_aero_opts *o,
+                             equilibrium *eq, tt_err *err)
+{
+    const tt_boxes *b = eq->boxes;
+    int n = eq->nbox, rc = TT_OK;
+    size_t ns = (size_t)eq->nseg;
+    const double hg = 1e-3;
+    double (*pts)[3] = malloc(8 * (size_t)n * sizeof *pts);
+    if (!pts) return TT_ERR(err, TT_ENOMEM, "out of memory");
+    for (int h = 0; h < eq->nmodes && !rc; h++) {
+        horseshoes hs[2];
+        if ((rc = move_horseshoes(m, md, eq, h, hg, pts, hs, err))) break;
+        for (int p = 0; p < n; p++) {
+            double dv[3];
+            dv0_moving(eq, hs, o->floor, hg, b->ctrl[p], NULL, NULL, dv);
+            eq->dw[(size_t)h * n + p] = tt_v3_dot(b->normal[p], dv);
+        }
+        for (int p = 0; p < n; p++)
+            dv0_moving(eq, hs, o->floor, hg, b->load[p], eq->bm->ul[(size_t)h * n + p], b->load[p],
+                       eq->dv0_load[(size_t)h * n + p]);
+        for (int g = 0; g < eq->nseg; g++)
+            dv0_moving(eq, hs, o->floor, hg, eq->seg_mid[g], eq->seg_u[(size_t)h * ns + g], eq->seg_mid[g],
+                       eq->dv0_seg[(size_t)h * ns + g]);
+    }
+    free(pts);
+    return rc;
+}
+
+/* CSIR, enhanced boundary condition: dw += (v0 + V - x).(theta x n) +
+ * ((grad v0) u).n, the gradient by central differences at the control points. */
+static void enhanced_bc(const tt_aero_opts *o, equilibrium *eq)
+{
+    const tt_boxes *b = eq->boxes;
+    int n = eq->nbox;
     for (int p = 0; p < n; p++) {
         double G[3][3], hd = 1e-4 * fabs(b->dx[p]);
         for (int e = 0; e < 3; e++) {
             double xp[3], xm[3], vp[3], vm[3];
-            memcpy(xp, b->ctrl[p], sizeof xp); memcpy(xm, b->ctrl[p], sizeof xm);
-            xp[e] += hd; xm[e] -= hd;
-            v0_at(b, c->g0, o->floor, xp, vp);
-            v0_at(b, c->g0, o->floor, xm, vm);
+            memcpy(xp, b->ctrl[p], sizeof xp);
+            memcpy(xm, b->ctrl[p], sizeof xm);
+            xp[e] += hd;
+            xm[e] -= hd;
+            v0_at(b, eq->g0, o->floor, xp, vp);
+            v0_at(b, eq->g0, o->floor, xm, vm);
             for (int d = 0; d < 3; d++) G[d][e] = (vp[d] - vm[d]) / (2 * hd);
         }
         const double *N = b->normal[p];
-        for (int h = 0; h < nm; h++) {
+        for (int h = 0; h < eq->nmodes; h++) {
             size_t i = (size_t)h * n + p;
-            const double *u = c->bm->uj[i], *t = c->bm->tj[i];
+            const double *u = eq->bm->uj[i], *t = eq->bm->tj[i];
             double tn[3];
             tt_v3_cross(t, N, tn);
             /* the steady flow beyond U x: induced, and the free stream's own
              * components in the surface's axes (aoa: along the fin's span) */
-            double V[3] = { c->v0c[p][0] + c->vinf[p][0] - 1, c->v0c[p][1] + c->vinf[p][1],
-                            c->v0c[p][2] + c->vinf[p][2] };
+            const double *v0 = eq->v0_ctrl[p], *vi = eq->free_stream[p];
+            double V[3] = { v0[0] + vi[0] - 1, v0[1] + vi[1], v0[2] + vi[2] };
             double w = tt_v3_dot(V, tn);
             for (int d = 0; d < 3; d++)
                 w += N[d] * (G[d][0] * u[0] + G[d][1] * u[1] + G[d][2] * u[2]);
-            c->dw[i] += w;
+            eq->dw[i] += w;
         }
     }
+}
+
+static int equilibrium_build(const tt_model *m, const tt_modes *md, int nm, const tt_aero_opts *o,
+                             int csir, equilibrium *eq, tt_err *err)
+{
+    memset(eq, 0, sizeof *eq);
+    int rc;
+    if ((rc = equilibrium_open(m, md, nm, o, csir, eq, err)) || (rc = steady_flow(m, o, eq, err)))
+        goto fail;
+    chordwise_segments(eq);
+    if ((rc = segment_motion(m, md, o, eq, err))) goto fail;
+    if (!csir) return TT_OK;
+    if ((rc = unit_velocities(o, eq, err)) || (rc = moving_horseshoes(m, md, o, eq, err))) goto fail;
+    enhanced_bc(o, eq);
     return TT_OK;
+fail:
+    equilibrium_free(eq);
+    return rc;
 }
 
 /* ---- complex 3-vectors --------------------------------------------------------- */
@@ -450,14 +532,15 @@ static void kj_seg(double complex dgam, double gam0, const double vi[3], const d
     for (int d = 0; d < 3; d++) f[d] = 2 * dgam * vl[d] + 2 * gam0 * (ul[d] + rot[d]);
 }
 
-/* dv = (change of v0 moving with the mode) + sum_s vinf[s] dgam_s. */
-static void dv_at(const double *vinf, int n, const double complex *dgam, const double dmove[3],
+/* dv = (change of v0 moving with the mode) + sum_s unit[s] dgam_s, unit[s]
+ * the velocity of unit-circulation horseshoe s at the point. */
+static void dv_at(const double *unit, int n, const double complex *dgam, const double dmove[3],
                   double complex dv[3])
 {
     for (int d = 0; d < 3; d++) dv[d] = dmove[d];
     for (int s = 0; s < n; s++) {
         if (dgam[s] == 0) continue;
-        for (int d = 0; d < 3; d++) dv[d] += vinf[(size_t)s * 3 + d] * dgam[s];
+        for (int d = 0; d < 3; d++) dv[d] += unit[(size_t)s * 3 + d] * dgam[s];
     }
 }
 
@@ -472,20 +555,20 @@ static void gen_add(tt_cmat *Q, int i, const double (*u)[3], size_t stride, size
     }
 }
 
-static int add_quadratic(const tt_model *m, const tt_modes *md, const tctx *c, int chordwise,
+static int add_quadratic(const tt_model *m, const tt_modes *md, const equilibrium *eq, int chordwise,
                          tt_cmat *Q, tt_err *err)
 {
-    const tt_boxes *b = c->fb;
-    for (int p = 0; p < c->n; p++) {
-        if (c->g0[p] == 0) continue;
+    const tt_boxes *b = eq->boxes;
+    for (int p = 0; p < eq->nbox; p++) {
+        if (eq->g0[p] == 0) continue;
         tt_attach at = tt_aero_surface(m->aero, b->surf[p])->attach;
         if (at.kind == TT_ATTACH_NONE) continue;
-        for (int i = 0; i < c->nm; i++)
-            for (int j = i; j < c->nm; j++) {
+        for (int i = 0; i < eq->nmodes; i++)
+            for (int j = i; j < eq->nmodes; j++) {
                 double psi[3];
                 if (tt_modes_quadratic(m->st, md, i, j, at, b->load[p], psi, err)) return err->code;
-                double v = (chordwise ? c->F0[p][0] * psi[0] : 0) + c->F0[p][1] * psi[1] +
-                           c->F0[p][2] * psi[2];
+                double v = (chordwise ? eq->F0[p][0] * psi[0] : 0) + eq->F0[p][1] * psi[1] +
+                           eq->F0[p][2] * psi[2];
                 TT_AT(Q, i, j) += v;
                 if (j != i) TT_AT(Q, j, i) += v;
             }
@@ -494,50 +577,50 @@ static int add_quadratic(const tt_model *m, const tt_modes *md, const tctx *c, i
 }
 
 /* The AiM terms (1)-(3) at kd = k/bref. */
-static void add_aim(const tctx *c, double kd, double cv, int chordwise, tt_cmat *Q)
+static void add_aim(const equilibrium *eq, double kd, double cv, int chordwise, tt_cmat *Q)
 {
-    const tt_boxes *b = c->fb;
-    int n = c->n;
-    size_t ns = (size_t)c->nseg;
-    for (int i = 0; i < c->nm; i++) {
+    const tt_boxes *b = eq->boxes;
+    int n = eq->nbox;
+    size_t ns = (size_t)eq->nseg;
+    for (int i = 0; i < eq->nmodes; i++) {
         for (int p = 0; p < n; p++) {
-            const double *F0 = c->F0[p];
-            if (c->g0[p] == 0) continue;
+            const double *F0 = eq->F0[p];
+            if (eq->g0[p] == 0) continue;
             size_t ix = (size_t)i * n + p;
-            const double *u = c->bm->ul[ix], *t = c->bm->tl[ix];
+            const double *u = eq->bm->ul[ix], *t = eq->bm->tl[ix];
             double tilt[3];
             tt_v3_cross(t, F0, tilt);
             double complex f[3];
             for (int d = 0; d < 3; d++) f[d] = tilt[d] + F0[d] * cv * (-I * kd * u[0]);
-            gen_add(Q, i, c->bm->ul, (size_t)n, (size_t)p, f, chordwise);
+            gen_add(Q, i, eq->bm->ul, (size_t)n, (size_t)p, f, chordwise);
         }
-        for (int g = 0; g < c->nseg; g++) {
-            if (c->sg0[g] == 0) continue;
+        for (int g = 0; g < eq->nseg; g++) {
+            if (eq->seg_g0[g] == 0) continue;
             size_t ix = (size_t)i * ns + g;
-            const double *N = b->normal[g / 2], *l = c->sl[g], *u = c->su[ix], *t = c->st[ix];
+            const double *N = b->normal[g / 2], *l = eq->seg_l[g], *u = eq->seg_u[ix], *t = eq->seg_theta[ix];
             /* sideslip: the change of the relative flow in the surface's axes,
              * -i kd u - theta x V, across the segment (unit s = N x l / |l|) */
             double sv[3], ll = sqrt(tt_v3_dot(l, l)), tx[3], sl[3];
             tt_v3_cross(N, l, sv);
             for (int d = 0; d < 3; d++) sv[d] /= ll;
-            tt_v3_cross(t, c->vinf[g / 2], tx);
+            tt_v3_cross(t, eq->free_stream[g / 2], tx);
             double complex beta = 0;
             for (int d = 0; d < 3; d++) beta += (-I * kd * u[d] - tx[d]) * sv[d];
             tt_v3_cross(sv, l, sl);
-            double complex fn = 2 * c->sg0[g] * beta * tt_v3_dot(sl, N), f[3];
+            double complex fn = 2 * eq->seg_g0[g] * beta * tt_v3_dot(sl, N), f[3];
             for (int d = 0; d < 3; d++) f[d] = fn * N[d];
-            gen_add(Q, i, c->su, ns, (size_t)g, f, chordwise);
+            gen_add(Q, i, eq->seg_u, ns, (size_t)g, f, chordwise);
         }
     }
 }
 
 /* The CSIR terms at kd given the Qjj of that k. */
-static int add_csir(const tctx *c, const tt_cmat *Qjj, double kd, int chordwise, tt_cmat *Q,
+static int add_csir(const equilibrium *eq, const tt_cmat *Qjj, double kd, int chordwise, tt_cmat *Q,
                     tt_err *err)
 {
-    const tt_boxes *b = c->fb;
-    int n = c->n, nm = c->nm;
-    size_t ns = (size_t)c->nseg;
+    const tt_boxes *b = eq->boxes;
+    int n = eq->nbox, nm = eq->nmodes;
+    size_t ns = (size_t)eq->nseg;
     tt_mat *W1 = tt_mat_alloc(n, nm), *W2 = tt_mat_alloc(n, nm);
     tt_cmat *W = tt_cmat_alloc(n, nm), *dW = tt_cmat_alloc(n, nm);
     tt_cmat *P = tt_cmat_alloc(n, nm), *dP = tt_cmat_alloc(n, nm);
@@ -547,15 +630,15 @@ static int add_csir(const tctx *c, const tt_cmat *Qjj, double kd, int chordwise,
         tt_cmat_free(P); tt_cmat_free(dP); free(dg);
         return TT_ERR(err, TT_ENOMEM, "out of memory");
     }
-    tt_aero_normalwash(b, c->bm, W1, W2);
+    tt_aero_normalwash(b, eq->bm, W1, W2);
     for (int h = 0; h < nm; h++)
         for (int p = 0; p < n; p++) {
             /* the surface inclined on the structure by its incidence: the
              * motion's normal component -u'.(N_inc - n) (fore-aft motion
              * through the inclined surface, the circulation part) */
-            double wx = -tt_v3_dot(c->dN[p], c->bm->uj[(size_t)h * n + p]);
-            TT_AT(W, p, h) = TT_AT(W1, p, h) + I * kd * (TT_AT(W2, p, h) + wx) + c->dw[(size_t)h * n + p];
-            TT_AT(dW, p, h) = I * kd * wx + c->dw[(size_t)h * n + p];
+            double wx = -tt_v3_dot(eq->dN[p], eq->bm->uj[(size_t)h * n + p]);
+            TT_AT(W, p, h) = TT_AT(W1, p, h) + I * kd * (TT_AT(W2, p, h) + wx) + eq->dw[(size_t)h * n + p];
+            TT_AT(dW, p, h) = I * kd * wx + eq->dw[(size_t)h * n + p];
         }
     tt_linalg_zgemm('N', 'N', 1, Qjj, W, 0, P);     /* dcp of the enhanced condition */
     tt_linalg_zgemm('N', 'N', 1, Qjj, dW, 0, dP);   /* its part beyond the DLM */
@@ -572,21 +655,21 @@ static int add_csir(const tctx *c, const tt_cmat *Qjj, double kd, int chordwise,
             double complex f[3], g[3], dv[3];
             for (int d = 0; d < 3; d++) f[d] = TT_AT(dP, p, i) * b->area[p] * b->normal[p][d];
             /* chordwise = 0 keeps the DLM-type pressure load whole */
-            gen_add(Q, i, c->bm->ul, (size_t)n, (size_t)p, f, 1);
-            if (c->g0[p] == 0 && db[p] == 0) continue;
+            gen_add(Q, i, eq->bm->ul, (size_t)n, (size_t)p, f, 1);
+            if (eq->g0[p] == 0 && db[p] == 0) continue;
             double lb[3];
             tt_v3_sub(b->P3[p], b->P1[p], lb);
-            dv_at(c->vinfl + (size_t)p * n * 3, n, db, c->dvl[ix], dv);
-            kj_seg(db[p], c->g0[p], c->vinf[p], c->v0l[p], lb, c->bm->ul[ix], c->bm->tl[ix], dv, kd, g);
-            gen_add(Q, i, c->bm->ul, (size_t)n, (size_t)p, g, chordwise);
+            dv_at(eq->unit_load + (size_t)p * n * 3, n, db, eq->dv0_load[ix], dv);
+            kj_seg(db[p], eq->g0[p], eq->free_stream[p], eq->v0_load[p], lb, eq->bm->ul[ix], eq->bm->tl[ix], dv, kd, g);
+            gen_add(Q, i, eq->bm->ul, (size_t)n, (size_t)p, g, chordwise);
         }
-        for (int gi = 0; gi < c->nseg; gi++) {
-            if (c->sg0[gi] == 0 && dg[gi] == 0) continue;
+        for (int gi = 0; gi < eq->nseg; gi++) {
+            if (eq->seg_g0[gi] == 0 && dg[gi] == 0) continue;
             size_t ix = (size_t)i * ns + gi;
             double complex f[3], dv[3];
-            dv_at(c->vinfs + (size_t)gi * n * 3, n, db, c->dvs[ix], dv);
-            kj_seg(dg[gi], c->sg0[gi], c->vinf[gi / 2], c->v0s[gi], c->sl[gi], c->su[ix], c->st[ix], dv, kd, f);
-            gen_add(Q, i, c->su, ns, (size_t)gi, f, chordwise);
+            dv_at(eq->unit_seg + (size_t)gi * n * 3, n, db, eq->dv0_seg[ix], dv);
+            kj_seg(dg[gi], eq->seg_g0[gi], eq->free_stream[gi / 2], eq->v0_seg[gi], eq->seg_l[gi], eq->seg_u[ix], eq->seg_theta[ix], dv, kd, f);
+            gen_add(Q, i, eq->seg_u, ns, (size_t)gi, f, chordwise);
         }
     }
     tt_mat_free(W1); tt_mat_free(W2); tt_cmat_free(W); tt_cmat_free(dW);
@@ -608,20 +691,20 @@ int tt_tterms_gaf(const struct tt_model *m, const struct tt_modes *md, int nmode
         return TT_ERR(err, TT_EINVAL, "mach must be in [0, 1): subsonic only (got %g)", o->mach);
     for (int i = 0; i < nk; i++)
         if (!(k[i] >= 0)) return TT_ERR(err, TT_EINVAL, "k must be >= 0 (got %g)", k[i]);
-    tctx c;
-    if (tctx_build(m, md, nmodes, o, t->method == TT_TTERMS_CSIR, &c, err)) return err->code;
+    equilibrium eq;
+    if (equilibrium_build(m, md, nmodes, o, t->method == TT_TTERMS_CSIR, &eq, err)) return err->code;
     tt_cmat *Qq = tt_cmat_alloc(nmodes, nmodes);
-    if (!Qq) { tctx_free(&c); return TT_ERR(err, TT_ENOMEM, "out of memory"); }
-    if (t->quadratic && add_quadratic(m, md, &c, t->chordwise, Qq, err)) goto fail;
+    if (!Qq) { equilibrium_free(&eq); return TT_ERR(err, TT_ENOMEM, "out of memory"); }
+    if (t->quadratic && add_quadratic(m, md, &eq, t->chordwise, Qq, err)) goto fail;
     for (int i = 0; i < nk; i++) {
         if (tt_interrupt_pending()) { TT_ERR(err, TT_EINTR, "interrupted"); goto fail; }
         double kd = k[i] / m->bref;
         tt_cmat *Qjj;
-        if (tt_dlm_qjj(c.fb, kd, o, &Qjj, err)) goto fail;
-        int rc = tt_aero_gaf_from_qjj(c.fb, c.bm, Qjj, kd, &Q[i], err);
+        if (tt_dlm_qjj(eq.boxes, kd, o, &Qjj, err)) goto fail;
+        int rc = tt_aero_gaf_from_qjj(eq.boxes, eq.bm, Qjj, kd, &Q[i], err);
         if (!rc) {
-            if (t->method == TT_TTERMS_AIM) add_aim(&c, kd, t->cv, t->chordwise, Q[i]);
-            else rc = add_csir(&c, Qjj, kd, t->chordwise, Q[i], err);
+            if (t->method == TT_TTERMS_AIM) add_aim(&eq, kd, t->cv, t->chordwise, Q[i]);
+            else rc = add_csir(&eq, Qjj, kd, t->chordwise, Q[i], err);
         }
         tt_cmat_free(Qjj);
         if (rc) goto fail;
@@ -629,11 +712,11 @@ int tt_tterms_gaf(const struct tt_model *m, const struct tt_modes *md, int nmode
             for (size_t e = 0; e < (size_t)nmodes * nmodes; e++) Q[i]->a[e] += Qq->a[e];
     }
     tt_cmat_free(Qq);
-    tctx_free(&c);
+    equilibrium_free(&eq);
     return TT_OK;
 fail:
     tt_cmat_free(Qq);
-    tctx_free(&c);
+    equilibrium_free(&eq);
     for (int i = 0; i < nk; i++) { tt_cmat_free(Q[i]); Q[i] = NULL; }
     return err->code;
 }
