@@ -59,15 +59,14 @@ static tt_uvlm_modal *section_modes(const tt_uvlm_lattice *lat, double b, double
     return md;
 }
 
-int main(void)
+/* Steady lift slope and induced drag of a rectangular wing of aspect ratio 8. */
+static void check_lift_slope(void)
 {
     tt_err err;
     tt_uvlm_opts o;
     tt_uvlm_lattice *lat;
     tt_mat *A0, *A0w;
     tt_uvlm_steady *st;
-
-    /* steady lift slope of a rectangular wing of aspect ratio 8 */
     tt_surface w8 = wing("wing", -4, 4, 0, 1, 24, 6);
     const tt_surface *ws[] = {&w8};
     tt_uvlm_opts_init(&o);
@@ -87,231 +86,302 @@ int main(void)
     tt_mat_free(A0);
     tt_mat_free(A0w);
     tt_uvlm_lattice_free(lat);
+}
 
-    /* Wagner: step in angle of attack on a wing of aspect ratio 200 */
-    {
-        int M = 16, N = 41;
-        tt_surface wb = wing("wide", -100, 100, 0, 1, N, M);
-        const tt_surface *wp[] = {&wb};
+/* Wagner: step in angle of attack on a wing of aspect ratio 200. */
+static void check_wagner(void)
+{
+    tt_err err;
+    tt_uvlm_opts o;
+    tt_uvlm_lattice *lat;
+    int rc;
+    tt_mat *A0, *A0w;
+    int M = 16, N = 41;
+    tt_surface wb = wing("wide", -100, 100, 0, 1, N, M);
+    const tt_surface *wp[] = {&wb};
+    tt_uvlm_opts_init(&o);
+    o.wake = 12;
+    rc = tt_uvlm_lattice_build(wp, 1, NULL, &o, &lat, &err) || tt_uvlm_aic(lat, &A0, &A0w, &err);
+    OK(rc == 0, "Wagner lattice");
+    double *wn = malloc(sizeof(double) * lat->K), alpha = 0.01, dir[3] = {0, 0, 1}, F[128];
+    int rings[16];
+    for (int i = 0; i < lat->K; i++) {
+        double c[3], n[3];
+        tt_uvlm_ring_geom(lat, lat->zeta, i, c, n, NULL);
+        wn[i] = alpha * n[2];
+    }
+    for (int i = 0; i < M; i++) rings[i] = i * N + N / 2;
+    rc = tt_uvlm_march_step(lat, A0, A0w, wn, 2, 96, dir, rings, M, F, &err);
+    OK(rc == 0, "march");
+    double dy = 200.0 / N, Lss = M_PI * alpha * dy;
+    for (int chords = 2; chords <= 6; chords += 2) {
+        int step = chords * M - 1;
+        NEAR(F[step] / Lss, wagner(2.0 * chords), 0.02, "Wagner lift after %d chords", chords);
+    }
+    free(wn);
+    tt_mat_free(A0);
+    tt_mat_free(A0w);
+    tt_uvlm_lattice_free(lat);
+}
+
+/* Typical-section modes on a small wing: z-domain Newton roots against
+ * the dense generalised eigenvalues of E x(n+1) = A x(n). */
+static void check_dense_eigenvalues(void)
+{
+    tt_err err;
+    tt_uvlm_opts o;
+    tt_uvlm_lattice *lat;
+    int rc;
+    double b = 1, L = 6, rho = 1, V = 15;
+    tt_surface ww = wing("wing", -L / 2, L / 2, 0, 2 * b, 4, 4);
+    const tt_surface *wp[] = {&ww};
+    tt_uvlm_opts_init(&o);
+    o.convection = TT_UVLM_DISCRETE;
+    o.wake = 4;
+    o.aoa = 3;   /* loaded: exercises every steady-load term */
+    rc = tt_uvlm_lattice_build(wp, 1, NULL, &o, &lat, &err);
+    tt_uvlm_modal *md = section_modes(lat, b, L, rho, 10.0, 0.0);
+    tt_uvlm_sys *S = NULL;
+    rc = rc || tt_uvlm_linearise(lat, md, &o, &S, &err);
+    OK(rc == 0, "linearised small wing (%s)", err.msg);
+    tt_mat *E, *A;
+    rc = tt_uvlm_statespace(S, V, rho, &E, &A, &err);
+    int ns = tt_uvlm_ss_size(S);
+    tt_cmat *Ec = tt_cmat_alloc(ns, ns), *Ac = tt_cmat_alloc(ns, ns);
+    for (int q = 0; q < ns * ns; q++) { Ec->a[q] = E->a[q]; Ac->a[q] = A->a[q]; }
+    double complex *al = malloc(sizeof *al * ns), *be = malloc(sizeof *be * ns);
+    rc = rc || tt_linalg_cggev(Ac, Ec, al, be, NULL, &err);
+    OK(rc == 0, "dense eigenvalues of %d states", ns);
+    double dt = lat->dxw / V;
+    for (int j = 0; j < 2; j++) {
+        double complex p = I * md->omega[j];
+        rc = tt_uvlm_root(S, V, rho, &p, &err);
+        double best = INFINITY;
+        for (int q = 0; q < ns; q++) {
+            if (cabs(be[q]) == 0) continue;
+            double complex pz = clog(al[q] / be[q]) / dt;
+            if (cabs(pz - p) < best) best = cabs(pz - p);
+        }
+        OK(rc == 0 && best < 1e-8 * cabs(p), "mode %d: Newton root %.10g%+.10gi matches dense eigenvalue (diff %.2g)",
+           j + 1, creal(p), cimag(p), best / cabs(p));
+    }
+    free(al);
+    free(be);
+    tt_cmat_free(Ec);
+    tt_cmat_free(Ac);
+    tt_mat_free(E);
+    tt_mat_free(A);
+    tt_uvlm_sys_free(S);
+    tt_uvlm_modal_free(md);
+    tt_uvlm_lattice_free(lat);
+}
+
+/* Typical-section flutter on a wing of aspect ratio 40 (3-D: a few per
+ * cent above the 2-D U_F = 2.1839 b w_theta, w_F = 0.6490 w_theta). */
+static void check_section_flutter(void)
+{
+    tt_err err;
+    tt_uvlm_opts o;
+    tt_uvlm_lattice *lat;
+    int rc;
+    double b = 1, L = 80, rho = 1, wth = 10;
+    tt_surface ww = wing("wing", -L / 2, L / 2, 0, 2 * b, 20, 8);
+    const tt_surface *wp[] = {&ww};
+    tt_uvlm_opts_init(&o);
+    rc = tt_uvlm_lattice_build(wp, 1, NULL, &o, &lat, &err);
+    tt_uvlm_modal *md = section_modes(lat, b, L, rho, wth, 0.0);
+    tt_uvlm_sys *S = NULL;
+    rc = rc || tt_uvlm_linearise(lat, md, &o, &S, &err);
+    double Vs[] = {10, 15, 20, 25, 30};
+    tt_uvlm_sweep *sw = NULL;
+    rc = rc || tt_uvlm_flutter(S, Vs, 5, rho, b, 1e-7, &sw, &err);
+    OK(rc == 0 && sw->npoints > 0, "typical section flutters (%s)", rc ? err.msg : "");
+    if (sw && sw->npoints) {
+        NEAR(sw->pt[0].V / (b * wth), 2.1839, 0.06, "flutter speed near the 2-D value");
+        NEAR(sw->pt[0].f * 2 * M_PI / wth, 0.6490, 0.05, "flutter frequency near the 2-D value");
+    }
+    tt_uvlm_sweep_free(sw);
+    tt_uvlm_sys_free(S);
+    tt_uvlm_modal_free(md);
+    tt_uvlm_lattice_free(lat);
+}
+
+/* dM/dalpha (about x0) and dL/dalpha of the steady solution at alpha by
+ * central differences of +-da [deg]. */
+static void steady_derivatives(const tt_surface *const *wp, double alpha, double da, double x0,
+                               double *dMda, double *dLda)
+{
+    tt_err err;
+    tt_uvlm_opts o;
+    tt_uvlm_lattice *lat;
+    tt_mat *A0, *A0w;
+    tt_uvlm_steady *st;
+    double My[2], Lz[2];
+    for (int q = 0; q < 2; q++) {
         tt_uvlm_opts_init(&o);
-        o.wake = 12;
-        rc = tt_uvlm_lattice_build(wp, 1, NULL, &o, &lat, &err) || tt_uvlm_aic(lat, &A0, &A0w, &err);
-        OK(rc == 0, "Wagner lattice");
-        double *wn = malloc(sizeof(double) * lat->K), alpha = 0.01, dir[3] = {0, 0, 1}, F[128];
-        int rings[16];
-        for (int i = 0; i < lat->K; i++) {
-            double c[3], n[3];
-            tt_uvlm_ring_geom(lat, lat->zeta, i, c, n, NULL);
-            wn[i] = alpha * n[2];
+        o.aoa = alpha + (q ? da : -da);
+        o.wake = 40;
+        int rc = tt_uvlm_lattice_build(wp, 1, NULL, &o, &lat, &err) || tt_uvlm_aic(lat, &A0, &A0w, &err) ||
+                 tt_uvlm_steady_solve(lat, A0, A0w, &st, &err);
+        OK(rc == 0, "steady solution at %g deg", o.aoa);
+        My[q] = 0;
+        for (int v = 0; v < lat->nv; v++) {
+            const double *r = lat->zeta + 3 * v, *f = st->f + 3 * v;
+            My[q] += r[2] * f[0] - (r[0] - x0) * f[2];
         }
-        for (int i = 0; i < M; i++) rings[i] = i * N + N / 2;
-        rc = tt_uvlm_march_step(lat, A0, A0w, wn, 2, 96, dir, rings, M, F, &err);
-        OK(rc == 0, "march");
-        double dy = 200.0 / N, Lss = M_PI * alpha * dy;
-        for (int chords = 2; chords <= 6; chords += 2) {
-            int step = chords * M - 1;
-            NEAR(F[step] / Lss, wagner(2.0 * chords), 0.02, "Wagner lift after %d chords", chords);
-        }
-        free(wn);
+        Lz[q] = st->force[2];
+        tt_uvlm_steady_free(st);
         tt_mat_free(A0);
         tt_mat_free(A0w);
         tt_uvlm_lattice_free(lat);
     }
+    *dMda = (My[1] - My[0]) / (2 * da * M_PI / 180);
+    *dLda = (Lz[1] - Lz[0]) / (2 * da * M_PI / 180);
+}
 
-    /* Typical-section modes on a small wing: z-domain Newton roots against
-     * the dense generalised eigenvalues of E x(n+1) = A x(n). */
-    {
-        double b = 1, L = 6, rho = 1, V = 15;
-        tt_surface ww = wing("wing", -L / 2, L / 2, 0, 2 * b, 4, 4);
-        const tt_surface *wp[] = {&ww};
-        tt_uvlm_opts_init(&o);
-        o.convection = TT_UVLM_DISCRETE;
-        o.wake = 4;
-        o.aoa = 3;   /* loaded: exercises every steady-load term */
-        rc = tt_uvlm_lattice_build(wp, 1, NULL, &o, &lat, &err);
-        tt_uvlm_modal *md = section_modes(lat, b, L, rho, 10.0, 0.0);
-        tt_uvlm_sys *S = NULL;
-        rc = rc || tt_uvlm_linearise(lat, md, &o, &S, &err);
-        OK(rc == 0, "linearised small wing (%s)", err.msg);
-        tt_mat *E, *A;
-        rc = tt_uvlm_statespace(S, V, rho, &E, &A, &err);
-        int ns = tt_uvlm_ss_size(S);
-        tt_cmat *Ec = tt_cmat_alloc(ns, ns), *Ac = tt_cmat_alloc(ns, ns);
-        for (int q = 0; q < ns * ns; q++) { Ec->a[q] = E->a[q]; Ac->a[q] = A->a[q]; }
-        double complex *al = malloc(sizeof *al * ns), *be = malloc(sizeof *be * ns);
-        rc = rc || tt_linalg_cggev(Ac, Ec, al, be, NULL, &err);
-        OK(rc == 0, "dense eigenvalues of %d states", ns);
-        double dt = lat->dxw / V;
-        for (int j = 0; j < 2; j++) {
-            double complex p = I * md->omega[j];
-            rc = tt_uvlm_root(S, V, rho, &p, &err);
-            double best = INFINITY;
-            for (int q = 0; q < ns; q++) {
-                if (cabs(be[q]) == 0) continue;
-                double complex pz = clog(al[q] / be[q]) / dt;
-                if (cabs(pz - p) < best) best = cabs(pz - p);
-            }
-            OK(rc == 0 && best < 1e-8 * cabs(p), "mode %d: Newton root %.10g%+.10gi matches dense eigenvalue (diff %.2g)",
-               j + 1, creal(p), cimag(p), best / cabs(p));
-        }
-        free(al);
-        free(be);
-        tt_cmat_free(Ec);
-        tt_cmat_free(Ac);
-        tt_mat_free(E);
-        tt_mat_free(A);
-        tt_uvlm_sys_free(S);
-        tt_uvlm_modal_free(md);
-        tt_uvlm_lattice_free(lat);
+/* Loaded state: for a rigid pitch mode the quasi-steady generalised
+ * force H(0) (boundary-condition geometry terms times Gamma0, rotated
+ * loaded segments, follower term of the steady loads) must equal the
+ * derivative of the steady pitching moment with angle of attack. */
+static void check_loaded_pitch(void)
+{
+    tt_err err;
+    tt_uvlm_opts o;
+    tt_uvlm_lattice *lat;
+    int rc;
+    double alpha = 5, x0 = 0.5, dMda, dLda;
+    tt_surface wl = wing("wing", -3, 3, 0, 1, 12, 6);
+    const tt_surface *wp[] = {&wl};
+    steady_derivatives(wp, alpha, 0.25, x0, &dMda, &dLda);
+    tt_uvlm_opts_init(&o);
+    o.aoa = alpha;
+    o.wake = 40;
+    o.quadratic = 1;
+    rc = tt_uvlm_lattice_build(wp, 1, NULL, &o, &lat, &err);
+    tt_uvlm_modal *md = tt_uvlm_modal_alloc(2, lat->nv, 1);
+    md->omega[0] = md->omega[1] = 1;
+    for (int v = 0; v < lat->nv; v++) {
+        const double *r = lat->zeta + 3 * v;
+        double dx = r[0] - x0, dz = r[2];
+        double *u0 = md->u + 3 * v, *u1 = md->u + 3 * (lat->nv + v);
+        u0[0] = dz; u0[2] = -dx;          /* pitch nose up about y through x0 */
+        u1[2] = 1;                        /* heave */
+        double *p00 = md->psi + 3 * v;    /* d2x/dtheta2 of the rigid rotation */
+        p00[0] = -dx; p00[2] = -dz;
     }
+    tt_uvlm_sys *S = NULL;
+    rc = rc || tt_uvlm_linearise(lat, md, &o, &S, &err);
+    tt_cmat *H = tt_cmat_alloc(2, 2);
+    rc = rc || tt_uvlm_transfer(S, 0, 0, H, &err);
+    OK(rc == 0 && S->st->loaded, "loaded linearisation (%s)", err.msg);
+    /* 0.3 %: without the follower term of the steady loads the error is 0.9 % */
+    NEAR(creal(TT_AT(H, 0, 0)), dMda, 0.003, "loaded wing: H(0) pitch = dM/dalpha of the steady solution");
+    /* the wake behind the first row stays where the steady solution put it */
+    OK(cabs(TT_AT(H, 1, 1)) < 0.01 * fabs(dLda), "loaded wing: heave force under 1 %% of dL/dalpha per chord (%g, %g)",
+       cabs(TT_AT(H, 1, 1)), dLda);
+    tt_cmat_free(H);
+    tt_uvlm_sys_free(S);
+    tt_uvlm_modal_free(md);
+    tt_uvlm_lattice_free(lat);
+}
 
-    /* Typical-section flutter on a wing of aspect ratio 40 (3-D: a few per
-     * cent above the 2-D U_F = 2.1839 b w_theta, w_F = 0.6490 w_theta) */
-    {
-        double b = 1, L = 80, rho = 1, wth = 10;
-        tt_surface ww = wing("wing", -L / 2, L / 2, 0, 2 * b, 20, 8);
-        const tt_surface *wp[] = {&ww};
-        tt_uvlm_opts_init(&o);
-        rc = tt_uvlm_lattice_build(wp, 1, NULL, &o, &lat, &err);
-        tt_uvlm_modal *md = section_modes(lat, b, L, rho, wth, 0.0);
-        tt_uvlm_sys *S = NULL;
-        rc = rc || tt_uvlm_linearise(lat, md, &o, &S, &err);
-        double Vs[] = {10, 15, 20, 25, 30};
-        tt_uvlm_sweep *sw = NULL;
-        rc = rc || tt_uvlm_flutter(S, Vs, 5, rho, b, 1e-7, &sw, &err);
-        OK(rc == 0 && sw->npoints > 0, "typical section flutters (%s)", rc ? err.msg : "");
-        if (sw && sw->npoints) {
-            NEAR(sw->pt[0].V / (b * wth), 2.1839, 0.06, "flutter speed near the 2-D value");
-            NEAR(sw->pt[0].f * 2 * M_PI / wth, 0.6490, 0.05, "flutter frequency near the 2-D value");
-        }
-        tt_uvlm_sweep_free(sw);
-        tt_uvlm_sys_free(S);
-        tt_uvlm_modal_free(md);
-        tt_uvlm_lattice_free(lat);
+/* The loaded wing moving along the free stream (surge) and along the
+ * chord with chordwise = false. */
+static void check_loaded_surge(void)
+{
+    tt_err err;
+    tt_uvlm_opts o;
+    tt_uvlm_lattice *lat;
+    tt_uvlm_sys *S = NULL;
+    tt_surface wl = wing("wing", -3, 3, 0, 1, 12, 6);
+    const tt_surface *wp[] = {&wl};
+    tt_uvlm_opts_init(&o);
+    o.aoa = 5;
+    o.wake = 40;
+    int rc = tt_uvlm_lattice_build(wp, 1, NULL, &o, &lat, &err);
+    OK(rc == 0, "loaded wing lattice");
+    /* surge along the free stream of the loaded wing: quasi-steady
+     * dF = -2 F0 xdot / V, half from the in-plane velocity of the loaded
+     * segments, half from the change of circulation (s small, sigma = s) */
+    tt_uvlm_modal *md = tt_uvlm_modal_alloc(2, lat->nv, 0);
+    md->omega[0] = md->omega[1] = 1;
+    for (int v = 0; v < lat->nv; v++) {
+        for (int k = 0; k < 3; k++) md->u[3 * v + k] = lat->uinf[k];
+        md->u[3 * (lat->nv + v) + 2] = 1;
     }
-
-    /* Loaded state: for a rigid pitch mode the quasi-steady generalised
-     * force H(0) (boundary-condition geometry terms times Gamma0, rotated
-     * loaded segments, follower term of the steady loads) must equal the
-     * derivative of the steady pitching moment with angle of attack. */
-    {
-        double alpha = 5, da = 0.25, x0 = 0.5;
-        tt_surface wl = wing("wing", -3, 3, 0, 1, 12, 6);
-        const tt_surface *wp[] = {&wl};
-        double My[2], Lz[2];
-        for (int q = 0; q < 2; q++) {
-            tt_uvlm_opts_init(&o);
-            o.aoa = alpha + (q ? da : -da);
-            o.wake = 40;
-            rc = tt_uvlm_lattice_build(wp, 1, NULL, &o, &lat, &err) || tt_uvlm_aic(lat, &A0, &A0w, &err) ||
-                 tt_uvlm_steady_solve(lat, A0, A0w, &st, &err);
-            My[q] = 0;
-            for (int v = 0; v < lat->nv; v++) {
-                const double *r = lat->zeta + 3 * v, *f = st->f + 3 * v;
-                My[q] += r[2] * f[0] - (r[0] - x0) * f[2];
-            }
-            Lz[q] = st->force[2];
-            tt_uvlm_steady_free(st);
-            tt_mat_free(A0);
-            tt_mat_free(A0w);
-            tt_uvlm_lattice_free(lat);
-        }
-        double dMda = (My[1] - My[0]) / (2 * da * M_PI / 180), dLda = (Lz[1] - Lz[0]) / (2 * da * M_PI / 180);
-        tt_uvlm_opts_init(&o);
-        o.aoa = alpha;
-        o.wake = 40;
-        o.quadratic = 1;
-        rc = tt_uvlm_lattice_build(wp, 1, NULL, &o, &lat, &err);
-        tt_uvlm_modal *md = tt_uvlm_modal_alloc(2, lat->nv, 1);
-        md->omega[0] = md->omega[1] = 1;
-        for (int v = 0; v < lat->nv; v++) {
-            const double *r = lat->zeta + 3 * v;
-            double dx = r[0] - x0, dz = r[2];
-            double *u0 = md->u + 3 * v, *u1 = md->u + 3 * (lat->nv + v);
-            u0[0] = dz; u0[2] = -dx;          /* pitch nose up about y through x0 */
-            u1[2] = 1;                        /* heave */
-            double *p00 = md->psi + 3 * v;    /* d2x/dtheta2 of the rigid rotation */
-            p00[0] = -dx; p00[2] = -dz;
-        }
-        tt_uvlm_sys *S = NULL;
-        rc = rc || tt_uvlm_linearise(lat, md, &o, &S, &err);
-        tt_cmat *H = tt_cmat_alloc(2, 2);
-        rc = rc || tt_uvlm_transfer(S, 0, 0, H, &err);
-        OK(rc == 0 && S->st->loaded, "loaded linearisation (%s)", err.msg);
-        /* 0.3 %: without the follower term of the steady loads the error is 0.9 % */
-        NEAR(creal(TT_AT(H, 0, 0)), dMda, 0.003, "loaded wing: H(0) pitch = dM/dalpha of the steady solution");
-        /* the wake behind the first row stays where the steady solution put it */
-        OK(cabs(TT_AT(H, 1, 1)) < 0.01 * fabs(dLda), "loaded wing: heave force under 1 %% of dL/dalpha per chord (%g, %g)",
-           cabs(TT_AT(H, 1, 1)), dLda);
-        tt_cmat_free(H);
-        tt_uvlm_sys_free(S);
-        tt_uvlm_modal_free(md);
-        /* surge along the free stream of the loaded wing: quasi-steady
-         * dF = -2 F0 xdot / V, half from the in-plane velocity of the loaded
-         * segments, half from the change of circulation (s small, sigma = s) */
-        md = tt_uvlm_modal_alloc(2, lat->nv, 0);
-        md->omega[0] = md->omega[1] = 1;
-        for (int v = 0; v < lat->nv; v++) {
-            for (int k = 0; k < 3; k++) md->u[3 * v + k] = lat->uinf[k];
-            md->u[3 * (lat->nv + v) + 2] = 1;
-        }
-        o.quadratic = 0;
-        rc = tt_uvlm_linearise(lat, md, &o, &S, &err);
-        H = tt_cmat_alloc(2, 2);
-        double sm = 1e-4;
-        rc = rc || tt_uvlm_transfer(S, I * sm, I * sm, H, &err);
-        NEAR(cimag(TT_AT(H, 1, 0)) / sm, -2 * S->st->force[2], 1e-3,
-             "loaded wing: normal force due to surge velocity = -2 F0 / V");
-        double hx = cabs(TT_AT(H, 0, 0)) + cabs(TT_AT(H, 0, 1));
-        tt_uvlm_sys_free(S);
-        /* chordwise = false: no force along the chord, so a mode moving
-         * along x (the chord) receives none */
-        for (int v = 0; v < lat->nv; v++) {
-            md->u[3 * v] = 1;
-            md->u[3 * v + 2] = 0;
-        }
-        o.chordwise = 0;
-        rc = tt_uvlm_linearise(lat, md, &o, &S, &err) || tt_uvlm_transfer(S, I * 0.1, I * 0.1, H, &err);
-        OK(rc == 0 && hx > 1e-4 && cabs(TT_AT(H, 0, 0)) + cabs(TT_AT(H, 0, 1)) < 1e-12,
-           "chordwise = false: no generalised force on a chordwise mode (%g with chordwise forces)", hx);
-        tt_cmat_free(H);
-        tt_uvlm_sys_free(S);
-        tt_uvlm_modal_free(md);
-        tt_uvlm_lattice_free(lat);
+    o.quadratic = 0;
+    rc = tt_uvlm_linearise(lat, md, &o, &S, &err);
+    tt_cmat *H = tt_cmat_alloc(2, 2);
+    double sm = 1e-4;
+    rc = rc || tt_uvlm_transfer(S, I * sm, I * sm, H, &err);
+    NEAR(cimag(TT_AT(H, 1, 0)) / sm, -2 * S->st->force[2], 1e-3,
+         "loaded wing: normal force due to surge velocity = -2 F0 / V");
+    double hx = cabs(TT_AT(H, 0, 0)) + cabs(TT_AT(H, 0, 1));
+    tt_uvlm_sys_free(S);
+    /* chordwise = false: no force along the chord, so a mode moving
+     * along x (the chord) receives none */
+    for (int v = 0; v < lat->nv; v++) {
+        md->u[3 * v] = 1;
+        md->u[3 * v + 2] = 0;
     }
+    o.chordwise = 0;
+    rc = tt_uvlm_linearise(lat, md, &o, &S, &err) || tt_uvlm_transfer(S, I * 0.1, I * 0.1, H, &err);
+    OK(rc == 0 && hx > 1e-4 && cabs(TT_AT(H, 0, 0)) + cabs(TT_AT(H, 0, 1)) < 1e-12,
+       "chordwise = false: no generalised force on a chordwise mode (%g with chordwise forces)", hx);
+    tt_cmat_free(H);
+    tt_uvlm_sys_free(S);
+    tt_uvlm_modal_free(md);
+    tt_uvlm_lattice_free(lat);
+}
 
-    /* fin-HTP junction: the fin is extended onto the rotated HTP */
-    {
-        tt_surface fin = wing("fin", 0, 0, 0, 2, 6, 4), htp = wing("htp", -4, 4, 6, 2, 8, 4);
-        fin.le[1][2] = 6;
-        htp.has_pivot = 1;
-        htp.pivot[0] = 0.5;
-        htp.pivot[2] = 6;
-        const tt_surface *tp[] = {&fin, &htp};
-        double inc[2] = {0, 6};
-        tt_uvlm_opts_init(&o);
-        rc = tt_uvlm_lattice_build(tp, 2, inc, &o, &lat, &err);
-        OK(rc == 0, "T-tail lattice at 6 deg HTP incidence");
-        double gap = 0;
-        for (int i = 0; i <= 4; i++) {
-            const double *a = lat->zeta + 3 * (lat->s[0].v0 + i * 7 + 6), *h = lat->zeta + 3 * (lat->s[1].v0 + i * 9 + 4);
-            for (int k = 0; k < 3; k++) gap = fmax(gap, fabs(a[k] - h[k]));
-        }
-        OK(gap < 1e-12, "fin tip vertices lie on the HTP root (gap %.3g m)", gap);
-        const double *le = lat->zeta + 3 * (lat->s[1].v0 + 4);
-        OK(le[2] > 6, "positive incidence raises the HTP leading edge");
-        tt_uvlm_lattice_free(lat);
-
-        /* a fin that pierces the HTP */
-        fin.le[1][2] = 7;
-        inc[1] = 0;
-        rc = tt_uvlm_lattice_build(tp, 2, inc, &o, &lat, &err);
-        OK(rc == TT_EINVAL && strstr(err.msg, "intersect") && strstr(err.msg, "fin") && strstr(err.msg, "htp"),
-           "intersecting surfaces named: %s", err.msg);
-        fin.le[1][2] = 6;
-        o.wake = 1.5;
-        rc = tt_uvlm_lattice_build(tp, 2, inc, &o, &lat, &err);
-        OK(rc == TT_EINVAL && strstr(err.msg, "shorter than two chords"), "short wake named: %s", err.msg);
+/* The fin-HTP junction: the fin is extended onto the rotated HTP; a fin
+ * piercing the HTP and a short wake are refused with named messages. */
+static void check_junction(void)
+{
+    tt_err err;
+    tt_uvlm_opts o;
+    tt_uvlm_lattice *lat;
+    int rc;
+    tt_surface fin = wing("fin", 0, 0, 0, 2, 6, 4), htp = wing("htp", -4, 4, 6, 2, 8, 4);
+    fin.le[1][2] = 6;
+    htp.has_pivot = 1;
+    htp.pivot[0] = 0.5;
+    htp.pivot[2] = 6;
+    const tt_surface *tp[] = {&fin, &htp};
+    double inc[2] = {0, 6};
+    tt_uvlm_opts_init(&o);
+    rc = tt_uvlm_lattice_build(tp, 2, inc, &o, &lat, &err);
+    OK(rc == 0, "T-tail lattice at 6 deg HTP incidence");
+    double gap = 0;
+    for (int i = 0; i <= 4; i++) {
+        const double *a = lat->zeta + 3 * (lat->s[0].v0 + i * 7 + 6), *h = lat->zeta + 3 * (lat->s[1].v0 + i * 9 + 4);
+        for (int k = 0; k < 3; k++) gap = fmax(gap, fabs(a[k] - h[k]));
     }
+    OK(gap < 1e-12, "fin tip vertices lie on the HTP root (gap %.3g m)", gap);
+    const double *le = lat->zeta + 3 * (lat->s[1].v0 + 4);
+    OK(le[2] > 6, "positive incidence raises the HTP leading edge");
+    tt_uvlm_lattice_free(lat);
+
+    /* a fin that pierces the HTP */
+    fin.le[1][2] = 7;
+    inc[1] = 0;
+    rc = tt_uvlm_lattice_build(tp, 2, inc, &o, &lat, &err);
+    OK(rc == TT_EINVAL && strstr(err.msg, "intersect") && strstr(err.msg, "fin") && strstr(err.msg, "htp"),
+       "intersecting surfaces named: %s", err.msg);
+    fin.le[1][2] = 6;
+    o.wake = 1.5;
+    rc = tt_uvlm_lattice_build(tp, 2, inc, &o, &lat, &err);
+    OK(rc == TT_EINVAL && strstr(err.msg, "shorter than two chords"), "short wake named: %s", err.msg);
+}
+
+int main(void)
+{
+    check_lift_slope();
+    check_wagner();
+    check_dense_eigenvalues();
+    check_section_flutter();
+    check_loaded_pitch();
+    check_loaded_surge();
+    check_junction();
     return tap_done();
 }
