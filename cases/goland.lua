@@ -1,5 +1,5 @@
 -- Goland wing (Goland 1945; properties as in SHARPy's Goland template,
--- Aeroelasticity.jl and AeroBeams.jl; VALIDATION.md section 4). Axes: x aft,
+-- Aeroelasticity.jl and AeroBeams.jl; Goland 1945 flutter data). Axes: x aft,
 -- y starboard (along the span), z up; leading edge on the y axis.
 --
 -- Semi-span 6.096 m (20 ft), chord 1.8288 m (6 ft), elastic axis at 33 %

@@ -1,5 +1,5 @@
 -- Patil-Hodges-Cesnik HALE wing (Patil, Hodges and Cesnik 2001; properties
--- as in AeroBeams.jl create_SMW; VALIDATION.md section 4). Axes: x aft,
+-- as in AeroBeams.jl create_SMW; Patil, Hodges and Cesnik 2001). Axes: x aft,
 -- y starboard (along the span), z up; leading edge on the y axis.
 --
 -- Semi-span 16 m, chord 1 m, elastic axis = cg at 50 % chord; GJ = 1e4

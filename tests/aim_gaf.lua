@@ -1,4 +1,4 @@
--- AiM supplementary terms (src/tterms/tterms.c, physics.md 3.2): structure of the
+-- AiM supplementary terms (src/tterms/tterms.c, ttail-methods(7) 4.2): structure of the
 -- appended matrix Q_TT = Q_aim - Q_dlm on the loaded canonical T-tail.
 -- Tilting, the yaw part of the sideslip term and the quadratic modes are
 -- real and independent of k; the velocity terms (fore-aft dynamic

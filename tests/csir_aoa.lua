@@ -1,5 +1,5 @@
 -- Whole T-tail at an angle of attack versus HTP incidence, floor off
--- (VALIDATION.md 1a, paper 3.2.5), CSIR, canonical T-tail on a coarse mesh
+-- (paper 3.2.5), CSIR, canonical T-tail on a coarse mesh
 -- with 4 modes. In body axes the free stream then has a component along
 -- the fin's span: the bent fin sees it as sideslip (weathercock). Paper:
 -- with chordwise forces the trend of flutter speed against AoA reverses

@@ -1,5 +1,5 @@
 -- m:flutter with method "aim" and "csir" on the canonical T-tail
--- (VALIDATION.md 1a): at zero incidence exactly the DLM flutter point
+-- (paper table 2): at zero incidence exactly the DLM flutter point
 -- (targets CSIR 180 m/s floor on, 199 off; AiM 182 / 201; 5 %); trends
 -- with HTP incidence; the result names the method, the toggles and the terms.
 local t = require("ttail.tap").new()
@@ -20,7 +20,7 @@ for _, floor in ipairs{ true, false } do
 end
 
 -- CSIR against the linearised UVLM at positive HTP incidence (reference
--- mesh, 4 modes, floor on; VALIDATION.md 1a: within 10 % at +9 deg). At
+-- mesh, 4 modes, floor on; the paper: within 10 % at +9 deg). At
 -- negative incidence they part (CSIR about 165 m/s at -3 and -6 deg, the
 -- UVLM 137 and 108; tests/bench/tterms.lua prints the whole sweep).
 if getmetatable(m).methods._flutter_uvlm then

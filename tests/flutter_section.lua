@@ -1,5 +1,5 @@
 -- The Hodges & Pierce typical section with Theodorsen aerodynamics built in
--- Lua (VALIDATION.md 3): every solver must find U_F/(b omega_theta) = 2.1839,
+-- Lua (Theodorsen typical section): every solver must find U_F/(b omega_theta) = 2.1839,
 -- omega_F/omega_theta = 0.6490 within 0.5 %; the result object, its files
 -- and the errors for bad input.
 local t = require("ttail.tap").new()
@@ -129,7 +129,7 @@ for _, solver in ipairs{ "pk", "ke" } do
   t:ok(worst < 1e-3, solver .. ": f06 parses back to the same numbers (printed precision)", worst)
   t:ok(blocks[1].method == (solver == "pk" and "PKNL" or "KE"), solver .. ": f06 method")
 end
--- the reader takes Nastran's own layouts (rows quoted in physics.md 5.6 from
+-- the reader takes Nastran's own layouts (rows as in
 -- public MSC Nastran files): PKNL with p in rad/s, KE with i V / sqrt(1 + i g)
 local nas = os.tmpname()
 local fw = io.open(nas, "w")

@@ -1,4 +1,4 @@
--- Canonical T-tail, standard DLM, zero incidence (VALIDATION.md 1a, paper
+-- Canonical T-tail, standard DLM, zero incidence (paper
 -- Table 2): floor symmetry on about 180 m/s, off about 199 m/s, about
 -- 1.8 Hz, each within 5 %; p-k, K, KE, g and British p-k agree within 1 %;
 -- the defaults (nmodes, reduced frequencies) are converged, and 3 modes

@@ -1,5 +1,5 @@
 -- Standard-DLM flutter of the wings from the literature and of the CSIR
--- wind-tunnel T-tail (VALIDATION.md 1b, 4). Goland and HALE have only
+-- wind-tunnel T-tail (paper section 4; Goland, HALE). Goland and HALE have only
 -- strip-theory-class references (3-D methods predict other values), so
 -- their DLM results are printed and held as regression values; the
 -- wind-tunnel model must flutter between 30 and 60 m/s (measured range).
@@ -10,7 +10,7 @@ local function report(name, r)
     r.speed, 2 * math.pi * r.frequency, r.frequency, r.mode) or "no flutter"))
 end
 
--- Goland wing (physics.md 6.3): strip theory 137-141 m/s, 69-71 rad/s.
+-- Goland wing (Goland 1945): strip theory 137-141 m/s, 69-71 rad/s.
 local g = ttail.case("goland", { nspan = 16, nchord = 8 })
 local rg = g:flutter{ method = "dlm", rho = 1.02, V = { from = 50, to = 300, step = 5 } }
 report("Goland DLM p-k", rg)
@@ -20,7 +20,7 @@ t:ok(rg.speed > 137, "Goland: the 3-D DLM flutter speed is above the strip-theor
 local rgk = g:flutter{ method = "dlm", rho = 1.02, V = { from = 50, to = 300, step = 5 }, solver = "k" }
 t:near(rgk.speed, rg.speed, 0.01, "Goland: K agrees with p-k")
 
--- Patil-Hodges-Cesnik HALE wing at 20 km (physics.md 6.4): strip theory
+-- Patil-Hodges-Cesnik HALE wing at 20 km (Patil, Hodges and Cesnik 2001): strip theory
 -- 32.21 m/s at 22.61 rad/s, divergence 37.29 m/s.
 -- 64 x 8 boxes: the spanwise convergence of this AR-32 wing is slow
 -- (16 x 4 gives 10 % less)
@@ -38,7 +38,7 @@ if div then
   t:near(div.speed, 37.29, 0.10, "HALE: divergence within 10 % of strip theory")
 end
 
--- CSIR wind-tunnel T-tail (VALIDATION.md 1b): first three modes, 2.1 %
+-- CSIR wind-tunnel T-tail (paper table 1): first three modes, 2.1 %
 -- damping each, rho = 1.0757; panels fin 12 x 12, stabilisers 20 x 10.
 local w = ttail.case("windtunnel_ttail")
 for _, floor in ipairs{ true, false } do

@@ -1,6 +1,6 @@
 -- Integration of the structure with the aerodynamics: the canonical T-tail's
 -- modes, splined to its surfaces, give the paper's zero-incidence flutter
--- points with the standard DLM (VALIDATION.md 1a, Table 2; at zero
+-- points with the standard DLM (paper table 2; at zero
 -- incidence the DLM-based rows apply): floor off 201 m/s 1.77 Hz, floor on
 -- 182 m/s 1.76 Hz (AiM), 5 %.
 local t = require("ttail.tap").new()

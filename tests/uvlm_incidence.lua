@@ -1,5 +1,5 @@
 -- UVLM of the canonical T-tail at HTP incidence (loaded steady state; paper
--- figures 5-9, VALIDATION.md 1a trends): the flutter speed is not monotonic
+-- figures 5-9): the flutter speed is not monotonic
 -- in incidence (fin torsion below fin bending); without chordwise forces
 -- and quadratic modes the flutter mode at negative incidence switches to a
 -- much higher-frequency one, with chordwise forces it stays fin torsion;

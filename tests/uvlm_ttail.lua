@@ -1,4 +1,4 @@
--- UVLM flutter of the canonical T-tail at zero incidence (VALIDATION.md 1a,
+-- UVLM flutter of the canonical T-tail at zero incidence (paper table 2,
 -- paper Table 2: SHARP 178 m/s floor on, 195 m/s floor off, 1.80 Hz; 5 %).
 -- Mesh: 8 chordwise boxes, 12 fin strips, 24 HTP strips, 10-chord wake,
 -- exact wake convection (see tests/bench/uvlm_convergence.lua). At zero

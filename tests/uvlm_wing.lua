@@ -1,7 +1,7 @@
 -- UVLM on the planar Goland wing: generalised forces against the DLM at low
--- reduced frequency (VALIDATION.md 2: within 3 %), and the UVLM flutter
+-- reduced frequency (within 3 %), and the UVLM flutter
 -- speed printed next to the DLM one and held as a regression value
--- (VALIDATION.md 4: 3-D methods report side by side).
+-- (the 3-D methods side by side).
 local t = require("ttail.tap").new()
 
 local g = ttail.case("goland", { nchord = 12, nspan = 16 })

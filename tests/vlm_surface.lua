@@ -1,4 +1,4 @@
--- m:surface argument checks, storage and m:boxes geometry (physics.md §1.2).
+-- m:surface argument checks, storage and m:boxes geometry (ttail-methods(7) 3.1).
 local t = require("ttail.tap").new()
 
 local m = ttail.model{ name = "wing", bref = 0.5 }

@@ -2,7 +2,7 @@
  * structure and generalised aerodynamic forces.
  * Owner: the aero area (aero.c, surface.c, vlm.c, dlm.c, spline.c, gaf.c, l_aero.c).
  *
- * Conventions (docs/physics.md §1): x aft, y right, z up; boxes numbered
+ * Conventions (ttail-methods(7) 1.1): x aft, y right, z up; boxes numbered
  * surface by surface, strip by strip from le[0] to le[1], chordwise from the
  * leading to the trailing edge (box = first + nchord*strip + row);
  * dcp = Qjj w with w the onset normal-flow ratio at the 3/4-chord control
@@ -79,7 +79,7 @@ typedef struct tt_aero_opts {
 } tt_aero_opts;
 
 /* Box geometry of all surfaces (or of raw corners, tt_boxes_alloc +
- * tt_boxes_finish). Points per physics.md §1.2. */
+ * tt_boxes_finish). Points per ttail-methods(7) 3.1. */
 typedef struct tt_boxes {
     int n;                  /* boxes */
     int nsurf;              /* surfaces (0 for raw boxes) */
@@ -108,11 +108,11 @@ int tt_boxes_finish(tt_boxes *b, tt_err *err);
 int tt_aero_boxes(const tt_aero *a, const tt_aero_opts *o, tt_boxes **out, tt_err *err);
 
 /* Steady horseshoe VLM part D0 (n x n, w/U = D0 dcp), images included per
- * o->floor and o->ysym (physics.md §1.7). */
+ * o->floor and o->ysym (ttail-methods(7) 3.7). */
 int tt_vlm_d0(const tt_boxes *b, const tt_aero_opts *o, tt_mat *D0, tt_err *err);
 
 /* Full AIC A = D0 + D1 + D2 at k = omega/U [1/m] (kdim = 0: VLM only),
- * parabolic or quartic increment (physics.md §1.4-1.6), images included.
+ * parabolic or quartic increment (ttail-methods(7) 3.4-3.6), images included.
  * Parallel over receiving boxes with OpenMP. */
 int tt_dlm_ajj(const tt_boxes *b, double kdim, const tt_aero_opts *o, tt_cmat *A, tt_err *err);
 /* Qjj = -A^-1 in place, from the A of tt_dlm_ajj: the one place the AIC is
@@ -144,7 +144,7 @@ int tt_vlm_steady(const tt_aero *a, const tt_aero_opts *o, double V, double rho,
                   tt_steady **out, tt_err *err);
 void tt_steady_free(tt_steady *s);
 
-/* Motion of the box points for a set of modes (splines, physics.md §1.9):
+/* Motion of the box points for a set of modes (splines, ttail-methods(7) 3.2):
  * translation u and rotation theta (3-D, global axes) at the control (j),
  * load (l) and mid (k) point of every box, for every mode. Index
  * [(mode * n + box)][xyz]. */

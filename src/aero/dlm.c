@@ -1,5 +1,5 @@
 /* Steady horseshoe VLM (D0) and the doublet-lattice increment (D1 + D2),
- * physics.md §1.4-1.8, with image systems for the floor (z = 0) and for
+ * ttail-methods(7) 3.3-3.8, with image systems for the floor (z = 0) and for
  * half models (y = 0). The kernel is written for speed: per-sender data
  * precomputed in structure-of-arrays form, one exponential per kernel point
  * for the exponential fit (the terms are its powers), rows assembled in
@@ -10,7 +10,7 @@
 #include <string.h>
 #include "aero_priv.h"
 
-/* Exponential fits of 1 - u/sqrt(1+u^2) (physics.md §1.5). */
+/* Exponential fits of 1 - u/sqrt(1+u^2) (ttail-methods(7) 3.5). */
 static const double laschka_a[11] = { 0.24186198, -2.7918027, 24.991079, -111.59196, 271.43549,
     -305.75288, -41.183630, 545.98537, -644.78155, 328.72755, -64.279511 };
 static const double laschka_c = 0.372;
@@ -41,7 +41,7 @@ static void fit_init(fit *f, int quartic)
     f->base = quartic ? 2 * desm_b : laschka_c;
 }
 
-/* Incremental kernel numerators P1, P2 (physics.md §1.4-1.5) at all the
+/* Incremental kernel numerators P1, P2 (ttail-methods(7) 3.4, 3.5) at all the
  * doublet points of one receiver, in three passes over structure-of-arrays
  * work space: (1) geometry, square roots, the one exponential of the fit
  * (the terms e^{-p_n u} are its powers) and the phases; (2) the fit sums
@@ -249,8 +249,8 @@ static int senders_build(const tt_boxes *b, const tt_aero_opts *o, senders *s, t
 
 /* D0 of receiver point p (x already stretched), normal n, from every
  * sender: the normalwash of a unit horseshoe (bound segment P1->P3 by
- * Biot-Savart, trailing legs to +infinity along x) times dx/2 (physics.md
- * §1.7). Only the y and z components of the velocity enter. Contributions
+ * Biot-Savart, trailing legs to +infinity along x) times dx/2
+ * (ttail-methods(7) 3.3). Only the y and z components of the velocity enter. Contributions
  * of a segment closer than 1e-5 to the point are dropped, as in PanelAero.
  * Branch-free over the senders so that it vectorises. */
 TT_CLONES static void vlm_row(const senders *s, const double p[3], const double n[3], double *d0)
@@ -326,7 +326,7 @@ int tt_vlm_d0(const tt_boxes *b, const tt_aero_opts *o, tt_mat *D0, tt_err *err)
     return TT_OK;
 }
 
-/* Spanwise integration, parabolic scheme (physics.md §1.6). */
+/* Spanwise integration, parabolic scheme (ttail-methods(7) 3.6). */
 static double complex para(double yb, double zb, double e, double dx, const double complex P1[3],
                            const double complex P2[3])
 {
@@ -375,7 +375,7 @@ static double complex para(double yb, double zb, double e, double dx, const doub
     return D;
 }
 
-/* Quartic scheme (physics.md §1.6): D1 as stated there; D2 by exact
+/* Quartic scheme (ttail-methods(7) 3.6): D1 as stated there; D2 by exact
  * integration of the quartic numerator over ((ybar-eta)^2 + zbar^2)^2. */
 static double complex quart(double yb, double zb, double e, double dx, const double complex P1[5],
                             const double complex P2[5])

@@ -1,4 +1,4 @@
-/* Splines from the structure to the boxes (physics.md §1.9): every box
+/* Splines from the structure to the boxes (ttail-methods(7) 3.2): every box
  * point follows tt_modes_point (rigid arm to the beam's elastic axis, or
  * rigid motion with a node); normalwash from the rotations (slope) and the
  * translations (velocity). */

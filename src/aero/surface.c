@@ -1,4 +1,4 @@
-/* Surface definition checks and box geometry (physics.md §1.2), with the
+/* Surface definition checks and box geometry (ttail-methods(7) 3.1), with the
  * incidence and angle-of-attack rotations applied. */
 #include <math.h>
 #include <stdio.h>

@@ -1,6 +1,6 @@
 /* gnuplot as a child process: fork/exec with pipes (not popen, which gives
  * no error feedback), a queued batch, and the GPVAL_ERRNO/GPVAL_ERRMSG
- * handshake after every batch (see style.md 3.4). */
+ * handshake after every batch. */
 #include <errno.h>
 #include <fcntl.h>
 #include <math.h>

@@ -17,7 +17,7 @@
  * values as plain numbers, ascending, with B-normalised real vectors.
  *
  * Every temporary is itself a userdata, so an error raised half-way never
- * leaks (style.md). Numerical failures (singular, no convergence) return
+ * leaks. Numerical failures (singular, no convergence) return
  * nil, message; misuse raises. */
 #include <math.h>
 #include <stdio.h>

@@ -1,5 +1,5 @@
 /* T-tail terms of the loaded equilibrium on top of the standard DLM
- * (physics.md §2.2 and §3.2, both unconfirmed reconstructions).
+ * (ttail-methods(7) 4.2-4.4, both unconfirmed reconstructions).
  *
  * Common ingredients: the steady VLM at the requested incidences/aoa per
  * unit dynamic pressure gives dcp0 per box; everything else lives on the
@@ -28,7 +28,7 @@
  *       the normal only (the lift-dependent rolling moment; the dihedral
  *       effect is already in the DLM);
  *   (4) quadratic modes (toggle): sum_p F0_p . psi_ij(l_p).
- *   Not included: static aeroelastic change of dihedral (physics.md §3.2 4).
+ *   Not included: static aeroelastic change of dihedral (ttail-methods(7) 4.2).
  *
  * CSIR = DLM AIC with the enhanced boundary condition and loads:
  *   boundary condition at the control points: the standard DLM normalwash,
@@ -38,7 +38,7 @@
  *   components of the horseshoe velocity) plus ((grad v0) u).n (control
  *   point moving through the non-uniform steady flow) plus the change of v0
  *   at the control point when the steady horseshoes move with the mode
- *   (geometric AIC change times Gamma0, physics.md §4.6 item 4: without it
+ *   (geometric AIC change times Gamma0, ttail-methods(7) 4.3: without it
  *   a rigid rotation of a loaded surface is not load-neutral);
  *   loads: the DLM pressure load q dcp A n of the enhanced dcp, plus on every
  *   bound and chordwise segment 2 dgamma (v0 x l), 2 gamma0 ((x + v0) x

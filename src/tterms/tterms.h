@@ -1,6 +1,6 @@
 /* T-tail aerodynamic terms of a loaded equilibrium added to the standard
- * DLM: the "AiM" supplementary terms (physics.md §3.2) and the CSIR
- * enhanced DLM (physics.md §2.2). Both are reconstructions (the original
+ * DLM: the "AiM" supplementary terms (ttail-methods(7) 4.2) and the CSIR
+ * enhanced DLM (ttail-methods(7) 4.3, 4.4). Both are reconstructions (the original
  * papers were not available); tterms.c lists which terms each includes.
  * Both reduce exactly to the DLM (tt_aero_gaf) when the steady load is
  * zero. Owner: the csir area (tterms.c, l_csir.c). */

@@ -1,4 +1,4 @@
-/* Linearised unsteady vortex lattice method (physics.md section 4).
+/* Linearised unsteady vortex lattice method (ttail-methods(7) section 5).
  *
  * Modules: uvlm_lattice.c (vortex rings from tt_surface, incidence, the
  * fin-HTP junction, wake geometry, intersection check, the vortex

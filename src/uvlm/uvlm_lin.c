@@ -1,5 +1,5 @@
 /* Linearisation of the UVLM about the loaded steady state, projected on
- * the structural modes (physics.md 4.3, 4.6):
+ * the structural modes (ttail-methods(7) 5.4):
  *  - boundary condition: normal wash of the modal velocities, and the
  *    change of n . (free stream + induced velocity of the steady
  *    circulation) with the geometry (AIC change times Gamma0 and normals

@@ -1,4 +1,4 @@
-/* Discrete-time state space of the coupled UVLM (physics.md 4.3, 4.5):
+/* Discrete-time state space of the coupled UVLM (ttail-methods(7) 5.5, 5.7):
  * E x(n+1) = A x(n) with x = [g, gw, g(n-1), xi, xidot, xiddot], the wake a
  * CFL-1 delay line, dGamma/dt by backward differences and the modal
  * structure integrated by Newmark's method; and a time-marching solver of

@@ -1,7 +1,7 @@
 -- T-tail terms against the UVLM: flutter speed and frequency of the
 -- canonical T-tail (floor on) against HTP incidence for CSIR, AiM, CSIR
 -- without quadratic modes and chordwise forces, and the linearised UVLM
--- (VALIDATION.md 1a: CSIR and UVLM agree well at negative incidence, within
+-- (paper figure 5: CSIR and UVLM agree well at negative incidence, within
 -- 10 % at +9 deg). Printed for comparison, not asserted. Arguments: fin
 -- strips, HTP strips, chordwise boxes, modes (default 6 8 4 6).
 local a = arg or {}

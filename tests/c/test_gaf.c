@@ -1,4 +1,4 @@
-/* GAFs from box motions (physics.md §1.9) with rigid modes built here:
+/* GAFs from box motions (ttail-methods(7) 3.2, 3.9) with rigid modes built here:
  * heave and pitch of a rectangular wing. Q(k -> 0) against the steady VLM
  * derivatives, the regression CL/Cm of validation/reference, GAF tables. */
 #include <complex.h>
