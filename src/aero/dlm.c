@@ -326,6 +326,18 @@ int tt_vlm_d0(const tt_boxes *b, const tt_aero_opts *o, tt_mat *D0, tt_err *err)
     return TT_OK;
 }
 
+/* (1 - atan(rho)/rho) / rho^2 by its series, for |rho| <= 0.3 where the
+ * closed form loses digits to cancellation. */
+static double atan_series(double rho)
+{
+    double r2 = rho * rho, s = 0, rp = 1;
+    for (int n = 2; n <= 7; n++) {
+        s += ((n % 2) ? -1.0 : 1.0) * rp / (2 * n - 1);
+        rp *= r2;
+    }
+    return s;
+}
+
 /* Spanwise integration, parabolic scheme (ttail-methods(7) 3.6). */
 static double complex para(double yb, double zb, double e, double dx, const double complex P1[3],
                            const double complex P2[3])
@@ -345,12 +357,7 @@ static double complex para(double yb, double zb, double e, double dx, const doub
         rho = 2 * e * az / den;
         if (fabs(rho) <= 0.3) {
             near = 1;
-            double r2 = rho * rho, s = 0, rp = 1;
-            for (int n = 2; n <= 7; n++) {
-                s += ((n % 2) ? -1.0 : 1.0) * rp / (2 * n - 1);
-                rp *= r2;
-            }
-            alpha = 4 * e2 * e2 / (den * den) * s;
+            alpha = 4 * e2 * e2 / (den * den) * atan_series(rho);
             F = 2 * e / den * (1 - alpha * z2 / e2);
         } else {
             F = atan2(2 * e * az, den) / az;
@@ -398,12 +405,7 @@ static double complex quart(double yb, double zb, double e, double dx, const dou
     } else {
         double rho = 2 * e * az / den, eps;
         if (fabs(rho) <= 0.3) {
-            double r2 = rho * rho, s = 0, rp = 1;
-            for (int n = 2; n <= 7; n++) {
-                s += ((n % 2) ? -1.0 : 1.0) * rp / (2 * n - 1);
-                rp *= r2;
-            }
-            eps = 4 * e2 * e2 / (den * den) * s;
+            eps = 4 * e2 * e2 / (den * den) * atan_series(rho);
         } else {
             eps = e2 / z2 * (1 - atan(rho) / rho);
         }
@@ -568,6 +570,67 @@ static void transpose(double complex *a, int n)
                 }
 }
 
+/* The kernel numerators P1, P2 of receiver point pr at every doublet
+ * point, in three passes over the points (geometry, exponential-fit sums,
+ * the points on the receiver's own line), kept apart so each vectorises. */
+static void row_kernel(const dpoints *dp, const fit *f, const double pr[3], double cgr, double sgr,
+                   double kdim, double M, double b2, int quartic, kwork *kw)
+{
+    double ers, erc, frs, frc;
+    sincos(-kdim * pr[0], &ers, &erc);
+    sincos(kdim * pr[0] / b2, &frs, &frc);
+    kw->nspecial = 0;
+    const double rc[7] = { pr[0], pr[1], pr[2], cgr, sgr, erc, ers };
+    const double rf[2] = { frc, frs };
+    kernel_geometry(dp, rc, rf, b2, M, kw);   /* pass 1 */
+    kw->nspecial = 0;
+    for (int u = 0; u < dp->n; u++) {
+        if (kw->spec[u] != 0) kw->special[kw->nspecial++] = u;
+        kw->q[u] = exp(-f->base * fabs(kw->u1[u]));
+        if (M != 0) {
+            double sn, cs, phr = kw->Er[u], phi = kw->Ei[u];
+            sincos(kdim * M * kw->R[u] / b2, &sn, &cs);
+            kw->Er[u] = phr * cs + phi * sn;
+            kw->Ei[u] = phi * cs - phr * sn;
+        }
+    }
+    if (quartic) kernel_sums_desmarais(f, dp->n, kw, kdim, M, b2);   /* pass 2 */
+    else kernel_sums_laschka(f, dp->n, kw, kdim, M, b2);
+    for (int i = 0; i < kw->nspecial; i++) {   /* pass 3: r1 = 0 */
+        int u = kw->special[i];
+        int down = kw->x0[u] >= 0;
+        kw->p1r[u] = down ? 2 * kw->T1[u] * (kw->exr[u] - 1) : 0;
+        kw->p1i[u] = down ? 2 * kw->T1[u] * kw->exi[u] : 0;
+        kw->p2r[u] = kw->p2i[u] = 0;
+    }
+}
+
+/* Row of A for one receiver: the steady part d0 plus, at k > 0, the
+ * spanwise integral of the kernel numerators over every sender line. */
+static void row_sum(const senders *s, const dpoints *dp, const kwork *kw, const double pr[3],
+                    const double *d0, int quartic, double complex *Ar)
+{
+    int npt = quartic ? 5 : 3;
+    for (int m = 0; m < s->n; m++) {
+        double complex D = d0[m];
+        if (kw) {
+            double dyr = pr[1] - s->ys[m], dzr = pr[2] - s->zs[m];
+            double cg = s->cg[m], sg = s->sg[m];
+            double yb = dyr * cg + dzr * sg, zb = dzr * cg - dyr * sg;
+            double complex P1[5], P2[5];
+            const int *id = dp->id + (size_t)m * npt;
+            for (int i = 0; i < npt; i++) {
+                int u = id[i];
+                P1[i] = CMPLX(kw->p1r[u], kw->p1i[u]);
+                P2[i] = CMPLX(kw->p2r[u], kw->p2i[u]);
+            }
+            D += quartic ? quart(yb, zb, s->e[m], s->dx[m], P1, P2)
+                         : para(yb, zb, s->e[m], s->dx[m], P1, P2);
+        }
+        Ar[s->owner[m]] += s->fac[m] * D;
+    }
+}
+
 int tt_dlm_ajj(const tt_boxes *b, double kdim, const tt_aero_opts *o, tt_cmat *A, tt_err *err)
 {
     if (check_mach(o, err)) return err->code;
@@ -615,53 +678,8 @@ int tt_dlm_ajj(const tt_boxes *b, double kdim, const tt_aero_opts *o, tt_cmat *A
             const double *pr = b->ctrl[r];
             double ps[3] = { pr[0] * ib, pr[1], pr[2] };
             vlm_row(&s, ps, b->normal[r], d0);
-            if (kdim > 0) {
-                double ers, erc, frs, frc;
-                sincos(-kdim * pr[0], &ers, &erc);
-                sincos(kdim * pr[0] / b2, &frs, &frc);
-                kw.nspecial = 0;
-                const double rc[7] = { pr[0], pr[1], pr[2], cgr, sgr, erc, ers };
-                const double rf[2] = { frc, frs };
-                kernel_geometry(&dp, rc, rf, b2, M, &kw);   /* pass 1 */
-                kw.nspecial = 0;
-                for (int u = 0; u < dp.n; u++) {
-                    if (kw.spec[u] != 0) kw.special[kw.nspecial++] = u;
-                    kw.q[u] = exp(-f.base * fabs(kw.u1[u]));
-                    if (M != 0) {
-                        double sn, cs, phr = kw.Er[u], phi = kw.Ei[u];
-                        sincos(kdim * M * kw.R[u] / b2, &sn, &cs);
-                        kw.Er[u] = phr * cs + phi * sn;
-                        kw.Ei[u] = phi * cs - phr * sn;
-                    }
-                }
-                if (quartic) kernel_sums_desmarais(&f, dp.n, &kw, kdim, M, b2);   /* pass 2 */
-                else kernel_sums_laschka(&f, dp.n, &kw, kdim, M, b2);
-                for (int i = 0; i < kw.nspecial; i++) {   /* pass 3: r1 = 0 */
-                    int u = kw.special[i];
-                    int down = kw.x0[u] >= 0;
-                    kw.p1r[u] = down ? 2 * kw.T1[u] * (kw.exr[u] - 1) : 0;
-                    kw.p1i[u] = down ? 2 * kw.T1[u] * kw.exi[u] : 0;
-                    kw.p2r[u] = kw.p2i[u] = 0;
-                }
-            }
-            for (int m = 0; m < s.n; m++) {
-                double complex D = d0[m];
-                if (kdim > 0) {
-                    double dyr = pr[1] - s.ys[m], dzr = pr[2] - s.zs[m];
-                    double cg = s.cg[m], sg = s.sg[m];
-                    double yb = dyr * cg + dzr * sg, zb = dzr * cg - dyr * sg;
-                    double complex P1[5], P2[5];
-                    const int *id = dp.id + (size_t)m * npt;
-                    for (int i = 0; i < npt; i++) {
-                        int u = id[i];
-                        P1[i] = CMPLX(kw.p1r[u], kw.p1i[u]);
-                        P2[i] = CMPLX(kw.p2r[u], kw.p2i[u]);
-                    }
-                    D += quartic ? quart(yb, zb, s.e[m], s.dx[m], P1, P2)
-                                 : para(yb, zb, s.e[m], s.dx[m], P1, P2);
-                }
-                Ar[s.owner[m]] += s.fac[m] * D;
-            }
+            if (kdim > 0) row_kernel(&dp, &f, pr, cgr, sgr, kdim, M, b2, quartic, &kw);
+            row_sum(&s, &dp, kdim > 0 ? &kw : NULL, pr, d0, quartic, Ar);
             /* row r stored contiguously (A transposed), transposed at the end */
             memcpy(A->a + (size_t)r * n, Ar, (size_t)n * sizeof *Ar);
         }
