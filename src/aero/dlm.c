@@ -574,7 +574,7 @@ static void transpose(double complex *a, int n)
  * point, in three passes over the points (geometry, exponential-fit sums,
  * the points on the receiver's own line), kept apart so each vectorises. */
 static void row_kernel(const dpoints *dp, const fit *f, const double pr[3], double cgr, double sgr,
-                   double kdim, double M, double b2, int quartic, kwork *kw)
+                       double kdim, double M, double b2, int quartic, kwork *kw)
 {
     double ers, erc, frs, frc;
     sincos(-kdim * pr[0], &ers, &erc);
