@@ -14,6 +14,7 @@ void tt_l_matrix_open(lua_State *L, int mod);    /* ttail.matrix, ttail.cmatrix 
 void tt_l_plot_open(lua_State *L, int mod);      /* ttail.plot                   (l_plot.c) */
 void tt_l_model_open(lua_State *L, int mod);     /* ttail.model                  (l_model.c) */
 void tt_l_flutter_open(lua_State *L, int mod);   /* ttail.flutter, ttail.theodorsen (l_flutter.c) */
+void tt_l_bdf_open(lua_State *L, int mod);       /* ttail.read_bdf, m:write_bdf (l_bdf.c) */
 
 void tt_l_struct_methods(lua_State *L);          /* m:beam, m:mass, m:clamp, m:modes (l_struct.c) */
 void tt_l_aero_methods(lua_State *L);            /* m:surface, m:steady, m:boxes, m:aic, m:gaf (l_aero.c) */
