@@ -1,0 +1,1122 @@
+-- Nastran bulk data, the policy: what the cards of a deck (read by the C
+-- reader, src/io/bdf.c) mean to a ttail model, and the writer of a SOL 145
+-- deck. The meaning of every card and field is in ttail-bdf(5).
+--
+-- The model API is used as a script would: GRIDs become named nodes
+-- ("g<ID>"), each straight, evenly divided run of CBAR/CBEAM elements of
+-- one property a beam ("e<first EID>"), CAERO1 panels surfaces
+-- ("caero<EID>"). The writer needs what a model was built from, which the
+-- model API cannot give back; so the model methods that build one are
+-- wrapped here to record their arguments.
+local B = {}
+
+local defs = setmetatable({}, { __mode = "k" })       -- model -> what built it
+local fdefaults = setmetatable({}, { __mode = "k" })  -- model -> flutter defaults
+
+local RIGID = 1e30        -- a stiffness this large is rigid (ttail eliminates it)
+local FN = "ttail.read_bdf"
+
+-- Field names of the cards read, for messages (field k = data field k).
+local FIELDS = {
+  GRID = { "ID", "CP", "X1", "X2", "X3", "CD", "PS", "SEID" },
+  CORD2R = { "CID", "RID", "A1", "A2", "A3", "B1", "B2", "B3", "C1", "C2", "C3" },
+  CBAR = { "EID", "PID", "GA", "GB", "X1", "X2", "X3", "OFFT", "PA", "PB", "W1A", "W2A", "W3A",
+    "W1B", "W2B", "W3B" },
+  CROD = { "EID", "PID", "G1", "G2" },
+  PBAR = { "PID", "MID", "A", "I1", "I2", "J", "NSM", "", "C1", "C2", "D1", "D2", "E1", "E2",
+    "F1", "F2", "K1", "K2", "I12" },
+  PBARL = { "PID", "MID", "GROUP", "TYPE", "", "", "", "", "DIM1", "DIM2", "DIM3" },
+  MAT1 = { "MID", "E", "G", "NU", "RHO", "A", "TREF", "GE" },
+  CONM2 = { "EID", "G", "CID", "M", "X1", "X2", "X3", "", "I11", "I21", "I22", "I31", "I32", "I33" },
+  CONM1 = { "EID", "G", "CID", "M11", "M21", "M22", "M31", "M32", "M33", "M41", "M42", "M43",
+    "M44", "M51", "M52", "M53", "M54", "M55", "M61", "M62", "M63", "M64", "M65", "M66" },
+  CELAS1 = { "EID", "PID", "G1", "C1", "G2", "C2" },
+  CELAS2 = { "EID", "K", "G1", "C1", "G2", "C2", "GE", "S" },
+  PELAS = { "PID", "K", "GE", "S" },
+  RBE2 = { "EID", "GN", "CM" },
+  RBAR = { "EID", "GA", "GB", "CNA", "CNB", "CMA", "CMB" },
+  SPC = { "SID", "G1", "C1", "D1", "G2", "C2", "D2" },
+  SPC1 = { "SID", "C" },
+  CAERO1 = { "EID", "PID", "CP", "NSPAN", "NCHORD", "LSPAN", "LCHORD", "IGID", "X1", "Y1", "Z1",
+    "X12", "X4", "Y4", "Z4", "X43" },
+  PAERO1 = { "PID", "B1", "B2", "B3", "B4", "B5", "B6" },
+  AEFACT = { "SID" },
+  SPLINE1 = { "EID", "CAERO", "BOX1", "BOX2", "SETG", "DZ", "METH", "USAGE" },
+  SPLINE2 = { "EID", "CAERO", "ID1", "ID2", "SETG", "DZ", "DTOR", "CID", "DTHX", "DTHY", "",
+    "USAGE" },
+  SET1 = { "SID" },
+  SET2 = { "SID", "MACRO", "SP1", "SP2", "CH1", "CH2", "ZMAX", "ZMIN" },
+  AERO = { "ACSID", "VELOCITY", "REFC", "RHOREF", "SYMXZ", "SYMXY" },
+  MKAERO1 = { "M1", "M2", "M3", "M4", "M5", "M6", "M7", "M8", "K1", "K2", "K3", "K4", "K5", "K6",
+    "K7", "K8" },
+  MKAERO2 = { "M1", "K1", "M2", "K2", "M3", "K3", "M4", "K4" },
+  FLFACT = { "SID" },
+  FLUTTER = { "SID", "METHOD", "DENS", "MACH", "RFREQ", "IMETH", "NVALUE", "EPS" },
+  EIGRL = { "SID", "V1", "V2", "ND", "MSGLVL", "MAXSET", "SHFSCL", "NORM" },
+}
+FIELDS.CBEAM = FIELDS.CBAR
+FIELDS.PBEAM = { "PID", "MID", "A", "I1", "I2", "I12", "J", "NSM" }
+
+-- ---- Reading: fields with their place ------------------------------------
+
+local Reader = {}
+Reader.__index = Reader
+
+function Reader:where(c, k)
+  local line = k and c.lines and c.lines[k] or c.line
+  local id = math.type(c[1]) == "integer" and (" " .. c[1]) or ""
+  local f = ""
+  if k then
+    local nm = FIELDS[c.name] and FIELDS[c.name][k]
+    f = (" field %d%s"):format(k, nm and nm ~= "" and (" (" .. nm .. ")") or "")
+  end
+  return ("%s:%d: %s%s%s"):format(self.deck.files[c.file], line, c.name, id, f)
+end
+
+function Reader:fail(c, k, fmt, ...)
+  error(("%s: %s: %s"):format(FN, self:where(c, k), fmt:format(...)), 0)
+end
+
+function Reader:int(c, k, def)
+  local v = c[k]
+  if v == nil then
+    if def == nil then self:fail(c, k, "an integer is required") end
+    return def
+  end
+  if math.type(v) ~= "integer" then self:fail(c, k, "'%s' is not an integer", tostring(v)) end
+  return v
+end
+
+function Reader:real(c, k, def)
+  local v = c[k]
+  if v == nil then
+    if def == nil then self:fail(c, k, "a number is required") end
+    return def
+  end
+  if type(v) ~= "number" then self:fail(c, k, "'%s' is not a number", tostring(v)) end
+  return v + 0.0
+end
+
+function Reader:str(c, k, def)
+  local v = c[k]
+  if v == nil then return def end
+  return tostring(v)
+end
+
+-- A field that ttail reads only at its default (blank or the given values).
+function Reader:only(c, k, why, ...)
+  local v = c[k]
+  if v == nil then return end
+  for _, ok in ipairs({ ... }) do if v == ok then return end end
+  self:fail(c, k, "%s", why)
+end
+
+-- Call a model method; its error becomes one that names the card.
+function Reader:call(c, k, fn, ...)
+  local ok, err = pcall(fn, ...)
+  if not ok then self:fail(c, k, "%s", tostring(err):gsub("^[%w_.:]+: ", "")) end
+  return err
+end
+
+-- A card defined by id: the lookup names the referring field.
+function Reader:ref(kind, id, c, k, what)
+  local t = self.by_id[kind][id]
+  if not t then self:fail(c, k, "%s %d is not defined", what, id) end
+  return t
+end
+
+-- ---- Reading: card tables ------------------------------------------------
+
+-- Id spaces: a duplicate id within one is an error.
+local SPACE = {
+  GRID = "grid", CORD2R = "coord", MAT1 = "material",
+  CBAR = "element", CBEAM = "element", CROD = "element", CONM2 = "element", CONM1 = "element",
+  CELAS1 = "element", CELAS2 = "element", RBE2 = "element", RBAR = "element",
+  PBAR = "property", PBEAM = "property", PBARL = "property", PELAS = "property",
+  PAERO1 = "aero property", CAERO1 = "panel", AEFACT = "aefact", FLFACT = "flfact",
+  SPLINE1 = "spline", SPLINE2 = "spline", SET1 = "set", SET2 = "set", FLUTTER = "flutter",
+  EIGRL = "eigrl",
+}
+local USED = { SPC = true, SPC1 = true, AERO = true, MKAERO1 = true, MKAERO2 = true }
+
+function Reader:index()
+  self.by_id, self.by_name, self.unused = {}, {}, {}
+  for _, s in pairs(SPACE) do self.by_id[s] = {} end
+  local order = {}
+  for i = 1, self.deck.n do
+    local c = self.deck[i]
+    local space = SPACE[c.name]
+    if space then
+      local id = self:int(c, 1)
+      local old = self.by_id[space][id]
+      if old then
+        self:fail(c, 1, "duplicate %s id %d (first defined at %s)", space, id, self:where(old))
+      end
+      self.by_id[space][id] = c
+    end
+    if space or USED[c.name] then
+      local l = self.by_name[c.name]
+      if not l then l = {}; self.by_name[c.name] = l end
+      l[#l + 1] = c
+    elseif not self.unused[c.name] then
+      self.unused[c.name] = { n = 1, card = c }
+      order[#order + 1] = c.name
+    else
+      self.unused[c.name].n = self.unused[c.name].n + 1
+    end
+  end
+  for _, name in ipairs(order) do
+    local u = self.unused[name]
+    self.warn(("%s: %s:%d: %d %s card%s not used by ttail (the first here)"):format(FN,
+      self.deck.files[u.card.file], u.card.line, u.n, name, u.n == 1 and "" or "s"))
+  end
+end
+
+function Reader:cards(name) return self.by_name[name] or {} end
+
+-- Case control: SPC = n, METHOD = n, FMETHOD = n, TITLE = text.
+function Reader:case_control()
+  self.case = {}
+  for _, l in ipairs(self.deck.case) do
+    local key, val = l.text:match("^%s*(%a+)%s*=%s*(.-)%s*$")
+    if key then self.case[key:upper()] = val end
+  end
+end
+
+-- ---- Reading: geometry ---------------------------------------------------
+
+local function sub(a, b) return { a[1] - b[1], a[2] - b[2], a[3] - b[3] } end
+local function dot(a, b) return a[1] * b[1] + a[2] * b[2] + a[3] * b[3] end
+local function cross(a, b)
+  return { a[2] * b[3] - a[3] * b[2], a[3] * b[1] - a[1] * b[3], a[1] * b[2] - a[2] * b[1] }
+end
+local function unit(a)
+  local l = math.sqrt(dot(a, a))
+  return { a[1] / l, a[2] / l, a[3] / l }
+end
+
+-- Coordinate system cid as {o=, e={e1, e2, e3}} in basic; 0 is basic.
+function Reader:coord(cid, c, k, depth)
+  if cid == 0 then return nil end
+  local done = self.coords[cid]
+  if done then return done end
+  local d = self.by_id.coord[cid]
+  if not d then self:fail(c, k, "unknown coordinate system %d", cid) end
+  if (depth or 0) > 20 then self:fail(d, 2, "coordinate systems refer to each other in a cycle") end
+  local rid = self:int(d, 2, 0)
+  local function point(i)
+    return self:to_basic({ self:real(d, i, 0), self:real(d, i + 1, 0), self:real(d, i + 2, 0) },
+      self:coord(rid, d, 2, (depth or 0) + 1))
+  end
+  local A, Bp, C = point(3), point(6), point(9)
+  local e3 = sub(Bp, A)
+  local e2 = cross(e3, sub(C, A))
+  if dot(e3, e3) == 0 or dot(e2, e2) == 0 then self:fail(d, 3, "the points A, B and C do not define axes") end
+  e3, e2 = unit(e3), unit(e2)
+  local cs = { o = A, e = { cross(e2, e3), e2, e3 } }
+  self.coords[cid] = cs
+  return cs
+end
+
+function Reader:to_basic(x, cs)
+  if not cs then return x end
+  local p = {}
+  for i = 1, 3 do
+    p[i] = cs.o[i] + x[1] * cs.e[1][i] + x[2] * cs.e[2][i] + x[3] * cs.e[3][i]
+  end
+  return p
+end
+
+local function digits(r, c, k, v)
+  local s = tostring(v)
+  if not s:match("^[1-6]+$") then r:fail(c, k, "'%s' is not a list of components 1 to 6", s) end
+  return s
+end
+
+function Reader:grids()
+  self.coords, self.pos, self.node = {}, {}, {}
+  local clamps = {}
+  for _, c in ipairs(self:cards("GRID")) do
+    local id = c[1]
+    local cs = self:coord(self:int(c, 2, 0), c, 2)
+    local x = self:to_basic({ self:real(c, 3, 0), self:real(c, 4, 0), self:real(c, 5, 0) }, cs)
+    local cd = self:int(c, 6, 0)
+    if cd ~= 0 then
+      self:coord(cd, c, 6)
+      self:fail(c, 6, "displacement coordinate systems other than the basic one are not supported")
+    end
+    self:only(c, 8, "superelements are not supported", 0)
+    self.pos[id], self.node[id] = x, "g" .. id
+    self:call(c, 1, self.m.node, self.m, { self.node[id], at = x })
+    if c[7] then clamps[#clamps + 1] = { c, id, digits(self, c, 7, c[7]) } end
+  end
+  for _, cl in ipairs(clamps) do self:call(cl[1], 7, self.m.clamp, self.m, self.node[cl[2]], cl[3]) end
+end
+
+function Reader:grid(id, c, k)
+  if not self.pos[id] then self:fail(c, k, "grid %d is not defined", id) end
+  return self.node[id]
+end
+
+-- ---- Reading: beams ------------------------------------------------------
+
+function Reader:material(mid, c, k)
+  local d = self:ref("material", mid, c, k, "material")
+  local E, G, nu = self:real(d, 2, 0), self:real(d, 3, 0), d[4] and self:real(d, 4)
+  if E == 0 and G == 0 then self:fail(d, 2, "E or G is required") end
+  -- Nastran's rule for the missing one of E, G, NU.
+  if G == 0 then G = E / (2 * (1 + (nu or 0))) end
+  if E == 0 then E = 2 * (1 + (nu or 0)) * G end
+  self:only(d, 8, "structural damping (GE) is not supported", 0)
+  return { E = E, G = G, rho = self:real(d, 5, 0) }
+end
+
+-- Saint-Venant's torsion constant of an a by b rectangle (series).
+local function rect_J(a, b)
+  if a < b then a, b = b, a end
+  local s = 0
+  for n = 1, 199, 2 do s = s + math.tanh(n * math.pi * a / (2 * b)) / n ^ 5 end
+  return a * b ^ 3 / 3 * (1 - 192 / math.pi ^ 5 * b / a * s)
+end
+
+local SECTIONS = {
+  BAR = function(d) return d[1] * d[2], d[1] ^ 3 * d[2] / 12, d[1] * d[2] ^ 3 / 12, rect_J(d[1], d[2]), 2 end,
+  ROD = function(d)
+    local I = math.pi * d[1] ^ 4 / 4
+    return math.pi * d[1] ^ 2, I, I, 2 * I, 1
+  end,
+  TUBE = function(d)
+    local I = math.pi * (d[1] ^ 4 - d[2] ^ 4) / 4
+    return math.pi * (d[1] ^ 2 - d[2] ^ 2), I, I, 2 * I, 2
+  end,
+}
+
+-- PBARL: the section dimensions and NSM after them.
+function Reader:pbarl(p)
+  local t = self:str(p, 4)
+  self:only(p, 3, "only the MSC section library (GROUP MSCBML0) is supported", "MSCBML0")
+  local fn = t and SECTIONS[t]
+  if not fn then self:fail(p, 4, "section type '%s' is not supported (BAR, ROD, TUBE)", tostring(t)) end
+  local dims = {}
+  for i = 1, 3 do dims[i] = p[8 + i] end
+  local _, _, _, _, nd = fn({ 1, 0 })
+  for i = 1, nd do dims[i] = self:real(p, 8 + i) end
+  local A, I1, I2, J = fn(dims)
+  return { A = A, I1 = I1, I2 = I2, J = J, nsm = self:real(p, 9 + nd, 0), nsi = 0, m1 = 0 }
+end
+
+-- PBEAM: end A, then stations (SO a string), then the K and M lines.
+-- Only a uniform beam is representable: every station equal to end A.
+function Reader:pbeam(p)
+  local a = { self:real(p, 3), self:real(p, 4), self:real(p, 5), self:real(p, 6, 0), self:real(p, 7, 0),
+    self:real(p, 8, 0) }
+  -- Line 2 is a station when it starts with SO, else end A's stress points.
+  local line = (p.n > 8 and type(p[9]) ~= "string") and 3 or 2
+  while type(p[(line - 1) * 8 + 1]) == "string" do
+    local b = (line - 1) * 8
+    self:only(p, b + 1, "'" .. tostring(p[b + 1]) .. "' is not YES, YESA or NO", "YES", "YESA", "NO")
+    for i = 3, 8 do
+      if p[b + i] ~= nil and self:real(p, b + i) ~= a[i - 2] then
+        self:fail(p, b + i, "a beam with unequal ends (or stations) is not supported")
+      end
+    end
+    line = line + (p[b + 1] == "YES" and 2 or 1)
+  end
+  local k = (line - 1) * 8
+  self:only(p, k + 1, "shear flexibility (K1) is not supported: ttail's beams are shear-rigid", 0)
+  self:only(p, k + 2, "shear flexibility (K2) is not supported: ttail's beams are shear-rigid", 0)
+  local nsi = self:real(p, k + 5, 0)
+  if self:real(p, k + 6, nsi) ~= nsi then self:fail(p, k + 6, "a beam with unequal ends is not supported") end
+  self:only(p, k + 7, "warping is not supported", 0)
+  self:only(p, k + 8, "warping is not supported", 0)
+  local m1 = self:real(p, k + 9, 0)
+  self:only(p, k + 10, "a mass offset along the element z axis (M2) is not supported", 0)
+  if self:real(p, k + 11, m1) ~= m1 then self:fail(p, k + 11, "a beam with unequal ends is not supported") end
+  self:only(p, k + 12, "a mass offset along the element z axis is not supported", 0)
+  for i = k + 13, k + 16 do self:only(p, i, "neutral axis offsets are not supported", 0) end
+  if p.n > k + 16 then self:fail(p, k + 17, "unexpected field after the M and N lines") end
+  return { A = a[1], I1 = a[2], I2 = a[3], J = a[5], nsm = a[6], nsi = nsi, m1 = m1, i12 = a[4] }
+end
+
+function Reader:section(pid, c, k)
+  local p = self:ref("property", pid, c, k, "property")
+  local s
+  if p.name == "PBAR" then
+    s = { A = self:real(p, 3), I1 = self:real(p, 4), I2 = self:real(p, 5), J = self:real(p, 6, 0),
+      nsm = self:real(p, 7, 0), nsi = 0, m1 = 0, i12 = self:real(p, 19, 0) }
+    self:only(p, 17, "shear flexibility (K1) is not supported: ttail's beams are shear-rigid", 0)
+    self:only(p, 18, "shear flexibility (K2) is not supported: ttail's beams are shear-rigid", 0)
+  elseif p.name == "PBEAM" then s = self:pbeam(p)
+  elseif p.name == "PBARL" then s = self:pbarl(p)
+  else self:fail(c, k, "property %d is a %s, not a beam property", pid, p.name) end
+  if s.i12 and s.i12 ~= 0 then self:fail(p, p.name == "PBAR" and 19 or 6, "a product of inertia I12 is not supported") end
+  s.mat = self:material(self:int(p, 2), p, 2)
+  return s
+end
+
+local function stiff(x) return x >= RIGID and math.huge or x end
+
+-- The ttail beam of a section: e2 (the chord axis) is the element y axis,
+-- so plane 1 (I1) is chordwise bending and plane 2 (I2) flap bending. The
+-- structural mass rho A lies on the axis, the non-structural mass at M1.
+local function beam_props(s)
+  local E, G = s.mat.E, s.mat.G
+  local mass = s.mat.rho * s.A + s.nsm
+  return { EA = stiff(E * s.A), EI_chord = stiff(E * s.I1), EI_flap = stiff(E * s.I2), GJ = stiff(G * s.J),
+    mass = mass, inertia = s.nsi + s.nsm * s.m1 ^ 2, cg = mass > 0 and s.nsm * s.m1 / mass or 0 }
+end
+
+-- One element: grids, property and orientation vector.
+function Reader:element(c)
+  if c.name == "CROD" then
+    self:fail(c, nil, "a rod has no bending stiffness, which ttail's beams need; use CBAR or CBEAM")
+  end
+  local ga, gb = self:int(c, 3), self:int(c, 4)
+  self:grid(ga, c, 3)
+  self:grid(gb, c, 4)
+  local v
+  if math.type(c[5]) == "integer" then
+    v = sub(self.pos[c[5]] or self:fail(c, 5, "grid %d is not defined", c[5]), self.pos[ga])
+  else
+    v = { self:real(c, 5), self:real(c, 6), self:real(c, 7) }
+  end
+  self:only(c, 8, "offsets are not supported", "GGG")
+  for k = 9, 16 do self:only(c, k, k <= 10 and "pin flags are not supported" or "offsets are not supported", 0) end
+  if c.name == "CBEAM" then for k = 17, 18 do self:only(c, k, "warping is not supported", 0) end end
+  return { card = c, ga = ga, gb = gb, pid = self:int(c, 2, c[1]), v = v }
+end
+
+-- A run of elements is one beam when it is straight and evenly divided
+-- (ttail's beams are), with one property and one orientation.
+function Reader:straight(run)
+  local n = #run
+  local a, b = self.pos[run[1].ga], self.pos[run[n].gb]
+  for i = 1, n - 1 do
+    local p, t = self.pos[run[i].gb], i / n
+    for k = 1, 3 do
+      if math.abs(p[k] - ((1 - t) * a[k] + t * b[k])) > 1e-9 * self.extent then return false end
+    end
+  end
+  return true
+end
+
+function Reader:add_beam(run)
+  local e = run[1]
+  local s = self.sections[e.pid]
+  if not s then s = beam_props(self:section(e.pid, e.card, 2)); self.sections[e.pid] = s end
+  local name = "e" .. e.card[1]
+  local t = { name, from = self.node[e.ga], to = self.node[run[#run].gb], elements = #run, chord_axis = e.v }
+  for k, v in pairs(s) do t[k] = v end
+  self:call(e.card, nil, self.m.beam, self.m, t)
+  local nodes = {}
+  nodes[#nodes + 1] = self.node[e.ga]
+  for _, el in ipairs(run) do nodes[#nodes + 1] = self.node[el.gb] end
+  self.beams[#self.beams + 1] = { name = name, nodes = nodes }
+end
+
+function Reader:elements()
+  self.sections, self.beams, self.extent = {}, {}, 1
+  for _, x in pairs(self.pos) do
+    for k = 1, 3 do self.extent = math.max(self.extent, math.abs(x[k])) end
+  end
+  local list = {}
+  for i = 1, self.deck.n do
+    local c = self.deck[i]
+    if c.name == "CBAR" or c.name == "CBEAM" or c.name == "CROD" then list[#list + 1] = self:element(c) end
+  end
+  local run = {}
+  local function flush()
+    if #run == 0 then return end
+    if self:straight(run) then self:add_beam(run)
+    else for _, e in ipairs(run) do self:add_beam({ e }) end end
+    run = {}
+  end
+  for _, e in ipairs(list) do
+    local p = run[#run]
+    if p and not (p.gb == e.ga and p.pid == e.pid and p.card.name == e.card.name and
+        p.v[1] == e.v[1] and p.v[2] == e.v[2] and p.v[3] == e.v[3]) then
+      flush()
+    end
+    run[#run + 1] = e
+  end
+  flush()
+end
+
+-- ---- Reading: masses, springs, links, constraints ------------------------
+
+function Reader:conm2(c)
+  local g = self:grid(self:int(c, 2), c, 2)
+  local cid = self:int(c, 3, 0)
+  local x = { self:real(c, 5, 0), self:real(c, 6, 0), self:real(c, 7, 0) }
+  if cid == -1 then
+    x = sub(x, self.pos[c[2]])
+  elseif cid ~= 0 then
+    self:coord(cid, c, 3)
+    self:fail(c, 3, "only the basic system (0) and absolute offsets (-1) are supported")
+  end
+  -- CONM2's I21, I31, I32 are the integrals of x y dm...; ttail's tensor
+  -- entries are their negatives.
+  local I = { self:real(c, 9, 0), self:real(c, 11, 0), self:real(c, 14, 0), -self:real(c, 10, 0),
+    -self:real(c, 12, 0), -self:real(c, 13, 0) }
+  self:call(c, 4, self.m.mass, self.m, { at = g, mass = self:real(c, 4), cg = x, inertia = I })
+end
+
+-- CONM1: the 6 by 6 mass matrix at the grid must be that of a rigid mass:
+-- m I, the coupling m [d x] of its cg offset d, and its rotary inertia.
+function Reader:conm1(c)
+  local g = self:grid(self:int(c, 2), c, 2)
+  self:only(c, 3, "only the basic system (0) is supported", 0)
+  local M = {}
+  local k = 4
+  for i = 1, 6 do
+    M[i] = {}
+    for j = 1, i do M[i][j] = self:real(c, k, 0); M[j] = M[j] or {}; M[j][i] = M[i][j]; k = k + 1 end
+  end
+  local m = M[1][1]
+  local function need(cond, f) if not cond then self:fail(c, f, "not the mass matrix of a rigid mass") end end
+  need(M[2][2] == m and M[3][3] == m, 6)
+  need(M[2][1] == 0 and M[3][1] == 0 and M[3][2] == 0, 5)
+  local d = { M[6][2] / m, M[4][3] / m, M[5][1] / m }
+  local tol = 1e-12 * math.abs(m)
+  need(math.abs(M[4][1]) <= tol and math.abs(M[5][2]) <= tol and math.abs(M[6][3]) <= tol, 10)
+  need(math.abs(M[4][2] + m * d[3]) <= tol * (1 + math.abs(d[3])) and math.abs(M[5][3] + m * d[1]) <= tol * (1 + math.abs(d[1]))
+    and math.abs(M[6][1] + m * d[2]) <= tol * (1 + math.abs(d[2])), 11)
+  -- The rotary inertia about the cg: the node's minus m (|d|^2 I - d d').
+  local dd = dot(d, d)
+  local function J(i, j) return M[3 + i][3 + j] - m * ((i == j and dd or 0) - d[i] * d[j]) end
+  self:call(c, 4, self.m.mass, self.m, { at = g, mass = m, cg = d,
+    inertia = { J(1, 1), J(2, 2), J(3, 3), J(1, 2), J(1, 3), J(2, 3) } })
+end
+
+function Reader:spring(c, kval, kfield, ge, gefield)
+  local g = self:grid(self:int(c, 3), c, 3)
+  if (c[5] or 0) ~= 0 then self:fail(c, 5, "a spring between two grids is not supported (only grounded springs)") end
+  local comp = self:int(c, 4)
+  if comp < 1 or comp > 6 then self:fail(c, 4, "the component must be 1 to 6") end
+  if ge ~= 0 then self:fail(gefield.card, gefield.k, "structural damping (GE) is not supported") end
+  local k = { 0, 0, 0, 0, 0, 0 }
+  k[comp] = kval
+  self:call(c, kfield, self.m.spring, self.m, { at = g, k = k })
+end
+
+function Reader:celas1(c)
+  local p = self:ref("property", self:int(c, 2, c[1]), c, 2, "property")
+  if p.name ~= "PELAS" then self:fail(c, 2, "property %d is a %s, not a PELAS", p[1], p.name) end
+  self:spring(c, self:real(p, 2), 2, self:real(p, 3, 0), { card = p, k = 3 })
+end
+
+function Reader:celas2(c)
+  self:spring(c, self:real(c, 2), 2, self:real(c, 7, 0), { card = c, k = 7 })
+end
+
+function Reader:rbe2(c)
+  local gn = self:grid(self:int(c, 2), c, 2)
+  if self:int(c, 3) ~= 123456 then self:fail(c, 3, "only rigid links of all six components (123456) are supported") end
+  for k = 4, c.n do
+    if math.type(c[k]) == "integer" then
+      self:call(c, k, self.m.link, self.m, gn, self:grid(c[k], c, k))
+    elseif c[k] ~= nil and k < c.n then
+      self:fail(c, k, "'%s' is not a grid", tostring(c[k]))
+    end
+  end
+end
+
+function Reader:rbar(c)
+  local ga, gb = self:grid(self:int(c, 2), c, 2), self:grid(self:int(c, 3), c, 3)
+  local cna, cnb, cma, cmb = c[4] or 0, c[5] or 0, c[6] or 0, c[7] or 0
+  if cna == 123456 and cnb == 0 and cma == 0 and (cmb == 0 or cmb == 123456) then
+    self:call(c, 2, self.m.link, self.m, ga, gb)
+  elseif cnb == 123456 and cna == 0 and cmb == 0 and (cma == 0 or cma == 123456) then
+    self:call(c, 3, self.m.link, self.m, gb, ga)
+  else
+    self:fail(c, 4, "only an RBAR with all six components of one end independent is supported")
+  end
+end
+
+-- SPC and SPC1 of the set that case control selects (all when none does).
+function Reader:constraints()
+  local sid = tonumber(self.case.SPC)
+  for _, c in ipairs(self:cards("SPC")) do
+    if not sid or c[1] == sid then
+      for k = 2, 5, 3 do
+        if c[k] then
+          if self:real(c, k + 2, 0) ~= 0 then self:fail(c, k + 2, "enforced displacements are not supported") end
+          self:call(c, k, self.m.clamp, self.m, self:grid(self:int(c, k), c, k), digits(self, c, k + 1, self:int(c, k + 1)))
+        end
+      end
+    end
+  end
+  for _, c in ipairs(self:cards("SPC1")) do
+    if not sid or c[1] == sid then
+      local comps = digits(self, c, 2, self:int(c, 2))
+      for _, g in ipairs(self:idlist(c, 3)) do
+        self:call(c, g.k, self.m.clamp, self.m, self:grid(g.id, c, g.k), comps)
+      end
+    end
+  end
+end
+
+-- Ids from field k on: integers, with "THRU" ranges; blanks skipped.
+function Reader:idlist(c, k0)
+  local out, k = {}, k0
+  while k <= c.n do
+    local v = c[k]
+    if v == "THRU" then
+      local a, b = out[#out], self:int(c, k + 1)
+      if not a or b < a.id then self:fail(c, k, "a THRU range needs ascending ids on both sides") end
+      for id = a.id + 1, b do out[#out + 1] = { id = id, k = k + 1 } end
+      k = k + 2
+    else
+      if v ~= nil then out[#out + 1] = { id = self:int(c, k), k = k } end
+      k = k + 1
+    end
+  end
+  return out
+end
+
+-- ---- Reading: aerodynamics -----------------------------------------------
+
+function Reader:aero()
+  local l = self:cards("AERO")
+  if #l > 1 then self:fail(l[2], nil, "more than one AERO card") end
+  local c = l[1]
+  self.rhoref, self.floor, self.bref = 1.0, false, 1.0
+  if not c then return end
+  self:only(c, 1, "only the basic aerodynamic system (0) is supported", 0)
+  self.bref = self:real(c, 3) / 2
+  self.rhoref = self:real(c, 4, 1.0)
+  local xz = self:int(c, 5, 0)
+  if xz ~= 0 then self.sym = xz > 0 and "symmetric" or "antisymmetric" end
+  local xy = self:int(c, 6, 0)
+  if xy > 0 then self:fail(c, 6, "an antisymmetric image in the x-y plane is not supported (-1 is the floor)") end
+  self.floor = xy < 0
+end
+
+-- NSPAN or the division points of AEFACT LSPAN (fractions from 0 to 1).
+function Reader:divisions(c, kn, kl)
+  local n = self:int(c, kn, 0)
+  if n > 0 then return n end
+  local sid = self:int(c, kl, 0)
+  if sid == 0 then self:fail(c, kn, "a number of divisions or an AEFACT (field %d) is required", kl) end
+  local a = self:ref("aefact", sid, c, kl, "AEFACT")
+  local f = {}
+  for k = 2, a.n do if a[k] ~= nil then f[#f + 1] = self:real(a, k) end end
+  for i = 2, #f do if not (f[i] > f[i - 1]) then self:fail(a, i + 1, "the division points must increase") end end
+  if #f < 2 or f[1] ~= 0 or f[#f] ~= 1 then self:fail(a, 2, "the division points must run from 0.0 to 1.0") end
+  return #f - 1, f
+end
+
+function Reader:panel(c)
+  local pa = self:ref("aero property", self:int(c, 2), c, 2, "PAERO1")
+  for k = 2, 7 do self:only(pa, k, "bodies are not supported", 0) end
+  local cs = self:coord(self:int(c, 3, 0), c, 3)
+  if cs and (math.abs(cs.e[1][1] - 1) > 1e-12) then self:fail(c, 3, "the x axis of the system must be the basic x axis (chords run along x)") end
+  local ns, sf = self:divisions(c, 4, 6)
+  local nc, cf = self:divisions(c, 5, 7)
+  local p1 = self:to_basic({ self:real(c, 9), self:real(c, 10), self:real(c, 11) }, cs)
+  local p4 = self:to_basic({ self:real(c, 13), self:real(c, 14), self:real(c, 15) }, cs)
+  return { card = c, id = c[1], nbox = ns * nc, p1 = p1, p4 = p4, c1 = self:real(c, 12), c4 = self:real(c, 16),
+    nspan = ns, nchord = nc, span_frac = sf, chord_frac = cf }
+end
+
+-- SET2: the grids inside the part SP1..SP2, CH1..CH2 of a panel, between
+-- ZMIN and ZMAX along its normal.
+function Reader:set2(s)
+  local P = self.panels[self:int(s, 2)] or self:fail(s, 2, "CAERO1 %d is not defined", s[2])
+  local d = sub(P.p4, P.p1)
+  local n = unit(cross({ 1, 0, 0 }, d))
+  local t = cross(n, { 1, 0, 0 })
+  local sp1, sp2, ch1, ch2 = self:real(s, 3), self:real(s, 4), self:real(s, 5), self:real(s, 6)
+  local zmax, zmin = self:real(s, 7, math.huge), self:real(s, 8, -math.huge)
+  local ids = {}
+  for id, x in pairs(self.pos) do
+    local r = sub(x, P.p1)
+    local z = dot(r, n)
+    local sp = dot(r, t) / dot(d, t)
+    local le = { P.p1[1] + sp * d[1], P.p1[2] + sp * d[2], P.p1[3] + sp * d[3] }
+    local ch = (x[1] - le[1]) / (P.c1 + sp * (P.c4 - P.c1))
+    if sp >= sp1 and sp <= sp2 and ch >= ch1 and ch <= ch2 and z <= zmax and z >= zmin then ids[#ids + 1] = id end
+  end
+  table.sort(ids)
+  return ids
+end
+
+-- What a spline's grids are in ttail: one grid is a node the surface moves
+-- with rigidly; more must be nodes of one beam, which the surface is
+-- splined to.
+function Reader:attach(sp, k)
+  local set = self:ref("set", self:int(sp, k), sp, k, "set")
+  local ids
+  if set.name == "SET1" then
+    ids = {}
+    for _, g in ipairs(self:idlist(set, 2)) do ids[#ids + 1] = g.id end
+  else
+    ids = self:set2(set)
+  end
+  if #ids == 0 then self:fail(sp, k, "set %d holds no grid", set[1]) end
+  for _, id in ipairs(ids) do self:grid(id, set, 2) end
+  if #ids == 1 then return self.node[ids[1]] end
+  for _, b in ipairs(self.beams) do
+    local on = {}
+    for _, nm in ipairs(b.nodes) do on[nm] = true end
+    local all = true
+    for _, id in ipairs(ids) do all = all and on[self.node[id]] end
+    if all then return b.name end
+  end
+  self:fail(sp, k, "the grids of set %d are not nodes of one beam", set[1])
+end
+
+function Reader:spline(sp)
+  local P = self.panels[self:int(sp, 2)] or self:fail(sp, 2, "CAERO1 %d is not defined", sp[2])
+  if P.structure then self:fail(sp, 2, "CAERO1 %d already has a spline", P.id) end
+  if self:int(sp, 3) ~= P.id or self:int(sp, 4) ~= P.id + P.nbox - 1 then
+    self:fail(sp, 3, "the spline must take every box of CAERO1 %d (%d to %d)", P.id, P.id, P.id + P.nbox - 1)
+  end
+  self:only(sp, 6, "smoothing (DZ) is not supported", 0)
+  if sp.name == "SPLINE1" then
+    self:only(sp, 7, "only the infinite plate method (IPS) is supported", "IPS")
+    self:only(sp, 8, "only USAGE BOTH is supported", "BOTH")
+  else
+    self:only(sp, 7, "only DTOR 1.0 is supported", 1)
+    if (sp[8] or 0) ~= 0 then self:coord(sp[8], sp, 8); self:fail(sp, 8, "spline axis systems are not supported") end
+    self:only(sp, 9, "only a rigid attachment (DTHX 0.0) is supported", 0)
+    self:only(sp, 10, "only a rigid attachment (DTHY 0.0) is supported", 0)
+    self:only(sp, 12, "only USAGE BOTH is supported", "BOTH")
+  end
+  P.structure = self:attach(sp, 5)
+end
+
+function Reader:surfaces()
+  self.panels = {}
+  local order = {}
+  for _, c in ipairs(self:cards("CAERO1")) do
+    local P = self:panel(c)
+    self.panels[P.id] = P
+    order[#order + 1] = P
+  end
+  for i = 1, self.deck.n do
+    local c = self.deck[i]
+    if c.name == "SPLINE1" or c.name == "SPLINE2" then self:spline(c) end
+  end
+  for _, P in ipairs(order) do
+    local t = { "caero" .. P.id, le = { P.p1, P.p4 }, chord = { P.c1, P.c4 }, structure = P.structure }
+    if P.span_frac then t.span_frac = P.span_frac else t.nspan = P.nspan end
+    if P.chord_frac then t.chord_frac = P.chord_frac else t.nchord = P.nchord end
+    self:call(P.card, nil, self.m.surface, self.m, t)
+  end
+end
+
+-- ---- Reading: flutter defaults -------------------------------------------
+
+function Reader:flfact(sid, c, k)
+  local f = self:ref("flfact", sid, c, k, "FLFACT")
+  local v = {}
+  if f[3] == "THRU" then
+    local f1, fn, nf = self:real(f, 2), self:real(f, 4), self:int(f, 5)
+    local fm = self:real(f, 6, (f1 + fn) / 2)
+    for i = 1, nf do
+      -- Nastran's spacing rule, with FMID the value at the middle.
+      local a, b = (fn - fm) * (nf - i), (fm - f1) * (i - 1)
+      v[i] = (f1 * a + fn * b) / (a + b)
+    end
+  else
+    for j = 2, f.n do if f[j] ~= nil then v[#v + 1] = self:real(f, j) end end
+  end
+  if #v == 0 then self:fail(f, 2, "no values") end
+  return v
+end
+
+local function sorted_unique(list)
+  local t, seen = {}, {}
+  for _, x in ipairs(list) do if not seen[x] then seen[x] = true; t[#t + 1] = x end end
+  table.sort(t)
+  return t
+end
+
+-- The one card of a kind, or the one case control selects by `key`.
+function Reader:selected(kind, card, key)
+  local sid = tonumber(self.case[key])
+  if sid then return self.by_id[kind][sid] end
+  return self:cards(card)[1]
+end
+
+function Reader:modal()
+  local e = self:selected("eigrl", "EIGRL", "METHOD")
+  local ks = {}
+  for _, c in ipairs(self:cards("MKAERO1")) do
+    for k = 9, 16 do if c[k] ~= nil then ks[#ks + 1] = self:real(c, k) end end
+  end
+  for _, c in ipairs(self:cards("MKAERO2")) do
+    for k = 2, 8, 2 do if c[k] ~= nil then ks[#ks + 1] = self:real(c, k) end end
+  end
+  self.kref = #ks > 0 and sorted_unique(ks) or nil
+  if not e then return end
+  self:only(e, 2, "a frequency range is not supported (give ND)", 0)
+  self:only(e, 3, "a frequency range is not supported (give ND)")
+  self:only(e, 8, "only mass normalisation (MASS) is supported", "MASS")
+  self.nmodes = self:int(e, 4)
+end
+
+function Reader:flutter()
+  self:modal()
+  local fl = self:selected("flutter", "FLUTTER", "FMETHOD")
+  if not fl then return end
+  local method = self:str(fl, 2, "")
+  local solver = ({ PK = "pk", PKNL = "pk", K = "k", KE = "ke" })[method]
+  if not solver then self:fail(fl, 2, "method '%s' is not supported (PK, PKNL, K, KE)", method) end
+  local dens = self:flfact(self:int(fl, 3), fl, 3)
+  local machs = self:flfact(self:int(fl, 4), fl, 4)
+  local rf = self:flfact(self:int(fl, 5), fl, 5)
+  if method == "PKNL" then
+    for i = 2, #dens do if dens[i] ~= dens[1] then self:fail(fl, 3, "PKNL with varying density is not supported") end end
+    for i = 2, #machs do if machs[i] ~= machs[1] then self:fail(fl, 4, "PKNL with varying Mach number is not supported") end end
+    dens, machs = { dens[1] }, { machs[1] }
+  end
+  local list = {}
+  for _, mach in ipairs(machs) do
+    for _, d in ipairs(dens) do
+      local t = { method = "dlm", solver = solver, rho = d * self.rhoref, mach = mach, floor = self.floor,
+        sym = self.sym, nmodes = self.nmodes, kref = self.kref }
+      if solver == "pk" then
+        local v = {}
+        for i, x in ipairs(rf) do v[i] = math.abs(x) end
+        t.V = sorted_unique(v)
+      else
+        t.kref = sorted_unique(rf)
+      end
+      list[#list + 1] = t
+    end
+  end
+  fdefaults[self.m] = list
+end
+
+-- ---- Reading: the driver -------------------------------------------------
+
+-- Cards handled one by one, in deck order.
+function Reader:each(handlers)
+  for i = 1, self.deck.n do
+    local c = self.deck[i]
+    local h = handlers[c.name]
+    if h then h(self, c) end
+  end
+end
+
+local function default_warn(msg) io.stderr:write(msg, "\n") end
+
+function B.read(path, opts)
+  if type(path) ~= "string" then error(FN .. ": PATH must be a string", 2) end
+  opts = opts or {}
+  if type(opts) ~= "table" then error(FN .. ": OPTS must be a table", 2) end
+  for k in pairs(opts) do
+    if k ~= "name" and k ~= "warn" then error(("%s: unknown option '%s'"):format(FN, tostring(k)), 2) end
+  end
+  local r = setmetatable({ deck = B.cards(path, FN), warn = opts.warn or default_warn }, Reader)
+  r:index()
+  r:case_control()
+  r:aero()
+  local name = opts.name or r.case.TITLE or (path:match("([^/]*)$"):gsub("%.[^.]*$", ""))
+  r.m = B.ttail.model { name = name:sub(1, 127), bref = r.bref }
+  r:grids()
+  r:elements()
+  r:each { CONM2 = Reader.conm2, CONM1 = Reader.conm1, CELAS1 = Reader.celas1, CELAS2 = Reader.celas2,
+    RBE2 = Reader.rbe2, RBAR = Reader.rbar }
+  r:constraints()
+  r:surfaces()
+  r:flutter()
+  return r.m
+end
+
+-- ---- Writing -------------------------------------------------------------
+
+-- A real as Nastran text of at most 16 characters: the shortest that reads
+-- back as the same double, else the most precise that fits. Written this
+-- way, text -> number -> text gives the same text (a deck round trip is
+-- byte for byte).
+local function nastran(s)
+  local m, e = s:match("^(.-)e([-+]%d+)$")
+  if m then
+    if not m:find("%.") then m = m .. "." end
+    local sign, d = e:sub(1, 1), e:sub(2):gsub("^0+", "")
+    return m .. sign .. (d == "" and "0" or d)
+  end
+  return s:find("%.") and s or s .. "."
+end
+
+local function fromtext(s) return tonumber((s:gsub("([%d.])([-+]%d+)$", "%1e%2"))) end
+
+local function R(x)
+  if x == math.huge then x = RIGID end
+  local best, exact
+  for p = 1, 17 do
+    local s = nastran(("%." .. p .. "g"):format(x))
+    if #s <= 16 then
+      best = s
+      -- the shortest exact text; of two as short, the one without exponent
+      if fromtext(s) == x and (not exact or #s < #exact or (#s == #exact and not s:find("%d[-+]"))) then
+        exact = s
+      end
+    end
+  end
+  return exact or best
+end
+
+local function I(n) return ("%d"):format(n) end
+
+-- One card in large fields: four to a line, '*' continuations.
+local function card(out, name, f)
+  local n = #f
+  while n > 0 and f[n] == "" do n = n - 1 end
+  local line = ("%-8s"):format(name .. "*")
+  for i = 1, n do
+    if i > 1 and (i - 1) % 4 == 0 then
+      out[#out + 1] = (line:gsub("%s+$", ""))
+      line = ("%-8s"):format("*")
+    end
+    line = line .. ("%-16s"):format(f[i])
+  end
+  out[#out + 1] = (line:gsub("%s+$", ""))
+end
+
+local DEFAULT_KREF = { 0, 0.01, 0.02, 0.04, 0.06, 0.08, 0.1, 0.15, 0.2, 0.3, 0.5, 1 }
+
+local function speeds(V)
+  if type(V) == "number" then return { V } end
+  if type(V) ~= "table" then error("m:write_bdf: option 'V' must be a list or {from=, to=, step=}", 3) end
+  if not V.from then return V end
+  local out = {}
+  if V.n then
+    for i = 0, V.n - 1 do out[#out + 1] = V.from + (V.to - V.from) * i / (V.n - 1) end
+  else
+    for i = 0, math.floor((V.to - V.from) / V.step + 1e-9) do out[#out + 1] = V.from + i * V.step end
+  end
+  return out
+end
+
+local FLUTTER_OPTS = { V = true, rho = true, altitude = true, mach = true, solver = true, nmodes = true,
+  kref = true, floor = true, sym = true, method = true }
+
+-- The flutter conditions the deck carries: opts, else the model's defaults.
+local function conditions(m, opts)
+  local fo = opts or (fdefaults[m] and fdefaults[m][1])
+  if not fo then error("m:write_bdf: the flutter conditions are required (options V and rho)", 3) end
+  for k in pairs(fo) do
+    if not FLUTTER_OPTS[k] then error(("m:write_bdf: unknown option '%s'"):format(tostring(k)), 3) end
+  end
+  if fo.method and fo.method ~= "dlm" then error("m:write_bdf: a deck describes method \"dlm\" only", 3) end
+  local solver = ({ pk = "PK", k = "K", ke = "KE" })[fo.solver or "pk"]
+  if not solver then error(("m:write_bdf: solver '%s' has no Nastran method"):format(tostring(fo.solver)), 3) end
+  local rho = fo.rho or (fo.altitude and B.ttail.isa(fo.altitude).rho)
+  if not rho then error("m:write_bdf: option 'rho' (or 'altitude') is required", 3) end
+  local kref = fo.kref or DEFAULT_KREF
+  return { solver = solver, rho = rho, mach = fo.mach or 0, nmodes = fo.nmodes or 6, kref = kref,
+    floor = fo.floor == true, sym = fo.sym, V = solver == "PK" and speeds(fo.V or error("m:write_bdf: option 'V' is required", 3)) or kref }
+end
+
+local function grid_of(m, node) return m:node(node).index end
+
+local function write_beams(out, m, d, eid)
+  local beams = {}
+  for _, b in ipairs(m:beams()) do beams[b.name] = b end
+  local pid = 0
+  for _, def in ipairs(d) do
+    if def.kind == "beam" then
+      local t = def.args[1]
+      local b = beams[t[1]]
+      pid = pid + 1
+      local EA, inertia, cg, mass = t.EA or math.huge, t.inertia, t.cg or 0, t.mass
+      local ca = t.chord_axis or { 1, 0, 0 }
+      local bar = inertia == 0 and cg == 0
+      -- E = G = 1: the section constants carry the stiffnesses exactly.
+      card(out, "MAT1", { I(pid), R(1), R(1) })
+      local A, I1, I2, J = R(EA), R(t.EI_chord), R(t.EI_flap), R(t.GJ)
+      if bar then
+        card(out, "PBAR", { I(pid), I(pid), A, I1, I2, J, R(mass) })
+      else
+        card(out, "PBEAM", { I(pid), I(pid), A, I1, I2, R(0), J, R(mass),
+          "YESA", R(1), A, I1, I2, R(0), J, R(mass),
+          R(0), R(0), "", "", R(inertia - mass * cg ^ 2), R(inertia - mass * cg ^ 2), "", "",
+          R(cg), R(0), R(cg), R(0) })
+      end
+      for k = 1, b.elements do
+        eid = eid + 1
+        card(out, bar and "CBAR" or "CBEAM", { I(eid), I(pid), I(grid_of(m, b.nodes[k])),
+          I(grid_of(m, b.nodes[k + 1])), R(ca[1]), R(ca[2]), R(ca[3]) })
+      end
+    end
+  end
+  return eid
+end
+
+-- Masses, springs, links and clamps: each kind in the order it was defined
+-- (and read back in, so a written deck reads into the same order).
+local PARTS = {
+  mass = function(out, m, a, eid)
+    local t = a[1]
+    local J, cg = t.inertia or { 0, 0, 0 }, t.cg or { 0, 0, 0 }
+    card(out, "CONM2", { I(eid + 1), I(grid_of(m, t.at)), "", R(t.mass), R(cg[1]), R(cg[2]), R(cg[3]), "",
+      R(J[1]), R(0.0 - (J[4] or 0)), R(J[2]), R(0.0 - (J[5] or 0)), R(0.0 - (J[6] or 0)), R(J[3]) })
+    return eid + 1
+  end,
+  spring = function(out, m, a, eid)
+    local t = a[1]
+    for c = 1, 6 do
+      if t.k[c] ~= 0 then
+        eid = eid + 1
+        card(out, "CELAS2", { I(eid), R(t.k[c]), I(grid_of(m, t.at)), I(c) })
+      end
+    end
+    return eid
+  end,
+  link = function(out, m, a, eid)
+    local ma, sl = a[1], a[2]
+    if a.n == 1 then ma, sl = a[1][1], a[1][2] end
+    card(out, "RBE2", { I(eid + 1), I(grid_of(m, ma)), I(123456), I(grid_of(m, sl)) })
+    return eid + 1
+  end,
+  clamp = function(out, m, a, eid)
+    card(out, "SPC1", { I(1), I(tonumber(a[2] or "123456")), I(grid_of(m, a[1])) })
+    return eid
+  end,
+}
+
+local function write_parts(out, m, d, eid)
+  local clamped = false
+  for _, kind in ipairs { "mass", "spring", "link", "clamp" } do
+    for _, def in ipairs(d) do
+      if def.kind == kind then
+        eid = PARTS[kind](out, m, def.args, eid)
+        clamped = clamped or kind == "clamp"
+      end
+    end
+  end
+  return clamped
+end
+
+local function frac_or_n(out, list, n, aefact)
+  if not list then return I(n), "", #out end
+  local f = { I(aefact) }
+  for _, x in ipairs(list) do f[#f + 1] = R(x) end
+  card(out, "AEFACT", f)
+  return "", I(aefact), #list - 1
+end
+
+local function write_surfaces(out, m, d)
+  local beams = {}
+  for _, b in ipairs(m:beams()) do beams[b.name] = b end
+  local eid, aefact = 1001, 0
+  card(out, "PAERO1", { I(1) })
+  for _, def in ipairs(d) do
+    local t = def.args[1]
+    if def.kind == "surface" then
+      for _, key in ipairs { "span_spacing", "chord_spacing" } do
+        if t[key] and t[key] ~= "uniform" then
+          error(("m:write_bdf: surface '%s': %s '%s' cannot be written (give the fractions)"):format(t[1], key, t[key]), 3)
+        end
+      end
+      local ns, ls, nc, lc
+      if t.span_frac then aefact = aefact + 1 end
+      ns, ls = frac_or_n(out, t.span_frac, t.nspan, aefact)
+      if t.chord_frac then aefact = aefact + 1 end
+      nc, lc = frac_or_n(out, t.chord_frac, t.nchord, aefact)
+      local nbox = (t.span_frac and #t.span_frac - 1 or t.nspan) * (t.chord_frac and #t.chord_frac - 1 or t.nchord)
+      local p1, p4 = t.le[1], t.le[2]
+      card(out, "CAERO1", { I(eid), I(1), "", ns, nc, ls, lc, I(1),
+        R(p1[1]), R(p1[2]), R(p1[3]), R(t.chord[1]), R(p4[1]), R(p4[2]), R(p4[3]), R(t.chord[2]) })
+      if t.structure then
+        local b = beams[t.structure]
+        local set = { I(eid) }
+        if b then
+          for _, nm in ipairs(b.nodes) do set[#set + 1] = I(grid_of(m, nm)) end
+        else
+          set[2] = I(grid_of(m, t.structure))
+        end
+        card(out, "SPLINE2", { I(eid), I(eid), I(eid), I(eid + nbox - 1), I(eid), R(0), R(1), "", R(0), R(0) })
+        card(out, "SET1", set)
+      end
+      eid = eid + math.ceil((nbox + 1) / 1000) * 1000
+    end
+  end
+end
+
+local function write_flutter(out, m, fo)
+  card(out, "AERO", { "", "", R(2 * m.bref), R(fo.rho),
+    fo.sym and I(fo.sym == "symmetric" and 1 or -1) or "", fo.floor and I(-1) or "" })
+  for i = 1, #fo.kref, 8 do
+    local f = { R(fo.mach), "", "", "", "", "", "", "" }
+    for j = i, math.min(i + 7, #fo.kref) do f[#f + 1] = R(fo.kref[j]) end
+    card(out, "MKAERO1", f)
+  end
+  card(out, "FLFACT", { I(1), R(1) })
+  card(out, "FLFACT", { I(2), R(fo.mach) })
+  local v = { I(3) }
+  for _, x in ipairs(fo.V) do v[#v + 1] = R(x) end
+  card(out, "FLFACT", v)
+  card(out, "FLUTTER", { I(1), fo.solver, I(1), I(2), I(3), "L" })
+  card(out, "EIGRL", { I(1), "", "", I(fo.nmodes) })
+end
+
+function B.write(m, path, opts)
+  if type(path) ~= "string" then error("m:write_bdf: PATH must be a string", 2) end
+  if opts ~= nil and type(opts) ~= "table" then error("m:write_bdf: OPTS must be a table", 2) end
+  local fo = conditions(m, opts)
+  local d = defs[m] or {}
+  local out = {}
+  for _, n in ipairs(m:nodes()) do
+    card(out, "GRID", { I(n.index), "", R(n[1]), R(n[2]), R(n[3]) })
+  end
+  local clamped = write_parts(out, m, d, write_beams(out, m, d, 0))
+  write_surfaces(out, m, d)
+  write_flutter(out, m, fo)
+  local head = { "$ Nastran SOL 145 input written by ttail m:write_bdf", "SOL 145", "CEND",
+    "TITLE = " .. m.name, "ECHO = NONE" }
+  if clamped then head[#head + 1] = "SPC = 1" end
+  for _, l in ipairs { "METHOD = 1", "FMETHOD = 1", "BEGIN BULK" } do head[#head + 1] = l end
+  local f, err = io.open(path, "w")
+  if not f then return nil, "m:write_bdf: " .. err end
+  f:write(table.concat(head, "\n"), "\n", table.concat(out, "\n"), "\nENDDATA\n")
+  f:close()
+  return path
+end
+
+-- ---- Installation --------------------------------------------------------
+
+local function copy(v)
+  if type(v) ~= "table" then return v end
+  local t = {}
+  for k, x in pairs(v) do t[k] = copy(x) end
+  return t
+end
+
+-- Record what a model method was given, once it succeeded. The method is
+-- called as m:NAME(...) with the original in place, so that its argument
+-- errors read exactly as without the wrapper ("bad argument #2 to 'clamp'").
+local function wrap(methods, name)
+  local orig = methods[name]
+  local call = load(("local m = ... return m:%s(select(2, ...))"):format(name), "=" .. name)
+  local wrapper
+  wrapper = function(m, ...)
+    methods[name] = orig
+    local res = table.pack(pcall(call, m, ...))
+    methods[name] = wrapper
+    if not res[1] then error(res[2], 0) end
+    local d = defs[m]
+    if not d then d = {}; defs[m] = d end
+    d[#d + 1] = { kind = name, args = copy(table.pack(...)) }
+    return table.unpack(res, 2, res.n)
+  end
+  methods[name] = wrapper
+end
+
+return function(mod, methods, cards)
+  B.ttail, B.cards = mod, cards
+  mod.read_bdf = B.read
+  methods.write_bdf = B.write
+  methods.flutter_defaults = function(m, i)
+    local l = fdefaults[m]
+    if not l then return nil end
+    i = i or 1
+    if not l[i] then error(("m:flutter_defaults: %d is not 1 to %d"):format(i, #l), 2) end
+    return copy(l[i]), #l
+  end
+  for _, name in ipairs { "beam", "mass", "spring", "link", "clamp", "surface" } do wrap(methods, name) end
+end
