@@ -29,6 +29,7 @@ struct tt_bdf {
     int ncs, capcs;
     int open;                 /* the last card may still be continued */
     int done;                 /* ENDDATA seen */
+    char label[48];           /* "CARD ID" of the current card, for messages */
 };
 
 /* Where a line is being read: for messages and INCLUDE paths. */
@@ -66,7 +67,15 @@ static size_t intern(tt_bdf *d, const char *t, size_t n)
 
 static int nomem(tt_err *err) { return TT_ERR(err, TT_ENOMEM, "out of memory"); }
 
-static const char *card_name(const tt_bdf *d) { return d->s + d->c[d->nc - 1].name; }
+/* The current card for messages: its name, and its id once field 1 is read. */
+static const char *card_name(tt_bdf *d)
+{
+    static const char *const none = "";
+    const struct crd *c = &d->c[d->nc - 1];
+    const char *id = c->nf > 0 ? d->s + d->f[c->f0].text : none;
+    snprintf(d->label, sizeof d->label, "%s%s%.16s", d->s + c->name, *id ? " " : "", id);
+    return d->label;
+}
 
 /* Trim blanks at both ends of [*b, *e). */
 static void trim(const char **b, const char **e)

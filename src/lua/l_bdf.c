@@ -63,7 +63,11 @@ static int l_cards(lua_State *L)
     luaL_setmetatable(L, DECK_MT);
     tt_err err;
     if (tt_bdf_read_file(path, box, &err)) {
-        if (err.code == TT_EIO) return luaL_error(L, "%s: %s", func, err.msg);
+        if (err.code == TT_EIO) {
+            /* Bad input, not a programming error: no Lua position. */
+            lua_pushfstring(L, "%s: %s", func, err.msg);
+            return lua_error(L);
+        }
         return tt_l_fail(L, func, &err);
     }
     const tt_bdf *d = *box;

@@ -1,0 +1,87 @@
+-- Malformed decks: each error names the file, line, card and field, the
+-- file is left as it was and no model is returned.
+local t = require("ttail.tap").new()
+
+local base = {
+  "GRID,1,,0.,0.,0.",
+  "GRID,2,,0.,1.,0.",
+  "GRID,3,,0.,2.,0.",
+  "CBAR,1,1,1,2,1.,0.,0.",
+  "CBAR,2,1,2,3,1.,0.,0.",
+  "PBAR,1,1,1.,2.,3.,4.,5.",
+  "MAT1,1,1.+7,4.+6",
+  "SPC1,1,123456,1",
+}
+
+-- The base deck with lines replaced ({[i] = text}) or added (extra).
+local function deck(replace, extra)
+  local l = {}
+  for i, s in ipairs(base) do l[i] = replace and replace[i] or s end
+  for _, s in ipairs(extra or {}) do l[#l + 1] = s end
+  local path = os.tmpname()
+  local f = assert(io.open(path, "w"))
+  f:write(table.concat(l, "\n"), "\n")
+  f:close()
+  return path, table.concat(l, "\n") .. "\n"
+end
+
+local function fails(name, replace, extra, want)
+  local path, text = deck(replace, extra)
+  local ok, msg = pcall(ttail.read_bdf, path, { warn = function() end })
+  want = "ttail.read_bdf: " .. path .. want:gsub("PATH", path)
+  t:ok(not ok and msg == want, name, ok and "no error" or ("got:  %s\nwant: %s"):format(msg, want))
+  local f = io.open(path, "rb")
+  t:ok(f:read("a") == text, name .. ": the file is unchanged")
+  f:close()
+  os.remove(path)
+end
+
+local path = deck()
+t:ok(ttail.read_bdf(path), "the base deck reads")
+os.remove(path)
+
+fails("a field wider than its column", { [2] = "GRID,2,,0.,1.0000001,0." }, nil,
+  ":2: GRID 2 field 4: '1.0000001' is wider than its 8 columns")
+fails("a fixed field spilling over", { [2] = ("%-8s%8s%8s%9s%8s"):format("GRID", "2", "", "1.0000001", "0.") }, nil,
+  ":2: GRID 2 field 4: '1      0' has an embedded blank (a value wider than its 8 columns?)")
+fails("a missing property", { [5] = "CBAR,2,7,2,3,1.,0.,0." }, nil,
+  ":5: CBAR 2 field 2 (PID): property 7 is not defined")
+fails("a missing material", { [6] = "PBAR,1,9,1.,2.,3.,4.,5." }, nil,
+  ":6: PBAR 1 field 2 (MID): material 9 is not defined")
+fails("a duplicate id", { [3] = "GRID,2,,0.,2.,0." }, nil,
+  ":3: GRID 2 field 1 (ID): duplicate grid id 2 (first defined at PATH:2: GRID 2)")
+fails("an undefined grid", { [5] = "CBAR,2,1,2,9,1.,0.,0." }, nil,
+  ":5: CBAR 2 field 4 (GB): grid 9 is not defined")
+fails("a non-numeric field", { [3] = "GRID,3,,0.,two,0." }, nil,
+  ":3: GRID 3 field 4 (X2): 'TWO' is not a number")
+fails("a real where an integer belongs", { [4] = "CBAR,1,1.,1,2,1.,0.,0." }, nil,
+  ":4: CBAR 1 field 2 (PID): '1.0' is not an integer")
+fails("an unknown coordinate system", { [3] = "GRID,3,5,0.,2.,0." }, nil,
+  ":3: GRID 3 field 2 (CP): unknown coordinate system 5")
+fails("a CBEAM with unequal ends", { [4] = "CBEAM,1,1,1,2,1.,0.,0.", [5] = "CBEAM,2,1,2,3,1.,0.,0.",
+  [6] = "PBEAM,1,1,1.,2.,3.,0.,4.,5.,+B\n+B,YESA,1.,1.,2.,2.5,0.,4.,5." }, nil,
+  ":7: PBEAM 1 field 13: a beam with unequal ends (or stations) is not supported")
+fails("an unsupported spline option", nil, {
+  "CAERO1,100,1,,2,2,,,1,+C", "+C,0.,0.,0.,1.,0.,2.,0.,1.", "PAERO1,1",
+  "SPLINE2,100,100,100,103,1,0.5", "SET1,1,1,2,3" },
+  ":12: SPLINE2 100 field 6 (DZ): smoothing (DZ) is not supported")
+fails("a spline on part of a panel", nil, {
+  "CAERO1,100,1,,2,2,,,1,+C", "+C,0.,0.,0.,1.,0.,2.,0.,1.", "PAERO1,1",
+  "SPLINE1,100,100,100,102,1", "SET1,1,1,2,3" },
+  ":12: SPLINE1 100 field 3 (BOX1): the spline must take every box of CAERO1 100 (100 to 103)")
+fails("a spring between two grids", nil, { "CELAS2,10,100.,2,3,3,3" },
+  ":9: CELAS2 10 field 5 (G2): a spring between two grids is not supported (only grounded springs)")
+fails("a rod", nil, { "CROD,10,1,1,3" },
+  ":9: CROD 10: a rod has no bending stiffness, which ttail's beams need; use CBAR or CBEAM")
+fails("a coincident grid", nil, { "GRID,4,,0.,2.,0." },
+  ":9: GRID 4 field 1 (ID): a node already exists at {0, 2, 0}")
+fails("an unsupported flutter method", nil, { "FLUTTER,1,PKS,1,1,1", "FLFACT,1,1." },
+  ":9: FLUTTER 1 field 2 (METHOD): method 'PKS' is not supported (PK, PKNL, K, KE)")
+fails("a continuation without a card", { [1] = "+C,1" }, nil, ":1: continuation line without a card")
+
+t:raises(function() ttail.read_bdf("/nonexistent/deck.bdf") end,
+  "^ttail.read_bdf: cannot read '/nonexistent/deck.bdf': No such file or directory$", "an unreadable file")
+t:raises(function() ttail.read_bdf(path, { wrn = print }) end, "ttail.read_bdf: unknown option 'wrn'$",
+  "an unknown option")
+
+t:done()
