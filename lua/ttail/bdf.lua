@@ -358,12 +358,14 @@ local function stiff(x) return x >= RIGID and math.huge or x end
 
 -- The ttail beam of a section: e2 (the chord axis) is the element y axis,
 -- so plane 1 (I1) is chordwise bending and plane 2 (I2) flap bending. The
--- structural mass rho A lies on the axis, the non-structural mass at M1.
+-- structural mass rho A lies on the axis with its polar inertia
+-- rho (I1 + I2); the non-structural mass at M1 with its own NSI.
 local function beam_props(s)
-  local E, G = s.mat.E, s.mat.G
-  local mass = s.mat.rho * s.A + s.nsm
+  local E, G, rho = s.mat.E, s.mat.G, s.mat.rho
+  local mass = rho * s.A + s.nsm
   return { EA = stiff(E * s.A), EI_chord = stiff(E * s.I1), EI_flap = stiff(E * s.I2), GJ = stiff(G * s.J),
-    mass = mass, inertia = s.nsi + s.nsm * s.m1 ^ 2, cg = mass > 0 and s.nsm * s.m1 / mass or 0 }
+    mass = mass, inertia = rho * (s.I1 + s.I2) + s.nsi + s.nsm * s.m1 ^ 2,
+    cg = mass > 0 and s.nsm * s.m1 / mass or 0 }
 end
 
 -- One element: grids, property and orientation vector.

@@ -1,0 +1,126 @@
+-- What the cards mean: equivalent decks (PBARL and PBAR, CONM1 and CONM2,
+-- CELAS1 and CELAS2, RBAR and RBE2, SPC, SPC1 and GRID PS, CORD2R, SET2
+-- and SET1, SPLINE1 and SPLINE2, AEFACT) give the same model; the flutter
+-- defaults of FLUTTER, FLFACT, MKAERO and EIGRL; one warning per unused
+-- card type; INCLUDE relative to the including file.
+local t = require("ttail.tap").new()
+
+local function write(path, lines)
+  local f = assert(io.open(path, "w"))
+  f:write(table.concat(lines, "\n"), "\n")
+  f:close()
+  return path
+end
+
+local function read(lines, opts)
+  local path = write(os.tmpname(), lines)
+  local ok, m = pcall(ttail.read_bdf, path, opts or { warn = function() end })
+  os.remove(path)
+  if not ok then error(m, 0) end
+  return m, path
+end
+
+local function cat(...)
+  local out = {}
+  for _, l in ipairs { ... } do for _, s in ipairs(l) do out[#out + 1] = s end end
+  return out
+end
+
+-- A cantilever of four elements along y with a tip mass.
+local grids = { "GRID,1,,0.,0.,0.", "GRID,2,,0.,1.,0.", "GRID,3,,0.,2.,0.", "GRID,4,,0.,3.,0.",
+  "GRID,5,,0.,4.,0.", "GRID,6,,0.5,4.,0." }
+local bars = { "CBAR,1,1,1,2,1.,0.,0.", "CBAR,2,1,2,3,1.,0.,0.", "CBAR,3,1,3,4,1.,0.,0.",
+  "CBAR,4,1,4,5,1.,0.,0.", "MAT1,1,7.+10,2.6+10,,2700." }
+local clamp = { "SPC1,1,123456,1" }
+local tip = { "CONM2,10,5,,2.,0.1,0.,0.,+M", "+M,0.3,0.01,0.2,0.,0.,0.4" }
+
+local function freqs(m, n)
+  local md = assert(m:modes { n = n or 6 })
+  return md.frequency
+end
+
+local function same(name, a, b, tol)
+  local fa, fb = freqs(a), freqs(b)
+  local worst = 0
+  for i = 1, #fa do worst = math.max(worst, math.abs(fb[i] - fa[i]) / fa[i]) end
+  t:ok(worst <= tol, name, ("relative difference %.3g > %.3g"):format(worst, tol))
+end
+
+local r, rr = 0.02, 0.015
+local A, I = math.pi * (r ^ 2 - rr ^ 2), math.pi * (r ^ 4 - rr ^ 4) / 4
+local pbar = { ("PBAR*,1,1,%.10e,%.10e,+P"):format(A, I), ("*P,%.10e,%.10e,0.5"):format(I, 2 * I) }
+local ref = read(cat(grids, bars, pbar, clamp, tip))
+t:ok(#ref:beams() == 1 and ref:beams()[1].elements == 4, "a straight run of CBARs of one property is one beam")
+same("PBARL TUBE gives the section of a tube", ref,
+  read(cat(grids, bars, { "PBARL,1,1,,TUBE", ",0.02,0.015,0.5" }, clamp, tip)), 1e-9)
+same("CONM1 holds the same rigid mass as CONM2", ref, read(cat(grids, bars, pbar, clamp, {
+  "CONM1,10,5,,2.,0.,2.,0.,0.,+1",          -- the tip mass 0.1 aft: m [d x] couples
+  "+1,2.,0.,0.,0.,0.3,0.,0.,-0.2,+2",       -- M53 = -m d1, M62 = m d1; M55 and M66
+  "+2,-0.01,0.22,0.,0.2,0.,0.,0.,0.42" })), 1e-12)   -- hold m d1^2 more
+same("SPC and GRID PS clamp as SPC1 does", ref,
+  read(cat({ "GRID,1,,0.,0.,0.,,123" }, { table.unpack(grids, 2) }, bars, pbar, { "SPC,1,1,456" }, tip)), 1e-12)
+same("CORD2R places grids", ref, read(cat({ "CORD2R,7,,0.,1.,0.,0.,1.,1.,+C", "+C,1.,1.,0." },
+  { "GRID,1,7,0.,-1.,0." }, { table.unpack(grids, 2) }, bars, pbar, clamp, tip)), 1e-12)
+local spring = { "CELAS2,20,500.,5,3" }
+local sref = read(cat(grids, bars, pbar, clamp, tip, spring))
+same("CELAS1 with PELAS is CELAS2", sref,
+  read(cat(grids, bars, pbar, clamp, tip, { "CELAS1,20,30,5,3", "PELAS,30,500." })), 1e-12)
+local lref = read(cat(grids, bars, pbar, clamp, { "RBE2,30,5,123456,6", "CONM2,10,6,,2." }))
+same("RBAR is RBE2", lref, read(cat(grids, bars, pbar, clamp, { "RBAR,30,5,6,123456", "CONM2,10,6,,2." })), 1e-12)
+
+-- Aerodynamics: a wing on the cantilever.
+local aero = { "AERO,,,1.,1.2", "PAERO1,1", "CAERO1,100,1,,4,2,,,1,+C", "+C,-0.25,0.,0.,1.,-0.25,4.,0.,1." }
+local set1 = { "SPLINE2,100,100,100,107,1,0.,1.,,+S", "+S,0.,0.", "SET1,1,1,THRU,5" }
+local wing = read(cat(grids, bars, pbar, clamp, tip, aero, set1))
+local Q1 = assert(wing:gaf { k = 0.2, nmodes = 3 })
+local function gaf_same(name, m)
+  local Q2 = assert(m:gaf { k = 0.2, nmodes = 3 })
+  t:ok((Q2 - Q1):norm() <= 1e-10 * Q1:norm(), name, ("|dQ| = %.3g"):format((Q2 - Q1):norm()))
+end
+gaf_same("SPLINE1 and SET2 attach as SPLINE2 and SET1", read(cat(grids, bars, pbar, clamp, tip, aero,
+  { "SPLINE1,100,100,100,107,1", "SET2,1,100,-0.01,1.01,0.1,0.5,0.1,-0.1" })))
+gaf_same("AEFACT divisions", read(cat(grids, bars, pbar, clamp, tip, set1,
+  { "AERO,,,1.,1.2", "PAERO1,1", "CAERO1,100,1,,,2,1,,1,+C", "+C,-0.25,0.,0.,1.,-0.25,4.,0.,1.",
+    "AEFACT,1,0.,0.25,0.5,0.75,1." })))
+t:ok(#wing:boxes() == 8, "CAERO1 4 by 2 boxes")
+
+local flutter = { "FLUTTER,1,PK,1,2,3", "FLFACT,1,0.5,1.", "FLFACT,2,0.3", "FLFACT,3,10.,THRU,50.,5",
+  "MKAERO2,0.3,0.1,0.3,0.01,0.3,0.5", "EIGRL,1,,,4" }
+local fm = read(cat(grids, bars, pbar, clamp, tip, aero, set1, flutter))
+local d, n = fm:flutter_defaults()
+t:ok(n == 2 and d.rho == 0.6 and d.mach == 0.3 and d.nmodes == 4 and d.solver == "pk" and d.floor == false,
+  "two densities: two sets of defaults; density ratios times RHOREF, Mach, EIGRL ND")
+t:ok(#d.V == 5 and d.V[1] == 10 and d.V[3] == 30 and d.V[5] == 50, "FLFACT THRU: evenly spaced when FMID is blank")
+t:ok(#d.kref == 3 and d.kref[1] == 0.01 and d.kref[3] == 0.5, "MKAERO2 reduced frequencies, sorted")
+t:ok(fm:flutter_defaults(2).rho == 1.2, "the second density")
+t:ok(assert(fm:flutter(fm:flutter_defaults())).method == "dlm", "m:flutter takes the defaults as they are")
+t:ok(wing:flutter_defaults() == nil, "no FLUTTER card, no defaults")
+
+-- One warning per card type that ttail does not use, with count and line.
+local warnings = {}
+local m, path = read(cat(grids, { "PARAM,POST,0", "ASET1,3,2", "PARAM,WTMASS,1." }, bars, pbar, clamp,
+  { "PARAM,AUNITS,1." }), { warn = function(msg) warnings[#warnings + 1] = msg end })
+t:ok(m and #warnings == 2, "two warnings for two unused card types", table.concat(warnings, "\n"))
+t:ok(warnings[1] == ("ttail.read_bdf: %s:7: 3 PARAM cards not used by ttail (the first here)"):format(path),
+  "the PARAM warning", warnings[1])
+t:ok(warnings[2] == ("ttail.read_bdf: %s:8: 1 ASET1 card not used by ttail (the first here)"):format(path),
+  "the ASET1 warning", warnings[2])
+
+-- INCLUDE relative to the including file; the model's name from TITLE.
+local dir = os.tmpname()
+os.remove(dir)
+os.execute("mkdir -p '" .. dir .. "/parts'")
+write(dir .. "/parts/bars.bdf", cat(bars, pbar, { "INCLUDE 'tip.bdf'" }))
+write(dir .. "/parts/tip.bdf", tip)
+write(dir .. "/main.bdf", cat({ "SOL 145", "CEND", "TITLE = cantilever", "BEGIN BULK" }, grids,
+  { "INCLUDE 'parts/bars.bdf'" }, clamp, { "ENDDATA" }))
+local inc = ttail.read_bdf(dir .. "/main.bdf")
+t:ok(inc.name == "cantilever", "TITLE names the model")
+same("INCLUDE relative to the including file, nested", ref, inc, 0)
+os.remove(dir .. "/parts/tip.bdf")
+os.remove(dir .. "/parts/bars.bdf")
+os.remove(dir .. "/main.bdf")
+os.remove(dir .. "/parts")
+os.remove(dir)
+
+t:done()
