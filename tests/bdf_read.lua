@@ -106,6 +106,28 @@ t:ok(warnings[1] == ("ttail.read_bdf: %s:7: 3 PARAM cards not used by ttail (the
 t:ok(warnings[2] == ("ttail.read_bdf: %s:8: 1 ASET1 card not used by ttail (the first here)"):format(path),
   "the ASET1 warning", warnings[2])
 
+-- 100,000 cards: the reader, the binding and the policy's pass over the
+-- cards in under a second of CPU time. (Most of these cards are ones ttail
+-- does not use: building a model of 100,000 parts is the structure's cost,
+-- quadratic in the number of nodes today.)
+do
+  local big = os.tmpname()
+  local f = assert(io.open(big, "w"))
+  f:write(table.concat(cat(grids, bars, pbar, clamp, tip), "\n"), "\n")
+  local n = 100000 - 14
+  for i = 1, n do
+    f:write(i % 2 == 0 and ("PLOTEL,%d,1,2\n"):format(i) or ("DMIGX*,%d,,1.5,2.5\n"):format(i))
+  end
+  f:close()
+  local count = 0
+  local t0 = os.clock()
+  local bm = ttail.read_bdf(big, { warn = function() count = count + 1 end })
+  local dt = os.clock() - t0
+  os.remove(big)
+  t:ok(bm and count == 2, "a 100,000-card deck reads, with one warning per unused card type")
+  t:ok(dt < 1.0, ("in under 1 s (%.2f s)"):format(dt))
+end
+
 -- INCLUDE relative to the including file; the model's name from TITLE.
 local dir = os.tmpname()
 os.remove(dir)
