@@ -1091,16 +1091,27 @@ end
 
 -- Record what a model method was given, once it succeeded. The method is
 -- called as m:NAME(...) with the original in place, so that its argument
--- errors read exactly as without the wrapper ("bad argument #2 to 'clamp'").
+-- errors read exactly as without the wrapper ("bad argument #2 to 'clamp'"),
+-- and the position its error names is put back to the caller's.
+local CHUNK = "ttail.bdf.record"
 local function wrap(methods, name)
   local orig = methods[name]
-  local call = load(("local m = ... return m:%s(select(2, ...))"):format(name), "=" .. name)
+  local call = load(("local m = ... return m:%s(select(2, ...))"):format(name), "=" .. CHUNK)
+  local here = CHUNK .. ":1: "
   local wrapper
   wrapper = function(m, ...)
     methods[name] = orig
     local res = table.pack(pcall(call, m, ...))
     methods[name] = wrapper
-    if not res[1] then error(res[2], 0) end
+    if not res[1] then
+      local e = res[2]
+      if type(e) == "string" and e:sub(1, #here) == here then
+        local info = debug.getinfo(2, "Sl")
+        local pos = info and info.currentline > 0 and (info.short_src .. ":" .. info.currentline .. ": ") or ""
+        e = pos .. e:sub(#here + 1)
+      end
+      error(e, 0)
+    end
     local d = defs[m]
     if not d then d = {}; defs[m] = d end
     d[#d + 1] = { kind = name, args = copy(table.pack(...)) }
