@@ -279,30 +279,29 @@ local function rect_J(a, b)
   return a * b ^ 3 / 3 * (1 - 192 / math.pi ^ 5 * b / a * s)
 end
 
+-- PBARL sections: the number of dimensions, and A, I1, I2, J from them.
 local SECTIONS = {
-  BAR = function(d) return d[1] * d[2], d[1] ^ 3 * d[2] / 12, d[1] * d[2] ^ 3 / 12, rect_J(d[1], d[2]), 2 end,
-  ROD = function(d)
+  BAR = { 2, function(d) return d[1] * d[2], d[1] ^ 3 * d[2] / 12, d[1] * d[2] ^ 3 / 12, rect_J(d[1], d[2]) end },
+  ROD = { 1, function(d)
     local I = math.pi * d[1] ^ 4 / 4
-    return math.pi * d[1] ^ 2, I, I, 2 * I, 1
-  end,
-  TUBE = function(d)
+    return math.pi * d[1] ^ 2, I, I, 2 * I
+  end },
+  TUBE = { 2, function(d)
     local I = math.pi * (d[1] ^ 4 - d[2] ^ 4) / 4
-    return math.pi * (d[1] ^ 2 - d[2] ^ 2), I, I, 2 * I, 2
-  end,
+    return math.pi * (d[1] ^ 2 - d[2] ^ 2), I, I, 2 * I
+  end },
 }
 
--- PBARL: the section dimensions and NSM after them.
+-- PBARL: the section dimensions on line 2, NSM after them.
 function Reader:pbarl(p)
   local t = self:str(p, 4)
   self:only(p, 3, "only the MSC section library (GROUP MSCBML0) is supported", "MSCBML0")
-  local fn = t and SECTIONS[t]
-  if not fn then self:fail(p, 4, "section type '%s' is not supported (BAR, ROD, TUBE)", tostring(t)) end
+  local sec = t and SECTIONS[t]
+  if not sec then self:fail(p, 4, "section type '%s' is not supported (BAR, ROD, TUBE)", tostring(t)) end
   local dims = {}
-  for i = 1, 3 do dims[i] = p[8 + i] end
-  local _, _, _, _, nd = fn({ 1, 0 })
-  for i = 1, nd do dims[i] = self:real(p, 8 + i) end
-  local A, I1, I2, J = fn(dims)
-  return { A = A, I1 = I1, I2 = I2, J = J, nsm = self:real(p, 9 + nd, 0), nsi = 0, m1 = 0 }
+  for i = 1, sec[1] do dims[i] = self:real(p, 8 + i) end
+  local A, I1, I2, J = sec[2](dims)
+  return { A = A, I1 = I1, I2 = I2, J = J, nsm = self:real(p, 9 + sec[1], 0), nsi = 0, m1 = 0 }
 end
 
 -- PBEAM: end A, then stations (SO a string), then the K and M lines.
