@@ -33,7 +33,7 @@ struct tt_bdf {
 };
 
 /* Where a line is being read: for messages and INCLUDE paths. */
-typedef struct src { tt_bdf *d; const char *path; int file, line, depth; } src;
+typedef struct src { tt_bdf *d; int file, line, depth; } src;
 
 static int grow(void **p, int *cap, int n, size_t size)
 {
@@ -65,6 +65,9 @@ static size_t intern(tt_bdf *d, const char *t, size_t n)
     return at;
 }
 
+/* The file's path, looked up each time: the arena holding it may move. */
+static const char *path_of(const src *r) { return r->d->s + r->d->files[r->file]; }
+
 static int nomem(tt_err *err) { return TT_ERR(err, TT_ENOMEM, "out of memory"); }
 
 /* The current card for messages: its name, and its id once field 1 is read. */
@@ -92,10 +95,10 @@ static int add_field(const src *r, const char *b, const char *e, int width, int 
     int k = c->nf + 1;
     if (fixed && memchr(b, ' ', (size_t)(e - b)))
         return TT_ERR(err, TT_EINVAL, "%s:%d: %s field %d: '%.*s' has an embedded blank (a value wider than its %d columns?)",
-                      r->path, r->line, card_name(d), k, (int)(e - b), b, width);
+                      path_of(r), r->line, card_name(d), k, (int)(e - b), b, width);
     if (e - b > width)
         return TT_ERR(err, TT_EINVAL, "%s:%d: %s field %d: '%.*s' is wider than its %d columns",
-                      r->path, r->line, card_name(d), k, (int)(e - b), b, width);
+                      path_of(r), r->line, card_name(d), k, (int)(e - b), b, width);
     size_t at = 0;
     if (e > b) {
         at = intern(d, b, (size_t)(e - b));
@@ -123,10 +126,10 @@ static int new_card(const src *r, const char *b, const char *e, tt_err *err)
 {
     tt_bdf *d = r->d;
     if (!isalpha((unsigned char)*b))
-        return TT_ERR(err, TT_EINVAL, "%s:%d: '%.*s' is not a card name", r->path, r->line, (int)(e - b), b);
+        return TT_ERR(err, TT_EINVAL, "%s:%d: '%.*s' is not a card name", path_of(r), r->line, (int)(e - b), b);
     for (const char *p = b; p < e; p++)
         if (!isalnum((unsigned char)*p))
-            return TT_ERR(err, TT_EINVAL, "%s:%d: '%.*s' is not a card name", r->path, r->line, (int)(e - b), b);
+            return TT_ERR(err, TT_EINVAL, "%s:%d: '%.*s' is not a card name", path_of(r), r->line, (int)(e - b), b);
     if (grow((void **)&d->c, &d->capc, d->nc, sizeof *d->c)) return nomem(err);
     size_t at = intern(d, b, (size_t)(e - b));
     if (at == (size_t)-1) return nomem(err);
@@ -144,7 +147,7 @@ static int first_field(src *r, const char *b, const char *e, int *large, tt_err 
     int cont = b == e || *b == '+' || *b == '*';
     if (cont) {
         if (!r->d->open)
-            return TT_ERR(err, TT_EINVAL, "%s:%d: continuation line without a card", r->path, r->line);
+            return TT_ERR(err, TT_EINVAL, "%s:%d: continuation line without a card", path_of(r), r->line);
         *large = b < e && *b == '*';
         return TT_OK;
     }
@@ -160,7 +163,7 @@ static int fixed_line(src *r, const char *t, size_t n, tt_err *err)
     if (first_field(r, t, t + (n < 8 ? n : 8), &large, err)) return err->code;
     for (size_t k = 80; k < n; k++)
         if (t[k] != ' ')
-            return TT_ERR(err, TT_EINVAL, "%s:%d: %s: line wider than 80 columns", r->path, r->line, card_name(r->d));
+            return TT_ERR(err, TT_EINVAL, "%s:%d: %s: line wider than 80 columns", path_of(r), r->line, card_name(r->d));
     int w = large ? 16 : 8;
     if (pad(r, large ? 4 : 8, err)) return err->code;
     for (size_t c = 8; c < 72; c += (size_t)w) {
@@ -271,7 +274,7 @@ static int include(src *r, const char *t, size_t n, const char *buf, size_t len,
     size_t nl = 0;
     const char *q = memchr(t, '\'', n);
     if (!q) q = memchr(t, '"', n);
-    if (!q) return TT_ERR(err, TT_EINVAL, "%s:%d: INCLUDE: the file name must be quoted", r->path, r->line);
+    if (!q) return TT_ERR(err, TT_EINVAL, "%s:%d: INCLUDE: the file name must be quoted", path_of(r), r->line);
     char quote = *q;
     const char *b = q + 1, *e = t + n;
     int first = r->line, too_long;
@@ -283,7 +286,7 @@ static int include(src *r, const char *t, size_t n, const char *buf, size_t len,
         nl += part;
         if (close) break;
         if (*pos >= len)
-            return TT_ERR(err, TT_EINVAL, "%s:%d: INCLUDE: no closing quote", r->path, first);
+            return TT_ERR(err, TT_EINVAL, "%s:%d: INCLUDE: no closing quote", path_of(r), first);
         size_t ln = next_line(buf, len, pos, line, &too_long);
         r->line++;
         b = line, e = line + ln;
@@ -292,12 +295,12 @@ static int include(src *r, const char *t, size_t n, const char *buf, size_t len,
     name[nl] = '\0';
     if (r->depth >= INCLUDE_DEPTH)
         return TT_ERR(err, TT_EINVAL, "%s:%d: INCLUDE '%s': nested more than %d deep (a cycle?)",
-                      r->path, first, name, INCLUDE_DEPTH);
-    char *path = resolve(r->path, name), *data = NULL;
+                      path_of(r), first, name, INCLUDE_DEPTH);
+    char *path = resolve(path_of(r), name), *data = NULL;
     size_t dl = 0;
     if (!path) return nomem(err);
     if (read_all(path, &data, &dl)) {
-        TT_ERR(err, TT_EIO, "%s:%d: INCLUDE: cannot read '%s': %s", r->path, first, path, strerror(errno));
+        TT_ERR(err, TT_EIO, "%s:%d: INCLUDE: cannot read '%s': %s", path_of(r), first, path, strerror(errno));
         free(path);
         return err->code;
     }
@@ -338,16 +341,15 @@ static int parse(tt_bdf *d, const char *path, const char *buf, size_t len, int d
     size_t at = intern(d, path, strlen(path));
     if (at == (size_t)-1) return nomem(err);
     d->files[d->nfiles] = at;
-    src r = { d, d->s + at, d->nfiles++, 0, depth };
+    src r = { d, d->nfiles++, 0, depth };
     char t[LINE_MAX_CHARS];
     int bulk = depth > 0 || !has_begin_bulk(buf, len), too_long;
     size_t pos = 0;
     while (pos < len && !d->done) {
         size_t n = next_line(buf, len, &pos, t, &too_long);
         r.line++;
-        r.path = d->s + d->files[r.file];   /* the arena may have moved */
         if (too_long)
-            return TT_ERR(err, TT_EINVAL, "%s:%d: line longer than %d characters", r.path, r.line, LINE_MAX_CHARS);
+            return TT_ERR(err, TT_EINVAL, "%s:%d: line longer than %d characters", path_of(&r), r.line, LINE_MAX_CHARS);
         int rc = TT_OK;
         if (!bulk) {
             if (is_begin_bulk(t, n)) bulk = 1;
