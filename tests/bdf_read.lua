@@ -96,6 +96,30 @@ t:ok(fm:flutter_defaults(2).rho == 1.2, "the second density")
 t:ok(assert(fm:flutter(fm:flutter_defaults())).method == "dlm", "m:flutter takes the defaults as they are")
 t:ok(wing:flutter_defaults() == nil, "no FLUTTER card, no defaults")
 
+-- The writer: a k-method deck, a floor and a symmetry plane round trip;
+-- bad options are refused by name.
+do
+  local out = os.tmpname()
+  t:ok(wing:write_bdf(out, { solver = "k", rho = 1.1, kref = { 0.1, 0.2 }, floor = true, sym = "symmetric",
+    nmodes = 3 }) == out, "a K-method deck is written")
+  local kw = ttail.read_bdf(out)
+  local kd = kw:flutter_defaults()
+  t:ok(kd.solver == "k" and #kd.kref == 2 and kd.kref[2] == 0.2 and kd.rho == 1.1 and kd.floor == true
+    and kd.sym == "symmetric" and kd.nmodes == 3 and kd.V == nil, "its defaults read back")
+  local out2 = os.tmpname()
+  kw:write_bdf(out2)
+  local a, b = io.open(out):read("a"), io.open(out2):read("a")
+  t:ok(a == b, "and write back byte for byte")
+  os.remove(out)
+  os.remove(out2)
+  t:raises(function() wing:write_bdf(out, { rho = 1, V = { 10 }, solver = "g" }) end,
+    "m:write_bdf: solver 'g' has no Nastran method", "a solver without a Nastran method")
+  t:raises(function() wing:write_bdf(out, { rho = 1, V = { 10 }, nk = 4 }) end,
+    "m:write_bdf: unknown option 'nk'", "an unknown option")
+  t:raises(function() wing:write_bdf(out) end,
+    "m:write_bdf: the flutter conditions are required %(options V and rho%)", "no conditions")
+end
+
 -- One warning per card type that ttail does not use, with count and line.
 local warnings = {}
 local m, path = read(cat(grids, { "PARAM,POST,0", "ASET1,3,2", "PARAM,WTMASS,1." }, bars, pbar, clamp,
