@@ -69,6 +69,10 @@ fails("a spline on part of a panel", nil, {
   "CAERO1,100,1,,2,2,,,1,+C", "+C,0.,0.,0.,1.,0.,2.,0.,1.", "PAERO1,1",
   "SPLINE1,100,100,100,102,1", "SET1,1,1,2,3" },
   ":12: SPLINE1 100 field 3 (BOX1): the spline must take every box of CAERO1 100 (100 to 103)")
+fails("a spline over unevenly divided elements (one beam each)", { [2] = "GRID,2,,0.,0.7,0." }, {
+  "CAERO1,100,1,,2,2,,,1,+C", "+C,0.,0.,0.,1.,0.,2.,0.,1.", "PAERO1,1",
+  "SPLINE2,100,100,100,103,1", "SET1,1,1,2,3" },
+  ":12: SPLINE2 100 field 5 (SETG): the grids of set 1 are not nodes of one beam")
 fails("a spring between two grids", nil, { "CELAS2,10,100.,2,3,3,3" },
   ":9: CELAS2 10 field 5 (G2): a spring between two grids is not supported (only grounded springs)")
 fails("a rod", nil, { "CROD,10,1,1,3" },
