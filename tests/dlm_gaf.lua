@@ -111,5 +111,16 @@ t:raises(function() m:gaf{ k = -0.1, nmodes = 2 } end, "'k' must be >= 0", "k < 
 t:raises(function() m:gaf{ k = 0.1, nmodes = 2, mach = 1.2 } end, "subsonic only", "Mach >= 1")
 t:raises(function() m:gaf{ k = 0.1 } end, "'nmodes' is required", "nmodes missing")
 t:raises(function() m:gaf{ k = 0.1, nmodes = 2, method = "xyz" } end, "method 'xyz'", "unknown method")
-t:raises(function() m:gaf{ k = { 0.2, 0.1 }, nmodes = 2, interp = "linear" } end, "increase", "table k must increase")
+t:raises(function() m:gaf{ k = { 0.2, 0.2 }, nmodes = 2, interp = "linear" } end,
+  "m:gaf: reduced frequency 0.2 appears twice in the table", "table k must be distinct")
+local Tu = m:gaf{ k = { 0.2, 0.1 }, nmodes = 2, interp = "linear" }
+local ku = Tu:kvalues()
+t:ok(ku[1] == 0.1 and ku[2] == 0.2 and rel((Tu(0.15):get(2, 2)), (Tl(0.15):get(2, 2))) < 1e-15,
+  "the table sorts its k")
+-- beyond the ends a spline table continues along the end cubic's tangent
+local Ts = m:gaf{ k = { 0.1, 0.2, 0.4 }, nmodes = 2, interp = "spline" }
+local q1, q2 = Ts(0.4), Ts(0.45)
+local h = 1e-6
+local slope = ((Ts(0.4):get(1, 2)) - (Ts(0.4 - h):get(1, 2))) / h
+t:near((q2:get(1, 2)), (q1:get(1, 2)) + 0.05 * slope, 1e-6, "spline table: tangent extrapolation")
 t:done()

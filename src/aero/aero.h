@@ -175,20 +175,4 @@ int tt_aero_gaf_from_qjj(const tt_boxes *b, const tt_boxmodes *bm, const tt_cmat
 int tt_aero_gaf(const struct tt_model *m, const struct tt_modes *md, int nmodes,
                 const double *k, int nk, const tt_aero_opts *opts, tt_cmat **Q, tt_err *err);
 
-/* A table of GAFs over reduced frequency, interpolated element by element:
- * linear or natural cubic spline in k. The table owns copies of Q. */
-typedef struct tt_gaf_table tt_gaf_table;
-enum { TT_GAF_LINEAR = 0, TT_GAF_SPLINE = 1 };
-/* k strictly increasing, nk >= 2 (nk >= 1 for linear with a single point:
- * constant). */
-tt_gaf_table *tt_gaf_table_alloc(const double *k, int nk, tt_cmat *const *Q, int interp,
-                                 tt_err *err);
-/* Q (nmodes x nmodes, preallocated) at k; outside [k0, kn] the end
- * intervals are extrapolated linearly. */
-int tt_gaf_table_eval(const tt_gaf_table *t, double k, tt_cmat *Q, tt_err *err);
-int tt_gaf_table_size(const tt_gaf_table *t);   /* nmodes */
-int tt_gaf_table_nk(const tt_gaf_table *t);
-double tt_gaf_table_k(const tt_gaf_table *t, int i);
-void tt_gaf_table_free(tt_gaf_table *t);
-
 #endif

@@ -1,6 +1,6 @@
 /* Flutter solutions and their results. The result type is shared by every
  * method (DLM-based solvers here, the UVLM eigen-analysis in uvlm.c).
- * Owner: the flutter area (flutter.c, qtab.c, pk.c, kmethod.c, track.c,
+ * Owner: the flutter area (flutter.c, pk.c, kmethod.c, track.c,
  * theodorsen.c, atmos.c, l_flutter.c, lua/ttail/flutter.lua). */
 #ifndef TT_FLUTTER_H
 #define TT_FLUTTER_H
@@ -8,6 +8,7 @@
 #include <complex.h>
 #include "core/error.h"
 #include "core/linalg.h"
+#include "core/qtab.h"
 
 /* One tracked mode along the speed sweep. */
 typedef struct tt_flutter_curve {
@@ -50,23 +51,6 @@ int tt_flutter_result_keep_vectors(tt_flutter_result *r, int nvec, tt_err *err);
 /* Q(k) per unit dynamic pressure (force = q Q(k) xi), n x n, written into Q. */
 typedef int (*tt_qfun)(void *ctx, double k, tt_cmat *Q, tt_err *err);
 
-/* A table of Q at nk reduced frequencies (ascending, distinct), interpolated
- * entry by entry: piecewise linear, or a natural cubic spline. Outside the
- * table the end segments (linear) or end cubics' tangents (spline) extend it. */
-typedef struct tt_qtab {
-    int n, nk, spline;
-    double *k;
-    double complex *q;          /* nk blocks of n*n, column-major */
-    double complex *d2;         /* spline second derivatives (NULL when linear) */
-} tt_qtab;
-
-/* Copies k and Q; the k list is sorted here. */
-tt_qtab *tt_qtab_alloc(int n, int nk, const double *k, tt_cmat *const *Q, int spline,
-                                 tt_err *err);
-void tt_qtab_free(tt_qtab *t);
-/* Q(k) and, when dQ is not NULL, dQ/dk. */
-void tt_qtab_eval(const tt_qtab *t, double k, tt_cmat *Q, tt_cmat *dQ);
-
 /* ---- The modal system and the solvers ----------------------------------- */
 
 typedef enum {
@@ -90,8 +74,8 @@ typedef struct tt_flutter_sys {
     const tt_mat *C;            /* viscous damping, or NULL */
     const tt_mat *KI;           /* structural damping as imaginary stiffness, or NULL */
     double bref, rho, mach;
-    const tt_qtab *tab;    /* aerodynamics from a table ... */
-    tt_qfun fn;               /* ... or from a function (used when tab is NULL) */
+    const tt_qtab *tab;         /* aerodynamics from a table ... */
+    tt_qfun fn;                 /* ... or from a function (used when tab is NULL) */
     void *ctx;
 } tt_flutter_sys;
 

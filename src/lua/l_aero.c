@@ -7,6 +7,7 @@
 #include <lauxlib.h>
 #include "lbind.h"
 #include "lutil.h"
+#include "core/qtab.h"
 #include "aero/aero.h"
 #include "structure/structure.h"
 
@@ -360,7 +361,7 @@ static int l_aic(lua_State *L)
 
 #define TT_GAFTABLE_MT "ttail.gaftable"
 
-typedef struct { tt_gaf_table *t; } gaftable_ud;
+typedef struct { tt_qtab *t; } gaftable_ud;
 
 static gaftable_ud *checkgaftable(lua_State *L, int idx)
 {
@@ -372,7 +373,7 @@ static gaftable_ud *checkgaftable(lua_State *L, int idx)
 static int gaftable_gc(lua_State *L)
 {
     gaftable_ud *u = luaL_checkudata(L, 1, TT_GAFTABLE_MT);
-    tt_gaf_table_free(u->t);
+    tt_qtab_free(u->t);
     u->t = NULL;
     return 0;
 }
@@ -381,9 +382,8 @@ static int gaftable_tostring(lua_State *L)
 {
     gaftable_ud *u = luaL_checkudata(L, 1, TT_GAFTABLE_MT);
     if (!u->t) { lua_pushliteral(L, "ttail.gaftable (closed)"); return 1; }
-    int nk = tt_gaf_table_nk(u->t);
     lua_pushfstring(L, "ttail.gaftable (%d modes, %d values of k from %f to %f)",
-                    tt_gaf_table_size(u->t), nk, tt_gaf_table_k(u->t, 0), tt_gaf_table_k(u->t, nk - 1));
+                    u->t->n, u->t->nk, u->t->k[0], u->t->k[u->t->nk - 1]);
     return 1;
 }
 
@@ -393,11 +393,9 @@ static int gaftable_eval(lua_State *L)
     gaftable_ud *u = checkgaftable(L, 1);
     double k = luaL_checknumber(L, 2);
     if (!(k >= 0)) luaL_error(L, "gaftable: k must be >= 0 (got %f)", k);
-    int n = tt_gaf_table_size(u->t);
-    tt_cmat *Q = tt_cmat_alloc(n, n);
+    tt_cmat *Q = tt_cmat_alloc(u->t->n, u->t->n);
     if (!Q) return luaL_error(L, "gaftable: out of memory");
-    tt_err err = { 0 };
-    if (tt_gaf_table_eval(u->t, k, Q, &err)) { tt_cmat_free(Q); return tt_l_fail(L, NULL, &err); }
+    tt_qtab_eval(u->t, k, Q, NULL);
     tt_l_pushcmatrix(L, Q);
     return 1;
 }
@@ -405,10 +403,9 @@ static int gaftable_eval(lua_State *L)
 static int gaftable_k(lua_State *L)
 {
     gaftable_ud *u = checkgaftable(L, 1);
-    int nk = tt_gaf_table_nk(u->t);
-    lua_createtable(L, nk, 0);
-    for (int i = 0; i < nk; i++) {
-        lua_pushnumber(L, tt_gaf_table_k(u->t, i));
+    lua_createtable(L, u->t->nk, 0);
+    for (int i = 0; i < u->t->nk; i++) {
+        lua_pushnumber(L, u->t->k[i]);
         lua_rawseti(L, -2, i + 1);
     }
     return 1;
@@ -416,7 +413,7 @@ static int gaftable_k(lua_State *L)
 
 static int gaftable_size(lua_State *L)
 {
-    lua_pushinteger(L, tt_gaf_table_size(checkgaftable(L, 1)->t));
+    lua_pushinteger(L, checkgaftable(L, 1)->t->n);
     return 1;
 }
 
@@ -520,8 +517,8 @@ static int l_gaf(lua_State *L)
     const char *interp = tt_l_optstr(L, 2, "gaf", "interp", NULL);
     int itype = -1;
     if (interp) {
-        if (strcmp(interp, "linear") == 0) itype = TT_GAF_LINEAR;
-        else if (strcmp(interp, "spline") == 0) itype = TT_GAF_SPLINE;
+        if (strcmp(interp, "linear") == 0) itype = TT_QTAB_LINEAR;
+        else if (strcmp(interp, "spline") == 0) itype = TT_QTAB_SPLINE;
         else luaL_error(L, "gaf: option 'interp' must be \"linear\" or \"spline\" (got \"%s\")", interp);
     }
     int single;
@@ -541,9 +538,9 @@ static int l_gaf(lua_State *L)
         gaftable_ud *u = lua_newuserdatauv(L, sizeof *u, 0);
         u->t = NULL;
         luaL_setmetatable(L, TT_GAFTABLE_MT);
-        u->t = tt_gaf_table_alloc(k, nk, Q, itype, &err);
+        u->t = tt_qtab_alloc(nmodes, nk, k, Q, itype, &err);
         for (int i = 0; i < nk; i++) tt_cmat_free(Q[i]);
-        if (!u->t) return tt_l_fail(L, NULL, &err);
+        if (!u->t) return tt_l_fail(L, "m:gaf", &err);
         return 1;
     }
     return tt_l_gaf_push(L, Q, nk, single);

@@ -7,6 +7,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include "core/qtab.h"
 #include "aero/aero.h"
 #include "tap.h"
 
@@ -201,10 +202,10 @@ int main(void)
         tt_aero_gaf_from_qjj(b, bm, J, ks[i] / 0.5, &Qk[i], &err);
         tt_cmat_free(J);
     }
-    tt_gaf_table *tl = tt_gaf_table_alloc(ks, 6, Qk, TT_GAF_LINEAR, &err);
-    tt_gaf_table *ts = tt_gaf_table_alloc(ks, 6, Qk, TT_GAF_SPLINE, &err);
+    tt_qtab *tl = tt_qtab_alloc(2, 6, ks, Qk, TT_QTAB_LINEAR, &err);
+    tt_qtab *ts = tt_qtab_alloc(2, 6, ks, Qk, TT_QTAB_SPLINE, &err);
     tt_cmat *E = tt_cmat_alloc(2, 2), *X;
-    tt_gaf_table_eval(ts, 0.4, E, &err);
+    tt_qtab_eval(ts, 0.4, E, NULL);
     dd = 0;
     for (int i = 0; i < 4; i++) dd = fmax(dd, cabs(E->a[i] - Qk[3]->a[i]));
     tap_ok(dd < 1e-12, "spline table reproduces its nodes");
@@ -214,19 +215,19 @@ int main(void)
     tt_aero_gaf_from_qjj(b, bm, J, kt / 0.5, &X, &err);
     tt_cmat_free(J);
     double el = 0, es = 0, sc = 0;
-    tt_gaf_table_eval(tl, kt, E, &err);
+    tt_qtab_eval(tl, kt, E, NULL);
     for (int i = 0; i < 4; i++) el = fmax(el, cabs(E->a[i] - X->a[i]));
-    tt_gaf_table_eval(ts, kt, E, &err);
+    tt_qtab_eval(ts, kt, E, NULL);
     for (int i = 0; i < 4; i++) { es = fmax(es, cabs(E->a[i] - X->a[i])); sc = fmax(sc, cabs(X->a[i])); }
     tap_ok(es < el && es < 0.01 * sc, "between nodes the spline (err %.2g) beats linear (err %.2g)", es / sc, el / sc);
-    tt_gaf_table_eval(tl, 0.05, E, &err);
+    tt_qtab_eval(tl, 0.05, E, NULL);
     dd = 0;
     for (int i = 0; i < 4; i++) dd = fmax(dd, cabs(E->a[i] - 0.5 * (Qk[0]->a[i] + Qk[1]->a[i])));
     tap_ok(dd < 1e-14, "linear table interpolates linearly");
-    double kbad[2] = { 0.2, 0.1 };
-    tap_ok(tt_gaf_table_alloc(kbad, 2, Qk, TT_GAF_LINEAR, &err) == NULL && strstr(err.msg, "increase"),
-       "table refuses a decreasing k: %s", err.msg);
-    tt_gaf_table_free(tl); tt_gaf_table_free(ts);
+    double kbad[2] = { 0.2, 0.2 };
+    tap_ok(tt_qtab_alloc(2, 2, kbad, Qk, TT_QTAB_LINEAR, &err) == NULL && strstr(err.msg, "twice"),
+       "table refuses a repeated k: %s", err.msg);
+    tt_qtab_free(tl); tt_qtab_free(ts);
     tt_cmat_free(E); tt_cmat_free(X);
     for (int i = 0; i < 6; i++) tt_cmat_free(Qk[i]);
     tt_cmat_free(Qjj);

@@ -1,8 +1,8 @@
-/* Tabulated generalised aerodynamic forces: the solvers ask for Q(k) at
- * many reduced frequencies, the aerodynamics is computed at a few. */
+/* Tables of Q(k): the solvers ask for Q at many reduced frequencies, the
+ * aerodynamics is computed at a few (the behaviour is in qtab.h). */
 #include <stdlib.h>
 #include <string.h>
-#include "flutter.h"
+#include "qtab.h"
 
 void tt_qtab_free(tt_qtab *t)
 {
@@ -22,7 +22,7 @@ static int spline_init(tt_qtab *t, tt_err *err)
     double *c = calloc((size_t)nk, sizeof *c);
     if (!t->d2 || !c) {
         free(c);
-        return TT_ERR(err, TT_ENOMEM, "Q table: out of memory");
+        return TT_ERR(err, TT_ENOMEM, "out of memory");
     }
     if (nk >= 3) {
         /* Thomas algorithm; diag 2(h0+h1), off-diagonals h */
@@ -46,11 +46,11 @@ static int spline_init(tt_qtab *t, tt_err *err)
     return TT_OK;
 }
 
-tt_qtab *tt_qtab_alloc(int n, int nk, const double *k, tt_cmat *const *Q, int spline,
-                                 tt_err *err)
+tt_qtab *tt_qtab_alloc(int n, int nk, const double *k, tt_cmat *const *Q, tt_qtab_interp interp,
+                       tt_err *err)
 {
     if (nk < 1) {
-        TT_ERR(err, TT_EINVAL, "Q table: no reduced frequencies");
+        TT_ERR(err, TT_EINVAL, "no reduced frequencies to tabulate");
         return NULL;
     }
     int nn = n * n;
@@ -63,12 +63,12 @@ tt_qtab *tt_qtab_alloc(int n, int nk, const double *k, tt_cmat *const *Q, int sp
     if (!t || !ord || !t->k || !t->q) {
         free(ord);
         tt_qtab_free(t);
-        TT_ERR(err, TT_ENOMEM, "Q table: out of memory");
+        TT_ERR(err, TT_ENOMEM, "out of memory");
         return NULL;
     }
     t->n = n;
     t->nk = nk;
-    t->spline = spline && nk >= 3;
+    t->interp = interp == TT_QTAB_SPLINE && nk >= 3 ? TT_QTAB_SPLINE : TT_QTAB_LINEAR;
     /* insertion sort of the indices by k (lists are short) */
     for (int i = 0; i < nk; i++) {
         int j = i;
@@ -78,14 +78,14 @@ tt_qtab *tt_qtab_alloc(int n, int nk, const double *k, tt_cmat *const *Q, int sp
     for (int i = 0; i < nk; i++) {
         const tt_cmat *A = Q[ord[i]];
         if (A->rows != n || A->cols != n) {
-            TT_ERR(err, TT_EINVAL, "Q table: Q at k = %g is %dx%d, expected %dx%d",
+            TT_ERR(err, TT_EINVAL, "Q at k = %g is %dx%d, expected %dx%d",
                    k[ord[i]], A->rows, A->cols, n, n);
             free(ord);
             tt_qtab_free(t);
             return NULL;
         }
         if (i > 0 && !(k[ord[i]] > t->k[i - 1])) {
-            TT_ERR(err, TT_EINVAL, "Q table: reduced frequency %g appears twice", k[ord[i]]);
+            TT_ERR(err, TT_EINVAL, "reduced frequency %g appears twice in the table", k[ord[i]]);
             free(ord);
             tt_qtab_free(t);
             return NULL;
@@ -94,7 +94,7 @@ tt_qtab *tt_qtab_alloc(int n, int nk, const double *k, tt_cmat *const *Q, int sp
         memcpy(t->q + (size_t)i * nn, A->a, (size_t)nn * sizeof *t->q);
     }
     free(ord);
-    if (t->spline && spline_init(t, err)) {
+    if (t->interp == TT_QTAB_SPLINE && spline_init(t, err)) {
         tt_qtab_free(t);
         return NULL;
     }
@@ -118,7 +118,7 @@ void tt_qtab_eval(const tt_qtab *t, double k, tt_cmat *Q, tt_cmat *dQ)
     int i = lo;
     double h = t->k[i + 1] - t->k[i];
     const double complex *y0 = t->q + (size_t)i * nn, *y1 = y0 + nn;
-    if (!t->spline) {
+    if (t->interp == TT_QTAB_LINEAR) {
         double b = (k - t->k[i]) / h;
         for (int e = 0; e < nn; e++) {
             Q->a[e] = y0[e] + b * (y1[e] - y0[e]);
