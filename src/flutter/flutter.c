@@ -65,7 +65,7 @@ int tt_flutter_result_keep_vectors(tt_flutter_result *r, int nvec, tt_err *err)
     return TT_OK;
 }
 
-static const char *const solver_names[] = { "pk", "pkb", "k", "ke", "g", NULL };
+static const char *const solver_names[TT_SOLVER_COUNT + 1] = { "pk", "pkb", "k", "ke", "g", "eig", NULL };
 
 int tt_flutter_solver_from_name(const char *name)
 {
@@ -76,7 +76,7 @@ int tt_flutter_solver_from_name(const char *name)
 
 const char *tt_flutter_solver_name(int solver)
 {
-    return solver >= 0 && solver <= TT_SOLVER_G ? solver_names[solver] : "?";
+    return solver >= 0 && solver < TT_SOLVER_COUNT ? solver_names[solver] : "?";
 }
 
 int tt_flutter_solver_is_ksweep(int solver)
@@ -129,7 +129,7 @@ int tt_flutter_damping_apply(const tt_flutter_damping *d, const tt_mat *M, const
 
 /* ---- workspace ---- */
 
-void tt_flws_free(tt_flws *w)
+void tt_flutter_ws_free(tt_flutter_ws *w)
 {
     tt_cmat_free(w->Q); tt_cmat_free(w->dQ); tt_cmat_free(w->Qh);
     tt_mat_free(w->Minv); tt_mat_free(w->Ceq); tt_mat_free(w->A);
@@ -140,7 +140,7 @@ void tt_flws_free(tt_flws *w)
 }
 
 /* In-vacuo modes of M^-1 K: reference shapes and starting frequencies. */
-static int invacuo(tt_flws *w, tt_err *err)
+static int invacuo(tt_flutter_ws *w, tt_err *err)
 {
     int n = w->n;
     tt_mat *A = tt_mat_alloc(n, n);
@@ -171,7 +171,7 @@ out:
     return rc;
 }
 
-int tt_flws_init(tt_flws *w, const tt_flutter_sys *sys, const tt_flutter_opts *o, tt_err *err)
+int tt_flutter_ws_init(tt_flutter_ws *w, const tt_flutter_sys *sys, const tt_flutter_opts *o, tt_err *err)
 {
     memset(w, 0, sizeof *w);
     int n = sys->n, n2 = 2 * n;
@@ -196,14 +196,14 @@ int tt_flws_init(tt_flws *w, const tt_flutter_sys *sys, const tt_flutter_opts *o
     w->cg = malloc((size_t)n2 * sizeof *w->cg);
     if (!w->Q || !w->dQ || !w->Qh || !w->Minv || !w->A || !w->Ac || !w->Bc || !w->X || !w->w
         || !w->wb || !w->omega0 || !w->phi0 || !w->cand || !w->cvec || !w->cextra || !w->cg) {
-        tt_flws_free(w);
+        tt_flutter_ws_free(w);
         return TT_ERR(err, TT_ENOMEM, "flutter: out of memory");
     }
     if (tt_linalg_inv(w->Minv, err)) {
-        tt_flws_free(w);
+        tt_flutter_ws_free(w);
         return TT_ERR(err, TT_EINVAL, "M: mass matrix is singular");
     }
-    if (invacuo(w, err)) { tt_flws_free(w); return err->code; }
+    if (invacuo(w, err)) { tt_flutter_ws_free(w); return err->code; }
     if (sys->tab) {
         w->kmin = sys->tab->k[0];
         w->kmax = sys->tab->k[sys->tab->nk - 1];
@@ -218,7 +218,7 @@ int tt_flws_init(tt_flws *w, const tt_flutter_sys *sys, const tt_flutter_opts *o
     /* K, KE take damping as complex stiffness: the viscous matrix becomes
      * C_ij sqrt(omega_i omega_j), exact for modal damping at resonance */
     if (tt_flutter_solver_is_ksweep(o->solver) && sys->C) {
-        if (!(w->Ceq = tt_mat_alloc(n, n))) { tt_flws_free(w); return TT_ERR(err, TT_ENOMEM, "flutter: out of memory"); }
+        if (!(w->Ceq = tt_mat_alloc(n, n))) { tt_flutter_ws_free(w); return TT_ERR(err, TT_ENOMEM, "flutter: out of memory"); }
         for (int j = 0; j < n; j++)
             for (int i = 0; i < n; i++) {
                 double wi = sqrt(fabs(TT_AT(sys->K, i, i) / TT_AT(sys->M, i, i)));
@@ -229,7 +229,7 @@ int tt_flws_init(tt_flws *w, const tt_flutter_sys *sys, const tt_flutter_opts *o
     return TT_OK;
 }
 
-static int gaf_fn(tt_flws *w, double k, tt_cmat *Q, tt_err *err)
+static int gaf_fn(tt_flutter_ws *w, double k, tt_cmat *Q, tt_err *err)
 {
     int rc = w->sys->fn(w->sys->ctx, k, Q, err);
     if (rc) return rc;
@@ -238,7 +238,7 @@ static int gaf_fn(tt_flws *w, double k, tt_cmat *Q, tt_err *err)
     return TT_OK;
 }
 
-int tt_flws_gaf(tt_flws *w, double k, int deriv, tt_err *err)
+int tt_flutter_ws_gaf(tt_flutter_ws *w, double k, int deriv, tt_err *err)
 {
     if (w->sys->tab) {
         tt_qtab_eval(w->sys->tab, k, w->Q, deriv ? w->dQ : NULL);
@@ -255,20 +255,13 @@ int tt_flws_gaf(tt_flws *w, double k, int deriv, tt_err *err)
     return TT_OK;
 }
 
-double tt_fl_damping(double complex p, double V, double b)
-{
-    double im = fabs(cimag(p));
-    if (im <= 1e-12 * cabs(p) || im == 0) return 2 * creal(p) * b / (V * M_LN2);
-    return 2 * creal(p) / im;
-}
-
 /* ---- static divergence ---- */
 
 /* The solvers that keep Q whole (British p-k, g) or sweep k (K, KE) do not
  * follow the aperiodic roots, so their divergence speeds come from the
  * static problem K v = q Q_R(0) v: V_D = sqrt(2 q / rho) for every real
  * positive q, reported on the tracked mode whose shape is closest. */
-static int static_divergence(tt_flws *w, tt_flutter_result *r, tt_err *err)
+static int static_divergence(tt_flutter_ws *w, tt_flutter_result *r, tt_err *err)
 {
     const tt_flutter_sys *s = w->sys;
     int n = w->n, rc;
@@ -280,7 +273,7 @@ static int static_divergence(tt_flws *w, tt_flutter_result *r, tt_err *err)
                 hi = fmax(hi, r->curves[j].V[i]);
             }
     if (w->o->nV > 0) { lo = w->o->V[0]; hi = w->o->V[w->o->nV - 1]; }
-    if ((rc = tt_flws_gaf(w, 0, 0, err))) return rc;
+    if ((rc = tt_flutter_ws_gaf(w, 0, 0, err))) return rc;
     tt_cmat *A = tt_cmat_alloc(n, n), *B = tt_cmat_alloc(n, n), *X = tt_cmat_alloc(n, n);
     double complex *al = malloc((size_t)2 * n * sizeof *al), *be = al ? al + n : NULL;
     if (!A || !B || !X || !al) { rc = TT_ERR(err, TT_ENOMEM, "flutter: out of memory"); goto out; }
@@ -354,8 +347,8 @@ int tt_flutter_solve(const tt_flutter_sys *sys, const tt_flutter_opts *o,
     if (ksw && !sys->tab && !(o->khi > o->klo && o->klo >= 0))
         return TT_ERR(err, TT_EINVAL, "K and KE with a Q function need a reduced-frequency range (kref)");
 
-    tt_flws w;
-    if (tt_flws_init(&w, sys, o, err)) return err->code;
+    tt_flutter_ws w;
+    if (tt_flutter_ws_init(&w, sys, o, err)) return err->code;
     tt_flutter_result *r = tt_flutter_result_alloc(n, ksw ? o->nksweep : o->nV);
     int rc;
     if (!r) rc = TT_ERR(err, TT_ENOMEM, "flutter: out of memory");
@@ -367,7 +360,7 @@ int tt_flutter_solve(const tt_flutter_sys *sys, const tt_flutter_opts *o,
         rc = ksw ? tt_flutter_ksweep(&w, r, err) : tt_flutter_vsweep(&w, r, err);
         if (!rc && o->solver != TT_SOLVER_PK) rc = static_divergence(&w, r, err);
     }
-    tt_flws_free(&w);
+    tt_flutter_ws_free(&w);
     if (rc) { tt_flutter_result_free(r); return rc; }
     *out = r;
     return TT_OK;

@@ -58,10 +58,12 @@ typedef enum {
     TT_SOLVER_PKB,              /* British p-k (Hassig): Q kept whole, complex */
     TT_SOLVER_K,                /* K method (V-g): artificial structural damping */
     TT_SOLVER_KE,               /* Nastran KE */
-    TT_SOLVER_G                 /* g method (Chen): first-order damping term in Q */
+    TT_SOLVER_G,                /* g method (Chen): first-order damping term in Q */
+    TT_SOLVER_EIG,              /* the UVLM's own: roots of the coupled system (not tt_flutter_solve) */
+    TT_SOLVER_COUNT
 } tt_flutter_solver;
 
-/* Name <-> solver ("pk", "pkb", "k", "ke", "g"); -1 for an unknown name. */
+/* Name <-> solver ("pk", "pkb", "k", "ke", "g", "eig"); -1 for an unknown name. */
 int tt_flutter_solver_from_name(const char *name);
 const char *tt_flutter_solver_name(int solver);
 /* 1 for the methods that sweep reduced frequency (K, KE). */
@@ -112,6 +114,45 @@ typedef struct tt_flutter_damping {
 /* Adds the damping to *C or *KI (allocated when NULL). */
 int tt_flutter_damping_apply(const tt_flutter_damping *d, const tt_mat *M, const tt_mat *K,
                              tt_mat **C, tt_mat **KI, tt_err *err);
+
+/* ---- Crossings of zero damping, shared by every method ---------------- */
+
+/* Damping of a root p [rad/s] at speed V: g = 2 Re p / Im p; a real root
+ * gets Nastran's 2 p bref / (V ln 2). */
+double tt_flutter_root_damping(double complex p, double V, double bref);
+
+/* A damping sign change between two sweep entries; g at round-off level
+ * on both sides (an undamped mode untouched by the air) is not one. */
+int tt_flutter_crosses(double ga, double gb);
+
+/* A crossing is a divergence (aperiodic) when the root's frequency is below
+ * this fraction of its mode's in-vacuo frequency: iterated roots (the UVLM's
+ * Newton) approach the real axis only to their tolerance, while flutter
+ * frequencies are of the order of the in-vacuo ones. */
+#define TT_FLUTTER_DIVERGENCE_RATIO 1e-3
+int tt_flutter_is_divergence(double complex p, double omega0);
+
+/* One end of a bracket of g = 0: the refined variable x (speed or reduced
+ * frequency), the damping g there and the speed V. */
+typedef struct tt_flutter_end { double x, g, V; } tt_flutter_end;
+
+/* What the refinement asks of a method: solve at x (t: its place between
+ * the ends, 0 at a, 1 at b, for interpolated starting guesses) giving g and
+ * V, keeping the root as the trial; keep() makes the last trial end a
+ * (end = 0) or b (end = 1). */
+typedef struct tt_flutter_refine {
+    int (*solve)(void *ctx, double x, double t, double *g, double *V, tt_err *err);
+    void (*keep)(void *ctx, int end);
+    void *ctx;
+    double vtol;                /* relative speed tolerance of the bracket */
+} tt_flutter_refine;
+
+/* Illinois false position on g(x) between ends of opposite sign until the
+ * ends' speeds agree to vtol, then a secant step solved once more: the
+ * trial then holds the root at *x. *converged: the bracket closed and the
+ * jump of g across it shrank (a jump that does not is a branch switch). */
+int tt_flutter_refine_root(const tt_flutter_refine *rf, tt_flutter_end a, tt_flutter_end b,
+                           double *x, int *converged, tt_err *err);
 
 /* ---- Helpers ------------------------------------------------------------ */
 

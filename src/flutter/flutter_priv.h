@@ -2,12 +2,11 @@
 #ifndef TT_FLUTTER_INT_H
 #define TT_FLUTTER_INT_H
 
-#include <math.h>
 #include "flutter.h"
 
-/* Workspace of one flutter solution: aerodynamic scratch, eigen scratch and
- * the in-vacuo reference modes. */
-typedef struct tt_flws {
+/* Workspace of one flutter solution (DLM-type solvers): aerodynamic
+ * scratch, eigen scratch and the in-vacuo reference modes. */
+typedef struct tt_flutter_ws {
     const tt_flutter_sys *sys;
     const tt_flutter_opts *o;
     int n;
@@ -28,23 +27,12 @@ typedef struct tt_flws {
     double complex *cvec;       /* n x ncand displacement parts, unit norm */
     double *cextra;             /* per candidate: method-specific value (k-methods: V) */
     double *cg;                 /* per candidate damping g (k-methods) */
-} tt_flws;
+} tt_flutter_ws;
 
-int tt_flws_init(tt_flws *w, const tt_flutter_sys *sys, const tt_flutter_opts *o, tt_err *err);
-void tt_flws_free(tt_flws *w);
+int tt_flutter_ws_init(tt_flutter_ws *w, const tt_flutter_sys *sys, const tt_flutter_opts *o, tt_err *err);
+void tt_flutter_ws_free(tt_flutter_ws *w);
 /* Q at k into w->Q (and dQ/dk into w->dQ when deriv). */
-int tt_flws_gaf(tt_flws *w, double k, int deriv, tt_err *err);
-
-/* Damping of a root, g = 2 Re p / Im p; a real root gets Nastran's
- * 2 p b / (V ln 2). */
-double tt_fl_damping(double complex p, double V, double b);
-
-/* A damping sign change between two sweep entries; g at round-off level
- * on both sides (an undamped mode untouched by the air) is not one. */
-static inline int tt_fl_sign_change(double ga, double gb)
-{
-    return isfinite(ga) && isfinite(gb) && (ga < 0) != (gb < 0) && fmax(fabs(ga), fabs(gb)) > 1e-9;
-}
+int tt_flutter_ws_gaf(tt_flutter_ws *w, double k, int deriv, tt_err *err);
 
 /* Tracking: modal assurance criterion and the combined score of a candidate
  * against a reference vector and a predicted root. */
@@ -56,7 +44,7 @@ double tt_track_score(const double complex *vref, const double complex *v, int n
 void tt_track_assign(const double *score, int nm, int nc, int *assign, int *used);
 
 /* Sweeps (pk.c, kmethod.c). */
-int tt_flutter_vsweep(tt_flws *w, tt_flutter_result *r, tt_err *err);
-int tt_flutter_ksweep(tt_flws *w, tt_flutter_result *r, tt_err *err);
+int tt_flutter_vsweep(tt_flutter_ws *w, tt_flutter_result *r, tt_err *err);
+int tt_flutter_ksweep(tt_flutter_ws *w, tt_flutter_result *r, tt_err *err);
 
 #endif

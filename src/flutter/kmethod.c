@@ -8,12 +8,12 @@
 
 /* All n roots at reduced frequency k into w->cand (pseudo-root
  * omega (g/2 + i)), w->cg (g), w->cextra (V), w->cvec. */
-static int roots_at_k(tt_flws *w, double k, tt_err *err)
+static int roots_at_k(tt_flutter_ws *w, double k, tt_err *err)
 {
     const tt_flutter_sys *s = w->sys;
     int n = w->n, rc;
     double b = s->bref;
-    if ((rc = tt_flws_gaf(w, k, 0, err))) return rc;
+    if ((rc = tt_flutter_ws_gaf(w, k, 0, err))) return rc;
     tt_cmat *A = tt_cmat_alloc(n, n), *B = tt_cmat_alloc(n, n), *X = tt_cmat_alloc(n, n);
     double complex *al = malloc((size_t)2 * n * sizeof *al), *be = al ? al + n : NULL;
     if (!A || !B || !X || !al) { rc = TT_ERR(err, TT_ENOMEM, "flutter: out of memory"); goto out; }
@@ -59,7 +59,7 @@ out:
     return rc;
 }
 
-static double cand_score(tt_flws *w, int c, const double complex *vref, double complex ppred)
+static double cand_score(tt_flutter_ws *w, int c, const double complex *vref, double complex ppred)
 {
     int n = w->n;
     const double complex *v = w->cvec + (size_t)c * n;
@@ -68,7 +68,7 @@ static double cand_score(tt_flws *w, int c, const double complex *vref, double c
     return tt_track_score(vref, v, n, ppred, w->cand[c], fmax(cabs(ppred), w->omega0[0]));
 }
 
-static void store(tt_flws *w, tt_flutter_result *r, int j, int i, int c, double k)
+static void store(tt_flutter_ws *w, tt_flutter_result *r, int j, int i, int c, double k)
 {
     tt_flutter_curve *cv = &r->curves[j];
     int n = w->n;
@@ -81,7 +81,7 @@ static void store(tt_flws *w, tt_flutter_result *r, int j, int i, int c, double 
 }
 
 /* Best candidate for a reference shape and predicted root. */
-static int pick(tt_flws *w, const double complex *vref, double complex ppred)
+static int pick(tt_flutter_ws *w, const double complex *vref, double complex ppred)
 {
     int best = 0;
     double bs = -INFINITY;
@@ -92,64 +92,68 @@ static int pick(tt_flws *w, const double complex *vref, double complex ppred)
     return best;
 }
 
-/* g = 0 of mode j between grid entries i and i+1, by Illinois false position in k. */
-static int refine(tt_flws *w, tt_flutter_result *r, int j, int i, tt_err *err)
+/* The refinement of a crossing in reduced frequency: both ends' roots and
+ * shapes; the trial is candidate `pick` of the last roots_at_k. */
+typedef struct kbracket {
+    tt_flutter_ws *w;
+    double complex pa, pb, *va, *vb;
+    int pick;
+} kbracket;
+
+static int kbracket_solve(void *ctx, double k, double t, double *g, double *V, tt_err *err)
+{
+    kbracket *br = ctx;
+    TT_CHECK_INTERRUPT(err);
+    int rc = roots_at_k(br->w, k, err);
+    if (rc) return rc;
+    br->pick = pick(br->w, t < 0.5 ? br->va : br->vb, br->pa + t * (br->pb - br->pa));
+    *g = br->w->cg[br->pick];
+    *V = br->w->cextra[br->pick];
+    return TT_OK;
+}
+
+static void kbracket_keep(void *ctx, int end)
+{
+    kbracket *br = ctx;
+    tt_flutter_ws *w = br->w;
+    *(end ? &br->pb : &br->pa) = w->cand[br->pick];
+    memcpy(end ? br->vb : br->va, w->cvec + (size_t)br->pick * w->n, (size_t)w->n * sizeof *br->va);
+}
+
+/* g = 0 of mode j between grid entries i and i+1, refined in k; recorded
+ * when its speed is in the requested range. */
+static int refine(tt_flutter_ws *w, tt_flutter_result *r, int j, int i, tt_err *err)
 {
     const tt_flutter_curve *cv = &r->curves[j];
     const tt_flutter_opts *o = w->o;
-    int n = w->n, rc = TT_OK;
-    double complex *va = malloc((size_t)2 * n * sizeof *va), *vb = va ? va + n : NULL;
-    if (!va) return TT_ERR(err, TT_ENOMEM, "flutter: out of memory");
-    memcpy(va, cv->vec + (size_t)i * n, (size_t)n * sizeof *va);
-    memcpy(vb, cv->vec + (size_t)(i + 1) * n, (size_t)n * sizeof *vb);
-    double ka = cv->k[i], kb = cv->k[i + 1], ga = cv->g[i], gb = cv->g[i + 1];
-    double Va = cv->V[i], Vb = cv->V[i + 1];
-    double complex pa = cv->p[i], pb = cv->p[i + 1];
-    double fa = ga, fb = gb, jump0 = fabs(ga - gb);
-    int side = 0;
-    for (int it = 0; it < 100 && fabs(Va - Vb) > o->vtol * fmin(Va, Vb); it++) {
-        TT_CHECK_INTERRUPT(err);
-        double km = kb - fb * (kb - ka) / (fb - fa);
-        if (!((km - ka) * (km - kb) < 0)) km = 0.5 * (ka + kb);
-        double t = (km - ka) / (kb - ka);
-        if ((rc = roots_at_k(w, km, err))) goto out;
-        int c = pick(w, t < 0.5 ? va : vb, pa + t * (pb - pa));
-        double gm = w->cg[c];
-        if (!isfinite(gm)) break;
-        if ((gm < 0) == (ga < 0)) {
-            ka = km; ga = fa = gm; Va = w->cextra[c]; pa = w->cand[c];
-            memcpy(va, w->cvec + (size_t)c * n, (size_t)n * sizeof *va);
-            if (side == -1) fb *= 0.5;
-            side = -1;
-        } else {
-            kb = km; gb = fb = gm; Vb = w->cextra[c]; pb = w->cand[c];
-            memcpy(vb, w->cvec + (size_t)c * n, (size_t)n * sizeof *vb);
-            if (side == 1) fa *= 0.5;
-            side = 1;
-        }
-        if (gm == 0) { kb = ka; break; }
+    int n = w->n, rc;
+    double complex *va = malloc((size_t)2 * n * sizeof *va);
+    if (!va) return TT_ERR(err, TT_ENOMEM, "out of memory");
+    kbracket br = { .w = w, .pa = cv->p[i], .pb = cv->p[i + 1], .va = va, .vb = va + n };
+    memcpy(br.va, cv->vec + (size_t)i * n, (size_t)n * sizeof *va);
+    memcpy(br.vb, cv->vec + (size_t)(i + 1) * n, (size_t)n * sizeof *va);
+    tt_flutter_refine rf = { kbracket_solve, kbracket_keep, &br, o->vtol };
+    tt_flutter_end a = { cv->k[i], cv->g[i], cv->V[i] }, b = { cv->k[i + 1], cv->g[i + 1], cv->V[i + 1] };
+    double ks;
+    int conv;
+    rc = tt_flutter_refine_root(&rf, a, b, &ks, &conv, err);
+    double Vs = rc ? NAN : w->cextra[br.pick];
+    int in_range = o->nV == 0 || (Vs >= o->V[0] * (1 - 1e-9) && Vs <= o->V[o->nV - 1] * (1 + 1e-9));
+    if (!rc && in_range) {
+        int up = cv->V[i + 1] > cv->V[i];      /* does speed grow along the sweep here? */
+        double g0 = up ? cv->g[i] : cv->g[i + 1], g1 = up ? cv->g[i + 1] : cv->g[i];
+        tt_flutter_point pt = {
+            .speed = Vs, .frequency = ks * Vs / (2 * M_PI * w->sys->bref), .k = ks, .mode = j,
+            .kind = TT_POINT_FLUTTER, .restabilising = g0 >= 0 && g1 < 0,
+            .converged = isfinite(Vs) && conv,
+        };
+        rc = tt_flutter_result_add_point(r, &pt, err);
     }
-    double ks = ka == kb ? ka : ka - ga * (kb - ka) / (gb - ga);
-    double t = ka == kb ? 0 : (ks - ka) / (kb - ka);
-    if ((rc = roots_at_k(w, ks, err))) goto out;
-    int c = pick(w, t < 0.5 ? va : vb, pa + t * (pb - pa));
-    double Vs = w->cextra[c];
-    if (o->nV > 0 && !(Vs >= o->V[0] * (1 - 1e-9) && Vs <= o->V[o->nV - 1] * (1 + 1e-9))) goto out;
-    int up = cv->V[i + 1] > cv->V[i];      /* does speed grow along the sweep here? */
-    double g0 = up ? cv->g[i] : cv->g[i + 1], g1 = up ? cv->g[i + 1] : cv->g[i];
-    tt_flutter_point pt = {
-        .speed = Vs, .frequency = ks * Vs / (2 * M_PI * w->sys->bref), .k = ks, .mode = j,
-        .kind = TT_POINT_FLUTTER, .restabilising = g0 >= 0 && g1 < 0,
-        .converged = isfinite(Vs) && fabs(Va - Vb) <= o->vtol * fmin(Va, Vb) * 1.0001
-                     && fabs(ga - gb) <= 0.05 * jump0 + 1e-9,
-    };
-    rc = tt_flutter_result_add_point(r, &pt, err);
-out:
     free(va);
     return rc;
 }
 
-int tt_flutter_ksweep(tt_flws *w, tt_flutter_result *r, tt_err *err)
+int tt_flutter_ksweep(tt_flutter_ws *w, tt_flutter_result *r, tt_err *err)
 {
     const tt_flutter_opts *o = w->o;
     int n = w->n, nk = o->nksweep, rc = TT_OK;
@@ -184,7 +188,7 @@ int tt_flutter_ksweep(tt_flws *w, tt_flutter_result *r, tt_err *err)
     for (int j = 0; j < n; j++) {
         const tt_flutter_curve *cv = &r->curves[j];
         for (int i = 0; i + 1 < nk; i++)
-            if (tt_fl_sign_change(cv->g[i], cv->g[i + 1]))
+            if (tt_flutter_crosses(cv->g[i], cv->g[i + 1]))
                 if ((rc = refine(w, r, j, i, err))) goto out;
     }
 out:

@@ -22,7 +22,7 @@ static void take_vec(const tt_cmat *X, int col, int n, double complex *v)
 
 /* Roots of the flutter equation at speed V with the aerodynamics frozen at k:
  * fills w->cand / w->cvec. */
-static int roots_at(tt_flws *w, double V, double k, tt_err *err)
+static int roots_at(tt_flutter_ws *w, double V, double k, tt_err *err)
 {
     const tt_flutter_sys *s = w->sys;
     int n = w->n, n2 = 2 * n, solver = w->o->solver;
@@ -34,9 +34,9 @@ static int roots_at(tt_flws *w, double V, double k, tt_err *err)
          * there, while the stiffness part keeps Q_R(k) */
         double ke = k > w->kfloor ? k : w->kfloor;
         int nn = n * n;
-        if ((rc = tt_flws_gaf(w, ke, 0, err))) return rc;
+        if ((rc = tt_flutter_ws_gaf(w, ke, 0, err))) return rc;
         for (int e = 0; e < nn; e++) w->Qh->a[e] = cimag(w->Q->a[e]) / ke;
-        if (ke != k && (rc = tt_flws_gaf(w, k, 0, err))) return rc;
+        if (ke != k && (rc = tt_flutter_ws_gaf(w, k, 0, err))) return rc;
         double om = ke * vb;
         tt_mat *A = w->A;
         tt_mat_zero(A);
@@ -67,7 +67,7 @@ static int roots_at(tt_flws *w, double V, double k, tt_err *err)
     }
     /* A2 x^2 + A1 x + A0 = 0 with A2 = (V/b)^2 M, as a companion system */
     int g = solver == TT_SOLVER_G;
-    if ((rc = tt_flws_gaf(w, k, g, err))) return rc;
+    if ((rc = tt_flutter_ws_gaf(w, k, g, err))) return rc;
     tt_cmat *Ac = w->Ac;
     tt_cmat_zero(Ac);
     for (int i = 0; i < n; i++) TT_AT(Ac, i, n + i) = 1;
@@ -118,7 +118,7 @@ typedef struct root {
 /* Iterate one tracked root at speed V from a predicted root and shape.
  * Candidates equal to roots already claimed at this speed are penalised
  * so two tracked modes do not collapse onto one root. */
-static int iterate(tt_flws *w, double V, double complex ppred, const double complex *vref,
+static int iterate(tt_flutter_ws *w, double V, double complex ppred, const double complex *vref,
                    const double complex *claimed, int nclaimed, root *out, tt_err *err)
 {
     int n = w->n;
@@ -151,7 +151,7 @@ static int iterate(tt_flws *w, double V, double complex ppred, const double comp
     }
     out->V = V;
     out->k = k;
-    out->g = tt_fl_damping(out->p, V, b);
+    out->g = tt_flutter_root_damping(out->p, V, b);
     return TT_OK;
 }
 
@@ -167,61 +167,64 @@ static void store(tt_flutter_result *r, int j, int iv, const root *rt)
     if (!rt->converged) r->nonconverged++;
 }
 
-/* Locate g = 0 of mode j between speeds ia and ia+1 (Illinois false position,
- * each trial speed solved afresh) and record the point. */
-static int refine(tt_flws *w, tt_flutter_result *r, int j, int ia, tt_err *err)
+/* The refinement of a crossing in speed: both ends' roots and shapes, and
+ * the last trial; each trial speed is solved afresh from the end nearer it. */
+typedef struct vbracket {
+    tt_flutter_ws *w;
+    double complex pa, pb, *va, *vb;
+    root trial;
+    int allconv;                /* every trial iteration converged */
+} vbracket;
+
+static int vbracket_solve(void *ctx, double V, double t, double *g, double *Vout, tt_err *err)
 {
-    int n = w->n, rc = TT_OK;
+    vbracket *br = ctx;
+    int rc = iterate(br->w, V, br->pa + t * (br->pb - br->pa), t < 0.5 ? br->va : br->vb, NULL, 0,
+                     &br->trial, err);
+    if (rc) return rc;
+    br->allconv &= br->trial.converged;
+    *g = br->trial.g;
+    *Vout = V;
+    return TT_OK;
+}
+
+static void vbracket_keep(void *ctx, int end)
+{
+    vbracket *br = ctx;
+    *(end ? &br->pb : &br->pa) = br->trial.p;
+    memcpy(end ? br->vb : br->va, br->trial.vec, (size_t)br->w->n * sizeof *br->va);
+}
+
+/* Locate g = 0 of mode j between speeds ia and ia+1 and record the point. */
+static int refine(tt_flutter_ws *w, tt_flutter_result *r, int j, int ia, tt_err *err)
+{
+    int n = w->n, rc;
     const tt_flutter_curve *c = &r->curves[j];
     double complex *va = malloc((size_t)3 * n * sizeof *va);
-    if (!va) return TT_ERR(err, TT_ENOMEM, "flutter: out of memory");
-    double complex *vb = va + n, *vm = vb + n;
-    memcpy(va, c->vec + (size_t)ia * n, (size_t)n * sizeof *va);
-    memcpy(vb, c->vec + (size_t)(ia + 1) * n, (size_t)n * sizeof *vb);
-    double Va = c->V[ia], Vb = c->V[ia + 1], ga = c->g[ia], gb = c->g[ia + 1];
-    double complex pa = c->p[ia], pb = c->p[ia + 1];
-    double fa = ga, fb = gb;            /* Illinois-weighted values */
-    double jump0 = fabs(ga - gb);
-    int side = 0, allconv = 1;
-    root m = { .vec = vm };
-    for (int it = 0; it < 100 && Vb - Va > w->o->vtol * Va; it++) {
-        double Vm = Vb - fb * (Vb - Va) / (fb - fa);
-        if (!(Vm > Va && Vm < Vb)) Vm = 0.5 * (Va + Vb);
-        double t = (Vm - Va) / (Vb - Va);
-        double complex pp = pa + t * (pb - pa);
-        if ((rc = iterate(w, Vm, pp, t < 0.5 ? va : vb, NULL, 0, &m, err))) goto out;
-        allconv &= m.converged;
-        if ((m.g < 0) == (ga < 0)) {
-            Va = Vm; ga = fa = m.g; pa = m.p;
-            memcpy(va, vm, (size_t)n * sizeof *va);
-            if (side == -1) fb *= 0.5;
-            side = -1;
-        } else {
-            Vb = Vm; gb = fb = m.g; pb = m.p;
-            memcpy(vb, vm, (size_t)n * sizeof *vb);
-            if (side == 1) fa *= 0.5;
-            side = 1;
-        }
-        if (m.g == 0) { Va = Vb = Vm; break; }
+    if (!va) return TT_ERR(err, TT_ENOMEM, "out of memory");
+    vbracket br = { .w = w, .pa = c->p[ia], .pb = c->p[ia + 1], .va = va, .vb = va + n,
+                    .trial = { .vec = va + 2 * n }, .allconv = 1 };
+    memcpy(br.va, c->vec + (size_t)ia * n, (size_t)n * sizeof *va);
+    memcpy(br.vb, c->vec + (size_t)(ia + 1) * n, (size_t)n * sizeof *va);
+    tt_flutter_refine rf = { vbracket_solve, vbracket_keep, &br, w->o->vtol };
+    tt_flutter_end a = { c->V[ia], c->g[ia], c->V[ia] }, b = { c->V[ia + 1], c->g[ia + 1], c->V[ia + 1] };
+    double Vs;
+    int conv;
+    if (!(rc = tt_flutter_refine_root(&rf, a, b, &Vs, &conv, err))) {
+        const root *m = &br.trial;
+        tt_flutter_point pt = {
+            .speed = Vs, .frequency = fabs(cimag(m->p)) / (2 * M_PI), .k = m->k, .mode = j,
+            .kind = tt_flutter_is_divergence(m->p, w->omega0[j]) ? TT_POINT_DIVERGENCE : TT_POINT_FLUTTER,
+            .restabilising = c->g[ia] >= 0 && c->g[ia + 1] < 0,
+            .converged = conv && br.allconv,
+        };
+        rc = tt_flutter_result_add_point(r, &pt, err);
     }
-    double Vs = Va == Vb ? Va : Va - ga * (Vb - Va) / (gb - ga);
-    double t = Va == Vb ? 0 : (Vs - Va) / (Vb - Va);
-    if ((rc = iterate(w, Vs, pa + t * (pb - pa), t < 0.5 ? va : vb, NULL, 0, &m, err))) goto out;
-    tt_flutter_point pt = {
-        .speed = Vs, .frequency = fabs(cimag(m.p)) / (2 * M_PI), .k = m.k, .mode = j,
-        .kind = fabs(cimag(m.p)) <= 1e-6 * w->omega0[0] ? TT_POINT_DIVERGENCE : TT_POINT_FLUTTER,
-        .restabilising = c->g[ia] >= 0 && c->g[ia + 1] < 0,
-        /* a jump of g that does not shrink with the bracket is a branch switch, not a root */
-        .converged = allconv && m.converged && Vb - Va <= w->o->vtol * Va * 1.0001
-                     && fabs(ga - gb) <= 0.05 * jump0 + 1e-9,
-    };
-    rc = tt_flutter_result_add_point(r, &pt, err);
-out:
     free(va);
     return rc;
 }
 
-int tt_flutter_vsweep(tt_flws *w, tt_flutter_result *r, tt_err *err)
+int tt_flutter_vsweep(tt_flutter_ws *w, tt_flutter_result *r, tt_err *err)
 {
     const tt_flutter_opts *o = w->o;
     int n = w->n, rc = TT_OK;
@@ -252,7 +255,7 @@ int tt_flutter_vsweep(tt_flws *w, tt_flutter_result *r, tt_err *err)
     }
     for (int j = 0; j < n; j++)
         for (int iv = 0; iv + 1 < o->nV; iv++)
-            if (tt_fl_sign_change(r->curves[j].g[iv], r->curves[j].g[iv + 1]))
+            if (tt_flutter_crosses(r->curves[j].g[iv], r->curves[j].g[iv + 1]))
                 if ((rc = refine(w, r, j, iv, err))) goto out;
 out:
     free(claimed);

@@ -191,56 +191,16 @@ static int l_flutter_uvlm(lua_State *L)
     tt_err_clear(&err);
     tt_uvlm_model *um = build(L, m, 2, func, &a, &err);
     if (!um) return tt_l_fail(L, NULL, &err);
-    tt_uvlm_sweep *sw = NULL;
-    if (tt_uvlm_flutter(um->sys, V, nV, a.rho, m->bref, a.vtol, &sw, &err)) {
-        tt_uvlm_model_free(um);
-        return tt_l_fail(L, NULL, &err);
+    tt_flutter_result *r = NULL;
+    int rc = tt_uvlm_flutter(um->sys, V, nV, a.rho, m->bref, a.vtol, &r, &err);
+    if (!rc) {
+        snprintf(r->toggles, sizeof r->toggles, "floor=%s quadratic=%s chordwise=%s convection=%s",
+                 a.o.floor ? "on" : "off", a.o.quadratic ? "on" : "off", a.o.chordwise ? "on" : "off",
+                 a.o.scheme == TT_UVLM_EXACT ? "exact" : "discrete");
+        mesh_text(um->lat, &a.o, r->mesh, sizeof r->mesh);
     }
-    int n = sw->n;
-    tt_flutter_result *r = tt_flutter_result_alloc(n, nV);
-    if (!r) {
-        tt_uvlm_sweep_free(sw);
-        tt_uvlm_model_free(um);
-        return luaL_error(L, "flutter: out of memory");
-    }
-    snprintf(r->method, sizeof r->method, "uvlm");
-    snprintf(r->solver, sizeof r->solver, "eig");
-    snprintf(r->toggles, sizeof r->toggles, "floor=%s quadratic=%s chordwise=%s convection=%s",
-             a.o.floor ? "on" : "off", a.o.quadratic ? "on" : "off", a.o.chordwise ? "on" : "off",
-             a.o.scheme == TT_UVLM_EXACT ? "exact" : "discrete");
-    mesh_text(um->lat, &a.o, r->mesh, sizeof r->mesh);
-    r->rho = a.rho;
-    r->mach = 0;
-    r->bref = m->bref;
-    for (int j = 0; j < n; j++)
-        for (int i = 0; i < nV; i++) {
-            double complex p = sw->p[(size_t)j * nV + i];
-            tt_flutter_curve *c = &r->curves[j];
-            c->V[i] = V[i];
-            c->p[i] = p;
-            c->g[i] = cimag(p) != 0 ? 2 * creal(p) / cimag(p) : (creal(p) > 0 ? INFINITY : -INFINITY);
-            c->f[i] = cimag(p) / (2 * M_PI);
-            c->k[i] = cimag(p) * m->bref / V[i];
-        }
-    for (int q = 0; q < sw->npoints; q++) {
-        tt_flutter_point pt;
-        memset(&pt, 0, sizeof pt);
-        pt.speed = sw->pt[q].V;
-        pt.frequency = sw->pt[q].f;
-        pt.k = sw->pt[q].k;
-        pt.mode = sw->pt[q].mode;
-        pt.kind = sw->pt[q].divergence ? TT_POINT_DIVERGENCE : TT_POINT_FLUTTER;
-        pt.restabilising = sw->pt[q].restab;
-        pt.converged = sw->pt[q].converged;
-        if (tt_flutter_result_add_point(r, &pt, &err)) {
-            tt_flutter_result_free(r);
-            tt_uvlm_sweep_free(sw);
-            tt_uvlm_model_free(um);
-            return tt_l_fail(L, NULL, &err);
-        }
-    }
-    tt_uvlm_sweep_free(sw);
     tt_uvlm_model_free(um);
+    if (rc) return tt_l_fail(L, NULL, &err);
     tt_l_pushflutter(L, r);
     return 1;
 }

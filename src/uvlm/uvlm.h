@@ -191,17 +191,11 @@ int tt_uvlm_march_step(const tt_uvlm_lattice *lat, const tt_mat *A0, const tt_ma
  * the small modal eigenproblem (successive linear problems). */
 int tt_uvlm_root(const tt_uvlm_sys *s, double V, double rho, double complex *p, tt_err *err);
 
-typedef struct tt_uvlm_sweep {
-    int n, nV;
-    double *V;              /* nV */
-    double complex *p;      /* p[j*nV + i]: root of tracked mode j at V[i] */
-    int npoints;
-    struct { double V, f, k; int mode, divergence, restab, converged; } pt[32];   /* first 32 crossings */
-} tt_uvlm_sweep;
-
-/* vtol: relative speed tolerance of the refined crossings. */
+/* Flutter sweep: every mode followed from its in-vacuo root through the
+ * speeds V (ascending), crossings of zero damping refined to the relative
+ * speed tolerance vtol, as a flutter result (flutter/flutter.h). */
+struct tt_flutter_result;
 int tt_uvlm_flutter(const tt_uvlm_sys *s, const double *V, int nV, double rho, double bref,
-                    double vtol, tt_uvlm_sweep **out, tt_err *err);
-void tt_uvlm_sweep_free(tt_uvlm_sweep *w);
+                    double vtol, struct tt_flutter_result **out, tt_err *err);
 
 #endif

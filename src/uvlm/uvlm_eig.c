@@ -6,9 +6,11 @@
  * an n x n nonlinear eigenproblem in the structural modes, solved by
  * Newton's method (successive linear problems) from the in-vacuo roots. */
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include "uvlm.h"
+#include "flutter/flutter.h"
 
 /* Factor of wake row m, and dGamma/dt per unit travel, at s = p/V. */
 static void wake_factors(const tt_uvlm_sys *S, double complex s, double complex *c,
@@ -198,14 +200,6 @@ int tt_uvlm_root(const tt_uvlm_sys *S, double V, double rho, double complex *p, 
     return root_newton(S, V, rho, 1.0, p, err);
 }
 
-void tt_uvlm_sweep_free(tt_uvlm_sweep *w)
-{
-    if (!w) return;
-    free(w->V);
-    free(w->p);
-    free(w);
-}
-
 /* Continue the root of one mode from (V0, p0) to V1, halving the step
  * when Newton fails or jumps. */
 static int track(const tt_uvlm_sys *S, double rho, double V0, double complex p0, double V1,
@@ -235,118 +229,160 @@ static int track(const tt_uvlm_sys *S, double rho, double V0, double complex p0,
     return TT_OK;
 }
 
-int tt_uvlm_flutter(const tt_uvlm_sys *S, const double *V, int nV, double rho, double bref,
-                    double vtol, tt_uvlm_sweep **out, tt_err *err)
+/* The in-vacuo root of mode j at the first speed of the sweep. */
+static double complex invacuo_root(const tt_uvlm_sys *S, int j, double V0)
+{
+    double om = S->omega[j], ze = S->damp[j];
+    if (S->opt.scheme == TT_UVLM_DISCRETE) {
+        double dt = S->lat->dxw / V0;
+        return I * 2.0 / dt * atan(om * dt / 2) - ze * om;
+    }
+    return -ze * om + I * om * sqrt(fmax(0, 1 - ze * ze));
+}
+
+/* Follow mode j from its in-vacuo root through the speeds into curve c;
+ * start is the root at the first speed. */
+static int sweep_mode(const tt_uvlm_sys *S, int j, const double *V, int nV, double rho,
+                      tt_flutter_curve *c, double complex *start, tt_err *err)
+{
+    /* start from the in-vacuo root at the first speed: a much lower speed
+     * would put the high modes at reduced frequencies the wake rows cannot
+     * resolve */
+    double complex p = invacuo_root(S, j, V[0]);
+    int rc = TT_OK;
+    /* switch the aerodynamics on gradually at the first speed, so every
+     * root is followed continuously from its in-vacuo value */
+    for (int step = 1; step <= 4 && !rc; step++) rc = root_newton(S, V[0], rho, step / 4.0, &p, err);
+    *start = p;
+    double Vp = V[0];
+    for (int i = 0; i < nV && !rc; i++) {
+        rc = track(S, rho, Vp, p, V[i], &p, err);
+        c->p[i] = p;
+        Vp = V[i];
+    }
+    return rc;
+}
+
+/* Every mode is tracked on its own, so the modes run in parallel; the
+ * per-mode errors are collected and the first one reported. */
+static int sweep_modes(const tt_uvlm_sys *S, const double *V, int nV, double rho,
+                       tt_flutter_result *r, tt_err *err)
 {
     int n = S->n, rc = TT_OK;
-    double complex *start = NULL;
-    int *mrc = NULL;
-    tt_err *merr = NULL;
+    double complex *start = malloc(sizeof *start * (size_t)n);
+    int *mrc = calloc((size_t)n, sizeof *mrc);
+    tt_err *merr = calloc((size_t)n, sizeof *merr);
+    if (!start || !mrc || !merr) { rc = TT_ERR(err, TT_ENOMEM, "out of memory"); goto done; }
+#pragma omp parallel for schedule(dynamic, 1)
+    for (int j = 0; j < n; j++) mrc[j] = sweep_mode(S, j, V, nV, rho, &r->curves[j], &start[j], &merr[j]);
+    for (int j = 0; j < n && !rc; j++)
+        if (mrc[j]) { rc = mrc[j]; *err = merr[j]; }
+    for (int j = 0; j < n && !rc; j++)
+        for (int i = 0; i < j && !rc; i++)
+            if (cabs(start[i] - start[j]) < 1e-8 * cabs(start[j]))
+                rc = TT_ERR(err, TT_ECONV, "modes %d and %d converge to the same root at %g m/s", i + 1,
+                            j + 1, V[0]);
+done:
+    free(start);
+    free(mrc);
+    free(merr);
+    return rc;
+}
+
+static void fill_curves(tt_flutter_result *r, const double *V, double bref)
+{
+    for (int j = 0; j < r->nmodes; j++) {
+        tt_flutter_curve *c = &r->curves[j];
+        for (int i = 0; i < r->nV; i++) {
+            c->V[i] = V[i];
+            c->g[i] = tt_flutter_root_damping(c->p[i], V[i], bref);
+            c->f[i] = fabs(cimag(c->p[i])) / (2 * M_PI);
+            c->k[i] = fabs(cimag(c->p[i])) * bref / V[i];
+        }
+    }
+}
+
+/* The refinement of a crossing in speed: each trial speed is reached by
+ * tracking the root up from the lower end. */
+typedef struct ubracket {
+    const tt_uvlm_sys *S;
+    double rho, bref;
+    double Va, Vt;              /* lower end, last trial */
+    double complex pa, pt;
+} ubracket;
+
+static int ubracket_solve(void *ctx, double V, double t, double *g, double *Vout, tt_err *err)
+{
+    ubracket *br = ctx;
+    (void)t;
+    int rc = track(br->S, br->rho, br->Va, br->pa, V, &br->pt, err);
+    if (rc) return rc;
+    br->Vt = V;
+    *g = tt_flutter_root_damping(br->pt, V, br->bref);
+    *Vout = V;
+    return TT_OK;
+}
+
+static void ubracket_keep(void *ctx, int end)
+{
+    ubracket *br = ctx;
+    if (end == 0) { br->Va = br->Vt; br->pa = br->pt; }
+}
+
+/* Refine the crossing of mode j between speeds i and i+1 and record it. */
+static int refine(const tt_uvlm_sys *S, double rho, double vtol, tt_flutter_result *r, int j, int i,
+                  tt_err *err)
+{
+    const tt_flutter_curve *c = &r->curves[j];
+    ubracket br = { .S = S, .rho = rho, .bref = r->bref, .Va = c->V[i], .pa = c->p[i] };
+    tt_flutter_refine rf = { ubracket_solve, ubracket_keep, &br, vtol };
+    tt_flutter_end a = { c->V[i], c->g[i], c->V[i] }, b = { c->V[i + 1], c->g[i + 1], c->V[i + 1] };
+    double Vs;
+    int conv, rc = tt_flutter_refine_root(&rf, a, b, &Vs, &conv, err);
+    if (rc) return rc;
+    double om = fabs(cimag(br.pt));
+    tt_flutter_point pt = {
+        .speed = Vs, .frequency = om / (2 * M_PI), .k = om * r->bref / Vs, .mode = j,
+        .kind = tt_flutter_is_divergence(br.pt, S->omega[j]) ? TT_POINT_DIVERGENCE : TT_POINT_FLUTTER,
+        .restabilising = c->g[i] >= 0 && c->g[i + 1] < 0, .converged = conv,
+    };
+    return tt_flutter_result_add_point(r, &pt, err);
+}
+
+/* The points in the order of speed (the modes are refined one by one). */
+static void sort_points(tt_flutter_result *r)
+{
+    for (int a = 1; a < r->npoints; a++)
+        for (int b = a; b > 0 && r->points[b].speed < r->points[b - 1].speed; b--) {
+            tt_flutter_point t = r->points[b];
+            r->points[b] = r->points[b - 1];
+            r->points[b - 1] = t;
+        }
+}
+
+int tt_uvlm_flutter(const tt_uvlm_sys *S, const double *V, int nV, double rho, double bref,
+                    double vtol, tt_flutter_result **out, tt_err *err)
+{
     *out = NULL;
     for (int i = 0; i < nV; i++)
         if (!(V[i] > 0) || (i && V[i] <= V[i - 1]))
-            return TT_ERR(err, TT_EINVAL, "uvlm: speeds must be positive and increasing");
-    tt_uvlm_sweep *w = calloc(1, sizeof *w);
-    if (!w) return TT_ERR(err, TT_ENOMEM, "uvlm: out of memory");
-    w->n = n;
-    w->nV = nV;
-    w->V = malloc(sizeof(double) * (size_t)nV);
-    w->p = malloc(sizeof(double complex) * (size_t)nV * n);
-    if (!w->V || !w->p) { tt_uvlm_sweep_free(w); return TT_ERR(err, TT_ENOMEM, "uvlm: out of memory"); }
-    memcpy(w->V, V, sizeof(double) * nV);
-    start = malloc(sizeof *start * (size_t)n);
-    mrc = calloc((size_t)n, sizeof *mrc);
-    merr = calloc((size_t)n, sizeof *merr);
-    if (!start || !mrc || !merr) { rc = TT_ERR(err, TT_ENOMEM, "uvlm: out of memory"); goto fail; }
-    /* every mode is tracked on its own, so the modes run in parallel */
-#pragma omp parallel for schedule(dynamic, 1)
-    for (int j = 0; j < n; j++) {
-        /* start from the in-vacuo root at the first speed: a much lower speed
-         * would put the high modes at reduced frequencies the wake rows cannot
-         * resolve */
-        double V0 = V[0], om = S->omega[j], ze = S->damp[j];
-        double complex p = -ze * om + I * om * sqrt(fmax(0, 1 - ze * ze));
-        if (S->opt.scheme == TT_UVLM_DISCRETE) {
-            double dt = S->lat->dxw / V0;
-            p = I * 2.0 / dt * atan(om * dt / 2) - ze * om;
-        }
-        tt_err_clear(&merr[j]);
-        /* switch the aerodynamics on gradually at the first speed, so every
-         * root is followed continuously from its in-vacuo value */
-        for (int step = 1; step <= 4 && !mrc[j]; step++) mrc[j] = root_newton(S, V0, rho, step / 4.0, &p, &merr[j]);
-        start[j] = p;
-        double Vp = V0;
-        for (int i = 0; i < nV && !mrc[j]; i++) {
-            mrc[j] = track(S, rho, Vp, p, V[i], &p, &merr[j]);
-            w->p[(size_t)j * nV + i] = p;
-            Vp = V[i];
-        }
-    }
-    for (int j = 0; j < n; j++)
-        if (mrc[j]) { rc = mrc[j]; *err = merr[j]; goto fail; }
-    for (int j = 0; j < n; j++)
-        for (int i = 0; i < j; i++)
-            if (cabs(start[i] - start[j]) < 1e-8 * cabs(start[j])) {
-                rc = TT_ERR(err, TT_ECONV, "uvlm: modes %d and %d converge to the same root at %g m/s", i + 1,
-                            j + 1, V[0]);
-                goto fail;
-            }
-    free(start);
-    free(mrc);
-    free(merr);
-    start = NULL;
-    mrc = NULL;
-    merr = NULL;
-    /* crossings of Re p = 0, refined by regula falsi (Illinois) in V */
-    for (int j = 0; j < n; j++)
-        for (int i = 0; i + 1 < nV; i++) {
-            double complex pa = w->p[(size_t)j * nV + i], pb = w->p[(size_t)j * nV + i + 1];
-            double fa = creal(pa), fb = creal(pb);
-            if (!((fa <= 0 && fb > 0) || (fa > 0 && fb <= 0))) continue;
-            if (w->npoints >= (int)(sizeof w->pt / sizeof w->pt[0])) break;
-            double Va = V[i], Vb = V[i + 1], Vc = Va;
-            double complex pc = pa;
-            int side = 0, conv = 0;
-            for (int it = 0; it < 60; it++) {
-                Vc = (fa * Vb - fb * Va) / (fa - fb);
-                double complex pg = pa + (pb - pa) * (Vc - Va) / (Vb - Va);
-                pc = pg;
-                if ((rc = track(S, rho, Va, pa, Vc, &pc, err))) goto fail;
-                double fc = creal(pc);
-                if (fabs(fc) < 1e-9 * cabs(pc) || Vb - Va < vtol * Vb) { conv = 1; break; }
-                if ((fc > 0) == (fb > 0)) {
-                    Vb = Vc; pb = pc; fb = fc;
-                    if (side == -1) fa *= 0.5;
-                    side = -1;
-                } else {
-                    Va = Vc; pa = pc; fa = fc;
-                    if (side == 1) fb *= 0.5;
-                    side = 1;
-                }
-            }
-            double om = fabs(cimag(pc));
-            w->pt[w->npoints].V = Vc;
-            w->pt[w->npoints].f = om / (2 * M_PI);
-            w->pt[w->npoints].k = om * bref / Vc;
-            w->pt[w->npoints].mode = j;
-            w->pt[w->npoints].divergence = om < 1e-3 * S->omega[j];
-            w->pt[w->npoints].restab = creal(w->p[(size_t)j * nV + i]) > 0;
-            w->pt[w->npoints].converged = conv;
-            w->npoints++;
-        }
-    /* order the points by speed */
-    for (int a = 1; a < w->npoints; a++)
-        for (int b = a; b > 0 && w->pt[b].V < w->pt[b - 1].V; b--) {
-            __typeof__(w->pt[0]) t = w->pt[b];
-            w->pt[b] = w->pt[b - 1];
-            w->pt[b - 1] = t;
-        }
-    *out = w;
+            return TT_ERR(err, TT_EINVAL, "speeds must be positive and increasing");
+    if (nV < 1) return TT_ERR(err, TT_EINVAL, "empty speed list");
+    tt_flutter_result *r = tt_flutter_result_alloc(S->n, nV);
+    if (!r) return TT_ERR(err, TT_ENOMEM, "out of memory");
+    snprintf(r->method, sizeof r->method, "uvlm");
+    snprintf(r->solver, sizeof r->solver, "%s", tt_flutter_solver_name(TT_SOLVER_EIG));
+    r->rho = rho;
+    r->bref = bref;
+    int rc = sweep_modes(S, V, nV, rho, r, err);
+    if (!rc) fill_curves(r, V, bref);
+    /* crossings of zero damping, refined in speed */
+    for (int j = 0; j < r->nmodes && !rc; j++)
+        for (int i = 0; i + 1 < nV && !rc; i++)
+            if (tt_flutter_crosses(r->curves[j].g[i], r->curves[j].g[i + 1]))
+                rc = refine(S, rho, vtol, r, j, i, err);
+    if (rc) { tt_flutter_result_free(r); return rc; }
+    sort_points(r);
+    *out = r;
     return TT_OK;
-fail:
-    free(start);
-    free(mrc);
-    free(merr);
-    tt_uvlm_sweep_free(w);
-    return rc;
 }

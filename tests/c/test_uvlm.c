@@ -6,6 +6,7 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
+#include "flutter/flutter.h"
 #include "uvlm/uvlm.h"
 #include "tap.h"
 
@@ -177,14 +178,14 @@ int main(void)
         tt_uvlm_sys *S = NULL;
         rc = rc || tt_uvlm_linearise(lat, md, &o, &S, &err);
         double Vs[] = {10, 15, 20, 25, 30};
-        tt_uvlm_sweep *sw = NULL;
+        tt_flutter_result *sw = NULL;
         rc = rc || tt_uvlm_flutter(S, Vs, 5, rho, b, 1e-7, &sw, &err);
         OK(rc == 0 && sw->npoints > 0, "typical section flutters (%s)", rc ? err.msg : "");
         if (sw && sw->npoints) {
-            NEAR(sw->pt[0].V / (b * wth), 2.1839, 0.06, "flutter speed near the 2-D value");
-            NEAR(sw->pt[0].f * 2 * M_PI / wth, 0.6490, 0.05, "flutter frequency near the 2-D value");
+            NEAR(sw->points[0].speed / (b * wth), 2.1839, 0.06, "flutter speed near the 2-D value");
+            NEAR(sw->points[0].frequency * 2 * M_PI / wth, 0.6490, 0.05, "flutter frequency near the 2-D value");
         }
-        tt_uvlm_sweep_free(sw);
+        tt_flutter_result_free(sw);
         tt_uvlm_sys_free(S);
         tt_uvlm_modal_free(md);
         tt_uvlm_lattice_free(lat);
