@@ -15,7 +15,8 @@ local function aim(extra)
   local p = {}
   for k, v in pairs(o) do p[k] = v end
   for k, v in pairs(extra or {}) do p[k] = v end
-  return m:_gaf_aim(p)
+  p.method = "aim"
+  return m:gaf(p)
 end
 local a = aim()
 local function delta(A, B, i, j) local r, im = A:get(i, j); local r2, i2 = B:get(i, j); return r - r2, im - i2 end

@@ -41,7 +41,7 @@ t:ok(bare[1] - full[1] > 100, "AoA = -9 deg: no hij, no Fx non-conservative by m
   bare[1] - full[1])
 
 -- generalised forces at k = 0.1, slopes against the angle (+-1 deg)
-local function Q(o) o.k = 0.1; o.nmodes = 2; o.floor = false; return c:_gaf_csir(o) end
+local function Q(o) o.k = 0.1; o.nmodes = 2; o.floor = false; o.method = "csir"; return c:gaf(o) end
 local a1, a2 = Q{ aoa = 1 }, Q{ aoa = -1 }
 local i1, i2 = Q{ incidence = 1 }, Q{ incidence = -1 }
 local function slope(A, B, i, j) local _, x = A:get(i, j); local _, y = B:get(i, j); return (x - y) / 2 / 0.1 end

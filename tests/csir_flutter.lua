@@ -23,19 +23,15 @@ end
 -- mesh, 4 modes, floor on; VALIDATION.md 1a: within 10 % at +9 deg). At
 -- negative incidence they part (CSIR about 165 m/s at -3 and -6 deg, the
 -- UVLM 137 and 108; tests/bench/tterms.lua prints the whole sweep).
-if getmetatable(m).methods._flutter_uvlm then
-  for _, inc in ipairs{ 3, 6, 9 } do
-    local u = m:flutter{ method = "uvlm", rho = 1.225, V = { from = 100, to = 340, step = 20 }, incidence = inc,
-      floor = true, nmodes = 4, progress = false }
-    local r = m:flutter{ method = "csir", rho = 1.225, V = { from = 80, to = 400, step = 10 }, incidence = inc,
-      floor = true, nmodes = 4, progress = false }
-    t:near(r.speed, u.speed, 0.05, ("%+d deg: csir flutter speed within 5 %% of the UVLM"):format(inc))
-    t:near(r.frequency, u.frequency, 0.06, ("%+d deg: csir flutter frequency within 6 %% of the UVLM"):format(inc))
-    print(("# %+d deg: csir %.1f m/s %.3f Hz, uvlm %.1f m/s %.3f Hz"):format(inc, r.speed, r.frequency, u.speed,
-      u.frequency))
-  end
-else
-  t:skip("csir against the UVLM", "method uvlm not available")
+for _, inc in ipairs{ 3, 6, 9 } do
+  local u = m:flutter{ method = "uvlm", rho = 1.225, V = { from = 100, to = 340, step = 20 }, incidence = inc,
+    floor = true, nmodes = 4, progress = false }
+  local r = m:flutter{ method = "csir", rho = 1.225, V = { from = 80, to = 400, step = 10 }, incidence = inc,
+    floor = true, nmodes = 4, progress = false }
+  t:near(r.speed, u.speed, 0.05, ("%+d deg: csir flutter speed within 5 %% of the UVLM"):format(inc))
+  t:near(r.frequency, u.frequency, 0.06, ("%+d deg: csir flutter frequency within 6 %% of the UVLM"):format(inc))
+  print(("# %+d deg: csir %.1f m/s %.3f Hz, uvlm %.1f m/s %.3f Hz"):format(inc, r.speed, r.frequency, u.speed,
+    u.frequency))
 end
 
 -- toggles and terms in the result

@@ -36,7 +36,7 @@ local ks = { 0, 0.1, 0.5 }
 for _, floor in ipairs{ true, false } do
   local d = m:gaf{ k = ks, nmodes = 4, floor = floor }
   for _, meth in ipairs{ "aim", "csir" } do
-    local q = m["_gaf_" .. meth](m, { k = ks, nmodes = 4, floor = floor })
+    local q = m:gaf{ method = meth, k = ks, nmodes = 4, floor = floor }
     local worst = 0
     for i = 1, #ks do worst = math.max(worst, maxdiff(q[i], d[i]) / maxabs(d[i])) end
     t:ok(worst <= 1e-10, ("%s = dlm at zero incidence, floor %s (k = 0, 0.1, 0.5)"):format(meth,
@@ -46,9 +46,8 @@ end
 
 -- quadratic-mode term: Q(quadratic) - Q(no quadratic)
 local function quad(meth, inc, k)
-  local f = m["_gaf_" .. meth]
-  local a = f(m, { k = k or 0.1, nmodes = 3, incidence = inc, floor = true, quadratic = true })
-  local b = f(m, { k = k or 0.1, nmodes = 3, incidence = inc, floor = true, quadratic = false })
+  local a = m:gaf{ method = meth, k = k or 0.1, nmodes = 3, incidence = inc, floor = true, quadratic = true }
+  local b = m:gaf{ method = meth, k = k or 0.1, nmodes = 3, incidence = inc, floor = true, quadratic = false }
   return sub(a, b), b
 end
 for _, meth in ipairs{ "aim", "csir" } do
@@ -81,8 +80,8 @@ end
 
 -- chordwise = false drops x force components: the terms change at incidence
 do
-  local a = m:_gaf_csir{ k = 0.1, nmodes = 3, incidence = 5, floor = true }
-  local b = m:_gaf_csir{ k = 0.1, nmodes = 3, incidence = 5, floor = true, chordwise = false }
+  local a = m:gaf{ method = "csir", k = 0.1, nmodes = 3, incidence = 5, floor = true }
+  local b = m:gaf{ method = "csir", k = 0.1, nmodes = 3, incidence = 5, floor = true, chordwise = false }
   t:ok(maxdiff(a, b) > 1e-3 * maxabs(a), "csir: chordwise=false changes Q at incidence", maxdiff(a, b))
 end
 
@@ -110,8 +109,8 @@ t:ok(math.abs(th[1]) > 0.01 and math.abs(th[2]) < 1e-12 * math.abs(th[1]) and ma
 local eps = 1e-3
 local gp = rig:_steady_gforce{ mode = 1, eps = eps, nmodes = 3, incidence = 5 }
 local gm = rig:_steady_gforce{ mode = 1, eps = -eps, nmodes = 3, incidence = 5 }
-local a0 = rig:_gaf_aim{ k = 0, nmodes = 3, incidence = 5, quadratic = false }
-local c0 = rig:_gaf_csir{ k = 0, nmodes = 3, incidence = 5, quadratic = false }
+local a0 = rig:gaf{ method = "aim", k = 0, nmodes = 3, incidence = 5, quadratic = false }
+local c0 = rig:gaf{ method = "csir", k = 0, nmodes = 3, incidence = 5, quadratic = false }
 local d0 = rig:gaf{ k = 0, nmodes = 3 }
 for j = 1, 2 do
   local fd = (gp[j] - gm[j]) / (2 * eps)
@@ -125,8 +124,8 @@ end
 -- terms do not model): printed for the record
 do
   local tt = ttail.case("canonical_ttail", { nspan = 6, htp_nspan = 8, nchord = 4, htp = "lumped" })
-  local a = tt:_gaf_aim{ k = 0, nmodes = 2, incidence = 5, quadratic = false }
-  local c = tt:_gaf_csir{ k = 0, nmodes = 2, incidence = 5, quadratic = false }
+  local a = tt:gaf{ method = "aim", k = 0, nmodes = 2, incidence = 5, quadratic = false }
+  local c = tt:gaf{ method = "csir", k = 0, nmodes = 2, incidence = 5, quadratic = false }
   for i = 1, 2 do
     local p = tt:_steady_gforce{ mode = i, eps = 1e-2, nmodes = 2, incidence = 5 }
     local q = tt:_steady_gforce{ mode = i, eps = -1e-2, nmodes = 2, incidence = 5 }
@@ -137,18 +136,11 @@ do
   end
 end
 
--- m:gaf{ method = "aim" | "csir" } is m:_gaf_aim / m:_gaf_csir
-for _, meth in ipairs{ "aim", "csir" } do
-  local a = m:gaf{ method = meth, k = 0.1, nmodes = 3, incidence = 3, floor = true }
-  local b = m["_gaf_" .. meth](m, { k = 0.1, nmodes = 3, incidence = 3, floor = true })
-  t:ok(maxdiff(a, b) == 0, ("m:gaf{method = '%s'} dispatches to m:_gaf_%s"):format(meth, meth))
-end
-
 -- misuse is named
-t:raises(function() m:_gaf_csir{ k = 0.1, nmodes = 2, cv = 1 } end, "'cv' applies to method \"aim\" only",
+t:raises(function() m:gaf{ method = "csir", k = 0.1, nmodes = 2, cv = 1 } end, "m:gaf: option 'cv' applies to method \"aim\" only",
   "cv is an AiM option")
-t:raises(function() m:_gaf_aim{ k = 0.1, nmodes = 2, sym = "symmetric" } end, "half models are not supported",
+t:raises(function() m:gaf{ method = "aim", k = 0.1, nmodes = 2, sym = "symmetric" } end, "half models are not supported",
   "half models refused")
-t:raises(function() m:_gaf_aim{ k = 0.1, nmodes = 2, foo = 1 } end, "unknown option 'foo'", "unknown option")
-t:raises(function() m:_gaf_aim{ k = 0.1 } end, "'nmodes' is required", "nmodes required")
+t:raises(function() m:gaf{ method = "aim", k = 0.1, nmodes = 2, foo = 1 } end, "m:gaf: unknown option 'foo'", "unknown option")
+t:raises(function() m:gaf{ method = "aim", k = 0.1 } end, "'nmodes' is required", "nmodes required")
 t:done()

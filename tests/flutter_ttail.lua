@@ -69,17 +69,14 @@ t:raises(function() m:flutter{ rho = 1.225, V = {} } end, "'V': empty speed list
 t:raises(function() m:flutter{ rho = -1, V = V } end, "'rho' must be positive", "rho <= 0")
 t:raises(function() m:flutter{ rho = 1.225, V = V, method = "xyz" } end, "unknown method 'xyz' %(available: dlm",
   "unknown method lists the available ones")
-if getmetatable(m).methods._flutter_uvlm then
-  -- dispatched to the UVLM binding, which returns the same result type
-  local ru = m:flutter{ method = "uvlm", rho = 1.225, V = { 150, 190 }, floor = true }
-  t:ok(getmetatable(ru) == getmetatable(on) and ru.method == "uvlm" and #ru.curves > 0,
-    "method uvlm: dispatched, a ttail.flutter result")
-  t:raises(function() m:flutter{ rho = 1.225, V = V, method = "xyz" } end, "available: dlm, uvlm",
-    "unknown method lists dlm and uvlm")
-else
-  t:raises(function() m:flutter{ rho = 1.225, V = V, method = "uvlm" } end, "method 'uvlm' is not available",
-    "uvlm absent: named")
-end
+-- the UVLM returns the same result type
+local ru = m:flutter{ method = "uvlm", rho = 1.225, V = { 150, 190 }, floor = true }
+t:ok(getmetatable(ru) == getmetatable(on) and ru.method == "uvlm" and #ru.curves > 0,
+  "method uvlm: a ttail.flutter result")
+t:raises(function() m:flutter{ rho = 1.225, V = V, method = "xyz" } end,
+  "m:flutter: unknown method 'xyz' %(available: dlm, aim, csir, uvlm%)", "unknown method lists all four")
+t:raises(function() m:flutter{ method = "uvlm", rho = 1.225, V = V, solver = "pk" } end,
+  "m:flutter: option 'solver' must be \"eig\" %(got \"pk\"%)", "the UVLM's solver named")
 t:raises(function() m:flutter{ rho = 1.225, V = V, incidence = { tail = 2 } } end, "unknown surface 'tail'",
   "unknown surface in incidence")
 t:done()

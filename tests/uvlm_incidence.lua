@@ -10,7 +10,8 @@ local m = ttail.case("canonical_ttail", { nchord = 8, nspan = 12, htp_nspan = 24
 local V = { from = 60, to = 340, step = 20 }
 local function run(o)
   o.V, o.rho, o.floor = V, 1.225, false
-  return assert(m:_flutter_uvlm(o))
+  o.method = "uvlm"
+  return assert(m:flutter(o))
 end
 
 local speeds, line = {}, {}
@@ -41,5 +42,5 @@ local ia = run{ aoa = 3 }
 local ih = run{ incidence = { htp = 3 } }
 print(("# +3 deg: whole-tail angle of attack %.1f m/s, HTP incidence %.1f m/s"):format(ia.speed, ih.speed))
 t:ok(math.abs(ia.speed / ih.speed - 1) > 0.01, "whole-tail angle of attack and HTP incidence differ")
-t:raises(function() m:_flutter_uvlm{ V = V, incidence = { fin = 2 } } end, "has no pivot", "incidence needs a pivot")
+t:raises(function() m:flutter{ method = "uvlm", V = V, incidence = { fin = 2 } } end, "has no pivot", "incidence needs a pivot")
 t:done()

@@ -38,18 +38,19 @@ t:ok(ss1.nstates == K + Kw + 3 * n and ss1.nprevious == 0, "first-order dGamma/d
 
 -- bad input
 t:raises(function() g:statespace{ V = 100, wake = 1.5 } end, "shorter than two chords", "wake under two chords")
-t:raises(function() g:_flutter_uvlm{ V = { 100, 110 }, wake = 1 } end, "shorter than two chords",
+t:raises(function() g:flutter{ method = "uvlm", V = { 100, 110 }, wake = 1 } end, "shorter than two chords",
   "flutter: wake under two chords")
 t:raises(function() g:statespace{ V = 100, convection = "exact" } end, "discrete%-time", "statespace is discrete")
-t:raises(function() g:statespace{ V = 100, bogus = 1 } end, "unknown option 'bogus'", "unknown option")
-t:raises(function() g:_flutter_uvlm{ V = { 100 }, kref = { 0.1 } } end, "does not apply to the UVLM",
+t:raises(function() g:statespace{ V = 100, bogus = 1 } end, "m:statespace: unknown option 'bogus'", "unknown option")
+t:raises(function() g:flutter{ method = "uvlm", V = { 100 }, kref = { 0.1 } } end,
+  "m:flutter: option 'kref' does not apply to the UVLM",
   "DLM-only option named")
-t:raises(function() g:_flutter_uvlm{ V = { 100 }, mach = 0.5 } end, "incompressible", "mach rejected")
+t:raises(function() g:flutter{ method = "uvlm", V = { 100 }, mach = 0.5 } end, "m:flutter: option 'mach': the UVLM is incompressible", "mach rejected")
 t:raises(function() g:statespace{ rho = 1 } end, "'V'", "V is required")
-local rs = g:_flutter_uvlm{ V = { 120, 110, 120 }, rho = 1.225 }
+local rs = g:flutter{ method = "uvlm", V = { 120, 110, 120 }, rho = 1.225 }
 t:ok(#rs.curves[1].V == 2 and rs.curves[1].V[1] == 110 and rs.curves[1].V[2] == 120,
   "speeds are sorted and repeats dropped, as for the DLM methods")
-t:raises(function() g:_flutter_uvlm{ V = {} } end, "empty speed list", "empty speed list named")
+t:raises(function() g:flutter{ method = "uvlm", V = {} } end, "m:flutter: option 'V': empty speed list", "empty speed list named")
 
 local x = ttail.model{ name = "crossing", bref = 1 }
 x:surface{ "wing", le = { { 0, -3, 1 }, { 0, 3, 1 } }, chord = { 2, 2 }, nspan = 6, nchord = 4 }

@@ -8,7 +8,7 @@ local g = ttail.case("goland", { nchord = 12, nspan = 16 })
 local nm = 4
 for _, k in ipairs{ 0.02, 0.05 } do
   local Qd = g:gaf{ k = k, nmodes = nm }
-  local Qu = g:_gaf_uvlm{ k = k, nmodes = nm }
+  local Qu = g:gaf{ method = "uvlm", k = k, nmodes = nm }
   local num, den, worst = 0, 0, 0
   local big = 0
   for i = 1, nm do for j = 1, nm do
@@ -29,15 +29,15 @@ for _, k in ipairs{ 0.02, 0.05 } do
   t:ok(rel < 0.03, ("k = %g: UVLM and DLM generalised forces within 3 %%"):format(k), rel)
   t:ok(worst < 0.05, ("k = %g: every large element within 5 %%"):format(k), worst)
 end
-t:raises(function() g:_gaf_uvlm{ nmodes = 2 } end, "option 'k'", "gaf: k is required")
-local Ql = g:_gaf_uvlm{ k = { 0, 0.1 }, nmodes = 2 }
+t:raises(function() g:gaf{ method = "uvlm", nmodes = 2 } end, "m:gaf: option 'k'", "gaf: k is required")
+local Ql = g:gaf{ method = "uvlm", k = { 0, 0.1 }, nmodes = 2 }
 t:ok(#Ql == 2 and Ql[1].rows == 2, "gaf: a list of k gives a list of matrices")
 local _, im0 = Ql[1]:get(1, 1)
 t:ok(math.abs(im0) < 1e-12, "gaf: k = 0 is real (steady)", im0)
 
 -- flutter: UVLM beside the DLM (same model), regression values
 local V = { from = 100, to = 220, step = 5 }
-local r = g:_flutter_uvlm{ V = V, rho = 1.02 }
+local r = g:flutter{ method = "uvlm", V = V, rho = 1.02 }
 print(("# Goland UVLM (12 x 16 boxes, exact wake): %.3f m/s, %.3f rad/s"):format(r.speed, 2 * math.pi * r.frequency))
 local d
 if g.flutter then

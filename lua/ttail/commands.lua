@@ -40,8 +40,19 @@ local function choose(key, names)
   end
 end
 
-local methods = { "dlm", "aim", "csir", "uvlm" }
-local solvers = { "pk", "pkb", "k", "ke", "g", "eig" }
+-- The methods and solvers are the C tables' (ttail.methods, ttail.solvers),
+-- so a method added there appears here.
+local function names(list)
+  local out = {}
+  for i, e in ipairs(list) do out[i] = e.name end
+  return out
+end
+local function describe(list)
+  local out = {}
+  for i, e in ipairs(list) do out[i] = e.name .. ": " .. e.doc end
+  return table.concat(out, "; ") .. "."
+end
+local methods, solvers = names(ttail.methods), names(ttail.solvers)
 
 --- The table itself, in the order help lists it. Fields: name, abbrev (the
 --- short form accepted besides the name), arg (placeholder of a free
@@ -79,14 +90,12 @@ C.list = {
     lua = "ttail.options.chordwise = true|false", run = toggle("chordwise") },
   { name = "method", abbrev = "me", choices = methods, optional = true, option = "method",
     help = "aerodynamic method for m:flutter and m:gaf",
-    doc = "dlm: doublet lattice; aim: DLM with appended T-tail terms; csir: enhanced DLM; "
-      .. "uvlm: linearised unsteady vortex lattice in discrete-time state space.",
+    doc = describe(ttail.methods),
     lua = "ttail.options.method = \"" .. table.concat(methods, "|") .. "\"",
     run = choose("method", methods) },
   { name = "solver", abbrev = "so", choices = solvers, optional = true, option = "solver",
     help = "flutter solver for m:flutter",
-    doc = "pk: p-k (Nastran, split Q); pkb: British p-k; k: k method (V-g); ke: Nastran KE; g: g method; eig: eigenvalues of the "
-      .. "state-space system (the solver for uvlm).",
+    doc = describe(ttail.solvers),
     lua = "ttail.options.solver = \"" .. table.concat(solvers, "|") .. "\"",
     run = choose("solver", solvers) },
   { name = "case", abbrev = "ca", arg = "NAME",

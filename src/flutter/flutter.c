@@ -46,7 +46,7 @@ void tt_flutter_result_free(tt_flutter_result *r)
 int tt_flutter_result_add_point(tt_flutter_result *r, const tt_flutter_point *pt, tt_err *err)
 {
     tt_flutter_point *p = realloc(r->points, (size_t)(r->npoints + 1) * sizeof *p);
-    if (!p) return TT_ERR(err, TT_ENOMEM, "flutter: out of memory");
+    if (!p) return TT_ERR(err, TT_ENOMEM, "out of memory");
     r->points = p;
     r->points[r->npoints++] = *pt;
     return TT_OK;
@@ -59,7 +59,7 @@ int tt_flutter_result_keep_vectors(tt_flutter_result *r, int nvec, tt_err *err)
         tt_flutter_curve *c = &r->curves[i];
         free(c->vec);
         c->vec = calloc(m * (size_t)nvec, sizeof *c->vec);
-        if (!c->vec) return TT_ERR(err, TT_ENOMEM, "flutter: out of memory");
+        if (!c->vec) return TT_ERR(err, TT_ENOMEM, "out of memory");
         c->nvec = nvec;
     }
     return TT_OK;
@@ -96,13 +96,21 @@ void tt_flutter_opts_init(tt_flutter_opts *o)
 
 /* ---- modal damping ---- */
 
+double tt_flutter_damping_zeta(const tt_flutter_damping *d, int i, double omega)
+{
+    if (d->kind == TT_DAMP_RAYLEIGH) return omega > 0 ? d->alpha / (2 * omega) + d->beta * omega / 2 : 0;
+    if (d->kind == TT_DAMP_NONE || d->nval < 1) return 0;
+    double v = d->val[i < d->nval ? i : d->nval - 1];
+    return d->kind == TT_DAMP_G ? v / 2 : v;
+}
+
 int tt_flutter_damping_apply(const tt_flutter_damping *d, const tt_mat *M, const tt_mat *K,
                              tt_mat **C, tt_mat **KI, tt_err *err)
 {
     if (d->kind == TT_DAMP_NONE) return TT_OK;
     int n = M->rows;
     tt_mat **D = d->structural ? KI : C;
-    if (!*D && !(*D = tt_mat_alloc(n, n))) return TT_ERR(err, TT_ENOMEM, "damping: out of memory");
+    if (!*D && !(*D = tt_mat_alloc(n, n))) return TT_ERR(err, TT_ENOMEM, "out of memory");
     if (d->kind == TT_DAMP_RAYLEIGH && !d->structural) {
         for (int j = 0; j < n; j++)
             for (int i = 0; i < n; i++)
@@ -112,15 +120,9 @@ int tt_flutter_damping_apply(const tt_flutter_damping *d, const tt_mat *M, const
     for (int i = 0; i < n; i++) {
         double m = TT_AT(M, i, i), kk = TT_AT(K, i, i);
         if (!(m > 0) || kk < 0)
-            return TT_ERR(err, TT_EINVAL, "damping: mode %d has M_ii = %g, K_ii = %g", i + 1, m, kk);
-        double w = sqrt(kk / m), zeta;
-        if (d->kind == TT_DAMP_RAYLEIGH)
-            zeta = w > 0 ? d->alpha / (2 * w) + d->beta * w / 2 : 0;
-        else {
-            if (d->nval < 1) return TT_ERR(err, TT_EINVAL, "damping: no values");
-            double v = d->val[i < d->nval ? i : d->nval - 1];
-            zeta = d->kind == TT_DAMP_G ? v / 2 : v;
-        }
+            return TT_ERR(err, TT_EINVAL, "damping of mode %d: M_ii = %g, K_ii = %g", i + 1, m, kk);
+        if (d->kind != TT_DAMP_RAYLEIGH && d->nval < 1) return TT_ERR(err, TT_EINVAL, "no damping values");
+        double w = sqrt(kk / m), zeta = tt_flutter_damping_zeta(d, i, w);
         /* viscous 2 zeta omega m; structural g k with g = 2 zeta (equal at resonance) */
         TT_AT(*D, i, i) += d->structural ? 2 * zeta * kk : 2 * zeta * w * m;
     }
@@ -148,7 +150,7 @@ static int invacuo(tt_flutter_ws *w, tt_err *err)
     double complex *ev = malloc((size_t)n * sizeof *ev);
     int *ord = malloc((size_t)n * sizeof *ord);
     int rc = TT_OK;
-    if (!A || !V || !ev || !ord) { rc = TT_ERR(err, TT_ENOMEM, "flutter: out of memory"); goto out; }
+    if (!A || !V || !ev || !ord) { rc = TT_ERR(err, TT_ENOMEM, "out of memory"); goto out; }
     tt_linalg_gemm('N', 'N', 1, w->Minv, w->sys->K, 0, A);
     if ((rc = tt_linalg_eig(A, ev, V, err))) goto out;
     for (int i = 0; i < n; i++) {
@@ -159,7 +161,7 @@ static int invacuo(tt_flutter_ws *w, tt_err *err)
     for (int i = 0; i < n; i++) {
         double l = creal(ev[ord[i]]);
         if (!(l > 0)) {
-            rc = TT_ERR(err, TT_EINVAL, "K: in-vacuo mode %d has omega^2 = %g (K must be positive definite)",
+            rc = TT_ERR(err, TT_EINVAL, "in-vacuo mode %d has omega^2 = %g (K must be positive definite)",
                         i + 1, l);
             goto out;
         }
@@ -197,11 +199,11 @@ int tt_flutter_ws_init(tt_flutter_ws *w, const tt_flutter_sys *sys, const tt_flu
     if (!w->Q || !w->dQ || !w->Qh || !w->Minv || !w->A || !w->Ac || !w->Bc || !w->X || !w->w
         || !w->wb || !w->omega0 || !w->phi0 || !w->cand || !w->cvec || !w->cextra || !w->cg) {
         tt_flutter_ws_free(w);
-        return TT_ERR(err, TT_ENOMEM, "flutter: out of memory");
+        return TT_ERR(err, TT_ENOMEM, "out of memory");
     }
     if (tt_linalg_inv(w->Minv, err)) {
         tt_flutter_ws_free(w);
-        return TT_ERR(err, TT_EINVAL, "M: mass matrix is singular");
+        return TT_ERR(err, TT_EINVAL, "the mass matrix M is singular");
     }
     if (invacuo(w, err)) { tt_flutter_ws_free(w); return err->code; }
     if (sys->tab) {
@@ -218,7 +220,7 @@ int tt_flutter_ws_init(tt_flutter_ws *w, const tt_flutter_sys *sys, const tt_flu
     /* K, KE take damping as complex stiffness: the viscous matrix becomes
      * C_ij sqrt(omega_i omega_j), exact for modal damping at resonance */
     if (tt_flutter_solver_is_ksweep(o->solver) && sys->C) {
-        if (!(w->Ceq = tt_mat_alloc(n, n))) { tt_flutter_ws_free(w); return TT_ERR(err, TT_ENOMEM, "flutter: out of memory"); }
+        if (!(w->Ceq = tt_mat_alloc(n, n))) { tt_flutter_ws_free(w); return TT_ERR(err, TT_ENOMEM, "out of memory"); }
         for (int j = 0; j < n; j++)
             for (int i = 0; i < n; i++) {
                 double wi = sqrt(fabs(TT_AT(sys->K, i, i) / TT_AT(sys->M, i, i)));
@@ -276,7 +278,7 @@ static int static_divergence(tt_flutter_ws *w, tt_flutter_result *r, tt_err *err
     if ((rc = tt_flutter_ws_gaf(w, 0, 0, err))) return rc;
     tt_cmat *A = tt_cmat_alloc(n, n), *B = tt_cmat_alloc(n, n), *X = tt_cmat_alloc(n, n);
     double complex *al = malloc((size_t)2 * n * sizeof *al), *be = al ? al + n : NULL;
-    if (!A || !B || !X || !al) { rc = TT_ERR(err, TT_ENOMEM, "flutter: out of memory"); goto out; }
+    if (!A || !B || !X || !al) { rc = TT_ERR(err, TT_ENOMEM, "out of memory"); goto out; }
     for (int j = 0; j < n; j++)
         for (int i = 0; i < n; i++) {
             TT_AT(A, i, j) = TT_AT(s->K, i, j);
@@ -351,7 +353,7 @@ int tt_flutter_solve(const tt_flutter_sys *sys, const tt_flutter_opts *o,
     if (tt_flutter_ws_init(&w, sys, o, err)) return err->code;
     tt_flutter_result *r = tt_flutter_result_alloc(n, ksw ? o->nksweep : o->nV);
     int rc;
-    if (!r) rc = TT_ERR(err, TT_ENOMEM, "flutter: out of memory");
+    if (!r) rc = TT_ERR(err, TT_ENOMEM, "out of memory");
     else if (!(rc = tt_flutter_result_keep_vectors(r, n, err))) {
         snprintf(r->solver, sizeof r->solver, "%s", tt_flutter_solver_name(o->solver));
         r->rho = sys->rho;

@@ -111,6 +111,8 @@ typedef struct tt_flutter_damping {
     double alpha, beta;
     int structural;             /* 1: complex stiffness, 0: viscous */
 } tt_flutter_damping;
+/* The damping ratio zeta of mode i, circular frequency omega (g = 2 zeta). */
+double tt_flutter_damping_zeta(const tt_flutter_damping *d, int i, double omega);
 /* Adds the damping to *C or *KI (allocated when NULL). */
 int tt_flutter_damping_apply(const tt_flutter_damping *d, const tt_mat *M, const tt_mat *K,
                              tt_mat **C, tt_mat **KI, tt_err *err);

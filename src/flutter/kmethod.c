@@ -16,7 +16,7 @@ static int roots_at_k(tt_flutter_ws *w, double k, tt_err *err)
     if ((rc = tt_flutter_ws_gaf(w, k, 0, err))) return rc;
     tt_cmat *A = tt_cmat_alloc(n, n), *B = tt_cmat_alloc(n, n), *X = tt_cmat_alloc(n, n);
     double complex *al = malloc((size_t)2 * n * sizeof *al), *be = al ? al + n : NULL;
-    if (!A || !B || !X || !al) { rc = TT_ERR(err, TT_ENOMEM, "flutter: out of memory"); goto out; }
+    if (!A || !B || !X || !al) { rc = TT_ERR(err, TT_ENOMEM, "out of memory"); goto out; }
     /* the stiffness side carries the structural damping */
     tt_cmat *St = w->o->solver == TT_SOLVER_K ? B : A, *Mb = w->o->solver == TT_SOLVER_K ? A : B;
     for (int j = 0; j < n; j++)
@@ -168,7 +168,7 @@ int tt_flutter_ksweep(tt_flutter_ws *w, tt_flutter_result *r, tt_err *err)
         return TT_ERR(err, TT_EINVAL, "no reduced frequencies to sweep (k from %g to %g)", klo, khi);
     double *score = malloc((size_t)n * n * sizeof *score);
     int *assign = malloc((size_t)2 * n * sizeof *assign), *used = assign ? assign + n : NULL;
-    if (!score || !assign) { rc = TT_ERR(err, TT_ENOMEM, "flutter: out of memory"); goto out; }
+    if (!score || !assign) { rc = TT_ERR(err, TT_ENOMEM, "out of memory"); goto out; }
     for (int i = 0; i < nk; i++) {
         double k = khi * pow(klo / khi, (double)i / (nk - 1));
         if ((rc = roots_at_k(w, k, err))) goto out;

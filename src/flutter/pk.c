@@ -139,7 +139,7 @@ static int iterate(tt_flutter_ws *w, double V, double complex ppred, const doubl
                 if (cabs(p - claimed[l]) <= 1e-6 * (cabs(p) + w->omega0[0])) sc -= 2;
             if (sc > bs) { bs = sc; best = c; }
         }
-        if (best < 0) return TT_ERR(err, TT_ECONV, "flutter: no root at V = %g", V);
+        if (best < 0) return TT_ERR(err, TT_ECONV, "no root at V = %g", V);
         out->p = w->cand[best];
         memcpy(out->vec, w->cvec + (size_t)best * n, (size_t)n * sizeof *out->vec);
         double knew = fabs(cimag(out->p)) * b / V;
@@ -230,7 +230,7 @@ int tt_flutter_vsweep(tt_flutter_ws *w, tt_flutter_result *r, tt_err *err)
     int n = w->n, rc = TT_OK;
     double complex *claimed = malloc((size_t)n * sizeof *claimed);
     double complex *vec = malloc((size_t)n * sizeof *vec);
-    if (!claimed || !vec) { rc = TT_ERR(err, TT_ENOMEM, "flutter: out of memory"); goto out; }
+    if (!claimed || !vec) { rc = TT_ERR(err, TT_ENOMEM, "out of memory"); goto out; }
     for (int iv = 0; iv < o->nV; iv++) {
         double V = o->V[iv];
         for (int j = 0; j < n; j++) {

@@ -468,82 +468,60 @@ int tt_l_gaf_push(lua_State *L, tt_cmat **Q, int nk, int single)
     return 1;
 }
 
-/* Other methods register their GAFs as model methods _gaf_<method> (the
- * UVLM in l_uvlm.c, for example); m:gaf hands the same arguments over. */
-static int gaf_other(lua_State *L, const char *method)
+/* m:gaf{method = "dlm"}: the standard doublet lattice, one cmatrix per k
+ * or, with interp, a gaftable. */
+int tt_l_gaf_dlm(lua_State *L)
 {
-    luaL_Buffer avail;
-    if (luaL_getmetafield(L, 1, "methods") != LUA_TTABLE)
-        return luaL_error(L, "gaf: method '%s' is not available (\"dlm\")", method);
-    int mt = lua_gettop(L);
-    lua_pushfstring(L, "_gaf_%s", method);
-    if (lua_rawget(L, mt) == LUA_TFUNCTION) {
-        lua_pushvalue(L, 1);
-        lua_pushvalue(L, 2);
-        lua_call(L, 2, LUA_MULTRET);
-        return lua_gettop(L) - mt;
-    }
-    luaL_buffinit(L, &avail);
-    luaL_addstring(&avail, "\"dlm\"");
-    lua_pushnil(L);
-    while (lua_next(L, mt)) {
-        lua_pop(L, 1);
-        const char *k = lua_type(L, -1) == LUA_TSTRING ? lua_tostring(L, -1) : "";
-        if (strncmp(k, "_gaf_", 5) == 0) {
-            luaL_addstring(&avail, ", \"");
-            luaL_addstring(&avail, k + 5);
-            luaL_addstring(&avail, "\"");
-        }
-    }
-    luaL_pushresult(&avail);
-    return luaL_error(L, "gaf: method '%s' is not available (%s)", method, lua_tostring(L, -1));
-}
-
-static int l_gaf(lua_State *L)
-{
+    const char *func = "m:gaf";
     static const char *const known[] = { "method", "k", "nmodes", "mach", "floor", "scheme", "sym",
         "incidence", "aoa", "interp", NULL };
     tt_model *m = tt_l_checkmodel(L, 1);
-    luaL_checktype(L, 2, LUA_TTABLE);
-    /* other methods check their own options */
-    const char *method = tt_l_optstr(L, 2, "gaf", "method", "dlm");
-    if (strcmp(method, "dlm") != 0) return gaf_other(L, method);
-    tt_l_checkopts(L, 2, "gaf", known, 0);
+    tt_l_checkopts(L, 2, func, known, 0);
     tt_aero_opts o;
-    tt_l_aero_opts(L, 2, "gaf", m, &o);
-    int nmodes = tt_l_optint(L, 2, "gaf", "nmodes", -1);
-    if (nmodes == -1) luaL_error(L, "gaf: option 'nmodes' is required");
-    if (nmodes < 1) luaL_error(L, "gaf: option 'nmodes' must be >= 1 (got %d)", nmodes);
-    const char *interp = tt_l_optstr(L, 2, "gaf", "interp", NULL);
+    tt_l_aero_opts(L, 2, func, m, &o);
+    int nmodes = tt_l_optint(L, 2, func, "nmodes", -1);
+    if (nmodes == -1) luaL_error(L, "%s: option 'nmodes' is required", func);
+    if (nmodes < 1) luaL_error(L, "%s: option 'nmodes' must be >= 1 (got %d)", func, nmodes);
+    const char *interp = tt_l_optstr(L, 2, func, "interp", NULL);
     int itype = -1;
     if (interp) {
         if (strcmp(interp, "linear") == 0) itype = TT_QTAB_LINEAR;
         else if (strcmp(interp, "spline") == 0) itype = TT_QTAB_SPLINE;
-        else luaL_error(L, "gaf: option 'interp' must be \"linear\" or \"spline\" (got \"%s\")", interp);
+        else luaL_error(L, "%s: option 'interp' must be \"linear\" or \"spline\" (got \"%s\")", func, interp);
     }
     int single;
     double *k;
-    int nk = tt_l_gaf_klist(L, 2, "gaf", &k, &single);
+    int nk = tt_l_gaf_klist(L, 2, func, &k, &single);
     tt_cmat **Q = lua_newuserdatauv(L, (size_t)nk * sizeof *Q, 0);
     tt_err err = { 0 };
-    if (tt_aero_nboxes(m->aero) == 0) luaL_error(L, "gaf: the model has no lifting surfaces");
+    if (tt_aero_nboxes(m->aero) == 0) luaL_error(L, "%s: the model has no lifting surfaces", func);
     if (tt_aero_resolve(m->aero, m->st, &err)) return tt_l_fail(L, NULL, &err);
     tt_modes *md = NULL;
     if (tt_struct_modes(m->st, nmodes, &md, &err)) return tt_l_fail(L, NULL, &err);
     int rc = tt_aero_gaf(m, md, nmodes, k, nk, &o, Q, &err);
     tt_modes_free(md);
     if (rc) return tt_l_fail(L, NULL, &err);
-    if (itype >= 0) {
-        gaftable_class(L);
-        gaftable_ud *u = lua_newuserdatauv(L, sizeof *u, 0);
-        u->t = NULL;
-        luaL_setmetatable(L, TT_GAFTABLE_MT);
-        u->t = tt_qtab_alloc(nmodes, nk, k, Q, itype, &err);
-        for (int i = 0; i < nk; i++) tt_cmat_free(Q[i]);
-        if (!u->t) return tt_l_fail(L, "m:gaf", &err);
-        return 1;
-    }
-    return tt_l_gaf_push(L, Q, nk, single);
+    if (itype < 0) return tt_l_gaf_push(L, Q, nk, single);
+    gaftable_class(L);
+    gaftable_ud *u = lua_newuserdatauv(L, sizeof *u, 0);
+    u->t = NULL;
+    luaL_setmetatable(L, TT_GAFTABLE_MT);
+    u->t = tt_qtab_alloc(nmodes, nk, k, Q, itype, &err);
+    for (int i = 0; i < nk; i++) tt_cmat_free(Q[i]);
+    if (!u->t) return tt_l_fail(L, func, &err);
+    return 1;
+}
+
+/* m:gaf{method = ...}: the method's function, called from C. */
+static int l_gaf(lua_State *L)
+{
+    tt_l_checkmodel(L, 1);
+    luaL_checktype(L, 2, LUA_TTABLE);
+    lua_settop(L, 2);
+    const char *name = tt_l_optstr(L, 2, "m:gaf", "method", "dlm");
+    const tt_l_method *mt = tt_l_method_find(name);
+    if (!mt) return tt_l_method_unknown(L, "m:gaf", name);
+    return mt->gaf(L);
 }
 
 void tt_l_aero_methods(lua_State *L)

@@ -1,7 +1,6 @@
-/* Lua bindings of the csir area: the model methods _gaf_aim and _gaf_csir
- * (m:gaf dispatches method = "aim" / "csir" to them), and
- * _steady_gforce, the finite-difference consistency check of the T-tail
- * terms (tests only). */
+/* Lua bindings of the tterms area: m:gaf{method = "aim" | "csir"} (through
+ * the method table of l_flutter_model.c), and m:_steady_gforce, the
+ * finite-difference consistency check of the T-tail terms (tests only). */
 #include <string.h>
 #include <lua.h>
 #include <lauxlib.h>
@@ -21,42 +20,23 @@ static void read_aero_opts(lua_State *L, int idx, const char *func, const tt_mod
         luaL_error(L, "%s: option 'sym': half models are not supported by the T-tail terms", func);
 }
 
-/* Modes of the model in a userdata slot freed by __gc (errors may unwind). */
-#define MODES_MT "ttail.csir.modes"
-static int modes_gc(lua_State *L)
-{
-    tt_modes **md = luaL_checkudata(L, 1, MODES_MT);
-    tt_modes_free(*md);
-    *md = NULL;
-    return 0;
-}
-
+/* The model's modes (owned by a userdata on the stack) for its surfaces. */
 static tt_modes *push_modes(lua_State *L, tt_model *m, int nmodes, const char *func)
 {
-    tt_modes **md = lua_newuserdatauv(L, sizeof *md, 0);
-    *md = NULL;
-    if (luaL_newmetatable(L, MODES_MT)) {
-        lua_pushcfunction(L, modes_gc);
-        lua_setfield(L, -2, "__gc");
-    }
-    lua_setmetatable(L, -2);
     tt_err err = { 0 };
     if (tt_aero_nboxes(m->aero) == 0) luaL_error(L, "%s: the model has no lifting surfaces", func);
-    if (tt_aero_resolve(m->aero, m->st, &err) || tt_struct_modes(m->st, nmodes, md, &err)) {
+    if (tt_aero_resolve(m->aero, m->st, &err)) {
         tt_l_fail(L, NULL, &err);
         return NULL;
     }
-    if ((*md)->n < nmodes)
-        luaL_error(L, "%s: option 'nmodes' = %d is more than the %d modes the structure has", func,
-                   nmodes, (*md)->n);
-    return *md;
+    return tt_l_model_modes(L, m, nmodes, func);
 }
 
-/* m:_gaf_aim{ k=, nmodes=, quadratic=, chordwise=, cv=, mach=, floor=,
+/* m:gaf{ method=, k=, nmodes=, quadratic=, chordwise=, cv=, mach=, floor=,
  * scheme=, incidence=, aoa= } -> cmatrix (k a number) or a list of them. */
 static int gaf_tterms(lua_State *L, int method)
 {
-    const char *func = method == TT_TTERMS_AIM ? "gaf (aim)" : "gaf (csir)";
+    const char *func = "m:gaf";
     static const char *const known[] = { "method", "k", "nmodes", "mach", "floor", "scheme", "sym",
         "incidence", "aoa", "quadratic", "chordwise", "cv", NULL };
     tt_model *m = tt_l_checkmodel(L, 1);
@@ -65,8 +45,8 @@ static int gaf_tterms(lua_State *L, int method)
     tt_l_checkopts(L, 2, func, known, 0);
     tt_tterms_opts t;
     tt_tterms_opts_init(&t, method);
-    t.quadratic = tt_l_optbool(L, 2, func, "quadratic", tt_l_session_bool(L, "quadratic", 1));
-    t.chordwise = tt_l_optbool(L, 2, func, "chordwise", tt_l_session_bool(L, "chordwise", 1));
+    t.quadratic = tt_l_optbool(L, 2, func, "quadratic", tt_l_option_bool(L, "quadratic"));
+    t.chordwise = tt_l_optbool(L, 2, func, "chordwise", tt_l_option_bool(L, "chordwise"));
     lua_getfield(L, 2, "cv");
     int has_cv = !lua_isnil(L, -1);
     lua_pop(L, 1);
@@ -84,19 +64,19 @@ static int gaf_tterms(lua_State *L, int method)
     tt_modes *md = push_modes(L, m, nmodes, func);
     if (!md) return 2;
     tt_err err = { 0 };
-    if (tt_tterms_gaf(m, md, nmodes, k, nk, &o, &t, Q, &err)) return tt_l_fail(L, NULL, &err);
+    if (tt_tterms_gaf(m, md, nmodes, k, nk, &o, &t, Q, &err)) return tt_l_fail(L, func, &err);
     return tt_l_gaf_push(L, Q, nk, single);
 }
 
-static int l_gaf_aim(lua_State *L) { return gaf_tterms(L, TT_TTERMS_AIM); }
-static int l_gaf_csir(lua_State *L) { return gaf_tterms(L, TT_TTERMS_CSIR); }
+int tt_l_gaf_aim(lua_State *L) { return gaf_tterms(L, TT_TTERMS_AIM); }
+int tt_l_gaf_csir(lua_State *L) { return gaf_tterms(L, TT_TTERMS_CSIR); }
 
 /* m:_steady_gforce{ mode=, eps=, nmodes=, floor=, incidence=, aoa=, mach= }
  * -> list of nmodes generalised steady forces per unit q with the boxes
  * displaced by eps * mode (tt_tterms_steady_gforce). */
 static int l_steady_gforce(lua_State *L)
 {
-    const char *func = "_steady_gforce";
+    const char *func = "m:_steady_gforce";
     static const char *const known[] = { "mode", "eps", "nmodes", "mach", "floor", "scheme", "sym",
         "incidence", "aoa", NULL };
     tt_model *m = tt_l_checkmodel(L, 1);
@@ -114,7 +94,7 @@ static int l_steady_gforce(lua_State *L)
     tt_modes *md = push_modes(L, m, nmodes, func);
     if (!md) return 2;
     tt_err err = { 0 };
-    if (tt_tterms_steady_gforce(m, md, nmodes, &o, mode - 1, eps, G, &err)) return tt_l_fail(L, NULL, &err);
+    if (tt_tterms_steady_gforce(m, md, nmodes, &o, mode - 1, eps, G, &err)) return tt_l_fail(L, func, &err);
     lua_createtable(L, nmodes, 0);
     for (int j = 0; j < nmodes; j++) {
         lua_pushnumber(L, G[j]);
@@ -125,7 +105,6 @@ static int l_steady_gforce(lua_State *L)
 
 void tt_l_csir_methods(lua_State *L)
 {
-    static const luaL_Reg methods[] = { { "_gaf_aim", l_gaf_aim }, { "_gaf_csir", l_gaf_csir },
-        { "_steady_gforce", l_steady_gforce }, { NULL, NULL } };
+    static const luaL_Reg methods[] = { { "_steady_gforce", l_steady_gforce }, { NULL, NULL } };
     luaL_setfuncs(L, methods, 0);
 }

@@ -217,6 +217,7 @@ int tt_l_flutter_list(lua_State *L, int opt, const char *func, const char *key, 
     if (t == LUA_TNUMBER) {
         double *v = lua_newuserdatauv(L, sizeof *v, 0);
         *v = lua_tonumber(L, -2);
+        if (!(*v >= 0)) tt_l_flutter_error(L, "%s: option 'damping' = %g must be >= 0", func, *v);
         lua_remove(L, -2);
         *out = v;
         return 1;
@@ -264,7 +265,6 @@ static int cmp_double(const void *a, const void *b)
     return (x > y) - (x < y);
 }
 
-/* Sort the speeds and drop repeats. */
 double tt_l_flutter_density(lua_State *L, int opt, const char *func, double def)
 {
     int has_alt = lua_getfield(L, opt, "altitude") != LUA_TNIL;
@@ -287,13 +287,100 @@ double tt_l_flutter_density(lua_State *L, int opt, const char *func, double def)
     return rho;
 }
 
-int tt_l_flutter_sortspeeds(double *v, int n)
+/* Sort the speeds and drop repeats; returns the new length. */
+static int sort_speeds(double *v, int n)
 {
     qsort(v, (size_t)n, sizeof *v, cmp_double);
     int m = 0;
     for (int i = 0; i < n; i++)
         if (m == 0 || v[i] > v[m - 1]) v[m++] = v[i];
     return m;
+}
+
+int tt_l_flutter_speeds(lua_State *L, int opt, const char *func, int required, double **V)
+{
+    int nV = tt_l_flutter_list(L, opt, func, "V", V);
+    if (nV < 0 && required) luaL_error(L, "%s: option 'V' is required", func);
+    if (nV < 0) return 0;
+    if (nV == 0) luaL_error(L, "%s: option 'V': empty speed list", func);
+    for (int i = 0; i < nV; i++)
+        if (!((*V)[i] > 0)) tt_l_flutter_error(L, "%s: option 'V': speed %g must be positive", func, (*V)[i]);
+    return sort_speeds(*V, nV);
+}
+
+/* "pk, pkb, k, ke or g": the names of the solvers in the mask. */
+static void push_solver_names(lua_State *L, unsigned solvers)
+{
+    luaL_Buffer b;
+    luaL_buffinit(L, &b);
+    int left = 0;
+    for (int s = 0; s < TT_SOLVER_COUNT; s++) left += (solvers >> s) & 1;
+    for (int s = 0; s < TT_SOLVER_COUNT; s++) {
+        if (!((solvers >> s) & 1)) continue;
+        luaL_addchar(&b, '"');
+        luaL_addstring(&b, tt_flutter_solver_name(s));
+        luaL_addchar(&b, '"');
+        left--;
+        if (left) luaL_addstring(&b, left == 1 ? " or " : ", ");
+    }
+    luaL_pushresult(&b);
+}
+
+int tt_l_flutter_solver(lua_State *L, int opt, const char *func, unsigned solvers)
+{
+    int first = 0;
+    while (!((solvers >> first) & 1)) first++;
+    /* the session solver when this method has it, else the method's first */
+    int session = tt_flutter_solver_from_name(tt_l_option_str(L, "solver"));
+    const char *def = tt_flutter_solver_name(session >= 0 && ((solvers >> session) & 1) ? session : first);
+    const char *name = tt_l_optstr(L, opt, func, "solver", def);
+    int s = tt_flutter_solver_from_name(name);
+    if (s < 0 || !((solvers >> s) & 1)) {
+        push_solver_names(L, solvers);
+        luaL_error(L, "%s: option 'solver' must be %s (got \"%s\")", func, lua_tostring(L, -1), name);
+    }
+    return s;
+}
+
+static const double default_kref[] = TT_L_DEFAULT_KREF;
+
+static void read_kref(lua_State *L, int opt, const char *func, tt_l_flutter_args *a)
+{
+    double *kref;
+    int nk = tt_l_flutter_list(L, opt, func, "kref", &kref);
+    if (nk == 0) luaL_error(L, "%s: option 'kref': empty list", func);
+    a->kref_given = nk > 0;
+    if (nk < 0) { kref = (double *)default_kref; nk = sizeof default_kref / sizeof default_kref[0]; }
+    double klo = INFINITY, khi = 0;
+    for (int i = 0; i < nk; i++) {
+        if (!(kref[i] >= 0)) tt_l_flutter_error(L, "%s: option 'kref': k = %g must be >= 0", func, kref[i]);
+        if (kref[i] > 0 && kref[i] < klo) klo = kref[i];
+        if (kref[i] > khi) khi = kref[i];
+    }
+    /* K and KE sweep the range of the positive reduced frequencies given */
+    a->o.klo = isfinite(klo) ? klo : 0;
+    a->o.khi = khi;
+    a->kref = kref;
+    a->nk = nk;
+}
+
+void tt_l_flutter_read(lua_State *L, int opt, const char *func, unsigned solvers, tt_l_flutter_args *a)
+{
+    tt_flutter_opts_init(&a->o);
+    a->o.solver = tt_l_flutter_solver(L, opt, func, solvers);
+    double *V;
+    a->o.nV = tt_l_flutter_speeds(L, opt, func, !tt_flutter_solver_is_ksweep(a->o.solver), &V);
+    a->o.V = a->o.nV ? V : NULL;
+    read_kref(L, opt, func, a);
+    const char *interp = tt_l_optstr(L, opt, func, "interp", "linear");
+    if (strcmp(interp, "linear") && strcmp(interp, "spline"))
+        luaL_error(L, "%s: option 'interp' must be \"linear\" or \"spline\" (got \"%s\")", func, interp);
+    a->interp = interp[0] == 's' ? TT_QTAB_SPLINE : TT_QTAB_LINEAR;
+    a->o.nksweep = tt_l_optint(L, opt, func, "nk", a->o.nksweep);
+    if (a->o.nksweep < 2) luaL_error(L, "%s: option 'nk' must be at least 2", func);
+    a->o.vtol = tt_l_optnum(L, opt, func, "vtol", a->o.vtol);
+    if (!(a->o.vtol > 0 && a->o.vtol < 0.1)) luaL_error(L, "%s: option 'vtol' must be in (0, 0.1)", func);
+    a->progress = tt_l_optbool(L, opt, func, "progress", 1);
 }
 
 /* damping = zeta | {zeta={...}} | {g={...}} | {alpha=, beta=}; damping_as. */
@@ -309,6 +396,7 @@ void tt_l_flutter_damping(lua_State *L, int opt, const char *func, tt_flutter_da
     if (t == LUA_TNUMBER) {
         double *v = lua_newuserdatauv(L, sizeof *v, 0);
         *v = lua_tonumber(L, -2);
+        if (!(*v >= 0)) tt_l_flutter_error(L, "%s: option 'damping' = %g must be >= 0", func, *v);
         lua_replace(L, -2);
         lua_setfield(L, LUA_REGISTRYINDEX, "ttail.flutter.damping");   /* anchor until the next call */
         d->kind = TT_DAMP_ZETA;
@@ -374,12 +462,6 @@ static void progress(void *ctx, int done, int total)
 
 /* ---- the common solve ---- */
 
-static void fail_prefixed(lua_State *L, const char *func, const tt_err *err)
-{
-    if (err->code == TT_EINVAL || err->code == TT_ENOMEM) luaL_error(L, "%s: %s", func, err->msg);
-    if (err->code == TT_EINTR) luaL_error(L, "interrupted");
-}
-
 int tt_l_flutter_run(lua_State *L, const char *func, const tt_flutter_sys *sys0,
                      const tt_flutter_opts *o0, const tt_flutter_damping *d, int show_progress,
                      tt_flutter_result **out)
@@ -396,7 +478,7 @@ int tt_l_flutter_run(lua_State *L, const char *func, const tt_flutter_sys *sys0,
         if (!D) luaL_error(L, "%s: out of memory", func);
         tt_l_pushmatrix(L, D);
         tt_mat *C = d->structural ? NULL : D, *KI = d->structural ? D : NULL;
-        if (tt_flutter_damping_apply(d, sys.M, sys.K, &C, &KI, &err)) luaL_error(L, "%s: %s", func, err.msg);
+        if (tt_flutter_damping_apply(d, sys.M, sys.K, &C, &KI, &err)) tt_l_fail(L, func, &err);
         if (d->structural) sys.KI = D; else sys.C = D;
     }
     progress_state ps = { now(), 0, show_progress && isatty(fileno(stderr)) };
@@ -404,13 +486,7 @@ int tt_l_flutter_run(lua_State *L, const char *func, const tt_flutter_sys *sys0,
     o.pctx = &ps;
     int rc = tt_flutter_solve(&sys, &o, out, &err);
     if (ps.shown) fputs("\n", stderr);
-    if (rc) {
-        fail_prefixed(L, func, &err);
-        luaL_pushfail(L);
-        lua_pushfstring(L, "%s: %s", func, err.msg);
-        return 2;
-    }
-    return 0;
+    return rc ? tt_l_fail(L, func, &err) : 0;
 }
 
 /* ---- Q tables owned by Lua (freed by __gc, so errors cannot leak them) ---- */
@@ -496,8 +572,87 @@ static int luaq_call(void *ctx, double k, tt_cmat *Q, tt_err *err)
     return TT_OK;
 }
 
-static const double default_k[] = { 0, 0.001, 0.005, 0.01, 0.02, 0.05, 0.1, 0.15, 0.2, 0.3,
-                                     0.4, 0.5, 0.6, 0.8, 1.0, 1.5, 2.0 };
+/* M, K, C, bref, rho, mach of ttail.flutter's modal system. */
+static void read_system(lua_State *L, int opt, const char *func, tt_flutter_sys *sys)
+{
+    memset(sys, 0, sizeof *sys);
+    sys->M = optmatrix(L, opt, func, "M", 1);
+    sys->K = optmatrix(L, opt, func, "K", 1);
+    sys->C = optmatrix(L, opt, func, "C", 0);
+    int n = sys->n = sys->M->rows;
+    if (sys->M->cols != n) luaL_error(L, "%s: option 'M' must be square (got %dx%d)", func, n, sys->M->cols);
+    if (sys->K->rows != n || sys->K->cols != n)
+        luaL_error(L, "%s: option 'K' is %dx%d, expected %dx%d like M", func, sys->K->rows, sys->K->cols, n, n);
+    if (sys->C && (sys->C->rows != n || sys->C->cols != n))
+        luaL_error(L, "%s: option 'C' is %dx%d, expected %dx%d like M", func, sys->C->rows, sys->C->cols, n, n);
+    sys->bref = tt_l_optnum(L, opt, func, "bref", 1);
+    if (!(sys->bref > 0)) tt_l_flutter_error(L, "%s: option 'bref' must be positive (got %g)", func, sys->bref);
+    sys->rho = tt_l_flutter_density(L, opt, func, -1);
+    sys->mach = tt_l_optnum(L, opt, func, "mach", 0);
+}
+
+/* Entry i of the option Q into Qi at *k: the function's value at kref[i],
+ * or the i-th {k=, Q=} of the list. */
+static void read_q_entry(lua_State *L, int qidx, int fn, const char *func, const tt_l_flutter_args *a,
+                         int i, double *k, tt_cmat *Qi)
+{
+    if (fn) {
+        *k = a->kref[i];
+        lua_pushvalue(L, qidx);
+        lua_pushnumber(L, *k);
+        if (lua_pcall(L, 1, 1, 0) != LUA_OK)
+            tt_l_flutter_error(L, "%s: option 'Q': Q(%g) raised: %s", func, *k, lua_tostring(L, -1));
+    } else {
+        if (lua_geti(L, qidx, i + 1) != LUA_TTABLE)
+            luaL_error(L, "%s: option 'Q': entry %d must be {k=, Q=}", func, i + 1);
+        *k = tt_l_reqnum(L, -1, func, "k");
+        if (!(*k >= 0)) tt_l_flutter_error(L, "%s: option 'Q': entry %d has k = %g < 0", func, i + 1, *k);
+        lua_getfield(L, -1, "Q");
+        lua_remove(L, -2);
+    }
+    char msg[256];
+    if (toq(L, -1, Qi->rows, *k, Qi, msg, sizeof msg)) luaL_error(L, "%s: %s", func, msg);
+    lua_pop(L, 1);
+}
+
+/* The option Q as a Lua-owned table: a function tabulated at kref, or a
+ * list of {k=, Q=} (whose range is then the K-sweep range unless kref is
+ * given). */
+static const tt_qtab *read_q_table(lua_State *L, int qidx, const char *func, tt_l_flutter_args *a, int n)
+{
+    int fn = lua_type(L, qidx) == LUA_TFUNCTION;
+    int nq = fn ? a->nk : (int)luaL_len(L, qidx);
+    if (nq < 1) luaL_error(L, "%s: option 'Q': empty table", func);
+    tt_cmat **Qs = lua_newuserdatauv(L, (size_t)nq * sizeof *Qs, 0);
+    double *ks = lua_newuserdatauv(L, (size_t)nq * sizeof *ks, 0);
+    luaL_checkstack(L, nq + 8, "too many reduced frequencies");   /* one cmatrix each */
+    double lo = INFINITY, hi = 0;
+    for (int i = 0; i < nq; i++) {
+        if (!(Qs[i] = tt_cmat_alloc(n, n))) luaL_error(L, "%s: out of memory", func);
+        tt_l_pushcmatrix(L, Qs[i]);          /* owned by Lua until the table copies it */
+        read_q_entry(L, qidx, fn, func, a, i, &ks[i], Qs[i]);
+        if (ks[i] > 0 && ks[i] < lo) lo = ks[i];
+        if (ks[i] > hi) hi = ks[i];
+    }
+    if (!fn && !a->kref_given) { a->o.klo = isfinite(lo) ? lo : 0; a->o.khi = hi; }
+    tt_err err = { 0 };
+    tt_qtab **tab = tt_l_flutter_newtable(L);
+    if (!(*tab = tt_qtab_alloc(n, nq, ks, Qs, a->interp, &err))) tt_l_fail(L, func, &err);
+    return *tab;
+}
+
+/* What the result records of the inputs. */
+static void describe(tt_flutter_result *r, const char *label, const tt_flutter_damping *d, int n,
+                     const char *qtext)
+{
+    snprintf(r->method, sizeof r->method, "%s", label);
+    if (d->kind) {
+        static const char *kinds[] = { "", "zeta", "g", "rayleigh" };
+        snprintf(r->toggles, sizeof r->toggles, "damping=%s (%s)", kinds[d->kind],
+                 d->structural ? "structural" : "viscous");
+    }
+    snprintf(r->mesh, sizeof r->mesh, "%d modes; Q %s", n, qtext);
+}
 
 static int l_flutter(lua_State *L)
 {
@@ -508,136 +663,32 @@ static int l_flutter(lua_State *L)
     luaL_checktype(L, 1, LUA_TTABLE);
     tt_l_checkopts(L, 1, func, known, 0);
     lua_settop(L, 1);
-    tt_flutter_sys sys = { 0 };
-    tt_flutter_opts o;
-    tt_flutter_opts_init(&o);
-    sys.M = optmatrix(L, 1, func, "M", 1);
-    sys.K = optmatrix(L, 1, func, "K", 1);
-    sys.C = optmatrix(L, 1, func, "C", 0);
-    int n = sys.n = sys.M->rows;
-    if (sys.M->cols != n) luaL_error(L, "%s: option 'M' must be square (got %dx%d)", func, n, sys.M->cols);
-    if (sys.K->rows != n || sys.K->cols != n)
-        luaL_error(L, "%s: option 'K' is %dx%d, expected %dx%d like M", func, sys.K->rows, sys.K->cols, n, n);
-    if (sys.C && (sys.C->rows != n || sys.C->cols != n))
-        luaL_error(L, "%s: option 'C' is %dx%d, expected %dx%d like M", func, sys.C->rows, sys.C->cols, n, n);
-    sys.bref = tt_l_optnum(L, 1, func, "bref", 1);
-    if (!(sys.bref > 0)) tt_l_flutter_error(L, "%s: option 'bref' must be positive (got %g)", func, sys.bref);
-    sys.rho = tt_l_flutter_density(L, 1, func, -1);
-    sys.mach = tt_l_optnum(L, 1, func, "mach", 0);
-    const char *sname = tt_l_optstr(L, 1, func, "solver", tt_l_session_str(L, "solver", "pk"));
-    if (!strcmp(sname, "eig")) sname = "pk";    /* the session solver of "uvlm" */
-    if ((o.solver = tt_flutter_solver_from_name(sname)) < 0)
-        luaL_error(L, "%s: option 'solver' must be \"pk\", \"pkb\", \"k\", \"ke\" or \"g\" (got \"%s\")", func, sname);
-    int ksw = tt_flutter_solver_is_ksweep(o.solver);
-    double *V;
-    int nV = tt_l_flutter_list(L, 1, func, "V", &V);     /* buffer at the stack top */
-    if (nV < 0 && !ksw) luaL_error(L, "%s: option 'V' is required", func);
-    if (nV == 0) luaL_error(L, "%s: option 'V': empty speed list", func);
-    if (nV > 0) {
-        for (int i = 0; i < nV; i++)
-            if (!(V[i] > 0)) tt_l_flutter_error(L, "%s: option 'V': speed %g must be positive", func, V[i]);
-        nV = tt_l_flutter_sortspeeds(V, nV);
-        o.V = V;
-        o.nV = nV;
-    }
-    double *kref;
-    int nk = tt_l_flutter_list(L, 1, func, "kref", &kref);
-    if (nk == 0) luaL_error(L, "%s: option 'kref': empty list", func);
-    if (nk < 0) { kref = (double *)default_k; nk = sizeof default_k / sizeof default_k[0]; }
-    for (int i = 0; i < nk; i++)
-        if (!(kref[i] >= 0)) tt_l_flutter_error(L, "%s: option 'kref': k = %g must be >= 0", func, kref[i]);
+    tt_flutter_sys sys;
+    read_system(L, 1, func, &sys);
+    tt_l_flutter_args a;
+    tt_l_flutter_read(L, 1, func, TT_L_DLM_SOLVERS, &a);
     int exact = tt_l_optbool(L, 1, func, "exact", 0);
-    const char *interp = tt_l_optstr(L, 1, func, "interp", "linear");
-    if (strcmp(interp, "linear") && strcmp(interp, "spline"))
-        luaL_error(L, "%s: option 'interp' must be \"linear\" or \"spline\" (got \"%s\")", func, interp);
-    o.nksweep = tt_l_optint(L, 1, func, "nk", o.nksweep);
-    if (o.nksweep < 2) luaL_error(L, "%s: option 'nk' must be at least 2", func);
-    o.vtol = tt_l_optnum(L, 1, func, "vtol", o.vtol);
-    if (!(o.vtol > 0 && o.vtol < 0.1)) luaL_error(L, "%s: option 'vtol' must be in (0, 0.1)", func);
-    int prog = tt_l_optbool(L, 1, func, "progress", 1);
     const char *label = tt_l_optstr(L, 1, func, "method", "user");
     tt_flutter_damping damp;
     tt_l_flutter_damping(L, 1, func, &damp);
-    /* K, KE sweep the range of the reduced frequencies given */
-    double klo = INFINITY, khi = 0;
-    for (int i = 0; i < nk; i++) {
-        if (kref[i] > 0 && kref[i] < klo) klo = kref[i];
-        if (kref[i] > khi) khi = kref[i];
-    }
-    o.klo = isfinite(klo) ? klo : 0;
-    o.khi = khi;
-
-    /* Q: a function (tabulated at kref, or called directly) or a table of {k=, Q=} */
     int qt = lua_getfield(L, 1, "Q");
     int qidx = lua_gettop(L);
-    tt_cmat **Qs = NULL;
-    double *ks = NULL;
-    int nq = 0;
     luaq_ctx qc = { L, qidx };
+    const char *qtext = "tabulated";
     if (qt == LUA_TFUNCTION && exact) {
         sys.fn = luaq_call;
         sys.ctx = &qc;
+        qtext = "called directly";
     } else if (qt == LUA_TFUNCTION || qt == LUA_TTABLE) {
-        nq = qt == LUA_TFUNCTION ? nk : (int)luaL_len(L, qidx);
-        if (nq < 1) luaL_error(L, "%s: option 'Q': empty table", func);
-        Qs = lua_newuserdatauv(L, (size_t)nq * sizeof *Qs, 0);
-        ks = lua_newuserdatauv(L, (size_t)nq * sizeof *ks, 0);
-        luaL_checkstack(L, nq + 8, "too many reduced frequencies");   /* one cmatrix each */
-        for (int i = 0; i < nq; i++) {
-            tt_cmat *Q = tt_cmat_alloc(n, n);
-            if (!Q) luaL_error(L, "%s: out of memory", func);
-            tt_l_pushcmatrix(L, Q);          /* owned by Lua until the table copies it */
-            Qs[i] = Q;
-            if (qt == LUA_TFUNCTION) {
-                ks[i] = kref[i];
-                lua_pushvalue(L, qidx);
-                lua_pushnumber(L, ks[i]);
-                if (lua_pcall(L, 1, 1, 0) != LUA_OK)
-                    tt_l_flutter_error(L, "%s: option 'Q': Q(%g) raised: %s", func, ks[i], lua_tostring(L, -1));
-            } else {
-                if (lua_geti(L, qidx, i + 1) != LUA_TTABLE)
-                    luaL_error(L, "%s: option 'Q': entry %d must be {k=, Q=}", func, i + 1);
-                ks[i] = tt_l_reqnum(L, -1, func, "k");
-                if (!(ks[i] >= 0)) tt_l_flutter_error(L, "%s: option 'Q': entry %d has k = %g < 0", func, i + 1, ks[i]);
-                lua_getfield(L, -1, "Q");
-                lua_remove(L, -2);
-            }
-            char msg[256];
-            if (toq(L, -1, n, ks[i], Q, msg, sizeof msg)) luaL_error(L, "%s: %s", func, msg);
-            lua_pop(L, 1);
-        }
-        if (qt == LUA_TTABLE) {     /* the table's range is the K-sweep range */
-            double lo = INFINITY, hi = 0;
-            for (int i = 0; i < nq; i++) {
-                if (ks[i] > 0 && ks[i] < lo) lo = ks[i];
-                if (ks[i] > hi) hi = ks[i];
-            }
-            lua_getfield(L, 1, "kref");
-            int given = !lua_isnil(L, -1);
-            lua_pop(L, 1);
-            if (!given) { o.klo = isfinite(lo) ? lo : 0; o.khi = hi; }
-        }
+        sys.tab = read_q_table(L, qidx, func, &a, sys.n);
+        if (qt == LUA_TTABLE) qtext = "from a table";
     } else {
         luaL_error(L, "%s: option 'Q' must be a function(k) or a list of {k=, Q=}", func);
     }
-    if (Qs) {
-        tt_err err = { 0 };
-        tt_qtab **tab = tt_l_flutter_newtable(L);
-        if (!(*tab = tt_qtab_alloc(n, nq, ks, Qs, interp[0] == 's', &err)))
-            luaL_error(L, "%s: %s", func, err.msg);
-        sys.tab = *tab;
-    }
     tt_flutter_result *r;
-    int nret = tt_l_flutter_run(L, func, &sys, &o, &damp, prog, &r);
+    int nret = tt_l_flutter_run(L, func, &sys, &a.o, &damp, a.progress, &r);
     if (nret) return nret;
-    snprintf(r->method, sizeof r->method, "%s", label);
-    if (damp.kind) {
-        static const char *kinds[] = { "", "zeta", "g", "rayleigh" };
-        snprintf(r->toggles, sizeof r->toggles, "damping=%s (%s)", kinds[damp.kind],
-                 damp.structural ? "structural" : "viscous");
-    }
-    snprintf(r->mesh, sizeof r->mesh, "%d modes; Q %s", n,
-             exact ? "called directly" : Qs && qt == LUA_TTABLE ? "from a table" : "tabulated");
+    describe(r, label, &damp, sys.n, qtext);
     tt_l_pushflutter(L, r);
     return 1;
 }
@@ -674,16 +725,16 @@ void tt_l_flutter_open(lua_State *L, int mod)
         { "__gc", result_gc }, { "__close", result_gc }, { "__tostring", result_tostring },
         { NULL, NULL } };
     static const luaL_Reg methods[] = { { "eigen", result_eigen }, { NULL, NULL } };
-    luaL_newmetatable(L, TT_FLUTTER_MT);
-    luaL_setfuncs(L, meta, 0);
-    lua_newtable(L);
-    luaL_setfuncs(L, methods, 0);
+    static const luaL_Reg qtab_meta[] = { { "__gc", qtab_gc }, { NULL, NULL } };
+    static const luaL_Reg none[] = { { NULL, NULL } };
+    /* fields first, then the C methods, then the Lua ones: __index is a
+     * closure over the methods table tt_l_newclass made */
+    tt_l_newclass(L, TT_FLUTTER_MT, meta, methods);
+    lua_getfield(L, -1, "__index");
     lua_pushcclosure(L, result_index, 1);
     lua_setfield(L, -2, "__index");
     lua_pop(L, 1);
-    luaL_newmetatable(L, QTAB_MT);
-    lua_pushcfunction(L, qtab_gc);
-    lua_setfield(L, -2, "__gc");
+    tt_l_newclass(L, QTAB_MT, qtab_meta, none);
     lua_pop(L, 1);
     lua_pushcfunction(L, l_flutter);
     lua_setfield(L, mod, "flutter");
@@ -701,7 +752,3 @@ void tt_l_flutter_open(lua_State *L, int mod)
     lua_pop(L, 1);
 }
 
-void tt_l_flutter_methods(lua_State *L)
-{
-    tt_l_flutter_model_methods(L);
-}

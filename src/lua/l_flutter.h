@@ -1,4 +1,5 @@
-/* Shared by the flutter binding files (l_flutter.c, l_flutter_model.c). */
+/* Shared by the flutter binding files (l_flutter.c, l_flutter_model.c,
+ * l_uvlm.c): the one reader of each flutter option. */
 #ifndef TT_L_FLUTTER_H
 #define TT_L_FLUTTER_H
 
@@ -13,10 +14,35 @@ int tt_l_flutter_list(lua_State *L, int opt, const char *func, const char *key, 
 /* Density from rho= or altitude= (ISA), not both; rho is required when
  * def <= 0, else def is its default. */
 double tt_l_flutter_density(lua_State *L, int opt, const char *func, double def);
-/* Sort ascending and drop repeats; returns the new length. */
-int tt_l_flutter_sortspeeds(double *v, int n);
+/* Option 'V': positive speeds, sorted, repeats dropped, in a userdata left
+ * on the stack; returns their number, 0 when absent and not required. */
+int tt_l_flutter_speeds(lua_State *L, int opt, const char *func, int required, double **V);
 /* The damping / damping_as options (values anchored in the registry). */
 void tt_l_flutter_damping(lua_State *L, int opt, const char *func, tt_flutter_damping *d);
+
+/* The reduced frequencies at which the GAFs are tabulated when kref is not
+ * given: dense where T-tail and wing flutter lives (k of a few hundredths
+ * to a few tenths), k = 0 for divergence. */
+#define TT_L_DEFAULT_KREF { 0, 0.01, 0.02, 0.04, 0.06, 0.08, 0.1, 0.15, 0.2, 0.3, 0.5, 1.0 }
+
+/* The solver options of ttail.flutter and m:flutter, read in one place:
+ * solver (among the mask of solvers, 1 << tt_flutter_solver, the session's
+ * when it is one of them), V, kref, interp, nk, vtol, progress. Buffers are
+ * left on the stack. klo and khi span the positive kref. */
+typedef struct tt_l_flutter_args {
+    tt_flutter_opts o;
+    const double *kref;
+    int nk;
+    int kref_given;
+    tt_qtab_interp interp;
+    int progress;
+} tt_l_flutter_args;
+#define TT_L_DLM_SOLVERS ((1u << TT_SOLVER_PK) | (1u << TT_SOLVER_PKB) | (1u << TT_SOLVER_K) \
+                          | (1u << TT_SOLVER_KE) | (1u << TT_SOLVER_G))
+void tt_l_flutter_read(lua_State *L, int opt, const char *func, unsigned solvers, tt_l_flutter_args *a);
+/* Option 'solver' alone, for methods that read no table options. */
+int tt_l_flutter_solver(lua_State *L, int opt, const char *func, unsigned solvers);
+
 /* A Lua-owned slot for a Q table (freed by __gc), pushed on the stack. */
 tt_qtab **tt_l_flutter_newtable(lua_State *L);
 /* Apply the damping, solve with a progress bar on a terminal. Returns 0
@@ -24,7 +50,5 @@ tt_qtab **tt_l_flutter_newtable(lua_State *L);
 int tt_l_flutter_run(lua_State *L, const char *func, const tt_flutter_sys *sys,
                      const tt_flutter_opts *o, const tt_flutter_damping *d, int show_progress,
                      tt_flutter_result **out);
-/* Registers m:flutter in the model method table on top of the stack. */
-void tt_l_flutter_model_methods(lua_State *L);
 
 #endif

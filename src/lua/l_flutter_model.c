@@ -1,8 +1,8 @@
-/* m:flutter: flutter of a ttail model. "dlm": mass-normalised modes of the
- * structure (M = I, K = diag(omega^2)) and doublet-lattice GAFs tabulated
- * at the reduced frequencies kref, then the solvers of flutter.c; "aim"
- * and "csir" the same with the T-tail terms of tterms.h added to the GAFs.
- * "uvlm" is dispatched to the UVLM binding's _flutter_uvlm model method. */
+/* m:flutter and the table of aerodynamic methods. "dlm": mass-normalised
+ * modes of the structure (M = I, K = diag(omega^2)) and doublet-lattice
+ * GAFs tabulated at the reduced frequencies kref, then the solvers of
+ * src/flutter; "aim" and "csir" the same with the T-tail terms of tterms.h
+ * added to the GAFs; "uvlm" is l_uvlm.c's. */
 #include <stdio.h>
 #include <string.h>
 #include <lua.h>
@@ -16,14 +16,88 @@
 #include "l_flutter.h"
 #include "tterms/tterms.h"
 
-#define MODES_MT "ttail.flutter.modes"
-
-/* Reduced frequencies of the GAF table: dense where T-tail and wing
- * flutter lives (k of a few hundredths to a few tenths), k = 0 for
- * divergence. */
-static const double dlm_default_k[] = { 0, 0.01, 0.02, 0.04, 0.06, 0.08, 0.1, 0.15, 0.2, 0.3,
-                                        0.5, 1.0 };
+#define MODES_MT "ttail.modes.slot"
 #define DLM_DEFAULT_NMODES 6
+
+static int flutter_dlm(lua_State *L);
+static int flutter_aim(lua_State *L);
+static int flutter_csir(lua_State *L);
+
+/* The one table of methods: m:flutter and m:gaf dispatch through it, and it
+ * is ttail.methods (the REPL's method command and help read that). */
+static const tt_l_method methods[] = {
+    { "dlm", "doublet lattice", flutter_dlm, tt_l_gaf_dlm, TT_L_DLM_SOLVERS },
+    { "aim", "DLM with appended T-tail terms", flutter_aim, tt_l_gaf_aim, TT_L_DLM_SOLVERS },
+    { "csir", "enhanced DLM", flutter_csir, tt_l_gaf_csir, TT_L_DLM_SOLVERS },
+    { "uvlm", "linearised unsteady vortex lattice in discrete-time state space", tt_l_flutter_uvlm,
+      tt_l_gaf_uvlm, 1u << TT_SOLVER_EIG },
+    { NULL, NULL, NULL, NULL, 0 } };
+
+/* What the solvers are, for help. */
+static const char *const solver_doc[TT_SOLVER_COUNT] = {
+    [TT_SOLVER_PK] = "p-k (Nastran, split Q)", [TT_SOLVER_PKB] = "British p-k",
+    [TT_SOLVER_K] = "k method (V-g)", [TT_SOLVER_KE] = "Nastran KE", [TT_SOLVER_G] = "g method",
+    [TT_SOLVER_EIG] = "eigenvalues of the state-space system (the solver for uvlm)" };
+
+const tt_l_method *tt_l_method_find(const char *name)
+{
+    for (const tt_l_method *mt = methods; mt->name; mt++)
+        if (strcmp(mt->name, name) == 0) return mt;
+    return NULL;
+}
+
+/* Raise "FUNC: unknown method 'NAME' (available: dlm, aim, ...)". */
+int tt_l_method_unknown(lua_State *L, const char *func, const char *name)
+{
+    luaL_Buffer b;
+    luaL_buffinit(L, &b);
+    for (const tt_l_method *mt = methods; mt->name; mt++) {
+        if (mt != methods) luaL_addstring(&b, ", ");
+        luaL_addstring(&b, mt->name);
+    }
+    luaL_pushresult(&b);
+    return luaL_error(L, "%s: unknown method '%s' (available: %s)", func, name, lua_tostring(L, -1));
+}
+
+static void push_names(lua_State *L, unsigned solvers)
+{
+    lua_newtable(L);
+    for (int s = 0, i = 0; s < TT_SOLVER_COUNT; s++)
+        if ((solvers >> s) & 1) {
+            lua_pushstring(L, tt_flutter_solver_name(s));
+            lua_rawseti(L, -2, ++i);
+        }
+}
+
+/* ttail.methods = { {name=, doc=, solvers={...}}, ... } and ttail.solvers
+ * = { {name=, doc=}, ... }. */
+void tt_l_methods_open(lua_State *L, int mod)
+{
+    lua_newtable(L);
+    for (int i = 0; methods[i].name; i++) {
+        lua_createtable(L, 0, 3);
+        lua_pushstring(L, methods[i].name);
+        lua_setfield(L, -2, "name");
+        lua_pushstring(L, methods[i].doc);
+        lua_setfield(L, -2, "doc");
+        push_names(L, methods[i].solvers);
+        lua_setfield(L, -2, "solvers");
+        lua_rawseti(L, -2, i + 1);
+    }
+    lua_setfield(L, mod, "methods");
+    lua_newtable(L);
+    for (int s = 0; s < TT_SOLVER_COUNT; s++) {
+        lua_createtable(L, 0, 2);
+        lua_pushstring(L, tt_flutter_solver_name(s));
+        lua_setfield(L, -2, "name");
+        lua_pushstring(L, solver_doc[s]);
+        lua_setfield(L, -2, "doc");
+        lua_rawseti(L, -2, s + 1);
+    }
+    lua_setfield(L, mod, "solvers");
+}
+
+/* ---- the model's modes, owned by a userdata (errors may unwind) ---- */
 
 static int modes_gc(lua_State *L)
 {
@@ -33,196 +107,184 @@ static int modes_gc(lua_State *L)
     return 0;
 }
 
-static tt_modes **new_modes_slot(lua_State *L)
+tt_modes *tt_l_model_modes(lua_State *L, tt_model *m, int nmodes, const char *func)
 {
     tt_modes **md = lua_newuserdatauv(L, sizeof *md, 0);
     *md = NULL;
-    if (luaL_newmetatable(L, MODES_MT)) {
-        lua_pushcfunction(L, modes_gc);
-        lua_setfield(L, -2, "__gc");
+    if (luaL_getmetatable(L, MODES_MT) == LUA_TNIL) {
+        static const luaL_Reg meta[] = { { "__gc", modes_gc }, { NULL, NULL } };
+        static const luaL_Reg none[] = { { NULL, NULL } };
+        lua_pop(L, 1);
+        tt_l_newclass(L, MODES_MT, meta, none);
     }
     lua_setmetatable(L, -2);
-    return md;
+    tt_err err = { 0 };
+    int nfree;
+    if (tt_struct_nfree(m->st, &nfree, &err)) tt_l_fail(L, func, &err);
+    if (nmodes > nfree)
+        luaL_error(L, "%s: option 'nmodes' = %d is more than the %d modes the structure has "
+                   "(its free degrees of freedom)", func, nmodes, nfree);
+    if (tt_struct_modes(m->st, nmodes, md, &err)) {
+        tt_l_fail(L, func, &err);
+        return NULL;
+    }
+    if ((*md)->n < nmodes)
+        luaL_error(L, "%s: option 'nmodes' = %d is more than the %d modes the structure has", func,
+                   nmodes, (*md)->n);
+    return *md;
 }
 
+/* ---- m:flutter{method = "dlm" | "aim" | "csir"} ---- */
 
-/* tmethod: 0 for the standard DLM, else TT_TTERMS_AIM / TT_TTERMS_CSIR. */
-static int flutter_dlm(lua_State *L, tt_model *m, int tmethod)
+typedef struct dlm_args {
+    tt_l_flutter_args fa;
+    int tmethod;                /* 0 for the standard DLM, else TT_TTERMS_AIM / TT_TTERMS_CSIR */
+    tt_tterms_opts tto;
+    tt_aero_opts ao;            /* incidence array on the stack */
+    tt_flutter_damping damp;
+    double rho;
+    int nmodes;
+} dlm_args;
+
+static const char *tmethod_name(int tmethod)
 {
-    const char *func = "m:flutter";
+    return tmethod == TT_TTERMS_AIM ? "aim" : tmethod == TT_TTERMS_CSIR ? "csir" : "dlm";
+}
+
+static void read_dlm_args(lua_State *L, const tt_model *m, const char *func, dlm_args *a)
+{
     static const char *const known[] = { "method", "solver", "V", "rho", "altitude", "mach",
         "nmodes", "damping", "damping_as", "floor", "quadratic", "chordwise", "incidence", "aoa",
         "kref", "interp", "nk", "vtol", "progress", "scheme", "sym", "cv", NULL };
     tt_l_checkopts(L, 2, func, known, 0);
     lua_getfield(L, 2, "cv");
-    if (!lua_isnil(L, -1) && tmethod != TT_TTERMS_AIM)
+    if (!lua_isnil(L, -1) && a->tmethod != TT_TTERMS_AIM)
         luaL_error(L, "%s: option 'cv' applies to method \"aim\" only", func);
     lua_pop(L, 1);
-    tt_tterms_opts tto;
-    tt_tterms_opts_init(&tto, tmethod);
-    tto.cv = tt_l_optnum(L, 2, func, "cv", tto.cv);
-    tt_flutter_opts o;
-    tt_flutter_opts_init(&o);
-    const char *sname = tt_l_optstr(L, 2, func, "solver", tt_l_session_str(L, "solver", "pk"));
-    if (!strcmp(sname, "eig")) sname = "pk";    /* the session default of "uvlm" */
-    if ((o.solver = tt_flutter_solver_from_name(sname)) < 0)
-        luaL_error(L, "%s: option 'solver' must be \"pk\", \"pkb\", \"k\", \"ke\" or \"g\" (got \"%s\")", func, sname);
-    int ksw = tt_flutter_solver_is_ksweep(o.solver);
-    double *V;
-    int nV = tt_l_flutter_list(L, 2, func, "V", &V);
-    if (nV < 0 && !ksw) luaL_error(L, "%s: option 'V' is required", func);
-    if (nV == 0) luaL_error(L, "%s: option 'V': empty speed list", func);
-    if (nV > 0) {
-        for (int i = 0; i < nV; i++)
-            if (!(V[i] > 0)) tt_l_flutter_error(L, "%s: option 'V': speed %g must be positive", func, V[i]);
-        o.nV = tt_l_flutter_sortspeeds(V, nV);
-        o.V = V;
-    }
-    double rho = tt_l_flutter_density(L, 2, func, -1);
-    int nmodes = tt_l_optint(L, 2, func, "nmodes", DLM_DEFAULT_NMODES);
-    if (nmodes < 1) luaL_error(L, "%s: option 'nmodes' must be at least 1 (got %d)", func, nmodes);
-    double *kref;
-    int nk = tt_l_flutter_list(L, 2, func, "kref", &kref);
-    if (nk == 0) luaL_error(L, "%s: option 'kref': empty list", func);
-    if (nk < 0) { kref = (double *)dlm_default_k; nk = sizeof dlm_default_k / sizeof dlm_default_k[0]; }
-    for (int i = 0; i < nk; i++)
-        if (!(kref[i] >= 0)) tt_l_flutter_error(L, "%s: option 'kref': k = %g must be >= 0", func, kref[i]);
-    const char *interp = tt_l_optstr(L, 2, func, "interp", "linear");
-    if (strcmp(interp, "linear") && strcmp(interp, "spline"))
-        luaL_error(L, "%s: option 'interp' must be \"linear\" or \"spline\" (got \"%s\")", func, interp);
-    o.nksweep = tt_l_optint(L, 2, func, "nk", o.nksweep);
-    if (o.nksweep < 2) luaL_error(L, "%s: option 'nk' must be at least 2", func);
-    o.vtol = tt_l_optnum(L, 2, func, "vtol", o.vtol);
-    if (!(o.vtol > 0 && o.vtol < 0.1)) luaL_error(L, "%s: option 'vtol' must be in (0, 0.1)", func);
-    int prog = tt_l_optbool(L, 2, func, "progress", 1);
-    int quad = tt_l_optbool(L, 2, func, "quadratic", tt_l_session_bool(L, "quadratic", 1));
-    int chord = tt_l_optbool(L, 2, func, "chordwise", tt_l_session_bool(L, "chordwise", 1));
-    tt_flutter_damping damp;
-    tt_l_flutter_damping(L, 2, func, &damp);
-    tt_aero_opts ao;
-    tt_l_aero_opts(L, 2, func, m, &ao);
+    tt_tterms_opts_init(&a->tto, a->tmethod);
+    a->tto.cv = tt_l_optnum(L, 2, func, "cv", a->tto.cv);
+    tt_l_flutter_read(L, 2, func, TT_L_DLM_SOLVERS, &a->fa);
+    a->rho = tt_l_flutter_density(L, 2, func, -1);
+    a->nmodes = tt_l_optint(L, 2, func, "nmodes", DLM_DEFAULT_NMODES);
+    if (a->nmodes < 1) luaL_error(L, "%s: option 'nmodes' must be at least 1 (got %d)", func, a->nmodes);
+    a->tto.quadratic = tt_l_optbool(L, 2, func, "quadratic", tt_l_option_bool(L, "quadratic"));
+    a->tto.chordwise = tt_l_optbool(L, 2, func, "chordwise", tt_l_option_bool(L, "chordwise"));
+    tt_l_flutter_damping(L, 2, func, &a->damp);
+    tt_l_aero_opts(L, 2, func, m, &a->ao);
     if (tt_aero_nsurfaces(m->aero) < 1) luaL_error(L, "%s: the model has no lifting surfaces", func);
+    if (a->tmethod && a->ao.ysym)
+        luaL_error(L, "%s: option 'sym': half models are not supported by method \"%s\"", func,
+                   tmethod_name(a->tmethod));
+}
 
-    tt_err err = { 0 };
-    int nfree;
-    if (tt_struct_nfree(m->st, &nfree, &err)) luaL_error(L, "%s: %s", func, err.msg);
-    if (nmodes > nfree)
-        luaL_error(L, "%s: option 'nmodes' = %d is more than the %d modes the structure has "
-                   "(its free degrees of freedom)", func, nmodes, nfree);
-    tt_modes **md = new_modes_slot(L);
-    if (tt_struct_modes(m->st, nmodes, md, &err)) {
-        if (err.code == TT_EINVAL || err.code == TT_ENOMEM) luaL_error(L, "%s: %s", func, err.msg);
-        return tt_l_fail(L, NULL, &err);
-    }
-    if ((*md)->n < nmodes)
-        luaL_error(L, "%s: option 'nmodes' = %d is more than the %d modes the structure has", func,
-                   nmodes, (*md)->n);
-    int n = nmodes;
-    tt_mat *M = tt_mat_alloc(n, n), *K = M ? tt_mat_alloc(n, n) : NULL;
-    if (!K) { tt_mat_free(M); luaL_error(L, "%s: out of memory", func); }
-    tt_l_pushmatrix(L, M);
-    tt_l_pushmatrix(L, K);
+/* M = diag(generalised mass), K = M diag(omega^2), Lua-owned. */
+static void modal_matrices(lua_State *L, const tt_modes *md, int n, const char *func, tt_mat **M,
+                           tt_mat **K)
+{
+    *M = tt_mat_alloc(n, n);
+    *K = *M ? tt_mat_alloc(n, n) : NULL;
+    if (!*K) { tt_mat_free(*M); luaL_error(L, "%s: out of memory", func); }
+    tt_l_pushmatrix(L, *M);
+    tt_l_pushmatrix(L, *K);
     for (int i = 0; i < n; i++) {
-        double gm = (*md)->genmass ? (*md)->genmass[i] : 1;
-        TT_AT(M, i, i) = gm;
-        TT_AT(K, i, i) = gm * (*md)->omega[i] * (*md)->omega[i];
+        double gm = md->genmass ? md->genmass[i] : 1;
+        TT_AT(*M, i, i) = gm;
+        TT_AT(*K, i, i) = gm * md->omega[i] * md->omega[i];
     }
-    /* the GAFs, straight into a Lua-owned table */
+}
+
+/* The GAFs at kref, straight into a Lua-owned table. */
+static const tt_qtab *gaf_table(lua_State *L, tt_model *m, const tt_modes *md, const char *func,
+                                const dlm_args *a)
+{
+    int n = a->nmodes, nk = a->fa.nk;
     tt_cmat **Q = lua_newuserdatauv(L, (size_t)nk * sizeof *Q, 0);
     memset(Q, 0, (size_t)nk * sizeof *Q);
     tt_qtab **tab = tt_l_flutter_newtable(L);
-    tto.quadratic = quad;
-    tto.chordwise = chord;
-    if (tmethod && ao.ysym) luaL_error(L, "%s: option 'sym': half models are not supported by method \"%s\"",
-                                       func, tmethod == TT_TTERMS_AIM ? "aim" : "csir");
-    int rc = tmethod ? tt_tterms_gaf(m, *md, n, kref, nk, &ao, &tto, Q, &err)
-                     : tt_aero_gaf(m, *md, n, kref, nk, &ao, Q, &err);
-    if (!rc) *tab = tt_qtab_alloc(n, nk, kref, Q, interp[0] == 's', &err);
+    tt_err err = { 0 };
+    int rc = a->tmethod ? tt_tterms_gaf(m, md, n, a->fa.kref, nk, &a->ao, &a->tto, Q, &err)
+                        : tt_aero_gaf(m, md, n, a->fa.kref, nk, &a->ao, Q, &err);
+    if (!rc) *tab = tt_qtab_alloc(n, nk, a->fa.kref, Q, a->fa.interp, &err);
     for (int i = 0; i < nk; i++) tt_cmat_free(Q[i]);
     if (rc || !*tab) {
-        if (err.code == TT_EINVAL || err.code == TT_ENOMEM) luaL_error(L, "%s: %s", func, err.msg);
-        return tt_l_fail(L, NULL, &err);
+        tt_l_fail(L, func, &err);
+        return NULL;
     }
-    double klo = 0, khi = 0;
-    for (int i = 0; i < nk; i++) {
-        if (kref[i] > 0 && (klo == 0 || kref[i] < klo)) klo = kref[i];
-        if (kref[i] > khi) khi = kref[i];
-    }
-    o.klo = klo;
-    o.khi = khi;
-    tt_flutter_sys sys = { .n = n, .M = M, .K = K, .bref = m->bref, .rho = rho, .mach = ao.mach,
-                           .tab = *tab };
-    tt_flutter_result *r;
-    int nret = tt_l_flutter_run(L, func, &sys, &o, &damp, prog, &r);
-    if (nret) return nret;
-    snprintf(r->method, sizeof r->method, "%s",
-             tmethod == TT_TTERMS_AIM ? "aim" : tmethod == TT_TTERMS_CSIR ? "csir" : "dlm");
+    return *tab;
+}
+
+/* The toggles of the result: the aerodynamic options and the terms each
+ * reconstruction adds (tterms.h, tterms.c). */
+static void describe(tt_flutter_result *r, const tt_model *m, const dlm_args *a)
+{
+    const tt_aero_opts *ao = &a->ao;
+    int quad = a->tto.quadratic, chord = a->tto.chordwise;
     char mesh[96];
     tt_aero_describe(m->aero, mesh, sizeof mesh);
-    snprintf(r->mesh, sizeof r->mesh, "%s; %d modes; Q at %d k (%s)", mesh, n, nk, interp);
-    int len = snprintf(r->toggles, sizeof r->toggles, "floor=%s scheme=%s aoa=%g",
-                       ao.floor ? "on" : "off", ao.quartic ? "quartic" : "parabolic", ao.aoa);
-    for (int i = 0; i < ao.nincidence && len < (int)sizeof r->toggles; i++)
-        if (ao.incidence[i] != 0)
-            len += snprintf(r->toggles + len, sizeof r->toggles - len, " %s=%gdeg",
-                            tt_aero_surface(m->aero, i)->name, ao.incidence[i]);
-    /* the terms each reconstruction adds (tterms.h, tterms.c) */
-    if (len < (int)sizeof r->toggles && tmethod == TT_TTERMS_AIM)
-        len += snprintf(r->toggles + len, sizeof r->toggles - len,
-                        " quadratic=%s chordwise=%s cv=%g terms=tilt,qvel,sideslip%s",
-                        quad ? "on" : "off", chord ? "on" : "off", tto.cv, quad ? ",quad" : "");
-    else if (len < (int)sizeof r->toggles && tmethod == TT_TTERMS_CSIR)
-        len += snprintf(r->toggles + len, sizeof r->toggles - len,
+    snprintf(r->method, sizeof r->method, "%s", tmethod_name(a->tmethod));
+    snprintf(r->mesh, sizeof r->mesh, "%s; %d modes; Q at %d k (%s)", mesh, a->nmodes, a->fa.nk,
+             a->fa.interp == TT_QTAB_SPLINE ? "spline" : "linear");
+    size_t cap = sizeof r->toggles;
+    int len = snprintf(r->toggles, cap, "floor=%s scheme=%s aoa=%g", ao->floor ? "on" : "off",
+                       ao->quartic ? "quartic" : "parabolic", ao->aoa);
+    for (int i = 0; i < ao->nincidence && len < (int)cap; i++)
+        if (ao->incidence[i] != 0)
+            len += snprintf(r->toggles + len, cap - len, " %s=%gdeg", tt_aero_surface(m->aero, i)->name,
+                            ao->incidence[i]);
+    if (len < (int)cap && a->tmethod == TT_TTERMS_AIM)
+        len += snprintf(r->toggles + len, cap - len, " quadratic=%s chordwise=%s cv=%g terms=tilt,qvel,sideslip%s",
+                        quad ? "on" : "off", chord ? "on" : "off", a->tto.cv, quad ? ",quad" : "");
+    else if (len < (int)cap && a->tmethod == TT_TTERMS_CSIR)
+        len += snprintf(r->toggles + len, cap - len,
                         " quadratic=%s chordwise=%s terms=bc(v0,grad,geom),kj(bound,chord,dv)%s",
                         quad ? "on" : "off", chord ? "on" : "off", quad ? ",quad" : "");
-    else if (len < (int)sizeof r->toggles)
-        len += snprintf(r->toggles + len, sizeof r->toggles - len, " (quadratic=%s chordwise=%s: no effect on dlm)",
+    else if (len < (int)cap)
+        len += snprintf(r->toggles + len, cap - len, " (quadratic=%s chordwise=%s: no effect on dlm)",
                         quad ? "on" : "off", chord ? "on" : "off");
-    if (damp.kind && len < (int)sizeof r->toggles)
-        snprintf(r->toggles + len, sizeof r->toggles - len, " damping=%s",
-                 damp.structural ? "structural" : "viscous");
+    if (a->damp.kind && len < (int)cap)
+        snprintf(r->toggles + len, cap - len, " damping=%s", a->damp.structural ? "structural" : "viscous");
+}
+
+static int flutter_doublet(lua_State *L, int tmethod)
+{
+    const char *func = "m:flutter";
+    tt_model *m = tt_l_checkmodel(L, 1);
+    dlm_args a = { .tmethod = tmethod };
+    read_dlm_args(L, m, func, &a);
+    const tt_modes *md = tt_l_model_modes(L, m, a.nmodes, func);
+    if (!md) return 2;
+    tt_mat *M, *K;
+    modal_matrices(L, md, a.nmodes, func, &M, &K);
+    const tt_qtab *tab = gaf_table(L, m, md, func, &a);
+    if (!tab) return 2;
+    tt_flutter_sys sys = { .n = a.nmodes, .M = M, .K = K, .bref = m->bref, .rho = a.rho,
+                           .mach = a.ao.mach, .tab = tab };
+    tt_flutter_result *r;
+    int nret = tt_l_flutter_run(L, func, &sys, &a.fa.o, &a.damp, a.fa.progress, &r);
+    if (nret) return nret;
+    describe(r, m, &a);
     tt_l_pushflutter(L, r);
     return 1;
 }
 
-/* Is the UVLM method registered in the model's method table? Pushes it. */
-static int uvlm_method(lua_State *L)
-{
-    int top = lua_gettop(L), found = 0;
-    luaL_getmetatable(L, TT_MODEL_MT);
-    if (lua_istable(L, -1) && lua_getfield(L, -1, "methods") == LUA_TTABLE
-        && lua_getfield(L, -1, "_flutter_uvlm") == LUA_TFUNCTION) {
-        lua_replace(L, top + 1);
-        found = 1;
-    }
-    lua_settop(L, top + found);
-    return found;
-}
+static int flutter_dlm(lua_State *L) { return flutter_doublet(L, 0); }
+static int flutter_aim(lua_State *L) { return flutter_doublet(L, TT_TTERMS_AIM); }
+static int flutter_csir(lua_State *L) { return flutter_doublet(L, TT_TTERMS_CSIR); }
 
+/* m:flutter{method = ...}: the method's function, called from C. */
 static int m_flutter(lua_State *L)
 {
-    tt_model *m = tt_l_checkmodel(L, 1);
+    tt_l_checkmodel(L, 1);
     if (lua_isnoneornil(L, 2)) { lua_settop(L, 1); lua_newtable(L); }
     luaL_checktype(L, 2, LUA_TTABLE);
     lua_settop(L, 2);
-    const char *method = tt_l_optstr(L, 2, "m:flutter", "method", tt_l_session_str(L, "method", "dlm"));
-    if (!strcmp(method, "dlm")) return flutter_dlm(L, m, 0);
-    if (!strcmp(method, "aim")) return flutter_dlm(L, m, TT_TTERMS_AIM);
-    if (!strcmp(method, "csir")) return flutter_dlm(L, m, TT_TTERMS_CSIR);
-    int top = lua_gettop(L);
-    int have_uvlm = uvlm_method(L);
-    if (!strcmp(method, "uvlm")) {
-        if (!have_uvlm) return luaL_error(L, "m:flutter: method 'uvlm' is not available");
-        lua_pushvalue(L, 1);
-        lua_pushvalue(L, 2);
-        lua_call(L, 2, LUA_MULTRET);
-        return lua_gettop(L) - top;
-    }
-    return luaL_error(L, "m:flutter: unknown method '%s' (available: %s)", method,
-                      have_uvlm ? "dlm, uvlm, aim, csir" : "dlm, aim, csir");
+    const char *name = tt_l_optstr(L, 2, "m:flutter", "method", tt_l_option_str(L, "method"));
+    const tt_l_method *mt = tt_l_method_find(name);
+    if (!mt) return tt_l_method_unknown(L, "m:flutter", name);
+    return mt->flutter(L);
 }
 
-void tt_l_flutter_model_methods(lua_State *L)
+void tt_l_flutter_methods(lua_State *L)
 {
     lua_pushcfunction(L, m_flutter);
     lua_setfield(L, -2, "flutter");

@@ -6,6 +6,7 @@
 #include "config.h"
 #include "embedded.h"
 #include "lbind.h"
+#include "lutil.h"
 
 static const struct tt_embedded *find_embedded(const char *name)
 {
@@ -54,15 +55,45 @@ static void add_searcher(lua_State *L)
     lua_pop(L, 2);
 }
 
+/* The one table of session defaults: ttail.options starts from it, the
+ * REPL shows and documents the values from there, and the methods fall
+ * back on it when a key is cleared. A NULL text is a boolean. */
+static const struct session_default {
+    const char *key, *text;
+    int on;
+} session_defaults[] = {
+    { "floor", NULL, 0 }, { "quadratic", NULL, 1 }, { "chordwise", NULL, 1 },
+    { "method", "dlm", 0 }, { "solver", "pk", 0 },
+    { NULL, NULL, 0 } };
+
+static const struct session_default *session_default(const char *key)
+{
+    for (const struct session_default *d = session_defaults; d->key; d++)
+        if (strcmp(d->key, key) == 0) return d;
+    return NULL;
+}
+
+int tt_l_option_bool(lua_State *L, const char *key)
+{
+    const struct session_default *d = session_default(key);
+    return tt_l_session_bool(L, key, d ? d->on : 0);
+}
+
+const char *tt_l_option_str(lua_State *L, const char *key)
+{
+    const struct session_default *d = session_default(key);
+    return tt_l_session_str(L, key, d ? d->text : NULL);
+}
+
 static void new_options(lua_State *L, int mod)
 {
     /* Session toggles; the REPL commands and scripts change them. */
     lua_newtable(L);
-    lua_pushboolean(L, 0); lua_setfield(L, -2, "floor");
-    lua_pushboolean(L, 1); lua_setfield(L, -2, "quadratic");
-    lua_pushboolean(L, 1); lua_setfield(L, -2, "chordwise");
-    lua_pushliteral(L, "dlm"); lua_setfield(L, -2, "method");
-    lua_pushliteral(L, "pk"); lua_setfield(L, -2, "solver");
+    for (const struct session_default *d = session_defaults; d->key; d++) {
+        if (d->text) lua_pushstring(L, d->text);
+        else lua_pushboolean(L, d->on);
+        lua_setfield(L, -2, d->key);
+    }
     lua_pushvalue(L, -1);
     lua_setfield(L, LUA_REGISTRYINDEX, "ttail.options");
     lua_setfield(L, mod, "options");
@@ -80,6 +111,7 @@ int luaopen_ttail(lua_State *L)
     lua_pushliteral(L, TT_DATADIR);
     lua_setfield(L, mod, "datadir");
     new_options(L, mod);
+    tt_l_methods_open(L, mod);
     tt_l_matrix_open(L, mod);
     tt_l_plot_open(L, mod);
     tt_l_model_open(L, mod);

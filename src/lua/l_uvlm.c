@@ -1,5 +1,6 @@
-/* Lua bindings of the UVLM: m:statespace, m:_flutter_uvlm (called by
- * m:flutter{method="uvlm"}) and m:_gaf_uvlm (m:gaf{method="uvlm"}). */
+/* Lua bindings of the UVLM: m:statespace, and m:flutter{method = "uvlm"}
+ * and m:gaf{method = "uvlm"} (through the method table of
+ * l_flutter_model.c). */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -29,14 +30,17 @@ typedef struct {
     int nmodes;
     double *inc;            /* per surface, anchored as userdata on the stack */
     double rho, vtol;
-    int structural;         /* damping values are structural g (complex stiffness) */
+    tt_flutter_damping damp;
 } uvlm_args;
 
+/* The UVLM's options; with_k for m:gaf, which takes the option k. The
+ * damping is read before anything is allocated, applied once the modes are
+ * known (apply_damping). */
 static void read_args(lua_State *L, int idx, const char *func, tt_model *m, uvlm_args *a,
-                      tt_uvlm_scheme def_scheme)
+                      tt_uvlm_scheme def_scheme, int with_k)
 {
     tt_l_checkopts(L, idx, func, common_opts, 0);
-    if (strcmp(func, "gaf") != 0) {
+    if (!with_k) {
         if (lua_getfield(L, idx, "k") != LUA_TNIL) luaL_error(L, "%s: unknown option 'k'", func);
         lua_pop(L, 1);
     }
@@ -49,9 +53,9 @@ static void read_args(lua_State *L, int idx, const char *func, tt_model *m, uvlm
     if (strcmp(meth, "uvlm") != 0) luaL_error(L, "%s: option 'method' must be \"uvlm\" (got \"%s\")", func, meth);
     double mach = tt_l_optnum(L, idx, func, "mach", 0);
     if (mach != 0) luaL_error(L, "%s: option 'mach': the UVLM is incompressible (got %f)", func, mach);
-    a->o.floor = tt_l_optbool(L, idx, func, "floor", tt_l_session_bool(L, "floor", 0));
-    a->o.quadratic = tt_l_optbool(L, idx, func, "quadratic", tt_l_session_bool(L, "quadratic", 1));
-    a->o.chordwise = tt_l_optbool(L, idx, func, "chordwise", tt_l_session_bool(L, "chordwise", 1));
+    a->o.floor = tt_l_optbool(L, idx, func, "floor", tt_l_option_bool(L, "floor"));
+    a->o.quadratic = tt_l_optbool(L, idx, func, "quadratic", tt_l_option_bool(L, "quadratic"));
+    a->o.chordwise = tt_l_optbool(L, idx, func, "chordwise", tt_l_option_bool(L, "chordwise"));
     a->o.aoa = tt_l_optnum(L, idx, func, "aoa", 0);
     a->o.wake = tt_l_optnum(L, idx, func, "wake", a->o.wake);
     if (!(a->o.wake >= 2)) luaL_error(L, "%s: option 'wake': %f chords is shorter than two chords", func, a->o.wake);
@@ -72,87 +76,26 @@ static void read_args(lua_State *L, int idx, const char *func, tt_model *m, uvlm
     if (!(a->vtol > 0 && a->vtol < 0.1)) luaL_error(L, "%s: option 'vtol' must be in (0, 0.1)", func);
     /* the sweep takes seconds, so there is no progress output to switch */
     (void)tt_l_optbool(L, idx, func, "progress", 0);
-    const char *das = tt_l_optstr(L, idx, func, "damping_as", "viscous");
-    if (strcmp(das, "viscous") == 0) a->structural = 0;
-    else if (strcmp(das, "structural") == 0) a->structural = 1;
-    else luaL_error(L, "%s: option 'damping_as' must be \"viscous\" or \"structural\" (got \"%s\")", func, das);
-    const char *solver = tt_l_optstr(L, idx, func, "solver", "eig");
-    if (strcmp(solver, "eig") != 0)
-        luaL_error(L, "%s: option 'solver': the UVLM uses \"eig\" (got \"%s\")", func, solver);
+    tt_l_flutter_solver(L, idx, func, 1u << TT_SOLVER_EIG);
     a->inc = tt_l_incidence(L, idx, func, m);
+    tt_l_flutter_damping(L, idx, func, &a->damp);
 }
 
-/* damping = zeta | {zeta={...}} | {g={...}} | {alpha=, beta=}, read before
- * anything is allocated and turned into viscous ratios once the modes are known. */
-typedef struct { int kind; double z, al, be; int nl; double *list; } damp_spec;
-
-static void read_damping(lua_State *L, int idx, const char *func, damp_spec *d)
-{
-    memset(d, 0, sizeof *d);
-    int t = lua_getfield(L, idx, "damping");
-    if (t == LUA_TNUMBER) {
-        d->kind = 1;
-        d->z = lua_tonumber(L, -1);
-        if (!(d->z >= 0)) luaL_error(L, "%s: option 'damping' must be >= 0", func);
-    } else if (t == LUA_TTABLE) {
-        static const char *const known[] = { "zeta", "g", "alpha", "beta", NULL };
-        int dt = lua_gettop(L);
-        tt_l_checkopts(L, dt, "damping", known, 0);
-        int has_ab = lua_getfield(L, dt, "alpha") != LUA_TNIL;
-        has_ab |= lua_getfield(L, dt, "beta") != LUA_TNIL;
-        lua_pop(L, 2);
-        if (has_ab) {
-            d->kind = 2;
-            d->al = tt_l_optnum(L, dt, func, "alpha", 0);
-            d->be = tt_l_optnum(L, dt, func, "beta", 0);
-        } else {
-            for (int q = 0; q < 2; q++) {
-                const char *key = q ? "g" : "zeta";
-                int tt = lua_getfield(L, dt, key);
-                if (tt == LUA_TTABLE) {
-                    d->kind = q ? 4 : 3;
-                    d->nl = (int)luaL_len(L, -1);
-                    d->list = lua_newuserdatauv(L, sizeof(double) * (size_t)(d->nl + 1), 0);
-                    for (int j = 0; j < d->nl; j++) {
-                        lua_geti(L, -2, j + 1);
-                        double v = lua_tonumber(L, -1);
-                        if (!lua_isnumber(L, -1) || !(v >= 0))
-                            luaL_error(L, "%s: option 'damping': %s[%d] must be a number >= 0", func, key, j + 1);
-                        d->list[j] = q ? 0.5 * v : v;
-                        lua_pop(L, 1);
-                    }
-                    lua_setfield(L, LUA_REGISTRYINDEX, "ttail.uvlm.damping");   /* anchor */
-                } else if (tt != LUA_TNIL)
-                    luaL_error(L, "%s: option 'damping': %s must be a list", func, key);
-                lua_pop(L, 1);
-            }
-        }
-    } else if (t != LUA_TNIL)
-        luaL_error(L, "%s: option 'damping' must be a number or a table", func);
-    lua_pop(L, 1);
-}
-
-/* Viscous ratios (or structural g = 2 zeta with damping_as = "structural");
- * the last listed value repeats for further modes. */
-static void apply_damping(const damp_spec *d, int structural, tt_uvlm_sys *S)
+/* Viscous ratios, or structural g = 2 zeta with damping_as = "structural". */
+static void apply_damping(const tt_flutter_damping *d, tt_uvlm_sys *S)
 {
     for (int j = 0; j < S->n; j++) {
-        double z = 0;
-        if (d->kind == 1) z = d->z;
-        else if (d->kind == 2) z = d->al / (2 * S->omega[j]) + d->be * S->omega[j] / 2;
-        else if (d->kind >= 3 && d->nl > 0) z = d->list[j < d->nl ? j : d->nl - 1];
-        S->damp[j] = structural ? 0.0 : z;
-        S->gstruct[j] = structural ? 2.0 * z : 0.0;
+        double z = tt_flutter_damping_zeta(d, j, S->omega[j]);
+        S->damp[j] = d->structural ? 0.0 : z;
+        S->gstruct[j] = d->structural ? 2.0 * z : 0.0;
     }
 }
 
-static tt_uvlm_model *build(lua_State *L, tt_model *m, int idx, const char *func, uvlm_args *a, tt_err *err)
+static tt_uvlm_model *build(tt_model *m, uvlm_args *a, tt_err *err)
 {
     tt_uvlm_model *um = NULL;
-    damp_spec d;
-    read_damping(L, idx, func, &d);
     if (tt_uvlm_model_build(m, a->nmodes, a->inc, NULL, &a->o, &um, err)) return NULL;
-    apply_damping(&d, a->structural, um->sys);
+    apply_damping(&a->damp, um->sys);
     return um;
 }
 
@@ -166,31 +109,19 @@ static void mesh_text(const tt_uvlm_lattice *lat, const tt_uvlm_opts *o, char *b
     if (used < n) snprintf(buf + used, n - used, "; wake %g chords", o->wake);
 }
 
-/* Speeds as for the DLM methods (l_flutter.h): sorted, repeats dropped;
- * the buffer is a userdata left on the stack. */
-static int read_speeds(lua_State *L, int idx, const char *func, double **out)
+int tt_l_flutter_uvlm(lua_State *L)
 {
-    int n = tt_l_flutter_list(L, idx, func, "V", out);
-    if (n < 0) luaL_error(L, "%s: option 'V' (speeds) is required: a list or {from=, to=, step=}", func);
-    if (n == 0) luaL_error(L, "%s: option 'V': empty speed list", func);
-    for (int i = 0; i < n; i++)
-        if (!((*out)[i] > 0)) luaL_error(L, "%s: option 'V': speeds must be positive (got %f)", func, (*out)[i]);
-    return tt_l_flutter_sortspeeds(*out, n);
-}
-
-static int l_flutter_uvlm(lua_State *L)
-{
-    const char *func = "flutter";
+    const char *func = "m:flutter";
     tt_model *m = tt_l_checkmodel(L, 1);
     luaL_checktype(L, 2, LUA_TTABLE);
     uvlm_args a;
-    read_args(L, 2, func, m, &a, TT_UVLM_EXACT);
+    read_args(L, 2, func, m, &a, TT_UVLM_EXACT, 0);
     double *V;
-    int nV = read_speeds(L, 2, func, &V);
+    int nV = tt_l_flutter_speeds(L, 2, func, 1, &V);
     tt_err err;
     tt_err_clear(&err);
-    tt_uvlm_model *um = build(L, m, 2, func, &a, &err);
-    if (!um) return tt_l_fail(L, NULL, &err);
+    tt_uvlm_model *um = build(m, &a, &err);
+    if (!um) return tt_l_fail(L, func, &err);
     tt_flutter_result *r = NULL;
     int rc = tt_uvlm_flutter(um->sys, V, nV, a.rho, m->bref, a.vtol, &r, &err);
     if (!rc) {
@@ -200,26 +131,26 @@ static int l_flutter_uvlm(lua_State *L)
         mesh_text(um->lat, &a.o, r->mesh, sizeof r->mesh);
     }
     tt_uvlm_model_free(um);
-    if (rc) return tt_l_fail(L, NULL, &err);
+    if (rc) return tt_l_fail(L, func, &err);
     tt_l_pushflutter(L, r);
     return 1;
 }
 
 /* Q(k) per unit dynamic pressure, force = q Q xi: Q = 2 H(s = i k / bref). */
-static int l_gaf_uvlm(lua_State *L)
+int tt_l_gaf_uvlm(lua_State *L)
 {
-    const char *func = "gaf";
+    const char *func = "m:gaf";
     tt_model *m = tt_l_checkmodel(L, 1);
     luaL_checktype(L, 2, LUA_TTABLE);
     uvlm_args a;
-    read_args(L, 2, func, m, &a, TT_UVLM_EXACT);
+    read_args(L, 2, func, m, &a, TT_UVLM_EXACT, 1);
     int single;
     double *kl;
     int nk = tt_l_gaf_klist(L, 2, func, &kl, &single);
     tt_err err;
     tt_err_clear(&err);
-    tt_uvlm_model *um = build(L, m, 2, func, &a, &err);
-    if (!um) return tt_l_fail(L, NULL, &err);
+    tt_uvlm_model *um = build(m, &a, &err);
+    if (!um) return tt_l_fail(L, func, &err);
     if (!single) lua_createtable(L, nk, 0);
     for (int i = 0; i < nk; i++) {
         double k = kl[i];
@@ -234,7 +165,7 @@ static int l_gaf_uvlm(lua_State *L)
         if (!Q || tt_uvlm_transfer(um->sys, s, sig, Q, &err)) {
             tt_cmat_free(Q);
             tt_uvlm_model_free(um);
-            return Q ? tt_l_fail(L, NULL, &err) : luaL_error(L, "%s: out of memory", func);
+            return Q ? tt_l_fail(L, func, &err) : luaL_error(L, "%s: out of memory", func);
         }
         for (int q = 0; q < n * n; q++) Q->a[q] *= 2.0;
         tt_l_pushcmatrix(L, Q);
@@ -300,24 +231,24 @@ static void setnum(lua_State *L, const char *k, double v) { lua_pushnumber(L, v)
 
 static int l_statespace(lua_State *L)
 {
-    const char *func = "statespace";
+    const char *func = "m:statespace";
     tt_model *m = tt_l_checkmodel(L, 1);
     luaL_checktype(L, 2, LUA_TTABLE);
     uvlm_args a;
-    read_args(L, 2, func, m, &a, TT_UVLM_DISCRETE);
+    read_args(L, 2, func, m, &a, TT_UVLM_DISCRETE, 0);
     if (a.o.scheme != TT_UVLM_DISCRETE)
         luaL_error(L, "%s: option 'scheme': the state space is discrete-time", func);
     double V = tt_l_reqnum(L, 2, func, "V");
     if (!(V > 0)) luaL_error(L, "%s: option 'V' must be positive", func);
     tt_err err;
     tt_err_clear(&err);
-    if (a.structural) luaL_error(L, "%s: structural damping has no real discrete-time form", func);
-    tt_uvlm_model *um = build(L, m, 2, func, &a, &err);
-    if (!um) return tt_l_fail(L, NULL, &err);
+    if (a.damp.structural) luaL_error(L, "%s: structural damping has no real discrete-time form", func);
+    tt_uvlm_model *um = build(m, &a, &err);
+    if (!um) return tt_l_fail(L, func, &err);
     tt_mat *E, *A;
     if (tt_uvlm_statespace(um->sys, V, a.rho, &E, &A, &err)) {
         tt_uvlm_model_free(um);
-        return tt_l_fail(L, NULL, &err);
+        return tt_l_fail(L, func, &err);
     }
     const tt_uvlm_sys *S = um->sys;
     lua_createtable(L, 0, 16);
@@ -350,13 +281,11 @@ static int l_statespace(lua_State *L)
     setint(L, "xiddot", off);
     lua_setfield(L, -2, "blocks");
     tt_uvlm_model_free(um);
-    if (luaL_newmetatable(L, TT_SS_MT)) {
-        lua_createtable(L, 0, 1);
-        lua_pushcfunction(L, ss_write);
-        lua_setfield(L, -2, "write");
-        lua_setfield(L, -2, "__index");
-        lua_pushcfunction(L, ss_tostring);
-        lua_setfield(L, -2, "__tostring");
+    if (luaL_getmetatable(L, TT_SS_MT) == LUA_TNIL) {
+        static const luaL_Reg meta[] = { { "__tostring", ss_tostring }, { NULL, NULL } };
+        static const luaL_Reg methods[] = { { "write", ss_write }, { NULL, NULL } };
+        lua_pop(L, 1);
+        tt_l_newclass(L, TT_SS_MT, meta, methods);
     }
     lua_setmetatable(L, -2);
     return 1;
@@ -365,7 +294,7 @@ static int l_statespace(lua_State *L)
 void tt_l_uvlm_methods(lua_State *L)
 {
     static const luaL_Reg methods[] = {
-        { "statespace", l_statespace }, { "_flutter_uvlm", l_flutter_uvlm }, { "_gaf_uvlm", l_gaf_uvlm },
+        { "statespace", l_statespace },
         { NULL, NULL } };
     luaL_setfuncs(L, methods, 0);
 }

@@ -17,9 +17,42 @@ void tt_l_flutter_open(lua_State *L, int mod);   /* ttail.flutter, ttail.theodor
 
 void tt_l_struct_methods(lua_State *L);          /* m:beam, m:mass, m:clamp, m:modes (l_struct.c) */
 void tt_l_aero_methods(lua_State *L);            /* m:surface, m:steady, m:boxes, m:aic, m:gaf (l_aero.c) */
-void tt_l_flutter_methods(lua_State *L);         /* m:flutter                    (l_flutter.c) */
+void tt_l_flutter_methods(lua_State *L);         /* m:flutter                    (l_flutter_model.c) */
 void tt_l_uvlm_methods(lua_State *L);            /* m:statespace                 (l_uvlm.c) */
-void tt_l_csir_methods(lua_State *L);            /* m:_gaf_aim, m:_gaf_csir       (l_csir.c) */
+void tt_l_csir_methods(lua_State *L);            /* m:_steady_gforce (tests)     (l_csir.c) */
+
+/* The aerodynamic methods (l_flutter_model.c): one table that m:flutter and
+ * m:gaf dispatch through and that is ttail.methods. Adding a method is one
+ * row. Each function takes (model, options) at stack indices 1, 2 and names
+ * itself "m:flutter" / "m:gaf" in its errors. */
+typedef struct tt_l_method {
+    const char *name;
+    const char *doc;                /* one phrase, for help */
+    lua_CFunction flutter;          /* m:flutter{method = name} */
+    lua_CFunction gaf;              /* m:gaf{method = name} */
+    unsigned solvers;               /* mask of 1 << tt_flutter_solver */
+} tt_l_method;
+const tt_l_method *tt_l_method_find(const char *name);
+/* Raises "FUNC: unknown method 'NAME' (available: dlm, ...)". */
+int tt_l_method_unknown(lua_State *L, const char *func, const char *name);
+void tt_l_methods_open(lua_State *L, int mod);   /* ttail.methods, ttail.solvers */
+
+int tt_l_flutter_uvlm(lua_State *L);             /* (l_uvlm.c) */
+int tt_l_gaf_dlm(lua_State *L);                  /* (l_aero.c) */
+int tt_l_gaf_aim(lua_State *L);                  /* (l_csir.c) */
+int tt_l_gaf_csir(lua_State *L);                 /* (l_csir.c) */
+int tt_l_gaf_uvlm(lua_State *L);                 /* (l_uvlm.c) */
+
+/* The session options (l_ttail.c): ttail.options[key], or its default from
+ * the one table of session defaults when the key was cleared. */
+int tt_l_option_bool(lua_State *L, const char *key);
+const char *tt_l_option_str(lua_State *L, const char *key);
+
+/* The first nmodes modes of the model, owned by a userdata left on the
+ * stack (l_flutter_model.c); NULL with nil, message pushed on a numerical
+ * failure, raises on misuse. */
+struct tt_modes;
+struct tt_modes *tt_l_model_modes(lua_State *L, tt_model *m, int nmodes, const char *func);
 
 /* The incidence option of an analysis (l_aero.c): one angle per surface
  * [deg], owned by a userdata left on the stack. */
