@@ -199,7 +199,7 @@ t:near(rr.speed, rt.speed, 1e-9, "zero Rayleigh damping changes nothing")
 local isa = ttail.isa(0)
 t:near(isa.rho, 1.225, 1e-4, "ttail.isa(0).rho")
 t:near(ttail.isa(20000).rho, 0.0880349, 1e-4, "ttail.isa(20 km).rho")
-t:raises(function() ttail.isa(1e6) end, "altitude", "isa: altitude out of range")
+t:raises(function() ttail.isa(1e6) end, "ttail.isa: altitude 1e%+06 m outside %-5000", "isa: altitude out of range")
 -- a density sweep over altitude: each entry is the analysis at ISA density
 local sweep = ttail.density_sweep{ altitude = { 0, 5000 }, run = function(rho)
   return ttail.flutter{ M = M, K = K, Q = Q, rho = rho, V = { from = 0.5, to = 6, step = 0.1 } }

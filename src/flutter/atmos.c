@@ -13,7 +13,7 @@ int tt_isa_eval(double h, tt_isa *out, tt_err *err)
     static const double base[] = { 0, 11000, 20000, 32000, 47000, 51000, 71000, 84852 };
     static const double lapse[] = { -0.0065, 0, 0.001, 0.0028, 0, -0.0028, -0.002 };
     if (!(h >= -5000 && h <= base[7]))
-        return TT_ERR(err, TT_EINVAL, "ttail.isa: altitude %g m outside -5000 .. %g m", h, base[7]);
+        return TT_ERR(err, TT_EINVAL, "altitude %g m outside -5000 .. %g m", h, base[7]);
     double T = 288.15, p = 101325.0;
     int l = 0;
     for (; l < 6 && h > base[l + 1]; l++) {

@@ -276,7 +276,7 @@ double tt_l_flutter_density(lua_State *L, int opt, const char *func, double def)
         tt_isa a;
         tt_err err;
         tt_err_clear(&err);
-        if (tt_isa_eval(tt_l_reqnum(L, opt, func, "altitude"), &a, &err)) luaL_error(L, "%s: %s", func, err.msg);
+        if (tt_isa_eval(tt_l_reqnum(L, opt, func, "altitude"), &a, &err)) tt_l_fail(L, func, &err);
         rho = a.rho;
     } else if (def > 0) {
         rho = tt_l_optnum(L, opt, func, "rho", def);
@@ -710,7 +710,7 @@ static int l_isa(lua_State *L)
     double h = luaL_checknumber(L, 1);
     tt_isa a;
     tt_err err;
-    if (tt_isa_eval(h, &a, &err)) return luaL_error(L, "%s", err.msg);
+    if (tt_isa_eval(h, &a, &err)) return tt_l_fail(L, "ttail.isa", &err);
     lua_createtable(L, 0, 4);
     lua_pushnumber(L, a.rho); lua_setfield(L, -2, "rho");
     lua_pushnumber(L, a.T); lua_setfield(L, -2, "T");
