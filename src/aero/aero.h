@@ -42,6 +42,11 @@ int tt_aero_nsurfaces(const tt_aero *a);
 const tt_surface *tt_aero_surface(const tt_aero *a, int i);
 /* Index of the surface called name, -1 when there is none. */
 int tt_aero_find(const tt_aero *a, const char *name);
+/* Rotates the n points p in place by the incidence inc [deg] of surface s:
+ * about its own spanwise axis le[0]->le[1] through its pivot, positive
+ * moving the trailing edge against the normal (nose up for a wing defined
+ * left to right). The boxes and the UVLM lattice both incline with it. */
+void tt_surface_incline(const tt_surface *s, double inc, double (*p)[3], int n);
 /* Total number of boxes of all surfaces. */
 int tt_aero_nboxes(const tt_aero *a);
 
@@ -110,6 +115,9 @@ int tt_vlm_d0(const tt_boxes *b, const tt_aero_opts *o, tt_mat *D0, tt_err *err)
  * parabolic or quartic increment (physics.md §1.4-1.6), images included.
  * Parallel over receiving boxes with OpenMP. */
 int tt_dlm_ajj(const tt_boxes *b, double kdim, const tt_aero_opts *o, tt_cmat *A, tt_err *err);
+/* Qjj = -A^-1 in place, from the A of tt_dlm_ajj: the one place the AIC is
+ * inverted (m:aic times the two steps apart). */
+int tt_dlm_qjj_from_ajj(tt_cmat *A, tt_err *err);
 /* Qjj = -A^-1 (n x n, allocated here): dcp = Qjj w. Checks mach in [0,1),
  * kdim >= 0. */
 int tt_dlm_qjj(const tt_boxes *b, double kdim, const tt_aero_opts *o, tt_cmat **Q, tt_err *err);

@@ -26,7 +26,7 @@ static tt_modes *push_modes(lua_State *L, tt_model *m, int nmodes, const char *f
     tt_err err = { 0 };
     if (tt_aero_nboxes(m->aero) == 0) luaL_error(L, "%s: the model has no lifting surfaces", func);
     if (tt_aero_resolve(m->aero, m->st, &err)) {
-        tt_l_fail(L, NULL, &err);
+        tt_l_fail(L, func, &err);
         return NULL;
     }
     return tt_l_model_modes(L, m, nmodes, func);
@@ -44,7 +44,8 @@ static int gaf_tterms(lua_State *L, int method)
     lua_settop(L, 2);
     tt_l_checkopts(L, 2, func, known, 0);
     tt_tterms_opts t;
-    tt_tterms_opts_init(&t, method);
+    tt_tterms_opts_init(&t);
+    t.method = method;
     t.quadratic = tt_l_optbool(L, 2, func, "quadratic", tt_l_option_bool(L, "quadratic"));
     t.chordwise = tt_l_optbool(L, 2, func, "chordwise", tt_l_option_bool(L, "chordwise"));
     lua_getfield(L, 2, "cv");

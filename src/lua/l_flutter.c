@@ -491,23 +491,14 @@ int tt_l_flutter_run(lua_State *L, const char *func, const tt_flutter_sys *sys0,
 
 /* ---- Q tables owned by Lua (freed by __gc, so errors cannot leak them) ---- */
 
-#define QTAB_MT "ttail.qtable"
-
-static int qtab_gc(lua_State *L)
+static void qtab_release(void *slot)
 {
-    tt_qtab **t = luaL_checkudata(L, 1, QTAB_MT);
+    tt_qtab **t = slot;
     tt_qtab_free(*t);
     *t = NULL;
-    return 0;
 }
 
-tt_qtab **tt_l_flutter_newtable(lua_State *L)
-{
-    tt_qtab **t = lua_newuserdatauv(L, sizeof *t, 0);
-    *t = NULL;
-    luaL_setmetatable(L, QTAB_MT);
-    return t;
-}
+tt_qtab **tt_l_flutter_newtable(lua_State *L) { return tt_l_newbox(L, qtab_release); }
 
 /* ---- ttail.flutter{...} ---- */
 
@@ -725,16 +716,12 @@ void tt_l_flutter_open(lua_State *L, int mod)
         { "__gc", result_gc }, { "__close", result_gc }, { "__tostring", result_tostring },
         { NULL, NULL } };
     static const luaL_Reg methods[] = { { "eigen", result_eigen }, { NULL, NULL } };
-    static const luaL_Reg qtab_meta[] = { { "__gc", qtab_gc }, { NULL, NULL } };
-    static const luaL_Reg none[] = { { NULL, NULL } };
     /* fields first, then the C methods, then the Lua ones: __index is a
      * closure over the methods table tt_l_newclass made */
     tt_l_newclass(L, TT_FLUTTER_MT, meta, methods);
     lua_getfield(L, -1, "__index");
     lua_pushcclosure(L, result_index, 1);
     lua_setfield(L, -2, "__index");
-    lua_pop(L, 1);
-    tt_l_newclass(L, QTAB_MT, qtab_meta, none);
     lua_pop(L, 1);
     lua_pushcfunction(L, l_flutter);
     lua_setfield(L, mod, "flutter");

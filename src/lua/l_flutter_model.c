@@ -16,7 +16,6 @@
 #include "l_flutter.h"
 #include "tterms/tterms.h"
 
-#define MODES_MT "ttail.modes.slot"
 #define DLM_DEFAULT_NMODES 6
 
 static int flutter_dlm(lua_State *L);
@@ -97,34 +96,18 @@ void tt_l_methods_open(lua_State *L, int mod)
     lua_setfield(L, mod, "solvers");
 }
 
-/* ---- the model's modes, owned by a userdata (errors may unwind) ---- */
-
-static int modes_gc(lua_State *L)
-{
-    tt_modes **md = luaL_checkudata(L, 1, MODES_MT);
-    tt_modes_free(*md);
-    *md = NULL;
-    return 0;
-}
+/* ---- the model's modes, owned by a box (errors may unwind) ---- */
 
 tt_modes *tt_l_model_modes(lua_State *L, tt_model *m, int nmodes, const char *func)
 {
-    tt_modes **md = lua_newuserdatauv(L, sizeof *md, 0);
-    *md = NULL;
-    if (luaL_getmetatable(L, MODES_MT) == LUA_TNIL) {
-        static const luaL_Reg meta[] = { { "__gc", modes_gc }, { NULL, NULL } };
-        static const luaL_Reg none[] = { { NULL, NULL } };
-        lua_pop(L, 1);
-        tt_l_newclass(L, MODES_MT, meta, none);
-    }
-    lua_setmetatable(L, -2);
+    tt_modes **md = tt_l_newbox(L, tt_l_modes_release);
     tt_err err = { 0 };
     int nfree;
-    if (tt_struct_nfree(m->st, &nfree, &err)) tt_l_fail(L, func, &err);
+    if (tt_reduce_nfree(m->st, &nfree, &err)) tt_l_fail(L, func, &err);
     if (nmodes > nfree)
         luaL_error(L, "%s: option 'nmodes' = %d is more than the %d modes the structure has "
                    "(its free degrees of freedom)", func, nmodes, nfree);
-    if (tt_struct_modes(m->st, nmodes, md, &err)) {
+    if (tt_modes_compute(m->st, nmodes, md, &err)) {
         tt_l_fail(L, func, &err);
         return NULL;
     }
@@ -161,7 +144,8 @@ static void read_dlm_args(lua_State *L, const tt_model *m, const char *func, dlm
     if (!lua_isnil(L, -1) && a->tmethod != TT_TTERMS_AIM)
         luaL_error(L, "%s: option 'cv' applies to method \"aim\" only", func);
     lua_pop(L, 1);
-    tt_tterms_opts_init(&a->tto, a->tmethod);
+    tt_tterms_opts_init(&a->tto);
+    a->tto.method = a->tmethod;
     a->tto.cv = tt_l_optnum(L, 2, func, "cv", a->tto.cv);
     tt_l_flutter_read(L, 2, func, TT_L_DLM_SOLVERS, &a->fa);
     a->rho = tt_l_flutter_density(L, 2, func, -1);

@@ -25,7 +25,7 @@ for _, inc in ipairs{ -9, -6, -3, 0, 3, 6, 9 } do
     local ok, r = pcall(m.flutter, m, p)
     return ok and r or nil
   end
-  local u = getmetatable(m).methods._flutter_uvlm and run("uvlm", { V = { from = 100, to = 340, step = 20 } })
+  local u = run("uvlm", { V = { from = 100, to = 340, step = 20 } })
   print(("  %+3d  %s  %s  %s  %s"):format(inc, fmt(run("csir")), fmt(run("aim")),
     fmt(run("csir", { quadratic = false, chordwise = false })), fmt(u)))
 end

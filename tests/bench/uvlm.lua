@@ -23,7 +23,7 @@ end
 
 local function sweep(m, conv)
   local t0, c0 = wall(), os.clock()
-  local r = assert(m:_flutter_uvlm{ V = { from = 100, to = 260, step = 10 }, rho = 1.225, floor = false,
+  local r = assert(m:flutter{ method = "uvlm", V = { from = 100, to = 260, step = 10 }, rho = 1.225, floor = false,
                                    wake = 10, convection = conv })
   print(("uvlm %-8s  17 speeds: flutter %.2f m/s %.4f Hz  wall %.2f s  cpu %.2f s  peak memory %s"):format(
     conv, r.speed, r.frequency, wall() - t0, os.clock() - c0, peak()))

@@ -17,7 +17,7 @@ local V = { from = 120, to = 260, step = 10 }
 local function speed(nchord, conv, wake)
   local m = ttail.case("canonical_ttail", { nchord = nchord, nspan = 12, htp_nspan = 24 })
   local t0 = os.clock()
-  local r = assert(m:_flutter_uvlm{ V = V, rho = 1.225, convection = conv, wake = wake or 10, floor = false })
+  local r = assert(m:flutter{ method = "uvlm", V = V, rho = 1.225, convection = conv, wake = wake or 10, floor = false })
   return r.speed, r.frequency, os.clock() - t0
 end
 local function fit(M, v)
