@@ -1,4 +1,5 @@
-/* Unit tests of the flutter solvers on the Hodges & Pierce typical section
+/* Unit tests of the crossing refinement, the Q(k) table ends, and the
+ * flutter solvers on the Hodges & Pierce typical section
  * with exact Theodorsen aerodynamics (physics.md 6.6): every solver must
  * find U_F/(b omega_theta) = 2.1839, omega_F/omega_theta = 0.6490. */
 #include <math.h>
@@ -129,8 +130,65 @@ out:
     tt_mat_free(K);
 }
 
+/* The one crossing refinement on g(x) = x^3 - 2, the speed being x. */
+typedef struct { double x; int kept[2]; } cubic_ctx;
+
+static int cubic_solve(void *ctx, double x, double t, double *g, double *V, tt_err *err)
+{
+    (void)t; (void)err;
+    ((cubic_ctx *)ctx)->x = x;
+    *g = x * x * x - 2;
+    *V = x;
+    return TT_OK;
+}
+
+static void cubic_keep(void *ctx, int end) { ((cubic_ctx *)ctx)->kept[end]++; }
+
+static void check_refine(void)
+{
+    cubic_ctx c = { 0, { 0, 0 } };
+    tt_flutter_refine rf = { cubic_solve, cubic_keep, &c, 1e-10 };
+    tt_flutter_end a = { 1, -1, 1 }, b = { 2, 6, 2 };
+    double x;
+    int conv;
+    tt_err err = { 0 };
+    int rc = tt_flutter_refine_root(&rf, a, b, &x, &conv, &err);
+    ok(rc == 0 && conv, "refinement converges (%g of %g)", conv, 1);
+    near(x, cbrt(2), 1e-9, "refined root of x^3 - 2");
+    ok(c.x == x && c.kept[0] > 0 && c.kept[1] > 0, "the last trial is the root, both ends kept (%g, %g)",
+       c.kept[0], c.kept[1]);
+    ok(tt_flutter_is_divergence(1e-4 * I, 1) && !tt_flutter_is_divergence(0.01 * I, 1),
+       "divergence below TT_FLUTTER_DIVERGENCE_RATIO of omega (%g of %g)", TT_FLUTTER_DIVERGENCE_RATIO, 1e-3);
+}
+
+/* Beyond its ends a spline table continues along the end cubic's tangent. */
+static void check_qtab_ends(void)
+{
+    double k[] = { 0.4, 0.1, 0.2, 0.8 };     /* unsorted on purpose */
+    tt_cmat *Q[4];
+    for (int i = 0; i < 4; i++) {
+        Q[i] = tt_cmat_alloc(1, 1);
+        Q[i]->a[0] = sin(k[i]) + I * k[i] * k[i];
+    }
+    tt_err err = { 0 };
+    tt_qtab *t = tt_qtab_alloc(1, 4, k, Q, TT_QTAB_SPLINE, &err);
+    tt_cmat *E = tt_cmat_alloc(1, 1), *D = tt_cmat_alloc(1, 1);
+    tt_qtab_eval(t, 0.8, E, D);
+    double complex q8 = E->a[0], d8 = D->a[0];
+    tt_qtab_eval(t, 1.0, E, NULL);
+    double off = cabs(E->a[0] - (q8 + 0.2 * d8));
+    ok(off < 1e-14, "spline table: tangent beyond the last k (off by %g, at most %g)", off, 1e-14);
+    tt_qtab_eval(t, 0.2, E, NULL);
+    near(creal(E->a[0]), sin(0.2), 1e-15, "sorted table reproduces its nodes");
+    tt_cmat_free(E); tt_cmat_free(D);
+    tt_qtab_free(t);
+    for (int i = 0; i < 4; i++) tt_cmat_free(Q[i]);
+}
+
 int main(void)
 {
+    check_refine();
+    check_qtab_ends();
     near(creal(tt_theodorsen(0.1)), 0.831924, 1e-5, "Re C(0.1)");
     near(cimag(tt_theodorsen(0.1)), -0.172302, 1e-5, "Im C(0.1)");
     tt_isa a;
