@@ -1,5 +1,7 @@
+#include <ctype.h>
 #include <float.h>
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include "linalg.h"
@@ -35,6 +37,44 @@ void zggev_(const char *, const char *, const int *, double complex *, const int
             double complex *, const int *, double complex *, double complex *, double complex *,
             const int *, double complex *, const int *, double complex *, const int *, double *,
             int *, size_t, size_t);
+
+/* LAPACK and BLAS report an illegal argument by calling xerbla_, whose
+ * library versions print to the terminal. This one replaces them (the
+ * program's definition interposes the shared library's) and only records
+ * the first report of the call in progress, which the wrapper then returns
+ * as a TT_ELAPACK message. Thread-local, not global: the flutter sweeps
+ * call LAPACK from several OpenMP threads at once. */
+static _Thread_local struct { char routine[16]; int param; } xerbla_report;
+
+void xerbla_(const char *routine, const int *param, size_t len);
+
+void xerbla_(const char *routine, const int *param, size_t len)
+{
+    if (xerbla_report.param) return;
+    size_t n = 0;
+    while (n < len && n + 1 < sizeof xerbla_report.routine && routine[n] && routine[n] != ' ') {
+        xerbla_report.routine[n] = (char)toupper((unsigned char)routine[n]);
+        n++;
+    }
+    xerbla_report.routine[n] = '\0';
+    xerbla_report.param = *param;
+}
+
+static void lapack_begin(void) { xerbla_report.param = 0; }
+
+/* After a LAPACK call: TT_ELAPACK with the routine and parameter that
+ * xerbla_ recorded, or with the driver's own negative info when a LAPACK
+ * built without an interposable xerbla_ reported only that. */
+static int lapack_illegal(const char *who, const char *driver, int info, tt_err *err)
+{
+    if (xerbla_report.param)
+        return TT_ERR(err, TT_ELAPACK, "%s: LAPACK %s: parameter %d had an illegal value", who,
+                      xerbla_report.routine, xerbla_report.param);
+    if (info < 0)
+        return TT_ERR(err, TT_ELAPACK, "%s: LAPACK %s: parameter %d had an illegal value", who,
+                      driver, -info);
+    return TT_OK;
+}
 
 tt_mat *tt_mat_alloc(int rows, int cols)
 {
@@ -119,6 +159,23 @@ static int check_square(const char *who, int rows, int cols, tt_err *err)
     return TT_OK;
 }
 
+/* The eigen drivers balance the matrix first, and LAPACK's balancing
+ * rejects a NaN through xerbla_ and then carries on with its output indices
+ * unset; so non-finite entries are refused before the call. `what` names
+ * the matrix, `vals` holds rows x cols entries of `per` doubles each. */
+static int check_finite(const char *who, const char *what, const double *vals, int rows, int cols,
+                        int per, tt_err *err)
+{
+    size_t n = (size_t)rows * (size_t)cols * (size_t)per;
+    for (size_t k = 0; k < n; k++)
+        if (!isfinite(vals[k])) {
+            size_t e = k / (size_t)per;
+            return TT_ERR(err, TT_EINVAL, "%s: entry (%zu, %zu) of %s is not finite", who,
+                          e % (size_t)rows + 1, e / (size_t)rows + 1, what);
+        }
+    return TT_OK;
+}
+
 int tt_linalg_solve(tt_mat *A, tt_mat *B, tt_err *err)
 {
     int n = A->rows, nrhs = B->cols, info, l = lda(n), lb = lda(B->rows);
@@ -127,10 +184,11 @@ int tt_linalg_solve(tt_mat *A, tt_mat *B, tt_err *err)
     if (n == 0) return TT_OK;
     int *ipiv = malloc((size_t)n * sizeof *ipiv);
     if (!ipiv) return TT_ERR(err, TT_ENOMEM, "solve: out of memory");
+    lapack_begin();
     dgesv_(&n, &nrhs, A->a, &l, ipiv, B->a, &lb, &info);
     free(ipiv);
+    if (lapack_illegal("solve", "DGESV", info, err)) return err->code;
     if (info > 0) return TT_ERR(err, TT_ESING, "solve: matrix is singular (pivot %d is zero)", info);
-    if (info < 0) return TT_ERR(err, TT_ELAPACK, "solve: dgesv argument %d is illegal", -info);
     return TT_OK;
 }
 
@@ -142,10 +200,11 @@ int tt_linalg_csolve(tt_cmat *A, tt_cmat *B, tt_err *err)
     if (n == 0) return TT_OK;
     int *ipiv = malloc((size_t)n * sizeof *ipiv);
     if (!ipiv) return TT_ERR(err, TT_ENOMEM, "solve: out of memory");
+    lapack_begin();
     zgesv_(&n, &nrhs, A->a, &l, ipiv, B->a, &lb, &info);
     free(ipiv);
+    if (lapack_illegal("solve", "ZGESV", info, err)) return err->code;
     if (info > 0) return TT_ERR(err, TT_ESING, "solve: matrix is singular (pivot %d is zero)", info);
-    if (info < 0) return TT_ERR(err, TT_ELAPACK, "solve: zgesv argument %d is illegal", -info);
     return TT_OK;
 }
 
@@ -157,7 +216,9 @@ int tt_linalg_inv(tt_mat *A, tt_err *err)
     if (n == 0) return TT_OK;
     int *ipiv = malloc((size_t)n * sizeof *ipiv);
     if (!ipiv) return TT_ERR(err, TT_ENOMEM, "inverse: out of memory");
+    lapack_begin();
     dgetrf_(&n, &n, A->a, &l, ipiv, &info);
+    if (lapack_illegal("inverse", "DGETRF", info, err)) { free(ipiv); return err->code; }
     if (info > 0) { free(ipiv); return TT_ERR(err, TT_ESING, "inverse: matrix is singular"); }
     dgetri_(&n, A->a, &l, ipiv, &q, &lwork, &info);
     lwork = (int)q;
@@ -166,6 +227,7 @@ int tt_linalg_inv(tt_mat *A, tt_err *err)
     dgetri_(&n, A->a, &l, ipiv, work, &lwork, &info);
     free(work);
     free(ipiv);
+    if (lapack_illegal("inverse", "DGETRI", info, err)) return err->code;
     if (info != 0) return TT_ERR(err, TT_ESING, "inverse: matrix is singular");
     return TT_OK;
 }
@@ -178,7 +240,9 @@ int tt_linalg_cinv(tt_cmat *A, tt_err *err)
     if (n == 0) return TT_OK;
     int *ipiv = malloc((size_t)n * sizeof *ipiv);
     if (!ipiv) return TT_ERR(err, TT_ENOMEM, "inverse: out of memory");
+    lapack_begin();
     zgetrf_(&n, &n, A->a, &l, ipiv, &info);
+    if (lapack_illegal("inverse", "ZGETRF", info, err)) { free(ipiv); return err->code; }
     if (info > 0) { free(ipiv); return TT_ERR(err, TT_ESING, "inverse: matrix is singular"); }
     zgetri_(&n, A->a, &l, ipiv, &q, &lwork, &info);
     lwork = (int)creal(q);
@@ -187,6 +251,7 @@ int tt_linalg_cinv(tt_cmat *A, tt_err *err)
     zgetri_(&n, A->a, &l, ipiv, work, &lwork, &info);
     free(work);
     free(ipiv);
+    if (lapack_illegal("inverse", "ZGETRI", info, err)) return err->code;
     if (info != 0) return TT_ERR(err, TT_ESING, "inverse: matrix is singular");
     return TT_OK;
 }
@@ -208,6 +273,9 @@ int tt_linalg_sygv_lowest(const tt_mat *K, const tt_mat *M, int n, double *w, tt
         return TT_ERR(err, TT_EINVAL, "eigen: mass matrix is %d x %d, stiffness %d x %d", M->rows, M->cols, N, N);
     if (n < 1 || n > N) return TT_ERR(err, TT_EINVAL, "eigen: asked for %d pairs of a %d-DOF system", n, N);
     if (V->rows != N || V->cols < n) return TT_ERR(err, TT_EINVAL, "eigen: vector matrix has the wrong size");
+    if (check_finite("eigen", "the stiffness matrix", K->a, N, N, 1, err) ||
+        check_finite("eigen", "the mass matrix", M->a, N, N, 1, err))
+        return err->code;
     size_t nn = (size_t)N * N;
     double *blk = malloc((2 * nn + N) * sizeof *blk), *work = NULL;
     int *iblk = malloc((size_t)6 * N * sizeof *iblk);
@@ -217,16 +285,18 @@ int tt_linalg_sygv_lowest(const tt_mat *K, const tt_mat *M, int n, double *w, tt
     int *iwork = iblk, *ifail = iblk + 5 * N;
     memcpy(A, K->a, nn * sizeof *A);
     memcpy(B, M->a, nn * sizeof *B);
+    lapack_begin();
     dsygvx_(&itype, "V", "I", "U", &N, A, &l, B, &l, &vl, &vu, &il, &iu, &abstol, &m, wall,
             V->a, &l, &q, &lwork, iwork, ifail, &info, 1, 1, 1);
+    if (lapack_illegal("eigen", "DSYGVX", info, err)) { rc = err->code; goto done; }
     lwork = (int)q;
     work = malloc((size_t)(lwork > 1 ? lwork : 1) * sizeof *work);
     if (!work) { rc = TT_ERR(err, TT_ENOMEM, "eigen: out of memory"); goto done; }
     dsygvx_(&itype, "V", "I", "U", &N, A, &l, B, &l, &vl, &vu, &il, &iu, &abstol, &m, wall,
             V->a, &l, work, &lwork, iwork, ifail, &info, 1, 1, 1);
-    if (info > N) rc = TT_ERR(err, TT_EINVAL, "eigen: mass matrix is not positive definite (minor %d)", info - N);
+    if (lapack_illegal("eigen", "DSYGVX", info, err)) rc = err->code;
+    else if (info > N) rc = TT_ERR(err, TT_EINVAL, "eigen: mass matrix is not positive definite (minor %d)", info - N);
     else if (info > 0) rc = TT_ERR(err, TT_ECONV, "eigen: %d eigenvectors failed to converge", info);
-    else if (info < 0) rc = TT_ERR(err, TT_ELAPACK, "eigen: dsygvx argument %d is illegal", -info);
     else memcpy(w, wall, (size_t)n * sizeof *w);
 done:
     free(blk);
@@ -242,6 +312,7 @@ int tt_linalg_eig(const tt_mat *A, double complex *w, tt_cmat *V, tt_err *err)
     if (check_square("eig", A->rows, A->cols, err)) return err->code;
     if (n == 0) return TT_OK;
     if (V && (V->rows != n || V->cols != n)) return TT_ERR(err, TT_EINVAL, "eig: vector matrix has the wrong size");
+    if (check_finite("eig", "the matrix", A->a, n, n, 1, err)) return err->code;
     size_t nn = (size_t)n * n;
     double *blk = malloc(((V ? 2 : 1) * nn + 2 * (size_t)n) * sizeof *blk), *work = NULL;
     int rc = TT_OK;
@@ -250,13 +321,15 @@ int tt_linalg_eig(const tt_mat *A, double complex *w, tt_cmat *V, tt_err *err)
     if (!blk) return TT_ERR(err, TT_ENOMEM, "eig: out of memory");
     double *B = blk, *wr = blk + nn, *wi = wr + n, *vr = V ? wi + n : NULL;
     memcpy(B, A->a, nn * sizeof *B);
+    lapack_begin();
     dgeev_("N", jobv, &n, B, &l, wr, wi, NULL, &one, vr, &ldv, &q, &lwork, &info, 1, 1);
+    if (lapack_illegal("eig", "DGEEV", info, err)) { rc = err->code; goto done; }
     lwork = (int)q;
     work = malloc((size_t)(lwork > 1 ? lwork : 1) * sizeof *work);
     if (!work) { rc = TT_ERR(err, TT_ENOMEM, "eig: out of memory"); goto done; }
     dgeev_("N", jobv, &n, B, &l, wr, wi, NULL, &one, vr, &ldv, work, &lwork, &info, 1, 1);
+    if (lapack_illegal("eig", "DGEEV", info, err)) { rc = err->code; goto done; }
     if (info > 0) { rc = TT_ERR(err, TT_ECONV, "eig: QR algorithm failed to converge"); goto done; }
-    if (info < 0) { rc = TT_ERR(err, TT_ELAPACK, "eig: dgeev argument %d is illegal", -info); goto done; }
     for (int j = 0; j < n; j++) w[j] = wr[j] + I * wi[j];
     if (V) {
         /* dgeev packs a conjugate pair as two real columns (re, im). */
@@ -286,6 +359,7 @@ int tt_linalg_ceig(const tt_cmat *A, double complex *w, tt_cmat *V, tt_err *err)
     if (check_square("eig", A->rows, A->cols, err)) return err->code;
     if (n == 0) return TT_OK;
     if (V && (V->rows != n || V->cols != n)) return TT_ERR(err, TT_EINVAL, "eig: vector matrix has the wrong size");
+    if (check_finite("eig", "the matrix", (const double *)A->a, n, n, 2, err)) return err->code;
     size_t nn = (size_t)n * n;
     /* One block: the copy of A, then 2n reals of rwork (n complex slots). */
     double complex *B = malloc((nn + n) * sizeof *B), *work = NULL;
@@ -294,13 +368,15 @@ int tt_linalg_ceig(const tt_cmat *A, double complex *w, tt_cmat *V, tt_err *err)
     int ldv = V ? l : 1, rc = TT_OK;
     if (!B) return TT_ERR(err, TT_ENOMEM, "eig: out of memory");
     memcpy(B, A->a, nn * sizeof *B);
+    lapack_begin();
     zgeev_("N", jobv, &n, B, &l, w, NULL, &one, V ? V->a : NULL, &ldv, &q, &lwork, rwork, &info, 1, 1);
+    if (lapack_illegal("eig", "ZGEEV", info, err)) { rc = err->code; goto done; }
     lwork = (int)creal(q);
     work = malloc((size_t)(lwork > 1 ? lwork : 1) * sizeof *work);
     if (!work) { rc = TT_ERR(err, TT_ENOMEM, "eig: out of memory"); goto done; }
     zgeev_("N", jobv, &n, B, &l, w, NULL, &one, V ? V->a : NULL, &ldv, work, &lwork, rwork, &info, 1, 1);
-    if (info > 0) rc = TT_ERR(err, TT_ECONV, "eig: QR algorithm failed to converge");
-    else if (info < 0) rc = TT_ERR(err, TT_ELAPACK, "eig: zgeev argument %d is illegal", -info);
+    if (lapack_illegal("eig", "ZGEEV", info, err)) rc = err->code;
+    else if (info > 0) rc = TT_ERR(err, TT_ECONV, "eig: QR algorithm failed to converge");
 done:
     free(B);
     free(work);
@@ -316,6 +392,9 @@ int tt_linalg_cggev(const tt_cmat *A, const tt_cmat *B, double complex *alpha,
     if (B->rows != n || B->cols != n) return TT_ERR(err, TT_EINVAL, "eig: B is %d x %d, A is %d x %d", B->rows, B->cols, n, n);
     if (n == 0) return TT_OK;
     if (V && (V->rows != n || V->cols != n)) return TT_ERR(err, TT_EINVAL, "eig: vector matrix has the wrong size");
+    if (check_finite("eig", "A", (const double *)A->a, n, n, 2, err) ||
+        check_finite("eig", "B", (const double *)B->a, n, n, 2, err))
+        return err->code;
     size_t nn = (size_t)n * n;
     /* One block: copies of A and B, then 8n reals of rwork (4n complex). */
     double complex *A2 = malloc((2 * nn + 4 * (size_t)n) * sizeof *A2), *work = NULL;
@@ -326,15 +405,17 @@ int tt_linalg_cggev(const tt_cmat *A, const tt_cmat *B, double complex *alpha,
     if (!A2) return TT_ERR(err, TT_ENOMEM, "eig: out of memory");
     memcpy(A2, A->a, nn * sizeof *A2);
     memcpy(B2, B->a, nn * sizeof *B2);
+    lapack_begin();
     zggev_("N", jobv, &n, A2, &l, B2, &l, alpha, beta, NULL, &one, V ? V->a : NULL, &ldv,
            &q, &lwork, rwork, &info, 1, 1);
+    if (lapack_illegal("eig", "ZGGEV", info, err)) { rc = err->code; goto done; }
     lwork = (int)creal(q);
     work = malloc((size_t)(lwork > 1 ? lwork : 1) * sizeof *work);
     if (!work) { rc = TT_ERR(err, TT_ENOMEM, "eig: out of memory"); goto done; }
     zggev_("N", jobv, &n, A2, &l, B2, &l, alpha, beta, NULL, &one, V ? V->a : NULL, &ldv,
            work, &lwork, rwork, &info, 1, 1);
+    if (lapack_illegal("eig", "ZGGEV", info, err)) { rc = err->code; goto done; }
     if (info > 0) { rc = TT_ERR(err, TT_ECONV, "eig: QZ iteration failed (info %d)", info); goto done; }
-    if (info < 0) { rc = TT_ERR(err, TT_ELAPACK, "eig: zggev argument %d is illegal", -info); goto done; }
     if (V) {
         /* zggev scales each vector to |re| + |im| = 1 in its largest
          * component; rescale to unit 2-norm like tt_linalg_eig. */

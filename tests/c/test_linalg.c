@@ -3,6 +3,7 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 #include "core/linalg.h"
 #include "tap.h"
 
@@ -472,6 +473,71 @@ static void test_errors(void)
     tt_cmat_free(CR); tt_cmat_free(CB); tt_cmat_free(CV);
 }
 
+/* Standard output and error both go to a temporary file until
+ * quiet_end, which returns how many bytes were written meanwhile. */
+static int saved_fd[2];
+static FILE *quiet_file;
+
+static void quiet_begin(void)
+{
+    fflush(stdout);
+    fflush(stderr);
+    quiet_file = tmpfile();
+    for (int k = 0; k < 2; k++) {
+        saved_fd[k] = dup(k + 1);
+        dup2(fileno(quiet_file), k + 1);
+    }
+}
+
+static long quiet_end(void)
+{
+    fflush(stdout);
+    fflush(stderr);
+    for (int k = 0; k < 2; k++) {
+        dup2(saved_fd[k], k + 1);
+        close(saved_fd[k]);
+    }
+    fseek(quiet_file, 0, SEEK_END);
+    long n = ftell(quiet_file);
+    fclose(quiet_file);
+    return n;
+}
+
+/* LAPACK's complaints come back as messages and never reach the terminal:
+ * an illegal argument passes through the program's xerbla_, a NaN is
+ * refused before the eigen drivers see it. */
+static void test_lapack_quiet(void)
+{
+    tt_err err;
+    tt_mat *A = tt_mat_alloc(2, 2);
+    TT_AT(A, 0, 0) = TT_AT(A, 1, 1) = 1;
+    double buf[4] = { 0 };
+    tt_mat B = { 2, -1, buf };      /* a negative number of right-hand sides */
+    quiet_begin();
+    int rc = tt_linalg_solve(A, &B, &err);
+    long printed = quiet_end();
+    tap_ok(rc == TT_ELAPACK && strcmp(err.msg, "solve: LAPACK DGESV: parameter 2 had an illegal value") == 0,
+           "solve: an illegal argument is TT_ELAPACK naming the routine and parameter (%s)", err.msg);
+    tap_ok(printed == 0, "solve: LAPACK printed nothing (%ld bytes)", printed);
+
+    tt_cmat *W = tt_cmat_alloc(2, 2);
+    double complex w[2], beta[2];
+    TT_AT(A, 0, 1) = NAN;
+    quiet_begin();
+    int rce = tt_linalg_eig(A, w, NULL, &err);
+    tt_err cerr;
+    TT_AT(W, 1, 0) = INFINITY * I;
+    int rcc = tt_linalg_cggev(W, W, w, beta, NULL, &cerr);
+    printed = quiet_end();
+    tap_ok(rce == TT_EINVAL && strcmp(err.msg, "eig: entry (1, 2) of the matrix is not finite") == 0,
+           "eig: a NaN entry is refused with its position (%s)", err.msg);
+    tap_ok(rcc == TT_EINVAL && strcmp(cerr.msg, "eig: entry (2, 1) of A is not finite") == 0,
+           "cggev: an infinite imaginary part is refused (%s)", cerr.msg);
+    tap_ok(printed == 0, "eig: LAPACK printed nothing (%ld bytes)", printed);
+    tt_mat_free(A);
+    tt_cmat_free(W);
+}
+
 int main(void)
 {
     test_gemm();
@@ -480,5 +546,6 @@ int main(void)
     test_sygv();
     test_eig();
     test_errors();
+    test_lapack_quiet();
     return tap_done();
 }
