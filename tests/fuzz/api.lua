@@ -1,0 +1,718 @@
+-- A seeded fuzz driver of the ttail Lua API, run by ./ttail (tests/fuzz/run.sh
+-- runs it in chunks in child processes and catches crashes and hangs).
+--
+--   ttail tests/fuzz/api.lua SEED FIRST COUNT [BUDGET_MS [DIR]]
+--
+-- runs cases FIRST .. FIRST+COUNT-1 of SEED; a case depends only on (SEED,
+-- case number), so "ttail tests/fuzz/api.lua SEED N 1" reproduces case N.
+-- Every function of the module and every method and metamethod of every
+-- object it can make (found from the metatables and the man page's names,
+-- so new ones are covered without editing this file) is called with valid
+-- arguments mutated towards the hostile: wrong types, NaN, infinities, -0,
+-- extreme numbers and sizes, strings with NUL bytes, unknown option keys,
+-- option tables whose metatables raise or collect the receiver, callbacks
+-- that re-enter the API. Files go only to DIR (default: a new temporary
+-- directory), which should also be the working directory.
+--
+-- Protocol on standard output, for run.sh: "@@begin N" before case N,
+-- "@@finding CLASS NAME seed=S case=N :: DETAIL" with a "@@repro" line for
+-- each finding, and "@@totals ..." at the end.
+local SEED = math.tointeger(tonumber(arg and arg[1] or "1")) or 1
+local FIRST = math.tointeger(tonumber(arg and arg[2] or "1")) or 1
+local COUNT = math.tointeger(tonumber(arg and arg[3] or "100")) or 100
+local BUDGET = (tonumber(arg and arg[4] or "2000") or 2000) / 1000
+local DIR = arg and arg[5]
+if not DIR then
+  DIR = os.tmpname()
+  os.remove(DIR)
+  assert(os.execute("mkdir -m 700 '" .. DIR .. "'"), "cannot make the temporary directory")
+end
+local SRCDIR = ttail.srcdir
+
+local out = io.stdout
+out:setvbuf("line")
+
+---------------------------------------------------------------- randomness
+-- xorshift64 seeded from (seed, case): independent of math.random, which
+-- the API or a callback could consume.
+local function new_rng(seed, case)
+  local s = (seed * 0x9E3779B97F4A7C15) ~ (case * 0xBF58476D1CE4E5B9) ~ 0x2545F4914F6CDD1D
+  if s == 0 then s = 1 end
+  local r = {}
+  function r.int(n)
+    s = s ~ (s << 13); s = s ~ (s >> 7); s = s ~ (s << 17)
+    return (s >> 1) % n + 1
+  end
+  function r.chance(p) return r.int(1000000) <= p * 1000000 end
+  function r.pick(list) return list[r.int(#list)] end
+  return r
+end
+
+---------------------------------------------------------------- names
+-- Option keys and field names from the man page (.Cm and .Va words), so
+-- that new options are fuzzed and new result fields scanned.
+local function page_words()
+  local keys, seen = {}, {}
+  local f = io.open(SRCDIR .. "/man/ttail-lua.3", "r")
+  local text = f and f:read("a") or ""
+  if f then f:close() end
+  for macro, rest in text:gmatch("\n%.(%a%a) ([^\n]*)") do
+    if macro == "Cm" or macro == "Va" then
+      for w in rest:gmatch("[%a_][%w_]*") do
+        if #w > 0 and not seen[w] and w ~= "Ns" and w ~= "Qq" then seen[w] = true; keys[#keys + 1] = w end
+      end
+    end
+  end
+  table.sort(keys)
+  return keys
+end
+local KEYS = page_words()
+for _, k in ipairs{ "V", "rho", "k", "n", "nmodes", "method", "solver", "M", "K", "Q", "run", "altitude",
+  "at", "mass", "inertia", "table", "vectors", "symmetric", "term", "output", "print", "series" } do
+  KEYS[#KEYS + 1] = k
+end
+
+---------------------------------------------------------------- fixtures
+local I2 = function() return ttail.matrix{ { 1, 0 }, { 0, 1 } } end
+local K2 = function() return ttail.matrix{ { 100, 0 }, { 0, 400 } } end
+local function Q2(k)
+  return ttail.cmatrix{ { { 0, -0.05 * k }, 0.2 }, { -0.2, { 0, -0.05 * k } } }
+end
+
+-- A 4-element clamped beam carrying a 2x2 box wing; a box wing on a free
+-- node with a spring; the canonical T-tail at its coarsest.
+local function wing_model()
+  local m = ttail.model{ name = "w", bref = 0.5 }
+  m:beam{ "b", from = { 0, 0, 0 }, to = { 0, 2, 0 }, elements = 4, GJ = 1e4, EI_flap = 2e4,
+          EI_chord = 1e6, mass = 2, inertia = 0.05 }
+  m:clamp("b.root")
+  m:surface{ "w", le = { { -0.25, 0, 0 }, { -0.25, 2, 0 } }, chord = { 1, 1 }, nspan = 2, nchord = 2,
+             structure = "b" }
+  return m
+end
+
+local function node_model()
+  local m = ttail.model{ name = "n" }
+  m:node{ "n", at = { 0, 0, 0 } }
+  m:mass{ at = "n", mass = 1, inertia = { 1, 1, 1 } }
+  m:spring{ at = "n", k = { 1e3, 1e3, 1e3, 1e3, 1e3, 1e3 } }
+  m:surface{ "s", le = { { 0, 0, 0 }, { 0, 1, 0 } }, chord = { 1, 1 }, nspan = 2, nchord = 2, structure = "n" }
+  return m
+end
+
+local function ttail_model()
+  return ttail.case("canonical_ttail", { nspan = 2, htp_nspan = 2, nchord = 2, fin_elements = 4 })
+end
+
+local function small_flutter()
+  return ttail.flutter{ M = I2(), K = K2(), Q = Q2, rho = 1.225, V = { 20, 30, 40 }, progress = false }
+end
+
+-- Fixture constructors by class: each case makes its own, so that a case
+-- does not depend on the ones before it.
+local MAKE = {
+  model = wing_model,
+  node_model = node_model,
+  ttail_model = ttail_model,
+  modes = function() return wing_model():modes{ n = 2 } end,
+  gaftable = function() return wing_model():gaf{ k = { 0, 0.1, 0.3 }, nmodes = 2, interp = "linear" } end,
+  statespace = function() return node_model():statespace{ V = 20, nmodes = 2, wake = 2 } end,
+  steady = function() return wing_model():steady{ V = 10, aoa = 2 } end,
+  flutter = small_flutter,
+  matrix = function() return ttail.matrix{ { 2, 1 }, { 1, 3 } } end,
+  cmatrix = function() return ttail.cmatrix{ { { 1, 1 }, 2 }, { 0, { 0, -1 } } } end,
+  gnuplot = function() return assert(ttail.gnuplot{ timeout = 2 }) end,
+}
+local CLASS_OF = { ["ttail.model"] = "model", ["ttail.modes"] = "modes", ["ttail.gaftable"] = "gaftable",
+  ["ttail.statespace"] = "statespace", ["ttail.flutter"] = "flutter", ["ttail.matrix"] = "matrix",
+  ["ttail.cmatrix"] = "cmatrix", ["ttail.gnuplot"] = "gnuplot" }
+
+-- A path inside DIR: the only place the fuzzer lets the API write.
+local PATHS = { "out.csv", "out.f06", "out.txt", "out.png", "out.svg", "out.mtx", "a\0b", "none/x", ".", "" }
+local function path(r) return DIR .. "/" .. r.pick(PATHS) end
+
+---------------------------------------------------------------- values
+local NUMBERS = { 0, -0.0, 1, -1, 2, 3, 0.5, 0.1, 45, 90, -90, 100, 1e6, 1e9, 1e-12, 1e-300, 5e-324,
+  1e300, -1e300, 1.7976931348623157e308, 0 / 0, -(0 / 0), math.huge, -math.huge, 2 ^ 31 - 1, 2 ^ 31,
+  -2 ^ 31, 2 ^ 53, 2 ^ 63, 2147483647, 4294967296, math.maxinteger, math.mininteger, 2.5, -7 }
+-- No '/' and nothing gnuplot would run or write with (g:send and plot
+-- commands get these too).
+local STRINGS = { "", "\0", "a\0b", "b.root\0x", string.rep("x", 4096), "%g", "%s%s%s%n", "(null)",
+  "nan", "inf", "1e309", "-0", "dlm", "aim", "csir", "uvlm", "pk", "pkb", "k", "ke", "g", "eig",
+  "linear", "spline", "csv", "f06", "dumb", "vg", "vf", "root", "b", "w", "s", "n", "b.root", "b.tip",
+  "b.2", "b.99", "b.-1", "fin", "htp", "123456", "7", "0", "\255\254", "  ", "bend", "[", "%" }
+
+local gen_value -- forward
+
+local KINDS_OF_CALLBACK = { "valid", "error", "nil", "number", "wrongsize", "nan", "gc", "reenter",
+  "yield", "collect_receiver" }
+
+-- A callback standing for a user function (ttail.flutter's Q,
+-- density_sweep's run, or a function where none is expected).
+local function gen_callback(r, ctx, depth)
+  local kind = r.pick(KINDS_OF_CALLBACK)
+  ctx.callbacks = true
+  local inner_rng = new_rng(ctx.seed + depth + 7, ctx.case * 31 + r.int(1000))
+  return function(...)
+    if kind == "error" then error("fuzz-callback-error") end
+    if kind == "nil" then return nil end
+    if kind == "number" then return 0 / 0 end
+    if kind == "wrongsize" then return ttail.cmatrix(3) end
+    if kind == "nan" then return ttail.cmatrix{ { 0 / 0, 0 }, { 0, 0 } } end
+    if kind == "gc" then collectgarbage() end
+    if kind == "yield" then coroutine.yield(1) end
+    if kind == "collect_receiver" and ctx.receiver then
+      local mt = getmetatable(ctx.receiver)
+      if mt and type(mt.__gc) == "function" then pcall(mt.__gc, ctx.receiver) end
+    end
+    if kind == "reenter" and depth < 2 then ctx.reenter(inner_rng, depth + 1) end
+    local k = ...
+    if type(k) == "number" then return Q2(k) end
+    return small_flutter()
+  end
+end
+
+-- An option table whose metatable misbehaves when the binding reads a key
+-- that is not there.
+local function hostile_meta(r, ctx, t)
+  local which = r.int(4)
+  local mt
+  if which == 1 then mt = { __index = function() collectgarbage() end }
+  elseif which == 2 then mt = { __index = function() error("fuzz-meta-error") end }
+  elseif which == 3 then
+    mt = { __index = function()
+      local recv = ctx.receiver
+      local rmt = recv and getmetatable(recv)
+      if rmt and type(rmt.__gc) == "function" then pcall(rmt.__gc, recv) end
+      collectgarbage()
+    end }
+  else mt = { __index = function(_, k) return gen_value(r, ctx, 2) end }
+  end
+  ctx.callbacks = true
+  return setmetatable(t, mt)
+end
+
+local function gen_table(r, ctx, depth)
+  local c = r.int(10)
+  if c == 1 then return {} end
+  if c == 2 then return { gen_value(r, ctx, depth + 1), gen_value(r, ctx, depth + 1), gen_value(r, ctx, depth + 1) } end
+  if c == 3 then return { r.pick(NUMBERS), r.pick(NUMBERS), r.pick(NUMBERS) } end
+  if c == 4 then return { { r.pick(NUMBERS), r.pick(NUMBERS) }, { r.pick(NUMBERS) } } end
+  if c == 5 then local t = {}; t[1] = t; t.x = t; return t end
+  if c == 6 then return { [r.pick(KEYS)] = gen_value(r, ctx, depth + 1), [r.pick(KEYS)] = gen_value(r, ctx, depth + 1) } end
+  if c == 7 then return hostile_meta(r, ctx, { gen_value(r, ctx, depth + 1) }) end
+  if c == 8 then return { [2 ^ 31 - 1] = 1, [0] = 1, [-1] = 1, [0.5] = 1 } end
+  if c == 9 then local t = {}; for i = 1, 64 do t[i] = i end; return t end
+  return { r.pick(STRINGS), x = r.pick(NUMBERS) }
+end
+
+function gen_value(r, ctx, depth)
+  depth = depth or 0
+  local c = r.int(depth > 2 and 3 or 9)
+  if c == 1 then return r.pick(NUMBERS) end
+  if c == 2 then return r.pick(STRINGS) end
+  if c == 3 then return r.pick{ true, false } end
+  if c == 4 then return gen_table(r, ctx, depth) end
+  if c == 5 then return nil end
+  if c == 6 then return gen_callback(r, ctx, depth) end
+  if c == 7 then
+    local kinds = { "matrix", "cmatrix", "model", "modes", "flutter" }
+    local ok, v = pcall(MAKE[r.pick(kinds)])
+    return ok and v or nil
+  end
+  if c == 8 then return coroutine.create(function() end) end
+  return r.pick(NUMBERS)
+end
+
+---------------------------------------------------------------- templates
+-- Valid calls, each a function of (rng, ctx) returning the argument list
+-- (without the receiver). Mutated before use; a name without a template
+-- gets random arguments.
+local T = {}
+T["ttail.model"] = function() return { { name = "x", bref = 1 } } end
+T["ttail.matrix"] = function(r) return r.chance(0.5) and { { { 1, 2 }, { 3, 4 } } } or { 2, 3 } end
+T["ttail.cmatrix"] = function(r) return r.chance(0.5) and { { { 1, { 0, 1 } }, { 2, 3 } } } or { MAKE.matrix() } end
+T["ttail.theodorsen"] = function() return { 0.1 } end
+T["ttail.isa"] = function() return { 1000 } end
+T["ttail.flutter"] = function(r, ctx)
+  return { { M = I2(), K = K2(), Q = r.chance(0.5) and Q2 or gen_callback(r, ctx, 0), rho = 1.225,
+             V = { 20, 30 }, progress = false, solver = r.pick{ "pk", "pkb", "k", "ke", "g" } } }
+end
+T["ttail.density_sweep"] = function(r, ctx)
+  return { { rho = { 1.2, 0.6 }, run = r.chance(0.5) and small_flutter or gen_callback(r, ctx, 0) } }
+end
+T["ttail.read_f06"] = function(r)
+  if r.chance(0.5) then
+    local f = small_flutter()
+    f:write(DIR .. "/read.f06")
+    return { DIR .. "/read.f06" }
+  end
+  return { path(r) }
+end
+T["ttail.plot"] = function(r) return { { series = { { y = { 1, 2, 0 / 0, 3 } } }, term = "dumb", print = false,
+  output = r.chance(0.3) and path(r) or nil, timeout = 2 } } end
+T["ttail.gnuplot"] = function() return { { timeout = 2 } } end
+-- Only the coarse cases: "demo" is a whole study.
+T["ttail.case"] = function(r)
+  return { r.pick{ "canonical_ttail", "goland", "hale", "windtunnel_ttail", "nonexistent", r.pick(STRINGS) },
+           { nspan = 2, nchord = 2 } }
+end
+T["model:beam"] = function() return { { "b2", from = "b.tip", to = { 0, 3, 0 }, elements = 2, GJ = 1e4,
+  EI_flap = 1e4, EI_chord = 1e5, mass = 1, inertia = 0.1 } } end
+T["model:mass"] = function() return { { at = "b.tip", mass = 1, inertia = { 0.1, 0.1, 0.1 }, cg = { 0, 0, 0.1 } } } end
+T["model:spring"] = function() return { { at = "b.tip", k = { 1, 1, 1, 1, 1, 1 } } } end
+T["model:link"] = function() return { "b.3", "b.tip" } end
+T["model:clamp"] = function() return { "b.tip", "123" } end
+T["model:node"] = function(r) return r.chance(0.5) and { "b.root" } or { { "n1", at = { 1, 1, 1 } } } end
+T["model:modes"] = function() return { { n = 2 } } end
+T["model:surface"] = function() return { { "s2", le = { { 0, 3, 0 }, { 0, 4, 0 } }, chord = { 1, 1 }, nspan = 2,
+  nchord = 2, structure = "b" } } end
+T["model:boxes"] = function() return { { aoa = 1 } } end
+T["model:steady"] = function() return { { V = 10, rho = 1.2, aoa = 2 } } end
+T["model:aic"] = function() return { { k = 0.1 } } end
+T["model:gaf"] = function(r) return { { k = r.chance(0.5) and 0.1 or { 0, 0.1 }, nmodes = 2 } } end
+T["model:flutter"] = function(r) return { { V = { 10, 20 }, rho = 1.2, nmodes = 2, progress = false,
+  method = r.pick{ "dlm", "aim", "csir", "uvlm" } } } end
+T["model:statespace"] = function() return { { V = 20, nmodes = 2, wake = 2 } } end
+T["modes:shape"] = function() return { 1, "b.tip" } end
+T["modes:quadratic"] = function() return { 1, 2, "b.tip" } end
+T["modes:energy"] = function() return { 1 } end
+T["modes:describe"] = function() return { 1 } end
+T["modes:find"] = function() return { "bend" } end
+T["modes:write"] = function(r) return { path(r), r.pick{ "modes", "shapes" } } end
+T["modes:plot"] = function() return { { term = "dumb", print = false, timeout = 2 } } end
+T["gaftable:eval"] = function() return { 0.05 } end
+T["gaftable:__call"] = function() return { 0.05 } end
+T["matrix:get"] = function() return { 1, 2 } end
+T["matrix:set"] = function() return { 1, 2, 5 } end
+T["matrix:solve"] = function() return { MAKE.matrix() } end
+T["matrix:eig"] = function(r) return r.chance(0.5) and { { vectors = true } } or { MAKE.matrix(), { vectors = true } } end
+T["cmatrix:get"] = T["matrix:get"]
+T["cmatrix:set"] = function() return { 1, 2, 5, 1 } end
+T["cmatrix:solve"] = function() return { MAKE.cmatrix() } end
+T["cmatrix:eig"] = T["matrix:eig"]
+T["gnuplot:send"] = function() return { "set xrange [0:1]" } end
+T["gnuplot:data"] = function() return { "d", { 1, 2 }, { 3, 4 } } end
+T["flutter:eigen"] = function() return { 1, 1 } end
+T["flutter:write"] = function(r) return { path(r), r.pick{ "csv", "f06" } } end
+T["flutter:plot"] = function(r) return { { kind = r.pick{ "vg", "vf", "rootlocus" }, term = "dumb", print = false, timeout = 2 } } end
+T["statespace:write"] = function(r) return { path(r) } end
+
+local function deep_copy(v, seen)
+  if type(v) ~= "table" or getmetatable(v) then return v end
+  seen = seen or {}
+  if seen[v] then return seen[v] end
+  local c = {}
+  seen[v] = c
+  for k, x in pairs(v) do c[k] = deep_copy(x, seen) end
+  return c
+end
+
+-- A random table (or the argument list itself) reachable from args, with a
+-- key in it, to mutate.
+local function pick_slot(r, args)
+  local t, depth = args, 0
+  while depth < 3 do
+    local keys = {}
+    for k, v in pairs(t) do if type(v) == "table" and not getmetatable(v) then keys[#keys + 1] = k end end
+    if #keys == 0 or r.chance(0.4) then break end
+    table.sort(keys, function(a, b) return tostring(a) < tostring(b) end)
+    t = t[r.pick(keys)]
+    depth = depth + 1
+  end
+  local keys = {}
+  for k in pairs(t) do keys[#keys + 1] = k end
+  table.sort(keys, function(a, b) return tostring(a) < tostring(b) end)
+  return t, keys
+end
+
+local function mutate(r, ctx, args)
+  for _ = 1, r.int(3) do
+    local t, keys = pick_slot(r, args)
+    local m = r.int(6)
+    if m <= 2 and #keys > 0 then t[r.pick(keys)] = gen_value(r, ctx, 1)
+    elseif m == 3 and #keys > 0 then t[r.pick(keys)] = nil
+    elseif m == 4 then t[r.pick(KEYS)] = gen_value(r, ctx, 1)
+    elseif m == 5 then t["fuzz_unknown_" .. r.int(9)] = gen_value(r, ctx, 1)
+    elseif t ~= args then hostile_meta(r, ctx, t)
+    else args[#args + 1] = gen_value(r, ctx, 1)
+    end
+  end
+  return args
+end
+
+local function gen_args(r, ctx, name)
+  local tpl = T[name]
+  if tpl and r.chance(0.8) then
+    local args = deep_copy(tpl(r, ctx))
+    if r.chance(0.85) then mutate(r, ctx, args) end
+    return args
+  end
+  local args = {}
+  for i = 1, r.int(5) - 1 do args[i] = gen_value(r, ctx, 0) end
+  return args
+end
+
+-- Whatever the mutations did, the API writes only inside DIR: an output
+-- option or a write method's path that is a string is moved there.
+local function confine_paths(name, args)
+  local function inside(s) return s:sub(1, #DIR + 1) == DIR .. "/" and s or DIR .. "/" .. s:gsub("/", "_") end
+  local seen = {}
+  local function walk(t, depth)
+    if seen[t] or depth > 4 or getmetatable(t) then return end
+    seen[t] = true
+    for k, v in pairs(t) do
+      if k == "output" and type(v) == "string" then t[k] = inside(v)
+      elseif type(v) == "table" then walk(v, depth + 1) end
+    end
+  end
+  walk(args, 0)
+  if (name:find(":write$") or name == "ttail.read_f06") and type(args[1]) == "string" then
+    args[1] = inside(args[1])
+  end
+end
+
+---------------------------------------------------------------- catalog
+local function add_table_methods(set, t)
+  if type(t) ~= "table" then return end
+  for k, v in pairs(t) do
+    if type(k) == "string" and type(v) == "function" then set[k] = true end
+  end
+end
+
+-- Method names of an object: its metatable's methods, a table __index, the
+-- tables a function __index looks up (its upvalues), and any KEYS or
+-- documented method name that indexes to a function.
+local METAMETHODS = { "__add", "__sub", "__mul", "__unm", "__call", "__tostring", "__close", "__gc", "__len",
+  "__eq", "__concat", "__index" }
+local function methods_of(obj, page_methods)
+  local set, mt = {}, getmetatable(obj)
+  if type(mt) == "table" then
+    add_table_methods(set, mt.methods)
+    if type(mt.__index) == "table" then add_table_methods(set, mt.__index)
+    elseif type(mt.__index) == "function" then
+      for i = 1, 255 do
+        local n, v = debug.getupvalue(mt.__index, i)
+        if not n then break end
+        add_table_methods(set, v)
+      end
+    end
+  end
+  for _, k in ipairs(page_methods) do
+    local ok, v = pcall(function() return obj[k] end)
+    if ok and type(v) == "function" then set[k] = true end
+  end
+  local list = {}
+  for k in pairs(set) do list[#list + 1] = k end
+  if type(mt) == "table" then
+    for _, mm in ipairs(METAMETHODS) do
+      if type(mt[mm]) == "function" then list[#list + 1] = mm end
+    end
+  end
+  table.sort(list)
+  return list
+end
+
+-- Documented method names ("X:NAME" in .It Fn lines).
+local function page_methods()
+  local f = io.open(SRCDIR .. "/man/ttail-lua.3", "r")
+  local text = f and f:read("a") or ""
+  if f then f:close() end
+  local list, seen = {}, {}
+  for name in text:gmatch("Fn [%a_]+:([%a_]+)") do
+    if not seen[name] then seen[name] = true; list[#list + 1] = name end
+  end
+  return list
+end
+
+-- Every target, sorted so that a case number means the same call in every
+-- run: { name=, class= (nil for a module function), method= }.
+local function catalog()
+  local targets, pm = {}, page_methods()
+  local mods = {}
+  for k, v in pairs(ttail) do if type(v) == "function" then mods[#mods + 1] = k end end
+  table.sort(mods)
+  for _, k in ipairs(mods) do targets[#targets + 1] = { name = "ttail." .. k, fn = k } end
+  local classes = {}
+  for class in pairs(MAKE) do classes[#classes + 1] = class end
+  table.sort(classes)
+  local covered = {}
+  for _, class in ipairs(classes) do
+    local ok, obj = pcall(MAKE[class])
+    if ok and obj ~= nil then
+      local mt = getmetatable(obj)
+      if type(mt) == "table" and mt.__name then covered[mt.__name] = true end
+      for _, meth in ipairs(methods_of(obj, pm)) do
+        targets[#targets + 1] = { name = class .. ":" .. meth, class = class, method = meth }
+      end
+      if class == "gnuplot" then obj:close() end
+    else
+      out:write(("@@note no fixture for %s: %s\n"):format(class, tostring(obj)))
+    end
+  end
+  -- A class of the registry without a fixture is still reported.
+  for name, mt in pairs(debug.getregistry()) do
+    if type(name) == "string" and name:find("^ttail%.") and type(mt) == "table" and mt.__name == name
+       and not covered[name] and not CLASS_OF[name] then
+      out:write(("@@note class %s has no fixture in tests/fuzz/api.lua\n"):format(name))
+    end
+  end
+  return targets
+end
+
+---------------------------------------------------------------- one call
+local TEMPLATE_CLASS = { node_model = "model", ttail_model = "model" }
+
+local function describe(v, depth, seen)
+  depth, seen = depth or 0, seen or {}
+  local t = type(v)
+  if t == "number" then
+    if v ~= v then return "0/0" end
+    if v == math.huge then return "math.huge" end
+    if v == -math.huge then return "-math.huge" end
+    if v == 0 and 1 / v < 0 then return "-0.0" end
+    return math.type(v) == "integer" and tostring(v) or ("%.17g"):format(v)
+  end
+  if t == "string" then
+    local s = #v > 40 and ("string.rep(%q, %d)"):format(v:sub(1, 1), #v) or ("%q"):format(v):gsub("\n", "n")
+    return s
+  end
+  if t == "boolean" or t == "nil" then return tostring(v) end
+  if t ~= "table" then
+    local mt = getmetatable(v)
+    return type(mt) == "table" and mt.__name or t
+  end
+  if seen[v] then return "<cycle>" end
+  if depth > 3 then return "{...}" end
+  seen[v] = true
+  local parts, n = {}, 0
+  local keys = {}
+  for k in pairs(v) do keys[#keys + 1] = k end
+  table.sort(keys, function(a, b) return tostring(a) < tostring(b) end)
+  for _, k in ipairs(keys) do
+    n = n + 1
+    if n > 12 then parts[#parts + 1] = "..."; break end
+    local key = (type(k) == "string" and k:match("^[%a_][%w_]*$")) and k or "[" .. describe(k, depth + 1, seen) .. "]"
+    parts[#parts + 1] = key .. "=" .. describe(v[k], depth + 1, seen)
+  end
+  local mt = getmetatable(v)
+  return "{" .. table.concat(parts, ", ") .. "}" .. (mt and "<meta>" or "")
+end
+
+-- Whether any number reachable from v is NaN, infinite or beyond 1e300;
+-- for userdata, through the documented field names and matrix entries.
+local function scan(v, depth, seen, budget)
+  depth, seen, budget = depth or 0, seen or {}, budget or { n = 4000 }
+  budget.n = budget.n - 1
+  if budget.n < 0 or depth > 5 then return nil end
+  local t = type(v)
+  if t == "number" then
+    if v ~= v or v == math.huge or v == -math.huge then return describe(v) end
+    return nil
+  end
+  if (t ~= "table" and t ~= "userdata") or seen[v] then return nil end
+  seen[v] = true
+  if t == "userdata" then
+    local ok, rows = pcall(function() return v:totable() end)
+    if ok and type(rows) == "table" then return scan(rows, depth + 1, seen, budget) end
+    for _, k in ipairs(KEYS) do
+      local okf, x = pcall(function() return v[k] end)
+      if okf and type(x) ~= "function" and x ~= nil then
+        local bad = scan(x, depth + 1, seen, budget)
+        if bad then return k .. "=" .. bad end
+      end
+    end
+    return nil
+  end
+  for k, x in pairs(v) do
+    local bad = scan(x, depth + 1, seen, budget)
+    if bad then return tostring(k) .. "." .. bad end
+  end
+  return nil
+end
+
+-- Whether the arguments could make a non-finite result legitimately: a
+-- NaN, an infinity or a number beyond 1e300, or a callback.
+local function has_extreme_input(args)
+  local found, seen = false, {}
+  local function walk(v, d)
+    if found or d > 5 then return end
+    if type(v) == "number" then found = v ~= v or math.abs(v) > 1e300
+    elseif type(v) == "function" then found = true
+    elseif type(v) == "table" and not seen[v] then
+      seen[v] = true
+      for _, x in pairs(v) do walk(x, d + 1) end
+    end
+  end
+  walk(args, 0)
+  return found
+end
+
+-- Non-finite values that are the documented answer or arithmetic on
+-- non-finite input, not findings.
+local function nonfinite_expected(ctx, extreme)
+  if ctx.name:find("^c?matrix:eig$") then return true end
+  return extreme and (ctx.name:find("^c?matrix:") or ctx.name:find("^ttail%.c?matrix$")) ~= nil
+end
+
+-- A message is clear when it is a string that names a function ("NAME:"
+-- or "bad argument ... to 'NAME'" with a real name), points at no file of
+-- the library, and shows no unexpanded format ("%g", "(null)") that the
+-- arguments did not contain themselves.
+local function unclear_reason(msg, args_text, ctx)
+  if type(msg) ~= "string" then return "error value is a " .. type(msg) end
+  msg = msg:gsub("^%(fuzz%):%d+: ", "")
+  if msg:find("fuzz%-callback%-error") or msg:find("fuzz%-meta%-error") then return nil end
+  if msg:find("lua/ttail/", 1, true) then return "internal path" end
+  if msg:find("%.lua:%d+:") then return "internal path" end
+  if msg:find("to '?'", 1, true) then return "no function name ('?')" end
+  for _, f in ipairs{ "%g", "%s", "%d", "%f", "(null)" } do
+    if msg:find(f, 1, true) and not args_text:find(f, 1, true) then return "unexpanded " .. f end
+  end
+  if msg:find("^[%w_.]+[:.][%w_]+: ") or msg:find("^ttail%.[%w_]+: ") or msg:find("^[%w_]+: ") then return nil end
+  if msg:find("^bad argument #%d+ to '[%w_.:]+'") then return nil end
+  if ctx.callbacks and msg:find("attempt to yield", 1, true) then return nil end
+  return "no function name"
+end
+
+local stats = { cases = 0, clean = 0, ok = 0, nonfinite = 0, unclear = 0, slow = 0 }
+
+local function finding(class, ctx, detail)
+  stats[class] = stats[class] + 1
+  out:write(("@@finding %s %s seed=%d case=%d :: %s\n"):format(class, ctx.name, ctx.seed, ctx.case,
+    (detail:gsub("[%c]", "?"):sub(1, 300))))
+  out:write(("@@repro tests/fuzz/run.sh --seed %d --case %d   # %s%s\n"):format(ctx.seed, ctx.case, ctx.name,
+    (ctx.args_text:gsub("[%c]", "?"):sub(1, 400))))
+end
+
+local TARGETS
+
+-- Calls go through a line of Lua written as a script would ("o:NAME(...)",
+-- "ttail.NAME(...)", "a + b"), so that argument errors can name the
+-- function as they do for a user.
+local OPERATOR = { __add = "a + ...", __sub = "a - ...", __mul = "a * ...", __unm = "-a", __call = "a(...)",
+  __tostring = "tostring(a)", __len = "#a", __concat = "a .. ...", __eq = "a == ...", __index = "a[...]" }
+local callers = {}
+local function caller(target, wrong_receiver)
+  local key = target.name .. (wrong_receiver and "/wrong" or "")
+  local c = callers[key]
+  if c then return c end
+  local body
+  if target.fn then body = "return ttail." .. target.fn .. "(...)"
+  elseif wrong_receiver then
+    -- The method taken from a real object, called on something else.
+    body = ("local f = ...; local o = { %s = f }; return o.%s(select(2, ...))"):format(target.method, target.method)
+  elseif OPERATOR[target.method] then body = "local a = ...; return " .. OPERATOR[target.method]:gsub("%.%.%.", "select(2, ...)")
+  elseif target.method:sub(1, 2) == "__" then body = "local a = ...; return getmetatable(a)." .. target.method .. "(...)"
+  else body = "local a = ...; return a:" .. target.method .. "(select(2, ...))" end
+  c = assert(load(body, "=(fuzz)", "t", { ttail = ttail, select = select, tostring = tostring,
+    getmetatable = getmetatable }))
+  callers[key] = c
+  return c
+end
+
+-- The caller of target and its argument list, receiver first for a
+-- method; nil and a reason when its fixture cannot be made.
+local function prepare(r, ctx, target, top)
+  if target.fn then
+    local args = gen_args(r, ctx, target.name)
+    confine_paths(target.name, args)
+    return caller(target), args
+  end
+  local ok, recv = pcall(MAKE[target.class])
+  if not ok then return nil, "fixture " .. target.class .. ": " .. tostring(recv) end
+  if top then ctx.receiver = recv end
+  local tname = (TEMPLATE_CLASS[target.class] or target.class) .. ":" .. target.method
+  local args = gen_args(r, ctx, tname)
+  confine_paths(tname, args)
+  if r.chance(0.08) then
+    local mt = getmetatable(recv)
+    local ok_f, f = pcall(function() return target.method:sub(1, 2) == "__" and mt[target.method] or recv[target.method] end)
+    table.insert(args, 1, gen_value(r, ctx, 1))
+    table.insert(args, 1, ok_f and f or nil)
+    return caller(target, true), args, recv
+  end
+  table.insert(args, 1, recv)
+  return caller(target), args, recv
+end
+
+-- After __gc or __close: the object must stay safe to use (or to collect
+-- again).
+local function use_after_release(r, ctx, target, recv)
+  pcall(caller(target), recv)
+  local others = {}
+  for _, t in ipairs(TARGETS) do
+    if t.class == target.class and t.method:sub(1, 2) ~= "__" then others[#others + 1] = t end
+  end
+  if #others == 0 then return end
+  local other = r.pick(others)
+  local tname = (TEMPLATE_CLASS[other.class] or other.class) .. ":" .. other.method
+  local args = gen_args(r, ctx, tname)
+  confine_paths(tname, args)
+  pcall(function() return recv[other.method](recv, table.unpack(args, 1, 8)) end)
+end
+
+local function reenter(r, ctx, depth)
+  local target = TARGETS[r.int(#TARGETS)]
+  local fn, args = prepare(r, ctx, target, false)
+  if fn then pcall(fn, table.unpack(args, 1, 8)) end
+end
+
+local function run_case(seed, case)
+  local r = new_rng(seed, case)
+  local target = TARGETS[r.int(#TARGETS)]
+  local ctx = { seed = seed, case = case, name = target.name, callbacks = false }
+  ctx.reenter = function(rng, depth) reenter(rng, ctx, depth) end
+  local fn, args, recv = prepare(r, ctx, target, true)
+  if not fn then
+    ctx.args_text = ""
+    finding("unclear", ctx, "cannot run: " .. tostring(args))
+    return
+  end
+  ctx.args_text = "(" .. describe(args):sub(2, -2) .. ")"
+  if COUNT == 1 then out:write("@@call ", target.name, ctx.args_text, "\n") end
+  local in_coroutine = r.chance(0.1)
+  local t0 = os.clock()
+  local res
+  if in_coroutine then
+    res = table.pack(coroutine.resume(coroutine.create(fn), table.unpack(args, 1, 8)))
+  else
+    res = table.pack(pcall(fn, table.unpack(args, 1, 8)))
+  end
+  if recv and (target.method == "__gc" or target.method == "__close") then
+    use_after_release(r, ctx, target, recv)
+  end
+  local dt = os.clock() - t0
+  if COUNT == 1 then out:write("@@result ", describe(res), "\n") end
+  stats.cases = stats.cases + 1
+  if dt > BUDGET then finding("slow", ctx, ("%.2f s"):format(dt)) end
+  if not res[1] then
+    local why = unclear_reason(res[2], ctx.args_text, ctx)
+    if why then finding("unclear", ctx, why .. ": " .. tostring(res[2])) else stats.clean = stats.clean + 1 end
+    return
+  end
+  if res[2] == nil and type(res[3]) == "string" then
+    local why = unclear_reason(res[3], ctx.args_text, ctx)
+    if why then finding("unclear", ctx, "returned nil, " .. why .. ": " .. res[3]) else stats.clean = stats.clean + 1 end
+    return
+  end
+  local bad = scan({ table.unpack(res, 2, res.n) })
+  if bad and not nonfinite_expected(ctx, has_extreme_input(args)) then
+    finding("nonfinite", ctx, "result " .. bad)
+  else
+    stats.ok = stats.ok + 1
+  end
+end
+
+TARGETS = catalog()
+if os.getenv("FUZZ_LIST") then
+  for _, t in ipairs(TARGETS) do out:write(t.name, "\n") end
+  return
+end
+for case = FIRST, FIRST + COUNT - 1 do
+  out:write("@@begin ", case, "\n")
+  run_case(SEED, case)
+  collectgarbage()
+end
+out:write(("@@totals cases=%d clean=%d ok=%d nonfinite=%d unclear=%d slow=%d targets=%d\n"):format(
+  stats.cases, stats.clean, stats.ok, stats.nonfinite, stats.unclear, stats.slow, #TARGETS))
