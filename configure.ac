@@ -69,5 +69,16 @@ AS_IF([test "x$enable_sanitizers" = xyes],
   [SAN_CFLAGS="-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined"])
 AC_SUBST([SAN_CFLAGS])
 
+dnl Optional: clang with libFuzzer, only for make fuzz-f06 (mk/fuzz.am).
+AC_CHECK_PROGS([FUZZ_CLANG], [clang clang-14])
+FUZZ_CC=
+AS_IF([test -n "$FUZZ_CLANG"], [
+  AC_MSG_CHECKING([whether $FUZZ_CLANG links -fsanitize=fuzzer,address])
+  echo 'int LLVMFuzzerTestOneInput(const char *d, unsigned long n) { (void)d; (void)n; return 0; }' > conftest-fuzz.c
+  AS_IF([$FUZZ_CLANG -fsanitize=fuzzer,address conftest-fuzz.c -o conftest-fuzz >&AS_MESSAGE_LOG_FD 2>&1],
+    [FUZZ_CC=$FUZZ_CLANG; AC_MSG_RESULT([yes])], [AC_MSG_RESULT([no])])
+  rm -f conftest-fuzz.c conftest-fuzz])
+AC_SUBST([FUZZ_CC])
+
 AC_CONFIG_FILES([Makefile])
 AC_OUTPUT
