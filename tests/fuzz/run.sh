@@ -77,9 +77,16 @@ add_totals() {
 # the signal or the timeout.
 report_fail() {
     n=$1 kind=$2
-    cause=$(grep -m1 -E 'ERROR: AddressSanitizer|runtime error|ERROR: LeakSanitizer|PANIC|Segmentation|Aborted' \
-        "$dir/.err" | cut -c1-200)
+    # The sanitizer's kind of error, the first frame in ttail's own code,
+    # and where a freed block was freed.
+    cause=$(grep -m1 -E 'ERROR: (Address|Leak)Sanitizer|runtime error|PANIC|Segmentation|Aborted' "$dir/.err" |
+        sed -E 's/^==[0-9]+==ERROR: //; s/ on address.*//; s/ 0x[0-9a-f]+//g' | cut -c1-200)
+    where=$(grep -m1 -E '^ +#[0-9]+ 0x[0-9a-f]+ in [a-z_]+ src/' "$dir/.err" | sed -E 's/^ +#[0-9]+ 0x[0-9a-f]+ in //')
+    freed=$(sed -n '/^freed by/,/^previously/p' "$dir/.err" | grep -m1 -E ' in [a-z_]+ src/' |
+        sed -E 's/^ +#[0-9]+ 0x[0-9a-f]+ in //')
     [ -n "$cause" ] || cause="exit status $rc"
+    [ -n "$where" ] && cause="$cause in $where"
+    [ -n "$freed" ] && cause="$cause (freed in $freed)"
     call=$(grep -m1 '^@@call' "$log" | cut -c8-400)
     echo "@@finding $kind seed=$seed case=$n :: $cause" >>"$findings"
     echo "@@repro tests/fuzz/run.sh --seed $seed --case $n   # $call" >>"$findings"
