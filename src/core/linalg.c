@@ -87,61 +87,37 @@ static int lapack_illegal(const char *who, const char *driver, int info, tt_err 
     return TT_OK;
 }
 
-tt_mat *tt_mat_alloc(int rows, int cols)
-{
-    if (rows < 0 || cols < 0) return NULL;
-    tt_mat *A = malloc(sizeof *A);
-    if (!A) return NULL;
-    A->rows = rows;
-    A->cols = cols;
-    A->a = calloc((size_t)rows * (size_t)cols + 1, sizeof *A->a);
-    if (!A->a) { free(A); return NULL; }
-    return A;
-}
+/* tt_mat and tt_cmat differ only in their element type: one definition of
+ * tt_mat_alloc/_free/_copy/_zero and tt_cmat_alloc/_free/_copy/_zero. One
+ * element more than needed, so that a 0 x n matrix still owns storage. */
+#define TT_MATRIX_BASICS(T)                                                        \
+    T *T##_alloc(int rows, int cols)                                               \
+    {                                                                              \
+        if (rows < 0 || cols < 0) return NULL;                                     \
+        T *A = malloc(sizeof *A);                                                  \
+        if (!A) return NULL;                                                       \
+        A->rows = rows;                                                            \
+        A->cols = cols;                                                            \
+        A->a = calloc((size_t)rows * (size_t)cols + 1, sizeof *A->a);              \
+        if (!A->a) { free(A); return NULL; }                                       \
+        return A;                                                                  \
+    }                                                                              \
+    void T##_free(T *A)                                                            \
+    {                                                                              \
+        if (!A) return;                                                            \
+        free(A->a);                                                                \
+        free(A);                                                                   \
+    }                                                                              \
+    T *T##_copy(const T *A)                                                        \
+    {                                                                              \
+        T *B = T##_alloc(A->rows, A->cols);                                        \
+        if (B) memcpy(B->a, A->a, (size_t)A->rows * (size_t)A->cols * sizeof *A->a); \
+        return B;                                                                  \
+    }                                                                              \
+    void T##_zero(T *A) { memset(A->a, 0, (size_t)A->rows * (size_t)A->cols * sizeof *A->a); }
 
-void tt_mat_free(tt_mat *A)
-{
-    if (!A) return;
-    free(A->a);
-    free(A);
-}
-
-tt_mat *tt_mat_copy(const tt_mat *A)
-{
-    tt_mat *B = tt_mat_alloc(A->rows, A->cols);
-    if (B) memcpy(B->a, A->a, (size_t)A->rows * (size_t)A->cols * sizeof *A->a);
-    return B;
-}
-
-void tt_mat_zero(tt_mat *A) { memset(A->a, 0, (size_t)A->rows * (size_t)A->cols * sizeof *A->a); }
-
-tt_cmat *tt_cmat_alloc(int rows, int cols)
-{
-    if (rows < 0 || cols < 0) return NULL;
-    tt_cmat *A = malloc(sizeof *A);
-    if (!A) return NULL;
-    A->rows = rows;
-    A->cols = cols;
-    A->a = calloc((size_t)rows * (size_t)cols + 1, sizeof *A->a);
-    if (!A->a) { free(A); return NULL; }
-    return A;
-}
-
-void tt_cmat_free(tt_cmat *A)
-{
-    if (!A) return;
-    free(A->a);
-    free(A);
-}
-
-tt_cmat *tt_cmat_copy(const tt_cmat *A)
-{
-    tt_cmat *B = tt_cmat_alloc(A->rows, A->cols);
-    if (B) memcpy(B->a, A->a, (size_t)A->rows * (size_t)A->cols * sizeof *A->a);
-    return B;
-}
-
-void tt_cmat_zero(tt_cmat *A) { memset(A->a, 0, (size_t)A->rows * (size_t)A->cols * sizeof *A->a); }
+TT_MATRIX_BASICS(tt_mat)
+TT_MATRIX_BASICS(tt_cmat)
 
 static int lda(int rows) { return rows > 0 ? rows : 1; }
 
@@ -187,37 +163,27 @@ static int check_finite(const char *who, const char *what, const double *vals, i
     return TT_OK;
 }
 
-int tt_linalg_solve(tt_mat *A, tt_mat *B, tt_err *err)
-{
-    int n = A->rows, nrhs = B->cols, info, l = lda(n), lb = lda(B->rows);
-    if (check_square("solve", A->rows, A->cols, err)) return err->code;
-    if (B->rows != n) return TT_ERR(err, TT_EINVAL, "solve: right-hand side has %d rows, expected %d", B->rows, n);
-    if (n == 0) return TT_OK;
-    int *ipiv = malloc((size_t)n * sizeof *ipiv);
-    if (!ipiv) return TT_ERR(err, TT_ENOMEM, "solve: out of memory");
-    lapack_begin();
-    dgesv_(&n, &nrhs, A->a, &l, ipiv, B->a, &lb, &info);
-    free(ipiv);
-    if (lapack_illegal("solve", "DGESV", info, err)) return err->code;
-    if (info > 0) return TT_ERR(err, TT_ESING, "solve: matrix is singular (pivot %d is zero)", info);
-    return TT_OK;
-}
+/* tt_linalg_solve (DGESV) and tt_linalg_csolve (ZGESV): one body. */
+#define TT_LINALG_SOLVE(NAME, T, GESV, GESV_NAME)                                                    \
+    int NAME(T *A, T *B, tt_err *err)                                                                \
+    {                                                                                                \
+        int n = A->rows, nrhs = B->cols, info, l = lda(n), lb = lda(B->rows);                        \
+        if (check_square("solve", A->rows, A->cols, err)) return err->code;                          \
+        if (B->rows != n)                                                                            \
+            return TT_ERR(err, TT_EINVAL, "solve: right-hand side has %d rows, expected %d", B->rows, n); \
+        if (n == 0) return TT_OK;                                                                    \
+        int *ipiv = malloc((size_t)n * sizeof *ipiv);                                                \
+        if (!ipiv) return TT_ERR(err, TT_ENOMEM, "solve: out of memory");                            \
+        lapack_begin();                                                                              \
+        GESV(&n, &nrhs, A->a, &l, ipiv, B->a, &lb, &info);                                           \
+        free(ipiv);                                                                                  \
+        if (lapack_illegal("solve", GESV_NAME, info, err)) return err->code;                         \
+        if (info > 0) return TT_ERR(err, TT_ESING, "solve: matrix is singular (pivot %d is zero)", info); \
+        return TT_OK;                                                                                \
+    }
 
-int tt_linalg_csolve(tt_cmat *A, tt_cmat *B, tt_err *err)
-{
-    int n = A->rows, nrhs = B->cols, info, l = lda(n), lb = lda(B->rows);
-    if (check_square("solve", A->rows, A->cols, err)) return err->code;
-    if (B->rows != n) return TT_ERR(err, TT_EINVAL, "solve: right-hand side has %d rows, expected %d", B->rows, n);
-    if (n == 0) return TT_OK;
-    int *ipiv = malloc((size_t)n * sizeof *ipiv);
-    if (!ipiv) return TT_ERR(err, TT_ENOMEM, "solve: out of memory");
-    lapack_begin();
-    zgesv_(&n, &nrhs, A->a, &l, ipiv, B->a, &lb, &info);
-    free(ipiv);
-    if (lapack_illegal("solve", "ZGESV", info, err)) return err->code;
-    if (info > 0) return TT_ERR(err, TT_ESING, "solve: matrix is singular (pivot %d is zero)", info);
-    return TT_OK;
-}
+TT_LINALG_SOLVE(tt_linalg_solve, tt_mat, dgesv_, "DGESV")
+TT_LINALG_SOLVE(tt_linalg_csolve, tt_cmat, zgesv_, "ZGESV")
 
 int tt_linalg_inv(tt_mat *A, tt_err *err)
 {

@@ -305,9 +305,7 @@ static int l_steady(lua_State *L)
     lua_setfield(L, -2, "dcp");
     tt_steady_free(st);
     /* methods and printing: lua/ttail/aero.lua */
-    lua_getglobal(L, "require");
-    lua_pushliteral(L, "ttail.aero");
-    lua_call(L, 1, 1);
+    tt_l_require(L, "ttail.aero");
     lua_getfield(L, -1, "steady");
     lua_pushvalue(L, -3);
     lua_call(L, 1, 1);

@@ -113,9 +113,7 @@ void tt_l_bdf_open(lua_State *L, int mod)
     lua_pushcfunction(L, deck_gc);
     lua_setfield(L, -2, "__gc");
     lua_pop(L, 1);
-    lua_getglobal(L, "require");
-    lua_pushliteral(L, "ttail.bdf");
-    lua_call(L, 1, 1);                   /* lua/ttail/bdf.lua: install(mod, methods, cards) */
+    tt_l_require(L, "ttail.bdf");   /* lua/ttail/bdf.lua: install(mod, methods, cards) */
     lua_pushvalue(L, mod);
     luaL_getmetatable(L, TT_MODEL_MT);
     lua_getfield(L, -1, "methods");

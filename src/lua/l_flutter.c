@@ -154,9 +154,7 @@ static int result_index(lua_State *L)
     lua_pushvalue(L, 2);
     if (lua_rawget(L, lua_upvalueindex(1)) != LUA_TNIL) return 1;
     lua_pop(L, 1);
-    lua_getglobal(L, "require");
-    lua_pushliteral(L, "ttail.flutter");
-    lua_call(L, 1, 1);
+    tt_l_require(L, "ttail.flutter");
     lua_getfield(L, -1, "methods");
     lua_pushvalue(L, 2);
     lua_gettable(L, -2);
@@ -184,9 +182,7 @@ static int result_eigen(lua_State *L)
 static int call_lua_method(lua_State *L, const char *name)
 {
     int n = lua_gettop(L);
-    lua_getglobal(L, "require");
-    lua_pushliteral(L, "ttail.flutter");
-    lua_call(L, 1, 1);
+    tt_l_require(L, "ttail.flutter");
     lua_getfield(L, -1, name);
     lua_remove(L, -2);
     lua_insert(L, 1);
@@ -723,16 +719,13 @@ void tt_l_flutter_open(lua_State *L, int mod)
     lua_pushcclosure(L, result_index, 1);
     lua_setfield(L, -2, "__index");
     lua_pop(L, 1);
-    lua_pushcfunction(L, l_flutter);
-    lua_setfield(L, mod, "flutter");
-    lua_pushcfunction(L, l_theodorsen);
-    lua_setfield(L, mod, "theodorsen");
-    lua_pushcfunction(L, l_isa);
-    lua_setfield(L, mod, "isa");
+    static const luaL_Reg functions[] = {
+        { "flutter", l_flutter }, { "theodorsen", l_theodorsen }, { "isa", l_isa }, { NULL, NULL } };
+    lua_pushvalue(L, mod);
+    luaL_setfuncs(L, functions, 0);
+    lua_pop(L, 1);
     /* the Lua half adds its module functions (ttail.read_f06, ...) */
-    lua_getglobal(L, "require");
-    lua_pushliteral(L, "ttail.flutter");
-    lua_call(L, 1, 1);
+    tt_l_require(L, "ttail.flutter");
     lua_getfield(L, -1, "attach");
     lua_pushvalue(L, mod);
     lua_call(L, 1, 0);

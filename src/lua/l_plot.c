@@ -177,9 +177,7 @@ void tt_l_plot_open(lua_State *L, int mod)
     lua_pushcfunction(L, gp_new);
     lua_setfield(L, mod, "gnuplot");
     /* ttail.plot is policy, written in Lua (embedded). */
-    lua_getglobal(L, "require");
-    lua_pushliteral(L, "ttail.plot");
-    lua_call(L, 1, 1);
+    tt_l_require(L, "ttail.plot");
     lua_getfield(L, -1, "plot");
     lua_setfield(L, mod, "plot");
     lua_pop(L, 1);

@@ -454,9 +454,7 @@ static void load_policy(lua_State *L)
     luaL_getmetatable(L, TT_MODES_MT);
     if (lua_getfield(L, -1, "policy") == LUA_TNIL) {
         lua_pop(L, 1);
-        lua_getglobal(L, "require");
-        lua_pushliteral(L, "ttail.modes");
-        lua_call(L, 1, 1);
+        tt_l_require(L, "ttail.modes");
         lua_getfield(L, -2, "methods");
         lua_pushvalue(L, -3);
         lua_call(L, 2, 0);

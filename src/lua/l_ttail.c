@@ -104,12 +104,12 @@ int luaopen_ttail(lua_State *L)
     add_searcher(L);
     lua_newtable(L);
     int mod = lua_gettop(L);
-    lua_pushliteral(L, PACKAGE_VERSION);
-    lua_setfield(L, mod, "version");
-    lua_pushliteral(L, TT_SRCDIR);
-    lua_setfield(L, mod, "srcdir");
-    lua_pushliteral(L, TT_DATADIR);
-    lua_setfield(L, mod, "datadir");
+    static const char *const fields[][2] = {
+        { "version", PACKAGE_VERSION }, { "srcdir", TT_SRCDIR }, { "datadir", TT_DATADIR } };
+    for (size_t i = 0; i < sizeof fields / sizeof fields[0]; i++) {
+        lua_pushstring(L, fields[i][1]);
+        lua_setfield(L, mod, fields[i][0]);
+    }
     new_options(L, mod);
     tt_l_methods_open(L, mod);
     tt_l_matrix_open(L, mod);

@@ -137,6 +137,13 @@ const char *tt_l_session_str(lua_State *L, const char *key, const char *def)
     return v;
 }
 
+void tt_l_require(lua_State *L, const char *module)
+{
+    lua_getglobal(L, "require");
+    lua_pushstring(L, module);
+    lua_call(L, 1, 1);
+}
+
 int tt_l_fail(lua_State *L, const char *func, const tt_err *err)
 {
     if (err->code == TT_EINTR) return luaL_error(L, "interrupted");

@@ -27,6 +27,9 @@ void tt_l_pushvec3(lua_State *L, const double v[3]);
 int tt_l_session_bool(lua_State *L, const char *key, int def);
 const char *tt_l_session_str(lua_State *L, const char *key, const char *def);
 
+/* Pushes require(module): the Lua half of a binding (policy in lua/ttail). */
+void tt_l_require(lua_State *L, const char *module);
+
 /* The one mapper of engine errors to Lua. The message becomes "FUNC: msg"
  * (the engine's messages are neutral; the binding names the Lua function,
  * e.g. "m:flutter"). TT_EINVAL (misuse) and TT_ENOMEM raise; numerical
