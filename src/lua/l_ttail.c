@@ -1,6 +1,7 @@
 /* The ttail module: constructors and free functions from every binding file,
  * the session options, and the Lua half of the library (lua/, embedded). */
 #include <string.h>
+#include <unistd.h>
 #include <lua.h>
 #include <lauxlib.h>
 #include "config.h"
@@ -85,6 +86,14 @@ const char *tt_l_option_str(lua_State *L, const char *key)
     return tt_l_session_str(L, key, d ? d->text : NULL);
 }
 
+/* Half the physical memory, in bytes: a case that would need more is refused
+ * with a message rather than left to the OOM killer. */
+static double default_memory_limit(void)
+{
+    long pages = sysconf(_SC_PHYS_PAGES), size = sysconf(_SC_PAGESIZE);
+    return pages > 0 && size > 0 ? 0.5 * (double)pages * (double)size : 4.0 * 1073741824.0;
+}
+
 static void new_options(lua_State *L, int mod)
 {
     /* Session toggles; the REPL commands and scripts change them. */
@@ -94,6 +103,8 @@ static void new_options(lua_State *L, int mod)
         else lua_pushboolean(L, d->on);
         lua_setfield(L, -2, d->key);
     }
+    lua_pushnumber(L, default_memory_limit());
+    lua_setfield(L, -2, "memory_limit");
     lua_pushvalue(L, -1);
     lua_setfield(L, LUA_REGISTRYINDEX, "ttail.options");
     lua_setfield(L, mod, "options");

@@ -1,4 +1,5 @@
 #include <string.h>
+#include <stdio.h>
 #include "lutil.h"
 
 void tt_l_checkopts(lua_State *L, int idx, const char *func, const char *const known[],
@@ -135,6 +136,28 @@ const char *tt_l_session_str(lua_State *L, const char *key, const char *def)
         lua_pop(L, 1);
     }
     return v;
+}
+
+double tt_l_session_num(lua_State *L, const char *key, double def)
+{
+    double v = def;
+    if (session_field(L, key)) {
+        if (lua_type(L, -1) == LUA_TNUMBER) v = lua_tonumber(L, -1);
+        lua_pop(L, 1);
+    }
+    return v;
+}
+
+void tt_l_memory_check(lua_State *L, const char *func, const char *what, double bytes)
+{
+    double limit = tt_l_session_num(L, "memory_limit", 0);
+    if (!(bytes <= limit)) {
+        char need[32], have[32];
+        snprintf(need, sizeof need, "%.4g", bytes / 1048576.0);
+        snprintf(have, sizeof have, "%.4g", limit / 1048576.0);
+        luaL_error(L, "%s: %s would need %s MB, more than ttail.options.memory_limit (%s MB)", func,
+                   what, need, have);
+    }
 }
 
 void tt_l_require(lua_State *L, const char *module)

@@ -26,6 +26,12 @@ void tt_l_pushvec3(lua_State *L, const double v[3]);
 /* The session toggles: value of ttail.options[key] as a boolean/string. */
 int tt_l_session_bool(lua_State *L, const char *key, int def);
 const char *tt_l_session_str(lua_State *L, const char *key, const char *def);
+double tt_l_session_num(lua_State *L, const char *key, double def);
+
+/* Raises "FUNC: WHAT would need N MB, more than ttail.options.memory_limit
+ * (M MB)" when an allocation estimated at `bytes` exceeds the session's
+ * memory limit. Call it before allocating anything large. */
+void tt_l_memory_check(lua_State *L, const char *func, const char *what, double bytes);
 
 /* Pushes require(module): the Lua half of a binding (policy in lua/ttail). */
 void tt_l_require(lua_State *L, const char *module);
