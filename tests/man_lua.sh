@@ -111,7 +111,9 @@ stale=$(comm -13 "$tmp/code.sorted" "$tmp/page" | tr '\n' ' ' | sed 's/ $//')
 [ -z "$stale" ] || echo "# documented but not in the program (remove or rename): $stale"
 
 # SESSION OPTIONS lists every toggle with its default.
-"$T" -e 'for k, v in pairs(ttail.options) do print(k, type(v) == "string" and "Qq " .. v or "(" .. tostring(v) .. ")") end' \
+# A number's default depends on the machine: the page gives its rule in
+# parentheses instead.
+"$T" -e 'for k, v in pairs(ttail.options) do print(k, type(v) == "string" and "Qq " .. v or type(v) == "number" and "(" or "(" .. tostring(v) .. ")") end' \
     > "$tmp/options"
 missing=
 while IFS="$(printf '\t')" read -r key def; do
