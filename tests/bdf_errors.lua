@@ -85,6 +85,10 @@ fails("a continuation without a card", { [1] = "+C,1" }, nil, ":1: continuation 
 
 t:raises(function() ttail.read_bdf("/nonexistent/deck.bdf") end,
   "^ttail.read_bdf: cannot read '/nonexistent/deck.bdf': No such file or directory$", "an unreadable file")
+t:raises(function() ttail.read_bdf("/dev/zero") end,
+  "^ttail.read_bdf: cannot read '/dev/zero': not a regular file$", "a device is refused unread")
+t:raises(function() ttail.read_bdf("/") end, "^ttail.read_bdf: cannot read '/': Is a directory$",
+  "a directory")
 t:raises(function() ttail.read_bdf(path, { wrn = print }) end, "ttail.read_bdf: unknown option 'wrn'$",
   "an unknown option")
 

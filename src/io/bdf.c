@@ -4,6 +4,7 @@
  * pointer), which keeps a 100,000-card deck well under a second. */
 #include <ctype.h>
 #include <errno.h>
+#include <sys/stat.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -246,10 +247,17 @@ static char *resolve(const char *including, const char *name)
     return p;
 }
 
-static int read_all(const char *path, char **out, size_t *len)
+/* The whole file, or why not. Only regular files: a directory, a FIFO or
+ * a device such as /dev/zero (which never ends) is refused unread. */
+static const char *read_all(const char *path, char **out, size_t *len)
 {
     FILE *f = fopen(path, "rb");
-    if (!f) return -1;
+    if (!f) return strerror(errno);
+    struct stat sb;
+    if (fstat(fileno(f), &sb) || !S_ISREG(sb.st_mode)) {
+        fclose(f);
+        return S_ISDIR(sb.st_mode) ? strerror(EISDIR) : "not a regular file";
+    }
     size_t cap = 1 << 16, n = 0;
     char *b = malloc(cap);
     while (b) {
@@ -261,10 +269,11 @@ static int read_all(const char *path, char **out, size_t *len)
     }
     int bad = ferror(f);
     fclose(f);
-    if (!b || bad) { free(b); errno = b ? EIO : ENOMEM; return -1; }
+    if (!b) return strerror(ENOMEM);
+    if (bad) { free(b); return strerror(EIO); }
     *out = b;
     *len = n;
-    return 0;
+    return NULL;
 }
 
 /* INCLUDE 'name' (the quoted name may go on over the next lines). */
@@ -299,8 +308,9 @@ static int include(src *r, const char *t, size_t n, const char *buf, size_t len,
     char *path = resolve(path_of(r), name), *data = NULL;
     size_t dl = 0;
     if (!path) return nomem(err);
-    if (read_all(path, &data, &dl)) {
-        TT_ERR(err, TT_EIO, "%s:%d: INCLUDE: cannot read '%s': %s", path_of(r), first, path, strerror(errno));
+    const char *why = read_all(path, &data, &dl);
+    if (why) {
+        TT_ERR(err, TT_EIO, "%s:%d: INCLUDE: cannot read '%s': %s", path_of(r), first, path, why);
         free(path);
         return err->code;
     }
@@ -389,8 +399,8 @@ int tt_bdf_read_file(const char *path, tt_bdf **out, tt_err *err)
     char *buf;
     size_t len;
     *out = NULL;
-    if (read_all(path, &buf, &len))
-        return TT_ERR(err, TT_EIO, "cannot read '%s': %s", path, strerror(errno));
+    const char *why = read_all(path, &buf, &len);
+    if (why) return TT_ERR(err, TT_EIO, "cannot read '%s': %s", path, why);
     int rc = tt_bdf_read_buffer(path, buf, len, out, err);
     free(buf);
     return rc;
