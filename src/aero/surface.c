@@ -124,6 +124,10 @@ int tt_aero_add_surface(tt_aero *a, const tt_surface *in, tt_err *err)
                                       in->name, in->nchord);
     if (!(in->chord[0] >= 0 && in->chord[1] >= 0))
         return TT_ERR(err, TT_EINVAL, "surface '%s': chords must not be negative", in->name);
+    for (int k = 0; k < 2; k++)
+        for (int d = 0; d < 3; d++)
+            if (!isfinite(in->le[k][d]) || !isfinite(in->chord[k]))
+                return TT_ERR(err, TT_EINVAL, "surface '%s': le and chord must be finite", in->name);
     if (in->span_frac && fracs_check(in->span_frac, in->nspan, in->name, "span_frac", err))
         return err->code;
     if (in->chord_frac && fracs_check(in->chord_frac, in->nchord, in->name, "chord_frac", err))
@@ -231,6 +235,34 @@ int tt_boxes_finish(tt_boxes *b, tt_err *err)
     return TT_OK;
 }
 
+/* A surface that lies in the plane of an image system coincides with its
+ * own image: with the floor its load has no meaning (the AIC pairs every
+ * box with itself at zero distance), with sym the half model's matrix is
+ * singular (symmetric) or counts the surface twice (antisymmetric). */
+static int check_images(const tt_aero *a, const tt_aero_opts *o, const tt_boxes *b, tt_err *err)
+{
+    if (!o || (!o->floor && !o->ysym)) return TT_OK;
+    for (int is = 0; is < a->n; is++) {
+        const tt_surface *s = &a->s[is];
+        double ymax = 0, zmax = 0;
+        for (int j = b->first[is]; j < b->first[is + 1]; j++)
+            for (int c = 0; c < 4; c++) {
+                ymax = fmax(ymax, fabs(b->corner[j][c][1]));
+                zmax = fmax(zmax, fabs(b->corner[j][c][2]));
+            }
+        double tol = 1e-9 * fmax(fmax(s->chord[0], s->chord[1]), 1e-300);
+        if (o->floor && zmax <= tol)
+            return TT_ERR(err, TT_EINVAL, "surface '%s' lies in the floor plane z = 0 and "
+                          "coincides with its floor image: raise it above the floor or set floor = false",
+                          s->name);
+        if (o->ysym && ymax <= tol)
+            return TT_ERR(err, TT_EINVAL, "surface '%s' lies in the symmetry plane y = 0 and "
+                          "coincides with its mirror image: a half model (sym) cannot carry it; "
+                          "model both halves with sym = \"none\"", s->name);
+    }
+    return TT_OK;
+}
+
 /* Rotation matrix by angle t about unit axis u (right hand). */
 static void rotmat(const double u[3], double t, double R[3][3])
 {
@@ -294,7 +326,7 @@ int tt_aero_boxes(const tt_aero *a, const tt_aero_opts *o, tt_boxes **out, tt_er
             for (int q = 0; q < npts; q++) rotate(pts[q], Raoa, org);
     }
     b->first[a->n] = j;
-    if (tt_boxes_finish(b, err)) { tt_boxes_free(b); return err->code; }
+    if (tt_boxes_finish(b, err) || check_images(a, o, b, err)) { tt_boxes_free(b); return err->code; }
     *out = b;
     return TT_OK;
 }
