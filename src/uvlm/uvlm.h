@@ -83,6 +83,11 @@ typedef struct tt_uvlm_lattice {
     tt_uvlm_seg *seg;       /* nseg bound segments */
 } tt_uvlm_lattice;
 
+/* The bound ring count K, the wake ring count Kw and the strip count the
+ * lattice of these surfaces would have, as doubles, without building it:
+ * for a memory estimate before anything is allocated. */
+void tt_uvlm_lattice_size(const tt_surface *const *surf, int nsurf, const tt_uvlm_opts *o,
+                          double *K, double *Kw, double *nstrip);
 /* Build the lattice. incidence[i] (deg, may be NULL) rotates surface i
  * about its pivot; surfaces whose side edge met a rotated surface are
  * extended to meet it again. Rejects wakes under two chords and surfaces

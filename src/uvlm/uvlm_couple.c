@@ -20,6 +20,24 @@ void tt_uvlm_model_free(tt_uvlm_model *um)
     free(um);
 }
 
+double tt_uvlm_model_bytes(const tt_model *m, int nmodes, const tt_uvlm_opts *o, int statespace)
+{
+    int ns = tt_aero_nsurfaces(m->aero);
+    const tt_surface **sp = malloc(sizeof *sp * (size_t)(ns > 0 ? ns : 1));
+    if (!sp) return 0;
+    for (int i = 0; i < ns; i++) sp[i] = tt_aero_surface(m->aero, i);
+    double K, Kw, N;
+    tt_uvlm_lattice_size(sp, ns, o, &K, &Kw, &N);
+    free(sp);
+    /* A0 and its LU (K x K), A0w (K x Kw), the elimination X (K x (2n + Kw)),
+     * SY, FgY, FdY (N + 2n rows of Kw) */
+    double bytes = 8.0 * (2 * K * K + K * Kw + K * (2.0 * nmodes + Kw) + (N + 2.0 * nmodes) * Kw);
+    /* E and A, square in the states gamma, wake, previous gamma and 3n modal */
+    double nx = 2 * K + Kw + 3.0 * nmodes;
+    if (statespace) bytes += 2 * 8.0 * nx * nx;
+    return bytes;
+}
+
 int tt_uvlm_model_build(tt_model *m, int nmodes, const double *incidence, const double *damp,
                         const tt_uvlm_opts *o, tt_uvlm_model **out, tt_err *err)
 {

@@ -1,6 +1,7 @@
 /* Vortex-ring lattice of the UVLM built from the surface descriptions:
  * box grid, incidence about the pivot, the fin-HTP junction remedy, rings
  * shifted a quarter box aft, wake geometry and the intersection check. */
+#include <limits.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -134,6 +135,40 @@ static int check_opts(int nsurf, const tt_uvlm_opts *o, tt_err *err)
     return TT_OK;
 }
 
+/* The longest chord cref and the shortest box chord dxw of surface S
+ * folded into *cref and *dxw. */
+static void chord_scales(const tt_surface *S, double *cref, double *dxw)
+{
+    int M = S->nchord;
+    for (int k = 0; k < 2; k++) {
+        if (S->chord[k] > *cref) *cref = S->chord[k];
+        for (int i = 0; i < M; i++) {
+            double d = S->chord[k] * (frac(S->chord_frac, i + 1, M) - frac(S->chord_frac, i, M));
+            if (d < *dxw) *dxw = d;
+        }
+    }
+}
+
+/* Wake rows behind the trailing edge: the wake length over the shortest box
+ * chord, as a double (a long wake over a fine lattice overflows an int). */
+static double wake_rows(const tt_uvlm_opts *o, double cref, double dxw)
+{
+    return ceil(o->wake * cref / dxw - 1e-9);
+}
+
+void tt_uvlm_lattice_size(const tt_surface *const *surf, int nsurf, const tt_uvlm_opts *o,
+                          double *K, double *Kw, double *nstrip)
+{
+    double cref = 0, dxw = INFINITY;
+    *K = *Kw = *nstrip = 0;
+    for (int s = 0; s < nsurf; s++) {
+        chord_scales(surf[s], &cref, &dxw);
+        *K += (double)surf[s]->nchord * surf[s]->nspan;
+        *nstrip += surf[s]->nspan;
+    }
+    if (dxw > 0 && isfinite(dxw)) *Kw = wake_rows(o, cref, dxw) * *nstrip;
+}
+
 /* Vertex, ring and strip numbering of every surface; the longest chord
  * cref and the shortest box chord dxw. */
 static int number_surfaces(const tt_surface *const *surf, tt_uvlm_lattice *lat, double *cref,
@@ -145,13 +180,7 @@ static int number_surfaces(const tt_surface *const *surf, tt_uvlm_lattice *lat, 
         const tt_surface *S = surf[s];
         int M = S->nchord, N = S->nspan;
         if (M < 1 || N < 1) return TT_ERR(err, TT_EINVAL, "surface '%s' has no boxes", S->name);
-        for (int k = 0; k < 2; k++) {
-            if (S->chord[k] > *cref) *cref = S->chord[k];
-            for (int i = 0; i < M; i++) {
-                double d = S->chord[k] * (frac(S->chord_frac, i + 1, M) - frac(S->chord_frac, i, M));
-                if (d < *dxw) *dxw = d;
-            }
-        }
+        chord_scales(S, cref, dxw);
         tt_uvlm_surf *ls = &lat->s[s];
         snprintf(ls->name, sizeof ls->name, "%s", S->name);
         ls->M = M;
@@ -323,7 +352,14 @@ int tt_uvlm_lattice_build(const tt_surface *const *surf, int nsurf, const double
     lat->uinf[2] = sin(al);
     lat->cref = cref;
     lat->dxw = dxw;
-    lat->mw = (int)ceil(o->wake * cref / dxw - 1e-9);
+    double mw = wake_rows(o, cref, dxw);
+    /* the wake's rings and their segments are counted in ints */
+    if (!(mw * lat->nstrip * 4.0 <= INT_MAX)) {
+        rc = TT_ERR(err, TT_EINVAL, "a wake of %g chords needs %g wake rings, too many", o->wake,
+                    mw * lat->nstrip);
+        goto fail;
+    }
+    lat->mw = (int)mw;
     lat->core = o->core * cref;
     free(G);
     *out = lat;

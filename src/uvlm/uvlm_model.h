@@ -15,6 +15,11 @@ typedef struct tt_uvlm_model {
     tt_uvlm_sys *sys;
 } tt_uvlm_model;
 
+/* Estimated bytes of the dense matrices tt_uvlm_model_build allocates
+ * (the lattice's AICs, the wake elimination) and, with statespace, those of
+ * tt_uvlm_statespace (E and A); 0 for a model without surfaces. */
+double tt_uvlm_model_bytes(const struct tt_model *m, int nmodes, const tt_uvlm_opts *o, int statespace);
+
 /* incidence: per surface [deg] or NULL; damp: viscous damping ratio per
  * mode (nmodes values) or NULL. */
 int tt_uvlm_model_build(struct tt_model *m, int nmodes, const double *incidence, const double *damp,
