@@ -7,17 +7,86 @@
 #include <lauxlib.h>
 #include "lbind.h"
 #include "lutil.h"
+#include "l_flutter.h"
 #include "core/qtab.h"
 #include "aero/aero.h"
 #include "structure/structure.h"
+
+/* ---- option readers shared by the aerodynamic bindings ---- */
+
+double tt_l_optrange(lua_State *L, int idx, const char *func, const char *key, double def,
+                     double lo, double hi, const char *unit)
+{
+    double v = tt_l_optnum(L, idx, func, key, def);
+    if (!(isfinite(v) && v >= lo && v <= hi))
+        tt_l_flutter_error(L, "%s: option '%s' must be in [%g, %g]%s (got %g)", func, key, lo, hi,
+                           unit, v);
+    return v;
+}
+
+/* The value stays on the stack while it is compared and named in the
+ * message: a string from an __index metamethod is anchored nowhere else. */
+int tt_l_optchoice(lua_State *L, int idx, const char *func, const char *key,
+                   const char *const choices[], int def)
+{
+    int t = lua_getfield(L, idx, key);
+    if (t == LUA_TNIL) { lua_pop(L, 1); return def; }
+    size_t len = 0;
+    const char *v = t == LUA_TSTRING ? lua_tolstring(L, -1, &len) : NULL;
+    for (int i = 0; v && choices[i]; i++)
+        if (strlen(choices[i]) == len && memcmp(v, choices[i], len) == 0) { lua_pop(L, 1); return i; }
+    luaL_Buffer b;
+    luaL_buffinit(L, &b);
+    for (int i = 0; choices[i]; i++) {
+        if (i) luaL_addstring(&b, choices[i + 1] ? ", " : " or ");
+        luaL_addchar(&b, '"');
+        luaL_addstring(&b, choices[i]);
+        luaL_addchar(&b, '"');
+    }
+    luaL_pushresult(&b);
+    if (v) return luaL_error(L, "%s: option '%s' must be %s (got \"%s\")", func, key, lua_tostring(L, -1), v);
+    return luaL_error(L, "%s: option '%s' must be %s (got a %s)", func, key, lua_tostring(L, -1),
+                      luaL_typename(L, -2));
+}
+
+/* An angle in degrees where the linearised methods apply. */
+static double check_angle(lua_State *L, const char *func, const char *what, double v)
+{
+    if (!(isfinite(v) && fabs(v) <= TT_L_ANGLE_MAX))
+        tt_l_flutter_error(L, "%s: %s must be within +-%g deg: the methods are linearised about "
+                           "small angles and mean nothing beyond (got %g)", func, what,
+                           TT_L_ANGLE_MAX, v);
+    return v;
+}
+
+/* String option KEY copied into buf (NULL-free, shorter than size);
+ * returns 0 when absent. */
+static int opt_name(lua_State *L, int idx, const char *func, const char *key, char *buf, size_t size)
+{
+    int t = lua_getfield(L, idx, key);
+    if (t == LUA_TNIL) { lua_pop(L, 1); return 0; }
+    if (t != LUA_TSTRING) luaL_error(L, "%s: option '%s' must be a string", func, key);
+    size_t len;
+    const char *v = lua_tolstring(L, -1, &len);
+    if (len == 0 || len >= size) luaL_error(L, "%s: option '%s' must have 1 to %d characters", func, key,
+                                            (int)size - 1);
+    if (strlen(v) != len) luaL_error(L, "%s: option '%s' must not contain NUL bytes", func, key);
+    memcpy(buf, v, len + 1);
+    lua_pop(L, 1);
+    return 1;
+}
+
+/* ---- m:surface ---- */
 
 /* Reads a list of n+1 numbers at field key (NULL when absent). */
 static double *opt_fracs(lua_State *L, int idx, const char *key, int *n)
 {
     if (lua_getfield(L, idx, key) == LUA_TNIL) { lua_pop(L, 1); return NULL; }
     if (!lua_istable(L, -1)) luaL_error(L, "m:surface: option '%s' must be a list of numbers", key);
-    int m = (int)luaL_len(L, -1);
+    lua_Integer m = luaL_len(L, -1);
     if (m < 2) luaL_error(L, "m:surface: option '%s' needs at least 2 values", key);
+    if (m > TT_L_COUNT_MAX + 1)
+        luaL_error(L, "m:surface: option '%s' has more than %d values", key, TT_L_COUNT_MAX + 1);
     double *f = lua_newuserdatauv(L, (size_t)m * sizeof *f, 0);  /* freed by the GC */
     for (int i = 0; i < m; i++) {
         lua_geti(L, -2, i + 1);
@@ -27,16 +96,14 @@ static double *opt_fracs(lua_State *L, int idx, const char *key, int *n)
     }
     lua_rotate(L, -2, 1);   /* keep the buffer anchored below the list */
     lua_pop(L, 1);
-    *n = m - 1;
+    *n = (int)m - 1;
     return f;
 }
 
 static void spacing(lua_State *L, int idx, const char *key, int n, double **f)
 {
-    const char *sp = tt_l_optstr(L, idx, "m:surface", key, "uniform");
-    if (strcmp(sp, "uniform") == 0) return;
-    if (strcmp(sp, "cosine") != 0)
-        luaL_error(L, "m:surface: option '%s' must be \"uniform\" or \"cosine\" (got \"%s\")", key, sp);
+    static const char *const kinds[] = { "uniform", "cosine", NULL };
+    if (tt_l_optchoice(L, idx, "m:surface", key, kinds, 0) == 0) return;
     if (*f) luaL_error(L, "m:surface: option '%s' conflicts with explicit fractions", key);
     double *r = lua_newuserdatauv(L, (size_t)(n + 1) * sizeof *r, 0);
     for (int i = 0; i <= n; i++) r[i] = 0.5 * (1 - cos(M_PI * i / n));
@@ -44,31 +111,57 @@ static void spacing(lua_State *L, int idx, const char *key, int n, double **f)
     *f = r;
 }
 
-static void read_le(lua_State *L, int idx, tt_surface *s)
+/* n finite numbers of the list at the top of the stack into v. */
+static int read_numbers(lua_State *L, int n, double *v)
 {
-    if (lua_getfield(L, idx, "le") != LUA_TTABLE || luaL_len(L, -1) != 2)
-        luaL_error(L, "m:surface: surface '%s': option 'le' must be {{x,y,z},{x,y,z}}", s->name);
-    for (int k = 0; k < 2; k++) {
-        if (lua_geti(L, -1, k + 1) != LUA_TTABLE || luaL_len(L, -1) != 3)
-            luaL_error(L, "m:surface: surface '%s': option 'le' must be {{x,y,z},{x,y,z}}", s->name);
-        for (int d = 0; d < 3; d++) {
-            lua_geti(L, -1, d + 1);
-            if (!lua_isnumber(L, -1))
-                luaL_error(L, "m:surface: surface '%s': option 'le' must be {{x,y,z},{x,y,z}}", s->name);
-            s->le[k][d] = lua_tonumber(L, -1);
-            lua_pop(L, 1);
-        }
+    if (!lua_istable(L, -1) || luaL_len(L, -1) != n) return 0;
+    for (int d = 0; d < n; d++) {
+        lua_geti(L, -1, d + 1);
+        v[d] = lua_tonumber(L, -1);
+        int ok = lua_isnumber(L, -1) && isfinite(v[d]);
+        lua_pop(L, 1);
+        if (!ok) return 0;
+    }
+    return 1;
+}
+
+static void read_geometry(lua_State *L, int idx, tt_surface *s)
+{
+    int ok = lua_getfield(L, idx, "le") == LUA_TTABLE && luaL_len(L, -1) == 2;
+    for (int k = 0; ok && k < 2; k++) {
+        lua_geti(L, -1, k + 1);
+        ok = read_numbers(L, 3, s->le[k]);
         lua_pop(L, 1);
     }
+    if (!ok) luaL_error(L, "m:surface: surface '%s': option 'le' must be {{x,y,z},{x,y,z}} of finite numbers",
+                        s->name);
     lua_pop(L, 1);
+    lua_getfield(L, idx, "chord");
+    if (!read_numbers(L, 2, s->chord))
+        luaL_error(L, "m:surface: surface '%s': option 'chord' must be {c1, c2} of finite numbers", s->name);
+    lua_pop(L, 1);
+}
+
+static int read_count(lua_State *L, const tt_surface *s, const char *key, double *frac, int nfrac)
+{
+    int n = tt_l_optint(L, 2, "m:surface", key, frac ? nfrac : -1);
+    if (n == -1 && !frac) luaL_error(L, "m:surface: surface '%s': option '%s' is required", s->name, key);
+    if (n < 1 || n > TT_L_COUNT_MAX)
+        luaL_error(L, "m:surface: surface '%s': %s must be in 1..%d (got %d)", s->name, key,
+                   TT_L_COUNT_MAX, n);
+    if (frac && nfrac != n)
+        luaL_error(L, "m:surface: surface '%s': %s_frac needs %s+1 = %d values", s->name,
+                   key + 1, key, n + 1);
+    return n;
 }
 
 static int l_surface(lua_State *L)
 {
     static const char *const known[] = { "le", "chord", "nspan", "nchord", "structure", "pivot",
         "span_spacing", "chord_spacing", "span_frac", "chord_frac", NULL };
-    tt_model *m = tt_l_checkmodel(L, 1);
+    tt_l_checkmodel(L, 1);
     luaL_checktype(L, 2, LUA_TTABLE);
+    lua_settop(L, 2);
     tt_l_checkopts(L, 2, "m:surface", known, 1);
     tt_surface s;
     memset(&s, 0, sizeof s);
@@ -77,70 +170,61 @@ static int l_surface(lua_State *L)
     const char *name = lua_tolstring(L, -1, &len);
     if (len == 0 || len >= sizeof s.name) luaL_error(L, "m:surface: name must have 1 to %d characters",
                                                     (int)sizeof s.name - 1);
+    if (strlen(name) != len) luaL_error(L, "m:surface: the name must not contain NUL bytes");
     memcpy(s.name, name, len + 1);
     lua_pop(L, 1);
-    read_le(L, 2, &s);
-    if (lua_getfield(L, 2, "chord") != LUA_TTABLE || luaL_len(L, -1) != 2)
-        luaL_error(L, "m:surface: surface '%s': option 'chord' must be {c1, c2}", s.name);
-    for (int k = 0; k < 2; k++) {
-        lua_geti(L, -1, k + 1);
-        if (!lua_isnumber(L, -1)) luaL_error(L, "m:surface: surface '%s': option 'chord' must be {c1, c2}", s.name);
-        s.chord[k] = lua_tonumber(L, -1);
-        lua_pop(L, 1);
-    }
-    lua_pop(L, 1);
+    read_geometry(L, 2, &s);
     int nsf = -1, ncf = -1;
     double *sf = opt_fracs(L, 2, "span_frac", &nsf);
     double *cf = opt_fracs(L, 2, "chord_frac", &ncf);
-    s.nspan = tt_l_optint(L, 2, "m:surface", "nspan", sf ? nsf : -1);
-    s.nchord = tt_l_optint(L, 2, "m:surface", "nchord", cf ? ncf : -1);
-    if (s.nspan == -1 && !sf) luaL_error(L, "m:surface: surface '%s': option 'nspan' is required", s.name);
-    if (s.nchord == -1 && !cf) luaL_error(L, "m:surface: surface '%s': option 'nchord' is required", s.name);
-    if (s.nspan < 1) luaL_error(L, "m:surface: surface '%s': nspan must be >= 1 (got %d)", s.name, s.nspan);
-    if (s.nchord < 1) luaL_error(L, "m:surface: surface '%s': nchord must be >= 1 (got %d)", s.name, s.nchord);
-    if (sf && nsf != s.nspan)
-        luaL_error(L, "m:surface: surface '%s': span_frac needs nspan+1 = %d values", s.name, s.nspan + 1);
-    if (cf && ncf != s.nchord)
-        luaL_error(L, "m:surface: surface '%s': chord_frac needs nchord+1 = %d values", s.name, s.nchord + 1);
+    s.nspan = read_count(L, &s, "nspan", sf, nsf);
+    s.nchord = read_count(L, &s, "nchord", cf, ncf);
     spacing(L, 2, "span_spacing", s.nspan, &sf);
     spacing(L, 2, "chord_spacing", s.nchord, &cf);
     s.span_frac = sf;
     s.chord_frac = cf;
-    const char *st = tt_l_optstr(L, 2, "m:surface", "structure", NULL);
-    if (st) {
-        if (strlen(st) >= sizeof s.structure)
-            luaL_error(L, "m:surface: surface '%s': structure name too long", s.name);
-        strcpy(s.structure, st);
-    }
+    opt_name(L, 2, "m:surface", "structure", s.structure, sizeof s.structure);
     s.has_pivot = tt_l_optvec3(L, 2, "m:surface", "pivot", s.pivot);
+    if (s.has_pivot && !(isfinite(s.pivot[0]) && isfinite(s.pivot[1]) && isfinite(s.pivot[2])))
+        luaL_error(L, "m:surface: surface '%s': option 'pivot' must be finite", s.name);
+    /* every option is read: only now is the model's pointer safe to use */
+    tt_model *m = tt_l_checkmodel(L, 1);
     tt_err err = { 0 };
     if (tt_aero_add_surface(m->aero, &s, &err)) return tt_l_fail(L, "m:surface", &err);
     tt_model_touch(m);
     return 0;
 }
 
+/* ---- analysis options ---- */
+
 /* incidence = deg (every surface with a pivot) | {SURFACE = deg}: one value
  * per surface, in a userdata left on the stack to own the array. */
-double *tt_l_incidence(lua_State *L, int idx, const char *func, const tt_model *m)
+double *tt_l_incidence(lua_State *L, int idx, const char *func, int model)
 {
-    int ns = tt_aero_nsurfaces(m->aero);
-    double *inc = lua_newuserdatauv(L, (size_t)(ns > 0 ? ns : 1) * sizeof *inc, 0);
-    for (int i = 0; i < ns; i++) inc[i] = 0;
+    idx = lua_absindex(L, idx);
+    model = lua_absindex(L, model);
     int t = lua_getfield(L, idx, "incidence");
+    int ns = tt_aero_nsurfaces(tt_l_checkmodel(L, model)->aero);
+    double *inc = lua_newuserdatauv(L, (size_t)(ns > 0 ? ns : 1) * sizeof *inc, 0);
+    lua_insert(L, -2);      /* the array below the option's value */
+    /* from here to the end nothing runs Lua (lua_next is raw) */
+    const tt_aero *a = tt_l_checkmodel(L, model)->aero;
+    for (int i = 0; i < ns; i++) inc[i] = 0;
     if (t == LUA_TNUMBER) {
-        double v = lua_tonumber(L, -1);
+        double v = check_angle(L, func, "option 'incidence'", lua_tonumber(L, -1));
         for (int i = 0; i < ns; i++)
-            if (tt_aero_surface(m->aero, i)->has_pivot) inc[i] = v;
+            if (tt_aero_surface(a, i)->has_pivot) inc[i] = v;
     } else if (t == LUA_TTABLE) {
         lua_pushnil(L);
         while (lua_next(L, -2)) {
-            const char *k = lua_type(L, -2) == LUA_TSTRING ? lua_tostring(L, -2) : NULL;
-            int i = k ? tt_aero_find(m->aero, k) : -1;
+            size_t len = 0;
+            const char *k = lua_type(L, -2) == LUA_TSTRING ? lua_tolstring(L, -2, &len) : NULL;
+            int i = k && strlen(k) == len ? tt_aero_find(a, k) : -1;
             if (i < 0) luaL_error(L, "%s: incidence: unknown surface '%s'", func, k ? k : "?");
             if (!lua_isnumber(L, -1)) luaL_error(L, "%s: incidence of '%s' must be a number", func, k);
-            if (!tt_aero_surface(m->aero, i)->has_pivot)
+            if (!tt_aero_surface(a, i)->has_pivot)
                 luaL_error(L, "%s: incidence: surface '%s' has no pivot", func, k);
-            inc[i] = lua_tonumber(L, -1);
+            inc[i] = check_angle(L, func, "option 'incidence'", lua_tonumber(L, -1));
             lua_pop(L, 1);
         }
     } else if (t != LUA_TNIL) {
@@ -152,25 +236,27 @@ double *tt_l_incidence(lua_State *L, int idx, const char *func, const tt_model *
 
 /* Shared analysis options: mach, floor, scheme, sym, incidence, aoa. The
  * incidence array lives in a userdata left on the stack. */
-void tt_l_aero_opts(lua_State *L, int idx, const char *func, const tt_model *m, tt_aero_opts *o)
+void tt_l_aero_opts(lua_State *L, int idx, const char *func, int model, tt_aero_opts *o)
 {
+    static const char *const schemes[] = { "parabolic", "quartic", NULL };
+    static const char *const syms[] = { "none", "symmetric", "antisymmetric", NULL };
+    static const int ysym[] = { 0, 1, -1 };
     memset(o, 0, sizeof *o);
     o->mach = tt_l_optnum(L, idx, func, "mach", 0);
     if (!(o->mach >= 0 && o->mach < 1))
-        luaL_error(L, "%s: option 'mach' must be in [0, 1): subsonic only (got %f)", func, o->mach);
+        tt_l_flutter_error(L, "%s: option 'mach' must be in [0, 1): subsonic only (got %g)", func, o->mach);
     o->floor = tt_l_optbool(L, idx, func, "floor", tt_l_session_bool(L, "floor", 0));
-    const char *sch = tt_l_optstr(L, idx, func, "scheme", "parabolic");
-    if (strcmp(sch, "quartic") == 0) o->quartic = 1;
-    else if (strcmp(sch, "parabolic") != 0)
-        luaL_error(L, "%s: option 'scheme' must be \"parabolic\" or \"quartic\" (got \"%s\")", func, sch);
-    const char *sym = tt_l_optstr(L, idx, func, "sym", "none");
-    if (strcmp(sym, "symmetric") == 0) o->ysym = 1;
-    else if (strcmp(sym, "antisymmetric") == 0) o->ysym = -1;
-    else if (strcmp(sym, "none") != 0)
-        luaL_error(L, "%s: option 'sym' must be \"none\", \"symmetric\" or \"antisymmetric\"", func);
-    o->aoa = tt_l_optnum(L, idx, func, "aoa", 0);
-    o->incidence = tt_l_incidence(L, idx, func, m);
-    o->nincidence = tt_aero_nsurfaces(m->aero);
+    o->quartic = tt_l_optchoice(L, idx, func, "scheme", schemes, 0);
+    o->ysym = ysym[tt_l_optchoice(L, idx, func, "sym", syms, 0)];
+    o->aoa = check_angle(L, func, "option 'aoa'", tt_l_optnum(L, idx, func, "aoa", 0));
+    o->incidence = tt_l_incidence(L, idx, func, model);
+    o->nincidence = tt_aero_nsurfaces(tt_l_checkmodel(L, model)->aero);
+}
+
+void tt_l_aic_memory(lua_State *L, const char *func, const tt_model *m, int nmat)
+{
+    double n = tt_aero_nboxes(m->aero);
+    tt_l_memory_check(L, func, "the aerodynamic influence matrices", nmat * 16.0 * n * n);
 }
 
 static void push_box(lua_State *L, const tt_boxes *b, const tt_aero *a, int j)
@@ -200,13 +286,16 @@ static void push_box(lua_State *L, const tt_boxes *b, const tt_aero *a, int j)
 static int l_boxes(lua_State *L)
 {
     static const char *const known[] = { "incidence", "aoa", NULL };
-    tt_model *m = tt_l_checkmodel(L, 1);
+    tt_l_checkmodel(L, 1);
     tt_aero_opts o;
     memset(&o, 0, sizeof o);
     if (!lua_isnoneornil(L, 2)) {
         tt_l_checkopts(L, 2, "m:boxes", known, 0);
-        tt_l_aero_opts(L, 2, "m:boxes", m, &o);
+        tt_l_aero_opts(L, 2, "m:boxes", 1, &o);
     }
+    tt_model *m = tt_l_checkmodel(L, 1);
+    /* the geometry, then a Lua table of about 1 kB per box */
+    tt_l_memory_check(L, "m:boxes", "the box list", 1500.0 * tt_aero_nboxes(m->aero));
     tt_boxes *b;
     tt_err err = { 0 };
     if (tt_aero_nboxes(m->aero) == 0) { lua_newtable(L); return 1; }
@@ -253,16 +342,18 @@ static int l_steady(lua_State *L)
 {
     static const char *const known[] = { "V", "rho", "mach", "incidence", "aoa", "floor", "sym",
         NULL };
-    tt_model *m = tt_l_checkmodel(L, 1);
-    if (lua_isnoneornil(L, 2)) lua_newtable(L);
+    tt_l_checkmodel(L, 1);
+    if (lua_isnoneornil(L, 2)) { lua_settop(L, 1); lua_newtable(L); }
     luaL_checktype(L, 2, LUA_TTABLE);
     tt_l_checkopts(L, 2, "m:steady", known, 0);
     tt_aero_opts o;
-    tt_l_aero_opts(L, 2, "m:steady", m, &o);
-    double V = tt_l_optnum(L, 2, "m:steady", "V", 1);
-    double rho = tt_l_optnum(L, 2, "m:steady", "rho", 1.225);
-    if (!(V > 0)) luaL_error(L, "m:steady: option 'V' must be positive (got %f)", V);
-    if (!(rho > 0)) luaL_error(L, "m:steady: option 'rho' must be positive (got %f)", rho);
+    tt_l_aero_opts(L, 2, "m:steady", 1, &o);
+    double V = tt_l_optrange(L, 2, "m:steady", "V", 1, TT_L_V_MIN, TT_L_V_MAX, " m/s");
+    double rho = tt_l_optrange(L, 2, "m:steady", "rho", 1.225, TT_L_RHO_MIN, TT_L_RHO_MAX, " kg/m3");
+    tt_model *m = tt_l_checkmodel(L, 1);
+    /* the real influence matrix and its factors */
+    double nb = tt_aero_nboxes(m->aero);
+    tt_l_memory_check(L, "m:steady", "the vortex lattice matrices", 16.0 * nb * nb);
     tt_steady *st;
     tt_err err = { 0 };
     if (tt_vlm_steady(m->aero, &o, V, rho, &st, &err)) return tt_l_fail(L, "m:steady", &err);
@@ -323,18 +414,18 @@ static int l_aic(lua_State *L)
 {
     static const char *const known[] = { "k", "mach", "floor", "scheme", "sym", "incidence", "aoa",
         "matrix", NULL };
-    tt_model *m = tt_l_checkmodel(L, 1);
-    if (lua_isnoneornil(L, 2)) lua_newtable(L);
+    static const char *const matrices[] = { "Q", "A", NULL };
+    tt_l_checkmodel(L, 1);
+    if (lua_isnoneornil(L, 2)) { lua_settop(L, 1); lua_newtable(L); }
     luaL_checktype(L, 2, LUA_TTABLE);
     tt_l_checkopts(L, 2, "m:aic", known, 0);
     /* matrix = "A": the influence matrix itself (w/U = A dcp), not inverted */
-    const char *which = tt_l_optstr(L, 2, "m:aic", "matrix", "Q");
-    if (strcmp(which, "Q") != 0 && strcmp(which, "A") != 0)
-        luaL_error(L, "m:aic: option 'matrix' must be \"Q\" or \"A\" (got \"%s\")", which);
+    int inverted = tt_l_optchoice(L, 2, "m:aic", "matrix", matrices, 0) == 0;
     tt_aero_opts o;
-    tt_l_aero_opts(L, 2, "m:aic", m, &o);
-    double k = tt_l_optnum(L, 2, "m:aic", "k", 0);
-    if (!(k >= 0)) luaL_error(L, "m:aic: option 'k' must be >= 0 (got %f)", k);
+    tt_l_aero_opts(L, 2, "m:aic", 1, &o);
+    double k = tt_l_optrange(L, 2, "m:aic", "k", 0, 0, TT_L_K_MAX, "");
+    tt_model *m = tt_l_checkmodel(L, 1);
+    tt_l_aic_memory(L, "m:aic", m, inverted ? 2 : 1);
     tt_boxes *b;
     tt_cmat *Q;
     tt_err err = { 0 };
@@ -346,7 +437,7 @@ static int l_aic(lua_State *L)
     int rc = tt_dlm_ajj(b, k / m->bref, &o, Q, &err);
     tt_boxes_free(b);
     t1 = wall();
-    if (!rc && which[0] == 'Q') rc = tt_dlm_qjj_from_ajj(Q, &err);
+    if (!rc && inverted) rc = tt_dlm_qjj_from_ajj(Q, &err);
     t2 = wall();
     if (rc) { tt_cmat_free(Q); return tt_l_fail(L, "m:aic", &err); }
     tt_l_pushcmatrix(L, Q);
@@ -383,8 +474,10 @@ static int gaftable_tostring(lua_State *L)
 {
     gaftable_ud *u = luaL_checkudata(L, 1, TT_GAFTABLE_MT);
     if (!u->t) { lua_pushliteral(L, "ttail.gaftable (closed)"); return 1; }
-    lua_pushfstring(L, "ttail.gaftable (%d modes, %d values of k from %f to %f)",
-                    u->t->n, u->t->nk, u->t->k[0], u->t->k[u->t->nk - 1]);
+    char buf[160];
+    snprintf(buf, sizeof buf, "ttail.gaftable (%d modes, %d values of k from %g to %g)",
+             u->t->n, u->t->nk, u->t->k[0], u->t->k[u->t->nk - 1]);
+    lua_pushstring(L, buf);
     return 1;
 }
 
@@ -393,9 +486,10 @@ static int gaftable_eval(lua_State *L)
 {
     gaftable_ud *u = checkgaftable(L, 1);
     double k = luaL_checknumber(L, 2);
-    if (!(k >= 0)) luaL_error(L, "gaftable: k must be >= 0 (got %f)", k);
+    if (!(isfinite(k) && k >= 0 && k <= TT_L_K_MAX))
+        tt_l_flutter_error(L, "gaftable:eval: k must be in [0, %g] (got %g)", TT_L_K_MAX, k);
     tt_cmat *Q = tt_cmat_alloc(u->t->n, u->t->n);
-    if (!Q) return luaL_error(L, "gaftable: out of memory");
+    if (!Q) return luaL_error(L, "gaftable:eval: out of memory");
     tt_qtab_eval(u->t, k, Q, NULL);
     tt_l_pushcmatrix(L, Q);
     return 1;
@@ -450,7 +544,8 @@ int tt_l_gaf_klist(lua_State *L, int idx, const char *func, double **out, int *s
             k[i] = lua_tonumber(L, -1);
             lua_pop(L, 1);
         }
-        if (!(k[i] >= 0)) luaL_error(L, "%s: option 'k' must be >= 0 (got %f)", func, k[i]);
+        if (!(isfinite(k[i]) && k[i] >= 0 && k[i] <= TT_L_K_MAX))
+            tt_l_flutter_error(L, "%s: option 'k' must be in [0, %g] (got %g)", func, TT_L_K_MAX, k[i]);
     }
     lua_remove(L, kidx);
     *out = k;
@@ -476,26 +571,24 @@ int tt_l_gaf_dlm(lua_State *L)
     const char *func = "m:gaf";
     static const char *const known[] = { "method", "k", "nmodes", "mach", "floor", "scheme", "sym",
         "incidence", "aoa", "interp", NULL };
-    tt_model *m = tt_l_checkmodel(L, 1);
+    static const char *const interps[] = { "linear", "spline", NULL };
+    static const int itypes[] = { TT_QTAB_LINEAR, TT_QTAB_SPLINE };
     tt_l_checkopts(L, 2, func, known, 0);
     tt_aero_opts o;
-    tt_l_aero_opts(L, 2, func, m, &o);
+    tt_l_aero_opts(L, 2, func, 1, &o);
     int nmodes = tt_l_optint(L, 2, func, "nmodes", -1);
     if (nmodes == -1) luaL_error(L, "%s: option 'nmodes' is required", func);
     if (nmodes < 1) luaL_error(L, "%s: option 'nmodes' must be >= 1 (got %d)", func, nmodes);
-    const char *interp = tt_l_optstr(L, 2, func, "interp", NULL);
-    int itype = -1;
-    if (interp) {
-        if (strcmp(interp, "linear") == 0) itype = TT_QTAB_LINEAR;
-        else if (strcmp(interp, "spline") == 0) itype = TT_QTAB_SPLINE;
-        else luaL_error(L, "%s: option 'interp' must be \"linear\" or \"spline\" (got \"%s\")", func, interp);
-    }
+    int interp = tt_l_optchoice(L, 2, func, "interp", interps, -1);
+    int itype = interp < 0 ? -1 : itypes[interp];
     int single;
     double *k;
     int nk = tt_l_gaf_klist(L, 2, func, &k, &single);
     tt_cmat **Q = lua_newuserdatauv(L, (size_t)nk * sizeof *Q, 0);
     tt_err err = { 0 };
+    tt_model *m = tt_l_checkmodel(L, 1);
     if (tt_aero_nboxes(m->aero) == 0) luaL_error(L, "%s: the model has no lifting surfaces", func);
+    tt_l_aic_memory(L, func, m, 2);
     if (tt_aero_resolve(m->aero, m->st, &err)) return tt_l_fail(L, func, &err);
     tt_modes *md = NULL;
     if (tt_modes_compute(m->st, nmodes, &md, &err)) return tt_l_fail(L, func, &err);
@@ -519,9 +612,14 @@ static int l_gaf(lua_State *L)
     tt_l_checkmodel(L, 1);
     luaL_checktype(L, 2, LUA_TTABLE);
     lua_settop(L, 2);
-    const char *name = tt_l_optstr(L, 2, "m:gaf", "method", "dlm");
-    const tt_l_method *mt = tt_l_method_find(name);
-    if (!mt) return tt_l_method_unknown(L, "m:gaf", name);
+    /* the name stays on the stack (index 3) while it is in use: it may come
+     * from an __index metamethod and be anchored nowhere else */
+    int t = lua_getfield(L, 2, "method");
+    if (t == LUA_TNIL) { lua_pop(L, 1); lua_pushliteral(L, "dlm"); }
+    else if (t != LUA_TSTRING) luaL_error(L, "m:gaf: option 'method' must be a string");
+    const tt_l_method *mt = tt_l_method_find(lua_tostring(L, 3));
+    if (!mt) return tt_l_method_unknown(L, "m:gaf", lua_tostring(L, 3));
+    lua_settop(L, 2);
     return mt->gaf(L);
 }
 

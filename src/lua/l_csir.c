@@ -1,28 +1,31 @@
 /* Lua bindings of the tterms area: m:gaf{method = "aim" | "csir"} (through
  * the method table of l_flutter_model.c), and m:_steady_gforce, the
  * finite-difference consistency check of the T-tail terms (tests only). */
+#include <math.h>
 #include <string.h>
 #include <lua.h>
 #include <lauxlib.h>
 #include "lbind.h"
 #include "lutil.h"
+#include "l_flutter.h"
 #include "core/model.h"
 #include "structure/structure.h"
 #include "aero/aero.h"
 #include "tterms/tterms.h"
 
 /* The analysis options as m:gaf reads them; half models do not apply. */
-static void read_aero_opts(lua_State *L, int idx, const char *func, const tt_model *m,
-                           tt_aero_opts *o)
+static void read_aero_opts(lua_State *L, int idx, const char *func, tt_aero_opts *o)
 {
-    tt_l_aero_opts(L, idx, func, m, o);
+    tt_l_aero_opts(L, idx, func, 1, o);
     if (o->ysym != 0)
         luaL_error(L, "%s: option 'sym': half models are not supported by the T-tail terms", func);
 }
 
-/* The model's modes (owned by a userdata on the stack) for its surfaces. */
-static tt_modes *push_modes(lua_State *L, tt_model *m, int nmodes, const char *func)
+/* The model's modes (owned by a userdata on the stack) for its surfaces.
+ * Called once every option is read: the model's pointer is taken here. */
+static tt_modes *push_modes(lua_State *L, int nmodes, const char *func)
 {
+    tt_model *m = tt_l_checkmodel(L, 1);
     tt_err err = { 0 };
     if (tt_aero_nboxes(m->aero) == 0) luaL_error(L, "%s: the model has no lifting surfaces", func);
     if (tt_aero_resolve(m->aero, m->st, &err)) {
@@ -39,7 +42,6 @@ static int gaf_tterms(lua_State *L, int method)
     const char *func = "m:gaf";
     static const char *const known[] = { "method", "k", "nmodes", "mach", "floor", "scheme", "sym",
         "incidence", "aoa", "quadratic", "chordwise", "cv", NULL };
-    tt_model *m = tt_l_checkmodel(L, 1);
     luaL_checktype(L, 2, LUA_TTABLE);
     lua_settop(L, 2);
     tt_l_checkopts(L, 2, func, known, 0);
@@ -52,9 +54,9 @@ static int gaf_tterms(lua_State *L, int method)
     int has_cv = !lua_isnil(L, -1);
     lua_pop(L, 1);
     if (has_cv && method != TT_TTERMS_AIM) luaL_error(L, "%s: option 'cv' applies to method \"aim\" only", func);
-    t.cv = tt_l_optnum(L, 2, func, "cv", t.cv);
+    if (has_cv) t.cv = tt_l_optrange(L, 2, func, "cv", t.cv, -100, 100, "");
     tt_aero_opts o;
-    read_aero_opts(L, 2, func, m, &o);
+    read_aero_opts(L, 2, func, &o);
     int nmodes = tt_l_optint(L, 2, func, "nmodes", -1);
     if (nmodes == -1) luaL_error(L, "%s: option 'nmodes' is required", func);
     if (nmodes < 1) luaL_error(L, "%s: option 'nmodes' must be >= 1 (got %d)", func, nmodes);
@@ -62,8 +64,11 @@ static int gaf_tterms(lua_State *L, int method)
     double *k;
     int nk = tt_l_gaf_klist(L, 2, func, &k, &single);
     tt_cmat **Q = lua_newuserdatauv(L, (size_t)nk * sizeof *Q, 0);
-    tt_modes *md = push_modes(L, m, nmodes, func);
+    tt_modes *md = push_modes(L, nmodes, func);
     if (!md) return 2;
+    tt_model *m = tt_l_checkmodel(L, 1);
+    /* the DLM's AIC and its factors, the steady VLM's, the T-tail terms' */
+    tt_l_aic_memory(L, func, m, 3);
     tt_err err = { 0 };
     if (tt_tterms_gaf(m, md, nmodes, k, nk, &o, &t, Q, &err)) return tt_l_fail(L, func, &err);
     return tt_l_gaf_push(L, Q, nk, single);
@@ -77,23 +82,26 @@ int tt_l_gaf_csir(lua_State *L) { return gaf_tterms(L, TT_TTERMS_CSIR); }
  * displaced by eps * mode (tt_tterms_steady_gforce). */
 static int l_steady_gforce(lua_State *L)
 {
-    const char *func = "m:_steady_gforce";
+    const char *func = "m:_steady_gforce (a test hook)";
     static const char *const known[] = { "mode", "eps", "nmodes", "mach", "floor", "scheme", "sym",
         "incidence", "aoa", NULL };
-    tt_model *m = tt_l_checkmodel(L, 1);
+    tt_l_checkmodel(L, 1);
     luaL_checktype(L, 2, LUA_TTABLE);
     lua_settop(L, 2);
     tt_l_checkopts(L, 2, func, known, 0);
     tt_aero_opts o;
-    read_aero_opts(L, 2, func, m, &o);
+    read_aero_opts(L, 2, func, &o);
     int nmodes = tt_l_optint(L, 2, func, "nmodes", -1);
     int mode = tt_l_optint(L, 2, func, "mode", -1);
     double eps = tt_l_reqnum(L, 2, func, "eps");
+    if (!(isfinite(eps) && fabs(eps) <= 1))
+        tt_l_flutter_error(L, "%s: option 'eps' must be finite and at most 1 in size (got %g)", func, eps);
     if (nmodes < 1) luaL_error(L, "%s: option 'nmodes' is required (>= 1)", func);
     if (mode < 1 || mode > nmodes) luaL_error(L, "%s: option 'mode' must be in 1..nmodes", func);
     double *G = lua_newuserdatauv(L, (size_t)nmodes * sizeof *G, 0);
-    tt_modes *md = push_modes(L, m, nmodes, func);
+    tt_modes *md = push_modes(L, nmodes, func);
     if (!md) return 2;
+    tt_model *m = tt_l_checkmodel(L, 1);
     tt_err err = { 0 };
     if (tt_tterms_steady_gforce(m, md, nmodes, &o, mode - 1, eps, G, &err)) return tt_l_fail(L, func, &err);
     lua_createtable(L, nmodes, 0);

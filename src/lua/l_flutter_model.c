@@ -154,7 +154,7 @@ static void read_dlm_args(lua_State *L, const tt_model *m, const char *func, dlm
     a->tto.quadratic = tt_l_optbool(L, 2, func, "quadratic", tt_l_option_bool(L, "quadratic"));
     a->tto.chordwise = tt_l_optbool(L, 2, func, "chordwise", tt_l_option_bool(L, "chordwise"));
     tt_l_flutter_damping(L, 2, func, &a->damp);
-    tt_l_aero_opts(L, 2, func, m, &a->ao);
+    tt_l_aero_opts(L, 2, func, 1, &a->ao);
     if (tt_aero_nsurfaces(m->aero) < 1) luaL_error(L, "%s: the model has no lifting surfaces", func);
     if (a->tmethod && a->ao.ysym)
         luaL_error(L, "%s: option 'sym': half models are not supported by method \"%s\"", func,

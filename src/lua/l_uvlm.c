@@ -36,9 +36,12 @@ typedef struct {
 /* The UVLM's options; with_k for m:gaf, which takes the option k. The
  * damping is read before anything is allocated, applied once the modes are
  * known (apply_damping). */
-static void read_args(lua_State *L, int idx, const char *func, tt_model *m, uvlm_args *a,
+static void read_args(lua_State *L, int idx, const char *func, uvlm_args *a,
                       tt_uvlm_convection def_convection, int with_k)
 {
+    static const char *const methods[] = { "uvlm", NULL };
+    static const char *const schemes[] = { "exact", "discrete", NULL };
+    static const tt_uvlm_convection convection[] = { TT_UVLM_EXACT, TT_UVLM_DISCRETE };
     tt_l_checkopts(L, idx, func, common_opts, 0);
     if (!with_k) {
         if (lua_getfield(L, idx, "k") != LUA_TNIL) luaL_error(L, "%s: unknown option 'k'", func);
@@ -49,35 +52,43 @@ static void read_args(lua_State *L, int idx, const char *func, tt_model *m, uvlm
             luaL_error(L, "%s: option '%s' does not apply to the UVLM", func, dlm_only[i]);
         else lua_pop(L, 1);
     tt_uvlm_opts_init(&a->o);
-    const char *meth = tt_l_optstr(L, idx, func, "method", "uvlm");
-    if (strcmp(meth, "uvlm") != 0) luaL_error(L, "%s: option 'method' must be \"uvlm\" (got \"%s\")", func, meth);
+    tt_l_optchoice(L, idx, func, "method", methods, 0);
     double mach = tt_l_optnum(L, idx, func, "mach", 0);
-    if (mach != 0) luaL_error(L, "%s: option 'mach': the UVLM is incompressible (got %f)", func, mach);
+    if (mach != 0) tt_l_flutter_error(L, "%s: option 'mach': the UVLM is incompressible (got %g)", func, mach);
     a->o.floor = tt_l_optbool(L, idx, func, "floor", tt_l_option_bool(L, "floor"));
     a->o.quadratic = tt_l_optbool(L, idx, func, "quadratic", tt_l_option_bool(L, "quadratic"));
     a->o.chordwise = tt_l_optbool(L, idx, func, "chordwise", tt_l_option_bool(L, "chordwise"));
     a->o.aoa = tt_l_optnum(L, idx, func, "aoa", 0);
+    if (!(isfinite(a->o.aoa) && fabs(a->o.aoa) <= TT_L_ANGLE_MAX))
+        tt_l_flutter_error(L, "%s: option 'aoa' must be within +-%g deg: the methods are linearised "
+                           "about small angles and mean nothing beyond (got %g)", func, TT_L_ANGLE_MAX,
+                           a->o.aoa);
     a->o.wake = tt_l_optnum(L, idx, func, "wake", a->o.wake);
-    if (!(a->o.wake >= 2)) luaL_error(L, "%s: option 'wake': %f chords is shorter than two chords", func, a->o.wake);
+    if (!(a->o.wake >= 2))
+        tt_l_flutter_error(L, "%s: option 'wake': %g chords is shorter than two chords", func, a->o.wake);
+    if (!(a->o.wake <= TT_L_WAKE_MAX))
+        tt_l_flutter_error(L, "%s: option 'wake': %g chords is longer than %g chords", func, a->o.wake,
+                           TT_L_WAKE_MAX);
     a->o.order = tt_l_optint(L, idx, func, "order", 2);
     if (a->o.order != 1 && a->o.order != 2) luaL_error(L, "%s: option 'order' must be 1 or 2", func);
     a->o.newmark_damp = tt_l_optnum(L, idx, func, "newmark", 0);
     if (!(a->o.newmark_damp >= 0 && a->o.newmark_damp < 0.5)) luaL_error(L, "%s: option 'newmark' must be in [0, 0.5)", func);
     a->o.core = tt_l_optnum(L, idx, func, "core", a->o.core);
     if (!(a->o.core > 0 && a->o.core < 0.1)) luaL_error(L, "%s: option 'core' must be in (0, 0.1)", func);
-    const char *sch = tt_l_optstr(L, idx, func, "convection", def_convection == TT_UVLM_EXACT ? "exact" : "discrete");
-    if (strcmp(sch, "exact") == 0) a->o.convection = TT_UVLM_EXACT;
-    else if (strcmp(sch, "discrete") == 0) a->o.convection = TT_UVLM_DISCRETE;
-    else luaL_error(L, "%s: option 'convection' must be \"exact\" or \"discrete\" (got \"%s\")", func, sch);
+    a->o.convection = convection[tt_l_optchoice(L, idx, func, "convection", schemes,
+                                                def_convection == TT_UVLM_EXACT ? 0 : 1)];
     a->nmodes = tt_l_optint(L, idx, func, "nmodes", 6);
     if (a->nmodes < 1) luaL_error(L, "%s: option 'nmodes' must be at least 1", func);
     a->rho = tt_l_flutter_density(L, idx, func, 1.225);
+    if (!(a->rho >= TT_L_RHO_MIN && a->rho <= TT_L_RHO_MAX))
+        tt_l_flutter_error(L, "%s: option 'rho' must be in [%g, %g] kg/m3 (got %g)", func, TT_L_RHO_MIN,
+                           TT_L_RHO_MAX, a->rho);
     a->vtol = tt_l_optnum(L, idx, func, "vtol", 1e-6);
     if (!(a->vtol > 0 && a->vtol < 0.1)) luaL_error(L, "%s: option 'vtol' must be in (0, 0.1)", func);
     /* the sweep takes seconds, so there is no progress output to switch */
     (void)tt_l_optbool(L, idx, func, "progress", 0);
     tt_l_flutter_solver(L, idx, func, 1u << TT_SOLVER_EIG);
-    a->inc = tt_l_incidence(L, idx, func, m);
+    a->inc = tt_l_incidence(L, idx, func, 1);
     tt_l_flutter_damping(L, idx, func, &a->damp);
 }
 
@@ -91,8 +102,13 @@ static void apply_damping(const tt_flutter_damping *d, tt_uvlm_sys *S)
     }
 }
 
-static tt_uvlm_model *build(tt_model *m, uvlm_args *a, tt_err *err)
+/* Called once every option is read: the model's pointer is taken here, and
+ * the lattice's matrices are estimated before they are allocated. */
+static tt_uvlm_model *build(lua_State *L, const char *func, uvlm_args *a, int statespace,
+                            tt_err *err)
 {
+    tt_model *m = tt_l_checkmodel(L, 1);
+    tt_l_memory_check(L, func, "the UVLM matrices", tt_uvlm_model_bytes(m, a->nmodes, &a->o, statespace));
     tt_uvlm_model *um = NULL;
     if (tt_uvlm_model_build(m, a->nmodes, a->inc, NULL, &a->o, &um, err)) return NULL;
     apply_damping(&a->damp, um->sys);
@@ -112,18 +128,23 @@ static void mesh_text(const tt_uvlm_lattice *lat, const tt_uvlm_opts *o, char *b
 int tt_l_flutter_uvlm(lua_State *L)
 {
     const char *func = "m:flutter";
-    tt_model *m = tt_l_checkmodel(L, 1);
+    tt_l_checkmodel(L, 1);
     luaL_checktype(L, 2, LUA_TTABLE);
     uvlm_args a;
-    read_args(L, 2, func, m, &a, TT_UVLM_EXACT, 0);
+    read_args(L, 2, func, &a, TT_UVLM_EXACT, 0);
     double *V;
     int nV = tt_l_flutter_speeds(L, 2, func, 1, &V);
+    for (int i = 0; i < nV; i++)
+        if (!(V[i] >= TT_L_V_MIN && V[i] <= TT_L_V_MAX))
+            tt_l_flutter_error(L, "%s: option 'V': speed %g is not in [%g, %g] m/s", func, V[i],
+                               TT_L_V_MIN, TT_L_V_MAX);
     tt_err err;
     tt_err_clear(&err);
-    tt_uvlm_model *um = build(m, &a, &err);
+    double bref = tt_l_checkmodel(L, 1)->bref;
+    tt_uvlm_model *um = build(L, func, &a, 0, &err);
     if (!um) return tt_l_fail(L, func, &err);
     tt_flutter_result *r = NULL;
-    int rc = tt_uvlm_flutter(um->sys, V, nV, a.rho, m->bref, a.vtol, &r, &err);
+    int rc = tt_uvlm_flutter(um->sys, V, nV, a.rho, bref, a.vtol, &r, &err);
     if (!rc) {
         snprintf(r->toggles, sizeof r->toggles, "floor=%s quadratic=%s chordwise=%s convection=%s",
                  a.o.floor ? "on" : "off", a.o.quadratic ? "on" : "off", a.o.chordwise ? "on" : "off",
@@ -140,23 +161,23 @@ int tt_l_flutter_uvlm(lua_State *L)
 int tt_l_gaf_uvlm(lua_State *L)
 {
     const char *func = "m:gaf";
-    tt_model *m = tt_l_checkmodel(L, 1);
     luaL_checktype(L, 2, LUA_TTABLE);
     uvlm_args a;
-    read_args(L, 2, func, m, &a, TT_UVLM_EXACT, 1);
+    read_args(L, 2, func, &a, TT_UVLM_EXACT, 1);
     int single;
     double *kl;
     int nk = tt_l_gaf_klist(L, 2, func, &kl, &single);
     tt_err err;
     tt_err_clear(&err);
-    tt_uvlm_model *um = build(m, &a, &err);
+    tt_uvlm_model *um = build(L, func, &a, 0, &err);
     if (!um) return tt_l_fail(L, func, &err);
+    double bref = tt_l_checkmodel(L, 1)->bref;
     if (!single) lua_createtable(L, nk, 0);
     for (int i = 0; i < nk; i++) {
         double k = kl[i];
         int n = um->sys->n;
         tt_cmat *Q = tt_cmat_alloc(n, n);
-        double complex s = I * k / m->bref, sig = s;
+        double complex s = I * k / bref, sig = s;
         if (a.o.convection == TT_UVLM_DISCRETE) {
             /* trapezoidal modal velocity, as in the coupled discrete system */
             double complex z = cexp(s * um->lat->dxw);
@@ -177,13 +198,24 @@ int tt_l_gaf_uvlm(lua_State *L)
 
 /* ---- state space ------------------------------------------------------ */
 
+/* self of a state-space method: the table m:statespace made */
+static void check_ss(lua_State *L, const char *func)
+{
+    if (!lua_istable(L, 1) || !lua_getmetatable(L, 1) || luaL_getmetatable(L, TT_SS_MT) == LUA_TNIL ||
+        !lua_rawequal(L, -1, -2))
+        luaL_error(L, "%s: self must be a state space made by m:statespace", func);
+    lua_pop(L, 2);
+}
+
 static int ss_write(lua_State *L)
 {
-    luaL_checktype(L, 1, LUA_TTABLE);
+    check_ss(L, "statespace:write");
     const char *path = luaL_checkstring(L, 2);
     lua_getfield(L, 1, "E");
-    tt_mat *E = tt_l_checkmatrix(L, -1);
     lua_getfield(L, 1, "A");
+    if (!lua_isuserdata(L, -1) || !lua_isuserdata(L, -2))
+        luaL_error(L, "statespace:write: the state space has no matrices E and A");
+    tt_mat *E = tt_l_checkmatrix(L, -2);
     tt_mat *A = tt_l_checkmatrix(L, -1);
     lua_getfield(L, 1, "dt");
     double dt = lua_tonumber(L, -1);
@@ -217,12 +249,15 @@ static int ss_write(lua_State *L)
 
 static int ss_tostring(lua_State *L)
 {
+    check_ss(L, "statespace:__tostring");
     lua_getfield(L, 1, "nstates");
     lua_getfield(L, 1, "nmodes");
     lua_getfield(L, 1, "dt");
     lua_getfield(L, 1, "V");
-    lua_pushfstring(L, "UVLM state space: %d states (%d modes), dt = %f s at V = %f m/s",
-                    (int)lua_tointeger(L, -4), (int)lua_tointeger(L, -3), lua_tonumber(L, -2), lua_tonumber(L, -1));
+    char buf[160];
+    snprintf(buf, sizeof buf, "UVLM state space: %d states (%d modes), dt = %g s at V = %g m/s",
+             (int)lua_tointeger(L, -4), (int)lua_tointeger(L, -3), lua_tonumber(L, -2), lua_tonumber(L, -1));
+    lua_pushstring(L, buf);
     return 1;
 }
 
@@ -232,18 +267,21 @@ static void setnum(lua_State *L, const char *k, double v) { lua_pushnumber(L, v)
 static int l_statespace(lua_State *L)
 {
     const char *func = "m:statespace";
-    tt_model *m = tt_l_checkmodel(L, 1);
+    tt_l_checkmodel(L, 1);
     luaL_checktype(L, 2, LUA_TTABLE);
     uvlm_args a;
-    read_args(L, 2, func, m, &a, TT_UVLM_DISCRETE, 0);
+    read_args(L, 2, func, &a, TT_UVLM_DISCRETE, 0);
     if (a.o.convection != TT_UVLM_DISCRETE)
-        luaL_error(L, "%s: option 'scheme': the state space is discrete-time", func);
-    double V = tt_l_reqnum(L, 2, func, "V");
-    if (!(V > 0)) luaL_error(L, "%s: option 'V' must be positive", func);
+        luaL_error(L, "%s: option 'convection': the state space is discrete-time", func);
+    lua_getfield(L, 2, "V");
+    int hasV = !lua_isnil(L, -1);
+    lua_pop(L, 1);
+    if (!hasV) luaL_error(L, "%s: option 'V' is required", func);
+    double V = tt_l_optrange(L, 2, func, "V", 0, TT_L_V_MIN, TT_L_V_MAX, " m/s");
     tt_err err;
     tt_err_clear(&err);
     if (a.damp.structural) luaL_error(L, "%s: structural damping has no real discrete-time form", func);
-    tt_uvlm_model *um = build(m, &a, &err);
+    tt_uvlm_model *um = build(L, func, &a, 1, &err);
     if (!um) return tt_l_fail(L, func, &err);
     tt_mat *E, *A;
     if (tt_uvlm_statespace(um->sys, V, a.rho, &E, &A, &err)) {

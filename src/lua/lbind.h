@@ -55,21 +55,49 @@ const char *tt_l_option_str(lua_State *L, const char *key);
 struct tt_modes;
 struct tt_modes *tt_l_model_modes(lua_State *L, tt_model *m, int nmodes, const char *func);
 
+/* Ranges of the analysis options, shared by every aerodynamic binding. The
+ * methods are linearised about the undeformed geometry, so an angle beyond
+ * TT_L_ANGLE_MAX means nothing; no box lattice resolves a wave beyond
+ * TT_L_K_MAX; the speed and density bounds keep q = rho V^2 / 2 a normal
+ * number; the counts bound the lattice before its memory is estimated. */
+#define TT_L_ANGLE_MAX 30.0     /* |aoa|, |incidence| [deg] */
+#define TT_L_K_MAX 100.0        /* reduced frequency */
+#define TT_L_V_MIN 1e-3         /* [m/s] */
+#define TT_L_V_MAX 1e5
+#define TT_L_RHO_MIN 1e-6       /* [kg/m3] */
+#define TT_L_RHO_MAX 1e4
+#define TT_L_COUNT_MAX 1000     /* nspan, nchord of one surface */
+#define TT_L_WAKE_MAX 100.0     /* UVLM wake length [chords] */
+
+/* Number option KEY (def when absent), finite and in [lo, hi], else
+ * "FUNC: option 'KEY' must be in [lo, hi]UNIT (got v)" (l_aero.c). */
+double tt_l_optrange(lua_State *L, int idx, const char *func, const char *key, double def,
+                     double lo, double hi, const char *unit);
+/* The index of string option KEY among the NULL-terminated choices (def
+ * when absent), else "FUNC: option 'KEY' must be "a", "b" or "c" (got ...)". */
+int tt_l_optchoice(lua_State *L, int idx, const char *func, const char *key,
+                   const char *const choices[], int def);
+
 /* The incidence option of an analysis (l_aero.c): one angle per surface
- * [deg], owned by a userdata left on the stack. */
-double *tt_l_incidence(lua_State *L, int idx, const char *func, const tt_model *m);
+ * [deg], owned by a userdata left on the stack. The model is at stack index
+ * `model`: it is looked at only after the option is read, since reading it
+ * can run Lua (an __index metamethod) that closes the model. */
+double *tt_l_incidence(lua_State *L, int idx, const char *func, int model);
 
 /* The analysis options mach, floor, scheme, sym, aoa, incidence, as every
  * aerodynamic method reads them (l_aero.c); the incidence array is left on
- * the stack. */
+ * the stack. The model is at stack index `model` (see tt_l_incidence): take
+ * its pointer with tt_l_checkmodel after this call, not before. */
 struct tt_aero_opts;
-void tt_l_aero_opts(lua_State *L, int idx, const char *func, const tt_model *m,
-                    struct tt_aero_opts *o);
-
+void tt_l_aero_opts(lua_State *L, int idx, const char *func, int model, struct tt_aero_opts *o);
 struct tt_cmat;
+
 /* The k option of m:gaf and its methods, and their results (l_aero.c). */
 int tt_l_gaf_klist(lua_State *L, int idx, const char *func, double **k, int *single);
 int tt_l_gaf_push(lua_State *L, struct tt_cmat **Q, int nk, int single);
+/* Raises the memory-limit error (lutil.h) when nmat dense complex matrices
+ * of the model's box count do not fit (l_aero.c). */
+void tt_l_aic_memory(lua_State *L, const char *func, const tt_model *m, int nmat);
 
 /* Release function of a box (lutil.h) that owns a tt_modes (l_struct.c). */
 void tt_l_modes_release(void *slot);
