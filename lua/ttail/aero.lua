@@ -4,12 +4,25 @@
 local aero = {}
 
 local steady_mt = {}
+
+-- self of a steady-result method: a result of m:steady, else an error
+-- naming the method (not a runtime error inside this file).
+local function check(st, func)
+  if getmetatable(st) ~= steady_mt then
+    error(("%s: self must be a result of m:steady (got %s)"):format(func, type(st)), 0)
+  end
+end
+
 steady_mt.__index = {
   --- One entry per box: {surface=, point=, force=, dcp=, gamma=}.
-  loads = function(st) return st.boxloads end,
+  loads = function(st)
+    check(st, "steady:loads")
+    return st.boxloads
+  end,
 }
 
 function steady_mt.__tostring(st)
+  check(st, "steady:__tostring")
   local names = {}
   for name in pairs(st.CL) do names[#names + 1] = name end
   table.sort(names)
