@@ -172,7 +172,7 @@ t:ok(dq > 1e-6 and dq < 0.1, ("quartic and parabolic schemes differ slightly (%.
 local m = rotated(0)
 t:raises(function() m:aic{ mach = 1 } end, "subsonic only", "Mach >= 1")
 t:raises(function() m:aic{ mach = -0.1 } end, "'mach'", "negative Mach")
-t:raises(function() m:aic{ k = -0.1 } end, "m:aic: option 'k' must be >= 0", "k < 0")
+t:raises(function() m:aic{ k = -0.1 } end, "m:aic: option 'k' must be in %[0, 100%] %(got %-0.1%)", "k < 0")
 t:raises(function() m:aic{ scheme = "cubic" } end, "'scheme'", "unknown scheme")
 t:raises(function() m:aic{ kk = 1 } end, "unknown option 'kk'", "unknown option")
 t:raises(function() ttail.model{}:aic{} end, "m:aic: the model has no lifting surfaces", "model without surfaces")

@@ -107,7 +107,7 @@ bad:beam{ "y", from = { 0, 0, 0 }, to = { 0, 1, 0 }, elements = 2, EA = 1e6, GJ 
   EI_chord = 1e6, chord_axis = { 1, 0, 0 }, mass = 1, inertia = 1, cg = 0 }
 bad:clamp("y.root")
 t:raises(function() bad:gaf{ k = 0.1, nmodes = 2 } end, "m:gaf: surface 'htp': unknown structure 'x'", "surface splined to an unknown beam")
-t:raises(function() m:gaf{ k = -0.1, nmodes = 2 } end, "'k' must be >= 0", "k < 0")
+t:raises(function() m:gaf{ k = -0.1, nmodes = 2 } end, "m:gaf: option 'k' must be in %[0, 100%] %(got %-0.1%)", "k < 0")
 t:raises(function() m:gaf{ k = 0.1, nmodes = 2, mach = 1.2 } end, "subsonic only", "Mach >= 1")
 t:raises(function() m:gaf{ k = 0.1 } end, "'nmodes' is required", "nmodes missing")
 t:raises(function() m:gaf{ k = 0.1, nmodes = 2, method = "xyz" } end, "method 'xyz'", "unknown method")

@@ -60,6 +60,6 @@ local stm = m:steady{ aoa = 2, mach = 0.5 }
 t:ok(stm.CL.wing > st.CL.wing * 1.05, "compressibility raises the lift slope")
 t:ok(tostring(st):find("wing%s+0%.%d+"), "print(st) lists CL per surface")
 t:raises(function() m:steady{ mach = 1 } end, "subsonic only", "Mach >= 1 is refused")
-t:raises(function() m:steady{ V = -1 } end, "m:steady: option 'V' must be positive", "negative speed")
+t:raises(function() m:steady{ V = -1 } end, "m:steady: option 'V' must be in %[0.001, 100000%] m/s %(got %-1%)", "negative speed")
 t:raises(function() m:steady{ v = 1 } end, "unknown option 'v'", "unknown option")
 t:done()

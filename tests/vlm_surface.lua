@@ -49,9 +49,9 @@ t:near(ba[1].normal[1], math.sin(math.rad(5)), 1e-14, "angle of attack rotates t
 -- bad input names the argument
 local bad = ttail.model{}
 t:raises(function() bad:surface{ "s", le = { { 0, 0, 0 }, { 0, 1, 0 } }, chord = { 1, 1 }, nspan = 0, nchord = 1 } end,
-  "m:surface: surface 's': nspan must be >= 1 %(got 0%)", "nspan < 1")
+  "m:surface: surface 's': nspan must be in 1%.%.1000 %(got 0%)", "nspan < 1")
 t:raises(function() bad:surface{ "s", le = { { 0, 0, 0 }, { 0, 1, 0 } }, chord = { 1, 1 }, nspan = 1, nchord = 0 } end,
-  "nchord must be >= 1", "nchord < 1")
+  "m:surface: surface 's': nchord must be in 1%.%.1000 %(got 0%)", "nchord < 1")
 t:raises(function() bad:surface{ "s", le = { { 0, 0, 0 }, { 0, 0, 0 } }, chord = { 1, 1 }, nspan = 1, nchord = 1 } end,
   "m:surface: surface 's': box 1 .* zero area", "zero-span box")
 t:raises(function() bad:surface{ "s", le = { { 0, 0, 0 }, { 0, 1, 0 } }, chord = { 0, 0 }, nspan = 1, nchord = 1 } end,
