@@ -27,6 +27,16 @@ int tt_l_flutter_error(lua_State *L, const char *fmt, ...)
     return luaL_error(L, "%s", buf);
 }
 
+/* A string option copied into buf (n bytes): an __index metamethod of the
+ * option table may return a fresh string that nothing anchors once popped,
+ * and the next allocation can collect it. */
+const char *tt_l_flutter_name(lua_State *L, int opt, const char *func, const char *key, const char *def,
+                              char *buf, size_t n)
+{
+    snprintf(buf, n, "%s", tt_l_optstr(L, opt, func, key, def));
+    return buf;
+}
+
 /* ---- the result userdata ---- */
 
 typedef struct { tt_flutter_result *r; } flutter_ud;
@@ -213,7 +223,8 @@ int tt_l_flutter_list(lua_State *L, int opt, const char *func, const char *key, 
     if (t == LUA_TNUMBER) {
         double *v = lua_newuserdatauv(L, sizeof *v, 0);
         *v = lua_tonumber(L, -2);
-        if (!(*v >= 0)) tt_l_flutter_error(L, "%s: option 'damping' = %g must be >= 0", func, *v);
+        if (!(*v >= 0 && isfinite(*v)))
+            tt_l_flutter_error(L, "%s: option '%s' = %g must be finite and >= 0", func, key, *v);
         lua_remove(L, -2);
         *out = v;
         return 1;
@@ -233,11 +244,19 @@ int tt_l_flutter_list(lua_State *L, int opt, const char *func, const char *key, 
         double a = tt_l_reqnum(L, idx, func, "from"), b = tt_l_reqnum(L, idx, func, "to");
         double st = tt_l_optnum(L, idx, func, "step", 0);
         int nn = tt_l_optint(L, idx, func, "n", 0);
-        if (st > 0) n = (int)floor((b - a) / st * (1 + 1e-12)) + 1;
-        else if (nn >= 2) { n = nn; st = (b - a) / (nn - 1); }
+        if (!isfinite(a) || !isfinite(b) || !isfinite(st))
+            return tt_l_flutter_error(L, "%s: option '%s': from, to and step must be finite (got %g, %g, %g)",
+                                      func, key, a, b, st);
+        double count;   /* as a double: a tiny step would overflow an int */
+        if (st > 0) count = floor((b - a) / st * (1 + 1e-12)) + 1;
+        else if (nn >= 2) { count = nn; st = (b - a) / (nn - 1); }
         else return luaL_error(L, "%s: option '%s' needs step > 0 or n >= 2", func, key);
-        if (!(b >= a) || n < 1 || n > 1000000)
+        if (!(b >= a) || count < 1)
             return tt_l_flutter_error(L, "%s: option '%s': empty range from %g to %g", func, key, a, b);
+        if (count > TT_L_LIST_MAX)
+            return tt_l_flutter_error(L, "%s: option '%s': %g entries, more than %d", func, key, count,
+                                      TT_L_LIST_MAX);
+        n = (int)count;
         v = lua_newuserdatauv(L, (size_t)n * sizeof *v, 0);
         for (int i = 0; i < n; i++) v[i] = a + i * st;
     } else {
@@ -247,6 +266,8 @@ int tt_l_flutter_list(lua_State *L, int opt, const char *func, const char *key, 
             lua_geti(L, idx, i + 1);
             if (!lua_isnumber(L, -1)) luaL_error(L, "%s: option '%s': entry %d is not a number", func, key, i + 1);
             v[i] = lua_tonumber(L, -1);
+            if (!isfinite(v[i]))
+                tt_l_flutter_error(L, "%s: option '%s': entry %d = %g is not finite", func, key, i + 1, v[i]);
             lua_pop(L, 1);
         }
     }
@@ -279,7 +300,9 @@ double tt_l_flutter_density(lua_State *L, int opt, const char *func, double def)
     } else {
         rho = tt_l_reqnum(L, opt, func, "rho");
     }
-    if (!(rho > 0)) tt_l_flutter_error(L, "%s: option 'rho' must be positive (got %g)", func, rho);
+    if (!(rho > 0 && rho <= TT_L_RHO_MAX))
+        tt_l_flutter_error(L, "%s: option 'rho' must be positive and at most %g kg/m3 (got %g)", func,
+                           TT_L_RHO_MAX, rho);
     return rho;
 }
 
@@ -300,7 +323,9 @@ int tt_l_flutter_speeds(lua_State *L, int opt, const char *func, int required, d
     if (nV < 0) return 0;
     if (nV == 0) luaL_error(L, "%s: option 'V': empty speed list", func);
     for (int i = 0; i < nV; i++)
-        if (!((*V)[i] > 0)) tt_l_flutter_error(L, "%s: option 'V': speed %g must be positive", func, (*V)[i]);
+        if (!((*V)[i] >= TT_L_V_MIN && (*V)[i] <= TT_L_V_MAX))
+            tt_l_flutter_error(L, "%s: option 'V': speed %g must be positive, from %g to %g m/s", func, (*V)[i],
+                               TT_L_V_MIN, TT_L_V_MAX);
     return sort_speeds(*V, nV);
 }
 
@@ -329,7 +354,8 @@ int tt_l_flutter_solver(lua_State *L, int opt, const char *func, unsigned solver
     /* the session solver when this method has it, else the method's first */
     int session = tt_flutter_solver_from_name(tt_l_option_str(L, "solver"));
     const char *def = tt_flutter_solver_name(session >= 0 && ((solvers >> session) & 1) ? session : first);
-    const char *name = tt_l_optstr(L, opt, func, "solver", def);
+    char name[32];
+    tt_l_flutter_name(L, opt, func, "solver", def, name, sizeof name);
     int s = tt_flutter_solver_from_name(name);
     if (s < 0 || !((solvers >> s) & 1)) {
         push_solver_names(L, solvers);
@@ -349,7 +375,8 @@ static void read_kref(lua_State *L, int opt, const char *func, tt_l_flutter_args
     if (nk < 0) { kref = (double *)default_kref; nk = sizeof default_kref / sizeof default_kref[0]; }
     double klo = INFINITY, khi = 0;
     for (int i = 0; i < nk; i++) {
-        if (!(kref[i] >= 0)) tt_l_flutter_error(L, "%s: option 'kref': k = %g must be >= 0", func, kref[i]);
+        if (!(kref[i] >= 0 && kref[i] <= TT_L_K_MAX))
+            tt_l_flutter_error(L, "%s: option 'kref': k = %g must be from 0 to %g", func, kref[i], TT_L_K_MAX);
         if (kref[i] > 0 && kref[i] < klo) klo = kref[i];
         if (kref[i] > khi) khi = kref[i];
     }
@@ -368,7 +395,8 @@ void tt_l_flutter_read(lua_State *L, int opt, const char *func, unsigned solvers
     a->o.nV = tt_l_flutter_speeds(L, opt, func, !tt_flutter_solver_is_ksweep(a->o.solver), &V);
     a->o.V = a->o.nV ? V : NULL;
     read_kref(L, opt, func, a);
-    const char *interp = tt_l_optstr(L, opt, func, "interp", "linear");
+    char interp[32];
+    tt_l_flutter_name(L, opt, func, "interp", "linear", interp, sizeof interp);
     if (strcmp(interp, "linear") && strcmp(interp, "spline"))
         luaL_error(L, "%s: option 'interp' must be \"linear\" or \"spline\" (got \"%s\")", func, interp);
     a->interp = interp[0] == 's' ? TT_QTAB_SPLINE : TT_QTAB_LINEAR;
@@ -383,7 +411,8 @@ void tt_l_flutter_read(lua_State *L, int opt, const char *func, unsigned solvers
 void tt_l_flutter_damping(lua_State *L, int opt, const char *func, tt_flutter_damping *d)
 {
     memset(d, 0, sizeof *d);
-    const char *as = tt_l_optstr(L, opt, func, "damping_as", "viscous");
+    char as[32];
+    tt_l_flutter_name(L, opt, func, "damping_as", "viscous", as, sizeof as);
     if (strcmp(as, "viscous") && strcmp(as, "structural"))
         luaL_error(L, "%s: option 'damping_as' must be \"viscous\" or \"structural\" (got \"%s\")", func, as);
     d->structural = as[0] == 's';
@@ -392,9 +421,9 @@ void tt_l_flutter_damping(lua_State *L, int opt, const char *func, tt_flutter_da
     if (t == LUA_TNUMBER) {
         double *v = lua_newuserdatauv(L, sizeof *v, 0);
         *v = lua_tonumber(L, -2);
-        if (!(*v >= 0)) tt_l_flutter_error(L, "%s: option 'damping' = %g must be >= 0", func, *v);
+        if (!(*v >= 0 && isfinite(*v)))
+            tt_l_flutter_error(L, "%s: option 'damping' = %g must be finite and >= 0", func, *v);
         lua_replace(L, -2);
-        lua_setfield(L, LUA_REGISTRYINDEX, "ttail.flutter.damping");   /* anchor until the next call */
         d->kind = TT_DAMP_ZETA;
         d->nval = 1;
         d->val = v;
@@ -415,7 +444,7 @@ void tt_l_flutter_damping(lua_State *L, int opt, const char *func, tt_flutter_da
         if (n < 1) luaL_error(L, "%s: option 'damping': empty %s list", func, key);
         for (int i = 0; i < n; i++)
             if (!(v[i] >= 0)) tt_l_flutter_error(L, "%s: option 'damping': %s[%d] = %g must be >= 0", func, key, i + 1, v[i]);
-        lua_setfield(L, LUA_REGISTRYINDEX, "ttail.flutter.damping");
+        lua_insert(L, idx++);   /* the values stay below the damping table */
         d->kind = w ? TT_DAMP_G : TT_DAMP_ZETA;
         d->val = v;
         d->nval = n;
@@ -429,6 +458,9 @@ void tt_l_flutter_damping(lua_State *L, int opt, const char *func, tt_flutter_da
         d->kind = TT_DAMP_RAYLEIGH;
         d->alpha = tt_l_optnum(L, idx, func, "alpha", 0);
         d->beta = tt_l_optnum(L, idx, func, "beta", 0);
+        if (!isfinite(d->alpha) || !isfinite(d->beta))
+            tt_l_flutter_error(L, "%s: option 'damping': alpha = %g and beta = %g must be finite", func,
+                               d->alpha, d->beta);
     }
     lua_pop(L, 1);
 }
@@ -498,6 +530,8 @@ tt_qtab **tt_l_flutter_newtable(lua_State *L) { return tt_l_newbox(L, qtab_relea
 
 /* ---- ttail.flutter{...} ---- */
 
+/* A copy of the matrix option key, owned by a userdata left on the stack:
+ * the Q callback may drop or close the user's matrix during the solve. */
 static const tt_mat *optmatrix(lua_State *L, int opt, const char *func, const char *key, int req)
 {
     lua_getfield(L, opt, key);
@@ -508,8 +542,10 @@ static const tt_mat *optmatrix(lua_State *L, int opt, const char *func, const ch
     }
     if (!luaL_testudata(L, -1, TT_MATRIX_MT))
         luaL_error(L, "%s: option '%s' must be a ttail.matrix (got %s)", func, key, luaL_typename(L, -1));
-    const tt_mat *A = tt_l_checkmatrix(L, -1);
-    lua_pop(L, 1);   /* still referenced by the option table */
+    tt_mat *A = tt_mat_copy(tt_l_checkmatrix(L, -1));
+    if (!A) luaL_error(L, "%s: out of memory", func);
+    lua_pop(L, 1);
+    tt_l_pushmatrix(L, A);
     return A;
 }
 
@@ -537,25 +573,46 @@ static int toq(lua_State *L, int idx, int n, double k, tt_cmat *Q, char *msg, si
     return 0;
 }
 
-/* Direct calls of the user's Q (exact = true): protected, so an error in it
- * unwinds through the solver as a tt_err. */
+/* Direct calls of the user's Q (exact = true). The call and the copy of its
+ * value run protected (a closed cmatrix raises), so nothing raised in them
+ * unwinds through the solver: it becomes a tt_err. */
 typedef struct { lua_State *L; int fn; } luaq_ctx;
+
+/* (fn, k, Q as a light userdata) -> nothing; raises the message to report. */
+static int luaq_eval(lua_State *L)
+{
+    double k = lua_tonumber(L, 2);
+    tt_cmat *Q = lua_touserdata(L, 3);
+    lua_settop(L, 2);
+    if (lua_pcall(L, 1, 1, 0) != LUA_OK) {
+        const char *why = lua_tostring(L, -1);
+        char msg[400];
+        snprintf(msg, sizeof msg, "option 'Q': Q(%g) raised: %s", k, why ? why : luaL_typename(L, -1));
+        lua_pushstring(L, msg);
+        return lua_error(L);
+    }
+    char msg[256];
+    if (toq(L, -1, Q->rows, k, Q, msg, sizeof msg)) {
+        lua_pushstring(L, msg);
+        return lua_error(L);
+    }
+    return 0;
+}
 
 static int luaq_call(void *ctx, double k, tt_cmat *Q, tt_err *err)
 {
     luaq_ctx *c = ctx;
     lua_State *L = c->L;
+    lua_pushcfunction(L, luaq_eval);
     lua_pushvalue(L, c->fn);
     lua_pushnumber(L, k);
-    if (lua_pcall(L, 1, 1, 0) != LUA_OK) {
-        TT_ERR(err, TT_EINVAL, "option 'Q': Q(%g) raised: %s", k, lua_tostring(L, -1));
+    lua_pushlightuserdata(L, Q);
+    if (lua_pcall(L, 3, 0, 0) != LUA_OK) {
+        const char *msg = lua_tostring(L, -1);
+        TT_ERR(err, TT_EINVAL, "%s", msg ? msg : "option 'Q': Q raised an error");
         lua_pop(L, 1);
         return err->code;
     }
-    char msg[256];
-    int bad = toq(L, -1, Q->rows, k, Q, msg, sizeof msg);
-    lua_pop(L, 1);
-    if (bad) return TT_ERR(err, TT_EINVAL, "%s", msg);
     return TT_OK;
 }
 
@@ -573,9 +630,12 @@ static void read_system(lua_State *L, int opt, const char *func, tt_flutter_sys 
     if (sys->C && (sys->C->rows != n || sys->C->cols != n))
         luaL_error(L, "%s: option 'C' is %dx%d, expected %dx%d like M", func, sys->C->rows, sys->C->cols, n, n);
     sys->bref = tt_l_optnum(L, opt, func, "bref", 1);
-    if (!(sys->bref > 0)) tt_l_flutter_error(L, "%s: option 'bref' must be positive (got %g)", func, sys->bref);
+    if (!(sys->bref > 0 && isfinite(sys->bref)))
+        tt_l_flutter_error(L, "%s: option 'bref' must be positive and finite (got %g)", func, sys->bref);
     sys->rho = tt_l_flutter_density(L, opt, func, -1);
     sys->mach = tt_l_optnum(L, opt, func, "mach", 0);
+    if (!(sys->mach >= 0 && isfinite(sys->mach)))
+        tt_l_flutter_error(L, "%s: option 'mach' must be finite and >= 0 (got %g)", func, sys->mach);
 }
 
 /* Entry i of the option Q into Qi at *k: the function's value at kref[i],
@@ -655,7 +715,8 @@ static int l_flutter(lua_State *L)
     tt_l_flutter_args a;
     tt_l_flutter_read(L, 1, func, TT_L_DLM_SOLVERS, &a);
     int exact = tt_l_optbool(L, 1, func, "exact", 0);
-    const char *label = tt_l_optstr(L, 1, func, "method", "user");
+    char label[sizeof ((tt_flutter_result *)0)->method];
+    tt_l_flutter_name(L, 1, func, "method", "user", label, sizeof label);
     tt_flutter_damping damp;
     tt_l_flutter_damping(L, 1, func, &damp);
     int qt = lua_getfield(L, 1, "Q");
@@ -682,10 +743,18 @@ static int l_flutter(lua_State *L)
 
 /* ---- small functions ---- */
 
+/* The one number argument of a module function, named in its message. */
+static double checknumber(lua_State *L, const char *func, const char *what)
+{
+    if (lua_type(L, 1) != LUA_TNUMBER)
+        luaL_error(L, "%s: %s must be a number (got %s)", func, what, luaL_typename(L, 1));
+    return lua_tonumber(L, 1);
+}
+
 static int l_theodorsen(lua_State *L)
 {
-    double k = luaL_checknumber(L, 1);
-    luaL_argcheck(L, k >= 0, 1, "reduced frequency must be >= 0");
+    double k = checknumber(L, "ttail.theodorsen", "the reduced frequency k");
+    if (!(k >= 0)) tt_l_flutter_error(L, "ttail.theodorsen: the reduced frequency k = %g must be >= 0", k);
     double complex c = tt_theodorsen(k);
     lua_pushnumber(L, creal(c));
     lua_pushnumber(L, cimag(c));
@@ -694,7 +763,7 @@ static int l_theodorsen(lua_State *L)
 
 static int l_isa(lua_State *L)
 {
-    double h = luaL_checknumber(L, 1);
+    double h = checknumber(L, "ttail.isa", "the altitude");
     tt_isa a;
     tt_err err;
     if (tt_isa_eval(h, &a, &err)) return tt_l_fail(L, "ttail.isa", &err);

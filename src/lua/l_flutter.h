@@ -6,8 +6,22 @@
 #include <lua.h>
 #include "flutter/flutter.h"
 
+/* The accepted ranges of the flutter options, wide enough for any aircraft
+ * or nondimensional model and narrow enough that q = rho V^2 / 2 and
+ * k = omega b / V stay finite: speeds [m/s], density [kg/m3], reduced
+ * frequencies, and the entries of a list option. */
+#define TT_L_V_MIN 1e-6
+#define TT_L_V_MAX 1e6
+#define TT_L_RHO_MAX 1e4
+#define TT_L_K_MAX 1e3
+#define TT_L_LIST_MAX 1000000
+
 /* luaL_error with printf formats (%g). */
 int tt_l_flutter_error(lua_State *L, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
+/* The string option key (default def) copied into buf of n bytes, so that
+ * a string made by an __index metamethod cannot be collected while in use. */
+const char *tt_l_flutter_name(lua_State *L, int opt, const char *func, const char *key, const char *def,
+                              char *buf, size_t n);
 /* A list option ({v1, ...} or {from=, to=, step=|n=}, or one number) read
  * into a userdata buffer left on the stack; -1 when absent (nothing pushed). */
 int tt_l_flutter_list(lua_State *L, int opt, const char *func, const char *key, double **out);
@@ -17,7 +31,8 @@ double tt_l_flutter_density(lua_State *L, int opt, const char *func, double def)
 /* Option 'V': positive speeds, sorted, repeats dropped, in a userdata left
  * on the stack; returns their number, 0 when absent and not required. */
 int tt_l_flutter_speeds(lua_State *L, int opt, const char *func, int required, double **V);
-/* The damping / damping_as options (values anchored in the registry). */
+/* The damping / damping_as options; the values are in a userdata left on the
+ * stack (per call: a nested call from a callback has its own). */
 void tt_l_flutter_damping(lua_State *L, int opt, const char *func, tt_flutter_damping *d);
 
 /* The reduced frequencies at which the GAFs are tabulated when kref is not

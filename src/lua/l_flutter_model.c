@@ -134,7 +134,8 @@ static const char *tmethod_name(int tmethod)
     return tmethod == TT_TTERMS_AIM ? "aim" : tmethod == TT_TTERMS_CSIR ? "csir" : "dlm";
 }
 
-static void read_dlm_args(lua_State *L, const tt_model *m, const char *func, dlm_args *a)
+/* Every option but the aerodynamic ones, which need the model. */
+static void read_dlm_args(lua_State *L, const char *func, dlm_args *a)
 {
     static const char *const known[] = { "method", "solver", "V", "rho", "altitude", "mach",
         "nmodes", "damping", "damping_as", "floor", "quadratic", "chordwise", "incidence", "aoa",
@@ -154,11 +155,34 @@ static void read_dlm_args(lua_State *L, const tt_model *m, const char *func, dlm
     a->tto.quadratic = tt_l_optbool(L, 2, func, "quadratic", tt_l_option_bool(L, "quadratic"));
     a->tto.chordwise = tt_l_optbool(L, 2, func, "chordwise", tt_l_option_bool(L, "chordwise"));
     tt_l_flutter_damping(L, 2, func, &a->damp);
-    tt_l_aero_opts(L, 2, func, m, &a->ao);
+}
+
+/* The aerodynamic options of tt_l_aero_opts in a plain table pushed on the
+ * stack: any metamethod of the option table runs here, before the model is
+ * in use (one may close it). */
+static int aero_options(lua_State *L)
+{
+    static const char *const keys[] = { "mach", "floor", "scheme", "sym", "aoa", "incidence", NULL };
+    lua_createtable(L, 0, 6);
+    for (int i = 0; keys[i]; i++) {
+        lua_getfield(L, 2, keys[i]);
+        lua_setfield(L, -2, keys[i]);
+    }
+    return lua_gettop(L);
+}
+
+/* The model, checked again now that every option has been read, and the
+ * aerodynamic options. */
+static tt_model *model_and_aero(lua_State *L, const char *func, dlm_args *a)
+{
+    int view = aero_options(L);
+    tt_model *m = tt_l_checkmodel(L, 1);
+    tt_l_aero_opts(L, view, func, m, &a->ao);
     if (tt_aero_nsurfaces(m->aero) < 1) luaL_error(L, "%s: the model has no lifting surfaces", func);
     if (a->tmethod && a->ao.ysym)
         luaL_error(L, "%s: option 'sym': half models are not supported by method \"%s\"", func,
                    tmethod_name(a->tmethod));
+    return m;
 }
 
 /* M = diag(generalised mass), K = M diag(omega^2), Lua-owned. */
@@ -232,9 +256,10 @@ static void describe(tt_flutter_result *r, const tt_model *m, const dlm_args *a)
 static int flutter_doublet(lua_State *L, int tmethod)
 {
     const char *func = "m:flutter";
-    tt_model *m = tt_l_checkmodel(L, 1);
+    tt_l_checkmodel(L, 1);
     dlm_args a = { .tmethod = tmethod };
-    read_dlm_args(L, m, func, &a);
+    read_dlm_args(L, func, &a);
+    tt_model *m = model_and_aero(L, func, &a);
     const tt_modes *md = tt_l_model_modes(L, m, a.nmodes, func);
     if (!md) return 2;
     tt_mat *M, *K;
@@ -260,9 +285,10 @@ static int m_flutter(lua_State *L)
 {
     tt_l_checkmodel(L, 1);
     if (lua_isnoneornil(L, 2)) { lua_settop(L, 1); lua_newtable(L); }
-    luaL_checktype(L, 2, LUA_TTABLE);
+    if (!lua_istable(L, 2)) luaL_error(L, "m:flutter: options must be a table (got %s)", luaL_typename(L, 2));
     lua_settop(L, 2);
-    const char *name = tt_l_optstr(L, 2, "m:flutter", "method", tt_l_option_str(L, "method"));
+    char name[64];
+    tt_l_flutter_name(L, 2, "m:flutter", "method", tt_l_option_str(L, "method"), name, sizeof name);
     const tt_l_method *mt = tt_l_method_find(name);
     if (!mt) return tt_l_method_unknown(L, "m:flutter", name);
     return mt->flutter(L);
