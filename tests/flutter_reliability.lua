@@ -132,4 +132,66 @@ t:raises(function() m:flutter{ rho = 1, V = { 10, 1 / 0 }, nmodes = 2 } end,
 t:raises(function() m:flutter{ method = "uvlm", rho = 1 / 0, V = { 10 }, nmodes = 2 } end,
   "m:flutter: option 'rho' must be positive", "m:flutter uvlm: infinite density")
 
+-- files: every failure is nil, "FUNC: PATH: reason"
+r = ttail.flutter{ M = M, K = K, Q = Q0, rho = 1, V = { 1, 2 } }
+local dir = os.tmpname()
+os.remove(dir)
+os.execute("mkdir " .. dir)
+local function fails(got, msg, pattern, name)
+  t:ok(got == nil and type(msg) == "string" and msg:find(pattern), name, msg)
+end
+if io.open("/dev/full", "w") then
+  fails(r:write("/dev/full"), select(2, r:write("/dev/full")), "^r:write: /dev/full: No space left on device$",
+    "r:write to /dev/full (csv)")
+  fails(r:write("/dev/full", "f06"), select(2, r:write("/dev/full", "f06")),
+    "^r:write: /dev/full: No space left on device$", "r:write to /dev/full (f06)")
+else
+  t:skip("r:write to /dev/full", "no /dev/full")
+end
+fails(r:write(dir), select(2, r:write(dir)), "^r:write: " .. dir:gsub("%p", "%%%0") .. ": Is a directory$",
+  "r:write to a directory")
+fails(r:write(dir .. "/none/x"), select(2, r:write(dir .. "/none/x")), "^r:write: .*/none/x: No such file or directory$",
+  "r:write into a missing directory")
+fails(ttail.read_f06(dir), select(2, ttail.read_f06(dir)), "^ttail.read_f06: " .. dir:gsub("%p", "%%%0") .. ": Is a directory$",
+  "read_f06 of a directory")
+fails(ttail.read_f06(dir .. "/none"), select(2, ttail.read_f06(dir .. "/none")),
+  "^ttail.read_f06: .*/none: No such file or directory$", "read_f06 of a missing file")
+local f06 = dir .. "/r.f06"
+t:ok(r:write(f06) == f06 and #ttail.read_f06(f06) == 2, "r:write and read_f06 round trip")
+os.execute("chmod 000 " .. f06)
+if io.open(f06) then
+  t:skip("read_f06 without permission", "running with permission to read anything")
+else
+  fails(ttail.read_f06(f06), select(2, ttail.read_f06(f06)), "^ttail.read_f06: .*: Permission denied$",
+    "read_f06 without permission")
+end
+os.execute("rm -rf " .. dir)
+
+-- Lua-side methods check self and their arguments, at the caller
+local here = "^tests/flutter_reliability.lua:%d+: "
+t:raises(function() r.write(5, "x") end,
+  here .. "r:write: expected a ttail.flutter result as self %(got number%); call it as r:write%(...%)$", "r.write(5)")
+t:raises(function() r:write(5) end, here .. "r:write: PATH must be a string %(got number%)$", "r:write(5)")
+t:raises(function() r.plot("x") end, here .. "r:plot: expected a ttail.flutter result as self %(got string%)", "r.plot('x')")
+t:raises(function() r:plot(5) end, here .. "r:plot: options must be a table %(got number%)$", "r:plot(5)")
+t:raises(function() r:plot{ term = 5 } end, here .. "r:plot: option 'term' must be a string %(got number%)$",
+  "r:plot passes ttail.plot's message under its own name")
+t:raises(function() r:eigen(3, 1) end, "r:eigen: mode 3 out of range 1..2$", "r:eigen: mode out of range")
+t:raises(function() r:eigen(1, "x") end, "r:eigen: index must be an integer %(got string%)$", "r:eigen: index type")
+t:raises(function() ttail.density_sweep{ rho = { 1 }, run = function() return 5 end } end,
+  here .. "ttail.density_sweep: entry 1: run returned a number, not a flutter result$", "density_sweep: run result")
+t:raises(function() ttail.density_sweep{ altitude = { "x" }, run = print } end,
+  here .. "ttail.density_sweep: option 'altitude': entry 1 must be a number %(got string%)$", "density_sweep: entry type")
+t:raises(function() ttail.density_sweep{ altitude = { 1e9 }, run = print } end,
+  here .. "ttail.density_sweep: entry 1: ttail.isa: altitude 1e%+09 m outside", "density_sweep: altitude out of range")
+t:raises(function() ttail.read_f06(false) end, here .. "ttail.read_f06: PATH must be a string %(got boolean%)$",
+  "read_f06(false)")
+t:raises(function() ttail.plot(true) end, here .. "ttail.plot: options must be a table %(got boolean%)$", "ttail.plot(true)")
+t:raises(function() ttail.plot{ series = { { y = { 1 } } }, timeout = math.huge } end,
+  "ttail.plot: option 'timeout' must be positive and finite$", "ttail.plot: infinite timeout")
+getmetatable(r).__close(r)
+t:raises(function() r:write("x") end, here .. "r:write: the flutter result is closed$", "r:write on a closed result")
+t:raises(function() r:eigen(1, 1) end, "r:eigen: the flutter result is closed$", "r:eigen on a closed result")
+t:ok(tostring(r) == "ttail.flutter (closed)", "tostring of a closed result")
+
 t:done()

@@ -5,8 +5,21 @@
 local F = { methods = {} }
 local methods = F.methods
 local ttail          -- the module table, set by attach()
+local result_mt      -- the metatable of results, set by attach()
+local is_open        -- is_open(r): false once r was closed, set by attach()
 
 local function finite(x) return x == x and x ~= math.huge and x ~= -math.huge end
+
+-- Methods are plain functions of the module: check self so a wrong call
+-- (r.write(path), a closed result) is named at the caller (level 3: the
+-- caller of the method that calls this).
+local function check_self(r, func)
+  if getmetatable(r) ~= result_mt then
+    error(("%s: expected a ttail.flutter result as self (got %s); call it as r:%s(...)")
+      :format(func, type(r), func:match("[%w_]+$")), 3)
+  end
+  if not is_open(r) then error(func .. ": the flutter result is closed", 3) end
+end
 
 local function is_k_solver(r)
   return r.solver == "k" or r.solver == "ke"
@@ -100,20 +113,40 @@ end
 
 -- ---- files ----
 
+-- "FUNC: PATH: reason" from an io message, which may start with the path.
+local function io_failure(func, path, err)
+  err = tostring(err)
+  if err:sub(1, #path + 2) == path .. ": " then err = err:sub(#path + 3) end
+  return nil, ("%s: %s: %s"):format(func, path, err)
+end
+
+-- Full precision; the NaN entries of the k and KE curves (no root there)
+-- as "nan" whatever the C library prints for them.
+local function g17(x)
+  if x ~= x then return "nan" end
+  return ("%.17g"):format(x)
+end
+
+-- Each writer returns f:write's results: the file, or nil, message.
 local function csv(r, f)
-  f:write(("# ttail flutter: method=%s solver=%s rho=%.17g mach=%.17g bref=%.17g\n"):format(
+  local ok, err = f:write(("# ttail flutter: method=%s solver=%s rho=%.17g mach=%.17g bref=%.17g\n"):format(
     r.method, r.solver, r.rho, r.mach, r.bref))
+  if not ok then return nil, err end
   for _, p in ipairs(r.points) do
-    f:write(("# point mode=%d kind=%s restabilising=%s converged=%s speed=%.17g frequency=%.17g k=%.17g\n")
+    ok, err = f:write(("# point mode=%d kind=%s restabilising=%s converged=%s speed=%.17g frequency=%.17g k=%.17g\n")
       :format(p.mode, p.kind, tostring(p.restabilising), tostring(p.converged), p.speed, p.frequency, p.k))
+    if not ok then return nil, err end
   end
-  f:write("mode,index,V,g,f,k,re,im\n")
+  ok, err = f:write("mode,index,V,g,f,k,re,im\n")
+  if not ok then return nil, err end
   for m, c in ipairs(r.curves) do
     for i = 1, r.nV do
-      f:write(("%d,%d,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g\n"):format(
-        m, i, c.V[i], c.g[i], c.f[i], c.k[i], c.re[i], c.im[i]))
+      ok, err = f:write(("%d,%d,%s,%s,%s,%s,%s,%s\n"):format(m, i, g17(c.V[i]), g17(c.g[i]), g17(c.f[i]),
+        g17(c.k[i]), g17(c.re[i]), g17(c.im[i])))
+      if not ok then return nil, err end
     end
   end
+  return f
 end
 
 local function e5(x) return ("%12.5E"):format(x) end
@@ -121,7 +154,14 @@ local function e5(x) return ("%12.5E"):format(x) end
 --- Nastran SOL 145 FLUTTER SUMMARY (physics.md 5.6): one page per mode
 --- ("POINT"); the PKNL layout (density and Mach in every row, p in rad/s)
 --- for the p-k family and the g method, the KE layout for K and KE.
-local function f06(r, f)
+local function f06(r, file)
+  -- f06 writes many pieces: keep the first failure and stop writing
+  local failed
+  local f = { write = function(_, ...)
+    if failed then return end
+    local ok, err = file:write(...)
+    if not ok then failed = err end
+  end }
   local config = ("TTAIL-%s-%s"):format(r.method, r.solver):upper():gsub("%s", "")
   local ksolver = is_k_solver(r)
   f:write("1    TTAIL FLUTTER ANALYSIS (SI UNITS: M, KG, S; REFC = 2 BREF = ",
@@ -166,20 +206,27 @@ local function f06(r, f)
     f:write("\n")
   end
   f:write("                                        * * * END OF JOB * * *\n")
+  if failed then return nil, failed end
+  return file
 end
 
 --- r:write(path [, format]): "csv" (default, full precision) or "f06".
+--- Every write and the close are checked: a full disk or a failing device
+--- gives nil, "r:write: PATH: reason".
 function methods.write(r, path, format)
-  if type(path) ~= "string" then error("r:write: PATH must be a string", 2) end
+  check_self(r, "r:write")
+  if type(path) ~= "string" then error(("r:write: PATH must be a string (got %s)"):format(type(path)), 2) end
   format = format or (path:match("%.f06$") and "f06" or "csv")
   local writer = ({ csv = csv, f06 = f06 })[format]
   if not writer then
     error(("r:write: format must be \"csv\" or \"f06\" (got %q)"):format(tostring(format)), 2)
   end
   local f, err = io.open(path, "w")
-  if not f then return nil, "r:write: " .. err end
-  writer(r, f)
-  f:close()
+  if not f then return io_failure("r:write", path, err) end
+  local ok
+  ok, err = writer(r, f)
+  if ok then ok, err = f:close() else f:close() end
+  if not ok then return io_failure("r:write", path, err) end
   return path
 end
 
@@ -193,13 +240,22 @@ end
 --- .f06 as {mode=, method=, configuration=, mach=, density_ratio=,
 --- rows = {{kfreq=, inv_kfreq=, density=, mach=, velocity=, damping=,
 --- frequency=, re=, im=}}} plus column lists V, g, f, k.
+--- Any unreadable path (missing, a directory, no permission) gives nil,
+--- "ttail.read_f06: PATH: reason".
 function F.read_f06(path)
-  if type(path) ~= "string" then error("ttail.read_f06: PATH must be a string", 2) end
+  if type(path) ~= "string" then
+    error(("ttail.read_f06: PATH must be a string (got %s)"):format(type(path)), 2)
+  end
   local f, err = io.open(path, "r")
-  if not f then return nil, "ttail.read_f06: " .. err end
+  local text
+  if f then
+    -- a directory opens; reading it fails
+    text, err = f:read("a")
+    f:close()
+  end
+  if not text then return io_failure("ttail.read_f06", path, err) end
   local lines = {}
-  for l in f:lines() do lines[#lines + 1] = l end
-  f:close()
+  for l in text:gmatch("[^\n]*") do lines[#lines + 1] = l end
   local blocks = {}
   local i = 1
   while i <= #lines do
@@ -254,8 +310,9 @@ local plot_opts = { kind = true, term = true, output = true, size = true, title 
 --- xrange=, yrange=}: one
 --- labelled curve per tracked mode, the g = 0 line, the flutter point marked.
 function methods.plot(r, opts)
+  check_self(r, "r:plot")
   opts = opts or {}
-  if type(opts) ~= "table" then error("r:plot: options must be a table", 2) end
+  if type(opts) ~= "table" then error(("r:plot: options must be a table (got %s)"):format(type(opts)), 2) end
   for k in pairs(opts) do
     if not plot_opts[k] then error(("r:plot: unknown option '%s'"):format(tostring(k)), 2) end
   end
@@ -286,13 +343,19 @@ function methods.plot(r, opts)
     labels[#labels + 1] = { x = px, y = py,
       text = ("flutter %.4g m/s, %.3g Hz"):format(r.speed, r.frequency) }
   end
-  return ttail.plot{
+  -- ttail.plot checks the options passed through; its errors name r:plot
+  local ok, res, err = pcall(ttail.plot, {
     title = opts.title or ("%s %s: %s"):format(r.method, r.solver, kind),
     xlabel = ax[1], ylabel = ax[2], series = series,
     hlines = kind ~= "vf" and { 0 } or nil, labels = labels,
     term = opts.term, output = opts.output, size = opts.size, print = opts.print,
     xrange = opts.xrange, yrange = opts.yrange,
-  }
+  })
+  if not ok then
+    error((tostring(res):gsub("^[^\n]-:%d+: ", ""):gsub("^ttail%.plot: ", "r:plot: ")), 2)
+  end
+  if res == nil and err then return nil, (tostring(err):gsub("^ttail%.plot: ", "r:plot: ")) end
+  return res, err
 end
 
 --- ttail.density_sweep{ altitude = {h, ...} | rho = {rho, ...}, run = fn }:
@@ -315,21 +378,36 @@ function F.density_sweep(opts)
   if type(list) ~= "table" or #list == 0 then
     error(("ttail.density_sweep: option '%s' must be a non-empty list"):format(opts.altitude and "altitude" or "rho"), 2)
   end
+  for i, v in ipairs(list) do
+    if type(v) ~= "number" then
+      error(("ttail.density_sweep: option '%s': entry %d must be a number (got %s)")
+        :format(opts.altitude and "altitude" or "rho", i, type(v)), 2)
+    end
+  end
   local out = {}
   for i, v in ipairs(list) do
-    local atm = opts.altitude and ttail.isa(v) or nil
+    local atm
+    if opts.altitude then
+      local ok, a = pcall(ttail.isa, v)
+      if not ok then error(("ttail.density_sweep: entry %d: %s"):format(i, tostring(a):gsub("^[^\n]-:%d+: ", "")), 2) end
+      atm = a
+    end
     local rho = atm and atm.rho or v
     local r, err = opts.run(rho, atm)
     if not r then return nil, ("ttail.density_sweep: entry %d: %s"):format(i, tostring(err)) end
+    if getmetatable(r) ~= result_mt then
+      error(("ttail.density_sweep: entry %d: run returned a %s, not a flutter result"):format(i, type(r)), 2)
+    end
     out[i] = { altitude = opts.altitude and v or nil, rho = rho, speed = r.speed, frequency = r.frequency,
                k = r.k, mode = r.mode, result = r }
   end
   return out
 end
 
---- Called once by the C half with the module table.
-function F.attach(mod)
-  ttail = mod
+--- Called once by the C half with the module table, the metatable of
+--- results and is_open(r).
+function F.attach(mod, mt, open)
+  ttail, result_mt, is_open = mod, mt, open
   mod.read_f06 = F.read_f06
   mod.density_sweep = F.density_sweep
 end

@@ -47,7 +47,7 @@ local function strict(t, keys, what)
     local want = type(k) == "string" and keys[k]
     if not want then bad("%sunknown option '%s'", what, tostring(k)) end
     if want ~= true and type(v) ~= want then
-      bad("%soption '%s' must be a %s", what, k, want)
+      bad("%soption '%s' must be a %s (got %s)", what, k, want, type(v))
     end
   end
 end
@@ -88,7 +88,7 @@ local function fmt(v) return ("%.17g"):format(v) end
 local function quote(s) return "'" .. (tostring(s):gsub("'", "''")) .. "'" end
 
 local function check(o)
-  if type(o) ~= "table" then bad("options must be a table") end
+  if type(o) ~= "table" then bad("options must be a table (got %s)", type(o)) end
   strict(o, known, "")
   if o.key ~= nil and type(o.key) ~= "boolean" and type(o.key) ~= "string" then
     bad("option 'key' must be true, false or a string")
@@ -100,7 +100,9 @@ local function check(o)
       bad("option 'size' must be {width, height} in positive integers")
     end
   end
-  if o.timeout and not (o.timeout > 0) then bad("option 'timeout' must be positive") end
+  if o.timeout and not (o.timeout > 0 and o.timeout < math.huge) then
+    bad("option 'timeout' must be positive and finite")
+  end
   for _, r in ipairs({ "xrange", "yrange", "zrange" }) do
     if o[r] then range(o[r], r) end
   end

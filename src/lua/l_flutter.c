@@ -50,11 +50,31 @@ void tt_l_pushflutter(lua_State *L, struct tt_flutter_result *r)
     luaL_setmetatable(L, TT_FLUTTER_MT);
 }
 
-static tt_flutter_result *checkresult(lua_State *L, int idx)
+/* self of the C method func: an open result. */
+static tt_flutter_result *checkresult(lua_State *L, const char *func)
 {
-    flutter_ud *u = luaL_checkudata(L, idx, TT_FLUTTER_MT);
-    if (!u->r) luaL_argerror(L, idx, "flutter result is closed");
+    flutter_ud *u = luaL_testudata(L, 1, TT_FLUTTER_MT);
+    if (!u) luaL_error(L, "%s: expected a ttail.flutter result as self (got %s)", func, luaL_typename(L, 1));
+    if (!u->r) luaL_error(L, "%s: the flutter result is closed", func);
     return u->r;
+}
+
+/* Integer argument idx of func in 1..hi. */
+static lua_Integer checkindex(lua_State *L, int idx, const char *func, const char *what, int hi)
+{
+    if (!lua_isinteger(L, idx))
+        luaL_error(L, "%s: %s must be an integer (got %s)", func, what, luaL_typename(L, idx));
+    lua_Integer i = lua_tointeger(L, idx);
+    if (i < 1 || i > hi) luaL_error(L, "%s: %s %I out of range 1..%d", func, what, (LUAI_UACINT)i, hi);
+    return i;
+}
+
+/* For the Lua methods' check of self: is_open(r). */
+static int result_isopen(lua_State *L)
+{
+    flutter_ud *u = luaL_checkudata(L, 1, TT_FLUTTER_MT);
+    lua_pushboolean(L, u->r != NULL);
+    return 1;
 }
 
 static int result_gc(lua_State *L)
@@ -126,12 +146,27 @@ static void push_curves(lua_State *L, const tt_flutter_result *r)
     }
 }
 
-/* Fields are built once and cached so r.curves == r.curves. */
+/* Method k of __index (r, k): the C ones, then the Lua ones of ttail.flutter. */
+static int result_method(lua_State *L)
+{
+    lua_pushvalue(L, 2);
+    if (lua_rawget(L, lua_upvalueindex(1)) != LUA_TNIL) return 1;
+    lua_pop(L, 1);
+    tt_l_require(L, "ttail.flutter");
+    lua_getfield(L, -1, "methods");
+    lua_pushvalue(L, 2);
+    lua_gettable(L, -2);
+    return 1;
+}
+
+/* Fields are built once and cached so r.curves == r.curves; a closed result
+ * has its methods only. */
 static int result_index(lua_State *L)
 {
-    tt_flutter_result *r = checkresult(L, 1);
+    tt_flutter_result *r = ((flutter_ud *)luaL_checkudata(L, 1, TT_FLUTTER_MT))->r;
     const char *k = lua_tostring(L, 2);
     if (!k) { lua_pushnil(L); return 1; }
+    if (!r) return result_method(L);   /* the methods say that the result is closed */
     const tt_flutter_point *p = first_flutter(r);
     if (!strcmp(k, "speed") || !strcmp(k, "frequency") || !strcmp(k, "k") || !strcmp(k, "mode")) {
         if (!p) lua_pushnil(L);
@@ -160,24 +195,15 @@ static int result_index(lua_State *L)
         lua_setfield(L, -3, k);
         return 1;
     }
-    /* methods: the C ones, then the Lua ones of ttail.flutter */
-    lua_pushvalue(L, 2);
-    if (lua_rawget(L, lua_upvalueindex(1)) != LUA_TNIL) return 1;
-    lua_pop(L, 1);
-    tt_l_require(L, "ttail.flutter");
-    lua_getfield(L, -1, "methods");
-    lua_pushvalue(L, 2);
-    lua_gettable(L, -2);
-    return 1;
+    return result_method(L);
 }
 
 /* r:eigen(mode, i) -> re, im of the root [rad/s], cmatrix n x 1 eigenvector. */
 static int result_eigen(lua_State *L)
 {
-    tt_flutter_result *r = checkresult(L, 1);
-    lua_Integer j = luaL_checkinteger(L, 2), i = luaL_checkinteger(L, 3);
-    luaL_argcheck(L, j >= 1 && j <= r->nmodes, 2, "mode out of range");
-    luaL_argcheck(L, i >= 1 && i <= r->nV, 3, "index out of range");
+    tt_flutter_result *r = checkresult(L, "r:eigen");
+    lua_Integer j = checkindex(L, 2, "r:eigen", "mode", r->nmodes);
+    lua_Integer i = checkindex(L, 3, "r:eigen", "index", r->nV);
     const tt_flutter_curve *c = &r->curves[j - 1];
     lua_pushnumber(L, creal(c->p[i - 1]));
     lua_pushnumber(L, cimag(c->p[i - 1]));
@@ -797,7 +823,9 @@ void tt_l_flutter_open(lua_State *L, int mod)
     tt_l_require(L, "ttail.flutter");
     lua_getfield(L, -1, "attach");
     lua_pushvalue(L, mod);
-    lua_call(L, 1, 0);
+    luaL_getmetatable(L, TT_FLUTTER_MT);
+    lua_pushcfunction(L, result_isopen);
+    lua_call(L, 3, 0);
     lua_pop(L, 1);
 }
 
