@@ -168,7 +168,7 @@ end
 os.execute("rm -rf " .. dir)
 
 -- Lua-side methods check self and their arguments, at the caller
-local here = "^tests/flutter_reliability.lua:%d+: "
+local here = "^[^\n]-flutter_reliability%.lua:%d+: "
 t:raises(function() r.write(5, "x") end,
   here .. "r:write: expected a ttail.flutter result as self %(got number%); call it as r:write%(...%)$", "r.write(5)")
 t:raises(function() r:write(5) end, here .. "r:write: PATH must be a string %(got number%)$", "r:write(5)")

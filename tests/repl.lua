@@ -36,6 +36,23 @@ t:ok(R.command("help", true) == nil, "bare word is Lua once a global of that nam
 help = nil
 t:ok(R.command("x + 1", true) == nil and R.command("print(1)", true) == nil, "Lua lines stay Lua")
 t:ok(R.command("nosuchcmd arg", false) == nil, "unknown first word is not a command")
+-- a command word with an argument is the command even when the line is Lua
+t:ok(type(R.command('case "demo"', true)) == "function", "case \"demo\" (a Lua call) is the command")
+t:ok(type(R.command("case 'demo'", true)) == "function", "case 'demo' is the command")
+t:ok(type(R.command("ca /etc/passwd", true)) == "function", "ca /etc/passwd (a Lua division) is the command")
+t:ok(type(R.command("cas demo", false)) == "function", "an unambiguous prefix is the command")
+t:ok(R.command("floor.x = 1", true) == nil and R.command("help(1)", true) == nil
+  and R.command("case{}", true) == nil, "a command word used as a Lua variable stays Lua")
+t:ok(C.find("q").name == "quit" and C.find("qu").name == "quadratic" and C.find("qui").name == "quit",
+  "abbreviations first, then unique prefixes")
+t:ok(C.find("c") == nil and C.find("xyz") == nil, "ambiguous or unknown words are no command")
+local w = C.words(C.find("case"), [[ "a b"  'c' d/e.f ]])
+t:ok(#w == 3 and w[1] == "a b" and w[2] == "c" and w[3] == "d/e.f", "quoted and path-like words",
+  table.concat(w, "|"))
+t:raises(R.command('case "demo', false), "^case: unterminated quote in \"demo$", "an open quote is named")
+t:raises(R.command("case /etc/passwd", true), "^case: '/etc/passwd' is not a case name", "a path is no case name")
+t:raises(R.command('case "no such"', true), "^case: 'no such' is not a case name", "a quoted name with a blank")
+t:raises(R.command("case nosuch", true), "^case: no case 'nosuch'", "an unknown case, one line without paths")
 
 -- Commands edit ttail.options
 local out = captured(R.command("method aim", false))

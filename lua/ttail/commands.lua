@@ -54,6 +54,57 @@ local function describe(list)
 end
 local methods, solvers = names(ttail.methods), names(ttail.solvers)
 
+--- The case names on ttail.case_path(), sorted, through the directory
+--- lister the program gives the REPL (nil without one).
+function C.cases()
+  local repl = package.loaded["ttail.repl"]
+  local listdir = type(repl) == "table" and repl.listdir
+  if not listdir then return nil end
+  local out, seen = {}, {}
+  for _, dir in ipairs(ttail.case_path()) do
+    for _, f in ipairs(listdir(dir)) do
+      local name = f:match("^(.+)%.lua$")
+      if name and not seen[name] then out[#out + 1], seen[name] = name, true end
+    end
+  end
+  table.sort(out)
+  return out
+end
+
+-- " (available: a, b)" for the message about an unknown case, or "".
+local function available()
+  local list = C.cases()
+  if not list or #list == 0 then return "" end
+  return " (available: " .. table.concat(list, ", ") .. ")"
+end
+
+-- The first line of an error, without the "FILE:LINE: " positions that
+-- ttail.case and case files put in front (they point into the library).
+local function plain(err)
+  local msg = tostring(err):match("^[^\n]*")
+  repeat
+    local before = msg
+    msg = msg:gsub("^[^%s:]+:%d+: ", "")
+  until msg == before
+  return msg
+end
+
+-- The case command: a plain name (no path), its model into the global m.
+local function load_case(name)
+  if not name:match("^[%w_%-]+$") then
+    error(("case: '%s' is not a case name%s"):format(name, available()), 0)
+  end
+  local ok, m = pcall(ttail.case, name)
+  if not ok then
+    local msg = plain(m)
+    if msg:match("^ttail%.case: no case ") then error(("case: no case '%s'%s"):format(name, available()), 0) end
+    error("case: " .. msg:gsub("^ttail%.case: ", ""), 0)
+  end
+  if m == nil then error(("case: case '%s' returned no model"):format(name), 0) end
+  rawset(_G, "m", m)
+  print(m)
+end
+
 --- The table itself, in the order help lists it. Fields: name, abbrev (the
 --- short form accepted besides the name), arg (placeholder of a free
 --- argument) or choices (its accepted words), optional (the argument may be
@@ -103,24 +154,51 @@ C.list = {
     lua = "m = ttail.case(\"NAME\")",
     run = function(arg)
       if arg == nil then error("case: NAME is missing", 0) end
-      local name = arg:gsub("^[\"'](.*)[\"']$", "%1")
-      local m = ttail.case(name)
-      if m == nil then error(("case: case '%s' returned no model"):format(name), 0) end
-      rawset(_G, "m", m)
-      print(m)
+      load_case(arg)
     end },
   { name = "quit", abbrev = "q",
     help = "leave ttail (end of input does the same)",
     run = function() C.quit = true end },
 }
 
---- The command named by word (its name or abbreviation, any case), or nil.
+--- The command named by word, any case: its name, its abbreviation, or a
+--- prefix of two or more letters of exactly one name; else nil.
 function C.find(word)
   word = word and word:lower()
+  if not word then return nil end
   for _, c in ipairs(C.list) do
     if word == c.name or word == c.abbrev then return c end
   end
-  return nil
+  local found
+  for _, c in ipairs(C.list) do
+    if #word >= 2 and c.name:sub(1, #word) == word then
+      if found then return nil end
+      found = c
+    end
+  end
+  return found
+end
+
+--- The argument words of a command line: blank-separated, a word may be
+--- quoted with " or ' (the quotes removed, blanks kept). Raises
+--- "NAME: unterminated quote" for a quote left open.
+function C.words(c, args)
+  local words, i = {}, 1
+  while true do
+    i = args:find("%S", i)
+    if not i then return words end
+    local q = args:sub(i, i)
+    if q == '"' or q == "'" then
+      local j = args:find(q, i + 1, true)
+      if not j then error(("%s: unterminated quote in %s"):format(c.name, args:sub(i)), 0) end
+      words[#words + 1] = args:sub(i + 1, j - 1)
+      i = j + 1
+    else
+      local j = args:find("%s", i) or #args + 1
+      words[#words + 1] = args:sub(i, j - 1)
+      i = j
+    end
+  end
 end
 
 --- "floor [on|off]": the command's synopsis as plain text.
@@ -165,8 +243,7 @@ end
 --- Run a command line "WORD ARG": raises an error naming the command on
 --- a bad or missing argument.
 function C.run(c, args)
-  local words = {}
-  for w in (args or ""):gmatch("%S+") do words[#words + 1] = w end
+  local words = C.words(c, args or "")
   local takes = (c.arg or c.choices) and 1 or 0
   if #words > takes then
     error(("%s: too many arguments (usage: %s)"):format(c.name, C.synopsis(c)), 0)

@@ -6,9 +6,12 @@ local commands = require("ttail.commands")
 local R = {}
 
 --- The closure that runs `line` as a command, or nil when the line is Lua.
---- A line is a command when its first word names one and it is not valid
---- Lua, or when it is that bare word and no global of that name exists
---- (so `help` is the command, but `m` after `m = ...` is the model).
+--- A line whose first word names a command is that command, even when it
+--- is also valid Lua (`case "demo"` is a call, `ca /etc/passwd` a
+--- division), except where the word is used as a Lua variable: followed by
+--- = . : ( [ { or a comma (`floor = 1`, `help(x)`), or alone while a global
+--- of that name exists (so `help` is the command, but `m` after `m = ...`
+--- is the model).
 function R.command(line, compiles)
   local word, rest = line:match("^%s*([%a_][%w_]*)%s*(.-)%s*$")
   if not word and line:match("^%s*%?") then      -- XFOIL's "?" for help
@@ -16,7 +19,8 @@ function R.command(line, compiles)
   end
   local c = word and commands.find(word)
   if not c then return nil end
-  if compiles and (rest ~= "" or rawget(_G, word) ~= nil) then return nil end
+  if rest:match("^[=%.:%(%[{,]") and not rest:match("^==") then return nil end
+  if compiles and rest == "" and rawget(_G, word) ~= nil then return nil end
   return function() return commands.run(c, rest) end
 end
 
