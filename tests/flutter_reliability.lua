@@ -109,13 +109,13 @@ local function with(changes)
 end
 local bad = {
   { { V = { 1, math.huge } }, "ttail.flutter: option 'V': entry 2 = inf is not finite$" },
-  { { V = 1e7 }, "ttail.flutter: option 'V': speed 1e%+07 must be positive, from 1e%-06 to 1e%+06 m/s$" },
-  { { V = { 5e-324 } }, "ttail.flutter: option 'V': speed 4.94066e%-324 must be positive" },
+  { { V = 1e7 }, "ttail.flutter: option 'V': speed 1e%+07 is not in %[0.001, 100000%] m/s$" },
+  { { V = { 5e-324 } }, "ttail.flutter: option 'V': speed 4.94066e%-324 is not in %[0.001, 100000%] m/s" },
   { { V = { from = 1, to = math.huge, step = 1 } }, "ttail.flutter: option 'V': from, to and step must be finite" },
   { { V = { from = 1, to = 2, step = 1e-300 } }, "ttail.flutter: option 'V': 1e%+300 entries, more than 1000000$" },
-  { { rho = math.huge }, "ttail.flutter: option 'rho' must be positive and at most 10000 kg/m3 %(got inf%)$" },
-  { { rho = 1e5 }, "ttail.flutter: option 'rho' must be positive and at most 10000 kg/m3 %(got 100000%)$" },
-  { { kref = { 0, 1e4 } }, "ttail.flutter: option 'kref': k = 10000 must be from 0 to 1000$" },
+  { { rho = math.huge }, "ttail.flutter: option 'rho' must be in %[1e%-06, 10000%] kg/m3 %(got inf%)$" },
+  { { rho = 1e5 }, "ttail.flutter: option 'rho' must be in %[1e%-06, 10000%] kg/m3 %(got 100000%)$" },
+  { { kref = { 0, 1e4 } }, "ttail.flutter: option 'kref': k = 10000 must be from 0 to 100$" },
   { { kref = { 0, 0 / 0 } }, "ttail.flutter: option 'kref': entry 2 = .*nan is not finite$" },
   { { damping = math.huge }, "ttail.flutter: option 'damping' = inf must be finite and >= 0$" },
   { { damping = { g = { 0.1, math.huge } } }, "ttail.flutter: option 'g': entry 2 = inf is not finite$" },
@@ -130,7 +130,7 @@ end
 t:raises(function() m:flutter{ rho = 1, V = { 10, 1 / 0 }, nmodes = 2 } end,
   "m:flutter: option 'V': entry 2 = inf is not finite$", "m:flutter: infinite speed")
 t:raises(function() m:flutter{ method = "uvlm", rho = 1 / 0, V = { 10 }, nmodes = 2 } end,
-  "m:flutter: option 'rho' must be positive", "m:flutter uvlm: infinite density")
+  "m:flutter: option 'rho' must be in", "m:flutter uvlm: infinite density")
 
 -- files: every failure is nil, "FUNC: PATH: reason"
 r = ttail.flutter{ M = M, K = K, Q = Q0, rho = 1, V = { 1, 2 } }

@@ -229,8 +229,8 @@ local function with(changes)
   return o
 end
 t:raises(function() ttail.flutter(with{ V = {} }) end, "'V': empty speed list", "empty speed list")
-t:raises(function() ttail.flutter(with{ rho = -1 }) end, "'rho' must be positive", "rho <= 0")
-t:raises(function() ttail.flutter(with{ rho = 0 }) end, "'rho' must be positive", "rho = 0")
+t:raises(function() ttail.flutter(with{ rho = -1 }) end, "'rho' must be in", "rho <= 0")
+t:raises(function() ttail.flutter(with{ rho = 0 }) end, "'rho' must be in", "rho = 0")
 t:raises(function() ttail.flutter(with{ Q = function() return ttail.cmatrix(3, 3) end }) end,
   "Q%(.-%) is 3x3, expected 2x2", "Q of the wrong size")
 t:raises(function() ttail.flutter(with{ Q = function() return ttail.cmatrix(3, 3) end, exact = true }) end,

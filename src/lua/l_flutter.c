@@ -326,8 +326,8 @@ double tt_l_flutter_density(lua_State *L, int opt, const char *func, double def)
     } else {
         rho = tt_l_reqnum(L, opt, func, "rho");
     }
-    if (!(rho > 0 && rho <= TT_L_RHO_MAX))
-        tt_l_flutter_error(L, "%s: option 'rho' must be positive and at most %g kg/m3 (got %g)", func,
+    if (!(rho >= TT_L_RHO_MIN && rho <= TT_L_RHO_MAX))
+        tt_l_flutter_error(L, "%s: option 'rho' must be in [%g, %g] kg/m3 (got %g)", func, TT_L_RHO_MIN,
                            TT_L_RHO_MAX, rho);
     return rho;
 }
@@ -350,7 +350,7 @@ int tt_l_flutter_speeds(lua_State *L, int opt, const char *func, int required, d
     if (nV == 0) luaL_error(L, "%s: option 'V': empty speed list", func);
     for (int i = 0; i < nV; i++)
         if (!((*V)[i] >= TT_L_V_MIN && (*V)[i] <= TT_L_V_MAX))
-            tt_l_flutter_error(L, "%s: option 'V': speed %g must be positive, from %g to %g m/s", func, (*V)[i],
+            tt_l_flutter_error(L, "%s: option 'V': speed %g is not in [%g, %g] m/s", func, (*V)[i],
                                TT_L_V_MIN, TT_L_V_MAX);
     return sort_speeds(*V, nV);
 }

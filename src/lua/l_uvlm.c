@@ -80,9 +80,6 @@ static void read_args(lua_State *L, int idx, const char *func, uvlm_args *a,
     a->nmodes = tt_l_optint(L, idx, func, "nmodes", 6);
     if (a->nmodes < 1) luaL_error(L, "%s: option 'nmodes' must be at least 1", func);
     a->rho = tt_l_flutter_density(L, idx, func, 1.225);
-    if (!(a->rho >= TT_L_RHO_MIN && a->rho <= TT_L_RHO_MAX))
-        tt_l_flutter_error(L, "%s: option 'rho' must be in [%g, %g] kg/m3 (got %g)", func, TT_L_RHO_MIN,
-                           TT_L_RHO_MAX, a->rho);
     a->vtol = tt_l_optnum(L, idx, func, "vtol", 1e-6);
     if (!(a->vtol > 0 && a->vtol < 0.1)) luaL_error(L, "%s: option 'vtol' must be in (0, 0.1)", func);
     /* the sweep takes seconds, so there is no progress output to switch */
@@ -134,10 +131,6 @@ int tt_l_flutter_uvlm(lua_State *L)
     read_args(L, 2, func, &a, TT_UVLM_EXACT, 0);
     double *V;
     int nV = tt_l_flutter_speeds(L, 2, func, 1, &V);
-    for (int i = 0; i < nV; i++)
-        if (!(V[i] >= TT_L_V_MIN && V[i] <= TT_L_V_MAX))
-            tt_l_flutter_error(L, "%s: option 'V': speed %g is not in [%g, %g] m/s", func, V[i],
-                               TT_L_V_MIN, TT_L_V_MAX);
     tt_err err;
     tt_err_clear(&err);
     double bref = tt_l_checkmodel(L, 1)->bref;
