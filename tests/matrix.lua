@@ -155,7 +155,8 @@ do
   Z = Q
 end
 t:ok(tostring(Z) == "ttail.matrix (closed)", "after __close the matrix prints as closed")
-t:raises(function() return Z:get(1, 1) end, "closed", "a closed matrix refuses access")
+t:raises(function() return Z:get(1, 1) end, "calling 'get' on bad self %(the ttail.matrix is closed%)", "a closed matrix refuses access")
+t:raises(function() return Z.rows end, "bad argument #1 to 'index' %(the ttail.matrix is closed%)", "a closed matrix has no size")
 
 -- Errors name the argument.
 t:raises(function() A:get(4, 1) end, "ttail.matrix:get: index %(4, 1%) out of range for 3x3 matrix", "get out of range")

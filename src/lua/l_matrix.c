@@ -34,14 +34,14 @@ typedef struct { tt_cmat *m; } cmat_ud;
 tt_mat *tt_l_checkmatrix(lua_State *L, int idx)
 {
     mat_ud *u = luaL_checkudata(L, idx, TT_MATRIX_MT);
-    if (!u->m) luaL_argerror(L, idx, "matrix is closed");
+    if (!u->m) luaL_argerror(L, idx, "the ttail.matrix is closed");
     return u->m;
 }
 
 tt_cmat *tt_l_checkcmatrix(lua_State *L, int idx)
 {
     cmat_ud *u = luaL_checkudata(L, idx, TT_CMATRIX_MT);
-    if (!u->m) luaL_argerror(L, idx, "cmatrix is closed");
+    if (!u->m) luaL_argerror(L, idx, "the ttail.cmatrix is closed");
     return u->m;
 }
 
@@ -103,13 +103,13 @@ static int operand(lua_State *L, int idx, tt_mat **r, tt_cmat **c)
     if (lua_type(L, idx) == LUA_TNUMBER) return K_NUM;
     mat_ud *u = luaL_testudata(L, idx, TT_MATRIX_MT);
     if (u) {
-        if (!u->m) luaL_argerror(L, idx, "matrix is closed");
+        if (!u->m) luaL_argerror(L, idx, "the ttail.matrix is closed");
         *r = u->m;
         return K_REAL;
     }
     cmat_ud *v = luaL_testudata(L, idx, TT_CMATRIX_MT);
     if (v) {
-        if (!v->m) luaL_argerror(L, idx, "cmatrix is closed");
+        if (!v->m) luaL_argerror(L, idx, "the ttail.cmatrix is closed");
         *c = v->m;
         return K_CPLX;
     }
@@ -287,12 +287,15 @@ static int cmatrix_tostring(lua_State *L)
     return show(L, "ttail.cmatrix", u->m->rows, u->m->cols, NULL, u->m);
 }
 
-/* A.rows, A.cols, then the methods (upvalue 1). */
-static int index_common(lua_State *L, int rows, int cols)
+/* A.rows, A.cols, then the methods (upvalue 1). A closed matrix still
+ * finds its methods, so that A:get(1, 1) says which call met the closed
+ * matrix; its sizes are gone (dims NULL). */
+static int index_common(lua_State *L, const int *dims, const char *closed)
 {
     const char *k = lua_tostring(L, 2);
-    if (k && strcmp(k, "rows") == 0) { lua_pushinteger(L, rows); return 1; }
-    if (k && strcmp(k, "cols") == 0) { lua_pushinteger(L, cols); return 1; }
+    int size = k && (strcmp(k, "rows") == 0 || strcmp(k, "cols") == 0);
+    if (size && !dims) luaL_argerror(L, 1, closed);
+    if (size) { lua_pushinteger(L, dims[k[0] == 'c']); return 1; }
     lua_pushvalue(L, 2);
     lua_rawget(L, lua_upvalueindex(1));
     return 1;
@@ -300,14 +303,16 @@ static int index_common(lua_State *L, int rows, int cols)
 
 static int matrix_index(lua_State *L)
 {
-    tt_mat *A = tt_l_checkmatrix(L, 1);
-    return index_common(L, A->rows, A->cols);
+    mat_ud *u = luaL_checkudata(L, 1, TT_MATRIX_MT);
+    int dims[2] = { u->m ? u->m->rows : 0, u->m ? u->m->cols : 0 };
+    return index_common(L, u->m ? dims : NULL, "the ttail.matrix is closed");
 }
 
 static int cmatrix_index(lua_State *L)
 {
-    tt_cmat *A = tt_l_checkcmatrix(L, 1);
-    return index_common(L, A->rows, A->cols);
+    cmat_ud *u = luaL_checkudata(L, 1, TT_CMATRIX_MT);
+    int dims[2] = { u->m ? u->m->rows : 0, u->m ? u->m->cols : 0 };
+    return index_common(L, u->m ? dims : NULL, "the ttail.cmatrix is closed");
 }
 
 static const char *const opname[] = { ['+'] = "add", ['-'] = "subtract", ['*'] = "multiply" };

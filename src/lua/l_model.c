@@ -10,10 +10,16 @@
 
 typedef struct { tt_model *m; } model_ud;
 
+tt_model *tt_l_tomodel(lua_State *L, int idx)
+{
+    model_ud *u = luaL_testudata(L, idx, TT_MODEL_MT);
+    return u ? u->m : NULL;
+}
+
 tt_model *tt_l_checkmodel(lua_State *L, int idx)
 {
     model_ud *u = luaL_checkudata(L, idx, TT_MODEL_MT);
-    if (!u->m) luaL_argerror(L, idx, "model is closed");
+    if (!u->m) luaL_argerror(L, idx, "the ttail.model is closed");
     return u->m;
 }
 
@@ -58,12 +64,14 @@ static int model_tostring(lua_State *L)
     return 1;
 }
 
+/* A closed model still finds its methods, so that m:modes() says which call
+ * met the closed model; its fields are gone. */
 static int model_index(lua_State *L)
 {
-    tt_model *m = tt_l_checkmodel(L, 1);
+    luaL_checkudata(L, 1, TT_MODEL_MT);
     const char *k = lua_tostring(L, 2);
-    if (k && strcmp(k, "name") == 0) { lua_pushstring(L, m->name); return 1; }
-    if (k && strcmp(k, "bref") == 0) { lua_pushnumber(L, m->bref); return 1; }
+    if (k && strcmp(k, "name") == 0) { lua_pushstring(L, tt_l_checkmodel(L, 1)->name); return 1; }
+    if (k && strcmp(k, "bref") == 0) { lua_pushnumber(L, tt_l_checkmodel(L, 1)->bref); return 1; }
     lua_pushvalue(L, 2);
     lua_rawget(L, lua_upvalueindex(1));
     return 1;

@@ -74,8 +74,13 @@ int tt_l_gaf_push(lua_State *L, struct tt_cmat **Q, int nk, int single);
 /* Release function of a box (lutil.h) that owns a tt_modes (l_struct.c). */
 void tt_l_modes_release(void *slot);
 
-/* The model userdata: raises a type error naming the argument otherwise. */
+/* The model userdata: raises a type error naming the argument otherwise,
+ * and "the ttail.model is closed" once __gc or __close freed it. Call it
+ * again after anything that can run Lua (option tables with metamethods):
+ * the model may have been closed meanwhile. */
 tt_model *tt_l_checkmodel(lua_State *L, int idx);
+/* The open model at idx, or NULL (not a model, or closed); never raises. */
+tt_model *tt_l_tomodel(lua_State *L, int idx);
 #define TT_MODEL_MT "ttail.model"
 
 /* Matrices cross the binding boundary as userdata owning a tt_mat/tt_cmat. */
