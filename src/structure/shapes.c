@@ -18,6 +18,15 @@ static int check_modes(const tt_struct *st, const tt_modes *md, int j, tt_err *e
     return TT_OK;
 }
 
+/* A NaN or infinite query point would make locate()'s element index
+ * undefined ((int)NaN), so it is refused here for every caller. */
+static int check_point(const double p[3], tt_err *err)
+{
+    if (!isfinite(p[0]) || !isfinite(p[1]) || !isfinite(p[2]))
+        return TT_ERR(err, TT_EINVAL, "the point {%g, %g, %g} is not finite", p[0], p[1], p[2]);
+    return TT_OK;
+}
+
 /* Element of beam b containing the projection of p, local xi, axis point. */
 static int locate(const tt_beam *bm, const double p[3], double *xi, double x0[3])
 {
@@ -39,7 +48,7 @@ static void elem_q(const tt_beam *bm, const tt_modes *md, int e, int j, double q
 int tt_modes_point(const tt_struct *st, const tt_modes *md, int j, tt_attach at,
                    const double p[3], double u[3], double theta[3], tt_err *err)
 {
-    if (check_modes(st, md, j, err)) return err->code;
+    if (check_modes(st, md, j, err) || check_point(p, err)) return err->code;
     double x0[3], th[3], u0[3];
     if (at.kind == TT_ATTACH_BEAM) {
         if (at.id < 0 || at.id >= st->nbeams) return TT_ERR(err, TT_EINVAL, "unknown beam %d", at.id);
@@ -257,7 +266,8 @@ int tt_modes_quadratic_tables(const tt_struct *st, tt_modes *md, tt_err *err)
 int tt_modes_quadratic(const tt_struct *st, const tt_modes *md, int i, int j, tt_attach at,
                        const double p[3], double psi[3], tt_err *err)
 {
-    if (check_modes(st, md, i, err) || check_modes(st, md, j, err)) return err->code;
+    if (check_modes(st, md, i, err) || check_modes(st, md, j, err) || check_point(p, err))
+        return err->code;
     const tt_modes_quad *qt = md->quad;
     const double *tab = qt->psi + (size_t)pair_index(i, j) * qt->nnodes * 3;
     double x0[3], ti[3], tj[3], base[3];

@@ -19,7 +19,12 @@ static int grow(void **p, int *cap, int n, size_t size)
 }
 #define GROW(st, arr, n, cap) grow((void **)&(st)->arr, &(st)->cap, (st)->n, sizeof *(st)->arr)
 
-tt_struct *tt_struct_alloc(void) { return calloc(1, sizeof(tt_struct)); }
+tt_struct *tt_struct_alloc(void)
+{
+    tt_struct *st = calloc(1, sizeof(tt_struct));
+    if (st) st->extent = 1.0;
+    return st;
+}
 
 void tt_struct_free(tt_struct *st)
 {
@@ -31,6 +36,7 @@ void tt_struct_free(tt_struct *st)
     free(st->springs);
     free(st->links);
     free(st->clamps);
+    tt_index_free(st);
     free(st);
 }
 
@@ -64,36 +70,17 @@ void tt_struct_node_name(const tt_struct *st, int node, char *buf, size_t n)
     else snprintf(buf, n, "%s.%d", st->beams[nd->beam].name, nd->index);
 }
 
-int tt_struct_find_beam(const tt_struct *st, const char *name)
+size_t tt_struct_beam_bytes(int elements)
 {
-    for (int b = 0; b < st->nbeams; b++)
-        if (strcmp(st->beams[b].name, name) == 0) return b;
-    return -1;
-}
-
-static double extent(const tt_struct *st)
-{
-    double s = 1.0;
-    for (int i = 0; i < st->nnodes; i++)
-        for (int k = 0; k < 3; k++) s = fmax(s, fabs(st->nodes[i].x[k]));
-    return s;
-}
-
-int tt_struct_node_at(const tt_struct *st, const double x[3])
-{
-    double tol = 1e-9 * fmax(extent(st), fmax(fabs(x[0]), fmax(fabs(x[1]), fabs(x[2]))));
-    for (int i = 0; i < st->nnodes; i++) {
-        const double *y = st->nodes[i].x;
-        if (fabs(y[0] - x[0]) <= tol && fabs(y[1] - x[1]) <= tol && fabs(y[2] - x[2]) <= tol)
-            return i;
-    }
-    return -1;
+    /* Each node: its record twice (the array grows by doubling), its entry
+     * in the beam's list and the grid's chain and buckets. */
+    return ((size_t)elements + 1) * (2 * sizeof(tt_node) + 4 * sizeof(int));
 }
 
 int tt_struct_find_node(const tt_struct *st, const char *name, tt_err *err)
 {
-    for (int i = 0; i < st->nnodes; i++)
-        if (st->nodes[i].beam < 0 && strcmp(st->nodes[i].name, name) == 0) return i;
+    int named = tt_index_named_node(st, name);
+    if (named >= 0) return named;
     const char *dot = strrchr(name, '.');
     if (dot && dot != name) {
         char bname[64];
@@ -131,7 +118,14 @@ static int new_node(tt_struct *st, const double x[3], int beam, int index, const
     nd->beam = beam;
     nd->index = index;
     snprintf(nd->name, sizeof nd->name, "%s", name ? name : "");
-    return st->nnodes++;
+    st->nnodes++;
+    tt_index_add_node(st, st->nnodes - 1);
+    return st->nnodes - 1;
+}
+
+static int finite3(const double x[3])
+{
+    return isfinite(x[0]) && isfinite(x[1]) && isfinite(x[2]);
 }
 
 static int check_name(const char *name, tt_err *err)
@@ -145,15 +139,26 @@ int tt_struct_add_node(tt_struct *st, const char *name, const double x[3], tt_er
 {
     if (check_name(name, err)) return -1;
     if (strchr(name, '.')) return TT_ERR(err, TT_EINVAL, "name '%s' must not contain '.'", name), -1;
-    for (int i = 0; i < st->nnodes; i++)
-        if (st->nodes[i].beam < 0 && strcmp(st->nodes[i].name, name) == 0)
-            return TT_ERR(err, TT_EINVAL, "node '%s' already exists", name), -1;
+    if (!finite3(x))
+        return TT_ERR(err, TT_EINVAL, "node '%s': the point {%g, %g, %g} is not finite", name, x[0], x[1],
+                      x[2]), -1;
+    if (st->nnodes >= TT_STRUCT_MAX_NODES)
+        return TT_ERR(err, TT_EINVAL, "a model has at most %d nodes", TT_STRUCT_MAX_NODES), -1;
+    if (tt_index_named_node(st, name) >= 0)
+        return TT_ERR(err, TT_EINVAL, "node '%s' already exists", name), -1;
     if (tt_struct_find_beam(st, name) >= 0)
         return TT_ERR(err, TT_EINVAL, "'%s' is a beam name", name), -1;
     if (tt_struct_node_at(st, x) >= 0)
         return TT_ERR(err, TT_EINVAL, "a node already exists at {%g, %g, %g}", x[0], x[1], x[2]), -1;
+    int n = new_node(st, x, -1, 0, name, err);
+    if (n < 0) return -1;
+    if (tt_index_add_name(st, 0, n)) {
+        st->nnodes--;
+        tt_index_truncate(st);
+        return TT_ERR(err, TT_ENOMEM, "out of memory"), -1;
+    }
     st->rev++;
-    return new_node(st, x, -1, 0, name, err);
+    return n;
 }
 
 static int positive(const char *beam, const char *key, double v, tt_err *err)
@@ -168,11 +173,15 @@ int tt_struct_add_beam(tt_struct *st, const tt_beam_def *d, tt_err *err)
     if (strchr(d->name, '.')) return TT_ERR(err, TT_EINVAL, "name '%s' must not contain '.'", d->name);
     if (tt_struct_find_beam(st, d->name) >= 0)
         return TT_ERR(err, TT_EINVAL, "beam '%s' already exists", d->name);
-    for (int i = 0; i < st->nnodes; i++)
-        if (st->nodes[i].beam < 0 && strcmp(st->nodes[i].name, d->name) == 0)
-            return TT_ERR(err, TT_EINVAL, "'%s' is a node name", d->name);
+    if (tt_index_named_node(st, d->name) >= 0)
+        return TT_ERR(err, TT_EINVAL, "'%s' is a node name", d->name);
     if (d->elements < 1)
         return TT_ERR(err, TT_EINVAL, "beam '%s': 'elements' must be at least 1 (got %d)", d->name, d->elements);
+    if (d->elements > TT_STRUCT_MAX_NODES - 1 - st->nnodes)
+        return TT_ERR(err, TT_EINVAL, "beam '%s': %d elements would give the model more than %d nodes",
+                      d->name, d->elements, TT_STRUCT_MAX_NODES);
+    if (!finite3(d->from) || !finite3(d->to) || !finite3(d->chord_axis))
+        return TT_ERR(err, TT_EINVAL, "beam '%s': 'from', 'to' and 'chord_axis' must be finite", d->name);
     if (positive(d->name, "EA", d->EA, err) || positive(d->name, "GJ", d->GJ, err) ||
         positive(d->name, "EI_flap", d->EI_flap, err) || positive(d->name, "EI_chord", d->EI_chord, err) ||
         positive(d->name, "mass", d->mass, err))
@@ -183,7 +192,7 @@ int tt_struct_add_beam(tt_struct *st, const tt_beam_def *d, tt_err *err)
         return TT_ERR(err, TT_EINVAL, "beam '%s': 'mass' and 'cg' must be finite", d->name);
     double ax[3] = { d->to[0] - d->from[0], d->to[1] - d->from[1], d->to[2] - d->from[2] };
     double L = sqrt(tt_v3_dot(ax, ax));
-    double scale = fmax(extent(st), sqrt(tt_v3_dot(d->from, d->from)));
+    double scale = fmax(st->extent, sqrt(tt_v3_dot(d->from, d->from)));
     if (!(L > 1e-9 * scale))
         return TT_ERR(err, TT_EINVAL, "beam '%s': zero length (from and to coincide)", d->name);
     tt_beam bm;
@@ -220,12 +229,20 @@ int tt_struct_add_beam(tt_struct *st, const tt_beam_def *d, tt_err *err)
         if (id < 0) id = new_node(st, x, b, k, NULL, err);
         if (id < 0) {
             st->nnodes = n0;
+            tt_index_truncate(st);
             free(bm.node);
             return err->code;
         }
         bm.node[k] = id;
     }
     st->beams[st->nbeams++] = bm;
+    if (tt_index_add_name(st, 1, b)) {
+        st->nbeams--;
+        st->nnodes = n0;
+        tt_index_truncate(st);
+        free(bm.node);
+        return TT_ERR(err, TT_ENOMEM, "out of memory");
+    }
     st->rev++;
     return TT_OK;
 }

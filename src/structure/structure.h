@@ -106,6 +106,12 @@ typedef struct tt_beam_def {
 } tt_beam_def;
 
 int tt_struct_add_beam(tt_struct *st, const tt_beam_def *d, tt_err *err);
+/* At most this many nodes, so that 6 DOF per node and the products of the
+ * assembly stay within int. */
+#define TT_STRUCT_MAX_NODES 20000000
+/* An estimate of the memory a beam of that many elements takes while the
+ * model is built (bindings check it against the session's limit first). */
+size_t tt_struct_beam_bytes(int elements);
 /* A named free node (for springs, masses, links); returns its index. */
 int tt_struct_add_node(tt_struct *st, const char *name, const double x[3], tt_err *err);
 /* Lumped mass at node: inertia J = {Jxx,Jyy,Jzz,Jxy,Jxz,Jyz} is the tensor

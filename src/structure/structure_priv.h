@@ -39,8 +39,20 @@ typedef struct tt_spring {
 typedef struct tt_link { int master, slave; } tt_link;
 typedef struct tt_clampc { int node, mask; } tt_clampc;
 
+/* index.c: the lookup structures of nodes by position and by name. */
+typedef struct tt_index {
+    double h;                  /* grid cell size */
+    int *head, nhead;          /* buckets (a power of 2): first node, -1 when empty */
+    int *next, capnext;        /* next node in the same bucket */
+    int ngrid;                 /* nodes in the grid (the first ngrid) */
+} tt_index;
+typedef struct tt_names { int *slot, cap, n; } tt_names;
+
 struct tt_struct {
     tt_node *nodes;   int nnodes, capnodes;
+    double extent;           /* max(1, largest node coordinate): scales the merge tolerance */
+    tt_index ix;
+    tt_names nodenames, beamnames;
     tt_beam *beams;   int nbeams, capbeams;
     tt_lmass *masses; int nmasses, capmasses;
     tt_spring *springs; int nsprings, capsprings;
@@ -48,6 +60,16 @@ struct tt_struct {
     tt_clampc *clamps; int nclamps, capclamps;
     unsigned long rev;       /* bumped by every edit; modes remember it */
 };
+
+/* index.c: the merge tolerance of a point, the bookkeeping of a new node
+ * (after nnodes++) or of a new named node (beams = 0) or beam (beams = 1),
+ * the rebuild after nodes were dropped, and the named node called name. */
+double tt_index_tol(const tt_struct *st, const double x[3]);
+void tt_index_add_node(tt_struct *st, int i);
+int tt_index_add_name(tt_struct *st, int beams, int i);
+void tt_index_truncate(tt_struct *st);
+int tt_index_named_node(const tt_struct *st, const char *name);
+void tt_index_free(tt_struct *st);
 
 /* beam.c: one element of beam b (length h = L/ne). Local DOF order per node
  * u1 u2 u3 r1 r2 r3 (e1 e2 e3 axes), nodes a then b. */
