@@ -322,7 +322,9 @@ static int arith(lua_State *L, int op)
     tt_mat *ra = NULL, *rb = NULL;
     tt_cmat *ca = NULL, *cb = NULL;
     int ka = operand(L, 1, &ra, &ca), kb = operand(L, 2, &rb, &cb);
-    if (ka == K_OTHER || kb == K_OTHER || (op != '*' && (ka == K_NUM || kb == K_NUM)))
+    /* Two numbers reach here only when a metamethod is called directly. */
+    if (ka == K_OTHER || kb == K_OTHER || (ka == K_NUM && kb == K_NUM) ||
+        (op != '*' && (ka == K_NUM || kb == K_NUM)))
         return luaL_error(L, "ttail.matrix: cannot %s a %s and a %s", opname[op],
                           tname(L, 1), tname(L, 2));
     if (ka == K_NUM || kb == K_NUM) {
@@ -588,7 +590,9 @@ static int m_solve(lua_State *L)
     return 1;
 }
 
-/* A:eig([B] [, opts]): see the comment at the top of the file. */
+/* A:eig([B] [, opts]): see the comment at the top of the file. The options
+ * are read before the matrices are taken: an option table's metamethods
+ * can close A or B. */
 static int m_eig(lua_State *L)
 {
     static const char *const known[] = { "vectors", "symmetric", "n", NULL };
@@ -597,19 +601,19 @@ static int m_eig(lua_State *L)
     int ka = operand(L, 1, &ra, &ca), kb = K_OTHER, optidx = 0;
     const char *who = ka == K_CPLX ? "ttail.cmatrix:eig" : "ttail.matrix:eig";
     if (ka != K_REAL && ka != K_CPLX) return luaL_typeerror(L, 1, "ttail.matrix");
-    if (!lua_isnoneornil(L, 2) && !lua_istable(L, 2)) {
-        kb = operand(L, 2, &rb, &cb);
-        if (kb != K_REAL && kb != K_CPLX) return luaL_typeerror(L, 2, "matrix B or option table");
-        optidx = lua_istable(L, 3) ? 3 : 0;
-    } else if (lua_istable(L, 2)) {
-        optidx = 2;
-    }
+    int hasb = !lua_isnoneornil(L, 2) && !lua_istable(L, 2);
+    optidx = hasb ? (lua_istable(L, 3) ? 3 : 0) : lua_istable(L, 2) ? 2 : 0;
     int vectors = 0, symmetric = 0, n = 0;
     if (optidx) {
         tt_l_checkopts(L, optidx, who, known, 0);
         vectors = tt_l_optbool(L, optidx, who, "vectors", 0);
         symmetric = tt_l_optbool(L, optidx, who, "symmetric", 0);
         n = tt_l_optint(L, optidx, who, "n", 0);
+    }
+    ka = operand(L, 1, &ra, &ca);
+    if (hasb) {
+        kb = operand(L, 2, &rb, &cb);
+        if (kb != K_REAL && kb != K_CPLX) return luaL_typeerror(L, 2, "matrix B or option table");
     }
     int N = ra ? ra->rows : ca->rows;
     if ((ra ? ra->cols : ca->cols) != N)

@@ -1,5 +1,7 @@
 /* The ttail.model userdata. Its methods come from each engine area's
  * binding file (structure, aero, flutter, uvlm), collected here. */
+#include <math.h>
+#include <stdio.h>
 #include <string.h>
 #include <lua.h>
 #include <lauxlib.h>
@@ -7,6 +9,7 @@
 #include "lutil.h"
 #include "structure/structure.h"
 #include "aero/aero.h"
+#include "core/model.h"
 
 typedef struct { tt_model *m; } model_ud;
 
@@ -26,13 +29,21 @@ tt_model *tt_l_checkmodel(lua_State *L, int idx)
 static int model_new(lua_State *L)
 {
     static const char *const known[] = { "name", "bref", NULL };
-    const char *name = "model";
+    const char *F = "ttail.model";
+    char name[sizeof ((tt_model *)0)->name] = "model";
     double bref = 1.0;
     if (!lua_isnoneornil(L, 1)) {
-        tt_l_checkopts(L, 1, "ttail.model", known, 0);
-        name = tt_l_optstr(L, 1, "ttail.model", "name", name);
-        bref = tt_l_optnum(L, 1, "ttail.model", "bref", bref);
-        if (!(bref > 0)) luaL_error(L, "ttail.model: option 'bref' must be positive (got %g)", bref);
+        tt_l_checkopts(L, 1, F, known, 0);
+        if (lua_getfield(L, 1, "name") != LUA_TNIL) {
+            if (lua_type(L, -1) != LUA_TSTRING) luaL_error(L, "%s: option 'name' must be a string", F);
+            tt_l_checkname(L, -1, F, "option 'name'", name, sizeof name);
+        }
+        lua_pop(L, 1);
+        bref = tt_l_optnum(L, 1, F, "bref", bref);
+        if (!(bref > 0) || !isfinite(bref)) {
+            char got[32];
+            luaL_error(L, "%s: option 'bref' must be positive and finite (got %s)", F, tt_l_numstr(got, bref));
+        }
     }
     model_ud *u = lua_newuserdatauv(L, sizeof *u, 1);
     u->m = NULL;

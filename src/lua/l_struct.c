@@ -13,93 +13,183 @@
 
 #define TT_MODES_MT "ttail.modes"
 
-/* A node given by name or by its position {x,y,z}. */
-static int node_arg(lua_State *L, int idx, const char *func, const tt_struct *st)
+/* Every reader below copies what it reads before anything else runs: an
+ * option table's __index may return a string that is collected once popped,
+ * and may close the model, so the bindings read all their arguments first
+ * and then take the model again with tt_l_checkmodel. */
+
+const char *tt_l_numstr(char buf[32], double v)
 {
-    tt_err err;
-    if (lua_type(L, idx) == LUA_TSTRING) {
-        int n = tt_struct_find_node(st, lua_tostring(L, idx), &err);
-        if (n < 0) tt_l_fail(L, func, &err);   /* TT_EINVAL: raises */
-        return n;
+    if (isnan(v)) snprintf(buf, 32, "nan");   /* not the sign-carrying "-nan" of 0/0 */
+    else snprintf(buf, 32, "%g", v);
+    return buf;
+}
+
+void tt_l_checkname(lua_State *L, int idx, const char *func, const char *what, char *buf, size_t n)
+{
+    size_t len;
+    const char *s = lua_tolstring(L, idx, &len);
+    if (!s) luaL_error(L, "%s: %s must be a string", func, what);
+    if (strlen(s) != len) luaL_error(L, "%s: %s must not contain a NUL byte", func, what);
+    if (len >= n) luaL_error(L, "%s: %s is longer than %d characters", func, what, (int)n - 1);
+    memcpy(buf, s, len + 1);
+}
+
+/* Option key as a number: NaN is never a value; math.huge only where it
+ * means rigid (inf set). def is returned when absent and not required. */
+static double num_opt(lua_State *L, int idx, const char *func, const char *key, double def, int required,
+                      int inf)
+{
+    if (lua_getfield(L, idx, key) == LUA_TNIL) {
+        if (required) luaL_error(L, "%s: option '%s' is required", func, key);
+        lua_pop(L, 1);
+        return def;
     }
-    if (lua_istable(L, idx) && luaL_len(L, idx) == 3) {
-        double x[3];
-        for (int k = 0; k < 3; k++) {
-            lua_geti(L, idx, k + 1);
-            if (!lua_isnumber(L, -1)) luaL_error(L, "%s: a point must be {x, y, z}", func);
-            x[k] = lua_tonumber(L, -1);
-            lua_pop(L, 1);
-        }
-        int n = tt_struct_node_at(st, x);
-        if (n < 0) {
-            char buf[160];
-            snprintf(buf, sizeof buf, "no node at {%g, %g, %g} (attached to nothing)", x[0], x[1], x[2]);
-            luaL_error(L, "%s: %s", func, buf);
-        }
-        return n;
+    if (!lua_isnumber(L, -1)) luaL_error(L, "%s: option '%s' must be a number", func, key);
+    double v = lua_tonumber(L, -1);
+    lua_pop(L, 1);
+    if (isnan(v) || (isinf(v) && !(inf && v > 0))) {
+        char got[32];
+        luaL_error(L, "%s: option '%s' must be %s (got %s)", func, key,
+                   inf ? "a finite number or math.huge" : "a finite number", tt_l_numstr(got, v));
     }
-    return luaL_error(L, "%s: a node must be a name (\"fin.tip\") or a point {x, y, z}", func);
+    return v;
+}
+
+/* The point {x, y, z} at idx, three finite numbers; what names it ("option
+ * 'at'", "a point"). */
+static void read_point(lua_State *L, int idx, const char *func, const char *what, double x[3])
+{
+    idx = lua_absindex(L, idx);
+    if (!lua_istable(L, idx) || luaL_len(L, idx) != 3)
+        luaL_error(L, "%s: %s must be a point {x, y, z}", func, what);
+    for (int k = 0; k < 3; k++) {
+        lua_geti(L, idx, k + 1);
+        if (!lua_isnumber(L, -1)) luaL_error(L, "%s: %s must be a point {x, y, z}", func, what);
+        x[k] = lua_tonumber(L, -1);
+        lua_pop(L, 1);
+    }
+    if (!isfinite(x[0]) || !isfinite(x[1]) || !isfinite(x[2])) {
+        char a[32], b[32], c[32];
+        luaL_error(L, "%s: %s must be a point of finite numbers (got {%s, %s, %s})", func, what,
+                   tt_l_numstr(a, x[0]), tt_l_numstr(b, x[1]), tt_l_numstr(c, x[2]));
+    }
+}
+
+/* Option key as a point; returns 0 when absent. */
+static int point_opt(lua_State *L, int idx, const char *func, const char *key, double x[3])
+{
+    if (lua_getfield(L, idx, key) == LUA_TNIL) { lua_pop(L, 1); return 0; }
+    char what[64];
+    snprintf(what, sizeof what, "option '%s'", key);
+    read_point(L, -1, func, what, x);
+    lua_pop(L, 1);
+    return 1;
+}
+
+/* A node as read from Lua, looked up once every argument is read. */
+typedef struct { int by_name; char name[128]; double x[3]; } node_spec;
+
+static void read_node(lua_State *L, int idx, const char *func, const char *what, node_spec *s)
+{
+    s->by_name = lua_type(L, idx) == LUA_TSTRING;
+    if (s->by_name) tt_l_checkname(L, idx, func, what, s->name, sizeof s->name);
+    else if (lua_istable(L, idx)) read_point(L, idx, func, what, s->x);
+    else luaL_error(L, "%s: a node must be a name (\"fin.tip\") or a point {x, y, z}", func);
 }
 
 /* Field key of the table at idx as a node (required). */
-static int node_field(lua_State *L, int idx, const char *func, const char *key, const tt_struct *st)
+static void node_field(lua_State *L, int idx, const char *func, const char *key, node_spec *s)
 {
-    lua_getfield(L, idx, key);
-    if (lua_isnil(L, -1)) luaL_error(L, "%s: option '%s' is required", func, key);
-    int n = node_arg(L, lua_gettop(L), func, st);
+    if (lua_getfield(L, idx, key) == LUA_TNIL) luaL_error(L, "%s: option '%s' is required", func, key);
+    char what[64];
+    snprintf(what, sizeof what, "option '%s'", key);
+    read_node(L, -1, func, what, s);
     lua_pop(L, 1);
+}
+
+/* The node s names; raises "FUNC: unknown node ..." / "no node at ...". */
+static int find_node(lua_State *L, const tt_struct *st, const char *func, const node_spec *s)
+{
+    tt_err err;
+    if (s->by_name) {
+        int n = tt_struct_find_node(st, s->name, &err);
+        if (n < 0) tt_l_fail(L, func, &err);   /* TT_EINVAL: raises */
+        return n;
+    }
+    int n = tt_struct_node_at(st, s->x);
+    if (n < 0) {
+        char buf[160];
+        snprintf(buf, sizeof buf, "no node at {%g, %g, %g} (attached to nothing)", s->x[0], s->x[1], s->x[2]);
+        luaL_error(L, "%s: %s", func, buf);
+    }
     return n;
 }
 
-/* A beam end: a node name or a point. */
-static void end_field(lua_State *L, int idx, const char *key, const tt_struct *st, double x[3])
+/* A beam end: a node's position or the point itself. */
+static void end_point(lua_State *L, const tt_struct *st, const char *key, const node_spec *s, double x[3])
 {
-    lua_getfield(L, idx, key);
-    if (lua_isnil(L, -1)) luaL_error(L, "m:beam: option '%s' is required", key);
-    if (lua_type(L, -1) == LUA_TSTRING) {
-        tt_err err;
-        int n = tt_struct_find_node(st, lua_tostring(L, -1), &err);
-        if (n < 0) tt_l_fail(L, lua_pushfstring(L, "m:beam: option '%s'", key), &err);   /* raises */
-        tt_struct_node_pos(st, n, x);
-        lua_pop(L, 1);
+    if (!s->by_name) {
+        memcpy(x, s->x, sizeof s->x);
         return;
     }
-    lua_pop(L, 1);
-    tt_l_optvec3(L, idx, "m:beam", key, x);
+    tt_err err;
+    int n = tt_struct_find_node(st, s->name, &err);
+    if (n < 0) tt_l_fail(L, lua_pushfstring(L, "m:beam: option '%s'", key), &err);   /* raises */
+    tt_struct_node_pos(st, n, x);
 }
 
-static int l_beam(lua_State *L)
+/* The beam's name, ends and properties: everything m:beam reads from Lua. */
+static void beam_opts(lua_State *L, tt_beam_def *d, char *name, size_t n, node_spec ends[2], int *axis)
 {
     static const char *const known[] = { "from", "to", "elements", "EA", "GJ", "EI_flap",
         "EI_chord", "chord_axis", "mass", "inertia", "cg", NULL };
     const char *F = "m:beam";
-    tt_model *m = tt_l_checkmodel(L, 1);
     luaL_checktype(L, 2, LUA_TTABLE);
     tt_l_checkopts(L, 2, F, known, 1);
-    lua_geti(L, 2, 1);
-    if (lua_type(L, -1) != LUA_TSTRING) luaL_error(L, "m:beam: the first entry must be the beam's name");
+    if (lua_geti(L, 2, 1) != LUA_TSTRING) luaL_error(L, "m:beam: the first entry must be the beam's name");
+    tt_l_checkname(L, -1, F, "the beam's name", name, n);
+    lua_pop(L, 1);
+    d->name = name;
+    node_field(L, 2, F, "from", &ends[0]);
+    node_field(L, 2, F, "to", &ends[1]);
+    d->elements = tt_l_optint(L, 2, F, "elements", 10);
+    d->EA = num_opt(L, 2, F, "EA", HUGE_VAL, 0, 1);
+    d->GJ = num_opt(L, 2, F, "GJ", 0, 1, 1);
+    d->EI_flap = num_opt(L, 2, F, "EI_flap", 0, 1, 1);
+    d->EI_chord = num_opt(L, 2, F, "EI_chord", 0, 1, 1);
+    d->mass = num_opt(L, 2, F, "mass", 0, 1, 0);
+    d->inertia = num_opt(L, 2, F, "inertia", 0, 1, 0);
+    d->cg = num_opt(L, 2, F, "cg", 0.0, 0, 0);
+    double c[3] = { 1, 0, 0 };
+    *axis = point_opt(L, 2, F, "chord_axis", c);
+    memcpy(d->chord_axis, c, sizeof c);
+}
+
+static int l_beam(lua_State *L)
+{
+    const char *F = "m:beam";
+    tt_l_checkmodel(L, 1);
     tt_beam_def d;
     memset(&d, 0, sizeof d);
-    d.name = lua_tostring(L, -1);   /* anchored in the option table */
-    lua_pop(L, 1);
-    end_field(L, 2, "from", m->st, d.from);
-    end_field(L, 2, "to", m->st, d.to);
-    d.elements = tt_l_optint(L, 2, F, "elements", 10);
-    d.EA = tt_l_optnum(L, 2, F, "EA", HUGE_VAL);
-    d.GJ = tt_l_reqnum(L, 2, F, "GJ");
-    d.EI_flap = tt_l_reqnum(L, 2, F, "EI_flap");
-    d.EI_chord = tt_l_reqnum(L, 2, F, "EI_chord");
-    d.mass = tt_l_reqnum(L, 2, F, "mass");
-    d.inertia = tt_l_reqnum(L, 2, F, "inertia");
-    d.cg = tt_l_optnum(L, 2, F, "cg", 0.0);
-    double c[3] = { 1, 0, 0 };
-    if (!tt_l_optvec3(L, 2, F, "chord_axis", c)) {
+    char name[128];
+    node_spec ends[2];
+    int axis;
+    beam_opts(L, &d, name, sizeof name, ends, &axis);
+    tt_model *m = tt_l_checkmodel(L, 1);
+    end_point(L, m->st, "from", &ends[0], d.from);
+    end_point(L, m->st, "to", &ends[1], d.to);
+    if (!axis) {
         double ax[3] = { d.to[0] - d.from[0], d.to[1] - d.from[1], d.to[2] - d.from[2] };
         double l = sqrt(ax[0] * ax[0] + ax[1] * ax[1] + ax[2] * ax[2]);
         if (l > 0 && fabs(ax[0]) > 0.99 * l)
             luaL_error(L, "m:beam '%s': option 'chord_axis' is required for a beam along x", d.name);
     }
-    memcpy(d.chord_axis, c, sizeof c);
+    if (d.elements >= 1) {
+        char what[64];
+        snprintf(what, sizeof what, "a beam of %d elements", d.elements);
+        tt_l_memory_check(L, F, what, (double)tt_struct_beam_bytes(d.elements));
+    }
     tt_err err;
     if (tt_struct_add_beam(m->st, &d, &err)) return tt_l_fail(L, F, &err);
     tt_model_touch(m);
@@ -119,6 +209,7 @@ static void inertia_field(lua_State *L, int idx, const char *func, double J[6])
             if (!lua_isnumber(L, -1)) luaL_error(L, "%s: option 'inertia' must hold numbers", func);
             J[k] = lua_tonumber(L, -1);
             lua_pop(L, 1);
+            if (!isfinite(J[k])) luaL_error(L, "%s: option 'inertia' must hold finite numbers", func);
         }
     }
     lua_pop(L, 1);
@@ -128,12 +219,15 @@ static int l_mass(lua_State *L)
 {
     static const char *const known[] = { "at", "mass", "inertia", "cg", NULL };
     const char *F = "m:mass";
-    tt_model *m = tt_l_checkmodel(L, 1);
+    tt_l_checkmodel(L, 1);
     tt_l_checkopts(L, 2, F, known, 0);
-    int node = node_field(L, 2, F, "at", m->st);
-    double mass = tt_l_reqnum(L, 2, F, "mass"), J[6], cg[3] = { 0, 0, 0 };
+    node_spec at;
+    node_field(L, 2, F, "at", &at);
+    double mass = num_opt(L, 2, F, "mass", 0, 1, 0), J[6], cg[3] = { 0, 0, 0 };
     inertia_field(L, 2, F, J);
-    tt_l_optvec3(L, 2, F, "cg", cg);
+    point_opt(L, 2, F, "cg", cg);
+    tt_model *m = tt_l_checkmodel(L, 1);
+    int node = find_node(L, m->st, F, &at);
     tt_err err;
     if (tt_struct_add_mass(m->st, node, mass, J, cg, &err)) return tt_l_fail(L, F, &err);
     tt_model_touch(m);
@@ -144,12 +238,14 @@ static int l_spring(lua_State *L)
 {
     static const char *const known[] = { "at", "k", NULL };
     const char *F = "m:spring";
-    tt_model *m = tt_l_checkmodel(L, 1);
+    tt_l_checkmodel(L, 1);
     tt_l_checkopts(L, 2, F, known, 1);
-    lua_geti(L, 2, 1);
-    const char *name = lua_type(L, -1) == LUA_TSTRING ? lua_tostring(L, -1) : NULL;
+    char name[128];
+    int named = lua_geti(L, 2, 1) == LUA_TSTRING;
+    if (named) tt_l_checkname(L, -1, F, "the spring's name", name, sizeof name);
     lua_pop(L, 1);
-    int node = node_field(L, 2, F, "at", m->st);
+    node_spec at;
+    node_field(L, 2, F, "at", &at);
     double k[6];
     lua_getfield(L, 2, "k");
     if (!lua_istable(L, -1) || luaL_len(L, -1) != 6)
@@ -161,8 +257,10 @@ static int l_spring(lua_State *L)
         lua_pop(L, 1);
     }
     lua_pop(L, 1);
+    tt_model *m = tt_l_checkmodel(L, 1);
+    int node = find_node(L, m->st, F, &at);
     tt_err err;
-    if (tt_struct_add_spring(m->st, name, node, k, &err)) return tt_l_fail(L, F, &err);
+    if (tt_struct_add_spring(m->st, named ? name : NULL, node, k, &err)) return tt_l_fail(L, F, &err);
     tt_model_touch(m);
     return 0;
 }
@@ -170,19 +268,21 @@ static int l_spring(lua_State *L)
 /* m:link(MASTER, SLAVE) or m:link{MASTER, SLAVE}: SLAVE moves rigidly with MASTER. */
 static int l_link(lua_State *L)
 {
-    tt_model *m = tt_l_checkmodel(L, 1);
-    int a, b;
+    tt_l_checkmodel(L, 1);
+    node_spec a, b;
     if (lua_istable(L, 2) && lua_gettop(L) == 2 && luaL_len(L, 2) == 2) {
         lua_geti(L, 2, 1);
         lua_geti(L, 2, 2);
-        a = node_arg(L, 3, "m:link", m->st);
-        b = node_arg(L, 4, "m:link", m->st);
+        read_node(L, 3, "m:link", "the master node", &a);
+        read_node(L, 4, "m:link", "the slave node", &b);
     } else {
-        a = node_arg(L, 2, "m:link", m->st);
-        b = node_arg(L, 3, "m:link", m->st);
+        read_node(L, 2, "m:link", "the master node", &a);
+        read_node(L, 3, "m:link", "the slave node", &b);
     }
+    tt_model *m = tt_l_checkmodel(L, 1);
+    int na = find_node(L, m->st, "m:link", &a), nb = find_node(L, m->st, "m:link", &b);
     tt_err err;
-    if (tt_struct_add_link(m->st, a, b, &err)) return tt_l_fail(L, "m:link", &err);
+    if (tt_struct_add_link(m->st, na, nb, &err)) return tt_l_fail(L, "m:link", &err);
     tt_model_touch(m);
     return 0;
 }
@@ -191,14 +291,18 @@ static int l_link(lua_State *L)
  * 1-3 translations, 4-6 rotations (default "123456"). */
 static int l_clamp(lua_State *L)
 {
-    tt_model *m = tt_l_checkmodel(L, 1);
-    int node = node_arg(L, 2, "m:clamp", m->st);
-    const char *dofs = luaL_optstring(L, 3, "123456");
+    tt_l_checkmodel(L, 1);
+    node_spec at;
+    read_node(L, 2, "m:clamp", "the node", &at);
+    size_t len;
+    const char *dofs = luaL_optlstring(L, 3, "123456", &len);
     int mask = 0;
-    for (const char *c = dofs; *c; c++) {
-        if (*c < '1' || *c > '6') luaL_argerror(L, 3, "components must be digits 1 to 6");
-        mask |= 1 << (*c - '1');
+    for (size_t i = 0; i < len; i++) {
+        if (dofs[i] < '1' || dofs[i] > '6') luaL_argerror(L, 3, "components must be digits 1 to 6");
+        mask |= 1 << (dofs[i] - '1');
     }
+    tt_model *m = tt_l_checkmodel(L, 1);
+    int node = find_node(L, m->st, "m:clamp", &at);
     tt_err err;
     if (tt_struct_clamp(m->st, node, mask, &err)) return tt_l_fail(L, "m:clamp", &err);
     tt_model_touch(m);
@@ -225,16 +329,17 @@ static void push_node(lua_State *L, const tt_struct *st, int n)
 /* m:node(NAME) -> {x, y, z, name=, index=}; m:node{NAME, at={x,y,z}} creates one. */
 static int l_node(lua_State *L)
 {
-    tt_model *m = tt_l_checkmodel(L, 1);
+    tt_l_checkmodel(L, 1);
     if (lua_istable(L, 2) && luaL_len(L, 2) < 3) {
         static const char *const known[] = { "at", NULL };
         tt_l_checkopts(L, 2, "m:node", known, 1);
-        lua_geti(L, 2, 1);
-        if (lua_type(L, -1) != LUA_TSTRING) luaL_error(L, "m:node: the first entry must be the node's name");
-        const char *name = lua_tostring(L, -1);
+        if (lua_geti(L, 2, 1) != LUA_TSTRING) luaL_error(L, "m:node: the first entry must be the node's name");
+        char name[128];
+        tt_l_checkname(L, -1, "m:node", "the node's name", name, sizeof name);
         lua_pop(L, 1);
         double x[3];
-        if (!tt_l_optvec3(L, 2, "m:node", "at", x)) luaL_error(L, "m:node: option 'at' is required");
+        if (!point_opt(L, 2, "m:node", "at", x)) luaL_error(L, "m:node: option 'at' is required");
+        tt_model *m = tt_l_checkmodel(L, 1);
         tt_err err;
         int n = tt_struct_add_node(m->st, name, x, &err);
         if (n < 0) return tt_l_fail(L, "m:node", &err);
@@ -242,7 +347,10 @@ static int l_node(lua_State *L)
         push_node(L, m->st, n);
         return 1;
     }
-    push_node(L, m->st, node_arg(L, 2, "m:node", m->st));
+    node_spec s;
+    read_node(L, 2, "m:node", "a point", &s);
+    tt_model *m = tt_l_checkmodel(L, 1);
+    push_node(L, m->st, find_node(L, m->st, "m:node", &s));
     return 1;
 }
 
@@ -345,16 +453,19 @@ static int mode_arg(lua_State *L, int idx, const tt_modes *md)
     return (int)i - 1;
 }
 
-/* Where a query point sits: (point, attach) from args at idx, idx+1. */
-static void where_arg(lua_State *L, int idx, const tt_struct *st, double p[3], tt_attach *at)
+/* Where a query point sits, as read from the arguments idx (a node name or
+ * a point) and idx+1 (the beam or node it is attached to, optional). */
+typedef struct { node_spec where; int has_on; char on[128]; } where_spec;
+
+static void read_where(lua_State *L, int idx, const char *func, where_spec *w)
 {
-    tt_err err;
-    if (lua_type(L, idx) == LUA_TSTRING) {
-        if (tt_struct_attach(st, lua_tostring(L, idx), at, &err) || at->kind != TT_ATTACH_NODE)
-            luaL_argerror(L, idx, lua_pushfstring(L, "unknown node '%s'", lua_tostring(L, idx)));
-        tt_struct_node_pos(st, at->id, p);
+    w->has_on = 0;
+    w->where.by_name = lua_type(L, idx) == LUA_TSTRING;
+    if (w->where.by_name) {
+        tt_l_checkname(L, idx, func, "the node's name", w->where.name, sizeof w->where.name);
         return;
     }
+    double *p = w->where.x;
     if (!lua_istable(L, idx) || luaL_len(L, idx) != 3) luaL_argerror(L, idx, "a point {x, y, z} or a node name");
     for (int k = 0; k < 3; k++) {
         lua_geti(L, idx, k + 1);
@@ -362,25 +473,48 @@ static void where_arg(lua_State *L, int idx, const tt_struct *st, double p[3], t
         p[k] = lua_tonumber(L, -1);
         lua_pop(L, 1);
     }
-    if (lua_isnoneornil(L, idx + 1)) {
+    if (!isfinite(p[0]) || !isfinite(p[1]) || !isfinite(p[2])) {
+        char a[32], b[32], c[32];
+        luaL_argerror(L, idx, lua_pushfstring(L, "the point {%s, %s, %s} is not finite", tt_l_numstr(a, p[0]),
+                                              tt_l_numstr(b, p[1]), tt_l_numstr(c, p[2])));
+    }
+    if (lua_isnoneornil(L, idx + 1)) return;
+    luaL_checkstring(L, idx + 1);
+    tt_l_checkname(L, idx + 1, func, "the beam or node", w->on, sizeof w->on);
+    w->has_on = 1;
+}
+
+static void where_arg(lua_State *L, int idx, const tt_struct *st, const where_spec *w, double p[3],
+                      tt_attach *at)
+{
+    tt_err err;
+    if (w->where.by_name) {
+        if (tt_struct_attach(st, w->where.name, at, &err) || at->kind != TT_ATTACH_NODE)
+            luaL_argerror(L, idx, lua_pushfstring(L, "unknown node '%s'", w->where.name));
+        tt_struct_node_pos(st, at->id, p);
+        return;
+    }
+    memcpy(p, w->where.x, sizeof w->where.x);
+    if (!w->has_on) {
         int b = tt_struct_nearest_beam(st, p);
         if (b < 0) luaL_argerror(L, idx + 1, "no beam to attach the point to: name a node");
         at->kind = TT_ATTACH_BEAM;
         at->id = b;
         return;
     }
-    const char *on = luaL_checkstring(L, idx + 1);
-    if (tt_struct_attach(st, on, at, &err)) luaL_argerror(L, idx + 1, err.msg);
+    if (tt_struct_attach(st, w->on, at, &err)) luaL_argerror(L, idx + 1, err.msg);
 }
 
 /* modes:shape(i, POINT|NODE [, BEAM|NODE]) -> u{3}, theta{3} */
 static int modes_shape(lua_State *L)
 {
+    int j = mode_arg(L, 2, checkmodes(L, 1)->md);
+    where_spec w;
+    read_where(L, 3, "modes:shape", &w);
     modes_ud *u = checkmodes(L, 1);
-    int j = mode_arg(L, 2, u->md);
     double p[3], d[3], th[3];
     tt_attach at;
-    where_arg(L, 3, u->m->st, p, &at);
+    where_arg(L, 3, u->m->st, &w, p, &at);
     tt_err err;
     if (tt_modes_point(u->m->st, u->md, j, at, p, d, th, &err)) return tt_l_fail(L, "modes:shape", &err);
     tt_l_pushvec3(L, d);
@@ -391,11 +525,14 @@ static int modes_shape(lua_State *L)
 /* modes:quadratic(i, j, POINT|NODE [, BEAM|NODE]) -> psi{3} */
 static int modes_quadratic(lua_State *L)
 {
+    const tt_modes *md = checkmodes(L, 1)->md;
+    int i = mode_arg(L, 2, md), j = mode_arg(L, 3, md);
+    where_spec w;
+    read_where(L, 4, "modes:quadratic", &w);
     modes_ud *u = checkmodes(L, 1);
-    int i = mode_arg(L, 2, u->md), j = mode_arg(L, 3, u->md);
     double p[3], psi[3];
     tt_attach at;
-    where_arg(L, 4, u->m->st, p, &at);
+    where_arg(L, 4, u->m->st, &w, p, &at);
     tt_err err;
     if (tt_modes_quadratic(u->m->st, u->md, i, j, at, p, psi, &err))
         return tt_l_fail(L, "modes:quadratic", &err);
@@ -466,39 +603,50 @@ static void load_policy(lua_State *L)
     lua_pop(L, 1);
 }
 
-static int l_modes(lua_State *L)
+/* The options of m:modes; returns whether they give n. */
+static int modes_opts(lua_State *L, const char *F, tt_modes_opts *o, int *n)
 {
     static const char *const known[] = { "n", "method", "dense_limit", "tol", "maxiter", NULL };
     static const char *const methods[] = { "auto", "dense", "subspace", NULL };
+    if (lua_isnoneornil(L, 2)) return 0;
+    tt_l_checkopts(L, 2, F, known, 0);
+    int given = lua_getfield(L, 2, "n") != LUA_TNIL;
+    lua_pop(L, 1);
+    *n = tt_l_optint(L, 2, F, "n", *n);
+    if (lua_getfield(L, 2, "method") != LUA_TNIL) {
+        if (lua_type(L, -1) != LUA_TSTRING) luaL_error(L, "%s: option 'method' must be a string", F);
+        const char *s = lua_tostring(L, -1);   /* compared while still on the stack */
+        int k;
+        for (k = 0; methods[k] && strcmp(methods[k], s); k++) {}
+        if (!methods[k]) luaL_error(L, "m:modes: option 'method' must be \"auto\", \"dense\" or \"subspace\" (got '%s')", s);
+        o->method = k;
+    }
+    lua_pop(L, 1);
+    o->dense_limit = tt_l_optint(L, 2, F, "dense_limit", o->dense_limit);
+    o->tol = num_opt(L, 2, F, "tol", o->tol, 0, 0);
+    o->maxiter = tt_l_optint(L, 2, F, "maxiter", o->maxiter);
+    if (!(o->tol > 0) || o->maxiter < 1) luaL_error(L, "m:modes: options 'tol' and 'maxiter' must be positive");
+    return given;
+}
+
+static int l_modes(lua_State *L)
+{
     const char *F = "m:modes";
-    tt_model *m = tt_l_checkmodel(L, 1);
+    tt_l_checkmodel(L, 1);
     tt_modes_opts o;
     tt_modes_opts_init(&o);
-    int n = 10, nfree = 0;
+    int n = 10, nfree = 0, given = modes_opts(L, F, &o, &n);
+    tt_model *m = tt_l_checkmodel(L, 1);
     tt_err err;
     if (tt_reduce_nfree(m->st, &nfree, &err)) return tt_l_fail(L, F, &err);
-    if (!lua_isnoneornil(L, 2)) {
-        tt_l_checkopts(L, 2, F, known, 0);
-        lua_getfield(L, 2, "n");
-        int given = !lua_isnil(L, -1);
-        lua_pop(L, 1);
-        if (!given && n > nfree) n = nfree;
-        n = tt_l_optint(L, 2, F, "n", n);
-        lua_getfield(L, 2, "method");
-        if (!lua_isnil(L, -1)) {
-            lua_pop(L, 1);
-            const char *s = tt_l_optstr(L, 2, F, "method", "auto");
-            int k;
-            for (k = 0; methods[k] && strcmp(methods[k], s); k++) {}
-            if (!methods[k]) luaL_error(L, "m:modes: option 'method' must be \"auto\", \"dense\" or \"subspace\" (got '%s')", s);
-            o.method = k;
-        } else lua_pop(L, 1);
-        o.dense_limit = tt_l_optint(L, 2, F, "dense_limit", o.dense_limit);
-        o.tol = tt_l_optnum(L, 2, F, "tol", o.tol);
-        o.maxiter = tt_l_optint(L, 2, F, "maxiter", o.maxiter);
-        if (!(o.tol > 0) || o.maxiter < 1) luaL_error(L, "m:modes: options 'tol' and 'maxiter' must be positive");
-    } else if (n > nfree) {
-        n = nfree;
+    if (!given && n > nfree) n = nfree;
+    if (n > 0 && n <= nfree) {
+        /* The eigenvectors, the mode shapes over every node and, for the
+         * dense solver, the two reduced matrices. */
+        double N = nfree, bytes = 8.0 * (2.0 * n * N + 6.0 * tt_struct_nnodes(m->st) * n);
+        if (o.method == TT_MODES_DENSE || (o.method == TT_MODES_AUTO && nfree <= o.dense_limit))
+            bytes += 8.0 * (2.0 * N * N + N * n);
+        tt_l_memory_check(L, F, "the modes", bytes);
     }
     load_policy(L);
     modes_ud *u = lua_newuserdatauv(L, sizeof *u, 2);

@@ -71,6 +71,15 @@ struct tt_cmat;
 int tt_l_gaf_klist(lua_State *L, int idx, const char *func, double **k, int *single);
 int tt_l_gaf_push(lua_State *L, struct tt_cmat **Q, int nk, int single);
 
+/* Copies the Lua string at idx into buf (n bytes) for an engine name:
+ * raises "FUNC: WHAT must not contain a NUL byte" (C would cut the name
+ * there) or "... is longer than N characters" (l_struct.c). Copying also
+ * keeps a string that an __index metamethod returned from being collected
+ * while it is in use. */
+void tt_l_checkname(lua_State *L, int idx, const char *func, const char *what, char *buf, size_t n);
+/* v as "%g" for a message (lua_pushfstring has no %g), NaN as "nan". */
+const char *tt_l_numstr(char buf[32], double v);
+
 /* Release function of a box (lutil.h) that owns a tt_modes (l_struct.c). */
 void tt_l_modes_release(void *slot);
 
