@@ -29,11 +29,8 @@
 -- 182.2 m/s floor on), and the UVLM with exact wake convection is within
 -- 1 % of its extrapolated limit at 8 chordwise boxes (202.6 and 184.3 m/s;
 -- tests/bench/uvlm_convergence.lua).
-local opts = ... or {}
-local known = { fin_elements = true, htp = true, nspan = true, nchord = true, htp_nspan = true }
-for k in pairs(opts) do
-  if not known[k] then error(("canonical_ttail: unknown option '%s'"):format(tostring(k)), 2) end
-end
+local opts = ttail.case_opts("canonical_ttail", ..., { fin_elements = "integer",
+  htp = { "lumped", "beam" }, nspan = "integer", nchord = "integer", htp_nspan = "integer" })
 
 local chord, height, semispan = 2.0, 6.0, 4.0
 local xea = 0.25 * chord                  -- elastic axis
@@ -57,13 +54,11 @@ if htp == "lumped" then
   -- Shift pitch and yaw to the cg (parallel axes, offset cg along x).
   m:mass { at = "fin.tip", mass = M, cg = { cg, 0, 0 },
     inertia = { Ixx, Iyy - M * cg ^ 2, Izz - M * cg ^ 2 } }
-elseif htp == "beam" then
+else   -- "beam" (ttail.case_opts refused anything else)
   local inf = math.huge
   m:beam { "htp", from = { xea, -semispan, height }, to = { xea, semispan, height }, elements = 8,
     EA = inf, GJ = inf, EI_flap = inf, EI_chord = inf,
     chord_axis = { 1, 0, 0 }, mass = mass, inertia = inertia, cg = cg }
-else
-  error("canonical_ttail: option 'htp' must be \"lumped\" or \"beam\"", 2)
 end
 
 local nchord = opts.nchord or 8

@@ -11,11 +11,7 @@
 --
 -- Lifting surface "wing" on the beam. Options (the `...` table): elements
 -- (20), nspan (16 strips), nchord (8 boxes).
-local opts = ... or {}
-local known = { elements = true, nspan = true, nchord = true }
-for k in pairs(opts) do
-  if not known[k] then error(("goland: unknown option '%s'"):format(tostring(k)), 2) end
-end
+local opts = ttail.case_opts("goland", ..., { elements = "integer", nspan = "integer", nchord = "integer" })
 local span, chord = 6.096, 1.8288
 local xea, xcg = 0.33 * chord, 0.43 * chord
 

@@ -12,11 +12,7 @@
 --
 -- Lifting surface "wing" on the beam. Options (the `...` table): elements
 -- (32), nspan (64 strips), nchord (8 boxes).
-local opts = ... or {}
-local known = { elements = true, nspan = true, nchord = true }
-for k in pairs(opts) do
-  if not known[k] then error(("hale: unknown option '%s'"):format(tostring(k)), 2) end
-end
+local opts = ttail.case_opts("hale", ..., { elements = "integer", nspan = "integer", nchord = "integer" })
 local span, chord = 16.0, 1.0
 
 local m = ttail.model { name = "hale", bref = chord / 2 }

@@ -21,8 +21,42 @@ function M.case_path()
   return dirs
 end
 
+--- ttail.case_opts(CASE, OPTS, SPEC) -> OPTS (a table): for case files.
+--- SPEC maps each option to "integer" (positive), "number" (positive and
+--- finite) or a list of the strings it may be; an unknown option or a wrong value raises "CASE: ...".
+function M.case_opts(case, opts, spec)
+  local function show(v) return v ~= v and "nan" or tostring(v) end
+  if opts == nil then return {} end
+  if type(opts) ~= "table" then
+    error(("%s: the options must be a table (got %s)"):format(case, type(opts)), 0)
+  end
+  for k, v in pairs(opts) do
+    local want = spec[k]
+    if want == nil then error(("%s: unknown option '%s'"):format(case, tostring(k)), 0) end
+    if want == "integer" then
+      if math.type(v) ~= "integer" or v < 1 then
+        error(("%s: option '%s' must be a positive integer (got %s)"):format(case, k, show(v)), 0)
+      end
+    elseif want == "number" then
+      if type(v) ~= "number" or not (v > 0 and v < math.huge) then
+        error(("%s: option '%s' must be a positive number (got %s)"):format(case, k, show(v)), 0)
+      end
+    else
+      local ok = false
+      for _, w in ipairs(want) do ok = ok or v == w end
+      if not ok then
+        error(("%s: option '%s' must be \"%s\" (got %s)"):format(case, k,
+          table.concat(want, "\" or \""), show(v)), 0)
+      end
+    end
+  end
+  return opts
+end
+
 --- Load cases/NAME.lua and return the model it returns (extra arguments are
---- passed to the case chunk as `...`).
+--- passed to the case chunk as `...`). Errors of the case are raised at the
+--- caller of ttail.case, named after the case, without positions inside the
+--- case file or this one.
 function M.case(name, ...)
   if type(name) ~= "string" then
     error("ttail.case: NAME must be a string", 2)
@@ -33,7 +67,13 @@ function M.case(name, ...)
     if exists(path) then
       local chunk, err = loadfile(path)
       if not chunk then error(err, 0) end
-      return chunk(...)
+      local res = table.pack(pcall(chunk, ...))
+      if not res[1] then
+        local msg = tostring(res[2]):gsub("^[^\n]-%.lua:%d+: ", "")
+        if msg:sub(1, #name + 2) ~= name .. ": " then msg = name .. ": " .. msg end
+        error(msg, 2)
+      end
+      return table.unpack(res, 2, res.n)
     end
     tried[#tried + 1] = d
   end

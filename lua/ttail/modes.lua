@@ -59,16 +59,44 @@ local function csv_escape(s)
 end
 
 return function(methods, mt)
+  -- Every method checks its receiver and arguments and raises at its
+  -- caller (level 3 from here, 2 from the method) under its own name, so
+  -- that no message points into this file.
+  local function check(self, name)
+    if getmetatable(self) ~= mt then
+      error(("%s: expected a ttail.modes, got %s"):format(name, type(self)), 3)
+    end
+    if self.n == nil then error(name .. ": the ttail.modes is closed", 3) end
+    if not pcall(function() return self.model.bref end) then
+      error(name .. ": the ttail.model of these modes is closed", 3)
+    end
+  end
+
+  local function check_mix(mix, name)
+    if mix ~= nil and (type(mix) ~= "number" or not (mix >= 0 and mix <= 1)) then
+      local got = type(mix) == "number" and tostring(mix) or type(mix)
+      error(("%s: MIX must be a number from 0 to 1 (got %s)"):format(name, got), 3)
+    end
+  end
+
   --- modes:describe(i [, mix]) -> short description of mode i's dominant motion.
   function methods.describe(self, i, mix)
+    check(self, "modes:describe")
     if math.type(i) ~= "integer" or i < 1 or i > self.n then
       error(("modes:describe: mode %s out of range 1..%d"):format(tostring(i), self.n), 2)
     end
+    check_mix(mix, "modes:describe")
     return descriptions(self, mix)[i]
   end
 
   --- modes:find(pattern) -> index of the first mode whose description matches.
   function methods.find(self, pattern)
+    check(self, "modes:find")
+    if type(pattern) ~= "string" then
+      error(("modes:find: PATTERN must be a string (got %s)"):format(type(pattern)), 2)
+    end
+    local ok, bad = pcall(string.find, "", pattern)
+    if not ok then error("modes:find: bad PATTERN: " .. tostring(bad):gsub("^.-:%d+: ", ""), 2) end
     for i, d in ipairs(descriptions(self)) do
       if d:find(pattern) then return i end
     end
@@ -76,7 +104,13 @@ return function(methods, mt)
   end
 
   mt.__tostring = function(self)
+    if getmetatable(self) ~= mt then
+      error(("__tostring: expected a ttail.modes, got %s"):format(type(self)), 2)
+    end
     if self.n == nil then return "ttail.modes (closed)" end
+    if not pcall(function() return self.model.bref end) then
+      return ("ttail.modes (%d modes of a closed model)"):format(self.n)
+    end
     local m = self.model
     local out = { ("modes of '%s' (%d of %d DOF)"):format(m.name, self.n, self.ndof),
       (" %4s %12s %12s %12s  %s"):format("mode", "Hz", "rad/s", "gen. mass", "description") }
@@ -92,32 +126,41 @@ return function(methods, mt)
   --- modes:write(path [, what]): CSV; what = "summary" (default: one row per
   --- mode) or "shapes" (one row per mode and node: position, u, theta).
   function methods.write(self, path, what)
+    check(self, "modes:write")
     what = what or "summary"
     if type(path) ~= "string" then error("modes:write: PATH must be a string", 2) end
     if what ~= "summary" and what ~= "shapes" then
       error("modes:write: WHAT must be \"summary\" or \"shapes\"", 2)
     end
-    local f, err = io.open(path, "w")
-    if not f then return nil, err end
+    -- The rows are made first, so that nothing can raise while the file
+    -- is open; then every write and the close are checked (a full disk
+    -- shows at the close).
+    local rows = {}
     if what == "summary" then
-      f:write("mode,frequency_hz,omega_rad_s,genmass,description\n")
+      rows[1] = "mode,frequency_hz,omega_rad_s,genmass,description\n"
       local d = descriptions(self)
       for i = 1, self.n do
-        f:write(("%d,%.17g,%.17g,%.17g,%s\n"):format(i, self.frequency[i], self.omega[i],
-          self.genmass[i], csv_escape(d[i])))
+        rows[#rows + 1] = ("%d,%.17g,%.17g,%.17g,%s\n"):format(i, self.frequency[i], self.omega[i],
+          self.genmass[i], csv_escape(d[i]))
       end
     else
-      f:write("mode,node,x,y,z,ux,uy,uz,rx,ry,rz\n")
+      rows[1] = "mode,node,x,y,z,ux,uy,uz,rx,ry,rz\n"
       local nodes = self.model:nodes()
       for i = 1, self.n do
         for _, nd in ipairs(nodes) do
           local u, th = self:shape(i, nd.name)
-          f:write(("%d,%s,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g\n"):format(i,
-            csv_escape(nd.name), nd[1], nd[2], nd[3], u[1], u[2], u[3], th[1], th[2], th[3]))
+          rows[#rows + 1] = ("%d,%s,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g\n"):format(i,
+            csv_escape(nd.name), nd[1], nd[2], nd[3], u[1], u[2], u[3], th[1], th[2], th[3])
         end
       end
     end
-    f:close()
+    local f, err = io.open(path, "w")
+    if not f then return nil, "modes:write: " .. err end
+    local ok, werr = f:write(table.concat(rows))
+    local closed, cerr = f:close()
+    if not ok or not closed then
+      return nil, ("modes:write: %s: %s"):format(path, werr or cerr)
+    end
     return true
   end
 
@@ -126,7 +169,11 @@ return function(methods, mt)
   --- size and print as there). scale defaults to a largest motion of 15 %
   --- of the structure's size.
   function methods.plot(self, opts)
+    check(self, "modes:plot")
     opts = opts or {}
+    if type(opts) ~= "table" then
+      error(("modes:plot: OPTS must be a table (got %s)"):format(type(opts)), 2)
+    end
     local known = { mode = true, scale = true, term = true, output = true, title = true,
       size = true, print = true }
     for k in pairs(opts) do
@@ -151,6 +198,13 @@ return function(methods, mt)
           umax = math.max(umax, math.sqrt(u[1] ^ 2 + u[2] ^ 2 + u[3] ^ 2))
         end
       end
+    end
+    if opts.scale ~= nil and (type(opts.scale) ~= "number" or opts.scale ~= opts.scale
+        or math.abs(opts.scale) == math.huge) then
+      error("modes:plot: option 'scale' must be a finite number", 2)
+    end
+    if opts.title ~= nil and type(opts.title) ~= "string" then
+      error("modes:plot: option 'title' must be a string", 2)
     end
     local scale = opts.scale or (umax > 0 and 0.15 * math.max(size, 1e-3) / umax or 1)
     local series = {}

@@ -255,6 +255,7 @@ static int l_spring(lua_State *L)
         if (!lua_isnumber(L, -1)) luaL_error(L, "m:spring: option 'k' must hold numbers");
         k[i] = lua_tonumber(L, -1);
         lua_pop(L, 1);
+        if (isnan(k[i])) luaL_error(L, "m:spring: option 'k' must not hold nan (stiffness %d)", i + 1);
     }
     lua_pop(L, 1);
     tt_model *m = tt_l_checkmodel(L, 1);
