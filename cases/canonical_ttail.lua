@@ -29,8 +29,9 @@
 -- 182.2 m/s floor on), and the UVLM with exact wake convection is within
 -- 1 % of its extrapolated limit at 8 chordwise boxes (202.6 and 184.3 m/s;
 -- tests/bench/uvlm_convergence.lua).
-local opts = ttail.case_opts("canonical_ttail", ..., { fin_elements = "integer",
-  htp = { "lumped", "beam" }, nspan = "integer", nchord = "integer", htp_nspan = "integer" })
+local known = { fin_elements = "integer",
+  htp = { "lumped", "beam" }, nspan = "integer", nchord = "integer", htp_nspan = "integer" }
+local opts = ttail.case_opts("canonical_ttail", ..., known)
 
 local chord, height, semispan = 2.0, 6.0, 4.0
 local xea = 0.25 * chord                  -- elastic axis

@@ -11,7 +11,8 @@
 --
 -- Lifting surface "wing" on the beam. Options (the `...` table): elements
 -- (20), nspan (16 strips), nchord (8 boxes).
-local opts = ttail.case_opts("goland", ..., { elements = "integer", nspan = "integer", nchord = "integer" })
+local known = { elements = "integer", nspan = "integer", nchord = "integer" }
+local opts = ttail.case_opts("goland", ..., known)
 local span, chord = 6.096, 1.8288
 local xea, xcg = 0.33 * chord, 0.43 * chord
 

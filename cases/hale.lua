@@ -12,7 +12,8 @@
 --
 -- Lifting surface "wing" on the beam. Options (the `...` table): elements
 -- (32), nspan (64 strips), nchord (8 boxes).
-local opts = ttail.case_opts("hale", ..., { elements = "integer", nspan = "integer", nchord = "integer" })
+local known = { elements = "integer", nspan = "integer", nchord = "integer" }
+local opts = ttail.case_opts("hale", ..., known)
 local span, chord = 16.0, 1.0
 
 local m = ttail.model { name = "hale", bref = chord / 2 }

@@ -26,9 +26,10 @@
 --   EI_flap = 164.0 N m2, GJ = 107.0 N m2, k_roll = 258.7 N m/rad
 -- give 2.620 / 4.640 / 13.690 Hz (mode 1: mount roll with fin bending,
 -- mode 2: fin torsion, mode 3: second fin bending).
-local opts = ttail.case_opts("windtunnel_ttail", ..., { fin_elements = "integer", EI_flap = "number",
+local known = { fin_elements = "integer", EI_flap = "number",
   GJ = "number", k_roll = "number", nspan = "integer", nchord = "integer", htp_nspan = "integer",
-  htp_nchord = "integer" })
+  htp_nchord = "integer" }
+local opts = ttail.case_opts("windtunnel_ttail", ..., known)
 local rad = math.pi / 180
 
 local fin = { height = 0.497, chord = 0.425, sweep = 33.1, ea = 0.40, cg = 0.45,

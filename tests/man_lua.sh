@@ -122,7 +122,8 @@ while IFS="$(printf '\t')" read -r key def; do
 done < "$tmp/options"
 is "$missing" "" "SESSION OPTIONS gives every toggle and its default"
 
-# CASES has every case file and each case's options (its `known` table).
+# CASES has every case file and each case's options (its `known` table,
+# the spec it gives ttail.case_opts).
 missing= nkeys=0
 for f in "$top_srcdir"/cases/*.lua; do
     name=$(basename "$f" .lua)
@@ -130,7 +131,7 @@ for f in "$top_srcdir"/cases/*.lua; do
     if [ -z "$block" ]; then missing="$missing $name"; continue; fi
     keys=$(CASE_FILE=$f "$T" -e 'local f = assert(io.open(os.getenv("CASE_FILE")))
         local s = f:read("a"); f:close()
-        for k in (s:match("local known = (%b{})") or ""):gmatch("([%w_]+) = true") do print(k) end') ||
+        for k in (s:match("local known = (%b{})") or ""):gmatch("([%w_]+) = ") do print(k) end') ||
         missing="$missing $name(unreadable)"
     nkeys=$((nkeys + $(printf '%s' "$keys" | grep -c .)))
     for key in $keys; do
