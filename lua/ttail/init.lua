@@ -26,6 +26,9 @@ end
 --- finite) or a list of the strings it may be; an unknown option or a wrong value raises "CASE: ...".
 function M.case_opts(case, opts, spec)
   local function show(v) return v ~= v and "nan" or tostring(v) end
+  if type(case) ~= "string" or type(spec) ~= "table" then
+    error("ttail.case_opts: CASE must be a string and SPEC a table", 2)
+  end
   if opts == nil then return {} end
   if type(opts) ~= "table" then
     error(("%s: the options must be a table (got %s)"):format(case, type(opts)), 0)
