@@ -1,5 +1,7 @@
 /* The ttail.model userdata. Its methods come from each engine area's
  * binding file (structure, aero, flutter, uvlm), collected here. */
+#include <math.h>
+#include <stdio.h>
 #include <string.h>
 #include <lua.h>
 #include <lauxlib.h>
@@ -7,26 +9,41 @@
 #include "lutil.h"
 #include "structure/structure.h"
 #include "aero/aero.h"
+#include "core/model.h"
 
 typedef struct { tt_model *m; } model_ud;
+
+tt_model *tt_l_tomodel(lua_State *L, int idx)
+{
+    model_ud *u = luaL_testudata(L, idx, TT_MODEL_MT);
+    return u ? u->m : NULL;
+}
 
 tt_model *tt_l_checkmodel(lua_State *L, int idx)
 {
     model_ud *u = luaL_checkudata(L, idx, TT_MODEL_MT);
-    if (!u->m) luaL_argerror(L, idx, "model is closed");
+    if (!u->m) luaL_argerror(L, idx, "the ttail.model is closed");
     return u->m;
 }
 
 static int model_new(lua_State *L)
 {
     static const char *const known[] = { "name", "bref", NULL };
-    const char *name = "model";
+    const char *F = "ttail.model";
+    char name[sizeof ((tt_model *)0)->name] = "model";
     double bref = 1.0;
     if (!lua_isnoneornil(L, 1)) {
-        tt_l_checkopts(L, 1, "ttail.model", known, 0);
-        name = tt_l_optstr(L, 1, "ttail.model", "name", name);
-        bref = tt_l_optnum(L, 1, "ttail.model", "bref", bref);
-        if (!(bref > 0)) luaL_error(L, "ttail.model: option 'bref' must be positive (got %g)", bref);
+        tt_l_checkopts(L, 1, F, known, 0);
+        if (lua_getfield(L, 1, "name") != LUA_TNIL) {
+            if (lua_type(L, -1) != LUA_TSTRING) luaL_error(L, "%s: option 'name' must be a string", F);
+            tt_l_checkname(L, -1, F, "option 'name'", name, sizeof name);
+        }
+        lua_pop(L, 1);
+        bref = tt_l_optnum(L, 1, F, "bref", bref);
+        if (!(bref > 0) || !isfinite(bref)) {
+            char got[32];
+            luaL_error(L, "%s: option 'bref' must be positive and finite (got %s)", F, tt_l_numstr(got, bref));
+        }
     }
     model_ud *u = lua_newuserdatauv(L, sizeof *u, 1);
     u->m = NULL;
@@ -58,12 +75,14 @@ static int model_tostring(lua_State *L)
     return 1;
 }
 
+/* A closed model still finds its methods, so that m:modes() says which call
+ * met the closed model; its fields are gone. */
 static int model_index(lua_State *L)
 {
-    tt_model *m = tt_l_checkmodel(L, 1);
+    luaL_checkudata(L, 1, TT_MODEL_MT);
     const char *k = lua_tostring(L, 2);
-    if (k && strcmp(k, "name") == 0) { lua_pushstring(L, m->name); return 1; }
-    if (k && strcmp(k, "bref") == 0) { lua_pushnumber(L, m->bref); return 1; }
+    if (k && strcmp(k, "name") == 0) { lua_pushstring(L, tt_l_checkmodel(L, 1)->name); return 1; }
+    if (k && strcmp(k, "bref") == 0) { lua_pushnumber(L, tt_l_checkmodel(L, 1)->bref); return 1; }
     lua_pushvalue(L, 2);
     lua_rawget(L, lua_upvalueindex(1));
     return 1;

@@ -99,11 +99,25 @@ int tt_l_gaf_push(lua_State *L, struct tt_cmat **Q, int nk, int single);
  * of the model's box count do not fit (l_aero.c). */
 void tt_l_aic_memory(lua_State *L, const char *func, const tt_model *m, int nmat);
 
+/* Copies the Lua string at idx into buf (n bytes) for an engine name:
+ * raises "FUNC: WHAT must not contain a NUL byte" (C would cut the name
+ * there) or "... is longer than N characters" (l_struct.c). Copying also
+ * keeps a string that an __index metamethod returned from being collected
+ * while it is in use. */
+void tt_l_checkname(lua_State *L, int idx, const char *func, const char *what, char *buf, size_t n);
+/* v as "%g" for a message (lua_pushfstring has no %g), NaN as "nan". */
+const char *tt_l_numstr(char buf[32], double v);
+
 /* Release function of a box (lutil.h) that owns a tt_modes (l_struct.c). */
 void tt_l_modes_release(void *slot);
 
-/* The model userdata: raises a type error naming the argument otherwise. */
+/* The model userdata: raises a type error naming the argument otherwise,
+ * and "the ttail.model is closed" once __gc or __close freed it. Call it
+ * again after anything that can run Lua (option tables with metamethods):
+ * the model may have been closed meanwhile. */
 tt_model *tt_l_checkmodel(lua_State *L, int idx);
+/* The open model at idx, or NULL (not a model, or closed); never raises. */
+tt_model *tt_l_tomodel(lua_State *L, int idx);
 #define TT_MODEL_MT "ttail.model"
 
 /* Matrices cross the binding boundary as userdata owning a tt_mat/tt_cmat. */
