@@ -66,7 +66,7 @@ t:near(ra.speed, on.speed, 1e-4, "altitude = 0 gives the sea-level result")
 t:raises(function() m:flutter{ rho = 1.225, V = V, nmodes = 1000 } end, "option 'nmodes' = 1000",
   "nmodes above those computed")
 t:raises(function() m:flutter{ rho = 1.225, V = {} } end, "'V': empty speed list", "empty speed list")
-t:raises(function() m:flutter{ rho = -1, V = V } end, "'rho' must be positive", "rho <= 0")
+t:raises(function() m:flutter{ rho = -1, V = V } end, "m:flutter: option 'rho' must be in %[1e%-06, 10000%] kg/m3 %(got %-1%)", "rho <= 0")
 t:raises(function() m:flutter{ rho = 1.225, V = V, method = "xyz" } end, "unknown method 'xyz' %(available: dlm",
   "unknown method lists the available ones")
 -- the UVLM returns the same result type
