@@ -154,6 +154,6 @@ do
     "statespace:__tostring: self must be a state space made by m:statespace", "statespace:__tostring self")
   t:raises(function() ss.write({}, "x") end, "statespace:write: self must be a state space", "statespace:write self")
   t:raises(function() m:_steady_gforce{ mode = 1, eps = inf, nmodes = 2 } end,
-    "m:_steady_gforce %(a test hook%): option 'eps' must be finite", "test hook prefix")
+    "m:_steady_gforce: option 'eps' must be finite", "test hook prefix")
 end
 t:done()

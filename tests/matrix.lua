@@ -155,7 +155,7 @@ do
   Z = Q
 end
 t:ok(tostring(Z) == "ttail.matrix (closed)", "after __close the matrix prints as closed")
-t:raises(function() return Z:get(1, 1) end, "calling 'get' on bad self %(the ttail.matrix is closed%)", "a closed matrix refuses access")
+t:raises(function() return Z:get(1, 1) end, "A:get: the ttail.matrix is closed", "a closed matrix refuses access")
 t:raises(function() return Z.rows end, "bad argument #1 to 'index' %(the ttail.matrix is closed%)", "a closed matrix has no size")
 
 -- Errors name the argument.

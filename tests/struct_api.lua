@@ -102,7 +102,7 @@ do
   local x = cl:modes { n = 2 }
   do local closing <close> = x end
   t:ok(tostring(x) == "ttail.modes (closed)", "closed modes print as such")
-  t:raises(function() x:shape(1, "wing.tip") end, "calling 'shape' on bad self %(the ttail.modes is closed%)", "closed modes refuse queries")
+  t:raises(function() x:shape(1, "wing.tip") end, "modes:shape: the ttail.modes is closed", "closed modes refuse queries")
   local y = cl:modes { n = 2 }
   do local closing <close> = cl end
   t:raises(function() y:shape(1, "wing.tip") end, "calling 'shape' on bad self %(the ttail.model of these modes is closed%)", "modes of a closed model refuse queries")

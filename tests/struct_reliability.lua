@@ -25,29 +25,29 @@ end
 -- 1. Closed by the options: refused with the contract's message.
 do
   local m = ttail.case("hale")
-  raises(function() m:modes(closing(m)) end, "calling 'modes' on bad self (the ttail.model is closed)", "m:modes: model closed by its options")
+  raises(function() m:modes(closing(m)) end, "m:modes: the ttail.model is closed", "m:modes: model closed by its options")
   m = ttail.case("hale")
   raises(function() m:mass(closing(m, { at = "wing.tip", mass = 1 })) end,
-    "calling 'mass' on bad self (the ttail.model is closed)", "m:mass: model closed by its options")
+    "m:mass: the ttail.model is closed", "m:mass: model closed by its options")
   m = ttail.case("hale")
   raises(function() m:spring(closing(m, { at = "wing.tip", k = { 1, 1, 1, 1, 1, 1 } })) end,
-    "calling 'spring' on bad self (the ttail.model is closed)", "m:spring: model closed by its options")
+    "m:spring: the ttail.model is closed", "m:spring: model closed by its options")
   m = ttail.model {}
   raises(function() m:beam(setmetatable({ "b" }, { __index = function(_, k)
       getmetatable(m).__gc(m)
       return ({ from = { 0, 0, 0 }, to = { 0, 1, 0 }, GJ = 1, EI_flap = 1, EI_chord = 1, mass = 1, inertia = 0 })[k]
-    end })) end, "calling 'beam' on bad self (the ttail.model is closed)", "m:beam: model closed by its options")
+    end })) end, "m:beam: the ttail.model is closed", "m:beam: model closed by its options")
   m = ttail.case("hale")
   raises(function() m:node(setmetatable({}, { __len = function() getmetatable(m).__gc(m) return 3 end,
       __index = function() return 1 end })) end,
-    "calling 'node' on bad self (the ttail.model is closed)", "m:node: model closed by the point's __len")
+    "m:node: the ttail.model is closed", "m:node: model closed by the point's __len")
   m = ttail.case("hale")
   local md = m:modes { n = 2 }
   raises(function() md:shape(1, setmetatable({}, { __len = function() getmetatable(md).__gc(md) return 3 end,
       __index = function() return 0 end })) end,
-    "calling 'shape' on bad self (the ttail.modes is closed)", "modes:shape: modes closed by the point")
+    "modes:shape: the ttail.modes is closed", "modes:shape: modes closed by the point")
   local A = ttail.matrix { { 2, 0 }, { 0, 3 } }
-  raises(function() A:eig(closing(A)) end, "calling 'eig' on bad self (the ttail.matrix is closed)",
+  raises(function() A:eig(closing(A)) end, "A:eig: the ttail.matrix is closed",
     "matrix:eig: matrix closed by its options")
   -- A name returned by __index and collected at once: copied, so it works.
   m = ttail.model(setmetatable({}, { __index = function(_, k)

@@ -1093,12 +1093,17 @@ end
 -- errors read exactly as without the wrapper ("bad argument #2 to 'clamp'"),
 -- and the position its error names is put back to the caller's.
 local CHUNK = "ttail.bdf.record"
+local model_mt
 local function wrap(methods, name)
   local orig = methods[name]
   local call = load(("local m = ... return m:%s(select(2, ...))"):format(name), "=" .. CHUNK)
   local here = CHUNK .. ":1: "
   local wrapper
   wrapper = function(m, ...)
+    model_mt = model_mt or getmetatable(B.ttail.model())
+    if getmetatable(m) ~= model_mt then
+      error(("m:%s: called on a %s, not a ttail.model (use m:%s)"):format(name, type(m), name), 2)
+    end
     methods[name] = orig
     local res = table.pack(pcall(call, m, ...))
     methods[name] = wrapper

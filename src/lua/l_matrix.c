@@ -34,14 +34,14 @@ typedef struct { tt_cmat *m; } cmat_ud;
 tt_mat *tt_l_checkmatrix(lua_State *L, int idx)
 {
     mat_ud *u = luaL_checkudata(L, idx, TT_MATRIX_MT);
-    if (!u->m) luaL_argerror(L, idx, "the ttail.matrix is closed");
+    if (!u->m) tt_l_closed(L, "A", TT_MATRIX_MT);
     return u->m;
 }
 
 tt_cmat *tt_l_checkcmatrix(lua_State *L, int idx)
 {
     cmat_ud *u = luaL_checkudata(L, idx, TT_CMATRIX_MT);
-    if (!u->m) luaL_argerror(L, idx, "the ttail.cmatrix is closed");
+    if (!u->m) tt_l_closed(L, "A", TT_CMATRIX_MT);
     return u->m;
 }
 
@@ -103,13 +103,13 @@ static int operand(lua_State *L, int idx, tt_mat **r, tt_cmat **c)
     if (lua_type(L, idx) == LUA_TNUMBER) return K_NUM;
     mat_ud *u = luaL_testudata(L, idx, TT_MATRIX_MT);
     if (u) {
-        if (!u->m) luaL_argerror(L, idx, "the ttail.matrix is closed");
+        if (!u->m) tt_l_closed(L, "A", TT_MATRIX_MT);
         *r = u->m;
         return K_REAL;
     }
     cmat_ud *v = luaL_testudata(L, idx, TT_CMATRIX_MT);
     if (v) {
-        if (!v->m) luaL_argerror(L, idx, "the ttail.cmatrix is closed");
+        if (!v->m) tt_l_closed(L, "A", TT_CMATRIX_MT);
         *c = v->m;
         return K_CPLX;
     }

@@ -22,7 +22,7 @@ tt_model *tt_l_tomodel(lua_State *L, int idx)
 tt_model *tt_l_checkmodel(lua_State *L, int idx)
 {
     model_ud *u = luaL_checkudata(L, idx, TT_MODEL_MT);
-    if (!u->m) luaL_argerror(L, idx, "the ttail.model is closed");
+    if (!u->m) tt_l_closed(L, "m", TT_MODEL_MT);
     return u->m;
 }
 

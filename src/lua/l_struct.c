@@ -399,7 +399,7 @@ typedef struct { tt_modes *md; tt_model *m; } modes_ud;
 static modes_ud *checkmodes(lua_State *L, int idx)
 {
     modes_ud *u = luaL_checkudata(L, idx, TT_MODES_MT);
-    if (!u->md) luaL_argerror(L, idx, "the ttail.modes is closed");
+    if (!u->md) tt_l_closed(L, "modes", TT_MODES_MT);
     /* The model is kept alive by the user value, but it can be closed. */
     lua_getiuservalue(L, idx, 1);
     if (!tt_l_tomodel(L, -1)) luaL_argerror(L, idx, "the ttail.model of these modes is closed");

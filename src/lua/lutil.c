@@ -160,6 +160,14 @@ void tt_l_memory_check(lua_State *L, const char *func, const char *what, double 
     }
 }
 
+void tt_l_closed(lua_State *L, const char *receiver, const char *tname)
+{
+    lua_Debug ar;
+    if (lua_getstack(L, 0, &ar) && lua_getinfo(L, "n", &ar) && ar.name)
+        luaL_error(L, "%s:%s: the %s is closed", receiver, ar.name, tname);
+    luaL_error(L, "%s: the object is closed", tname);
+}
+
 void tt_l_require(lua_State *L, const char *module)
 {
     lua_getglobal(L, "require");

@@ -33,6 +33,11 @@ double tt_l_session_num(lua_State *L, const char *key, double def);
  * memory limit. Call it before allocating anything large. */
 void tt_l_memory_check(lua_State *L, const char *func, const char *what, double bytes);
 
+/* Raises "RECEIVER:METHOD: the TNAME is closed" ("m:aic: the ttail.model
+ * is closed") for a userdata whose engine object was freed by __gc or
+ * __close; every method of a class checks its pointer through this. */
+void tt_l_closed(lua_State *L, const char *receiver, const char *tname);
+
 /* Pushes require(module): the Lua half of a binding (policy in lua/ttail). */
 void tt_l_require(lua_State *L, const char *module);
 
