@@ -338,13 +338,24 @@ static double atan_series(double rho)
     return s;
 }
 
+/* What both spanwise schemes need of a receiver at (ybar, zbar) in the
+ * frame of a sender line of half-span e. */
+typedef struct { double e2, y2, z2, az, den, L; } span;
+
+static span span_of(double yb, double zb, double e)
+{
+    span g = { e * e, yb * yb, zb * zb, fabs(zb), 0, 0 };
+    g.den = g.y2 + g.z2 - g.e2;
+    g.L = log(((yb - e) * (yb - e) + g.z2) / ((yb + e) * (yb + e) + g.z2));
+    return g;
+}
+
 /* Spanwise integration, parabolic scheme (ttail-methods(7) 3.6). */
 static double complex para(double yb, double zb, double e, double dx, const double complex P1[3],
                            const double complex P2[3])
 {
-    double e2 = e * e, y2 = yb * yb, z2 = zb * zb, az = fabs(zb);
-    double den = y2 + z2 - e2;
-    double L = log(((yb - e) * (yb - e) + z2) / ((yb + e) * (yb + e) + z2));
+    span g = span_of(yb, zb, e);
+    double e2 = g.e2, y2 = g.y2, z2 = g.z2, az = g.az, den = g.den, L = g.L;
     double complex A1 = (P1[0] - 2 * P1[1] + P1[2]) / (2 * e2);
     double complex B1 = (P1[2] - P1[0]) / (2 * e);
     double complex C1 = P1[1];
@@ -387,9 +398,8 @@ static double complex para(double yb, double zb, double e, double dx, const doub
 static double complex quart(double yb, double zb, double e, double dx, const double complex P1[5],
                             const double complex P2[5])
 {
-    double e2 = e * e, y2 = yb * yb, z2 = zb * zb, az = fabs(zb);
-    double den = y2 + z2 - e2;
-    double L = log(((yb - e) * (yb - e) + z2) / ((yb + e) * (yb + e) + z2));
+    span g = span_of(yb, zb, e);
+    double e2 = g.e2, y2 = g.y2, z2 = g.z2, az = g.az, den = g.den, L = g.L;
     const double complex *P = P1;
     double complex A = -(P[0] - 16 * P[1] + 30 * P[2] - 16 * P[3] + P[4]) / (6 * e2);
     double complex B = (P[0] - 8 * P[1] + 8 * P[3] - P[4]) / (6 * e);
