@@ -137,7 +137,7 @@ void tt_flutter_ws_free(tt_flutter_ws *w)
     tt_mat_free(w->Minv); tt_mat_free(w->Ceq); tt_mat_free(w->A);
     tt_cmat_free(w->Ac); tt_cmat_free(w->Bc); tt_cmat_free(w->X);
     free(w->w); free(w->wb); free(w->omega0); free(w->phi0);
-    free(w->cand); free(w->cvec); free(w->cextra); free(w->cg);
+    free(w->cand); free(w->cvec); free(w->cspeed); free(w->cg);
     memset(w, 0, sizeof *w);
 }
 
@@ -194,10 +194,10 @@ int tt_flutter_ws_init(tt_flutter_ws *w, const tt_flutter_sys *sys, const tt_flu
     w->phi0 = malloc((size_t)n * n * sizeof *w->phi0);
     w->cand = malloc((size_t)n2 * sizeof *w->cand);
     w->cvec = malloc((size_t)n2 * n * sizeof *w->cvec);
-    w->cextra = malloc((size_t)n2 * sizeof *w->cextra);
+    w->cspeed = malloc((size_t)n2 * sizeof *w->cspeed);
     w->cg = malloc((size_t)n2 * sizeof *w->cg);
     if (!w->Q || !w->dQ || !w->Qh || !w->Minv || !w->A || !w->Ac || !w->Bc || !w->X || !w->w
-        || !w->wb || !w->omega0 || !w->phi0 || !w->cand || !w->cvec || !w->cextra || !w->cg) {
+        || !w->wb || !w->omega0 || !w->phi0 || !w->cand || !w->cvec || !w->cspeed || !w->cg) {
         tt_flutter_ws_free(w);
         return TT_ERR(err, TT_ENOMEM, "out of memory");
     }

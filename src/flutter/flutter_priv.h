@@ -25,7 +25,7 @@ typedef struct tt_flutter_ws {
     int ncand;
     double complex *cand;       /* roots p [rad/s] */
     double complex *cvec;       /* n x ncand displacement parts, unit norm */
-    double *cextra;             /* per candidate: method-specific value (k-methods: V) */
+    double *cspeed;             /* per candidate: its speed, which the k methods find from k */
     double *cg;                 /* per candidate damping g (k-methods) */
 } tt_flutter_ws;
 

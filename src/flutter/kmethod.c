@@ -7,7 +7,7 @@
 #include "flutter_priv.h"
 
 /* All n roots at reduced frequency k into w->cand (pseudo-root
- * omega (g/2 + i)), w->cg (g), w->cextra (V), w->cvec. */
+ * omega (g/2 + i)), w->cg (g), w->cspeed (V), w->cvec. */
 static int roots_at_k(tt_flutter_ws *w, double k, tt_err *err)
 {
     const tt_flutter_sys *s = w->sys;
@@ -46,7 +46,7 @@ static int roots_at_k(tt_flutter_ws *w, double k, tt_err *err)
         }
         double om = k * V / b;
         w->cg[c] = g;
-        w->cextra[c] = V;
+        w->cspeed[c] = V;
         w->cand[c] = isfinite(om) ? om * (0.5 * g + I) : NAN;
         double nr = 0;
         double complex *v = w->cvec + (size_t)c * n;
@@ -72,11 +72,11 @@ static void store(tt_flutter_ws *w, tt_flutter_result *r, int j, int i, int c, d
 {
     tt_flutter_curve *cv = &r->curves[j];
     int n = w->n;
-    cv->V[i] = w->cextra[c];
+    cv->V[i] = w->cspeed[c];
     cv->g[i] = w->cg[c];
     cv->k[i] = k;
     cv->p[i] = w->cand[c];
-    cv->f[i] = k * w->cextra[c] / (2 * M_PI * w->sys->bref);
+    cv->f[i] = k * w->cspeed[c] / (2 * M_PI * w->sys->bref);
     memcpy(cv->vec + (size_t)i * n, w->cvec + (size_t)c * n, (size_t)n * sizeof *cv->vec);
 }
 
@@ -108,7 +108,7 @@ static int kbracket_solve(void *ctx, double k, double t, double *g, double *V, t
     if (rc) return rc;
     br->pick = pick(br->w, t < 0.5 ? br->va : br->vb, br->pa + t * (br->pb - br->pa));
     *g = br->w->cg[br->pick];
-    *V = br->w->cextra[br->pick];
+    *V = br->w->cspeed[br->pick];
     return TT_OK;
 }
 
@@ -137,7 +137,7 @@ static int refine(tt_flutter_ws *w, tt_flutter_result *r, int j, int i, tt_err *
     double ks;
     int conv;
     rc = tt_flutter_refine_root(&rf, a, b, &ks, &conv, err);
-    double Vs = rc ? NAN : w->cextra[br.pick];
+    double Vs = rc ? NAN : w->cspeed[br.pick];
     int in_range = o->nV == 0 || (Vs >= o->V[0] * (1 - 1e-9) && Vs <= o->V[o->nV - 1] * (1 + 1e-9));
     if (!rc && in_range) {
         int up = cv->V[i + 1] > cv->V[i];      /* does speed grow along the sweep here? */
