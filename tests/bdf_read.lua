@@ -95,6 +95,11 @@ t:ok(#d.kref == 3 and d.kref[1] == 0.01 and d.kref[3] == 0.5, "MKAERO2 reduced f
 t:ok(fm:flutter_defaults(2).rho == 1.2, "the second density")
 t:ok(assert(fm:flutter(fm:flutter_defaults())).method == "dlm", "m:flutter takes the defaults as they are")
 t:ok(wing:flutter_defaults() == nil, "no FLUTTER card, no defaults")
+local r_deck, r_given = assert(fm:flutter()), assert(fm:flutter(fm:flutter_defaults()))
+t:ok(r_deck.rho == 0.6 and r_deck.mach == 0.3 and r_deck.solver == "pk" and r_deck.nV == 5
+  and r_deck.speed == r_given.speed, "m:flutter() takes the deck's FLUTTER card as its defaults")
+local r_rho = assert(fm:flutter{ rho = 1.2 })
+t:ok(r_rho.rho == 1.2 and r_rho.nV == 5, "an option the caller gives wins over the deck's")
 
 -- The writer: a k-method deck, a floor and a symmetry plane round trip;
 -- bad options are refused by name.

@@ -1136,4 +1136,16 @@ return function(mod, methods, cards)
     return copy(l[i]), #l
   end
   for _, name in ipairs { "beam", "mass", "spring", "link", "clamp", "surface" } do wrap(methods, name) end
+  -- A deck's FLUTTER, FLFACT and MKAERO cards are the defaults of its
+  -- model's m:flutter: an option the caller gives wins, one it leaves out
+  -- comes from the deck (the first density and Mach number), and only then
+  -- from ttail.options.
+  local flutter = methods.flutter
+  methods.flutter = function(m, opts, ...)
+    local l = fdefaults[m]
+    if not l or (opts ~= nil and type(opts) ~= "table") then return flutter(m, opts, ...) end
+    local merged = copy(l[1])
+    for k, v in pairs(opts or {}) do merged[k] = v end
+    return flutter(m, merged, ...)
+  end
 end
