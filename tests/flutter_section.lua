@@ -129,6 +129,28 @@ for _, solver in ipairs{ "pk", "ke" } do
   t:ok(worst < 1e-3, solver .. ": f06 parses back to the same numbers (printed precision)", worst)
   t:ok(blocks[1].method == (solver == "pk" and "PKNL" or "KE"), solver .. ": f06 method")
 end
+-- Pages: every mode block starts a page, a block of more than 50 rows goes
+-- on over pages that repeat its headers (read back as one block), the page
+-- numbers count up, and the K method prints METHOD = K.
+do
+  local rk = results.k
+  t:ok(rk:write(tmp, "f06") == tmp, "k: f06 written")
+  local fh = assert(io.open(tmp))
+  local text = fh:read("a")
+  fh:close()
+  local numbers, kheads = {}, 0
+  for line in text:gmatch("[^\n]*") do
+    local n = line:match("^1 .* PAGE +(%d+)$")
+    if n then numbers[#numbers + 1] = tonumber(n) end
+    if line:find("METHOD = K$") then kheads = kheads + 1 end
+  end
+  local blocks, want = ttail.read_f06(tmp), 0
+  for _, b in ipairs(blocks) do want = want + math.max(1, math.ceil(#b.rows / 50)) end
+  local counted = #numbers == want
+  for i, n in ipairs(numbers) do counted = counted and n == i end
+  t:ok(#blocks == rk.nmodes and want > rk.nmodes, "k: long blocks go on over pages and read back as one each")
+  t:ok(counted and kheads == want, ("k: %d pages numbered 1 to %d, each headed METHOD = K"):format(want, want))
+end
 -- the reader takes Nastran's own layouts (rows as in
 -- public MSC Nastran files): PKNL with p in rad/s, KE with i V / sqrt(1 + i g)
 local nas = os.tmpname()

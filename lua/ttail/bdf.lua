@@ -1094,7 +1094,9 @@ end
 -- and the position its error names is put back to the caller's.
 local CHUNK = "ttail.bdf.record"
 local model_mt
-local function wrap(methods, name)
+-- `args`, when given, turns the caller's arguments into the method's
+-- (m:flutter takes the deck's defaults); `record` keeps what succeeded.
+local function wrap(methods, name, args, record)
   local orig = methods[name]
   local call = load(("local m = ... return m:%s(select(2, ...))"):format(name), "=" .. CHUNK)
   local here = CHUNK .. ":1: "
@@ -1105,7 +1107,9 @@ local function wrap(methods, name)
       error(("m:%s: called on a %s, not a ttail.model (use m:%s)"):format(name, type(m), name), 2)
     end
     methods[name] = orig
-    local res = table.pack(pcall(call, m, ...))
+    local res
+    if args then res = table.pack(pcall(call, m, args(m, ...)))
+    else res = table.pack(pcall(call, m, ...)) end
     methods[name] = wrapper
     if not res[1] then
       local e = res[2]
@@ -1116,9 +1120,11 @@ local function wrap(methods, name)
       end
       error(e, 0)
     end
-    local d = defs[m]
-    if not d then d = {}; defs[m] = d end
-    d[#d + 1] = { kind = name, args = copy(table.pack(...)) }
+    if record then
+      local d = defs[m]
+      if not d then d = {}; defs[m] = d end
+      d[#d + 1] = { kind = name, args = copy(table.pack(...)) }
+    end
     return table.unpack(res, 2, res.n)
   end
   methods[name] = wrapper
@@ -1135,17 +1141,18 @@ return function(mod, methods, cards)
     if not l[i] then error(("m:flutter_defaults: %d is not 1 to %d"):format(i, #l), 2) end
     return copy(l[i]), #l
   end
-  for _, name in ipairs { "beam", "mass", "spring", "link", "clamp", "surface" } do wrap(methods, name) end
+  for _, name in ipairs { "beam", "mass", "spring", "link", "clamp", "surface" } do
+    wrap(methods, name, nil, true)
+  end
   -- A deck's FLUTTER, FLFACT and MKAERO cards are the defaults of its
   -- model's m:flutter: an option the caller gives wins, one it leaves out
   -- comes from the deck (the first density and Mach number), and only then
   -- from ttail.options.
-  local flutter = methods.flutter
-  methods.flutter = function(m, opts, ...)
+  wrap(methods, "flutter", function(m, opts, ...)
     local l = fdefaults[m]
-    if not l or (opts ~= nil and type(opts) ~= "table") then return flutter(m, opts, ...) end
+    if not l or (opts ~= nil and type(opts) ~= "table") then return opts, ... end
     local merged = copy(l[1])
     for k, v in pairs(opts or {}) do merged[k] = v end
-    return flutter(m, merged, ...)
-  end
+    return merged, ...
+  end)
 end

@@ -151,9 +151,36 @@ end
 
 local function e5(x) return ("%12.5E"):format(x) end
 
---- Nastran SOL 145 FLUTTER SUMMARY (physics.md 5.6): one page per mode
---- ("POINT"); the PKNL layout (density and Mach in every row, p in rad/s)
---- for the p-k family and the g method, the KE layout for K and KE.
+--- Nastran SOL 145 FLUTTER SUMMARY (ttail-methods(7) 6.10): one block per
+--- mode ("POINT"), each starting a page as Nastran's do, and a block longer
+--- than a page goes on over the next with its headers repeated. The PKNL
+--- layout (density and Mach number in every row, p in rad/s) for the p-k
+--- family and the g method; the K and KE layout (Mach number and density
+--- ratio in the POINT line, RHOREF = 1 kg/m3) for the K and KE methods.
+local ROWS_PER_PAGE = 50
+
+local function f06_rows(r, c, ksolver)
+  local rows = {}
+  for i = 1, r.nV do
+    local V, g, k = c.V[i], c.g[i], c.k[i]
+    if finite(V) and finite(g) then
+      local ik = k > 0 and 1 / k or 1e25
+      if ksolver then
+        -- printed eigenvalue i V / sqrt(1 + i g) (ttail-methods(7) 6.5)
+        local mod = (1 + g * g) ^ 0.25
+        local arg = -0.5 * math.atan(g, 1)
+        local re, im = -(V / mod) * math.sin(arg), (V / mod) * math.cos(arg)
+        rows[#rows + 1] = ("    %7.4f %15.7E %15.7E %15.7E %15.7E %15.7E %15.7E\n"):format(
+          k, ik, V, g, c.f[i], re, im)
+      else
+        rows[#rows + 1] = ("  %7.4f %s %s %s %s %s %s %s %s\n"):format(k, e5(ik), e5(r.rho), e5(r.mach),
+          e5(V), e5(g), e5(c.f[i]), e5(c.re[i]), e5(c.im[i]))
+      end
+    end
+  end
+  return rows
+end
+
 local function f06(r, file)
   -- f06 writes many pieces: keep the first failure and stop writing
   local failed
@@ -164,46 +191,37 @@ local function f06(r, file)
   end }
   local config = ("TTAIL-%s-%s"):format(r.method, r.solver):upper():gsub("%s", "")
   local ksolver = is_k_solver(r)
-  f:write("1    TTAIL FLUTTER ANALYSIS (SI UNITS: M, KG, S; REFC = 2 BREF = ",
-    ("%.6g"):format(2 * r.bref), " M)\n")
-  for m, c in ipairs(r.curves) do
-    -- page header: readers take the subcase from beyond column 109
+  local title = ("1    TTAIL FLUTTER ANALYSIS (SI UNITS: M, KG, S; REFC = 2 BREF = %.6g M)"):format(2 * r.bref)
+  local page = 0
+  local function header(m)
+    page = page + 1
+    -- Nastran's page header: carriage control "1", the page number at the
+    -- right, then "0" and the subcase beyond column 109
+    f:write(title, (" "):rep(math.max(1, 119 - #title)), ("PAGE %5d\n"):format(page))
     f:write("0", (" "):rep(108), "  SUBCASE 1\n")
     f:write(("%51sFLUTTER  SUMMARY\n"):format(""))
     f:write(("     CONFIGURATION = %-12s XY-SYMMETRY = ASYMMETRIC     XZ-SYMMETRY = ASYMMETRIC\n")
       :format(config))
     if ksolver then
-      f:write(("     POINT = %4d     MACH NUMBER = %6.4f     DENSITY RATIO = %10.4E     METHOD = KE\n")
-        :format(m, r.mach, r.rho))
+      f:write(("     POINT = %4d     MACH NUMBER = %6.4f     DENSITY RATIO = %10.4E     METHOD = %s\n")
+        :format(m, r.mach, r.rho, r.solver:upper()))
       f:write("\n\n")
       f:write("     KFREQ       1./KFREQ       VELOCITY          DAMPING       FREQUENCY"
         .. "          COMPLEX   EIGENVALUE\n")
-      for i = 1, r.nV do
-        local V, g = c.V[i], c.g[i]
-        if finite(V) and finite(g) then
-          -- printed eigenvalue i V / sqrt(1 + i g) (physics.md 5.2)
-          local mod = (1 + g * g) ^ 0.25
-          local arg = -0.5 * math.atan(g, 1)
-          local re, im = -(V / mod) * math.sin(arg), (V / mod) * math.cos(arg)
-          local k = c.k[i]
-          f:write(("    %7.4f %15.7E %15.7E %15.7E %15.7E %15.7E %15.7E\n"):format(
-            k, k > 0 and 1 / k or 1e25, V, g, c.f[i], re, im))
-        end
-      end
     else
       f:write(("     POINT = %4d     METHOD = PKNL\n"):format(m))
       f:write("\n\n")
       f:write("  KFREQ       1./KFREQ      DENSITY     MACH NO.     VELOCITY      DAMPING"
         .. "    FREQUENCY      COMPLEX   EIGENVALUE\n")
-      for i = 1, r.nV do
-        local k = c.k[i]
-        if finite(c.g[i]) and finite(c.V[i]) then
-          f:write(("  %7.4f %s %s %s %s %s %s %s %s\n"):format(k, e5(k > 0 and 1 / k or 1e25),
-            e5(r.rho), e5(r.mach), e5(c.V[i]), e5(c.g[i]), e5(c.f[i]), e5(c.re[i]), e5(c.im[i])))
-        end
-      end
     end
-    f:write("\n")
+  end
+  for m, c in ipairs(r.curves) do
+    local rows = f06_rows(r, c, ksolver)
+    for first = 1, math.max(1, #rows), ROWS_PER_PAGE do
+      header(m)
+      for i = first, math.min(#rows, first + ROWS_PER_PAGE - 1) do f:write(rows[i]) end
+      f:write("\n")
+    end
   end
   f:write("                                        * * * END OF JOB * * *\n")
   if failed then return nil, failed end
@@ -292,7 +310,16 @@ function F.read_f06(path)
         b.f[#b.f + 1], b.k[#b.k + 1] = row.frequency, row.kfreq
         j = j + 1
       end
-      blocks[#blocks + 1] = b
+      -- a block that goes on over a page repeats its headers: one block
+      local prev = blocks[#blocks]
+      if prev and prev.mode == b.mode and prev.method == b.method and prev.configuration == b.configuration
+          and prev.mach == b.mach and prev.density_ratio == b.density_ratio then
+        for _, key in ipairs { "rows", "V", "g", "f", "k" } do
+          table.move(b[key], 1, #b[key], #prev[key] + 1, prev[key])
+        end
+      else
+        blocks[#blocks + 1] = b
+      end
       i = j
     else
       i = i + 1

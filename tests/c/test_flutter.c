@@ -1,6 +1,6 @@
 /* Unit tests of the crossing refinement, the Q(k) table ends, and the
  * flutter solvers on the Hodges & Pierce typical section
- * with exact Theodorsen aerodynamics (physics.md 6.6): every solver must
+ * with exact Theodorsen aerodynamics (Theodorsen 1935; Hodges and Pierce): every solver must
  * find U_F/(b omega_theta) = 2.1839, omega_F/omega_theta = 0.6490. */
 #include <math.h>
 #include <stdio.h>
