@@ -174,4 +174,8 @@ os.remove(dir .. "/main.bdf")
 os.remove(dir .. "/parts")
 os.remove(dir)
 
+do
+  local ok, msg = wing:write_bdf("/dev/full")
+  t:ok(ok == nil and msg == "m:write_bdf: /dev/full: No space left on device", "m:write_bdf checks its writes", msg)
+end
 t:done()

@@ -1072,10 +1072,12 @@ function B.write(m, path, opts)
     "TITLE = " .. m.name, "ECHO = NONE" }
   if clamped then head[#head + 1] = "SPC = 1" end
   for _, l in ipairs { "METHOD = 1", "FMETHOD = 1", "BEGIN BULK" } do head[#head + 1] = l end
+  -- a full disk shows at the write or only at the close: check both
   local f, err = io.open(path, "w")
   if not f then return nil, "m:write_bdf: " .. err end
-  f:write(table.concat(head, "\n"), "\n", table.concat(out, "\n"), "\nENDDATA\n")
-  f:close()
+  local ok, werr = f:write(table.concat(head, "\n"), "\n", table.concat(out, "\n"), "\nENDDATA\n")
+  local closed, cerr = f:close()
+  if not ok or not closed then return nil, ("m:write_bdf: %s: %s"):format(path, werr or cerr) end
   return path
 end
 
