@@ -175,7 +175,7 @@ os.remove(dir .. "/parts")
 os.remove(dir)
 
 do
-  local ok, msg = wing:write_bdf("/dev/full")
+  local ok, msg = wing:write_bdf("/dev/full", { rho = 1.2, V = { 100, 120 } })
   t:ok(ok == nil and msg == "m:write_bdf: /dev/full: No space left on device", "m:write_bdf checks its writes", msg)
 end
 t:done()
