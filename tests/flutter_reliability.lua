@@ -194,4 +194,16 @@ t:raises(function() r:write("x") end, here .. "r:write: the flutter result is cl
 t:raises(function() r:eigen(1, 1) end, "r:eigen: the flutter result is closed$", "r:eigen on a closed result")
 t:ok(tostring(r) == "ttail.flutter (closed)", "tostring of a closed result")
 
+-- Found by the long fuzz pass.
+do
+  local re, im = ttail.theodorsen(5e-324)
+  t:ok(re == 1 and im == 0, "theodorsen(k) of a denormal k is C(0) = 1")
+  t:raises(function() ttail.density_sweep{ rho = { 1.2, 0 / 0 }, run = function() end } end,
+    "ttail.density_sweep: option 'rho': entry 2 must be a positive, finite number", "a NaN density")
+  t:raises(function() ttail.plot{ series = { { y = 5 } }, term = "dumb" } end,
+    "ttail.plot: series 1: option 'y' must be a table %(got number%)", "a plot series that is not a list")
+  local sneaky = setmetatable({ term = "dumb", print = false, series = { { y = { 1, 2 } } } },
+    { __pairs = function() return function() return true end end })
+  t:ok(pcall(ttail.plot, sneaky) ~= nil, "ttail.plot walks its options without their __pairs")
+end
 t:done()

@@ -158,4 +158,14 @@ do
     here("windtunnel_ttail: option 'GJ' must be a positive number (got nan)"), "ttail.case: NaN option")
 end
 
+-- Found by the long fuzz pass: a cyclic table among a model method's
+-- arguments (the Nastran writer records them), and a case name with a NUL.
+do
+  local hm, c = ttail.case("hale"), {}
+  c[1], c.x = c, c
+  t:ok(pcall(hm.spring, hm, { at = "wing.tip", k = { 1, 1, 1, 1, 1, 1 } }, c),
+    "a cyclic table among the arguments is recorded without a stack overflow")
+  raises(function() ttail.case("\0") end, [[ttail.case: "\0" is not a case name (letters, digits, '_' and '-')]],
+    "a case name with a NUL")
+end
 t:done()

@@ -1083,10 +1083,15 @@ end
 
 -- ---- Installation --------------------------------------------------------
 
-local function copy(v)
+-- A deep copy that keeps cycles as cycles (recorded arguments may hold any
+-- table) and walks with next, so no metamethod of the caller's runs.
+local function copy(v, seen)
   if type(v) ~= "table" then return v end
+  seen = seen or {}
+  if seen[v] then return seen[v] end
   local t = {}
-  for k, x in pairs(v) do t[k] = copy(x) end
+  seen[v] = t
+  for k, x in next, v do t[copy(k, seen)] = copy(x, seen) end
   return t
 end
 

@@ -406,9 +406,13 @@ function F.density_sweep(opts)
     error(("ttail.density_sweep: option '%s' must be a non-empty list"):format(opts.altitude and "altitude" or "rho"), 2)
   end
   for i, v in ipairs(list) do
+    local key = opts.altitude and "altitude" or "rho"
     if type(v) ~= "number" then
-      error(("ttail.density_sweep: option '%s': entry %d must be a number (got %s)")
-        :format(opts.altitude and "altitude" or "rho", i, type(v)), 2)
+      error(("ttail.density_sweep: option '%s': entry %d must be a number (got %s)"):format(key, i, type(v)), 2)
+    end
+    if v ~= v or math.abs(v) == math.huge or (opts.rho and v <= 0) then
+      error(("ttail.density_sweep: option '%s': entry %d must be a %s number (got %s)")
+        :format(key, i, opts.rho and "positive, finite" or "finite", tostring(v)), 2)
     end
   end
   local out = {}

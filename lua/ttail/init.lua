@@ -64,6 +64,10 @@ function M.case(name, ...)
   if type(name) ~= "string" then
     error("ttail.case: NAME must be a string", 2)
   end
+  -- a name, not a path: a NUL or a slash would read some other file
+  if not name:match("^[%w_%-]+$") then
+    error(("ttail.case: %q is not a case name (letters, digits, '_' and '-')"):format(name), 2)
+  end
   local tried = {}
   for _, d in ipairs(M.case_path()) do
     local path = d .. "/" .. name .. ".lua"

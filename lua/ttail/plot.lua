@@ -42,8 +42,10 @@ local styles = { lines = true, points = true, linespoints = true }
 local terms = { dumb = true, png = true, svg = true, window = true }
 local by_extension = { png = "png", svg = "svg", txt = "dumb" }
 
+-- Option tables are walked with next and rawlen, not pairs and #: their
+-- __pairs or __len metamethods would run the caller's code here.
 local function strict(t, keys, what)
-  for k, v in pairs(t) do
+  for k, v in next, t do
     local want = type(k) == "string" and keys[k]
     if not want then bad("%sunknown option '%s'", what, tostring(k)) end
     if want ~= true and type(v) ~= want then
@@ -53,13 +55,14 @@ local function strict(t, keys, what)
 end
 
 local function list(t, what, kind)
-  local n = #t
-  for k in pairs(t) do
+  if type(t) ~= "table" then bad("%s must be a list (got %s)", what, type(t)) end
+  local n = rawlen(t)
+  for k in next, t do
     if math.type(k) ~= "integer" or k < 1 or k > n then bad("%s must be a list", what) end
   end
   if kind then
     for i = 1, n do
-      if type(t[i]) ~= kind then bad("%s[%d] must be a %s", what, i, kind) end
+      if type(rawget(t, i)) ~= kind then bad("%s[%d] must be a %s", what, i, kind) end
     end
   end
   return n
