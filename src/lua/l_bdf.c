@@ -7,7 +7,6 @@
 #include "lutil.h"
 #include "io/bdf.h"
 
-#define DECK_MT "ttail.bdfdeck"
 
 /* One card: {name=, file=, line=, n=, [k] = value}, values typed (integer,
  * number, string; nil when blank); lines[k] only for cards that span more
@@ -49,6 +48,13 @@ static void push_card(lua_State *L, const tt_bdf *d, int i)
     lua_setfield(L, -2, "lines");
 }
 
+static void deck_release(void *slot)
+{
+    tt_bdf **d = slot;
+    tt_bdf_free(*d);
+    *d = NULL;
+}
+
 /* deck = cards(path): {n=, files={...}, case={{text=, line=}...}, [i] = card}.
  * The reader's messages name file, line, card and field; they are raised
  * with the prefix `func` (the Lua function the user called). */
@@ -58,9 +64,7 @@ static int l_cards(lua_State *L)
     const char *func = luaL_optstring(L, 2, "ttail.read_bdf");
     /* The deck is owned by a box on the stack, so that a memory error while
      * the tables are built does not leak it. */
-    tt_bdf **box = lua_newuserdatauv(L, sizeof *box, 0);
-    *box = NULL;
-    luaL_setmetatable(L, DECK_MT);
+    tt_bdf **box = tt_l_newbox(L, deck_release);
     tt_err err;
     if (tt_bdf_read_file(path, box, &err)) {
         if (err.code == TT_EIO) {
@@ -99,20 +103,8 @@ static int l_cards(lua_State *L)
     return 1;
 }
 
-static int deck_gc(lua_State *L)
-{
-    tt_bdf **box = luaL_checkudata(L, 1, DECK_MT);
-    tt_bdf_free(*box);
-    *box = NULL;
-    return 0;
-}
-
 void tt_l_bdf_open(lua_State *L, int mod)
 {
-    luaL_newmetatable(L, DECK_MT);
-    lua_pushcfunction(L, deck_gc);
-    lua_setfield(L, -2, "__gc");
-    lua_pop(L, 1);
     tt_l_require(L, "ttail.bdf");   /* lua/ttail/bdf.lua: install(mod, methods, cards) */
     lua_pushvalue(L, mod);
     luaL_getmetatable(L, TT_MODEL_MT);
