@@ -1083,17 +1083,8 @@ end
 
 -- ---- Installation --------------------------------------------------------
 
--- A deep copy that keeps cycles as cycles (recorded arguments may hold any
--- table) and walks with next, so no metamethod of the caller's runs.
-local function copy(v, seen)
-  if type(v) ~= "table" then return v end
-  seen = seen or {}
-  if seen[v] then return seen[v] end
-  local t = {}
-  seen[v] = t
-  for k, x in next, v do t[copy(k, seen)] = copy(x, seen) end
-  return t
-end
+-- Recorded arguments may hold any table, cycles included.
+local copy = require("ttail.util").plain
 
 -- Record what a model method was given, once it succeeded. The method is
 -- called as m:NAME(...) with the original in place, so that its argument

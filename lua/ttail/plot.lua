@@ -42,8 +42,6 @@ local styles = { lines = true, points = true, linespoints = true }
 local terms = { dumb = true, png = true, svg = true, window = true }
 local by_extension = { png = "png", svg = "svg", txt = "dumb" }
 
--- Option tables are walked with next and rawlen, not pairs and #: their
--- __pairs or __len metamethods would run the caller's code here.
 local function strict(t, keys, what)
   for k, v in next, t do
     local want = type(k) == "string" and keys[k]
@@ -168,7 +166,13 @@ local function sync(g)
   return out
 end
 
+-- The options as plain tables: no metamethod of the caller's runs while
+-- they are checked and used.
+local plain = require("ttail.util").plain
+
 local function run(o)
+  if type(o) ~= "table" then bad("options must be a table (got %s)", type(o)) end
+  o = plain(o)
   local three, term = check(o)
   local ttail = require("ttail")
   local g0, err = ttail.gnuplot{ program = o.program, timeout = o.timeout }
