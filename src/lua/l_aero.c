@@ -19,41 +19,17 @@ double tt_l_optrange(lua_State *L, int idx, const char *func, const char *key, d
 {
     double v = tt_l_optnum(L, idx, func, key, def);
     if (!(isfinite(v) && v >= lo && v <= hi))
-        tt_l_flutter_error(L, "%s: option '%s' must be in [%g, %g]%s (got %g)", func, key, lo, hi,
+        tt_l_error(L, "%s: option '%s' must be in [%g, %g]%s (got %g)", func, key, lo, hi,
                            unit, v);
     return v;
 }
 
-/* The value stays on the stack while it is compared and named in the
- * message: a string from an __index metamethod is anchored nowhere else. */
-int tt_l_optchoice(lua_State *L, int idx, const char *func, const char *key,
-                   const char *const choices[], int def)
-{
-    int t = lua_getfield(L, idx, key);
-    if (t == LUA_TNIL) { lua_pop(L, 1); return def; }
-    size_t len = 0;
-    const char *v = t == LUA_TSTRING ? lua_tolstring(L, -1, &len) : NULL;
-    for (int i = 0; v && choices[i]; i++)
-        if (strlen(choices[i]) == len && memcmp(v, choices[i], len) == 0) { lua_pop(L, 1); return i; }
-    luaL_Buffer b;
-    luaL_buffinit(L, &b);
-    for (int i = 0; choices[i]; i++) {
-        if (i) luaL_addstring(&b, choices[i + 1] ? ", " : " or ");
-        luaL_addchar(&b, '"');
-        luaL_addstring(&b, choices[i]);
-        luaL_addchar(&b, '"');
-    }
-    luaL_pushresult(&b);
-    if (v) return luaL_error(L, "%s: option '%s' must be %s (got \"%s\")", func, key, lua_tostring(L, -1), v);
-    return luaL_error(L, "%s: option '%s' must be %s (got a %s)", func, key, lua_tostring(L, -1),
-                      luaL_typename(L, -2));
-}
 
 /* An angle in degrees where the linearised methods apply. */
 static double check_angle(lua_State *L, const char *func, const char *what, double v)
 {
     if (!(isfinite(v) && fabs(v) <= TT_L_ANGLE_MAX))
-        tt_l_flutter_error(L, "%s: %s must be within +-%g deg: the methods are linearised about "
+        tt_l_error(L, "%s: %s must be within +-%g deg: the methods are linearised about "
                            "small angles and mean nothing beyond (got %g)", func, what,
                            TT_L_ANGLE_MAX, v);
     return v;
@@ -244,7 +220,7 @@ void tt_l_aero_opts(lua_State *L, int idx, const char *func, int model, tt_aero_
     memset(o, 0, sizeof *o);
     o->mach = tt_l_optnum(L, idx, func, "mach", 0);
     if (!(o->mach >= 0 && o->mach < 1))
-        tt_l_flutter_error(L, "%s: option 'mach' must be in [0, 1): subsonic only (got %g)", func, o->mach);
+        tt_l_error(L, "%s: option 'mach' must be in [0, 1): subsonic only (got %g)", func, o->mach);
     o->floor = tt_l_optbool(L, idx, func, "floor", tt_l_session_bool(L, "floor", 0));
     o->quartic = tt_l_optchoice(L, idx, func, "scheme", schemes, 0);
     o->ysym = ysym[tt_l_optchoice(L, idx, func, "sym", syms, 0)];
@@ -487,7 +463,7 @@ static int gaftable_eval(lua_State *L)
     gaftable_ud *u = checkgaftable(L, 1);
     double k = luaL_checknumber(L, 2);
     if (!(isfinite(k) && k >= 0 && k <= TT_L_K_MAX))
-        tt_l_flutter_error(L, "gaftable:eval: k must be in [0, %g] (got %g)", TT_L_K_MAX, k);
+        tt_l_error(L, "gaftable:eval: k must be in [0, %g] (got %g)", TT_L_K_MAX, k);
     tt_cmat *Q = tt_cmat_alloc(u->t->n, u->t->n);
     if (!Q) return luaL_error(L, "gaftable:eval: out of memory");
     tt_qtab_eval(u->t, k, Q, NULL);
@@ -545,7 +521,7 @@ int tt_l_gaf_klist(lua_State *L, int idx, const char *func, double **out, int *s
             lua_pop(L, 1);
         }
         if (!(isfinite(k[i]) && k[i] >= 0 && k[i] <= TT_L_K_MAX))
-            tt_l_flutter_error(L, "%s: option 'k' must be in [0, %g] (got %g)", func, TT_L_K_MAX, k[i]);
+            tt_l_error(L, "%s: option 'k' must be in [0, %g] (got %g)", func, TT_L_K_MAX, k[i]);
     }
     lua_remove(L, kidx);
     *out = k;

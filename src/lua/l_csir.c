@@ -95,7 +95,7 @@ static int l_steady_gforce(lua_State *L)
     int mode = tt_l_optint(L, 2, func, "mode", -1);
     double eps = tt_l_reqnum(L, 2, func, "eps");
     if (!(isfinite(eps) && fabs(eps) <= 1))
-        tt_l_flutter_error(L, "%s: option 'eps' must be finite and at most 1 in size (got %g)", func, eps);
+        tt_l_error(L, "%s: option 'eps' must be finite and at most 1 in size (got %g)", func, eps);
     if (nmodes < 1) luaL_error(L, "%s: option 'nmodes' is required (>= 1)", func);
     if (mode < 1 || mode > nmodes) luaL_error(L, "%s: option 'mode' must be in 1..nmodes", func);
     double *G = lua_newuserdatauv(L, (size_t)nmodes * sizeof *G, 0);

@@ -16,27 +16,6 @@
 #include "flutter/flutter.h"
 #include "l_flutter.h"
 
-/* luaL_error without its format limits (%g). */
-int tt_l_flutter_error(lua_State *L, const char *fmt, ...)
-{
-    char buf[512];
-    va_list ap;
-    va_start(ap, fmt);
-    vsnprintf(buf, sizeof buf, fmt, ap);
-    va_end(ap);
-    return luaL_error(L, "%s", buf);
-}
-
-/* A string option copied into buf (n bytes): an __index metamethod of the
- * option table may return a fresh string that nothing anchors once popped,
- * and the next allocation can collect it. */
-const char *tt_l_flutter_name(lua_State *L, int opt, const char *func, const char *key, const char *def,
-                              char *buf, size_t n)
-{
-    snprintf(buf, n, "%s", tt_l_optstr(L, opt, func, key, def));
-    return buf;
-}
-
 /* ---- the result userdata ---- */
 
 typedef struct { tt_flutter_result *r; } flutter_ud;
@@ -250,7 +229,7 @@ int tt_l_flutter_list(lua_State *L, int opt, const char *func, const char *key, 
         double *v = lua_newuserdatauv(L, sizeof *v, 0);
         *v = lua_tonumber(L, -2);
         if (!(*v >= 0 && isfinite(*v)))
-            tt_l_flutter_error(L, "%s: option '%s' = %g must be finite and >= 0", func, key, *v);
+            tt_l_error(L, "%s: option '%s' = %g must be finite and >= 0", func, key, *v);
         lua_remove(L, -2);
         *out = v;
         return 1;
@@ -271,16 +250,16 @@ int tt_l_flutter_list(lua_State *L, int opt, const char *func, const char *key, 
         double st = tt_l_optnum(L, idx, func, "step", 0);
         int nn = tt_l_optint(L, idx, func, "n", 0);
         if (!isfinite(a) || !isfinite(b) || !isfinite(st))
-            return tt_l_flutter_error(L, "%s: option '%s': from, to and step must be finite (got %g, %g, %g)",
+            return tt_l_error(L, "%s: option '%s': from, to and step must be finite (got %g, %g, %g)",
                                       func, key, a, b, st);
         double count;   /* as a double: a tiny step would overflow an int */
         if (st > 0) count = floor((b - a) / st * (1 + 1e-12)) + 1;
         else if (nn >= 2) { count = nn; st = (b - a) / (nn - 1); }
         else return luaL_error(L, "%s: option '%s' needs step > 0 or n >= 2", func, key);
         if (!(b >= a) || count < 1)
-            return tt_l_flutter_error(L, "%s: option '%s': empty range from %g to %g", func, key, a, b);
+            return tt_l_error(L, "%s: option '%s': empty range from %g to %g", func, key, a, b);
         if (count > TT_L_LIST_MAX)
-            return tt_l_flutter_error(L, "%s: option '%s': %g entries, more than %d", func, key, count,
+            return tt_l_error(L, "%s: option '%s': %g entries, more than %d", func, key, count,
                                       TT_L_LIST_MAX);
         n = (int)count;
         v = lua_newuserdatauv(L, (size_t)n * sizeof *v, 0);
@@ -293,7 +272,7 @@ int tt_l_flutter_list(lua_State *L, int opt, const char *func, const char *key, 
             if (!lua_isnumber(L, -1)) luaL_error(L, "%s: option '%s': entry %d is not a number", func, key, i + 1);
             v[i] = lua_tonumber(L, -1);
             if (!isfinite(v[i]))
-                tt_l_flutter_error(L, "%s: option '%s': entry %d = %g is not finite", func, key, i + 1, v[i]);
+                tt_l_error(L, "%s: option '%s': entry %d = %g is not finite", func, key, i + 1, v[i]);
             lua_pop(L, 1);
         }
     }
@@ -327,7 +306,7 @@ double tt_l_flutter_density(lua_State *L, int opt, const char *func, double def)
         rho = tt_l_reqnum(L, opt, func, "rho");
     }
     if (!(rho >= TT_L_RHO_MIN && rho <= TT_L_RHO_MAX))
-        tt_l_flutter_error(L, "%s: option 'rho' must be in [%g, %g] kg/m3 (got %g)", func, TT_L_RHO_MIN,
+        tt_l_error(L, "%s: option 'rho' must be in [%g, %g] kg/m3 (got %g)", func, TT_L_RHO_MIN,
                            TT_L_RHO_MAX, rho);
     return rho;
 }
@@ -350,7 +329,7 @@ int tt_l_flutter_speeds(lua_State *L, int opt, const char *func, int required, d
     if (nV == 0) luaL_error(L, "%s: option 'V': empty speed list", func);
     for (int i = 0; i < nV; i++)
         if (!((*V)[i] >= TT_L_V_MIN && (*V)[i] <= TT_L_V_MAX))
-            tt_l_flutter_error(L, "%s: option 'V': speed %g is not in [%g, %g] m/s", func, (*V)[i],
+            tt_l_error(L, "%s: option 'V': speed %g is not in [%g, %g] m/s", func, (*V)[i],
                                TT_L_V_MIN, TT_L_V_MAX);
     return sort_speeds(*V, nV);
 }
@@ -381,7 +360,7 @@ int tt_l_flutter_solver(lua_State *L, int opt, const char *func, unsigned solver
     int session = tt_flutter_solver_from_name(tt_l_option_str(L, "solver"));
     const char *def = tt_flutter_solver_name(session >= 0 && ((solvers >> session) & 1) ? session : first);
     char name[32];
-    tt_l_flutter_name(L, opt, func, "solver", def, name, sizeof name);
+    tt_l_optstr(L, opt, func, "solver", def, name, sizeof name);
     int s = tt_flutter_solver_from_name(name);
     if (s < 0 || !((solvers >> s) & 1)) {
         push_solver_names(L, solvers);
@@ -402,7 +381,7 @@ static void read_kref(lua_State *L, int opt, const char *func, tt_l_flutter_args
     double klo = INFINITY, khi = 0;
     for (int i = 0; i < nk; i++) {
         if (!(kref[i] >= 0 && kref[i] <= TT_L_K_MAX))
-            tt_l_flutter_error(L, "%s: option 'kref': k = %g must be from 0 to %g", func, kref[i], TT_L_K_MAX);
+            tt_l_error(L, "%s: option 'kref': k = %g must be from 0 to %g", func, kref[i], TT_L_K_MAX);
         if (kref[i] > 0 && kref[i] < klo) klo = kref[i];
         if (kref[i] > khi) khi = kref[i];
     }
@@ -422,7 +401,7 @@ void tt_l_flutter_read(lua_State *L, int opt, const char *func, unsigned solvers
     a->o.V = a->o.nV ? V : NULL;
     read_kref(L, opt, func, a);
     char interp[32];
-    tt_l_flutter_name(L, opt, func, "interp", "linear", interp, sizeof interp);
+    tt_l_optstr(L, opt, func, "interp", "linear", interp, sizeof interp);
     if (strcmp(interp, "linear") && strcmp(interp, "spline"))
         luaL_error(L, "%s: option 'interp' must be \"linear\" or \"spline\" (got \"%s\")", func, interp);
     a->interp = interp[0] == 's' ? TT_QTAB_SPLINE : TT_QTAB_LINEAR;
@@ -438,7 +417,7 @@ void tt_l_flutter_damping(lua_State *L, int opt, const char *func, tt_flutter_da
 {
     memset(d, 0, sizeof *d);
     char as[32];
-    tt_l_flutter_name(L, opt, func, "damping_as", "viscous", as, sizeof as);
+    tt_l_optstr(L, opt, func, "damping_as", "viscous", as, sizeof as);
     if (strcmp(as, "viscous") && strcmp(as, "structural"))
         luaL_error(L, "%s: option 'damping_as' must be \"viscous\" or \"structural\" (got \"%s\")", func, as);
     d->structural = as[0] == 's';
@@ -448,7 +427,7 @@ void tt_l_flutter_damping(lua_State *L, int opt, const char *func, tt_flutter_da
         double *v = lua_newuserdatauv(L, sizeof *v, 0);
         *v = lua_tonumber(L, -2);
         if (!(*v >= 0 && isfinite(*v)))
-            tt_l_flutter_error(L, "%s: option 'damping' = %g must be finite and >= 0", func, *v);
+            tt_l_error(L, "%s: option 'damping' = %g must be finite and >= 0", func, *v);
         lua_replace(L, -2);
         d->kind = TT_DAMP_ZETA;
         d->nval = 1;
@@ -469,7 +448,7 @@ void tt_l_flutter_damping(lua_State *L, int opt, const char *func, tt_flutter_da
         if (d->kind) luaL_error(L, "%s: option 'damping': give one of zeta, g or alpha/beta", func);
         if (n < 1) luaL_error(L, "%s: option 'damping': empty %s list", func, key);
         for (int i = 0; i < n; i++)
-            if (!(v[i] >= 0)) tt_l_flutter_error(L, "%s: option 'damping': %s[%d] = %g must be >= 0", func, key, i + 1, v[i]);
+            if (!(v[i] >= 0)) tt_l_error(L, "%s: option 'damping': %s[%d] = %g must be >= 0", func, key, i + 1, v[i]);
         lua_insert(L, idx++);   /* the values stay below the damping table */
         d->kind = w ? TT_DAMP_G : TT_DAMP_ZETA;
         d->val = v;
@@ -485,7 +464,7 @@ void tt_l_flutter_damping(lua_State *L, int opt, const char *func, tt_flutter_da
         d->alpha = tt_l_optnum(L, idx, func, "alpha", 0);
         d->beta = tt_l_optnum(L, idx, func, "beta", 0);
         if (!isfinite(d->alpha) || !isfinite(d->beta))
-            tt_l_flutter_error(L, "%s: option 'damping': alpha = %g and beta = %g must be finite", func,
+            tt_l_error(L, "%s: option 'damping': alpha = %g and beta = %g must be finite", func,
                                d->alpha, d->beta);
     }
     lua_pop(L, 1);
@@ -657,11 +636,11 @@ static void read_system(lua_State *L, int opt, const char *func, tt_flutter_sys 
         luaL_error(L, "%s: option 'C' is %dx%d, expected %dx%d like M", func, sys->C->rows, sys->C->cols, n, n);
     sys->bref = tt_l_optnum(L, opt, func, "bref", 1);
     if (!(sys->bref > 0 && isfinite(sys->bref)))
-        tt_l_flutter_error(L, "%s: option 'bref' must be positive and finite (got %g)", func, sys->bref);
+        tt_l_error(L, "%s: option 'bref' must be positive and finite (got %g)", func, sys->bref);
     sys->rho = tt_l_flutter_density(L, opt, func, -1);
     sys->mach = tt_l_optnum(L, opt, func, "mach", 0);
     if (!(sys->mach >= 0 && isfinite(sys->mach)))
-        tt_l_flutter_error(L, "%s: option 'mach' must be finite and >= 0 (got %g)", func, sys->mach);
+        tt_l_error(L, "%s: option 'mach' must be finite and >= 0 (got %g)", func, sys->mach);
 }
 
 /* Entry i of the option Q into Qi at *k: the function's value at kref[i],
@@ -674,12 +653,12 @@ static void read_q_entry(lua_State *L, int qidx, int fn, const char *func, const
         lua_pushvalue(L, qidx);
         lua_pushnumber(L, *k);
         if (lua_pcall(L, 1, 1, 0) != LUA_OK)
-            tt_l_flutter_error(L, "%s: option 'Q': Q(%g) raised: %s", func, *k, lua_tostring(L, -1));
+            tt_l_error(L, "%s: option 'Q': Q(%g) raised: %s", func, *k, lua_tostring(L, -1));
     } else {
         if (lua_geti(L, qidx, i + 1) != LUA_TTABLE)
             luaL_error(L, "%s: option 'Q': entry %d must be {k=, Q=}", func, i + 1);
         *k = tt_l_reqnum(L, -1, func, "k");
-        if (!(*k >= 0)) tt_l_flutter_error(L, "%s: option 'Q': entry %d has k = %g < 0", func, i + 1, *k);
+        if (!(*k >= 0)) tt_l_error(L, "%s: option 'Q': entry %d has k = %g < 0", func, i + 1, *k);
         lua_getfield(L, -1, "Q");
         lua_remove(L, -2);
     }
@@ -742,7 +721,7 @@ static int l_flutter(lua_State *L)
     tt_l_flutter_read(L, 1, func, TT_L_DLM_SOLVERS, &a);
     int exact = tt_l_optbool(L, 1, func, "exact", 0);
     char label[sizeof ((tt_flutter_result *)0)->method];
-    tt_l_flutter_name(L, 1, func, "method", "user", label, sizeof label);
+    tt_l_optstr(L, 1, func, "method", "user", label, sizeof label);
     tt_flutter_damping damp;
     tt_l_flutter_damping(L, 1, func, &damp);
     int qt = lua_getfield(L, 1, "Q");
@@ -780,7 +759,7 @@ static double checknumber(lua_State *L, const char *func, const char *what)
 static int l_theodorsen(lua_State *L)
 {
     double k = checknumber(L, "ttail.theodorsen", "the reduced frequency k");
-    if (!(k >= 0)) tt_l_flutter_error(L, "ttail.theodorsen: the reduced frequency k = %g must be >= 0", k);
+    if (!(k >= 0)) tt_l_error(L, "ttail.theodorsen: the reduced frequency k = %g must be >= 0", k);
     double complex c = tt_theodorsen(k);
     lua_pushnumber(L, creal(c));
     lua_pushnumber(L, cimag(c));

@@ -11,12 +11,6 @@
  * a list option (speeds, k values) has at most this many entries. */
 #define TT_L_LIST_MAX 1000000
 
-/* luaL_error with printf formats (%g). */
-int tt_l_flutter_error(lua_State *L, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
-/* The string option key (default def) copied into buf of n bytes, so that
- * a string made by an __index metamethod cannot be collected while in use. */
-const char *tt_l_flutter_name(lua_State *L, int opt, const char *func, const char *key, const char *def,
-                              char *buf, size_t n);
 /* A list option ({v1, ...} or {from=, to=, step=|n=}, or one number) read
  * into a userdata buffer left on the stack; -1 when absent (nothing pushed). */
 int tt_l_flutter_list(lua_State *L, int opt, const char *func, const char *key, double **out);

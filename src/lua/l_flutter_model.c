@@ -288,7 +288,7 @@ static int m_flutter(lua_State *L)
     if (!lua_istable(L, 2)) luaL_error(L, "m:flutter: options must be a table (got %s)", luaL_typename(L, 2));
     lua_settop(L, 2);
     char name[64];
-    tt_l_flutter_name(L, 2, "m:flutter", "method", tt_l_option_str(L, "method"), name, sizeof name);
+    tt_l_optstr(L, 2, "m:flutter", "method", tt_l_option_str(L, "method"), name, sizeof name);
     const tt_l_method *mt = tt_l_method_find(name);
     if (!mt) return tt_l_method_unknown(L, "m:flutter", name);
     return mt->flutter(L);

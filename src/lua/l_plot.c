@@ -37,10 +37,11 @@ static int gp_new(lua_State *L)
 {
     static const char *const known[] = { "program", "timeout", NULL };
     const char *who = "ttail.gnuplot", *program = NULL;
+    char path[4096];
     double timeout = 30;
     if (!lua_isnoneornil(L, 1)) {
         tt_l_checkopts(L, 1, who, known, 0);
-        program = tt_l_optstr(L, 1, who, "program", NULL);
+        program = tt_l_optstr(L, 1, who, "program", NULL, path, sizeof path);
         timeout = tt_l_optnum(L, 1, who, "timeout", timeout);
         if (!(timeout > 0)) return luaL_error(L, "%s: option 'timeout' must be positive (got %f)", who, timeout);
     }

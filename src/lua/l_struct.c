@@ -18,13 +18,6 @@
  * and may close the model, so the bindings read all their arguments first
  * and then take the model again with tt_l_checkmodel. */
 
-const char *tt_l_numstr(char buf[32], double v)
-{
-    if (isnan(v)) snprintf(buf, 32, "nan");   /* not the sign-carrying "-nan" of 0/0 */
-    else snprintf(buf, 32, "%g", v);
-    return buf;
-}
-
 void tt_l_checkname(lua_State *L, int idx, const char *func, const char *what, char *buf, size_t n)
 {
     size_t len;

@@ -54,20 +54,20 @@ static void read_args(lua_State *L, int idx, const char *func, uvlm_args *a,
     tt_uvlm_opts_init(&a->o);
     tt_l_optchoice(L, idx, func, "method", methods, 0);
     double mach = tt_l_optnum(L, idx, func, "mach", 0);
-    if (mach != 0) tt_l_flutter_error(L, "%s: option 'mach': the UVLM is incompressible (got %g)", func, mach);
+    if (mach != 0) tt_l_error(L, "%s: option 'mach': the UVLM is incompressible (got %g)", func, mach);
     a->o.floor = tt_l_optbool(L, idx, func, "floor", tt_l_option_bool(L, "floor"));
     a->o.quadratic = tt_l_optbool(L, idx, func, "quadratic", tt_l_option_bool(L, "quadratic"));
     a->o.chordwise = tt_l_optbool(L, idx, func, "chordwise", tt_l_option_bool(L, "chordwise"));
     a->o.aoa = tt_l_optnum(L, idx, func, "aoa", 0);
     if (!(isfinite(a->o.aoa) && fabs(a->o.aoa) <= TT_L_ANGLE_MAX))
-        tt_l_flutter_error(L, "%s: option 'aoa' must be within +-%g deg: the methods are linearised "
+        tt_l_error(L, "%s: option 'aoa' must be within +-%g deg: the methods are linearised "
                            "about small angles and mean nothing beyond (got %g)", func, TT_L_ANGLE_MAX,
                            a->o.aoa);
     a->o.wake = tt_l_optnum(L, idx, func, "wake", a->o.wake);
     if (!(a->o.wake >= 2))
-        tt_l_flutter_error(L, "%s: option 'wake': %g chords is shorter than two chords", func, a->o.wake);
+        tt_l_error(L, "%s: option 'wake': %g chords is shorter than two chords", func, a->o.wake);
     if (!(a->o.wake <= TT_L_WAKE_MAX))
-        tt_l_flutter_error(L, "%s: option 'wake': %g chords is longer than %g chords", func, a->o.wake,
+        tt_l_error(L, "%s: option 'wake': %g chords is longer than %g chords", func, a->o.wake,
                            TT_L_WAKE_MAX);
     a->o.order = tt_l_optint(L, idx, func, "order", 2);
     if (a->o.order != 1 && a->o.order != 2) luaL_error(L, "%s: option 'order' must be 1 or 2", func);

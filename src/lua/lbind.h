@@ -73,10 +73,6 @@ struct tt_modes *tt_l_model_modes(lua_State *L, tt_model *m, int nmodes, const c
  * "FUNC: option 'KEY' must be in [lo, hi]UNIT (got v)" (l_aero.c). */
 double tt_l_optrange(lua_State *L, int idx, const char *func, const char *key, double def,
                      double lo, double hi, const char *unit);
-/* The index of string option KEY among the NULL-terminated choices (def
- * when absent), else "FUNC: option 'KEY' must be "a", "b" or "c" (got ...)". */
-int tt_l_optchoice(lua_State *L, int idx, const char *func, const char *key,
-                   const char *const choices[], int def);
 
 /* The incidence option of an analysis (l_aero.c): one angle per surface
  * [deg], owned by a userdata left on the stack. The model is at stack index
@@ -105,8 +101,6 @@ void tt_l_aic_memory(lua_State *L, const char *func, const tt_model *m, int nmat
  * keeps a string that an __index metamethod returned from being collected
  * while it is in use. */
 void tt_l_checkname(lua_State *L, int idx, const char *func, const char *what, char *buf, size_t n);
-/* v as "%g" for a message (lua_pushfstring has no %g), NaN as "nan". */
-const char *tt_l_numstr(char buf[32], double v);
 
 /* Release function of a box (lutil.h) that owns a tt_modes (l_struct.c). */
 void tt_l_modes_release(void *slot);

@@ -1,4 +1,6 @@
 #include <string.h>
+#include <stdarg.h>
+#include <math.h>
 #include <stdio.h>
 #include "lutil.h"
 
@@ -70,16 +72,48 @@ int tt_l_optbool(lua_State *L, int idx, const char *func, const char *key, int d
     return v;
 }
 
-const char *tt_l_optstr(lua_State *L, int idx, const char *func, const char *key, const char *def)
+const char *tt_l_optstr(lua_State *L, int idx, const char *func, const char *key, const char *def,
+                        char *buf, size_t n)
 {
-    const char *v = def;
     field(L, idx, key);
-    if (!lua_isnil(L, -1)) {
-        if (lua_type(L, -1) != LUA_TSTRING) luaL_error(L, "%s: option '%s' must be a string", func, key);
-        v = lua_tostring(L, -1);   /* anchored in the option table */
+    if (lua_isnil(L, -1)) {
+        lua_pop(L, 1);
+        if (!def) return NULL;
+        snprintf(buf, n, "%s", def);
+        return buf;
     }
+    if (lua_type(L, -1) != LUA_TSTRING) luaL_error(L, "%s: option '%s' must be a string", func, key);
+    size_t len;
+    const char *v = lua_tolstring(L, -1, &len);
+    if (len >= n) luaL_error(L, "%s: option '%s' is longer than %d characters", func, key, (int)n - 1);
+    memcpy(buf, v, len + 1);
     lua_pop(L, 1);
-    return v;
+    return buf;
+}
+
+/* The value stays on the stack while it is compared and named in the
+ * message: a string from an __index metamethod is anchored nowhere else. */
+int tt_l_optchoice(lua_State *L, int idx, const char *func, const char *key,
+                   const char *const choices[], int def)
+{
+    int t = lua_getfield(L, idx, key);
+    if (t == LUA_TNIL) { lua_pop(L, 1); return def; }
+    size_t len = 0;
+    const char *v = t == LUA_TSTRING ? lua_tolstring(L, -1, &len) : NULL;
+    for (int i = 0; v && choices[i]; i++)
+        if (strlen(choices[i]) == len && memcmp(v, choices[i], len) == 0) { lua_pop(L, 1); return i; }
+    luaL_Buffer b;
+    luaL_buffinit(L, &b);
+    for (int i = 0; choices[i]; i++) {
+        if (i) luaL_addstring(&b, choices[i + 1] ? ", " : " or ");
+        luaL_addchar(&b, '"');
+        luaL_addstring(&b, choices[i]);
+        luaL_addchar(&b, '"');
+    }
+    luaL_pushresult(&b);
+    if (v) return luaL_error(L, "%s: option '%s' must be %s (got \"%s\")", func, key, lua_tostring(L, -1), v);
+    return luaL_error(L, "%s: option '%s' must be %s (got a %s)", func, key, lua_tostring(L, -1),
+                      luaL_typename(L, -2));
 }
 
 int tt_l_optvec3(lua_State *L, int idx, const char *func, const char *key, double v[3])
@@ -166,6 +200,23 @@ void tt_l_closed(lua_State *L, const char *receiver, const char *tname)
     if (lua_getstack(L, 0, &ar) && lua_getinfo(L, "n", &ar) && ar.name)
         luaL_error(L, "%s:%s: the %s is closed", receiver, ar.name, tname);
     luaL_error(L, "%s: the object is closed", tname);
+}
+
+int tt_l_error(lua_State *L, const char *fmt, ...)
+{
+    char buf[512];
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(buf, sizeof buf, fmt, ap);
+    va_end(ap);
+    return luaL_error(L, "%s", buf);
+}
+
+const char *tt_l_numstr(char buf[32], double v)
+{
+    if (isnan(v)) snprintf(buf, 32, "nan");   /* not the sign-carrying "-nan" of 0/0 */
+    else snprintf(buf, 32, "%g", v);
+    return buf;
 }
 
 void tt_l_require(lua_State *L, const char *module)

@@ -18,7 +18,12 @@ double tt_l_optnum(lua_State *L, int idx, const char *func, const char *key, dou
 double tt_l_reqnum(lua_State *L, int idx, const char *func, const char *key);
 int tt_l_optint(lua_State *L, int idx, const char *func, const char *key, int def);
 int tt_l_optbool(lua_State *L, int idx, const char *func, const char *key, int def);
-const char *tt_l_optstr(lua_State *L, int idx, const char *func, const char *key, const char *def);
+/* A string option, or def when absent, copied into buf (n bytes; longer is
+ * an error) and returned; NULL when absent and def is NULL. An __index
+ * metamethod may return a fresh string that nothing anchors once popped,
+ * so the reader keeps no pointer into Lua. */
+const char *tt_l_optstr(lua_State *L, int idx, const char *func, const char *key, const char *def,
+                        char *buf, size_t n);
 /* Reads {x,y,z} at field key into v; returns 0 when the field is absent. */
 int tt_l_optvec3(lua_State *L, int idx, const char *func, const char *key, double v[3]);
 void tt_l_pushvec3(lua_State *L, const double v[3]);
@@ -37,6 +42,17 @@ void tt_l_memory_check(lua_State *L, const char *func, const char *what, double 
  * is closed") for a userdata whose engine object was freed by __gc or
  * __close; every method of a class checks its pointer through this. */
 void tt_l_closed(lua_State *L, const char *receiver, const char *tname);
+
+/* The index of string option KEY among the NULL-terminated choices (def
+ * when absent), else "FUNC: option 'KEY' must be "a", "b" or "c" (got ...)". */
+int tt_l_optchoice(lua_State *L, int idx, const char *func, const char *key,
+                   const char *const choices[], int def);
+
+/* Messages with numbers: lua_pushfstring and luaL_error know no %g, so
+ * tt_l_error raises a printf-formatted message, and tt_l_numstr gives a
+ * number as %g text ("nan" for any NaN) for a %s. */
+int tt_l_error(lua_State *L, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
+const char *tt_l_numstr(char buf[32], double v);
 
 /* Pushes require(module): the Lua half of a binding (policy in lua/ttail). */
 void tt_l_require(lua_State *L, const char *module);
