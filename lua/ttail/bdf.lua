@@ -789,6 +789,8 @@ function Reader:flutter()
     end
   end
   fdefaults[self.m] = list
+  -- the first density and Mach number are the model's m:flutter defaults
+  if list[1] then B.set_defaults(self.m, list[1]) end
 end
 
 -- ---- Reading: the driver -------------------------------------------------
@@ -1092,9 +1094,7 @@ local copy = require("ttail.util").plain
 -- and the position its error names is put back to the caller's.
 local CHUNK = "ttail.bdf.record"
 local model_mt
--- `args`, when given, turns the caller's arguments into the method's
--- (m:flutter takes the deck's defaults); `record` keeps what succeeded.
-local function wrap(methods, name, args, record)
+local function wrap(methods, name)
   local orig = methods[name]
   local call = load(("local m = ... return m:%s(select(2, ...))"):format(name), "=" .. CHUNK)
   local here = CHUNK .. ":1: "
@@ -1105,9 +1105,7 @@ local function wrap(methods, name, args, record)
       error(("m:%s: called on a %s, not a ttail.model (use m:%s)"):format(name, type(m), name), 2)
     end
     methods[name] = orig
-    local res
-    if args then res = table.pack(pcall(call, m, args(m, ...)))
-    else res = table.pack(pcall(call, m, ...)) end
+    local res = table.pack(pcall(call, m, ...))
     methods[name] = wrapper
     if not res[1] then
       local e = res[2]
@@ -1118,18 +1116,16 @@ local function wrap(methods, name, args, record)
       end
       error(e, 0)
     end
-    if record then
-      local d = defs[m]
-      if not d then d = {}; defs[m] = d end
-      d[#d + 1] = { kind = name, args = copy(table.pack(...)) }
-    end
+    local d = defs[m]
+    if not d then d = {}; defs[m] = d end
+    d[#d + 1] = { kind = name, args = copy(table.pack(...)) }
     return table.unpack(res, 2, res.n)
   end
   methods[name] = wrapper
 end
 
-return function(mod, methods, cards)
-  B.ttail, B.cards = mod, cards
+return function(mod, methods, cards, set_defaults)
+  B.ttail, B.cards, B.set_defaults = mod, cards, set_defaults
   mod.read_bdf = B.read
   methods.write_bdf = B.write
   methods.flutter_defaults = function(m, i)
@@ -1139,18 +1135,5 @@ return function(mod, methods, cards)
     if not l[i] then error(("m:flutter_defaults: %d is not 1 to %d"):format(i, #l), 2) end
     return copy(l[i]), #l
   end
-  for _, name in ipairs { "beam", "mass", "spring", "link", "clamp", "surface" } do
-    wrap(methods, name, nil, true)
-  end
-  -- A deck's FLUTTER, FLFACT and MKAERO cards are the defaults of its
-  -- model's m:flutter: an option the caller gives wins, one it leaves out
-  -- comes from the deck (the first density and Mach number), and only then
-  -- from ttail.options.
-  wrap(methods, "flutter", function(m, opts, ...)
-    local l = fdefaults[m]
-    if not l or (opts ~= nil and type(opts) ~= "table") then return opts, ... end
-    local merged = copy(l[1])
-    for k, v in pairs(opts or {}) do merged[k] = v end
-    return merged, ...
-  end)
+  for _, name in ipairs { "beam", "mass", "spring", "link", "clamp", "surface" } do wrap(methods, name) end
 end

@@ -105,11 +105,12 @@ static int l_cards(lua_State *L)
 
 void tt_l_bdf_open(lua_State *L, int mod)
 {
-    tt_l_require(L, "ttail.bdf");   /* lua/ttail/bdf.lua: install(mod, methods, cards) */
+    tt_l_require(L, "ttail.bdf");   /* lua/ttail/bdf.lua: install(mod, methods, cards, set_defaults) */
     lua_pushvalue(L, mod);
     luaL_getmetatable(L, TT_MODEL_MT);
     lua_getfield(L, -1, "methods");
     lua_remove(L, -2);
     lua_pushcfunction(L, l_cards);
-    lua_call(L, 3, 0);
+    lua_pushcfunction(L, tt_l_flutter_set_defaults);
+    lua_call(L, 4, 0);
 }

@@ -280,6 +280,62 @@ static int flutter_dlm(lua_State *L) { return flutter_doublet(L, 0); }
 static int flutter_aim(lua_State *L) { return flutter_doublet(L, TT_TTERMS_AIM); }
 static int flutter_csir(lua_State *L) { return flutter_doublet(L, TT_TTERMS_CSIR); }
 
+/* The models' own flutter defaults (a deck's FLUTTER cards), weakly keyed
+ * by the model userdata. */
+#define DEFAULTS_KEY "ttail.flutter.defaults"
+
+static void push_defaults_table(lua_State *L)
+{
+    if (lua_getfield(L, LUA_REGISTRYINDEX, DEFAULTS_KEY) != LUA_TTABLE) {
+        lua_pop(L, 1);
+        lua_newtable(L);
+        lua_createtable(L, 0, 1);
+        lua_pushliteral(L, "k");
+        lua_setfield(L, -2, "__mode");
+        lua_setmetatable(L, -2);
+        lua_pushvalue(L, -1);
+        lua_setfield(L, LUA_REGISTRYINDEX, DEFAULTS_KEY);
+    }
+}
+
+int tt_l_flutter_set_defaults(lua_State *L)
+{
+    tt_l_checkmodel(L, 1);
+    luaL_checktype(L, 2, LUA_TTABLE);
+    push_defaults_table(L);
+    lua_pushvalue(L, 1);
+    lua_pushvalue(L, 2);
+    lua_rawset(L, -3);
+    return 0;
+}
+
+/* Copies every field of the table at src into the table on top. */
+static void overlay(lua_State *L, int src)
+{
+    lua_pushnil(L);
+    while (lua_next(L, src)) {
+        lua_pushvalue(L, -2);
+        lua_insert(L, -2);
+        lua_rawset(L, -4);
+    }
+}
+
+/* Replaces the options at 2 by the model's defaults overlaid with them:
+ * an option the caller gives wins, one it leaves out comes from the model,
+ * and only then from ttail.options. */
+static void apply_model_defaults(lua_State *L)
+{
+    push_defaults_table(L);
+    lua_pushvalue(L, 1);
+    if (lua_rawget(L, -2) != LUA_TTABLE) { lua_settop(L, 2); return; }
+    int defaults = lua_gettop(L);
+    lua_newtable(L);
+    overlay(L, defaults);
+    overlay(L, 2);
+    lua_replace(L, 2);
+    lua_settop(L, 2);
+}
+
 /* m:flutter{method = ...}: the method's function, called from C. */
 static int m_flutter(lua_State *L)
 {
@@ -287,6 +343,7 @@ static int m_flutter(lua_State *L)
     if (lua_isnoneornil(L, 2)) { lua_settop(L, 1); lua_newtable(L); }
     if (!lua_istable(L, 2)) luaL_error(L, "m:flutter: options must be a table (got %s)", luaL_typename(L, 2));
     lua_settop(L, 2);
+    apply_model_defaults(L);
     char name[64];
     tt_l_optstr(L, 2, "m:flutter", "method", tt_l_option_str(L, "method"), name, sizeof name);
     const tt_l_method *mt = tt_l_method_find(name);

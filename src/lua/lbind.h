@@ -19,6 +19,9 @@ void tt_l_bdf_open(lua_State *L, int mod);       /* ttail.read_bdf, m:write_bdf 
 void tt_l_struct_methods(lua_State *L);          /* m:beam, m:mass, m:clamp, m:modes (l_struct.c) */
 void tt_l_aero_methods(lua_State *L);            /* m:surface, m:steady, m:boxes, m:aic, m:gaf (l_aero.c) */
 void tt_l_flutter_methods(lua_State *L);         /* m:flutter                    (l_flutter_model.c) */
+/* m:flutter's own defaults for model 1 from table 2 (l_flutter_model.c);
+ * the bulk-data reader sets a deck's FLUTTER cards there. */
+int tt_l_flutter_set_defaults(lua_State *L);
 void tt_l_uvlm_methods(lua_State *L);            /* m:statespace                 (l_uvlm.c) */
 void tt_l_csir_methods(lua_State *L);            /* m:_steady_gforce (tests)     (l_csir.c) */
 
