@@ -3,14 +3,16 @@
 local t = require("ttail.tap").new()
 
 -- A rigid wing on a node with heave and pitch springs: two rigid modes.
-local function hub_wing()
+-- z lifts the whole model (the cache tests keep it off the floor plane).
+local function hub_wing(z)
+  z = z or 0
   local m = ttail.model{ bref = 0.5 }
-  m:node{ "hub", at = { 0.25, 0, 0 } }
+  m:node{ "hub", at = { 0.25, 0, z } }
   m:mass{ at = "hub", mass = 10, inertia = { 1, 2, 3, 0, 0, 0 } }
   m:spring{ at = "hub", k = { 0, 0, 1000, 0, 500, 0 } }
   m:clamp("hub", "1246")
-  m:surface{ "wing", le = { { 0, -2, 0 }, { 0, 2, 0 } }, chord = { 1, 1 }, nspan = 16, nchord = 4,
-    structure = "hub", pivot = { 0.25, 0, 0 } }
+  m:surface{ "wing", le = { { 0, -2, z }, { 0, 2, z } }, chord = { 1, 1 }, nspan = 16, nchord = 4,
+    structure = "hub", pivot = { 0.25, 0, z } }
   return m
 end
 local m = hub_wing()
@@ -40,20 +42,15 @@ t:ok(hi * ah * ah < 0, "heave damping: Im Q11 < 0 (force opposes velocity)")
 -- above the floor plane and its tail is off the hub, so that the floor
 -- toggle and the edit below each move Q(1,2) by a large, known amount: a
 -- stale cache cannot pass on rounding.
+local function add_canard(c)
+  c:surface{ "canard", le = { { -3, -1, 1.2 }, { -3, 1, 1.2 } }, chord = { 0.5, 0.5 }, nspan = 8,
+    nchord = 2, structure = "hub" }
+end
 local function cache_model(with_canard)
-  local c = ttail.model{ bref = 0.5 }
-  c:node{ "hub", at = { 0.25, 0, 1 } }
-  c:mass{ at = "hub", mass = 10, inertia = { 1, 2, 3, 0, 0, 0 } }
-  c:spring{ at = "hub", k = { 0, 0, 1000, 0, 500, 0 } }
-  c:clamp("hub", "1246")
-  c:surface{ "wing", le = { { 0, -2, 1 }, { 0, 2, 1 } }, chord = { 1, 1 }, nspan = 16, nchord = 4,
-    structure = "hub", pivot = { 0.25, 0, 1 } }
+  local c = hub_wing(1)
   c:surface{ "tail", le = { { 4, -1, 1.5 }, { 4, 1, 1.5 } }, chord = { 1, 1 }, nspan = 40, nchord = 8,
     structure = "hub" }
-  if with_canard then
-    c:surface{ "canard", le = { { -3, -1, 1.2 }, { -3, 1, 1.2 } }, chord = { 0.5, 0.5 }, nspan = 8,
-      nchord = 2, structure = "hub" }
-  end
+  if with_canard then add_canard(c) end
   return c
 end
 local function rel(x, y) return math.abs(x - y) / math.abs(y) end
@@ -71,8 +68,7 @@ local Qf = big:gaf{ k = 0.1, nmodes = 2, mach = 0.3, floor = true }:get(1, 2)
 local Qf_fresh = cache_model(false):gaf{ k = 0.1, nmodes = 2, mach = 0.3, floor = true }:get(1, 2)
 t:ok(rel(Qf, a) > 0.01 and rel(Qf, Qf_fresh) < 1e-12,
   ("the floor toggle is part of the cache key (Q12 %.6g without, %.6g with)"):format(a, Qf))
-big:surface{ "canard", le = { { -3, -1, 1.2 }, { -3, 1, 1.2 } }, chord = { 0.5, 0.5 }, nspan = 8,
-  nchord = 2, structure = "hub" }
+add_canard(big)
 local edited = big:gaf{ k = 0.1, nmodes = 2, mach = 0.3 }:get(1, 2)
 local fresh = cache_model(true):gaf{ k = 0.1, nmodes = 2, mach = 0.3 }:get(1, 2)
 t:ok(rel(edited, a) > 0.01 and rel(edited, fresh) < 1e-12,
