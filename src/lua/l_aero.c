@@ -12,19 +12,6 @@
 #include "aero/aero.h"
 #include "structure/structure.h"
 
-/* ---- option readers shared by the aerodynamic bindings ---- */
-
-double tt_l_optrange(lua_State *L, int idx, const char *func, const char *key, double def,
-                     double lo, double hi, const char *unit)
-{
-    double v = tt_l_optnum(L, idx, func, key, def);
-    if (!(isfinite(v) && v >= lo && v <= hi))
-        tt_l_error(L, "%s: option '%s' must be in [%g, %g]%s (got %g)", func, key, lo, hi,
-                           unit, v);
-    return v;
-}
-
-
 /* An angle in degrees where the linearised methods apply. */
 static double check_angle(lua_State *L, const char *func, const char *what, double v)
 {

@@ -18,16 +18,6 @@
  * and may close the model, so the bindings read all their arguments first
  * and then take the model again with tt_l_checkmodel. */
 
-void tt_l_checkname(lua_State *L, int idx, const char *func, const char *what, char *buf, size_t n)
-{
-    size_t len;
-    const char *s = lua_tolstring(L, idx, &len);
-    if (!s) luaL_error(L, "%s: %s must be a string", func, what);
-    if (strlen(s) != len) luaL_error(L, "%s: %s must not contain a NUL byte", func, what);
-    if (len >= n) luaL_error(L, "%s: %s is longer than %d characters", func, what, (int)n - 1);
-    memcpy(buf, s, len + 1);
-}
-
 /* Option key as a number: NaN is never a value; math.huge only where it
  * means rigid (inf set). def is returned when absent and not required. */
 static double num_opt(lua_State *L, int idx, const char *func, const char *key, double def, int required,

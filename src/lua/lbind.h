@@ -72,10 +72,6 @@ struct tt_modes *tt_l_model_modes(lua_State *L, tt_model *m, int nmodes, const c
 #define TT_L_COUNT_MAX 1000     /* nspan, nchord of one surface */
 #define TT_L_WAKE_MAX 100.0     /* UVLM wake length [chords] */
 
-/* Number option KEY (def when absent), finite and in [lo, hi], else
- * "FUNC: option 'KEY' must be in [lo, hi]UNIT (got v)" (l_aero.c). */
-double tt_l_optrange(lua_State *L, int idx, const char *func, const char *key, double def,
-                     double lo, double hi, const char *unit);
 
 /* The incidence option of an analysis (l_aero.c): one angle per surface
  * [deg], owned by a userdata left on the stack. The model is at stack index
@@ -98,12 +94,6 @@ int tt_l_gaf_push(lua_State *L, struct tt_cmat **Q, int nk, int single);
  * of the model's box count do not fit (l_aero.c). */
 void tt_l_aic_memory(lua_State *L, const char *func, const tt_model *m, int nmat);
 
-/* Copies the Lua string at idx into buf (n bytes) for an engine name:
- * raises "FUNC: WHAT must not contain a NUL byte" (C would cut the name
- * there) or "... is longer than N characters" (l_struct.c). Copying also
- * keeps a string that an __index metamethod returned from being collected
- * while it is in use. */
-void tt_l_checkname(lua_State *L, int idx, const char *func, const char *what, char *buf, size_t n);
 
 /* Release function of a box (lutil.h) that owns a tt_modes (l_struct.c). */
 void tt_l_modes_release(void *slot);

@@ -116,6 +116,26 @@ int tt_l_optchoice(lua_State *L, int idx, const char *func, const char *key,
                       luaL_typename(L, -2));
 }
 
+double tt_l_optrange(lua_State *L, int idx, const char *func, const char *key, double def,
+                     double lo, double hi, const char *unit)
+{
+    double v = tt_l_optnum(L, idx, func, key, def);
+    if (!(isfinite(v) && v >= lo && v <= hi))
+        tt_l_error(L, "%s: option '%s' must be in [%g, %g]%s (got %g)", func, key, lo, hi,
+                           unit, v);
+    return v;
+}
+
+void tt_l_checkname(lua_State *L, int idx, const char *func, const char *what, char *buf, size_t n)
+{
+    size_t len;
+    const char *s = lua_tolstring(L, idx, &len);
+    if (!s) luaL_error(L, "%s: %s must be a string", func, what);
+    if (strlen(s) != len) luaL_error(L, "%s: %s must not contain a NUL byte", func, what);
+    if (len >= n) luaL_error(L, "%s: %s is longer than %d characters", func, what, (int)n - 1);
+    memcpy(buf, s, len + 1);
+}
+
 int tt_l_optvec3(lua_State *L, int idx, const char *func, const char *key, double v[3])
 {
     field(L, idx, key);

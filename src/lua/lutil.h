@@ -48,6 +48,18 @@ void tt_l_closed(lua_State *L, const char *receiver, const char *tname);
 int tt_l_optchoice(lua_State *L, int idx, const char *func, const char *key,
                    const char *const choices[], int def);
 
+/* Number option KEY (def when absent), finite and in [lo, hi], else
+ * "FUNC: option 'KEY' must be in [lo, hi]UNIT (got v)". */
+double tt_l_optrange(lua_State *L, int idx, const char *func, const char *key, double def,
+                     double lo, double hi, const char *unit);
+
+/* Copies the Lua string at idx into buf (n bytes) for an engine name:
+ * raises "FUNC: WHAT must not contain a NUL byte" (C would cut the name
+ * there) or "... is longer than N characters". Copying also
+ * keeps a string that an __index metamethod returned from being collected
+ * while it is in use. */
+void tt_l_checkname(lua_State *L, int idx, const char *func, const char *what, char *buf, size_t n);
+
 /* Messages with numbers: lua_pushfstring and luaL_error know no %g, so
  * tt_l_error raises a printf-formatted message, and tt_l_numstr gives a
  * number as %g text ("nan" for any NaN) for a %s. */
