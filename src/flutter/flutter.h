@@ -8,6 +8,7 @@
 #include <complex.h>
 #include "core/error.h"
 #include "core/linalg.h"
+#include "core/progress.h"
 #include "core/qtab.h"
 
 /* One tracked mode along the speed sweep. */
@@ -90,8 +91,7 @@ typedef struct tt_flutter_opts {
     double vtol;                /* relative speed tolerance of refined crossings (1e-4) */
     double ktol;                /* k iteration tolerance (1e-7, relative) */
     int maxit;                  /* root iterations (default 60) */
-    void (*progress)(void *ctx, int done, int total);
-    void *pctx;
+    tt_progress progress;       /* reported per speed or per k */
 } tt_flutter_opts;
 
 void tt_flutter_opts_init(tt_flutter_opts *o);

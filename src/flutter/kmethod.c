@@ -182,7 +182,7 @@ int tt_flutter_ksweep(tt_flutter_ws *w, tt_flutter_result *r, tt_err *err)
         }
         tt_track_assign(score, n, n, assign, used);
         for (int j = 0; j < n; j++) store(w, r, j, i, assign[j], k);
-        if (o->progress) o->progress(o->pctx, i + 1, nk);
+        tt_progress_report(&o->progress, "k sweep", i + 1, nk);
         TT_CHECK_INTERRUPT(err);
     }
     for (int j = 0; j < n; j++) {

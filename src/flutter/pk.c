@@ -251,7 +251,7 @@ int tt_flutter_vsweep(tt_flutter_ws *w, tt_flutter_result *r, tt_err *err)
             claimed[j] = rt.p;
             store(r, j, iv, &rt);
         }
-        if (o->progress) o->progress(o->pctx, iv + 1, o->nV);
+        tt_progress_report(&o->progress, "speeds", iv + 1, o->nV);
     }
     for (int j = 0; j < n; j++)
         for (int iv = 0; iv + 1 < o->nV; iv++)

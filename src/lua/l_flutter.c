@@ -470,29 +470,6 @@ void tt_l_flutter_damping(lua_State *L, int opt, const char *func, tt_flutter_da
     lua_pop(L, 1);
 }
 
-/* ---- progress bar: only for a terminal and only when it takes a while ---- */
-
-typedef struct { double t0; int shown, tty; } progress_state;
-
-static double now(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return ts.tv_sec + 1e-9 * ts.tv_nsec;
-}
-
-static void progress(void *ctx, int done, int total)
-{
-    progress_state *s = ctx;
-    if (!s->tty || (!s->shown && now() - s->t0 < 0.5)) return;
-    int w = 40, fill = total > 0 ? done * w / total : w;
-    fprintf(stderr, "\rflutter [%.*s%*s] %3d%%", fill, "########################################",
-            w - fill, "", total > 0 ? 100 * done / total : 100);
-    s->shown = 1;
-    if (done >= total) { fputs("\n", stderr); s->shown = 0; s->t0 = now(); }
-    fflush(stderr);
-}
-
 /* ---- the common solve ---- */
 
 int tt_l_flutter_run(lua_State *L, const char *func, const tt_flutter_sys *sys0,
@@ -514,11 +491,10 @@ int tt_l_flutter_run(lua_State *L, const char *func, const tt_flutter_sys *sys0,
         if (tt_flutter_damping_apply(d, sys.M, sys.K, &C, &KI, &err)) tt_l_fail(L, func, &err);
         if (d->structural) sys.KI = D; else sys.C = D;
     }
-    progress_state ps = { now(), 0, show_progress && isatty(fileno(stderr)) };
-    o.progress = progress;
-    o.pctx = &ps;
+    tt_l_progress ps;
+    o.progress = tt_l_progress_start(&ps, func, show_progress);
     int rc = tt_flutter_solve(&sys, &o, out, &err);
-    if (ps.shown) fputs("\n", stderr);
+    tt_l_progress_end(&ps);
     return rc ? tt_l_fail(L, func, &err) : 0;
 }
 

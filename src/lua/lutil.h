@@ -6,6 +6,7 @@
 #include <lua.h>
 #include <lauxlib.h>
 #include "core/error.h"
+#include "core/progress.h"
 
 /* Raise "FUNC: unknown option 'KEY'" when the table at idx has a string key
  * that is not in the NULL-terminated list `known` (non-string keys are
@@ -109,5 +110,13 @@ void tt_l_newclass(lua_State *L, const char *tname, const luaL_Reg *meta, const 
  *     tt_qtab **t = tt_l_newbox(L, qtab_release);
  * tt_l_modes_release (lbind.h) releases a tt_modes. */
 void *tt_l_newbox(lua_State *L, void (*release)(void *slot));
+
+/* A progress bar on stderr for an engine loop: drawn only when `show` is
+ * set, stderr is a terminal and the work has already taken 0.5 s, so short
+ * calls and scripts print nothing. Pass the returned tt_progress to the
+ * engine; call tt_l_progress_end when the call returns, error or not. */
+typedef struct tt_l_progress { double t0; int shown, tty; const char *label; } tt_l_progress;
+tt_progress tt_l_progress_start(tt_l_progress *s, const char *label, int show);
+void tt_l_progress_end(tt_l_progress *s);
 
 #endif
