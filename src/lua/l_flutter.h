@@ -55,4 +55,12 @@ int tt_l_flutter_run(lua_State *L, const char *func, const tt_flutter_sys *sys,
                      const tt_flutter_opts *o, const tt_flutter_damping *d, int show_progress,
                      tt_flutter_result **out);
 
+/* After a method's m:flutter pushed nret values (1: the result on top, else
+ * nil, message, returned as they are): the steady VLM of the run (model at
+ * 1, options at 2) gives r.CL {SURFACE = CL}, r.CL_htp (lift of the
+ * surfaces with a pivot over q times their area), r.incidence {SURFACE =
+ * deg, surfaces with a pivot}, r.aoa and, when note is given and an angle
+ * is not zero, r.note. Returns the number of results (l_flutter_model.c). */
+int tt_l_flutter_annotate(lua_State *L, int nret, const char *func, const char *note);
+
 #endif

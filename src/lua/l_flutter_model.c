@@ -2,7 +2,8 @@
  * modes of the structure (M = I, K = diag(omega^2)) and doublet-lattice
  * GAFs tabulated at the reduced frequencies kref, then the solvers of
  * src/flutter; "aim" and "csir" the same with the T-tail terms of tterms.h
- * added to the GAFs; "uvlm" is l_uvlm.c's. */
+ * added to the GAFs; "uvlm" is l_uvlm.c's. Every result carries the steady
+ * lift of the run (tt_l_flutter_annotate). */
 #include <stdio.h>
 #include <string.h>
 #include <lua.h>
@@ -21,11 +22,13 @@
 static int flutter_dlm(lua_State *L);
 static int flutter_aim(lua_State *L);
 static int flutter_csir(lua_State *L);
+static int gaf_dlm(lua_State *L);
+static void overlay(lua_State *L, int src);
 
 /* The one table of methods: m:flutter and m:gaf dispatch through it, and it
  * is ttail.methods (the REPL's method command and help read that). */
 static const tt_l_method methods[] = {
-    { "dlm", "doublet lattice", flutter_dlm, tt_l_gaf_dlm, TT_L_DLM_SOLVERS },
+    { "dlm", "doublet lattice", flutter_dlm, gaf_dlm, TT_L_DLM_SOLVERS },
     { "aim", "DLM with appended T-tail terms", flutter_aim, tt_l_gaf_aim, TT_L_DLM_SOLVERS },
     { "csir", "enhanced DLM", flutter_csir, tt_l_gaf_csir, TT_L_DLM_SOLVERS },
     { "uvlm", "linearised unsteady vortex lattice in discrete-time state space", tt_l_flutter_uvlm,
@@ -122,8 +125,10 @@ tt_modes *tt_l_model_modes(lua_State *L, tt_model *m, int nmodes, const char *fu
 typedef struct dlm_args {
     tt_l_flutter_args fa;
     int tmethod;                /* 0 for the standard DLM, else TT_TTERMS_AIM / TT_TTERMS_CSIR */
+    int junction;               /* JUNCTION_*: the geometry of the DLM part */
     tt_tterms_opts tto;
-    tt_aero_opts ao;            /* incidence array on the stack */
+    tt_aero_opts ao;            /* as run; incidence array on the stack */
+    tt_aero_opts geo;           /* the standard DLM's geometry (ao, or zero angles for "flat") */
     tt_flutter_damping damp;
     double rho;
     int nmodes;
@@ -134,13 +139,54 @@ static const char *tmethod_name(int tmethod)
     return tmethod == TT_TTERMS_AIM ? "aim" : tmethod == TT_TTERMS_CSIR ? "csir" : "dlm";
 }
 
+/* Junction models (ttail-methods(7) 7.2). For the doublet-lattice methods:
+ * "flat", the boxes without incidence and aoa (the small-angle frame: the
+ * standard DLM has no steady-load terms, so its GAFs do not change with the
+ * angles; aim and csir add the terms of the load in that frame); "extend",
+ * the standard DLM on the boxes rotated by incidence and aoa. The box
+ * geometry has no exact junction model. Read from the call only, not from
+ * the session: the rotated-geometry DLM is there only when asked for. */
+enum { JUNCTION_FLAT, JUNCTION_EXTEND, JUNCTION_EXACT };
+
+static int read_junction(lua_State *L, int idx, const char *func, int tmethod)
+{
+    static const char *const names[] = { "flat", "extend", "exact", NULL };
+    int j = tt_l_optchoice(L, idx, func, "junction", names, JUNCTION_FLAT);
+    if (j == JUNCTION_EXACT)
+        luaL_error(L, "%s: junction \"exact\" is not available for method \"%s\": the box geometry "
+                   "has no junction treatment (choices: \"flat\", \"extend\")", func, tmethod_name(tmethod));
+    if (j != JUNCTION_FLAT && tmethod)
+        luaL_error(L, "%s: method \"%s\" works in the small-angle frame: junction must be \"flat\" "
+                   "(got \"%s\")", func, tmethod_name(tmethod), names[j]);
+    return j;
+}
+
+/* The note of a standard-DLM result: why incidence and aoa do not move it. */
+#define DLM_FLAT_NOTE "the standard DLM has no steady-load terms: incidence and AoA change only the steady CL"
+#define DLM_EXTEND_NOTE "junction \"extend\": the standard DLM on the boxes rotated by incidence and AoA " \
+    "(geometry only, no steady-load terms)"
+
+/* o with its angles zeroed: the incidence array, all zeros, in a userdata
+ * left on the stack (the same cache key as a run at zero incidence). */
+static void zero_angles(lua_State *L, const tt_aero_opts *o, tt_aero_opts *flat)
+{
+    *flat = *o;
+    flat->aoa = 0;
+    if (o->nincidence > 0) {
+        double *z = lua_newuserdatauv(L, (size_t)o->nincidence * sizeof *z, 0);
+        memset(z, 0, (size_t)o->nincidence * sizeof *z);
+        flat->incidence = z;
+    }
+}
+
 /* Every option but the aerodynamic ones, which need the model. */
 static void read_dlm_args(lua_State *L, const char *func, dlm_args *a)
 {
     static const char *const known[] = { "method", "solver", "V", "rho", "altitude", "mach",
         "nmodes", "damping", "damping_as", "floor", "quadratic", "chordwise", "incidence", "aoa",
-        "kref", "interp", "nk", "vtol", "progress", "scheme", "sym", "cv", NULL };
+        "kref", "interp", "nk", "vtol", "progress", "scheme", "sym", "cv", "junction", NULL };
     tt_l_checkopts(L, 2, func, known, 0);
+    a->junction = read_junction(L, 2, func, a->tmethod);
     lua_getfield(L, 2, "cv");
     if (!lua_isnil(L, -1) && a->tmethod != TT_TTERMS_AIM)
         luaL_error(L, "%s: option 'cv' applies to method \"aim\" only", func);
@@ -177,6 +223,8 @@ static tt_model *model_and_aero(lua_State *L, const char *func, dlm_args *a)
 {
     int view = aero_options(L);
     tt_l_aero_opts(L, view, func, 1, &a->ao);
+    if (a->junction == JUNCTION_FLAT) zero_angles(L, &a->ao, &a->geo);
+    else a->geo = a->ao;
     tt_model *m = tt_l_checkmodel(L, 1);
     if (tt_aero_nsurfaces(m->aero) < 1) luaL_error(L, "%s: the model has no lifting surfaces", func);
     if (a->tmethod && a->ao.ysym)
@@ -211,7 +259,7 @@ static const tt_qtab *gaf_table(lua_State *L, tt_model *m, const tt_modes *md, c
     tt_qtab **tab = tt_l_flutter_newtable(L);
     tt_err err = { 0 };
     int rc = a->tmethod ? tt_tterms_gaf(m, md, n, a->fa.kref, nk, &a->ao, &a->tto, Q, &err)
-                        : tt_aero_gaf(m, md, n, a->fa.kref, nk, &a->ao, Q, &err);
+                        : tt_aero_gaf(m, md, n, a->fa.kref, nk, &a->geo, Q, &err);
     if (!rc) *tab = tt_qtab_alloc(n, nk, a->fa.kref, Q, a->fa.interp, &err);
     for (int i = 0; i < nk; i++) tt_cmat_free(Q[i]);
     if (rc || !*tab) {
@@ -247,8 +295,9 @@ static void describe(tt_flutter_result *r, const tt_model *m, const dlm_args *a)
                         " quadratic=%s chordwise=%s terms=bc(v0,grad,geom),kj(bound,chord,dv)%s",
                         quad ? "on" : "off", chord ? "on" : "off", quad ? ",quad" : "");
     else if (len < (int)cap)
-        len += snprintf(r->toggles + len, cap - len, " (quadratic=%s chordwise=%s: no effect on dlm)",
-                        quad ? "on" : "off", chord ? "on" : "off");
+        len += snprintf(r->toggles + len, cap - len, " junction=%s (quadratic=%s chordwise=%s: no effect on dlm)",
+                        a->junction == JUNCTION_FLAT ? "flat" : "extend", quad ? "on" : "off",
+                        chord ? "on" : "off");
     if (a->damp.kind && len < (int)cap)
         snprintf(r->toggles + len, cap - len, " damping=%s", a->damp.structural ? "structural" : "viscous");
 }
@@ -276,9 +325,105 @@ static int flutter_doublet(lua_State *L, int tmethod)
     return 1;
 }
 
-static int flutter_dlm(lua_State *L) { return flutter_doublet(L, 0); }
-static int flutter_aim(lua_State *L) { return flutter_doublet(L, TT_TTERMS_AIM); }
-static int flutter_csir(lua_State *L) { return flutter_doublet(L, TT_TTERMS_CSIR); }
+/* ---- the steady lift of a flutter result ---- */
+
+static void steady_release(void *slot)
+{
+    tt_steady **s = slot;
+    tt_steady_free(*s);
+    *s = NULL;
+}
+
+/* Sets field key of the result at r to the value on top (popped): the
+ * result's field table is its user value (l_flutter.c reads it). */
+static void set_field(lua_State *L, int r, const char *key)
+{
+    lua_getiuservalue(L, r, 1);
+    lua_insert(L, -2);
+    lua_setfield(L, -2, key);
+    lua_pop(L, 1);
+}
+
+int tt_l_flutter_annotate(lua_State *L, int nret, const char *func, const char *note)
+{
+    if (nret != 1) return nret;
+    int r = lua_gettop(L);
+    tt_aero_opts o;
+    int view = aero_options(L);
+    tt_l_aero_opts(L, view, func, 1, &o);
+    tt_model *m = tt_l_checkmodel(L, 1);
+    int ns = tt_aero_nsurfaces(m->aero);
+    /* the real influence matrix and its factors, as m:steady */
+    double nb = tt_aero_nboxes(m->aero);
+    tt_l_memory_check(L, func, "the vortex lattice matrices", 16.0 * nb * nb);
+    tt_steady **st = tt_l_newbox(L, steady_release);
+    tt_err err = { 0 };
+    if (tt_vlm_steady(m->aero, &o, 1, 2, st, &err)) return tt_l_fail(L, func, &err);   /* q = 1 */
+    double lift = 0, area = 0;
+    int angled = o.aoa != 0;
+    lua_createtable(L, 0, ns);
+    lua_createtable(L, 0, ns);
+    for (int i = 0; i < ns; i++) {
+        const tt_surface *s = tt_aero_surface(m->aero, i);
+        lua_pushnumber(L, (*st)->CL[i]);
+        lua_setfield(L, -3, s->name);
+        if (!s->has_pivot) continue;
+        lift += (*st)->lift[i];
+        area += (*st)->sarea[i];
+        angled |= o.incidence[i] != 0;
+        lua_pushnumber(L, o.incidence[i]);
+        lua_setfield(L, -2, s->name);
+    }
+    set_field(L, r, "incidence");
+    set_field(L, r, "CL");
+    if (area > 0) {
+        lua_pushnumber(L, lift / area);
+        set_field(L, r, "CL_htp");
+    }
+    lua_pushnumber(L, o.aoa);
+    set_field(L, r, "aoa");
+    if (note && angled) {
+        lua_pushstring(L, note);
+        set_field(L, r, "note");
+    }
+    lua_pushvalue(L, r);
+    return 1;
+}
+
+static int flutter_dlm(lua_State *L)
+{
+    int nret = flutter_doublet(L, 0);
+    int flat = read_junction(L, 2, "m:flutter", 0) == JUNCTION_FLAT;
+    return tt_l_flutter_annotate(L, nret, "m:flutter", flat ? DLM_FLAT_NOTE : DLM_EXTEND_NOTE);
+}
+static int flutter_aim(lua_State *L) { return tt_l_flutter_annotate(L, flutter_doublet(L, TT_TTERMS_AIM), "m:flutter", NULL); }
+static int flutter_csir(lua_State *L) { return tt_l_flutter_annotate(L, flutter_doublet(L, TT_TTERMS_CSIR), "m:flutter", NULL); }
+
+/* m:gaf{method = "dlm"}: l_aero.c's standard DLM, on the boxes of the
+ * junction model (7.2): with "flat" the angles, once checked, are set to
+ * zero in a copy of the options. */
+static int gaf_dlm(lua_State *L)
+{
+    const char *func = "m:gaf";
+    int flat = read_junction(L, 2, func, 0) == JUNCTION_FLAT;
+    if (flat) {
+        tt_aero_opts o;
+        tt_l_aero_opts(L, 2, func, 1, &o);
+    }
+    lua_newtable(L);
+    overlay(L, 2);
+    lua_pushnil(L);
+    lua_setfield(L, -2, "junction");
+    if (flat) {
+        lua_pushinteger(L, 0);
+        lua_setfield(L, -2, "incidence");
+        lua_pushinteger(L, 0);
+        lua_setfield(L, -2, "aoa");
+    }
+    lua_replace(L, 2);
+    lua_settop(L, 2);
+    return tt_l_gaf_dlm(L);
+}
 
 /* The models' own flutter defaults (a deck's FLUTTER cards), weakly keyed
  * by the model userdata. */
