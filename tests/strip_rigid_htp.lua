@@ -15,8 +15,9 @@ local ARs = { 4, 8, 12, 20 }
 
 local methods = {
   { "csir", {}, q12_inc = "converging", q12_aoa = "converging", t2 = "strip", q21_inc = "strip",
-    q21_aoa = "strip", q22 = "strip" },
-  { "aim", {}, q12_inc = "none", q12_aoa = "none", t2 = "none", q21_inc = "strip", q21_aoa = "cv", q22 = "strip" },
+    q21_aoa = "strip", q22 = "strip", t4 = "strip" },
+  { "aim", {}, q12_inc = "none", q12_aoa = "none", t2 = "none", q21_inc = "strip", q21_aoa = "cv", q22 = "strip",
+    t4 = "none" },
 }
 
 t:run("modes of the rigid HTP", function()
@@ -43,7 +44,7 @@ local function strip(a, c, b, h, xa)
   local G, S, bref = c * b ^ 3 / 12, b * c, c / 2
   local la = 7 * c ^ 2 / 16 - 3 * c * xa / 4
   return {
-    q12_inc = -a * G / bref, q12_aoa = -a * G * (1 + CR) / bref,
+    q12_inc = -a * (G + S * la) / bref, q12_aoa = -a * (G * (1 + CR) + S * la) / bref,
     q21_inc = a * (G * (1 + CR) + S * la) / bref, q21_aoa = a * (G + S * la) / bref,
     q22 = a * h * S, q22_quad = 0 }
 end
@@ -71,6 +72,32 @@ local function measured(m, name, extra, th1, th2)
     r["q22" .. suffix] = slope(P, M, 2, 2) / th2 ^ 2
   end
   return r
+end
+
+-- T4 alone (8.3): chordwise forces off leave of Im(Q12)/k the lateral force
+-- of the roll's vertical velocity across the chordwise bound vorticity,
+-- a S la / bref, 3/AR**2 of the rest: checked at AR 4, where it is largest.
+local function t4_check(meth)
+  local m = ttail.case("rigid_htp", { AR = 4 })
+  local md = m:modes { n = 2 }
+  local _, r1 = md:shape(1, "fin_tip")
+  local _, r2 = md:shape(2, "fin_tip")
+  local a = (m:steady { incidence = d }.CL.htp - m:steady { incidence = -d }.CL.htp) / (2 * d * rad)
+  local function Q(ang)
+    local o = { method = meth[1], k = k, nmodes = 2, incidence = ang, chordwise = false }
+    for kk, v in pairs(meth[2]) do o[kk] = v end
+    local _, im = m:gaf(o):get(1, 2)
+    return im
+  end
+  local got = (Q(d) - Q(-d)) / (2 * d * rad) / k / (r1[3] * r2[1])
+  local c, b = 2, 8
+  local want = -a * b * c * (7 * c ^ 2 / 16 - 3 * c * 0.5 / 4) / (c / 2)
+  if meth.t4 == "strip" then
+    t:near(got, want, 0.10, meth[1] .. ": Im(Q12)/k without chordwise forces (T4) within 10 % of strip theory at AR 4")
+  else
+    t:near(got, 0, 1e-9 * math.abs(want), meth[1] .. ": no T4 term (8.7)", true)
+  end
+  print(("# %s: T4 at AR 4: %.4g, strip theory %.4g"):format(meth[1], got, want))
 end
 
 local results = {}   -- [method][AR] = { measured, strip, a }
@@ -136,5 +163,6 @@ for _, meth in ipairs(methods) do
     local dT2 = r20.q12_aoa - r20.q12_inc
     t:near(dT2, s20.q12_aoa - s20.q12_inc, 0.10, name .. ": Im(Q12)/k, AoA minus incidence (T2) within 10 % at AR 20")
   end
+  t4_check(meth)
 end
 t:done()
