@@ -74,9 +74,9 @@ is "$rc:$(printf '%s\n' "$out" | sed -n '1p;3p' | tr '\n' ' ')" "0:own demo mine
 like "$out" "^ttail.model 'mine'" "case NAME prints the model"
 
 out=$(printf 'case nosuch\ncase "demo\nca /etc/passwd\n' | TTAIL_PATH=$tmp/cases "$T" -i 2>&1); rc=$?
-is "$rc:$out" "$(printf '%s\n' "1:ttail: case: no case 'nosuch' (available: canonical_ttail, demo, empty, goland, hale, windtunnel_ttail)" \
+is "$rc:$out" "$(printf '%s\n' "1:ttail: case: no case 'nosuch' (available: canonical_ttail, demo, empty, goland, hale, rigid_htp, windtunnel_ttail)" \
     'ttail: case: unterminated quote in "demo' \
-    "ttail: case: '/etc/passwd' is not a case name (available: canonical_ttail, demo, empty, goland, hale, windtunnel_ttail)")" \
+    "ttail: case: '/etc/passwd' is not a case name (available: canonical_ttail, demo, empty, goland, hale, rigid_htp, windtunnel_ttail)")" \
     "case errors: one line each, no internal paths, the cases listed"
 out=$(printf 'case "demo"\nm.name\n' | TTAIL_PATH=$tmp/cases "$T" -i 2>&1)
 like "$out" "mine" "case \"NAME\" is the command, not a Lua call"

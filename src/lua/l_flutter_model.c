@@ -401,7 +401,8 @@ static int flutter_csir(lua_State *L) { return tt_l_flutter_annotate(L, flutter_
 
 /* m:gaf{method = "dlm"}: l_aero.c's standard DLM, on the boxes of the
  * junction model (7.2): with "flat" the angles, once checked, are set to
- * zero in a copy of the options. */
+ * zero in a copy of the options. The copy has the options' own keys (for
+ * the strict check) and reads anything else through them. */
 static int gaf_dlm(lua_State *L)
 {
     const char *func = "m:gaf";
@@ -412,6 +413,10 @@ static int gaf_dlm(lua_State *L)
     }
     lua_newtable(L);
     overlay(L, 2);
+    lua_createtable(L, 0, 1);
+    lua_pushvalue(L, 2);
+    lua_setfield(L, -2, "__index");
+    lua_setmetatable(L, -2);
     lua_pushnil(L);
     lua_setfield(L, -2, "junction");
     if (flat) {
