@@ -52,7 +52,7 @@ end
 -- The same slopes from a method's GAFs.
 local function measured(m, name, extra, th1, th2)
   local function Q(key, ang, quad)
-    local o = { method = name, k = k, nmodes = 2, [key] = ang, quadratic = quad }
+    local o = { method = name, k = k, nmodes = 2, [key] = ang, quadratic = quad, floor = false }
     for kk, v in pairs(extra) do o[kk] = v end
     return m:gaf(o)
   end
@@ -82,9 +82,10 @@ local function t4_check(meth)
   local md = m:modes { n = 2 }
   local _, r1 = md:shape(1, "fin_tip")
   local _, r2 = md:shape(2, "fin_tip")
-  local a = (m:steady { incidence = d }.CL.htp - m:steady { incidence = -d }.CL.htp) / (2 * d * rad)
+  local a = (m:steady { incidence = d, floor = false }.CL.htp - m:steady { incidence = -d, floor = false }.CL.htp)
+    / (2 * d * rad)
   local function Q(ang)
-    local o = { method = meth[1], k = k, nmodes = 2, incidence = ang, chordwise = false }
+    local o = { method = meth[1], k = k, nmodes = 2, incidence = ang, chordwise = false, floor = false }
     for kk, v in pairs(meth[2]) do o[kk] = v end
     local _, im = m:gaf(o):get(1, 2)
     return im
@@ -106,7 +107,8 @@ for _, AR in ipairs(ARs) do
   local md = m:modes { n = 2 }
   local _, r1 = md:shape(1, "fin_tip")
   local _, r2 = md:shape(2, "fin_tip")
-  local a = (m:steady { incidence = d }.CL.htp - m:steady { incidence = -d }.CL.htp) / (2 * d * rad)
+  local a = (m:steady { incidence = d, floor = false }.CL.htp - m:steady { incidence = -d, floor = false }.CL.htp)
+    / (2 * d * rad)
   local s = strip(a, 2, 2 * AR, 6, 0.5)
   for _, meth in ipairs(methods) do
     results[meth[1]] = results[meth[1]] or {}
@@ -162,6 +164,11 @@ for _, meth in ipairs(methods) do
     -- tilted with the free stream, alpha times the roll damping
     local dT2 = r20.q12_aoa - r20.q12_inc
     t:near(dT2, s20.q12_aoa - s20.q12_inc, 0.10, name .. ": Im(Q12)/k, AoA minus incidence (T2) within 10 % at AR 20")
+  end
+  if meth.q21_aoa == "strip" then
+    -- the incidence-only term of Q21 (8.4): the circulation following the airspeed
+    t:near(r20.q21_inc - r20.q21_aoa, s20.q21_inc - s20.q21_aoa, 0.10,
+      name .. ": Im(Q21)/k, incidence minus AoA (circulation following the airspeed) within 10 % at AR 20")
   end
   t4_check(meth)
 end
