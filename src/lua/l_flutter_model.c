@@ -295,7 +295,8 @@ static void describe(tt_flutter_result *r, const tt_model *m, const dlm_args *a)
                         " quadratic=%s chordwise=%s terms=bc(v0,grad,geom),kj(bound,chord,dv)%s",
                         quad ? "on" : "off", chord ? "on" : "off", quad ? ",quad" : "");
     else if (len < (int)cap)
-        len += snprintf(r->toggles + len, cap - len, " junction=%s (quadratic=%s chordwise=%s: no effect on dlm)",
+        len += snprintf(r->toggles + len, cap - len,
+                        " junction=%s (quadratic=%s chordwise=%s: no effect on dlm)",
                         a->junction == JUNCTION_FLAT ? "flat" : "extend", quad ? "on" : "off",
                         chord ? "on" : "off");
     if (a->damp.kind && len < (int)cap)
@@ -396,8 +397,14 @@ static int flutter_dlm(lua_State *L)
     int flat = read_junction(L, 2, "m:flutter", 0) == JUNCTION_FLAT;
     return tt_l_flutter_annotate(L, nret, "m:flutter", flat ? DLM_FLAT_NOTE : DLM_EXTEND_NOTE);
 }
-static int flutter_aim(lua_State *L) { return tt_l_flutter_annotate(L, flutter_doublet(L, TT_TTERMS_AIM), "m:flutter", NULL); }
-static int flutter_csir(lua_State *L) { return tt_l_flutter_annotate(L, flutter_doublet(L, TT_TTERMS_CSIR), "m:flutter", NULL); }
+static int flutter_aim(lua_State *L)
+{
+    return tt_l_flutter_annotate(L, flutter_doublet(L, TT_TTERMS_AIM), "m:flutter", NULL);
+}
+static int flutter_csir(lua_State *L)
+{
+    return tt_l_flutter_annotate(L, flutter_doublet(L, TT_TTERMS_CSIR), "m:flutter", NULL);
+}
 
 /* m:gaf{method = "dlm"}: l_aero.c's standard DLM, on the boxes of the
  * junction model (7.2): with "flat" the angles, once checked, are set to
