@@ -3,6 +3,10 @@
 -- with fin torsion above fin bending, for both T-tail methods; the standard
 -- DLM gives one speed for all. Floor on (the fin stands on the tunnel
 -- wall), first three modes, 2.1 % damping each, rho = 1.0757 kg/m3.
+-- csir at -6 deg: the fin-bending branch's hump stays just below zero
+-- damping (g = -0.008 near 65 m/s; +0.063 at -5 deg), so its flutter moves
+-- to another crossing, 118.6 m/s at 5.2 Hz: still falling with incidence,
+-- but far above the paper's range there.
 local t = require("ttail.tap").new()
 local w = ttail.case("windtunnel_ttail")
 local incidences = { -6, -2, 2, 6, 10 }
