@@ -47,12 +47,143 @@ local function sample(len, n)
   return idx
 end
 
+-- ---- what produced a result ----
+
+-- The provenance of each result, weakly keyed by the result (filed by the
+-- C side of m:flutter through F.provenance and F.tag).
+local provenance = setmetatable({}, { __mode = "k" })
+
+local function copy(v)
+  if type(v) ~= "table" then return v end
+  local t = {}
+  for k, x in pairs(v) do t[k] = copy(x) end
+  return t
+end
+
+--- F.provenance(model, opts) -> table: what the run is given, taken before
+--- it starts: the case and its options (ttail.case records them), and the
+--- options the result itself does not report, from opts (which already
+--- holds the session's values) or else the session.
+function F.provenance(model, opts)
+  local session = ttail.options
+  local function get(k)
+    local v = opts[k]
+    if v == nil then v = session[k] end
+    return copy(v)
+  end
+  local loaded = ttail.case_of and ttail.case_of(model) or nil
+  local p = {
+    case = loaded and loaded.name or nil,
+    case_options = loaded and copy(loaded.options) or nil,
+    model = model.name,
+    incidence = get("incidence") or 0, aoa = get("aoa") or 0,
+    floor = get("floor"), quadratic = get("quadratic"), chordwise = get("chordwise"),
+    junction = opts.junction,
+  }
+  return p
+end
+
+--- F.tag(r, p): files p with r.
+function F.tag(r, p)
+  if p then provenance[r] = p end
+end
+
+-- A field of the result that some builds provide (r.CL_htp, r.note), or nil.
+local function field(r, k)
+  local ok, v = pcall(function() return r[k] end)
+  if ok and type(v) ~= "function" then return v end
+  return nil
+end
+
+local function onoff(v) return v and "on" or "off" end
+
+local function angle_text(v)
+  if type(v) == "number" then return ("%g deg"):format(v) end
+  if type(v) ~= "table" then return "0 deg" end
+  local keys = {}
+  for k in pairs(v) do keys[#keys + 1] = k end
+  table.sort(keys)
+  local out = {}
+  for _, k in ipairs(keys) do out[#out + 1] = ("%s %g deg"):format(k, v[k]) end
+  return #out > 0 and table.concat(out, ", ") or "0 deg"
+end
+
+local function options_text(t)
+  if type(t) ~= "table" then return "" end
+  local keys = {}
+  for k in pairs(t) do keys[#keys + 1] = k end
+  table.sort(keys)
+  local out = {}
+  for _, k in ipairs(keys) do out[#out + 1] = ("%s=%s"):format(k, tostring(t[k])) end
+  return table.concat(out, " ")
+end
+
+--- r:provenance() -> table: everything that produced r. Fields: case,
+--- case_options, model, method, solver, floor, quadratic, chordwise,
+--- incidence, aoa, junction ("default" when the method's own), rho, mach,
+--- bref, mesh, toggles, and CL_htp and note when the result has them.
+function methods.provenance(r)
+  check_self(r, "r:provenance")
+  local p = provenance[r] or {}
+  local t = copy(p)
+  t.method, t.solver, t.rho, t.mach, t.bref = r.method, r.solver, r.rho, r.mach, r.bref
+  t.mesh, t.toggles = r.mesh, r.toggles
+  t.incidence = field(r, "incidence") or t.incidence
+  t.aoa = field(r, "aoa") or t.aoa
+  t.junction = t.junction or "default"
+  t.CL_htp, t.note = field(r, "CL_htp"), field(r, "note")
+  return t
+end
+
+--- r:describe([sep]) -> text: the provenance on one line (sep "; " by
+--- default), for headers and plot titles.
+function methods.describe(r, sep)
+  check_self(r, "r:describe")
+  local t = methods.provenance(r)
+  local case = t.case or t.model or "model"
+  local co = options_text(t.case_options)
+  if co ~= "" then case = case .. " " .. co end
+  local parts = {
+    case, ("%s %s"):format(t.method, t.solver),
+    ("floor %s, quadratic %s, chordwise %s"):format(onoff(t.floor), onoff(t.quadratic), onoff(t.chordwise)),
+    ("incidence %s, aoa %g deg"):format(angle_text(t.incidence), tonumber(t.aoa) or 0),
+    "junction " .. t.junction,
+    ("rho %.5g kg/m3, Mach %.3g"):format(t.rho, t.mach),
+    "mesh " .. (t.mesh:match("^[^;]*") or t.mesh),
+  }
+  return table.concat(parts, sep or "; ")
+end
+
+-- The header lines of a file or the summary: "key value" pairs.
+local function header_lines(r)
+  local t = methods.provenance(r)
+  local lines = {
+    { "case", (t.case or t.model or "?") .. (t.case_options and next(t.case_options)
+        and " " .. options_text(t.case_options) or "") },
+    { "method", t.method }, { "solver", t.solver },
+    { "floor", onoff(t.floor) }, { "quadratic", onoff(t.quadratic) }, { "chordwise", onoff(t.chordwise) },
+    { "incidence", angle_text(t.incidence) }, { "aoa", ("%g deg"):format(tonumber(t.aoa) or 0) },
+    { "junction", t.junction },
+    { "rho", ("%.17g kg/m3"):format(t.rho) }, { "mach", ("%.17g"):format(t.mach) },
+    { "mesh", t.mesh }, { "toggles", t.toggles },
+  }
+  if t.CL_htp then lines[#lines + 1] = { "CL_htp", ("%.6g"):format(t.CL_htp) } end
+  if t.note then lines[#lines + 1] = { "note", tostring(t.note) } end
+  return lines
+end
+
 --- The summary printed by print(r): method, toggles, mesh, conditions,
 --- every crossing, then a compact V-g-f table per mode.
 function F.summary(r)
   local out = {}
   local function add(...) out[#out + 1] = string.format(...) end
   add("flutter: method %s, solver %s", r.method, r.solver)
+  local t = methods.provenance(r)
+  add("  case      %s", (t.case or t.model or "?") .. (t.case_options and next(t.case_options)
+    and " (" .. options_text(t.case_options) .. ")" or ""))
+  add("  session   floor %s, quadratic %s, chordwise %s; incidence %s, aoa %g deg; junction %s",
+    onoff(t.floor), onoff(t.quadratic), onoff(t.chordwise), angle_text(t.incidence),
+    tonumber(t.aoa) or 0, t.junction)
   if r.toggles ~= "" then add("  toggles   %s", r.toggles) end
   if r.mesh ~= "" then add("  mesh      %s", r.mesh) end
   add("  density   %.5g kg/m3, Mach %.3g, bref %.4g m; %d modes, %s", r.rho, r.mach, r.bref,
@@ -72,6 +203,8 @@ function F.summary(r)
       add("  %-5d %-24s %12.5g %11.5g %9.5f", p.mode, kind, p.speed, p.frequency, p.k)
     end
   end
+  if t.CL_htp then add("  CL_htp    %.5g", t.CL_htp) end
+  if t.note then add("  note      %s", tostring(t.note)) end
   if r.speed then
     add("  first flutter: mode %d at %.5g m/s, %.5g Hz, k = %.5f", r.mode, r.speed, r.frequency, r.k)
   end
@@ -132,6 +265,10 @@ local function csv(r, f)
   local ok, err = f:write(("# ttail flutter: method=%s solver=%s rho=%.17g mach=%.17g bref=%.17g\n"):format(
     r.method, r.solver, r.rho, r.mach, r.bref))
   if not ok then return nil, err end
+  for _, l in ipairs(header_lines(r)) do
+    ok, err = f:write(("# %s=%s\n"):format(l[1], (tostring(l[2]):gsub("\n", " "))))
+    if not ok then return nil, err end
+  end
   for _, p in ipairs(r.points) do
     ok, err = f:write(("# point mode=%d kind=%s restabilising=%s converged=%s speed=%.17g frequency=%.17g k=%.17g\n")
       :format(p.mode, p.kind, tostring(p.restabilising), tostring(p.converged), p.speed, p.frequency, p.k))
@@ -193,6 +330,12 @@ local function f06(r, file)
   local ksolver = is_k_solver(r)
   local title = ("1    TTAIL FLUTTER ANALYSIS (SI UNITS: M, KG, S; REFC = 2 BREF = %.6g M)"):format(2 * r.bref)
   local page = 0
+  -- what produced the numbers, once, ahead of the first page (readers look
+  -- for the FLUTTER SUMMARY blocks and skip it)
+  f:write("     TTAIL RUN\n")
+  for _, l in ipairs(header_lines(r)) do
+    f:write(("     %-10s = %s\n"):format(l[1]:upper(), (tostring(l[2]):gsub("\n", " "))))
+  end
   local function header(m)
     page = page + 1
     -- Nastran's page header: carriage control "1", the page number at the
@@ -372,7 +515,7 @@ function methods.plot(r, opts)
   end
   -- ttail.plot checks the options passed through; its errors name r:plot
   local ok, res, err = pcall(ttail.plot, {
-    title = opts.title or ("%s %s: %s"):format(r.method, r.solver, kind),
+    title = opts.title or ("%s: %s"):format(kind, methods.describe(r)),
     xlabel = ax[1], ylabel = ax[2], series = series,
     hlines = kind ~= "vf" and { 0 } or nil, labels = labels,
     term = opts.term, output = opts.output, size = opts.size, print = opts.print,

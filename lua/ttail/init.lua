@@ -1,5 +1,6 @@
 -- The Lua half of the ttail module: extends the table built in C.
 local M = ...
+local U = require("ttail.util")
 
 local function split_path(s)
   local dirs = {}
@@ -56,6 +57,26 @@ function M.case_opts(case, opts, spec)
   return opts
 end
 
+-- The case and options each model came from, weakly keyed by the model.
+local loaded = setmetatable({}, { __mode = "k" })
+
+--- ttail.case_of(model) -> {name=, options=} when ttail.case loaded it, else nil.
+function M.case_of(model)
+  local c = loaded[model]
+  if not c then return nil end
+  return { name = c.name, options = c.options and U.plain(c.options) }
+end
+
+--- ttail.command(TEXT): run REPL commands and Lua lines as the program
+--- does with piped input (ttail(1), COMMANDS); raises the first error.
+function M.command(text)
+  if type(text) ~= "string" then
+    error(("ttail.command: TEXT must be a string (got %s)"):format(type(text)), 2)
+  end
+  local ok, err = require("ttail.commands").batch(text, "=ttail.command")
+  if not ok then error(err, 0) end
+end
+
 --- Load cases/NAME.lua and return the model it returns (extra arguments are
 --- passed to the case chunk as `...`). Errors of the case are raised at the
 --- caller of ttail.case, named after the case, without positions inside the
@@ -75,6 +96,10 @@ function M.case(name, ...)
       local chunk, err = loadfile(path)
       if not chunk then error(err, 0) end
       local res = table.pack(pcall(chunk, ...))
+      if res[1] and res[2] ~= nil then
+        local o = select("#", ...) > 0 and (...) or nil
+        loaded[res[2]] = { name = name, options = type(o) == "table" and U.plain(o) or nil }
+      end
       if not res[1] then
         local msg = tostring(res[2]):gsub("^[^\n]-%.lua:%d+: ", "")
         if msg:sub(1, #name + 2) ~= name .. ": " then msg = name .. ": " .. msg end

@@ -578,11 +578,12 @@ static int l_gaf(lua_State *L)
     /* the name stays on the stack (index 3) while it is in use: it may come
      * from an __index metamethod and be anchored nowhere else */
     int t = lua_getfield(L, 2, "method");
-    if (t == LUA_TNIL) { lua_pop(L, 1); lua_pushliteral(L, "dlm"); }
+    if (t == LUA_TNIL) { lua_pop(L, 1); lua_pushstring(L, tt_l_option_str(L, "method")); }
     else if (t != LUA_TSTRING) luaL_error(L, "m:gaf: option 'method' must be a string");
     const tt_l_method *mt = tt_l_method_find(lua_tostring(L, 3));
     if (!mt) return tt_l_method_unknown(L, "m:gaf", lua_tostring(L, 3));
     lua_settop(L, 2);
+    tt_l_session_apply(L, 2, 0, mt->name);
     return mt->gaf(L);
 }
 

@@ -348,7 +348,8 @@ static int m_flutter(lua_State *L)
     tt_l_optstr(L, 2, "m:flutter", "method", tt_l_option_str(L, "method"), name, sizeof name);
     const tt_l_method *mt = tt_l_method_find(name);
     if (!mt) return tt_l_method_unknown(L, "m:flutter", name);
-    return mt->flutter(L);
+    tt_l_session_apply(L, 2, 1, name);
+    return tt_l_session_flutter(L, mt->flutter);
 }
 
 void tt_l_flutter_methods(lua_State *L)

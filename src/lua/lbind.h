@@ -51,6 +51,13 @@ int tt_l_gaf_uvlm(lua_State *L);                 /* (l_uvlm.c) */
  * the one table of session defaults when the key was cleared. */
 int tt_l_option_bool(lua_State *L, const char *key);
 const char *tt_l_option_str(lua_State *L, const char *key);
+/* Replaces the option table at idx by a copy with the session's analysis
+ * values (incidence, aoa, mach, nmodes; for m:flutter also V, rho or
+ * altitude, and junction for uvlm) where the table has none. */
+void tt_l_session_apply(lua_State *L, int idx, int flutter, const char *method);
+/* Runs the flutter function of a method on (model, options) at 1, 2 and
+ * records with the result what produced it (ttail.flutter's provenance). */
+int tt_l_session_flutter(lua_State *L, lua_CFunction run);
 
 /* The first nmodes modes of the model, owned by a userdata left on the
  * stack (l_flutter_model.c); NULL with nil, message pushed on a numerical
