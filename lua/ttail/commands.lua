@@ -1,15 +1,66 @@
 -- The REPL commands. This one table drives the REPL's `help`, its tab
 -- completion and the COMMANDS section of the man page (man/mkman.lua), so
 -- the three cannot disagree. Each command is a thin alias: `lua` names the
--- Lua that does the same thing, for pasting into scripts.
+-- Lua that does the same thing, for pasting into scripts. The same lines
+-- run in the REPL, from piped input, -e and ttail.command (C.batch).
+--
+-- The commands keep their results in globals: m (the model), r (the last
+-- flutter result), md (the last modes), sw (the last sweep), cmp (the last
+-- comparison).
 local ttail = require("ttail")
 
 local C = {}
 
+local function fail(fmt, ...) error(fmt:format(...), 0) end
+
+local function onoff(v) return v and "on" or "off" end
+
+-- A session value as the commands show it.
+local function value_text(key, v)
+  if v == nil then
+    if key == "junction" then return "default (the method's own)" end
+    if key == "nmodes" then return "default (the method's own)" end
+    return "unset"
+  end
+  if type(v) == "boolean" then return onoff(v) end
+  if key == "V" and v.from then return ("%g to %g step %g m/s"):format(v.from, v.to, v.step) end
+  if key == "V" then return ("%d speeds from %g to %g m/s"):format(#v, v[1], v[#v]) end
+  if key == "incidence" and type(v) == "table" then
+    local keys = {}
+    for k in pairs(v) do keys[#keys + 1] = k end
+    table.sort(keys)
+    local out = {}
+    for _, k in ipairs(keys) do out[#out + 1] = ("%s %g"):format(k, v[k]) end
+    return #out > 0 and table.concat(out, ", ") .. " deg" or "0 deg"
+  end
+  if key == "case_options" then
+    local keys = {}
+    for k in pairs(v) do keys[#keys + 1] = k end
+    table.sort(keys)
+    local out = {}
+    for _, k in ipairs(keys) do out[#out + 1] = ("%s=%s"):format(k, tostring(v[k])) end
+    return table.concat(out, " ")
+  end
+  local unit = ({ incidence = " deg", aoa = " deg", rho = " kg/m3", altitude = " m",
+                  memory_limit = " bytes" })[key] or ""
+  return ("%s%s"):format(type(v) == "number" and ("%.6g"):format(v) or tostring(v), unit)
+end
+
 local function show(key)
-  local v = ttail.options[key]
-  if type(v) == "boolean" then v = v and "on" or "off" end
-  print(("%s %s"):format(key, tostring(v)))
+  print(("%s %s"):format(key, value_text(key, ttail.options[key])))
+end
+
+-- ttail.options[key] = v with the session's message, without its position.
+local function set(key, v)
+  local ok, err = pcall(function() ttail.options[key] = v end)
+  if not ok then error((tostring(err):gsub("^[^\n]-:%d+: ", "")), 0) end
+end
+
+-- A number argument of command `name`, or an error naming it.
+local function number(name, what, s)
+  local v = tonumber(s)
+  if not v or v ~= v or math.abs(v) == math.huge then fail("%s: %s must be a number (got '%s')", name, what, s) end
+  return v
 end
 
 -- A session toggle: no argument shows the value, on/off sets it.
@@ -17,24 +68,40 @@ local function toggle(key)
   return function(arg)
     if arg ~= nil then
       local v = ({ on = true, off = false })[arg:lower()]
-      if v == nil then error(("%s: expected on or off (got '%s')"):format(key, arg), 0) end
-      ttail.options[key] = v
+      if v == nil then fail("%s: expected on or off (got '%s')", key, arg) end
+      set(key, v)
     end
     show(key)
   end
 end
 
 -- A session choice among fixed names.
-local function choose(key, names)
+local function choose(key, names, default_word)
   return function(arg)
     if arg ~= nil then
       local v = arg:lower()
-      local known = false
-      for _, n in ipairs(names) do known = known or n == v end
-      if not known then
-        error(("%s: expected %s (got '%s')"):format(key, table.concat(names, ", "), arg), 0)
+      if default_word and v == default_word then
+        set(key, nil)
+      else
+        local known = false
+        for _, n in ipairs(names) do known = known or n == v end
+        if not known then
+          fail("%s: expected %s (got '%s')", key, table.concat(names, ", ")
+            .. (default_word and ", " .. default_word or ""), arg)
+        end
+        set(key, v)
       end
-      ttail.options[key] = v
+    end
+    show(key)
+  end
+end
+
+-- A session number: no argument shows it.
+local function numeric(key, what, convert)
+  return function(arg)
+    if arg ~= nil then
+      local v = number(key, what, arg)
+      set(key, convert and convert(v) or v)
     end
     show(key)
   end
@@ -53,16 +120,14 @@ local function describe(list)
   return table.concat(out, "; ") .. "."
 end
 local methods, solvers = names(ttail.methods), names(ttail.solvers)
+C.names = { methods = methods, solvers = solvers }
+local junctions = { "flat", "extend", "exact" }
 
---- The case names on ttail.case_path(), sorted, through the directory
---- lister the program gives the REPL (nil without one).
+--- The case names on ttail.case_path(), sorted.
 function C.cases()
-  local repl = package.loaded["ttail.repl"]
-  local listdir = type(repl) == "table" and repl.listdir
-  if not listdir then return nil end
   local out, seen = {}, {}
   for _, dir in ipairs(ttail.case_path()) do
-    for _, f in ipairs(listdir(dir)) do
+    for _, f in ipairs(ttail.listdir(dir)) do
       local name = f:match("^(.+)%.lua$")
       if name and not seen[name] then out[#out + 1], seen[name] = name, true end
     end
@@ -78,9 +143,9 @@ local function available()
   return " (available: " .. table.concat(list, ", ") .. ")"
 end
 
--- The first line of an error, without the "FILE:LINE: " positions that
--- ttail.case and case files put in front (they point into the library).
-local function plain(err)
+--- The first line of an error, without the "FILE:LINE: " positions that
+--- the library and case files put in front.
+function C.plain(err)
   local msg = tostring(err):match("^[^\n]*")
   repeat
     local before = msg
@@ -88,40 +153,402 @@ local function plain(err)
   until msg == before
   return msg
 end
+local plain = C.plain
 
--- The case command: a plain name (no path), its model into the global m.
-local function load_case(name)
-  if not name:match("^[%w_%-]+$") then
-    error(("case: '%s' is not a case name%s"):format(name, available()), 0)
+-- The model of the session, or an error saying how to get one.
+local function model(name)
+  local m = rawget(_G, "m")
+  if m == nil then fail("%s: no model loaded (load CASE first; e.g. load canonical_ttail)", name) end
+  return m
+end
+
+-- "key=value" words into a table: integers, numbers, true/false, strings.
+local function keyvalues(name, words, first)
+  local t = {}
+  for i = first, #words do
+    local k, v = words[i]:match("^([%a_][%w_]*)=(.*)$")
+    if not k then fail("%s: expected key=value (got '%s')", name, words[i]) end
+    local n = math.tointeger(tonumber(v)) or tonumber(v)
+    if v == "true" then n = true elseif v == "false" then n = false end
+    if n == nil then n = v end
+    t[k] = n
   end
-  local ok, m = pcall(ttail.case, name)
+  return t
+end
+
+-- Load a case into the global m and the session; prints the model.
+local function load_case(name, opts)
+  local cmd = "load"
+  if not name:match("^[%w_%-]+$") then fail("%s: '%s' is not a case name%s", cmd, name, available()) end
+  local ok, m = pcall(ttail.case, name, opts)
   if not ok then
     local msg = plain(m)
-    if msg:match("^ttail%.case: no case ") then error(("case: no case '%s'%s"):format(name, available()), 0) end
-    error("case: " .. msg:gsub("^ttail%.case: ", ""), 0)
+    if msg:match("^ttail%.case: no case ") then fail("%s: no case '%s'%s", cmd, name, available()) end
+    fail("%s: %s", cmd, (msg:gsub("^ttail%.case: ", "")))
   end
-  if m == nil then error(("case: case '%s' returned no model"):format(name), 0) end
+  if m == nil then fail("%s: case '%s' returned no model", cmd, name) end
   rawset(_G, "m", m)
+  set("case", name)
+  set("case_options", opts)
   print(m)
 end
 
+-- The lifting surfaces of model m and those with an incidence pivot.
+local function surfaces(m)
+  local all, seen = {}, {}
+  for _, b in ipairs(m:boxes{}) do
+    if not seen[b.surface] then all[#all + 1], seen[b.surface] = b.surface, true end
+  end
+  local pivoted = {}
+  for _, s in ipairs(all) do
+    if pcall(m.boxes, m, { incidence = { [s] = 1 } }) then pivoted[#pivoted + 1] = s end
+  end
+  return all, pivoted
+end
+C.surfaces = surfaces
+
+local function incidence_cmd(a, b)
+  if a == nil then return show("incidence") end
+  if b == nil then
+    set("incidence", number("incidence", "DEG", a))
+    return show("incidence")
+  end
+  local m = model("incidence")
+  local _, pivoted = surfaces(m)
+  local ok = false
+  for _, s in ipairs(pivoted) do ok = ok or s == a end
+  if not ok then
+    fail("incidence: no surface '%s' with a pivot (surfaces with a pivot: %s)", a,
+      #pivoted > 0 and table.concat(pivoted, ", ") or "none")
+  end
+  local deg = number("incidence", "DEG", b)
+  local cur, t = ttail.options.incidence, {}
+  for _, s in ipairs(pivoted) do
+    t[s] = type(cur) == "number" and cur or (type(cur) == "table" and cur[s]) or 0
+  end
+  t[a] = deg
+  set("incidence", t)
+  show("incidence")
+end
+
+-- Progress of a Lua-level loop on stderr when it is a terminal.
+local function progress(label)
+  local tty = ttail.isatty("stderr")
+  return function(done, total, what)
+    if not tty then return end
+    if done >= total then io.stderr:write("\r\27[K") return end
+    io.stderr:write(("\r\27[K%s %d/%d %s"):format(label, done + 1, total, what or ""))
+    io.stderr:flush()
+  end
+end
+C.progress = progress
+
+local function flutter_cmd()
+  local m = model("flutter")
+  local r, err = m:flutter{}
+  if not r then fail("flutter: %s", plain(err)) end
+  rawset(_G, "r", r)
+  if r.speed then
+    print(("flutter: V_F = %.5g m/s, f_F = %.5g Hz, mode %d, k = %.4f  [%s]"):format(
+      r.speed, r.frequency, r.mode, r.k, r:describe()))
+  else
+    print(("flutter: no flutter in the speed range  [%s]"):format(r:describe()))
+  end
+  print(r)
+end
+
+--- C.compare() -> rows: every method on the current settings, each row
+--- {method=, solver=, speed=, frequency=, mode=, k=, toggles=, result=} or
+--- {method=, error=}.
+function C.compare()
+  local m = model("compare")
+  local rows, step = {}, progress("compare")
+  for i, name in ipairs(methods) do
+    step(i - 1, #methods, name)
+    local ok, r, err = pcall(m.flutter, m, { method = name })
+    if not ok then r, err = nil, r end
+    if r then
+      rows[i] = { method = name, solver = r.solver, speed = r.speed, frequency = r.frequency,
+                  mode = r.mode, k = r.k, toggles = r.toggles, result = r }
+    else
+      rows[i] = { method = name, error = plain(err) }
+    end
+  end
+  step(#methods, #methods)
+  return rows
+end
+
+local function compare_cmd()
+  local rows = C.compare()
+  rawset(_G, "cmp", rows)
+  local first = rows[1] and rows[1].result
+  if first then print("compare: " .. first:describe():gsub("; %a+ %a+;", ";", 1)) end
+  print(("  %-6s %-6s %11s %10s %5s %8s  %s"):format("method", "solver", "V_F [m/s]", "f_F [Hz]",
+    "mode", "k", "toggles"))
+  for _, w in ipairs(rows) do
+    if w.error then
+      print(("  %-6s failed: %s"):format(w.method, w.error))
+    elseif w.speed then
+      print(("  %-6s %-6s %11.5g %10.5g %5d %8.5f  %s"):format(w.method, w.solver, w.speed,
+        w.frequency, w.mode, w.k, w.toggles))
+    else
+      print(("  %-6s %-6s %11s %10s %5s %8s  %s"):format(w.method, w.solver, "none", "-", "-", "-",
+        w.toggles))
+    end
+  end
+end
+
+-- The parameters sweep accepts: session values, or a numeric option of the
+-- current case (the case is loaded again at each point).
+local sweep_params = { "incidence", "aoa", "mach", "rho", "altitude" }
+
+--- C.sweep(param, values) -> {param=, values=, speed=, frequency=, mode=,
+--- results=}: m:flutter{} at each value of the parameter, the session
+--- restored afterwards. Independent points (a flutter boundary
+--- continuation can replace the loop in run_points).
+local function run_points(param, values, point)
+  local out = { param = param, values = values, speed = {}, frequency = {}, mode = {}, results = {} }
+  local step = progress("sweep " .. param)
+  for i, v in ipairs(values) do
+    step(i - 1, #values, ("%s = %g"):format(param, v))
+    local r, err = point(v)
+    if not r then step(#values, #values) fail("sweep: %s = %g: %s", param, v, plain(err)) end
+    out.results[i] = r
+    out.speed[i], out.frequency[i], out.mode[i] = r.speed or 0 / 0, r.frequency or 0 / 0, r.mode
+  end
+  step(#values, #values)
+  return out
+end
+
+function C.sweep(param, values)
+  local m = model("sweep")
+  local is_session = false
+  for _, p in ipairs(sweep_params) do is_session = is_session or p == param end
+  local case, copts = ttail.options.case, ttail.options.case_options or {}
+  if not is_session and not (case and copts[param] ~= nil) then
+    local extra = {}
+    for k, v in pairs(copts) do if type(v) == "number" then extra[#extra + 1] = k end end
+    table.sort(extra)
+    fail("sweep: unknown parameter '%s' (choices: %s)", param, table.concat(sweep_params, ", ")
+      .. (#extra > 0 and ", " .. table.concat(extra, ", ") or ""))
+  end
+  local saved = ttail.options[is_session and param or "case"]
+  if param == "rho" or param == "altitude" then saved = { rho = ttail.options.rho, altitude = ttail.options.altitude } end
+  local point
+  if is_session then
+    point = function(v)
+      set(param, v)
+      local ok, r, err = pcall(m.flutter, m, {})
+      if not ok then return nil, r end
+      return r, err
+    end
+  else
+    point = function(v)
+      local o = {}
+      for k, x in pairs(copts) do o[k] = x end
+      o[param] = math.tointeger(v) or v
+      local ok, mv = pcall(ttail.case, case, o)
+      if not ok then return nil, mv end
+      local ok2, r, err = pcall(mv.flutter, mv, {})
+      if not ok2 then return nil, r end
+      return r, err
+    end
+  end
+  local ok, res = pcall(run_points, param, values, point)
+  if type(saved) == "table" and (param == "rho" or param == "altitude") then
+    if saved.altitude then set("altitude", saved.altitude) else set("rho", saved.rho) end
+  elseif is_session then
+    set(param, saved)
+  end
+  if not ok then error(res, 0) end
+  return res
+end
+
+local function sweep_cmd(param, from, to, step)
+  local a, b, s = number("sweep", "FROM", from), number("sweep", "TO", to), number("sweep", "STEP", step)
+  if not (s > 0) or b < a then fail("sweep: need FROM <= TO and STEP > 0 (got %g %g %g)", a, b, s) end
+  local values = {}
+  local n = math.floor((b - a) / s * (1 + 1e-12)) + 1
+  if n > 1000 then fail("sweep: %d points, more than 1000", n) end
+  for i = 0, n - 1 do values[#values + 1] = a + i * s end
+  local sw = C.sweep(param, values)
+  rawset(_G, "sw", sw)
+  local r1 = sw.results[1]
+  local desc = r1:describe()
+  if param == "incidence" then desc = desc:gsub("incidence [^;]-, aoa", "incidence swept, aoa")
+  elseif param == "aoa" then desc = desc:gsub("aoa [-%d.e]+ deg", "aoa swept") end
+  print(("sweep %s from %g to %g step %g: %s"):format(param, a, b, s, desc))
+  print(("  %10s %11s %10s %5s"):format(param, "V_F [m/s]", "f_F [Hz]", "mode"))
+  for i, v in ipairs(values) do
+    if sw.speed[i] == sw.speed[i] then
+      print(("  %10g %11.5g %10.5g %5d"):format(v, sw.speed[i], sw.frequency[i], sw.mode[i]))
+    else
+      print(("  %10g %11s %10s %5s"):format(v, "none", "-", "-"))
+    end
+  end
+end
+
+--- C.plot_sweep(sw, output): V_F and f_F against the swept parameter.
+function C.plot_sweep(sw, output)
+  local x, v, f = {}, {}, {}
+  for i, p in ipairs(sw.values) do x[i], v[i], f[i] = p, sw.speed[i], sw.frequency[i] end
+  local r1 = sw.results[1]
+  return ttail.plot{
+    title = ("sweep %s: %s"):format(sw.param, r1 and r1:describe() or ""),
+    xlabel = sw.param, ylabel = "V_F [m/s], f_F [Hz] x 10",
+    series = { { x = x, y = v, title = "V_F [m/s]", with = "linespoints" },
+               { x = x, y = (function() local t = {} for i, y in ipairs(f) do t[i] = 10 * y end return t end)(),
+                 title = "f_F x 10 [Hz]", with = "linespoints" } },
+    output = output,
+  }
+end
+
+local plot_kinds = { "vg", "vf", "root", "modes", "sweep" }
+
+local function plot_cmd(kind, file)
+  if kind and not file and kind:find("[./]") then kind, file = nil, kind end
+  kind = kind or "vg"
+  local res, err
+  if kind == "vg" or kind == "vf" or kind == "root" then
+    local r = rawget(_G, "r")
+    if not r then fail("plot: no flutter result yet (run flutter first)") end
+    res, err = r:plot{ kind = kind, output = file }
+  elseif kind == "modes" then
+    local md = rawget(_G, "md")
+    if not md then fail("plot: no modes yet (run modes first)") end
+    res, err = md:plot{ output = file }
+  elseif kind == "sweep" then
+    local sw = rawget(_G, "sw")
+    if not sw then fail("plot: no sweep yet (run sweep first)") end
+    res, err = C.plot_sweep(sw, file)
+  else
+    fail("plot: unknown kind '%s' (choices: %s)", kind, table.concat(plot_kinds, ", "))
+  end
+  if res == nil and err then fail("plot: %s", plain(err)) end
+  if file then print("plot: wrote " .. file) end
+end
+
+local function write_cmd(file)
+  local ext = file:match("%.(%w+)$")
+  if ext == "bdf" then
+    local m = model("write")
+    local ok, err = pcall(m.write_bdf, m, file)
+    if not ok then fail("write: %s", plain(err)) end
+  elseif ext == "f06" or ext == "csv" then
+    local r = rawget(_G, "r")
+    if not r then fail("write: no flutter result yet (run flutter first)") end
+    local ok, err = r:write(file, ext)
+    if not ok then fail("write: %s", plain(err)) end
+  else
+    fail("write: FILE must end in .f06, .csv or .bdf (got '%s')", file)
+  end
+  print("write: wrote " .. file)
+end
+
+-- A Lua constructor for a session value.
+local function lua_value(v)
+  if type(v) == "string" then return ("%q"):format(v) end
+  if type(v) == "number" then
+    if math.type(v) == "integer" then return tostring(v) end
+    return ("%.17g"):format(v)
+  end
+  if type(v) ~= "table" then return tostring(v) end
+  local keys = {}
+  for k in pairs(v) do keys[#keys + 1] = k end
+  table.sort(keys, function(a, b)
+    if type(a) == type(b) then return a < b end
+    return type(a) == "number"
+  end)
+  local out = {}
+  for _, k in ipairs(keys) do
+    local key = type(k) == "number" and "" or (k:match("^[%a_][%w_]*$") and k or ("[%q]"):format(k)) .. " = "
+    out[#out + 1] = key .. lua_value(v[k])
+  end
+  return "{ " .. table.concat(out, ", ") .. " }"
+end
+
+-- The session keys that save writes, in order (case last: it loads).
+local saved_keys = { "method", "solver", "floor", "quadratic", "chordwise", "incidence", "aoa",
+  "mach", "rho", "altitude", "V", "nmodes", "junction" }
+
+--- C.script() -> text: a Lua script that rebuilds the session.
+function C.script()
+  local o = ttail.options
+  local out = { "-- ttail session, written by the save command; run it with ttail FILE",
+    "-- or run FILE in the REPL. It sets ttail.options and loads the case into m." }
+  for _, k in ipairs(saved_keys) do
+    local v = o[k]
+    if v ~= nil then out[#out + 1] = ("ttail.options.%s = %s"):format(k, lua_value(v)) end
+  end
+  if o.case then
+    local co = o.case_options or {}
+    out[#out + 1] = ("m = ttail.case(%q, %s)"):format(o.case, lua_value(co))
+    out[#out + 1] = ("ttail.options.case = %q"):format(o.case)
+    out[#out + 1] = ("ttail.options.case_options = %s"):format(lua_value(co))
+  end
+  return table.concat(out, "\n") .. "\n"
+end
+
+local function save_cmd(file)
+  local f, err = io.open(file, "w")
+  if not f then fail("save: %s", plain(err)) end
+  local ok, werr = f:write(C.script())
+  if ok then ok, werr = f:close() else f:close() end
+  if not ok then fail("save: %s: %s", file, plain(werr)) end
+  print("save: wrote " .. file)
+end
+
+local function run_cmd(file, ...)
+  local chunk, err = loadfile(file)
+  if not chunk then fail("run: %s", plain(err)) end
+  local ok, e = pcall(chunk, ...)
+  if not ok then fail("run: %s: %s", file, plain(e)) end
+end
+
 --- The table itself, in the order help lists it. Fields: name, abbrev (the
---- short form accepted besides the name), arg (placeholder of a free
---- argument) or choices (its accepted words), optional (the argument may be
---- left out), help (one line), doc (more, for help CMD and the man page),
---- lua (the equivalent Lua), option (the ttail.options key it edits),
---- run(arg).
+--- short form accepted besides the name), aliases (other names), arg (the
+--- synopsis of its arguments) or choices (its accepted words), optional
+--- (the arguments may be left out), min/max (numbers of words), complete
+--- (what its first argument completes to: a list, or a function), help
+--- (one line), doc (more, for help CMD and the man page), lua (the
+--- equivalent Lua), option (the ttail.options key it edits), run(...).
 C.list = {
   { name = "help", abbrev = "h", arg = "CMD", optional = true,
     help = "list the commands, or describe CMD (also ?)",
     run = function(arg) C.help(arg) end },
   { name = "options", abbrev = "o",
-    help = "show the session toggles",
+    help = "show the session: every value the analyses take by default",
     lua = "ttail.options",
     run = function()
-      for _, c in ipairs(C.list) do
-        if c.option then show(c.option) end
+      local keys = {}
+      for k in pairs(ttail.options) do keys[#keys + 1] = k end
+      table.sort(keys)
+      for _, k in ipairs(keys) do show(k) end
+      if ttail.options.altitude == nil then show("altitude") end
+      for _, k in ipairs({ "nmodes", "junction", "case", "case_options" }) do
+        if ttail.options[k] == nil then show(k) end
       end
+    end },
+  { name = "load", abbrev = "l", aliases = { "case" }, arg = "CASE [key=value ...]", min = 1,
+    complete = "cases",
+    help = "load cases/CASE.lua with its options into the global m and print it; runs nothing",
+    doc = "The options are the case's own (for canonical_ttail: nspan, nchord, htp_nspan, "
+      .. "fin_elements, htp); values are numbers, true, false or words. An unknown case lists "
+      .. "the cases there are. Alias: case.",
+    lua = "m = ttail.case(\"CASE\", { key = value })",
+    run = function(name, ...) load_case(name, keyvalues("load", { ... }, 1)) end },
+  { name = "mesh", arg = "key=value ...", optional = true,
+    help = "show the current case's options, or load the case again with some changed",
+    doc = "mesh nspan=24 nchord=12 reloads the case with those options and the others kept.",
+    lua = "m = ttail.case(ttail.options.case, { key = value, ... })",
+    run = function(...)
+      local case = ttail.options.case
+      if not case then fail("mesh: no case loaded (load CASE first)") end
+      if select("#", ...) == 0 then return show("case_options") end
+      local o = {}
+      for k, v in pairs(ttail.options.case_options or {}) do o[k] = v end
+      for k, v in pairs(keyvalues("mesh", { ... }, 1)) do o[k] = v end
+      load_case(case, o)
     end },
   { name = "floor", abbrev = "fl", choices = { "on", "off" }, optional = true, option = "floor",
     help = "mirror image in the floor plane z = 0",
@@ -149,25 +576,118 @@ C.list = {
     doc = describe(ttail.solvers),
     lua = "ttail.options.solver = \"" .. table.concat(solvers, "|") .. "\"",
     run = choose("solver", solvers) },
-  { name = "case", abbrev = "ca", arg = "NAME",
-    help = "load cases/NAME.lua into the global m and print it",
-    lua = "m = ttail.case(\"NAME\")",
-    run = function(arg)
-      if arg == nil then error("case: NAME is missing", 0) end
-      load_case(arg)
+  { name = "incidence", abbrev = "i", arg = "[SURFACE] DEG", optional = true, max = 2,
+    option = "incidence", complete = "surfaces",
+    help = "incidence of every surface with a pivot, or of SURFACE, in degrees",
+    doc = "The steady incidence about each surface's pivot (the T-tail terms and the UVLM "
+      .. "linearise about it). A wrong surface lists those with a pivot.",
+    lua = "ttail.options.incidence = DEG | { SURFACE = DEG }", run = incidence_cmd },
+  { name = "aoa", abbrev = "a", arg = "DEG", optional = true, option = "aoa",
+    help = "angle of attack of the whole aircraft, in degrees",
+    lua = "ttail.options.aoa = DEG", run = numeric("aoa", "DEG") },
+  { name = "speeds", abbrev = "sp", arg = "FROM TO STEP", optional = true, min = 3, max = 3,
+    option = "V",
+    help = "speed range of the flutter analyses, in m/s",
+    lua = "ttail.options.V = { from = FROM, to = TO, step = STEP }",
+    run = function(a, b, s)
+      if a then
+        set("V", { from = number("speeds", "FROM", a), to = number("speeds", "TO", b),
+                   step = number("speeds", "STEP", s) })
+      end
+      show("V")
     end },
+  { name = "rho", arg = "VALUE", optional = true, option = "rho",
+    help = "air density in kg/m3 (clears altitude)",
+    lua = "ttail.options.rho = VALUE", run = numeric("rho", "VALUE") },
+  { name = "altitude", abbrev = "alt", arg = "M", optional = true, option = "altitude",
+    help = "ISA altitude in m, for the density (clears rho)",
+    lua = "ttail.options.altitude = M", run = numeric("altitude", "M") },
+  { name = "mach", abbrev = "ma", arg = "M", optional = true, option = "mach",
+    help = "Mach number of the unsteady aerodynamics",
+    lua = "ttail.options.mach = M", run = numeric("mach", "M") },
+  { name = "nmodes", abbrev = "nm", arg = "N|default", optional = true, option = "nmodes",
+    help = "number of structural modes in the flutter and GAF analyses",
+    lua = "ttail.options.nmodes = N",
+    run = function(arg)
+      if arg and arg:lower() == "default" then set("nmodes", nil)
+      elseif arg then
+        local n = math.tointeger(tonumber(arg))
+        if not n then fail("nmodes: N must be a whole number (got '%s')", arg) end
+        set("nmodes", n)
+      end
+      show("nmodes")
+    end },
+  { name = "junction", abbrev = "j", choices = { "flat", "extend", "exact", "default" }, optional = true,
+    option = "junction",
+    help = "fin-HTP junction model of the vortex lattice (uvlm); default: the method's own",
+    lua = "ttail.options.junction = \"flat|extend|exact\" (nil: the method's own)",
+    run = choose("junction", junctions, "default") },
+  { name = "modes", abbrev = "mo", arg = "N", optional = true,
+    help = "the first N normal modes of m (the session's nmodes, else 6) into md",
+    lua = "md = m:modes{ n = N }",
+    run = function(arg)
+      local m = model("modes")
+      local n = arg and math.tointeger(tonumber(arg)) or ttail.options.nmodes or 6
+      if not n then fail("modes: N must be a whole number (got '%s')", arg) end
+      local ok, md, err = pcall(m.modes, m, { n = n })
+      if not ok then fail("modes: %s", plain(md)) end
+      if not md then fail("modes: %s", plain(err)) end
+      rawset(_G, "md", md)
+      print(md)
+    end },
+  { name = "flutter", abbrev = "f",
+    help = "run m:flutter on the session: a summary line, then the V-g-f table; the result into r",
+    lua = "r = m:flutter{} print(r)", run = flutter_cmd },
+  { name = "compare", abbrev = "co",
+    help = "every method side by side on the session: speed, frequency, mode and toggles",
+    doc = "The rows are kept in the global cmp.",
+    lua = "for _, e in ipairs(ttail.methods) do print(m:flutter{ method = e.name }) end",
+    run = compare_cmd },
+  { name = "sweep", abbrev = "sw", arg = "PARAM FROM TO STEP", min = 4, max = 4, complete = "params",
+    help = "flutter speed and frequency over a parameter: a table, kept in sw for plot sweep",
+    doc = "PARAM is incidence, aoa, mach, rho, altitude or a numeric option of the current case "
+      .. "(the case is then loaded again at each point). The session is restored afterwards.",
+    lua = "for v = FROM, TO, STEP do ttail.options.PARAM = v print(m:flutter{}.speed) end",
+    run = sweep_cmd },
+  { name = "gaf", abbrev = "g", arg = "K", min = 1,
+    help = "the generalised aerodynamic forces Q(k) of the session's method at reduced frequency K",
+    lua = "print(m:gaf{ k = K, nmodes = N })",
+    run = function(arg)
+      local m = model("gaf")
+      local k = number("gaf", "K", arg)
+      local ok, q, err = pcall(m.gaf, m, { k = k, nmodes = ttail.options.nmodes or 6 })
+      if not ok then fail("gaf: %s", plain(q)) end
+      if not q then fail("gaf: %s", plain(err)) end
+      rawset(_G, "Q", q)
+      print(q)
+    end },
+  { name = "plot", abbrev = "p", arg = "[vg|vf|root|modes|sweep] [FILE]", optional = true, max = 2,
+    complete = plot_kinds,
+    help = "plot the last result (vg by default) in the terminal, a window, or FILE (.png, .svg, .txt)",
+    lua = "r:plot{ kind = \"vg\", output = FILE }", run = plot_cmd },
+  { name = "write", abbrev = "w", arg = "FILE", min = 1,
+    help = "write the last flutter result (.f06, .csv) or the model (.bdf) to FILE",
+    lua = "r:write(FILE)", run = write_cmd },
+  { name = "save", abbrev = "sa", arg = "FILE", min = 1,
+    help = "write the session as a Lua script that rebuilds it (run FILE replays it)",
+    lua = "io.open(FILE, \"w\"):write(require(\"ttail.commands\").script())", run = save_cmd },
+  { name = "run", abbrev = "r", arg = "FILE [ARGS ...]", min = 1,
+    help = "run a Lua study or a saved session",
+    lua = "dofile(FILE)", run = run_cmd },
   { name = "quit", abbrev = "q",
     help = "leave ttail (end of input does the same)",
     run = function() C.quit = true end },
 }
 
---- The command named by word, any case: its name, its abbreviation, or a
---- prefix of two or more letters of exactly one name; else nil.
+--- The command named by word, any case: its name, an alias, its
+--- abbreviation, or a prefix of two or more letters of exactly one name;
+--- else nil.
 function C.find(word)
   word = word and word:lower()
   if not word then return nil end
   for _, c in ipairs(C.list) do
     if word == c.name or word == c.abbrev then return c end
+    for _, a in ipairs(c.aliases or {}) do if word == a then return c end end
   end
   local found
   for _, c in ipairs(C.list) do
@@ -208,11 +728,41 @@ function C.synopsis(c)
   return c.optional and ("%s [%s]"):format(c.name, a) or ("%s %s"):format(c.name, a)
 end
 
+-- Edit distance, for suggesting a command close to a mistyped word.
+local function distance(a, b)
+  local prev = {}
+  for j = 0, #b do prev[j] = j end
+  for i = 1, #a do
+    local cur = { [0] = i }
+    for j = 1, #b do
+      local cost = a:sub(i, i) == b:sub(j, j) and 0 or 1
+      cur[j] = math.min(prev[j] + 1, cur[j - 1] + 1, prev[j - 1] + cost)
+    end
+    prev = cur
+  end
+  return prev[#b]
+end
+
+--- The command nearest to a mistyped word (within two edits), or nil.
+function C.nearest(word)
+  local best, bd
+  word = word:lower()
+  for _, c in ipairs(C.list) do
+    local d = distance(word, c.name)
+    if d <= 2 and d < #c.name and (not bd or d < bd) then best, bd = c.name, d end
+  end
+  return best
+end
+
 --- Print the command list, or one command's details.
 function C.help(word)
   if word then
     local c = C.find(word)
-    if not c then error(("help: no command '%s' (type help for the list)"):format(word), 0) end
+    if not c then
+      local near = C.nearest(word)
+      fail("help: no command '%s'%s (type help for the list)", word,
+        near and ("; did you mean '%s'?"):format(near) or "")
+    end
     print(C.synopsis(c))
     print("  " .. c.help .. ".")
     if c.doc then
@@ -224,11 +774,7 @@ function C.help(word)
       print(line)
     end
     if c.abbrev then print("  Abbreviation: " .. c.abbrev) end
-    if c.option then
-      local v = ttail.options[c.option]
-      if type(v) == "boolean" then v = v and "on" or "off" end
-      print("  Current value: " .. tostring(v))
-    end
+    if c.option then print("  Current value: " .. value_text(c.option, ttail.options[c.option])) end
     if c.lua then print("  Lua: " .. c.lua) end
     return
   end
@@ -240,23 +786,137 @@ function C.help(word)
   print("Anything else is Lua: an expression is printed, e.g. m:modes{n=4}.")
 end
 
---- Run a command line "WORD ARG": raises an error naming the command on
+--- Run a command line "WORD ARGS": raises an error naming the command on
 --- a bad or missing argument.
 function C.run(c, args)
   local words = C.words(c, args or "")
-  local takes = (c.arg or c.choices) and 1 or 0
-  if #words > takes then
-    error(("%s: too many arguments (usage: %s)"):format(c.name, C.synopsis(c)), 0)
+  local max = c.max or ((c.arg or c.choices) and (c.min or 1) or 0)
+  if c.arg and c.arg:find("%.%.%.") then max = math.huge end
+  local min = c.optional and 0 or (c.min or max)
+  if #words > max then
+    fail("%s: too many arguments (usage: %s)", c.name, C.synopsis(c))
   end
-  if takes == 1 and #words == 0 and not c.optional then
-    error(("%s: missing argument (usage: %s)"):format(c.name, C.synopsis(c)), 0)
+  if #words < min or (c.optional and c.min and #words > 0 and #words < c.min) then
+    fail("%s: missing argument (usage: %s)", c.name, C.synopsis(c))
   end
-  return c.run(words[1])
+  return c.run(table.unpack(words))
+end
+
+-- ---- which lines are commands ----
+
+C.keywords = {}
+for w in ("and break do else elseif end false for function goto if in local nil not or repeat "
+  .. "return then true until while"):gmatch("%a+") do C.keywords[w] = true end
+
+--- C.classify(line, compiles) -> closure or nil: the closure runs `line`
+--- as a command; nil means the line is Lua. The rule (ttail(1), THE
+--- REPL): a line whose first word names a command (or its alias or
+--- abbreviation) is that command, even when it is also valid Lua
+--- (`case "demo"` is a call, `ca /etc/passwd` a division), except where
+--- the word is used as a Lua variable: followed by = . : ( [ { or a comma
+--- (`floor = 1`, `help(x)`), or alone while a global of that name exists.
+--- A word within two letters of a command, alone or followed by an
+--- argument that does not make valid Lua, gives "no command 'WORD'; did
+--- you mean 'NAME'?".
+function C.classify(line, compiles)
+  local word, rest = line:match("^%s*([%a_][%w_]*)%s*(.-)%s*$")
+  if not word and line:match("^%s*%?") then      -- XFOIL's "?" for help
+    word, rest = "help", line:match("^%s*%?%s*(.-)%s*$")
+  end
+  if not word then return nil end
+  local c = C.find(word)
+  if not c then
+    if rawget(_G, word) ~= nil or rest:match("^[=%.:%(%[{,]") then return nil end
+    local alone = rest == ""
+    if (alone or not compiles) and not word:match("^_") then
+      local near = C.nearest(word)
+      if near and not C.keywords[word] then
+        return function() fail("no command '%s'; did you mean '%s'? (help lists them)", word, near) end
+      end
+    end
+    return nil
+  end
+  if rest:match("^[=%.:%(%[{,]") and not rest:match("^==") then return nil end
+  if compiles and rest == "" and rawget(_G, word) ~= nil then return nil end
+  return function() return C.run(c, rest) end
+end
+
+-- Does text compile as Lua, and is it unfinished (ends in <eof>)?
+local function lua_state(text, name)
+  local f, err = load(text, name)
+  if f then return true, false end
+  return false, err:sub(-5) == "<eof>"
+end
+
+--- C.batch(TEXT, NAME) -> true | false, message: the lines of TEXT as the
+--- program runs piped input and -e chunks. Consecutive Lua lines are one
+--- chunk (so locals last until the next command); a line that starts while
+--- no Lua chunk is unfinished may be a command (C.classify). Stops at the
+--- first error. Nothing is echoed.
+function C.batch(text, name)
+  name = name or "=stdin"
+  local pending, first = {}, 1
+  local function flush()
+    if #pending == 0 then return true end
+    -- blank lines ahead keep the line numbers of the messages right
+    local src = ("\n"):rep(first - 1) .. table.concat(pending, "\n")
+    pending = {}
+    local f, err = load(src, name)
+    if not f then return false, err end
+    local ok, e = xpcall(f, function(m)
+      if type(m) ~= "string" then m = tostring(m) end
+      return debug.traceback(m, 2)
+    end)
+    if not ok then return false, e end
+    return true
+  end
+  local n = 0
+  for line in (text .. "\n"):gmatch("([^\n]*)\n") do
+    n = n + 1
+    local cmd
+    local open = #pending > 0 and select(2, lua_state(table.concat(pending, "\n"), name))
+    if not open then cmd = C.classify(line, (lua_state(line, name))) end
+    if cmd then
+      local ok, err = flush()
+      if not ok then return false, err end
+      local cok, cerr = pcall(cmd)
+      if not cok then return false, plain(cerr) end
+      if C.quit then return true end
+    else
+      if #pending == 0 then first = n end
+      pending[#pending + 1] = line
+    end
+  end
+  return flush()
 end
 
 -- mdoc escapes for text from the table.
 local function roff(s)
   return (s:gsub("\\", "\\e"):gsub("\"", "\\(dq"))
+end
+
+-- "[SURFACE] DEG" as mdoc: Oo Ar SURFACE Oc Ar DEG; words in lower case
+-- separated by | are literal choices (Cm).
+local function mdoc_args(arg)
+  local out = {}
+  for tok in arg:gmatch("%S+") do
+    local inner, opt = tok:match("^%[(.*)%]$"), false
+    if inner then tok, opt = inner, true end
+    local t
+    if tok:find("|") and tok:match("^[%l|]+$") then
+      local w = {}
+      for x in tok:gmatch("[^|]+") do w[#w + 1] = "Cm " .. x end
+      t = table.concat(w, " | ")
+    elseif tok:find("|") then
+      local w = {}
+      for x in tok:gmatch("[^|]+") do w[#w + 1] = (x:match("^%l+$") and "Cm " or "Ar ") .. x end
+      t = table.concat(w, " | ")
+    else
+      t = "Ar " .. roff(tok)
+    end
+    out[#out + 1] = opt and "Oo " .. t .. " Oc" or t
+  end
+  return table.concat(out, " ")
 end
 
 --- The mdoc list of the commands, for the man page's COMMANDS section;
@@ -267,17 +927,15 @@ function C.mdoc()
     local head = ".It Ic " .. c.name
     local a
     if c.choices then a = "Cm " .. table.concat(c.choices, " | Cm ")
-    elseif c.arg then a = "Ar " .. c.arg end
-    if a then head = head .. (c.optional and " Op " or " ") .. a end
+    elseif c.arg then a = mdoc_args(c.arg) end
+    if a then head = head .. (c.optional and " Oo " .. a .. " Oc" or " " .. a) end
     out[#out + 1] = head
     local text = c.help:sub(1, 1):upper() .. c.help:sub(2)
     out[#out + 1] = roff(text) .. "."
     if c.doc then out[#out + 1] = roff(c.doc) end
     if c.option then
-      local v = ttail.options[c.option]
-      if type(v) == "boolean" then v = v and "on" or "off" end
       out[#out + 1] = "Without an argument, show the current value; the default is"
-      out[#out + 1] = ".Cm " .. tostring(v) .. " ."
+      out[#out + 1] = ".Cm " .. roff(value_text(c.option, ttail.options[c.option])) .. " ."
     end
     if c.abbrev then out[#out + 1] = "Abbreviation:\n.Ic " .. c.abbrev .. " ." end
     if c.lua then out[#out + 1] = "Lua:\n.Ql " .. roff(c.lua) end

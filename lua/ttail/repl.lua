@@ -5,38 +5,25 @@ local commands = require("ttail.commands")
 
 local R = {}
 
---- The closure that runs `line` as a command, or nil when the line is Lua.
---- A line whose first word names a command is that command, even when it
---- is also valid Lua (`case "demo"` is a call, `ca /etc/passwd` a
---- division), except where the word is used as a Lua variable: followed by
---- = . : ( [ { or a comma (`floor = 1`, `help(x)`), or alone while a global
---- of that name exists (so `help` is the command, but `m` after `m = ...`
---- is the model).
-function R.command(line, compiles)
-  local word, rest = line:match("^%s*([%a_][%w_]*)%s*(.-)%s*$")
-  if not word and line:match("^%s*%?") then      -- XFOIL's "?" for help
-    word, rest = "help", line:match("^%s*%?%s*(.-)%s*$")
+-- A plot drawn as text prints itself and returns the text: remember it so
+-- that the REPL does not echo it a second time (R.print).
+local plot = ttail.plot
+if type(plot) == "function" then
+  ttail.plot = function(o, ...)
+    local res, err = plot(o, ...)
+    if type(res) == "string" and type(o) == "table" and o.print ~= false and o.output == nil then
+      R.shown = res
+    end
+    return res, err
   end
-  local c = word and commands.find(word)
-  if not c then return nil end
-  if rest:match("^[=%.:%(%[{,]") and not rest:match("^==") then return nil end
-  if compiles and rest == "" and rawget(_G, word) ~= nil then return nil end
-  return function() return commands.run(c, rest) end
 end
 
--- Edit distance, for suggesting a command close to a mistyped word.
-local function distance(a, b)
-  local prev = {}
-  for j = 0, #b do prev[j] = j end
-  for i = 1, #a do
-    local cur = { [0] = i }
-    for j = 1, #b do
-      local cost = a:sub(i, i) == b:sub(j, j) and 0 or 1
-      cur[j] = math.min(prev[j] + 1, cur[j - 1] + 1, prev[j - 1] + cost)
-    end
-    prev = cur
-  end
-  return prev[#b]
+
+--- The closure that runs `line` as a command, or nil when the line is Lua:
+--- the rule of commands.classify, the same for piped input, -e and
+--- ttail.command.
+function R.command(line, compiles)
+  return commands.classify(line, compiles)
 end
 
 --- A hint for a line that is not valid Lua and looks like a mistyped
@@ -44,13 +31,23 @@ end
 function R.hint(line)
   local word = line:match("^%s*([%a_][%w_]*)%s+[^%s=]")
   if not word or commands.find(word) then return nil end
-  local best, bd
-  for _, c in ipairs(commands.list) do
-    local d = distance(word:lower(), c.name)
-    if d <= 2 and d < #c.name and (not bd or d < bd) then best, bd = c.name, d end
-  end
+  local best = commands.nearest(word)
   if not best then return nil end
   return ("'%s' is not a command; did you mean %s? (help lists them)"):format(word, best)
+end
+
+--- The message the REPL shows for an error: its first line without the
+--- positions inside the library (lua/ttail/...) or of the line typed
+--- (stdin:1:), and no traceback unless the error comes from a file of
+--- the user's (a study run with `run`, a function defined in one).
+function R.errmsg(msg)
+  msg = tostring(msg)
+  local first = msg:match("^[^\n]*")
+  local pos = first:match("^([^%s:]+):%d+: ")
+  if pos and pos ~= "stdin" and not pos:match("^lua/ttail/") and not pos:match("^%[") then
+    return msg
+  end
+  return commands.plain(first)
 end
 
 --- A note for a line that declares a local: each REPL line is a chunk of
@@ -110,6 +107,10 @@ end
 --- R.show_items entries wide, instead of "table: 0x...".
 function R.print(...)
   local out = table.pack(...)
+  if out.n == 1 and R.shown ~= nil and rawequal(out[1], R.shown) then
+    R.shown = nil
+    return
+  end
   for i = 1, out.n do
     if is_plain(out[i]) then out[i] = render(out[i], 1, {}) end
   end
@@ -121,28 +122,30 @@ function R.done()
   return commands.quit == true
 end
 
--- Session values that differ from the defaults appear in the prompt, the
--- way XFOIL shows its mode: quiet until something changed.
-local defaults = {}
-for k, v in pairs(ttail.options) do defaults[k] = v end
-
 --- The prompt for the first (level 1) or a continuation line; _PROMPT and
---- _PROMPT2 override them as in lua.c.
+--- _PROMPT2 override them as in lua.c. The first shows the session the way
+--- XFOIL shows its mode: the case, the method and solver, the toggles that
+--- are on, and incidence and aoa when set: ttail[canonical_ttail aim pk
+--- floor quadratic chordwise inc=3]> .
 function R.prompt(level)
+  R.shown = nil
   local custom = rawget(_G, level == 1 and "_PROMPT" or "_PROMPT2")
   if custom ~= nil then return tostring(custom) end
   if level ~= 1 then return ">> " end
-  local changed = {}
-  for _, c in ipairs(commands.list) do
-    local k = c.option
-    if k and ttail.options[k] ~= defaults[k] then
-      local v = ttail.options[k]
-      if type(v) == "boolean" then v = (v and "" or "no") .. k end
-      changed[#changed + 1] = tostring(v)
-    end
+  local o = ttail.options
+  local parts = {}
+  if o.case then parts[#parts + 1] = o.case end
+  parts[#parts + 1] = o.method
+  parts[#parts + 1] = o.solver
+  for _, k in ipairs({ "floor", "quadratic", "chordwise" }) do
+    if o[k] then parts[#parts + 1] = k end
   end
-  if #changed == 0 then return "ttail> " end
-  return "ttail(" .. table.concat(changed, " ") .. ")> "
+  local inc = o.incidence
+  if type(inc) == "number" and inc ~= 0 then parts[#parts + 1] = ("inc=%g"):format(inc)
+  elseif type(inc) == "table" and next(inc) then parts[#parts + 1] = "inc=..." end
+  if o.aoa ~= 0 then parts[#parts + 1] = ("aoa=%g"):format(o.aoa) end
+  if o.junction then parts[#parts + 1] = o.junction end
+  return "ttail[" .. table.concat(parts, " ") .. "]> "
 end
 
 local keywords = {
@@ -156,9 +159,26 @@ local function index(v, k)
   return nil
 end
 
+-- The fields of result classes whose __index is a C function, shown when
+-- the object has them (others may add fields: r.CL_htp, r.note).
+R.fields = {
+  ["ttail.flutter"] = { "speed", "frequency", "k", "mode", "method", "solver", "toggles", "mesh",
+    "rho", "mach", "bref", "nmodes", "nV", "nonconverged", "points", "curves", "CL", "CL_htp",
+    "note", "incidence", "aoa" },
+}
+-- Lua method tables of classes, by metatable name.
+local function lua_methods(name)
+  if name == "ttail.flutter" then
+    local ok, F = pcall(require, "ttail.flutter")
+    return ok and F.methods or nil
+  end
+  return nil
+end
+
 -- Names reachable from v: its own keys when a table, then what its
 -- metatable offers (an __index table, or `methods` for classes whose
--- __index is a function, such as ttail.model).
+-- __index is a function, such as ttail.model), the fields of a result or
+-- modes object (R.fields, its user values).
 local function names(v, out, depth)
   if depth > 4 then return out end
   if type(v) == "table" then
@@ -172,6 +192,23 @@ local function names(v, out, depth)
     if type(idx) == "table" then names(idx, out, depth + 1) end
     local methods = rawget(mt, "methods")
     if type(methods) == "table" then names(methods, out, depth + 1) end
+    local cls = rawget(mt, "__name")
+    local lm = lua_methods(cls)
+    if lm then names(lm, out, depth + 1) end
+    for _, k in ipairs(R.fields[cls] or {}) do
+      if index(v, k) ~= nil then out[k] = true end
+    end
+    if type(v) == "userdata" then
+      for n = 1, 4 do
+        local uv, ok = debug.getuservalue(v, n)
+        if not ok then break end
+        if type(uv) == "table" then
+          for k in pairs(uv) do
+            if type(k) == "string" and k:match("^[%a_][%w_]*$") then out[k] = true end
+          end
+        end
+      end
+    end
   end
   return out
 end
@@ -183,11 +220,59 @@ local function suffix(v)
   return ""
 end
 
---- R.listdir(DIR) -> names, set by the program (src/app/repl.c), lists the
---- case directories for `case <Tab>`.
-
 --- Completions of `text`, the word under the cursor; `before` is the line
 --- before it. Returns a sorted list of whole replacement words.
+-- The words an option string may hold, by option name: inside
+-- r:plot{kind=" or m:flutter{method=" these are offered.
+R.option_choices = {
+  method = function() return commands.names.methods end,
+  solver = function() return commands.names.solvers end,
+  junction = { "flat", "extend", "exact" },
+  kind = { "vg", "vf", "root" },
+  term = { "dumb", "png", "svg", "window" },
+  scheme = { "parabolic", "quartic" },
+  interp = { "linear", "spline" },
+  htp = { "lumped", "beam" },
+}
+
+-- The words the first argument of command c completes to.
+local function argument_words(c)
+  if c.choices then return c.choices end
+  if c.name == "help" then
+    local t = {}
+    for i, d in ipairs(commands.list) do t[i] = d.name end
+    return t
+  end
+  local what = c.complete
+  if type(what) == "table" then return what end
+  if what == "cases" then return commands.cases() or {} end
+  if what == "surfaces" then
+    local m = rawget(_G, "m")
+    if m == nil then return {} end
+    local ok, _, pivoted = pcall(commands.surfaces, m)
+    return ok and pivoted or {}
+  end
+  if what == "params" then
+    local t = { "incidence", "aoa", "mach", "rho", "altitude" }
+    for k, v in pairs(ttail.options.case_options or {}) do
+      if type(v) == "number" then t[#t + 1] = k end
+    end
+    return t
+  end
+  return nil
+end
+
+local function sorted_unique(out)
+  table.sort(out)
+  local uniq = {}
+  for _, s in ipairs(out) do if uniq[#uniq] ~= s then uniq[#uniq + 1] = s end end
+  return uniq
+end
+
+--- Completions of `text`, the word under the cursor; `before` is the line
+--- before it. Returns a sorted list of whole replacement words: command
+--- arguments, the choices of an option string (kind=", method="), fields
+--- and methods after . and : (names starting with _ only when typed).
 function R.complete(text, before)
   before = before or ""
   local out = {}
@@ -200,24 +285,19 @@ function R.complete(text, before)
   local cmdword = before:match("^%s*([%a_][%w_]*)%s+$")
   local c = cmdword and commands.find(cmdword)
   if c and rawget(_G, cmdword) == nil then
-    if c.choices then
-      for _, w in ipairs(c.choices) do if starts(w, text) then add(w) end end
-    elseif c.name == "help" then
-      for _, d in ipairs(commands.list) do if starts(d.name, text) then add(d.name) end end
-    elseif c.name == "case" and R.listdir then
-      for _, dir in ipairs(ttail.case_path()) do
-        for _, f in ipairs(R.listdir(dir)) do
-          local name = f:match("^(.+)%.lua$")
-          if name and starts(name, text) then add(name) end
-        end
-      end
+    local words = argument_words(c)
+    if words then
+      for _, w in ipairs(words) do if starts(w, text) then add(w) end end
+      return sorted_unique(out)
     end
-    if c.choices or c.name == "help" or c.name == "case" then
-      table.sort(out)
-      local uniq = {}
-      for _, s in ipairs(out) do if uniq[#uniq] ~= s then uniq[#uniq + 1] = s end end
-      return uniq
-    end
+  end
+
+  local key = before:match("([%a_][%w_]*)%s*=%s*[\"']$")
+  if key and R.option_choices[key] then
+    local words = R.option_choices[key]
+    if type(words) == "function" then words = words() end
+    for _, w in ipairs(words) do if starts(w, text) then add(w) end end
+    return sorted_unique(out)
   end
 
   local path, sep, last = text:match("^([%a_][%w_%.:]-)([%.:])([%w_]*)$")
@@ -228,7 +308,7 @@ function R.complete(text, before)
       if v == nil then return out end
     end
     for k in pairs(names(v, {}, 0)) do
-      if starts(k, last) then
+      if starts(k, last) and (k:sub(1, 1) ~= "_" or last:sub(1, 1) == "_") then
         local val = index(v, k)
         if sep == "." or type(val) == "function" then add(path .. sep .. k .. suffix(val)) end
       end

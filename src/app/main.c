@@ -59,6 +59,45 @@ static int run_script(lua_State *L, const char *name, char **args, int nargs)
     return run_chunk(L, status, nargs);
 }
 
+/* Lines of REPL commands and Lua, as in the REPL but silent and stopping
+ * at the first error: ttail.commands.batch(text, chunkname). */
+static int run_batch(lua_State *L, const char *text, size_t len, const char *name)
+{
+    lua_getglobal(L, "require");
+    lua_pushliteral(L, "ttail.commands");
+    int status = tt_repl_docall(L, 1, 1, 1);
+    if (status != LUA_OK) return tt_repl_report(L, status);
+    lua_getfield(L, -1, "batch");
+    lua_remove(L, -2);
+    lua_pushlstring(L, text, len);
+    lua_pushstring(L, name);
+    status = tt_repl_report(L, tt_repl_docall(L, 2, 2, 1));
+    if (status != LUA_OK) return status;
+    int ok = lua_toboolean(L, -2);
+    if (!ok) {
+        lua_remove(L, -2);
+        return tt_repl_report(L, LUA_ERRRUN);
+    }
+    lua_pop(L, 2);
+    return LUA_OK;
+}
+
+/* Piped stdin: read it all, then run it as a batch. */
+static int run_stdin(lua_State *L)
+{
+    luaL_Buffer b;
+    luaL_buffinit(L, &b);
+    char buf[4096];
+    size_t n;
+    while ((n = fread(buf, 1, sizeof buf, stdin)) > 0) luaL_addlstring(&b, buf, n);
+    luaL_pushresult(&b);
+    size_t len;
+    const char *text = lua_tolstring(L, -1, &len);
+    int status = run_batch(L, text, len, "=stdin");
+    lua_pop(L, 1);
+    return status;
+}
+
 /* The global `arg` as in lua.c: arg[0] the script, arg[1..] its
  * arguments, negative indices the options before it. */
 static void set_arg(lua_State *L, char **argv, int argc, int script)
@@ -114,8 +153,7 @@ static int run_e(lua_State *L, int argc, char **argv, int script)
     for (int i = 1; i < end; i++) {
         if (strncmp(argv[i], "-e", 2) != 0) continue;
         const char *chunk = argv[i][2] ? argv[i] + 2 : argv[++i];
-        if (run_chunk(L, luaL_loadbuffer(L, chunk, strlen(chunk), "=(command line)"), 0) != LUA_OK)
-            return 1;
+        if (run_batch(L, chunk, strlen(chunk), "=(command line)") != LUA_OK) return 1;
     }
     return 0;
 }
@@ -145,7 +183,7 @@ static int pmain(lua_State *L)
         int terminal = isatty(STDIN_FILENO);
         if (c.interactive) rc = tt_repl_run(L, terminal);
         else if (!c.script && !c.has_e)
-            rc = terminal ? tt_repl_run(L, 1) : (run_script(L, NULL, NULL, 0) == LUA_OK ? 0 : 1);
+            rc = terminal ? tt_repl_run(L, 1) : (run_stdin(L) == LUA_OK ? 0 : 1);
     }
     lua_pushinteger(L, rc);
     return 1;

@@ -7,7 +7,6 @@
  * "interrupted" at the next Lua instruction and raises the engine's
  * interrupt flag so C loops unwind with TT_EINTR; at the prompt it discards
  * the line. In the REPL it never ends the program. */
-#include <dirent.h>
 #include <errno.h>
 #include <signal.h>
 #include <stdio.h>
@@ -112,45 +111,6 @@ int tt_repl_report(lua_State *L, int status)
 /* ---- the Lua half: lua/ttail/repl.lua ---- */
 
 static int repl_ref = LUA_NOREF;
-
-/* A directory handle owned by a userdata, closed by __gc even when a Lua
- * error unwinds the listing. */
-static int dir_close(lua_State *L)
-{
-    DIR **d = luaL_checkudata(L, 1, "ttail.dir");
-    if (*d) closedir(*d);
-    *d = NULL;
-    return 0;
-}
-
-/* repl.listdir(DIR): the names in a directory (an empty list when it
- * cannot be read), for completing case names. */
-static int l_listdir(lua_State *L)
-{
-    const char *path = luaL_checkstring(L, 1);
-    DIR **d = lua_newuserdatauv(L, sizeof *d, 0);
-    *d = NULL;
-    if (luaL_newmetatable(L, "ttail.dir")) {
-        lua_pushcfunction(L, dir_close);
-        lua_setfield(L, -2, "__gc");
-        lua_pushcfunction(L, dir_close);
-        lua_setfield(L, -2, "__close");
-    }
-    lua_setmetatable(L, -2);
-    lua_newtable(L);
-    *d = opendir(path);
-    if (!*d) return 1;
-    lua_Integer n = 0;
-    struct dirent *e;
-    while ((e = readdir(*d)) != NULL) {
-        if (e->d_name[0] == '.') continue;
-        lua_pushstring(L, e->d_name);
-        lua_rawseti(L, -2, ++n);
-    }
-    closedir(*d);
-    *d = NULL;
-    return 1;
-}
 
 /* Push repl[name]; returns 0 (pushing nothing) when it is missing. */
 static int repl_fn(lua_State *L, const char *name)
@@ -455,6 +415,16 @@ static void print_results(lua_State *L, int base)
     }
 }
 
+/* Replace the error message on top by repl.errmsg's: one line, no
+ * position inside the library, the traceback only for the user's files. */
+static void clean_error(lua_State *L)
+{
+    if (!lua_isstring(L, -1) || !repl_fn(L, "errmsg")) return;
+    lua_pushvalue(L, -2);
+    if (lua_pcall(L, 1, 1, 0) == LUA_OK && lua_type(L, -1) == LUA_TSTRING) lua_replace(L, -2);
+    else lua_pop(L, 1);
+}
+
 static int repl_done(lua_State *L)
 {
     int done = 0;
@@ -486,8 +456,6 @@ int tt_repl_run(lua_State *L, int terminal)
         free(hist);
         return 1;
     }
-    lua_pushcfunction(L, l_listdir);
-    lua_setfield(L, -2, "listdir");
     repl_ref = luaL_ref(L, LUA_REGISTRYINDEX);
 #ifdef HAVE_READLINE
     ed_L = L;
@@ -516,6 +484,7 @@ int tt_repl_run(lua_State *L, int terminal)
         if (status == LUA_OK) status = tt_repl_docall(L, 0, LUA_MULTRET, traceback);
         if (status == LUA_OK) print_results(L, base);
         else {
+            clean_error(L);
             tt_repl_report(L, status);
             failed = 1;
         }

@@ -1,5 +1,6 @@
 /* The ttail module: constructors and free functions from every binding file,
  * the session options, and the Lua half of the library (lua/, embedded). */
+#include <dirent.h>
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
@@ -506,6 +507,45 @@ static int l_isatty(lua_State *L)
     return 1;
 }
 
+/* A directory handle owned by a userdata, closed by __gc even when a Lua
+ * error unwinds the listing. */
+static int dir_close(lua_State *L)
+{
+    DIR **d = luaL_checkudata(L, 1, "ttail.dir");
+    if (*d) closedir(*d);
+    *d = NULL;
+    return 0;
+}
+
+/* ttail.listdir(DIR): the names in a directory, hidden ones left out (an
+ * empty list when it cannot be read), for the case names of the REPL. */
+static int l_listdir(lua_State *L)
+{
+    const char *path = luaL_checkstring(L, 1);
+    DIR **d = lua_newuserdatauv(L, sizeof *d, 0);
+    *d = NULL;
+    if (luaL_newmetatable(L, "ttail.dir")) {
+        lua_pushcfunction(L, dir_close);
+        lua_setfield(L, -2, "__gc");
+        lua_pushcfunction(L, dir_close);
+        lua_setfield(L, -2, "__close");
+    }
+    lua_setmetatable(L, -2);
+    lua_newtable(L);
+    *d = opendir(path);
+    if (!*d) return 1;
+    lua_Integer n = 0;
+    struct dirent *e;
+    while ((e = readdir(*d)) != NULL) {
+        if (e->d_name[0] == '.') continue;
+        lua_pushstring(L, e->d_name);
+        lua_rawseti(L, -2, ++n);
+    }
+    closedir(*d);
+    *d = NULL;
+    return 1;
+}
+
 int luaopen_ttail(lua_State *L)
 {
     add_searcher(L);
@@ -520,6 +560,8 @@ int luaopen_ttail(lua_State *L)
     new_options(L, mod);
     lua_pushcfunction(L, l_isatty);
     lua_setfield(L, mod, "isatty");
+    lua_pushcfunction(L, l_listdir);
+    lua_setfield(L, mod, "listdir");
     tt_l_methods_open(L, mod);
     lua_getfield(L, mod, "methods");     /* for the messages of ttail.options */
     lua_setfield(L, LUA_REGISTRYINDEX, "ttail.methods");
