@@ -67,16 +67,16 @@ mkdir cases
 echo 'x = 1' > cases/empty.lua
 printf 'print("own demo")\nreturn ttail.model{ name = "mine" }\n' > cases/demo.lua
 out=$(echo 'case empty' | TTAIL_PATH=$tmp/cases "$T" -i 2>&1); rc=$?
-is "$rc:$out" "1:ttail: case: case 'empty' returned no model" "case command: a case must return a model"
+is "$rc:$out" "1:ttail: load: case 'empty' returned no model" "case command: a case must return a model"
 out=$(printf 'case demo\nm.name\n' | TTAIL_PATH=/nonexistent:$tmp/cases "$T" -i 2>&1); rc=$?
 is "$rc:$(printf '%s\n' "$out" | sed -n '1p;3p' | tr '\n' ' ')" "0:own demo mine " \
     "case NAME searches TTAIL_PATH first and sets the global m"
 like "$out" "^ttail.model 'mine'" "case NAME prints the model"
 
 out=$(printf 'case nosuch\ncase "demo\nca /etc/passwd\n' | TTAIL_PATH=$tmp/cases "$T" -i 2>&1); rc=$?
-is "$rc:$out" "$(printf '%s\n' "1:ttail: case: no case 'nosuch' (available: canonical_ttail, demo, empty, goland, hale, windtunnel_ttail)" \
-    'ttail: case: unterminated quote in "demo' \
-    "ttail: case: '/etc/passwd' is not a case name (available: canonical_ttail, demo, empty, goland, hale, windtunnel_ttail)")" \
+is "$rc:$out" "$(printf '%s\n' "1:ttail: load: no case 'nosuch' (available: canonical_ttail, demo, empty, goland, hale, windtunnel_ttail)" \
+    'ttail: load: unterminated quote in "demo' \
+    "ttail: load: '/etc/passwd' is not a case name (available: canonical_ttail, demo, empty, goland, hale, windtunnel_ttail)")" \
     "case errors: one line each, no internal paths, the cases listed"
 out=$(printf 'case "demo"\nm.name\n' | TTAIL_PATH=$tmp/cases "$T" -i 2>&1)
 like "$out" "mine" "case \"NAME\" is the command, not a Lua call"

@@ -49,10 +49,10 @@ t:ok(C.find("c") == nil and C.find("xyz") == nil, "ambiguous or unknown words ar
 local w = C.words(C.find("case"), [[ "a b"  'c' d/e.f ]])
 t:ok(#w == 3 and w[1] == "a b" and w[2] == "c" and w[3] == "d/e.f", "quoted and path-like words",
   table.concat(w, "|"))
-t:raises(R.command('case "demo', false), "^case: unterminated quote in \"demo$", "an open quote is named")
-t:raises(R.command("case /etc/passwd", true), "^case: '/etc/passwd' is not a case name", "a path is no case name")
-t:raises(R.command('case "no such"', true), "^case: 'no such' is not a case name", "a quoted name with a blank")
-t:raises(R.command("case nosuch", true), "^case: no case 'nosuch'", "an unknown case, one line without paths")
+t:raises(R.command('case "demo', false), "^load: unterminated quote in \"demo$", "an open quote is named")
+t:raises(R.command("case /etc/passwd", true), "^load: '/etc/passwd' is not a case name", "a path is no case name")
+t:raises(R.command('case "no such"', true), "^load: 'no such' is not a case name", "a quoted name with a blank")
+t:raises(R.command("case nosuch", true), "^load: no case 'nosuch' %(available: [%w_, ]*canonical_ttail", "an unknown case, one line without paths")
 
 -- Commands edit ttail.options
 local out = captured(R.command("method aim", false))
@@ -72,17 +72,22 @@ t:raises(R.command("method foo", false), "^method: expected dlm, aim, csir, uvlm
   "bad method named")
 t:raises(R.command("floor maybe", false), "^floor: expected on or off", "bad toggle value named")
 t:raises(R.command("solver pk k", false), "^solver: too many arguments", "too many arguments")
-t:raises(R.command("case", true), "^case: missing argument", "case needs NAME")
+t:raises(R.command("case", true), "^load: missing argument", "case needs NAME")
 t:raises(R.command("help nosuch", false), "^help: no command 'nosuch'", "help on an unknown command")
 out = captured(R.command("options", true))
 t:ok(out:find("floor on", 1, true) and out:find("method csir", 1, true) and out:find("solver k", 1, true),
   "options shows the toggles", out)
 
 -- The prompt shows what differs from the defaults
-t:ok(R.prompt(1) == "ttail(floor noquadratic nochordwise csir k)> ", "prompt lists changed toggles",
+t:ok(R.prompt(1) == "ttail[csir k floor]> ", "prompt shows the method, solver and the toggles on",
   R.prompt(1))
 for k, v in pairs(saved_options) do ttail.options[k] = v end
-t:ok(R.prompt(1) == "ttail> " and R.prompt(2) == ">> ", "default prompts")
+t:ok(R.prompt(1) == "ttail[dlm pk quadratic chordwise]> " and R.prompt(2) == ">> ", "default prompts",
+  R.prompt(1))
+ttail.options.case, ttail.options.incidence = "canonical_ttail", 3
+t:ok(R.prompt(1) == "ttail[canonical_ttail dlm pk quadratic chordwise inc=3]> ", "prompt shows the case and incidence",
+  R.prompt(1))
+ttail.options.case, ttail.options.incidence = nil, nil
 _PROMPT = "custom> "
 t:ok(R.prompt(1) == "custom> ", "_PROMPT overrides the prompt")
 _PROMPT = nil
@@ -183,14 +188,15 @@ else
   t:ok(#got == 1 and got[1] == "mm_demo:demo_probe(", "model methods complete from metatable.methods")
   mt.methods.demo_probe, mm_demo = nil, nil
 end
-R.listdir = function(dir)
+local listdir = ttail.listdir
+ttail.listdir = function(dir)
   return dir == ttail.case_path()[1] and { "wing.lua", "wind.lua", "notes.txt", "demo.lua" } or { "demo.lua" }
 end
 got = R.complete("win", "case ")
 t:ok(#got == 2 and got[1] == "wind" and got[2] == "wing", "case completes case names", table.concat(got, " "))
 got = R.complete("", "ca ")
 t:ok(#got == 3 and has(got, "demo"), "case names once each, .lua files only", table.concat(got, " "))
-R.listdir = nil
+ttail.listdir = listdir
 t:ok(#R.complete("nosuch.x", "") == 0, "unknown table completes to nothing")
 t:ok(#R.complete("ttail.nosuch.x", "") == 0, "a missing field completes to nothing")
 

@@ -29,7 +29,7 @@ wait_for() {
 }
 type_line() { tm send-keys -l "$1"; tm send-keys Enter; }
 
-wait_for '^ttail> '; ok $? "the REPL starts with a prompt on a terminal"
+wait_for '^ttail\[dlm pk quadratic chordwise\]> '; ok $? "the REPL starts with a prompt on a terminal"
 
 type_line '1000 + 234'
 wait_for '^1234$'; ok $? "an expression is printed"
@@ -61,7 +61,7 @@ type_line 'print("spin" .. "ning") while true do end'
 wait_for '^spinning$'
 tm send-keys C-c
 wait_for 'interrupted'; ok $? "Ctrl-C interrupts an endless loop"
-wait_for '^stack traceback:'; ok $? "errors show a traceback"
+screen | grep -q '^stack traceback:'; [ $? -ne 0 ]; ok $? "errors typed at the prompt are one line, no traceback"
 type_line '6000 + 7'
 wait_for '^6007$'; ok $? "the REPL still answers after Ctrl-C"
 
@@ -96,7 +96,7 @@ type_line 'local lv = 1'
 wait_for "note: 'lv' is local to this line"; ok $? "a local on a line gets a note"
 
 type_line 'floor on'
-wait_for '^ttail(floor)> '; ok $? "a command changes the toggle shown in the prompt"
+wait_for '^ttail\[[a-z_ ]*dlm pk floor quadratic chordwise\]> '; ok $? "a command changes the toggle shown in the prompt"
 
 type_line 'quit'
 wait_for '^EXITED 0$'; ok $? "quit leaves with status 0"

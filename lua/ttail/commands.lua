@@ -691,7 +691,9 @@ function C.find(word)
   end
   local found
   for _, c in ipairs(C.list) do
-    if #word >= 2 and c.name:sub(1, #word) == word then
+    local hit = #word >= 2 and c.name:sub(1, #word) == word
+    for _, a in ipairs(c.aliases or {}) do hit = hit or (#word >= 2 and a:sub(1, #word) == word) end
+    if hit then
       if found then return nil end
       found = c
     end
@@ -932,7 +934,7 @@ function C.mdoc()
     out[#out + 1] = head
     local text = c.help:sub(1, 1):upper() .. c.help:sub(2)
     out[#out + 1] = roff(text) .. "."
-    if c.doc then out[#out + 1] = roff(c.doc) end
+    if c.doc then out[#out + 1] = (roff(c.doc):gsub("([.:;]) ", "%1\n")) end
     if c.option then
       out[#out + 1] = "Without an argument, show the current value; the default is"
       out[#out + 1] = ".Cm " .. roff(value_text(c.option, ttail.options[c.option])) .. " ."

@@ -37,8 +37,7 @@ function R.hint(line)
 end
 
 --- The message the REPL shows for an error: its first line without the
---- positions inside the library (lua/ttail/...) or of the line typed
---- (stdin:1:), and no traceback unless the error comes from a file of
+--- positions inside the library (lua/ttail/...), and no traceback unless the error comes from a file of
 --- the user's (a study run with `run`, a function defined in one).
 function R.errmsg(msg)
   msg = tostring(msg)
@@ -47,7 +46,9 @@ function R.errmsg(msg)
   if pos and pos ~= "stdin" and not pos:match("^lua/ttail/") and not pos:match("^%[") then
     return msg
   end
-  return commands.plain(first)
+  -- the typed line's own position stays (stdin:2: in a multi-line chunk)
+  local typed = first:match("^stdin:%d+: ") or ""
+  return typed .. commands.plain(first)
 end
 
 --- A note for a line that declares a local: each REPL line is a chunk of
@@ -63,6 +64,7 @@ end
 R.show_depth, R.show_items = 3, 40
 
 local function is_plain(v)
+  if rawequal(v, ttail.options) then return true end   -- a proxy shown by its values
   if type(v) ~= "table" then return false end
   local mt = getmetatable(v)
   return mt == nil or (type(mt) == "table" and rawget(mt, "__tostring") == nil
