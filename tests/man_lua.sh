@@ -113,7 +113,7 @@ stale=$(comm -13 "$tmp/code.sorted" "$tmp/page" | tr '\n' ' ' | sed 's/ $//')
 # SESSION OPTIONS lists every toggle with its default.
 # A number's default depends on the machine: the page gives its rule in
 # parentheses instead.
-"$T" -e 'for k, v in pairs(ttail.options) do print(k, type(v) == "string" and "Qq " .. v or type(v) == "number" and "(" or "(" .. tostring(v) .. ")") end' \
+"$T" -e 'for k, v in pairs(ttail.options) do print(k, type(v) == "string" and "Qq " .. v or (type(v) == "number" or type(v) == "table") and "(" or "(" .. tostring(v) .. ")") end' \
     > "$tmp/options"
 missing=
 while IFS="$(printf '\t')" read -r key def; do

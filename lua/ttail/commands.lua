@@ -867,7 +867,9 @@ function C.batch(text, name)
     if not f then return false, err end
     local ok, e = xpcall(f, function(m)
       if type(m) ~= "string" then m = tostring(m) end
-      return debug.traceback(m, 2)
+      -- the traceback of the chunk, without the frames of this runner
+      local tb = debug.traceback(m, 2)
+      return (tb:gsub("\n%s*%[C%]: in function 'xpcall'.*$", ""))
     end)
     if not ok then return false, e end
     return true

@@ -454,6 +454,8 @@ void tt_l_session_apply(lua_State *L, int idx, int flutter, const char *method)
         lua_rawset(L, -4);
     }
     int t = lua_gettop(L);
+    /* an option table with metamethods keeps them: its __index still answers */
+    if (lua_getmetatable(L, idx)) lua_setmetatable(L, t);
     static const char *const common[] = { "incidence", "aoa", "mach", "nmodes", NULL };
     for (int i = 0; common[i]; i++) take(L, t, common[i]);
     if (flutter) {

@@ -1,0 +1,63 @@
+# The workbench on a terminal, driven through tmux: load the canonical
+# case (a coarse mesh), set incidence 3, compare the methods, sweep the
+# incidence, save the session, quit; then replay the saved script headless
+# and check that the numbers equal those on the screen.
+. "$top_srcdir/tests/tap.sh"
+T=${TTAIL:-./ttail}
+if [ -z "$TMUX_PROG" ] || [ "$TMUX_PROG" = no ] || ! command -v "$TMUX_PROG" >/dev/null 2>&1; then
+    skip "the workbench on a terminal" "tmux not installed"
+    tap_done
+fi
+tmp=$(mktemp -d "${TMPDIR:-/tmp}/ttail-bench.XXXXXX")
+sock=ttail-bench-$$
+tm() { "$TMUX_PROG" -L "$sock" -f /dev/null "$@"; }
+trap 'tm kill-server >/dev/null 2>&1; rm -rf "$tmp"' EXIT
+mkdir "$tmp/home"
+
+tm new-session -d -x 220 -y 80 \
+    "env HOME='$tmp/home' TTAIL_PATH='$top_srcdir/cases' TERM=xterm INPUTRC=/dev/null '$T'; echo EXITED \$?; sleep 30"
+screen() { tm capture-pane -p -J -S - 2>/dev/null; }
+# wait_for PATTERN [TENTHS]: poll the screen (default 30 s).
+wait_for() {
+    i=0
+    while [ $i -lt "${2:-300}" ]; do
+        screen | grep -q -e "$1" && return 0
+        sleep 0.1
+        i=$((i + 1))
+    done
+    return 1
+}
+type_line() { tm send-keys -l "$1"; tm send-keys Enter; }
+
+wait_for '^ttail\[' 100; ok $? "the workbench starts"
+type_line 'load canonical_ttail nspan=4 nchord=3 htp_nspan=8'
+wait_for "^ttail.model 'canonical_ttail'"; ok $? "load prints the model and runs nothing"
+wait_for '^ttail\[canonical_ttail dlm pk quadratic chordwise\]> '; ok $? "the prompt shows the case"
+type_line 'incidence 3'
+wait_for '^ttail\[canonical_ttail dlm pk quadratic chordwise inc=3\]> '; ok $? "the prompt shows the incidence"
+type_line 'compare'
+wait_for '^  uvlm '; ok $? "compare shows every method"
+type_line 'sweep incidence -9 9 3'
+wait_for '^           9 '; ok $? "sweep shows its table"
+type_line 'hlep'
+wait_for "^ttail: no command 'hlep'; did you mean 'help'?"; ok $? "hlep: one line with a suggestion"
+type_line "save $tmp/session.lua"
+wait_for "^save: wrote $tmp/session.lua"; ok $? "save writes the session"
+type_line 'quit'
+wait_for '^EXITED 0$'; ok $? "quit leaves with status 0"
+
+# The rows as shown: compare's method rows and the sweep's table.
+screen > "$tmp/screen.txt"
+rows() { grep -E '^  (dlm|aim|csir|uvlm) |^ +-?[0-9]+ +[0-9.]+ +[0-9.]+ +[0-9]+$' "$1"; }
+rows "$tmp/screen.txt" > "$tmp/screen.rows"
+n=$(wc -l < "$tmp/screen.rows")
+is "$n" 11 "the screen has 4 compare rows and 7 sweep rows"
+
+"$T" -e "run $tmp/session.lua" -e compare -e 'sweep incidence -9 9 3' > "$tmp/replay.txt" 2>&1
+ok $? "the saved session replays headless"
+rows "$tmp/replay.txt" > "$tmp/replay.rows"
+cmp -s "$tmp/screen.rows" "$tmp/replay.rows"; ok $? "the replayed numbers equal those on the screen"
+[ $? -eq 0 ] || diff "$tmp/screen.rows" "$tmp/replay.rows" | sed 's/^/# /'
+grep -q '^  aim    pk .* htp=3deg' "$tmp/replay.rows"; ok $? "the replay ran at incidence 3"
+
+tap_done
