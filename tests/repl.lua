@@ -200,6 +200,75 @@ ttail.listdir = listdir
 t:ok(#R.complete("nosuch.x", "") == 0, "unknown table completes to nothing")
 t:ok(#R.complete("ttail.nosuch.x", "") == 0, "a missing field completes to nothing")
 
+-- A plot drawn as text prints itself; the REPL does not echo it again
+do
+  local ok, txt = pcall(ttail.plot, { series = { { y = { 1, 3, 2 } } }, term = "dumb", print = false })
+  if ok and type(txt) == "string" then
+    local writes, write = 0, io.write
+    io.write = function() writes = writes + 1 end
+    local echoed = captured(function()
+      R.print(ttail.plot{ series = { { y = { 1, 3, 2 } } }, term = "dumb" })
+    end)
+    io.write = write
+    t:ok(writes == 1 and echoed == "", "a text plot is shown once, not echoed by the REPL",
+      ("%d writes, echoed %d bytes"):format(writes, #echoed))
+    t:ok(captured(function() R.print("x") end) == "x", "other strings are still echoed")
+  else
+    t:skip("a text plot is shown once, not echoed by the REPL", "gnuplot not available")
+    t:skip("other strings are still echoed", "gnuplot not available")
+  end
+end
+
+-- Completion of results, private methods, option strings and arguments
+do
+  local mm = ttail.case("canonical_ttail", { nspan = 4, nchord = 3, htp_nspan = 8 })
+  rr_demo = assert(mm:flutter{ V = { from = 100, to = 200, step = 50 } })
+  local got = R.complete("rr_demo.sp", "")
+  t:ok(#got == 1 and got[1] == "rr_demo.speed", "r. completes result fields", table.concat(got, " "))
+  got = R.complete("rr_demo:de", "")
+  t:ok(#got == 1 and got[1] == "rr_demo:describe(", "r: completes result methods", table.concat(got, " "))
+  got = R.complete("rr_demo:", "")
+  t:ok(has(got, "rr_demo:write(") and has(got, "rr_demo:plot(") and has(got, "rr_demo:eigen("),
+    "r: lists the C and Lua methods", table.concat(got, " "))
+  md_demo = mm:modes{ n = 2 }
+  got = R.complete("md_demo.", "")
+  t:ok(has(got, "md_demo.n") and has(got, "md_demo:plot(") == false, "modes complete their fields",
+    table.concat(got, " "))
+  got = R.complete("md_demo:pl", "")
+  t:ok(#got == 1 and got[1] == "md_demo:plot(", "modes complete their methods", table.concat(got, " "))
+  mm_demo = mm
+  got = R.complete("mm_demo:", "")
+  local private = false
+  for _, g in ipairs(got) do private = private or g:find(":_", 1, true) ~= nil end
+  t:ok(not private and has(got, "mm_demo:flutter("), "m: hides private methods", table.concat(got, " "))
+  got = R.complete("mm_demo:_", "")
+  t:ok(#got >= 1, "private methods once _ is typed")
+  got = R.complete("v", 'rr_demo:plot{kind="')
+  t:ok(#got == 2 and got[1] == "vf" and got[2] == "vg", "kind=\" offers the plot kinds", table.concat(got, " "))
+  got = R.complete("", 'mm_demo:flutter{ method = "')
+  t:ok(#got == 4 and has(got, "csir") and has(got, "uvlm"), "method=\" offers the methods", table.concat(got, " "))
+  got = R.complete("", "incidence ")
+  m = mm
+  got = R.complete("", "incidence ")
+  t:ok(#got == 1 and got[1] == "htp", "incidence offers the surfaces with a pivot", table.concat(got, " "))
+  got = R.complete("i", "sweep ")
+  t:ok(#got == 1 and got[1] == "incidence", "sweep offers its parameters", table.concat(got, " "))
+  got = R.complete("", "plot ")
+  t:ok(#got == 5 and has(got, "sweep"), "plot offers its kinds", table.concat(got, " "))
+  m, rr_demo, md_demo, mm_demo = nil, nil, nil, nil
+end
+
+-- REPL error messages: one line, no library positions
+t:ok(R.errmsg("lua/ttail/commands.lua:98: case: no case 'x'\nstack traceback:\n\t...") == "case: no case 'x'",
+  "library positions and the traceback are dropped")
+t:ok(R.errmsg("stdin:1: m:flutter: unknown option 'foo'\nstack traceback:\n...") == "stdin:1: m:flutter: unknown option 'foo'",
+  "the typed line's position stays, the traceback goes")
+t:ok(R.errmsg("study.lua:3: boom\nstack traceback:\n\tstudy.lua:3: in main chunk"):find("stack traceback", 1, true),
+  "an error in a user's file keeps its traceback")
+t:ok(type(R.command("hlep", true)) == "function", "hlep is no Lua nil but a suggestion")
+t:raises(R.command("hlep", true), "^no command 'hlep'; did you mean 'help'%?", "hlep suggests help")
+t:ok(R.command("hlep = 1", true) == nil and R.command("end", false) == nil, "assignments and keywords stay Lua")
+
 -- The man page list comes from the same table
 local mdoc = C.mdoc()
 all = true

@@ -109,9 +109,11 @@ end
 --- R.show_items entries wide, instead of "table: 0x...".
 function R.print(...)
   local out = table.pack(...)
-  if out.n == 1 and R.shown ~= nil and rawequal(out[1], R.shown) then
+  if R.shown ~= nil and rawequal(out[1], R.shown) then
     R.shown = nil
-    return
+    local rest = false
+    for i = 2, out.n do rest = rest or out[i] ~= nil end
+    if not rest then return end
   end
   for i = 1, out.n do
     if is_plain(out[i]) then out[i] = render(out[i], 1, {}) end
