@@ -97,4 +97,22 @@ a=$("$T" -e "run $tmp/s.lua" -e flutter 2>&1 | grep '^flutter: V_F')
 b=$("$T" -e 'load canonical_ttail nspan=4 nchord=3 htp_nspan=8' -e 'speeds 100 300 20' -e flutter 2>&1 | grep '^flutter: V_F')
 is "$a" "$b" "the saved session replays to the same flutter point"
 
+# modes, gaf, nmodes, plot
+out=$("$T" -e 'load canonical_ttail nspan=4 nchord=3 htp_nspan=8' -e 'modes 3' 2>&1 | sed -n '2,5p')
+like "$out" "^    1  *1.635" "modes N prints the modes (fin torsion 1.635 Hz)"
+out=$("$T" -e 'load canonical_ttail nspan=4 nchord=3 htp_nspan=8' -e 'nmodes 3' -e 'gaf 0.1' 2>&1 | sed -n '3p')
+is "$out" "ttail.cmatrix 3x3" "gaf K with the session's nmodes"
+out=$("$T" -e 'nmodes 2.5' 2>&1); is "$out" "ttail: nmodes: N must be a whole number (got '2.5')" "nmodes checks N"
+out=$("$T" -e 'junction exact' -e 'junction default' 2>&1 | tr '\n' '|')
+is "$out" "junction exact|junction default (the method's own)|" "junction sets and clears"
+out=$("$T" -e 'plot' 2>&1); is "$out" "ttail: plot: no flutter result yet (run flutter first)" "plot before flutter"
+if [ -n "$GNUPLOT" ] && [ "$GNUPLOT" != no ] && command -v "$GNUPLOT" >/dev/null 2>&1; then
+    "$T" -e 'load canonical_ttail nspan=4 nchord=3 htp_nspan=8' -e 'speeds 100 300 50' -e flutter \
+        -e "plot vg $tmp/vg.png" -e 'sweep aoa 0 2 2' -e "plot sweep $tmp/sw.png" >/dev/null 2>&1
+    [ "$(head -c 4 "$tmp/vg.png" | tail -c 3)" = PNG ] && [ "$(head -c 4 "$tmp/sw.png" | tail -c 3)" = PNG ]
+    ok $? "plot vg FILE and plot sweep FILE write PNGs"
+else
+    skip "plot vg FILE and plot sweep FILE write PNGs" "gnuplot not installed"
+fi
+
 tap_done
