@@ -66,6 +66,9 @@ out=$("$T" -e 'hlep' 2>&1); rc=$?
 is "$rc:$out" "1:ttail: no command 'hlep'; did you mean 'help'? (help lists them)" "hlep suggests help"
 out=$("$T" -e 'load nosuch' 2>&1); rc=$?
 like "$rc:$out" "^1:ttail: load: no case 'nosuch' (available: [a-z_, ]*canonical_ttail" "load nosuch lists the cases"
+out=$("$T" -e 'load demo' 2>&1); rc=$?
+like "$rc:$out" "^1:ttail: load: 'demo' is a study, not a case: it runs analyses (run .*cases/demo.lua runs it)" \
+    "load demo: a study is refused, run points to it"
 out=$("$T" -e 'ttail.command("incidence fin 3")' 2>&1); rc=$?
 like "$rc:$out" "^1:ttail: incidence: no model loaded" "ttail.command raises the command's error"
 out=$("$T" -e 'load canonical_ttail nspan=4 nchord=3 htp_nspan=8' -e 'incidence fin 3' 2>&1 | tail -n 1)

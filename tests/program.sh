@@ -64,8 +64,8 @@ out=$(printf 'function g()\n  return 1\n' | "$T" -i 2>&1); rc=$?
 like "$rc:$out" "^1:ttail: stdin:2: 'end' expected" "unfinished chunk at end of input is reported"
 
 mkdir cases
-echo 'x = 1' > cases/empty.lua
-printf 'print("own demo")\nreturn ttail.model{ name = "mine" }\n' > cases/demo.lua
+echo 'ttail.case_opts("empty", ..., {}) x = 1' > cases/empty.lua
+printf 'ttail.case_opts("demo", ..., {})\nprint("own demo")\nreturn ttail.model{ name = "mine" }\n' > cases/demo.lua
 out=$(echo 'case empty' | TTAIL_PATH=$tmp/cases "$T" -i 2>&1); rc=$?
 is "$rc:$out" "1:ttail: load: case 'empty' returned no model" "case command: a case must return a model"
 out=$(printf 'case demo\nm.name\n' | TTAIL_PATH=/nonexistent:$tmp/cases "$T" -i 2>&1); rc=$?

@@ -195,7 +195,8 @@ end
 got = R.complete("win", "case ")
 t:ok(#got == 2 and got[1] == "wind" and got[2] == "wing", "case completes case names", table.concat(got, " "))
 got = R.complete("", "ca ")
-t:ok(#got == 3 and has(got, "demo"), "case names once each, .lua files only", table.concat(got, " "))
+t:ok(#got == 2 and not has(got, "demo"), "case names once each, .lua files only, no study (demo)",
+  table.concat(got, " "))
 ttail.listdir = listdir
 t:ok(#R.complete("nosuch.x", "") == 0, "unknown table completes to nothing")
 t:ok(#R.complete("ttail.nosuch.x", "") == 0, "a missing field completes to nothing")

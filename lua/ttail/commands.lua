@@ -123,13 +123,37 @@ local methods, solvers = names(ttail.methods), names(ttail.solvers)
 C.names = { methods = methods, solvers = solvers }
 local junctions = { "flat", "extend", "exact" }
 
---- The case names on ttail.case_path(), sorted.
+-- A case file checks its options with ttail.case_opts and returns a
+-- model; a file among the cases that does not is a study (cases/demo.lua),
+-- which runs analyses: load refuses it and points to run.
+local function study_at(path)
+  local f = io.open(path, "r")
+  if not f then return false end
+  local src = f:read("a")
+  f:close()
+  return src ~= nil and not src:find("ttail.case_opts", 1, true)
+end
+
+-- The first file NAME.lua on the case path, or nil.
+local function case_file(name)
+  for _, d in ipairs(ttail.case_path()) do
+    local path = d .. "/" .. name .. ".lua"
+    local f = io.open(path, "r")
+    if f then f:close() return path end
+  end
+  return nil
+end
+
+--- The case names on ttail.case_path(), sorted; studies left out.
 function C.cases()
   local out, seen = {}, {}
   for _, dir in ipairs(ttail.case_path()) do
     for _, f in ipairs(ttail.listdir(dir)) do
       local name = f:match("^(.+)%.lua$")
-      if name and not seen[name] then out[#out + 1], seen[name] = name, true end
+      if name and not seen[name] then
+        seen[name] = true
+        if not study_at(dir .. "/" .. f) then out[#out + 1] = name end
+      end
     end
   end
   table.sort(out)
@@ -180,6 +204,10 @@ end
 local function load_case(name, opts)
   local cmd = "load"
   if not name:match("^[%w_%-]+$") then fail("%s: '%s' is not a case name%s", cmd, name, available()) end
+  local path = case_file(name)
+  if path and study_at(path) then
+    fail("%s: '%s' is a study, not a case: it runs analyses (run %s runs it)%s", cmd, name, path, available())
+  end
   local ok, m = pcall(ttail.case, name, opts)
   if not ok then
     local msg = plain(m)
@@ -534,7 +562,8 @@ C.list = {
     help = "load cases/CASE.lua with its options into the global m and print it; runs nothing",
     doc = "The options are the case's own (for canonical_ttail: nspan, nchord, htp_nspan, "
       .. "fin_elements, htp); values are numbers, true, false or words. An unknown case lists "
-      .. "the cases there are. Alias: case.",
+      .. "the cases there are. A file that does not check its options with ttail.case_opts is a "
+      .. "study, not a case (cases/demo.lua): load refuses it, run runs it. Alias: case.",
     lua = "m = ttail.case(\"CASE\", { key = value })",
     run = function(name, ...) load_case(name, keyvalues("load", { ... }, 1)) end },
   { name = "mesh", arg = "key=value ...", optional = true,

@@ -139,6 +139,9 @@ end
 --- default), for headers and plot titles.
 function methods.describe(r, sep)
   check_self(r, "r:describe")
+  if sep ~= nil and type(sep) ~= "string" then
+    error(("r:describe: SEP must be a string (got %s)"):format(type(sep)), 2)
+  end
   local t = methods.provenance(r)
   local case = t.case or t.model or "model"
   local co = options_text(t.case_options)
