@@ -348,46 +348,53 @@ local function run_points(param, values, point)
   return out
 end
 
+-- The session values a sweep of param changes, to put back afterwards
+-- (rho and altitude clear each other).
+local function session_snapshot(param)
+  local o = ttail.options
+  if param == "rho" or param == "altitude" then
+    local alt, rho = o.altitude, o.rho
+    return function() if alt then set("altitude", alt) else set("rho", rho) end end
+  end
+  local v = o[param]
+  return function() set(param, v) end
+end
+
+-- m:flutter{} on model mv, as nil, message on any failure.
+local function flutter_of(mv)
+  local ok, r, err = pcall(mv.flutter, mv, {})
+  if not ok then return nil, r end
+  return r, err
+end
+
 function C.sweep(param, values)
   local m = model("sweep")
   local is_session = false
   for _, p in ipairs(sweep_params) do is_session = is_session or p == param end
   local case, copts = ttail.options.case, ttail.options.case_options or {}
-  if not is_session and not (case and copts[param] ~= nil) then
+  if not is_session and not (case and type(copts[param]) == "number") then
     local extra = {}
     for k, v in pairs(copts) do if type(v) == "number" then extra[#extra + 1] = k end end
     table.sort(extra)
     fail("sweep: unknown parameter '%s' (choices: %s)", param, table.concat(sweep_params, ", ")
       .. (#extra > 0 and ", " .. table.concat(extra, ", ") or ""))
   end
-  local saved = ttail.options[is_session and param or "case"]
-  if param == "rho" or param == "altitude" then saved = { rho = ttail.options.rho, altitude = ttail.options.altitude } end
-  local point
-  if is_session then
-    point = function(v)
-      set(param, v)
-      local ok, r, err = pcall(m.flutter, m, {})
-      if not ok then return nil, r end
-      return r, err
-    end
-  else
-    point = function(v)
+  if not is_session then
+    return run_points(param, values, function(v)
       local o = {}
       for k, x in pairs(copts) do o[k] = x end
       o[param] = math.tointeger(v) or v
       local ok, mv = pcall(ttail.case, case, o)
       if not ok then return nil, mv end
-      local ok2, r, err = pcall(mv.flutter, mv, {})
-      if not ok2 then return nil, r end
-      return r, err
-    end
+      return flutter_of(mv)
+    end)
   end
-  local ok, res = pcall(run_points, param, values, point)
-  if type(saved) == "table" and (param == "rho" or param == "altitude") then
-    if saved.altitude then set("altitude", saved.altitude) else set("rho", saved.rho) end
-  elseif is_session then
-    set(param, saved)
-  end
+  local restore = session_snapshot(param)
+  local ok, res = pcall(run_points, param, values, function(v)
+    set(param, v)
+    return flutter_of(m)
+  end)
+  restore()
   if not ok then error(res, 0) end
   return res
 end
@@ -552,8 +559,7 @@ C.list = {
       for k in pairs(ttail.options) do keys[#keys + 1] = k end
       table.sort(keys)
       for _, k in ipairs(keys) do show(k) end
-      if ttail.options.altitude == nil then show("altitude") end
-      for _, k in ipairs({ "nmodes", "junction", "case", "case_options" }) do
+      for _, k in ipairs({ "rho", "altitude", "nmodes", "junction", "case", "case_options" }) do
         if ttail.options[k] == nil then show(k) end
       end
     end },
@@ -700,7 +706,7 @@ C.list = {
   { name = "save", abbrev = "sa", arg = "FILE", min = 1,
     help = "write the session as a Lua script that rebuilds it (run FILE replays it)",
     lua = "io.open(FILE, \"w\"):write(require(\"ttail.commands\").script())", run = save_cmd },
-  { name = "run", abbrev = "r", arg = "FILE [ARGS ...]", min = 1,
+  { name = "run", arg = "FILE [ARGS ...]", min = 1,
     help = "run a Lua study or a saved session",
     lua = "dofile(FILE)", run = run_cmd },
   { name = "quit", abbrev = "q",
