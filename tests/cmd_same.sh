@@ -100,6 +100,16 @@ a=$("$T" -e "run $tmp/s.lua" -e flutter 2>&1 | grep '^flutter: V_F')
 b=$("$T" -e 'load canonical_ttail nspan=4 nchord=3 htp_nspan=8' -e 'speeds 100 300 20' -e flutter 2>&1 | grep '^flutter: V_F')
 is "$a" "$b" "the saved session replays to the same flutter point"
 
+err=$("$T" -e 'load canonical_ttail nspan=4 nchord=3 htp_nspan=8' -e 'speeds 100 300 50' -e compare \
+    -e 'sweep aoa 0 1 1' 2>&1 >/dev/null)
+is "$err" "" "no progress when stderr is not a terminal"
+out=$("$T" -e 'load canonical_ttail nspan=4 nchord=3 htp_nspan=8' -e "write $tmp/m.bdf" 2>&1 | tail -n 1)
+is "$out" "write: wrote $tmp/m.bdf" "write FILE.bdf writes the model"
+out=$("$T" -e "m = ttail.read_bdf('$tmp/m.bdf')" -e 'print(m)' 2>&1)
+like "$out" "^ttail.model" "the .bdf reads back"
+out=$("$T" -e 'write x.txt' 2>&1)
+is "$out" "ttail: write: FILE must end in .f06, .csv or .bdf (got 'x.txt')" "write: an unknown extension"
+
 # modes, gaf, nmodes, plot
 out=$("$T" -e 'load canonical_ttail nspan=4 nchord=3 htp_nspan=8' -e 'modes 3' 2>&1 | sed -n '2,5p')
 like "$out" "^    1  *1.635" "modes N prints the modes (fin torsion 1.635 Hz)"

@@ -259,6 +259,24 @@ do
   m, rr_demo, md_demo, mm_demo = nil, nil, nil, nil
 end
 
+-- Progress of compare and sweep: on a terminal only
+do
+  local isatty, stderr, buf = ttail.isatty, io.stderr, {}
+  io.stderr = { write = function(_, ...) for _, x in ipairs({ ... }) do buf[#buf + 1] = x end end,
+                flush = function() end }
+  ttail.isatty = function() return true end
+  local step = C.progress("sweep incidence")
+  step(0, 3, "incidence = -3")
+  step(3, 3)
+  ttail.isatty = function() return false end
+  local quiet = C.progress("compare")
+  quiet(0, 4, "dlm")
+  ttail.isatty, io.stderr = isatty, stderr
+  local text = table.concat(buf)
+  t:ok(text == "\r\27[Ksweep incidence 1/3 incidence = -3\r\27[K", "progress on a terminal, cleared at the end",
+    (text:gsub("\27", "ESC")))
+end
+
 -- REPL error messages: one line, no library positions
 t:ok(R.errmsg("lua/ttail/commands.lua:98: case: no case 'x'\nstack traceback:\n\t...") == "case: no case 'x'",
   "library positions and the traceback are dropped")

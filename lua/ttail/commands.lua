@@ -466,8 +466,12 @@ end
 local function write_cmd(file)
   local ext = file:match("%.(%w+)$")
   if ext == "bdf" then
-    local m = model("write")
-    local ok, err = pcall(m.write_bdf, m, file)
+    local m, o = model("write"), ttail.options
+    -- the deck's FLUTTER card: the session's conditions
+    local cond = { V = o.V, rho = o.rho, altitude = o.altitude, mach = o.mach, nmodes = o.nmodes,
+                   floor = o.floor }
+    if o.solver == "pk" or o.solver == "k" or o.solver == "ke" then cond.solver = o.solver end
+    local ok, err = pcall(m.write_bdf, m, file, cond)
     if not ok then fail("write: %s", plain(err)) end
   elseif ext == "f06" or ext == "csv" then
     local r = rawget(_G, "r")
@@ -701,7 +705,7 @@ C.list = {
     help = "plot the last result (vg by default) in the terminal, a window, or FILE (.png, .svg, .txt)",
     lua = "r:plot{ kind = \"vg\", output = FILE }", run = plot_cmd },
   { name = "write", abbrev = "w", arg = "FILE", min = 1,
-    help = "write the last flutter result (.f06, .csv) or the model (.bdf) to FILE",
+    help = "write the last flutter result (.f06, .csv) or the model with the session's flutter conditions (.bdf)",
     lua = "r:write(FILE)", run = write_cmd },
   { name = "save", abbrev = "sa", arg = "FILE", min = 1,
     help = "write the session as a Lua script that rebuilds it (run FILE replays it)",
