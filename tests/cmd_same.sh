@@ -59,6 +59,9 @@ one=$(printf '%s\n' "$args" | "$T" 2>&1)
 many=$("$T" -e 'load canonical_ttail nspan=4 nchord=3 htp_nspan=8' -e 'floor on' -e 'incidence 3' -e 'flutter' 2>&1)
 is "$many" "$one" "one command per -e is the same as the lines piped"
 
+out=$(printf '#!/usr/bin/env ttail\nprint(2)\nfloor on\n' | "$T" 2>&1); rc=$?
+is "$rc:$out" "$(printf '0:2\nfloor on')" "a #! first line is skipped, as lua does"
+
 # errors: one line, exit 1, the run stops there
 out=$(printf 'floor yes\nprint("not reached")\n' | "$T" 2>&1); rc=$?
 is "$rc:$out" "1:ttail: floor: expected on or off (got 'yes')" "a bad command stops a piped run with one line"

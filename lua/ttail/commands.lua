@@ -916,6 +916,7 @@ function C.batch(text, name)
   local n = 0
   for line in (text .. "\n"):gmatch("([^\n]*)\n") do
     n = n + 1
+    if n == 1 and line:sub(1, 1) == "#" then line = "--" .. line end   -- a #! line, as lua does
     local cmd
     local open = #pending > 0 and select(2, lua_state(table.concat(pending, "\n"), name))
     if not open then cmd = C.classify(line, (lua_state(line, name))) end
