@@ -49,10 +49,10 @@ t:ok(C.find("c") == nil and C.find("xyz") == nil, "ambiguous or unknown words ar
 local w = C.words(C.find("case"), [[ "a b"  'c' d/e.f ]])
 t:ok(#w == 3 and w[1] == "a b" and w[2] == "c" and w[3] == "d/e.f", "quoted and path-like words",
   table.concat(w, "|"))
-t:raises(R.command('case "demo', false), "^case: unterminated quote in \"demo$", "an open quote is named")
-t:raises(R.command("case /etc/passwd", true), "^case: '/etc/passwd' is not a case name", "a path is no case name")
-t:raises(R.command('case "no such"', true), "^case: 'no such' is not a case name", "a quoted name with a blank")
-t:raises(R.command("case nosuch", true), "^case: no case 'nosuch'", "an unknown case, one line without paths")
+t:raises(R.command('case "demo', false), "^load: unterminated quote in \"demo$", "an open quote is named")
+t:raises(R.command("case /etc/passwd", true), "^load: '/etc/passwd' is not a case name", "a path is no case name")
+t:raises(R.command('case "no such"', true), "^load: 'no such' is not a case name", "a quoted name with a blank")
+t:raises(R.command("case nosuch", true), "^load: no case 'nosuch' %(available: [%w_, ]*canonical_ttail", "an unknown case, one line without paths")
 
 -- Commands edit ttail.options
 local out = captured(R.command("method aim", false))
@@ -72,17 +72,22 @@ t:raises(R.command("method foo", false), "^method: expected dlm, aim, csir, uvlm
   "bad method named")
 t:raises(R.command("floor maybe", false), "^floor: expected on or off", "bad toggle value named")
 t:raises(R.command("solver pk k", false), "^solver: too many arguments", "too many arguments")
-t:raises(R.command("case", true), "^case: missing argument", "case needs NAME")
+t:raises(R.command("case", true), "^load: missing argument", "case needs NAME")
 t:raises(R.command("help nosuch", false), "^help: no command 'nosuch'", "help on an unknown command")
 out = captured(R.command("options", true))
 t:ok(out:find("floor on", 1, true) and out:find("method csir", 1, true) and out:find("solver k", 1, true),
   "options shows the toggles", out)
 
 -- The prompt shows what differs from the defaults
-t:ok(R.prompt(1) == "ttail(floor noquadratic nochordwise csir k)> ", "prompt lists changed toggles",
+t:ok(R.prompt(1) == "ttail[csir k floor]> ", "prompt shows the method, solver and the toggles on",
   R.prompt(1))
 for k, v in pairs(saved_options) do ttail.options[k] = v end
-t:ok(R.prompt(1) == "ttail> " and R.prompt(2) == ">> ", "default prompts")
+t:ok(R.prompt(1) == "ttail[dlm pk quadratic chordwise]> " and R.prompt(2) == ">> ", "default prompts",
+  R.prompt(1))
+ttail.options.case, ttail.options.incidence = "canonical_ttail", 3
+t:ok(R.prompt(1) == "ttail[canonical_ttail dlm pk quadratic chordwise inc=3]> ", "prompt shows the case and incidence",
+  R.prompt(1))
+ttail.options.case, ttail.options.incidence = nil, nil
 _PROMPT = "custom> "
 t:ok(R.prompt(1) == "custom> ", "_PROMPT overrides the prompt")
 _PROMPT = nil
@@ -183,16 +188,105 @@ else
   t:ok(#got == 1 and got[1] == "mm_demo:demo_probe(", "model methods complete from metatable.methods")
   mt.methods.demo_probe, mm_demo = nil, nil
 end
-R.listdir = function(dir)
+local listdir = ttail.listdir
+ttail.listdir = function(dir)
   return dir == ttail.case_path()[1] and { "wing.lua", "wind.lua", "notes.txt", "demo.lua" } or { "demo.lua" }
 end
 got = R.complete("win", "case ")
 t:ok(#got == 2 and got[1] == "wind" and got[2] == "wing", "case completes case names", table.concat(got, " "))
 got = R.complete("", "ca ")
-t:ok(#got == 3 and has(got, "demo"), "case names once each, .lua files only", table.concat(got, " "))
-R.listdir = nil
+t:ok(#got == 2 and not has(got, "demo"), "case names once each, .lua files only, no study (demo)",
+  table.concat(got, " "))
+ttail.listdir = listdir
 t:ok(#R.complete("nosuch.x", "") == 0, "unknown table completes to nothing")
 t:ok(#R.complete("ttail.nosuch.x", "") == 0, "a missing field completes to nothing")
+
+-- A plot drawn as text prints itself; the REPL does not echo it again
+do
+  local ok, txt = pcall(ttail.plot, { series = { { y = { 1, 3, 2 } } }, term = "dumb", print = false })
+  if ok and type(txt) == "string" then
+    local writes, write = 0, io.write
+    io.write = function() writes = writes + 1 end
+    local echoed = captured(function()
+      R.print(ttail.plot{ series = { { y = { 1, 3, 2 } } }, term = "dumb" })
+    end)
+    io.write = write
+    t:ok(writes == 1 and echoed == "", "a text plot is shown once, not echoed by the REPL",
+      ("%d writes, echoed %d bytes"):format(writes, #echoed))
+    t:ok(captured(function() R.print("x") end) == "x", "other strings are still echoed")
+  else
+    t:skip("a text plot is shown once, not echoed by the REPL", "gnuplot not available")
+    t:skip("other strings are still echoed", "gnuplot not available")
+  end
+end
+
+-- Completion of results, private methods, option strings and arguments
+do
+  local mm = ttail.case("canonical_ttail", { nspan = 4, nchord = 3, htp_nspan = 8 })
+  rr_demo = assert(mm:flutter{ V = { from = 100, to = 200, step = 50 } })
+  local got = R.complete("rr_demo.sp", "")
+  t:ok(#got == 1 and got[1] == "rr_demo.speed", "r. completes result fields", table.concat(got, " "))
+  got = R.complete("rr_demo:de", "")
+  t:ok(#got == 1 and got[1] == "rr_demo:describe(", "r: completes result methods", table.concat(got, " "))
+  got = R.complete("rr_demo:", "")
+  t:ok(has(got, "rr_demo:write(") and has(got, "rr_demo:plot(") and has(got, "rr_demo:eigen("),
+    "r: lists the C and Lua methods", table.concat(got, " "))
+  md_demo = mm:modes{ n = 2 }
+  got = R.complete("md_demo.", "")
+  t:ok(has(got, "md_demo.n") and has(got, "md_demo:plot(") == false, "modes complete their fields",
+    table.concat(got, " "))
+  got = R.complete("md_demo:pl", "")
+  t:ok(#got == 1 and got[1] == "md_demo:plot(", "modes complete their methods", table.concat(got, " "))
+  mm_demo = mm
+  got = R.complete("mm_demo:", "")
+  local private = false
+  for _, g in ipairs(got) do private = private or g:find(":_", 1, true) ~= nil end
+  t:ok(not private and has(got, "mm_demo:flutter("), "m: hides private methods", table.concat(got, " "))
+  got = R.complete("mm_demo:_", "")
+  t:ok(#got >= 1, "private methods once _ is typed")
+  got = R.complete("v", 'rr_demo:plot{kind="')
+  t:ok(#got == 2 and got[1] == "vf" and got[2] == "vg", "kind=\" offers the plot kinds", table.concat(got, " "))
+  got = R.complete("", 'mm_demo:flutter{ method = "')
+  t:ok(#got == 4 and has(got, "csir") and has(got, "uvlm"), "method=\" offers the methods", table.concat(got, " "))
+  got = R.complete("", "incidence ")
+  m = mm
+  got = R.complete("", "incidence ")
+  t:ok(#got == 1 and got[1] == "htp", "incidence offers the surfaces with a pivot", table.concat(got, " "))
+  got = R.complete("i", "sweep ")
+  t:ok(#got == 1 and got[1] == "incidence", "sweep offers its parameters", table.concat(got, " "))
+  got = R.complete("", "plot ")
+  t:ok(#got == 5 and has(got, "sweep"), "plot offers its kinds", table.concat(got, " "))
+  m, rr_demo, md_demo, mm_demo = nil, nil, nil, nil
+end
+
+-- Progress of compare and sweep: on a terminal only
+do
+  local isatty, stderr, buf = ttail.isatty, io.stderr, {}
+  io.stderr = { write = function(_, ...) for _, x in ipairs({ ... }) do buf[#buf + 1] = x end end,
+                flush = function() end }
+  ttail.isatty = function() return true end
+  local step = C.progress("sweep incidence")
+  step(0, 3, "incidence = -3")
+  step(3, 3)
+  ttail.isatty = function() return false end
+  local quiet = C.progress("compare")
+  quiet(0, 4, "dlm")
+  ttail.isatty, io.stderr = isatty, stderr
+  local text = table.concat(buf)
+  t:ok(text == "\r\27[Ksweep incidence 1/3 incidence = -3\r\27[K", "progress on a terminal, cleared at the end",
+    (text:gsub("\27", "ESC")))
+end
+
+-- REPL error messages: one line, no library positions
+t:ok(R.errmsg("lua/ttail/commands.lua:98: case: no case 'x'\nstack traceback:\n\t...") == "case: no case 'x'",
+  "library positions and the traceback are dropped")
+t:ok(R.errmsg("stdin:1: m:flutter: unknown option 'foo'\nstack traceback:\n...") == "stdin:1: m:flutter: unknown option 'foo'",
+  "the typed line's position stays, the traceback goes")
+t:ok(R.errmsg("study.lua:3: boom\nstack traceback:\n\tstudy.lua:3: in main chunk"):find("stack traceback", 1, true),
+  "an error in a user's file keeps its traceback")
+t:ok(type(R.command("hlep", true)) == "function", "hlep is no Lua nil but a suggestion")
+t:raises(R.command("hlep", true), "^no command 'hlep'; did you mean 'help'%?", "hlep suggests help")
+t:ok(R.command("hlep = 1", true) == nil and R.command("end", false) == nil, "assignments and keywords stay Lua")
 
 -- The man page list comes from the same table
 local mdoc = C.mdoc()
