@@ -90,8 +90,9 @@ end
 -- +-eps gives, by central differences, the k -> 0 generalised forces of the
 -- roll column. Roll about the stream direction leaves the flow relative to
 -- the surface unchanged, so the whole change is the rotation of the load:
--- AiM's tilting term reproduces it (within 1 %: the terms use the box
--- geometry without incidence, loads along its normals); CSIR's Kutta-Joukowski loads
+-- AiM's tilting term reproduces it (within 2 %: the terms use the box
+-- geometry without incidence, loads along its normals, and the steady load
+-- linear in the incidence, 1.6 % below the rotated-box VLM's at 5 deg); CSIR's Kutta-Joukowski loads
 -- (bound vortices, chordwise segments, induced velocities moving with the
 -- lattice) within 5 %: they also rotate the steady side forces of the
 -- inclined chordwise vortices, which a pressure-based VLM does not have.
@@ -114,8 +115,8 @@ local c0 = rig:gaf{ method = "csir", k = 0, nmodes = 3, incidence = 5, quadratic
 local d0 = rig:gaf{ k = 0, nmodes = 3 }
 for j = 1, 2 do
   local fd = (gp[j] - gm[j]) / (2 * eps)
-  t:near(a0:get(j, 1) - d0:get(j, 1), fd - d0:get(j, 1), 0.01,
-    ("aim: Q%d1(k=0) = finite differences of the steady VLM within 1 %%"):format(j))
+  t:near(a0:get(j, 1) - d0:get(j, 1), fd - d0:get(j, 1), 0.02,
+    ("aim: Q%d1(k=0) = finite differences of the steady VLM within 2 %%"):format(j))
   t:near(c0:get(j, 1) - d0:get(j, 1), fd - d0:get(j, 1), 0.05,
     ("csir: Q%d1(k=0) = finite differences within 5 %%"):format(j))
   print(("# rig Q%d1: fd %.6e aim %.6e csir %.6e dlm %.3e"):format(j, fd, a0:get(j, 1), c0:get(j, 1), d0:get(j, 1)))

@@ -13,7 +13,8 @@ tt_model *tt_model_alloc(const char *name, double bref)
     m->bref = bref;
     m->st = tt_struct_alloc();
     m->aero = tt_aero_alloc();
-    if (!m->st || !m->aero) { tt_model_free(m); return NULL; }
+    m->tterms = calloc(1, sizeof *m->tterms);
+    if (!m->st || !m->aero || !m->tterms) { tt_model_free(m); return NULL; }
     return m;
 }
 
@@ -22,6 +23,8 @@ void tt_model_free(tt_model *m)
     if (!m) return;
     tt_struct_free(m->st);
     tt_aero_free(m->aero);
+    if (m->tterms && m->tterms->free) m->tterms->free(m->tterms->data);
+    free(m->tterms);
     free(m);
 }
 

@@ -9,12 +9,21 @@
 struct tt_struct;   /* structure.h */
 struct tt_aero;     /* aero.h */
 
+/* A cache an engine area keeps with the model: its data and the function
+ * that frees it (tt_model_free calls it). The owner keys its entries by
+ * the model's revision, so an edit invalidates them. */
+typedef struct tt_model_slot {
+    void *data;
+    void (*free)(void *data);
+} tt_model_slot;
+
 typedef struct tt_model {
     char name[128];
     double bref;              /* reference semi-chord [m]: k = omega*bref/V */
     struct tt_struct *st;
     struct tt_aero *aero;
     unsigned long revision;   /* bumped on every edit; caches compare it */
+    tt_model_slot *tterms;    /* the T-tail terms' cache (src/tterms), allocated with the model */
 } tt_model;
 
 tt_model *tt_model_alloc(const char *name, double bref);

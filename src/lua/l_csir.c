@@ -41,7 +41,7 @@ static int gaf_tterms(lua_State *L, int method)
 {
     const char *func = "m:gaf";
     static const char *const known[] = { "method", "k", "nmodes", "mach", "floor", "scheme", "sym",
-        "incidence", "aoa", "quadratic", "chordwise", "cv", NULL };
+        "incidence", "aoa", "quadratic", "chordwise", "cv", "cache", NULL };
     luaL_checktype(L, 2, LUA_TTABLE);
     lua_settop(L, 2);
     tt_l_checkopts(L, 2, func, known, 0);
@@ -50,6 +50,7 @@ static int gaf_tterms(lua_State *L, int method)
     t.method = method;
     t.quadratic = tt_l_optbool(L, 2, func, "quadratic", tt_l_option_bool(L, "quadratic"));
     t.chordwise = tt_l_optbool(L, 2, func, "chordwise", tt_l_option_bool(L, "chordwise"));
+    t.cache = tt_l_optbool(L, 2, func, "cache", 1);
     lua_getfield(L, 2, "cv");
     int has_cv = !lua_isnil(L, -1);
     lua_pop(L, 1);

@@ -8,6 +8,7 @@
 #define TT_CSIR_H
 
 #include "aero/aero.h"
+#include "core/progress.h"
 
 struct tt_model;
 struct tt_modes;
@@ -20,21 +21,34 @@ typedef struct tt_tterms_opts {
     int chordwise;          /* 0: drop the x (chordwise) components of the added forces */
     double cv;              /* AiM: total quasi-steady factor of the load change with
                              * fore-aft velocity, dL = L0 cv (-u_x')/U (default 2, q ~ V^2) */
+    int cache;              /* 0: compute at the angles directly, bypassing the model's cache */
+    tt_progress progress;   /* stage "T-tail terms": basis fields, then one step per new k */
 } tt_tterms_opts;
 
-/* Defaults: CSIR, quadratic and chordwise on, cv = 2. */
+/* Defaults: CSIR, quadratic and chordwise on, cv = 2, cached, no progress. */
 void tt_tterms_opts_init(tt_tterms_opts *o);
 
 /* Q(k) = Q_DLM(k) + T-tail terms, per unit dynamic pressure, for the first
  * nmodes modes at k[i] = omega bref / V (Q[i] nmodes x nmodes, allocated
  * here): tt_aero_gaf's signature plus the method and toggles in t. The
- * steady load is the VLM solution at o's incidences and aoa; Q_DLM and the
- * terms use the boxes without incidence and aoa (small-angle frame), so
+ * steady load is the linearised VLM at o's incidences and aoa; Q_DLM and
+ * the terms use the boxes without incidence and aoa (small-angle frame), so
  * Q_DLM is tt_aero_gaf at zero incidence. o->ysym (half models) is refused.
- * Not cached. */
+ * Q is a polynomial of degree 2 in the angles (ttail-methods(7) 4.7): the
+ * model keeps its coefficients per modes, Mach, floor, scheme, method and
+ * k until the next edit, so a new incidence, aoa or toggle is a sum of
+ * cached matrices (t->cache = 0 computes at the angles directly). */
 int tt_tterms_gaf(const struct tt_model *m, const struct tt_modes *md, int nmodes,
                   const double *k, int nk, const tt_aero_opts *o, const tt_tterms_opts *t,
                   tt_cmat **Q, tt_err *err);
+
+/* What the model's T-tail cache holds now (entries of its revision) and has
+ * done since the model was made: k values answered from it and computed. */
+typedef struct tt_tterms_stats {
+    int bases, coefs;
+    unsigned long hits, misses, basis_builds;
+} tt_tterms_stats;
+void tt_tterms_cache_stats(const struct tt_model *m, tt_tterms_stats *s);
 
 /* Consistency check: generalised steady forces per unit dynamic pressure,
  * G[j] = sum_p phi_j(l_p) . dcp_p A_p N_p (j < nmodes), of the steady VLM

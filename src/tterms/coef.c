@@ -1,0 +1,299 @@
+/* Q(k) of AiM and CSIR at one k as a polynomial of degree 2 in the
+ * direction weights of a basis (ttail-methods(7) 4.7): every quantity is
+ * carried as its constant part (slot 0) and its parts per direction
+ * (slots 1..na), products go to the monomial alpha_s alpha_t. */
+#include <complex.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include "core/vec3.h"
+#include "tterms_priv.h"
+
+void tt_tterms_coef_free(tt_coef *c)
+{
+    if (!c) return;
+    free(c->dlm);
+    free(c->grp);
+    free(c);
+}
+
+/* The coefficient matrix of group g at the monomial alpha_s alpha_t. */
+static double complex *mono(const tt_coef *c, int g, int s, int t)
+{
+    int S = c->na + 1;
+    if (s > t) { int x = s; s = t; t = x; }
+    return c->grp + (((size_t)g * S + s) * S + t) * (size_t)c->nm * c->nm;
+}
+
+static void ccross(const double complex a[3], const double b[3], double complex r[3])
+{
+    r[0] = a[1] * b[2] - a[2] * b[1];
+    r[1] = a[2] * b[0] - a[0] * b[2];
+    r[2] = a[0] * b[1] - a[1] * b[0];
+}
+
+/* Q[j][i] += phi_j(point) . f (f the force of mode i), the x part into X
+ * and the rest into Y. */
+static void gen_add(double complex *X, double complex *Y, int nm, int i, const double (*u)[3],
+                    size_t stride, size_t idx, const double complex f[3])
+{
+    for (int j = 0; j < nm; j++) {
+        const double *phi = u[(size_t)j * stride + idx];
+        double complex x = phi[0] * f[0], yz = phi[1] * f[1] + phi[2] * f[2];
+        X[j + (size_t)nm * i] += x;
+        Y[j + (size_t)nm * i] += yz;
+    }
+}
+
+/* The normalwash of slot s (0: the DLM's; a + 1: direction a's enhanced
+ * part, ttail-methods(7) 4.3) into columns s nm .. of W, negated (dcp = -A^-1 w). */
+static int normalwash(const tt_basis *b, double kd, int nslot, tt_cmat *W, tt_err *err)
+{
+    int n = b->n, nm = b->nm;
+    tt_mat *W1 = tt_mat_alloc(n, nm), *W2 = tt_mat_alloc(n, nm);
+    if (!W1 || !W2) { tt_mat_free(W1); tt_mat_free(W2); return TT_ERR(err, TT_ENOMEM, "out of memory"); }
+    tt_aero_normalwash(b->boxes, b->bm, W1, W2);
+    for (int h = 0; h < nm; h++)
+        for (int p = 0; p < n; p++) {
+            TT_AT(W, p, h) = -(TT_AT(W1, p, h) + I * kd * TT_AT(W2, p, h));
+            for (int s = 1; s < nslot; s++) {
+                size_t a = (size_t)s - 1;
+                /* the surface inclined on the structure by its incidence: the
+                 * motion's normal component -u'.(N_inc - n) */
+                double wx = -tt_v3_dot(b->dN[a * n + p], b->bm->uj[(size_t)h * n + p]);
+                TT_AT(W, p, s * nm + h) = -(I * kd * wx + b->dw[a * nm * n + (size_t)h * n + p]);
+            }
+        }
+    tt_mat_free(W1);
+    tt_mat_free(W2);
+    return TT_OK;
+}
+
+/* R (nm x nm) = L^T P(:, col..col+nm), L_pj = A_p N_p . u_j(l_p). */
+static void project(const tt_basis *b, const tt_cmat *P, int col, double complex *R)
+{
+    int n = b->n, nm = b->nm;
+    for (int i = 0; i < nm; i++)
+        for (int j = 0; j < nm; j++) {
+            double complex s = 0;
+            for (int p = 0; p < n; p++)
+                s += b->boxes->area[p] * tt_v3_dot(b->boxes->normal[p], b->bm->ul[(size_t)j * n + p]) *
+                     TT_AT(P, p, col + i);
+            R[j + (size_t)nm * i] += s;
+        }
+}
+
+/* One point of the Kutta-Joukowski loads (ttail-methods(7) 4.4), every
+ * slot pair: dgam[s], V0[s] (V0[0] = ex), vel[s] (vel[0] with -i kd u),
+ * gam0[t] (t >= 1). */
+typedef struct kj_point {
+    const double *l, *th;
+    double complex dgam[TT_TTERMS_MAXDIR + 1], vel[TT_TTERMS_MAXDIR + 1][3];
+    double gam0[TT_TTERMS_MAXDIR + 1], V0[TT_TTERMS_MAXDIR + 1][3];
+} kj_point;
+
+static void kj_add(tt_coef *c, const kj_point *k, int i, const double (*u)[3], size_t stride, size_t idx)
+{
+    int S = c->na + 1;
+    for (int t = 1; t < S; t++) {
+        double Vl[3], tl[3];
+        tt_v3_cross(k->V0[t], k->l, Vl);
+        tt_v3_cross(k->th, k->l, tl);
+        for (int s = 0; s < S; s++) {
+            if (k->gam0[t] == 0 && k->dgam[s] == 0) continue;
+            double complex ul[3], f[3];
+            double rot[3];
+            ccross(k->vel[s], k->l, ul);
+            tt_v3_cross(k->V0[s], tl, rot);
+            for (int d = 0; d < 3; d++) f[d] = 2 * k->dgam[s] * Vl[d] + 2 * k->gam0[t] * (ul[d] + rot[d]);
+            gen_add(mono(c, TT_GRP_KJ_X, s, t), mono(c, TT_GRP_KJ_YZ, s, t), c->nm, i, u, stride, idx, f);
+        }
+    }
+}
+
+/* dV = U dB with dB the circulation changes per box of every slot and mode. */
+static int induced_changes(const tt_basis *b, const tt_cmat *P, int ncol, tt_mat **dVr, tt_mat **dVi,
+                           tt_err *err)
+{
+    int n = b->n, R = 3 * (n + b->nseg);
+    tt_mat *Dr = tt_mat_alloc(n, ncol), *Di = tt_mat_alloc(n, ncol);
+    *dVr = tt_mat_alloc(R, ncol);
+    *dVi = tt_mat_alloc(R, ncol);
+    if (!Dr || !Di || !*dVr || !*dVi) {
+        tt_mat_free(Dr); tt_mat_free(Di); tt_mat_free(*dVr); tt_mat_free(*dVi);
+        *dVr = *dVi = NULL;
+        return TT_ERR(err, TT_ENOMEM, "out of memory");
+    }
+    for (int c = 0; c < ncol; c++)
+        for (int p = 0; p < n; p++) {
+            double complex db = TT_AT(P, p, c) * b->boxes->dx[p] / 2;
+            TT_AT(Dr, p, c) = creal(db);
+            TT_AT(Di, p, c) = cimag(db);
+        }
+    tt_mat U = { R, n, b->unit };
+    tt_linalg_gemm('N', 'N', 1, &U, Dr, 0, *dVr);
+    tt_linalg_gemm('N', 'N', 1, &U, Di, 0, *dVi);
+    tt_mat_free(Dr);
+    tt_mat_free(Di);
+    return TT_OK;
+}
+
+/* The CSIR terms beyond the DLM: added pressure load and Kutta-Joukowski loads. */
+static int add_csir(const tt_basis *b, const tt_cmat *P, double kd, tt_coef *c, tt_err *err)
+{
+    const tt_boxes *bx = b->boxes;
+    int n = b->n, nm = b->nm, na = b->na, S = na + 1;
+    size_t ns = (size_t)b->nseg;
+    for (int s = 1; s < S; s++) project(b, P, s * nm, mono(c, TT_GRP_PRESS, 0, s));
+    tt_mat *dVr, *dVi;
+    double complex *dg = malloc(ns * (size_t)S * sizeof *dg);
+    if (!dg || induced_changes(b, P, S * nm, &dVr, &dVi, err)) {
+        free(dg);
+        return dg ? err->code : TT_ERR(err, TT_ENOMEM, "out of memory");
+    }
+    for (int i = 0; i < nm; i++) {
+        for (int s = 0; s < S; s++)
+            for (int p = 0; p < n; p++) {
+                double complex db = TT_AT(P, p, s * nm + i) * bx->dx[p] / 2;
+                dg[s * ns + 2 * p] = db + (bx->row[p] > 0 ? dg[s * ns + 2 * (p - 1)] : 0);
+                dg[s * ns + 2 * p + 1] = dg[s * ns + 2 * p];
+            }
+        for (int q = 0; q < n + b->nseg; q++) {
+            int load = q < n, p = load ? q : (q - n) / 2, g = q - n;
+            size_t ix = load ? (size_t)i * n + p : (size_t)i * ns + g;
+            const double *u = load ? b->bm->ul[ix] : b->seg_u[ix];
+            double lb[3];
+            kj_point k;
+            if (load) tt_v3_sub(bx->P3[p], bx->P1[p], lb);
+            k.l = load ? lb : b->seg_l[g];
+            k.th = load ? b->bm->tl[ix] : b->seg_th[ix];
+            for (int s = 0; s < S; s++) {
+                size_t col = (size_t)s * nm + i;
+                k.dgam[s] = load ? TT_AT(P, p, col) * bx->dx[p] / 2 : dg[s * ns + g];
+                for (int d = 0; d < 3; d++) {
+                    k.vel[s][d] = TT_AT(dVr, 3 * q + d, col) + I * TT_AT(dVi, 3 * q + d, col);
+                    if (s == 0) {
+                        k.vel[s][d] += -I * kd * u[d];
+                        k.V0[s][d] = d == 0;
+                        continue;
+                    }
+                    size_t a = (size_t)s - 1;
+                    k.vel[s][d] += load ? b->dv0_load[a * nm * n + ix][d] : b->dv0_seg[a * nm * ns + ix][d];
+                    k.V0[s][d] = b->fs[a][d] + (load ? b->v0_load[a * n + p][d] : b->v0_seg[a * ns + g][d]);
+                }
+                k.gam0[s] = s == 0 ? 0 : load ? b->g0[(s - 1) * (size_t)n + p] : b->seg_g0[(s - 1) * ns + g];
+            }
+            kj_add(c, &k, i, load ? b->bm->ul : (const double (*)[3])b->seg_u, load ? (size_t)n : ns,
+                   load ? (size_t)p : (size_t)g);
+        }
+    }
+    free(dg);
+    tt_mat_free(dVr);
+    tt_mat_free(dVi);
+    return TT_OK;
+}
+
+/* The AiM terms (1)-(3) of ttail-methods(7) 4.2. */
+static void add_aim(const tt_basis *b, double kd, tt_coef *c)
+{
+    const tt_boxes *bx = b->boxes;
+    int n = b->n, nm = b->nm, na = b->na;
+    size_t ns = (size_t)b->nseg;
+    for (int i = 0; i < nm; i++) {
+        for (int p = 0; p < n; p++)
+            for (int a = 0; a < na; a++) {
+                const double *F0 = b->F0[(size_t)a * n + p];
+                if (b->g0[(size_t)a * n + p] == 0) continue;
+                size_t ix = (size_t)i * n + p;
+                double tilt[3];
+                tt_v3_cross(b->bm->tl[ix], F0, tilt);
+                double complex f[3], fv[3];
+                for (int d = 0; d < 3; d++) { f[d] = tilt[d]; fv[d] = F0[d] * (-I * kd * b->bm->ul[ix][0]); }
+                gen_add(mono(c, TT_GRP_KJ_X, 0, a + 1), mono(c, TT_GRP_KJ_YZ, 0, a + 1), nm, i, b->bm->ul,
+                        (size_t)n, (size_t)p, f);
+                gen_add(mono(c, TT_GRP_CV_X, 0, a + 1), mono(c, TT_GRP_CV_YZ, 0, a + 1), nm, i, b->bm->ul,
+                        (size_t)n, (size_t)p, fv);
+            }
+        for (size_t g = 0; g < ns; g++) {
+            size_t ix = (size_t)i * ns + g;
+            const double *N = bx->normal[g / 2], *l = b->seg_l[g], *u = b->seg_u[ix], *t = b->seg_th[ix];
+            /* sideslip: the change of the relative flow in the surface's axes,
+             * -i kd u - theta x Vinf, across the segment (unit s = N x l / |l|) */
+            double sv[3], ll = sqrt(tt_v3_dot(l, l)), sl[3], ex[3] = { 1, 0, 0 };
+            tt_v3_cross(N, l, sv);
+            for (int d = 0; d < 3; d++) sv[d] /= ll;
+            tt_v3_cross(sv, l, sl);
+            double slN = tt_v3_dot(sl, N);
+            for (int s = 0; s <= na; s++) {
+                double tx[3];
+                tt_v3_cross(t, s ? b->fs[s - 1] : ex, tx);
+                double complex beta = 0;
+                for (int d = 0; d < 3; d++) beta += ((s ? 0 : -I * kd * u[d]) - tx[d]) * sv[d];
+                for (int a = 0; a < na; a++) {
+                    double g0 = b->seg_g0[(size_t)a * ns + g];
+                    if (g0 == 0) continue;
+                    double complex fn = 2 * g0 * beta * slN, f[3];
+                    for (int d = 0; d < 3; d++) f[d] = fn * N[d];
+                    gen_add(mono(c, TT_GRP_KJ_X, s, a + 1), mono(c, TT_GRP_KJ_YZ, s, a + 1), nm, i, b->seg_u,
+                            ns, g, f);
+                }
+            }
+        }
+    }
+}
+
+int tt_tterms_coef(const tt_basis *b, double kd, const tt_aero_opts *o, int method, tt_coef **out,
+                   tt_err *err)
+{
+    *out = NULL;
+    int n = b->n, nm = b->nm, S = b->na + 1, csir = method == TT_TTERMS_CSIR;
+    if (csir && !b->csir) return TT_ERR(err, TT_EINVAL, "the basis has no CSIR fields");
+    tt_coef *c = calloc(1, sizeof *c);
+    if (!c) return TT_ERR(err, TT_ENOMEM, "out of memory");
+    c->nm = nm;
+    c->na = b->na;
+    c->dlm = calloc((size_t)nm * nm, sizeof *c->dlm);
+    c->grp = calloc((size_t)TT_NGRP * S * S * nm * nm, sizeof *c->grp);
+    int nslot = csir ? S : 1;
+    tt_cmat *A = tt_cmat_alloc(n, n), *P = tt_cmat_alloc(n, nslot * nm);
+    int rc;
+    if (!c->dlm || !c->grp || !A || !P) { rc = TT_ERR(err, TT_ENOMEM, "out of memory"); goto done; }
+    /* dcp = -A^-1 w for the DLM's normalwash and each direction's enhanced part at once */
+    if ((rc = tt_dlm_ajj(b->boxes, kd, o, A, err)) || (rc = normalwash(b, kd, nslot, P, err)) ||
+        (rc = tt_linalg_csolve(A, P, err)))
+        goto done;
+    project(b, P, 0, c->dlm);
+    if (csir) rc = add_csir(b, P, kd, c, err);
+    else add_aim(b, kd, c);
+done:
+    tt_cmat_free(A);
+    tt_cmat_free(P);
+    if (rc) tt_tterms_coef_free(c);
+    else *out = c;
+    return rc;
+}
+
+void tt_tterms_combine(const tt_basis *b, const tt_coef *c, const double *alpha, const tt_tterms_opts *t,
+                       tt_cmat *Q)
+{
+    int nm = c->nm, S = c->na + 1;
+    size_t nn = (size_t)nm * nm;
+    double ch = t->chordwise ? 1 : 0;
+    for (size_t e = 0; e < nn; e++) Q->a[e] = c->dlm[e];
+    for (int s = 0; s < S; s++)
+        for (int u = s; u < S; u++) {
+            double w = (s ? alpha[s - 1] : 1) * (u ? alpha[u - 1] : 1);
+            if (w == 0) continue;
+            const double complex *pr = mono(c, TT_GRP_PRESS, s, u), *ky = mono(c, TT_GRP_KJ_YZ, s, u),
+                                 *kx = mono(c, TT_GRP_KJ_X, s, u), *vy = mono(c, TT_GRP_CV_YZ, s, u),
+                                 *vx = mono(c, TT_GRP_CV_X, s, u);
+            for (size_t e = 0; e < nn; e++)
+                Q->a[e] += w * (pr[e] + ky[e] + ch * kx[e] + t->cv * (vy[e] + ch * vx[e]));
+        }
+    if (!t->quadratic) return;
+    for (int a = 0; a < c->na; a++) {
+        if (alpha[a] == 0) continue;
+        const double *qx = b->quad_x + (size_t)a * nn, *qy = b->quad_yz + (size_t)a * nn;
+        for (size_t e = 0; e < nn; e++) Q->a[e] += alpha[a] * (qy[e] + ch * qx[e]);
+    }
+}
