@@ -1,8 +1,12 @@
 /* Lua bindings of the tterms area: m:gaf{method = "aim" | "csir"} (through
- * the method table of l_flutter_model.c), and m:_steady_gforce, the
- * finite-difference consistency check of the T-tail terms (tests only). */
+ * the method table of l_flutter_model.c), m:_steady_gforce, the
+ * finite-difference consistency check of the T-tail terms, and
+ * m:_tterms_cache, what the model's T-tail cache holds (tests only); and
+ * ttail.rusage, the time and memory figures of the benchmarks. */
 #include <math.h>
 #include <string.h>
+#include <time.h>
+#include <sys/resource.h>
 #include <lua.h>
 #include <lauxlib.h>
 #include "lbind.h"
@@ -71,7 +75,11 @@ static int gaf_tterms(lua_State *L, int method)
     /* the DLM's AIC and its factors, the steady VLM's, the T-tail terms' */
     tt_l_aic_memory(L, func, m, 3);
     tt_err err = { 0 };
-    if (tt_tterms_gaf(m, md, nmodes, k, nk, &o, &t, Q, &err)) return tt_l_fail(L, func, &err);
+    tt_l_progress ps;
+    t.progress = tt_l_progress_start(&ps, func, 1);   /* drawn on a terminal only */
+    int rc = tt_tterms_gaf(m, md, nmodes, k, nk, &o, &t, Q, &err);
+    tt_l_progress_end(&ps);
+    if (rc) return tt_l_fail(L, func, &err);
     return tt_l_gaf_push(L, Q, nk, single);
 }
 
@@ -113,8 +121,57 @@ static int l_steady_gforce(lua_State *L)
     return 1;
 }
 
+/* m:_tterms_cache() -> { bases=, coefs=, hits=, misses=, basis_builds= }
+ * (tt_tterms_cache_stats): the bases and per-k coefficient sets held for
+ * the model's current revision, the k values answered from the cache and
+ * computed, the bases built, since the model was made. */
+static int l_tterms_cache(lua_State *L)
+{
+    tt_model *m = tt_l_checkmodel(L, 1);
+    tt_tterms_stats s;
+    tt_tterms_cache_stats(m, &s);
+    lua_createtable(L, 0, 5);
+    lua_pushinteger(L, s.bases);
+    lua_setfield(L, -2, "bases");
+    lua_pushinteger(L, s.coefs);
+    lua_setfield(L, -2, "coefs");
+    lua_pushinteger(L, (lua_Integer)s.hits);
+    lua_setfield(L, -2, "hits");
+    lua_pushinteger(L, (lua_Integer)s.misses);
+    lua_setfield(L, -2, "misses");
+    lua_pushinteger(L, (lua_Integer)s.basis_builds);
+    lua_setfield(L, -2, "basis_builds");
+    return 1;
+}
+
 void tt_l_csir_methods(lua_State *L)
 {
-    static const luaL_Reg methods[] = { { "_steady_gforce", l_steady_gforce }, { NULL, NULL } };
+    static const luaL_Reg methods[] = { { "_steady_gforce", l_steady_gforce },
+                                        { "_tterms_cache", l_tterms_cache }, { NULL, NULL } };
     luaL_setfuncs(L, methods, 0);
+}
+
+/* ttail.rusage() -> { wall = monotonic seconds, cpu = user + system seconds
+ * of every thread, maxrss = peak resident memory in bytes } (getrusage). */
+static int l_rusage(lua_State *L)
+{
+    struct rusage ru;
+    struct timespec ts;
+    if (getrusage(RUSAGE_SELF, &ru) != 0 || clock_gettime(CLOCK_MONOTONIC, &ts) != 0)
+        return luaL_error(L, "ttail.rusage: the system gave no figures");
+    lua_createtable(L, 0, 3);
+    lua_pushnumber(L, (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec);
+    lua_setfield(L, -2, "wall");
+    lua_pushnumber(L, (double)(ru.ru_utime.tv_sec + ru.ru_stime.tv_sec) +
+                          1e-6 * (double)(ru.ru_utime.tv_usec + ru.ru_stime.tv_usec));
+    lua_setfield(L, -2, "cpu");
+    lua_pushnumber(L, 1024.0 * (double)ru.ru_maxrss);
+    lua_setfield(L, -2, "maxrss");
+    return 1;
+}
+
+void tt_l_bench_open(lua_State *L, int mod)
+{
+    lua_pushcfunction(L, l_rusage);
+    lua_setfield(L, mod, "rusage");
 }
