@@ -538,6 +538,9 @@ local function has_extreme_input(args)
   local function walk(v, d)
     if found or d > 5 then return end
     if type(v) == "number" then found = v ~= v or math.abs(v) > 1e300
+    elseif type(v) == "string" then   -- Lua turns "1e309" into inf where a number is due
+      local x = tonumber(v)
+      found = x ~= nil and (x ~= x or math.abs(x) > 1e300)
     elseif type(v) == "function" then found = true
     elseif type(v) == "table" and not seen[v] then
       seen[v] = true
