@@ -72,8 +72,8 @@ static int gaf_tterms(lua_State *L, int method)
     tt_modes *md = push_modes(L, nmodes, func);
     if (!md) return 2;
     tt_model *m = tt_l_checkmodel(L, 1);
-    /* the DLM's AIC and its factors, the steady VLM's, the T-tail terms' */
-    tt_l_aic_memory(L, func, m, 3);
+    /* the AIC and its factors, the steady VLM's, the unit horseshoe velocities (4.5) */
+    tt_l_aic_memory(L, func, m, 7);
     tt_err err = { 0 };
     tt_l_progress ps;
     t.progress = tt_l_progress_start(&ps, func, 1);   /* drawn on a terminal only */

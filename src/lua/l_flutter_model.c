@@ -308,6 +308,8 @@ static int flutter_tterms(lua_State *L, int tmethod)
     dlm_args a = { .tmethod = tmethod };
     read_dlm_args(L, func, &a);
     tt_model *m = model_and_aero(L, func, &a);
+    /* the AIC and its factors, the steady VLM's, the unit horseshoe velocities (4.5) */
+    tt_l_aic_memory(L, func, m, 7);
     const tt_modes *md = tt_l_model_modes(L, m, a.nmodes, func);
     if (!md) return 2;
     tt_mat *M, *K;
