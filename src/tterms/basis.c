@@ -182,7 +182,19 @@ static int quadratic_term(const tt_model *m, const tt_modes *md, tt_basis *b, tt
 
 /* ---- CSIR: the steady field and how it changes with the modes ---------------- */
 
-#define POLL(stop) do { if (!(stop) && tt_interrupt_pending()) (stop) = 1; } while (0)
+/* In a parallel loop: skip the rest once Ctrl-C has been seen (*stop set). */
+static int stopped(int *stop)
+{
+    int s;
+    #pragma omp atomic read
+    s = *stop;
+    if (!s && tt_interrupt_pending()) {
+        #pragma omp atomic write
+        *stop = 1;
+        s = 1;
+    }
+    return s;
+}
 
 /* Unit horseshoe velocities at the load and segment points, and v0 there
  * per direction (their sums with gamma0). */
@@ -192,8 +204,7 @@ static int unit_velocities(tt_basis *b, tt_err *err)
     int n = b->n, np = n + b->nseg, R = 3 * np, stop = 0;
     #pragma omp parallel for schedule(dynamic, 8)
     for (int q = 0; q < np; q++) {
-        POLL(stop);
-        if (stop) continue;
+        if (stopped(&stop)) continue;
         const double *x = q < n ? bx->load[q] : b->seg_mid[q - n];
         for (int s = 0; s < n; s++) {
             double v[3];
@@ -286,8 +297,7 @@ static int moving_horseshoes(const tt_model *m, const tt_modes *md, tt_basis *b,
         int stop = 0;
         #pragma omp parallel for schedule(dynamic, 8)
         for (int q = 0; q < 2 * n + ns; q++) {
-            POLL(stop);
-            if (stop) continue;
+            if (stopped(&stop)) continue;
             double dv[na][3];
             if (q < n) {
                 dv0_moving(b, hs, hg, bx->ctrl[q], NULL, NULL, dv);
@@ -321,8 +331,7 @@ static int enhanced_bc(tt_basis *b, tt_err *err)
     int n = b->n, nm = b->nm, na = b->na, stop = 0;
     #pragma omp parallel for schedule(dynamic, 8)
     for (int p = 0; p < n; p++) {
-        POLL(stop);
-        if (stop) continue;
+        if (stopped(&stop)) continue;
         double hd = 1e-4 * fabs(bx->dx[p]), v0[na][3], G[na][3][3];
         const double (*eL)[3] = (const double (*)[3])b->eL, (*eR)[3] = (const double (*)[3])b->eR;
         tt_tterms_hs_field(bx, eL, eR, &own, b->g0, na, b->floor, bx->ctrl[p], NULL, v0);
