@@ -45,7 +45,8 @@ static int gaf_tterms(lua_State *L, int method)
 {
     const char *func = "m:gaf";
     static const char *const known[] = { "method", "k", "nmodes", "mach", "floor", "scheme", "sym",
-        "incidence", "aoa", "quadratic", "chordwise", "cv", "cache", NULL };
+        "incidence", "aoa", "quadratic", "chordwise", "cv", "cache",
+        NULL };
     luaL_checktype(L, 2, LUA_TTABLE);
     lua_settop(L, 2);
     tt_l_checkopts(L, 2, func, known, 0);

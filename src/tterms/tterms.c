@@ -121,7 +121,7 @@ static basis_entry *basis_find(tcache *c, const basis_entry *key, int csir)
     return NULL;
 }
 
-/* Takes over e (and frees it when it cannot be kept); the oldest basis goes first. */
+/* Keeps e (the cache owns it from now on), dropping the oldest basis when full. */
 static basis_entry *basis_add(tcache *c, basis_entry *e)
 {
     if (c->nb == MAX_BASES) {
