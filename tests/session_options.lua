@@ -86,15 +86,15 @@ o.incidence, o.floor = 2, true
 local r = assert(m:flutter{ method = "aim" })
 local p = r:provenance()
 t:ok(p.case == "canonical_ttail" and p.case_options.nspan == 4 and p.method == "aim" and p.solver == "pk"
-  and p.floor == true and p.quadratic == true and p.chordwise == true and p.incidence == 2 and p.aoa == 0
+  and p.floor == true and p.quadratic == true and p.chordwise == true and type(p.incidence) == "table" and p.incidence.htp == 2 and p.aoa == 0
   and p.junction == "default" and p.rho == 1.225 and p.mach == 0 and p.mesh:find("36 boxes"),
   "r:provenance has case, method, solver, toggles, incidence, aoa, junction, rho, Mach, mesh")
 local d = r:describe()
 t:ok(d:find("canonical_ttail htp_nspan=8 nchord=3 nspan=4", 1, true) and d:find("aim pk", 1, true)
-  and d:find("floor on", 1, true) and d:find("incidence 2 deg", 1, true) and d:find("junction default", 1, true)
+  and d:find("floor on", 1, true) and d:find("incidence htp 2 deg", 1, true) and d:find("junction default", 1, true)
   and d:find("rho 1.225", 1, true) and d:find("mesh 2 surfaces, 36 boxes", 1, true), "r:describe", d)
 local text = tostring(r)
-t:ok(text:find("case      canonical_ttail", 1, true) and text:find("incidence 2 deg", 1, true)
+t:ok(text:find("case      canonical_ttail", 1, true) and text:find("incidence htp 2 deg", 1, true)
   and text:find("junction default", 1, true), "print(r) says the case and session")
 o.incidence, o.floor = 0, false
 
@@ -112,10 +112,10 @@ local function slurp(path)
 end
 local c = slurp(csv)
 t:ok(c:find("# case=canonical_ttail", 1, true) and c:find("# method=aim", 1, true) and c:find("# floor=on", 1, true)
-  and c:find("# incidence=2 deg", 1, true) and c:find("# junction=default", 1, true)
+  and c:find("# incidence=htp 2 deg", 1, true) and c:find("# junction=default", 1, true)
   and c:find("# mesh=2 surfaces, 36 boxes", 1, true), "the CSV header says what produced it")
 local f = slurp(f06 == nil and "" or f06)
-t:ok(f:find("CASE       = canonical_ttail", 1, true) and f:find("INCIDENCE  = 2 deg", 1, true)
+t:ok(f:find("CASE       = canonical_ttail", 1, true) and f:find("INCIDENCE  = htp 2 deg", 1, true)
   and f:find("FLOOR      = on", 1, true) and f:find("FLUTTER  SUMMARY", 1, true), "the f06 header too")
 assert(r:write(f06))
 local blocks = ttail.read_f06(f06)
