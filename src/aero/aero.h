@@ -15,6 +15,7 @@
 #include <complex.h>
 #include "core/error.h"
 #include "core/linalg.h"
+#include "core/progress.h"
 
 #include "structure/structure.h"
 
@@ -76,6 +77,8 @@ typedef struct tt_aero_opts {
     int nincidence;         /* incidences per surface [deg], by surface index */
     const double *incidence;
     int ysym;               /* half model in y >= 0: +1 symmetric, -1 antisymmetric, 0 none */
+    tt_progress progress;   /* tt_aero_gaf reports stage "GAFs", one step per k */
+    double batch_bytes;     /* memory for AICs assembled together (0: 256 MB) */
 } tt_aero_opts;
 
 /* Box geometry of all surfaces (or of raw corners, tt_boxes_alloc +
@@ -115,8 +118,22 @@ int tt_vlm_d0(const tt_boxes *b, const tt_aero_opts *o, tt_mat *D0, tt_err *err)
  * parabolic or quartic increment (ttail-methods(7) 3.4-3.6), images included.
  * Parallel over receiving boxes with OpenMP. */
 int tt_dlm_ajj(const tt_boxes *b, double kdim, const tt_aero_opts *o, tt_cmat *A, tt_err *err);
-/* Qjj = -A^-1 in place, from the A of tt_dlm_ajj: the one place the AIC is
- * inverted (m:aic times the two steps apart). */
+/* The same for the nk reduced frequencies kdim[i] at once (A[i] n x n):
+ * the VLM part, the box geometry and the k-independent factors of the
+ * kernel are formed once for the whole list. */
+int tt_dlm_ajj_list(const tt_boxes *b, const double *kdim, int nk, const tt_aero_opts *o,
+                    tt_cmat *const *A, tt_err *err);
+/* LU factors of A(kdim) (allocated here, tt_clu_free): solve for any right-
+ * hand sides at that k with tt_clu_solve, e.g. dcp = -A^-1 w. */
+int tt_dlm_factor(const tt_boxes *b, double kdim, const tt_aero_opts *o, tt_clu **lu, tt_err *err);
+/* The factors of A(kdim[i]) into lu[i] (each from tt_clu_alloc(b->n)),
+ * assembled together as tt_dlm_ajj_list. */
+int tt_dlm_factor_list(const tt_boxes *b, const double *kdim, int nk, const tt_aero_opts *o,
+                       tt_clu *const *lu, tt_err *err);
+/* Distinct doublet points per receiver (kernel evaluations per row). */
+int tt_dlm_npoints(const tt_boxes *b, const tt_aero_opts *o, int *npoints, tt_err *err);
+/* Qjj = -A^-1 in place, from the A of tt_dlm_ajj, for users who ask for
+ * the matrix (m:aic): GAFs and flutter solve with tt_dlm_factor instead. */
 int tt_dlm_qjj_from_ajj(tt_cmat *A, tt_err *err);
 /* Qjj = -A^-1 (n x n, allocated here): dcp = Qjj w. Checks mach in [0,1),
  * kdim >= 0. */
@@ -173,11 +190,22 @@ int tt_aero_normalwash(const tt_boxes *b, const tt_boxmodes *bm, tt_mat *W1, tt_
 int tt_aero_gaf_from_qjj(const tt_boxes *b, const tt_boxmodes *bm, const tt_cmat *Qjj,
                          double kdim, tt_cmat **Q, tt_err *err);
 
+/* The same from the LU factors of A at kdim: Q_hh = -Phi_l^T N^T A (A^-1
+ * (W1 + i kdim W2)), by one solve with nmodes right-hand sides. */
+int tt_aero_gaf_from_lu(const tt_boxes *b, const tt_boxmodes *bm, const tt_clu *lu, double kdim,
+                        tt_cmat **Q, tt_err *err);
+
+/* How many AICs of n boxes tt_aero_gaf assembles together for nk values of
+ * k (at least 1, at most nk): those that fit in o->batch_bytes. */
+int tt_aero_gaf_batch(int n, int nk, const tt_aero_opts *o);
+
 /* Generalised aerodynamic forces per unit dynamic pressure,
  * force = q Q(k) xi, for the first nmodes modes at each reduced frequency
  * k[i] = omega bref / V (Q[i] is nmodes x nmodes, allocated by the callee).
  * Resolves the surfaces' structures (tt_aero_resolve), splines the modes,
- * Qjj per k (standard DLM, opts->quartic for the quartic scheme); results
+ * the AIC assembled for batches of k (tt_aero_gaf_batch) and factored per k
+ * (standard DLM, opts->quartic for the quartic scheme; never inverted),
+ * progress per k through opts->progress; results
  * are cached per model revision, modes (a hash of omega and phi), nmodes,
  * Mach, toggles (floor, ysym, scheme), incidences, aoa and k. */
 int tt_aero_gaf(const struct tt_model *m, const struct tt_modes *md, int nmodes,

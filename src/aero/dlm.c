@@ -1,8 +1,10 @@
 /* Steady horseshoe VLM (D0) and the doublet-lattice increment (D1 + D2),
  * ttail-methods(7) 3.3-3.8, with image systems for the floor (z = 0) and for
- * half models (y = 0). The kernel is written for speed: per-sender data
- * precomputed in structure-of-arrays form, one exponential per kernel point
- * for the exponential fit (the terms are its powers), rows assembled in
+ * half models (y = 0), and the LU factors of the AIC. The kernel is written
+ * for speed: per-sender data precomputed in structure-of-arrays form, one
+ * exponential per kernel point for the exponential fit (the terms are its
+ * powers), what depends only on a pair of strips formed once per pair, what
+ * does not depend on k formed once for a whole list of k, rows assembled in
  * parallel. */
 #define _GNU_SOURCE   /* sincos */
 #include <math.h>
@@ -41,33 +43,62 @@ static void fit_init(fit *f, int quartic)
     f->base = quartic ? 2 * desm_b : laschka_c;
 }
 
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
+#define TT_CLONES __attribute__((target_clones("avx2", "default")))
+#else
+#define TT_CLONES
+#endif
+
+/* Doublet points at which the kernel is evaluated. Adjacent boxes of a
+ * strip row share their doublet-line ends (P3 of one is P1 of the next,
+ * bit for bit) and, in the same plane, the kernel value there, so each
+ * receiver evaluates the kernel once per distinct point. The points are
+ * ordered in lateral groups: points of one group share y, z and dihedral
+ * (one spanwise station of a surface, all its chordwise rows), so what
+ * depends only on the lateral offset from a receiver (r1, the directional
+ * factors, the k-dependent coefficients of the exponential fit) is
+ * computed once per group. */
+typedef struct dpoints {
+    int n, ng, nk;
+    double *x, *y, *z, *cg, *sg;
+    int *gstart;            /* ng + 1: group g holds points gstart[g] .. gstart[g+1]-1 */
+    double *ph;             /* per k, 4 per point: e^{+i k x} and e^{-i k x / beta^2} */
+    int *id;                /* per sender and scheme point: index of the point */
+} dpoints;
+
 /* Incremental kernel numerators P1, P2 (ttail-methods(7) 3.4, 3.5) at all the
- * doublet points of one receiver, in three passes over structure-of-arrays
- * work space: (1) geometry, square roots, the one exponential of the fit
- * (the terms e^{-p_n u} are its powers) and the phases; (2) the fit sums
- * and kernel functions, branch-free so the compiler vectorises it; (3) the
- * points on the line of a doublet (r1 = 0). The phases come factored:
- * e^{-i k x0} and e^{i k x0 / beta^2} are products of a receiver and a point
- * factor, so e^{-i k1 u1} = e^{i k x0/beta^2} e^{-i k M R/beta^2} needs no
- * trigonometric call at M = 0. */
+ * doublet points of one receiver, in passes over structure-of-arrays work
+ * space: (1) once per receiver for every k: geometry, square roots, the one
+ * exponential of the fit (the terms e^{-p_n u} are its powers) and the
+ * factors of the kernel that do not depend on k; then per k: (2) the phases,
+ * (3) the fit sums and kernel functions per lateral group, branch-free so
+ * the compiler vectorises them, (4) the points on the line of a doublet
+ * (r1 = 0). The phases come factored: e^{-i k x0} and e^{i k x0 / beta^2}
+ * are products of a receiver and a point factor, so e^{-i k1 u1} =
+ * e^{i k x0/beta^2} e^{-i k M R/beta^2} needs no trigonometric call at
+ * M = 0. */
 typedef struct kwork {
-    double *x0, *r1, *R, *u1, *s, *T1, *T2, *q, *Er, *Ei, *exr, *exi;
-    double *p1r, *p1i, *p2r, *p2i, *spec;
+    /* per point, independent of k */
+    double *x0, *r1l, *T1, *T2, *u1, *R, *q, *g, *h, *K10, *K20, *c1, *c2, *c3, *spec;
+    /* per point, at the current k */
+    double *Er, *Ei, *exr, *exi, *p1r, *p1i, *p2r, *p2i;
     int *special;
     int nspecial;
 } kwork;
 
-#define KWORK_ARRAYS 17
+#define KWORK_ARRAYS 23
 
 static int kwork_alloc(kwork *w, int n)
 {
     memset(w, 0, sizeof *w);
-    double *buf = malloc((size_t)KWORK_ARRAYS * (size_t)(n > 0 ? n : 1) * sizeof *buf);
-    w->special = malloc((size_t)(n > 0 ? n : 1) * sizeof(int));
+    size_t m = (size_t)(n > 0 ? n : 1);
+    double *buf = malloc((size_t)KWORK_ARRAYS * m * sizeof *buf);
+    w->special = malloc(m * sizeof(int));
     if (!buf || !w->special) { free(buf); free(w->special); return -1; }
-    double **a[KWORK_ARRAYS] = { &w->x0, &w->r1, &w->R, &w->u1, &w->s, &w->T1, &w->T2, &w->q,
-        &w->Er, &w->Ei, &w->exr, &w->exi, &w->p1r, &w->p1i, &w->p2r, &w->p2i, &w->spec };
-    for (int i = 0; i < KWORK_ARRAYS; i++) *a[i] = buf + (size_t)i * (size_t)(n > 0 ? n : 1);
+    double **a[KWORK_ARRAYS] = { &w->x0, &w->r1l, &w->T1, &w->T2, &w->u1, &w->R, &w->q, &w->g,
+        &w->h, &w->K10, &w->K20, &w->c1, &w->c2, &w->c3, &w->spec, &w->Er, &w->Ei, &w->exr,
+        &w->exi, &w->p1r, &w->p1i, &w->p2r, &w->p2i };
+    for (int i = 0; i < KWORK_ARRAYS; i++) *a[i] = buf + (size_t)i * m;
     return 0;
 }
 
@@ -77,88 +108,155 @@ static void kwork_free(kwork *w)
     free(w->special);
 }
 
-/* Pass 2 for NT fit terms (Laschka 11 with powers q^n, Desmarais 12 with
- * q^(2^n)); always inlined into the two clones below so NT is a constant. */
-#define KBLOCK 32
-
-static inline __attribute__((always_inline)) void
-kernel_sums(const fit *f, const int NT, const int quartic, int n, kwork *w, double k, double M,
-            double b2)
+/* Pass 1 for receiver point pr with dihedral (cgr, sgr): the lateral terms
+ * per group, then per point the k-independent parts of the kernel,
+ * branch-free. Points on the line of a doublet (r1 = 0) are flagged in
+ * spec and get harmless values. */
+TT_CLONES static void kernel_geometry(const dpoints *dp, const double pr[3], double cgr, double sgr,
+                                      double b2, double M, double base, kwork *w)
 {
-    for (int i0 = 0; i0 < n; i0 += KBLOCK) {
-        int nb = n - i0 < KBLOCK ? n - i0 : KBLOCK;
-        double S0[KBLOCK], S1[KBLOCK], S2[KBLOCK], S3[KBLOCK], Z0[KBLOCK], Z2[KBLOCK];
-        double qn[KBLOCK], k12[KBLOCK];
-        const double *q = w->q + i0, *r1 = w->r1 + i0;
-        #pragma omp simd
-        for (int i = 0; i < nb; i++) {
-            S0[i] = S1[i] = S2[i] = S3[i] = Z0[i] = Z2[i] = 0;
-            qn[i] = q[i];
-            k12[i] = k * k * r1[i] * r1[i];
+    const double xr = pr[0], yr = pr[1], zr = pr[2];
+    for (int gi = 0; gi < dp->ng; gi++) {
+        int u0 = dp->gstart[gi], ue = dp->gstart[gi + 1];
+        double dy = yr - dp->y[u0], dz = zr - dp->z[u0], cg = dp->cg[u0], sg = dp->sg[u0];
+        double yp = dy * cg + dz * sg, zb = dz * cg - dy * sg;
+        double cd = cgr * cg + sgr * sg;     /* cos(gr - gs) */
+        double sd = sgr * cg - cgr * sg;     /* sin(gr - gs) */
+        double r1 = sqrt(yp * yp + zb * zb), t2 = zb * (zb * cd - yp * sd);
+        for (int u = u0; u < ue; u++) { w->r1l[u] = r1; w->T1[u] = cd; w->T2[u] = t2; }
+    }
+    const double *px = dp->x;
+    #pragma omp simd
+    for (int u = 0; u < dp->n; u++) {
+        double x0 = xr - px[u], r1l = w->r1l[u];
+        double sp = step(1e-12 * fabs(x0) - r1l);   /* r1 <= 1e-12 |x0|, r1 = 0 included */
+        double r1 = sp + (1 - sp) * r1l;
+        double r1sq = sp + (1 - sp) * r1l * r1l;
+        double R = sqrt(x0 * x0 + b2 * r1sq);
+        double u1 = (M * R - x0) / (b2 * r1);
+        double u2 = 1 + u1 * u1, s = sqrt(u2), ua = fabs(u1);
+        double xq = x0 / R, rr = r1 * r1 / (R * R);
+        w->spec[u] = sp;
+        w->x0[u] = x0; w->R[u] = R; w->u1[u] = u1;
+        w->g[u] = 1 - ua / s;
+        w->h[u] = ua / (s * s * s);
+        w->K10[u] = 1 + xq;
+        w->K20[u] = -2 - xq * (2 + b2 * rr);
+        w->c1[u] = M * r1 / (R * s);
+        w->c2[u] = M * M * rr / s;
+        w->c3[u] = M * r1 * (u2 * b2 * rr + 2 + M * r1 * u1 / R) / (R * u2 * s);
+    }
+    w->nspecial = 0;
+    for (int u = 0; u < dp->n; u++) {
+        if (w->spec[u] != 0) w->special[w->nspecial++] = u;
+        w->q[u] = exp(-base * fabs(w->u1[u]));
+    }
+}
+
+/* Pass 2: the phases at reduced frequency k (index ik of the point list). */
+TT_CLONES static void kernel_phases(const dpoints *dp, const double pr[3], double k, int ik,
+                                    double M, double b2, kwork *w)
+{
+    double ers, erc, frs, frc;
+    sincos(-k * pr[0], &ers, &erc);
+    sincos(k * pr[0] / b2, &frs, &frc);
+    const double *ph = dp->ph + (size_t)4 * dp->n * ik;
+    #pragma omp simd
+    for (int u = 0; u < dp->n; u++) {
+        const double *q = ph + 4 * u;
+        w->exr[u] = erc * q[0] - ers * q[1];
+        w->exi[u] = erc * q[1] + ers * q[0];
+        w->Er[u] = frc * q[2] - frs * q[3];
+        w->Ei[u] = frc * q[3] + frs * q[2];
+    }
+    if (M != 0)
+        for (int u = 0; u < dp->n; u++) {
+            double sn, cs, phr = w->Er[u], phi = w->Ei[u];
+            sincos(k * M * w->R[u] / b2, &sn, &cs);
+            w->Er[u] = phr * cs + phi * sn;
+            w->Ei[u] = phi * cs - phr * sn;
         }
+}
+
+/* Pass 3 for NT fit terms (Laschka 11 with powers q^n, Desmarais 12 with
+ * q^(2^n)); always inlined into the two clones below so NT is a constant.
+ * Per lateral group the coefficients a_n / (p_n^2 + k1^2) and their
+ * companions are formed once; per point the fit sums are then products
+ * and additions only. */
+static inline __attribute__((always_inline)) void
+kernel_sums(const fit *f, const int NT, const int quartic, const dpoints *dp, kwork *w, double k)
+{
+    for (int gi = 0; gi < dp->ng; gi++) {
+        int u0 = dp->gstart[gi], ue = dp->gstart[gi + 1];
+        double r1 = w->r1l[u0] > 0 ? w->r1l[u0] : 1;   /* on the line: overwritten in pass 4 */
+        double k1 = k * r1, kk = k1 * k1;
+        double C0[12], C1[12], C2[12], C3[12], Z0 = 0, Z2 = 0;
         for (int j = 0; j < NT; j++) {
-            double p = f->p[j], p2 = f->p2[j], a = f->a[j];
-            #pragma omp simd
-            for (int i = 0; i < nb; i++) {
-                double inv = 1.0 / (p2 + k12[i]);
-                double t0 = a * inv, t = t0 * qn[i], wv = inv * (p2 - k12[i]);
-                S0[i] += t; S1[i] += t * p; S2[i] += t * wv; S3[i] += t * inv * p;
-                Z0[i] += t0; Z2[i] += t0 * wv;
-                qn[i] = quartic ? qn[i] * qn[i] : qn[i] * q[i];
-            }
+            double p = f->p[j], p2 = f->p2[j];
+            double inv = 1.0 / (p2 + kk), t0 = f->a[j] * inv, wv = inv * (p2 - kk);
+            C0[j] = t0; C1[j] = t0 * p; C2[j] = t0 * wv; C3[j] = t0 * inv * p;
+            Z0 += t0; Z2 += t0 * wv;
         }
+        /* the reflected values at u = 0 (Rodden 1971 A.5, A.9) */
+        const double I1z = 2 * (1 - kk * Z0), I2z = 2 * (2 - kk * Z0 + kk * Z2);
         #pragma omp simd
-        for (int ii = 0; ii < nb; ii++) {
-            int i = i0 + ii;
-            double r1i = w->r1[i], R = w->R[i], u1 = w->u1[i], s = w->s[i];
-            double k1 = k * r1i, kk = k12[ii], u = fabs(u1);
-            double g = 1 - u / s;
+        for (int i = u0; i < ue; i++) {
+            double q = w->q[i], qn = q, S0 = 0, S1 = 0, S2 = 0, S3 = 0;
+            for (int j = 0; j < NT; j++) {
+                S0 += C0[j] * qn; S1 += C1[j] * qn; S2 += C2[j] * qn; S3 += C3[j] * qn;
+                qn = quartic ? qn * qn : qn * q;
+            }
+            double u1 = w->u1[i], u = fabs(u1), g = w->g[i];
             /* I1 = (g - i k1 I0) e^{-i k1 u}, I0 = S1 - i k1 S0;
              * 3 I2 = ((2 + i k1 u) g - u/s^3 - i k1 I0 + k1^2 J0) e^{-i k1 u},
              * J0 = S2 + u S1 - i k1 (2 S3 + u S0) */
-            double a1r = g - kk * S0[ii], a1i = -k1 * S1[ii];
-            double a2r = 2 * g - u / (s * s * s) - kk * S0[ii] + kk * (S2[ii] + u * S1[ii]);
-            double a2i = k1 * u * g - k1 * S1[ii] - kk * k1 * (2 * S3[ii] + u * S0[ii]);
+            double a1r = g - kk * S0, a1i = -k1 * S1;
+            double a2r = 2 * g - w->h[i] - kk * S0 + kk * (S2 + u * S1);
+            double a2i = k1 * u * g - k1 * S1 - kk * k1 * (2 * S3 + u * S0);
             double Er = w->Er[i], Ei = w->Ei[i];
             double sg = copysign(1.0, u1), pos = 0.5 * (1 + sg);   /* branch-free: vectorised */
             double cr = Er, ci = sg * Ei;                  /* e^{-i k1 |u1|} */
             double I1r = a1r * cr - a1i * ci, I1i = a1r * ci + a1i * cr;
             double I2r = a2r * cr - a2i * ci, I2i = a2r * ci + a2i * cr;
-            /* u1 < 0: reflection (Rodden 1971 A.5, A.9) with the values at u = 0 */
-            I1r = pos * I1r + (1 - pos) * (2 * (1 - kk * Z0[ii]) - I1r);
-            I2r = pos * I2r + (1 - pos) * (2 * (2 - kk * Z0[ii] + kk * Z2[ii]) - I2r);
-            double u2 = 1 + u1 * u1, c1 = M * r1i / (R * s);
-            double c2 = k1 * M * M * r1i * r1i / (R * R * s);
-            double c3 = M * r1i * (u2 * b2 * r1i * r1i / (R * R) + 2 + M * r1i * u1 / R) / (R * u2 * s);
+            /* u1 < 0: reflection with the values at u = 0 */
+            I1r = pos * I1r + (1 - pos) * (I1z - I1r);
+            I2r = pos * I2r + (1 - pos) * (I2z - I2r);
+            double c1 = w->c1[i], c2 = k1 * w->c2[i], c3 = w->c3[i];
             double K1r = I1r + c1 * Er, K1i = I1i + c1 * Ei;
             double K2r = -I2r + c2 * Ei - c3 * Er, K2i = -I2i - c2 * Er - c3 * Ei;
-            double xr = w->x0[i] / R;
-            double K10 = 1 + xr, K20 = -2 - xr * (2 + b2 * r1i * r1i / (R * R));
             double exr = w->exr[i], exi = w->exi[i], T1 = w->T1[i], T2 = w->T2[i];
-            w->p1r[i] = (K1r * exr - K1i * exi - K10) * T1;
+            w->p1r[i] = (K1r * exr - K1i * exi - w->K10[i]) * T1;
             w->p1i[i] = (K1r * exi + K1i * exr) * T1;
-            w->p2r[i] = (K2r * exr - K2i * exi - K20) * T2;
+            w->p2r[i] = (K2r * exr - K2i * exi - w->K20[i]) * T2;
             w->p2i[i] = (K2r * exi + K2i * exr) * T2;
         }
     }
 }
 
-typedef struct dpoints dpoints;
-#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
-#define TT_CLONES __attribute__((target_clones("avx2", "default")))
-#else
-#define TT_CLONES
-#endif
-
-TT_CLONES static void kernel_sums_laschka(const fit *f, int n, kwork *w, double k, double M, double b2)
+TT_CLONES static void kernel_sums_laschka(const fit *f, const dpoints *dp, kwork *w, double k)
 {
-    kernel_sums(f, 11, 0, n, w, k, M, b2);
+    kernel_sums(f, 11, 0, dp, w, k);
 }
 
-TT_CLONES static void kernel_sums_desmarais(const fit *f, int n, kwork *w, double k, double M,
-                                            double b2)
+TT_CLONES static void kernel_sums_desmarais(const fit *f, const dpoints *dp, kwork *w, double k)
 {
-    kernel_sums(f, 12, 1, n, w, k, M, b2);
+    kernel_sums(f, 12, 1, dp, w, k);
+}
+
+/* Passes 2 to 4 at reduced frequency k (pass 1 done for this receiver). */
+static void row_kernel(const dpoints *dp, const fit *f, const double pr[3], double k, int ik,
+                       double M, double b2, kwork *kw)
+{
+    kernel_phases(dp, pr, k, ik, M, b2, kw);
+    if (f->quartic) kernel_sums_desmarais(f, dp, kw, k);
+    else kernel_sums_laschka(f, dp, kw, k);
+    for (int i = 0; i < kw->nspecial; i++) {   /* pass 4: r1 = 0 */
+        int u = kw->special[i];
+        int down = kw->x0[u] >= 0;
+        kw->p1r[u] = down ? 2 * kw->T1[u] * (kw->exr[u] - 1) : 0;
+        kw->p1i[u] = down ? 2 * kw->T1[u] * kw->exi[u] : 0;
+        kw->p2r[u] = kw->p2i[u] = 0;
+    }
 }
 
 /* Per-sending-box data (the real boxes and their images). */
@@ -350,82 +448,121 @@ static span span_of(double yb, double zb, double e)
     return g;
 }
 
-/* Spanwise integration, parabolic scheme (ttail-methods(7) 3.6). */
-static double complex para(double yb, double zb, double e, double dx, const double complex P1[3],
-                           const double complex P2[3])
+
+/* The parabolic spanwise integral (ttail-methods(7) 3.6) in two steps:
+ * para_geom holds what depends only on the receiver's offset (ybar, zbar)
+ * from a sender line of half-span e -- the same for every box of a sending
+ * strip and for every k, so it is formed once per pair of strips --, and
+ * para_eval combines it with the kernel numerators of one box. */
+typedef struct pgeom {
+    double yb, e, e2, y2, z2, den, L, F, alpha, yp, ym;
+    int planar, farz;       /* farz: |1/rho| <= 0.1 */
+} pgeom;
+
+static void para_geom(double yb, double zb, double e, pgeom *p)
 {
     span g = span_of(yb, zb, e);
-    double e2 = g.e2, y2 = g.y2, z2 = g.z2, az = g.az, den = g.den, L = g.L;
+    double e2 = g.e2, y2 = g.y2, z2 = g.z2, az = g.az, den = g.den;
+    *p = (pgeom){ .yb = yb, .e = e, .e2 = e2, .y2 = y2, .z2 = z2, .den = den, .L = g.L };
+    p->planar = az / e <= 0.001;
+    if (p->planar) {
+        p->F = 2 * e / (y2 - e2);
+        return;
+    }
+    double rho = 2 * e * az / den;
+    int near = 0;
+    if (fabs(rho) <= 0.3) {
+        near = 1;
+        p->alpha = 4 * e2 * e2 / (den * den) * atan_series(rho);
+        p->F = 2 * e / den * (1 - p->alpha * z2 / e2);
+    } else {
+        p->F = atan2(2 * e * az, den) / az;
+    }
+    p->yp = (yb + e) * (yb + e) + z2;
+    p->ym = (yb - e) * (yb - e) + z2;
+    p->farz = fabs(1 / rho) <= 0.1;
+    if (!p->farz && !near) p->alpha = (1 - p->F * den / (2 * e)) * e2 / z2;
+}
+
+static double complex para_eval(const pgeom *g, double dx, const double complex P1[3],
+                                const double complex P2[3])
+{
+    double e = g->e, e2 = g->e2, y2 = g->y2, z2 = g->z2, yb = g->yb, F = g->F, L = g->L;
     double complex A1 = (P1[0] - 2 * P1[1] + P1[2]) / (2 * e2);
     double complex B1 = (P1[2] - P1[0]) / (2 * e);
     double complex C1 = P1[1];
-    int planar = az / e <= 0.001;
-    double F, alpha = 0, rho = 0;
-    int near = 0;
-    if (planar) {
-        F = 2 * e / (y2 - e2);
-    } else {
-        rho = 2 * e * az / den;
-        if (fabs(rho) <= 0.3) {
-            near = 1;
-            alpha = 4 * e2 * e2 / (den * den) * atan_series(rho);
-            F = 2 * e / den * (1 - alpha * z2 / e2);
-        } else {
-            F = atan2(2 * e * az, den) / az;
-        }
-    }
     double complex D = dx / (8 * M_PI) * (((y2 - z2) * A1 + yb * B1 + C1) * F
                                           + (B1 / 2 + yb * A1) * L + 2 * e * A1);
-    if (planar) return D;
+    if (g->planar) return D;
     double complex A2 = (P2[0] - 2 * P2[1] + P2[2]) / (2 * e2);
     double complex B2 = (P2[2] - P2[0]) / (2 * e);
     double complex C2 = P2[1];
-    double yp = (yb + e) * (yb + e) + z2, ym = (yb - e) * (yb - e) + z2;
-    if (fabs(1 / rho) <= 0.1) {
+    double yp = g->yp, ym = g->ym;
+    if (g->farz) {
         D += dx / (16 * M_PI * z2) * (((y2 + z2) * A2 + yb * B2 + C2) * F
             + (((y2 + z2) * yb + (y2 - z2) * e) * A2 + (y2 + z2 + yb * e) * B2 + (yb + e) * C2) / yp
             - (((y2 + z2) * yb - (y2 - z2) * e) * A2 + (y2 + z2 - yb * e) * B2 + (yb - e) * C2) / ym);
     } else {
-        if (!near) alpha = (1 - F * den / (2 * e)) * e2 / z2;
-        D += dx * e / (8 * M_PI * den) * ((2 * (y2 + z2 + e2) * (e2 * A2 + C2) + 4 * yb * e2 * B2)
-                                          / (yp * ym) - (alpha / e2) * ((y2 + z2) * A2 + yb * B2 + C2));
+        D += dx * e / (8 * M_PI * g->den) * ((2 * (y2 + z2 + e2) * (e2 * A2 + C2) + 4 * yb * e2 * B2)
+                                             / (yp * ym) - (g->alpha / e2) * ((y2 + z2) * A2 + yb * B2 + C2));
     }
     return D;
 }
 
 /* Quartic scheme (ttail-methods(7) 3.6): D1 as stated there; D2 by exact
- * integration of the quartic numerator over ((ybar-eta)^2 + zbar^2)^2. */
-static double complex quart(double yb, double zb, double e, double dx, const double complex P1[5],
-                            const double complex P2[5])
+ * integration of the quartic numerator over ((ybar-eta)^2 + zbar^2)^2.
+ * Split like the parabolic one: qgeom per pair of strips, quart_eval per
+ * box. */
+typedef struct qgeom {
+    double yb, e, e2, y2, z2, L, F, J[5];
+    int planar;
+} qgeom;
+
+static void quart_geom(double yb, double zb, double e, qgeom *p)
 {
     span g = span_of(yb, zb, e);
-    double e2 = g.e2, y2 = g.y2, z2 = g.z2, az = g.az, den = g.den, L = g.L;
+    double e2 = g.e2, y2 = g.y2, z2 = g.z2, az = g.az, den = g.den;
+    *p = (qgeom){ .yb = yb, .e = e, .e2 = e2, .y2 = y2, .z2 = z2, .L = g.L };
+    p->planar = az / e <= 0.001;
+    double d1, d2;
+    if (den > 0) { d1 = 1; d2 = 0; } else if (den == 0) { d1 = 0; d2 = 0.5; } else { d1 = 1; d2 = 1; }
+    if (p->planar) {
+        p->F = d1 * 2 * e / (y2 - e2);
+        return;
+    }
+    double rho = 2 * e * az / den, eps;
+    if (fabs(rho) <= 0.3) {
+        eps = 4 * e2 * e2 / (den * den) * atan_series(rho);
+    } else {
+        eps = e2 / z2 * (1 - atan(rho) / rho);
+    }
+    p->F = d1 * 2 * e / den * (1 - eps * z2 / e2) + d2 * M_PI / az;
+    double ta = -e - yb, tb = e - yb;
+    double qa = ta * ta + z2, qb = tb * tb + z2;
+    double th = atan2(2 * e * az, den);          /* atan(tb/|z|) - atan(ta/|z|) */
+    double *J = p->J;
+    J[0] = (tb / qb - ta / qa) / (2 * z2) + th / (2 * z2 * az);
+    J[1] = -0.5 * (1 / qb - 1 / qa);
+    J[2] = -0.5 * (tb / qb - ta / qa) + th / (2 * az);
+    J[3] = 0.5 * log(qb / qa) + 0.5 * z2 * (1 / qb - 1 / qa);
+    J[4] = (tb - ta) - 2 * z2 * J[2] - z2 * z2 * J[0];
+}
+
+static double complex quart_eval(const qgeom *g, double dx, const double complex P1[5],
+                                 const double complex P2[5])
+{
+    double e = g->e, e2 = g->e2, y2 = g->y2, z2 = g->z2, yb = g->yb, F = g->F, L = g->L;
     const double complex *P = P1;
     double complex A = -(P[0] - 16 * P[1] + 30 * P[2] - 16 * P[3] + P[4]) / (6 * e2);
     double complex B = (P[0] - 8 * P[1] + 8 * P[3] - P[4]) / (6 * e);
     double complex C = P[2];
     double complex Dq = -2 * (P[0] - 2 * P[1] + 2 * P[3] - P[4]) / (3 * e2 * e);
     double complex E = 2 * (P[0] - 4 * P[1] + 6 * P[2] - 4 * P[3] + P[4]) / (3 * e2 * e2);
-    int planar = az / e <= 0.001;
-    double d1, d2;
-    if (den > 0) { d1 = 1; d2 = 0; } else if (den == 0) { d1 = 0; d2 = 0.5; } else { d1 = 1; d2 = 1; }
-    double F;
-    if (planar) {
-        F = d1 * 2 * e / (y2 - e2);
-    } else {
-        double rho = 2 * e * az / den, eps;
-        if (fabs(rho) <= 0.3) {
-            eps = 4 * e2 * e2 / (den * den) * atan_series(rho);
-        } else {
-            eps = e2 / z2 * (1 - atan(rho) / rho);
-        }
-        F = d1 * 2 * e / den * (1 - eps * z2 / e2) + d2 * M_PI / az;
-    }
     double complex D = dx / (8 * M_PI) * (
         ((y2 - z2) * A + yb * B + C + yb * (y2 - 3 * z2) * Dq + (y2 * y2 - 6 * y2 * z2 + z2 * z2) * E) * F
         + (B / 2 + yb * A + 0.5 * (3 * y2 - z2) * Dq + 2 * yb * (y2 - z2) * E) * L
         + 2 * e * (A + 2 * yb * Dq + (3 * y2 - z2 + e2 / 3) * E));
-    if (planar) return D;
+    if (g->planar) return D;
     P = P2;
     A = -(P[0] - 16 * P[1] + 30 * P[2] - 16 * P[3] + P[4]) / (6 * e2);
     B = (P[0] - 8 * P[1] + 8 * P[3] - P[4]) / (6 * e);
@@ -438,62 +575,8 @@ static double complex quart(double yb, double zb, double e, double dx, const dou
     double complex c2 = A + 3 * Dq * yb + 6 * E * y2;
     double complex c3 = Dq + 4 * E * yb;
     double complex c4 = E;
-    double ta = -e - yb, tb = e - yb;
-    double qa = ta * ta + z2, qb = tb * tb + z2;
-    double th = atan2(2 * e * az, den);          /* atan(tb/|z|) - atan(ta/|z|) */
-    double J0 = (tb / qb - ta / qa) / (2 * z2) + th / (2 * z2 * az);
-    double J1 = -0.5 * (1 / qb - 1 / qa);
-    double J2 = -0.5 * (tb / qb - ta / qa) + th / (2 * az);
-    double J3 = 0.5 * log(qb / qa) + 0.5 * z2 * (1 / qb - 1 / qa);
-    double J4 = (tb - ta) - 2 * z2 * J2 - z2 * z2 * J0;
-    return D + dx / (8 * M_PI) * (c0 * J0 + c1 * J1 + c2 * J2 + c3 * J3 + c4 * J4);
-}
-
-/* Doublet points at which the kernel is evaluated. Adjacent boxes of a
- * strip row share their doublet-line ends (P3 of one is P1 of the next,
- * bit for bit) and, in the same plane, the kernel value there, so each
- * receiver evaluates the kernel once per distinct point. */
-struct dpoints {
-    int n;
-    double *x, *y, *z, *cg, *sg;
-    double *ph;             /* 4 per point: e^{+i k x} and e^{-i k x / beta^2} */
-    int *id;                /* per sender and scheme point: index of the point */
-};
-
-/* Pass 1 of the kernel for receiver rc = {x, y, z, cos gr, sin gr, cos, sin
- * of -k x} and rf = {cos, sin of k x / beta^2}: local coordinates, square
- * roots and phases at every doublet point, branch-free. Points on the line
- * of a doublet (r1 = 0) are flagged in spec and get harmless values. */
-TT_CLONES static void kernel_geometry(const dpoints *dp, const double rc[7], const double rf[2],
-                                      double b2, double M, kwork *w)
-{
-    const double xr = rc[0], yr = rc[1], zr = rc[2], cgr = rc[3], sgr = rc[4];
-    const double erc = rc[5], ers = rc[6], frc = rf[0], frs = rf[1];
-    const double *px = dp->x, *py = dp->y, *pz = dp->z, *pcg = dp->cg, *psg = dp->sg, *ph = dp->ph;
-    #pragma omp simd
-    for (int u = 0; u < dp->n; u++) {
-        double dy = yr - py[u], dz = zr - pz[u], cg = pcg[u], sg = psg[u];
-        double yp = dy * cg + dz * sg, zb = dz * cg - dy * sg;
-        double cd = cgr * cg + sgr * sg;     /* cos(gr - gs) */
-        double sd = sgr * cg - cgr * sg;     /* sin(gr - gs) */
-        const double *q = ph + 4 * u;
-        double x0 = xr - px[u], r1sq = yp * yp + zb * zb, r1 = sqrt(r1sq);
-        double sp = step(1e-12 * fabs(x0) - r1);   /* r1 <= 1e-12 |x0|, r1 = 0 included */
-        r1 = sp + (1 - sp) * r1;
-        r1sq = sp + (1 - sp) * r1sq;
-        double R = sqrt(x0 * x0 + b2 * r1sq);
-        double u1 = (M * R - x0) / (b2 * r1);
-        w->spec[u] = sp;
-        w->x0[u] = x0;
-        w->T1[u] = cd;
-        w->T2[u] = zb * (zb * cd - yp * sd);
-        w->exr[u] = erc * q[0] - ers * q[1];
-        w->exi[u] = erc * q[1] + ers * q[0];
-        w->Er[u] = frc * q[2] - frs * q[3];
-        w->Ei[u] = frc * q[3] + frs * q[2];
-        w->r1[u] = r1; w->R[u] = R; w->u1[u] = u1;
-        w->s[u] = sqrt(1 + u1 * u1);
-    }
+    const double *J = g->J;
+    return D + dx / (8 * M_PI) * (c0 * J[0] + c1 * J[1] + c2 * J[2] + c3 * J[3] + c4 * J[4]);
 }
 
 typedef struct cand { double p[3]; int c; } cand;
@@ -509,21 +592,13 @@ static int cmp_xyz(const void *a, const void *b)
 static void dpoints_free(dpoints *d)
 {
     free(d->x); free(d->y); free(d->z); free(d->cg); free(d->sg); free(d->ph); free(d->id);
+    free(d->gstart);
 }
 
-static int dpoints_build(const senders *s, int npt, double kdim, double b2, dpoints *d)
+/* The distinct doublet points of the senders, merged as described above. */
+static int dpoints_merge(const senders *s, int npt, dpoints *d, cand *ord)
 {
     size_t nc = (size_t)s->n * npt;
-    memset(d, 0, sizeof *d);
-    d->x = malloc(nc * sizeof(double)); d->y = malloc(nc * sizeof(double));
-    d->z = malloc(nc * sizeof(double)); d->cg = malloc(nc * sizeof(double));
-    d->sg = malloc(nc * sizeof(double)); d->ph = malloc(4 * nc * sizeof(double));
-    d->id = malloc(nc * sizeof(int));
-    cand *ord = malloc(nc * sizeof *ord);
-    if (!d->x || !d->y || !d->z || !d->cg || !d->sg || !d->ph || !d->id || !ord) {
-        free(ord); dpoints_free(d);
-        return -1;
-    }
     for (int m = 0; m < s->n; m++)
         for (int i = 0; i < npt; i++) {
             size_t c = (size_t)m * npt + i;
@@ -554,22 +629,84 @@ static int dpoints_build(const senders *s, int npt, double kdim, double b2, dpoi
             d->id[c] = u;
             d->x[u] = ord[i].p[0]; d->y[u] = ord[i].p[1]; d->z[u] = ord[i].p[2];
             d->cg[u] = s->cg[m]; d->sg[u] = s->sg[m];
-            double *q = d->ph + 4 * (size_t)u;
-            sincos(kdim * d->x[u], &q[1], &q[0]);
-            sincos(-kdim * d->x[u] / b2, &q[3], &q[2]);
         }
         g = h;
     }
-    free(ord);
     return 0;
 }
+
+typedef struct lat { double y, z, cg, sg, x; int u; } lat;
+
+static int cmp_lat(const void *a, const void *b)
+{
+    const lat *p = a, *q = b;
+    const double kp[5] = { p->y, p->z, p->cg, p->sg, p->x }, kq[5] = { q->y, q->z, q->cg, q->sg, q->x };
+    for (int d = 0; d < 5; d++)
+        if (kp[d] != kq[d]) return kp[d] < kq[d] ? -1 : 1;
+    return 0;
+}
+
+/* Reorder the points into lateral groups (equal y, z and dihedral). */
+static int dpoints_group(dpoints *d, size_t nc)
+{
+    int n = d->n;
+    lat *l = malloc((size_t)n * sizeof *l);
+    int *inv = malloc((size_t)n * sizeof *inv);
+    d->gstart = malloc((size_t)(n + 1) * sizeof *d->gstart);
+    if (!l || !inv || !d->gstart) { free(l); free(inv); return -1; }
+    for (int u = 0; u < n; u++) l[u] = (lat){ d->y[u], d->z[u], d->cg[u], d->sg[u], d->x[u], u };
+    qsort(l, (size_t)n, sizeof *l, cmp_lat);
+    d->ng = 0;
+    for (int v = 0; v < n; v++) {
+        inv[l[v].u] = v;
+        if (v == 0 || l[v].y != l[v - 1].y || l[v].z != l[v - 1].z || l[v].cg != l[v - 1].cg ||
+            l[v].sg != l[v - 1].sg)
+            d->gstart[d->ng++] = v;
+        d->x[v] = l[v].x; d->y[v] = l[v].y; d->z[v] = l[v].z; d->cg[v] = l[v].cg; d->sg[v] = l[v].sg;
+    }
+    d->gstart[d->ng] = n;
+    for (size_t c = 0; c < nc; c++) d->id[c] = inv[d->id[c]];
+    free(l);
+    free(inv);
+    return 0;
+}
+
+static int dpoints_build(const senders *s, int npt, const double *kd, int nk, double b2, dpoints *d)
+{
+    size_t nc = (size_t)s->n * npt;
+    memset(d, 0, sizeof *d);
+    d->x = malloc(nc * sizeof(double)); d->y = malloc(nc * sizeof(double));
+    d->z = malloc(nc * sizeof(double)); d->cg = malloc(nc * sizeof(double));
+    d->sg = malloc(nc * sizeof(double));
+    d->id = malloc(nc * sizeof(int));
+    cand *ord = malloc(nc * sizeof *ord);
+    int bad = !d->x || !d->y || !d->z || !d->cg || !d->sg || !d->id || !ord;
+    if (!bad) dpoints_merge(s, npt, d, ord);
+    free(ord);
+    if (bad || dpoints_group(d, nc)) { dpoints_free(d); return -1; }
+    d->nk = nk;
+    d->ph = malloc((size_t)4 * d->n * (nk > 0 ? nk : 1) * sizeof(double));
+    if (!d->ph) { dpoints_free(d); return -1; }
+    for (int i = 0; i < nk; i++)
+        for (int u = 0; u < d->n; u++) {
+            double *q = d->ph + (size_t)4 * ((size_t)i * d->n + u);
+            sincos(kd[i] * d->x[u], &q[1], &q[0]);
+            sincos(-kd[i] * d->x[u] / b2, &q[3], &q[2]);
+        }
+    return 0;
+}
+
+/* Below this many kernel and VLM evaluations (about a millisecond of work)
+ * the assembly stays on one thread: starting a team costs more than it
+ * saves, most of all on a loaded host (measured, tests/bench/aic.lua). */
+#define DLM_PARALLEL_MIN 150000.0
 
 /* In-place transpose of a square matrix, in cache-sized blocks (a plain
  * strided loop costs more than the whole VLM part). */
 static void transpose(double complex *a, int n)
 {
     const int B = 32;
-    #pragma omp parallel for schedule(dynamic, 1)
+    #pragma omp parallel for schedule(dynamic, 1) if ((double)n * n >= DLM_PARALLEL_MIN)
     for (int ib = 0; ib < n; ib += B)
         for (int jb = ib; jb < n; jb += B)
             for (int i = ib; i < ib + B && i < n; i++)
@@ -580,53 +717,30 @@ static void transpose(double complex *a, int n)
                 }
 }
 
-/* The kernel numerators P1, P2 of receiver point pr at every doublet
- * point, in three passes over the points (geometry, exponential-fit sums,
- * the points on the receiver's own line), kept apart so each vectorises. */
-static void row_kernel(const dpoints *dp, const fit *f, const double pr[3], double cgr, double sgr,
-                       double kdim, double M, double b2, int quartic, kwork *kw)
-{
-    double ers, erc, frs, frc;
-    sincos(-kdim * pr[0], &ers, &erc);
-    sincos(kdim * pr[0] / b2, &frs, &frc);
-    kw->nspecial = 0;
-    const double rc[7] = { pr[0], pr[1], pr[2], cgr, sgr, erc, ers };
-    const double rf[2] = { frc, frs };
-    kernel_geometry(dp, rc, rf, b2, M, kw);   /* pass 1 */
-    kw->nspecial = 0;
-    for (int u = 0; u < dp->n; u++) {
-        if (kw->spec[u] != 0) kw->special[kw->nspecial++] = u;
-        kw->q[u] = exp(-f->base * fabs(kw->u1[u]));
-        if (M != 0) {
-            double sn, cs, phr = kw->Er[u], phi = kw->Ei[u];
-            sincos(kdim * M * kw->R[u] / b2, &sn, &cs);
-            kw->Er[u] = phr * cs + phi * sn;
-            kw->Ei[u] = phi * cs - phr * sn;
-        }
-    }
-    if (quartic) kernel_sums_desmarais(f, dp->n, kw, kdim, M, b2);   /* pass 2 */
-    else kernel_sums_laschka(f, dp->n, kw, kdim, M, b2);
-    for (int i = 0; i < kw->nspecial; i++) {   /* pass 3: r1 = 0 */
-        int u = kw->special[i];
-        int down = kw->x0[u] >= 0;
-        kw->p1r[u] = down ? 2 * kw->T1[u] * (kw->exr[u] - 1) : 0;
-        kw->p1i[u] = down ? 2 * kw->T1[u] * kw->exi[u] : 0;
-        kw->p2r[u] = kw->p2i[u] = 0;
-    }
-}
-
 /* Row of A for one receiver: the steady part d0 plus, at k > 0, the
- * spanwise integral of the kernel numerators over every sender line. */
+ * spanwise integral of the kernel numerators over every sender line. The
+ * spanwise geometry is shared by consecutive senders of one strip (same
+ * line in y-z): formed once per strip. */
 static void row_sum(const senders *s, const dpoints *dp, const kwork *kw, const double pr[3],
                     const double *d0, int quartic, double complex *Ar)
 {
-    int npt = quartic ? 5 : 3;
+    int npt = quartic ? 5 : 3, have = 0;
+    pgeom pg = { 0 };
+    qgeom qg = { 0 };
+    double key[5] = { 0 };
     for (int m = 0; m < s->n; m++) {
         double complex D = d0[m];
         if (kw) {
-            double dyr = pr[1] - s->ys[m], dzr = pr[2] - s->zs[m];
             double cg = s->cg[m], sg = s->sg[m];
-            double yb = dyr * cg + dzr * sg, zb = dzr * cg - dyr * sg;
+            if (!have || s->ys[m] != key[0] || s->zs[m] != key[1] || cg != key[2] || sg != key[3] ||
+                s->e[m] != key[4]) {
+                double dyr = pr[1] - s->ys[m], dzr = pr[2] - s->zs[m];
+                double yb = dyr * cg + dzr * sg, zb = dzr * cg - dyr * sg;
+                if (quartic) quart_geom(yb, zb, s->e[m], &qg);
+                else para_geom(yb, zb, s->e[m], &pg);
+                key[0] = s->ys[m]; key[1] = s->zs[m]; key[2] = cg; key[3] = sg; key[4] = s->e[m];
+                have = 1;
+            }
             double complex P1[5], P2[5];
             const int *id = dp->id + (size_t)m * npt;
             for (int i = 0; i < npt; i++) {
@@ -634,39 +748,80 @@ static void row_sum(const senders *s, const dpoints *dp, const kwork *kw, const 
                 P1[i] = CMPLX(kw->p1r[u], kw->p1i[u]);
                 P2[i] = CMPLX(kw->p2r[u], kw->p2i[u]);
             }
-            D += quartic ? quart(yb, zb, s->e[m], s->dx[m], P1, P2)
-                         : para(yb, zb, s->e[m], s->dx[m], P1, P2);
+            D += quartic ? quart_eval(&qg, s->dx[m], P1, P2) : para_eval(&pg, s->dx[m], P1, P2);
         }
         Ar[s->owner[m]] += s->fac[m] * D;
     }
 }
 
-int tt_dlm_ajj(const tt_boxes *b, double kdim, const tt_aero_opts *o, tt_cmat *A, tt_err *err)
+/* Everything of one receiver row r for all nk reduced frequencies: the
+ * VLM part and pass 1 of the kernel once, passes 2-4 and the spanwise
+ * sums per k. Row r of A[i] is stored contiguously (A transposed). */
+typedef struct asm_ctx {
+    const tt_boxes *b;
+    const senders *s;
+    const dpoints *dp;
+    const fit *f;
+    const double *kd;
+    int nk, anyk;
+    double M, b2, ib;
+    tt_cmat *const *A;
+} asm_ctx;
+
+static void assemble_row(const asm_ctx *c, int r, kwork *kw, double *d0)
 {
-    if (check_mach(o, err)) return err->code;
-    if (!(kdim >= 0)) return TT_ERR(err, TT_EINVAL, "k must be >= 0 (got %g)", kdim);
+    const tt_boxes *b = c->b;
     int n = b->n;
-    if (A->rows != n || A->cols != n) return TT_ERR(err, TT_EINVAL, "A must be %d x %d", n, n);
+    double er, cgr, sgr, tlr;   /* receiver dihedral from its own doublet line */
+    line_data(b->P1[r], b->P3[r], &er, &cgr, &sgr, &tlr);
+    const double *pr = b->ctrl[r];
+    double ps[3] = { pr[0] * c->ib, pr[1], pr[2] };
+    vlm_row(c->s, ps, b->normal[r], d0);
+    if (c->anyk) kernel_geometry(c->dp, pr, cgr, sgr, c->b2, c->M, c->f->base, kw);
+    for (int i = 0; i < c->nk; i++) {
+        double complex *Ar = c->A[i]->a + (size_t)r * n;
+        for (int j = 0; j < n; j++) Ar[j] = 0;
+        int dyn = c->kd[i] > 0;
+        if (dyn) row_kernel(c->dp, c->f, pr, c->kd[i], i, c->M, c->b2, kw);
+        row_sum(c->s, c->dp, dyn ? kw : NULL, pr, d0, c->f->quartic, Ar);
+    }
+}
+
+static int check_klist(const tt_boxes *b, const double *kdim, int nk, tt_cmat *const *A, tt_err *err)
+{
+    for (int i = 0; i < nk; i++) {
+        if (!(kdim[i] >= 0)) return TT_ERR(err, TT_EINVAL, "k must be >= 0 (got %g)", kdim[i]);
+        if (A[i]->rows != b->n || A[i]->cols != b->n)
+            return TT_ERR(err, TT_EINVAL, "A must be %d x %d", b->n, b->n);
+    }
+    return TT_OK;
+}
+
+int tt_dlm_ajj_list(const tt_boxes *b, const double *kdim, int nk, const tt_aero_opts *o,
+                    tt_cmat *const *A, tt_err *err)
+{
+    if (check_mach(o, err) || check_klist(b, kdim, nk, A, err)) return err->code;
+    int n = b->n, anyk = 0;
+    for (int i = 0; i < nk; i++) anyk |= kdim[i] > 0;
     senders s;
     if (senders_build(b, o, &s, err)) return err->code;
-    double M = o ? o->mach : 0, b2 = 1 - M * M, ib = 1 / sqrt(b2);
-    int quartic = o && o->quartic;
+    double M = o ? o->mach : 0, b2 = 1 - M * M;
     fit f;
-    fit_init(&f, quartic);
-    int npt = quartic ? 5 : 3;
+    fit_init(&f, o && o->quartic);
     dpoints dp;
     memset(&dp, 0, sizeof dp);
-    if (kdim > 0 && dpoints_build(&s, npt, kdim, b2, &dp)) {
+    if (anyk && dpoints_build(&s, f.quartic ? 5 : 3, kdim, nk, b2, &dp)) {
         senders_free(&s);
         return TT_ERR(err, TT_ENOMEM, "out of memory");
     }
+    asm_ctx c = { b, &s, &dp, &f, kdim, nk, anyk, M, b2, 1 / sqrt(b2), A };
+    double work = (double)n * (s.n + (double)dp.n * nk);
     int fail = 0, stop = 0;
-    #pragma omp parallel
+    #pragma omp parallel if (work >= DLM_PARALLEL_MIN)
     {
         kwork kw;
         double *d0 = malloc((size_t)s.n * sizeof *d0);
-        double complex *Ar = malloc((size_t)n * sizeof *Ar);   /* one row, then into A */
-        int bad = !d0 || !Ar || (kdim > 0 && kwork_alloc(&kw, dp.n));
+        int bad = !d0 || (anyk && kwork_alloc(&kw, dp.n));
         if (bad) {
             #pragma omp atomic write
             fail = 1;
@@ -682,26 +837,69 @@ int tt_dlm_ajj(const tt_boxes *b, double kdim, const tt_aero_opts *o, tt_cmat *A
                 stop = 1;
                 continue;
             }
-            for (int j = 0; j < n; j++) Ar[j] = 0;
-            double er, cgr, sgr, tlr;   /* receiver dihedral from its own doublet line */
-            line_data(b->P1[r], b->P3[r], &er, &cgr, &sgr, &tlr);
-            const double *pr = b->ctrl[r];
-            double ps[3] = { pr[0] * ib, pr[1], pr[2] };
-            vlm_row(&s, ps, b->normal[r], d0);
-            if (kdim > 0) row_kernel(&dp, &f, pr, cgr, sgr, kdim, M, b2, quartic, &kw);
-            row_sum(&s, &dp, kdim > 0 ? &kw : NULL, pr, d0, quartic, Ar);
-            /* row r stored contiguously (A transposed), transposed at the end */
-            memcpy(A->a + (size_t)r * n, Ar, (size_t)n * sizeof *Ar);
+            assemble_row(&c, r, &kw, d0);
         }
-        if (kdim > 0 && !bad) kwork_free(&kw);
+        if (anyk && !bad) kwork_free(&kw);
         free(d0);
-        free(Ar);
     }
     dpoints_free(&dp);
     senders_free(&s);
     if (fail) return TT_ERR(err, TT_ENOMEM, "out of memory");
     TT_CHECK_INTERRUPT(err);
-    transpose(A->a, n);
+    for (int i = 0; i < nk; i++) transpose(A[i]->a, n);
+    return TT_OK;
+}
+
+int tt_dlm_ajj(const tt_boxes *b, double kdim, const tt_aero_opts *o, tt_cmat *A, tt_err *err)
+{
+    return tt_dlm_ajj_list(b, &kdim, 1, o, &A, err);
+}
+
+int tt_dlm_npoints(const tt_boxes *b, const tt_aero_opts *o, int *npoints, tt_err *err)
+{
+    *npoints = 0;
+    if (check_mach(o, err)) return err->code;
+    senders s;
+    if (senders_build(b, o, &s, err)) return err->code;
+    dpoints dp;
+    double k1 = 1;
+    int rc = dpoints_build(&s, o && o->quartic ? 5 : 3, &k1, 1, 1, &dp);
+    senders_free(&s);
+    if (rc) return TT_ERR(err, TT_ENOMEM, "out of memory");
+    *npoints = dp.n;
+    dpoints_free(&dp);
+    return TT_OK;
+}
+
+int tt_dlm_factor_list(const tt_boxes *b, const double *kdim, int nk, const tt_aero_opts *o,
+                       tt_clu *const *lu, tt_err *err)
+{
+    tt_cmat *Al[64];
+    for (int i0 = 0; i0 < nk; i0 += 64) {
+        int m = nk - i0 < 64 ? nk - i0 : 64;
+        for (int i = 0; i < m; i++) {
+            if (lu[i0 + i]->n != b->n) return TT_ERR(err, TT_EINVAL, "LU factors must be %d x %d", b->n, b->n);
+            Al[i] = lu[i0 + i]->A;
+            lu[i0 + i]->factored = 0;
+        }
+        if (tt_dlm_ajj_list(b, kdim + i0, m, o, Al, err)) return err->code;
+        for (int i = 0; i < m; i++) {
+            TT_CHECK_INTERRUPT(err);
+            if (tt_clu_factor(lu[i0 + i], err)) return err->code;
+        }
+    }
+    return TT_OK;
+}
+
+int tt_dlm_factor(const tt_boxes *b, double kdim, const tt_aero_opts *o, tt_clu **lu, tt_err *err)
+{
+    *lu = tt_clu_alloc(b->n);
+    if (!*lu) return TT_ERR(err, TT_ENOMEM, "out of memory");
+    if (tt_dlm_factor_list(b, &kdim, 1, o, lu, err)) {
+        tt_clu_free(*lu);
+        *lu = NULL;
+        return err->code;
+    }
     return TT_OK;
 }
 

@@ -121,6 +121,84 @@ static void cache_add(tt_aero *a, const gaf_entry *key, const tt_cmat *Q)
     c->e[c->n++].Q = copy;
 }
 
+int tt_aero_gaf_from_lu(const tt_boxes *b, const tt_boxmodes *bm, const tt_clu *lu, double kdim,
+                        tt_cmat **Q, tt_err *err)
+{
+    *Q = NULL;
+    int n = b->n, nm = bm->nmodes;
+    if (lu->n != n) return TT_ERR(err, TT_EINVAL, "LU factors must be %d x %d", n, n);
+    tt_mat *W1 = tt_mat_alloc(n, nm), *W2 = tt_mat_alloc(n, nm);
+    tt_cmat *X = tt_cmat_alloc(n, nm), *L = tt_cmat_alloc(n, nm), *R = tt_cmat_alloc(nm, nm);
+    int rc = TT_OK;
+    if (!W1 || !W2 || !X || !L || !R) {
+        rc = TT_ERR(err, TT_ENOMEM, "out of memory");
+        goto done;
+    }
+    tt_aero_normalwash(b, bm, W1, W2);
+    for (int h = 0; h < nm; h++)
+        for (int j = 0; j < n; j++) {
+            TT_AT(X, j, h) = TT_AT(W1, j, h) + I * kdim * TT_AT(W2, j, h);
+            /* generalised force weights: area times the load point's motion along N */
+            TT_AT(L, j, h) = b->area[j] * tt_v3_dot(b->normal[j], bm->ul[(size_t)h * n + j]);
+        }
+    /* dcp = Qjj w = -A^-1 w */
+    if ((rc = tt_clu_solve(lu, 'N', X, err))) goto done;
+    tt_linalg_zgemm('T', 'N', -1, L, X, 0, R);
+    *Q = R;
+    R = NULL;
+done:
+    tt_mat_free(W1); tt_mat_free(W2); tt_cmat_free(X); tt_cmat_free(L); tt_cmat_free(R);
+    return rc;
+}
+
+int tt_aero_gaf_batch(int n, int nk, const tt_aero_opts *o)
+{
+    double budget = o && o->batch_bytes > 0 ? o->batch_bytes : 256.0 * 1024 * 1024;
+    double per = 16.0 * n * n;
+    double c = floor(budget / (per > 0 ? per : 1));
+    return c < 1 ? 1 : (c > nk ? nk : (int)c);
+}
+
+/* GAFs at the k[idx[i]], i < nu, not found in the cache: AICs assembled a
+ * batch at a time, each factored once and solved for the modes. */
+static int gaf_solve(const tt_model *m, const tt_boxes *b, const tt_boxmodes *bm, const double *k,
+                     const int *idx, int nu, const tt_aero_opts *opts, unsigned long long mh,
+                     tt_cmat **Q, tt_err *err)
+{
+    int nb = tt_aero_gaf_batch(b->n, nu, opts), rc = TT_OK;
+    tt_clu **lu = calloc((size_t)nb, sizeof *lu);
+    tt_cmat **A = malloc((size_t)nb * sizeof *A);
+    double *kd = malloc((size_t)nb * sizeof *kd);
+    int ok = lu && A && kd;
+    for (int i = 0; ok && i < nb; i++) {
+        ok = (lu[i] = tt_clu_alloc(b->n)) != NULL;
+        if (ok) A[i] = lu[i]->A;
+    }
+    if (!ok) { rc = TT_ERR(err, TT_ENOMEM, "out of memory"); goto done; }
+    const tt_progress *pg = opts ? &opts->progress : NULL;
+    tt_progress_report(pg, "GAFs", 0, nu);
+    for (int i0 = 0; i0 < nu; i0 += nb) {
+        int c = nu - i0 < nb ? nu - i0 : nb;
+        for (int i = 0; i < c; i++) kd[i] = k[idx[i0 + i]] / m->bref;
+        if ((rc = tt_dlm_ajj_list(b, kd, c, opts, A, err))) goto done;
+        for (int i = 0; i < c; i++) {
+            tt_cmat **q = &Q[idx[i0 + i]];
+            if (tt_interrupt_pending()) { rc = TT_ERR(err, TT_EINTR, "interrupted"); goto done; }
+            if ((rc = tt_clu_factor(lu[i], err)) || (rc = tt_aero_gaf_from_lu(b, bm, lu[i], kd[i], q, err)))
+                goto done;
+            gaf_entry key;
+            if (key_fill(&key, m->revision, mh, bm->nmodes, opts, k[idx[i0 + i]])) cache_add(m->aero, &key, *q);
+            tt_progress_report(pg, "GAFs", i0 + i + 1, nu);
+        }
+    }
+done:
+    for (int i = 0; lu && i < nb; i++) tt_clu_free(lu[i]);
+    free(lu);
+    free(A);
+    free(kd);
+    return rc;
+}
+
 int tt_aero_gaf(const struct tt_model *m, const struct tt_modes *md, int nmodes,
                 const double *k, int nk, const tt_aero_opts *opts, tt_cmat **Q, tt_err *err)
 {
@@ -135,38 +213,28 @@ int tt_aero_gaf(const struct tt_model *m, const struct tt_modes *md, int nmodes,
         if (!(k[i] >= 0)) return TT_ERR(err, TT_EINVAL, "k must be >= 0 (got %g)", k[i]);
     if (tt_aero_resolve(a, m->st, err)) return err->code;
     unsigned long long mh = modes_hash(md, nmodes);
-    int uncached = 0;
+    int *idx = malloc((size_t)(nk > 0 ? nk : 1) * sizeof *idx), nu = 0;
+    if (!idx) return TT_ERR(err, TT_ENOMEM, "out of memory");
     for (int i = 0; i < nk; i++) {
         gaf_entry key;
         const tt_cmat *c = key_fill(&key, m->revision, mh, nmodes, opts, k[i])
                                ? cache_find(a, &key, m->revision) : NULL;
-        if (c && !(Q[i] = tt_cmat_copy(c))) goto nomem;
-        if (!c) uncached++;
+        if (c && !(Q[i] = tt_cmat_copy(c))) { TT_ERR(err, TT_ENOMEM, "out of memory"); goto fail; }
+        if (!c) idx[nu++] = i;
     }
-    if (uncached) {
+    if (nu) {
         tt_boxes *b = NULL;
         tt_boxmodes *bm = NULL;
-        if (tt_aero_boxes(a, opts, &b, err) || tt_aero_spline(a, m->st, b, md, nmodes, &bm, err)) {
-            tt_boxes_free(b);
-            goto fail;
-        }
-        for (int i = 0; i < nk; i++) {
-            if (Q[i]) continue;
-            tt_cmat *Qjj;
-            double kd = k[i] / m->bref;
-            int rc = tt_dlm_qjj(b, kd, opts, &Qjj, err) || tt_aero_gaf_from_qjj(b, bm, Qjj, kd, &Q[i], err);
-            tt_cmat_free(Qjj);
-            if (rc) { tt_boxes_free(b); tt_boxmodes_free(bm); goto fail; }
-            gaf_entry key;
-            if (key_fill(&key, m->revision, mh, nmodes, opts, k[i])) cache_add(a, &key, Q[i]);
-        }
+        int rc = tt_aero_boxes(a, opts, &b, err) || tt_aero_spline(a, m->st, b, md, nmodes, &bm, err) ||
+                 gaf_solve(m, b, bm, k, idx, nu, opts, mh, Q, err);
         tt_boxes_free(b);
         tt_boxmodes_free(bm);
+        if (rc) goto fail;
     }
+    free(idx);
     return TT_OK;
-nomem:
-    TT_ERR(err, TT_ENOMEM, "out of memory");
 fail:
+    free(idx);
     for (int i = 0; i < nk; i++) { tt_cmat_free(Q[i]); Q[i] = NULL; }
     return err->code;
 }

@@ -33,6 +33,8 @@ void zgesv_(const int *, const int *, double complex *, const int *, int *, doub
 void dgetrf_(const int *, const int *, double *, const int *, int *, int *);
 void dgetri_(const int *, double *, const int *, const int *, double *, const int *, int *);
 void zgetrf_(const int *, const int *, double complex *, const int *, int *, int *);
+void zgetrs_(const char *, const int *, const int *, const double complex *, const int *,
+             const int *, double complex *, const int *, int *, size_t);
 void zgetri_(const int *, double complex *, const int *, const int *, double complex *,
              const int *, int *);
 void dsygvx_(const int *, const char *, const char *, const char *, const int *, double *,
@@ -230,6 +232,64 @@ int tt_linalg_cinv(tt_cmat *A, tt_err *err)
     free(ipiv);
     if (lapack_illegal("inverse", "ZGETRI", info, err)) return err->code;
     if (info != 0) return TT_ERR(err, TT_ESING, "inverse: matrix is singular");
+    return TT_OK;
+}
+
+tt_clu *tt_clu_alloc(int n)
+{
+    if (n < 0) return NULL;
+    tt_clu *lu = calloc(1, sizeof *lu);
+    if (!lu) return NULL;
+    lu->n = n;
+    lu->A = tt_cmat_alloc(n, n);
+    lu->ipiv = malloc((size_t)(n > 0 ? n : 1) * sizeof *lu->ipiv);
+    if (!lu->A || !lu->ipiv) { tt_clu_free(lu); return NULL; }
+    return lu;
+}
+
+void tt_clu_free(tt_clu *lu)
+{
+    if (!lu) return;
+    tt_cmat_free(lu->A);
+    free(lu->ipiv);
+    free(lu);
+}
+
+int tt_clu_set(tt_clu *lu, const tt_cmat *A, tt_err *err)
+{
+    if (A->rows != lu->n || A->cols != lu->n)
+        return TT_ERR(err, TT_EINVAL, "LU: matrix must be %d x %d (got %d x %d)", lu->n, lu->n,
+                      A->rows, A->cols);
+    memcpy(lu->A->a, A->a, (size_t)lu->n * (size_t)lu->n * sizeof *A->a);
+    lu->factored = 0;
+    return TT_OK;
+}
+
+int tt_clu_factor(tt_clu *lu, tt_err *err)
+{
+    int n = lu->n, l = lda(n), info;
+    lu->factored = 0;
+    if (n == 0) { lu->factored = 1; return TT_OK; }
+    lapack_begin();
+    zgetrf_(&n, &n, lu->A->a, &l, lu->ipiv, &info);
+    if (lapack_illegal("LU", "ZGETRF", info, err)) return err->code;
+    if (info > 0) return TT_ERR(err, TT_ESING, "LU: matrix is singular (pivot %d is zero)", info);
+    lu->factored = 1;
+    return TT_OK;
+}
+
+int tt_clu_solve(const tt_clu *lu, char op, tt_cmat *B, tt_err *err)
+{
+    if (!lu->factored) return TT_ERR(err, TT_EINVAL, "LU: solve before the factorisation");
+    if (op != 'N' && op != 'T' && op != 'C')
+        return TT_ERR(err, TT_EINVAL, "LU: op must be N, T or C (got %c)", op);
+    if (B->rows != lu->n)
+        return TT_ERR(err, TT_EINVAL, "LU: right-hand side must have %d rows (got %d)", lu->n, B->rows);
+    int n = lu->n, nrhs = B->cols, l = lda(n), info;
+    if (n == 0 || nrhs == 0) return TT_OK;
+    lapack_begin();
+    zgetrs_(&op, &n, &nrhs, lu->A->a, &l, lu->ipiv, B->a, &l, &info, 1);
+    if (lapack_illegal("LU", "ZGETRS", info, err)) return err->code;
     return TT_OK;
 }
 

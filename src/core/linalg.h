@@ -43,6 +43,26 @@ int tt_linalg_csolve(tt_cmat *A, tt_cmat *B, tt_err *err);
 int tt_linalg_cinv(tt_cmat *A, tt_err *err);
 int tt_linalg_inv(tt_mat *A, tt_err *err);
 
+/* LU factors of a square complex matrix, made once and reused for any
+ * number of solves (the AIC at one k: GAFs, steady loads, T-tail terms).
+ * Fill lu->A (n x n, allocated by tt_clu_alloc), factor it in place with
+ * tt_clu_factor (LAPACK ZGETRF, partial pivoting), then solve with
+ * tt_clu_solve as often as needed; tt_clu_set copies a matrix in first. */
+typedef struct tt_clu {
+    int n;
+    tt_cmat *A;             /* the matrix, then its L and U factors */
+    int *ipiv;              /* row interchanges */
+    int factored;
+} tt_clu;
+
+tt_clu *tt_clu_alloc(int n);                        /* NULL on failure */
+void tt_clu_free(tt_clu *lu);
+int tt_clu_set(tt_clu *lu, const tt_cmat *A, tt_err *err);   /* copy A in (n x n) */
+int tt_clu_factor(tt_clu *lu, tt_err *err);          /* TT_ESING when singular */
+/* B = op(A)^-1 B in place, op = 'N' (A), 'T' (A^T) or 'C' (A^H); B is
+ * n x nrhs. */
+int tt_clu_solve(const tt_clu *lu, char op, tt_cmat *B, tt_err *err);
+
 /* K v = w M v with K, M symmetric and M positive definite: the lowest n
  * eigenpairs in ascending order, vectors M-normalised (V is N x n). */
 int tt_linalg_sygv_lowest(const tt_mat *K, const tt_mat *M, int n, double *w, tt_mat *V,

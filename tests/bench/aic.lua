@@ -1,30 +1,99 @@
--- Wall-clock time of one DLM AIC (parabolic, M = 0, k_red = 0.5) for about
--- 200, 640 and 1000 boxes: assembly of A = D0 + D1 + D2, and the inversion
--- Qjj = -A^-1 (LAPACK). PanelAero (vectorised Python, the same kernel)
--- needs 1.2 to 1.6 s for 640 boxes on 2 cores; the target is 20 times
--- faster (< 60 ms). Best of several runs. The previous matrices are
--- collected before each run so their memory is reused: first touches of
--- fresh pages cost about 25 ms per 6.5 MB on some virtual machines, which
--- would otherwise dominate the measurement.
+-- The DLM AIC and GAFs on a flat AR 2 wing (span 2 m, chord 1 m, Mach 0,
+-- parabolic kernel) at 160, 640, 1280 and 2560 boxes (20 x 8, 40 x 16,
+-- 64 x 20, 80 x 32), on 1 and 2 threads (the bench runs itself once per
+-- thread count with OMP_NUM_THREADS set), and the GAFs of the canonical
+-- T-tail (288 boxes). Printed per size: the assembly of A at k = 0.1, its
+-- LU factorisation (or, on older builds, the inversion), ns per box pair
+-- and per kernel evaluation of the assembly (CPU time over threads), the
+-- GAFs of 6 modes at the 12 default reduced frequencies (a fresh model
+-- each run, so the GAF cache does not answer), and the ratio of PanelAero's
+-- recorded time for Qjj on the same wing and machine (0.143, 3.18, 11.9,
+-- 63.5 s) to ttail's m:aic (assembly + factorisation). Times are the best
+-- of several runs; wall clock, and CPU (all threads) in brackets. Options:
+-- TT_BENCH_SIZES=160,640 to run some sizes only.
+local child = os.getenv("TT_AIC_BENCH_THREADS")
+if not child then
+  local exe, me = arg[-1], arg[0]
+  for _, nt in ipairs{ 1, 2 } do
+    io.stdout:flush()
+    local ok = os.execute(("OMP_NUM_THREADS=%d TT_AIC_BENCH_THREADS=%d '%s' '%s'"):format(nt, nt, exe, me))
+    if not ok then error("aic bench: the run on " .. nt .. " thread(s) failed") end
+  end
+  return
+end
+
+local kref = { 0, 0.01, 0.02, 0.04, 0.06, 0.08, 0.1, 0.15, 0.2, 0.3, 0.5, 1.0 }
+local sizes = { { 20, 8, 0.143 }, { 40, 16, 3.18 }, { 64, 20, 11.9 }, { 80, 32, 63.5 } }
+local only = os.getenv("TT_BENCH_SIZES")
+
+-- the wing on a clamped beam along its 1/4 chord line: 6 elastic modes
 local function wing(ns, nc)
   local m = ttail.model{ bref = 0.5 }
-  m:surface{ "wing", le = { { 0, -1, 0 }, { 0, 1, 0 } }, chord = { 1, 1 }, nspan = ns, nchord = nc }
+  m:beam{ "spar", from = { 0.25, -1, 0 }, to = { 0.25, 1, 0 }, elements = 8, EA = math.huge,
+    GJ = 2e4, EI_flap = 5e4, EI_chord = 1e7, chord_axis = { 1, 0, 0 }, mass = 3, inertia = 0.1, cg = 0.05 }
+  m:clamp("spar.4")
+  m:surface{ "wing", le = { { 0, -1, 0 }, { 0, 1, 0 } }, chord = { 1, 1 }, nspan = ns, nchord = nc,
+    structure = "spar" }
   return m
 end
-print(("OMP_NUM_THREADS=%s"):format(os.getenv("OMP_NUM_THREADS") or "(default)"))
-for _, c in ipairs{ { 20, 10 }, { 40, 16 }, { 50, 20 } } do
-  local m = wing(c[1], c[2])
-  local ta, ti, tv = math.huge, math.huge, math.huge
-  for _ = 1, 6 do
-    collectgarbage("collect")
-    local _, info = m:aic{ k = 0.5 }
-    ta, ti = math.min(ta, info.assembly), math.min(ti, info.inversion)
-  end
-  for _ = 1, 6 do
-    collectgarbage("collect")
-    local _, i0 = m:aic{ k = 0, matrix = "A" }
-    tv = math.min(tv, i0.assembly)
-  end
-  print(("%5d boxes: assembly %6.1f ms (steady VLM part alone %5.1f ms), inversion %6.1f ms, total %6.1f ms"):format(
-    c[1] * c[2], 1e3 * ta, 1e3 * tv, 1e3 * ti, 1e3 * (ta + ti)))
+
+-- wall clock for the GAF timings (the Lua library has none; a few ms of
+-- process start-up are included)
+local function now()
+  local f = io.popen("date +%s.%N")
+  local t = f and tonumber(f:read("l"))
+  if f then f:close() end
+  return t
 end
+
+-- best wall and CPU time of f over reps runs (wall from the info table
+-- when f returns one)
+local function best(reps, f)
+  local bw, bc = math.huge, math.huge
+  for _ = 1, reps do
+    collectgarbage("collect")
+    local c0, w0 = os.clock(), now()
+    local w = f()
+    local c = os.clock() - c0
+    if not w then w = w0 and now() - w0 or c end
+    bw, bc = math.min(bw, w), math.min(bc, c)
+  end
+  return bw, bc
+end
+
+print(("-- aic bench, OMP_NUM_THREADS=%s"):format(child))
+for _, c in ipairs(sizes) do
+  local n = c[1] * c[2]
+  if not only or (","  .. only .. ","):find("," .. n .. ",", 1, true) then
+    local reps = n >= 2000 and 2 or (n >= 1000 and 3 or 5)
+    local m = wing(c[1], c[2])
+    local ta, tf, ca = math.huge, math.huge, math.huge
+    for _ = 1, reps do
+      collectgarbage("collect")
+      local c0 = os.clock()
+      local _, info = m:aic{ k = 0.1, matrix = "A" }
+      ca = math.min(ca, os.clock() - c0)
+      ta = math.min(ta, info.assembly)
+      collectgarbage("collect")
+      local _, i2 = m:aic{ k = 0.1 }
+      local fac = i2.factorisation or i2.inversion
+      tf = math.min(tf, fac)
+    end
+    local _, info = m:aic{ k = 0.1, matrix = "A" }
+    local npoints = info.kernel_points
+    local tg, cg = best(n >= 2000 and 1 or 3, function()
+      local mm = wing(c[1], c[2])
+      mm:gaf{ k = kref, nmodes = 6 }
+    end)
+    local pair = 1e9 * ca / (n * n)
+    print(("%5d boxes: assembly %7.3f s [cpu %7.3f], %5.0f ns/box pair%s; factor %7.3f s; aic %7.3f s = PanelAero / %5.1f; GAFs 6 modes x 12 k %7.3f s [cpu %7.3f]"):format(
+      n, ta, ca, pair,
+      npoints and (", %5.1f ns/kernel evaluation"):format(1e9 * ca / npoints) or "",
+      tf, ta + tf, c[3] / (ta + tf), tg, cg))
+  end
+end
+local tw, tc = best(3, function()
+  local m = ttail.case("canonical_ttail")
+  m:gaf{ k = kref, nmodes = 6 }
+end)
+print(("canonical T-tail (288 boxes): GAFs 6 modes x 12 k %6.3f s [cpu %6.3f]"):format(tw, tc))
