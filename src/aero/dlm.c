@@ -484,29 +484,33 @@ static void para_geom(double yb, double zb, double e, pgeom *p)
     if (!p->farz && !near) p->alpha = (1 - p->F * den / (2 * e)) * e2 / z2;
 }
 
-static double complex para_eval(const pgeom *g, double dx, const double complex P1[3],
-                                const double complex P2[3])
+/* The parabolic integral is linear in the numerators at the three points:
+ * D = sum_i w[i] P1[i] + w[3+i] P2[i] (per unit chord dx), with weights
+ * that depend only on the geometry -- formed once per pair of strips, the
+ * same for every k. A1 = (P0 - 2 P1 + P2) / 2e^2, B1 = (P2 - P0) / 2e,
+ * C1 = P1 as in the formulas of ttail-methods(7) 3.6. */
+static void para_weights(const pgeom *g, double w[6])
 {
     double e = g->e, e2 = g->e2, y2 = g->y2, z2 = g->z2, yb = g->yb, F = g->F, L = g->L;
-    double complex A1 = (P1[0] - 2 * P1[1] + P1[2]) / (2 * e2);
-    double complex B1 = (P1[2] - P1[0]) / (2 * e);
-    double complex C1 = P1[1];
-    double complex D = dx / (8 * M_PI) * (((y2 - z2) * A1 + yb * B1 + C1) * F
-                                          + (B1 / 2 + yb * A1) * L + 2 * e * A1);
-    if (g->planar) return D;
-    double complex A2 = (P2[0] - 2 * P2[1] + P2[2]) / (2 * e2);
-    double complex B2 = (P2[2] - P2[0]) / (2 * e);
-    double complex C2 = P2[1];
-    double yp = g->yp, ym = g->ym;
+    const double a[3] = { 1 / (2 * e2), -2 / (2 * e2), 1 / (2 * e2) }, b[3] = { -1 / (2 * e), 0, 1 / (2 * e) };
+    double cA = ((y2 - z2) * F + yb * L + 2 * e) / (8 * M_PI), cB = (yb * F + L / 2) / (8 * M_PI);
+    double cC = F / (8 * M_PI);
+    for (int i = 0; i < 3; i++) w[i] = cA * a[i] + cB * b[i] + (i == 1 ? cC : 0);
+    if (g->planar) { w[3] = w[4] = w[5] = 0; return; }
+    double yp = g->yp, ym = g->ym, sc;
     if (g->farz) {
-        D += dx / (16 * M_PI * z2) * (((y2 + z2) * A2 + yb * B2 + C2) * F
-            + (((y2 + z2) * yb + (y2 - z2) * e) * A2 + (y2 + z2 + yb * e) * B2 + (yb + e) * C2) / yp
-            - (((y2 + z2) * yb - (y2 - z2) * e) * A2 + (y2 + z2 - yb * e) * B2 + (yb - e) * C2) / ym);
+        sc = 1 / (16 * M_PI * z2);
+        cA = (y2 + z2) * F + ((y2 + z2) * yb + (y2 - z2) * e) / yp - ((y2 + z2) * yb - (y2 - z2) * e) / ym;
+        cB = yb * F + (y2 + z2 + yb * e) / yp - (y2 + z2 - yb * e) / ym;
+        cC = F + (yb + e) / yp - (yb - e) / ym;
     } else {
-        D += dx * e / (8 * M_PI * g->den) * ((2 * (y2 + z2 + e2) * (e2 * A2 + C2) + 4 * yb * e2 * B2)
-                                             / (yp * ym) - (g->alpha / e2) * ((y2 + z2) * A2 + yb * B2 + C2));
+        double al = g->alpha / e2, pq = yp * ym;
+        sc = e / (8 * M_PI * g->den);
+        cA = 2 * (y2 + z2 + e2) * e2 / pq - al * (y2 + z2);
+        cB = 4 * yb * e2 / pq - al * yb;
+        cC = 2 * (y2 + z2 + e2) / pq - al;
     }
-    return D;
+    for (int i = 0; i < 3; i++) w[3 + i] = sc * (cA * a[i] + cB * b[i] + (i == 1 ? cC : 0));
 }
 
 /* Quartic scheme (ttail-methods(7) 3.6): D1 as stated there; D2 by exact
@@ -548,35 +552,33 @@ static void quart_geom(double yb, double zb, double e, qgeom *p)
     J[4] = (tb - ta) - 2 * z2 * J[2] - z2 * z2 * J[0];
 }
 
-static double complex quart_eval(const qgeom *g, double dx, const double complex P1[5],
-                                 const double complex P2[5])
+/* The quartic integral as weights on the five numerators, like
+ * para_weights: A, B, C, Dq, E of ttail-methods(7) 3.6 are fixed
+ * combinations of P0..P4, D1 is linear in them through the coefficients T
+ * and D2 through U (the integrals J0..J4). */
+static void quart_weights(const qgeom *g, double w[10])
 {
     double e = g->e, e2 = g->e2, y2 = g->y2, z2 = g->z2, yb = g->yb, F = g->F, L = g->L;
-    const double complex *P = P1;
-    double complex A = -(P[0] - 16 * P[1] + 30 * P[2] - 16 * P[3] + P[4]) / (6 * e2);
-    double complex B = (P[0] - 8 * P[1] + 8 * P[3] - P[4]) / (6 * e);
-    double complex C = P[2];
-    double complex Dq = -2 * (P[0] - 2 * P[1] + 2 * P[3] - P[4]) / (3 * e2 * e);
-    double complex E = 2 * (P[0] - 4 * P[1] + 6 * P[2] - 4 * P[3] + P[4]) / (3 * e2 * e2);
-    double complex D = dx / (8 * M_PI) * (
-        ((y2 - z2) * A + yb * B + C + yb * (y2 - 3 * z2) * Dq + (y2 * y2 - 6 * y2 * z2 + z2 * z2) * E) * F
-        + (B / 2 + yb * A + 0.5 * (3 * y2 - z2) * Dq + 2 * yb * (y2 - z2) * E) * L
-        + 2 * e * (A + 2 * yb * Dq + (3 * y2 - z2 + e2 / 3) * E));
-    if (g->planar) return D;
-    P = P2;
-    A = -(P[0] - 16 * P[1] + 30 * P[2] - 16 * P[3] + P[4]) / (6 * e2);
-    B = (P[0] - 8 * P[1] + 8 * P[3] - P[4]) / (6 * e);
-    C = P[2];
-    Dq = -2 * (P[0] - 2 * P[1] + 2 * P[3] - P[4]) / (3 * e2 * e);
-    E = 2 * (P[0] - 4 * P[1] + 6 * P[2] - 4 * P[3] + P[4]) / (3 * e2 * e2);
-    /* numerator in t = eta - ybar: sum c_m t^m */
-    double complex c0 = C + B * yb + A * y2 + Dq * y2 * yb + E * y2 * y2;
-    double complex c1 = B + 2 * A * yb + 3 * Dq * y2 + 4 * E * y2 * yb;
-    double complex c2 = A + 3 * Dq * yb + 6 * E * y2;
-    double complex c3 = Dq + 4 * E * yb;
-    double complex c4 = E;
+    const double cf[5][5] = {
+        { -1 / (6 * e2), 16 / (6 * e2), -30 / (6 * e2), 16 / (6 * e2), -1 / (6 * e2) },     /* A */
+        { 1 / (6 * e), -8 / (6 * e), 0, 8 / (6 * e), -1 / (6 * e) },                        /* B */
+        { 0, 0, 1, 0, 0 },                                                                  /* C */
+        { -2 / (3 * e2 * e), 4 / (3 * e2 * e), 0, -4 / (3 * e2 * e), 2 / (3 * e2 * e) },    /* Dq */
+        { 2 / (3 * e2 * e2), -8 / (3 * e2 * e2), 12 / (3 * e2 * e2), -8 / (3 * e2 * e2),
+          2 / (3 * e2 * e2) } };                                                            /* E */
+    const double T[5] = { (y2 - z2) * F + yb * L + 2 * e, yb * F + L / 2, F,
+        yb * (y2 - 3 * z2) * F + 0.5 * (3 * y2 - z2) * L + 4 * e * yb,
+        (y2 * y2 - 6 * y2 * z2 + z2 * z2) * F + 2 * yb * (y2 - z2) * L + 2 * e * (3 * y2 - z2 + e2 / 3) };
     const double *J = g->J;
-    return D + dx / (8 * M_PI) * (c0 * J[0] + c1 * J[1] + c2 * J[2] + c3 * J[3] + c4 * J[4]);
+    const double U[5] = { y2 * J[0] + 2 * yb * J[1] + J[2], yb * J[0] + J[1], J[0],
+        y2 * yb * J[0] + 3 * y2 * J[1] + 3 * yb * J[2] + J[3],
+        y2 * y2 * J[0] + 4 * y2 * yb * J[1] + 6 * y2 * J[2] + 4 * yb * J[3] + J[4] };
+    for (int i = 0; i < 5; i++) {
+        double s1 = 0, s2 = 0;
+        for (int c = 0; c < 5; c++) { s1 += T[c] * cf[c][i]; s2 += U[c] * cf[c][i]; }
+        w[i] = s1 / (8 * M_PI);
+        w[5 + i] = g->planar ? 0 : s2 / (8 * M_PI);
+    }
 }
 
 typedef struct cand { double p[3]; int c; } cand;
@@ -717,40 +719,54 @@ static void transpose(double complex *a, int n)
                 }
 }
 
+/* Spanwise weights of every sender for one receiver (k-independent):
+ * wt[m * 2 npt + i] multiplies P1 at the sender's point i, the next npt
+ * P2, chord included. The geometry is shared by consecutive senders of
+ * one strip (same line in y-z): formed once per strip. */
+static void row_weights(const senders *s, const double pr[3], int quartic, double *wt)
+{
+    int nw = quartic ? 10 : 6, have = 0;
+    double key[5] = { 0 }, w[10] = { 0 };
+    for (int m = 0; m < s->n; m++) {
+        double cg = s->cg[m], sg = s->sg[m];
+        if (!have || s->ys[m] != key[0] || s->zs[m] != key[1] || cg != key[2] || sg != key[3] ||
+            s->e[m] != key[4]) {
+            double dyr = pr[1] - s->ys[m], dzr = pr[2] - s->zs[m];
+            double yb = dyr * cg + dzr * sg, zb = dzr * cg - dyr * sg;
+            if (quartic) {
+                qgeom qg;
+                quart_geom(yb, zb, s->e[m], &qg);
+                quart_weights(&qg, w);
+            } else {
+                pgeom pg;
+                para_geom(yb, zb, s->e[m], &pg);
+                para_weights(&pg, w);
+            }
+            key[0] = s->ys[m]; key[1] = s->zs[m]; key[2] = cg; key[3] = sg; key[4] = s->e[m];
+            have = 1;
+        }
+        for (int i = 0; i < nw; i++) wt[(size_t)m * nw + i] = s->dx[m] * w[i];
+    }
+}
+
 /* Row of A for one receiver: the steady part d0 plus, at k > 0, the
- * spanwise integral of the kernel numerators over every sender line. The
- * spanwise geometry is shared by consecutive senders of one strip (same
- * line in y-z): formed once per strip. */
-static void row_sum(const senders *s, const dpoints *dp, const kwork *kw, const double pr[3],
+ * spanwise integral of the kernel numerators over every sender line. */
+static void row_sum(const senders *s, const dpoints *dp, const kwork *kw, const double *wt,
                     const double *d0, int quartic, double complex *Ar)
 {
-    int npt = quartic ? 5 : 3, have = 0;
-    pgeom pg = { 0 };
-    qgeom qg = { 0 };
-    double key[5] = { 0 };
+    int npt = quartic ? 5 : 3;
     for (int m = 0; m < s->n; m++) {
-        double complex D = d0[m];
+        double dr = d0[m], di = 0;
         if (kw) {
-            double cg = s->cg[m], sg = s->sg[m];
-            if (!have || s->ys[m] != key[0] || s->zs[m] != key[1] || cg != key[2] || sg != key[3] ||
-                s->e[m] != key[4]) {
-                double dyr = pr[1] - s->ys[m], dzr = pr[2] - s->zs[m];
-                double yb = dyr * cg + dzr * sg, zb = dzr * cg - dyr * sg;
-                if (quartic) quart_geom(yb, zb, s->e[m], &qg);
-                else para_geom(yb, zb, s->e[m], &pg);
-                key[0] = s->ys[m]; key[1] = s->zs[m]; key[2] = cg; key[3] = sg; key[4] = s->e[m];
-                have = 1;
-            }
-            double complex P1[5], P2[5];
             const int *id = dp->id + (size_t)m * npt;
+            const double *w = wt + (size_t)m * 2 * npt;
             for (int i = 0; i < npt; i++) {
                 int u = id[i];
-                P1[i] = CMPLX(kw->p1r[u], kw->p1i[u]);
-                P2[i] = CMPLX(kw->p2r[u], kw->p2i[u]);
+                dr += w[i] * kw->p1r[u] + w[npt + i] * kw->p2r[u];
+                di += w[i] * kw->p1i[u] + w[npt + i] * kw->p2i[u];
             }
-            D += quartic ? quart_eval(&qg, s->dx[m], P1, P2) : para_eval(&pg, s->dx[m], P1, P2);
         }
-        Ar[s->owner[m]] += s->fac[m] * D;
+        Ar[s->owner[m]] += s->fac[m] * CMPLX(dr, di);
     }
 }
 
@@ -768,7 +784,7 @@ typedef struct asm_ctx {
     tt_cmat *const *A;
 } asm_ctx;
 
-static void assemble_row(const asm_ctx *c, int r, kwork *kw, double *d0)
+static void assemble_row(const asm_ctx *c, int r, kwork *kw, double *d0, double *wt)
 {
     const tt_boxes *b = c->b;
     int n = b->n;
@@ -777,13 +793,16 @@ static void assemble_row(const asm_ctx *c, int r, kwork *kw, double *d0)
     const double *pr = b->ctrl[r];
     double ps[3] = { pr[0] * c->ib, pr[1], pr[2] };
     vlm_row(c->s, ps, b->normal[r], d0);
-    if (c->anyk) kernel_geometry(c->dp, pr, cgr, sgr, c->b2, c->M, c->f->base, kw);
+    if (c->anyk) {
+        kernel_geometry(c->dp, pr, cgr, sgr, c->b2, c->M, c->f->base, kw);
+        row_weights(c->s, pr, c->f->quartic, wt);
+    }
     for (int i = 0; i < c->nk; i++) {
         double complex *Ar = c->A[i]->a + (size_t)r * n;
         for (int j = 0; j < n; j++) Ar[j] = 0;
         int dyn = c->kd[i] > 0;
         if (dyn) row_kernel(c->dp, c->f, pr, c->kd[i], i, c->M, c->b2, kw);
-        row_sum(c->s, c->dp, dyn ? kw : NULL, pr, d0, c->f->quartic, Ar);
+        row_sum(c->s, c->dp, dyn ? kw : NULL, wt, d0, c->f->quartic, Ar);
     }
 }
 
@@ -821,7 +840,8 @@ int tt_dlm_ajj_list(const tt_boxes *b, const double *kdim, int nk, const tt_aero
     {
         kwork kw;
         double *d0 = malloc((size_t)s.n * sizeof *d0);
-        int bad = !d0 || (anyk && kwork_alloc(&kw, dp.n));
+        double *wt = anyk ? malloc((size_t)s.n * (f.quartic ? 10 : 6) * sizeof *wt) : NULL;
+        int bad = !d0 || (anyk && (!wt || kwork_alloc(&kw, dp.n)));
         if (bad) {
             #pragma omp atomic write
             fail = 1;
@@ -837,10 +857,11 @@ int tt_dlm_ajj_list(const tt_boxes *b, const double *kdim, int nk, const tt_aero
                 stop = 1;
                 continue;
             }
-            assemble_row(&c, r, &kw, d0);
+            assemble_row(&c, r, &kw, d0, wt);
         }
         if (anyk && !bad) kwork_free(&kw);
         free(d0);
+        free(wt);
     }
     dpoints_free(&dp);
     senders_free(&s);

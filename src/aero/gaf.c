@@ -159,6 +159,30 @@ int tt_aero_gaf_batch(int n, int nk, const tt_aero_opts *o)
     return c < 1 ? 1 : (c > nk ? nk : (int)c);
 }
 
+/* Below this many boxes the factorisations of a batch run one after the
+ * other: a team costs more than an LU of that size. */
+#define GAF_PARALLEL_LU_MIN 200
+
+/* Factor the c AICs of a batch and solve for the GAFs, Q[i] at kd[i]. Each
+ * factorisation and solve is sequential (single-threaded BLAS), so the
+ * results do not depend on how the batch is spread over threads. */
+static int batch_solve(const tt_boxes *b, const tt_boxmodes *bm, tt_clu **lu, const double *kd,
+                       int c, int done0, int total, const tt_progress *pg, tt_cmat **Q, tt_err *errs)
+{
+    int done = done0;
+    #pragma omp parallel for schedule(dynamic, 1) if (c > 1 && b->n >= GAF_PARALLEL_LU_MIN)
+    for (int i = 0; i < c; i++) {
+        errs[i].code = TT_OK;
+        if (tt_interrupt_pending()) { TT_ERR(&errs[i], TT_EINTR, "interrupted"); continue; }
+        if (tt_clu_factor(lu[i], &errs[i]) == TT_OK) tt_aero_gaf_from_lu(b, bm, lu[i], kd[i], &Q[i], &errs[i]);
+        #pragma omp critical (tt_gaf_progress)
+        tt_progress_report(pg, "GAFs", ++done, total);
+    }
+    for (int i = 0; i < c; i++)
+        if (errs[i].code) return i;
+    return -1;
+}
+
 /* GAFs at the k[idx[i]], i < nu, not found in the cache: AICs assembled a
  * batch at a time, each factored once and solved for the modes. */
 static int gaf_solve(const tt_model *m, const tt_boxes *b, const tt_boxmodes *bm, const double *k,
@@ -167,9 +191,10 @@ static int gaf_solve(const tt_model *m, const tt_boxes *b, const tt_boxmodes *bm
 {
     int nb = tt_aero_gaf_batch(b->n, nu, opts), rc = TT_OK;
     tt_clu **lu = calloc((size_t)nb, sizeof *lu);
-    tt_cmat **A = malloc((size_t)nb * sizeof *A);
+    tt_cmat **A = malloc((size_t)nb * sizeof *A), **Qb = calloc((size_t)nb, sizeof *Qb);
+    tt_err *errs = calloc((size_t)nb, sizeof *errs);
     double *kd = malloc((size_t)nb * sizeof *kd);
-    int ok = lu && A && kd;
+    int ok = lu && A && Qb && errs && kd;
     for (int i = 0; ok && i < nb; i++) {
         ok = (lu[i] = tt_clu_alloc(b->n)) != NULL;
         if (ok) A[i] = lu[i]->A;
@@ -181,21 +206,21 @@ static int gaf_solve(const tt_model *m, const tt_boxes *b, const tt_boxmodes *bm
         int c = nu - i0 < nb ? nu - i0 : nb;
         for (int i = 0; i < c; i++) kd[i] = k[idx[i0 + i]] / m->bref;
         if ((rc = tt_dlm_ajj_list(b, kd, c, opts, A, err))) goto done;
+        int bad = batch_solve(b, bm, lu, kd, c, i0, nu, pg, Qb, errs);
         for (int i = 0; i < c; i++) {
-            tt_cmat **q = &Q[idx[i0 + i]];
-            if (tt_interrupt_pending()) { rc = TT_ERR(err, TT_EINTR, "interrupted"); goto done; }
-            if ((rc = tt_clu_factor(lu[i], err)) || (rc = tt_aero_gaf_from_lu(b, bm, lu[i], kd[i], q, err)))
-                goto done;
+            Q[idx[i0 + i]] = Qb[i];
+            Qb[i] = NULL;
+        }
+        if (bad >= 0) { *err = errs[bad]; rc = err->code; goto done; }
+        for (int i = 0; i < c; i++) {
             gaf_entry key;
-            if (key_fill(&key, m->revision, mh, bm->nmodes, opts, k[idx[i0 + i]])) cache_add(m->aero, &key, *q);
-            tt_progress_report(pg, "GAFs", i0 + i + 1, nu);
+            if (key_fill(&key, m->revision, mh, bm->nmodes, opts, k[idx[i0 + i]]))
+                cache_add(m->aero, &key, Q[idx[i0 + i]]);
         }
     }
 done:
     for (int i = 0; lu && i < nb; i++) tt_clu_free(lu[i]);
-    free(lu);
-    free(A);
-    free(kd);
+    free(lu); free(A); free(Qb); free(errs); free(kd);
     return rc;
 }
 

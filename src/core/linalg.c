@@ -293,6 +293,27 @@ int tt_clu_solve(const tt_clu *lu, char op, tt_cmat *B, tt_err *err)
     return TT_OK;
 }
 
+int tt_clu_inverse(const tt_clu *lu, tt_cmat *Ainv, tt_err *err)
+{
+    if (!lu->factored) return TT_ERR(err, TT_EINVAL, "LU: inverse before the factorisation");
+    if (Ainv->rows != lu->n || Ainv->cols != lu->n)
+        return TT_ERR(err, TT_EINVAL, "LU: inverse must be %d x %d", lu->n, lu->n);
+    int n = lu->n, l = lda(n), info, lwork = -1;
+    if (n == 0) return TT_OK;
+    memcpy(Ainv->a, lu->A->a, (size_t)n * (size_t)n * sizeof *Ainv->a);
+    double complex q;
+    lapack_begin();
+    zgetri_(&n, Ainv->a, &l, lu->ipiv, &q, &lwork, &info);
+    lwork = (int)creal(q);
+    double complex *work = malloc((size_t)(lwork > 1 ? lwork : 1) * sizeof *work);
+    if (!work) return TT_ERR(err, TT_ENOMEM, "inverse: out of memory");
+    zgetri_(&n, Ainv->a, &l, lu->ipiv, work, &lwork, &info);
+    free(work);
+    if (lapack_illegal("inverse", "ZGETRI", info, err)) return err->code;
+    if (info != 0) return TT_ERR(err, TT_ESING, "inverse: matrix is singular");
+    return TT_OK;
+}
+
 /* The routines below make one allocation for their fixed-size scratch and one
  * for the LAPACK workspace (sized by a single lwork = -1 query), so calling
  * them in a loop costs two malloc/free pairs per call and no reallocations. */

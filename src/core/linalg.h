@@ -62,6 +62,9 @@ int tt_clu_factor(tt_clu *lu, tt_err *err);          /* TT_ESING when singular *
 /* B = op(A)^-1 B in place, op = 'N' (A), 'T' (A^T) or 'C' (A^H); B is
  * n x nrhs. */
 int tt_clu_solve(const tt_clu *lu, char op, tt_cmat *B, tt_err *err);
+/* Ainv = A^-1 from the factors (ZGETRI; the factors are kept), for callers
+ * who need the matrix itself: the same result as tt_linalg_cinv. */
+int tt_clu_inverse(const tt_clu *lu, tt_cmat *Ainv, tt_err *err);
 
 /* K v = w M v with K, M symmetric and M positive definite: the lowest n
  * eigenpairs in ascending order, vectors M-normalised (V is N x n). */

@@ -390,25 +390,46 @@ static int l_aic(lua_State *L)
     tt_model *m = tt_l_checkmodel(L, 1);
     tt_l_aic_memory(L, "m:aic", m, inverted ? 2 : 1);
     tt_boxes *b;
-    tt_cmat *Q;
     tt_err err = { 0 };
     if (tt_aero_boxes(m->aero, &o, &b, &err)) return tt_l_fail(L, "m:aic", &err);
-    int n = b->n;
-    Q = tt_cmat_alloc(n, n);
-    if (!Q) { tt_boxes_free(b); return luaL_error(L, "m:aic: out of memory"); }
-    double t0 = wall(), t1, t2;
-    int rc = tt_dlm_ajj(b, k / m->bref, &o, Q, &err);
-    tt_boxes_free(b);
+    int n = b->n, npoints = 0;
+    tt_clu *lu = tt_clu_alloc(n);
+    tt_cmat *Q = inverted ? tt_cmat_alloc(n, n) : NULL;
+    if (!lu || (inverted && !Q)) {
+        tt_boxes_free(b); tt_clu_free(lu); tt_cmat_free(Q);
+        return luaL_error(L, "m:aic: out of memory");
+    }
+    double t0 = wall(), t1, t2 = 0, t3 = 0;
+    int rc = tt_dlm_ajj(b, k / m->bref, &o, lu->A, &err);
     t1 = wall();
-    if (!rc && inverted) rc = tt_dlm_qjj_from_ajj(Q, &err);
-    t2 = wall();
-    if (rc) { tt_cmat_free(Q); return tt_l_fail(L, "m:aic", &err); }
+    if (!rc && k > 0) rc = tt_dlm_npoints(b, &o, &npoints, &err);
+    tt_boxes_free(b);
+    /* Qjj = -A^-1 from the LU factors (ZGETRF, then ZGETRI) */
+    if (!rc && inverted) {
+        t2 = wall();
+        rc = tt_clu_factor(lu, &err);
+        t3 = wall();
+        if (!rc) rc = tt_clu_inverse(lu, Q, &err);
+        size_t nn = (size_t)n * (size_t)n;
+        for (size_t i = 0; !rc && i < nn; i++) Q->a[i] = -Q->a[i];
+    }
+    double t4 = wall();
+    if (rc) { tt_clu_free(lu); tt_cmat_free(Q); return tt_l_fail(L, "m:aic", &err); }
+    if (inverted) {
+        tt_clu_free(lu);
+    } else {   /* hand the assembled matrix over */
+        Q = lu->A;
+        lu->A = NULL;
+        tt_clu_free(lu);
+    }
     tt_l_pushcmatrix(L, Q);
     /* second result: wall-clock timings, for benchmarks */
-    lua_createtable(L, 0, 3);
+    lua_createtable(L, 0, 5);
     lua_pushinteger(L, n); lua_setfield(L, -2, "boxes");
     lua_pushnumber(L, t1 - t0); lua_setfield(L, -2, "assembly");
-    lua_pushnumber(L, t2 - t1); lua_setfield(L, -2, "inversion");
+    lua_pushnumber(L, inverted ? t4 - t2 : 0); lua_setfield(L, -2, "inversion");
+    if (inverted) { lua_pushnumber(L, t3 - t2); lua_setfield(L, -2, "factorisation"); }
+    lua_pushnumber(L, (double)n * npoints); lua_setfield(L, -2, "kernel_points");
     return 2;
 }
 
@@ -551,11 +572,15 @@ int tt_l_gaf_dlm(lua_State *L)
     tt_err err = { 0 };
     tt_model *m = tt_l_checkmodel(L, 1);
     if (tt_aero_nboxes(m->aero) == 0) luaL_error(L, "%s: the model has no lifting surfaces", func);
-    tt_l_aic_memory(L, func, m, 2);
+    /* the AICs of one batch of k are held (and factored) together */
+    tt_l_aic_memory(L, func, m, tt_aero_gaf_batch(tt_aero_nboxes(m->aero), nk, &o));
     if (tt_aero_resolve(m->aero, m->st, &err)) return tt_l_fail(L, func, &err);
     tt_modes *md = NULL;
     if (tt_modes_compute(m->st, nmodes, &md, &err)) return tt_l_fail(L, func, &err);
+    tt_l_progress ps;
+    o.progress = tt_l_progress_start(&ps, func, 1);
     int rc = tt_aero_gaf(m, md, nmodes, k, nk, &o, Q, &err);
+    tt_l_progress_end(&ps);
     tt_modes_free(md);
     if (rc) return tt_l_fail(L, func, &err);
     if (itype < 0) return tt_l_gaf_push(L, Q, nk, single);
