@@ -78,7 +78,7 @@ typedef struct tt_aero_opts {
     const double *incidence;
     int ysym;               /* half model in y >= 0: +1 symmetric, -1 antisymmetric, 0 none */
     tt_progress progress;   /* tt_aero_gaf reports stage "GAFs", one step per k */
-    double batch_bytes;     /* memory for AICs assembled together (0: 256 MB) */
+    double batch_bytes;     /* memory for AICs assembled together (0: 4 MB, and one per thread) */
 } tt_aero_opts;
 
 /* Box geometry of all surfaces (or of raw corners, tt_boxes_alloc +
@@ -196,7 +196,8 @@ int tt_aero_gaf_from_lu(const tt_boxes *b, const tt_boxmodes *bm, const tt_clu *
                         tt_cmat **Q, tt_err *err);
 
 /* How many AICs of n boxes tt_aero_gaf assembles together for nk values of
- * k (at least 1, at most nk): those that fit in o->batch_bytes. */
+ * k (at least 1, at most nk): those that fit in o->batch_bytes, or by
+ * default in 4 MB but at least one per OpenMP thread. */
 int tt_aero_gaf_batch(int n, int nk, const tt_aero_opts *o);
 
 /* Generalised aerodynamic forces per unit dynamic pressure,

@@ -781,10 +781,10 @@ typedef struct asm_ctx {
     const double *kd;
     int nk, anyk;
     double M, b2, ib;
-    tt_cmat *const *A;
+    double complex *const *out;   /* per k: row r goes to out[k] + ri * n */
 } asm_ctx;
 
-static void assemble_row(const asm_ctx *c, int r, kwork *kw, double *d0, double *wt)
+static void assemble_row(const asm_ctx *c, int r, int ri, kwork *kw, double *d0, double *wt)
 {
     const tt_boxes *b = c->b;
     int n = b->n;
@@ -798,7 +798,7 @@ static void assemble_row(const asm_ctx *c, int r, kwork *kw, double *d0, double 
         row_weights(c->s, pr, c->f->quartic, wt);
     }
     for (int i = 0; i < c->nk; i++) {
-        double complex *Ar = c->A[i]->a + (size_t)r * n;
+        double complex *Ar = c->out[i] + (size_t)ri * n;
         for (int j = 0; j < n; j++) Ar[j] = 0;
         int dyn = c->kd[i] > 0;
         if (dyn) row_kernel(c->dp, c->f, pr, c->kd[i], i, c->M, c->b2, kw);
@@ -816,11 +816,12 @@ static int check_klist(const tt_boxes *b, const double *kdim, int nk, tt_cmat *c
     return TT_OK;
 }
 
-int tt_dlm_ajj_list(const tt_boxes *b, const double *kdim, int nk, const tt_aero_opts *o,
-                    tt_cmat *const *A, tt_err *err)
+/* Rows rows[0..nr-1] (all when rows is NULL) of A(kdim[i]) into out[i],
+ * row after row (nr x n, row-major). */
+static int assemble(const tt_boxes *b, const int *rows, int nr, const double *kdim, int nk,
+                    const tt_aero_opts *o, double complex *const *out, tt_err *err)
 {
-    if (check_mach(o, err) || check_klist(b, kdim, nk, A, err)) return err->code;
-    int n = b->n, anyk = 0;
+    int anyk = 0;
     for (int i = 0; i < nk; i++) anyk |= kdim[i] > 0;
     senders s;
     if (senders_build(b, o, &s, err)) return err->code;
@@ -833,8 +834,8 @@ int tt_dlm_ajj_list(const tt_boxes *b, const double *kdim, int nk, const tt_aero
         senders_free(&s);
         return TT_ERR(err, TT_ENOMEM, "out of memory");
     }
-    asm_ctx c = { b, &s, &dp, &f, kdim, nk, anyk, M, b2, 1 / sqrt(b2), A };
-    double work = (double)n * (s.n + (double)dp.n * nk);
+    asm_ctx c = { b, &s, &dp, &f, kdim, nk, anyk, M, b2, 1 / sqrt(b2), out };
+    double work = (double)nr * (s.n + (double)dp.n * nk);
     int fail = 0, stop = 0;
     #pragma omp parallel if (work >= DLM_PARALLEL_MIN)
     {
@@ -847,7 +848,7 @@ int tt_dlm_ajj_list(const tt_boxes *b, const double *kdim, int nk, const tt_aero
             fail = 1;
         }
         #pragma omp for schedule(dynamic, 4)
-        for (int r = 0; r < n; r++) {
+        for (int ri = 0; ri < nr; ri++) {
             int stopped;
             #pragma omp atomic read
             stopped = stop;
@@ -857,7 +858,7 @@ int tt_dlm_ajj_list(const tt_boxes *b, const double *kdim, int nk, const tt_aero
                 stop = 1;
                 continue;
             }
-            assemble_row(&c, r, &kw, d0, wt);
+            assemble_row(&c, rows ? rows[ri] : ri, ri, &kw, d0, wt);
         }
         if (anyk && !bad) kwork_free(&kw);
         free(d0);
@@ -867,7 +868,31 @@ int tt_dlm_ajj_list(const tt_boxes *b, const double *kdim, int nk, const tt_aero
     senders_free(&s);
     if (fail) return TT_ERR(err, TT_ENOMEM, "out of memory");
     TT_CHECK_INTERRUPT(err);
-    for (int i = 0; i < nk; i++) transpose(A[i]->a, n);
+    return TT_OK;
+}
+
+int tt_dlm_rows_list(const tt_boxes *b, const int *rows, int nr, const double *kdim, int nk,
+                     const tt_aero_opts *o, double complex *const *R, tt_err *err)
+{
+    if (check_mach(o, err)) return err->code;
+    for (int i = 0; i < nk; i++)
+        if (!(kdim[i] >= 0)) return TT_ERR(err, TT_EINVAL, "k must be >= 0 (got %g)", kdim[i]);
+    for (int r = 0; r < nr; r++)
+        if (rows[r] < 0 || rows[r] >= b->n) return TT_ERR(err, TT_EINVAL, "row %d out of range", rows[r]);
+    return assemble(b, rows, nr, kdim, nk, o, R, err);
+}
+
+int tt_dlm_ajj_list(const tt_boxes *b, const double *kdim, int nk, const tt_aero_opts *o,
+                    tt_cmat *const *A, tt_err *err)
+{
+    if (check_mach(o, err) || check_klist(b, kdim, nk, A, err)) return err->code;
+    double complex *out[64];
+    for (int i0 = 0; i0 < nk; i0 += 64) {
+        int m = nk - i0 < 64 ? nk - i0 : 64;
+        for (int i = 0; i < m; i++) out[i] = A[i0 + i]->a;
+        if (assemble(b, NULL, b->n, kdim + i0, m, o, out, err)) return err->code;
+        for (int i = 0; i < m; i++) transpose(out[i], b->n);
+    }
     return TT_OK;
 }
 

@@ -6,6 +6,9 @@
 #include <string.h>
 #include "aero_priv.h"
 #include "core/model.h"
+#ifdef _OPENMP
+#include <omp.h>
+#endif
 
 /* ---- cache ---------------------------------------------------------------- */
 
@@ -151,11 +154,21 @@ done:
     return rc;
 }
 
+/* The default memory for a batch of AICs. Small on purpose: a batch saves
+ * only the k-independent passes (a few per cent), while every fresh page
+ * costs a page fault on first touch, and the batch's matrices are reused
+ * for every batch of the call. */
+#define GAF_BATCH_BYTES (4.0 * 1024 * 1024)
+
 int tt_aero_gaf_batch(int n, int nk, const tt_aero_opts *o)
 {
-    double budget = o && o->batch_bytes > 0 ? o->batch_bytes : 256.0 * 1024 * 1024;
+    int given = o && o->batch_bytes > 0;
     double per = 16.0 * n * n;
-    double c = floor(budget / (per > 0 ? per : 1));
+    double c = floor((given ? o->batch_bytes : GAF_BATCH_BYTES) / (per > 0 ? per : 1));
+#ifdef _OPENMP
+    /* by default one AIC per thread at least: their LUs run side by side */
+    if (!given && c < omp_get_max_threads()) c = omp_get_max_threads();
+#endif
     return c < 1 ? 1 : (c > nk ? nk : (int)c);
 }
 

@@ -222,8 +222,13 @@ static void gaf_progress(void)
     same = 1;
     for (int i = 0; i < 5; i++) { same &= maxdiff(Q1[i], Q[i], NULL) == 0; tt_cmat_free(Q1[i]); }
     tap_ok(same && tt_aero_gaf_batch(1000, 12, &o) == 1, "batches of one AIC: the same GAFs");
-    tap_ok(tt_aero_gaf_batch(288, 12, NULL) == 12 && tt_aero_gaf_batch(2560, 12, NULL) == 2,
-           "default batch: 12 AICs of 288 boxes, 2 of 2560");
+    int nt = 1;
+#ifdef _OPENMP
+    nt = omp_get_max_threads();
+#endif
+    int b288 = tt_aero_gaf_batch(288, 12, NULL), b2560 = tt_aero_gaf_batch(2560, 12, NULL);
+    tap_ok(b288 == (nt > 3 ? (nt < 12 ? nt : 12) : 3) && b2560 == (nt < 12 ? nt : 12),
+           "default batch: %d AICs of 288 boxes, %d of 2560 (%d threads)", b288, b2560, nt);
     for (int i = 0; i < 5; i++) tt_cmat_free(Q[i]);
     tt_modes_free(md);
     tt_model_free(m);
