@@ -124,34 +124,120 @@ static void cache_add(tt_aero *a, const gaf_entry *key, const tt_cmat *Q)
     c->e[c->n++].Q = copy;
 }
 
-int tt_aero_gaf_from_lu(const tt_boxes *b, const tt_boxmodes *bm, const tt_clu *lu, double kdim,
-                        tt_cmat **Q, tt_err *err)
+/* The right-hand sides X = W1 + i kdim W2 and the load weights L
+ * (ttail-methods(7) 3.9), both n x nmodes. */
+static void gaf_rhs(const tt_boxes *b, const tt_boxmodes *bm, double kdim, const tt_mat *W1,
+                    const tt_mat *W2, tt_cmat *X, tt_cmat *L)
 {
-    *Q = NULL;
-    int n = b->n, nm = bm->nmodes;
-    if (lu->n != n) return TT_ERR(err, TT_EINVAL, "LU factors must be %d x %d", n, n);
-    tt_mat *W1 = tt_mat_alloc(n, nm), *W2 = tt_mat_alloc(n, nm);
-    tt_cmat *X = tt_cmat_alloc(n, nm), *L = tt_cmat_alloc(n, nm), *R = tt_cmat_alloc(nm, nm);
-    int rc = TT_OK;
-    if (!W1 || !W2 || !X || !L || !R) {
-        rc = TT_ERR(err, TT_ENOMEM, "out of memory");
-        goto done;
-    }
-    tt_aero_normalwash(b, bm, W1, W2);
-    for (int h = 0; h < nm; h++)
+    int n = b->n;
+    tt_aero_normalwash(b, bm, (tt_mat *)W1, (tt_mat *)W2);
+    for (int h = 0; h < bm->nmodes; h++)
         for (int j = 0; j < n; j++) {
             TT_AT(X, j, h) = TT_AT(W1, j, h) + I * kdim * TT_AT(W2, j, h);
             /* generalised force weights: area times the load point's motion along N */
             TT_AT(L, j, h) = b->area[j] * tt_v3_dot(b->normal[j], bm->ul[(size_t)h * n + j]);
         }
+}
+
+/* Mirror-symmetric boxes (tt_aero_gaf): the factors of the symmetric and
+ * antisymmetric halves of A, the half set H and the partners. */
+typedef struct mirror {
+    int nh;
+    const int *H, *sig;
+    const tt_clu *lus, *lua;
+} mirror;
+
+/* Q = -L^T A^-1 X with A^-1 by the full factors lu or by the two halves
+ * of mr: x_H = s + a, x_sigma(H) = s - a with A_s s = (w_H + w_sigma(H)) / 2,
+ * A_a a = (w_H - w_sigma(H)) / 2. */
+static int gaf_solve_rhs(const tt_boxes *b, const tt_boxmodes *bm, const tt_clu *lu,
+                         const mirror *mr, double kdim, tt_cmat **Q, tt_err *err)
+{
+    *Q = NULL;
+    int n = b->n, nm = bm->nmodes, nh = mr ? mr->nh : 0;
+    tt_mat *W1 = tt_mat_alloc(n, nm), *W2 = tt_mat_alloc(n, nm);
+    tt_cmat *X = tt_cmat_alloc(n, nm), *L = tt_cmat_alloc(n, nm), *R = tt_cmat_alloc(nm, nm);
+    tt_cmat *S = mr ? tt_cmat_alloc(nh, nm) : NULL, *D = mr ? tt_cmat_alloc(nh, nm) : NULL;
+    int rc = TT_OK;
+    if (!W1 || !W2 || !X || !L || !R || (mr && (!S || !D))) {
+        rc = TT_ERR(err, TT_ENOMEM, "out of memory");
+        goto done;
+    }
+    gaf_rhs(b, bm, kdim, W1, W2, X, L);
+    if (!mr) {
+        if ((rc = tt_clu_solve(lu, 'N', X, err))) goto done;
+    } else {
+        for (int h = 0; h < nm; h++)
+            for (int i = 0; i < nh; i++) {
+                double complex p = TT_AT(X, mr->H[i], h), q = TT_AT(X, mr->sig[mr->H[i]], h);
+                TT_AT(S, i, h) = 0.5 * (p + q);
+                TT_AT(D, i, h) = 0.5 * (p - q);
+            }
+        if ((rc = tt_clu_solve(mr->lus, 'N', S, err)) || (rc = tt_clu_solve(mr->lua, 'N', D, err))) goto done;
+        for (int h = 0; h < nm; h++)
+            for (int i = 0; i < nh; i++) {
+                TT_AT(X, mr->H[i], h) = TT_AT(S, i, h) + TT_AT(D, i, h);
+                TT_AT(X, mr->sig[mr->H[i]], h) = TT_AT(S, i, h) - TT_AT(D, i, h);
+            }
+    }
     /* dcp = Qjj w = -A^-1 w */
-    if ((rc = tt_clu_solve(lu, 'N', X, err))) goto done;
     tt_linalg_zgemm('T', 'N', -1, L, X, 0, R);
     *Q = R;
     R = NULL;
 done:
     tt_mat_free(W1); tt_mat_free(W2); tt_cmat_free(X); tt_cmat_free(L); tt_cmat_free(R);
+    tt_cmat_free(S); tt_cmat_free(D);
     return rc;
+}
+
+int tt_aero_gaf_from_lu(const tt_boxes *b, const tt_boxmodes *bm, const tt_clu *lu, double kdim,
+                        tt_cmat **Q, tt_err *err)
+{
+    *Q = NULL;
+    if (lu->n != b->n) return TT_ERR(err, TT_EINVAL, "LU factors must be %d x %d", b->n, b->n);
+    return gaf_solve_rhs(b, bm, lu, NULL, kdim, Q, err);
+}
+
+static int near3(const double a[3], const double b[3], double tol)
+{
+    return fabs(a[0] - b[0]) <= tol && fabs(a[1] + b[1]) <= tol && fabs(a[2] - b[2]) <= tol;
+}
+
+/* Boxes i and j mirror each other in y = 0: points and normal reflected,
+ * the doublet line's ends swapped. */
+static int mirrored(const tt_boxes *b, int i, int j, double tol)
+{
+    return near3(b->ctrl[i], b->ctrl[j], tol) && near3(b->normal[i], b->normal[j], 1e-13) &&
+           near3(b->P1[i], b->P3[j], tol) && near3(b->P3[i], b->P1[j], tol) &&
+           near3(b->load[i], b->load[j], tol) && fabs(b->dx[i] - b->dx[j]) <= tol &&
+           fabs(b->area[i] - b->area[j]) <= tol * tol * 1e13;
+}
+
+/* The mirror partner of every box, or NULL when the boxes are not mirror
+ * symmetric in y = 0 to 1e-13 of the model's size, or a box is its own
+ * mirror (a fin in the plane). A then commutes with the exchange of
+ * partners and splits into two halves (ttail-methods(7) 3.8). */
+static int *mirror_partners(const tt_boxes *b, const tt_aero_opts *o)
+{
+    int n = b->n;
+    if (n < 2 || n % 2 || (o && o->ysym)) return NULL;
+    double scale = 0;
+    for (int j = 0; j < n; j++)
+        for (int c = 0; c < 3; c++) scale = fmax(scale, fabs(b->ctrl[j][c]));
+    double tol = 1e-13 * (scale > 0 ? scale : 1);
+    int *sig = malloc((size_t)n * sizeof *sig);
+    if (!sig) return NULL;
+    for (int j = 0; j < n; j++) sig[j] = -1;
+    for (int j = 0; j < n; j++) {
+        if (sig[j] >= 0) continue;
+        int found = -1;
+        for (int i = j + 1; i < n && found < 0; i++)
+            if (sig[i] < 0 && mirrored(b, i, j, tol)) found = i;
+        if (found < 0) { free(sig); return NULL; }
+        sig[j] = found;
+        sig[found] = j;
+    }
+    return sig;
 }
 
 /* The default memory for a batch of AICs. Small on purpose: a batch saves
@@ -176,55 +262,134 @@ int tt_aero_gaf_batch(int n, int nk, const tt_aero_opts *o)
  * other: a team costs more than an LU of that size. */
 #define GAF_PARALLEL_LU_MIN 200
 
-/* Factor the c AICs of a batch and solve for the GAFs, Q[i] at kd[i]. Each
- * factorisation and solve is sequential (single-threaded BLAS), so the
- * results do not depend on how the batch is spread over threads. */
-static int batch_solve(const tt_boxes *b, const tt_boxmodes *bm, tt_clu **lu, const double *kd,
-                       int c, int done0, int total, const tt_progress *pg, tt_cmat **Q, tt_err *errs)
+/* Work space of one batch: per AIC the full factors lu, or for mirror-
+ * symmetric boxes the rows H of A (R, nh x n row-major) and the factors of
+ * its symmetric and antisymmetric halves. */
+typedef struct gaf_ws {
+    int nb, nh;
+    int *sig, *H;
+    tt_clu **lu, **lus, **lua;
+    double complex **R;
+    tt_cmat **A, **Qb;
+    tt_err *errs;
+    double *kd;
+} gaf_ws;
+
+static void ws_free(gaf_ws *w)
 {
-    int done = done0;
-    #pragma omp parallel for schedule(dynamic, 1) if (c > 1 && b->n >= GAF_PARALLEL_LU_MIN)
+    for (int i = 0; i < w->nb; i++) {
+        if (w->lu) tt_clu_free(w->lu[i]);
+        if (w->lus) tt_clu_free(w->lus[i]);
+        if (w->lua) tt_clu_free(w->lua[i]);
+        if (w->R) free(w->R[i]);
+    }
+    free(w->sig); free(w->H); free(w->lu); free(w->lus); free(w->lua); free(w->R);
+    free(w->A); free(w->Qb); free(w->errs); free(w->kd);
+}
+
+static int ws_alloc(gaf_ws *w, const tt_boxes *b, int nb, const tt_aero_opts *o)
+{
+    int n = b->n;
+    memset(w, 0, sizeof *w);
+    w->nb = nb;
+    w->sig = mirror_partners(b, o);
+    w->A = calloc((size_t)nb, sizeof *w->A);
+    w->Qb = calloc((size_t)nb, sizeof *w->Qb);
+    w->errs = calloc((size_t)nb, sizeof *w->errs);
+    w->kd = calloc((size_t)nb, sizeof *w->kd);
+    int ok = w->A && w->Qb && w->errs && w->kd;
+    if (ok && w->sig) {
+        w->nh = n / 2;
+        w->H = malloc((size_t)w->nh * sizeof *w->H);
+        w->lus = calloc((size_t)nb, sizeof *w->lus);
+        w->lua = calloc((size_t)nb, sizeof *w->lua);
+        w->R = calloc((size_t)nb, sizeof *w->R);
+        ok = w->H && w->lus && w->lua && w->R;
+        for (int j = 0, h = 0; ok && j < n; j++)
+            if (j < w->sig[j]) w->H[h++] = j;
+        for (int i = 0; ok && i < nb; i++)
+            ok = (w->lus[i] = tt_clu_alloc(w->nh)) && (w->lua[i] = tt_clu_alloc(w->nh)) &&
+                 (w->R[i] = malloc((size_t)w->nh * n * sizeof *w->R[i]));
+    } else if (ok) {
+        ok = (w->lu = calloc((size_t)nb, sizeof *w->lu)) != NULL;
+        for (int i = 0; ok && i < nb; i++) {
+            ok = (w->lu[i] = tt_clu_alloc(n)) != NULL;
+            if (ok) w->A[i] = w->lu[i]->A;
+        }
+    }
+    return ok ? 0 : -1;
+}
+
+/* The halves of A from its rows H: A_s = A(H, H) + A(H, sigma(H)),
+ * A_a = A(H, H) - A(H, sigma(H)), column-major. */
+static void halves(const gaf_ws *w, int i, int n)
+{
+    int nh = w->nh;
+    const double complex *R = w->R[i];
+    double complex *As = w->lus[i]->A->a, *Aa = w->lua[i]->A->a;
+    for (int jj = 0; jj < nh; jj++) {
+        int cj = w->H[jj], cs = w->sig[cj];
+        for (int ii = 0; ii < nh; ii++) {
+            double complex p = R[(size_t)ii * n + cj], q = R[(size_t)ii * n + cs];
+            As[ii + (size_t)jj * nh] = p + q;
+            Aa[ii + (size_t)jj * nh] = p - q;
+        }
+    }
+}
+
+/* Factor the c AICs of a batch and solve for the GAFs, w->Qb[i] at
+ * w->kd[i]. Each factorisation and solve is sequential (single-threaded
+ * BLAS), so the results do not depend on how the batch is spread over
+ * threads. Returns the first failing index, or -1. */
+static int batch_solve(const tt_boxes *b, const tt_boxmodes *bm, gaf_ws *w, int c, int done0,
+                       int total, const tt_progress *pg)
+{
+    int done = done0, size = w->sig ? w->nh : b->n;
+    #pragma omp parallel for schedule(dynamic, 1) if (c > 1 && size >= GAF_PARALLEL_LU_MIN)
     for (int i = 0; i < c; i++) {
-        errs[i].code = TT_OK;
-        if (tt_interrupt_pending()) { TT_ERR(&errs[i], TT_EINTR, "interrupted"); continue; }
-        if (tt_clu_factor(lu[i], &errs[i]) == TT_OK) tt_aero_gaf_from_lu(b, bm, lu[i], kd[i], &Q[i], &errs[i]);
+        tt_err *e = &w->errs[i];
+        e->code = TT_OK;
+        if (tt_interrupt_pending()) { TT_ERR(e, TT_EINTR, "interrupted"); continue; }
+        if (w->sig) {
+            halves(w, i, b->n);
+            mirror mr = { w->nh, w->H, w->sig, w->lus[i], w->lua[i] };
+            if (!tt_clu_factor(w->lus[i], e) && !tt_clu_factor(w->lua[i], e))
+                gaf_solve_rhs(b, bm, NULL, &mr, w->kd[i], &w->Qb[i], e);
+        } else if (!tt_clu_factor(w->lu[i], e)) {
+            gaf_solve_rhs(b, bm, w->lu[i], NULL, w->kd[i], &w->Qb[i], e);
+        }
         #pragma omp critical (tt_gaf_progress)
         tt_progress_report(pg, "GAFs", ++done, total);
     }
     for (int i = 0; i < c; i++)
-        if (errs[i].code) return i;
+        if (w->errs[i].code) return i;
     return -1;
 }
 
 /* GAFs at the k[idx[i]], i < nu, not found in the cache: AICs assembled a
- * batch at a time, each factored once and solved for the modes. */
+ * batch at a time (only the rows H for mirror-symmetric boxes), each
+ * factored once and solved for the modes. */
 static int gaf_solve(const tt_model *m, const tt_boxes *b, const tt_boxmodes *bm, const double *k,
                      const int *idx, int nu, const tt_aero_opts *opts, unsigned long long mh,
                      tt_cmat **Q, tt_err *err)
 {
     int nb = tt_aero_gaf_batch(b->n, nu, opts), rc = TT_OK;
-    tt_clu **lu = calloc((size_t)nb, sizeof *lu);
-    tt_cmat **A = malloc((size_t)nb * sizeof *A), **Qb = calloc((size_t)nb, sizeof *Qb);
-    tt_err *errs = calloc((size_t)nb, sizeof *errs);
-    double *kd = malloc((size_t)nb * sizeof *kd);
-    int ok = lu && A && Qb && errs && kd;
-    for (int i = 0; ok && i < nb; i++) {
-        ok = (lu[i] = tt_clu_alloc(b->n)) != NULL;
-        if (ok) A[i] = lu[i]->A;
-    }
-    if (!ok) { rc = TT_ERR(err, TT_ENOMEM, "out of memory"); goto done; }
+    gaf_ws w;
+    if (ws_alloc(&w, b, nb, opts)) { rc = TT_ERR(err, TT_ENOMEM, "out of memory"); goto done; }
     const tt_progress *pg = opts ? &opts->progress : NULL;
     tt_progress_report(pg, "GAFs", 0, nu);
     for (int i0 = 0; i0 < nu; i0 += nb) {
         int c = nu - i0 < nb ? nu - i0 : nb;
-        for (int i = 0; i < c; i++) kd[i] = k[idx[i0 + i]] / m->bref;
-        if ((rc = tt_dlm_ajj_list(b, kd, c, opts, A, err))) goto done;
-        int bad = batch_solve(b, bm, lu, kd, c, i0, nu, pg, Qb, errs);
+        for (int i = 0; i < c; i++) w.kd[i] = k[idx[i0 + i]] / m->bref;
+        rc = w.sig ? tt_dlm_rows_list(b, w.H, w.nh, w.kd, c, opts, w.R, err)
+                   : tt_dlm_ajj_list(b, w.kd, c, opts, w.A, err);
+        if (rc) goto done;
+        int bad = batch_solve(b, bm, &w, c, i0, nu, pg);
         for (int i = 0; i < c; i++) {
-            Q[idx[i0 + i]] = Qb[i];
-            Qb[i] = NULL;
+            Q[idx[i0 + i]] = w.Qb[i];
+            w.Qb[i] = NULL;
         }
-        if (bad >= 0) { *err = errs[bad]; rc = err->code; goto done; }
+        if (bad >= 0) { *err = w.errs[bad]; rc = err->code; goto done; }
         for (int i = 0; i < c; i++) {
             gaf_entry key;
             if (key_fill(&key, m->revision, mh, bm->nmodes, opts, k[idx[i0 + i]]))
@@ -232,8 +397,7 @@ static int gaf_solve(const tt_model *m, const tt_boxes *b, const tt_boxmodes *bm
         }
     }
 done:
-    for (int i = 0; lu && i < nb; i++) tt_clu_free(lu[i]);
-    free(lu); free(A); free(Qb); free(errs); free(kd);
+    ws_free(&w);
     return rc;
 }
 

@@ -215,6 +215,26 @@ static void gaf_progress(void)
         tt_cmat_free(Qi);
     }
     tap_ok(same, "GAFs of a list of k = one k at a time, bit for bit");
+    /* the wing is mirror symmetric: tt_aero_gaf solves the two halves of A;
+     * the full factors give the same GAFs */
+    tt_boxes *b;
+    tt_boxmodes *bm;
+    tt_aero_boxes(m->aero, &o, &b, &err);
+    tt_aero_spline(m->aero, m->st, b, md, 2, &bm, &err);
+    double worst = 0;
+    for (int i = 0; i < 5; i++) {
+        tt_clu *lu;
+        tt_cmat *Qf;
+        tt_dlm_factor(b, k[i] / m->bref, &o, &lu, &err);
+        tt_aero_gaf_from_lu(b, bm, lu, k[i] / m->bref, &Qf, &err);
+        double qm, d = maxdiff(Q[i], Qf, &qm);
+        worst = fmax(worst, d / qm);
+        tt_clu_free(lu);
+        tt_cmat_free(Qf);
+    }
+    tap_ok(worst <= 1e-12, "mirror-symmetric wing: halves of A = full factors (max |d| / max = %.2g)", worst);
+    tt_boxmodes_free(bm);
+    tt_boxes_free(b);
     o.batch_bytes = 1;   /* one AIC at a time */
     tt_model_touch(m);
     tt_cmat *Q1[5];
