@@ -82,19 +82,28 @@ typedef struct kwork {
     double *x0, *r1l, *T1, *T2, *u1, *R, *q, *g, *h, *K10, *K20, *c1, *c2, *c3, *spec;
     /* per point, at the current k */
     double *Er, *Ei, *exr, *exi, *p1r, *p1i, *p2r, *p2i;
+    /* per lateral group, at the current k: the fit coefficients C0..C3
+     * (GC_TERMS x ng each, term-major) and k1, k1^2, Z0, Z2 */
+    double *gc;
+    int ng;
     int *special;
     int nspecial;
 } kwork;
 
+#define GC_TERMS 12
+#define GC_ARRAYS (4 * GC_TERMS + 4)
+
 #define KWORK_ARRAYS 23
 
-static int kwork_alloc(kwork *w, int n)
+static int kwork_alloc(kwork *w, int n, int ng)
 {
     memset(w, 0, sizeof *w);
     size_t m = (size_t)(n > 0 ? n : 1);
     double *buf = malloc((size_t)KWORK_ARRAYS * m * sizeof *buf);
     w->special = malloc(m * sizeof(int));
-    if (!buf || !w->special) { free(buf); free(w->special); return -1; }
+    w->gc = malloc((size_t)GC_ARRAYS * (size_t)(ng > 0 ? ng : 1) * sizeof *w->gc);
+    w->ng = ng;
+    if (!buf || !w->special || !w->gc) { free(buf); free(w->special); free(w->gc); return -1; }
     double **a[KWORK_ARRAYS] = { &w->x0, &w->r1l, &w->T1, &w->T2, &w->u1, &w->R, &w->q, &w->g,
         &w->h, &w->K10, &w->K20, &w->c1, &w->c2, &w->c3, &w->spec, &w->Er, &w->Ei, &w->exr,
         &w->exi, &w->p1r, &w->p1i, &w->p2r, &w->p2i };
@@ -106,6 +115,7 @@ static void kwork_free(kwork *w)
 {
     free(w->x0);   /* the start of the shared buffer */
     free(w->special);
+    free(w->gc);
 }
 
 /* Pass 1 for receiver point pr with dihedral (cgr, sgr): the lateral terms
@@ -178,27 +188,54 @@ TT_CLONES static void kernel_phases(const dpoints *dp, const double pr[3], doubl
         }
 }
 
-/* Pass 3 for NT fit terms (Laschka 11 with powers q^n, Desmarais 12 with
- * q^(2^n)); always inlined into the two clones below so NT is a constant.
- * Per lateral group the coefficients a_n / (p_n^2 + k1^2) and their
- * companions are formed once; per point the fit sums are then products
- * and additions only. */
+/* Pass 3a: per lateral group the coefficients a_n / (p_n^2 + k1^2) of the
+ * fit and their companions, vectorised across the groups. */
 static inline __attribute__((always_inline)) void
-kernel_sums(const fit *f, const int NT, const int quartic, const dpoints *dp, kwork *w, double k)
+group_coefficients(const fit *f, const int NT, const dpoints *dp, kwork *w, double k)
 {
-    for (int gi = 0; gi < dp->ng; gi++) {
+    int ng = dp->ng;
+    double *C = w->gc, *K1 = C + 4 * GC_TERMS * ng, *KK = K1 + ng, *Z0 = KK + ng, *Z2 = Z0 + ng;
+    #pragma omp simd
+    for (int g = 0; g < ng; g++) {
+        double r1 = w->r1l[dp->gstart[g]];
+        r1 = r1 > 0 ? r1 : 1;   /* on the line: overwritten in pass 4 */
+        K1[g] = k * r1;
+        KK[g] = K1[g] * K1[g];
+        Z0[g] = Z2[g] = 0;
+    }
+    for (int j = 0; j < NT; j++) {
+        double p = f->p[j], p2 = f->p2[j], a = f->a[j];
+        double *C0 = C + (size_t)(4 * j) * ng, *C1 = C0 + ng, *C2 = C1 + ng, *C3 = C2 + ng;
+        #pragma omp simd
+        for (int g = 0; g < ng; g++) {
+            double kk = KK[g], inv = 1.0 / (p2 + kk), t0 = a * inv, wv = inv * (p2 - kk);
+            C0[g] = t0; C1[g] = t0 * p; C2[g] = t0 * wv; C3[g] = t0 * inv * p;
+            Z0[g] += t0; Z2[g] += t0 * wv;
+        }
+    }
+}
+
+/* Pass 3 for NT fit terms (Laschka 11 with powers q^n, Desmarais 12 with
+ * q^(2^n)); always inlined into the clones below so NT, the scheme and
+ * whether M = 0 (no compressibility terms) are constants. Per point the
+ * fit sums are products and additions only. */
+static inline __attribute__((always_inline)) void
+kernel_sums(const fit *f, const int NT, const int quartic, const int comp, const dpoints *dp,
+            kwork *w, double k)
+{
+    group_coefficients(f, NT, dp, w, k);
+    int ng = dp->ng;
+    const double *C = w->gc, *K1 = C + 4 * GC_TERMS * ng, *KK = K1 + ng, *Z0 = KK + ng, *Z2 = Z0 + ng;
+    for (int gi = 0; gi < ng; gi++) {
         int u0 = dp->gstart[gi], ue = dp->gstart[gi + 1];
-        double r1 = w->r1l[u0] > 0 ? w->r1l[u0] : 1;   /* on the line: overwritten in pass 4 */
-        double k1 = k * r1, kk = k1 * k1;
-        double C0[12], C1[12], C2[12], C3[12], Z0 = 0, Z2 = 0;
+        const double k1 = K1[gi], kk = KK[gi];
+        double C0[GC_TERMS], C1[GC_TERMS], C2[GC_TERMS], C3[GC_TERMS];
         for (int j = 0; j < NT; j++) {
-            double p = f->p[j], p2 = f->p2[j];
-            double inv = 1.0 / (p2 + kk), t0 = f->a[j] * inv, wv = inv * (p2 - kk);
-            C0[j] = t0; C1[j] = t0 * p; C2[j] = t0 * wv; C3[j] = t0 * inv * p;
-            Z0 += t0; Z2 += t0 * wv;
+            const double *c = C + (size_t)(4 * j) * ng + gi;
+            C0[j] = c[0]; C1[j] = c[ng]; C2[j] = c[2 * ng]; C3[j] = c[3 * ng];
         }
         /* the reflected values at u = 0 (Rodden 1971 A.5, A.9) */
-        const double I1z = 2 * (1 - kk * Z0), I2z = 2 * (2 - kk * Z0 + kk * Z2);
+        const double I1z = 2 * (1 - kk * Z0[gi]), I2z = 2 * (2 - kk * Z0[gi] + kk * Z2[gi]);
         #pragma omp simd
         for (int i = u0; i < ue; i++) {
             double q = w->q[i], qn = q, S0 = 0, S1 = 0, S2 = 0, S3 = 0;
@@ -221,9 +258,12 @@ kernel_sums(const fit *f, const int NT, const int quartic, const dpoints *dp, kw
             /* u1 < 0: reflection with the values at u = 0 */
             I1r = pos * I1r + (1 - pos) * (I1z - I1r);
             I2r = pos * I2r + (1 - pos) * (I2z - I2r);
-            double c1 = w->c1[i], c2 = k1 * w->c2[i], c3 = w->c3[i];
-            double K1r = I1r + c1 * Er, K1i = I1i + c1 * Ei;
-            double K2r = -I2r + c2 * Ei - c3 * Er, K2i = -I2i - c2 * Er - c3 * Ei;
+            double K1r = I1r, K1i = I1i, K2r = -I2r, K2i = -I2i;
+            if (comp) {
+                double c1 = w->c1[i], c2 = k1 * w->c2[i], c3 = w->c3[i];
+                K1r += c1 * Er; K1i += c1 * Ei;
+                K2r += c2 * Ei - c3 * Er; K2i += -c2 * Er - c3 * Ei;
+            }
             double exr = w->exr[i], exi = w->exi[i], T1 = w->T1[i], T2 = w->T2[i];
             w->p1r[i] = (K1r * exr - K1i * exi - w->K10[i]) * T1;
             w->p1i[i] = (K1r * exi + K1i * exr) * T1;
@@ -235,12 +275,22 @@ kernel_sums(const fit *f, const int NT, const int quartic, const dpoints *dp, kw
 
 TT_CLONES static void kernel_sums_laschka(const fit *f, const dpoints *dp, kwork *w, double k)
 {
-    kernel_sums(f, 11, 0, dp, w, k);
+    kernel_sums(f, 11, 0, 0, dp, w, k);
+}
+
+TT_CLONES static void kernel_sums_laschka_m(const fit *f, const dpoints *dp, kwork *w, double k)
+{
+    kernel_sums(f, 11, 0, 1, dp, w, k);
 }
 
 TT_CLONES static void kernel_sums_desmarais(const fit *f, const dpoints *dp, kwork *w, double k)
 {
-    kernel_sums(f, 12, 1, dp, w, k);
+    kernel_sums(f, 12, 1, 0, dp, w, k);
+}
+
+TT_CLONES static void kernel_sums_desmarais_m(const fit *f, const dpoints *dp, kwork *w, double k)
+{
+    kernel_sums(f, 12, 1, 1, dp, w, k);
 }
 
 /* Passes 2 to 4 at reduced frequency k (pass 1 done for this receiver). */
@@ -248,8 +298,8 @@ static void row_kernel(const dpoints *dp, const fit *f, const double pr[3], doub
                        double M, double b2, kwork *kw)
 {
     kernel_phases(dp, pr, k, ik, M, b2, kw);
-    if (f->quartic) kernel_sums_desmarais(f, dp, kw, k);
-    else kernel_sums_laschka(f, dp, kw, k);
+    if (f->quartic) (M != 0 ? kernel_sums_desmarais_m : kernel_sums_desmarais)(f, dp, kw, k);
+    else (M != 0 ? kernel_sums_laschka_m : kernel_sums_laschka)(f, dp, kw, k);
     for (int i = 0; i < kw->nspecial; i++) {   /* pass 4: r1 = 0 */
         int u = kw->special[i];
         int down = kw->x0[u] >= 0;
@@ -842,7 +892,7 @@ static int assemble(const tt_boxes *b, const int *rows, int nr, const double *kd
         kwork kw;
         double *d0 = malloc((size_t)s.n * sizeof *d0);
         double *wt = anyk ? malloc((size_t)s.n * (f.quartic ? 10 : 6) * sizeof *wt) : NULL;
-        int bad = !d0 || (anyk && (!wt || kwork_alloc(&kw, dp.n)));
+        int bad = !d0 || (anyk && (!wt || kwork_alloc(&kw, dp.n, dp.ng)));
         if (bad) {
             #pragma omp atomic write
             fail = 1;
@@ -877,7 +927,8 @@ int tt_dlm_rows_list(const tt_boxes *b, const int *rows, int nr, const double *k
     if (check_mach(o, err)) return err->code;
     for (int i = 0; i < nk; i++)
         if (!(kdim[i] >= 0)) return TT_ERR(err, TT_EINVAL, "k must be >= 0 (got %g)", kdim[i]);
-    for (int r = 0; r < nr; r++)
+    if (!rows) nr = b->n;
+    for (int r = 0; rows && r < nr; r++)
         if (rows[r] < 0 || rows[r] >= b->n) return TT_ERR(err, TT_EINVAL, "row %d out of range", rows[r]);
     return assemble(b, rows, nr, kdim, nk, o, R, err);
 }

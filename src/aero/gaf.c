@@ -140,17 +140,19 @@ static void gaf_rhs(const tt_boxes *b, const tt_boxmodes *bm, double kdim, const
 }
 
 /* Mirror-symmetric boxes (tt_aero_gaf): the factors of the symmetric and
- * antisymmetric halves of A, the half set H and the partners. */
+ * antisymmetric halves of A (of their transposes: the rows of A are
+ * assembled contiguously), the half set H and the partners. */
 typedef struct mirror {
     int nh;
     const int *H, *sig;
     const tt_clu *lus, *lua;
 } mirror;
 
-/* Q = -L^T A^-1 X with A^-1 by the full factors lu or by the two halves
+/* Q = -L^T A^-1 X with A^-1 by the full factors lu (of A when op is 'N',
+ * of A^T when 'T') or by the two halves
  * of mr: x_H = s + a, x_sigma(H) = s - a with A_s s = (w_H + w_sigma(H)) / 2,
  * A_a a = (w_H - w_sigma(H)) / 2. */
-static int gaf_solve_rhs(const tt_boxes *b, const tt_boxmodes *bm, const tt_clu *lu,
+static int gaf_solve_rhs(const tt_boxes *b, const tt_boxmodes *bm, const tt_clu *lu, char op,
                          const mirror *mr, double kdim, tt_cmat **Q, tt_err *err)
 {
     *Q = NULL;
@@ -165,7 +167,7 @@ static int gaf_solve_rhs(const tt_boxes *b, const tt_boxmodes *bm, const tt_clu 
     }
     gaf_rhs(b, bm, kdim, W1, W2, X, L);
     if (!mr) {
-        if ((rc = tt_clu_solve(lu, 'N', X, err))) goto done;
+        if ((rc = tt_clu_solve(lu, op, X, err))) goto done;
     } else {
         for (int h = 0; h < nm; h++)
             for (int i = 0; i < nh; i++) {
@@ -173,7 +175,7 @@ static int gaf_solve_rhs(const tt_boxes *b, const tt_boxmodes *bm, const tt_clu 
                 TT_AT(S, i, h) = 0.5 * (p + q);
                 TT_AT(D, i, h) = 0.5 * (p - q);
             }
-        if ((rc = tt_clu_solve(mr->lus, 'N', S, err)) || (rc = tt_clu_solve(mr->lua, 'N', D, err))) goto done;
+        if ((rc = tt_clu_solve(mr->lus, 'T', S, err)) || (rc = tt_clu_solve(mr->lua, 'T', D, err))) goto done;
         for (int h = 0; h < nm; h++)
             for (int i = 0; i < nh; i++) {
                 TT_AT(X, mr->H[i], h) = TT_AT(S, i, h) + TT_AT(D, i, h);
@@ -195,7 +197,7 @@ int tt_aero_gaf_from_lu(const tt_boxes *b, const tt_boxmodes *bm, const tt_clu *
 {
     *Q = NULL;
     if (lu->n != b->n) return TT_ERR(err, TT_EINVAL, "LU factors must be %d x %d", b->n, b->n);
-    return gaf_solve_rhs(b, bm, lu, NULL, kdim, Q, err);
+    return gaf_solve_rhs(b, bm, lu, 'N', NULL, kdim, Q, err);
 }
 
 static int near3(const double a[3], const double b[3], double tol)
@@ -269,8 +271,10 @@ typedef struct gaf_ws {
     int nb, nh;
     int *sig, *H;
     tt_clu **lu, **lus, **lua;
+    tt_cmat **Rm;           /* storage of R */
     double complex **R;
-    tt_cmat **A, **Qb;
+    double complex **A;     /* per AIC: A^T (column-major), the storage of lu */
+    tt_cmat **Qb;
     tt_err *errs;
     double *kd;
 } gaf_ws;
@@ -281,9 +285,9 @@ static void ws_free(gaf_ws *w)
         if (w->lu) tt_clu_free(w->lu[i]);
         if (w->lus) tt_clu_free(w->lus[i]);
         if (w->lua) tt_clu_free(w->lua[i]);
-        if (w->R) free(w->R[i]);
+        if (w->Rm) tt_cmat_free(w->Rm[i]);
     }
-    free(w->sig); free(w->H); free(w->lu); free(w->lus); free(w->lua); free(w->R);
+    free(w->sig); free(w->H); free(w->lu); free(w->lus); free(w->lua); free(w->Rm); free(w->R);
     free(w->A); free(w->Qb); free(w->errs); free(w->kd);
 }
 
@@ -304,35 +308,36 @@ static int ws_alloc(gaf_ws *w, const tt_boxes *b, int nb, const tt_aero_opts *o)
         w->lus = calloc((size_t)nb, sizeof *w->lus);
         w->lua = calloc((size_t)nb, sizeof *w->lua);
         w->R = calloc((size_t)nb, sizeof *w->R);
-        ok = w->H && w->lus && w->lua && w->R;
+        w->Rm = calloc((size_t)nb, sizeof *w->Rm);
+        ok = w->H && w->lus && w->lua && w->R && w->Rm;
         for (int j = 0, h = 0; ok && j < n; j++)
             if (j < w->sig[j]) w->H[h++] = j;
         for (int i = 0; ok && i < nb; i++)
             ok = (w->lus[i] = tt_clu_alloc(w->nh)) && (w->lua[i] = tt_clu_alloc(w->nh)) &&
-                 (w->R[i] = malloc((size_t)w->nh * n * sizeof *w->R[i]));
+                 (w->Rm[i] = tt_cmat_alloc_huge(n, w->nh)) && (w->R[i] = w->Rm[i]->a);
     } else if (ok) {
         ok = (w->lu = calloc((size_t)nb, sizeof *w->lu)) != NULL;
         for (int i = 0; ok && i < nb; i++) {
             ok = (w->lu[i] = tt_clu_alloc(n)) != NULL;
-            if (ok) w->A[i] = w->lu[i]->A;
+            if (ok) w->A[i] = w->lu[i]->A->a;
         }
     }
     return ok ? 0 : -1;
 }
 
 /* The halves of A from its rows H: A_s = A(H, H) + A(H, sigma(H)),
- * A_a = A(H, H) - A(H, sigma(H)), column-major. */
+ * A_a = A(H, H) - A(H, sigma(H)), stored transposed (row after row). */
 static void halves(const gaf_ws *w, int i, int n)
 {
     int nh = w->nh;
-    const double complex *R = w->R[i];
     double complex *As = w->lus[i]->A->a, *Aa = w->lua[i]->A->a;
-    for (int jj = 0; jj < nh; jj++) {
-        int cj = w->H[jj], cs = w->sig[cj];
-        for (int ii = 0; ii < nh; ii++) {
-            double complex p = R[(size_t)ii * n + cj], q = R[(size_t)ii * n + cs];
-            As[ii + (size_t)jj * nh] = p + q;
-            Aa[ii + (size_t)jj * nh] = p - q;
+    for (int ii = 0; ii < nh; ii++) {
+        const double complex *R = w->R[i] + (size_t)ii * n;
+        for (int jj = 0; jj < nh; jj++) {
+            int cj = w->H[jj];
+            double complex p = R[cj], q = R[w->sig[cj]];
+            As[jj + (size_t)ii * nh] = p + q;
+            Aa[jj + (size_t)ii * nh] = p - q;
         }
     }
 }
@@ -354,9 +359,9 @@ static int batch_solve(const tt_boxes *b, const tt_boxmodes *bm, gaf_ws *w, int 
             halves(w, i, b->n);
             mirror mr = { w->nh, w->H, w->sig, w->lus[i], w->lua[i] };
             if (!tt_clu_factor(w->lus[i], e) && !tt_clu_factor(w->lua[i], e))
-                gaf_solve_rhs(b, bm, NULL, &mr, w->kd[i], &w->Qb[i], e);
+                gaf_solve_rhs(b, bm, NULL, 'T', &mr, w->kd[i], &w->Qb[i], e);
         } else if (!tt_clu_factor(w->lu[i], e)) {
-            gaf_solve_rhs(b, bm, w->lu[i], NULL, w->kd[i], &w->Qb[i], e);
+            gaf_solve_rhs(b, bm, w->lu[i], 'T', NULL, w->kd[i], &w->Qb[i], e);
         }
         #pragma omp critical (tt_gaf_progress)
         tt_progress_report(pg, "GAFs", ++done, total);
@@ -381,8 +386,9 @@ static int gaf_solve(const tt_model *m, const tt_boxes *b, const tt_boxmodes *bm
     for (int i0 = 0; i0 < nu; i0 += nb) {
         int c = nu - i0 < nb ? nu - i0 : nb;
         for (int i = 0; i < c; i++) w.kd[i] = k[idx[i0 + i]] / m->bref;
+        /* the rows of A, contiguous: A^T column-major */
         rc = w.sig ? tt_dlm_rows_list(b, w.H, w.nh, w.kd, c, opts, w.R, err)
-                   : tt_dlm_ajj_list(b, w.kd, c, opts, w.A, err);
+                   : tt_dlm_rows_list(b, NULL, b->n, w.kd, c, opts, w.A, err);
         if (rc) goto done;
         int bad = batch_solve(b, bm, &w, c, i0, nu, pg);
         for (int i = 0; i < c; i++) {

@@ -4,6 +4,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/mman.h>
 #include "config.h"
 #include "linalg.h"
 
@@ -123,6 +124,32 @@ TT_MATRIX_BASICS(tt_cmat)
 
 static int lda(int rows) { return rows > 0 ? rows : 1; }
 
+/* Large matrices on transparent huge pages where the system offers them:
+ * the first touch of a fresh 4 KB page is a page fault, which on virtual
+ * machines costs more than assembling the entries it holds. */
+#define HUGE_ALIGN ((size_t)2 << 20)
+
+tt_cmat *tt_cmat_alloc_huge(int rows, int cols)
+{
+    size_t bytes = ((size_t)(rows > 0 ? rows : 0) * (size_t)(cols > 0 ? cols : 0) + 1) * sizeof(double complex);
+#ifdef MADV_HUGEPAGE
+    if (rows >= 0 && cols >= 0 && bytes >= 2 * HUGE_ALIGN) {
+        tt_cmat *A = malloc(sizeof *A);
+        void *p = NULL;
+        if (A && posix_memalign(&p, HUGE_ALIGN, bytes) == 0) {
+            madvise(p, bytes, MADV_HUGEPAGE);   /* advice only: failure is harmless */
+            memset(p, 0, bytes);
+            A->rows = rows;
+            A->cols = cols;
+            A->a = p;
+            return A;
+        }
+        free(A);
+    }
+#endif
+    return tt_cmat_alloc(rows, cols);
+}
+
 void tt_linalg_gemm(char ta, char tb, double alpha, const tt_mat *A, const tt_mat *B,
                     double beta, tt_mat *C)
 {
@@ -241,7 +268,7 @@ tt_clu *tt_clu_alloc(int n)
     tt_clu *lu = calloc(1, sizeof *lu);
     if (!lu) return NULL;
     lu->n = n;
-    lu->A = tt_cmat_alloc(n, n);
+    lu->A = tt_cmat_alloc_huge(n, n);
     lu->ipiv = malloc((size_t)(n > 0 ? n : 1) * sizeof *lu->ipiv);
     if (!lu->A || !lu->ipiv) { tt_clu_free(lu); return NULL; }
     return lu;

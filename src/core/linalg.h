@@ -27,6 +27,9 @@ void tt_mat_zero(tt_mat *A);
 tt_cmat *tt_cmat_alloc(int rows, int cols);
 void tt_cmat_free(tt_cmat *A);
 tt_cmat *tt_cmat_copy(const tt_cmat *A);
+/* tt_cmat_alloc for large matrices (zero-filled, tt_cmat_free): on
+ * transparent huge pages where the system offers them. */
+tt_cmat *tt_cmat_alloc_huge(int rows, int cols);
 void tt_cmat_zero(tt_cmat *A);
 
 /* C = alpha op(A) op(B) + beta C, op = 'N' or 'T' ('C' conjugate-transposes
