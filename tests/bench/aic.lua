@@ -8,7 +8,7 @@
 -- GAFs of 6 modes at the 12 default reduced frequencies (a fresh model
 -- each run, so the GAF cache does not answer), and the ratio of PanelAero's
 -- recorded time for Qjj on the same wing and machine (0.143, 3.18, 11.9,
--- 63.5 s) to ttail's m:aic (assembly + factorisation). Times are the best
+-- 63.5 s) to ttail's m:aic for Qjj (assembly, LU and inverse). Times are the best
 -- of several runs; wall clock, and CPU (all threads) in brackets. Options:
 -- TT_BENCH_SIZES=160,640 to run some sizes only.
 local child = os.getenv("TT_AIC_BENCH_THREADS")
@@ -67,7 +67,7 @@ for _, c in ipairs(sizes) do
   if not only or (","  .. only .. ","):find("," .. n .. ",", 1, true) then
     local reps = n >= 2000 and 2 or (n >= 1000 and 3 or 5)
     local m = wing(c[1], c[2])
-    local ta, tf, ca = math.huge, math.huge, math.huge
+    local ta, tf, ti, ca = math.huge, math.huge, math.huge, math.huge
     for _ = 1, reps do
       collectgarbage("collect")
       local c0 = os.clock()
@@ -76,8 +76,8 @@ for _, c in ipairs(sizes) do
       ta = math.min(ta, info.assembly)
       collectgarbage("collect")
       local _, i2 = m:aic{ k = 0.1 }
-      local fac = i2.factorisation or i2.inversion
-      tf = math.min(tf, fac)
+      tf = math.min(tf, i2.factorisation or i2.inversion)
+      ti = math.min(ti, i2.assembly + i2.inversion)
     end
     local _, info = m:aic{ k = 0.1, matrix = "A" }
     local npoints = info.kernel_points
@@ -86,10 +86,10 @@ for _, c in ipairs(sizes) do
       mm:gaf{ k = kref, nmodes = 6 }
     end)
     local pair = 1e9 * ca / (n * n)
-    print(("%5d boxes: assembly %7.3f s [cpu %7.3f], %5.0f ns/box pair%s; factor %7.3f s; aic %7.3f s = PanelAero / %5.1f; GAFs 6 modes x 12 k %7.3f s [cpu %7.3f]"):format(
+    print(("%5d boxes: assembly %7.3f s [cpu %7.3f], %5.0f ns/box pair%s; LU %7.3f s; Qjj %7.3f s = PanelAero / %5.1f; GAFs 6 modes x 12 k %7.3f s [cpu %7.3f]"):format(
       n, ta, ca, pair,
       npoints and (", %5.1f ns/kernel evaluation"):format(1e9 * ca / npoints) or "",
-      tf, ta + tf, c[3] / (ta + tf), tg, cg))
+      tf, ti, c[3] / ti, tg, cg))
   end
 end
 local tw, tc = best(3, function()
