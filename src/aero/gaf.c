@@ -6,6 +6,9 @@
 #include <string.h>
 #include "aero_priv.h"
 #include "core/model.h"
+#ifdef _OPENMP
+#include <omp.h>
+#endif
 
 /* ---- cache ---------------------------------------------------------------- */
 
@@ -121,6 +124,289 @@ static void cache_add(tt_aero *a, const gaf_entry *key, const tt_cmat *Q)
     c->e[c->n++].Q = copy;
 }
 
+/* The right-hand sides X = W1 + i kdim W2 and the load weights L
+ * (ttail-methods(7) 3.9), both n x nmodes. */
+static void gaf_rhs(const tt_boxes *b, const tt_boxmodes *bm, double kdim, const tt_mat *W1,
+                    const tt_mat *W2, tt_cmat *X, tt_cmat *L)
+{
+    int n = b->n;
+    tt_aero_normalwash(b, bm, (tt_mat *)W1, (tt_mat *)W2);
+    for (int h = 0; h < bm->nmodes; h++)
+        for (int j = 0; j < n; j++) {
+            TT_AT(X, j, h) = TT_AT(W1, j, h) + I * kdim * TT_AT(W2, j, h);
+            /* generalised force weights: area times the load point's motion along N */
+            TT_AT(L, j, h) = b->area[j] * tt_v3_dot(b->normal[j], bm->ul[(size_t)h * n + j]);
+        }
+}
+
+/* Mirror-symmetric boxes (tt_aero_gaf): the factors of the symmetric and
+ * antisymmetric halves of A (of their transposes: the rows of A are
+ * assembled contiguously), the half set H and the partners. */
+typedef struct mirror {
+    int nh;
+    const int *H, *sig;
+    const tt_clu *lus, *lua;
+} mirror;
+
+/* Q = -L^T A^-1 X with A^-1 by the full factors lu (of A when op is 'N',
+ * of A^T when 'T') or by the two halves
+ * of mr: x_H = s + a, x_sigma(H) = s - a with A_s s = (w_H + w_sigma(H)) / 2,
+ * A_a a = (w_H - w_sigma(H)) / 2. */
+static int gaf_solve_rhs(const tt_boxes *b, const tt_boxmodes *bm, const tt_clu *lu, char op,
+                         const mirror *mr, double kdim, tt_cmat **Q, tt_err *err)
+{
+    *Q = NULL;
+    int n = b->n, nm = bm->nmodes, nh = mr ? mr->nh : 0;
+    tt_mat *W1 = tt_mat_alloc(n, nm), *W2 = tt_mat_alloc(n, nm);
+    tt_cmat *X = tt_cmat_alloc(n, nm), *L = tt_cmat_alloc(n, nm), *R = tt_cmat_alloc(nm, nm);
+    tt_cmat *S = mr ? tt_cmat_alloc(nh, nm) : NULL, *D = mr ? tt_cmat_alloc(nh, nm) : NULL;
+    int rc = TT_OK;
+    if (!W1 || !W2 || !X || !L || !R || (mr && (!S || !D))) {
+        rc = TT_ERR(err, TT_ENOMEM, "out of memory");
+        goto done;
+    }
+    gaf_rhs(b, bm, kdim, W1, W2, X, L);
+    if (!mr) {
+        if ((rc = tt_clu_solve(lu, op, X, err))) goto done;
+    } else {
+        for (int h = 0; h < nm; h++)
+            for (int i = 0; i < nh; i++) {
+                double complex p = TT_AT(X, mr->H[i], h), q = TT_AT(X, mr->sig[mr->H[i]], h);
+                TT_AT(S, i, h) = 0.5 * (p + q);
+                TT_AT(D, i, h) = 0.5 * (p - q);
+            }
+        if ((rc = tt_clu_solve(mr->lus, 'T', S, err)) || (rc = tt_clu_solve(mr->lua, 'T', D, err))) goto done;
+        for (int h = 0; h < nm; h++)
+            for (int i = 0; i < nh; i++) {
+                TT_AT(X, mr->H[i], h) = TT_AT(S, i, h) + TT_AT(D, i, h);
+                TT_AT(X, mr->sig[mr->H[i]], h) = TT_AT(S, i, h) - TT_AT(D, i, h);
+            }
+    }
+    /* dcp = Qjj w = -A^-1 w */
+    tt_linalg_zgemm('T', 'N', -1, L, X, 0, R);
+    *Q = R;
+    R = NULL;
+done:
+    tt_mat_free(W1); tt_mat_free(W2); tt_cmat_free(X); tt_cmat_free(L); tt_cmat_free(R);
+    tt_cmat_free(S); tt_cmat_free(D);
+    return rc;
+}
+
+int tt_aero_gaf_from_lu(const tt_boxes *b, const tt_boxmodes *bm, const tt_clu *lu, double kdim,
+                        tt_cmat **Q, tt_err *err)
+{
+    *Q = NULL;
+    if (lu->n != b->n) return TT_ERR(err, TT_EINVAL, "LU factors must be %d x %d", b->n, b->n);
+    return gaf_solve_rhs(b, bm, lu, 'N', NULL, kdim, Q, err);
+}
+
+static int near3(const double a[3], const double b[3], double tol)
+{
+    return fabs(a[0] - b[0]) <= tol && fabs(a[1] + b[1]) <= tol && fabs(a[2] - b[2]) <= tol;
+}
+
+/* Boxes i and j mirror each other in y = 0: points and normal reflected,
+ * the doublet line's ends swapped. */
+static int mirrored(const tt_boxes *b, int i, int j, double tol)
+{
+    return near3(b->ctrl[i], b->ctrl[j], tol) && near3(b->normal[i], b->normal[j], 1e-13) &&
+           near3(b->P1[i], b->P3[j], tol) && near3(b->P3[i], b->P1[j], tol) &&
+           near3(b->load[i], b->load[j], tol) && fabs(b->dx[i] - b->dx[j]) <= tol &&
+           fabs(b->area[i] - b->area[j]) <= tol * tol * 1e13;
+}
+
+/* The mirror partner of every box, or NULL when the boxes are not mirror
+ * symmetric in y = 0 to 1e-13 of the model's size, or a box is its own
+ * mirror (a fin in the plane). A then commutes with the exchange of
+ * partners and splits into two halves (ttail-methods(7) 3.8). */
+static int *mirror_partners(const tt_boxes *b, const tt_aero_opts *o)
+{
+    int n = b->n;
+    if (n < 2 || n % 2 || (o && o->ysym)) return NULL;
+    double scale = 0;
+    for (int j = 0; j < n; j++)
+        for (int c = 0; c < 3; c++) scale = fmax(scale, fabs(b->ctrl[j][c]));
+    double tol = 1e-13 * (scale > 0 ? scale : 1);
+    int *sig = malloc((size_t)n * sizeof *sig);
+    if (!sig) return NULL;
+    for (int j = 0; j < n; j++) sig[j] = -1;
+    for (int j = 0; j < n; j++) {
+        if (sig[j] >= 0) continue;
+        int found = -1;
+        for (int i = j + 1; i < n && found < 0; i++)
+            if (sig[i] < 0 && mirrored(b, i, j, tol)) found = i;
+        if (found < 0) { free(sig); return NULL; }
+        sig[j] = found;
+        sig[found] = j;
+    }
+    return sig;
+}
+
+/* The default memory for a batch of AICs. Small on purpose: a batch saves
+ * only the k-independent passes (a few per cent), while every fresh page
+ * costs a page fault on first touch, and the batch's matrices are reused
+ * for every batch of the call. */
+#define GAF_BATCH_BYTES (4.0 * 1024 * 1024)
+
+int tt_aero_gaf_batch(int n, int nk, const tt_aero_opts *o)
+{
+    int given = o && o->batch_bytes > 0;
+    double per = 16.0 * n * n;
+    double c = floor((given ? o->batch_bytes : GAF_BATCH_BYTES) / (per > 0 ? per : 1));
+#ifdef _OPENMP
+    /* by default one AIC per thread at least: their LUs run side by side */
+    if (!given && c < omp_get_max_threads()) c = omp_get_max_threads();
+#endif
+    return c < 1 ? 1 : (c > nk ? nk : (int)c);
+}
+
+/* Below this many boxes the factorisations of a batch run one after the
+ * other: a team costs more than an LU of that size. */
+#define GAF_PARALLEL_LU_MIN 200
+
+/* Work space of one batch: per AIC the full factors lu, or for mirror-
+ * symmetric boxes the rows H of A (R, nh x n row-major) and the factors of
+ * its symmetric and antisymmetric halves. */
+typedef struct gaf_ws {
+    int nb, nh;
+    int *sig, *H;
+    tt_clu **lu, **lus, **lua;
+    tt_cmat **Rm;           /* storage of R */
+    double complex **R;
+    double complex **A;     /* per AIC: A^T (column-major), the storage of lu */
+    tt_cmat **Qb;
+    tt_err *errs;
+    double *kd;
+} gaf_ws;
+
+static void ws_free(gaf_ws *w)
+{
+    for (int i = 0; i < w->nb; i++) {
+        if (w->lu) tt_clu_free(w->lu[i]);
+        if (w->lus) tt_clu_free(w->lus[i]);
+        if (w->lua) tt_clu_free(w->lua[i]);
+        if (w->Rm) tt_cmat_free(w->Rm[i]);
+    }
+    free(w->sig); free(w->H); free(w->lu); free(w->lus); free(w->lua); free(w->Rm); free(w->R);
+    free(w->A); free(w->Qb); free(w->errs); free(w->kd);
+}
+
+static int ws_alloc(gaf_ws *w, const tt_boxes *b, int nb, const tt_aero_opts *o)
+{
+    int n = b->n;
+    memset(w, 0, sizeof *w);
+    w->nb = nb;
+    w->sig = mirror_partners(b, o);
+    w->A = calloc((size_t)nb, sizeof *w->A);
+    w->Qb = calloc((size_t)nb, sizeof *w->Qb);
+    w->errs = calloc((size_t)nb, sizeof *w->errs);
+    w->kd = calloc((size_t)nb, sizeof *w->kd);
+    int ok = w->A && w->Qb && w->errs && w->kd;
+    if (ok && w->sig) {
+        w->nh = n / 2;
+        w->H = malloc((size_t)w->nh * sizeof *w->H);
+        w->lus = calloc((size_t)nb, sizeof *w->lus);
+        w->lua = calloc((size_t)nb, sizeof *w->lua);
+        w->R = calloc((size_t)nb, sizeof *w->R);
+        w->Rm = calloc((size_t)nb, sizeof *w->Rm);
+        ok = w->H && w->lus && w->lua && w->R && w->Rm;
+        for (int j = 0, h = 0; ok && j < n; j++)
+            if (j < w->sig[j]) w->H[h++] = j;
+        for (int i = 0; ok && i < nb; i++)
+            ok = (w->lus[i] = tt_clu_alloc(w->nh)) && (w->lua[i] = tt_clu_alloc(w->nh)) &&
+                 (w->Rm[i] = tt_cmat_alloc_huge(n, w->nh)) && (w->R[i] = w->Rm[i]->a);
+    } else if (ok) {
+        ok = (w->lu = calloc((size_t)nb, sizeof *w->lu)) != NULL;
+        for (int i = 0; ok && i < nb; i++) {
+            ok = (w->lu[i] = tt_clu_alloc(n)) != NULL;
+            if (ok) w->A[i] = w->lu[i]->A->a;
+        }
+    }
+    return ok ? 0 : -1;
+}
+
+/* The halves of A from its rows H: A_s = A(H, H) + A(H, sigma(H)),
+ * A_a = A(H, H) - A(H, sigma(H)), stored transposed (row after row). */
+static void halves(const gaf_ws *w, int i, int n)
+{
+    int nh = w->nh;
+    double complex *As = w->lus[i]->A->a, *Aa = w->lua[i]->A->a;
+    for (int ii = 0; ii < nh; ii++) {
+        const double complex *R = w->R[i] + (size_t)ii * n;
+        for (int jj = 0; jj < nh; jj++) {
+            int cj = w->H[jj];
+            double complex p = R[cj], q = R[w->sig[cj]];
+            As[jj + (size_t)ii * nh] = p + q;
+            Aa[jj + (size_t)ii * nh] = p - q;
+        }
+    }
+}
+
+/* Factor the c AICs of a batch and solve for the GAFs, w->Qb[i] at
+ * w->kd[i]. Each factorisation and solve is sequential (single-threaded
+ * BLAS), so the results do not depend on how the batch is spread over
+ * threads. Returns the first failing index, or -1. */
+static int batch_solve(const tt_boxes *b, const tt_boxmodes *bm, gaf_ws *w, int c, int done0,
+                       int total, const tt_progress *pg)
+{
+    int done = done0, size = w->sig ? w->nh : b->n;
+    #pragma omp parallel for schedule(dynamic, 1) if (c > 1 && size >= GAF_PARALLEL_LU_MIN)
+    for (int i = 0; i < c; i++) {
+        tt_err *e = &w->errs[i];
+        e->code = TT_OK;
+        if (tt_interrupt_pending()) { TT_ERR(e, TT_EINTR, "interrupted"); continue; }
+        if (w->sig) {
+            halves(w, i, b->n);
+            mirror mr = { w->nh, w->H, w->sig, w->lus[i], w->lua[i] };
+            if (!tt_clu_factor(w->lus[i], e) && !tt_clu_factor(w->lua[i], e))
+                gaf_solve_rhs(b, bm, NULL, 'T', &mr, w->kd[i], &w->Qb[i], e);
+        } else if (!tt_clu_factor(w->lu[i], e)) {
+            gaf_solve_rhs(b, bm, w->lu[i], 'T', NULL, w->kd[i], &w->Qb[i], e);
+        }
+        #pragma omp critical (tt_gaf_progress)
+        tt_progress_report(pg, "GAFs", ++done, total);
+    }
+    for (int i = 0; i < c; i++)
+        if (w->errs[i].code) return i;
+    return -1;
+}
+
+/* GAFs at the k[idx[i]], i < nu, not found in the cache: AICs assembled a
+ * batch at a time (only the rows H for mirror-symmetric boxes), each
+ * factored once and solved for the modes. */
+static int gaf_solve(const tt_model *m, const tt_boxes *b, const tt_boxmodes *bm, const double *k,
+                     const int *idx, int nu, const tt_aero_opts *opts, unsigned long long mh,
+                     tt_cmat **Q, tt_err *err)
+{
+    int nb = tt_aero_gaf_batch(b->n, nu, opts), rc = TT_OK;
+    gaf_ws w;
+    if (ws_alloc(&w, b, nb, opts)) { rc = TT_ERR(err, TT_ENOMEM, "out of memory"); goto done; }
+    const tt_progress *pg = opts ? &opts->progress : NULL;
+    tt_progress_report(pg, "GAFs", 0, nu);
+    for (int i0 = 0; i0 < nu; i0 += nb) {
+        int c = nu - i0 < nb ? nu - i0 : nb;
+        for (int i = 0; i < c; i++) w.kd[i] = k[idx[i0 + i]] / m->bref;
+        /* the rows of A, contiguous: A^T column-major */
+        rc = w.sig ? tt_dlm_rows_list(b, w.H, w.nh, w.kd, c, opts, w.R, err)
+                   : tt_dlm_rows_list(b, NULL, b->n, w.kd, c, opts, w.A, err);
+        if (rc) goto done;
+        int bad = batch_solve(b, bm, &w, c, i0, nu, pg);
+        for (int i = 0; i < c; i++) {
+            Q[idx[i0 + i]] = w.Qb[i];
+            w.Qb[i] = NULL;
+        }
+        if (bad >= 0) { *err = w.errs[bad]; rc = err->code; goto done; }
+        for (int i = 0; i < c; i++) {
+            gaf_entry key;
+            if (key_fill(&key, m->revision, mh, bm->nmodes, opts, k[idx[i0 + i]]))
+                cache_add(m->aero, &key, Q[idx[i0 + i]]);
+        }
+    }
+done:
+    ws_free(&w);
+    return rc;
+}
+
 int tt_aero_gaf(const struct tt_model *m, const struct tt_modes *md, int nmodes,
                 const double *k, int nk, const tt_aero_opts *opts, tt_cmat **Q, tt_err *err)
 {
@@ -135,38 +421,28 @@ int tt_aero_gaf(const struct tt_model *m, const struct tt_modes *md, int nmodes,
         if (!(k[i] >= 0)) return TT_ERR(err, TT_EINVAL, "k must be >= 0 (got %g)", k[i]);
     if (tt_aero_resolve(a, m->st, err)) return err->code;
     unsigned long long mh = modes_hash(md, nmodes);
-    int uncached = 0;
+    int *idx = malloc((size_t)(nk > 0 ? nk : 1) * sizeof *idx), nu = 0;
+    if (!idx) return TT_ERR(err, TT_ENOMEM, "out of memory");
     for (int i = 0; i < nk; i++) {
         gaf_entry key;
         const tt_cmat *c = key_fill(&key, m->revision, mh, nmodes, opts, k[i])
                                ? cache_find(a, &key, m->revision) : NULL;
-        if (c && !(Q[i] = tt_cmat_copy(c))) goto nomem;
-        if (!c) uncached++;
+        if (c && !(Q[i] = tt_cmat_copy(c))) { TT_ERR(err, TT_ENOMEM, "out of memory"); goto fail; }
+        if (!c) idx[nu++] = i;
     }
-    if (uncached) {
+    if (nu) {
         tt_boxes *b = NULL;
         tt_boxmodes *bm = NULL;
-        if (tt_aero_boxes(a, opts, &b, err) || tt_aero_spline(a, m->st, b, md, nmodes, &bm, err)) {
-            tt_boxes_free(b);
-            goto fail;
-        }
-        for (int i = 0; i < nk; i++) {
-            if (Q[i]) continue;
-            tt_cmat *Qjj;
-            double kd = k[i] / m->bref;
-            int rc = tt_dlm_qjj(b, kd, opts, &Qjj, err) || tt_aero_gaf_from_qjj(b, bm, Qjj, kd, &Q[i], err);
-            tt_cmat_free(Qjj);
-            if (rc) { tt_boxes_free(b); tt_boxmodes_free(bm); goto fail; }
-            gaf_entry key;
-            if (key_fill(&key, m->revision, mh, nmodes, opts, k[i])) cache_add(a, &key, Q[i]);
-        }
+        int rc = tt_aero_boxes(a, opts, &b, err) || tt_aero_spline(a, m->st, b, md, nmodes, &bm, err) ||
+                 gaf_solve(m, b, bm, k, idx, nu, opts, mh, Q, err);
         tt_boxes_free(b);
         tt_boxmodes_free(bm);
+        if (rc) goto fail;
     }
+    free(idx);
     return TT_OK;
-nomem:
-    TT_ERR(err, TT_ENOMEM, "out of memory");
 fail:
+    free(idx);
     for (int i = 0; i < nk; i++) { tt_cmat_free(Q[i]); Q[i] = NULL; }
     return err->code;
 }

@@ -4,6 +4,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/mman.h>
 #include "config.h"
 #include "linalg.h"
 
@@ -33,6 +34,8 @@ void zgesv_(const int *, const int *, double complex *, const int *, int *, doub
 void dgetrf_(const int *, const int *, double *, const int *, int *, int *);
 void dgetri_(const int *, double *, const int *, const int *, double *, const int *, int *);
 void zgetrf_(const int *, const int *, double complex *, const int *, int *, int *);
+void zgetrs_(const char *, const int *, const int *, const double complex *, const int *,
+             const int *, double complex *, const int *, int *, size_t);
 void zgetri_(const int *, double complex *, const int *, const int *, double complex *,
              const int *, int *);
 void dsygvx_(const int *, const char *, const char *, const char *, const int *, double *,
@@ -120,6 +123,32 @@ TT_MATRIX_BASICS(tt_mat)
 TT_MATRIX_BASICS(tt_cmat)
 
 static int lda(int rows) { return rows > 0 ? rows : 1; }
+
+/* Large matrices on transparent huge pages where the system offers them:
+ * the first touch of a fresh 4 KB page is a page fault, which on virtual
+ * machines costs more than assembling the entries it holds. */
+#define HUGE_ALIGN ((size_t)2 << 20)
+
+tt_cmat *tt_cmat_alloc_huge(int rows, int cols)
+{
+    size_t bytes = ((size_t)(rows > 0 ? rows : 0) * (size_t)(cols > 0 ? cols : 0) + 1) * sizeof(double complex);
+#ifdef MADV_HUGEPAGE
+    if (rows >= 0 && cols >= 0 && bytes >= 2 * HUGE_ALIGN) {
+        tt_cmat *A = malloc(sizeof *A);
+        void *p = NULL;
+        if (A && posix_memalign(&p, HUGE_ALIGN, bytes) == 0) {
+            madvise(p, bytes, MADV_HUGEPAGE);   /* advice only: failure is harmless */
+            memset(p, 0, bytes);
+            A->rows = rows;
+            A->cols = cols;
+            A->a = p;
+            return A;
+        }
+        free(A);
+    }
+#endif
+    return tt_cmat_alloc(rows, cols);
+}
 
 void tt_linalg_gemm(char ta, char tb, double alpha, const tt_mat *A, const tt_mat *B,
                     double beta, tt_mat *C)
@@ -228,6 +257,85 @@ int tt_linalg_cinv(tt_cmat *A, tt_err *err)
     zgetri_(&n, A->a, &l, ipiv, work, &lwork, &info);
     free(work);
     free(ipiv);
+    if (lapack_illegal("inverse", "ZGETRI", info, err)) return err->code;
+    if (info != 0) return TT_ERR(err, TT_ESING, "inverse: matrix is singular");
+    return TT_OK;
+}
+
+tt_clu *tt_clu_alloc(int n)
+{
+    if (n < 0) return NULL;
+    tt_clu *lu = calloc(1, sizeof *lu);
+    if (!lu) return NULL;
+    lu->n = n;
+    lu->A = tt_cmat_alloc_huge(n, n);
+    lu->ipiv = malloc((size_t)(n > 0 ? n : 1) * sizeof *lu->ipiv);
+    if (!lu->A || !lu->ipiv) { tt_clu_free(lu); return NULL; }
+    return lu;
+}
+
+void tt_clu_free(tt_clu *lu)
+{
+    if (!lu) return;
+    tt_cmat_free(lu->A);
+    free(lu->ipiv);
+    free(lu);
+}
+
+int tt_clu_set(tt_clu *lu, const tt_cmat *A, tt_err *err)
+{
+    if (A->rows != lu->n || A->cols != lu->n)
+        return TT_ERR(err, TT_EINVAL, "LU: matrix must be %d x %d (got %d x %d)", lu->n, lu->n,
+                      A->rows, A->cols);
+    memcpy(lu->A->a, A->a, (size_t)lu->n * (size_t)lu->n * sizeof *A->a);
+    lu->factored = 0;
+    return TT_OK;
+}
+
+int tt_clu_factor(tt_clu *lu, tt_err *err)
+{
+    int n = lu->n, l = lda(n), info;
+    lu->factored = 0;
+    if (n == 0) { lu->factored = 1; return TT_OK; }
+    lapack_begin();
+    zgetrf_(&n, &n, lu->A->a, &l, lu->ipiv, &info);
+    if (lapack_illegal("LU", "ZGETRF", info, err)) return err->code;
+    if (info > 0) return TT_ERR(err, TT_ESING, "LU: matrix is singular (pivot %d is zero)", info);
+    lu->factored = 1;
+    return TT_OK;
+}
+
+int tt_clu_solve(const tt_clu *lu, char op, tt_cmat *B, tt_err *err)
+{
+    if (!lu->factored) return TT_ERR(err, TT_EINVAL, "LU: solve before the factorisation");
+    if (op != 'N' && op != 'T' && op != 'C')
+        return TT_ERR(err, TT_EINVAL, "LU: op must be N, T or C (got %c)", op);
+    if (B->rows != lu->n)
+        return TT_ERR(err, TT_EINVAL, "LU: right-hand side must have %d rows (got %d)", lu->n, B->rows);
+    int n = lu->n, nrhs = B->cols, l = lda(n), info;
+    if (n == 0 || nrhs == 0) return TT_OK;
+    lapack_begin();
+    zgetrs_(&op, &n, &nrhs, lu->A->a, &l, lu->ipiv, B->a, &l, &info, 1);
+    if (lapack_illegal("LU", "ZGETRS", info, err)) return err->code;
+    return TT_OK;
+}
+
+int tt_clu_inverse(const tt_clu *lu, tt_cmat *Ainv, tt_err *err)
+{
+    if (!lu->factored) return TT_ERR(err, TT_EINVAL, "LU: inverse before the factorisation");
+    if (Ainv->rows != lu->n || Ainv->cols != lu->n)
+        return TT_ERR(err, TT_EINVAL, "LU: inverse must be %d x %d", lu->n, lu->n);
+    int n = lu->n, l = lda(n), info, lwork = -1;
+    if (n == 0) return TT_OK;
+    memcpy(Ainv->a, lu->A->a, (size_t)n * (size_t)n * sizeof *Ainv->a);
+    double complex q;
+    lapack_begin();
+    zgetri_(&n, Ainv->a, &l, lu->ipiv, &q, &lwork, &info);
+    lwork = (int)creal(q);
+    double complex *work = malloc((size_t)(lwork > 1 ? lwork : 1) * sizeof *work);
+    if (!work) return TT_ERR(err, TT_ENOMEM, "inverse: out of memory");
+    zgetri_(&n, Ainv->a, &l, lu->ipiv, work, &lwork, &info);
+    free(work);
     if (lapack_illegal("inverse", "ZGETRI", info, err)) return err->code;
     if (info != 0) return TT_ERR(err, TT_ESING, "inverse: matrix is singular");
     return TT_OK;
