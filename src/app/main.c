@@ -135,6 +135,10 @@ static int pmain(lua_State *L)
     luaL_openlibs(L);
     luaL_requiref(L, "ttail", luaopen_ttail, 1);
     lua_pop(L, 1);
+    luaL_getsubtable(L, LUA_REGISTRYINDEX, LUA_PRELOAD_TABLE);
+    lua_pushcfunction(L, luaopen_ttail_curses);
+    lua_setfield(L, -2, "ttail.curses");
+    lua_pop(L, 1);
     set_arg(L, argv, argc, c.script);
     rc = run_e(L, argc, argv, c.script);
     if (rc == 0 && c.script) {

@@ -9,6 +9,9 @@
 #include "core/model.h"
 
 int luaopen_ttail(lua_State *L);
+/* require("ttail.curses"): the explorer's screen (l_curses.c), preloaded by
+ * the program. */
+int luaopen_ttail_curses(lua_State *L);
 
 void tt_l_matrix_open(lua_State *L, int mod);    /* ttail.matrix, ttail.cmatrix  (l_matrix.c) */
 void tt_l_plot_open(lua_State *L, int mod);      /* ttail.plot                   (l_plot.c) */
