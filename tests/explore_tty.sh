@@ -1,0 +1,181 @@
+# The explorer (ttail.explore, ttail.curses) driven through tmux on a
+# coarse canonical T-tail: the numbers on the screen equal m:flutter with
+# the same settings, before and after changing incidence and floor and
+# typing a density; the change row; the sensitivity of the floor; the help
+# page; a resize; the saved script replayed headless gives the screen's
+# numbers; q keeps the settings in ttail.options; a key during a long run
+# is answered at once. Without a terminal the explorer refuses to start.
+. "$top_srcdir/tests/tap.sh"
+T=${TTAIL:-./ttail}
+diag() { printf "%s\n" "$1" | sed "s/^/# /"; }
+tmp=$(mktemp -d "${TMPDIR:-/tmp}/ttail-explore.XXXXXX")
+sock=ttail-explore-$$
+tm() { "$TMUX_PROG" -L "$sock" -f /dev/null "$@"; }
+trap 'tm kill-server >/dev/null 2>&1; rm -rf "$tmp"' EXIT
+
+MESH='{ nspan = 6, nchord = 4, htp_nspan = 8 }'
+VR='{ from = 100, to = 300, step = 20 }'
+
+"$T" -e "m = ttail.case('canonical_ttail', $MESH) require('ttail.explore').run()" \
+    </dev/null >"$tmp/out" 2>"$tmp/err"
+st=$?
+[ $st = 1 ] && grep -q 'explore: needs a terminal' "$tmp/err"
+ok $? "without a terminal: 'explore: needs a terminal', status 1 (got $st)"
+
+if [ -z "$TMUX_PROG" ] || [ "$TMUX_PROG" = no ] || ! command -v "$TMUX_PROG" >/dev/null 2>&1; then
+    skip "the explorer on a terminal" "tmux not installed"
+    tap_done
+fi
+
+cat >"$tmp/session.lua" <<EOF
+m = ttail.case('canonical_ttail', $MESH)
+ttail.options.incidence, ttail.options.floor = 0, false
+require('ttail.explore').run { case_opts = $MESH, V = $VR, rho = 1.225,
+  save = '$tmp/saved.lua' }
+print(('BACK incidence=%s floor=%s rho=%s'):format(tostring(ttail.options.incidence),
+  tostring(ttail.options.floor), tostring(ttail.options.rho)))
+EOF
+tm new-session -d -x 80 -y 24 \
+    "env TTAIL_PATH='$top_srcdir/cases' TERM=xterm '$T' '$tmp/session.lua' 2>'$tmp/stderr'; echo EXITED \$?; sleep 30"
+screen() { tm capture-pane -p 2>/dev/null; }
+# wait_for PATTERN [SECONDS]: poll the screen.
+wait_for() {
+    i=0
+    n=$(( ${2:-20} * 10 ))
+    while [ $i -lt $n ]; do
+        screen | grep -q -e "$1" && return 0
+        sleep 0.1
+        i=$((i + 1))
+    done
+    return 1
+}
+# idle: every result in (no "computing" in the title, no "..." left).
+idle() {
+    i=0
+    while [ $i -lt 300 ]; do
+        s=$(screen)
+        if printf '%s\n' "$s" | grep -q '^ttail explore' && ! printf '%s\n' "$s" | grep -q 'computing' &&
+           ! printf '%s\n' "$s" | grep -q '\.\.\.'; then return 0; fi
+        sleep 0.1
+        i=$((i + 1))
+    done
+    return 1
+}
+# The speeds of the V_F row, one per line.
+speeds() { screen | grep 'V_F m/s' | sed 's/.*V_F m\/s//' | tr -s ' ' '\n' | grep -v '^$'; }
+# What m:flutter says for the same settings, in the panel's words.
+headless() {
+    "$T" -e "local m = ttail.case('canonical_ttail', $MESH)
+      local E = require('ttail.explore')
+      for _, e in ipairs(ttail.methods) do
+        local s = { incidence = $1, aoa = 0, floor = $2, quadratic = true, chordwise = true,
+          solver = 'pk', rho = $3, V = $VR, scale = {}, masses = 1 }
+        local r = m:flutter(E.flutter_opts(s, e.name))
+        print(r.speed and ('%.2f'):format(r.speed) or 'stable')
+      end"
+}
+
+wait_for '^ttail explore: canonical_ttail'; ok $? "the explorer starts"
+idle; ok $? "every method's result comes in"
+screen | grep -q 'dlm *aim *csir *uvlm'; ok $? "the result panel has the methods side by side"
+got=$(speeds); want=$(headless 0 false 1.225)
+is "$got" "$want" "incidence 0: the screen's V_F equal m:flutter's"
+maxw=$(screen | awk '{ if (length($0) > w) w = length($0) } END { print w + 0 }')
+[ "$maxw" -le 80 ] && screen | grep -q '^arrows select/change'
+ok $? "80x24: the screen fits, status line at the bottom (widest line $maxw)"
+screen | grep -q 'X flutter' && screen | grep -q ' - g = 0'
+ok $? "the V-g chart shows the flutter marker and the g = 0 legend"
+before=$(speeds | head -1)
+
+tm send-keys Right
+wait_for '^>incidence *0.5 deg' 5; ok $? "right arrow steps the incidence to 0.5 deg"
+idle
+got=$(speeds); want=$(headless 0.5 false 1.225)
+is "$got" "$want" "incidence 0.5: the screen's V_F equal m:flutter's"
+after=$(speeds | head -1)
+chg=$(screen | grep '^ *change\|  change' | sed 's/.*change//' | awk '{ print $1 }')
+exp=$(awk -v a="$after" -v b="$before" 'BEGIN { printf "%+.2f", a - b }')
+is "$chg" "$exp" "the change row gives the difference from the previous setting"
+
+tm send-keys Down Down Space
+wait_for '^>floor *on' 5; ok $? "space turns the floor on"
+idle
+got=$(speeds); want=$(headless 0.5 true 1.225)
+is "$got" "$want" "floor on: the screen's V_F equal m:flutter's"
+off=$(headless 0.5 false 1.225 | head -1); on=$(speeds | head -1)
+dv=$(screen | grep 'dV off' | sed 's/.*dV off//' | awk '{ print $1 }')
+exp=$(awk -v a="$off" -v b="$on" 'BEGIN { printf "%+.2f", a - b }')
+is "$dv" "$exp" "sensitivity line: dV if the floor were off"
+
+# Type a density: rho is four rows below floor.
+tm send-keys Down Down Down Down Down
+wait_for '^>rho' 5
+tm send-keys e
+wait_for '^rho = _' 5; ok $? "e opens the value prompt"
+tm send-keys -l '1.1'
+tm send-keys Enter
+wait_for '^>rho *1.1 kg/m3' 5; ok $? "a typed value is set"
+idle
+got=$(speeds); want=$(headless 0.5 true 1.1)
+is "$got" "$want" "rho 1.1: the screen's V_F equal m:flutter's"
+screen | grep -q 'dV/dp' && screen | grep -q 'm/s per kg/m3'
+ok $? "sensitivity line dV/dp of the density"
+onscreen=$(speeds)
+
+tm send-keys '?'
+wait_for 'ttail explore: keys' 5; ok $? "? shows the help"
+tm send-keys x
+wait_for 'V_F m/s' 5; ok $? "any key closes the help"
+
+tm resize-window -x 100 -y 32
+i=0
+while [ $i -lt 50 ] && [ "$(screen | wc -l)" -ne 32 ]; do sleep 0.1; i=$((i + 1)); done
+wait_for '^arrows select/change' 5
+idle
+r=$(screen | sed -n 1p | awk '{ print length($0) }')
+[ "$(screen | sed -n 32p | cut -c1-6)" = arrows ] && [ "$r" -ge 96 ]
+ok $? "after a resize to 100x32 the screen is redrawn to the new size"
+is "$(speeds)" "$onscreen" "after the resize the numbers are unchanged"
+tm resize-window -x 80 -y 24
+wait_for '^arrows select/change' 5
+idle
+screen | grep -q 'V_F m/s'; ok $? "back at 80x24 the result panel is there"
+
+tm send-keys s
+wait_for '^save to' 5; ok $? "s asks where to save"
+tm send-keys Enter
+wait_for "saved $tmp/saved.lua" 5; ok $? "the settings are saved"
+"$T" "$tmp/saved.lua" >"$tmp/replay" 2>"$tmp/replay.err"
+ok $? "the saved script runs headless"
+got=$(sed 's/.*V_F \([0-9.]*\) m\/s.*/\1/; s/.*: stable$/stable/' "$tmp/replay")
+is "$got" "$onscreen" "the replayed numbers equal those on the screen"
+[ -s "$tmp/replay.err" ] && diag "$(cat "$tmp/replay.err")"
+
+tm send-keys q
+wait_for '^EXITED 0$' 10; ok $? "q leaves the explorer and the script carries on"
+screen | grep -q '^BACK incidence=0.5 floor=true rho=1.1$'
+ok $? "q keeps the settings in ttail.options"
+[ -s "$tmp/stderr" ] && diag "$(cat "$tmp/stderr")"
+
+# A long run (fine mesh): a key is answered at once, the run cancelled.
+cat >"$tmp/long.lua" <<EOF
+m = ttail.case('canonical_ttail', { nspan = 20, nchord = 12, htp_nspan = 40 })
+require('ttail.explore').run { methods = { 'aim', 'csir', 'dlm' }, V = { from = 100, to = 300, step = 5 },
+  rho = 1.225 }
+print('LEFT')
+EOF
+tm kill-session 2>/dev/null
+tm new-session -d -x 80 -y 24 \
+    "env TTAIL_PATH='$top_srcdir/cases' TERM=xterm '$T' '$tmp/long.lua'; echo EXITED \$?; sleep 30"
+wait_for 'computing aim' 30; ok $? "a long run shows the busy mark"
+sleep 0.5
+t0=$(date +%s%N)
+tm send-keys Down
+wait_for '^>aoa' 10
+t1=$(date +%s%N)
+ms=$(( (t1 - t0) / 1000000 ))
+[ "$ms" -lt 1000 ]; ok $? "a key during the run is answered in $ms ms (< 1000)"
+tm send-keys q
+wait_for '^LEFT$' 10; ok $? "q during a run leaves at once"
+
+tap_done
