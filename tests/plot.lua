@@ -96,8 +96,14 @@ os.remove(svg)
 local text = ttail.plot(with{ term = "dumb", size = { 79, 24 }, print = false })
 t:ok(type(text) == "string" and text:find("V-g test", 1, true), "dumb: the title is in the text")
 t:ok(text:find("V [m/s]", 1, true), "dumb: the x label is in the text")
-local last = text:match("[^\n]*\n[^\n]*$") or ""
+-- The tick labels: the line under the bottom border (the key is below them).
+local last, below = "", false
+for line in text:gmatch("[^\n]+") do
+  if below then last, below = line, false end
+  if line:find("%+%-%-%-+%+$") then below = true end
+end
 t:ok(last:find("%f[%d]0%f[%D]") and last:find("%f[%d]10%f[%D]"), "dumb: x ticks 0 and 10 along the axis", last)
+t:ok(text:find("mode 1", 1, true) > text:find("V [m/s]", 1, true), "dumb: the key is below the plot, off the data")
 t:ok(text:find("%-0%.1") and text:find("%f[%d]0%.05"), "dumb: y ticks -0.1 and 0.05", text)
 local maxw, nl = 0, 0
 for line in (text .. "\n"):gmatch("([^\n]*)\n") do
@@ -113,15 +119,15 @@ local saved = io.write
 io.write = function(...) for _, s in ipairs({ ... }) do printed[#printed + 1] = s end end
 local ok, r2 = pcall(ttail.plot, with{ term = "dumb" })
 io.write = saved
-t:ok(ok and table.concat(printed):find("V-g test", 1, true) and r2:find("V-g test", 1, true),
-  "dumb: printed and returned", tostring(r2))
+t:ok(ok and table.concat(printed):find("V-g test", 1, true) and r2 == nil,
+  "dumb: printed once and nothing returned (the REPL echoes nothing)", tostring(r2))
 
 -- Headless (stdout is not a terminal under make check): dumb by default.
 printed = {}
 io.write = function(...) for _, s in ipairs({ ... }) do printed[#printed + 1] = s end end
 ok, r2 = pcall(ttail.plot, { series = { { y = { 1, 4, 9 } } }, title = "headless" })
 io.write = saved
-t:ok(ok and type(r2) == "string" and r2:find("headless", 1, true), "no term, no output, no terminal: dumb", tostring(r2))
+t:ok(ok and table.concat(printed):find("headless", 1, true), "no term, no output, no terminal: dumb", tostring(r2))
 
 -- 3-D.
 ok, r2 = pcall(ttail.plot, { series = { { x = { 0, 1, 2 }, y = { 0, 1, 0 }, z = { 0, 0.5, 1 }, title = "fin" } },

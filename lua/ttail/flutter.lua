@@ -330,59 +330,11 @@ end
 
 -- ---- plots ----
 
-local plot_opts = { kind = true, term = true, output = true, size = true, title = true, print = true,
-                    xrange = true, yrange = true }
-
---- r:plot{kind = "vg"|"vf"|"root", term=, output=, size=, title=, print=,
---- xrange=, yrange=}: one
---- labelled curve per tracked mode, the g = 0 line, the flutter point marked.
+--- r:plot{...}: the policy of result plots is lua/ttail/plot.lua's; a tail
+--- call, so its errors point at the caller of r:plot.
 function methods.plot(r, opts)
   check_self(r, "r:plot")
-  opts = opts or {}
-  if type(opts) ~= "table" then error(("r:plot: options must be a table (got %s)"):format(type(opts)), 2) end
-  for k in pairs(opts) do
-    if not plot_opts[k] then error(("r:plot: unknown option '%s'"):format(tostring(k)), 2) end
-  end
-  local kind = opts.kind or "vg"
-  local axes = {
-    vg = { "V [m/s]", "damping g", function(c, i) return c.V[i], c.g[i] end },
-    vf = { "V [m/s]", "frequency [Hz]", function(c, i) return c.V[i], c.f[i] end },
-    root = { "Re p [rad/s]", "Im p [rad/s]", function(c, i) return c.re[i], c.im[i] end },
-  }
-  local ax = axes[kind]
-  if not ax then error(("r:plot: kind must be \"vg\", \"vf\" or \"root\" (got %q)"):format(tostring(kind)), 2) end
-  local series, labels = {}, {}
-  local with = is_k_solver(r) and "lines" or "linespoints"
-  for m, c in ipairs(r.curves) do
-    local x, y = {}, {}
-    for i = 1, r.nV do
-      local a, b = ax[3](c, i)
-      if finite(a) and finite(b) then x[#x + 1], y[#y + 1] = a, b end
-    end
-    series[#series + 1] = { x = x, y = y, title = "mode " .. m, with = with }
-  end
-  if r.speed then
-    local px, py
-    if kind == "vg" then px, py = r.speed, 0
-    elseif kind == "vf" then px, py = r.speed, r.frequency
-    else px, py = 0, 2 * math.pi * r.frequency end
-    series[#series + 1] = { x = { px }, y = { py }, title = "flutter", with = "points" }
-    labels[#labels + 1] = { x = px, y = py,
-      text = ("flutter %.4g m/s, %.3g Hz"):format(r.speed, r.frequency) }
-  end
-  -- ttail.plot checks the options passed through; its errors name r:plot
-  local ok, res, err = pcall(ttail.plot, {
-    title = opts.title or ("%s %s: %s"):format(r.method, r.solver, kind),
-    xlabel = ax[1], ylabel = ax[2], series = series,
-    hlines = kind ~= "vf" and { 0 } or nil, labels = labels,
-    term = opts.term, output = opts.output, size = opts.size, print = opts.print,
-    xrange = opts.xrange, yrange = opts.yrange,
-  })
-  if not ok then
-    error((tostring(res):gsub("^[^\n]-:%d+: ", ""):gsub("^ttail%.plot: ", "r:plot: ")), 2)
-  end
-  if res == nil and err then return nil, (tostring(err):gsub("^ttail%.plot: ", "r:plot: ")) end
-  return res, err
+  return require("ttail.plot").result(r, opts)
 end
 
 --- ttail.density_sweep{ altitude = {h, ...} | rho = {rho, ...}, run = fn }:

@@ -4,7 +4,7 @@
 --
 --   ttail.plot{ title=, xlabel=, ylabel=, zlabel=,
 --               series = { { x=, y=, [z=], title=, with="lines"|"points"|"linespoints",
---                            color=, width= }, ... },   -- z in every series: splot
+--                            color=, width=, marker=true }, ... },   -- z in every series: splot
 --               hlines = { y, ... }, labels = { { x=, y=, [z=], text= }, ... },
 --               xrange = {a, b}, yrange =, zrange =,     -- nil ends autoscale
 --               commands = { "raw gnuplot line", ... },  -- sent before the plot
@@ -16,8 +16,13 @@
 -- window when a display is there and stdout is a terminal; else dumb text.
 -- A window without a display, or from a gnuplot built without windows,
 -- falls back to dumb text.
--- Returns the output path for a file, the text for dumb (printed unless
--- print = false), true for a window. A gnuplot error raises
+-- The key goes outside the plot, right, unless key says otherwise, so it
+-- never covers the data. A marker series is points that stand out: X in
+-- text, large black discs in pictures; hlines are dotted in text, so they
+-- never share a character with a curve.
+-- Returns the output path for a file, the text for dumb with print =
+-- false, and nothing when the plot was printed or went to a window (the
+-- REPL then has nothing to echo). A gnuplot error raises
 -- "ttail.plot: gnuplot: MESSAGE". x defaults to 1..#y; NaN entries (0/0)
 -- in x, y or z break the curve.
 local M = {}
@@ -36,7 +41,7 @@ local known = {
   print = "boolean", program = "string", timeout = "number",
 }
 local series_keys = { x = "table", y = "table", z = "table", title = "string", with = "string",
-  color = "string", width = "number" }
+  color = "string", width = "number", marker = "boolean" }
 local label_keys = { x = "number", y = "number", z = "number", text = "string" }
 local styles = { lines = true, points = true, linespoints = true }
 local terms = { dumb = true, png = true, svg = true, window = true }
@@ -87,6 +92,31 @@ local function fmt(v) return ("%.17g"):format(v) end
 
 -- gnuplot single-quoted string: no escapes inside, '' stands for '.
 local function quote(s) return "'" .. (tostring(s):gsub("'", "''")) .. "'" end
+-- Double-quoted, for titles: a newline in the text starts a second line.
+local function dquote(s)
+  return '"' .. (tostring(s):gsub('[\\"]', "\\%0"):gsub("\n", "\\n")) .. '"'
+end
+
+-- Lines longer than width broken after ", " or "; " (else at a blank), so
+-- a long title is not clipped at the edges of the picture.
+local function wrap(text, width)
+  local out = {}
+  for line in (text .. "\n"):gmatch("([^\n]*)\n") do
+    while #line > width do
+      local cut
+      for i = width, 2, -1 do
+        local c = line:sub(i, i)
+        if (c == "," or c == ";") and line:sub(i + 1, i + 1) == " " then cut = i break end
+      end
+      if not cut then cut = line:sub(1, width):match(".*() ") end
+      if not cut or cut < 2 then break end
+      out[#out + 1] = line:sub(1, cut)
+      line = line:sub(cut + 1):gsub("^ +", "")
+    end
+    out[#out + 1] = line
+  end
+  return table.concat(out, "\n")
+end
 
 local function check(o)
   if type(o) ~= "table" then bad("options must be a table (got %s)", type(o)) end
@@ -185,6 +215,7 @@ local function run(o)
   local enh = o.enhanced and "enhanced" or "noenhanced"
 
   -- Batch 1: the terminal, so a bad output path is reported as such.
+  local width        -- of the title in characters; a window's is not known
   if term == "window" then
     g:send("print GPVAL_TERMINALS")
     local list_ = " " .. sync(g) .. " "
@@ -204,10 +235,12 @@ local function run(o)
     if o.size then w, h = o.size[1], o.size[2]
     elseif console.cols then w, h = math.max(console.cols - 1, 20), math.max(console.lines - 1, 10) end
     g:send(("set term dumb size %d,%d"):format(w, h))
+    width = w - 2
   elseif term == "png" or term == "svg" then
     local w, h = 640, 480
     if o.size then w, h = o.size[1], o.size[2] end
     g:send(("set term %s size %d,%d %s"):format(term == "png" and "pngcairo" or "svg", w, h, enh))
+    width = w // 9      -- characters of the default 12 pt font
   end
   sync(g)
   if o.output then
@@ -218,7 +251,9 @@ local function run(o)
 
   -- Batch 2: decorations, data, the user's own commands.
   for _, k in ipairs({ "title", "xlabel", "ylabel", "zlabel" }) do
-    if o[k] then g:send(("set %s %s"):format(k, quote(o[k]))) end
+    local text = o[k]
+    if text and k == "title" and width then text = wrap(text, width) end
+    if text then g:send(("set %s %s"):format(k, dquote(text))) end
   end
   for _, r in ipairs({ "xrange", "yrange", "zrange" }) do
     local v = o[r]
@@ -227,13 +262,19 @@ local function run(o)
     end
   end
   if o.key == false then g:send("unset key")
-  elseif type(o.key) == "string" then g:send("set key " .. o.key) end
+  elseif type(o.key) == "string" then g:send("set key " .. o.key)
+  else g:send("set key below horizontal center width 2") end
   for i, l in ipairs(o.labels or {}) do
     local at = three and ("%s,%s,%s"):format(fmt(l.x), fmt(l.y), fmt(l.z or 0))
       or ("%s,%s"):format(fmt(l.x), fmt(l.y))
     g:send(("set label %d %s at %s point pointtype 7 offset character 1,0.5"):format(i, quote(l.text), at))
   end
+  -- The reference lines first: curves and markers are drawn over them.
   local clauses = {}
+  for _, y in ipairs(o.hlines or {}) do
+    clauses[#clauses + 1] = fmt(y) .. (term == "dumb" and " with points pointtype '.' notitle"
+      or " with lines linecolor rgb 'black' dashtype 2 notitle")
+  end
   for i, s in ipairs(o.series) do
     local x = s.x
     if not x then
@@ -242,15 +283,19 @@ local function run(o)
     end
     local name = "TT" .. i
     if three then g:data(name, x, s.y, s.z) else g:data(name, x, s.y) end
-    local c = ("$%s using %s with %s"):format(name, three and "1:2:3" or "1:2", s.with or "lines")
+    local c = ("$%s using %s with %s"):format(name, three and "1:2:3" or "1:2", s.with or (s.marker and "points" or "lines"))
+    -- Series i keeps line type i (its character in text) whatever is drawn before it.
+    c = c .. " linetype " .. i
+    if s.marker then
+      c = c .. (term == "dumb" and " pointtype 'X'" or " pointtype 7 pointsize 2")
+      if not s.color then c = c .. " linecolor rgb 'black'" end
+    end
     if s.color then c = c .. " linecolor rgb " .. quote(s.color) end
     if s.width then c = c .. (" linewidth %s"):format(fmt(s.width)) end
     c = c .. (s.title and " title " .. quote(s.title) or " notitle")
     clauses[#clauses + 1] = c
   end
-  for _, y in ipairs(o.hlines or {}) do
-    clauses[#clauses + 1] = fmt(y) .. " with lines linecolor rgb 'black' dashtype 2 notitle"
-  end
+  if o.hlines and term == "dumb" then g:send("set samples 400") end
   for _, c in ipairs(o.commands or {}) do g:send(c) end
   sync(g)
 
@@ -259,11 +304,11 @@ local function run(o)
   if o.output then g:send("unset output") end
   local text = sync(g)
   if o.output then return o.output end
-  if term == "window" then return true end
+  if term == "window" then return end
   -- Drop the form feed, the blank top margin and trailing blanks.
   text = text:gsub("^\f", ""):gsub("^[ \n]*\n", ""):gsub(" +\n", "\n"):gsub("%s+$", "")
-  if o.print ~= false then io.write(text, "\n") end
-  return text
+  if o.print == false then return text end
+  io.write(text, "\n")
 end
 
 function M.plot(opts)
@@ -271,6 +316,164 @@ function M.plot(opts)
   if ok then return res end
   if getmetatable(res) == Bad then error("ttail.plot: " .. res.msg, 2) end
   error(res, 0)
+end
+
+-- ---- flutter results: r:plot ----
+
+local function finite(x) return x == x and x ~= math.huge and x ~= -math.huge end
+
+-- The conditions worth a title from r.toggles ("floor=off scheme=parabolic
+-- aoa=0 htp=3deg quadratic=on ..."): the floor, the angles and the
+-- switches a user turns; the scheme, the term list and cv stay in r.toggles.
+local TITLE_KEYS = { floor = true, aoa = true, quadratic = true, chordwise = true, junction = true,
+  damping = true }
+
+local function conditions(r)
+  local out = {}
+  for tok in r.toggles:gmatch("%S+") do
+    local k, v = tok:match("^([%w_]+)=([^%s:()]+)$")
+    if k and (TITLE_KEYS[k] or v:match("deg$")) then
+      if k == "aoa" then v = v .. "deg" end
+      if not (r.method == "dlm" and (k == "quadratic" or k == "chordwise")) then
+        out[#out + 1] = k .. " " .. v:gsub("deg$", " deg")
+      end
+    end
+  end
+  return table.concat(out, ", ")
+end
+
+--- The title of a result's plot: "CASE: METHOD SOLVER, KIND; conditions"
+--- and a second line with the density, Mach number and mesh.
+local KIND_NAMES = { vg = "V-g", vf = "V-f", root = "root locus" }
+
+function M.result_title(r, kind, name)
+  local lines = { ("%s%s, %s %s: %s"):format(name and (name .. ": ") or "", KIND_NAMES[kind] or kind,
+    r.method, r.solver, r.speed and ("flutter %.4g m/s, %.3g Hz, mode %d"):format(r.speed, r.frequency, r.mode)
+      or "no flutter in the range") }
+  local cond = conditions(r)
+  if cond ~= "" then lines[#lines + 1] = cond end
+  lines[#lines + 1] = ("rho %.4g kg/m3, Mach %.3g; %s"):format(r.rho, r.mach, r.mesh)
+  return table.concat(lines, "\n")
+end
+
+-- The modes whose damping crosses g = 0 or comes within margin of it.
+local function near_modes(r, margin)
+  local list = {}
+  for m, c in ipairs(r.curves) do
+    local top = -math.huge
+    for i = 1, r.nV do
+      if finite(c.g[i]) then top = math.max(top, c.g[i]) end
+    end
+    if top >= -margin then list[#list + 1] = m end
+  end
+  if #list == 0 then
+    for m = 1, #r.curves do list[m] = m end
+  end
+  return list
+end
+
+local result_opts = { kind = "string", term = "string", output = "string", size = "table",
+  title = "string", print = "boolean", xrange = "table", yrange = "table", modes = true,
+  margin = "number", name = "string" }
+
+local AXES = {
+  vg = { "V [m/s]", "damping g", function(c, i) return c.V[i], c.g[i] end },
+  vf = { "V [m/s]", "frequency [Hz]", function(c, i) return c.V[i], c.f[i] end },
+  root = { "Re p [rad/s]", "Im p [rad/s]", function(c, i) return c.re[i], c.im[i] end },
+}
+
+local function result_check(opts)
+  if type(opts) ~= "table" then error(("r:plot: options must be a table (got %s)"):format(type(opts)), 0) end
+  for k, v in next, opts do
+    local want = type(k) == "string" and result_opts[k]
+    if not want then error(("r:plot: unknown option '%s'"):format(tostring(k)), 0) end
+    if want ~= true and type(v) ~= want then
+      error(("r:plot: option '%s' must be a %s (got %s)"):format(k, want, type(v)), 0)
+    end
+  end
+  local kind = opts.kind or "vg"
+  if not AXES[kind] then error(("r:plot: kind must be \"vg\", \"vf\" or \"root\" (got %q)"):format(kind), 0) end
+  if opts.margin and not (opts.margin >= 0 and opts.margin < math.huge) then
+    error("r:plot: option 'margin' must be a non-negative number", 0)
+  end
+  local modes = opts.modes
+  if modes ~= nil and modes ~= "all" and modes ~= "near" and type(modes) ~= "table" then
+    error("r:plot: option 'modes' must be \"all\", \"near\" or a list of mode numbers", 0)
+  end
+  return kind
+end
+
+local function chosen_modes(r, kind, opts)
+  local modes = opts.modes or (kind == "vf" and "near" or "all")
+  if modes == "near" then return near_modes(r, opts.margin or 0.05) end
+  local list = {}
+  if modes == "all" then
+    for m = 1, #r.curves do list[m] = m end
+    return list
+  end
+  for i, m in ipairs(modes) do
+    if math.type(m) ~= "integer" or m < 1 or m > #r.curves then
+      error(("r:plot: option 'modes': entry %d must be a mode number 1..%d"):format(i, #r.curves), 0)
+    end
+    list[i] = m
+  end
+  return list
+end
+
+--- r:plot{...} (ttail-lua(3)): the result's curves through M.plot, the
+--- key outside the plot, the flutter point a marker named in the key.
+--- Called from the result's method as a tail call, so errors at level 2
+--- point at the caller of r:plot.
+function M.result(r, opts)
+  opts = plain(opts or {})
+  local ok, kind = pcall(result_check, opts)
+  if not ok then error(kind, 2) end
+  local ok2, modes = pcall(chosen_modes, r, kind, opts)
+  if not ok2 then error(modes, 2) end
+  local ax = AXES[kind]
+  local series = {}
+  local with = (r.solver == "k" or r.solver == "ke") and "lines" or "linespoints"
+  local flo, fhi = math.huge, 0
+  for _, m in ipairs(modes) do
+    local c = r.curves[m]
+    local x, y = {}, {}
+    for i = 1, r.nV do
+      local a, b = ax[3](c, i)
+      if finite(a) and finite(b) then x[#x + 1], y[#y + 1] = a, b end
+      if finite(c.f[i]) and c.f[i] > 0 then flo, fhi = math.min(flo, c.f[i]), math.max(fhi, c.f[i]) end
+    end
+    series[#series + 1] = { x = x, y = y, title = "mode " .. m, with = with }
+  end
+  if r.speed then
+    local px, py
+    if kind == "vg" then px, py = r.speed, 0
+    elseif kind == "vf" then px, py = r.speed, r.frequency
+    else px, py = 0, 2 * math.pi * r.frequency end
+    series[#series + 1] = { x = { px }, y = { py }, marker = true,
+      title = "flutter" }
+  end
+  -- Frequencies a decade apart or more: a log axis keeps the low modes apart.
+  local logf = kind == "vf" and fhi > 10 * flo
+  local p = {
+    title = opts.title or M.result_title(r, kind, opts.name),
+    xlabel = ax[1], ylabel = logf and (ax[2] .. ", log scale") or ax[2], series = series,
+    hlines = kind == "vg" and { 0 } or nil,
+    term = opts.term, output = opts.output, size = opts.size, print = opts.print,
+    xrange = opts.xrange, yrange = opts.yrange,
+    -- A margin inside the axes, so no curve or marker runs along the border.
+    commands = { "set offsets graph 0.03, graph 0.03, graph 0.05, graph 0.05" },
+  }
+  if kind ~= "root" then table.insert(p.commands, "set autoscale xfix") end
+  if logf then table.insert(p.commands, "set logscale y; set autoscale yfix") end
+  -- The root locus's stability boundary is the imaginary axis.
+  if kind == "root" then
+    table.insert(p.commands, "set arrow from 0, graph 0 to 0, graph 1 nohead dashtype 2 linecolor rgb 'black' back")
+  end
+  local ok3, res = pcall(M.plot, p)
+  if not ok3 then
+    error((tostring(res):gsub("^[^\n]-:%d+: ", ""):gsub("^ttail%.plot: ", "r:plot: ")), 2)
+  end
+  return res
 end
 
 return M
