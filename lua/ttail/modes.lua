@@ -164,69 +164,59 @@ return function(methods, mt)
     return true
   end
 
-  --- modes:plot{ mode=, scale=, term=, output=, title=, size=, print= }: the
-  --- undeformed and deformed beams in 3-D through ttail.plot (term, output,
-  --- size and print as there). scale defaults to a largest motion of 15 %
-  --- of the structure's size.
-  function methods.plot(self, opts)
-    check(self, "modes:plot")
-    opts = opts or {}
-    if type(opts) ~= "table" then
-      error(("modes:plot: OPTS must be a table (got %s)"):format(type(opts)), 2)
+  -- The lines that draw one surface from its boxes (corners 1-2 the inner
+  -- chord edge, 4-3 the outer): the leading and trailing edges and chord
+  -- lines at about `nchords` strip edges (both ends always).
+  local function surface_lines(boxes, nchords)
+    local by = {}
+    local order = {}
+    for _, b in ipairs(boxes) do
+      local s = b.surface or "?"
+      if not by[s] then by[s] = { strips = 0, rows = 0, at = {} }; order[#order + 1] = s end
+      local t = by[s]
+      t.strips, t.rows = math.max(t.strips, b.strip), math.max(t.rows, b.row)
+      t.at[b.strip .. ":" .. b.row] = b.corners
     end
-    local known = { mode = true, scale = true, term = true, output = true, title = true,
-      size = true, print = true }
-    for k in pairs(opts) do
-      if not known[k] then error(("modes:plot: unknown option '%s'"):format(tostring(k)), 2) end
-    end
-    local i = opts.mode or 1
-    if math.type(i) ~= "integer" or i < 1 or i > self.n then
-      error(("modes:plot: option 'mode' out of range 1..%d"):format(self.n), 2)
-    end
-    if type(ttail.plot) ~= "function" then
-      return nil, "modes:plot: ttail.plot is not available"
-    end
-    local beams, size, umax = self.model:beams(), 0, 0
-    local pts = {}
-    for _, b in ipairs(beams) do
-      for _, name in ipairs(b.nodes) do
-        if not pts[name] then
-          local nd = self.model:node(name)
-          local u = self:shape(i, name)
-          pts[name] = { nd, u }
-          for k = 1, 3 do size = math.max(size, math.abs(nd[k])) end
-          umax = math.max(umax, math.sqrt(u[1] ^ 2 + u[2] ^ 2 + u[3] ^ 2))
+    local lines = {}
+    for _, name in ipairs(order) do
+      local t = by[name]
+      local function c(k, r, j) return t.at[k .. ":" .. r][j] end
+      local le, te = {}, {}
+      for k = 1, t.strips do le[#le + 1], te[#te + 1] = c(k, 1, 1), c(k, t.rows, 2) end
+      le[#le + 1], te[#te + 1] = c(t.strips, 1, 4), c(t.strips, t.rows, 3)
+      lines[#lines + 1], lines[#lines + 2] = le, te
+      local every = math.max(1, math.ceil(t.strips / nchords))
+      for k = 1, t.strips + 1, 1 do
+        if (k - 1) % every == 0 or k == t.strips + 1 then
+          local line = {}
+          local strip, front, back = math.min(k, t.strips), k <= t.strips and 1 or 4, k <= t.strips and 2 or 3
+          for r = 1, t.rows do line[#line + 1] = c(strip, r, front) end
+          line[#line + 1] = c(strip, t.rows, back)
+          lines[#lines + 1] = line
         end
       end
     end
-    if opts.scale ~= nil and (type(opts.scale) ~= "number" or opts.scale ~= opts.scale
-        or math.abs(opts.scale) == math.huge) then
-      error("modes:plot: option 'scale' must be a finite number", 2)
+    return lines
+  end
+
+  -- A series through points, each moved by f times its motion u.
+  local function polyline(pts, us, f)
+    local s = { x = {}, y = {}, z = {}, with = "lines" }
+    for j, p in ipairs(pts) do
+      local u = us[j]
+      s.x[j], s.y[j], s.z[j] = p[1] + f * u[1], p[2] + f * u[2], p[3] + f * u[3]
     end
-    if opts.title ~= nil and type(opts.title) ~= "string" then
-      error("modes:plot: option 'title' must be a string", 2)
-    end
-    local scale = opts.scale or (umax > 0 and 0.15 * math.max(size, 1e-3) / umax or 1)
-    local series = {}
-    for _, b in ipairs(beams) do
-      for pass = 1, 2 do
-        local s = { x = {}, y = {}, z = {}, with = "lines",
-          title = pass == 1 and (b.name .. " undeformed") or (b.name .. " mode " .. i) }
-        for _, name in ipairs(b.nodes) do
-          local nd, u = pts[name][1], pts[name][2]
-          local f = pass == 1 and 0 or scale
-          s.x[#s.x + 1] = nd[1] + f * u[1]
-          s.y[#s.y + 1] = nd[2] + f * u[2]
-          s.z[#s.z + 1] = nd[3] + f * u[3]
-        end
-        series[#series + 1] = s
-      end
-    end
-    -- Equal ranges on the three axes, so the shape is not distorted.
+    return s
+  end
+
+  -- Equal ranges on the three axes, so the shape is not distorted.
+  local function cube(series)
     local lo, hi = { math.huge, math.huge, math.huge }, { -math.huge, -math.huge, -math.huge }
     for _, sr in ipairs(series) do
       for k, c in ipairs { "x", "y", "z" } do
-        for _, v in ipairs(sr[c]) do lo[k], hi[k] = math.min(lo[k], v), math.max(hi[k], v) end
+        for _, v in ipairs(sr[c]) do
+          if v == v then lo[k], hi[k] = math.min(lo[k], v), math.max(hi[k], v) end
+        end
       end
     end
     local half = 0
@@ -237,11 +227,102 @@ return function(methods, mt)
       local c = 0.5 * (lo[k] + hi[k])
       ranges[k] = { c - half, c + half }
     end
-    local title = opts.title or ("mode %d: %.4g Hz, %s"):format(i, self.frequency[i],
-      self:describe(i))
+    return ranges
+  end
+
+  local plot_known = { mode = true, scale = true, term = true, output = true, title = true,
+    size = true, print = true, surfaces = true }
+
+  local function plot_check(self, opts)
+    if type(opts) ~= "table" then
+      error(("modes:plot: OPTS must be a table (got %s)"):format(type(opts)), 3)
+    end
+    for k in pairs(opts) do
+      if not plot_known[k] then error(("modes:plot: unknown option '%s'"):format(tostring(k)), 3) end
+    end
+    local i = opts.mode or 1
+    if math.type(i) ~= "integer" or i < 1 or i > self.n then
+      error(("modes:plot: option 'mode' out of range 1..%d"):format(self.n), 3)
+    end
+    if opts.scale ~= nil and (type(opts.scale) ~= "number" or opts.scale ~= opts.scale
+        or math.abs(opts.scale) == math.huge) then
+      error("modes:plot: option 'scale' must be a finite number", 3)
+    end
+    if opts.title ~= nil and type(opts.title) ~= "string" then
+      error("modes:plot: option 'title' must be a string", 3)
+    end
+    if opts.surfaces ~= nil and type(opts.surfaces) ~= "boolean" then
+      error("modes:plot: option 'surfaces' must be true or false", 3)
+    end
+    return i
+  end
+
+  --- modes:plot{ mode=, scale=, surfaces=, term=, output=, title=, size=,
+  --- print= }: the beams and the lifting surfaces (true by default), in
+  --- grey undeformed and in colour deformed by the mode, in 3-D through
+  --- ttail.plot (term, output, size and print as there). scale defaults
+  --- to a largest motion of 15 % of the structure's size. A surface point
+  --- moves with its nearest beam (modes:shape without a beam name), which
+  --- is how a surface on a beam or its end node is carried.
+  function methods.plot(self, opts)
+    check(self, "modes:plot")
+    opts = opts or {}
+    local i = plot_check(self, opts)
+    local model = self.model
+    local beam_lines = {}
+    for _, b in ipairs(model:beams()) do
+      local pts = {}
+      for _, name in ipairs(b.nodes) do pts[#pts + 1] = model:node(name) end
+      beam_lines[#beam_lines + 1] = { pts = pts, nodes = b.nodes }
+    end
+    local surf_lines = {}
+    if opts.surfaces ~= false and #model:boxes() > 0 then
+      surf_lines = surface_lines(model:boxes(), opts.term == "dumb" and 1 or 8)
+    end
+    -- Every point's motion, and the size of the structure and of the motion.
+    local size, umax = 0, 0
+    local function motions(pts, nodes)
+      local us = {}
+      for j, p in ipairs(pts) do
+        us[j] = nodes and self:shape(i, nodes[j]) or self:shape(i, p)
+        for k = 1, 3 do size = math.max(size, math.abs(p[k])) end
+        umax = math.max(umax, math.sqrt(us[j][1] ^ 2 + us[j][2] ^ 2 + us[j][3] ^ 2))
+      end
+      return us
+    end
+    for _, l in ipairs(beam_lines) do l.us = motions(l.pts, l.nodes) end
+    for j, pts in ipairs(surf_lines) do surf_lines[j] = { pts = pts, us = motions(pts) } end
+    local scale = opts.scale or (umax > 0 and 0.15 * math.max(size, 1e-3) / umax or 1)
+    local series = {}
+    -- One series per kind, its lines apart by NaN breaks: one colour, one
+    -- character in text, one key entry.
+    local function add(lines, f, style)
+      if #lines == 0 then return end
+      local s = { x = {}, y = {}, z = {}, with = "lines", color = style.color, width = style.width,
+        title = style.title }
+      for j, l in ipairs(lines) do
+        if j > 1 then s.x[#s.x + 1], s.y[#s.y + 1], s.z[#s.z + 1] = 0 / 0, 0 / 0, 0 / 0 end
+        local p = polyline(l.pts, l.us, f)
+        table.move(p.x, 1, #p.x, #s.x + 1, s.x)
+        table.move(p.y, 1, #p.y, #s.y + 1, s.y)
+        table.move(p.z, 1, #p.z, #s.z + 1, s.z)
+      end
+      series[#series + 1] = s
+    end
+    add(surf_lines, 0, { color = "#b0b0b0", width = 1, title = #surf_lines > 0 and "undeformed" or nil })
+    add(beam_lines, 0, { color = "#808080", width = 2, title = #surf_lines == 0 and "undeformed" or nil })
+    add(surf_lines, scale, { color = "#d0402a", width = 1, title = "surfaces, mode " .. i })
+    add(beam_lines, scale, { color = "#1a4fa0", width = 3, title = "beams, mode " .. i })
+    local ranges = cube(series)
+    local title = opts.title or ("%s: mode %d, %.4g Hz, %s\nmotion x %.3g"):format(model.name, i,
+      self.frequency[i], self:describe(i), scale)
     return ttail.plot { title = title, series = series, term = opts.term, output = opts.output,
       size = opts.size, print = opts.print, xlabel = "x [m]", ylabel = "y [m]", zlabel = "z [m]",
       xrange = ranges[1], yrange = ranges[2], zrange = ranges[3],
-      commands = { "set view equal xyz", "set xyplane relative 0" } }
+      commands = { "set view equal xyz", "set xyplane relative 0", "set view 60, 35", "set zlabel rotate by 90 offset 3, 0" },
+      -- Text cells are twice as high as wide: no equal axes there, and no
+      -- tick labels to crowd the few cells.
+      dumb_commands = { "set view 70, 25", "set xyplane relative 0", "unset xtics", "unset ytics",
+        "unset ztics" } }
   end
 end

@@ -8,6 +8,7 @@
 --               hlines = { y, ... }, labels = { { x=, y=, [z=], text= }, ... },
 --               xrange = {a, b}, yrange =, zrange =,     -- nil ends autoscale
 --               commands = { "raw gnuplot line", ... },  -- sent before the plot
+--               dumb_commands = { ... },  -- instead of commands for text
 --               term = "dumb"|"png"|"svg"|"window", output = PATH, size = {w, h},
 --               key = true|false|"gnuplot key spec", enhanced = false,
 --               print = true, program = PATH, timeout = seconds }
@@ -36,7 +37,7 @@ end
 local known = {
   title = "string", xlabel = "string", ylabel = "string", zlabel = "string",
   series = "table", hlines = "table", labels = "table",
-  xrange = "table", yrange = "table", zrange = "table", commands = "table",
+  xrange = "table", yrange = "table", zrange = "table", commands = "table", dumb_commands = "table",
   term = "string", output = "string", size = "table", key = true, enhanced = "boolean",
   print = "boolean", program = "string", timeout = "number",
 }
@@ -138,6 +139,7 @@ local function check(o)
     if o[r] then range(o[r], r) end
   end
   if o.commands then list(o.commands, "option 'commands'", "string") end
+  if o.dumb_commands then list(o.dumb_commands, "option 'dumb_commands'", "string") end
   if o.hlines then numbers(o.hlines, "option 'hlines'") end
   if o.labels then
     list(o.labels, "option 'labels'", "table")
@@ -263,6 +265,7 @@ local function run(o)
   end
   if o.key == false then g:send("unset key")
   elseif type(o.key) == "string" then g:send("set key " .. o.key)
+  elseif three then g:send("set key outside right top vertical")
   else g:send("set key below horizontal center width 2") end
   for i, l in ipairs(o.labels or {}) do
     local at = three and ("%s,%s,%s"):format(fmt(l.x), fmt(l.y), fmt(l.z or 0))
@@ -296,7 +299,7 @@ local function run(o)
     clauses[#clauses + 1] = c
   end
   if o.hlines and term == "dumb" then g:send("set samples 400") end
-  for _, c in ipairs(o.commands or {}) do g:send(c) end
+  for _, c in ipairs((term == "dumb" and o.dumb_commands) or o.commands or {}) do g:send(c) end
   sync(g)
 
   -- Batch 3: the plot; closing the output finishes the file.
