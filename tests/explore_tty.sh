@@ -31,12 +31,12 @@ cat >"$tmp/session.lua" <<EOF
 m = ttail.case('canonical_ttail', $MESH)
 ttail.options.incidence, ttail.options.floor = 0, false
 require('ttail.explore').run { case_opts = $MESH, V = $VR, rho = 1.225,
-  save = '$tmp/saved.lua' }
+  save = '$tmp/saved.lua', plot_output = '$tmp/vg.png' }
 print(('BACK incidence=%s floor=%s rho=%s'):format(tostring(ttail.options.incidence),
   tostring(ttail.options.floor), tostring(ttail.options.rho)))
 EOF
 tm new-session -d -x 80 -y 24 \
-    "env TTAIL_PATH='$top_srcdir/cases' TERM=xterm '$T' '$tmp/session.lua' 2>'$tmp/stderr'; echo EXITED \$?; sleep 30"
+    "env -u DISPLAY -u WAYLAND_DISPLAY TTAIL_PATH='$top_srcdir/cases' TERM=xterm '$T' '$tmp/session.lua' 2>'$tmp/stderr'; echo EXITED \$?; sleep 30"
 screen() { tm capture-pane -p 2>/dev/null; }
 # wait_for PATTERN [SECONDS]: poll the screen.
 wait_for() {
@@ -140,6 +140,17 @@ tm resize-window -x 80 -y 24
 wait_for '^arrows select/change' 5
 idle
 screen | grep -q 'V_F m/s'; ok $? "back at 80x24 the result panel is there"
+
+tm send-keys p
+if wait_for "plot written to $tmp/vg.png" 20; then
+    sig=$(head -c 4 "$tmp/vg.png" | od -An -c | tr -d ' ')
+    is "$sig" '211PNG' "p writes the V-g of the selected method to a PNG (no display)"
+elif screen | grep -q 'plot: .*gnuplot'; then
+    skip "p writes the V-g of the selected method to a PNG (no display)" "gnuplot not installed"
+else
+    ok 1 "p writes the V-g of the selected method to a PNG (no display)"
+    diag "$(screen | tail -1)"
+fi
 
 tm send-keys s
 wait_for '^save to' 5; ok $? "s asks where to save"
