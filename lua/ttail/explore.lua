@@ -101,7 +101,10 @@ end
 -- The settings the explorer starts from: opts, else ttail.options, else
 -- the defaults.
 local function initial(opts, o)
-  local V = opts.V or o.V or DEFAULT_V
+  local V = opts.V or o.V
+  if type(V) ~= "table" or type(V.from) ~= "number" or type(V.to) ~= "number" or type(V.step) ~= "number" then
+    V = DEFAULT_V
+  end
   local rho = opts.rho or o.rho
   if not rho and o.altitude then rho = ttail.isa(o.altitude).rho end
   local s = {
@@ -548,9 +551,19 @@ local function set_typed(st, text)
   change(st, t)
 end
 
---- The settings as a Lua script that, run headless (ttail FILE), prints
---- the flutter point of every method in the words of the result panel.
-function E.script(st)
+local SESSION = { "floor", "quadratic", "chordwise", "method", "solver", "incidence", "aoa", "rho", "V" }
+
+-- The ttail.options keys the explorer sets on q (and the saved script).
+local function session_keys(st)
+  local keys = {}
+  for _, k in ipairs(SESSION) do keys[#keys + 1] = k end
+  if st.junctions and st.s.junction then keys[#keys + 1] = "junction" end
+  return keys
+end
+
+-- The settings as a Lua script that, run headless (ttail FILE), prints
+-- the flutter point of every method in the words of the result panel.
+local function script(st)
   local s = st.s
   local out = { "-- ttail explore settings: run `ttail FILE` to print the flutter points again.",
     ("-- saved %s"):format(os.date("!%Y-%m-%d %H:%M UTC")) }
@@ -573,7 +586,7 @@ function E.script(st)
     end
     return "{ " .. table.concat(parts, ", ") .. " }"
   end
-  for _, k in ipairs(E.session_keys(st)) do add("ttail.options.%s = %s", k, lit(E.session_value(st, k))) end
+  for _, k in ipairs(session_keys(st)) do add("ttail.options.%s = %s", k, lit(st.s[k])) end
   if st.case then
     if has_scale(s) then
       add("local m = require(\"ttail.explore\").model { case = %s, case_opts = %s, scale = %s, masses = %s }",
@@ -602,23 +615,10 @@ function E.point_line(method, r, err)
   return ("%s %s: V_F %.2f m/s, f_F %.3f Hz, mode %d"):format(method, res.solver, res.speed, res.frequency, res.mode)
 end
 
-local SESSION = { "floor", "quadratic", "chordwise", "method", "solver", "incidence", "aoa", "rho", "V" }
-
-function E.session_keys(st)
-  local keys = {}
-  for _, k in ipairs(SESSION) do keys[#keys + 1] = k end
-  if st.junctions and st.s.junction then keys[#keys + 1] = "junction" end
-  return keys
-end
-
-function E.session_value(st, k)
-  return copy(st.s[k])
-end
-
 local function save(st, path)
   local f, err = io.open(path, "w")
   if not f then st.msg = "save: " .. tostring(err) return end
-  local ok, werr = f:write(E.script(st))
+  local ok, werr = f:write(script(st))
   local closed, cerr = f:close()
   st.msg = (ok and closed) and ("saved " .. path) or ("save: %s: %s"):format(path, tostring(werr or cerr))
 end
@@ -632,7 +632,7 @@ local function plot(st)
   st.nplot = (st.nplot or 0) + 1
   local out = not display and (st.plot_output or ("ttail-explore-%d.png"):format(st.nplot)) or nil
   local ok, r, err = pcall(res.r.plot, res.r, { kind = "vg", term = display and "window" or "png",
-    output = out, print = false })
+    output = out, print = false, name = st.model.name })
   if not ok or not r then st.msg = "plot: " .. tostring(ok and err or r):gsub("^[^\n]-:%d+: ", "")
   else st.msg = out and ("plot written to " .. out) or "plot sent to gnuplot" end
 end
@@ -690,6 +690,9 @@ local function loop(scr, st)
     local key = scr:key(s and 0 or -1)
     if not key and s then
       local cancelled, ok, res = scr:busy(0, st.busy_x, job, st, s, method)
+      -- A watcher that keeps firing with no key to read: stdin hung up.
+      st.spurious = cancelled and (st.spurious or 0) + 1 or 0
+      if st.spurious > 50 then error("explore: the terminal went away", 0) end
       if ok then
         cache_put(st, key_of(s) .. "|" .. method, res)
       elseif not cancelled then
@@ -697,6 +700,7 @@ local function loop(scr, st)
         cache_put(st, key_of(s) .. "|" .. method, { err = tostring(res):gsub("^[^\n]-:%d+: ", "") })
       end
     elseif key then
+      st.spurious = 0
       on_key(st, key)
     end
   end
@@ -754,8 +758,8 @@ end
 -- Quit: the settings go to the session.
 local function keep(st)
   local failed = {}
-  for _, k in ipairs(E.session_keys(st)) do
-    local ok = pcall(function() ttail.options[k] = E.session_value(st, k) end)
+  for _, k in ipairs(session_keys(st)) do
+    local ok = pcall(function() ttail.options[k] = copy(st.s[k]) end)
     if not ok then failed[#failed + 1] = k end
   end
   if has_scale(st.s) and not st.explicit_model then
