@@ -85,9 +85,12 @@ local vfa = r:plot { kind = "vf", term = "dumb", print = false, modes = "all" }
 for n in vfa:gmatch("mode (%d+) ") do all[#all + 1] = tonumber(n) end
 local want = {}
 for i, c in ipairs(r.curves) do
-  local top = -math.huge
-  for _, g in ipairs(c.g) do if g == g then top = math.max(top, g) end end
-  if top >= -0.05 then want[#want + 1] = i end
+  local top, close = -math.huge, false
+  for j, g in ipairs(c.g) do
+    if g == g then top = math.max(top, g) end
+    if c.f[j] >= r.frequency / 2 and c.f[j] <= 2 * r.frequency then close = true end
+  end
+  if top >= -0.05 or close then want[#want + 1] = i end
 end
 table.sort(near)
 t:ok(#all == r.nmodes and #near < #all and table.concat(near, ",") == table.concat(want, ","),
@@ -97,6 +100,8 @@ t:ok(picked:find("mode 2", 1, true) and not picked:find("mode 1 ", 1, true), "V-
 t:raises(function() r:plot { modes = "some" } end, "r:plot: option 'modes' must be", "modes checked")
 t:raises(function() r:plot { margin = -1 } end, "r:plot: option 'margin' must be a non%-negative number",
   "margin checked")
+t:raises(function() r:plot { fratio = 0.5 } end, "r:plot: option 'fratio' must be a number of at least 1",
+  "fratio checked")
 t:raises(function() r:plot { colour = "red" } end, "r:plot: unknown option 'colour'", "strict options")
 
 -- Printed once, nothing returned for the REPL to echo.

@@ -359,15 +359,20 @@ function M.result_title(r, kind, name)
   return table.concat(lines, "\n")
 end
 
--- The modes whose damping crosses g = 0 or comes within margin of it.
-local function near_modes(r, margin)
+-- The modes that matter: the damping crosses g = 0 or comes within margin
+-- of it, or the frequency comes within a factor fratio of the flutter
+-- frequency (the modes the flutter mode couples with).
+local function near_modes(r, margin, fratio)
   local list = {}
+  local ff = r.speed and r.frequency
   for m, c in ipairs(r.curves) do
-    local top = -math.huge
+    local top, close = -math.huge, false
     for i = 1, r.nV do
       if finite(c.g[i]) then top = math.max(top, c.g[i]) end
+      local f = c.f[i]
+      if ff and finite(f) and f > 0 and f <= ff * fratio and f >= ff / fratio then close = true end
     end
-    if top >= -margin then list[#list + 1] = m end
+    if top >= -margin or close then list[#list + 1] = m end
   end
   if #list == 0 then
     for m = 1, #r.curves do list[m] = m end
@@ -377,7 +382,7 @@ end
 
 local result_opts = { kind = "string", term = "string", output = "string", size = "table",
   title = "string", print = "boolean", xrange = "table", yrange = "table", modes = true,
-  margin = "number", name = "string" }
+  margin = "number", fratio = "number", name = "string" }
 
 local AXES = {
   vg = { "V [m/s]", "damping g", function(c, i) return c.V[i], c.g[i] end },
@@ -399,6 +404,9 @@ local function result_check(opts)
   if opts.margin and not (opts.margin >= 0 and opts.margin < math.huge) then
     error("r:plot: option 'margin' must be a non-negative number", 0)
   end
+  if opts.fratio and not (opts.fratio >= 1 and opts.fratio < math.huge) then
+    error("r:plot: option 'fratio' must be a number of at least 1", 0)
+  end
   local modes = opts.modes
   if modes ~= nil and modes ~= "all" and modes ~= "near" and type(modes) ~= "table" then
     error("r:plot: option 'modes' must be \"all\", \"near\" or a list of mode numbers", 0)
@@ -408,7 +416,7 @@ end
 
 local function chosen_modes(r, kind, opts)
   local modes = opts.modes or (kind == "vf" and "near" or "all")
-  if modes == "near" then return near_modes(r, opts.margin or 0.05) end
+  if modes == "near" then return near_modes(r, opts.margin or 0.05, opts.fratio or 2) end
   local list = {}
   if modes == "all" then
     for m = 1, #r.curves do list[m] = m end
