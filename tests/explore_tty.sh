@@ -65,8 +65,8 @@ idle() {
 speeds() { screen | grep 'V_F m/s' | sed 's/.*V_F m\/s//' | tr -s ' ' '\n' | grep -v '^$'; }
 # What m:flutter says for the same settings, in the panel's words.
 headless() {
-    "$T" -e "local m = ttail.case('canonical_ttail', $MESH)
-      local E = require('ttail.explore')
+    "$T" -e "local E = require('ttail.explore')
+      local m = ${4:-ttail.case('canonical_ttail', $MESH)}
       for _, e in ipairs(ttail.methods) do
         local s = { incidence = $1, aoa = 0, floor = $2, quadratic = true, chordwise = true,
           solver = 'pk', rho = $3, V = $VR, scale = {}, masses = 1 }
@@ -122,6 +122,22 @@ screen | grep -q 'dV/dp' && screen | grep -q 'm/s per kg/m3'
 ok $? "sensitivity line dV/dp of the density"
 onscreen=$(speeds)
 
+# A beam factor: the case rebuilt with the fin 5 % stiffer.
+# Down past the end stays on the last row (the lumped masses).
+for i in 1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20; do tm send-keys Down; done
+tm send-keys Up Up
+wait_for '^>fin stiffness *1 x' 5; ok $? "the beam factors are in the panel"
+tm send-keys +
+wait_for '^>fin stiffness *1.05 x' 5; ok $? "+ steps the fin stiffness factor to 1.05"
+idle
+got=$(speeds)
+want=$(headless 0.5 true 1.1 "E.model { case = 'canonical_ttail', case_opts = $MESH, scale = { fin = { stiffness = 1.05 } } }")
+is "$got" "$want" "fin stiffness x1.05: the screen's V_F equal m:flutter's on the rebuilt case"
+stiff1=$(printf '%s\n' "$onscreen" | head -1); stiff2=$(printf '%s\n' "$got" | head -1)
+awk -v a="$stiff1" -v b="$stiff2" 'BEGIN { exit !(b > a) }'
+ok $? "a stiffer fin flutters later ($stiff1 -> $stiff2 m/s)"
+onscreen=$got
+
 tm send-keys '?'
 wait_for 'ttail explore: keys' 5; ok $? "? shows the help"
 tm send-keys x
@@ -166,6 +182,10 @@ tm send-keys q
 wait_for '^EXITED 0$' 10; ok $? "q leaves the explorer and the script carries on"
 screen | grep -q '^BACK incidence=0.5 floor=true rho=1.1$'
 ok $? "q keeps the settings in ttail.options"
+screen | grep -q '^explore: m is now canonical_ttail with scaled beams'
+ok $? "q leaves the rebuilt model in m"
+grep -q 'require("ttail.explore").model' "$tmp/saved.lua"
+ok $? "the saved script rebuilds the case with the factors"
 [ -s "$tmp/stderr" ] && diag "$(cat "$tmp/stderr")"
 
 # A long run (fine mesh): a key is answered at once, the run cancelled.

@@ -702,6 +702,9 @@ local function loop(scr, st)
     elseif key then
       st.spurious = 0
       on_key(st, key)
+      -- An escape sequence curses does not know arrives as esc and its
+      -- characters: drop them, they are not keys the user typed.
+      if key == "esc" then repeat until not scr:key(0) end
     end
   end
 end
