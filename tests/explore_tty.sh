@@ -138,6 +138,24 @@ awk -v a="$stiff1" -v b="$stiff2" 'BEGIN { exit !(b > a) }'
 ok $? "a stiffer fin flutters later ($stiff1 -> $stiff2 m/s)"
 onscreen=$got
 
+# A failing run: the speed range upside down, then back.
+for i in 1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20; do tm send-keys Up; done
+tm send-keys Down Down Down Down Down Down Down Down Down
+wait_for '^>V to' 5
+tm send-keys e
+tm send-keys -l 50
+tm send-keys Enter
+idle
+screen | grep 'V_F m/s' | grep -q 'error' && screen | tail -1 | grep -q '^dlm: '
+ok $? "a failing run shows error in the panel and its message in the status line"
+diag "$(screen | tail -1)"
+tm send-keys e
+tm send-keys -l 300
+tm send-keys Enter
+wait_for '^>V to *300 m/s' 5
+idle
+is "$(speeds)" "$onscreen" "back to the earlier setting: its results again"
+
 tm send-keys '?'
 wait_for 'ttail explore: keys' 5; ok $? "? shows the help"
 tm send-keys x

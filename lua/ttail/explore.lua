@@ -509,7 +509,12 @@ local function draw(scr, st)
   local last = draw_results(scr, st, 1, pw + 1, W - pw - 1)
   local cy = last + 1
   draw_chart(scr, result_of(st, st.s, st.s.method), cy, pw + 1, H - 1 - cy, W - pw - 1)
-  local status = st.prompt and (st.prompt .. st.input .. "_") or st.msg or
+  local failed
+  for _, m in ipairs(st.methods) do
+    local r = result_of(st, st.s, m)
+    if not failed and r and r.err then failed = m .. ": " .. r.err end
+  end
+  local status = st.prompt and (st.prompt .. st.input .. "_") or st.msg or failed or
     "arrows select/change  e type  p plot  s save  ? help  q quit"
   scr:put(H - 1, 0, status:sub(1, W - 1), st.prompt and "bold" or "dim")
   scr:refresh()
@@ -697,7 +702,8 @@ local function loop(scr, st)
         cache_put(st, key_of(s) .. "|" .. method, res)
       elseif not cancelled then
         if tostring(res):find("interrupted") then error(res, 0) end   -- Ctrl-C from outside
-        cache_put(st, key_of(s) .. "|" .. method, { err = tostring(res):gsub("^[^\n]-:%d+: ", "") })
+        cache_put(st, key_of(s) .. "|" .. method,
+          { err = tostring(res):gsub("^[^\n]-:%d+: ", ""):gsub("^m:flutter: ", "") })
       end
     elseif key then
       st.spurious = 0
