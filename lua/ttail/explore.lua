@@ -182,7 +182,7 @@ local function rows_for(st)
   end
   if st.junctions then
     rows[#rows + 1] = { label = "junction", kind = "choice", choices = st.junctions,
-      get = function(s) return s.junction or st.junctions[1] end, set = function(s, v) s.junction = v end }
+      get = function(s) return s.junction or "default" end, set = function(s, v) s.junction = v end }
   end
   for _, b in ipairs(st.beams or {}) do
     for _, what in ipairs { "stiffness", "mass" } do
@@ -216,8 +216,9 @@ local function stepped(row, s, dir)
     row.set(t, row.choices[(i - 1 + dir) % #row.choices + 1])
   else
     local n = v + dir * row.step
-    n = math.floor(n / row.step + 0.5) * row.step   -- no drift of 0.1 + 0.2
-    if math.abs(n) < 1e-12 * row.step then n = 0 end
+    -- On the grid of steps stays on it (no drift of 0.1 + 0.2); off it, a plain step.
+    local q = v / row.step
+    if math.abs(q - math.floor(q + 0.5)) < 1e-9 then n = (math.floor(q + 0.5) + dir) * row.step end
     row.set(t, math.max(row.lo, math.min(row.hi, n)))
   end
   return t
