@@ -202,22 +202,12 @@ end
 -- they are checked and used.
 local plain = require("ttail.util").plain
 
-local function run(o)
-  if type(o) ~= "table" then bad("options must be a table (got %s)", type(o)) end
-  o = plain(o)
-  local three, term = check(o)
-  local ttail = require("ttail")
-  local g0, err = ttail.gnuplot{ program = o.program, timeout = o.timeout }
-  if not g0 then bad("%s", err) end
-  local g <close> = g0
-  local console = g:console()
-  -- Neither term nor output: a window for people at a display, else text.
-  term = term or ((console.display and console.tty) and "window" or "dumb")
-  if term == "window" and not console.display then term = "dumb" end   -- e.g. over ssh
+-- Batch 1: the terminal. Returns the terminal as it turned out (a window
+-- may fall back to text) and the width of the title in characters (nil for
+-- a window, whose size is not known).
+local function set_terminal(g, o, term, console)
   local enh = o.enhanced and "enhanced" or "noenhanced"
-
-  -- Batch 1: the terminal, so a bad output path is reported as such.
-  local width        -- of the title in characters; a window's is not known
+  local width
   if term == "window" then
     g:send("print GPVAL_TERMINALS")
     local list_ = " " .. sync(g) .. " "
@@ -244,6 +234,25 @@ local function run(o)
     g:send(("set term %s size %d,%d %s"):format(term == "png" and "pngcairo" or "svg", w, h, enh))
     width = w // 9      -- characters of the default 12 pt font
   end
+  return term, width
+end
+
+local function run(o)
+  if type(o) ~= "table" then bad("options must be a table (got %s)", type(o)) end
+  o = plain(o)
+  local three, term = check(o)
+  local ttail = require("ttail")
+  local g0, err = ttail.gnuplot{ program = o.program, timeout = o.timeout }
+  if not g0 then bad("%s", err) end
+  local g <close> = g0
+  local console = g:console()
+  -- Neither term nor output: a window for people at a display, else text.
+  term = term or ((console.display and console.tty) and "window" or "dumb")
+  if term == "window" and not console.display then term = "dumb" end   -- e.g. over ssh
+
+  -- Batch 1: the terminal, so a bad output path is reported as such.
+  local width
+  term, width = set_terminal(g, o, term, console)
   sync(g)
   if o.output then
     g:send("set output " .. quote(o.output))
