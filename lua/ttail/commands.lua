@@ -713,6 +713,15 @@ C.list = {
   { name = "run", arg = "FILE [ARGS ...]", min = 1,
     help = "run a Lua study or a saved session",
     lua = "dofile(FILE)", run = run_cmd },
+  { name = "explore", abbrev = "ex",
+    help = "the sensitivity explorer (ncurses): change settings with the keys, see every method's flutter point",
+    doc = "It starts from m and the session and, on q, leaves its settings in ttail.options; "
+      .. "see EXPLORER.",
+    lua = "require(\"ttail.explore\").run()",
+    run = function()
+      model("explore")
+      require("ttail.explore").run{ case = ttail.options.case, case_opts = ttail.options.case_options }
+    end },
   { name = "quit", abbrev = "q",
     help = "leave ttail (end of input does the same)",
     run = function() C.quit = true end },

@@ -324,8 +324,10 @@ local function run(o)
 end
 
 function M.plot(opts)
-  local ok, res = pcall(run, opts)
-  if ok then return res end
+  local r = table.pack(pcall(run, opts))
+  -- a plot shown on the terminal returns no values, so the REPL echoes nothing
+  if r[1] then return table.unpack(r, 2, r.n) end
+  local res = r[2]
   if getmetatable(res) == Bad then error("ttail.plot: " .. res.msg, 2) end
   error(res, 0)
 end

@@ -5,20 +5,6 @@ local commands = require("ttail.commands")
 
 local R = {}
 
--- A plot drawn as text prints itself and returns the text: remember it so
--- that the REPL does not echo it a second time (R.print).
-local plot = ttail.plot
-if type(plot) == "function" then
-  ttail.plot = function(o, ...)
-    local res, err = plot(o, ...)
-    if type(res) == "string" and type(o) == "table" and o.print ~= false and o.output == nil then
-      R.shown = res
-    end
-    return res, err
-  end
-end
-
-
 --- The closure that runs `line` as a command, or nil when the line is Lua:
 --- the rule of commands.classify, the same for piped input, -e and
 --- ttail.command.
@@ -104,17 +90,14 @@ local function render(v, depth, seen)
   return "{ " .. table.concat(parts, ", ") .. " }"
 end
 
---- Print REPL results through the global print; plain tables (no
+--- Print REPL results through the global print (nothing for no values,
+--- as lua.c); plain tables (no
 --- __tostring) are shown as Lua constructors, R.show_depth levels deep and
 --- R.show_items entries wide, instead of "table: 0x...".
 function R.print(...)
   local out = table.pack(...)
-  if R.shown ~= nil and rawequal(out[1], R.shown) then
-    R.shown = nil
-    local rest = false
-    for i = 2, out.n do rest = rest or out[i] ~= nil end
-    if not rest then return end
-  end
+  -- nothing to show: a plot drawn on the terminal returns no values
+  if out.n == 0 then return end
   for i = 1, out.n do
     if is_plain(out[i]) then out[i] = render(out[i], 1, {}) end
   end
@@ -132,7 +115,6 @@ end
 --- are on, and incidence and aoa when set: ttail[canonical_ttail aim pk
 --- floor quadratic chordwise inc=3]> .
 function R.prompt(level)
-  R.shown = nil
   local custom = rawget(_G, level == 1 and "_PROMPT" or "_PROMPT2")
   if custom ~= nil then return tostring(custom) end
   if level ~= 1 then return ">> " end
