@@ -79,6 +79,7 @@ typedef struct tt_aero_opts {
     int ysym;               /* half model in y >= 0: +1 symmetric, -1 antisymmetric, 0 none */
     tt_progress progress;   /* tt_aero_gaf reports stage "GAFs", one step per k */
     double batch_bytes;     /* memory for AICs assembled together (0: 4 MB, and one per thread) */
+    int linear;             /* tt_vlm_steady in the small-angle frame (ttail-methods(7) 3.3) */
 } tt_aero_opts;
 
 /* Box geometry of all surfaces (or of raw corners, tt_boxes_alloc +

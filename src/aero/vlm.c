@@ -15,6 +15,22 @@ void tt_steady_free(tt_steady *s)
     free(s);
 }
 
+/* Onset normalwash of box j in the small-angle frame: the normal turned by
+ * the AoA about y and by its surface's incidence about its spanwise axis,
+ * to first order, dotted with the free stream (the frame of the T-tail
+ * terms, ttail-methods(7) 4.1). */
+static double linear_onset(const tt_aero *a, const tt_aero_opts *o, const tt_boxes *b, int j)
+{
+    const double deg = M_PI / 180, ey[3] = { 0, 1, 0 };
+    const tt_surface *sf = tt_aero_surface(a, b->surf[j]);
+    double k[3], kn[3], yn[3];
+    tt_v3_sub(sf->le[1], sf->le[0], k);
+    tt_v3_cross(k, b->normal[j], kn);
+    tt_v3_cross(ey, b->normal[j], yn);
+    double inc = (o->incidence && b->surf[j] < o->nincidence) ? o->incidence[b->surf[j]] : 0;
+    return inc * deg * kn[0] / tt_v3_norm(k) + o->aoa * deg * yn[0];
+}
+
 int tt_vlm_steady(const tt_aero *a, const tt_aero_opts *o, double V, double rho,
                   tt_steady **out, tt_err *err)
 {
@@ -22,7 +38,13 @@ int tt_vlm_steady(const tt_aero *a, const tt_aero_opts *o, double V, double rho,
     if (!(V > 0)) return TT_ERR(err, TT_EINVAL, "V must be positive (got %g)", V);
     if (!(rho > 0)) return TT_ERR(err, TT_EINVAL, "rho must be positive (got %g)", rho);
     tt_boxes *b;
-    if (tt_aero_boxes(a, o, &b, err)) return err->code;
+    tt_aero_opts flat = *o;
+    if (o->linear) {            /* the lattice at zero angles; the angles turn only the onset */
+        flat.aoa = 0;
+        flat.nincidence = 0;
+        flat.incidence = NULL;
+    }
+    if (tt_aero_boxes(a, &flat, &b, err)) return err->code;
     int n = b->n, ns = b->nsurf;
     tt_steady *s = calloc(1, sizeof *s);
     tt_mat *D = tt_mat_alloc(n, n), *w = tt_mat_alloc(n, 1);
@@ -47,7 +69,10 @@ int tt_vlm_steady(const tt_aero *a, const tt_aero_opts *o, double V, double rho,
     }
     s->n = n; s->nsurf = ns; s->V = V; s->rho = rho; s->q = 0.5 * rho * V * V;
     /* D0 dcp = -w: the induced normalwash cancels the onset flow */
-    for (int j = 0; j < n; j++) { s->w[j] = b->normal[j][0]; w->a[j] = -s->w[j]; }
+    for (int j = 0; j < n; j++) {
+        s->w[j] = o->linear ? linear_onset(a, o, b, j) : b->normal[j][0];
+        w->a[j] = -s->w[j];
+    }
     if (tt_vlm_d0(b, o, D, err) || tt_linalg_solve(D, w, err)) {
         tt_steady_free(s); tt_mat_free(D); tt_mat_free(w);
         return err->code;

@@ -304,13 +304,17 @@ static void push_strips(lua_State *L, const tt_steady *st, const tt_surface *s, 
 static int l_steady(lua_State *L)
 {
     static const char *const known[] = { "V", "rho", "mach", "incidence", "aoa", "floor", "sym",
-        NULL };
+        "junction", NULL };
+    /* "flat": the small-angle frame of aim, csir and the flat junction;
+     * "extend": the VLM on the boxes turned by the angles */
+    static const char *const junctions[] = { "extend", "flat", NULL };
     tt_l_checkmodel(L, 1);
     if (lua_isnoneornil(L, 2)) { lua_settop(L, 1); lua_newtable(L); }
     luaL_checktype(L, 2, LUA_TTABLE);
     tt_l_checkopts(L, 2, "m:steady", known, 0);
     tt_aero_opts o;
     tt_l_aero_opts(L, 2, "m:steady", 1, &o);
+    o.linear = tt_l_optchoice(L, 2, "m:steady", "junction", junctions, 0);
     double V = tt_l_optrange(L, 2, "m:steady", "V", 1, TT_L_V_MIN, TT_L_V_MAX, " m/s");
     double rho = tt_l_optrange(L, 2, "m:steady", "rho", 1.225, TT_L_RHO_MIN, TT_L_RHO_MAX, " kg/m3");
     tt_model *m = tt_l_checkmodel(L, 1);

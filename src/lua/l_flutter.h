@@ -60,7 +60,9 @@ int tt_l_flutter_run(lua_State *L, const char *func, const tt_flutter_sys *sys,
  * 1, options at 2) gives r.CL {SURFACE = CL}, r.CL_htp (lift of the
  * surfaces with a pivot over q times their area), r.incidence {SURFACE =
  * deg, surfaces with a pivot}, r.aoa and, when note is given and an angle
- * is not zero, r.note. Returns the number of results (l_flutter_model.c). */
-int tt_l_flutter_annotate(lua_State *L, int nret, const char *func, const char *note);
+ * is not zero, r.note. linear: the steady VLM in the small-angle frame (the
+ * frame of the flat junction, aim and csir), else on the rotated boxes.
+ * Returns the number of results (l_flutter_model.c). */
+int tt_l_flutter_annotate(lua_State *L, int nret, const char *func, const char *note, int linear);
 
 #endif

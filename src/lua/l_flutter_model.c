@@ -345,13 +345,14 @@ static void set_field(lua_State *L, int r, const char *key)
     lua_pop(L, 1);
 }
 
-int tt_l_flutter_annotate(lua_State *L, int nret, const char *func, const char *note)
+int tt_l_flutter_annotate(lua_State *L, int nret, const char *func, const char *note, int linear)
 {
     if (nret != 1) return nret;
     int r = lua_gettop(L);
     tt_aero_opts o;
     int view = aero_options(L);
     tt_l_aero_opts(L, view, func, 1, &o);
+    o.linear = linear;
     tt_model *m = tt_l_checkmodel(L, 1);
     int ns = tt_aero_nsurfaces(m->aero);
     /* the real influence matrix and its factors, as m:steady */
@@ -395,7 +396,7 @@ static int flutter_dlm(lua_State *L)
 {
     int nret = flutter_doublet(L, 0);
     int flat = read_junction(L, 2, "m:flutter", 0) == JUNCTION_FLAT;
-    return tt_l_flutter_annotate(L, nret, "m:flutter", flat ? DLM_FLAT_NOTE : DLM_EXTEND_NOTE);
+    return tt_l_flutter_annotate(L, nret, "m:flutter", flat ? DLM_FLAT_NOTE : DLM_EXTEND_NOTE, flat);
 }
 /* The GAFs of aim or csir at kref from the model's T-tail cache (tterms.h:
  * a new incidence, aoa or toggle is a sum of cached matrices), with a
@@ -448,11 +449,11 @@ static int flutter_tterms(lua_State *L, int tmethod)
 
 static int flutter_aim(lua_State *L)
 {
-    return tt_l_flutter_annotate(L, flutter_tterms(L, TT_TTERMS_AIM), "m:flutter", NULL);
+    return tt_l_flutter_annotate(L, flutter_tterms(L, TT_TTERMS_AIM), "m:flutter", NULL, 1);
 }
 static int flutter_csir(lua_State *L)
 {
-    return tt_l_flutter_annotate(L, flutter_tterms(L, TT_TTERMS_CSIR), "m:flutter", NULL);
+    return tt_l_flutter_annotate(L, flutter_tterms(L, TT_TTERMS_CSIR), "m:flutter", NULL, 1);
 }
 
 /* m:gaf{method = "dlm"}: l_aero.c's standard DLM, on the boxes of the
