@@ -249,17 +249,29 @@ static void modal_matrices(lua_State *L, const tt_modes *md, int n, const char *
     }
 }
 
-/* The GAFs at kref, straight into a Lua-owned table. */
+/* The GAFs at kref, straight into a Lua-owned table, with a progress bar
+ * while they are built: the standard DLM's (the GAF cache, gaf.c), or aim's
+ * and csir's from the model's T-tail cache (tterms.h: a new incidence, aoa
+ * or toggle is a sum of cached matrices). */
 static const tt_qtab *gaf_table(lua_State *L, tt_model *m, const tt_modes *md, const char *func,
-                                const dlm_args *a)
+                                dlm_args *a)
 {
     int n = a->nmodes, nk = a->fa.nk;
     tt_cmat **Q = lua_newuserdatauv(L, (size_t)nk * sizeof *Q, 0);
     memset(Q, 0, (size_t)nk * sizeof *Q);
     tt_qtab **tab = tt_l_flutter_newtable(L);
     tt_err err = { 0 };
-    int rc = a->tmethod ? tt_tterms_gaf(m, md, n, a->fa.kref, nk, &a->ao, &a->tto, Q, &err)
-                        : tt_aero_gaf(m, md, n, a->fa.kref, nk, &a->geo, Q, &err);
+    tt_l_progress ps;
+    tt_progress bar = tt_l_progress_start(&ps, func, a->fa.progress);
+    int rc;
+    if (a->tmethod) {
+        a->tto.progress = bar;
+        rc = tt_tterms_gaf(m, md, n, a->fa.kref, nk, &a->ao, &a->tto, Q, &err);
+    } else {
+        a->geo.progress = bar;
+        rc = tt_aero_gaf(m, md, n, a->fa.kref, nk, &a->geo, Q, &err);
+    }
+    tt_l_progress_end(&ps);
     if (!rc) *tab = tt_qtab_alloc(n, nk, a->fa.kref, Q, a->fa.interp, &err);
     for (int i = 0; i < nk; i++) tt_cmat_free(Q[i]);
     if (rc || !*tab) {
@@ -310,6 +322,8 @@ static int flutter_doublet(lua_State *L, int tmethod)
     dlm_args a = { .tmethod = tmethod };
     read_dlm_args(L, func, &a);
     tt_model *m = model_and_aero(L, func, &a);
+    /* aim, csir: the AIC and its factors, the steady VLM's, the unit horseshoe velocities (4.5) */
+    if (tmethod) tt_l_aic_memory(L, func, m, 7);
     const tt_modes *md = tt_l_model_modes(L, m, a.nmodes, func);
     if (!md) return 2;
     tt_mat *M, *K;
@@ -398,62 +412,13 @@ static int flutter_dlm(lua_State *L)
     int flat = read_junction(L, 2, "m:flutter", 0) == JUNCTION_FLAT;
     return tt_l_flutter_annotate(L, nret, "m:flutter", flat ? DLM_FLAT_NOTE : DLM_EXTEND_NOTE, flat);
 }
-/* The GAFs of aim or csir at kref from the model's T-tail cache (tterms.h:
- * a new incidence, aoa or toggle is a sum of cached matrices), with a
- * progress bar while anything is built. */
-static const tt_qtab *tterms_table(lua_State *L, tt_model *m, const tt_modes *md, const char *func,
-                                   dlm_args *a)
-{
-    int n = a->nmodes, nk = a->fa.nk;
-    tt_cmat **Q = lua_newuserdatauv(L, (size_t)nk * sizeof *Q, 0);
-    memset(Q, 0, (size_t)nk * sizeof *Q);
-    tt_qtab **tab = tt_l_flutter_newtable(L);
-    tt_err err = { 0 };
-    tt_l_progress ps;
-    a->tto.progress = tt_l_progress_start(&ps, func, a->fa.progress);
-    int rc = tt_tterms_gaf(m, md, n, a->fa.kref, nk, &a->ao, &a->tto, Q, &err);
-    tt_l_progress_end(&ps);
-    if (!rc) *tab = tt_qtab_alloc(n, nk, a->fa.kref, Q, a->fa.interp, &err);
-    for (int i = 0; i < nk; i++) tt_cmat_free(Q[i]);
-    if (rc || !*tab) {
-        tt_l_fail(L, func, &err);
-        return NULL;
-    }
-    return *tab;
-}
-
-static int flutter_tterms(lua_State *L, int tmethod)
-{
-    const char *func = "m:flutter";
-    tt_l_checkmodel(L, 1);
-    dlm_args a = { .tmethod = tmethod };
-    read_dlm_args(L, func, &a);
-    tt_model *m = model_and_aero(L, func, &a);
-    /* the AIC and its factors, the steady VLM's, the unit horseshoe velocities (4.5) */
-    tt_l_aic_memory(L, func, m, 7);
-    const tt_modes *md = tt_l_model_modes(L, m, a.nmodes, func);
-    if (!md) return 2;
-    tt_mat *M, *K;
-    modal_matrices(L, md, a.nmodes, func, &M, &K);
-    const tt_qtab *tab = tterms_table(L, m, md, func, &a);
-    if (!tab) return 2;
-    tt_flutter_sys sys = { .n = a.nmodes, .M = M, .K = K, .bref = m->bref, .rho = a.rho,
-                           .mach = a.ao.mach, .tab = tab };
-    tt_flutter_result *r;
-    int nret = tt_l_flutter_run(L, func, &sys, &a.fa.o, &a.damp, a.fa.progress, &r);
-    if (nret) return nret;
-    describe(r, m, &a);
-    tt_l_pushflutter(L, r);
-    return 1;
-}
-
 static int flutter_aim(lua_State *L)
 {
-    return tt_l_flutter_annotate(L, flutter_tterms(L, TT_TTERMS_AIM), "m:flutter", NULL, 1);
+    return tt_l_flutter_annotate(L, flutter_doublet(L, TT_TTERMS_AIM), "m:flutter", NULL, 1);
 }
 static int flutter_csir(lua_State *L)
 {
-    return tt_l_flutter_annotate(L, flutter_tterms(L, TT_TTERMS_CSIR), "m:flutter", NULL, 1);
+    return tt_l_flutter_annotate(L, flutter_doublet(L, TT_TTERMS_CSIR), "m:flutter", NULL, 1);
 }
 
 /* m:gaf{method = "dlm"}: l_aero.c's standard DLM, on the boxes of the
