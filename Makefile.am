@@ -51,6 +51,7 @@ include $(srcdir)/mk/lua.am
 include $(srcdir)/mk/app.am
 include $(srcdir)/mk/docs.am
 include $(srcdir)/mk/fuzz.am
+include $(srcdir)/mk/paper.am
 
 # The Lua library is compiled into the binary (the program works uninstalled,
 # from any directory) and also installed for reading and reuse.

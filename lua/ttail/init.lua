@@ -87,4 +87,7 @@ function M.case(name, ...)
   error(("ttail.case: no case '%s' (searched %s)"):format(name, table.concat(tried, ", ")), 2)
 end
 
+-- m:boundary, the flutter-boundary continuation (lua/ttail/boundary.lua)
+require("ttail.boundary").attach(debug.getregistry()["ttail.model"].methods)
+
 return M

@@ -1,0 +1,141 @@
+-- Paper figure 7: chordwise forces (Fx), floor symmetry on, against HTP
+-- incidence: AiM, CSIR (no hij, no Fx), CSIR (no hij, with Fx) and CSIR:
+-- (a) flutter speed, (b) frequency, Im Q_ij / k at k = 0.1 (c) without
+-- quadratic modes and chordwise forces (with AiM's) and (d) without
+-- quadratic modes, with chordwise forces. The switch of the critical mode
+-- of CSIR (no hij, no Fx) is located by m:boundary (continuation).
+-- Run alone: ./ttail cases/paper/fig7.lua [quick] [DIR]
+local report = require("ttail.report")
+
+local variants = {
+  { key = "nono", label = "CSIR (no hij, no Fx)", opts = { method = "csir", quadratic = false, chordwise = false } },
+  { key = "aim", label = "AiM", opts = { method = "aim" } },
+  { key = "nofx", label = "CSIR (no hij, with Fx)", opts = { method = "csir", quadratic = false, chordwise = true } },
+  { key = "full", label = "CSIR", opts = { method = "csir", quadratic = true, chordwise = true } },
+}
+
+local function run(ctx)
+  local m, mesh = report.canonical(ctx)
+  local angles = ctx.quick and { -9, -6, -3, 0, 3, 9 } or { -9, -6, -3, 0, 3, 6, 9 }
+  local V = { from = 60, to = 360, step = ctx.quick and 10 or 5 }
+  local base = { rho = 1.225, V = V, floor = true }
+  local rows = report.sweep(ctx, m, { param = "incidence", angles = angles, variants = variants, base = base })
+  -- the boundary of CSIR (no hij, no Fx) by continuation from 0 to -9 deg
+  local bopts = { param = "incidence", from = 0, to = -9, switch_tol = 0.02, method = "csir", quadratic = false,
+    chordwise = false }
+  for k, v in pairs(base) do bopts[k] = v end
+  local ok, b, berr = pcall(m.boundary, m, bopts)
+  if not ok or not b then
+    ctx.failures[#ctx.failures + 1] = "m:boundary: " .. tostring(ok and berr or b)
+    b = nil
+  else
+    ctx.solves = ctx.solves + b.solves
+    ctx.cpu = ctx.cpu + b.cpu
+  end
+  local g = {}
+  for _, v in ipairs { { "nono", "csir", false }, { "aim", "aim", true }, { "nofx", "csir", true } } do
+    g[v[1]] = report.gafs(ctx, m, { param = "incidence", angles = angles, k = 0.1,
+      base = { method = v[2], nmodes = 2, floor = true, quadratic = false, chordwise = v[3] } })
+  end
+  local header, crow = { "incidence" }, {}
+  for _, v in ipairs(variants) do header[#header + 1] = "V_" .. v.key; header[#header + 1] = "f_" .. v.key end
+  for i, r in ipairs(rows) do
+    crow[i] = { r.angle }
+    for _, v in ipairs(variants) do crow[i][#crow[i] + 1] = r[v.key]; crow[i][#crow[i] + 1] = r[v.key .. "_f"] end
+  end
+  local csv = { ctx:csv("fig7.csv", header, crow) }
+  if b then
+    b:write(ctx.dir .. "/fig7_boundary.csv")
+    csv[#csv + 1] = "fig7_boundary.csv"
+  end
+  local x = report.column(rows, "angle")
+  local sv, sf = {}, {}
+  for i, v in ipairs(variants) do
+    sv[i] = { x = x, y = report.column(rows, v.key), title = v.label }
+    sf[i] = { x = x, y = report.column(rows, v.key .. "_f"), title = v.label }
+  end
+  local vlines, labels = {}, {}
+  if b then
+    local bx, bv, bf = {}, {}, {}
+    for i, q in ipairs(b.points) do bx[i], bv[i], bf[i] = q.param, q.speed, q.frequency end
+    sv[#sv + 1] = { x = bx, y = bv, title = "CSIR (no hij, no Fx), continuation", with = "points", pt = 1 }
+    sf[#sf + 1] = { x = bx, y = bf, title = "CSIR (no hij, no Fx), continuation", with = "points", pt = 1 }
+    for _, sw in ipairs(b.switches) do
+      vlines[#vlines + 1] = sw.param
+      labels[#labels + 1] = { x = sw.param, text = ("switch %.2f deg"):format(sw.param) }
+    end
+  end
+  local ci = report.gaf_series(g.nono, "imk", 2, " CSIR (no hij, no Fx)")
+  for _, s in ipairs(report.gaf_series(g.aim, "imk", 2, " AiM")) do s.dash = 2; ci[#ci + 1] = s end
+  local fig = ctx:figure("fig7.png", { size = { 1100, 820 }, layout = { 2, 2 }, panels = {
+    { title = "(a)", xlabel = "HTP incidence [deg]", ylabel = "Flutter speed [m/s]", series = sv, vlines = vlines,
+      labels = labels },
+    { title = "(b)", xlabel = "HTP incidence [deg]", ylabel = "Flutter frequency [Hz]", series = sf, vlines = vlines,
+      logy = true },
+    { title = "(c) CSIR (no hij, no Fx) and AiM", xlabel = "HTP incidence [deg]", ylabel = "Im(Qij)/k", series = ci },
+    { title = "(d) CSIR (no hij, with Fx)", xlabel = "HTP incidence [deg]", ylabel = "Im(Qij)/k",
+      series = report.gaf_series(g.nofx, "imk", 2) } } })
+
+  local checks = {}
+  -- without Fx: a much higher flutter frequency below about -3 deg
+  local f0
+  for _, r in ipairs(rows) do if r.angle == 0 then f0 = r.nono_f end end
+  local jump, nojump = true, true
+  for _, r in ipairs(rows) do
+    if r.angle < -3 then jump = jump and f0 ~= nil and r.nono_f ~= nil and r.nono_f > 10 * f0 end
+    if r.angle >= -3 then jump = jump and r.nono_f ~= nil and r.nono_f < 5 end
+    for _, k in ipairs { "nofx", "full" } do nojump = nojump and r[k .. "_f"] ~= nil and r[k .. "_f"] < 5 end
+  end
+  local sw = b and b.switches[1]
+  checks[#checks + 1] = { key = "fx_switch",
+    statement = "Without chordwise forces the flutter mode switches to a much higher frequency below about -3 deg",
+    paper = "below -3 deg the fluttering mode switches to a much-higher-frequency one",
+    ttail = ("f_F (no hij, no Fx) [Hz] %s; continuation: %s"):format(report.line(rows, "nono_f", "%.3g"),
+      sw and ("switch at %.2f deg from mode %d (%.3g Hz, %.1f m/s) to mode %d (%.3g Hz, %.1f m/s)"):format(sw.param,
+        sw.from_mode, sw.from_frequency or 0, sw.from_speed or 0, sw.to_mode or -1, sw.to_frequency or 0,
+        sw.to_speed or 0) or "no switch found"),
+    agree = jump and sw ~= nil and sw.param < -3 and sw.param > -9, switch = sw }
+  checks[#checks + 1] = { key = "fx_noswitch", statement = "With chordwise forces the switch does not occur",
+    paper = "no switch with Fx", ttail = ("f_F [Hz] no hij with Fx %s; CSIR %s"):format(
+      report.line(rows, "nofx_f", "%.3g"), report.line(rows, "full_f", "%.3g")), agree = nojump }
+  -- AiM against CSIR (no hij, no Fx)
+  local worst = 0
+  for _, r in ipairs(rows) do
+    if r.aim and r.nono and r.nono_f and r.nono_f < 5 then worst = math.max(worst, math.abs(r.aim - r.nono) / r.nono) end
+  end
+  checks[#checks + 1] = { key = "aim_nono",
+    statement = "AiM and CSIR (no hij, no Fx) agree reasonably well in flutter speed",
+    paper = "reasonable agreement, some disagreement persists",
+    ttail = ("largest difference %.1f %% where both flutter in the low-frequency mode"):format(100 * worst),
+    agree = worst < 0.15 }
+  local gq = 0
+  local gmax = 0
+  for i = 1, #rows do
+    local a, c = g.aim[i].imk, g.nono[i].imk
+    if a[2] and c[2] then
+      for i1 = 1, 2 do for j1 = 1, 2 do
+        gq = math.max(gq, math.abs(a[i1][j1] - c[i1][j1]))
+        gmax = math.max(gmax, math.abs(c[i1][j1]))
+      end end
+    end
+  end
+  checks[#checks + 1] = { key = "aim_gaf", statement = "AiM and CSIR (no hij, no Fx) GAFs agree very well overall",
+    paper = "only minor differences in Q21 and Q22",
+    ttail = ("largest |d Im(Q)/k| %.3g, %.1f %% of the largest term"):format(gq, gmax > 0 and 100 * gq / gmax or 0),
+    agree = gmax > 0 and gq / gmax < 0.1 }
+  return { setup = ("canonical_ttail (%s), floor on, rho 1.225 kg/m3, V 60..360 m/s step %g; the continuation "
+      .. "(m:boundary, 0 to -9 deg) took %s flutter solves."):format(report.mesh_text(mesh), V.step,
+      b and tostring(b.solves) or "-"),
+    figures = { { file = fig, caption = "Figure 7: influence of chordwise forces: (a) speed, (b) frequency (log "
+      .. "scale; the dashed line is the switch located by continuation), (c) Im Q_ij / k without quadratic modes "
+      .. "and chordwise forces, (d) without quadratic modes, with chordwise forces, k = 0.1" } },
+    tables = { { caption = "Figure 7 data", header = header, rows = crow } }, csv = csv, checks = checks,
+    data = rows, boundary = b }
+end
+
+return report.study({ name = "fig7", title = "Figure 7: chordwise forces",
+  paper = "Without chordwise forces and quadratic modes AiM and CSIR agree reasonably well; their GAFs agree "
+    .. "very well (minor differences in Q21, Q22). Chordwise forces change the flutter-speed curve completely: "
+    .. "without them the behaviour at negative incidence is not smooth, and below -3 deg the fluttering mode "
+    .. "switches to a much-higher-frequency one; with them it does not, though the GAFs hardly differ.",
+  run = run }, ...)

@@ -1,0 +1,125 @@
+-- Paper figure 8: the whole T-tail at an angle of attack against the HTP
+-- at an incidence, floor symmetry off: CSIR with and without quadratic
+-- modes (hij) and chordwise forces (Fx), and the UVLM (SHARP): flutter
+-- speed (a) against AoA, (b) against HTP incidence; frequency (c), (d).
+-- Run alone: ./ttail cases/paper/fig8.lua [quick] [DIR]
+local report = require("ttail.report")
+
+local variants = {
+  { key = "full", label = "CSIR", opts = { method = "csir", quadratic = true, chordwise = true } },
+  { key = "uvlm", label = "SHARP (ttail uvlm)", opts = { method = "uvlm" } },
+  { key = "nono", label = "CSIR (no hij, no Fx)", opts = { method = "csir", quadratic = false, chordwise = false } },
+  { key = "nohfx", label = "CSIR (no hij, with Fx)", opts = { method = "csir", quadratic = false, chordwise = true } },
+  { key = "hnofx", label = "CSIR (with hij, no Fx)", opts = { method = "csir", quadratic = true, chordwise = false } },
+}
+
+local function at(rows, a, key)
+  for _, r in ipairs(rows) do if r.angle == a then return r[key] end end
+end
+
+local function run(ctx)
+  local m, mesh = report.canonical(ctx)
+  local angles = ctx.quick and { -9, -3, 0, 3, 9 } or { -9, -6, -3, 0, 3, 6, 9 }
+  local V = { from = 40, to = 420, step = ctx.quick and 10 or 5 }
+  local base = { rho = 1.225, V = V, floor = false }
+  local aoa = report.sweep(ctx, m, { param = "aoa", angles = angles, variants = variants, base = base })
+  local inc = report.sweep(ctx, m, { param = "incidence", angles = angles, variants = variants, base = base })
+  local header, crow = { "angle" }, {}
+  for _, w in ipairs { "aoa", "inc" } do
+    for _, v in ipairs(variants) do
+      header[#header + 1] = ("V_%s_%s"):format(v.key, w)
+      header[#header + 1] = ("f_%s_%s"):format(v.key, w)
+    end
+  end
+  for i = 1, #angles do
+    crow[i] = { angles[i] }
+    for _, rows in ipairs { aoa, inc } do
+      for _, v in ipairs(variants) do
+        crow[i][#crow[i] + 1] = rows[i][v.key]
+        crow[i][#crow[i] + 1] = rows[i][v.key .. "_f"]
+      end
+    end
+  end
+  local csv = ctx:csv("fig8.csv", header, crow)
+  local function series(rows, suffix)
+    local s, x = {}, report.column(rows, "angle")
+    for i, v in ipairs(variants) do
+      s[i] = { x = x, y = report.column(rows, v.key .. suffix), title = v.label, dash = v.key == "uvlm" and 2 or nil }
+    end
+    return s
+  end
+  local fig = ctx:figure("fig8.png", { size = { 1100, 820 }, layout = { 2, 2 }, panels = {
+    { title = "(a)", xlabel = "T-tail angle of attack [deg]", ylabel = "Flutter speed [m/s]", series = series(aoa, "") },
+    { title = "(b)", xlabel = "HTP incidence [deg]", ylabel = "Flutter speed [m/s]", series = series(inc, "") },
+    { title = "(c)", xlabel = "T-tail angle of attack [deg]", ylabel = "Flutter frequency [Hz]",
+      series = series(aoa, "_f"), logy = true },
+    { title = "(d)", xlabel = "HTP incidence [deg]", ylabel = "Flutter frequency [Hz]", series = series(inc, "_f"),
+      logy = true } } })
+
+  local checks = {}
+  -- the trend with AoA: reversed by Fx over most of the range
+  local function trend(rows, key)
+    local up, down = 0, 0
+    for i = 2, #rows do
+      local a, b = rows[i - 1][key], rows[i][key]
+      if a and b then if b > a then up = up + 1 elseif b < a then down = down + 1 end end
+    end
+    return up, down
+  end
+  local fu, fd = trend(aoa, "full")
+  local nu, nd = trend(aoa, "nono")
+  checks[#checks + 1] = { key = "aoa_reverse",
+    statement = "With chordwise forces the trend of flutter speed with AoA is reversed over most of the range",
+    paper = "V_F rises with AoA up to about +3 deg with Fx; falls without",
+    ttail = ("CSIR %s; CSIR (no hij, no Fx) %s m/s (rising intervals %d of %d with Fx, falling %d of %d without)")
+      :format(report.line(aoa, "full"), report.line(aoa, "nono"), fu, fu + fd, nd, nu + nd),
+    agree = fu > fd and nd > nu }
+  checks[#checks + 1] = { key = "nono_falls",
+    statement = "Ignoring chordwise forces (and hij), the flutter speed falls as the angle rises (AoA and incidence)",
+    paper = "decreases with increasing angle, the conventional trend",
+    ttail = ("AoA %s; incidence %s m/s"):format(report.line(aoa, "nono"), report.line(inc, "nono")),
+    agree = nd > nu and select(2, trend(inc, "nono")) > select(1, trend(inc, "nono")) }
+  if not checks[#checks].agree then
+    checks[#checks].reason = "ttail's curve rises somewhere in the range: see the table (at negative HTP incidence "
+      .. "the critical mode of CSIR without hij and Fx is a high-frequency one, figure 7)"
+  end
+  -- dropping both terms: about 100 m/s (conservative) at AoA >= 3, 180 m/s (non-conservative) at -9
+  local diffs, okpos = {}, true
+  for _, a in ipairs(angles) do
+    if a >= 3 then
+      local f, n = at(aoa, a, "full"), at(aoa, a, "nono")
+      local d = f and n and f - n
+      diffs[#diffs + 1] = ("%+g: %s"):format(a, d and ("%.0f"):format(d) or "-")
+      okpos = okpos and d ~= nil and d > 50 and d < 200
+    end
+  end
+  local f9, n9 = at(aoa, -9, "full"), at(aoa, -9, "nono")
+  local d9 = f9 and n9 and n9 - f9
+  checks[#checks + 1] = { key = "both_terms",
+    statement = "Neglecting hij and Fx errs by about 100 m/s (conservative) for AoA >= 3 deg and 180 m/s "
+      .. "(non-conservative) at AoA = -9 deg",
+    paper = "about 100 m/s low for AoA >= 3, about 180 m/s high at -9",
+    ttail = ("V(CSIR) - V(no hij, no Fx) [m/s] %s; at -9 deg V(no hij, no Fx) - V(CSIR) = %s m/s"):format(
+      table.concat(diffs, ", "), d9 and ("%.0f"):format(d9) or "-"),
+    agree = okpos and d9 ~= nil and d9 > 120 and d9 < 250 }
+  -- SHARP and CSIR: the same trends
+  local uu, ud = trend(aoa, "uvlm")
+  checks[#checks + 1] = { key = "uvlm_trend", statement = "SHARP and CSIR agree in the trends they predict (AoA)",
+    paper = "same trends, quantitative differences at positive angles",
+    ttail = ("uvlm %s m/s (rising %d, falling %d); CSIR rising %d, falling %d"):format(report.line(aoa, "uvlm"),
+      uu, ud, fu, fd), agree = (uu > ud) == (fu > fd) }
+  return { setup = ("canonical_ttail (%s), floor off, rho 1.225 kg/m3, V 40..420 m/s step %g."):format(
+      report.mesh_text(mesh), V.step),
+    figures = { { file = fig, caption = "Figure 8: T-tail angle of attack against HTP incidence, floor off: "
+      .. "(a) speed against AoA, (b) against incidence, (c), (d) frequency" } },
+    tables = { { caption = "Figure 8 data", header = header, rows = crow } }, csv = { csv }, checks = checks,
+    data = { aoa = aoa, incidence = inc } }
+end
+
+return report.study({ name = "fig8", title = "Figure 8: T-tail angle of attack against HTP incidence",
+  paper = "Putting the whole tail at an angle of attack instead of the HTP at an incidence changes the "
+    .. "behaviour drastically (floor off). With chordwise forces the trend of the flutter speed with AoA is "
+    .. "reversed over most of the range; without them the speed falls with the angle (AoA and incidence), the "
+    .. "conventional trend. Neglecting both hij and Fx errs by about 100 m/s for AoA >= 3 deg (conservative) "
+    .. "and as much as 180 m/s at AoA = -9 deg (non-conservative). SHARP and CSIR agree in the trends.",
+  run = run }, ...)
