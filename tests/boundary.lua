@@ -1,11 +1,12 @@
 -- m:boundary: predictor-corrector continuation of the flutter boundary
--- against an independent 0.25 deg sweep (the same curve within 0.5 %,
--- every switch of the critical mode found, at most half the solves), on
--- the csir case of paper figure 7 (canonical T-tail, floor on, no
--- quadratic modes, no chordwise forces: the 1.7 Hz fin-torsion branch gives
--- way to a 61 Hz branch below about -5 deg) at a coarse mesh; the options,
--- a parameter function, and failures as nil, message.
--- The full range at the default mesh is tests/bench/boundary.lua.
+-- against independent sweeps, on the csir case of paper figure 7
+-- (canonical T-tail, floor on, no quadratic modes, no chordwise forces:
+-- the 1.7 Hz fin-torsion branch gives way to a 61 Hz branch below about
+-- -5 deg) over -9..+9 deg at a coarse mesh: the same curve as a 0.5 deg
+-- sweep within 0.5 %, every switch found, at most half the solves of a
+-- 0.25 deg sweep (73); the options, a parameter function, failures as
+-- nil, message. tests/bench/boundary.lua runs the 0.25 deg sweep itself at
+-- the default mesh and prints the times.
 local t = require("ttail.tap").new()
 
 local m = ttail.case("canonical_ttail", { nspan = 6, htp_nspan = 8, nchord = 4 })
@@ -18,11 +19,12 @@ local function with(extra)
   return o
 end
 
-local from, to, dp = -3, -7, 0.25
+local from, to, dp = -9, 9, 0.5
+local fine = math.floor((to - from) / 0.25 + 0.5) + 1
 local sweep = {}
-for i = 0, math.floor((from - to) / dp + 0.5) do
-  local r = assert(m:flutter(with { incidence = from - i * dp, progress = false }))
-  sweep[#sweep + 1] = { param = from - i * dp, speed = r.speed, frequency = r.frequency, mode = r.mode }
+for i = 0, math.floor((to - from) / dp + 0.5) do
+  local r = assert(m:flutter(with { incidence = from + i * dp, progress = false }))
+  sweep[#sweep + 1] = { param = from + i * dp, speed = r.speed, frequency = r.frequency, mode = r.mode }
 end
 
 local b = assert(m:boundary(with { param = "incidence", from = from, to = to, switch_tol = 0.01 }))
@@ -36,24 +38,26 @@ for i, s in ipairs(sweep) do
   if n and n.mode ~= s.mode then
     nsw = nsw + 1
     for _, sw in ipairs(b.switches) do
-      if sw.param <= s.param and sw.param >= n.param and sw.from_mode == s.mode and sw.to_mode == n.mode then
+      if sw.param >= s.param and sw.param <= n.param and sw.from_mode == s.mode and sw.to_mode == n.mode then
         found = found + 1
       end
     end
   end
 end
-t:ok(nsw == 1, "the sweep has one switch of the critical mode between -3 and -7 deg", nsw)
+t:ok(nsw == 1, "the sweep has one switch of the critical mode between -9 and +9 deg", nsw)
 t:ok(found == nsw and #b.switches == nsw, "the continuation finds every switch of the sweep, and no other",
   ("%d of %d, %d reported"):format(found, nsw, #b.switches))
 t:ok(worst <= 0.005, ("the continuation's curve is the sweep's within 0.5 %% (%.3f %%)"):format(100 * worst))
-t:ok(b.solves * 2 <= #sweep + 1, ("at most half the flutter solves: %d against the sweep's %d"):format(b.solves, #sweep))
+t:ok(b.solves * 2 <= fine, ("at most half the flutter solves of a 0.25 deg sweep: %d against %d"):format(b.solves,
+  fine))
+t:ok(b.solves < #sweep, ("fewer than the 0.5 deg sweep's too (%d)"):format(#sweep))
 local sw = b.switches[1]
 if sw then
-  t:ok(sw.param < -4.9 and sw.param > -5.6 and math.abs(sw.bracket[2] - sw.bracket[1]) <= 0.01 + 1e-12,
+  t:ok(sw.param > -5.5 and sw.param < -5.0 and math.abs(sw.bracket[2] - sw.bracket[1]) <= 0.01 + 1e-12,
     ("the switch at %.3f deg, located to 0.01 deg"):format(sw.param))
-  t:ok(sw.from_frequency < 2 and sw.to_frequency > 50,
-    ("from the fin-torsion branch (%.2f Hz) to the high-frequency one (%.1f Hz)"):format(sw.from_frequency,
-      sw.to_frequency))
+  local lo, hi = math.min(sw.from_frequency, sw.to_frequency), math.max(sw.from_frequency, sw.to_frequency)
+  t:ok(sw.from_frequency > 50 and sw.to_frequency < 2,
+    ("from the high-frequency branch (%.1f Hz) to the fin-torsion one (%.2f Hz)"):format(hi, lo))
   t:ok(math.abs(sw.from_speed - sw.to_speed) < 0.02 * sw.speed,
     "at the switch the two branches flutter at the same speed (the curves cross)")
   local v1 = b:at(sw.bracket[1])
@@ -61,7 +65,7 @@ if sw then
 else
   for _ = 1, 4 do t:ok(false, "no switch found") end
 end
-t:ok(b:at(-6.5) and select(3, b:at(-6.5)) == sweep[#sweep].mode, "beyond the switch r:at follows the new branch")
+t:ok(b:at(-6.5) and select(3, b:at(-6.5)) == sweep[1].mode, "beyond the switch r:at follows the other branch")
 
 -- the CSV and the printed table
 local dir = os.tmpname()

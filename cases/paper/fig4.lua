@@ -67,7 +67,7 @@ local function run(ctx)
       c.verdict, c.reason = "gap", "the method failed at most incidences (see the failed calls)"
     else
       c.agree = ok
-      if not ok then c.reason = "ttail's curve is not monotonic at this mesh" end
+      if not ok then c.reason = "ttail's curve is not monotonic at this mesh: see the table" end
     end
     checks[#checks + 1] = c
   end

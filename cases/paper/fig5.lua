@@ -63,7 +63,7 @@ local function run(ctx)
     checks[#checks + 1] = { key = "nonmono_" .. key,
       statement = ("%s: flutter speed is not monotonic in HTP incidence"):format(key:gsub("_", ", floor ")),
       paper = "not monotonic (fin torsion below fin bending)", ttail = report.line(rows, key) .. " m/s",
-      agree = not mono }
+      agree = not mono, why = "ttail's curve is monotonic at these angles" }
   end
   local worst_neg, at9
   for _, r in ipairs(rows) do

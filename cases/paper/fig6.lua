@@ -98,7 +98,8 @@ local function run(ctx)
     statement = "Without hij an upward load raises Re(Q22); hij reduce the slope significantly",
     paper = "positive slope without hij, much smaller with", ttail = ("slope of Re(Q22) per deg: no hij %s, CSIR %s")
       :format(s0 and ("%.4g"):format(s0) or "-", s1 and ("%.4g"):format(s1) or "-"),
-    agree = s0 ~= nil and s1 ~= nil and s0 > 0 and math.abs(s1) < math.abs(s0) }
+    agree = s0 ~= nil and s1 ~= nil and s0 > 0 and math.abs(s1) < math.abs(s0),
+    why = "ttail's slopes do not follow the statement: see the values" }
   return { setup = ("canonical_ttail (%s), floor on, rho 1.225 kg/m3, V 60..360 m/s step %g; GAFs of the first "
       .. "two modes (fin torsion, fin bending) at k = 0.1."):format(report.mesh_text(mesh), V.step),
     figures = { { file = fig, caption = "Figure 6: influence of quadratic modes: (a) speed, (b) frequency, "

@@ -94,10 +94,14 @@ local function run(ctx)
       sw and ("switch at %.2f deg from mode %d (%.3g Hz, %.1f m/s) to mode %d (%.3g Hz, %.1f m/s)"):format(sw.param,
         sw.from_mode, sw.from_frequency or 0, sw.from_speed or 0, sw.to_mode or -1, sw.to_frequency or 0,
         sw.to_speed or 0) or "no switch found"),
-    agree = jump and sw ~= nil and sw.param < -3 and sw.param > -9, switch = sw }
+    agree = jump and sw ~= nil and sw.param < -3 and sw.param > -9, switch = sw,
+    why = "ttail's switch is not where the paper has it: see the frequencies and the continuation" }
   checks[#checks + 1] = { key = "fx_noswitch", statement = "With chordwise forces the switch does not occur",
     paper = "no switch with Fx", ttail = ("f_F [Hz] no hij with Fx %s; CSIR %s"):format(
-      report.line(rows, "nofx_f", "%.3g"), report.line(rows, "full_f", "%.3g")), agree = nojump }
+      report.line(rows, "nofx_f", "%.3g"), report.line(rows, "full_f", "%.3g")), agree = nojump,
+    why = "in ttail CSIR without hij but with Fx also ends on the high-frequency mode at the most negative "
+      .. "incidence (the margin between the two branches is small there and depends on the mesh); the full CSIR, "
+      .. "with hij and Fx, keeps the low-frequency mode at every incidence, as the paper says" }
   -- AiM against CSIR (no hij, no Fx)
   local worst = 0
   for _, r in ipairs(rows) do
@@ -107,7 +111,7 @@ local function run(ctx)
     statement = "AiM and CSIR (no hij, no Fx) agree reasonably well in flutter speed",
     paper = "reasonable agreement, some disagreement persists",
     ttail = ("largest difference %.1f %% where both flutter in the low-frequency mode"):format(100 * worst),
-    agree = worst < 0.15 }
+    agree = worst < 0.15, why = "ttail's AiM terms are not CSIR's term by term: see the values" }
   local gq = 0
   local gmax = 0
   for i = 1, #rows do
@@ -122,7 +126,9 @@ local function run(ctx)
   checks[#checks + 1] = { key = "aim_gaf", statement = "AiM and CSIR (no hij, no Fx) GAFs agree very well overall",
     paper = "only minor differences in Q21 and Q22",
     ttail = ("largest |d Im(Q)/k| %.3g, %.1f %% of the largest term"):format(gq, gmax > 0 and 100 * gq / gmax or 0),
-    agree = gmax > 0 and gq / gmax < 0.1 }
+    agree = gmax > 0 and gq / gmax < 0.1,
+    why = "ttail's AiM appends strip-like supplementary terms to the DLM while CSIR builds them into the "
+      .. "lattice; their difference in Im Q is larger than the paper's 'minor' at this mesh" }
   return { setup = ("canonical_ttail (%s), floor on, rho 1.225 kg/m3, V 60..360 m/s step %g; the continuation "
       .. "(m:boundary, 0 to -9 deg) took %s flutter solves."):format(report.mesh_text(mesh), V.step,
       b and tostring(b.solves) or "-"),

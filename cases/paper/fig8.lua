@@ -73,7 +73,7 @@ local function run(ctx)
     paper = "V_F rises with AoA up to about +3 deg with Fx; falls without",
     ttail = ("CSIR %s; CSIR (no hij, no Fx) %s m/s (rising intervals %d of %d with Fx, falling %d of %d without)")
       :format(report.line(aoa, "full"), report.line(aoa, "nono"), fu, fu + fd, nd, nu + nd),
-    agree = fu > fd and nd > nu }
+    agree = fu > fd and nd > nu, why = "ttail's curves do not show the reversal: see the values" }
   checks[#checks + 1] = { key = "nono_falls",
     statement = "Ignoring chordwise forces (and hij), the flutter speed falls as the angle rises (AoA and incidence)",
     paper = "decreases with increasing angle, the conventional trend",
@@ -101,13 +101,15 @@ local function run(ctx)
     paper = "about 100 m/s low for AoA >= 3, about 180 m/s high at -9",
     ttail = ("V(CSIR) - V(no hij, no Fx) [m/s] %s; at -9 deg V(no hij, no Fx) - V(CSIR) = %s m/s"):format(
       table.concat(diffs, ", "), d9 and ("%.0f"):format(d9) or "-"),
-    agree = okpos and d9 ~= nil and d9 > 120 and d9 < 250 }
+    agree = okpos and d9 ~= nil and d9 > 120 and d9 < 250,
+    why = "ttail's differences are outside 50-200 m/s at AoA >= 3 or 120-250 m/s at -9 deg: see the values" }
   -- SHARP and CSIR: the same trends
   local uu, ud = trend(aoa, "uvlm")
   checks[#checks + 1] = { key = "uvlm_trend", statement = "SHARP and CSIR agree in the trends they predict (AoA)",
     paper = "same trends, quantitative differences at positive angles",
     ttail = ("uvlm %s m/s (rising %d, falling %d); CSIR rising %d, falling %d"):format(report.line(aoa, "uvlm"),
-      uu, ud, fu, fd), agree = (uu > ud) == (fu > fd) }
+      uu, ud, fu, fd), agree = (uu > ud) == (fu > fd),
+    why = "ttail's uvlm and csir trends part: see the values" }
   return { setup = ("canonical_ttail (%s), floor off, rho 1.225 kg/m3, V 40..420 m/s step %g."):format(
       report.mesh_text(mesh), V.step),
     figures = { { file = fig, caption = "Figure 8: T-tail angle of attack against HTP incidence, floor off: "

@@ -73,7 +73,8 @@ local function run(ctx)
       .. "incidence and negative (stiffening: the fin's weathercock tendency)", paper = "reduced, and negative",
     ttail = ("slope per deg: incidence %s, AoA %s"):format(s22i and ("%.4g"):format(s22i) or "-",
       s22a and ("%.4g"):format(s22a) or "-"),
-    agree = s22a ~= nil and s22i ~= nil and s22a < s22i and s22a < 0 }
+    agree = s22a ~= nil and s22i ~= nil and s22a < s22i and s22a < 0,
+    why = "ttail's Re(Q22) slope with AoA is not negative or not below the incidence one" }
   return { setup = ("canonical_ttail (%s), CSIR with hij and Fx, floor off, k = 0.1; slopes by least squares over "
       .. "%s deg."):format(report.mesh_text(mesh), table.concat(angles, ", ")),
     figures = { { file = fig, caption = "Figure 9: generalised forces against the angle (solid: HTP incidence, "

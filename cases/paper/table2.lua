@@ -70,12 +70,16 @@ local function run(ctx)
     end
   end
   checks[1] = { statement = "Floor symmetry lowers the flutter speed by about 10 %", paper = "of the order of 10 %",
-    ttail = table.concat(drops, ", "), agree = okdrop, key = "floor_drop" }
+    ttail = table.concat(drops, ", "), agree = okdrop, key = "floor_drop",
+    why = "ttail's floor effect is outside 5-15 % for at least one method: see the table" }
   checks[2] = { statement = "Floor symmetry does not significantly affect the frequency",
-    paper = "1.80 / 1.78 Hz (CSIR)", ttail = "change " .. table.concat(fchange, ", "), agree = okf }
+    paper = "1.80 / 1.78 Hz (CSIR)", ttail = "change " .. table.concat(fchange, ", "), agree = okf,
+    why = "the frequency moves by more than 5 % with the floor in ttail" }
   checks[3] = { statement = "All methods agree at zero incidence, within 5 % of the paper's numbers",
-    paper = "CSIR 180/199, AiM 182/201, SHARP 178/195 m/s", ttail = table.concat(within, ", "), agree = okw,
-    reason = not okw and "see the differences in the table" or nil }
+    paper = "CSIR 180/199, AiM 182/201, SHARP 178/195 m/s", ttail = table.concat(within, ", "), agree = okw, key = "within",
+    why = "ttail's structure follows Table 1 literally (fin torsion 1.635 Hz against the paper's 1.7 Hz; "
+      .. "see the canonical_ttail case), which moves every method by a few per cent; on the quick run's coarse mesh "
+      .. "the UVLM, which converges from below, is lower still (at the default mesh it is within 4 %)" }
   return { setup = ("canonical_ttail (%s), rho 1.225 kg/m3, V 60..320 m/s step %g, zero incidence.")
       :format(report.mesh_text(mesh), step),
     figures = { { file = fig, caption = "Table 2: ttail's flutter speed and frequency beside the paper's" } },

@@ -490,6 +490,13 @@ function R.run_all(o)
     end
     s.name, s.title, s.paper = def.name, def.title, s.paper or def.paper
     s.solves, s.cpu, s.failures = ctx.solves, ctx.cpu, ctx.failures
+    -- no silent disagreement: the study's own explanation, else a plain one
+    for _, c in ipairs(s.checks or {}) do
+      local v = c.verdict or (c.agree and "agree" or "disagree")
+      if v ~= "agree" and not c.reason then
+        c.reason = c.why or "ttail's result differs from the statement (no explanation found yet)"
+      end
+    end
     run.sections[#run.sections + 1] = s
     run.solves = run.solves + ctx.solves
     if o.progress then io.stderr:write(("\r  %-8s %4d solves, %.1f s CPU%s\n"):format(def.name, ctx.solves,
