@@ -47,3 +47,7 @@ print(("sweep (%.2f deg): %d flutter solves, %.1f s CPU"):format(dp, #sweep, t_s
 print(("continuation:     %d flutter solves (%d full), %.1f s CPU"):format(b.solves, b.full_solves, t_cont))
 print(("largest difference %.3f %% (at %+.2f deg); switches in the sweep %d, found %d"):format(100 * worst,
   where or 0 / 0, nswitch, found))
+local sw = b.switches[1]
+print(("done when: the switch between -3 and -6 deg found: %s; within 0.5 %%: %s; at most half the solves: %s")
+  :format((found == nswitch and sw and sw.param < -3 and sw.param > -6) and "yes" or "NO",
+    worst <= 0.005 and "yes" or "NO", 2 * b.solves <= #sweep and "yes" or "NO"))
