@@ -435,6 +435,11 @@ function R.plot(r, opts)
       series_f[#series_f + 1] = { x = x, y = f, title = t, with = "linespoints" }
     end
   end
+  -- a log frequency axis when the branches are far apart (1.7 and 60 Hz)
+  local fmin, fmax = math.huge, 0
+  for _, q in ipairs(r.points) do fmin, fmax = math.min(fmin, q.frequency), math.max(fmax, q.frequency) end
+  local logy = opts.logy
+  if logy == nil then logy = fmax > 10 * fmin and fmin > 0 end
   local vlines, labels = {}, {}
   for _, sw in ipairs(r.switches) do
     vlines[#vlines + 1] = sw.param
@@ -447,7 +452,7 @@ function R.plot(r, opts)
     panels = {
       { xlabel = label, ylabel = "flutter speed [m/s]", series = series_v, vlines = vlines, labels = labels },
       { xlabel = label, ylabel = "flutter frequency [Hz]", series = series_f, vlines = vlines,
-        logy = opts.logy },
+        logy = logy },
     },
   }
 end
