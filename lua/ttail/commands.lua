@@ -360,15 +360,39 @@ local function session_snapshot(param)
   return function() set(param, v) end
 end
 
--- m:flutter{} on model mv, as nil, message on any failure.
-local function flutter_of(mv)
-  local ok, r, err = pcall(mv.flutter, mv, {})
+-- m:flutter(opts or {}) on model mv, as nil, message on any failure.
+local function flutter_of(mv, opts)
+  local ok, r, err = pcall(mv.flutter, mv, opts or {})
   if not ok then return nil, r end
   return r, err
 end
 
+-- incidence and aoa by flutter-boundary continuation (m:boundary): the
+-- critical branch followed and every switch of the critical mode located;
+-- a value inside a switch bracket or a stable stretch is solved on its own.
+local function boundary_points(m, param, values)
+  local out = { param = param, values = values, speed = {}, frequency = {}, mode = {}, results = {} }
+  local ok, b, err = pcall(m.boundary, m, { param = param, from = values[1], to = values[#values],
+    step = #values > 1 and values[2] - values[1] or nil })
+  if not ok then fail("sweep: %s", plain(b)) end
+  if not b then fail("sweep: %s", plain(err)) end
+  out.boundary = b
+  for i, v in ipairs(values) do
+    local sp, f, mode = b:at(v)
+    if not sp or i == 1 then
+      local r, e = flutter_of(m, { [param] = v })
+      if not r then fail("sweep: %s = %g: %s", param, v, plain(e)) end
+      out.results[#out.results + 1] = r
+      sp, f, mode = r.speed or 0 / 0, r.frequency or 0 / 0, r.mode
+    end
+    out.speed[i], out.frequency[i], out.mode[i] = sp, f, mode
+  end
+  return out
+end
+
 function C.sweep(param, values)
   local m = model("sweep")
+  if (param == "incidence" or param == "aoa") and #values > 2 then return boundary_points(m, param, values) end
   local is_session = false
   for _, p in ipairs(sweep_params) do is_session = is_session or p == param end
   local case, copts = ttail.options.case, ttail.options.case_options or {}
@@ -420,6 +444,14 @@ local function sweep_cmd(param, from, to, step)
     else
       print(("  %10g %11s %10s %5s"):format(v, "none", "-", "-"))
     end
+  end
+  local b = sw.boundary
+  if b then
+    for _, w in ipairs(b.switches) do
+      print(("  critical mode %d -> %d at %s = %.4g (%.5g -> %.5g m/s)"):format(w.from_mode or 0,
+        w.to_mode or 0, param, w.param, w.from_speed or 0 / 0, w.to_speed or 0 / 0))
+    end
+    print(("  (flutter-boundary continuation: %d flutter solves)"):format(b.solves))
   end
 end
 
@@ -685,7 +717,10 @@ C.list = {
   { name = "sweep", abbrev = "sw", arg = "PARAM FROM TO STEP", min = 4, max = 4, complete = "params",
     help = "flutter speed and frequency over a parameter: a table, kept in sw for plot sweep",
     doc = "PARAM is incidence, aoa, mach, rho, altitude or a numeric option of the current case "
-      .. "(the case is then loaded again at each point). The session is restored afterwards.",
+      .. "(the case is then loaded again at each point). The session is restored afterwards. "
+      .. "Incidence and aoa are traced by flutter-boundary continuation (m:boundary), which follows "
+      .. "the critical branch and prints every switch of the critical mode; the table gives the "
+      .. "boundary at the values asked for.",
     lua = "for v = FROM, TO, STEP do ttail.options.PARAM = v print(m:flutter{}.speed) end",
     run = sweep_cmd },
   { name = "gaf", abbrev = "g", arg = "K", min = 1,
