@@ -46,7 +46,8 @@ cases.list = {
   { "ttail_mach05_quartic", function()
     return gafs(tt(), { k = { 0.1, 0.8 }, nmodes = 4, floor = true, mach = 0.5, scheme = "quartic" }) end },
   { "ttail_incidence_aoa", function()
-    return gafs(tt(), { k = { 0.2 }, nmodes = 4, floor = true, incidence = { htp = 2 }, aoa = 1.5 }) end },
+    return gafs(tt(), { k = { 0.2 }, nmodes = 4, floor = true, incidence = { htp = 2 }, aoa = 1.5,
+      junction = "extend" }) end },
   { "ar2_wing_gaf", function() return gafs(ar2(20, 8), { k = { 0.1, 0.5, 2.0 }, nmodes = 6 }) end },
   { "ar2_half_sym", function()
     local m = ttail.model{ bref = 0.5 }
