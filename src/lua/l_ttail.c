@@ -128,6 +128,7 @@ int luaopen_ttail(lua_State *L)
     tt_l_model_open(L, mod);
     tt_l_flutter_open(L, mod);
     tt_l_bdf_open(L, mod);
+    tt_l_proc_open(L, mod);
 
     const struct tt_embedded *init = find_embedded("ttail.init");
     if (init) {

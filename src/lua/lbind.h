@@ -15,6 +15,7 @@ void tt_l_plot_open(lua_State *L, int mod);      /* ttail.plot                  
 void tt_l_model_open(lua_State *L, int mod);     /* ttail.model                  (l_model.c) */
 void tt_l_flutter_open(lua_State *L, int mod);   /* ttail.flutter, ttail.theodorsen (l_flutter.c) */
 void tt_l_bdf_open(lua_State *L, int mod);       /* ttail.read_bdf, m:write_bdf (l_bdf.c) */
+void tt_l_proc_open(lua_State *L, int mod);      /* ttail.study: processes    (l_proc.c) */
 
 void tt_l_struct_methods(lua_State *L);          /* m:beam, m:mass, m:clamp, m:modes (l_struct.c) */
 void tt_l_aero_methods(lua_State *L);            /* m:surface, m:steady, m:boxes, m:aic, m:gaf (l_aero.c) */
