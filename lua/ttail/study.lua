@@ -849,6 +849,7 @@ end
 
 -- ---- Shards ------------------------------------------------------------
 
+local mfail
 local function split_header(text, path)
   local lines = {}
   local pos = 1
@@ -858,9 +859,9 @@ local function split_header(text, path)
     lines[#lines + 1] = text:sub(pos, nl)
     pos = nl + 1
   end
-  if lines[1] ~= FORMAT .. "\n" or #lines ~= 4 then fail("--merge: %s is not a study shard", path) end
+  if lines[1] ~= FORMAT .. "\n" or #lines ~= 4 then mfail("%s is not a study shard", path) end
   local i, n = lines[4]:match("^# shard: (%d+)/(%d+)\n$")
-  if not i then fail("--merge: %s is not a study shard (no shard line)", path) end
+  if not i then mfail("%s is not a study shard (no shard line)", path) end
   return lines[1] .. lines[2] .. lines[3], tonumber(i), tonumber(n), tonumber(lines[3]:match("(%d+)")), pos
 end
 
@@ -870,23 +871,25 @@ local function list_ids(ids, max)
   return table.concat(t, ", ") .. (#ids > max and (", ... (%d in all)"):format(#ids) or "")
 end
 
+function mfail(fmt, ...) error("--merge: " .. fmt:format(...), 0) end
+
 --- S.merge(dir [, out]) -> out, points: the shard files of dir (*.csv)
 --- into one CSV sorted by point id; every point exactly once.
 function S.merge(dir, out)
-  if type(dir) ~= "string" then fail("--merge: DIR must be a directory") end
+  if type(dir) ~= "string" then mfail("DIR must be a directory") end
   dir = dir:gsub("/+$", "")
   out = out or (dir:gsub("%.shards$", "")) .. ".csv"
   local names, err = proc.dir(dir)
-  if not names then fail("--merge: %s", err) end
+  if not names then mfail("%s", err) end
   local header, cols, total, nshards
   local rows, from, shards = {}, {}, {}
   for _, name in ipairs(names) do
     if name:match("%.csv$") then
       local path = dir .. "/" .. name
-      local text = read_all(path) or fail("--merge: cannot read %s", path)
+      local text = read_all(path) or mfail("cannot read %s", path)
       local h, i, n, points, pos = split_header(text, path)
       if header and (h ~= header or n ~= nshards) then
-        fail("--merge: %s is a shard of another study or split (its header differs from %s's)", path, shards[1])
+        mfail("%s is a shard of another study or split (its header differs from %s's)", path, shards[1])
       end
       header, nshards, total = h, n, points
       shards[#shards + 1] = name
@@ -894,22 +897,22 @@ function S.merge(dir, out)
       local nl = body:find("\n", 1, true)
       if nl then
         local c = body:sub(1, nl)
-        if cols and c ~= cols then fail("--merge: %s has other columns than %s", path, shards[1]) end
+        if cols and c ~= cols then mfail("%s has other columns than %s", path, shards[1]) end
         cols = c
         for line in body:sub(nl + 1):gmatch("([^\n]*)\n") do
           local id = math.tointeger(tonumber(line:match("^(%d+),")))
-          if not id or id < 1 or id > total then fail("--merge: %s: a line is not a row: %s", path, line:sub(1, 60)) end
-          if rows[id] then fail("--merge: point %d is in both %s and %s", id, from[id], name) end
+          if not id or id < 1 or id > total then mfail("%s: a line is not a row: %s", path, line:sub(1, 60)) end
+          if rows[id] then mfail("point %d is in both %s and %s", id, from[id], name) end
           rows[id], from[id] = line, name
         end
       end
     end
   end
-  if not header then fail("--merge: no shard files (*.csv) in %s", dir) end
+  if not header then mfail("no shard files (*.csv) in %s", dir) end
   local missing = {}
   for id = 1, total do if not rows[id] then missing[#missing + 1] = id end end
   if #missing > 0 then
-    fail("--merge: %d of %d points missing in %s: %s", #missing, total, dir, list_ids(missing, 20))
+    mfail("%d of %d points missing in %s: %s", #missing, total, dir, list_ids(missing, 20))
   end
   local text = header .. cols .. table.concat(rows, "\n", 1, total) .. (total > 0 and "\n" or "")
   write_atomic(out, text)

@@ -16,8 +16,9 @@ enum { EXIT_USAGE = 2 };
 
 static void usage(FILE *f)
 {
-    fprintf(f, "usage: %s [-i] [-e CHUNK]... [FILE.lua [ARGS...]]\n"
-               "       %s --version | --help\n", tt_progname, tt_progname);
+    fprintf(f, "usage: %s [-i] [-e CHUNK]... [--shard I/N] [FILE.lua [ARGS...]]\n"
+               "       %s --merge DIR [OUT.csv]\n"
+               "       %s --version | --help\n", tt_progname, tt_progname, tt_progname);
 }
 
 static void help(void)
@@ -27,6 +28,8 @@ static void help(void)
            "Without FILE, read Lua from stdin: the REPL on a terminal, a script otherwise.\n"
            "  -e CHUNK    run CHUNK (repeatable; in order, before FILE or the REPL)\n"
            "  -i          enter the REPL after FILE and the -e chunks\n"
+           "  --shard I/N the studies of FILE run only the points with (id - 1) mod N = I\n"
+           "  --merge DIR merge the study shards in DIR into one CSV (OUT.csv, default DIR.csv)\n"
            "  -v, --version  print the version\n"
            "  -h, --help  print this help\n"
            "  --          end of options; the next argument is FILE\n"
@@ -75,6 +78,7 @@ static void set_arg(lua_State *L, char **argv, int argc, int script)
 struct cmdline {
     int interactive, version, help, has_e;
     int script;             /* index of FILE in argv, 0 for none */
+    const char *shard, *merge, *merge_out;   /* ttail.study (lua/ttail/study.lua) */
 };
 
 /* Returns 0, or prints the problem with the usage and returns EXIT_USAGE. */
@@ -92,6 +96,21 @@ static int parse(int argc, char **argv, struct cmdline *c)
                 return EXIT_USAGE;
             }
             c->has_e = 1;
+        } else if (strcmp(a, "--shard") == 0 || strcmp(a, "--merge") == 0) {
+            if (++i >= argc) {
+                fprintf(stderr, "%s: option '%s' needs an argument\n", tt_progname, a);
+                usage(stderr);
+                return EXIT_USAGE;
+            }
+            if (a[2] == 's') { c->shard = argv[i]; continue; }
+            c->merge = argv[i];
+            c->merge_out = i + 1 < argc ? argv[++i] : NULL;
+            if (i + 1 < argc) {
+                fprintf(stderr, "%s: --merge takes DIR and an optional OUT.csv\n", tt_progname);
+                usage(stderr);
+                return EXIT_USAGE;
+            }
+            return 0;
         } else if (strcmp(a, "-i") == 0) {
             c->interactive = 1;
         } else if (strcmp(a, "-v") == 0 || strcmp(a, "--version") == 0) {
@@ -120,6 +139,21 @@ static int run_e(lua_State *L, int argc, char **argv, int script)
     return 0;
 }
 
+/* ttail.study's FN(ARGS) for --shard and --merge; LUA_OK or the status. */
+static int study_call(lua_State *L, const char *fn, const char *a, const char *b)
+{
+    lua_getglobal(L, "require");
+    lua_pushstring(L, "ttail.study");
+    int status = tt_repl_docall(L, 1, 1, 0);
+    if (status != LUA_OK) return tt_repl_report(L, status);
+    lua_getfield(L, -1, fn);
+    lua_remove(L, -2);
+    lua_pushstring(L, a);
+    if (b) lua_pushstring(L, b);
+    else lua_pushnil(L);
+    return tt_repl_report(L, tt_repl_docall(L, 2, 0, 0));
+}
+
 static int pmain(lua_State *L)
 {
     int argc = (int)lua_tointeger(L, 1);
@@ -135,6 +169,14 @@ static int pmain(lua_State *L)
     luaL_openlibs(L);
     luaL_requiref(L, "ttail", luaopen_ttail, 1);
     lua_pop(L, 1);
+    if (c.merge) {
+        lua_pushinteger(L, study_call(L, "merge", c.merge, c.merge_out) == LUA_OK ? 0 : 1);
+        return 1;
+    }
+    if (c.shard && study_call(L, "set_shard", c.shard, NULL) != LUA_OK) {
+        lua_pushinteger(L, EXIT_USAGE);
+        return 1;
+    }
     set_arg(L, argv, argc, c.script);
     rc = run_e(L, argc, argv, c.script);
     if (rc == 0 && c.script) {
