@@ -809,6 +809,7 @@ function methods:run(o)
   local done, colline = open_results(path, header, mine)
   local st = { path = path, done = done, workers = {}, pending = {}, lost = {}, failed = 0, ran = 0,
     fsync = o.fsync ~= false, show = o.progress ~= false and proc.isatty(2), t0 = proc.now(), last = 0 }
+  local cpu_self, cpu_kids = proc.cputime()
   if colline then
     st.cols = columns_of(self, colline)
     if not st.cols then fail("%s: the column line does not match this study", path) end
@@ -836,9 +837,11 @@ function methods:run(o)
   end
   progress(self, st, true)
   local seconds = proc.now() - st.t0
+  local cpu_self2, cpu_kids2 = proc.cputime()
   if st.ndone == st.npoints then finish(self, st, header) end
   local summary = { output = path, points = st.npoints, done = st.ndone, ran = st.ran, failed = st.failed,
-    lost = st.lost, seconds = seconds, rate = seconds > 0 and st.ran / seconds or 0, workers = nworkers }
+    lost = st.lost, seconds = seconds,
+    cpu = cpu_self2 - cpu_self + cpu_kids2 - cpu_kids, rate = seconds > 0 and st.ran / seconds or 0, workers = nworkers }
   if #st.lost > 0 then
     table.sort(st.lost)
     fail("%d point%s not done (%s): run the study again to resume", #st.lost, #st.lost > 1 and "s" or "",

@@ -13,6 +13,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/resource.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <time.h>
@@ -306,10 +307,18 @@ static int p_getcwd(lua_State *L)
     return 1;
 }
 
-static int p_getpid(lua_State *L)
+/* cputime() -> user + system CPU seconds of this process, and of its
+ * children that have been waited for (the workers, for benchmarks). */
+static int p_cputime(lua_State *L)
 {
-    lua_pushinteger(L, getpid());
-    return 1;
+    struct rusage self, kids;
+    getrusage(RUSAGE_SELF, &self);
+    getrusage(RUSAGE_CHILDREN, &kids);
+#define SECONDS(t) ((double)(t).tv_sec + 1e-6 * (double)(t).tv_usec)
+    lua_pushnumber(L, SECONDS(self.ru_utime) + SECONDS(self.ru_stime));
+    lua_pushnumber(L, SECONDS(kids.ru_utime) + SECONDS(kids.ru_stime));
+#undef SECONDS
+    return 2;
 }
 
 void tt_l_proc_open(lua_State *L, int mod)
@@ -321,7 +330,7 @@ void tt_l_proc_open(lua_State *L, int mod)
         { "now", p_now }, { "open_append", p_open_append }, { "fsync", p_fsync },
         { "syncdir", p_syncdir }, { "truncate", p_truncate }, { "dir", p_dir },
         { "mkdir", p_mkdir }, { "realpath", p_realpath }, { "getcwd", p_getcwd },
-        { "getpid", p_getpid }, { NULL, NULL } };
+        { "cputime", p_cputime }, { NULL, NULL } };
     /* lua/ttail/study.lua: attach(mod, proc, study metatable, model metatable) */
     tt_l_require(L, "ttail.study");
     lua_getfield(L, -1, "attach");
