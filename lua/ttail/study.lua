@@ -88,6 +88,7 @@ local function write_atomic(path, text)
   local fd = assert(proc.open_append(tmp))
   local ok, err = proc.write(fd, text)
   if ok then ok, err = proc.fsync(fd) end
+  if ok then proc.fsync(fd) end
   proc.close(fd)
   if not ok then os.remove(tmp); fail("%s: %s", tmp, err) end
   local r, e = os.rename(tmp, path)
@@ -609,9 +610,15 @@ local function row_line(s, st, id, msg)
   return table.concat(f, ",")
 end
 
+-- One write() per row: a crash of the program can cut only the line being
+-- written. fsync (for a crash of the machine) at most every st.sync
+-- seconds, since on a disk it can cost more than a fast point.
 local function append(st, text)
   local ok, err = proc.write(st.fd, text)
-  if ok and st.fsync then ok, err = proc.fsync(st.fd) end
+  if ok and proc.now() - st.synced >= st.sync then
+    ok, err = proc.fsync(st.fd)
+    st.synced = proc.now()
+  end
   if not ok then fail("%s: %s", st.path, err) end
 end
 
@@ -779,6 +786,15 @@ local function finish(s, st, header)
   if read_all(st.path) ~= text then write_atomic(st.path, text) end
 end
 
+local function sync_interval(f)
+  if f == nil then return 1 end
+  if f == true then return 0 elseif f == false then return math.huge end
+  if type(f) ~= "number" or not (f >= 0) then
+    fail("s:run: fsync must be true, false or seconds between syncs")
+  end
+  return f
+end
+
 local function default_workers(s)
   local env = math.tointeger(tonumber(os.getenv("TTAIL_WORKERS") or ""))
   return s.def.workers or (env and env >= 1 and env) or proc.ncpu()
@@ -808,7 +824,7 @@ function methods:run(o)
   local header = shard_header(self, shard)
   local done, colline = open_results(path, header, mine)
   local st = { path = path, done = done, workers = {}, pending = {}, lost = {}, failed = 0, ran = 0,
-    fsync = o.fsync ~= false, show = o.progress ~= false and proc.isatty(2), t0 = proc.now(), last = 0 }
+    sync = sync_interval(o.fsync), synced = -math.huge, show = o.progress ~= false and proc.isatty(2), t0 = proc.now(), last = 0 }
   local cpu_self, cpu_kids = proc.cputime()
   if colline then
     st.cols = columns_of(self, colline)
@@ -833,6 +849,7 @@ function methods:run(o)
   proc.close(fd)
   if not ok then
     if st.show then io.stderr:write("\n") end
+    if tostring(e):match("interrupted$") then e = "interrupted" end
     error(e, 0)
   end
   progress(self, st, true)
