@@ -858,7 +858,7 @@ function methods:run(o)
   if st.ndone == st.npoints then finish(self, st, header) end
   local summary = { output = path, points = st.npoints, done = st.ndone, ran = st.ran, failed = st.failed,
     lost = st.lost, seconds = seconds,
-    cpu = cpu_self2 - cpu_self + cpu_kids2 - cpu_kids, rate = seconds > 0 and st.ran / seconds or 0, workers = nworkers }
+    cpu = cpu_self2 - cpu_self + cpu_kids2 - cpu_kids, cpu_parent = cpu_self2 - cpu_self, rate = seconds > 0 and st.ran / seconds or 0, workers = nworkers }
   if #st.lost > 0 then
     table.sort(st.lost)
     fail("%d point%s not done (%s): run the study again to resume", #st.lost, #st.lost > 1 and "s" or "",

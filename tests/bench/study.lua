@@ -32,8 +32,8 @@ for _, w in ipairs { 1, 2 } do
   csv[w] = f:read("a")
   f:close()
   os.remove(out)
-  print(("%d worker%s: %d points in %.2f s wall: %.1f points/s; %.2f ms CPU per point (load before: %s)")
-    :format(w, w > 1 and "s" or " ", r.ran, r.seconds, r.rate, 1e3 * r.cpu / r.ran, load))
+  print(("%d worker%s: %d points in %.2f s wall: %.1f points/s; CPU per point %.2f ms, %.3f ms of it in the parent (load before: %s)")
+    :format(w, w > 1 and "s" or " ", r.ran, r.seconds, r.rate, 1e3 * r.cpu / r.ran, 1e3 * r.cpu_parent / r.ran, load))
 end
 os.remove(tmp)
 local speedup = rates[2] / rates[1]
