@@ -591,7 +591,7 @@ local function sorted_lines(done)
   table.sort(ids)
   local lines = {}
   for i, id in ipairs(ids) do lines[i] = done[id] end
-  return lines, ids
+  return lines
 end
 
 -- ---- The run -----------------------------------------------------------
