@@ -1,7 +1,8 @@
 # ttail.study after a crash: a run whose parent is killed with SIGKILL
 # halfway leaves no worker behind and resumes to the serial CSV; a worker
 # killed mid-run is reported with its point, the run goes on, names the
-# point it lost and exits 1, and running it again gives the serial CSV.
+# point it lost and exits 1, and running it again gives the serial CSV;
+# Ctrl-C stops the workers, and the run again gives the serial CSV too.
 . "$top_srcdir/tests/tap.sh"
 T=${TTAIL:-./ttail}
 tmp=$(mktemp -d "${TMPDIR:-/tmp}/ttail-studykill.XXXXXX")
@@ -62,4 +63,13 @@ like "$(cat err)" "1 point not done ([0-9]*): run the study again to resume" "th
 is "$(rows b.csv)" 35 "the run went on: 35 rows"
 "$T" s.lua b.csv 1; ok $? "running it again succeeds"
 cmp -s b.csv ref.csv; ok $? "a worker killed, the run again: the serial CSV"
+"$T" s.lua c.csv 2 2> err & parent=$!
+wait_rows c.csv 6
+workers=$(ps -o pid= --ppid "$parent")
+kill -INT "$parent"
+wait "$parent"; rc=$?
+like "$rc:$(head -n 1 err)" "^1:ttail: interrupted$" "Ctrl-C (SIGINT to the parent): exit 1, interrupted"
+gone $workers; ok $? "the workers are stopped"
+"$T" s.lua c.csv 2; ok $? "the run again succeeds"
+cmp -s c.csv ref.csv; ok $? "interrupted, the run again: the serial CSV"
 tap_done

@@ -717,10 +717,10 @@ local function spawn(s, st, slot)
   st.workers[slot] = { pid = pid, tw = tw, rr = rr, buf = "", slot = slot }
 end
 
-local function stop_workers(st, signal)
+local function stop_workers(st, terminate)
   for _, w in pairs(st.workers) do
     proc.close(w.tw)
-    if signal then proc.kill(w.pid, signal) end
+    if terminate then proc.kill(w.pid) end
   end
   for slot, w in pairs(st.workers) do
     proc.close(w.rr)
@@ -841,7 +841,7 @@ function methods:run(o)
   if not fd then fail("%s", err) end
   st.fd = fd
   local ok, e = pcall(drive, self, st, todo, math.min(nworkers, math.max(#todo, 1)))
-  stop_workers(st, not ok and "TERM" or nil)
+  stop_workers(st, not ok)
   if ok and #st.pending > 0 then
     st.cols = st.cols or {}
     ok, e = pcall(write_rows, self, st, {})

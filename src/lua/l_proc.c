@@ -162,13 +162,11 @@ static int p_waitpid(lua_State *L)
     return 3;
 }
 
+/* kill(pid): SIGTERM, to stop the workers of an interrupted run. */
 static int p_kill(lua_State *L)
 {
-    static const char *const names[] = { "TERM", "KILL", "INT", NULL };
-    static const int sigs[] = { SIGTERM, SIGKILL, SIGINT };
     pid_t pid = (pid_t)luaL_checkinteger(L, 1);
-    int s = luaL_checkoption(L, 2, "TERM", names);
-    lua_pushboolean(L, pid > 0 && kill(pid, sigs[s]) == 0);
+    lua_pushboolean(L, pid > 0 && kill(pid, SIGTERM) == 0);
     return 1;
 }
 
