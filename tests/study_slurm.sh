@@ -111,9 +111,9 @@ jobs=$(sh "$submit" 2>&1); rc=$?
 is "$rc" 0 "the array and its merge are submitted"
 echo "$jobs" | sed 's/^/# job /'
 merge=$(echo "$jobs" | tail -n 1)
-# until the merge job has left the queue (at most 90 s)
+# until the merge job has left the queue (at most 60 s)
 i=0
-while [ -n "$(squeue -h -j "$merge" 2>/dev/null)" ] && [ $i -lt 450 ]; do sleep 0.2; i=$((i + 1)); done
+while [ -n "$(squeue -h -j "$merge" 2>/dev/null)" ] && [ $i -lt 300 ]; do sleep 0.2; i=$((i + 1)); done
 [ -z "$(squeue -h 2>/dev/null)" ]; ok $? "the jobs ran to their end"
 is "$(ls arr.shards | grep -c 'csv$')" 3 "3 shard files"
 cmp -s arr.csv serial.csv; ok $? "the job array, merged: the serial CSV"
