@@ -24,13 +24,17 @@
 -- Options (the `...` table): fin_elements (12); htp = "lumped" (default) or
 -- "beam" (the HTP as a rigid beam of 8 elements: an independent check);
 -- nchord (8 boxes per chord), nspan (12 fin strips), htp_nspan (24 HTP
--- strips). This default mesh comes from the convergence studies: the
+-- strips); htp_yaw = "full" (default: the yaw inertia of the HTP strips
+-- includes their chordwise part, 8 kg m x 8 m) or "roll" (the yaw inertia
+-- reduced to its roll part, as SHARPy's Ttail_canonical has it: sectional
+-- inertia diag(8, 0.01, 0.01) kg m; fin torsion then 1.669 Hz, for the
+-- comparison with tests/uvlm_sharpy.lua). This default mesh comes from the convergence studies: the
 -- standard DLM is within 2 % of a mesh twice as fine (200.8 m/s floor off,
 -- 182.2 m/s floor on), and the UVLM with exact wake convection is within
 -- 1 % of its extrapolated limit at 8 chordwise boxes (202.6 and 184.3 m/s;
 -- tests/bench/uvlm_convergence.lua).
 local known = { fin_elements = "integer",
-  htp = { "lumped", "beam" }, nspan = "integer", nchord = "integer", htp_nspan = "integer" }
+  htp = { "lumped", "beam" }, htp_yaw = { "full", "roll" }, nspan = "integer", nchord = "integer", htp_nspan = "integer" }
 local opts = ttail.case_opts("canonical_ttail", ..., known)
 
 local chord, height, semispan = 2.0, 6.0, 4.0
@@ -52,6 +56,7 @@ if htp == "lumped" then
   local Ixx = mass * span ^ 3 / 12                -- roll: about x through the EA
   local Iyy = inertia * span                      -- pitch: the strips' torsion
   local Izz = Ixx + inertia * span                -- yaw: roll part + chordwise inertia
+  if opts.htp_yaw == "roll" then Izz = Ixx end
   -- Shift pitch and yaw to the cg (parallel axes, offset cg along x).
   m:mass { at = "fin.tip", mass = M, cg = { cg, 0, 0 },
     inertia = { Ixx, Iyy - M * cg ^ 2, Izz - M * cg ^ 2 } }

@@ -43,7 +43,9 @@ const tt_surface *tt_aero_surface(const tt_aero *a, int i);
 /* Index of the surface called name, -1 when there is none. */
 int tt_aero_find(const tt_aero *a, const char *name);
 /* Rotates the n points p in place by the incidence inc [deg] of surface s:
- * about its own spanwise axis le[0]->le[1] through its pivot, positive
+ * about its spanwise axis le[0]->le[1] with the x component removed (the
+ * hinge normal to the free stream, so swept halves turn together) through
+ * its pivot, positive
  * moving the trailing edge against the normal (nose up for a wing defined
  * left to right). The boxes and the UVLM lattice both incline with it. */
 void tt_surface_incline(const tt_surface *s, double inc, double (*p)[3], int n);

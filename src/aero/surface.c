@@ -284,6 +284,10 @@ void tt_surface_incline(const tt_surface *s, double inc, double (*p)[3], int n)
 {
     double ax[3], R[3][3];
     tt_v3_sub(s->le[1], s->le[0], ax);
+    /* the hinge of an all-moving surface is normal to the free stream: a
+     * swept surface turns about its span's projection on the y-z plane, so
+     * the two swept halves of one tailplane turn as one body */
+    if (hypot(ax[1], ax[2]) > 1e-9 * tt_v3_norm(ax)) ax[0] = 0;
     unit(ax);
     rotmat(ax, inc * DEG, R);
     for (int i = 0; i < n; i++) rotate(p[i], R, s->pivot);

@@ -174,6 +174,10 @@ static int result_index(lua_State *L)
         lua_setfield(L, -3, k);
         return 1;
     }
+    /* fields a method added to the cache table (the uvlm's CL, incidence, ...) */
+    lua_getiuservalue(L, 1, 1);
+    if (lua_getfield(L, -1, k) != LUA_TNIL) return 1;
+    lua_pop(L, 2);
     return result_method(L);
 }
 

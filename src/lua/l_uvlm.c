@@ -21,17 +21,36 @@
 static const char *const common_opts[] = {
     "method", "solver", "V", "rho", "altitude", "mach", "nmodes", "damping", "damping_as", "floor",
     "quadratic", "chordwise", "incidence", "aoa", "wake", "convection", "order", "newmark", "core",
-    "vtol", "progress", "k", "kref", "interp", "nk", "scheme", "sym", NULL };
+    "junction", "junction_core", "vtol", "progress", "k", "kref", "interp", "nk", "scheme", "sym", NULL };
 /* m:flutter's DLM-only options, rejected by name */
 static const char *const dlm_only[] = { "kref", "interp", "nk", "scheme", "sym", NULL };
 
 typedef struct {
     tt_uvlm_opts o;
-    int nmodes;
+    int nmodes, progress;
     double *inc;            /* per surface, anchored as userdata on the stack */
     double rho, vtol;
     tt_flutter_damping damp;
 } uvlm_args;
+
+static const char *const junctions[] = { "flat", "extend", "exact", NULL };
+static const tt_uvlm_junction junction_models[] = { TT_UVLM_JFLAT, TT_UVLM_JEXTEND, TT_UVLM_JEXACT };
+
+/* junction (the session's, else the default of tt_uvlm_opts_init) and
+ * junction_core. */
+static void read_junction(lua_State *L, int idx, const char *func, tt_uvlm_opts *o)
+{
+    int def = 0;
+    while (junction_models[def] != o->junction) def++;
+    const char *session = tt_l_option_str(L, "junction");
+    for (int i = 0; session && junctions[i]; i++)
+        if (!strcmp(session, junctions[i])) def = i;
+    o->junction = junction_models[tt_l_optchoice(L, idx, func, "junction", junctions, def)];
+    o->junction_core = tt_l_optnum(L, idx, func, "junction_core", o->junction_core);
+    if (!(o->junction_core > 0 && o->junction_core <= 1))
+        tt_l_error(L, "%s: option 'junction_core' must be in (0, 1] junction gaps (got %g)", func,
+                   o->junction_core);
+}
 
 /* The UVLM's options; with_k for m:gaf, which takes the option k. The
  * damping is read before anything is allocated, applied once the modes are
@@ -82,8 +101,8 @@ static void read_args(lua_State *L, int idx, const char *func, uvlm_args *a,
     a->rho = tt_l_flutter_density(L, idx, func, 1.225);
     a->vtol = tt_l_optnum(L, idx, func, "vtol", 1e-6);
     if (!(a->vtol > 0 && a->vtol < 0.1)) luaL_error(L, "%s: option 'vtol' must be in (0, 0.1)", func);
-    /* the sweep takes seconds, so there is no progress output to switch */
-    (void)tt_l_optbool(L, idx, func, "progress", 0);
+    a->progress = tt_l_optbool(L, idx, func, "progress", 1);
+    read_junction(L, idx, func, &a->o);
     tt_l_flutter_solver(L, idx, func, 1u << TT_SOLVER_EIG);
     a->inc = tt_l_incidence(L, idx, func, 1);
     tt_l_flutter_damping(L, idx, func, &a->damp);
@@ -122,6 +141,49 @@ static void mesh_text(const tt_uvlm_lattice *lat, const tt_uvlm_opts *o, char *b
     if (used < n) snprintf(buf + used, n - used, "; wake %g chords", o->wake);
 }
 
+/* "htp=3" for the surfaces at a non-zero incidence, "0" for none. */
+static void incidence_text(const tt_uvlm_lattice *lat, const double *inc, char *buf, size_t n)
+{
+    size_t used = 0;
+    buf[0] = 0;
+    for (int s = 0; inc && s < lat->nsurf && used < n; s++)
+        if (inc[s] != 0)
+            used += (size_t)snprintf(buf + used, n - used, "%s%s=%g", used ? "," : "", lat->s[s].name, inc[s]);
+    if (!used) snprintf(buf, n, "0");
+}
+
+/* r.CL, r.CL_htp, r.incidence, r.aoa and r.junction into the result's
+ * field table (the result at -1). */
+static void set_steady_fields(lua_State *L, const tt_uvlm_model *um, const uvlm_args *a)
+{
+    const tt_uvlm_lattice *lat = um->lat;
+    double *cl = malloc(sizeof(double) * (size_t)lat->nsurf), clp;
+    if (!cl) luaL_error(L, "m:flutter: out of memory");
+    tt_uvlm_steady_cl(lat, um->sys->st, cl, &clp);
+    lua_getiuservalue(L, -1, 1);
+    lua_createtable(L, 0, lat->nsurf);
+    for (int s = 0; s < lat->nsurf; s++) {
+        lua_pushnumber(L, cl[s]);
+        lua_setfield(L, -2, lat->s[s].name);
+    }
+    free(cl);
+    lua_setfield(L, -2, "CL");
+    if (isnan(clp)) lua_pushnil(L); else lua_pushnumber(L, clp);
+    lua_setfield(L, -2, "CL_htp");
+    lua_createtable(L, 0, lat->nsurf);
+    for (int s = 0; s < lat->nsurf; s++)
+        if (lat->s[s].pivot) {
+            lua_pushnumber(L, a->inc ? a->inc[s] : 0.0);
+            lua_setfield(L, -2, lat->s[s].name);
+        }
+    lua_setfield(L, -2, "incidence");
+    lua_pushnumber(L, a->o.aoa);
+    lua_setfield(L, -2, "aoa");
+    lua_pushstring(L, junctions[a->o.junction]);
+    lua_setfield(L, -2, "junction");
+    lua_pop(L, 1);
+}
+
 int tt_l_flutter_uvlm(lua_State *L)
 {
     const char *func = "m:flutter";
@@ -134,19 +196,30 @@ int tt_l_flutter_uvlm(lua_State *L)
     tt_err err;
     tt_err_clear(&err);
     double bref = tt_l_checkmodel(L, 1)->bref;
+    tt_l_progress ps;
+    a.o.progress = tt_l_progress_start(&ps, func, a.progress);
     tt_uvlm_model *um = build(L, func, &a, 0, &err);
-    if (!um) return tt_l_fail(L, func, &err);
     tt_flutter_result *r = NULL;
-    int rc = tt_uvlm_flutter(um->sys, V, nV, a.rho, bref, a.vtol, &r, &err);
+    int rc = um ? tt_uvlm_flutter(um->sys, V, nV, a.rho, bref, a.vtol, &r, &err) : err.code;
+    tt_l_progress_end(&ps);
+    if (!um) return tt_l_fail(L, func, &err);
     if (!rc) {
-        snprintf(r->toggles, sizeof r->toggles, "floor=%s quadratic=%s chordwise=%s convection=%s",
+        char inc[64];
+        incidence_text(um->lat, a.inc, inc, sizeof inc);
+        snprintf(r->toggles, sizeof r->toggles,
+                 "floor=%s quadratic=%s chordwise=%s convection=%s incidence=%s aoa=%g junction=%s",
                  a.o.floor ? "on" : "off", a.o.quadratic ? "on" : "off", a.o.chordwise ? "on" : "off",
-                 a.o.convection == TT_UVLM_EXACT ? "exact" : "discrete");
+                 a.o.convection == TT_UVLM_EXACT ? "exact" : "discrete", inc, a.o.aoa,
+                 junctions[a.o.junction]);
         mesh_text(um->lat, &a.o, r->mesh, sizeof r->mesh);
     }
-    tt_uvlm_model_free(um);
-    if (rc) return tt_l_fail(L, func, &err);
+    if (rc) {
+        tt_uvlm_model_free(um);
+        return tt_l_fail(L, func, &err);
+    }
     tt_l_pushflutter(L, r);
+    set_steady_fields(L, um, &a);
+    tt_uvlm_model_free(um);
     return 1;
 }
 

@@ -19,6 +19,7 @@
 #include <complex.h>
 #include "core/error.h"
 #include "core/linalg.h"
+#include "core/progress.h"
 #include "aero/aero.h"
 
 /* Wake convection and time treatment of the linear model. */
@@ -27,6 +28,16 @@ typedef enum {
     TT_UVLM_EXACT           /* same lattice; wake rings delayed by their exact convection
                                time and continuous time (Laplace domain) */
 } tt_uvlm_convection;
+
+/* How a surface turned by its incidence meets the surfaces it touched
+ * (ttail-methods(7) 5.7). */
+typedef enum {
+    TT_UVLM_JFLAT = 0,       /* lattice and wake stay at zero incidence; incidence turns the
+                               normals of the boundary condition's onset flow */
+    TT_UVLM_JEXTEND,         /* the turned surface's neighbours follow it at the shared edge */
+    TT_UVLM_JEXACT          /* the surface turns alone; the junction's gap and overlap are
+                               bridged by a smooth vortex core between surfaces */
+} tt_uvlm_junction;
 
 typedef struct tt_uvlm_opts {
     double wake;            /* wake length in chords of the longest surface chord (>= 2) */
@@ -38,6 +49,10 @@ typedef struct tt_uvlm_opts {
     tt_uvlm_convection convection;
     double newmark_damp;    /* Newmark gamma = 1/2 + this (0: trapezoidal rule) */
     double core;            /* vortex core radius as a fraction of the longest chord */
+    tt_uvlm_junction junction;
+    double junction_core;   /* exact junction: smooth core radius between different surfaces,
+                               as a fraction of the widest gap the turned surface opens */
+    tt_progress progress;   /* stages "UVLM assembly", "UVLM speeds" */
 } tt_uvlm_opts;
 
 void tt_uvlm_opts_init(tt_uvlm_opts *o);
@@ -50,6 +65,11 @@ typedef struct tt_uvlm_surf {
     int v0, r0, t0;         /* first vertex, ring and trailing-edge strip */
     double cdir[3];         /* chordwise unit vector of the steady geometry */
     int src;                /* index of the tt_surface it was built from */
+    int pivot;              /* the surface has an incidence pivot */
+    double nrot[3][3];      /* rotation of the normals seen by the onset flow (flat
+                               junction: the incidence; identity otherwise) */
+    double n0[3];           /* unit normal of the surface at zero incidence */
+    double area;            /* planform area at zero incidence */
 } tt_uvlm_surf;
 
 /* A vortex segment va -> vb of the lattice and the rings whose circulation
@@ -57,6 +77,7 @@ typedef struct tt_uvlm_surf {
  * first wake row of strip t. */
 typedef struct tt_uvlm_seg {
     int va, vb, nring;
+    int surf;               /* surface the segment belongs to */
     int ring[2];
     double sign[2];
 } tt_uvlm_seg;
@@ -77,7 +98,10 @@ typedef struct tt_uvlm_lattice {
     double dxw;             /* wake row length = time step at V = 1 */
     double cref;            /* longest chord (wake length unit) */
     double uinf[3];         /* free-stream direction */
+    double wdir[3];         /* wake direction: uinf, or +x with the flat junction */
     double core;            /* vortex core radius [m] */
+    double jgap;            /* exact junction: widest gap or overlap at a junction [m] */
+    double jcore;           /* smooth core radius between different surfaces [m] (0: none) */
     int floor;
     int nseg;
     tt_uvlm_seg *seg;       /* nseg bound segments */
@@ -88,10 +112,12 @@ typedef struct tt_uvlm_lattice {
  * for a memory estimate before anything is allocated. */
 void tt_uvlm_lattice_size(const tt_surface *const *surf, int nsurf, const tt_uvlm_opts *o,
                           double *K, double *Kw, double *nstrip);
-/* Build the lattice. incidence[i] (deg, may be NULL) rotates surface i
- * about its pivot; surfaces whose side edge met a rotated surface are
- * extended to meet it again. Rejects wakes under two chords and surfaces
- * that cross each other (the message names both). */
+/* Build the lattice. incidence[i] (deg, may be NULL) turns surface i about
+ * its pivot as o->junction says: flat, only its onset-flow normals turn;
+ * extend, it turns and surfaces whose side edge met it are extended to
+ * meet it again; exact, it turns alone and the junction pairs (surfaces
+ * that touched at zero incidence) may overlap there. Rejects wakes under
+ * two chords and surfaces that cross each other (the message names both). */
 int tt_uvlm_lattice_build(const tt_surface *const *surf, int nsurf, const double *incidence,
                           const tt_uvlm_opts *o, tt_uvlm_lattice **out, tt_err *err);
 void tt_uvlm_lattice_free(tt_uvlm_lattice *lat);
@@ -104,6 +130,16 @@ void tt_uvlm_wake_ring(const tt_uvlm_lattice *lat, const double *zeta, int m, in
 /* Collocation point (ring centre), unit normal and area of bound ring r. */
 void tt_uvlm_ring_geom(const tt_uvlm_lattice *lat, const double *zeta, int r, double c[3],
                        double n[3], double *area);
+/* Surface of bound ring r, and of the wake strip t. */
+int tt_uvlm_ring_surf(const tt_uvlm_lattice *lat, int r);
+int tt_uvlm_strip_surf(const tt_uvlm_lattice *lat, int t);
+/* Normal n of a ring of surface s as the onset flow sees it (nrot n). */
+void tt_uvlm_onset_normal(const tt_uvlm_lattice *lat, int s, const double n[3], double nb[3]);
+/* Core radius for the velocity that surface src induces on surface dst:
+ * the lattice's cut-off core, or, between the surfaces of an exact
+ * junction, minus the smooth core radius (tt_uvlm_polygon_vel). dst < 0:
+ * a point of no surface. */
+double tt_uvlm_pair_core(const tt_uvlm_lattice *lat, int src, int dst);
 /* Circulation of segment g for bound circulations gamma, the wake carrying
  * the trailing-edge circulation (so the trailing edge itself carries none). */
 double tt_uvlm_seg_gamma(const tt_uvlm_lattice *lat, const tt_uvlm_seg *g, const double *gamma);
@@ -113,7 +149,10 @@ void tt_uvlm_seg_geom(const tt_uvlm_seg *g, const double *zeta, double mid[3], d
 /* ---- Biot-Savart ------------------------------------------------------ */
 
 /* Velocity of a closed unit-circulation polygon (corners q in circulation
- * order), floor image included; adds to u. */
+ * order), floor image included; adds to u. core > 0: points within core of
+ * a segment get nothing from it (tt_biot_segment); core < 0: the smooth
+ * algebraic core of radius -core, h^2 / (h^2 + rc^2) times the velocity at
+ * distance h from the segment's line, finite everywhere. */
 void tt_uvlm_polygon_vel(const double (*q)[3], int nq, const double p[3], double core, int floor,
                          double u[3]);
 /* Velocity of a unit ring (corners q in circulation order), floor image included. */
@@ -142,9 +181,15 @@ void tt_uvlm_steady_free(tt_uvlm_steady *s);
  * in parallel and summed at the vertices in segment order). */
 void tt_uvlm_kj_forces(const tt_uvlm_lattice *lat, const double *zeta, const double *gamma,
                        double *fseg, double *f);
-/* Total velocity (free stream + bound rings + steady wake) at p. */
+/* Total velocity (free stream + bound rings + steady wake) at p, a point
+ * of surface dst (-1: of none; selects the core, tt_uvlm_pair_core). */
 void tt_uvlm_steady_vel(const tt_uvlm_lattice *lat, const double *zeta, const double *gamma,
-                        const double p[3], double u[3]);
+                        const double p[3], int dst, double u[3]);
+/* Steady lift coefficient of every surface (cl[nsurf]: the force along
+ * its zero-incidence normal made normal to the free stream, over q = 1/2
+ * and its area) and of the surfaces with a pivot together (*cl_pivot;
+ * NAN when there are none). */
+void tt_uvlm_steady_cl(const tt_uvlm_lattice *lat, const tt_uvlm_steady *st, double *cl, double *cl_pivot);
 
 /* ---- modes at the lattice --------------------------------------------- */
 

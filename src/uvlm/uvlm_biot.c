@@ -3,17 +3,44 @@
 #include <math.h>
 #include <stdlib.h>
 #include "core/biot.h"
+#include "core/vec3.h"
 #include "uvlm.h"
+
+/* The segment a -> b with the smooth algebraic core rc: the squared
+ * distance h^2 |r0|^2 = |r1 x r2|^2 of the singular kernel becomes
+ * (h^2 + rc^2) |r0|^2. */
+static void smooth_segment(const double a[3], const double b[3], const double p[3], double rc,
+                           double u[3])
+{
+    double r0[3], r1[3], r2[3], c[3];
+    tt_v3_sub(b, a, r0);
+    tt_v3_sub(p, a, r1);
+    tt_v3_sub(p, b, r2);
+    tt_v3_cross(r1, r2, c);
+    double n1 = tt_v3_norm(r1), n2 = tt_v3_norm(r2);
+    double d2 = tt_v3_dot(c, c) + rc * rc * tt_v3_dot(r0, r0);
+    if (n1 == 0 || n2 == 0 || d2 == 0) return;
+    double f = (tt_v3_dot(r0, r1) / n1 - tt_v3_dot(r0, r2) / n2) / (4 * M_PI * d2);
+    for (int k = 0; k < 3; k++) u[k] += f * c[k];
+}
+
+static void polygon_real(const double (*q)[3], int nq, const double p[3], double core, double u[3])
+{
+    if (core >= 0)
+        for (int e = 0; e < nq; e++) tt_biot_segment(q[e], q[(e + 1) % nq], p, core, u);
+    else
+        for (int e = 0; e < nq; e++) smooth_segment(q[e], q[(e + 1) % nq], p, -core, u);
+}
 
 void tt_uvlm_polygon_vel(const double (*q)[3], int nq, const double p[3], double core, int floor,
                          double u[3])
 {
-    for (int e = 0; e < nq; e++) tt_biot_segment(q[e], q[(e + 1) % nq], p, core, u);
+    polygon_real(q, nq, p, core, u);
     if (!floor) return;
     /* Image in z = 0: mirrored geometry with opposite circulation, i.e. the
      * velocity of the real polygon at the mirrored point, mirrored back. */
     double pm[3] = {p[0], p[1], -p[2]}, v[3] = {0, 0, 0};
-    for (int e = 0; e < nq; e++) tt_biot_segment(q[e], q[(e + 1) % nq], pm, core, v);
+    polygon_real(q, nq, pm, core, v);
     u[0] += v[0];
     u[1] += v[1];
     u[2] -= v[2];
@@ -43,21 +70,38 @@ int tt_uvlm_aic(const tt_uvlm_lattice *lat, tt_mat **A0p, tt_mat **A0wp, tt_err 
         free(cp);
         return TT_ERR(err, TT_ENOMEM, "out of memory for %d x %d influence coefficients", K, K + Kw);
     }
-    for (int i = 0; i < K; i++) tt_uvlm_ring_geom(lat, lat->zeta, i, cp + 6 * i, cp + 6 * i + 3, NULL);
+    int *dst = malloc(sizeof(int) * ((size_t)K + 1));
+    if (!dst) {
+        tt_mat_free(A0);
+        tt_mat_free(A0w);
+        free(cp);
+        return TT_ERR(err, TT_ENOMEM, "out of memory");
+    }
+    for (int i = 0; i < K; i++) {
+        tt_uvlm_ring_geom(lat, lat->zeta, i, cp + 6 * i, cp + 6 * i + 3, NULL);
+        dst[i] = tt_uvlm_ring_surf(lat, i);
+    }
 #pragma omp parallel for schedule(dynamic, 8)
     for (int r = 0; r < K + Kw; r++) {
         double q[4][3];
-        if (r < K) bound_ring(lat, lat->zeta, r, q);
-        else tt_uvlm_wake_ring(lat, lat->zeta, (r - K) / lat->nstrip, (r - K) % lat->nstrip, q);
+        int src;
+        if (r < K) {
+            bound_ring(lat, lat->zeta, r, q);
+            src = tt_uvlm_ring_surf(lat, r);
+        } else {
+            tt_uvlm_wake_ring(lat, lat->zeta, (r - K) / lat->nstrip, (r - K) % lat->nstrip, q);
+            src = tt_uvlm_strip_surf(lat, (r - K) % lat->nstrip);
+        }
         for (int i = 0; i < K; i++) {
             double u[3] = {0, 0, 0};
-            tt_uvlm_ring_vel(q, cp + 6 * i, lat->core, lat->floor, u);
+            tt_uvlm_ring_vel(q, cp + 6 * i, tt_uvlm_pair_core(lat, src, dst[i]), lat->floor, u);
             double w = u[0] * cp[6 * i + 3] + u[1] * cp[6 * i + 4] + u[2] * cp[6 * i + 5];
             if (r < K) TT_AT(A0, i, r) = w;
             else TT_AT(A0w, i, r - K) = w;
         }
     }
     free(cp);
+    free(dst);
     *A0p = A0;
     *A0wp = A0w;
     return TT_OK;

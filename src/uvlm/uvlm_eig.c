@@ -11,6 +11,11 @@
 #include <string.h>
 #include "uvlm.h"
 #include "flutter/flutter.h"
+#ifdef _OPENMP
+#include <omp.h>
+#else
+static int omp_get_thread_num(void) { return 0; }
+#endif
 
 /* Factor of wake row m, and dGamma/dt per unit travel, at s = p/V. */
 static void wake_factors(const tt_uvlm_sys *S, double complex s, double complex *c,
@@ -240,27 +245,41 @@ static double complex invacuo_root(const tt_uvlm_sys *S, int j, double V0)
     return -ze * om + I * om * sqrt(fmax(0, 1 - ze * ze));
 }
 
+/* A root that cannot be followed: TT_ECONV or TT_ESING, kept as a gap in
+ * the curve rather than as the end of the sweep. */
+static int lost_root(int rc) { return rc == TT_ECONV || rc == TT_ESING; }
+
 /* Follow mode j from its in-vacuo root through the speeds into curve c;
- * start is the root at the first speed. */
+ * start is the root at the first speed. Where the root is lost the rest
+ * of the curve is NaN and *lost counts those entries. */
 static int sweep_mode(const tt_uvlm_sys *S, int j, const double *V, int nV, double rho,
-                      tt_flutter_curve *c, double complex *start, tt_err *err)
+                      tt_flutter_curve *c, double complex *start, int *lost, int *done,
+                      tt_err *err)
 {
     /* start from the in-vacuo root at the first speed: a much lower speed
      * would put the high modes at reduced frequencies the wake rows cannot
      * resolve */
     double complex p = invacuo_root(S, j, V[0]);
-    int rc = TT_OK;
+    int rc = TT_OK, i = 0;
     /* switch the aerodynamics on gradually at the first speed, so every
      * root is followed continuously from its in-vacuo value */
     for (int step = 1; step <= 4 && !rc; step++) rc = root_newton(S, V[0], rho, step / 4.0, &p, err);
-    *start = p;
+    *start = rc ? NAN : p;
     double Vp = V[0];
-    for (int i = 0; i < nV && !rc; i++) {
+    for (; i < nV && !rc; i++) {
         rc = track(S, rho, Vp, p, V[i], &p, err);
+        if (rc) break;
         c->p[i] = p;
         Vp = V[i];
+#pragma omp atomic
+        (*done)++;
+        if (omp_get_thread_num() == 0) tt_progress_report(&S->opt.progress, "UVLM speeds", *done, S->n * nV);
     }
-    return rc;
+    if (!rc || !lost_root(rc)) return rc;
+    *lost = nV - i;
+    for (; i < nV; i++) c->p[i] = NAN;
+    tt_err_clear(err);
+    return TT_OK;
 }
 
 /* Every mode is tracked on its own, so the modes run in parallel; the
@@ -268,15 +287,17 @@ static int sweep_mode(const tt_uvlm_sys *S, int j, const double *V, int nV, doub
 static int sweep_modes(const tt_uvlm_sys *S, const double *V, int nV, double rho,
                        tt_flutter_result *r, tt_err *err)
 {
-    int n = S->n, rc = TT_OK;
+    int n = S->n, rc = TT_OK, done = 0;
     double complex *start = malloc(sizeof *start * (size_t)n);
-    int *mrc = calloc((size_t)n, sizeof *mrc);
+    int *mrc = calloc((size_t)n, sizeof *mrc), *lost = calloc((size_t)n, sizeof *lost);
     tt_err *merr = calloc((size_t)n, sizeof *merr);
-    if (!start || !mrc || !merr) { rc = TT_ERR(err, TT_ENOMEM, "out of memory"); goto done; }
+    if (!start || !mrc || !merr || !lost) { rc = TT_ERR(err, TT_ENOMEM, "out of memory"); goto done; }
 #pragma omp parallel for schedule(dynamic, 1)
-    for (int j = 0; j < n; j++) mrc[j] = sweep_mode(S, j, V, nV, rho, &r->curves[j], &start[j], &merr[j]);
+    for (int j = 0; j < n; j++)
+        mrc[j] = sweep_mode(S, j, V, nV, rho, &r->curves[j], &start[j], &lost[j], &done, &merr[j]);
     for (int j = 0; j < n && !rc; j++)
         if (mrc[j]) { rc = mrc[j]; *err = merr[j]; }
+    for (int j = 0; j < n; j++) r->nonconverged += lost[j];
     for (int j = 0; j < n && !rc; j++)
         for (int i = 0; i < j && !rc; i++)
             if (cabs(start[i] - start[j]) < 1e-8 * cabs(start[j]))
@@ -285,6 +306,7 @@ static int sweep_modes(const tt_uvlm_sys *S, const double *V, int nV, double rho
 done:
     free(start);
     free(mrc);
+    free(lost);
     free(merr);
     return rc;
 }
@@ -339,7 +361,16 @@ static int refine(const tt_uvlm_sys *S, double rho, double vtol, tt_flutter_resu
     tt_flutter_end a = { c->V[i], c->g[i], c->V[i] }, b = { c->V[i + 1], c->g[i + 1], c->V[i + 1] };
     double Vs;
     int conv, rc = tt_flutter_refine_root(&rf, a, b, &Vs, &conv, err);
-    if (rc) return rc;
+    if (lost_root(rc)) {
+        /* the root was lost inside the bracket: the crossing interpolated
+         * between its ends, flagged as not converged */
+        double t = c->g[i] / (c->g[i] - c->g[i + 1]);
+        tt_err_clear(err);
+        r->nonconverged++;
+        br.pt = c->p[i] + t * (c->p[i + 1] - c->p[i]);
+        Vs = c->V[i] + t * (c->V[i + 1] - c->V[i]);
+        conv = 0;
+    } else if (rc) return rc;
     double om = fabs(cimag(br.pt));
     tt_flutter_point pt = {
         .speed = Vs, .frequency = om / (2 * M_PI), .k = om * r->bref / Vs, .mode = j,

@@ -20,6 +20,10 @@ void tt_uvlm_opts_init(tt_uvlm_opts *o)
     o->convection = TT_UVLM_EXACT;
     o->newmark_damp = 0.0;
     o->core = 1e-6;
+    o->junction = TT_UVLM_JEXTEND;
+    o->junction_core = 0.25;
+    o->progress.fn = NULL;
+    o->progress.ctx = NULL;
 }
 
 static double frac(const double *f, int i, int n) { return f ? f[i] : (double)i / n; }
@@ -198,14 +202,11 @@ static int number_surfaces(const tt_surface *const *surf, tt_uvlm_lattice *lat, 
     return TT_OK;
 }
 
-/* The paper's remedy for the gap a rotated surface opens at a junction:
- * a side edge of unrotated surface a that lay on surface b before b's
- * rotation (outline q0) is carried along by it, so it meets the rotated
- * surface again vertex for vertex. */
-static void follow_junction(const tt_surface *SA, double *GA, const tt_surface *SB, double incb,
-                            const double q0[4][3], double tol)
+/* Which side edges of surface A (bit 0: j = 0, bit 1: j = N) lie on the
+ * flat outline q0 of another surface. */
+static int edges_on(const tt_surface *SA, const double *GA, const double q0[4][3], double tol)
 {
-    int M = SA->nchord, N = SA->nspan;
+    int M = SA->nchord, N = SA->nspan, bits = 0;
     double n0[3];
     quad_normal(q0, n0);
     for (int side = 0; side < 2; side++) {
@@ -216,49 +217,119 @@ static void follow_junction(const tt_surface *SA, double *GA, const tt_surface *
             tt_v3_sub(g, q0[0], d);
             if (fabs(tt_v3_dot(d, n0)) > 1e3 * tol || !inside_quad(q0, n0, g, -1e3 * tol)) touch = 0;
         }
-        if (!touch) continue;
+        if (touch) bits |= 1 << side;
+    }
+    return bits;
+}
+
+/* The paper's remedy for the gap a rotated surface opens at a junction
+ * (extend): the side edges of unrotated surface a that lay on surface b
+ * before b's rotation are carried along by it, so they meet the rotated
+ * surface again vertex for vertex. Each edge follows one surface only. */
+static void follow_junction(const tt_surface *SA, double *GA, const tt_surface *SB, double incb,
+                            int edges, int *done)
+{
+    int M = SA->nchord, N = SA->nspan;
+    for (int side = 0; side < 2; side++) {
+        if (!(edges & (1 << side)) || (*done & (1 << side))) continue;
+        *done |= 1 << side;
+        int j = side ? N : 0;
         for (int i = 0; i <= M; i++)
             tt_surface_incline(SB, incb, (double (*)[3])(GA + 3 * (i * (N + 1) + j)), 1);
     }
 }
 
-/* Incidence of every surface with a pivot, then the junction remedy.
- * G holds the box grids of all surfaces, surface s from 3 * v0. */
-static int incline_surfaces(const tt_surface *const *surf, const tt_uvlm_lattice *lat,
-                            const double *incidence, double *G, double tol, tt_err *err)
+/* The largest distance between a vertex of the side edges of surface a
+ * that lay on surface b and the same point turned with b: the width of the
+ * gap or overlap the exact junction leaves. */
+static double junction_gap(const tt_surface *SA, const double *GA, const tt_surface *SB, double incb,
+                           int edges)
+{
+    int M = SA->nchord, N = SA->nspan;
+    double gap = 0;
+    for (int side = 0; side < 2; side++) {
+        if (!(edges & (1 << side))) continue;
+        int j = side ? N : 0;
+        for (int i = 0; i <= M; i++) {
+            double p[1][3], d[3];
+            memcpy(p[0], GA + 3 * (i * (N + 1) + j), sizeof p[0]);
+            tt_surface_incline(SB, incb, p, 1);
+            tt_v3_sub(p[0], GA + 3 * (i * (N + 1) + j), d);
+            gap = fmax(gap, tt_v3_norm(d));
+        }
+    }
+    return gap;
+}
+
+/* The rotation by which tt_surface_incline turns directions. */
+static void incline_matrix(const tt_surface *S, double inc, double R[3][3])
+{
+    double p[3][3];
+    for (int k = 0; k < 3; k++)
+        for (int c = 0; c < 3; c++) p[k][c] = S->pivot[c] + (c == k);
+    tt_surface_incline(S, inc, p, 3);
+    for (int k = 0; k < 3; k++)
+        for (int c = 0; c < 3; c++) R[c][k] = p[k][c] - S->pivot[c];
+}
+
+/* Incidence of every surface with a pivot as the junction model says.
+ * G holds the box grids of all surfaces, surface s from 3 * v0; pair[a *
+ * nsurf + b] gets the side edges of a that lay on b at zero incidence. */
+static int incline_surfaces(const tt_surface *const *surf, tt_uvlm_lattice *lat,
+                            const double *incidence, tt_uvlm_junction junction, double *G,
+                            int *pair, double tol, tt_err *err)
 {
     int nsurf = lat->nsurf;
-    int *rot = calloc((size_t)nsurf, sizeof *rot);
+    int *rot = calloc((size_t)nsurf, sizeof *rot), *done = calloc((size_t)nsurf, sizeof *done);
     double (*q0)[4][3] = malloc(sizeof *q0 * (size_t)nsurf);   /* unrotated outlines */
-    if (!rot || !q0) {
+    if (!rot || !q0 || !done) {
         free(rot);
+        free(done);
         free(q0);
         return TT_ERR(err, TT_ENOMEM, "out of memory");
     }
+    for (int s = 0; s < nsurf; s++) outline(G + 3 * lat->s[s].v0, surf[s]->nchord, surf[s]->nspan, q0[s]);
+    for (int a = 0; a < nsurf; a++)
+        for (int b = 0; b < nsurf; b++)
+            pair[a * nsurf + b] = a == b ? 0 : edges_on(surf[a], G + 3 * lat->s[a].v0, q0[b], tol);
     for (int s = 0; s < nsurf; s++) {
         const tt_surface *S = surf[s];
-        double *Gs = G + 3 * lat->s[s].v0;
-        outline(Gs, S->nchord, S->nspan, q0[s]);
         double th = incidence ? incidence[s] : 0.0;
         if (th == 0.0 || !S->has_pivot) continue;
+        if (junction == TT_UVLM_JFLAT) {
+            incline_matrix(S, th, lat->s[s].nrot);
+            continue;
+        }
+        double *Gs = G + 3 * lat->s[s].v0;
         tt_surface_incline(S, th, (double (*)[3])Gs, (S->nchord + 1) * (S->nspan + 1));
         rot[s] = 1;
     }
-    for (int a = 0; a < nsurf; a++)
+    lat->jgap = 0;
+    for (int a = 0; a < nsurf && junction == TT_UVLM_JEXACT; a++)
+        for (int b = 0; b < nsurf; b++)
+            if (rot[b] && !rot[a] && pair[a * nsurf + b])
+                lat->jgap = fmax(lat->jgap, junction_gap(surf[a], G + 3 * lat->s[a].v0, surf[b],
+                                                         incidence[b], pair[a * nsurf + b]));
+    for (int a = 0; a < nsurf && junction == TT_UVLM_JEXTEND; a++)
         for (int b = 0; b < nsurf && !rot[a]; b++)
-            if (rot[b] && b != a)
-                follow_junction(surf[a], G + 3 * lat->s[a].v0, surf[b], incidence[b], q0[b], tol);
+            if (rot[b] && pair[a * nsurf + b])
+                follow_junction(surf[a], G + 3 * lat->s[a].v0, surf[b], incidence[b],
+                                pair[a * nsurf + b], &done[a]);
     free(rot);
+    free(done);
     free(q0);
     return TT_OK;
 }
 
+/* Surfaces that cross each other, except, with the exact junction, the
+ * pairs that touched at zero incidence: they overlap at their junction. */
 static int check_crossings(const tt_surface *const *surf, const tt_uvlm_lattice *lat,
-                           const double *G, double tol, tt_err *err)
+                           const double *G, const int *pair, int exact, double tol, tt_err *err)
 {
-    for (int a = 0; a < lat->nsurf; a++)
-        for (int b = 0; b < lat->nsurf; b++)
-            if (a != b && crosses(G + 3 * lat->s[a].v0, surf[a]->nchord, surf[a]->nspan,
+    int ns = lat->nsurf;
+    for (int a = 0; a < ns; a++)
+        for (int b = 0; b < ns; b++)
+            if (a != b && !(exact && (pair[a * ns + b] || pair[b * ns + a])) && crosses(G + 3 * lat->s[a].v0, surf[a]->nchord, surf[a]->nspan,
                                   G + 3 * lat->s[b].v0, surf[b]->nchord, surf[b]->nspan, tol))
                 return TT_ERR(err, TT_EINVAL, "surfaces '%s' and '%s' intersect", surf[a]->name,
                               surf[b]->name);
@@ -288,8 +359,9 @@ static void place_rings(tt_uvlm_lattice *lat, const double *G)
     }
 }
 
-static void add_seg(tt_uvlm_seg *g, int va, int vb)
+static void add_seg(tt_uvlm_seg *g, int va, int vb, int surf)
 {
+    g->surf = surf;
     g->va = va;
     g->vb = vb;
     g->nring = 0;
@@ -310,16 +382,36 @@ static void number_segments(tt_uvlm_lattice *lat)
         int M = ls->M, N = ls->N, N1 = N + 1;
         for (int i = 0; i <= M; i++)
             for (int j = 0; j < N; j++, g++) {
-                add_seg(g, ls->v0 + i * N1 + j, ls->v0 + i * N1 + j + 1);
+                add_seg(g, ls->v0 + i * N1 + j, ls->v0 + i * N1 + j + 1, s);
                 add_ring(g, i < M ? ls->r0 + i * N + j : -1 - (ls->t0 + j), 1);
                 if (i > 0) add_ring(g, ls->r0 + (i - 1) * N + j, -1);
             }
         for (int i = 0; i < M; i++)
             for (int j = 0; j <= N; j++, g++) {
-                add_seg(g, ls->v0 + i * N1 + j, ls->v0 + (i + 1) * N1 + j);
+                add_seg(g, ls->v0 + i * N1 + j, ls->v0 + (i + 1) * N1 + j, s);
                 if (j > 0) add_ring(g, ls->r0 + i * N + j - 1, 1);
                 if (j < N) add_ring(g, ls->r0 + i * N + j, -1);
             }
+    }
+}
+
+/* Zero-incidence normal, planform area and pivot flag of each surface;
+ * its onset normals not turned. */
+static void surface_frames(const tt_surface *const *surf, tt_uvlm_lattice *lat)
+{
+    for (int s = 0; s < lat->nsurf; s++) {
+        const tt_surface *S = surf[s];
+        tt_uvlm_surf *ls = &lat->s[s];
+        double span[3], x[3] = {1, 0, 0};
+        tt_v3_sub(S->le[1], S->le[0], span);
+        span[0] = 0;
+        tt_v3_cross(x, span, ls->n0);
+        double l = tt_v3_norm(ls->n0);
+        for (int k = 0; k < 3; k++) ls->n0[k] = l > 0 ? ls->n0[k] / l : 0;
+        ls->area = 0.5 * (S->chord[0] + S->chord[1]) * tt_v3_norm(span);
+        ls->pivot = S->has_pivot;
+        for (int a = 0; a < 3; a++)
+            for (int b = 0; b < 3; b++) ls->nrot[a][b] = a == b;
     }
 }
 
@@ -331,18 +423,21 @@ int tt_uvlm_lattice_build(const tt_surface *const *surf, int nsurf, const double
     if ((rc = check_opts(nsurf, o, err))) return rc;
     tt_uvlm_lattice *lat = calloc(1, sizeof *lat);
     double *G = NULL, cref, dxw;
+    int *pair = NULL;
     if (!lat || !(lat->s = calloc((size_t)nsurf, sizeof *lat->s))) goto nomem;
     lat->nsurf = nsurf;
     lat->floor = o->floor;
     if ((rc = number_surfaces(surf, lat, &cref, &dxw, err))) goto fail;
     G = malloc(sizeof(double) * 3 * (size_t)lat->nv);
+    pair = malloc(sizeof(int) * (size_t)nsurf * nsurf);
     lat->zeta = malloc(sizeof(double) * 3 * (size_t)lat->nv);
     lat->seg = malloc(sizeof *lat->seg * (size_t)lat->nseg);
-    if (!G || !lat->zeta || !lat->seg) goto nomem;
+    if (!G || !pair || !lat->zeta || !lat->seg) goto nomem;
+    surface_frames(surf, lat);
     for (int s = 0; s < nsurf; s++) surface_grid(surf[s], G + 3 * lat->s[s].v0);
     double tol = 1e-9 * cref;
-    if ((rc = incline_surfaces(surf, lat, incidence, G, tol, err)) ||
-        (rc = check_crossings(surf, lat, G, tol, err)))
+    if ((rc = incline_surfaces(surf, lat, incidence, o->junction, G, pair, tol, err)) ||
+        (rc = check_crossings(surf, lat, G, pair, o->junction == TT_UVLM_JEXACT, tol, err)))
         goto fail;
     place_rings(lat, G);
     number_segments(lat);
@@ -350,6 +445,11 @@ int tt_uvlm_lattice_build(const tt_surface *const *surf, int nsurf, const double
     lat->uinf[0] = cos(al);
     lat->uinf[1] = 0;
     lat->uinf[2] = sin(al);
+    memcpy(lat->wdir, lat->uinf, sizeof lat->wdir);
+    if (o->junction == TT_UVLM_JFLAT) {
+        lat->wdir[0] = 1;
+        lat->wdir[2] = 0;
+    }
     lat->cref = cref;
     lat->dxw = dxw;
     double mw = wake_rows(o, cref, dxw);
@@ -361,15 +461,43 @@ int tt_uvlm_lattice_build(const tt_surface *const *surf, int nsurf, const double
     }
     lat->mw = (int)mw;
     lat->core = o->core * cref;
+    lat->jcore = o->junction_core * lat->jgap;
     free(G);
+    free(pair);
     *out = lat;
     return TT_OK;
 nomem:
     rc = TT_ERR(err, TT_ENOMEM, "out of memory");
 fail:
     free(G);
+    free(pair);
     tt_uvlm_lattice_free(lat);
     return rc;
+}
+
+int tt_uvlm_ring_surf(const tt_uvlm_lattice *lat, int r)
+{
+    int s = 0;
+    while (s + 1 < lat->nsurf && lat->s[s + 1].r0 <= r) s++;
+    return s;
+}
+
+int tt_uvlm_strip_surf(const tt_uvlm_lattice *lat, int t)
+{
+    int s = 0;
+    while (s + 1 < lat->nsurf && lat->s[s + 1].t0 <= t) s++;
+    return s;
+}
+
+void tt_uvlm_onset_normal(const tt_uvlm_lattice *lat, int s, const double n[3], double nb[3])
+{
+    const double (*R)[3] = lat->s[s].nrot;
+    for (int a = 0; a < 3; a++) nb[a] = R[a][0] * n[0] + R[a][1] * n[1] + R[a][2] * n[2];
+}
+
+double tt_uvlm_pair_core(const tt_uvlm_lattice *lat, int src, int dst)
+{
+    return (lat->jcore > 0 && dst >= 0 && src != dst) ? -lat->jcore : lat->core;
 }
 
 void tt_uvlm_ring_corners(const tt_uvlm_lattice *lat, int r, int c[4])
@@ -394,7 +522,7 @@ void tt_uvlm_wake_ring(const tt_uvlm_lattice *lat, const double *zeta, int m, in
      * is frozen on the steady trailing edge. */
     const double *te0 = lat->zeta + 3 * (base + j), *te1 = lat->zeta + 3 * (base + j + 1);
     for (int k = 0; k < 3; k++) {
-        double d0 = m * lat->dxw * lat->uinf[k], d1 = (m + 1) * lat->dxw * lat->uinf[k];
+        double d0 = m * lat->dxw * lat->wdir[k], d1 = (m + 1) * lat->dxw * lat->wdir[k];
         q[0][k] = (m == 0 ? zeta[3 * (base + j) + k] : te0[k] + d0);
         q[1][k] = (m == 0 ? zeta[3 * (base + j + 1) + k] : te1[k] + d0);
         q[2][k] = te1[k] + d1;

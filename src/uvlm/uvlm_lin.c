@@ -137,11 +137,15 @@ static void bc_residual(const tt_uvlm_lattice *lat, const double *zeta, const do
 {
 #pragma omp parallel for schedule(dynamic, 8)
     for (int i = 0; i < lat->K; i++) {
-        double c[3], n[3], u[3];
+        double c[3], n[3], nb[3], u[3];
+        int s = tt_uvlm_ring_surf(lat, i);
         tt_uvlm_ring_geom(lat, zeta, i, c, n, NULL);
-        if (loaded) tt_uvlm_steady_vel(lat, zeta, gamma0, c, u);
+        tt_uvlm_onset_normal(lat, s, n, nb);
+        if (loaded) tt_uvlm_steady_vel(lat, zeta, gamma0, c, s, u);
         else memcpy(u, lat->uinf, sizeof u);
-        g[i] = tt_v3_dot(n, u);
+        /* the onset flow sees the turned normal (flat junction), the
+         * induced flow the lattice's own, as in the steady solution */
+        g[i] = tt_v3_dot(n, u) + tt_v3_dot(nb, lat->uinf) - tt_v3_dot(n, lat->uinf);
     }
 }
 
@@ -226,7 +230,7 @@ static void segment_velocities(const tt_uvlm_sys *S, double *U0)
     for (int e = 0; e < lat->nseg; e++) {
         double mid[3], l[3];
         tt_uvlm_seg_geom(&lat->seg[e], lat->zeta, mid, l);
-        if (S->st->loaded) tt_uvlm_steady_vel(lat, lat->zeta, S->st->gamma, mid, U0 + 3 * e);
+        if (S->st->loaded) tt_uvlm_steady_vel(lat, lat->zeta, S->st->gamma, mid, lat->seg[e].surf, U0 + 3 * e);
         else memcpy(U0 + 3 * e, lat->uinf, 3 * sizeof(double));
     }
 }
@@ -285,17 +289,22 @@ static int induced_terms(tt_uvlm_sys *S, const lin_ws *w, tt_err *err)
         for (int r = 0; r < K + S->Kw; r++) {
             if (!acc) continue;
             double q[4][3];
+            int src;
             if (r < K) {
                 int cv[4];
                 tt_uvlm_ring_corners(lat, r, cv);
                 for (int c = 0; c < 4; c++) memcpy(q[c], lat->zeta + 3 * cv[c], sizeof q[c]);
-            } else tt_uvlm_wake_ring(lat, lat->zeta, (r - K) / N, (r - K) % N, q);
+                src = tt_uvlm_ring_surf(lat, r);
+            } else {
+                tt_uvlm_wake_ring(lat, lat->zeta, (r - K) / N, (r - K) % N, q);
+                src = tt_uvlm_strip_surf(lat, (r - K) % N);
+            }
             memset(acc, 0, sizeof(double) * (size_t)n);
             for (int e = 0; e < lat->nseg; e++) {
                 if (tt_uvlm_seg_gamma(lat, &lat->seg[e], S->st->gamma) == 0.0) continue;
                 double mid[3], l[3], u[3] = {0, 0, 0};
                 tt_uvlm_seg_geom(&lat->seg[e], lat->zeta, mid, l);
-                tt_uvlm_ring_vel(q, mid, lat->core, lat->floor, u);
+                tt_uvlm_ring_vel(q, mid, tt_uvlm_pair_core(lat, src, lat->seg[e].surf), lat->floor, u);
                 for (int j = 0; j < n; j++) acc[j] += tt_v3_dot(w->W + 3 * ((size_t)e * n + j), u);
             }
             for (int j = 0; j < n; j++) {

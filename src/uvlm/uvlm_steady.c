@@ -16,7 +16,7 @@ int tt_uvlm_te_ring(const tt_uvlm_lattice *lat, int t)
 }
 
 void tt_uvlm_steady_vel(const tt_uvlm_lattice *lat, const double *zeta, const double *gamma,
-                        const double p[3], double u[3])
+                        const double p[3], int dst, double u[3])
 {
     for (int k = 0; k < 3; k++) u[k] = lat->uinf[k];
     for (int r = 0; r < lat->K; r++) {
@@ -25,7 +25,7 @@ void tt_uvlm_steady_vel(const tt_uvlm_lattice *lat, const double *zeta, const do
         double q[4][3], v[3] = {0, 0, 0};
         tt_uvlm_ring_corners(lat, r, c);
         for (int e = 0; e < 4; e++) memcpy(q[e], zeta + 3 * c[e], sizeof q[e]);
-        tt_uvlm_ring_vel(q, p, lat->core, lat->floor, v);
+        tt_uvlm_ring_vel(q, p, tt_uvlm_pair_core(lat, tt_uvlm_ring_surf(lat, r), dst), lat->floor, v);
         for (int k = 0; k < 3; k++) u[k] += gamma[r] * v[k];
     }
     /* A steady wake of mw equal rings is one polygon: the inner transverse
@@ -42,7 +42,8 @@ void tt_uvlm_steady_vel(const tt_uvlm_lattice *lat, const double *zeta, const do
         memcpy(q[3], wl[2], sizeof q[0]);
         memcpy(q[4], wl[3], sizeof q[0]);
         memcpy(q[5], w0[3], sizeof q[0]);
-        tt_uvlm_polygon_vel((const double (*)[3])q, 6, p, lat->core, lat->floor, v);
+        tt_uvlm_polygon_vel((const double (*)[3])q, 6, p,
+                            tt_uvlm_pair_core(lat, tt_uvlm_strip_surf(lat, t), dst), lat->floor, v);
         for (int k = 0; k < 3; k++) u[k] += g * v[k];
     }
 }
@@ -64,7 +65,7 @@ void tt_uvlm_kj_forces(const tt_uvlm_lattice *lat, const double *zeta, const dou
             continue;
         }
         tt_uvlm_seg_geom(g, zeta, mid, l);
-        tt_uvlm_steady_vel(lat, zeta, gamma, mid, v);
+        tt_uvlm_steady_vel(lat, zeta, gamma, mid, g->surf, v);
         tt_v3_cross(v, l, vl);
         for (int k = 0; k < 3; k++) fx[k] = gs * vl[k];
     }
@@ -103,9 +104,10 @@ int tt_uvlm_steady_solve(const tt_uvlm_lattice *lat, const tt_mat *A0, const tt_
             for (int i = 0; i < K; i++) TT_AT(A, i, r) += TT_AT(A0w, i, m * N + t);
     }
     for (int i = 0; i < K; i++) {
-        double c[3], n[3];
+        double c[3], n[3], nb[3];
         tt_uvlm_ring_geom(lat, lat->zeta, i, c, n, NULL);
-        TT_AT(b, i, 0) = -(n[0] * lat->uinf[0] + n[1] * lat->uinf[1] + n[2] * lat->uinf[2]);
+        tt_uvlm_onset_normal(lat, tt_uvlm_ring_surf(lat, i), n, nb);
+        TT_AT(b, i, 0) = -(nb[0] * lat->uinf[0] + nb[1] * lat->uinf[1] + nb[2] * lat->uinf[2]);
     }
     if ((rc = tt_linalg_solve(A, b, err))) goto fail;
     st->loaded = 0;
@@ -129,4 +131,25 @@ fail:
     free(fseg);
     tt_uvlm_steady_free(st);
     return rc;
+}
+
+void tt_uvlm_steady_cl(const tt_uvlm_lattice *lat, const tt_uvlm_steady *st, double *cl, double *cl_pivot)
+{
+    double lp = 0, ap = 0;
+    for (int s = 0; s < lat->nsurf; s++) {
+        const tt_uvlm_surf *ls = &lat->s[s];
+        double e[3], f[3] = {0, 0, 0}, d = tt_v3_dot(ls->n0, lat->uinf);
+        for (int k = 0; k < 3; k++) e[k] = ls->n0[k] - d * lat->uinf[k];
+        double l = tt_v3_norm(e);
+        int nvs = (ls->M + 1) * (ls->N + 1);
+        for (int v = ls->v0; v < ls->v0 + nvs; v++)
+            for (int k = 0; k < 3; k++) f[k] += st->f[3 * v + k];
+        double lift = l > 0 ? tt_v3_dot(f, e) / l : 0;
+        cl[s] = ls->area > 0 ? lift / (0.5 * ls->area) : 0;
+        if (ls->pivot) {
+            lp += lift;
+            ap += ls->area;
+        }
+    }
+    *cl_pivot = ap > 0 ? lp / (0.5 * ap) : NAN;
 }
