@@ -81,10 +81,17 @@ int tt_uvlm_aic(const tt_uvlm_lattice *lat, tt_mat **A0p, tt_mat **A0wp, tt_err 
         tt_uvlm_ring_geom(lat, lat->zeta, i, cp + 6 * i, cp + 6 * i + 3, NULL);
         dst[i] = tt_uvlm_ring_surf(lat, i);
     }
+    int stop = 0;
 #pragma omp parallel for schedule(dynamic, 8)
     for (int r = 0; r < K + Kw; r++) {
         double q[4][3];
         int src;
+        /* Ctrl-C: the remaining rings are skipped, the call fails below */
+        if (stop) continue;
+        if (r % 64 == 0 && tt_interrupt_pending()) {
+#pragma omp atomic write
+            stop = 1;
+        }
         if (r < K) {
             bound_ring(lat, lat->zeta, r, q);
             src = tt_uvlm_ring_surf(lat, r);
@@ -102,6 +109,11 @@ int tt_uvlm_aic(const tt_uvlm_lattice *lat, tt_mat **A0p, tt_mat **A0wp, tt_err 
     }
     free(cp);
     free(dst);
+    if (stop) {
+        tt_mat_free(A0);
+        tt_mat_free(A0w);
+        return TT_ERR(err, TT_EINTR, "interrupted");
+    }
     *A0p = A0;
     *A0wp = A0w;
     return TT_OK;

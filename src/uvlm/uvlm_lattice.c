@@ -20,7 +20,7 @@ void tt_uvlm_opts_init(tt_uvlm_opts *o)
     o->convection = TT_UVLM_EXACT;
     o->newmark_damp = 0.0;
     o->core = 1e-6;
-    o->junction = TT_UVLM_JEXTEND;
+    o->junction = TT_UVLM_JFLAT;
     o->junction_core = 0.25;
     o->progress.fn = NULL;
     o->progress.ctx = NULL;

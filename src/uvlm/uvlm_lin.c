@@ -19,6 +19,11 @@
 #include <string.h>
 #include "core/vec3.h"
 #include "uvlm.h"
+#ifdef _OPENMP
+#include <omp.h>
+#else
+static int omp_get_thread_num(void) { return 0; }
+#endif
 
 tt_uvlm_modal *tt_uvlm_modal_alloc(int n, int nv, int quadratic)
 {
@@ -175,12 +180,14 @@ static void modal_velocity_terms(tt_uvlm_sys *S, const tt_uvlm_modal *md, const 
 
 /* Change of the boundary condition (Bz) and of the loaded vertex forces
  * (Fz) with the geometry, by central differences along each mode. */
-static void geometry_terms(tt_uvlm_sys *S, const tt_uvlm_modal *md, lin_ws *w)
+static int geometry_terms(tt_uvlm_sys *S, const tt_uvlm_modal *md, lin_ws *w, tt_err *err)
 {
     const tt_uvlm_lattice *lat = S->lat;
     const double *g0 = S->st->gamma;
     int n = S->n, nv = lat->nv, loaded = S->st->loaded;
     for (int j = 0; j < n; j++) {
+        TT_CHECK_INTERRUPT(err);
+        tt_progress_report(&S->opt.progress, "UVLM assembly", j, 2 * n);
         double umax = 0;
         for (int v = 0; v < nv; v++)
             for (int k = 0; k < 3; k++) umax = fmax(umax, fabs(UV(md->u, j, v)[k]));
@@ -201,6 +208,7 @@ static void geometry_terms(tt_uvlm_sys *S, const tt_uvlm_modal *md, lin_ws *w)
             TT_AT(S->Fz, jj, j) = q / (2 * eps);
         }
     }
+    return TT_OK;
 }
 
 /* Follower-force stiffness of the steady vertex loads through the
@@ -277,7 +285,7 @@ static void segment_terms(tt_uvlm_sys *S, const tt_uvlm_modal *md, lin_ws *w)
 static int induced_terms(tt_uvlm_sys *S, const lin_ws *w, tt_err *err)
 {
     const tt_uvlm_lattice *lat = S->lat;
-    int n = S->n, K = S->K, N = S->N, fail = 0;
+    int n = S->n, K = S->K, N = S->N, fail = 0, stop = 0, done = 0;
 #pragma omp parallel
     {
         double *acc = malloc(sizeof(double) * ((size_t)n + 1));
@@ -287,7 +295,17 @@ static int induced_terms(tt_uvlm_sys *S, const lin_ws *w, tt_err *err)
         }
 #pragma omp for schedule(dynamic, 4)
         for (int r = 0; r < K + S->Kw; r++) {
-            if (!acc) continue;
+            if (!acc || stop) continue;
+            if (r % 32 == 0) {
+                if (tt_interrupt_pending()) {
+#pragma omp atomic write
+                    stop = 1;
+                }
+#pragma omp atomic
+                done += 32;
+                if (omp_get_thread_num() == 0)
+                    tt_progress_report(&S->opt.progress, "UVLM assembly", n + n * done / (K + S->Kw), 2 * n);
+            }
             double q[4][3];
             int src;
             if (r < K) {
@@ -315,6 +333,7 @@ static int induced_terms(tt_uvlm_sys *S, const lin_ws *w, tt_err *err)
         free(acc);
     }
     if (fail) return TT_ERR(err, TT_ENOMEM, "out of memory");
+    if (stop) return TT_ERR(err, TT_EINTR, "interrupted");
     return TT_OK;
 }
 #undef UV
@@ -330,10 +349,19 @@ static int reduce(tt_uvlm_sys *S, tt_err *err)
         tt_mat_free(LU);
         return TT_ERR(err, TT_ENOMEM, "out of memory");
     }
-    memcpy(X->a, S->Bz->a, sizeof(double) * (size_t)K * n);
-    memcpy(X->a + (size_t)K * n, S->Bv->a, sizeof(double) * (size_t)K * n);
-    memcpy(X->a + (size_t)2 * K * n, S->A0w->a, sizeof(double) * (size_t)K * Kw);
-    rc = tt_linalg_solve(LU, X, err);
+    rc = tt_linalg_inv(LU, err);
+    /* X = A0^-1 B in blocks of columns: on a fine lattice the wake columns
+     * are most of the assembly's time, and Ctrl-C is honoured between blocks */
+    const tt_mat *B[3] = { S->Bz, S->Bv, S->A0w };
+    size_t off = 0;
+    for (int q = 0; q < 3 && !rc; q++)
+        for (int c0 = 0; c0 < B[q]->cols && !rc; c0 += 128) {
+            int nc = B[q]->cols - c0 < 128 ? B[q]->cols - c0 : 128;
+            tt_mat Bb = { K, nc, B[q]->a + (size_t)c0 * K }, Xb = { K, nc, X->a + off };
+            tt_linalg_gemm('N', 'N', 1.0, LU, &Bb, 0.0, &Xb);
+            off += (size_t)nc * K;
+            if (tt_interrupt_pending()) rc = TT_ERR(err, TT_EINTR, "interrupted");
+        }
     tt_mat_free(LU);
     if (rc) { tt_mat_free(X); return rc; }
     S->SY = tt_mat_alloc(N, Kw);
@@ -422,12 +450,15 @@ int tt_uvlm_linearise(const tt_uvlm_lattice *lat, const tt_uvlm_modal *md, const
     }
     force_modes(lat, md, o->chordwise, w.Pu);
     modal_velocity_terms(S, md, w.Pu);
-    geometry_terms(S, md, &w);
-    if (S->st->loaded && o->quadratic && md->psi) follower_terms(S, md, o->chordwise);
-    segment_velocities(S, w.U0);
-    segment_terms(S, md, &w);
-    if (S->st->loaded) rc = induced_terms(S, &w, err);
+    rc = geometry_terms(S, md, &w, err);
+    if (!rc && S->st->loaded && o->quadratic && md->psi) follower_terms(S, md, o->chordwise);
+    if (!rc) {
+        segment_velocities(S, w.U0);
+        segment_terms(S, md, &w);
+    }
+    if (!rc && S->st->loaded) rc = induced_terms(S, &w, err);
     if (!rc) rc = reduce(S, err);
+    if (!rc) tt_progress_report(&o->progress, "UVLM assembly", 2 * S->n, 2 * S->n);
     lin_ws_free(&w);
     if (rc) {
         tt_uvlm_sys_free(S);

@@ -351,6 +351,7 @@ static void check_junction(void)
     const tt_surface *tp[] = {&fin, &htp};
     double inc[2] = {0, 6};
     tt_uvlm_opts_init(&o);
+    o.junction = TT_UVLM_JEXTEND;
     rc = tt_uvlm_lattice_build(tp, 2, inc, &o, &lat, &err);
     OK(rc == 0, "T-tail lattice at 6 deg HTP incidence");
     double gap = 0;
