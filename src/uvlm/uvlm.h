@@ -222,9 +222,9 @@ typedef struct tt_uvlm_sys {
     double *gstruct;        /* structural damping g (complex stiffness; Laplace/z-domain only) */
     tt_uvlm_steady *st;
     /* reduced pieces */
-    tt_mat *SY;             /* N x (N*mw): S A0^-1 A0w, row block m */
-    tt_mat *FgY, *FdY;      /* n x (N*mw) */
-    tt_mat *FwS;            /* n x (N*mw): Fw by row (acts on the trailing-edge circulation) */
+    tt_mat *WR;             /* (N + 2n) x (N*mw), rows: S A0^-1 A0w (N), Fg A0^-1 A0w - Fw
+                               and Fd A0^-1 A0w (n each; Fw acts on the trailing-edge
+                               circulation); column m*N + t: wake row m of strip t */
     tt_mat *SX, *FgX, *FdX; /* N x 2n, n x 2n, n x 2n: on [Bz Bv] */
     int *te;                /* N: ring index of each trailing strip */
 } tt_uvlm_sys;

@@ -72,29 +72,29 @@ static int small_csolve(tt_cmat *A, tt_cmat *B, tt_err *err)
 int tt_uvlm_transfer(const tt_uvlm_sys *S, double complex sv, double complex sigma, tt_cmat *H,
                      tt_err *err)
 {
-    int n = S->n, N = S->N, mw = S->mw, rc = TT_OK;
+    int n = S->n, N = S->N, mw = S->mw, R = N + 2 * n, rc = TT_OK;
     double complex *c = malloc(sizeof *c * (size_t)mw), dfac;
     tt_cmat *HN = tt_cmat_alloc(N, N), *Z = tt_cmat_alloc(N, 2 * n);
-    double complex *FgY = calloc((size_t)n * N, sizeof *FgY), *FdY = calloc((size_t)n * N, sizeof *FdY),
-                   *FwS = calloc((size_t)n * N, sizeof *FwS);
-    if (!c || !HN || !Z || !FgY || !FdY || !FwS) { rc = TT_ERR(err, TT_ENOMEM, "out of memory"); goto done; }
+    size_t RN = (size_t)R * N;
+    double *O = calloc(2 * RN, sizeof *O);
+    if (!c || !HN || !Z || !O) { rc = TT_ERR(err, TT_ENOMEM, "out of memory"); goto done; }
     if (isnan(creal(sigma))) sigma = sv;
     wake_factors(S, sv, c, &dfac);
-    for (int t = 0; t < N; t++) TT_AT(HN, t, t) = 1.0;
+    /* sum over the wake rows in real arithmetic: column m*N + t of WR is
+     * entry t*R + row of its m-th block of R N values (a matrix-vector
+     * product written out: BLAS would pack the whole matrix for two columns) */
     for (int m = 0; m < mw; m++) {
-        double complex cm = c[m];
-        for (int tc = 0; tc < N; tc++) {
-            int col = m * N + tc;
-            const double *sy = S->SY->a + (size_t)col * N;
-            double complex *h = HN->a + (size_t)tc * N;
-            for (int t = 0; t < N; t++) h[t] += cm * sy[t];
-            for (int j = 0; j < n; j++) {
-                FgY[j + tc * n] += cm * TT_AT(S->FgY, j, col);
-                FdY[j + tc * n] += cm * TT_AT(S->FdY, j, col);
-                FwS[j + tc * n] += cm * TT_AT(S->FwS, j, col);
-            }
+        const double *w = S->WR->a + RN * m;
+        double cr = creal(c[m]), ci = cimag(c[m]);
+        double *ore = O, *oim = O + RN;
+        for (size_t i = 0; i < RN; i++) {
+            ore[i] += cr * w[i];
+            oim[i] += ci * w[i];
         }
     }
+#define WSUM(row, t) (O[(size_t)(t) * R + (row)] + I * O[RN + (size_t)(t) * R + (row)])
+    for (int tc = 0; tc < N; tc++)
+        for (int t = 0; t < N; t++) TT_AT(HN, t, tc) = (t == tc) + WSUM(t, tc);
     for (int q = 0; q < 2 * n; q++)
         for (int t = 0; t < N; t++) TT_AT(Z, t, q) = TT_AT(S->SX, t, q);
     if ((rc = small_csolve(HN, Z, err))) goto done;
@@ -103,23 +103,22 @@ int tt_uvlm_transfer(const tt_uvlm_sys *S, double complex sv, double complex sig
             double complex hz = 0, hv = 0;
             for (int part = 0; part < 2; part++) {
                 int q = part * n + k;
-                double complex fg = TT_AT(S->FgX, j, q), fd = TT_AT(S->FdX, j, q), fw = 0;
+                /* -(Fg X - Fg Y z) - dfac (Fd X - Fd Y z) - Fw z */
+                double complex fg = TT_AT(S->FgX, j, q), fd = TT_AT(S->FdX, j, q);
                 for (int t = 0; t < N; t++) {
                     double complex z = TT_AT(Z, t, q);
-                    fg -= FgY[j + t * n] * z;
-                    fd -= FdY[j + t * n] * z;
-                    fw += FwS[j + t * n] * z;
+                    fg -= WSUM(N + j, t) * z;
+                    fd -= WSUM(N + n + j, t) * z;
                 }
-                double complex h = -(fg + dfac * fd) - fw;
+                double complex h = -(fg + dfac * fd);
                 if (part == 0) hz = h; else hv = h;
             }
             TT_AT(H, j, k) = hz + TT_AT(S->Fz, j, k) + sigma * (hv + TT_AT(S->Fv, j, k));
         }
+#undef WSUM
 done:
     free(c);
-    free(FgY);
-    free(FdY);
-    free(FwS);
+    free(O);
     tt_cmat_free(HN);
     tt_cmat_free(Z);
     return rc;
@@ -164,18 +163,19 @@ static int root_newton(const tt_uvlm_sys *S, double V, double rho, double lam, d
                        tt_err *err)
 {
     int n = S->n, rc = TT_OK;
-    tt_cmat *T = tt_cmat_alloc(n, n), *Tp = tt_cmat_alloc(n, n), *Tm = tt_cmat_alloc(n, n);
+    tt_cmat *T = tt_cmat_alloc(n, n), *Tp = tt_cmat_alloc(n, n);
     double complex *al = malloc(sizeof *al * (size_t)n), *be = malloc(sizeof *be * (size_t)n);
-    if (!T || !Tp || !Tm || !al || !be) { rc = TT_ERR(err, TT_ENOMEM, "out of memory"); goto done; }
+    if (!T || !Tp || !al || !be) { rc = TT_ERR(err, TT_ENOMEM, "out of memory"); goto done; }
     double complex z = *p;
     int it;
     for (it = 0; it < 60; it++) {
-        double h = 1e-6 * cabs(z) + 1e-9;
+        /* T' by a forward difference: its O(h) error slows only the last
+         * Newton step, the root is where T itself is singular */
+        double h = 1e-7 * cabs(z) + 1e-9;
         if ((rc = flutter_matrix_scaled(S, V, rho, lam, z, T, err)) ||
-            (rc = flutter_matrix_scaled(S, V, rho, lam, z + h, Tp, err)) ||
-            (rc = flutter_matrix_scaled(S, V, rho, lam, z - h, Tm, err)))
+            (rc = flutter_matrix_scaled(S, V, rho, lam, z + h, Tp, err)))
             goto done;
-        for (int q = 0; q < n * n; q++) Tp->a[q] = (Tp->a[q] - Tm->a[q]) / (2 * h);
+        for (int q = 0; q < n * n; q++) Tp->a[q] = (Tp->a[q] - T->a[q]) / h;
         if ((rc = tt_linalg_cggev(T, Tp, al, be, NULL, err))) goto done;
         double complex mu = 0;
         double best = INFINITY;
@@ -194,7 +194,6 @@ static int root_newton(const tt_uvlm_sys *S, double V, double rho, double lam, d
 done:
     tt_cmat_free(T);
     tt_cmat_free(Tp);
-    tt_cmat_free(Tm);
     free(al);
     free(be);
     return rc;

@@ -56,7 +56,7 @@ void tt_uvlm_sys_free(tt_uvlm_sys *s)
 {
     if (!s) return;
     tt_mat *m[] = {s->A0, s->A0w, s->Bz, s->Bv, s->Fg, s->Fw, s->Fd, s->Fz, s->Fv,
-                   s->SY, s->FgY, s->FdY, s->FwS, s->SX, s->FgX, s->FdX};
+                   s->WR, s->SX, s->FgX, s->FdX};
     for (size_t i = 0; i < sizeof m / sizeof m[0]; i++) tt_mat_free(m[i]);
     free(s->omega);
     free(s->damp);
@@ -364,28 +364,38 @@ static int reduce(tt_uvlm_sys *S, tt_err *err)
         }
     tt_mat_free(LU);
     if (rc) { tt_mat_free(X); return rc; }
-    S->SY = tt_mat_alloc(N, Kw);
-    S->FgY = tt_mat_alloc(n, Kw);
-    S->FdY = tt_mat_alloc(n, Kw);
-    S->FwS = tt_mat_copy(S->Fw);
+    /* the wake pieces stacked, (N + 2n) x Kw: rows S Y, Fg Y - Fw, Fd Y, so
+     * that tt_uvlm_transfer sums the wake rows in one pass */
+    int R = N + 2 * n;
+    S->WR = tt_mat_alloc(R, Kw);
     S->SX = tt_mat_alloc(N, 2 * n);
     S->FgX = tt_mat_alloc(n, 2 * n);
     S->FdX = tt_mat_alloc(n, 2 * n);
-    if (!S->SY || !S->FgY || !S->FdY || !S->FwS || !S->SX || !S->FgX || !S->FdX) {
+    tt_mat *FgY = tt_mat_alloc(n, Kw), *FdY = tt_mat_alloc(n, Kw);
+    if (!S->WR || !S->SX || !S->FgX || !S->FdX || !FgY || !FdY) {
         tt_mat_free(X);
+        tt_mat_free(FgY);
+        tt_mat_free(FdY);
         return TT_ERR(err, TT_ENOMEM, "out of memory");
     }
     for (int c = 0; c < 2 * n + Kw; c++)
         for (int t = 0; t < N; t++) {
             double v = TT_AT(X, S->te[t], c);
             if (c < 2 * n) TT_AT(S->SX, t, c) = v;
-            else TT_AT(S->SY, t, c - 2 * n) = v;
+            else TT_AT(S->WR, t, c - 2 * n) = v;
         }
     tt_mat Xx = {K, 2 * n, X->a}, Xy = {K, Kw, X->a + (size_t)2 * K * n};
     tt_linalg_gemm('N', 'N', 1.0, S->Fg, &Xx, 0.0, S->FgX);
     tt_linalg_gemm('N', 'N', 1.0, S->Fd, &Xx, 0.0, S->FdX);
-    tt_linalg_gemm('N', 'N', 1.0, S->Fg, &Xy, 0.0, S->FgY);
-    tt_linalg_gemm('N', 'N', 1.0, S->Fd, &Xy, 0.0, S->FdY);
+    tt_linalg_gemm('N', 'N', 1.0, S->Fg, &Xy, 0.0, FgY);
+    tt_linalg_gemm('N', 'N', 1.0, S->Fd, &Xy, 0.0, FdY);
+    for (int c = 0; c < Kw; c++)
+        for (int j = 0; j < n; j++) {
+            TT_AT(S->WR, N + j, c) = TT_AT(FgY, j, c) - TT_AT(S->Fw, j, c);
+            TT_AT(S->WR, N + n + j, c) = TT_AT(FdY, j, c);
+        }
+    tt_mat_free(FgY);
+    tt_mat_free(FdY);
     tt_mat_free(X);
     return TT_OK;
 }
