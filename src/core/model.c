@@ -20,6 +20,7 @@ tt_model *tt_model_alloc(const char *name, double bref)
 void tt_model_free(tt_model *m)
 {
     if (!m) return;
+    if (m->uvlm_cache_free) m->uvlm_cache_free(m->uvlm_cache);
     tt_struct_free(m->st);
     tt_aero_free(m->aero);
     free(m);

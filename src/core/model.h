@@ -15,6 +15,8 @@ typedef struct tt_model {
     struct tt_struct *st;
     struct tt_aero *aero;
     unsigned long revision;   /* bumped on every edit; caches compare it */
+    void *uvlm_cache;         /* the UVLM's geometric parts (uvlm_couple.c), or NULL */
+    void (*uvlm_cache_free)(void *cache);   /* frees uvlm_cache with the model */
 } tt_model;
 
 tt_model *tt_model_alloc(const char *name, double bref);

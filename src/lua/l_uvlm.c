@@ -21,7 +21,7 @@
 static const char *const common_opts[] = {
     "method", "solver", "V", "rho", "altitude", "mach", "nmodes", "damping", "damping_as", "floor",
     "quadratic", "chordwise", "incidence", "aoa", "wake", "convection", "order", "newmark", "core",
-    "junction", "junction_core", "vtol", "progress", "k", "kref", "interp", "nk", "scheme", "sym", NULL };
+    "junction", "junction_core", "cache", "vtol", "progress", "k", "kref", "interp", "nk", "scheme", "sym", NULL };
 /* m:flutter's DLM-only options, rejected by name */
 static const char *const dlm_only[] = { "kref", "interp", "nk", "scheme", "sym", NULL };
 
@@ -102,6 +102,7 @@ static void read_args(lua_State *L, int idx, const char *func, uvlm_args *a,
     a->vtol = tt_l_optnum(L, idx, func, "vtol", 1e-6);
     if (!(a->vtol > 0 && a->vtol < 0.1)) luaL_error(L, "%s: option 'vtol' must be in (0, 0.1)", func);
     a->progress = tt_l_optbool(L, idx, func, "progress", 1);
+    a->o.cache = tt_l_optbool(L, idx, func, "cache", 1);
     read_junction(L, idx, func, &a->o);
     tt_l_flutter_solver(L, idx, func, 1u << TT_SOLVER_EIG);
     a->inc = tt_l_incidence(L, idx, func, 1);

@@ -53,6 +53,8 @@ typedef struct tt_uvlm_opts {
     double junction_core;   /* exact junction: smooth core radius between different surfaces,
                                as a fraction of the widest gap the turned surface opens */
     tt_progress progress;   /* stages "UVLM assembly", "UVLM speeds" */
+    int cache;              /* keep the geometric part with the model (tt_uvlm_model_build) */
+    double cache_bytes;     /* at most this many bytes kept per model */
 } tt_uvlm_opts;
 
 void tt_uvlm_opts_init(tt_uvlm_opts *o);
@@ -175,6 +177,12 @@ typedef struct tt_uvlm_steady {
 int tt_uvlm_steady_solve(const tt_uvlm_lattice *lat, const tt_mat *A0, const tt_mat *A0w,
                          tt_uvlm_steady **out, tt_err *err);
 void tt_uvlm_steady_free(tt_uvlm_steady *s);
+/* The steady matrix: A0 with the wake columns of each strip added to its
+ * trailing-edge ring's column (a new matrix, NULL when out of memory). */
+tt_mat *tt_uvlm_steady_matrix(const tt_uvlm_lattice *lat, const tt_mat *A0, const tt_mat *A0w);
+/* The steady state from the inverse Si of the steady matrix. */
+int tt_uvlm_steady_from_inverse(const tt_uvlm_lattice *lat, const tt_mat *Si, tt_uvlm_steady **out,
+                                tt_err *err);
 /* Quasi-steady Kutta-Joukowski vertex forces (rho = 1) for circulation
  * gamma on the lattice with vertices zeta, steady wake, free stream uinf.
  * fseg: workspace of 3 * lat->nseg doubles (the segment forces, computed
@@ -206,6 +214,23 @@ void tt_uvlm_modal_free(tt_uvlm_modal *md);
 
 /* ---- linear model ----------------------------------------------------- */
 
+/* The part of the linear model that depends only on the lattice's geometry
+ * and the modes, not on the steady state: what a new incidence on the flat
+ * junction, or a new speed range, reuses (tt_uvlm_model_build keeps it). */
+typedef struct tt_uvlm_geo {
+    tt_mat *A0, *A0w;       /* influence coefficients (tt_uvlm_aic) */
+    tt_mat *A0i;            /* A0^-1 */
+    tt_mat *Si;             /* inverse of the steady matrix */
+    tt_mat *Bv, *Fd;        /* modal-velocity normal wash, dGamma/dt force (tt_uvlm_sys) */
+    tt_mat *XV;             /* A0^-1 Bv */
+    tt_mat *XY;             /* A0^-1 A0w */
+    tt_mat *FdY;            /* Fd A0^-1 A0w */
+} tt_uvlm_geo;
+
+int tt_uvlm_geo_build(const tt_uvlm_lattice *lat, const struct tt_uvlm_modal *md, const tt_uvlm_opts *o,
+                      tt_uvlm_geo **out, tt_err *err);
+void tt_uvlm_geo_free(tt_uvlm_geo *G);
+
 /* The linearised aerodynamics projected on the modes, at V = 1, rho = 1:
  *   A0 g + A0w gw + Bz xi + Bv sigma xi = 0               (boundary condition)
  *   f = Fg g + Fw gw + Fd dg/dt + (Fz + Fv sigma) xi        (generalised force)
@@ -221,6 +246,7 @@ typedef struct tt_uvlm_sys {
     double *omega, *damp;   /* in-vacuo rad/s, viscous damping ratios */
     double *gstruct;        /* structural damping g (complex stiffness; Laplace/z-domain only) */
     tt_uvlm_steady *st;
+    tt_uvlm_geo *own_geo;   /* the geometric part A0, A0w, Bv, Fd point into, when owned */
     /* reduced pieces */
     tt_mat *WR;             /* (N + 2n) x (N*mw), rows: S A0^-1 A0w (N), Fg A0^-1 A0w - Fw
                                and Fd A0^-1 A0w (n each; Fw acts on the trailing-edge
@@ -231,6 +257,10 @@ typedef struct tt_uvlm_sys {
 
 int tt_uvlm_linearise(const tt_uvlm_lattice *lat, const tt_uvlm_modal *md, const tt_uvlm_opts *o,
                       tt_uvlm_sys **out, tt_err *err);
+/* The same on a geometric part G built for this lattice's geometry, modes
+ * and chordwise option (borrowed: it must outlive the system). */
+int tt_uvlm_linearise_geo(const tt_uvlm_lattice *lat, const tt_uvlm_modal *md, const tt_uvlm_opts *o,
+                          const tt_uvlm_geo *G, tt_uvlm_sys **out, tt_err *err);
 void tt_uvlm_sys_free(tt_uvlm_sys *s);
 
 /* Aerodynamic transfer H(s) (n x n, per rho V^2) at s = p/V (1/m):

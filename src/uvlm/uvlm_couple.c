@@ -10,13 +10,142 @@
 #include "uvlm.h"
 #include "uvlm_model.h"
 
+/* ---- the per-model cache of geometric parts ---- */
+
+#define CACHE_MAX 4
+
+typedef struct cache_key {
+    unsigned long revision;
+    int nmodes, floor, junction, chordwise, psi, ninc;
+    double wake, core, junction_core, aoa;
+    double *inc;            /* ninc incidences (not for the flat junction) */
+} cache_key;
+
+typedef struct cache_entry {
+    cache_key key;
+    tt_modes *modes;
+    tt_uvlm_modal *md;
+    tt_uvlm_geo *geo;
+    double bytes;
+} cache_entry;
+
+typedef struct uvlm_cache {
+    int n;
+    cache_entry e[CACHE_MAX];
+} uvlm_cache;
+
+static void entry_free(cache_entry *e)
+{
+    free(e->key.inc);
+    tt_modes_free(e->modes);
+    tt_uvlm_modal_free(e->md);
+    tt_uvlm_geo_free(e->geo);
+}
+
+static void cache_free(void *p)
+{
+    uvlm_cache *c = p;
+    if (!c) return;
+    for (int i = 0; i < c->n; i++) entry_free(&c->e[i]);
+    free(c);
+}
+
+static void cache_drop(uvlm_cache *c, int i)
+{
+    entry_free(&c->e[i]);
+    memmove(c->e + i, c->e + i + 1, sizeof *c->e * (size_t)(c->n - i - 1));
+    c->n--;
+}
+
+/* The key of a call; the incidences are held only when they move the lattice. */
+static int key_fill(cache_key *k, const tt_model *m, int nmodes, int ns, const double *inc,
+                    const tt_uvlm_opts *o, int psi)
+{
+    memset(k, 0, sizeof *k);
+    k->revision = m->revision;
+    k->nmodes = nmodes;
+    k->floor = o->floor;
+    k->junction = o->junction;
+    k->chordwise = o->chordwise;
+    k->psi = psi;
+    k->wake = o->wake;
+    k->core = o->core;
+    k->junction_core = o->junction_core;
+    if (o->junction == TT_UVLM_JFLAT) return 1;
+    k->aoa = o->aoa;
+    k->ninc = ns;
+    if (!(k->inc = calloc((size_t)ns, sizeof *k->inc))) return 0;
+    for (int i = 0; inc && i < ns; i++) k->inc[i] = inc[i];
+    return 1;
+}
+
+static int key_eq(const cache_key *a, const cache_key *b)
+{
+    if (a->revision != b->revision || a->nmodes != b->nmodes || a->floor != b->floor ||
+        a->junction != b->junction || a->chordwise != b->chordwise || a->psi != b->psi ||
+        a->ninc != b->ninc || a->wake != b->wake || a->core != b->core ||
+        a->junction_core != b->junction_core || a->aoa != b->aoa)
+        return 0;
+    for (int i = 0; i < a->ninc; i++)
+        if (a->inc[i] != b->inc[i]) return 0;
+    return 1;
+}
+
+/* The entry for key, after dropping the entries of older revisions. */
+static cache_entry *cache_find(tt_model *m, const cache_key *key)
+{
+    uvlm_cache *c = m->uvlm_cache;
+    if (!c) return NULL;
+    for (int i = c->n - 1; i >= 0; i--)
+        if (c->e[i].key.revision != m->revision) cache_drop(c, i);
+    for (int i = 0; i < c->n; i++)
+        if (key_eq(&c->e[i].key, key)) return &c->e[i];
+    return NULL;
+}
+
+static double geo_bytes(const tt_uvlm_lattice *lat, int n)
+{
+    double K = lat->K, Kw = tt_uvlm_nwake(lat);
+    return 8.0 * (3 * K * K + 2 * K * Kw + n * Kw + 3.0 * n * K + 3.0 * n * lat->nv);
+}
+
+/* Hands modes, md and geo to the cache (which takes the key's incidences);
+ * 0 when the cache cannot take them and the caller keeps them. */
+static int cache_add(tt_model *m, cache_key *key, tt_uvlm_model *um, const tt_uvlm_opts *o)
+{
+    double bytes = geo_bytes(um->lat, um->md->n);
+    if (bytes > o->cache_bytes) return 0;
+    if (!m->uvlm_cache) {
+        if (!(m->uvlm_cache = calloc(1, sizeof(uvlm_cache)))) return 0;
+        m->uvlm_cache_free = cache_free;
+    }
+    uvlm_cache *c = m->uvlm_cache;
+    double total = bytes;
+    for (int i = 0; i < c->n; i++) total += c->e[i].bytes;
+    while (c->n > 0 && (c->n == CACHE_MAX || total > o->cache_bytes)) {
+        total -= c->e[0].bytes;
+        cache_drop(c, 0);
+    }
+    cache_entry *e = &c->e[c->n++];
+    e->key = *key;
+    key->inc = NULL;
+    e->modes = um->modes;
+    e->md = um->md;
+    e->geo = um->geo;
+    e->bytes = bytes;
+    return 1;
+}
+
 void tt_uvlm_model_free(tt_uvlm_model *um)
 {
     if (!um) return;
     tt_uvlm_sys_free(um->sys);
-    tt_uvlm_modal_free(um->md);
+    if (!um->cached) {
+        tt_uvlm_geo_free(um->geo);
+        tt_uvlm_modal_free(um->md);
+        tt_modes_free(um->modes);
+    }
     tt_uvlm_lattice_free(um->lat);
-    tt_modes_free(um->modes);
     free(um);
 }
 
@@ -38,6 +167,38 @@ double tt_uvlm_model_bytes(const tt_model *m, int nmodes, const tt_uvlm_opts *o,
     return bytes;
 }
 
+/* The structure's modes at every lattice vertex, with their quadratic
+ * components when psi. */
+static int modal_at_lattice(tt_model *m, const tt_surface **sp, tt_uvlm_model *um, int psi, tt_err *err)
+{
+    const tt_uvlm_lattice *lat = um->lat;
+    int n = um->modes->n, nv = lat->nv, rc;
+    um->md = tt_uvlm_modal_alloc(n, nv, psi);
+    if (!um->md) return TT_ERR(err, TT_ENOMEM, "out of memory");
+    for (int j = 0; j < n; j++) um->md->omega[j] = um->modes->omega[j];
+    for (int s = 0; s < lat->nsurf; s++) {
+        const tt_uvlm_surf *ls = &lat->s[s];
+        tt_attach at = sp[ls->src]->attach;
+        int nvs = (ls->M + 1) * (ls->N + 1);
+        for (int v = ls->v0; v < ls->v0 + nvs; v++) {
+            const double *p = lat->zeta + 3 * v;
+            for (int j = 0; j < n; j++) {
+                double th[3];
+                if ((rc = tt_modes_point(m->st, um->modes, j, at, p, um->md->u + 3 * ((size_t)j * nv + v), th, err)))
+                    return rc;
+            }
+            if (um->md->psi)
+                for (int j = 0; j < n; j++)
+                    for (int k = j; k < n; k++) {
+                        double *a = um->md->psi + 3 * (((size_t)j * n + k) * nv + v);
+                        if ((rc = tt_modes_quadratic(m->st, um->modes, j, k, at, p, a, err))) return rc;
+                        memcpy(um->md->psi + 3 * (((size_t)k * n + j) * nv + v), a, 3 * sizeof(double));
+                    }
+        }
+    }
+    return TT_OK;
+}
+
 int tt_uvlm_model_build(tt_model *m, int nmodes, const double *incidence, const double *damp,
                         const tt_uvlm_opts *o, tt_uvlm_model **out, tt_err *err)
 {
@@ -49,45 +210,35 @@ int tt_uvlm_model_build(tt_model *m, int nmodes, const double *incidence, const 
     if ((rc = tt_aero_resolve(m->aero, m->st, err))) return rc;
     tt_uvlm_model *um = calloc(1, sizeof *um);
     const tt_surface **sp = malloc(sizeof *sp * (size_t)ns);
+    cache_key key = {0};
     if (!um || !sp) { free(um); free(sp); return TT_ERR(err, TT_ENOMEM, "out of memory"); }
     for (int i = 0; i < ns; i++) sp[i] = tt_aero_surface(m->aero, i);
     if ((rc = tt_uvlm_lattice_build(sp, ns, incidence, o, &um->lat, err))) goto fail;
-    if ((rc = tt_modes_compute(m->st, nmodes, &um->modes, err))) goto fail;
-    const tt_uvlm_lattice *lat = um->lat;
-    int n = um->modes->n, nv = lat->nv;
     int loaded = o->aoa != 0.0;
     for (int i = 0; incidence && i < ns; i++) loaded |= incidence[i] != 0.0;
-    um->md = tt_uvlm_modal_alloc(n, nv, o->quadratic && loaded);
-    if (!um->md) { rc = TT_ERR(err, TT_ENOMEM, "out of memory"); goto fail; }
-    for (int j = 0; j < n; j++) {
-        um->md->omega[j] = um->modes->omega[j];
-        um->md->damp[j] = damp ? damp[j] : 0.0;
+    int psi = o->quadratic && loaded;
+    if (!key_fill(&key, m, nmodes, ns, incidence, o, psi)) { rc = TT_ERR(err, TT_ENOMEM, "out of memory"); goto fail; }
+    cache_entry *e = o->cache ? cache_find(m, &key) : NULL;
+    if (e) {
+        um->modes = e->modes;
+        um->md = e->md;
+        um->geo = e->geo;
+        um->cached = 1;
+    } else {
+        if ((rc = tt_modes_compute(m->st, nmodes, &um->modes, err)) ||
+            (rc = modal_at_lattice(m, sp, um, psi, err)) ||
+            (rc = tt_uvlm_geo_build(um->lat, um->md, o, &um->geo, err)))
+            goto fail;
+        um->cached = o->cache && cache_add(m, &key, um, o);
     }
-    for (int s = 0; s < lat->nsurf; s++) {
-        const tt_uvlm_surf *ls = &lat->s[s];
-        tt_attach at = sp[ls->src]->attach;
-        int nvs = (ls->M + 1) * (ls->N + 1);
-        for (int v = ls->v0; v < ls->v0 + nvs; v++) {
-            const double *p = lat->zeta + 3 * v;
-            for (int j = 0; j < n; j++) {
-                double th[3];
-                if ((rc = tt_modes_point(m->st, um->modes, j, at, p, um->md->u + 3 * ((size_t)j * nv + v), th, err)))
-                    goto fail;
-            }
-            if (um->md->psi)
-                for (int j = 0; j < n; j++)
-                    for (int k = j; k < n; k++) {
-                        double *a = um->md->psi + 3 * (((size_t)j * n + k) * nv + v);
-                        if ((rc = tt_modes_quadratic(m->st, um->modes, j, k, at, p, a, err))) goto fail;
-                        memcpy(um->md->psi + 3 * (((size_t)k * n + j) * nv + v), a, 3 * sizeof(double));
-                    }
-        }
-    }
-    if ((rc = tt_uvlm_linearise(um->lat, um->md, o, &um->sys, err))) goto fail;
+    for (int j = 0; j < um->md->n; j++) um->md->damp[j] = damp ? damp[j] : 0.0;
+    if ((rc = tt_uvlm_linearise_geo(um->lat, um->md, o, um->geo, &um->sys, err))) goto fail;
+    free(key.inc);
     free(sp);
     *out = um;
     return TT_OK;
 fail:
+    free(key.inc);
     free(sp);
     tt_uvlm_model_free(um);
     return rc;

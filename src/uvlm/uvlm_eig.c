@@ -207,14 +207,15 @@ int tt_uvlm_root(const tt_uvlm_sys *S, double V, double rho, double complex *p, 
 /* Continue the root of one mode from (V0, p0) to V1, halving the step
  * when Newton fails or jumps. */
 static int track(const tt_uvlm_sys *S, double rho, double V0, double complex p0, double V1,
-                 double complex *p1, tt_err *err)
+                 double complex *p1, double complex *slope, tt_err *err)
 {
     double Va = V0, step = V1 - V0;
-    double complex pa = p0;
+    double complex pa = p0, dp = slope ? *slope : 0;
     int guard = 0;
     while (Va < V1 - 1e-12 * V1 && guard++ < 200) {
         double Vb = fmin(V1, Va + step);
-        double complex pb = pa;
+        /* Newton starts from the root extrapolated along the curve's slope */
+        double complex pb = pa + dp * (Vb - Va);
         tt_err e2;
         tt_err_clear(&e2);
         int rc = tt_uvlm_root(S, Vb, rho, &pb, &e2);
@@ -224,12 +225,14 @@ static int track(const tt_uvlm_sys *S, double rho, double V0, double complex p0,
             if (step < 1e-6 * V1) { *err = e2; if (!rc) TT_ERR(err, TT_ECONV, "mode lost at %g m/s", Vb); return err->code; }
             continue;
         }
+        dp = (pb - pa) / (Vb - Va);
         Va = Vb;
         pa = pb;
         step *= 1.5;
         TT_CHECK_INTERRUPT(err);
     }
     *p1 = pa;
+    if (slope) *slope = dp;
     return TT_OK;
 }
 
@@ -265,8 +268,9 @@ static int sweep_mode(const tt_uvlm_sys *S, int j, const double *V, int nV, doub
     for (int step = 1; step <= 4 && !rc; step++) rc = root_newton(S, V[0], rho, step / 4.0, &p, err);
     *start = rc ? NAN : p;
     double Vp = V[0];
+    double complex slope = 0;
     for (; i < nV && !rc; i++) {
-        rc = track(S, rho, Vp, p, V[i], &p, err);
+        rc = track(S, rho, Vp, p, V[i], &p, &slope, err);
         if (rc) break;
         c->p[i] = p;
         Vp = V[i];
@@ -336,7 +340,7 @@ static int ubracket_solve(void *ctx, double V, double t, double *g, double *Vout
 {
     ubracket *br = ctx;
     (void)t;
-    int rc = track(br->S, br->rho, br->Va, br->pa, V, &br->pt, err);
+    int rc = track(br->S, br->rho, br->Va, br->pa, V, &br->pt, NULL, err);
     if (rc) return rc;
     br->Vt = V;
     *g = tt_flutter_root_damping(br->pt, V, br->bref);

@@ -24,6 +24,8 @@ void tt_uvlm_opts_init(tt_uvlm_opts *o)
     o->junction_core = 0.25;
     o->progress.fn = NULL;
     o->progress.ctx = NULL;
+    o->cache = 1;
+    o->cache_bytes = 512e6;
 }
 
 static double frac(const double *f, int i, int n) { return f ? f[i] : (double)i / n; }

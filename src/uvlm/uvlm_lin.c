@@ -55,14 +55,15 @@ void tt_uvlm_modal_free(tt_uvlm_modal *md)
 void tt_uvlm_sys_free(tt_uvlm_sys *s)
 {
     if (!s) return;
-    tt_mat *m[] = {s->A0, s->A0w, s->Bz, s->Bv, s->Fg, s->Fw, s->Fd, s->Fz, s->Fv,
-                   s->WR, s->SX, s->FgX, s->FdX};
+    /* A0, A0w, Bv and Fd belong to the geometric part */
+    tt_mat *m[] = {s->Bz, s->Fg, s->Fw, s->Fz, s->Fv, s->WR, s->SX, s->FgX, s->FdX};
     for (size_t i = 0; i < sizeof m / sizeof m[0]; i++) tt_mat_free(m[i]);
     free(s->omega);
     free(s->damp);
     free(s->gstruct);
     free(s->te);
     tt_uvlm_steady_free(s->st);
+    tt_uvlm_geo_free(s->own_geo);
     free(s);
 }
 
@@ -156,11 +157,11 @@ static void bc_residual(const tt_uvlm_lattice *lat, const double *zeta, const do
 
 /* Normal wash of the modal velocities (Bv) and the dGamma/dt force along
  * the ring normals (Fd). */
-static void modal_velocity_terms(tt_uvlm_sys *S, const tt_uvlm_modal *md, const double *Pu)
+static void modal_velocity_terms(const tt_uvlm_lattice *lat, const tt_uvlm_modal *md, const double *Pu,
+                                 tt_mat *Bv, tt_mat *Fd)
 {
-    const tt_uvlm_lattice *lat = S->lat;
-    int n = S->n, nv = lat->nv;
-    for (int i = 0; i < S->K; i++) {
+    int n = md->n, nv = lat->nv;
+    for (int i = 0; i < lat->K; i++) {
         double c[3], nn[3], area;
         int cv[4];
         tt_uvlm_ring_geom(lat, lat->zeta, i, c, nn, &area);
@@ -172,8 +173,8 @@ static void modal_velocity_terms(tt_uvlm_sys *S, const tt_uvlm_modal *md, const 
                     uc[k] += 0.25 * UV(md->u, j, cv[q])[k];
                     pc[k] += 0.25 * UV(Pu, j, cv[q])[k];
                 }
-            TT_AT(S->Bv, i, j) = -tt_v3_dot(nn, uc);
-            TT_AT(S->Fd, j, i) = area * tt_v3_dot(nn, pc);
+            TT_AT(Bv, i, j) = -tt_v3_dot(nn, uc);
+            TT_AT(Fd, j, i) = area * tt_v3_dot(nn, pc);
         }
     }
 }
@@ -338,32 +339,13 @@ static int induced_terms(tt_uvlm_sys *S, const lin_ws *w, tt_err *err)
 }
 #undef UV
 
-/* Reduced pieces: X = A0^-1 [Bz Bv A0w], its trailing-edge rows and the
- * force matrices applied to it. */
-static int reduce(tt_uvlm_sys *S, tt_err *err)
+/* Reduced pieces: X = A0^-1 [Bz Bv A0w] (the last two from the
+ * geometric part), its trailing-edge rows and the force matrices applied
+ * to it. */
+static int reduce(tt_uvlm_sys *S, const tt_uvlm_geo *G, tt_err *err)
 {
-    int n = S->n, K = S->K, Kw = S->Kw, N = S->N, rc;
-    tt_mat *X = tt_mat_alloc(K, 2 * n + Kw), *LU = tt_mat_copy(S->A0);
-    if (!X || !LU) {
-        tt_mat_free(X);
-        tt_mat_free(LU);
-        return TT_ERR(err, TT_ENOMEM, "out of memory");
-    }
-    rc = tt_linalg_inv(LU, err);
-    /* X = A0^-1 B in blocks of columns: on a fine lattice the wake columns
-     * are most of the assembly's time, and Ctrl-C is honoured between blocks */
-    const tt_mat *B[3] = { S->Bz, S->Bv, S->A0w };
-    size_t off = 0;
-    for (int q = 0; q < 3 && !rc; q++)
-        for (int c0 = 0; c0 < B[q]->cols && !rc; c0 += 128) {
-            int nc = B[q]->cols - c0 < 128 ? B[q]->cols - c0 : 128;
-            tt_mat Bb = { K, nc, B[q]->a + (size_t)c0 * K }, Xb = { K, nc, X->a + off };
-            tt_linalg_gemm('N', 'N', 1.0, LU, &Bb, 0.0, &Xb);
-            off += (size_t)nc * K;
-            if (tt_interrupt_pending()) rc = TT_ERR(err, TT_EINTR, "interrupted");
-        }
-    tt_mat_free(LU);
-    if (rc) { tt_mat_free(X); return rc; }
+    int n = S->n, K = S->K, Kw = S->Kw, N = S->N;
+    tt_mat *X = tt_mat_alloc(K, 2 * n);
     /* the wake pieces stacked, (N + 2n) x Kw: rows S Y, Fg Y - Fw, Fd Y, so
      * that tt_uvlm_transfer sums the wake rows in one pass */
     int R = N + 2 * n;
@@ -371,31 +353,28 @@ static int reduce(tt_uvlm_sys *S, tt_err *err)
     S->SX = tt_mat_alloc(N, 2 * n);
     S->FgX = tt_mat_alloc(n, 2 * n);
     S->FdX = tt_mat_alloc(n, 2 * n);
-    tt_mat *FgY = tt_mat_alloc(n, Kw), *FdY = tt_mat_alloc(n, Kw);
-    if (!S->WR || !S->SX || !S->FgX || !S->FdX || !FgY || !FdY) {
+    tt_mat *FgY = tt_mat_alloc(n, Kw);
+    if (!X || !S->WR || !S->SX || !S->FgX || !S->FdX || !FgY) {
         tt_mat_free(X);
         tt_mat_free(FgY);
-        tt_mat_free(FdY);
         return TT_ERR(err, TT_ENOMEM, "out of memory");
     }
-    for (int c = 0; c < 2 * n + Kw; c++)
-        for (int t = 0; t < N; t++) {
-            double v = TT_AT(X, S->te[t], c);
-            if (c < 2 * n) TT_AT(S->SX, t, c) = v;
-            else TT_AT(S->WR, t, c - 2 * n) = v;
-        }
-    tt_mat Xx = {K, 2 * n, X->a}, Xy = {K, Kw, X->a + (size_t)2 * K * n};
-    tt_linalg_gemm('N', 'N', 1.0, S->Fg, &Xx, 0.0, S->FgX);
-    tt_linalg_gemm('N', 'N', 1.0, S->Fd, &Xx, 0.0, S->FdX);
-    tt_linalg_gemm('N', 'N', 1.0, S->Fg, &Xy, 0.0, FgY);
-    tt_linalg_gemm('N', 'N', 1.0, S->Fd, &Xy, 0.0, FdY);
+    tt_mat Xz = {K, n, X->a}, Xv = {K, n, X->a + (size_t)K * n};
+    tt_linalg_gemm('N', 'N', 1.0, G->A0i, S->Bz, 0.0, &Xz);
+    memcpy(Xv.a, G->XV->a, sizeof(double) * (size_t)K * n);
+    for (int t = 0; t < N; t++) {
+        for (int c = 0; c < 2 * n; c++) TT_AT(S->SX, t, c) = TT_AT(X, S->te[t], c);
+        for (int c = 0; c < Kw; c++) TT_AT(S->WR, t, c) = TT_AT(G->XY, S->te[t], c);
+    }
+    tt_linalg_gemm('N', 'N', 1.0, S->Fg, X, 0.0, S->FgX);
+    tt_linalg_gemm('N', 'N', 1.0, S->Fd, X, 0.0, S->FdX);
+    tt_linalg_gemm('N', 'N', 1.0, S->Fg, G->XY, 0.0, FgY);
     for (int c = 0; c < Kw; c++)
         for (int j = 0; j < n; j++) {
             TT_AT(S->WR, N + j, c) = TT_AT(FgY, j, c) - TT_AT(S->Fw, j, c);
-            TT_AT(S->WR, N + n + j, c) = TT_AT(FdY, j, c);
+            TT_AT(S->WR, N + n + j, c) = TT_AT(G->FdY, j, c);
         }
     tt_mat_free(FgY);
-    tt_mat_free(FdY);
     tt_mat_free(X);
     return TT_OK;
 }
@@ -403,7 +382,7 @@ static int reduce(tt_uvlm_sys *S, tt_err *err)
 /* The system with its sizes, modal data, AICs and steady state; the
  * linear matrices allocated (zero). */
 static int sys_alloc(const tt_uvlm_lattice *lat, const tt_uvlm_modal *md, const tt_uvlm_opts *o,
-                     tt_uvlm_sys **out, tt_err *err)
+                     const tt_uvlm_geo *G, tt_uvlm_sys **out, tt_err *err)
 {
     int rc;
     tt_uvlm_sys *S = calloc(1, sizeof *S);
@@ -421,22 +400,56 @@ static int sys_alloc(const tt_uvlm_lattice *lat, const tt_uvlm_modal *md, const 
     S->te = malloc(sizeof(int) * ((size_t)N + 1));
     S->gstruct = calloc((size_t)n + 1, sizeof(double));
     S->Bz = tt_mat_alloc(K, n);
-    S->Bv = tt_mat_alloc(K, n);
     S->Fg = tt_mat_alloc(n, K);
     S->Fw = tt_mat_alloc(n, Kw);
-    S->Fd = tt_mat_alloc(n, K);
     S->Fz = tt_mat_alloc(n, n);
     S->Fv = tt_mat_alloc(n, n);
-    if (!S->omega || !S->damp || !S->te || !S->gstruct || !S->Bz || !S->Bv || !S->Fg || !S->Fw ||
-        !S->Fd || !S->Fz || !S->Fv) {
+    if (!S->omega || !S->damp || !S->te || !S->gstruct || !S->Bz || !S->Fg || !S->Fw ||
+        !S->Fz || !S->Fv) {
         tt_uvlm_sys_free(S);
         return TT_ERR(err, TT_ENOMEM, "out of memory");
     }
     memcpy(S->omega, md->omega, sizeof(double) * n);
     memcpy(S->damp, md->damp, sizeof(double) * n);
     for (int t = 0; t < N; t++) S->te[t] = tt_uvlm_te_ring(lat, t);
-    if ((rc = tt_uvlm_aic(lat, &S->A0, &S->A0w, err)) ||
-        (rc = tt_uvlm_steady_solve(lat, S->A0, S->A0w, &S->st, err))) {
+    S->A0 = G->A0;
+    S->A0w = G->A0w;
+    S->Bv = G->Bv;
+    S->Fd = G->Fd;
+    if ((rc = tt_uvlm_steady_from_inverse(lat, G->Si, &S->st, err))) {
+        tt_uvlm_sys_free(S);
+        return rc;
+    }
+    *out = S;
+    return TT_OK;
+}
+
+int tt_uvlm_linearise_geo(const tt_uvlm_lattice *lat, const tt_uvlm_modal *md, const tt_uvlm_opts *o,
+                          const tt_uvlm_geo *G, tt_uvlm_sys **out, tt_err *err)
+{
+    int rc;
+    *out = NULL;
+    if (md->nv != lat->nv)
+        return TT_ERR(err, TT_EINVAL, "modes given at %d vertices, lattice has %d", md->nv, lat->nv);
+    tt_uvlm_sys *S = NULL;
+    if ((rc = sys_alloc(lat, md, o, G, &S, err))) return rc;
+    lin_ws w;
+    if (!lin_ws_alloc(&w, lat, S->n)) {
+        tt_uvlm_sys_free(S);
+        return TT_ERR(err, TT_ENOMEM, "out of memory");
+    }
+    force_modes(lat, md, o->chordwise, w.Pu);
+    rc = geometry_terms(S, md, &w, err);
+    if (!rc && S->st->loaded && o->quadratic && md->psi) follower_terms(S, md, o->chordwise);
+    if (!rc) {
+        segment_velocities(S, w.U0);
+        segment_terms(S, md, &w);
+    }
+    if (!rc && S->st->loaded) rc = induced_terms(S, &w, err);
+    if (!rc) rc = reduce(S, G, err);
+    if (!rc) tt_progress_report(&o->progress, "UVLM assembly", 2 * S->n, 2 * S->n);
+    lin_ws_free(&w);
+    if (rc) {
         tt_uvlm_sys_free(S);
         return rc;
     }
@@ -447,33 +460,70 @@ static int sys_alloc(const tt_uvlm_lattice *lat, const tt_uvlm_modal *md, const 
 int tt_uvlm_linearise(const tt_uvlm_lattice *lat, const tt_uvlm_modal *md, const tt_uvlm_opts *o,
                       tt_uvlm_sys **out, tt_err *err)
 {
-    int rc;
-    *out = NULL;
-    if (md->nv != lat->nv)
-        return TT_ERR(err, TT_EINVAL, "modes given at %d vertices, lattice has %d", md->nv, lat->nv);
-    tt_uvlm_sys *S = NULL;
-    if ((rc = sys_alloc(lat, md, o, &S, err))) return rc;
-    lin_ws w;
-    if (!lin_ws_alloc(&w, lat, S->n)) {
-        tt_uvlm_sys_free(S);
-        return TT_ERR(err, TT_ENOMEM, "out of memory");
+    tt_uvlm_geo *G = NULL;
+    int rc = tt_uvlm_geo_build(lat, md, o, &G, err);
+    if (!rc) rc = tt_uvlm_linearise_geo(lat, md, o, G, out, err);
+    if (rc) tt_uvlm_geo_free(G);
+    else (*out)->own_geo = G;
+    return rc;
+}
+
+/* ---- the geometric part ------------------------------------------------ */
+
+void tt_uvlm_geo_free(tt_uvlm_geo *G)
+{
+    if (!G) return;
+    tt_mat *m[] = {G->A0, G->A0w, G->A0i, G->Si, G->Bv, G->Fd, G->XV, G->XY, G->FdY};
+    for (size_t i = 0; i < sizeof m / sizeof m[0]; i++) tt_mat_free(m[i]);
+    free(G);
+}
+
+/* Y = Ai B in blocks of columns: on a fine lattice the wake columns are
+ * most of the assembly's time, and Ctrl-C is honoured between blocks. */
+static int apply_blocked(const tt_mat *Ai, const tt_mat *B, tt_mat *Y, tt_err *err)
+{
+    int K = Ai->rows;
+    for (int c0 = 0; c0 < B->cols; c0 += 128) {
+        int nc = B->cols - c0 < 128 ? B->cols - c0 : 128;
+        tt_mat Bb = { K, nc, B->a + (size_t)c0 * K }, Yb = { K, nc, Y->a + (size_t)c0 * K };
+        tt_linalg_gemm('N', 'N', 1.0, Ai, &Bb, 0.0, &Yb);
+        TT_CHECK_INTERRUPT(err);
     }
-    force_modes(lat, md, o->chordwise, w.Pu);
-    modal_velocity_terms(S, md, w.Pu);
-    rc = geometry_terms(S, md, &w, err);
-    if (!rc && S->st->loaded && o->quadratic && md->psi) follower_terms(S, md, o->chordwise);
-    if (!rc) {
-        segment_velocities(S, w.U0);
-        segment_terms(S, md, &w);
-    }
-    if (!rc && S->st->loaded) rc = induced_terms(S, &w, err);
-    if (!rc) rc = reduce(S, err);
-    if (!rc) tt_progress_report(&o->progress, "UVLM assembly", 2 * S->n, 2 * S->n);
-    lin_ws_free(&w);
-    if (rc) {
-        tt_uvlm_sys_free(S);
-        return rc;
-    }
-    *out = S;
     return TT_OK;
+}
+
+int tt_uvlm_geo_build(const tt_uvlm_lattice *lat, const tt_uvlm_modal *md, const tt_uvlm_opts *o,
+                      tt_uvlm_geo **out, tt_err *err)
+{
+    int K = lat->K, Kw = tt_uvlm_nwake(lat), n = md->n, rc;
+    *out = NULL;
+    tt_uvlm_geo *G = calloc(1, sizeof *G);
+    double *Pu = malloc(sizeof(double) * 3 * (size_t)n * lat->nv + 1);
+    if (!G || !Pu) { free(G); free(Pu); return TT_ERR(err, TT_ENOMEM, "out of memory"); }
+    if ((rc = tt_uvlm_aic(lat, &G->A0, &G->A0w, err))) goto fail;
+    G->A0i = tt_mat_copy(G->A0);
+    G->Si = tt_uvlm_steady_matrix(lat, G->A0, G->A0w);
+    G->Bv = tt_mat_alloc(K, n);
+    G->Fd = tt_mat_alloc(n, K);
+    G->XV = tt_mat_alloc(K, n);
+    G->XY = tt_mat_alloc(K, Kw);
+    G->FdY = tt_mat_alloc(n, Kw);
+    if (!G->A0i || !G->Si || !G->Bv || !G->Fd || !G->XV || !G->XY || !G->FdY) {
+        rc = TT_ERR(err, TT_ENOMEM, "out of memory");
+        goto fail;
+    }
+    force_modes(lat, md, o->chordwise, Pu);
+    modal_velocity_terms(lat, md, Pu, G->Bv, G->Fd);
+    if ((rc = tt_linalg_inv(G->A0i, err)) || (rc = tt_linalg_inv(G->Si, err)) ||
+        (rc = apply_blocked(G->A0i, G->A0w, G->XY, err)))
+        goto fail;
+    tt_linalg_gemm('N', 'N', 1.0, G->A0i, G->Bv, 0.0, G->XV);
+    tt_linalg_gemm('N', 'N', 1.0, G->Fd, G->XY, 0.0, G->FdY);
+    free(Pu);
+    *out = G;
+    return TT_OK;
+fail:
+    free(Pu);
+    tt_uvlm_geo_free(G);
+    return rc;
 }

@@ -10,8 +10,10 @@ struct tt_model;
 
 typedef struct tt_uvlm_model {
     tt_uvlm_lattice *lat;
-    tt_modes *modes;
+    tt_modes *modes;        /* modes, md and geo belong to the model's cache when cached */
     tt_uvlm_modal *md;
+    tt_uvlm_geo *geo;
+    int cached;             /* 1: reused from the cache or kept in it */
     tt_uvlm_sys *sys;
 } tt_uvlm_model;
 
@@ -21,7 +23,13 @@ typedef struct tt_uvlm_model {
 double tt_uvlm_model_bytes(const struct tt_model *m, int nmodes, const tt_uvlm_opts *o, int statespace);
 
 /* incidence: per surface [deg] or NULL; damp: viscous damping ratio per
- * mode (nmodes values) or NULL. */
+ * mode (nmodes values) or NULL. With o->cache, the modes, their values at
+ * the lattice and the geometric part of the linear model (tt_uvlm_geo)
+ * are kept with the model, keyed on everything they depend on: the model
+ * revision (any edit drops them), nmodes, floor, wake, core, junction,
+ * junction_core, chordwise, whether quadratic components are needed, and,
+ * except with the flat junction whose lattice never moves, the incidences
+ * and aoa. At most 4 entries and o->cache_bytes bytes, oldest dropped. */
 int tt_uvlm_model_build(struct tt_model *m, int nmodes, const double *incidence, const double *damp,
                         const tt_uvlm_opts *o, tt_uvlm_model **out, tt_err *err);
 void tt_uvlm_model_free(tt_uvlm_model *um);

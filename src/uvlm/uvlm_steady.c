@@ -87,32 +87,36 @@ void tt_uvlm_steady_free(tt_uvlm_steady *s)
     free(s);
 }
 
-int tt_uvlm_steady_solve(const tt_uvlm_lattice *lat, const tt_mat *A0, const tt_mat *A0w,
-                         tt_uvlm_steady **out, tt_err *err)
+tt_mat *tt_uvlm_steady_matrix(const tt_uvlm_lattice *lat, const tt_mat *A0, const tt_mat *A0w)
 {
-    int K = lat->K, N = lat->nstrip, rc;
-    tt_uvlm_steady *st = calloc(1, sizeof *st);
-    tt_mat *A = tt_mat_copy(A0), *b = tt_mat_alloc(K, 1);
-    double *fseg = malloc(sizeof(double) * 3 * (size_t)lat->nseg);
-    if (!st || !A || !b || !fseg) { rc = TT_ERR(err, TT_ENOMEM, "out of memory"); goto fail; }
-    st->gamma = malloc(sizeof(double) * (size_t)K);
-    st->f = malloc(sizeof(double) * 3 * (size_t)lat->nv);
-    if (!st->gamma || !st->f) { rc = TT_ERR(err, TT_ENOMEM, "out of memory"); goto fail; }
+    int K = lat->K, N = lat->nstrip;
+    tt_mat *A = tt_mat_copy(A0);
+    if (!A) return NULL;
     for (int t = 0; t < N; t++) {
         int r = tt_uvlm_te_ring(lat, t);
         for (int m = 0; m < lat->mw; m++)
             for (int i = 0; i < K; i++) TT_AT(A, i, r) += TT_AT(A0w, i, m * N + t);
     }
-    for (int i = 0; i < K; i++) {
-        double c[3], n[3], nb[3];
-        tt_uvlm_ring_geom(lat, lat->zeta, i, c, n, NULL);
-        tt_uvlm_onset_normal(lat, tt_uvlm_ring_surf(lat, i), n, nb);
-        TT_AT(b, i, 0) = -(nb[0] * lat->uinf[0] + nb[1] * lat->uinf[1] + nb[2] * lat->uinf[2]);
+    return A;
+}
+
+/* The steady state for the circulations gamma (K), which it takes over. */
+static int steady_finish(const tt_uvlm_lattice *lat, double *gamma, tt_uvlm_steady **out, tt_err *err)
+{
+    int K = lat->K;
+    tt_uvlm_steady *st = calloc(1, sizeof *st);
+    double *fseg = malloc(sizeof(double) * 3 * (size_t)lat->nseg);
+    if (st) {
+        st->gamma = gamma;
+        st->f = malloc(sizeof(double) * 3 * (size_t)lat->nv);
+    } else free(gamma);
+    if (!st || !fseg || !st->f) {
+        free(fseg);
+        tt_uvlm_steady_free(st);
+        return TT_ERR(err, TT_ENOMEM, "out of memory");
     }
-    if ((rc = tt_linalg_solve(A, b, err))) goto fail;
     st->loaded = 0;
     for (int i = 0; i < K; i++) {
-        st->gamma[i] = TT_AT(b, i, 0);
         if (fabs(st->gamma[i]) > 1e-12 * lat->cref) st->loaded = 1;
         else st->gamma[i] = 0.0;
     }
@@ -120,17 +124,61 @@ int tt_uvlm_steady_solve(const tt_uvlm_lattice *lat, const tt_mat *A0, const tt_
     for (int k = 0; k < 3; k++) st->force[k] = 0;
     for (int v = 0; v < lat->nv; v++)
         for (int k = 0; k < 3; k++) st->force[k] += st->f[3 * v + k];
-    tt_mat_free(A);
-    tt_mat_free(b);
     free(fseg);
     *out = st;
     return TT_OK;
-fail:
+}
+
+/* Right-hand side: minus the onset flow through the (turned) normals. */
+static void steady_rhs(const tt_uvlm_lattice *lat, double *b)
+{
+    for (int i = 0; i < lat->K; i++) {
+        double c[3], n[3], nb[3];
+        tt_uvlm_ring_geom(lat, lat->zeta, i, c, n, NULL);
+        tt_uvlm_onset_normal(lat, tt_uvlm_ring_surf(lat, i), n, nb);
+        b[i] = -(nb[0] * lat->uinf[0] + nb[1] * lat->uinf[1] + nb[2] * lat->uinf[2]);
+    }
+}
+
+int tt_uvlm_steady_solve(const tt_uvlm_lattice *lat, const tt_mat *A0, const tt_mat *A0w,
+                         tt_uvlm_steady **out, tt_err *err)
+{
+    int K = lat->K, rc;
+    *out = NULL;
+    tt_mat *A = tt_uvlm_steady_matrix(lat, A0, A0w), *b = tt_mat_alloc(K, 1);
+    double *gamma = malloc(sizeof(double) * (size_t)K);
+    if (!A || !b || !gamma) {
+        rc = TT_ERR(err, TT_ENOMEM, "out of memory");
+        free(gamma);
+    } else {
+        steady_rhs(lat, b->a);
+        rc = tt_linalg_solve(A, b, err);
+        if (!rc) {
+            memcpy(gamma, b->a, sizeof(double) * (size_t)K);
+            rc = steady_finish(lat, gamma, out, err);
+        } else free(gamma);
+    }
     tt_mat_free(A);
     tt_mat_free(b);
-    free(fseg);
-    tt_uvlm_steady_free(st);
     return rc;
+}
+
+int tt_uvlm_steady_from_inverse(const tt_uvlm_lattice *lat, const tt_mat *Si, tt_uvlm_steady **out,
+                                tt_err *err)
+{
+    int K = lat->K;
+    *out = NULL;
+    double *b = malloc(sizeof(double) * (size_t)K), *gamma = malloc(sizeof(double) * (size_t)K);
+    if (!b || !gamma) {
+        free(b);
+        free(gamma);
+        return TT_ERR(err, TT_ENOMEM, "out of memory");
+    }
+    steady_rhs(lat, b);
+    tt_mat bm = { K, 1, b }, gm = { K, 1, gamma };
+    tt_linalg_gemm('N', 'N', 1.0, Si, &bm, 0.0, &gm);
+    free(b);
+    return steady_finish(lat, gamma, out, err);
 }
 
 void tt_uvlm_steady_cl(const tt_uvlm_lattice *lat, const tt_uvlm_steady *st, double *cl, double *cl_pivot)
