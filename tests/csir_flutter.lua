@@ -20,11 +20,12 @@ for _, floor in ipairs{ true, false } do
 end
 
 -- CSIR against the linearised UVLM at positive HTP incidence (reference
--- mesh, 4 modes, floor on; the paper: within 10 % at +9 deg). At
+-- mesh, 4 modes, floor on, the extend junction of earlier versions; the
+-- paper: within 10 % at +9 deg). At
 -- negative incidence they part (CSIR about 165 m/s at -3 and -6 deg, the
 -- UVLM 137 and 108; tests/bench/tterms.lua prints the whole sweep).
 for _, inc in ipairs{ 3, 6, 9 } do
-  local u = m:flutter{ method = "uvlm", rho = 1.225, V = { from = 100, to = 340, step = 20 }, incidence = inc,
+  local u = m:flutter{ method = "uvlm", junction = "extend", rho = 1.225, V = { from = 100, to = 340, step = 20 }, incidence = inc,
     floor = true, nmodes = 4, progress = false }
   local r = m:flutter{ method = "csir", rho = 1.225, V = { from = 80, to = 400, step = 10 }, incidence = inc,
     floor = true, nmodes = 4, progress = false }
