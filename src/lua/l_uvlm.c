@@ -159,7 +159,7 @@ static void set_steady_fields(lua_State *L, const tt_uvlm_model *um, const uvlm_
 {
     const tt_uvlm_lattice *lat = um->lat;
     double *cl = malloc(sizeof(double) * (size_t)lat->nsurf), clp;
-    if (!cl) luaL_error(L, "m:flutter: out of memory");
+    if (!cl) return;        /* the fields stay nil rather than leak the model */
     tt_uvlm_steady_cl(lat, um->sys->st, cl, &clp);
     lua_getiuservalue(L, -1, 1);
     lua_createtable(L, 0, lat->nsurf);

@@ -158,9 +158,10 @@ double tt_uvlm_model_bytes(const tt_model *m, int nmodes, const tt_uvlm_opts *o,
     double K, Kw, N;
     tt_uvlm_lattice_size(sp, ns, o, &K, &Kw, &N);
     free(sp);
-    /* A0 and its LU (K x K), A0w (K x Kw), the elimination X (K x (2n + Kw)),
-     * SY, FgY, FdY (N + 2n rows of Kw) */
-    double bytes = 8.0 * (2 * K * K + K * Kw + K * (2.0 * nmodes + Kw) + (N + 2.0 * nmodes) * Kw);
+    /* the geometric part: A0, A0^-1 and the steady inverse (K x K), A0w and
+     * A0^-1 A0w (K x Kw), Fd A0^-1 A0w; the system's stacked wake pieces
+     * (N + 2n rows of Kw) and Fw, Fg Y */
+    double bytes = 8.0 * (3 * K * K + 2 * K * Kw + (N + 5.0 * nmodes) * Kw);
     /* E and A, square in the states gamma, wake, previous gamma and 3n modal */
     double nx = 2 * K + Kw + 3.0 * nmodes;
     if (statespace) bytes += 2 * 8.0 * nx * nx;

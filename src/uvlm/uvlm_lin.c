@@ -198,7 +198,9 @@ static int geometry_terms(tt_uvlm_sys *S, const tt_uvlm_modal *md, lin_ws *w, tt
             double e = q ? -eps : eps;
             for (int v = 0; v < 3 * nv; v++) w->zeta[v] = lat->zeta[v] + e * md->u[3 * (size_t)j * nv + v];
             bc_residual(lat, w->zeta, g0, loaded, w->bc[q]);
+            TT_CHECK_INTERRUPT(err);
             if (loaded) tt_uvlm_kj_forces(lat, w->zeta, g0, w->fseg, w->f[q]);
+            TT_CHECK_INTERRUPT(err);
         }
         for (int i = 0; i < S->K; i++) TT_AT(S->Bz, i, j) = (w->bc[0][i] - w->bc[1][i]) / (2 * eps);
         if (!loaded) continue;
