@@ -236,7 +236,10 @@ int tt_l_gaf_uvlm(lua_State *L)
     int nk = tt_l_gaf_klist(L, 2, func, &kl, &single);
     tt_err err;
     tt_err_clear(&err);
+    tt_l_progress ps;
+    a.o.progress = tt_l_progress_start(&ps, func, a.progress);
     tt_uvlm_model *um = build(L, func, &a, 0, &err);
+    tt_l_progress_end(&ps);
     if (!um) return tt_l_fail(L, func, &err);
     double bref = tt_l_checkmodel(L, 1)->bref;
     if (!single) lua_createtable(L, nk, 0);
@@ -348,7 +351,10 @@ static int l_statespace(lua_State *L)
     tt_err err;
     tt_err_clear(&err);
     if (a.damp.structural) luaL_error(L, "%s: structural damping has no real discrete-time form", func);
+    tt_l_progress ps;
+    a.o.progress = tt_l_progress_start(&ps, func, a.progress);
     tt_uvlm_model *um = build(L, func, &a, 1, &err);
+    tt_l_progress_end(&ps);
     if (!um) return tt_l_fail(L, func, &err);
     tt_mat *E, *A;
     if (tt_uvlm_statespace(um->sys, V, a.rho, &E, &A, &err)) {
