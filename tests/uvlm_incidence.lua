@@ -26,8 +26,9 @@ local imax = 1
 for i = 2, #speeds do if speeds[i] > speeds[imax] then imax = i end end
 t:ok(imax > 1 and imax < #speeds, "flutter speed is not monotonic in HTP incidence (maximum inside the range)")
 -- Both the UVLM and the CSIR method find nose-down incidence lowers the
--- speed; by how much is open (UVLM 108, CSIR 167 m/s at -6 deg, the gap
--- mostly from the fin-HTP junction extension), so only the sign is held.
+-- speed; by how much is open (flat junction 174, CSIR 183 m/s at -6 deg;
+-- the extend junction 108 m/s, ttail-methods(7) 5.10), so only the sign is
+-- held here and the size in tests/uvlm_csir.lua.
 t:ok(speeds[1] < speeds[3], "negative incidence lowers the flutter speed", speeds[1], speeds[3])
 
 local on = run{ incidence = { htp = -6 }, quadratic = false, chordwise = true }
