@@ -1,13 +1,15 @@
 /* Linearised unsteady vortex lattice method (ttail-methods(7) section 5).
  *
  * Modules: uvlm_lattice.c (vortex rings from tt_surface, incidence, the
- * fin-HTP junction, wake geometry, intersection check, the vortex
- * segments), uvlm_biot.c (rings and polygons with their floor images,
- * AICs; the segment kernel is core/biot.h), uvlm_steady.c (loaded steady state and
- * vertex forces), uvlm_lin.c (linearisation about the loaded state, projected
- * on the structural modes), uvlm_ss.c (discrete-time state space, time
- * marching), uvlm_eig.c (z/Laplace-domain reduced eigenproblem, Newton,
- * speed sweep), uvlm_couple.c (modes at the lattice vertices).
+ * junction models, wake geometry, intersection check, the vortex
+ * segments), uvlm_biot.c (rings and polygons with their floor images, the
+ * junction's smooth core, AICs; the segment kernel is core/biot.h),
+ * uvlm_steady.c (loaded steady state, vertex forces, lift coefficients),
+ * uvlm_lin.c (the geometric part, linearisation about the loaded state,
+ * projected on the structural modes), uvlm_ss.c (discrete-time state space,
+ * time marching), uvlm_eig.c (z/Laplace-domain reduced eigenproblem, Newton,
+ * speed sweep), uvlm_couple.c (modes at the lattice vertices, the
+ * per-model cache of geometric parts).
  *
  * Everything aerodynamic is assembled at V = 1 m/s, rho = 1 kg/m3 with
  * lengths in metres: circulations scale with V, forces with rho V^2, and
