@@ -14,7 +14,8 @@ tt_model *tt_model_alloc(const char *name, double bref)
     m->st = tt_struct_alloc();
     m->aero = tt_aero_alloc();
     m->tterms = calloc(1, sizeof *m->tterms);
-    if (!m->st || !m->aero || !m->tterms) { tt_model_free(m); return NULL; }
+    m->uvlm = calloc(1, sizeof *m->uvlm);
+    if (!m->st || !m->aero || !m->tterms || !m->uvlm) { tt_model_free(m); return NULL; }
     return m;
 }
 
@@ -23,8 +24,11 @@ void tt_model_free(tt_model *m)
     if (!m) return;
     tt_struct_free(m->st);
     tt_aero_free(m->aero);
-    if (m->tterms && m->tterms->free) m->tterms->free(m->tterms->data);
-    free(m->tterms);
+    tt_model_slot *slots[] = { m->tterms, m->uvlm };
+    for (int i = 0; i < 2; i++) {
+        if (slots[i] && slots[i]->free) slots[i]->free(slots[i]->data);
+        free(slots[i]);
+    }
     free(m);
 }
 

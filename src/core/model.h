@@ -23,7 +23,10 @@ typedef struct tt_model {
     struct tt_struct *st;
     struct tt_aero *aero;
     unsigned long revision;   /* bumped on every edit; caches compare it */
-    tt_model_slot *tterms;    /* the T-tail terms' cache (src/tterms), allocated with the model */
+    /* Caches of engine areas, allocated with the model (so that an area can
+     * fill its slot through a const model): */
+    tt_model_slot *tterms;    /* the T-tail terms (src/tterms) */
+    tt_model_slot *uvlm;      /* the UVLM's geometric parts (src/uvlm/uvlm_couple.c) */
 } tt_model;
 
 tt_model *tt_model_alloc(const char *name, double bref);

@@ -174,7 +174,7 @@ static int result_index(lua_State *L)
         lua_setfield(L, -3, k);
         return 1;
     }
-    /* fields the method set (r.CL, r.note, ...: tt_l_flutter_annotate) */
+    /* fields the method set (r.CL, r.note, ...: tt_l_flutter_annotate, l_uvlm.c) */
     lua_getiuservalue(L, 1, 1);
     if (lua_getfield(L, -1, k) != LUA_TNIL) return 1;
     lua_pop(L, 2);

@@ -11,6 +11,11 @@
 #include <string.h>
 #include "uvlm.h"
 #include "flutter/flutter.h"
+#ifdef _OPENMP
+#include <omp.h>
+#else
+static int omp_get_thread_num(void) { return 0; }
+#endif
 
 /* Factor of wake row m, and dGamma/dt per unit travel, at s = p/V. */
 static void wake_factors(const tt_uvlm_sys *S, double complex s, double complex *c,
@@ -67,29 +72,29 @@ static int small_csolve(tt_cmat *A, tt_cmat *B, tt_err *err)
 int tt_uvlm_transfer(const tt_uvlm_sys *S, double complex sv, double complex sigma, tt_cmat *H,
                      tt_err *err)
 {
-    int n = S->n, N = S->N, mw = S->mw, rc = TT_OK;
+    int n = S->n, N = S->N, mw = S->mw, R = N + 2 * n, rc = TT_OK;
     double complex *c = malloc(sizeof *c * (size_t)mw), dfac;
     tt_cmat *HN = tt_cmat_alloc(N, N), *Z = tt_cmat_alloc(N, 2 * n);
-    double complex *FgY = calloc((size_t)n * N, sizeof *FgY), *FdY = calloc((size_t)n * N, sizeof *FdY),
-                   *FwS = calloc((size_t)n * N, sizeof *FwS);
-    if (!c || !HN || !Z || !FgY || !FdY || !FwS) { rc = TT_ERR(err, TT_ENOMEM, "out of memory"); goto done; }
+    size_t RN = (size_t)R * N;
+    double *O = calloc(2 * RN, sizeof *O);
+    if (!c || !HN || !Z || !O) { rc = TT_ERR(err, TT_ENOMEM, "out of memory"); goto done; }
     if (isnan(creal(sigma))) sigma = sv;
     wake_factors(S, sv, c, &dfac);
-    for (int t = 0; t < N; t++) TT_AT(HN, t, t) = 1.0;
+    /* sum over the wake rows in real arithmetic: column m*N + t of WR is
+     * entry t*R + row of its m-th block of R N values (a matrix-vector
+     * product written out: BLAS would pack the whole matrix for two columns) */
     for (int m = 0; m < mw; m++) {
-        double complex cm = c[m];
-        for (int tc = 0; tc < N; tc++) {
-            int col = m * N + tc;
-            const double *sy = S->SY->a + (size_t)col * N;
-            double complex *h = HN->a + (size_t)tc * N;
-            for (int t = 0; t < N; t++) h[t] += cm * sy[t];
-            for (int j = 0; j < n; j++) {
-                FgY[j + tc * n] += cm * TT_AT(S->FgY, j, col);
-                FdY[j + tc * n] += cm * TT_AT(S->FdY, j, col);
-                FwS[j + tc * n] += cm * TT_AT(S->FwS, j, col);
-            }
+        const double *w = S->WR->a + RN * m;
+        double cr = creal(c[m]), ci = cimag(c[m]);
+        double *ore = O, *oim = O + RN;
+        for (size_t i = 0; i < RN; i++) {
+            ore[i] += cr * w[i];
+            oim[i] += ci * w[i];
         }
     }
+#define WSUM(row, t) (O[(size_t)(t) * R + (row)] + I * O[RN + (size_t)(t) * R + (row)])
+    for (int tc = 0; tc < N; tc++)
+        for (int t = 0; t < N; t++) TT_AT(HN, t, tc) = (t == tc) + WSUM(t, tc);
     for (int q = 0; q < 2 * n; q++)
         for (int t = 0; t < N; t++) TT_AT(Z, t, q) = TT_AT(S->SX, t, q);
     if ((rc = small_csolve(HN, Z, err))) goto done;
@@ -98,23 +103,22 @@ int tt_uvlm_transfer(const tt_uvlm_sys *S, double complex sv, double complex sig
             double complex hz = 0, hv = 0;
             for (int part = 0; part < 2; part++) {
                 int q = part * n + k;
-                double complex fg = TT_AT(S->FgX, j, q), fd = TT_AT(S->FdX, j, q), fw = 0;
+                /* -(Fg X - Fg Y z) - dfac (Fd X - Fd Y z) - Fw z */
+                double complex fg = TT_AT(S->FgX, j, q), fd = TT_AT(S->FdX, j, q);
                 for (int t = 0; t < N; t++) {
                     double complex z = TT_AT(Z, t, q);
-                    fg -= FgY[j + t * n] * z;
-                    fd -= FdY[j + t * n] * z;
-                    fw += FwS[j + t * n] * z;
+                    fg -= WSUM(N + j, t) * z;
+                    fd -= WSUM(N + n + j, t) * z;
                 }
-                double complex h = -(fg + dfac * fd) - fw;
+                double complex h = -(fg + dfac * fd);
                 if (part == 0) hz = h; else hv = h;
             }
             TT_AT(H, j, k) = hz + TT_AT(S->Fz, j, k) + sigma * (hv + TT_AT(S->Fv, j, k));
         }
+#undef WSUM
 done:
     free(c);
-    free(FgY);
-    free(FdY);
-    free(FwS);
+    free(O);
     tt_cmat_free(HN);
     tt_cmat_free(Z);
     return rc;
@@ -159,18 +163,19 @@ static int root_newton(const tt_uvlm_sys *S, double V, double rho, double lam, d
                        tt_err *err)
 {
     int n = S->n, rc = TT_OK;
-    tt_cmat *T = tt_cmat_alloc(n, n), *Tp = tt_cmat_alloc(n, n), *Tm = tt_cmat_alloc(n, n);
+    tt_cmat *T = tt_cmat_alloc(n, n), *Tp = tt_cmat_alloc(n, n);
     double complex *al = malloc(sizeof *al * (size_t)n), *be = malloc(sizeof *be * (size_t)n);
-    if (!T || !Tp || !Tm || !al || !be) { rc = TT_ERR(err, TT_ENOMEM, "out of memory"); goto done; }
+    if (!T || !Tp || !al || !be) { rc = TT_ERR(err, TT_ENOMEM, "out of memory"); goto done; }
     double complex z = *p;
     int it;
     for (it = 0; it < 60; it++) {
-        double h = 1e-6 * cabs(z) + 1e-9;
+        /* T' by a forward difference: its O(h) error slows only the last
+         * Newton step, the root is where T itself is singular */
+        double h = 1e-7 * cabs(z) + 1e-9;
         if ((rc = flutter_matrix_scaled(S, V, rho, lam, z, T, err)) ||
-            (rc = flutter_matrix_scaled(S, V, rho, lam, z + h, Tp, err)) ||
-            (rc = flutter_matrix_scaled(S, V, rho, lam, z - h, Tm, err)))
+            (rc = flutter_matrix_scaled(S, V, rho, lam, z + h, Tp, err)))
             goto done;
-        for (int q = 0; q < n * n; q++) Tp->a[q] = (Tp->a[q] - Tm->a[q]) / (2 * h);
+        for (int q = 0; q < n * n; q++) Tp->a[q] = (Tp->a[q] - T->a[q]) / h;
         if ((rc = tt_linalg_cggev(T, Tp, al, be, NULL, err))) goto done;
         double complex mu = 0;
         double best = INFINITY;
@@ -189,7 +194,6 @@ static int root_newton(const tt_uvlm_sys *S, double V, double rho, double lam, d
 done:
     tt_cmat_free(T);
     tt_cmat_free(Tp);
-    tt_cmat_free(Tm);
     free(al);
     free(be);
     return rc;
@@ -203,14 +207,15 @@ int tt_uvlm_root(const tt_uvlm_sys *S, double V, double rho, double complex *p, 
 /* Continue the root of one mode from (V0, p0) to V1, halving the step
  * when Newton fails or jumps. */
 static int track(const tt_uvlm_sys *S, double rho, double V0, double complex p0, double V1,
-                 double complex *p1, tt_err *err)
+                 double complex *p1, double complex *slope, tt_err *err)
 {
     double Va = V0, step = V1 - V0;
-    double complex pa = p0;
+    double complex pa = p0, dp = slope ? *slope : 0;
     int guard = 0;
     while (Va < V1 - 1e-12 * V1 && guard++ < 200) {
         double Vb = fmin(V1, Va + step);
-        double complex pb = pa;
+        /* Newton starts from the root extrapolated along the curve's slope */
+        double complex pb = pa + dp * (Vb - Va);
         tt_err e2;
         tt_err_clear(&e2);
         int rc = tt_uvlm_root(S, Vb, rho, &pb, &e2);
@@ -220,12 +225,14 @@ static int track(const tt_uvlm_sys *S, double rho, double V0, double complex p0,
             if (step < 1e-6 * V1) { *err = e2; if (!rc) TT_ERR(err, TT_ECONV, "mode lost at %g m/s", Vb); return err->code; }
             continue;
         }
+        dp = (pb - pa) / (Vb - Va);
         Va = Vb;
         pa = pb;
         step *= 1.5;
         TT_CHECK_INTERRUPT(err);
     }
     *p1 = pa;
+    if (slope) *slope = dp;
     return TT_OK;
 }
 
@@ -240,27 +247,42 @@ static double complex invacuo_root(const tt_uvlm_sys *S, int j, double V0)
     return -ze * om + I * om * sqrt(fmax(0, 1 - ze * ze));
 }
 
+/* A root that cannot be followed: TT_ECONV or TT_ESING, kept as a gap in
+ * the curve rather than as the end of the sweep. */
+static int lost_root(int rc) { return rc == TT_ECONV || rc == TT_ESING; }
+
 /* Follow mode j from its in-vacuo root through the speeds into curve c;
- * start is the root at the first speed. */
+ * start is the root at the first speed. Where the root is lost the rest
+ * of the curve is NaN and *lost counts those entries. */
 static int sweep_mode(const tt_uvlm_sys *S, int j, const double *V, int nV, double rho,
-                      tt_flutter_curve *c, double complex *start, tt_err *err)
+                      tt_flutter_curve *c, double complex *start, int *lost, int *done,
+                      tt_err *err)
 {
     /* start from the in-vacuo root at the first speed: a much lower speed
      * would put the high modes at reduced frequencies the wake rows cannot
      * resolve */
     double complex p = invacuo_root(S, j, V[0]);
-    int rc = TT_OK;
+    int rc = TT_OK, i = 0;
     /* switch the aerodynamics on gradually at the first speed, so every
      * root is followed continuously from its in-vacuo value */
     for (int step = 1; step <= 4 && !rc; step++) rc = root_newton(S, V[0], rho, step / 4.0, &p, err);
-    *start = p;
+    *start = rc ? NAN : p;
     double Vp = V[0];
-    for (int i = 0; i < nV && !rc; i++) {
-        rc = track(S, rho, Vp, p, V[i], &p, err);
+    double complex slope = 0;
+    for (; i < nV && !rc; i++) {
+        rc = track(S, rho, Vp, p, V[i], &p, &slope, err);
+        if (rc) break;
         c->p[i] = p;
         Vp = V[i];
+#pragma omp atomic
+        (*done)++;
+        if (omp_get_thread_num() == 0) tt_progress_report(&S->opt.progress, "UVLM speeds", *done, S->n * nV);
     }
-    return rc;
+    if (!rc || !lost_root(rc)) return rc;
+    *lost = nV - i;
+    for (; i < nV; i++) c->p[i] = NAN;
+    tt_err_clear(err);
+    return TT_OK;
 }
 
 /* Every mode is tracked on its own, so the modes run in parallel; the
@@ -268,15 +290,17 @@ static int sweep_mode(const tt_uvlm_sys *S, int j, const double *V, int nV, doub
 static int sweep_modes(const tt_uvlm_sys *S, const double *V, int nV, double rho,
                        tt_flutter_result *r, tt_err *err)
 {
-    int n = S->n, rc = TT_OK;
+    int n = S->n, rc = TT_OK, done = 0;
     double complex *start = malloc(sizeof *start * (size_t)n);
-    int *mrc = calloc((size_t)n, sizeof *mrc);
+    int *mrc = calloc((size_t)n, sizeof *mrc), *lost = calloc((size_t)n, sizeof *lost);
     tt_err *merr = calloc((size_t)n, sizeof *merr);
-    if (!start || !mrc || !merr) { rc = TT_ERR(err, TT_ENOMEM, "out of memory"); goto done; }
+    if (!start || !mrc || !merr || !lost) { rc = TT_ERR(err, TT_ENOMEM, "out of memory"); goto done; }
 #pragma omp parallel for schedule(dynamic, 1)
-    for (int j = 0; j < n; j++) mrc[j] = sweep_mode(S, j, V, nV, rho, &r->curves[j], &start[j], &merr[j]);
+    for (int j = 0; j < n; j++)
+        mrc[j] = sweep_mode(S, j, V, nV, rho, &r->curves[j], &start[j], &lost[j], &done, &merr[j]);
     for (int j = 0; j < n && !rc; j++)
         if (mrc[j]) { rc = mrc[j]; *err = merr[j]; }
+    for (int j = 0; j < n; j++) r->nonconverged += lost[j];
     for (int j = 0; j < n && !rc; j++)
         for (int i = 0; i < j && !rc; i++)
             if (cabs(start[i] - start[j]) < 1e-8 * cabs(start[j]))
@@ -285,6 +309,7 @@ static int sweep_modes(const tt_uvlm_sys *S, const double *V, int nV, double rho
 done:
     free(start);
     free(mrc);
+    free(lost);
     free(merr);
     return rc;
 }
@@ -315,7 +340,7 @@ static int ubracket_solve(void *ctx, double V, double t, double *g, double *Vout
 {
     ubracket *br = ctx;
     (void)t;
-    int rc = track(br->S, br->rho, br->Va, br->pa, V, &br->pt, err);
+    int rc = track(br->S, br->rho, br->Va, br->pa, V, &br->pt, NULL, err);
     if (rc) return rc;
     br->Vt = V;
     *g = tt_flutter_root_damping(br->pt, V, br->bref);
@@ -339,7 +364,16 @@ static int refine(const tt_uvlm_sys *S, double rho, double vtol, tt_flutter_resu
     tt_flutter_end a = { c->V[i], c->g[i], c->V[i] }, b = { c->V[i + 1], c->g[i + 1], c->V[i + 1] };
     double Vs;
     int conv, rc = tt_flutter_refine_root(&rf, a, b, &Vs, &conv, err);
-    if (rc) return rc;
+    if (lost_root(rc)) {
+        /* the root was lost inside the bracket: the crossing interpolated
+         * between its ends, flagged as not converged */
+        double t = c->g[i] / (c->g[i] - c->g[i + 1]);
+        tt_err_clear(err);
+        r->nonconverged++;
+        br.pt = c->p[i] + t * (c->p[i + 1] - c->p[i]);
+        Vs = c->V[i] + t * (c->V[i + 1] - c->V[i]);
+        conv = 0;
+    } else if (rc) return rc;
     double om = fabs(cimag(br.pt));
     tt_flutter_point pt = {
         .speed = Vs, .frequency = om / (2 * M_PI), .k = om * r->bref / Vs, .mode = j,

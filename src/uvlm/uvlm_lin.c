@@ -19,6 +19,11 @@
 #include <string.h>
 #include "core/vec3.h"
 #include "uvlm.h"
+#ifdef _OPENMP
+#include <omp.h>
+#else
+static int omp_get_thread_num(void) { return 0; }
+#endif
 
 tt_uvlm_modal *tt_uvlm_modal_alloc(int n, int nv, int quadratic)
 {
@@ -50,14 +55,15 @@ void tt_uvlm_modal_free(tt_uvlm_modal *md)
 void tt_uvlm_sys_free(tt_uvlm_sys *s)
 {
     if (!s) return;
-    tt_mat *m[] = {s->A0, s->A0w, s->Bz, s->Bv, s->Fg, s->Fw, s->Fd, s->Fz, s->Fv,
-                   s->SY, s->FgY, s->FdY, s->FwS, s->SX, s->FgX, s->FdX};
+    /* A0, A0w, Bv and Fd belong to the geometric part */
+    tt_mat *m[] = {s->Bz, s->Fg, s->Fw, s->Fz, s->Fv, s->WR, s->SX, s->FgX, s->FdX};
     for (size_t i = 0; i < sizeof m / sizeof m[0]; i++) tt_mat_free(m[i]);
     free(s->omega);
     free(s->damp);
     free(s->gstruct);
     free(s->te);
     tt_uvlm_steady_free(s->st);
+    tt_uvlm_geo_free(s->own_geo);
     free(s);
 }
 
@@ -137,21 +143,25 @@ static void bc_residual(const tt_uvlm_lattice *lat, const double *zeta, const do
 {
 #pragma omp parallel for schedule(dynamic, 8)
     for (int i = 0; i < lat->K; i++) {
-        double c[3], n[3], u[3];
+        double c[3], n[3], nb[3], u[3];
+        int s = tt_uvlm_ring_surf(lat, i);
         tt_uvlm_ring_geom(lat, zeta, i, c, n, NULL);
-        if (loaded) tt_uvlm_steady_vel(lat, zeta, gamma0, c, u);
+        tt_uvlm_onset_normal(lat, s, n, nb);
+        if (loaded) tt_uvlm_steady_vel(lat, zeta, gamma0, c, s, u);
         else memcpy(u, lat->uinf, sizeof u);
-        g[i] = tt_v3_dot(n, u);
+        /* the onset flow sees the turned normal (flat junction), the
+         * induced flow the lattice's own, as in the steady solution */
+        g[i] = tt_v3_dot(n, u) + tt_v3_dot(nb, lat->uinf) - tt_v3_dot(n, lat->uinf);
     }
 }
 
 /* Normal wash of the modal velocities (Bv) and the dGamma/dt force along
  * the ring normals (Fd). */
-static void modal_velocity_terms(tt_uvlm_sys *S, const tt_uvlm_modal *md, const double *Pu)
+static void modal_velocity_terms(const tt_uvlm_lattice *lat, const tt_uvlm_modal *md, const double *Pu,
+                                 tt_mat *Bv, tt_mat *Fd)
 {
-    const tt_uvlm_lattice *lat = S->lat;
-    int n = S->n, nv = lat->nv;
-    for (int i = 0; i < S->K; i++) {
+    int n = md->n, nv = lat->nv;
+    for (int i = 0; i < lat->K; i++) {
         double c[3], nn[3], area;
         int cv[4];
         tt_uvlm_ring_geom(lat, lat->zeta, i, c, nn, &area);
@@ -163,20 +173,22 @@ static void modal_velocity_terms(tt_uvlm_sys *S, const tt_uvlm_modal *md, const 
                     uc[k] += 0.25 * UV(md->u, j, cv[q])[k];
                     pc[k] += 0.25 * UV(Pu, j, cv[q])[k];
                 }
-            TT_AT(S->Bv, i, j) = -tt_v3_dot(nn, uc);
-            TT_AT(S->Fd, j, i) = area * tt_v3_dot(nn, pc);
+            TT_AT(Bv, i, j) = -tt_v3_dot(nn, uc);
+            TT_AT(Fd, j, i) = area * tt_v3_dot(nn, pc);
         }
     }
 }
 
 /* Change of the boundary condition (Bz) and of the loaded vertex forces
  * (Fz) with the geometry, by central differences along each mode. */
-static void geometry_terms(tt_uvlm_sys *S, const tt_uvlm_modal *md, lin_ws *w)
+static int geometry_terms(tt_uvlm_sys *S, const tt_uvlm_modal *md, lin_ws *w, tt_err *err)
 {
     const tt_uvlm_lattice *lat = S->lat;
     const double *g0 = S->st->gamma;
     int n = S->n, nv = lat->nv, loaded = S->st->loaded;
     for (int j = 0; j < n; j++) {
+        TT_CHECK_INTERRUPT(err);
+        tt_progress_report(&S->opt.progress, "UVLM assembly", j, 2 * n);
         double umax = 0;
         for (int v = 0; v < nv; v++)
             for (int k = 0; k < 3; k++) umax = fmax(umax, fabs(UV(md->u, j, v)[k]));
@@ -186,7 +198,9 @@ static void geometry_terms(tt_uvlm_sys *S, const tt_uvlm_modal *md, lin_ws *w)
             double e = q ? -eps : eps;
             for (int v = 0; v < 3 * nv; v++) w->zeta[v] = lat->zeta[v] + e * md->u[3 * (size_t)j * nv + v];
             bc_residual(lat, w->zeta, g0, loaded, w->bc[q]);
+            TT_CHECK_INTERRUPT(err);
             if (loaded) tt_uvlm_kj_forces(lat, w->zeta, g0, w->fseg, w->f[q]);
+            TT_CHECK_INTERRUPT(err);
         }
         for (int i = 0; i < S->K; i++) TT_AT(S->Bz, i, j) = (w->bc[0][i] - w->bc[1][i]) / (2 * eps);
         if (!loaded) continue;
@@ -197,6 +211,7 @@ static void geometry_terms(tt_uvlm_sys *S, const tt_uvlm_modal *md, lin_ws *w)
             TT_AT(S->Fz, jj, j) = q / (2 * eps);
         }
     }
+    return TT_OK;
 }
 
 /* Follower-force stiffness of the steady vertex loads through the
@@ -226,7 +241,7 @@ static void segment_velocities(const tt_uvlm_sys *S, double *U0)
     for (int e = 0; e < lat->nseg; e++) {
         double mid[3], l[3];
         tt_uvlm_seg_geom(&lat->seg[e], lat->zeta, mid, l);
-        if (S->st->loaded) tt_uvlm_steady_vel(lat, lat->zeta, S->st->gamma, mid, U0 + 3 * e);
+        if (S->st->loaded) tt_uvlm_steady_vel(lat, lat->zeta, S->st->gamma, mid, lat->seg[e].surf, U0 + 3 * e);
         else memcpy(U0 + 3 * e, lat->uinf, 3 * sizeof(double));
     }
 }
@@ -273,7 +288,7 @@ static void segment_terms(tt_uvlm_sys *S, const tt_uvlm_modal *md, lin_ws *w)
 static int induced_terms(tt_uvlm_sys *S, const lin_ws *w, tt_err *err)
 {
     const tt_uvlm_lattice *lat = S->lat;
-    int n = S->n, K = S->K, N = S->N, fail = 0;
+    int n = S->n, K = S->K, N = S->N, fail = 0, stop = 0, done = 0;
 #pragma omp parallel
     {
         double *acc = malloc(sizeof(double) * ((size_t)n + 1));
@@ -283,19 +298,34 @@ static int induced_terms(tt_uvlm_sys *S, const lin_ws *w, tt_err *err)
         }
 #pragma omp for schedule(dynamic, 4)
         for (int r = 0; r < K + S->Kw; r++) {
-            if (!acc) continue;
+            if (!acc || stop) continue;
+            if (r % 32 == 0) {
+                if (tt_interrupt_pending()) {
+#pragma omp atomic write
+                    stop = 1;
+                }
+#pragma omp atomic
+                done += 32;
+                if (omp_get_thread_num() == 0)
+                    tt_progress_report(&S->opt.progress, "UVLM assembly", n + n * done / (K + S->Kw), 2 * n);
+            }
             double q[4][3];
+            int src;
             if (r < K) {
                 int cv[4];
                 tt_uvlm_ring_corners(lat, r, cv);
                 for (int c = 0; c < 4; c++) memcpy(q[c], lat->zeta + 3 * cv[c], sizeof q[c]);
-            } else tt_uvlm_wake_ring(lat, lat->zeta, (r - K) / N, (r - K) % N, q);
+                src = tt_uvlm_ring_surf(lat, r);
+            } else {
+                tt_uvlm_wake_ring(lat, lat->zeta, (r - K) / N, (r - K) % N, q);
+                src = tt_uvlm_strip_surf(lat, (r - K) % N);
+            }
             memset(acc, 0, sizeof(double) * (size_t)n);
             for (int e = 0; e < lat->nseg; e++) {
                 if (tt_uvlm_seg_gamma(lat, &lat->seg[e], S->st->gamma) == 0.0) continue;
                 double mid[3], l[3], u[3] = {0, 0, 0};
                 tt_uvlm_seg_geom(&lat->seg[e], lat->zeta, mid, l);
-                tt_uvlm_ring_vel(q, mid, lat->core, lat->floor, u);
+                tt_uvlm_ring_vel(q, mid, tt_uvlm_pair_core(lat, src, lat->seg[e].surf), lat->floor, u);
                 for (int j = 0; j < n; j++) acc[j] += tt_v3_dot(w->W + 3 * ((size_t)e * n + j), u);
             }
             for (int j = 0; j < n; j++) {
@@ -306,49 +336,47 @@ static int induced_terms(tt_uvlm_sys *S, const lin_ws *w, tt_err *err)
         free(acc);
     }
     if (fail) return TT_ERR(err, TT_ENOMEM, "out of memory");
+    if (stop) return TT_ERR(err, TT_EINTR, "interrupted");
     return TT_OK;
 }
 #undef UV
 
-/* Reduced pieces: X = A0^-1 [Bz Bv A0w], its trailing-edge rows and the
- * force matrices applied to it. */
-static int reduce(tt_uvlm_sys *S, tt_err *err)
+/* Reduced pieces: X = A0^-1 [Bz Bv A0w] (the last two from the
+ * geometric part), its trailing-edge rows and the force matrices applied
+ * to it. */
+static int reduce(tt_uvlm_sys *S, const tt_uvlm_geo *G, tt_err *err)
 {
-    int n = S->n, K = S->K, Kw = S->Kw, N = S->N, rc;
-    tt_mat *X = tt_mat_alloc(K, 2 * n + Kw), *LU = tt_mat_copy(S->A0);
-    if (!X || !LU) {
-        tt_mat_free(X);
-        tt_mat_free(LU);
-        return TT_ERR(err, TT_ENOMEM, "out of memory");
-    }
-    memcpy(X->a, S->Bz->a, sizeof(double) * (size_t)K * n);
-    memcpy(X->a + (size_t)K * n, S->Bv->a, sizeof(double) * (size_t)K * n);
-    memcpy(X->a + (size_t)2 * K * n, S->A0w->a, sizeof(double) * (size_t)K * Kw);
-    rc = tt_linalg_solve(LU, X, err);
-    tt_mat_free(LU);
-    if (rc) { tt_mat_free(X); return rc; }
-    S->SY = tt_mat_alloc(N, Kw);
-    S->FgY = tt_mat_alloc(n, Kw);
-    S->FdY = tt_mat_alloc(n, Kw);
-    S->FwS = tt_mat_copy(S->Fw);
+    int n = S->n, K = S->K, Kw = S->Kw, N = S->N;
+    tt_mat *X = tt_mat_alloc(K, 2 * n);
+    /* the wake pieces stacked, (N + 2n) x Kw: rows S Y, Fg Y - Fw, Fd Y, so
+     * that tt_uvlm_transfer sums the wake rows in one pass */
+    int R = N + 2 * n;
+    S->WR = tt_mat_alloc(R, Kw);
     S->SX = tt_mat_alloc(N, 2 * n);
     S->FgX = tt_mat_alloc(n, 2 * n);
     S->FdX = tt_mat_alloc(n, 2 * n);
-    if (!S->SY || !S->FgY || !S->FdY || !S->FwS || !S->SX || !S->FgX || !S->FdX) {
+    tt_mat *FgY = tt_mat_alloc(n, Kw);
+    if (!X || !S->WR || !S->SX || !S->FgX || !S->FdX || !FgY) {
         tt_mat_free(X);
+        tt_mat_free(FgY);
         return TT_ERR(err, TT_ENOMEM, "out of memory");
     }
-    for (int c = 0; c < 2 * n + Kw; c++)
-        for (int t = 0; t < N; t++) {
-            double v = TT_AT(X, S->te[t], c);
-            if (c < 2 * n) TT_AT(S->SX, t, c) = v;
-            else TT_AT(S->SY, t, c - 2 * n) = v;
+    tt_mat Xz = {K, n, X->a}, Xv = {K, n, X->a + (size_t)K * n};
+    tt_linalg_gemm('N', 'N', 1.0, G->A0i, S->Bz, 0.0, &Xz);
+    memcpy(Xv.a, G->XV->a, sizeof(double) * (size_t)K * n);
+    for (int t = 0; t < N; t++) {
+        for (int c = 0; c < 2 * n; c++) TT_AT(S->SX, t, c) = TT_AT(X, S->te[t], c);
+        for (int c = 0; c < Kw; c++) TT_AT(S->WR, t, c) = TT_AT(G->XY, S->te[t], c);
+    }
+    tt_linalg_gemm('N', 'N', 1.0, S->Fg, X, 0.0, S->FgX);
+    tt_linalg_gemm('N', 'N', 1.0, S->Fd, X, 0.0, S->FdX);
+    tt_linalg_gemm('N', 'N', 1.0, S->Fg, G->XY, 0.0, FgY);
+    for (int c = 0; c < Kw; c++)
+        for (int j = 0; j < n; j++) {
+            TT_AT(S->WR, N + j, c) = TT_AT(FgY, j, c) - TT_AT(S->Fw, j, c);
+            TT_AT(S->WR, N + n + j, c) = TT_AT(G->FdY, j, c);
         }
-    tt_mat Xx = {K, 2 * n, X->a}, Xy = {K, Kw, X->a + (size_t)2 * K * n};
-    tt_linalg_gemm('N', 'N', 1.0, S->Fg, &Xx, 0.0, S->FgX);
-    tt_linalg_gemm('N', 'N', 1.0, S->Fd, &Xx, 0.0, S->FdX);
-    tt_linalg_gemm('N', 'N', 1.0, S->Fg, &Xy, 0.0, S->FgY);
-    tt_linalg_gemm('N', 'N', 1.0, S->Fd, &Xy, 0.0, S->FdY);
+    tt_mat_free(FgY);
     tt_mat_free(X);
     return TT_OK;
 }
@@ -356,7 +384,7 @@ static int reduce(tt_uvlm_sys *S, tt_err *err)
 /* The system with its sizes, modal data, AICs and steady state; the
  * linear matrices allocated (zero). */
 static int sys_alloc(const tt_uvlm_lattice *lat, const tt_uvlm_modal *md, const tt_uvlm_opts *o,
-                     tt_uvlm_sys **out, tt_err *err)
+                     const tt_uvlm_geo *G, tt_uvlm_sys **out, tt_err *err)
 {
     int rc;
     tt_uvlm_sys *S = calloc(1, sizeof *S);
@@ -374,22 +402,56 @@ static int sys_alloc(const tt_uvlm_lattice *lat, const tt_uvlm_modal *md, const 
     S->te = malloc(sizeof(int) * ((size_t)N + 1));
     S->gstruct = calloc((size_t)n + 1, sizeof(double));
     S->Bz = tt_mat_alloc(K, n);
-    S->Bv = tt_mat_alloc(K, n);
     S->Fg = tt_mat_alloc(n, K);
     S->Fw = tt_mat_alloc(n, Kw);
-    S->Fd = tt_mat_alloc(n, K);
     S->Fz = tt_mat_alloc(n, n);
     S->Fv = tt_mat_alloc(n, n);
-    if (!S->omega || !S->damp || !S->te || !S->gstruct || !S->Bz || !S->Bv || !S->Fg || !S->Fw ||
-        !S->Fd || !S->Fz || !S->Fv) {
+    if (!S->omega || !S->damp || !S->te || !S->gstruct || !S->Bz || !S->Fg || !S->Fw ||
+        !S->Fz || !S->Fv) {
         tt_uvlm_sys_free(S);
         return TT_ERR(err, TT_ENOMEM, "out of memory");
     }
     memcpy(S->omega, md->omega, sizeof(double) * n);
     memcpy(S->damp, md->damp, sizeof(double) * n);
     for (int t = 0; t < N; t++) S->te[t] = tt_uvlm_te_ring(lat, t);
-    if ((rc = tt_uvlm_aic(lat, &S->A0, &S->A0w, err)) ||
-        (rc = tt_uvlm_steady_solve(lat, S->A0, S->A0w, &S->st, err))) {
+    S->A0 = G->A0;
+    S->A0w = G->A0w;
+    S->Bv = G->Bv;
+    S->Fd = G->Fd;
+    if ((rc = tt_uvlm_steady_from_inverse(lat, G->Si, &S->st, err))) {
+        tt_uvlm_sys_free(S);
+        return rc;
+    }
+    *out = S;
+    return TT_OK;
+}
+
+int tt_uvlm_linearise_geo(const tt_uvlm_lattice *lat, const tt_uvlm_modal *md, const tt_uvlm_opts *o,
+                          const tt_uvlm_geo *G, tt_uvlm_sys **out, tt_err *err)
+{
+    int rc;
+    *out = NULL;
+    if (md->nv != lat->nv)
+        return TT_ERR(err, TT_EINVAL, "modes given at %d vertices, lattice has %d", md->nv, lat->nv);
+    tt_uvlm_sys *S = NULL;
+    if ((rc = sys_alloc(lat, md, o, G, &S, err))) return rc;
+    lin_ws w;
+    if (!lin_ws_alloc(&w, lat, S->n)) {
+        tt_uvlm_sys_free(S);
+        return TT_ERR(err, TT_ENOMEM, "out of memory");
+    }
+    force_modes(lat, md, o->chordwise, w.Pu);
+    rc = geometry_terms(S, md, &w, err);
+    if (!rc && S->st->loaded && o->quadratic && md->psi) follower_terms(S, md, o->chordwise);
+    if (!rc) {
+        segment_velocities(S, w.U0);
+        segment_terms(S, md, &w);
+    }
+    if (!rc && S->st->loaded) rc = induced_terms(S, &w, err);
+    if (!rc) rc = reduce(S, G, err);
+    if (!rc) tt_progress_report(&o->progress, "UVLM assembly", 2 * S->n, 2 * S->n);
+    lin_ws_free(&w);
+    if (rc) {
         tt_uvlm_sys_free(S);
         return rc;
     }
@@ -400,30 +462,70 @@ static int sys_alloc(const tt_uvlm_lattice *lat, const tt_uvlm_modal *md, const 
 int tt_uvlm_linearise(const tt_uvlm_lattice *lat, const tt_uvlm_modal *md, const tt_uvlm_opts *o,
                       tt_uvlm_sys **out, tt_err *err)
 {
-    int rc;
-    *out = NULL;
-    if (md->nv != lat->nv)
-        return TT_ERR(err, TT_EINVAL, "modes given at %d vertices, lattice has %d", md->nv, lat->nv);
-    tt_uvlm_sys *S = NULL;
-    if ((rc = sys_alloc(lat, md, o, &S, err))) return rc;
-    lin_ws w;
-    if (!lin_ws_alloc(&w, lat, S->n)) {
-        tt_uvlm_sys_free(S);
-        return TT_ERR(err, TT_ENOMEM, "out of memory");
+    tt_uvlm_geo *G = NULL;
+    int rc = tt_uvlm_geo_build(lat, md, o, &G, err);
+    if (!rc) rc = tt_uvlm_linearise_geo(lat, md, o, G, out, err);
+    if (rc) tt_uvlm_geo_free(G);
+    else (*out)->own_geo = G;
+    return rc;
+}
+
+/* ---- the geometric part ------------------------------------------------ */
+
+void tt_uvlm_geo_free(tt_uvlm_geo *G)
+{
+    if (!G) return;
+    tt_mat *m[] = {G->A0, G->A0w, G->A0i, G->Si, G->Bv, G->Fd, G->XV, G->XY, G->FdY};
+    for (size_t i = 0; i < sizeof m / sizeof m[0]; i++) tt_mat_free(m[i]);
+    free(G);
+}
+
+/* Y = Ai B in blocks of columns: on a fine lattice the wake columns are
+ * most of the assembly's time, and Ctrl-C is honoured between blocks. */
+static int apply_blocked(const tt_mat *Ai, const tt_mat *B, tt_mat *Y, tt_err *err)
+{
+    int K = Ai->rows;
+    for (int c0 = 0; c0 < B->cols; c0 += 128) {
+        int nc = B->cols - c0 < 128 ? B->cols - c0 : 128;
+        tt_mat Bb = { K, nc, B->a + (size_t)c0 * K }, Yb = { K, nc, Y->a + (size_t)c0 * K };
+        tt_linalg_gemm('N', 'N', 1.0, Ai, &Bb, 0.0, &Yb);
+        TT_CHECK_INTERRUPT(err);
     }
-    force_modes(lat, md, o->chordwise, w.Pu);
-    modal_velocity_terms(S, md, w.Pu);
-    geometry_terms(S, md, &w);
-    if (S->st->loaded && o->quadratic && md->psi) follower_terms(S, md, o->chordwise);
-    segment_velocities(S, w.U0);
-    segment_terms(S, md, &w);
-    if (S->st->loaded) rc = induced_terms(S, &w, err);
-    if (!rc) rc = reduce(S, err);
-    lin_ws_free(&w);
-    if (rc) {
-        tt_uvlm_sys_free(S);
-        return rc;
-    }
-    *out = S;
     return TT_OK;
+}
+
+int tt_uvlm_geo_build(const tt_uvlm_lattice *lat, const tt_uvlm_modal *md, const tt_uvlm_opts *o,
+                      tt_uvlm_geo **out, tt_err *err)
+{
+    int K = lat->K, Kw = tt_uvlm_nwake(lat), n = md->n, rc;
+    *out = NULL;
+    tt_uvlm_geo *G = calloc(1, sizeof *G);
+    double *Pu = malloc(sizeof(double) * 3 * (size_t)n * lat->nv + 1);
+    if (!G || !Pu) { free(G); free(Pu); return TT_ERR(err, TT_ENOMEM, "out of memory"); }
+    if ((rc = tt_uvlm_aic(lat, &G->A0, &G->A0w, err))) goto fail;
+    G->A0i = tt_mat_copy(G->A0);
+    G->Si = tt_uvlm_steady_matrix(lat, G->A0, G->A0w);
+    G->Bv = tt_mat_alloc(K, n);
+    G->Fd = tt_mat_alloc(n, K);
+    G->XV = tt_mat_alloc(K, n);
+    G->XY = tt_mat_alloc(K, Kw);
+    G->FdY = tt_mat_alloc(n, Kw);
+    if (!G->A0i || !G->Si || !G->Bv || !G->Fd || !G->XV || !G->XY || !G->FdY) {
+        rc = TT_ERR(err, TT_ENOMEM, "out of memory");
+        goto fail;
+    }
+    force_modes(lat, md, o->chordwise, Pu);
+    modal_velocity_terms(lat, md, Pu, G->Bv, G->Fd);
+    if ((rc = tt_linalg_inv(G->A0i, err)) || (rc = tt_linalg_inv(G->Si, err)) ||
+        (rc = apply_blocked(G->A0i, G->A0w, G->XY, err)))
+        goto fail;
+    tt_linalg_gemm('N', 'N', 1.0, G->A0i, G->Bv, 0.0, G->XV);
+    tt_linalg_gemm('N', 'N', 1.0, G->Fd, G->XY, 0.0, G->FdY);
+    free(Pu);
+    *out = G;
+    return TT_OK;
+fail:
+    free(Pu);
+    tt_uvlm_geo_free(G);
+    return rc;
 }
