@@ -19,9 +19,15 @@ static void wake_factors(const tt_uvlm_sys *S, double complex s, double complex 
     const tt_uvlm_lattice *lat = S->lat;
     double dx = lat->dxw;
     if (S->opt.convection == TT_UVLM_EXACT) {
-        /* row m spans (m + 1/4 .. m + 5/4) dx behind the trailing edge: its
-         * circulation was shed (m + 3/4) dx / V ago */
-        for (int m = 0; m < S->mw; m++) c[m] = cexp(-s * (m + 0.75) * dx);
+        /* row m is the trailing-edge ring convected by m + 1 box chords,
+         * so its circulation is the trailing-edge ring's of (m + 1) dx / V
+         * ago and the first wake segment carries the vorticity shed over
+         * a whole box, as the lattice's quarter-chord rule does on the
+         * surface. Timing it from the edge itself ((m + 3/4) dx / V) leaves
+         * that segment a quarter short, an error at the last control point
+         * that shrinks only as the square root of the box chord
+         * (ttail-methods(7), the UVLM's wake). */
+        for (int m = 0; m < S->mw; m++) c[m] = cexp(-s * (m + 1.0) * dx);
         *dfac = s;
     } else {
         double complex zi = cexp(-s * dx), f = zi;
