@@ -1,0 +1,80 @@
+-- With no steady load the UVLM and the DLM discretise one linear problem:
+-- on a rigid AR 4 wing on plunge and pitch springs, refining chord and span
+-- together, both converge at first order in the box size, and the
+-- Richardson limits of the two finest meshes agree within 0.5 % (norm of
+-- the difference over the norm of Q) at k = 0.05, 0.1 and 0.3. The wake of
+-- exact convection is timed like the discrete one. The parabolic DLM's
+-- limit is printed beside: Laschka's fit of the kernel integral is short of
+-- its integral by 3.7 % (ttail-methods(7), the DLM kernel), which moves the
+-- out-of-phase parts by about 1 % of Q at k = 0.3; the quartic scheme's fit
+-- is not. (ttail-methods(7), the
+-- UVLM's wake): its exact and discrete flutter speeds agree.
+local t = require("ttail.tap").new()
+
+local function wing(nchord, nspan)
+  local m = ttail.model{ name = "ar4", bref = 0.5 }
+  m:node{ "ea", at = { 0.4, 0, 0 } }
+  m:mass{ at = "ea", mass = 10, inertia = { 1, 1, 1 } }
+  m:spring{ at = "ea", k = { 0, 0, 1e4, 0, 2e4, 0 } }
+  m:clamp("ea", "1246")
+  m:surface{ "wing", le = { { 0, -2, 0 }, { 0, 2, 0 } }, chord = { 1, 1 }, nspan = nspan,
+    nchord = nchord, structure = "ea" }
+  return m
+end
+
+local ks = { 0.05, 0.1, 0.3 }
+local function gafs(m, opts)
+  local Q = {}
+  for i, k in ipairs(ks) do
+    opts.k, opts.nmodes = k, 2
+    local M = m:gaf(opts)
+    Q[i] = {}
+    for r = 1, 2 do for c = 1, 2 do
+      local a, b = M:get(r, c)
+      Q[i][#Q[i] + 1] = { a, b }
+    end end
+  end
+  return Q
+end
+local function limit(coarse, fine)
+  local L = {}
+  for i = 1, #fine do
+    L[i] = {}
+    for e = 1, 4 do
+      L[i][e] = { 2 * fine[i][e][1] - coarse[i][e][1], 2 * fine[i][e][2] - coarse[i][e][2] }
+    end
+  end
+  return L
+end
+local function reldiff(A, B)
+  local num, den = 0, 0
+  for e = 1, 4 do
+    num = num + (A[e][1] - B[e][1]) ^ 2 + (A[e][2] - B[e][2]) ^ 2
+    den = den + B[e][1] ^ 2 + B[e][2] ^ 2
+  end
+  return math.sqrt(num / den)
+end
+
+local m8, m16 = wing(8, 32), wing(16, 64)
+local u8, u16 = gafs(m8, { method = "uvlm" }), gafs(m16, { method = "uvlm" })
+local q8, q16 = gafs(m8, { method = "dlm", scheme = "quartic" }), gafs(m16, { method = "dlm", scheme = "quartic" })
+local p8, p16 = gafs(m8, { method = "dlm" }), gafs(m16, { method = "dlm" })
+local ul, ql, pl = limit(u8, u16), limit(q8, q16), limit(p8, p16)
+for i, k in ipairs(ks) do
+  local d16, dl, dp = reldiff(u16[i], q16[i]), reldiff(ul[i], ql[i]), reldiff(ul[i], pl[i])
+  print(("# k = %.2f: uvlm vs dlm (quartic) %.2f %% on 16 x 64 boxes, %.2f %% between the limits;"
+    .. " vs dlm (parabolic) %.2f %%"):format(k, 100 * d16, 100 * dl, 100 * dp))
+  t:ok(dl < 0.005, ("k = %.2f: the Richardson limits of uvlm and dlm (quartic) agree within 0.5 %%"):format(k), dl)
+end
+local u4 = gafs(wing(4, 16), { method = "uvlm" })
+local ratio = reldiff(u4[2], u8[2]) / reldiff(u8[2], u16[2])
+t:ok(ratio > 1.7 and ratio < 2.6, "k = 0.1: the uvlm converges at first order (successive changes halve)", ratio)
+
+-- exact and discrete convection time the wake alike
+local can = ttail.case("canonical_ttail")
+local V = { from = 150, to = 230, step = 5 }
+local re = can:flutter{ method = "uvlm", V = V, floor = false }
+local rd = can:flutter{ method = "uvlm", V = V, floor = false, convection = "discrete" }
+print(("# canonical_ttail, floor off: uvlm exact %.2f m/s, discrete %.2f m/s"):format(re.speed, rd.speed))
+t:near(re.speed, rd.speed, 1e-3, "exact and discrete convection agree within 0.1 %")
+t:done()
