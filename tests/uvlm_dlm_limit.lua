@@ -3,12 +3,12 @@
 -- together, both converge at first order in the box size, and the
 -- Richardson limits of the two finest meshes agree within 0.5 % (norm of
 -- the difference over the norm of Q) at k = 0.05, 0.1 and 0.3. The wake of
--- exact convection is timed like the discrete one. The parabolic DLM's
--- limit is printed beside: Laschka's fit of the kernel integral is short of
--- its integral by 3.7 % (ttail-methods(7), the DLM kernel), which moves the
--- out-of-phase parts by about 1 % of Q at k = 0.3; the quartic scheme's fit
--- is not. (ttail-methods(7), the
--- UVLM's wake): its exact and discrete flutter speeds agree.
+-- exact convection is timed like the discrete one (ttail-methods(7), the
+-- UVLM's wake): their flutter speeds agree. The parabolic DLM's limit is
+-- printed beside: Laschka's fit of the kernel integral falls 3.7 % short of
+-- the exact integral (ttail-methods(7), the DLM kernel), which moves the
+-- out-of-phase parts by about 1 % of Q at k = 0.3; the quartic scheme's
+-- fit does not.
 local t = require("ttail.tap").new()
 
 local function wing(nchord, nspan)
