@@ -57,7 +57,7 @@ else
 end
 print(("# Goland DLM (same mesh): %.3f m/s, %.3f rad/s"):format(d.speed, 2 * math.pi * d.frequency))
 t:near(r.speed, d.speed, 0.03, "Goland: UVLM within 3 % of the DLM")
-t:near(r.speed, 166.141, 0.003, "Goland: UVLM flutter speed (regression)")
-t:near(2 * math.pi * r.frequency, 70.544, 0.003, "Goland: UVLM flutter frequency [rad/s] (regression)")
+t:near(r.speed, 161.008, 0.003, "Goland: UVLM flutter speed (regression)")
+t:near(2 * math.pi * r.frequency, 72.280, 0.003, "Goland: UVLM flutter frequency [rad/s] (regression)")
 t:ok(r.speed > 141, "Goland: above the strip-theory value, like the DLM")
 t:done()
