@@ -28,11 +28,12 @@
 -- includes their chordwise part, 8 kg m x 8 m) or "roll" (the yaw inertia
 -- reduced to its roll part, as SHARPy's Ttail_canonical has it: sectional
 -- inertia diag(8, 0.01, 0.01) kg m; fin torsion then 1.669 Hz, for the
--- comparison with tests/uvlm_sharpy.lua). This default mesh comes from the convergence studies: the
--- standard DLM is within 2 % of a mesh twice as fine (200.8 m/s floor off,
--- 182.2 m/s floor on), and the UVLM with exact wake convection is within
--- 1 % of its extrapolated limit at 8 chordwise boxes (202.6 and 184.3 m/s;
--- tests/bench/uvlm_convergence.lua).
+-- comparison with tests/uvlm_sharpy.lua). This default mesh comes from the
+-- convergence studies: the standard DLM is within 2 % of a mesh twice as
+-- fine (200.8 m/s floor off, 182.2 m/s floor on). The UVLM converges at
+-- first order in the box chord and wants more chordwise boxes: 8 give
+-- 181.1 and 162.1 m/s, 12 % below its limit, 16 give 194.2 and 175.5 m/s
+-- (ttail-methods(7) 5.14; tests/bench/uvlm_convergence.lua).
 local known = { fin_elements = "integer",
   htp = { "lumped", "beam" }, htp_yaw = { "full", "roll" }, nspan = "integer", nchord = "integer", htp_nspan = "integer" }
 local opts = ttail.case_opts("canonical_ttail", ..., known)
