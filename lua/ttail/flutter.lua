@@ -65,6 +65,9 @@ end
 --- options the result itself does not report, from opts (which already
 --- holds the session's values) or else the session.
 function F.provenance(model, opts)
+  -- the name first: the options' own metamethods, read below, may close the
+  -- model, which m:flutter then reports itself
+  local name = model.name
   local session = ttail.options
   local function get(k)
     local v = opts[k]
@@ -75,7 +78,7 @@ function F.provenance(model, opts)
   local p = {
     case = loaded and loaded.name or nil,
     case_options = loaded and copy(loaded.options) or nil,
-    model = model.name,
+    model = name,
     incidence = get("incidence") or 0, aoa = get("aoa") or 0,
     floor = get("floor"), quadratic = get("quadratic"), chordwise = get("chordwise"),
     junction = opts.junction,

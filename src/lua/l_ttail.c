@@ -478,6 +478,7 @@ void tt_l_session_apply(lua_State *L, int idx, int flutter, const char *method)
 int tt_l_session_flutter(lua_State *L, lua_CFunction run)
 {
     lua_settop(L, 2);
+    tt_l_checkmodel(L, 1);      /* a closed model is reported here, not inside the provenance */
     tt_l_require(L, "ttail.flutter");
     lua_getfield(L, -1, "provenance");
     lua_pushvalue(L, 1);

@@ -178,7 +178,8 @@ static void check_dense_eigenvalues(void)
 }
 
 /* Typical-section flutter on a wing of aspect ratio 40 (3-D: a few per
- * cent above the 2-D U_F = 2.1839 b w_theta, w_F = 0.6490 w_theta). */
+ * cent from the 2-D U_F = 2.1839 b w_theta, w_F = 0.6490 w_theta), with 16
+ * chordwise boxes: the UVLM converges at first order in the box chord. */
 static void check_section_flutter(void)
 {
     tt_err err;
@@ -186,7 +187,7 @@ static void check_section_flutter(void)
     tt_uvlm_lattice *lat;
     int rc;
     double b = 1, L = 80, rho = 1, wth = 10;
-    tt_surface ww = wing("wing", -L / 2, L / 2, 0, 2 * b, 20, 8);
+    tt_surface ww = wing("wing", -L / 2, L / 2, 0, 2 * b, 20, 16);
     const tt_surface *wp[] = {&ww};
     tt_uvlm_opts_init(&o);
     rc = tt_uvlm_lattice_build(wp, 1, NULL, &o, &lat, &err);
