@@ -10,12 +10,18 @@ local names = { dlm = "Standard DLM", aim = "AiM", csir = "CSIR", uvlm = "SHARP 
 
 local function run(ctx)
   local m, mesh = report.canonical(ctx)
+  -- the UVLM converges at first order in the box chord (ttail-methods(7)
+  -- 5.14): it runs on twice the chordwise boxes of the DLM methods
+  local umesh = {}
+  for k, v in pairs(mesh or {}) do umesh[k] = v end
+  umesh.nchord = 2 * (umesh.nchord or 8)
+  local mu = ttail.case("canonical_ttail", umesh)
   local step = ctx.quick and 10 or 5
   local rows, res = {}, {}
   for _, meth in ipairs { "dlm", "aim", "csir", "uvlm" } do
     res[meth] = {}
     for _, floor in ipairs { true, false } do
-      res[meth][floor] = ctx:flutter(m, { method = meth, rho = 1.225, V = { from = 60, to = 320, step = step },
+      res[meth][floor] = ctx:flutter(meth == "uvlm" and mu or m, { method = meth, rho = 1.225, V = { from = 60, to = 320, step = step },
         floor = floor, incidence = 0 }, ("%s floor %s"):format(meth, floor and "on" or "off")) or {}
     end
     local on, off, p = res[meth][true], res[meth][false], paper[meth] or {}
@@ -78,10 +84,11 @@ local function run(ctx)
   checks[3] = { statement = "All methods agree at zero incidence, within 5 % of the paper's numbers",
     paper = "CSIR 180/199, AiM 182/201, SHARP 178/195 m/s", ttail = table.concat(within, ", "), agree = okw, key = "within",
     why = "ttail's structure follows Table 1 literally (fin torsion 1.635 Hz against the paper's 1.7 Hz; "
-      .. "see the canonical_ttail case), which moves every method by a few per cent; on the quick run's coarse mesh "
-      .. "the UVLM, which converges from below, is lower still (at the default mesh it is within 4 %)" }
-  return { setup = ("canonical_ttail (%s), rho 1.225 kg/m3, V 60..320 m/s step %g, zero incidence.")
-      :format(report.mesh_text(mesh), step),
+      .. "see the canonical_ttail case), which moves every method by a few per cent; the UVLM converges at first "
+      .. "order in the box chord, from below, and even on twice the chordwise boxes of the others it is a few per "
+      .. "cent under its limit (ttail-methods(7) 5.14), more so on the quick run's coarse mesh" }
+  return { setup = ("canonical_ttail (%s; the uvlm with %d chordwise boxes), rho 1.225 kg/m3, V 60..320 m/s "
+      .. "step %g, zero incidence."):format(report.mesh_text(mesh), umesh.nchord, step),
     figures = { { file = fig, caption = "Table 2: ttail's flutter speed and frequency beside the paper's" } },
     tables = { { caption = "Table 2", header = header, rows = rows } }, csv = { csv }, checks = checks,
     data = res }

@@ -349,7 +349,7 @@ function R.study(def, flag)
     if a == "quick" or a == "--quick" then quick = true else dir = a end
   end
   return R.run_all { only = { def.name }, studies = { def }, quick = quick, out = dir or "paper-report",
-    progress = true }
+    progress = require("ttail").isatty() }
 end
 
 -- ---- the HTML page ----
