@@ -442,6 +442,11 @@ static int check_mach(const tt_aero_opts *o, tt_err *err)
     return TT_OK;
 }
 
+/* Below this many kernel and VLM evaluations (about a millisecond of work)
+ * the assembly stays on one thread: starting a team costs more than it
+ * saves, most of all on a loaded host (measured, tests/bench/aic.lua). */
+#define DLM_PARALLEL_MIN 150000.0
+
 int tt_vlm_d0(const tt_boxes *b, const tt_aero_opts *o, tt_mat *D0, tt_err *err)
 {
     if (check_mach(o, err)) return err->code;
@@ -453,7 +458,7 @@ int tt_vlm_d0(const tt_boxes *b, const tt_aero_opts *o, tt_mat *D0, tt_err *err)
     int n = b->n;
     tt_mat_zero(D0);
     int fail = 0;
-    #pragma omp parallel
+    #pragma omp parallel if ((double)n * s.n >= DLM_PARALLEL_MIN)
     {
         double *d0 = malloc((size_t)s.n * sizeof *d0);
         if (!d0) {
@@ -747,11 +752,6 @@ static int dpoints_build(const senders *s, int npt, const double *kd, int nk, do
         }
     return 0;
 }
-
-/* Below this many kernel and VLM evaluations (about a millisecond of work)
- * the assembly stays on one thread: starting a team costs more than it
- * saves, most of all on a loaded host (measured, tests/bench/aic.lua). */
-#define DLM_PARALLEL_MIN 150000.0
 
 /* In-place transpose of a square matrix, in cache-sized blocks (a plain
  * strided loop costs more than the whole VLM part). */
