@@ -59,7 +59,7 @@ for _, s in ipairs(run.sections) do
   t:ok(html:find('<section id="' .. s.name .. '">', 1, true), s.name .. ": a section of index.html")
 end
 if not have_gnuplot then t:skip("the images", "gnuplot not installed") end
-t:ok(not have_gnuplot or nimg >= 7, ("the figures (%d)"):format(nimg))
+t:ok(not have_gnuplot or nimg >= 9, ("the figures: 8 of the paper and Table 2's (%d images)"):format(nimg))
 
 -- headless Chromium
 local chromium

@@ -1,5 +1,5 @@
 -- The T-tail paper reproduced in one command (Murua et al., IFASD 2013):
--- Table 2 and Figures 4 to 9 of the paper, each computed by its study in
+-- Table 2 and Figures 3 to 9 of the paper, each computed by its study in
 -- this folder, written with the paper's statements beside ttail's results
 -- into a report folder with index.html.
 --

@@ -460,7 +460,7 @@ end
 
 -- ---- the runner ----
 
-R.ORDER = { "table2", "fig4", "fig5", "fig6", "fig7", "fig8", "fig9" }
+R.ORDER = { "table2", "fig3", "fig4", "fig5", "fig6", "fig7", "fig8", "fig9" }
 
 local function shell_quote(s) return "'" .. s:gsub("'", "'\\''") .. "'" end
 

@@ -1,0 +1,35 @@
+-- Figure 3 of the paper: the aerodynamic panelling of the potential-flow
+-- methods. ttail draws the lifting surfaces of both models on their
+-- structure (the boxes' edges and chord lines, undeformed in grey, and the
+-- first in-vacuo mode in colour), at the mesh every other study uses.
+local report = require("ttail.report")
+
+local function panelling(ctx, case, mesh, name)
+  local m = ttail.case(case, mesh)
+  local md = assert(m:modes { n = 1 })
+  local file = ctx.dir .. "/" .. name
+  local ok, err = pcall(md.plot, md, { mode = 1, output = file, size = { 800, 600 },
+    title = ("%s: surfaces and mode 1, %.3g Hz"):format(case, md.frequency[1]) })
+  if not ok then ctx.failures[#ctx.failures + 1] = ("figure %s: %s"):format(name, tostring(err)) return nil end
+  local boxes = #m:boxes()
+  return name, boxes
+end
+
+local function run(ctx)
+  local wmesh = ctx.quick and { nspan = 6, nchord = 6, htp_nspan = 10, htp_nchord = 5 } or nil
+  local _, cmesh = report.canonical(ctx)
+  local fw, nw = panelling(ctx, "windtunnel_ttail", wmesh, "fig3_windtunnel.png")
+  local fc, nc = panelling(ctx, "canonical_ttail", cmesh, "fig3_canonical.png")
+  local figures = {}
+  if fw then figures[#figures + 1] = { file = fw, caption = ("Figure 3: the wind-tunnel model's panelling "
+    .. "(%d boxes; the paper: fin 12 x 12, stabilisers 20 x 10) with its first mode"):format(nw) } end
+  if fc then figures[#figures + 1] = { file = fc, caption = ("The canonical T-tail's panelling (%d boxes) "
+    .. "with its first mode (fin torsion)"):format(nc) } end
+  return { setup = "windtunnel_ttail and canonical_ttail at the meshes of the other studies.",
+    figures = figures, tables = {}, csv = {}, checks = {} }
+end
+
+return report.study({ name = "fig3", title = "Figure 3: aerodynamic panelling",
+  paper = "The panelling is 12 x 12 for the fin and 20 x 10 for the stabilisers, evenly spaced; a fin root "
+    .. "fairing was replaced by a rigid panel, with a negligible effect on flutter.",
+  run = run }, ...)
