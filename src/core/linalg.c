@@ -33,6 +33,8 @@ void zgesv_(const int *, const int *, double complex *, const int *, int *, doub
             const int *, int *);
 void dgetrf_(const int *, const int *, double *, const int *, int *, int *);
 void dgetri_(const int *, double *, const int *, const int *, double *, const int *, int *);
+void dgetrs_(const char *, const int *, const int *, const double *, const int *, const int *, double *,
+             const int *, int *, size_t);
 void zgetrf_(const int *, const int *, double complex *, const int *, int *, int *);
 void zgetrs_(const char *, const int *, const int *, const double complex *, const int *,
              const int *, double complex *, const int *, int *, size_t);
@@ -236,6 +238,37 @@ int tt_linalg_inv(tt_mat *A, tt_err *err)
     if (lapack_illegal("inverse", "DGETRI", info, err)) return err->code;
     if (info != 0) return TT_ERR(err, TT_ESING, "inverse: matrix is singular");
     return TT_OK;
+}
+
+/* The inverse as LU factors and solves for blocks of the identity's
+ * columns, polling Ctrl-C between blocks: a large inverse then answers an
+ * interrupt within one factorisation plus one block, where DGETRI is one
+ * call of seconds on the finest lattices. */
+int tt_linalg_inv_polled(tt_mat *A, tt_err *err)
+{
+    enum { BLOCK = 128 };
+    int n = A->rows, info, l = lda(n);
+    if (check_square("inverse", A->rows, A->cols, err)) return err->code;
+    if (n == 0) return TT_OK;
+    int *ipiv = malloc((size_t)n * sizeof *ipiv);
+    tt_mat *LU = tt_mat_copy(A);
+    if (!ipiv || !LU) { free(ipiv); tt_mat_free(LU); return TT_ERR(err, TT_ENOMEM, "inverse: out of memory"); }
+    lapack_begin();
+    dgetrf_(&n, &n, LU->a, &l, ipiv, &info);
+    int rc = TT_OK;
+    if (lapack_illegal("inverse", "DGETRF", info, err)) rc = err->code;
+    else if (info > 0) rc = TT_ERR(err, TT_ESING, "inverse: matrix is singular");
+    tt_mat_zero(A);
+    for (int j0 = 0; !rc && j0 < n; j0 += BLOCK) {
+        if (tt_interrupt_pending()) { rc = TT_ERR(err, TT_EINTR, "interrupted"); break; }
+        int nb = n - j0 < BLOCK ? n - j0 : BLOCK;
+        for (int j = j0; j < j0 + nb; j++) A->a[(size_t)j * l + j] = 1;
+        dgetrs_("N", &n, &nb, LU->a, &l, ipiv, A->a + (size_t)j0 * l, &l, &info, 1);
+        if (lapack_illegal("inverse", "DGETRS", info, err)) rc = err->code;
+    }
+    free(ipiv);
+    tt_mat_free(LU);
+    return rc;
 }
 
 int tt_linalg_cinv(tt_cmat *A, tt_err *err)

@@ -45,6 +45,8 @@ int tt_linalg_csolve(tt_cmat *A, tt_cmat *B, tt_err *err);
 /* Invert in place. */
 int tt_linalg_cinv(tt_cmat *A, tt_err *err);
 int tt_linalg_inv(tt_mat *A, tt_err *err);
+/* The same inverse by block solves, returning TT_EINTR soon after Ctrl-C. */
+int tt_linalg_inv_polled(tt_mat *A, tt_err *err);
 
 /* LU factors of a square complex matrix, made once and reused for any
  * number of solves (the AIC at one k: GAFs, steady loads, T-tail terms).

@@ -516,7 +516,7 @@ int tt_uvlm_geo_build(const tt_uvlm_lattice *lat, const tt_uvlm_modal *md, const
     }
     force_modes(lat, md, o->chordwise, Pu);
     modal_velocity_terms(lat, md, Pu, G->Bv, G->Fd);
-    if ((rc = tt_linalg_inv(G->A0i, err)) || (rc = tt_linalg_inv(G->Si, err)) ||
+    if ((rc = tt_linalg_inv_polled(G->A0i, err)) || (rc = tt_linalg_inv_polled(G->Si, err)) ||
         (rc = apply_blocked(G->A0i, G->A0w, G->XY, err)))
         goto fail;
     tt_linalg_gemm('N', 'N', 1.0, G->A0i, G->Bv, 0.0, G->XV);

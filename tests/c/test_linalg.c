@@ -179,6 +179,26 @@ static void test_inverse(void)
         for (int j = 0; j < n; j++) dev = fmax(dev, fabs(TT_AT(P, i, j) - (i == j)));
     tap_ok(rc == TT_OK && dev < 1e-12, "inv: A A^-1 = I for a 40x40 matrix (dev %.2g)", dev);
     tt_mat_free(G); tt_mat_free(Gi); tt_mat_free(P);
+
+    /* the polled inverse: more than one block of columns, the same inverse */
+    const int m = 300;
+    G = mat_random(m, m);
+    for (int i = 0; i < m; i++) TT_AT(G, i, i) += 20;
+    Gi = tt_mat_copy(G);
+    tt_mat *Gp = tt_mat_copy(G);
+    rc = tt_linalg_inv(Gi, &err) || tt_linalg_inv_polled(Gp, &err);
+    double big = 0;
+    dev = 0;
+    for (int q = 0; q < m * m; q++) { dev = fmax(dev, fabs(Gp->a[q] - Gi->a[q])); big = fmax(big, fabs(Gi->a[q])); }
+    tap_ok(rc == TT_OK && dev < 1e-12 * big, "inv_polled: equals inv on a 300x300 matrix (max |d| %.2g)", dev);
+    tt_interrupt_raise();
+    rc = tt_linalg_inv_polled(Gp, &err);
+    tt_interrupt_clear();
+    tap_ok(rc == TT_EINTR && strcmp(err.msg, "interrupted") == 0, "inv_polled: Ctrl-C between blocks gives "
+           "TT_EINTR \"interrupted\" (%d %s)", rc, err.msg);
+    tt_mat *R = tt_mat_alloc(2, 3);
+    tap_ok(tt_linalg_inv_polled(R, &err) == TT_EINVAL, "inv_polled: non-square is TT_EINVAL");
+    tt_mat_free(R); tt_mat_free(G); tt_mat_free(Gi); tt_mat_free(Gp);
 }
 
 /* Checks K v = w M v, V^T M V = I and the ascending closed-form values. */

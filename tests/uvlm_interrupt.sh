@@ -1,0 +1,54 @@
+# Ctrl-C during a fine-mesh UVLM flutter run (canonical_ttail, 36 fin and
+# 72 HTP strips of 20 boxes: 2160 rings) returns to the prompt within 1 s,
+# whichever stage it lands in (assembly, the inversions, the geometric
+# terms, the speed sweep), measured through tmux 1, 3 and 6 s into a run.
+. "$top_srcdir/tests/tap.sh"
+T=${TTAIL:-./ttail}
+if [ -z "$TMUX_PROG" ] || [ "$TMUX_PROG" = no ] || ! command -v "$TMUX_PROG" >/dev/null 2>&1; then
+    skip "Ctrl-C in a fine-mesh UVLM run" "tmux not installed"
+    tap_done
+fi
+tmp=$(mktemp -d "${TMPDIR:-/tmp}/ttail-uvlmint.XXXXXX")
+sock=ttail-test-$$
+tm() { "$TMUX_PROG" -L "$sock" -f /dev/null "$@"; }
+trap 'tm kill-server >/dev/null 2>&1; rm -rf "$tmp"' EXIT
+mkdir "$tmp/home"
+tm new-session -d -x 160 -y 50 \
+    "env HOME='$tmp/home' TTAIL_PATH='$top_srcdir/cases' TERM=xterm INPUTRC=/dev/null '$T'; echo EXITED \$?; sleep 30"
+screen() { tm capture-pane -p -J -S - 2>/dev/null; }
+count() { screen | grep -c -e "$1"; }
+# wait_for PATTERN [N]: until the screen shows PATTERN N times (10 s at most)
+wait_for() {
+    i=0
+    while [ $i -lt 200 ]; do
+        [ "$(count "$1")" -ge "${2:-1}" ] && return 0
+        sleep 0.05
+        i=$((i + 1))
+    done
+    return 1
+}
+type_line() { tm send-keys -l "$1"; tm send-keys Enter; }
+now() { date +%s.%N; }
+
+wait_for '> '; ok $? "the REPL starts"
+type_line 'm = ttail.case("canonical_ttail", { nspan = 36, nchord = 20, htp_nspan = 72 }) print("LOADED")'
+wait_for '^LOADED$'; ok $? "the fine mesh is loaded"
+n=0
+for delay in 1 3 6; do
+    type_line 'r, e = m:flutter{ method = "uvlm", V = { from = 60, to = 340, step = 10 }, progress = false }'
+    sleep "$delay"
+    n=$((n + 1))
+    t0=$(now)
+    tm send-keys C-c
+    if wait_for 'interrupted' "$n"; then
+        t1=$(now)
+        lat=$(awk -v a="$t0" -v b="$t1" 'BEGIN { printf "%.2f", b - a }')
+        awk -v l="$lat" 'BEGIN { exit !(l < 1) }'
+        ok $? "Ctrl-C $delay s into the run returns within 1 s (took $lat s)"
+    else
+        ok 1 "Ctrl-C $delay s into the run returns within 1 s (no 'interrupted' within 10 s)"
+    fi
+done
+type_line 'print(6000 + 7)'
+wait_for '^6007$'; ok $? "the REPL still answers afterwards"
+tap_done
