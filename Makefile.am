@@ -72,8 +72,8 @@ LUA_LOG_COMPILER = $(builddir)/ttail
 SH_LOG_COMPILER = $(SHELL)
 AM_TESTS_ENVIRONMENT = TTAIL='$(abs_builddir)/ttail' MANDOC='$(MANDOC)' GNUPLOT='$(GNUPLOT)' \
 	TMUX_PROG='$(TMUX)' top_srcdir='$(abs_top_srcdir)' top_builddir='$(abs_top_builddir)' \
-	TTAIL_PATH='$(abs_top_srcdir)/cases' OMP_NUM_THREADS=2; \
-	export TTAIL MANDOC GNUPLOT TMUX_PROG top_srcdir top_builddir TTAIL_PATH OMP_NUM_THREADS;
+	TTAIL_PATH='$(abs_top_srcdir)/cases' OMP_NUM_THREADS=2 TT_SANITIZERS='$(SAN_CFLAGS)'; \
+	export TTAIL MANDOC GNUPLOT TMUX_PROG top_srcdir top_builddir TTAIL_PATH OMP_NUM_THREADS TT_SANITIZERS;
 TESTS = $(C_TESTS) $(SCRIPT_TESTS)
 EXTRA_DIST += $(SCRIPT_TESTS) $(BENCH_LUA)
 

@@ -11,6 +11,11 @@ if not os.getenv("TT_GAF_SPEED_CHILD") then
   os.exit(ok and 0 or 1)
 end
 local t = require("ttail.tap").new()
+if (os.getenv("TT_SANITIZERS") or "") ~= "" then
+  t:skip("the DLM's speed targets", "a sanitizer build: its timings say nothing about the code's speed")
+  t:done()
+  return
+end
 local kref = { 0, 0.01, 0.02, 0.04, 0.06, 0.08, 0.1, 0.15, 0.2, 0.3, 0.5, 1.0 }
 
 local function best(reps, f)

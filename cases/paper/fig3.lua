@@ -25,8 +25,13 @@ local function run(ctx)
     .. "(%d boxes; the paper: fin 12 x 12, stabilisers 20 x 10) with its first mode"):format(nw) } end
   if fc then figures[#figures + 1] = { file = fc, caption = ("The canonical T-tail's panelling (%d boxes) "
     .. "with its first mode (fin torsion)"):format(nc) } end
+  local want = 12 * 12 + 2 * 10 * 10
+  local checks = { { key = "panels", statement = "The panelling is 12 x 12 for the fin and 20 x 10 for the "
+      .. "stabilisers, evenly spaced", paper = ("%d boxes"):format(want),
+    ttail = nw and ("%d boxes"):format(nw) or "failed", agree = nw == want,
+    why = ctx.quick and "the quick run uses a coarser mesh" or "windtunnel_ttail's default mesh differs" } }
   return { setup = "windtunnel_ttail and canonical_ttail at the meshes of the other studies.",
-    figures = figures, tables = {}, csv = {}, checks = {} }
+    figures = figures, tables = {}, csv = {}, checks = checks }
 end
 
 return report.study({ name = "fig3", title = "Figure 3: aerodynamic panelling",
