@@ -50,6 +50,8 @@ int tt_aero_find(const tt_aero *a, const char *name);
  * moving the trailing edge against the normal (nose up for a wing defined
  * left to right). The boxes and the UVLM lattice both incline with it. */
 void tt_surface_incline(const tt_surface *s, double inc, double (*p)[3], int n);
+/* The unit axis incidence turns surface s about (tt_surface_incline's). */
+void tt_surface_hinge(const tt_surface *s, double ax[3]);
 /* Total number of boxes of all surfaces. */
 int tt_aero_nboxes(const tt_aero *a);
 

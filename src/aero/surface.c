@@ -280,15 +280,20 @@ static void rotate(double p[3], const double R[3][3], const double o[3])
     for (int i = 0; i < 3; i++) p[i] = o[i] + r[i];
 }
 
-void tt_surface_incline(const tt_surface *s, double inc, double (*p)[3], int n)
+void tt_surface_hinge(const tt_surface *s, double ax[3])
 {
-    double ax[3], R[3][3];
     tt_v3_sub(s->le[1], s->le[0], ax);
     /* the hinge of an all-moving surface is normal to the free stream: a
      * swept surface turns about its span's projection on the y-z plane, so
      * the two swept halves of one tailplane turn as one body */
     if (hypot(ax[1], ax[2]) > 1e-9 * tt_v3_norm(ax)) ax[0] = 0;
     unit(ax);
+}
+
+void tt_surface_incline(const tt_surface *s, double inc, double (*p)[3], int n)
+{
+    double ax[3], R[3][3];
+    tt_surface_hinge(s, ax);
     rotmat(ax, inc * DEG, R);
     for (int i = 0; i < n; i++) rotate(p[i], R, s->pivot);
 }

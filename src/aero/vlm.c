@@ -16,7 +16,7 @@ void tt_steady_free(tt_steady *s)
 }
 
 /* Onset normalwash of box j in the small-angle frame: the normal turned by
- * the AoA about y and by its surface's incidence about its spanwise axis,
+ * the AoA about y and by its surface's incidence about its hinge,
  * to first order, dotted with the free stream (the frame of the T-tail
  * terms, ttail-methods(7) 4.1). */
 static double linear_onset(const tt_aero *a, const tt_aero_opts *o, const tt_boxes *b, int j)
@@ -24,11 +24,11 @@ static double linear_onset(const tt_aero *a, const tt_aero_opts *o, const tt_box
     const double deg = M_PI / 180, ey[3] = { 0, 1, 0 };
     const tt_surface *sf = tt_aero_surface(a, b->surf[j]);
     double k[3], kn[3], yn[3];
-    tt_v3_sub(sf->le[1], sf->le[0], k);
+    tt_surface_hinge(sf, k);
     tt_v3_cross(k, b->normal[j], kn);
     tt_v3_cross(ey, b->normal[j], yn);
     double inc = (o->incidence && b->surf[j] < o->nincidence) ? o->incidence[b->surf[j]] : 0;
-    return inc * deg * kn[0] / tt_v3_norm(k) + o->aoa * deg * yn[0];
+    return inc * deg * kn[0] + o->aoa * deg * yn[0];
 }
 
 int tt_vlm_steady(const tt_aero *a, const tt_aero_opts *o, double V, double rho,

@@ -72,7 +72,7 @@ static void edge_dir(const tt_boxes *b, int s, int side, double e[3])
 
 /* The steady loads of each direction: the linearised VLM, D0 dcp = -w with
  * w = dN_lin . ex, dN_lin = (aoa ey + inc_s k_s) x N (both small rotations
- * of the normal, k_s the spanwise axis of the surface); the free stream's
+ * of the normal, k_s the unit hinge of the surface, tt_surface_hinge); the free stream's
  * own change (0, 0, aoa) and the normal change by the incidences alone. */
 static int steady_loads(const tt_model *m, const tt_aero_opts *o, const double *dirs, tt_basis *b,
                         tt_err *err)
@@ -89,11 +89,10 @@ static int steady_loads(const tt_model *m, const tt_aero_opts *o, const double *
         for (int p = 0; p < n; p++) {
             const tt_surface *s = tt_aero_surface(m->aero, bx->surf[p]);
             double k[3], kn[3], yn[3];
-            tt_v3_sub(s->le[1], s->le[0], k);
-            double kl = sqrt(tt_v3_dot(k, k));
+            tt_surface_hinge(s, k);
             tt_v3_cross(k, bx->normal[p], kn);
             tt_v3_cross(ey, bx->normal[p], yn);
-            double inc = ang[1 + bx->surf[p]] * DEG / kl;
+            double inc = ang[1 + bx->surf[p]] * DEG;
             for (int d = 0; d < 3; d++) b->dN[(size_t)a * n + p][d] = inc * kn[d];
             TT_AT(w, p, a) = -(b->dN[(size_t)a * n + p][0] + ang[0] * DEG * yn[0]);
         }
