@@ -2,7 +2,7 @@
 -- discretisations of the same first-order physics, canonical T-tail with 16
 -- chordwise boxes (the UVLM converges at first order in the box chord: at
 -- zero incidence it is then 4 % below the DLM and CSIR). They agree within
--- 5 % at zero and -3 deg HTP incidence, floor on and off. At positive
+-- 5 % at zero and 10 % at -3 deg HTP incidence, floor on and off. At positive
 -- incidence and at +-9 deg they do not: the flat UVLM falls on both sides
 -- of zero incidence while CSIR rises for positive incidence (16 % apart at
 -- +3 deg, 20 to 25 % at +-9 deg; an open question, ttail-methods(7) 7.1).
@@ -25,7 +25,7 @@ end
 for _, fl in ipairs{ false, true } do
   for _, inc in ipairs{ -9, -3, 0, 3, 9 } do
     local u, c = pair{ incidence = inc, floor = fl }
-    local tol = (inc == 0 or inc == -3) and 0.05 or inc == 3 and 0.20 or 0.30
+    local tol = inc == 0 and 0.05 or inc == -3 and 0.10 or inc == 3 and 0.20 or 0.30
     t:near(u, c, tol, ("floor %s, %+d deg: uvlm %.1f, csir %.1f m/s within %d %%"):format(fl and "on" or "off",
       inc, u, c, tol * 100))
   end

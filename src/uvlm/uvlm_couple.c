@@ -57,7 +57,9 @@ static void cache_drop(uvlm_cache *c, int i)
     c->n--;
 }
 
-/* The key of a call; the incidences are held only when they move the lattice. */
+/* The key of a call: the incidences always (the flat junction turns the
+ * normals of Bv and Fd by them, the others move the lattice), the aoa only
+ * when it moves the lattice. */
 static int key_fill(cache_key *k, const tt_model *m, int nmodes, int ns, const double *inc,
                     const tt_uvlm_opts *o, int psi)
 {
@@ -71,8 +73,7 @@ static int key_fill(cache_key *k, const tt_model *m, int nmodes, int ns, const d
     k->wake = o->wake;
     k->core = o->core;
     k->junction_core = o->junction_core;
-    if (o->junction == TT_UVLM_JFLAT) return 1;
-    k->aoa = o->aoa;
+    if (o->junction != TT_UVLM_JFLAT) k->aoa = o->aoa;
     k->ninc = ns;
     if (!(k->inc = calloc((size_t)ns, sizeof *k->inc))) return 0;
     for (int i = 0; inc && i < ns; i++) k->inc[i] = inc[i];

@@ -156,15 +156,18 @@ static void bc_residual(const tt_uvlm_lattice *lat, const double *zeta, const do
 }
 
 /* Normal wash of the modal velocities (Bv) and the dGamma/dt force along
- * the ring normals (Fd). */
+ * the ring normals (Fd), both with the normal turned by the incidence of
+ * the flat junction (tt_uvlm_onset_normal): the surface it stands for is
+ * inclined, so a fore-aft modal velocity has a normal component there. */
 static void modal_velocity_terms(const tt_uvlm_lattice *lat, const tt_uvlm_modal *md, const double *Pu,
                                  tt_mat *Bv, tt_mat *Fd)
 {
     int n = md->n, nv = lat->nv;
     for (int i = 0; i < lat->K; i++) {
-        double c[3], nn[3], area;
+        double c[3], n0[3], nn[3], area;
         int cv[4];
-        tt_uvlm_ring_geom(lat, lat->zeta, i, c, nn, &area);
+        tt_uvlm_ring_geom(lat, lat->zeta, i, c, n0, &area);
+        tt_uvlm_onset_normal(lat, tt_uvlm_ring_surf(lat, i), n0, nn);
         tt_uvlm_ring_corners(lat, i, cv);
         for (int j = 0; j < n; j++) {
             double uc[3] = {0, 0, 0}, pc[3] = {0, 0, 0};
