@@ -14,8 +14,9 @@ local function run(ctx)
   local m, mesh = report.canonical(ctx)
   local angles = ctx.quick and { -9, -3, 0, 3, 9 } or { -9, -6, -3, 0, 3, 6, 9 }
   local V = { from = 60, to = 320, step = ctx.quick and 10 or 5 }
+  local mu, unc = report.uvlm_canonical(ctx)
   local rows = report.sweep(ctx, m, { param = "incidence", angles = angles, variants = variants,
-    base = { rho = 1.225, V = V } })
+    base = { rho = 1.225, V = V }, uvlm_model = mu })
   local header, crow = { "incidence" }, {}
   for _, v in ipairs(variants) do header[#header + 1] = v.key; header[#header + 1] = v.key .. "_f" end
   for i, r in ipairs(rows) do
@@ -89,7 +90,7 @@ local function run(ctx)
       .. "fin's generalised forces at first order in incidence, which csir's small-angle frame does not have. "
       .. "The junction models being added to ttail are meant to settle it." or nil }
   return { setup = ("canonical_ttail (%s), rho 1.225 kg/m3, V 60..320 m/s step %g; SHARP's curves are ttail's "
-      .. "linearised UVLM."):format(report.mesh_text(mesh), V.step),
+      .. "linearised UVLM, on %d chordwise boxes."):format(report.mesh_text(mesh), V.step, unc),
     figures = { { file = fig, caption = "Figure 5: effect of floor symmetry on flutter onset: (a) speed, (b) frequency" } },
     tables = { { caption = "Figure 5 data (speed [m/s], frequency [Hz])", header = header, rows = crow } },
     csv = { csv }, checks = checks, data = rows }

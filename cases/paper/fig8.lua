@@ -22,8 +22,11 @@ local function run(ctx)
   local angles = ctx.quick and { -9, -3, 0, 3, 9 } or { -9, -6, -3, 0, 3, 6, 9 }
   local V = { from = 40, to = 420, step = ctx.quick and 10 or 5 }
   local base = { rho = 1.225, V = V, floor = false }
-  local aoa = report.sweep(ctx, m, { param = "aoa", angles = angles, variants = variants, base = base })
-  local inc = report.sweep(ctx, m, { param = "incidence", angles = angles, variants = variants, base = base })
+  local mu, unc = report.uvlm_canonical(ctx)
+  local aoa = report.sweep(ctx, m, { param = "aoa", angles = angles, variants = variants, base = base,
+    uvlm_model = mu })
+  local inc = report.sweep(ctx, m, { param = "incidence", angles = angles, variants = variants, base = base,
+    uvlm_model = mu })
   local header, crow = { "angle" }, {}
   for _, w in ipairs { "aoa", "inc" } do
     for _, v in ipairs(variants) do
@@ -110,8 +113,8 @@ local function run(ctx)
     ttail = ("uvlm %s m/s (rising %d, falling %d); CSIR rising %d, falling %d"):format(report.line(aoa, "uvlm"),
       uu, ud, fu, fd), agree = (uu > ud) == (fu > fd),
     why = "ttail's uvlm and csir trends part: see the values" }
-  return { setup = ("canonical_ttail (%s), floor off, rho 1.225 kg/m3, V 40..420 m/s step %g."):format(
-      report.mesh_text(mesh), V.step),
+  return { setup = ("canonical_ttail (%s; the uvlm on %d chordwise boxes), floor off, rho 1.225 kg/m3, "
+      .. "V 40..420 m/s step %g."):format(report.mesh_text(mesh), unc, V.step),
     figures = { { file = fig, caption = "Figure 8: T-tail angle of attack against HTP incidence, floor off: "
       .. "(a) speed against AoA, (b) against incidence, (c), (d) frequency" } },
     tables = { { caption = "Figure 8 data", header = header, rows = crow } }, csv = { csv }, checks = checks,

@@ -12,10 +12,7 @@ local function run(ctx)
   local m, mesh = report.canonical(ctx)
   -- the UVLM converges at first order in the box chord (ttail-methods(7)
   -- 5.14): it runs on twice the chordwise boxes of the DLM methods
-  local umesh = {}
-  for k, v in pairs(mesh or {}) do umesh[k] = v end
-  umesh.nchord = 2 * (umesh.nchord or 8)
-  local mu = ttail.case("canonical_ttail", umesh)
+  local mu, unchord = report.uvlm_canonical(ctx)
   local step = ctx.quick and 10 or 5
   local rows, res = {}, {}
   for _, meth in ipairs { "dlm", "aim", "csir", "uvlm" } do
@@ -88,7 +85,7 @@ local function run(ctx)
       .. "order in the box chord, from below, and even on twice the chordwise boxes of the others it is a few per "
       .. "cent under its limit (ttail-methods(7) 5.14), more so on the quick run's coarse mesh" }
   return { setup = ("canonical_ttail (%s; the uvlm with %d chordwise boxes), rho 1.225 kg/m3, V 60..320 m/s "
-      .. "step %g, zero incidence."):format(report.mesh_text(mesh), umesh.nchord, step),
+      .. "step %g, zero incidence."):format(report.mesh_text(mesh), unchord, step),
     figures = { { file = fig, caption = "Table 2: ttail's flutter speed and frequency beside the paper's" } },
     tables = { { caption = "Table 2", header = header, rows = rows } }, csv = { csv }, checks = checks,
     data = res }

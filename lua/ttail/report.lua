@@ -232,6 +232,17 @@ function R.canonical(ctx)
   return require("ttail").case("canonical_ttail", mesh), mesh
 end
 
+--- The canonical T-tail for the UVLM: the study's mesh with twice its
+--- chordwise boxes, since the UVLM converges at first order in the box chord
+--- (ttail-methods(7) 5.14); returns the model and the number of boxes.
+function R.uvlm_canonical(ctx)
+  local _, mesh = R.canonical(ctx)
+  local umesh = {}
+  for k, v in pairs(mesh or {}) do umesh[k] = v end
+  umesh.nchord = 2 * (umesh.nchord or 8)
+  return require("ttail").case("canonical_ttail", umesh), umesh.nchord
+end
+
 function R.mesh_text(mesh)
   if not mesh then return "the case's default mesh" end
   local k = {}
@@ -244,6 +255,7 @@ end
 --- base = {m:flutter options}, variants = {{key=, opts={...}}}}): one
 --- independent flutter solve per angle and variant. Rows {angle=, KEY=speed,
 --- KEY_f=frequency, KEY_mode=}; a failed solve leaves its entries nil.
+-- (o.uvlm_model, when given, is the model of the uvlm variants)
 function R.sweep(ctx, m, o)
   local rows = {}
   for _, a in ipairs(o.angles) do
@@ -253,7 +265,8 @@ function R.sweep(ctx, m, o)
       for k, x in pairs(o.base) do opts[k] = x end
       for k, x in pairs(v.opts or {}) do opts[k] = x end
       opts[o.param] = a
-      local r = ctx:flutter(m, opts, ("%s %s %+g"):format(v.key, o.param, a))
+      local mv = opts.method == "uvlm" and o.uvlm_model or m
+      local r = ctx:flutter(mv, opts, ("%s %s %+g"):format(v.key, o.param, a))
       if r then
         row[v.key], row[v.key .. "_f"], row[v.key .. "_mode"] = r.speed, r.frequency, r.mode
         if r.CL_htp then row.CL_htp = r.CL_htp end
