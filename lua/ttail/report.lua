@@ -123,40 +123,35 @@ end
 
 local function clean(msg) return (tostring(msg):gsub("^[^\n]-:%d+: ", "")) end
 
+-- One solve of the study: counted, timed and shown; an error or a nil, msg
+-- of the method is recorded as a failure of the study, not raised.
+function Ctx:solve(fn, m, opts, what)
+  self.solves = self.solves + 1
+  self:tick(what)
+  local c0 = os.clock()
+  local ok, r, err = pcall(fn, m, opts)
+  self.cpu = self.cpu + os.clock() - c0
+  if ok and r then return r end
+  local msg = clean(ok and err or r)
+  self.failures[#self.failures + 1] = ("%s: %s"):format(what, msg)
+  return nil, msg
+end
+
 --- ctx:flutter(m, opts) -> {speed=, frequency=, k=, mode=, CL_htp=} (speed
---- nil when stable in the range), or nil, message: an error or a nil, msg
---- of the method is recorded as a failure of the study, not raised.
+--- nil when stable in the range), or nil, message (recorded).
 function Ctx:flutter(m, o, what)
   local opts = {}
   for k, v in pairs(o) do opts[k] = v end
   opts.progress = false
-  self.solves = self.solves + 1
-  self:tick(what)
-  local c0 = os.clock()
-  local ok, r, err = pcall(m.flutter, m, opts)
-  self.cpu = self.cpu + os.clock() - c0
-  if not ok or not r then
-    local msg = clean(ok and err or r)
-    self.failures[#self.failures + 1] = ("%s: %s"):format(what or opts.method or "flutter", msg)
-    return nil, msg
-  end
+  local r, msg = self:solve(m.flutter, m, opts, what or opts.method or "flutter")
+  if not r then return nil, msg end
   return { speed = r.speed, frequency = r.frequency, k = r.k, mode = r.mode, CL_htp = r.CL_htp,
     method = r.method, toggles = r.toggles, mesh = r.mesh }
 end
 
 --- ctx:gaf(m, opts) -> the cmatrix, or nil, message (recorded).
 function Ctx:gaf(m, o, what)
-  self.solves = self.solves + 1
-  self:tick(what)
-  local c0 = os.clock()
-  local ok, Q, err = pcall(m.gaf, m, o)
-  self.cpu = self.cpu + os.clock() - c0
-  if not ok or not Q then
-    local msg = clean(ok and err or Q)
-    self.failures[#self.failures + 1] = ("%s: %s"):format(what or "gaf", msg)
-    return nil, msg
-  end
-  return Q
+  return self:solve(m.gaf, m, o, what or "gaf")
 end
 
 --- ctx:csv(NAME, header, rows): NAME in the study's folder; nil entries

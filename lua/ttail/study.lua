@@ -615,9 +615,9 @@ end
 -- seconds, since on a disk it can cost more than a fast point.
 local function append(st, text)
   local ok, err = proc.write(st.fd, text)
-  if ok and proc.now() - st.synced >= st.sync then
+  if ok and ttail.rusage().wall - st.synced >= st.sync then
     ok, err = proc.fsync(st.fd)
-    st.synced = proc.now()
+    st.synced = ttail.rusage().wall
   end
   if not ok then fail("%s: %s", st.path, err) end
 end
@@ -689,7 +689,7 @@ end
 
 local function progress(s, st, final)
   if not st.show then return end
-  local now = proc.now()
+  local now = ttail.rusage().wall
   if not final and now - st.last < 0.25 then return end
   st.last = now
   local dt = now - st.t0
@@ -741,14 +741,14 @@ local function worker_died(s, st, w)
   end
 end
 
-local function drive(s, st, todo, nworkers)
+local function drive(s, st, queue, nworkers)
   local next_i = 1
   while true do
     for slot = 1, nworkers do
-      if next_i <= #todo and not st.workers[slot] then spawn(s, st, slot) end
+      if next_i <= #queue and not st.workers[slot] then spawn(s, st, slot) end
       local w = st.workers[slot]
-      if w and not w.point and next_i <= #todo then
-        w.point = todo[next_i]
+      if w and not w.point and next_i <= #queue then
+        w.point = queue[next_i]
         next_i = next_i + 1
         proc.write(w.tw, w.point .. "\n")   -- a dead worker shows as end of file below
       end
@@ -824,23 +824,24 @@ function methods:run(o)
   local header = shard_header(self, shard)
   local done, colline = open_results(path, header, mine)
   local st = { path = path, done = done, workers = {}, pending = {}, lost = {}, failed = 0, ran = 0,
-    sync = sync_interval(o.fsync), synced = -math.huge, show = o.progress ~= false and proc.isatty(2), t0 = proc.now(), last = 0 }
-  local cpu_self, cpu_kids = proc.cputime()
+    sync = sync_interval(o.fsync), synced = -math.huge, show = o.progress ~= false and ttail.isatty("stderr"), t0 = ttail.rusage().wall, last = 0 }
+  local ru0 = ttail.rusage()
+  local cpu_self, cpu_kids = ru0.cpu, ru0.cpu_children
   if colline then
     st.cols = columns_of(self, colline)
     if not st.cols then fail("%s: the column line does not match this study", path) end
     st.colline_written = true
   elseif self.def.columns then st.cols = self.def.columns end
-  local todo = {}
+  local queue = {}
   st.ndone, st.npoints = 0, 0
   for id = shard and shard.i + 1 or 1, self.total, shard and shard.n or 1 do
     st.npoints = st.npoints + 1
-    if done[id] then st.ndone = st.ndone + 1 else todo[#todo + 1] = id end
+    if done[id] then st.ndone = st.ndone + 1 else queue[#queue + 1] = id end
   end
   local fd, err = proc.open_append(path)
   if not fd then fail("%s", err) end
   st.fd = fd
-  local ok, e = pcall(drive, self, st, todo, math.min(nworkers, math.max(#todo, 1)))
+  local ok, e = pcall(drive, self, st, queue, math.min(nworkers, math.max(#queue, 1)))
   stop_workers(st, not ok)
   if ok and #st.pending > 0 then
     st.cols = st.cols or {}
@@ -853,8 +854,9 @@ function methods:run(o)
     error(e, 0)
   end
   progress(self, st, true)
-  local seconds = proc.now() - st.t0
-  local cpu_self2, cpu_kids2 = proc.cputime()
+  local seconds = ttail.rusage().wall - st.t0
+  local ru1 = ttail.rusage()
+  local cpu_self2, cpu_kids2 = ru1.cpu, ru1.cpu_children
   if st.ndone == st.npoints then finish(self, st, header) end
   local summary = { output = path, points = st.npoints, done = st.ndone, ran = st.ran, failed = st.failed,
     lost = st.lost, seconds = seconds,

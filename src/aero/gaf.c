@@ -38,22 +38,6 @@ void tt_gaf_cache_free(struct tt_gaf_cache *c)
     free(c);
 }
 
-static unsigned long long hash_bytes(unsigned long long h, const void *p, size_t n)
-{
-    const unsigned char *s = p;
-    for (size_t i = 0; i < n; i++) { h ^= s[i]; h *= 1099511628211ULL; }
-    return h;
-}
-
-static unsigned long long modes_hash(const tt_modes *md, int nmodes)
-{
-    unsigned long long h = 14695981039346656037ULL;
-    h = hash_bytes(h, &md->nnodes, sizeof md->nnodes);
-    h = hash_bytes(h, md->omega, (size_t)nmodes * sizeof(double));
-    h = hash_bytes(h, md->phi->a, (size_t)md->phi->rows * (size_t)nmodes * sizeof(double));
-    return h;
-}
-
 /* The cache key holds the incidences by value; models with more surfaces
  * than inc[] holds are not cached. */
 static int key_fill(gaf_entry *e, unsigned long rev, unsigned long long mh, int nmodes,
@@ -420,7 +404,7 @@ int tt_aero_gaf(const struct tt_model *m, const struct tt_modes *md, int nmodes,
     for (int i = 0; i < nk; i++)
         if (!(k[i] >= 0)) return TT_ERR(err, TT_EINVAL, "k must be >= 0 (got %g)", k[i]);
     if (tt_aero_resolve(a, m->st, err)) return err->code;
-    unsigned long long mh = modes_hash(md, nmodes);
+    unsigned long long mh = tt_modes_hash(md, nmodes);
     int *idx = malloc((size_t)(nk > 0 ? nk : 1) * sizeof *idx), nu = 0;
     if (!idx) return TT_ERR(err, TT_ENOMEM, "out of memory");
     for (int i = 0; i < nk; i++) {

@@ -10,4 +10,10 @@
 void tt_biot_segment(const double a[3], const double b[3], const double p[3], double core,
                      double u[3]);
 
+/* The same segment with a smooth algebraic core of radius rc: the squared
+ * distance h^2 |r0|^2 = |r1 x r2|^2 of the singular kernel becomes
+ * (h^2 + rc^2) |r0|^2, finite on the line (the UVLM's exact junction). */
+void tt_biot_segment_smooth(const double a[3], const double b[3], const double p[3], double rc,
+                            double u[3]);
+
 #endif

@@ -5,8 +5,6 @@
  * ttail.rusage, the time and memory figures of the benchmarks. */
 #include <math.h>
 #include <string.h>
-#include <time.h>
-#include <sys/resource.h>
 #include <lua.h>
 #include <lauxlib.h>
 #include "lbind.h"
@@ -150,29 +148,4 @@ void tt_l_csir_methods(lua_State *L)
     static const luaL_Reg methods[] = { { "_steady_gforce", l_steady_gforce },
                                         { "_tterms_cache", l_tterms_cache }, { NULL, NULL } };
     luaL_setfuncs(L, methods, 0);
-}
-
-/* ttail.rusage() -> { wall = monotonic seconds, cpu = user + system seconds
- * of every thread, maxrss = peak resident memory in bytes } (getrusage). */
-static int l_rusage(lua_State *L)
-{
-    struct rusage ru;
-    struct timespec ts;
-    if (getrusage(RUSAGE_SELF, &ru) != 0 || clock_gettime(CLOCK_MONOTONIC, &ts) != 0)
-        return luaL_error(L, "ttail.rusage: the system gave no figures");
-    lua_createtable(L, 0, 3);
-    lua_pushnumber(L, (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec);
-    lua_setfield(L, -2, "wall");
-    lua_pushnumber(L, (double)(ru.ru_utime.tv_sec + ru.ru_stime.tv_sec) +
-                          1e-6 * (double)(ru.ru_utime.tv_usec + ru.ru_stime.tv_usec));
-    lua_setfield(L, -2, "cpu");
-    lua_pushnumber(L, 1024.0 * (double)ru.ru_maxrss);
-    lua_setfield(L, -2, "maxrss");
-    return 1;
-}
-
-void tt_l_bench_open(lua_State *L, int mod)
-{
-    lua_pushcfunction(L, l_rusage);
-    lua_setfield(L, mod, "rusage");
 }

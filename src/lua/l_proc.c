@@ -13,10 +13,8 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/resource.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
-#include <time.h>
 #include <unistd.h>
 #ifdef _OPENMP
 #include <omp.h>
@@ -198,21 +196,6 @@ static int p_threads(lua_State *L)
     return 0;
 }
 
-static int p_isatty(lua_State *L)
-{
-    lua_pushboolean(L, isatty(checkfd(L, 1)));
-    return 1;
-}
-
-/* Monotonic seconds, for rates and ETAs. */
-static int p_now(lua_State *L)
-{
-    struct timespec t;
-    clock_gettime(CLOCK_MONOTONIC, &t);
-    lua_pushnumber(L, (double)t.tv_sec + 1e-9 * (double)t.tv_nsec);
-    return 1;
-}
-
 /* open_append(path) -> fd: the result file, created if needed, every write
  * at its end. */
 static int p_open_append(lua_State *L)
@@ -305,30 +288,15 @@ static int p_getcwd(lua_State *L)
     return 1;
 }
 
-/* cputime() -> user + system CPU seconds of this process, and of its
- * children that have been waited for (the workers, for benchmarks). */
-static int p_cputime(lua_State *L)
-{
-    struct rusage self, kids;
-    getrusage(RUSAGE_SELF, &self);
-    getrusage(RUSAGE_CHILDREN, &kids);
-#define SECONDS(t) ((double)(t).tv_sec + 1e-6 * (double)(t).tv_usec)
-    lua_pushnumber(L, SECONDS(self.ru_utime) + SECONDS(self.ru_stime));
-    lua_pushnumber(L, SECONDS(kids.ru_utime) + SECONDS(kids.ru_stime));
-#undef SECONDS
-    return 2;
-}
-
 void tt_l_proc_open(lua_State *L, int mod)
 {
     static const luaL_Reg fns[] = {
         { "fork", p_fork }, { "pipe", p_pipe }, { "close", p_close }, { "write", p_write },
         { "read", p_read }, { "poll", p_poll }, { "waitpid", p_waitpid }, { "kill", p_kill },
-        { "exit", p_exit }, { "ncpu", p_ncpu }, { "threads", p_threads }, { "isatty", p_isatty },
-        { "now", p_now }, { "open_append", p_open_append }, { "fsync", p_fsync },
+        { "exit", p_exit }, { "ncpu", p_ncpu }, { "threads", p_threads },
+        { "open_append", p_open_append }, { "fsync", p_fsync },
         { "syncdir", p_syncdir }, { "truncate", p_truncate }, { "dir", p_dir },
-        { "mkdir", p_mkdir }, { "realpath", p_realpath }, { "getcwd", p_getcwd },
-        { "cputime", p_cputime }, { NULL, NULL } };
+        { "mkdir", p_mkdir }, { "realpath", p_realpath }, { "getcwd", p_getcwd }, { NULL, NULL } };
     /* lua/ttail/study.lua: attach(mod, proc, study metatable, model metatable) */
     tt_l_require(L, "ttail.study");
     lua_getfield(L, -1, "attach");

@@ -4,7 +4,9 @@
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
+#include <time.h>
 #include <unistd.h>
+#include <sys/resource.h>
 #include <lua.h>
 #include <lauxlib.h>
 #include "config.h"
@@ -520,6 +522,30 @@ static int dir_close(lua_State *L)
     return 0;
 }
 
+/* ttail.rusage() -> { wall = monotonic seconds, cpu = user + system seconds
+ * of every thread, cpu_children = the same of the child processes waited
+ * for (a study's workers), maxrss = peak resident memory in bytes }. */
+static int l_rusage(lua_State *L)
+{
+    struct rusage ru, kids;
+    struct timespec ts;
+    if (getrusage(RUSAGE_SELF, &ru) != 0 || getrusage(RUSAGE_CHILDREN, &kids) != 0 ||
+        clock_gettime(CLOCK_MONOTONIC, &ts) != 0)
+        return luaL_error(L, "ttail.rusage: the system gave no figures");
+#define SECONDS(t) ((double)(t).tv_sec + 1e-6 * (double)(t).tv_usec)
+    lua_createtable(L, 0, 4);
+    lua_pushnumber(L, (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec);
+    lua_setfield(L, -2, "wall");
+    lua_pushnumber(L, SECONDS(ru.ru_utime) + SECONDS(ru.ru_stime));
+    lua_setfield(L, -2, "cpu");
+    lua_pushnumber(L, SECONDS(kids.ru_utime) + SECONDS(kids.ru_stime));
+    lua_setfield(L, -2, "cpu_children");
+#undef SECONDS
+    lua_pushnumber(L, 1024.0 * (double)ru.ru_maxrss);
+    lua_setfield(L, -2, "maxrss");
+    return 1;
+}
+
 /* ttail.listdir(DIR): the names in a directory, hidden ones left out (an
  * empty list when it cannot be read), for the case names of the REPL. */
 static int l_listdir(lua_State *L)
@@ -565,6 +591,8 @@ int luaopen_ttail(lua_State *L)
     lua_setfield(L, mod, "isatty");
     lua_pushcfunction(L, l_listdir);
     lua_setfield(L, mod, "listdir");
+    lua_pushcfunction(L, l_rusage);
+    lua_setfield(L, mod, "rusage");
     tt_l_methods_open(L, mod);
     lua_getfield(L, mod, "methods");     /* for the messages of ttail.options */
     lua_setfield(L, LUA_REGISTRYINDEX, "ttail.methods");
@@ -573,7 +601,6 @@ int luaopen_ttail(lua_State *L)
     tt_l_model_open(L, mod);
     tt_l_flutter_open(L, mod);
     tt_l_bdf_open(L, mod);
-    tt_l_bench_open(L, mod);
     tt_l_proc_open(L, mod);
 
     const struct tt_embedded *init = find_embedded("ttail.init");

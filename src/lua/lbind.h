@@ -28,7 +28,6 @@ void tt_l_flutter_methods(lua_State *L);         /* m:flutter                   
 int tt_l_flutter_set_defaults(lua_State *L);
 void tt_l_uvlm_methods(lua_State *L);            /* m:statespace                 (l_uvlm.c) */
 void tt_l_csir_methods(lua_State *L);            /* m:_steady_gforce (tests)     (l_csir.c) */
-void tt_l_bench_open(lua_State *L, int mod);     /* ttail.rusage                 (l_csir.c) */
 
 /* The aerodynamic methods (l_flutter_model.c): one table that m:flutter and
  * m:gaf dispatch through and that is ttail.methods. Adding a method is one

@@ -314,3 +314,18 @@ done:
     *out = md;
     return rc;
 }
+
+static unsigned long long hash_bytes(unsigned long long h, const void *p, size_t n)
+{
+    const unsigned char *s = p;
+    for (size_t i = 0; i < n; i++) { h ^= s[i]; h *= 1099511628211ULL; }   /* FNV-1a */
+    return h;
+}
+
+unsigned long long tt_modes_hash(const tt_modes *md, int nmodes)
+{
+    unsigned long long h = 14695981039346656037ULL;
+    h = hash_bytes(h, &md->nnodes, sizeof md->nnodes);
+    h = hash_bytes(h, md->omega, (size_t)nmodes * sizeof(double));
+    return hash_bytes(h, md->phi->a, (size_t)md->phi->rows * (size_t)nmodes * sizeof(double));
+}

@@ -36,6 +36,9 @@ typedef struct tt_modes {
 /* Mode indices j are 0-based in C (1-based at the Lua level). */
 int tt_modes_compute(tt_struct *st, int n, tt_modes **out, tt_err *err);
 void tt_modes_free(tt_modes *md);
+/* A hash of the first nmodes modes (node count, frequencies, shapes): the
+ * key by which caches of modal quantities tell one set of modes from another. */
+unsigned long long tt_modes_hash(const tt_modes *md, int nmodes);
 
 /* Eigensolver choice: dense LAPACK (dsygvx) on the reduced matrices, or
  * subspace iteration over a banded LDL^T factorisation (large models).

@@ -95,21 +95,6 @@ static tcache *cache_of(const tt_model *m)
     return c;
 }
 
-static unsigned long long hash_bytes(unsigned long long h, const void *p, size_t n)
-{
-    const unsigned char *s = p;
-    for (size_t i = 0; i < n; i++) { h ^= s[i]; h *= 1099511628211ULL; }
-    return h;
-}
-
-static unsigned long long modes_hash(const tt_modes *md, int nmodes)
-{
-    unsigned long long h = 14695981039346656037ULL;
-    h = hash_bytes(h, &md->nnodes, sizeof md->nnodes);
-    h = hash_bytes(h, md->omega, (size_t)nmodes * sizeof(double));
-    return hash_bytes(h, md->phi->a, (size_t)md->phi->rows * (size_t)nmodes * sizeof(double));
-}
-
 static basis_entry *basis_find(tcache *c, const basis_entry *key, int csir)
 {
     for (int i = 0; i < c->nb; i++) {
@@ -234,7 +219,7 @@ static basis_entry *cached_basis(const tt_model *m, const tt_modes *md, int nm, 
                                  tt_err *err)
 {
     int csir = t->method == TT_TTERMS_CSIR, ns = tt_aero_nsurfaces(m->aero);
-    basis_entry key = { .revision = m->revision, .mhash = modes_hash(md, nm), .nmodes = nm,
+    basis_entry key = { .revision = m->revision, .mhash = tt_modes_hash(md, nm), .nmodes = nm,
                         .floor = o->floor, .quartic = o->quartic, .mach = o->mach };
     basis_entry *e = basis_find(c, &key, csir);
     *total = nnew;
@@ -273,7 +258,7 @@ static int gaf_cached(const tt_model *m, const tt_modes *md, int nm, const doubl
     int done, total, nnew = 0;
     double alpha[TT_TTERMS_MAXDIR];
     unit_directions(m, ang, NULL, alpha);
-    basis_entry key = { .mhash = modes_hash(md, nm), .nmodes = nm, .floor = o->floor,
+    basis_entry key = { .mhash = tt_modes_hash(md, nm), .nmodes = nm, .floor = o->floor,
                         .quartic = o->quartic, .mach = o->mach };
     basis_entry *e = basis_find(c, &key, t->method == TT_TTERMS_CSIR);
     for (int i = 0; i < nk; i++) nnew += !(e && coef_find(e, k[i], t->method));

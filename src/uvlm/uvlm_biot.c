@@ -6,30 +6,12 @@
 #include "core/vec3.h"
 #include "uvlm.h"
 
-/* The segment a -> b with the smooth algebraic core rc: the squared
- * distance h^2 |r0|^2 = |r1 x r2|^2 of the singular kernel becomes
- * (h^2 + rc^2) |r0|^2. */
-static void smooth_segment(const double a[3], const double b[3], const double p[3], double rc,
-                           double u[3])
-{
-    double r0[3], r1[3], r2[3], c[3];
-    tt_v3_sub(b, a, r0);
-    tt_v3_sub(p, a, r1);
-    tt_v3_sub(p, b, r2);
-    tt_v3_cross(r1, r2, c);
-    double n1 = tt_v3_norm(r1), n2 = tt_v3_norm(r2);
-    double d2 = tt_v3_dot(c, c) + rc * rc * tt_v3_dot(r0, r0);
-    if (n1 == 0 || n2 == 0 || d2 == 0) return;
-    double f = (tt_v3_dot(r0, r1) / n1 - tt_v3_dot(r0, r2) / n2) / (4 * M_PI * d2);
-    for (int k = 0; k < 3; k++) u[k] += f * c[k];
-}
-
 static void polygon_real(const double (*q)[3], int nq, const double p[3], double core, double u[3])
 {
     if (core >= 0)
         for (int e = 0; e < nq; e++) tt_biot_segment(q[e], q[(e + 1) % nq], p, core, u);
     else
-        for (int e = 0; e < nq; e++) smooth_segment(q[e], q[(e + 1) % nq], p, -core, u);
+        for (int e = 0; e < nq; e++) tt_biot_segment_smooth(q[e], q[(e + 1) % nq], p, -core, u);
 }
 
 void tt_uvlm_polygon_vel(const double (*q)[3], int nq, const double p[3], double core, int floor,

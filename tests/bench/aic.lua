@@ -37,14 +37,7 @@ local function wing(ns, nc)
   return m
 end
 
--- wall clock for the GAF timings (the Lua library has none; a few ms of
--- process start-up are included)
-local function now()
-  local f = io.popen("date +%s.%N")
-  local t = f and tonumber(f:read("l"))
-  if f then f:close() end
-  return t
-end
+local function now() return ttail.rusage().wall end
 
 -- best wall and CPU time of f over reps runs (wall from the info table
 -- when f returns one)

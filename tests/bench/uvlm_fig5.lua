@@ -4,20 +4,8 @@
 -- flat junction; first with the geometric part rebuilt every call
 -- (cache = false), then kept with the model as by default. Prints wall
 -- time, CPU time (os.clock: all threads) and peak memory.
-local function wall()
-  local p = io.popen("date +%s.%N")
-  local v = tonumber(p:read("l"))
-  p:close()
-  return v
-end
-local function peak()
-  local f = io.open("/proc/self/status")
-  if not f then return "n/a" end
-  local s = f:read("a")
-  f:close()
-  local kb = s:match("VmHWM:%s*(%d+)")
-  return kb and ("%.1f MB"):format(kb / 1024) or "n/a"
-end
+local function wall() return ttail.rusage().wall end
+local function peak() return ("%.1f MB"):format(ttail.rusage().maxrss / 2 ^ 20) end
 for _, cache in ipairs{ false, true } do
   local m = ttail.case("canonical_ttail")
   local t0, c0, n, sum = wall(), os.clock(), 0, 0

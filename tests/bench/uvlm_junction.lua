@@ -6,12 +6,7 @@
 -- none). Then the tables of ttail-methods(7) 5.10 and 5.11: flat, extend
 -- and exact against CSIR, and the extend junction on SHARPy's structure
 -- against SHARPy's preloaded sweep. Prints wall and CPU time.
-local function wall()
-  local p = io.popen("date +%s.%N")
-  local v = tonumber(p:read("l"))
-  p:close()
-  return v
-end
+local function wall() return ttail.rusage().wall end
 local t0, c0 = wall(), os.clock()
 local function finite(r)
   for _, c in ipairs(r.curves) do
