@@ -8,6 +8,10 @@ if [ -z "$TMUX_PROG" ] || [ "$TMUX_PROG" = no ] || ! command -v "$TMUX_PROG" >/d
     skip "Ctrl-C in a fine-mesh UVLM run" "tmux not installed"
     tap_done
 fi
+if [ -n "$TT_SANITIZERS" ]; then
+    skip "Ctrl-C in a fine-mesh UVLM run" "a sanitizer build: its timings say nothing about the code's speed"
+    tap_done
+fi
 tmp=$(mktemp -d "${TMPDIR:-/tmp}/ttail-uvlmint.XXXXXX")
 sock=ttail-test-$$
 tm() { "$TMUX_PROG" -L "$sock" -f /dev/null "$@"; }
