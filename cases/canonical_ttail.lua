@@ -28,7 +28,7 @@
 -- includes their chordwise part, 8 kg m x 8 m) or "roll" (the yaw inertia
 -- reduced to its roll part, as SHARPy's Ttail_canonical has it: sectional
 -- inertia diag(8, 0.01, 0.01) kg m; fin torsion then 1.669 Hz, for the
--- comparison with tests/uvlm_sharpy.lua). This default mesh comes from the
+-- comparison with tests/uvlm/uvlm_sharpy.lua). This default mesh comes from the
 -- convergence studies: the standard DLM is within 2 % of a mesh twice as
 -- fine (200.8 m/s floor off, 182.2 m/s floor on). The UVLM converges at
 -- first order in the box chord and wants more chordwise boxes: 8 give

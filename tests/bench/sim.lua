@@ -3,7 +3,7 @@
 -- 1,000 steps of prescribed harmonic motion in fin torsion, k = 0.1, the
 -- whole wake moved (target: under 60 s on 2 cores), then the same with the
 -- wake beyond 3 chords kept at its steady shape (near = 3; its error is
--- tests/sim_free.lua's far-wake check). The model's linear UVLM assembly
+-- tests/uvlm/sim_free.lua's far-wake check). The model's linear UVLM assembly
 -- (about 1 s) is in each figure.
 local m = ttail.case("canonical_ttail")
 local function run(steps, near)

@@ -5,7 +5,7 @@
  * whose influence coefficients and steady solution are finite; the flat
  * lattice does not move, extend closes the junction, exact leaves it open
  * with a smooth core. The flutter runs at a coarse subset of these angles
- * are in tests/uvlm_junction.lua, the full grid in tests/bench/uvlm_junction.lua. */
+ * are in tests/uvlm/uvlm_junction.lua, the full grid in tests/bench/uvlm_junction.lua. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>

@@ -1,6 +1,6 @@
 -- The cases of the DLM regression references (tests/data/gaf_ref_values.txt,
 -- written by tests/data/gaf_ref_write.lua from the code before the AIC
--- inverse was replaced by LU solves; compared by tests/gaf_reference.lua).
+-- inverse was replaced by LU solves; compared by tests/aero/gaf_reference.lua).
 -- Each case returns a flat list of numbers: the real and imaginary parts of
 -- its matrices column by column, or scalars.
 local cases = {}

@@ -22,7 +22,7 @@
 -- by tests/fuzz/oracle.lua: non-finite, unclear and implausible.
 --
 -- FUZZ_PLANT=CLASS (crash, hang, nonfinite, unclear, implausible) plants
--- one example of that class as the first case (tests/fuzz.sh checks that
+-- one example of that class as the first case (tests/fuzz/fuzz.sh checks that
 -- each is flagged).
 --
 -- Protocol on standard output, for run.sh: "@@begin N" before case N,
@@ -998,7 +998,7 @@ local function family_case(seed, case)
   return false
 end
 
--- A planted example of a class, for tests/fuzz.sh.
+-- A planted example of a class, for tests/fuzz/fuzz.sh.
 local function plant(case)
   local ctx = { seed = SEED, case = case, name = "plant:" .. PLANT, callbacks = false, args_text = "" }
   stats.cases = stats.cases + 1

@@ -10,7 +10,7 @@
 --                orders of magnitude under a symmetry option, a result
 --                that contradicts its own provenance (an incidence given
 --                but not shown, a toggle shown but not applied).
--- Each check returns nil or a one-line reason; tests/fuzz_oracle.lua plants
+-- Each check returns nil or a one-line reason; tests/fuzz/fuzz_oracle.lua plants
 -- an example of each class.
 local O = {}
 

@@ -4,7 +4,7 @@
 -- within 1e-8, and writes back byte for byte.
 local t = require("ttail.tap").new()
 local data = ttail.srcdir .. "/tests/data/"
-local conditions = dofile(ttail.srcdir .. "/tests/bdf_conditions.lua")
+local conditions = dofile(ttail.srcdir .. "/tests/io/bdf_conditions.lua")
 
 local function slurp(path)
   local f = assert(io.open(path, "rb"))

@@ -3,7 +3,7 @@
 -- coefficients, the angles, the junction and the wake's shape; the three
 -- junctions are one lattice at zero incidence; an aperiodic root at high
 -- speed is followed. The full 1 deg grid of every junction is
--- tests/uvlm_grid.lua (coarse meshes) and tests/bench/uvlm_junction.lua.
+-- tests/uvlm/uvlm_grid.lua (coarse meshes) and tests/bench/uvlm_junction.lua.
 local t = require("ttail.tap").new()
 
 local can = ttail.case("canonical_ttail", { nchord = 4, nspan = 6, htp_nspan = 12 })
@@ -51,7 +51,7 @@ t:raises(function() can:flutter{ method = "uvlm", V = V, junction_core = 0 } end
 -- +9 deg on SHARPy's mesh, which used to discard the whole sweep and then
 -- left a gap): followed through the meeting of its complex pair on the
 -- real axis and through p = 0, its divergence crossing refined: nothing
--- lost. SHARPy's lattice loads (te_loads = "lattice", tests/uvlm_sharpy.lua).
+-- lost. SHARPy's lattice loads (te_loads = "lattice", tests/uvlm/uvlm_sharpy.lua).
 local s12 = ttail.case("canonical_ttail", { htp_yaw = "roll", nchord = 12 })
 local lost = assert(s12:flutter{ method = "uvlm", V = { from = 150, to = 345, step = 5 }, rho = 1.225,
   incidence = 9, junction = "extend", convection = "discrete", wake = 4, wake_motion = "frozen",

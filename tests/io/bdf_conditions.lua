@@ -1,5 +1,5 @@
 -- The cases written to tests/data/*.bdf and the flutter conditions of
--- each (shared by tests/data/write_decks.lua and tests/bdf_cases.lua).
+-- each (shared by tests/data/write_decks.lua and tests/io/bdf_cases.lua).
 return {
   { case = "canonical_ttail", flutter = { rho = 1.225, V = { from = 100, to = 260, step = 5 } } },
   { case = "goland", flutter = { rho = 1.02, V = { from = 50, to = 300, step = 5 } } },

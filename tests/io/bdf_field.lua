@@ -9,7 +9,7 @@ local function refused(deck, want, what)
   local full = "ttail.read_bdf: " .. data .. want
   t:ok(not ok and err == full, what, ok and "read" or ("got:  %s\nwant: %s"):format(err, full))
 end
--- (0012_flutter is read and solved: tests/bdf_0012.lua)
+-- (0012_flutter is read and solved: tests/io/bdf_0012.lua)
 refused("ha145z.bdf", "ha145z.bdf:203: ASET1 3: a reduction of the model (Guyan, component modes) is not supported: "
   .. "ttail solves the whole model", "ha145z: its plates read, refused at its ASET1")
 refused("freedlm/freedlm.bdf", "freedlm/freedlm.bdf:8411: SPLINE4 7: this aerodynamic card is not supported "

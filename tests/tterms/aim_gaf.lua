@@ -84,7 +84,7 @@ t:raises(function() m:gaf { method = "csir", k = 0.1, nmodes = 2, terms = "paper
 -- 0.93 and 0.83 of CSIR's, Q12 1.00 and 0.99, Q21 1.03 and 1.04, Q22 0.99
 -- and 1.00). The paper variant has neither the in-plane force of the
 -- rolling HTP's chordwise vorticity (T4) nor the fin's circulation in the
--- HTP's steady flow that partly cancels it (tests/strip_rigid_htp.lua):
+-- HTP's steady flow that partly cancels it (tests/tterms/strip_rigid_htp.lua):
 -- its Im(Q12) has the opposite sign, ten times smaller, and its Im(Q22)
 -- the opposite sign (7.3).
 do

@@ -30,7 +30,7 @@ t:ok(imax > 1 and imax < #speeds, "flutter speed is not monotonic in HTP inciden
 -- Both the UVLM and the CSIR method find nose-down incidence lowers the
 -- speed; by how much is open (flat junction 174, CSIR 183 m/s at -6 deg;
 -- the extend junction 108 m/s, ttail-methods(7) 5.10), so only the sign is
--- held here and the size in tests/uvlm_csir.lua.
+-- held here and the size in tests/uvlm/uvlm_csir.lua.
 t:ok(speeds[1] < speeds[3], "negative incidence lowers the flutter speed", speeds[1], speeds[3])
 
 local m16 = ttail.case("canonical_ttail", { nchord = 16 })

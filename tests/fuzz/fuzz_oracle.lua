@@ -1,6 +1,6 @@
 -- The fuzzer's oracle (tests/fuzz/oracle.lua) on planted examples: every
 -- class it judges is flagged on an example of it, and a sound answer of
--- the same kind passes. (Crashes and hangs are planted by tests/fuzz.sh.)
+-- the same kind passes. (Crashes and hangs are planted by tests/fuzz/fuzz.sh.)
 local t = require("ttail.tap").new()
 local O = dofile(ttail.srcdir .. "/tests/fuzz/oracle.lua")
 

@@ -170,7 +170,7 @@ end
 
 -- ---- a user's table: beyond its top k the root is extrapolated ----
 do
-  -- the typical section of tests/flutter_tracking.lua (a = -0.2, xt = 0.1, mu = 20, r2 = 0.24, sigma = 0.4)
+  -- the typical section of tests/flutter/flutter_tracking.lua (a = -0.2, xt = 0.1, mu = 20, r2 = 0.24, sigma = 0.4)
   local a, xt, mu, r2, sigma = -0.2, 0.1, 20, 0.24, 0.4
   local mm = mu * math.pi
   local M = ttail.matrix{ { mm, mm * xt }, { mm * xt, mm * r2 } }

@@ -22,7 +22,7 @@ end
 -- CSIR against the linearised UVLM (the flat junction, on 16 chordwise
 -- boxes) at positive HTP incidence, floor on: within 5 % at +3, +6 and
 -- +9 deg (the paper: within 10 % at +9 deg). The whole range, floor on and
--- off, is tests/uvlm_csir.lua.
+-- off, is tests/uvlm/uvlm_csir.lua.
 local m16 = ttail.case("canonical_ttail", { nchord = 16 })
 for _, inc in ipairs{ 3, 6, 9 } do
   local u = m16:flutter{ method = "uvlm", rho = 1.225, V = { from = 100, to = 340, step = 20 }, incidence = inc,
@@ -93,7 +93,7 @@ t:ok(n3.speed < q3.speed and nm.speed > qm.speed,
   "csir: without quadratic modes conservative at +6 deg, non-conservative at -6 deg")
 -- paper 3.2.4: without chordwise forces and quadratic modes the flutter
 -- mode switches to a much higher-frequency one below about -3 deg (here
--- below about -7 deg, tests/boundary.lua); with chordwise forces it does
+-- below about -7 deg, tests/paper/boundary.lua); with chordwise forces it does
 -- not (6 modes, as in the default). The high-frequency mode flutters at
 -- k = 1.2 to 1.5: beyond the default Q table (k <= 1, extrapolated) and, on
 -- the 4-box chord of c, beyond what the mesh resolves (k <= 1.005 at 12.5

@@ -13,7 +13,7 @@ local t = require("ttail.tap").new()
 -- default stops at 1 and extrapolates) and, the 4-box chord being coarse for
 -- it, a root counts as resolved at 8 boxes per wavelength instead of 12.5
 -- (ttail-methods(7) 6.11): enough to test the continuation, not the physics
--- (tests/csir_flutter.lua has the branch on the default mesh).
+-- (tests/tterms/csir_flutter.lua has the branch on the default mesh).
 local m = ttail.case("canonical_ttail", { nspan = 6, htp_nspan = 8, nchord = 4 })
 local flutter = { method = "csir", rho = 1.225, V = { from = 60, to = 360, step = 5 }, floor = true,
   quadratic = false, chordwise = false, boxes_per_wavelength = 8,
