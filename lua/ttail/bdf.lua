@@ -13,6 +13,7 @@ local U = require("ttail.util")
 
 local defs = setmetatable({}, { __mode = "k" })       -- model -> what built it
 local fdefaults = setmetatable({}, { __mode = "k" })  -- model -> flutter defaults
+local dparams = setmetatable({}, { __mode = "k" })    -- model -> {vref=, kdamp=, tabdmp1=}
 
 local RIGID = 1e30        -- a stiffness this large is rigid (ttail eliminates it)
 local FN = "ttail.read_bdf"
@@ -66,6 +67,9 @@ local FIELDS = {
   EIGRL = { "SID", "V1", "V2", "ND", "MSGLVL", "MAXSET", "SHFSCL", "NORM" },
   EIGR = { "SID", "METHOD", "F1", "F2", "NE", "ND", "", "", "NORM", "G", "C" },
   PARAM = { "N", "V1", "V2" },
+  SUPORT = { "ID1", "C1", "ID2", "C2", "ID3", "C3", "ID4", "C4" },
+  SUPORT1 = { "SID", "ID1", "C1", "ID2", "C2", "ID3", "C3" },
+  TABDMP1 = { "TID", "TYPE", "", "", "", "", "", "", "F1", "G1", "F2", "G2" },
 }
 FIELDS.CBEAM = FIELDS.CBAR
 FIELDS.CORD2C = FIELDS.CORD2R
@@ -158,19 +162,18 @@ local SPACE = {
   PBAR = "property", PBEAM = "property", PBARL = "property", PBEAML = "property", PELAS = "property",
   PAERO1 = "aero property", CAERO1 = "panel", AEFACT = "aefact", FLFACT = "flfact",
   SPLINE1 = "spline", SPLINE2 = "spline", SET1 = "set", SET2 = "set", FLUTTER = "flutter",
-  EIGRL = "eigrl", EIGR = "eigrl", ["$PIVOT"] = "pivot",
+  EIGRL = "eigrl", EIGR = "eigrl", ["$PIVOT"] = "pivot", TABDMP1 = "tabdmp1",
 }
-local USED = { SPC = true, SPC1 = true, AERO = true, MKAERO1 = true, MKAERO2 = true }
+local USED = { SPC = true, SPC1 = true, AERO = true, MKAERO1 = true, MKAERO2 = true, SUPORT = true, SUPORT1 = true }
 
 -- PARAMs by name: read (true), or refused where a value other than the
 -- default would change the answer and ttail cannot honour it (the default
 -- given, and why).
-local PARAMS = { WTMASS = true, COUPMASS = true, LMODES = true }
+local PARAMS = { WTMASS = true, COUPMASS = true, LMODES = true, KDAMP = true, VREF = true }
 local PARAM_REFUSED = {
   G = { 0, "uniform structural damping (PARAM G) is not supported" },
   LFREQ = { 0, "choosing the modes by frequency (PARAM LFREQ) is not supported: give LMODES" },
   HFREQ = { 1e30, "choosing the modes by frequency (PARAM HFREQ) is not supported: give LMODES" },
-  VREF = { 1, "VREF is not supported: ttail's velocities are the true ones (Nastran prints V / VREF)" },
 }
 
 -- Cards that would change the answer and that ttail cannot represent:
@@ -208,9 +211,12 @@ function Reader:index()
   self.by_id, self.by_name, self.unused, self.params = {}, {}, {}, {}
   for _, s in pairs(SPACE) do self.by_id[s] = {} end
   local order = {}
+  local sdamp = self:sdamp()
   for i = 1, self.deck.n do
     local c = self.deck[i]
     local space = SPACE[c.name]
+    -- a TABDMP1 that SDAMP does not select is not used (warned as such)
+    if c.name == "TABDMP1" and c[1] ~= sdamp then space = nil end
     if space then
       local id = self:int(c, 1)
       local old = self.by_id[space][id]
@@ -286,6 +292,22 @@ function Reader:wtmass_param()
   end)
 end
 
+-- The TABDMP1 id that case control's SDAMP selects, or nil (read before
+-- the cards are indexed: an unselected table is an unused card).
+function Reader:sdamp()
+  for _, l in ipairs(self.deck.case) do
+    local key, val = l.text:match("^%s*(%a+)%s*%(?%a*%)?%s*=%s*(.-)%s*$")
+    if key and key:upper() == "SDAMP" then
+      local id = math.tointeger(tonumber(val))
+      if not id then
+        error(("%s: %s:%d: SDAMP = %s: the id of a TABDMP1 is required"):format(FN, self.deck.files[1], l.line, val), 0)
+      end
+      self.sdamp_at = l
+      return id
+    end
+  end
+end
+
 -- Case control: SPC = n, METHOD = n, FMETHOD = n, TITLE = text.
 function Reader:case_control()
   self.case = {}
@@ -294,11 +316,10 @@ function Reader:case_control()
     if key then self.case[key:upper()] = val end
     -- requests that would change the flutter solution
     local k = key and key:upper()
-    if k == "SDAMP" or k == "KDAMP" or k == "DMIGK" or k == "K2PP" or k == "M2PP" or k == "B2PP" or k == "K2GG"
+    if k == "KDAMP" or k == "DMIGK" or k == "K2PP" or k == "M2PP" or k == "B2PP" or k == "K2GG"
         or k == "M2GG" or k == "B2GG" or k == "A2GG" or k == "TFL" or k == "MPC" then
       error(("%s: %s:%d: %s = %s: %s"):format(FN, self.deck.files[1], l.line, k, val,
-        k == "SDAMP" and "structural damping (SDAMP, TABDMP1) is not supported"
-          or k == "MPC" and "multipoint constraints are not supported"
+        k == "MPC" and "multipoint constraints are not supported"
           or "direct matrix input and transfer functions are not supported"), 0)
     end
   end
@@ -1004,6 +1025,37 @@ function Reader:constraints()
   end
 end
 
+-- SUPORT, and SUPORT1 of the set case control selects: the reference
+-- components of a free-free model. ttail's modes find its rigid-body
+-- modes (zero frequency, first, md.nzero) without them; they are checked:
+-- as many components as the structure has rigid-body modes, as Nastran
+-- needs.
+function Reader:suport()
+  local sid, list, first = tonumber(self.case.SUPORT1), {}, nil
+  local function take(c, k0)
+    for k = k0, c.n, 2 do
+      if c[k] ~= nil then
+        local id = self:int(c, k)
+        self:grid(id, c, k)
+        local comps = digits(self, c, k + 1, self:int(c, k + 1))
+        for d in comps:gmatch("%d") do list[#list + 1] = { grid = id, component = tonumber(d) } end
+        first = first or { c, k + 1 }
+      end
+    end
+  end
+  for _, c in ipairs(self:cards("SUPORT")) do take(c, 1) end
+  for _, c in ipairs(self:cards("SUPORT1")) do if sid and c[1] == sid then take(c, 2) end end
+  if #list == 0 then return end
+  local ok, md = pcall(self.m.modes, self.m, { n = #list + 1 })
+  if not ok then ok, md = pcall(self.m.modes, self.m, { n = #list }) end
+  if not ok then self:fail(first[1], first[2], "%s", tostring(md):gsub("^[%w_.:]+: ", "")) end
+  if md.nzero ~= #list then
+    self:fail(first[1], first[2], "%d reference component%s, but the structure has %d rigid-body mode%s",
+      #list, #list == 1 and "" or "s", md.nzero, md.nzero == 1 and "" or "s")
+  end
+  self.suported = list
+end
+
 -- Ids from field k on: integers, with "THRU" ranges; blanks skipped.
 function Reader:idlist(c, k0)
   local out, k = {}, k0
@@ -1307,7 +1359,7 @@ end
 function Reader:flutter()
   self:modal()
   local fl = self:selected("flutter", "FLUTTER", "FMETHOD")
-  if not fl then return end
+  if not fl then self:damping({}) return end
   local method = self:str(fl, 2, "")
   -- PKS, the p-k sweep, takes PK's input
   local solver = ({ PK = "pk", PKS = "pk", PKNL = "pk", K = "k", KE = "ke" })[method]
@@ -1356,8 +1408,80 @@ function Reader:flutter()
     end
   end
   fdefaults[self.m] = list
+  self:damping(list)
   -- the first density and Mach number are the model's m:flutter defaults
   if list[1] then B.set_defaults(self.m, list[1]) end
+end
+
+-- TABDMP1 as g against f [Hz]: linear between the points, extrapolated
+-- linearly beyond them (Nastran's rule); TYPE CRIT gives g = 2 zeta, Q
+-- g = 1 / Q.
+local function tabdmp1_g(t, f)
+  local n, x, y = #t.f, t.f, t.g
+  if n == 1 then return y[1] end
+  local i = 1
+  while i < n - 1 and f > x[i + 1] do i = i + 1 end
+  if x[i + 1] == x[i] then return y[i + 1] end
+  return y[i] + (y[i + 1] - y[i]) * (f - x[i]) / (x[i + 1] - x[i])
+end
+
+function Reader:tabdmp1(tab)
+  local ty = self:str(tab, 2, "G"):upper()
+  if ty ~= "G" and ty ~= "CRIT" and ty ~= "Q" then self:fail(tab, 2, "TYPE must be G, CRIT or Q (got '%s')", ty) end
+  local t = { id = tab[1], type = ty, f = {}, g = {}, v = {} }
+  local k = 9
+  while k <= tab.n and tab[k] ~= "ENDT" do
+    if tab[k] ~= nil or tab[k + 1] ~= nil then
+      local f, v = self:real(tab, k), self:real(tab, k + 1)
+      if #t.f > 0 and f < t.f[#t.f] then self:fail(tab, k, "the frequencies must not decrease (%s after %s)", f, t.f[#t.f]) end
+      if ty == "Q" and not (v > 0) then self:fail(tab, k + 1, "a quality factor Q must be positive (got %s)", v) end
+      t.f[#t.f + 1], t.v[#t.v + 1] = f, v
+      t.g[#t.g + 1] = ty == "G" and v or ty == "CRIT" and 2 * v or 1 / v
+    end
+    k = k + 2
+  end
+  if #t.f == 0 then self:fail(tab, 9, "the table has no points") end
+  return t
+end
+
+-- Modal structural damping, as Nastran's SOL 145 takes it: g of the table
+-- SDAMP selects at each mode's natural frequency, as a viscous damping
+-- g omega_i M_i (KDAMP 1) or an imaginary stiffness i g K_i (KDAMP -1);
+-- the flutter defaults carry it (damping = {g = ...}, damping_as). VREF
+-- is what Nastran divides its printed speeds by (m:bdf_params, compare_f06).
+function Reader:damping(list)
+  local info = { vref = 1.0, kdamp = 1, suport = self.suported }
+  dparams[self.m] = info
+  info.kdamp = self:param("KDAMP", 1, function(c, v)
+    if v ~= 1 and v ~= -1 then self:fail(c, 2, "KDAMP must be 1 (viscous) or -1 (complex stiffness), got %d", v) end
+  end)
+  info.vref = self:param("VREF", 1.0, function(c, v)
+    if not (v > 0) then self:fail(c, 2, "VREF must be positive (got %s)", tostring(v)) end
+  end)
+  local sid = self:sdamp()
+  if not sid then return end
+  local tab = self.by_id.tabdmp1[sid]
+  if not tab then
+    error(("%s: %s:%d: SDAMP = %d: TABDMP1 %d is not defined"):format(FN, self.deck.files[1], self.sdamp_at.line, sid, sid), 0)
+  end
+  local t = self:tabdmp1(tab)
+  info.tabdmp1 = t
+  for _, d in ipairs(list) do
+    -- g of 20 modes at least, so that a run with more modes than the
+    -- deck's finds theirs
+    local n = d.nmodes or 6
+    local ok, md = pcall(self.m.modes, self.m, { n = math.max(n, 20) })
+    if not ok then ok, md = pcall(self.m.modes, self.m, { n = n }) end
+    if not ok then self:fail(tab, 1, "%s", tostring(md):gsub("^[%w_.:]+: ", "")) end
+    local g = {}
+    for i = 1, md.n do
+      g[i] = tabdmp1_g(t, md.frequency[i])
+      if g[i] < 0 then
+        self:fail(tab, 9, "the damping of mode %d (%.6g Hz) is negative (g = %.6g)", i, md.frequency[i], g[i])
+      end
+    end
+    d.damping, d.damping_as = { g = g }, info.kdamp == -1 and "structural" or "viscous"
+  end
 end
 
 -- ---- Reading: the driver -------------------------------------------------
@@ -1393,6 +1517,7 @@ function B.read(path, opts)
     CMASS1 = Reader.cmass1, CMASS2 = Reader.cmass2,
     RBE2 = Reader.rbe2, RBAR = Reader.rbar }
   r:constraints()
+  r:suport()
   r:surfaces()
   r:flutter()
   return r.m
@@ -1863,6 +1988,9 @@ function B.compare_f06(m, path, r)
       if not r then error(F .. ": " .. tostring(e), 2) end
     end
     lines[#lines + 1] = ""
+    -- Nastran prints V / VREF: ttail's speeds are divided by it too
+    local vref = (dparams[m] or {}).vref or 1.0
+    if vref ~= 1 then lines[#lines + 1] = ("  speeds divided by PARAM VREF = %.6g, as Nastran prints them"):format(vref) end
     lines[#lines + 1] = ("  %5s %8s %12s %12s %9s %9s %9s %10s %10s %7s"):format("point", "k", "V Nastran", "V ttail",
       "diff %", "g Nastran", "g ttail", "f Nastran", "f ttail", "diff %")
     for p, b in ipairs(f06) do
@@ -1874,9 +2002,10 @@ function B.compare_f06(m, path, r)
           local row = { point = b.mode or p, k = b.k[j], V = b.V[j], g = b.g[j], f = b.f[j] }
           if byk then
             row.tV, row.tg, row.tf = along(c, "k", "V", b.k[j]), along(c, "k", "g", b.k[j]), along(c, "k", "f", b.k[j])
+            row.tV = row.tV and row.tV / vref
           else
-            local V = math.abs(b.V[j])
-            row.tV, row.tg, row.tf = V, along(c, "V", "g", V), along(c, "V", "f", V)
+            local V = math.abs(b.V[j]) * vref
+            row.tV, row.tg, row.tf = V / vref, along(c, "V", "g", V), along(c, "V", "f", V)
           end
           out.flutter[#out.flutter + 1] = row
           local function num(x, fmt) return x and fmt:format(x) or "-" end
@@ -1904,7 +2033,7 @@ function B.compare_f06(m, path, r)
     out.crossing = best
     lines[#lines + 1] = ""
     lines[#lines + 1] = ("  flutter: ttail %s; Nastran %s (g interpolated between its points)"):format(
-      r.speed and ("%.6g at %.5g Hz, mode %d"):format(r.speed, r.frequency, r.mode) or "none",
+      r.speed and ("%.6g at %.5g Hz, mode %d"):format(r.speed / ((dparams[m] or {}).vref or 1.0), r.frequency, r.mode) or "none",
       best and ("%.6g at %.5g Hz, point %d"):format(best.V, best.f, best.point or 0) or "none")
   end
   out.text = table.concat(lines, "\n")
@@ -1917,6 +2046,10 @@ return function(mod, methods, cards, set_defaults)
   mod.read_bdf = B.read
   mod.compare_f06 = B.compare_f06
   methods.write_bdf = B.write
+  methods.bdf_params = function(m)
+    local p = dparams[m]
+    return p and copy(p) or { vref = 1.0, kdamp = 1 }
+  end
   methods.flutter_defaults = function(m, i)
     local l = fdefaults[m]
     if not l then return nil end
