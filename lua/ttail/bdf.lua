@@ -46,6 +46,7 @@ local FIELDS = {
   PMASS = { "PID", "M" },
   RBE2 = { "EID", "GN", "CM" },
   RBAR = { "EID", "GA", "GB", "CNA", "CNB", "CMA", "CMB" },
+  RBE3 = { "EID", "", "REFGRID", "REFC", "WT1", "C1", "G1,1", "G1,2" },
   SPC = { "SID", "G1", "C1", "D1", "G2", "C2", "D2" },
   SPC1 = { "SID", "C" },
   CAERO1 = { "EID", "PID", "CP", "NSPAN", "NCHORD", "LSPAN", "LCHORD", "IGID", "X1", "Y1", "Z1",
@@ -157,7 +158,7 @@ local SPACE = {
   PSHELL = "property",
   -- masses and rigid elements have id spaces of their own (as Nastran's)
   CBAR = "element", CBEAM = "element", CROD = "element", CONM2 = "mass", CONM1 = "mass",
-  CELAS1 = "element", CELAS2 = "element", RBE2 = "rigid element", RBAR = "rigid element", CMASS1 = "mass",
+  CELAS1 = "element", CELAS2 = "element", RBE2 = "rigid element", RBAR = "rigid element", RBE3 = "rigid element", CMASS1 = "mass",
   CMASS2 = "mass", PMASS = "property",
   PBAR = "property", PBEAM = "property", PBARL = "property", PBEAML = "property", PELAS = "property",
   PAERO1 = "aero property", CAERO1 = "panel", AEFACT = "aefact", FLFACT = "flfact",
@@ -190,8 +191,8 @@ for _, n in ipairs { "CBUSH", "CBUSH1D", "CGAP", "CVISC", "CDAMP1", "CDAMP2", "C
   "CMASS3", "CMASS4", "GENEL", "CBEND", "CWELD", "CFAST", "CBEAM3", "PBUSH" } do
   REFUSED[n] = "this element is not supported"
 end
-for _, n in ipairs { "MPC", "RBE1", "RBE3", "RSPLINE", "RROD", "RTRPLT", "RJOINT", "RBE2A" } do
-  REFUSED[n] = "this constraint is not supported (RBE2, RBAR, SPC, SPC1 are)"
+for _, n in ipairs { "MPC", "RBE1", "RSPLINE", "RROD", "RTRPLT", "RJOINT", "RBE2A" } do
+  REFUSED[n] = "this constraint is not supported (RBE2, RBE3, RBAR, SPC, SPC1 are)"
 end
 for _, n in ipairs { "ASET", "ASET1", "OMIT", "OMIT1", "QSET", "QSET1", "CSET", "CSET1", "BSET", "BSET1" } do
   REFUSED[n] = "a reduction of the model (Guyan, component modes) is not supported: ttail solves the whole model"
@@ -999,6 +1000,46 @@ function Reader:rbar(c)
   end
 end
 
+-- RBE3: REFGRID's components REFC follow the weighted least-squares rigid
+-- fit of the translations of the groups WTi Ci Gi,j (m:rbe3,
+-- ttail-methods(7) 2.7). Components in a grid's own axes must be all of
+-- them (123 of a group, 123456 of REFC) unless its axes are the model's.
+function Reader:rbe3(c)
+  self:only(c, 2, "must be blank")
+  local ref = self:grid(self:int(c, 3), c, 3)
+  local refc = digits(self, c, 4, self:int(c, 4))
+  if refc ~= "123456" and not is_basic(self.cd[c[3]]) then
+    self:fail(c, 4, "components of a grid whose displacement system is not the model's must be 123456")
+  end
+  local nodes, w, comps, k, wt, ci = {}, {}, {}, 5, nil, nil
+  while k <= c.n do
+    local v = c[k]
+    if v == "UM" then self:fail(c, k, "dependent components moved to the independent grids (UM) are not supported") end
+    if v == "ALPHA" then break end   -- thermal expansion: not a term of the modes
+    if math.type(v) == "float" then
+      wt = v
+      if not (wt > 0) then self:fail(c, k, "the weight must be positive (got %s)", tostring(wt)) end
+      ci = digits(self, c, k + 1, self:int(c, k + 1))
+      if ci:find("[456]") then
+        self:fail(c, k + 1, "rotations of the independent grids (components 4 to 6) are not supported")
+      end
+      k = k + 2
+    elseif v ~= nil then
+      if not wt then self:fail(c, k, "a weight WT1 (a real) is required before the grids") end
+      local id = self:int(c, k)
+      nodes[#nodes + 1], w[#w + 1], comps[#comps + 1] = self:grid(id, c, k), wt, ci
+      if ci ~= "123" and not is_basic(self.cd[id]) then
+        self:fail(c, k, "components of a grid whose displacement system is not the model's must be 123")
+      end
+      k = k + 1
+    else
+      k = k + 1
+    end
+  end
+  if #nodes == 0 then self:fail(c, 5, "no independent grids") end
+  self:call(c, 3, self.m.rbe3, self.m, ref, nodes, w, comps, refc)
+end
+
 -- SPC and SPC1 of the set that case control selects (all when none does).
 function Reader:constraints()
   local sid = tonumber(self.case.SPC)
@@ -1515,7 +1556,7 @@ function B.read(path, opts)
   r:elements()
   r:each { CQUAD4 = Reader.shell, CTRIA3 = Reader.shell, CONM2 = Reader.conm2, CONM1 = Reader.conm1, CELAS1 = Reader.celas1, CELAS2 = Reader.celas2,
     CMASS1 = Reader.cmass1, CMASS2 = Reader.cmass2,
-    RBE2 = Reader.rbe2, RBAR = Reader.rbar }
+    RBE2 = Reader.rbe2, RBAR = Reader.rbar, RBE3 = Reader.rbe3 }
   r:constraints()
   r:suport()
   r:surfaces()
@@ -1670,6 +1711,23 @@ local PARTS = {
     card(out, "RBE2", { I(eid + 1), I(grid_of(m, ma)), I(123456), I(grid_of(m, sl)) })
     return eid + 1
   end,
+  -- m:rbe3(REF, NODES, WEIGHTS, COMPONENTS, REFC): groups of equal
+  -- weight and components in their order
+  rbe3 = function(out, m, a, eid)
+    local f = { I(eid + 1), "", I(grid_of(m, a[1])), I(tonumber(a[5] or "123456")) }
+    local last
+    for i, nd in ipairs(a[2]) do
+      local w = type(a[3]) == "table" and a[3][i] or a[3] or 1
+      local c = type(a[4]) == "table" and a[4][i] or a[4] or "123"
+      local key = R(w) .. " " .. c
+      if key ~= last then
+        f[#f + 1], f[#f + 2], last = R(w), I(tonumber(c)), key
+      end
+      f[#f + 1] = I(grid_of(m, nd))
+    end
+    card(out, "RBE3", f)
+    return eid + 1
+  end,
   clamp = function(out, m, a, eid)
     local comps = a[2] or "123456"
     if a[3] then
@@ -1719,7 +1777,7 @@ local PARTS = {
 
 local function write_parts(out, m, d, eid)
   local clamped = false
-  for _, kind in ipairs { "mass", "spring", "scalar", "link", "clamp" } do
+  for _, kind in ipairs { "mass", "spring", "scalar", "link", "rbe3", "clamp" } do
     for _, def in ipairs(d) do
       if def.kind == kind then
         eid = PARTS[kind](out, m, def.args, eid)
@@ -2057,7 +2115,7 @@ return function(mod, methods, cards, set_defaults)
     if not l[i] then error(("m:flutter_defaults: %d is not 1 to %d"):format(i, #l), 2) end
     return copy(l[i]), #l
   end
-  for _, name in ipairs { "beam", "mass", "spring", "scalar", "link", "clamp", "chain", "surface", "shell" } do
+  for _, name in ipairs { "beam", "mass", "spring", "scalar", "link", "rbe3", "clamp", "chain", "surface", "shell" } do
     wrap(methods, name)
   end
 end

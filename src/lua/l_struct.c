@@ -271,6 +271,67 @@ static int l_link(lua_State *L)
     return 0;
 }
 
+/* Component digits of the string at idx (1 to max) as a bit mask. */
+static int component_mask(lua_State *L, int idx, const char *func, const char *what, int max)
+{
+    size_t len;
+    const char *s = lua_tolstring(L, idx, &len);
+    int mask = 0;
+    if (!s || len == 0) luaL_error(L, "%s: %s must be a string of component digits", func, what);
+    for (size_t i = 0; i < len; i++) {
+        if (s[i] < '1' || s[i] > '0' + max)
+            luaL_error(L, "%s: %s must be digits 1 to %d (got \"%s\")", func, what, max, s);
+        mask |= 1 << (s[i] - '1');
+    }
+    return mask;
+}
+
+/* m:rbe3(REF, NODES [, WEIGHTS [, COMPONENTS [, REFC]]]): the components
+ * REFC ("123456") of REF follow the weighted least-squares rigid fit of
+ * the translations COMPONENTS ("123", or one string per node) of NODES,
+ * WEIGHTS a number (1) or one per node (Nastran's RBE3). */
+static int l_rbe3(lua_State *L)
+{
+    const char *F = "m:rbe3";
+    tt_l_checkmodel(L, 1);
+    lua_settop(L, 6);   /* the arguments below the scratch arrays */
+    node_spec ref;
+    read_node(L, 2, F, "the reference node", &ref);
+    luaL_checktype(L, 3, LUA_TTABLE);
+    int n = (int)luaL_len(L, 3);
+    if (n < 1) luaL_error(L, "%s: NODES must list at least one node", F);
+    node_spec *ns = lua_newuserdatauv(L, (size_t)n * sizeof *ns, 0);
+    int *idx = lua_newuserdatauv(L, 2 * (size_t)n * sizeof *idx, 0), *comp = idx + n;
+    double *w = lua_newuserdatauv(L, (size_t)n * sizeof *w, 0);
+    for (int i = 0; i < n; i++) {
+        lua_geti(L, 3, i + 1);
+        read_node(L, lua_gettop(L), F, "a node of NODES", &ns[i]);
+        lua_pop(L, 1);
+        w[i] = 1;
+        if (lua_type(L, 4) == LUA_TNUMBER) w[i] = lua_tonumber(L, 4);
+        else if (lua_istable(L, 4)) {
+            if (lua_geti(L, 4, i + 1) != LUA_TNUMBER) luaL_error(L, "%s: WEIGHTS[%d] must be a number", F, i + 1);
+            w[i] = lua_tonumber(L, -1);
+            lua_pop(L, 1);
+        } else if (!lua_isnoneornil(L, 4)) luaL_error(L, "%s: WEIGHTS must be a number or a list", F);
+        comp[i] = 7;
+        if (lua_type(L, 5) == LUA_TSTRING) comp[i] = component_mask(L, 5, F, "COMPONENTS", 3);
+        else if (lua_istable(L, 5)) {
+            lua_geti(L, 5, i + 1);
+            comp[i] = component_mask(L, lua_gettop(L), F, "a string of COMPONENTS", 3);
+            lua_pop(L, 1);
+        } else if (!lua_isnoneornil(L, 5)) luaL_error(L, "%s: COMPONENTS must be a string or a list", F);
+    }
+    int refc = lua_isnoneornil(L, 6) ? 63 : component_mask(L, 6, F, "REFC", 6);
+    tt_model *m = tt_l_checkmodel(L, 1);
+    int r = find_node(L, m->st, F, &ref);
+    for (int i = 0; i < n; i++) idx[i] = find_node(L, m->st, F, &ns[i]);
+    tt_err err;
+    if (tt_struct_add_rbe3(m->st, r, refc, n, idx, comp, w, &err)) return tt_l_fail(L, F, &err);
+    tt_model_touch(m);
+    return 0;
+}
+
 /* m:clamp(NODE [, DOFS]): DOFS a string of Nastran component digits,
  * 1-3 translations, 4-6 rotations (default "123456"). */
 static int l_clamp(lua_State *L)
@@ -982,7 +1043,7 @@ static void modes_class(lua_State *L)
 void tt_l_struct_methods(lua_State *L)
 {
     static const luaL_Reg fns[] = { { "beam", l_beam }, { "mass", l_mass }, { "spring", l_spring },
-        { "link", l_link }, { "clamp", l_clamp }, { "scalar", l_scalar }, { "shell", l_shell }, { "chain", l_chain },
+        { "link", l_link }, { "rbe3", l_rbe3 }, { "clamp", l_clamp }, { "scalar", l_scalar }, { "shell", l_shell }, { "chain", l_chain },
         { "plate_spline", l_plate_spline }, { "node", l_node }, { "nodes", l_nodes }, { "beams", l_beams },
         { "modes", l_modes }, { "beam_set", l_beam_set }, { "masses", l_masses }, { "mass_set", l_mass_set },
         { NULL, NULL } };

@@ -68,22 +68,22 @@ typedef struct { int n; int d[12]; double c[12]; } constraint;
  * solve it for the variable with a large coefficient (the latest one among
  * those within a factor 2 of the largest, so tip-ward DOF follow root-ward
  * ones and the band stays narrow). Redundant constraints are skipped. */
-static int eliminate(tt_reduction *R, const constraint *cn, elim_ws *w, tt_err *err)
+static int eliminate_n(tt_reduction *R, int n, const int *cd, const double *cc, elim_ws *w, tt_err *err)
 {
     double *g = w->g;
     int *mark = w->mark, *list = w->list;
     int nl = 0;
     double cref = 0;
-    for (int k = 0; k < cn->n; k++) {
-        const tt_srow *r = &R->T[cn->d[k]];
+    for (int k = 0; k < n; k++) {
+        const tt_srow *r = &R->T[cd[k]];
         double rmax = 0;
         for (int e = 0; e < r->n; e++) {
             int f = r->c[e];
             if (!mark[f]) { mark[f] = 1; g[f] = 0; list[nl++] = f; }
-            g[f] += cn->c[k] * r->v[e];
+            g[f] += cc[k] * r->v[e];
             rmax = fmax(rmax, fabs(r->v[e]));
         }
-        cref = fmax(cref, fabs(cn->c[k]) * fmax(rmax, 1.0));
+        cref = fmax(cref, fabs(cc[k]) * fmax(rmax, 1.0));
     }
     double gmax = 0;
     for (int e = 0; e < nl; e++) gmax = fmax(gmax, fabs(g[list[e]]));
@@ -125,6 +125,40 @@ static int eliminate(tt_reduction *R, const constraint *cn, elim_ws *w, tt_err *
     return rc;
 }
 
+static int eliminate(tt_reduction *R, const constraint *cn, elim_ws *w, tt_err *err)
+{
+    return eliminate_n(R, cn->n, cn->d, cn->c, w, err);
+}
+
+/* The interpolation constraints (rbe3.c): q_ref,j - sum C_j,ik u_ik = 0
+ * for each component j the element takes. */
+static int eliminate_rbe3(tt_reduction *R, const tt_struct *st, elim_ws *w, tt_err *err)
+{
+    int rc = TT_OK;
+    for (int e = 0; e < st->nrbe3s && rc == TT_OK; e++) {
+        const tt_rbe3 *r = &st->rbe3s[e];
+        int m = 3 * r->n;
+        double *C = malloc((size_t)6 * m * sizeof *C), *c = malloc(((size_t)m + 1) * sizeof *c);
+        int *d = malloc(((size_t)m + 1) * sizeof *d);
+        if (!C || !c || !d) rc = TT_ERR(err, TT_ENOMEM, "out of memory");
+        else rc = tt_rbe3_rows(st, r, C, err);
+        for (int j = 0; j < 6 && rc == TT_OK; j++) {
+            if (!(r->refc & (1 << j))) continue;
+            int n = 0;
+            d[n] = 6 * r->ref + j;
+            c[n++] = 1.0;
+            for (int i = 0; i < m; i++)
+                if (C[(size_t)j * m + i] != 0) {
+                    d[n] = 6 * r->node[i / 3] + i % 3;
+                    c[n++] = -C[(size_t)j * m + i];
+                }
+            rc = eliminate_n(R, n, d, c, w, err);
+        }
+        free(C); free(c); free(d);
+    }
+    return rc;
+}
+
 /* Reverse Cuthill-McKee order of the nodes over the graph of elements and
  * links: breadth first from a far node of each component, neighbours by
  * increasing degree, then reversed. */
@@ -133,6 +167,7 @@ static int node_order(const tt_struct *st, int *order)
     int nn = st->nnodes, ne = st->nlinks;
     for (int b = 0; b < st->nbeams; b++) ne += st->beams[b].ne;
     for (int i = 0; i < st->nshells; i++) ne += 2 * st->shells[i].nn;   /* sides and diagonals */
+    for (int i = 0; i < st->nrbe3s; i++) ne += st->rbe3s[i].n;
     int *deg = calloc((size_t)nn + 1, sizeof *deg), *start = malloc(((size_t)nn + 2) * sizeof *start);
     int *adj = malloc(((size_t)2 * ne + 1) * sizeof *adj), *fill = calloc((size_t)nn + 1, sizeof *fill);
     char *seen = calloc((size_t)nn + 1, 1);
@@ -159,6 +194,12 @@ static int node_order(const tt_struct *st, int *order)
             if (pass == 0) { deg[u]++; deg[v]++; }
             else { adj[start[u] + fill[u]++] = v; adj[start[v] + fill[v]++] = u; }
         }
+        for (int l = 0; l < st->nrbe3s; l++)
+            for (int i = 0; i < st->rbe3s[l].n; i++) {
+                int u = st->rbe3s[l].ref, v = st->rbe3s[l].node[i];
+                if (pass == 0) { deg[u]++; deg[v]++; }
+                else { adj[start[u] + fill[u]++] = v; adj[start[v] + fill[v]++] = u; }
+            }
         if (pass == 0) {
             start[0] = 0;
             for (int i = 0; i < nn; i++) start[i + 1] = start[i] + deg[i];
@@ -198,8 +239,8 @@ static int node_order(const tt_struct *st, int *order)
     return 0;
 }
 
-/* Unused nodes, clamps, rigid links and rigid beam deformations, in that
- * order, eliminated one constraint at a time. */
+/* Unused nodes, clamps, rigid links, interpolation constraints and rigid
+ * beam deformations, in that order, eliminated one constraint at a time. */
 static int eliminate_all(tt_reduction *R, const tt_struct *st, elim_ws *w, tt_err *err)
 {
     int rc = TT_OK;
@@ -217,6 +258,10 @@ static int eliminate_all(tt_reduction *R, const tt_struct *st, elim_ws *w, tt_er
     for (int i = 0; i < st->nshells; i++)
         for (int k = 0; k < st->shells[i].nn; k++) used[st->shells[i].node[k]] = 1;
     for (int i = 0; i < st->nlinks; i++) used[st->links[i].master] = used[st->links[i].slave] = 1;
+    for (int i = 0; i < st->nrbe3s; i++) {
+        used[st->rbe3s[i].ref] = 1;
+        for (int k = 0; k < st->rbe3s[i].n; k++) used[st->rbe3s[i].node[k]] = 1;
+    }
     for (int d = 0; d < R->ndof && rc == TT_OK; d++)
         if (!used[d / 6]) {
             constraint cn = { 1, { d }, { 1.0 } };
@@ -254,6 +299,7 @@ static int eliminate_all(tt_reduction *R, const tt_struct *st, elim_ws *w, tt_er
             if ((rc = eliminate(R, &cr, w, err))) return rc;
         }
     }
+    if ((rc = eliminate_rbe3(R, st, w, err))) return rc;
     for (int b = 0; b < st->nbeams; b++) {
         const tt_beam *bm = &st->beams[b];
         double B[6][12], D[6][6], Rt[12][12];

@@ -35,6 +35,7 @@ void tt_struct_free(tt_struct *st)
     free(st->masses);
     free(st->springs);
     free(st->links);
+    tt_rbe3_free_all(st);
     free(st->clamps);
     free(st->scalars);
     free(st->shells);

@@ -146,6 +146,13 @@ int tt_struct_add_spring(tt_struct *st, const char *name, int node, const double
                          tt_err *err);
 /* Node `slave` moves rigidly with node `master`. */
 int tt_struct_add_link(tt_struct *st, int master, int slave, tt_err *err);
+/* An interpolation constraint (Nastran's RBE3, ttail-methods(7) 2.7): the
+ * components refc (bits 0-5: ux uy uz rx ry rz) of node ref follow the
+ * rigid motion that fits the translations of the n nodes node[i] best, in
+ * the least squares weighted by w[i] > 0 over the components comp[i]
+ * (bits 0-2). The nodes must determine that motion. */
+int tt_struct_add_rbe3(tt_struct *st, int ref, int refc, int n, const int *node, const int *comp,
+                       const double *w, tt_err *err);
 /* Constrain the DOF in mask (bit k = DOF k: ux uy uz rx ry rz) to zero. */
 int tt_struct_clamp(tt_struct *st, int node, int mask, tt_err *err);
 /* The same in the axes whose unit vectors are the rows of R (orthonormal):

@@ -37,6 +37,12 @@ typedef struct tt_spring {
 } tt_spring;
 
 typedef struct tt_link { int master, slave; } tt_link;
+/* rbe3.c: an interpolation constraint as defined, and its rows: row j of
+ * the 6 by 3 n matrix C gives component j of the reference node's motion
+ * from the translations of the nodes (zero where a component is not taken). */
+typedef struct tt_rbe3 { int ref, refc, n; int *node, *comp; double *w; } tt_rbe3;
+int tt_rbe3_rows(const tt_struct *st, const tt_rbe3 *r, double *C, tt_err *err);
+void tt_rbe3_free_all(tt_struct *st);
 /* A clamp of the DOF in mask, components along the rows of R (global axes
  * when R is the identity). */
 typedef struct tt_clampc { int node, mask; double R[3][3]; } tt_clampc;
@@ -81,6 +87,7 @@ struct tt_struct {
     tt_lmass *masses; int nmasses, capmasses;
     tt_spring *springs; int nsprings, capsprings;
     tt_link *links;   int nlinks, caplinks;
+    tt_rbe3 *rbe3s;   int nrbe3s, caprbe3s;
     tt_clampc *clamps; int nclamps, capclamps;
     tt_scalar *scalars; int nscalars, capscalars;
     tt_shell *shells; int nshells, capshells;
