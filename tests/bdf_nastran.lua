@@ -100,9 +100,8 @@ do
   for i = 3, 8 do worst = math.max(worst, math.abs(b.frequency[i] / a.frequency[i] - 1)) end
   t:ok(worst < 1e-12 and #back:boxes() == 228, "and reads back with the same elastic modes and boxes", worst)
   local pt = ttail.read_bdf(data .. "pt145.bdf", quiet)
-  t:raises(function() pt:write_bdf(out) end,
-    "m:write_bdf: a scalar element at node 'g2' on other than one global component cannot be written",
-    "a CMASS2 about a turned axis is refused by the writer")
+  -- a CMASS2 about a turned axis goes on a helper grid (tests/io/bdf_write.lua)
+  t:ok(pt:write_bdf(out) == out, "pt145 (CMASS2 about a turned axis) is written")
   os.remove(out)
 end
 t:done()

@@ -109,6 +109,10 @@ local en = mm:energy(2)
 t:ok(#en == 1 and en[1].part == "shells" and en[1].kind == "deformation", "the energy is the shells'")
 t:near(en[1].energy, mm.omega and mm.omega[2] ^ 2 / 2 or (2 * math.pi * mm.frequency[2]) ^ 2 / 2, 1e-9,
   "shell strain energy of mode 2 = omega^2/2")
-t:raises(function() m3:write_bdf("never-written.bdf") end,
-  "m:write_bdf: the model has shell elements, which the writer does not write yet", "a deck is not written without its shells")
+-- the writer writes shells now (tests/io/bdf_write.lua): written and read back, the same mode
+local out = os.tmpname()
+t:ok(m3:write_bdf(out, { rho = 1.225, V = { 10 } }) == out, "a deck is written with its shells")
+t:near(ttail.read_bdf(out, { warn = function() end }):modes { n = 1 }.frequency[1], m3:modes { n = 1 }.frequency[1],
+  1e-9 * m3:modes { n = 1 }.frequency[1], "and reads back with the same mode")
+os.remove(out)
 t:done()

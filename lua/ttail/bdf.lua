@@ -12,6 +12,7 @@ local B = {}
 local U = require("ttail.util")
 
 local defs = setmetatable({}, { __mode = "k" })       -- model -> what built it
+local aux_grid, clamp_axes                            -- the writer's helper grids (below)
 local fdefaults = setmetatable({}, { __mode = "k" })  -- model -> flutter defaults
 local dparams = setmetatable({}, { __mode = "k" })    -- model -> {vref=, kdamp=, tabdmp1=}
 
@@ -1638,7 +1639,17 @@ local function conditions(m, opts)
   local fo = opts or (fdefaults[m] and fdefaults[m][1])
   if not fo then error("m:write_bdf: the flutter conditions are required (options V and rho)", 3) end
   for k in pairs(fo) do
-    if not FLUTTER_OPTS[k] then error(("m:write_bdf: unknown option '%s'"):format(tostring(k)), 3) end
+    if not FLUTTER_OPTS[k] and k ~= "damping" and k ~= "damping_as" then
+      error(("m:write_bdf: unknown option '%s'"):format(tostring(k)), 3)
+    end
+  end
+  -- the damping of the defaults is the deck's TABDMP1, written as read
+  if fo.damping ~= nil or fo.damping_as ~= nil then
+    local d = fdefaults[m] and fdefaults[m][1] or {}
+    local same = d.damping and type(fo.damping) == "table" and type(fo.damping.g) == "table"
+      and #fo.damping.g == #d.damping.g and fo.damping_as == d.damping_as
+    for i = 1, same and #d.damping.g or 0 do same = same and fo.damping.g[i] == d.damping.g[i] end
+    if not same then error("m:write_bdf: a damping other than the deck's (its TABDMP1) cannot be written", 3) end
   end
   if fo.method and fo.method ~= "dlm" then error("m:write_bdf: a deck describes method \"dlm\" only", 3) end
   local solver = ({ pk = "PK", k = "K", ke = "KE" })[fo.solver or "pk"]
@@ -1651,6 +1662,68 @@ local function conditions(m, opts)
 end
 
 local function grid_of(m, node) return m:node(node).index end
+
+-- A grid for a component along a direction that is no global axis (a
+-- translation or a rotation): at the node's point, its displacement
+-- system's x axis the direction, moving rigidly with the node (an RBE2
+-- of which it is the dependent grid). Returns the grid, its component
+-- (1 or 4) and the last element id; nil for a mixed direction.
+aux_grid = function(out, m, node, dir, eid)
+  local rot = dir[1] == 0 and dir[2] == 0 and dir[3] == 0
+  local o = rot and 3 or 0
+  local v = { dir[o + 1], dir[o + 2], dir[o + 3] }
+  for k = 1, 3 do if dir[3 - o + k] ~= 0 then return nil end end
+  local n = math.sqrt(v[1] ^ 2 + v[2] ^ 2 + v[3] ^ 2)
+  for k = 1, 3 do v[k] = v[k] / n end
+  -- z normal to v and to the global axis least along it
+  local h = 1
+  for k = 2, 3 do if math.abs(v[k]) < math.abs(v[h]) then h = k end end
+  local e = { 0, 0, 0 }
+  e[h] = 1
+  local z = { v[2] * e[3] - v[3] * e[2], v[3] * e[1] - v[1] * e[3], v[1] * e[2] - v[2] * e[1] }
+  local nz = math.sqrt(z[1] ^ 2 + z[2] ^ 2 + z[3] ^ 2)
+  out.naux = (out.naux or 0) + 1
+  local id = 800000 + out.naux
+  card(out, "CORD2R", { I(id), "", R(0), R(0), R(0), R(z[1] / nz), R(z[2] / nz), R(z[3] / nz), R(v[1]), R(v[2]), R(v[3]) })
+  local p = m:node(node)
+  card(out, "GRID", { I(id), "", R(p[1]), R(p[2]), R(p[3]), I(id) })
+  card(out, "RBE2", { I(eid + 1), I(grid_of(m, node)), I(123456), I(id) })
+  return id, rot and 4 or 1, eid + 1
+end
+
+-- A clamp along axes that are no global ones: an SPC1 on a grid at the
+-- node's point whose displacement system has those axes, the node moving
+-- rigidly with it (an RBE2 of which the node is the dependent grid, so the
+-- node must not be one already); further clamps of the node along the
+-- same axes are on that grid.
+clamp_axes = function(out, m, node, comps, ax, eid)
+  local nm = m:node(node).name
+  out.clamp_aux = out.clamp_aux or {}
+  local old = out.clamp_aux[nm]
+  if old then
+    local same = true
+    for i = 1, 3 do for k = 1, 3 do same = same and math.abs(old.ax[i][k] - ax[i][k]) < 1e-12 end end
+    if same then
+      card(out, "SPC1", { I(1), I(tonumber(comps)), I(old.id) })
+      return eid
+    end
+  end
+  if out.slaves[nm] then
+    error(("m:write_bdf: a clamp of node '%s' along axes other than the global ones cannot be written: "
+      .. "the node moves rigidly with another (a link)"):format(tostring(node)), 5)
+  end
+  out.naux = (out.naux or 0) + 1
+  local id = 800000 + out.naux
+  local x, z = ax[1], ax[3]
+  card(out, "CORD2R", { I(id), "", R(0), R(0), R(0), R(z[1]), R(z[2]), R(z[3]), R(x[1]), R(x[2]), R(x[3]) })
+  local p = m:node(node)
+  card(out, "GRID", { I(id), "", R(p[1]), R(p[2]), R(p[3]), I(id) })
+  card(out, "RBE2", { I(eid + 1), I(id), I(123456), I(grid_of(m, node)) })
+  out.slaves[nm] = true
+  out.clamp_aux[nm] = { id = id, ax = ax }
+  card(out, "SPC1", { I(1), I(tonumber(comps)), I(id) })
+  return eid + 1
+end
 
 local function write_beams(out, m, d, eid)
   local beams = {}
@@ -1735,10 +1808,7 @@ local PARTS = {
       local map = {}
       for k = 1, 3 do
         for i = 1, 3 do if math.abs(math.abs(a[3][k][i]) - 1) < 1e-12 then map[k] = i end end
-        if not map[k] then
-          error(("m:write_bdf: a clamp of node '%s' along axes other than the global ones cannot be written"):format(
-            tostring(a[1])), 4)
-        end
+        if not map[k] then return clamp_axes(out, m, a[1], comps, a[3], eid) end
       end
       comps = comps:gsub("%d", function(c)
         local k = tonumber(c)
@@ -1748,35 +1818,128 @@ local PARTS = {
     card(out, "SPC1", { I(1), I(tonumber(comps)), I(grid_of(m, a[1])) })
     return eid
   end,
-  -- a scalar element along global components: CELAS2 and CMASS2
+  -- a scalar element: CELAS2 and CMASS2 on global components, or on
+  -- component 1 or 4 of a grid whose x axis is the direction (aux_grid)
   scalar = function(out, m, a, eid)
     local t = a[1]
-    local function comp(dir, grounded)
+    local function comp(node, dir, grounded)
       local c
       for i = 1, 6 do
         if dir[i] == 1 or grounded and dir[i] == -1 then c = c and -1 or i elseif dir[i] ~= 0 then c = -1 end
       end
-      if not c or c < 0 then
-        error(("m:write_bdf: a scalar element at node '%s' on other than one global component cannot be written"):format(
-          tostring(t.at)), 5)
+      if c and c > 0 then return I(grid_of(m, node)), I(c) end
+      local id, cc
+      id, cc, eid = aux_grid(out, m, node, dir, eid)
+      if not id then
+        error(("m:write_bdf: a scalar element at node '%s' on a mixed translation and rotation cannot be written"):format(
+          tostring(node)), 6)
       end
-      return c
+      return I(id), I(cc)
     end
-    local c1 = comp(t.dir, not t.to)
+    local g1, c1 = comp(t.at, t.dir, not t.to)
     local g2, c2 = "", ""
-    if t.to then g2, c2 = I(grid_of(m, t.to)), I(comp(t.dir2, false)) end
+    if t.to then g2, c2 = comp(t.to, t.dir2, false) end
     for _, kv in ipairs { { "CELAS2", t.k }, { "CMASS2", t.mass } } do
       if kv[2] and kv[2] ~= 0 then
         eid = eid + 1
-        card(out, kv[1], { I(eid), R(kv[2]), I(grid_of(m, t.at)), I(c1), g2, c2 })
+        card(out, kv[1], { I(eid), R(kv[2]), g1, c1, g2, c2 })
       end
     end
     return eid
   end,
 }
 
+-- A shell's general form (m:shell's isotropic one turned into it as the
+-- engine does, shell.c): membrane, bending and shear per unit length and
+-- the mass per area.
+local function shell_form(t)
+  if not t.membrane then
+    local E, nu, h = t.E, t.nu or 0.3, t.thickness
+    local G, c = t.G or E / (2 * (1 + nu)), E / (1 - nu * nu)
+    local Q = { c, nu * c, 0, nu * c, c, 0, 0, 0, E / (2 * (1 + nu)) }
+    local A, D = {}, {}
+    for i = 1, 9 do A[i], D[i] = Q[i] * h, Q[i] * h * h * h / 12 end
+    local s = 5.0 / 6.0 * G * h
+    return A, D, { s, 0, 0, s }, (t.density or 0) * h + (t.nsm or 0)
+  end
+  local function flat(x)
+    if type(x[1]) ~= "table" then return x end
+    local f = {}
+    for _, row in ipairs(x) do for _, v in ipairs(row) do f[#f + 1] = v end end
+    return f
+  end
+  return flat(t.membrane), flat(t.bending), flat(t.shear), t.mass_area or 0
+end
+
+-- CQUAD4/CTRIA3 on a PSHELL of three MAT2 (membrane, bending, transverse
+-- shear in G33 with TS/T 1) of the equivalent thickness sqrt(12 D11 / A11);
+-- equal properties share their cards.
+local function write_shell(out, m, a, eid, props)
+  local t = a[1]
+  local A, D, S, mu = shell_form(t)
+  if S[2] ~= 0 or S[3] ~= 0 or S[1] ~= S[4] then
+    error("m:write_bdf: a shell with anisotropic transverse shear cannot be written", 4)
+  end
+  local h = math.sqrt(12 * D[1] / A[1])
+  local function mat2(Q, s, rho)
+    return { R(Q[1] / s), R(Q[2] / s), R(Q[3] / s), R(Q[5] / s), R(Q[6] / s), R(Q[9] / s), rho and R(rho) or "" }
+  end
+  local fm, fb = mat2(A, h, mu / h), mat2(D, h ^ 3 / 12)
+  local g = S[1] / h
+  local fs = { R(2 * g), R(0), R(0), R(2 * g), R(0), R(g), "" }
+  local key = table.concat(fm, ",") .. ";" .. table.concat(fb, ",") .. ";" .. table.concat(fs, ",")
+  local pid = props[key]
+  if not pid then
+    props.n = (props.n or 0) + 1
+    pid = 900000 + props.n
+    props[key] = pid
+    local mid = 900000 + 3 * props.n
+    for i, f in ipairs { fm, fb, fs } do
+      local c = { I(mid + i - 1) }
+      for _, x in ipairs(f) do c[#c + 1] = x end
+      card(out, "MAT2", c)
+    end
+    card(out, "PSHELL", { I(pid), I(mid), R(h), I(mid + 1), R(1), I(mid + 2), R(1) })
+  end
+  local f = { I(eid + 1), I(pid) }
+  for _, nd in ipairs(t.nodes) do f[#f + 1] = I(grid_of(m, nd)) end
+  card(out, #t.nodes == 4 and "CQUAD4" or "CTRIA3", f)
+  return eid + 1
+end
+
+-- Nastran's COUPMASS for the written deck: ttail's beams have a consistent
+-- (coupled) mass, shells either; a lumped shell needs -1, which a beam
+-- with mass cannot take.
+local function coupmass(d)
+  local lumped, coupled, massive
+  for _, def in ipairs(d) do
+    local t = def.args[1]
+    if def.kind == "shell" then
+      if t.lumped then lumped = true else coupled = true end
+    elseif def.kind == "beam" and (t.mass or 0) > 0 then
+      massive = true
+    end
+  end
+  if lumped and (coupled or massive) then
+    error("m:write_bdf: lumped-mass shells beside consistent-mass shells or beams with mass cannot be written "
+      .. "(Nastran's COUPMASS is one for the deck)", 3)
+  end
+  return lumped and -1 or 1
+end
+
 local function write_parts(out, m, d, eid)
-  local clamped = false
+  local clamped, props = false, {}
+  -- the nodes that move rigidly with another
+  out.slaves = {}
+  for _, def in ipairs(d) do
+    if def.kind == "link" then
+      local a = def.args
+      out.slaves[m:node(a.n == 1 and a[1][2] or a[2]).name] = true
+    end
+  end
+  for _, def in ipairs(d) do
+    if def.kind == "shell" then eid = write_shell(out, m, def.args, eid, props) end
+  end
   for _, kind in ipairs { "mass", "spring", "scalar", "link", "rbe3", "clamp" } do
     for _, def in ipairs(d) do
       if def.kind == kind then
@@ -1799,6 +1962,10 @@ end
 local function write_surfaces(out, m, d)
   local beams = {}
   for _, b in ipairs(m:beams()) do beams[b.name] = b end
+  local plates = {}
+  for _, def in ipairs(d) do
+    if def.kind == "plate_spline" then plates[def.args[1][1]] = { table.unpack(def.args[1], 2) } end
+  end
   -- a chain's set is the nodes of its beams
   for _, def in ipairs(d) do
     if def.kind == "chain" then
@@ -1834,7 +2001,13 @@ local function write_surfaces(out, m, d)
         -- a comment to Nastran, the surface's incidence pivot to ttail
         out[#out + 1] = ("$TTAIL PIVOT*,%s,%s,%s,%s"):format(I(eid), R(t.pivot[1]), R(t.pivot[2]), R(t.pivot[3]))
       end
-      if t.structure then
+      if t.structure and plates[t.structure] then
+        -- an infinite plate spline (m:plate_spline): SPLINE1 over its grids
+        local set = { I(eid) }
+        for _, nm in ipairs(plates[t.structure]) do set[#set + 1] = I(grid_of(m, nm)) end
+        card(out, "SPLINE1", { I(eid), I(eid), I(eid), I(eid + nbox - 1), I(eid), R(0) })
+        card(out, "SET1", set)
+      elseif t.structure then
         local b = beams[t.structure]
         local set = { I(eid) }
         if b then
@@ -1876,13 +2049,9 @@ function B.write(m, path, opts)
   U.path("m:write_bdf", path, 2)
   if opts ~= nil and type(opts) ~= "table" then error("m:write_bdf: OPTS must be a table", 2) end
   local d = defs[m] or {}
-  for _, e in ipairs(d) do
-    if e.kind == "shell" then error("m:write_bdf: the model has shell elements, which the writer does not write yet", 2) end
-  end
   -- a plain copy: the caller's __pairs or __index do not run here
   local fo = conditions(m, opts and U.plain(opts))
-  -- ttail's beams have a consistent (Nastran's coupled) mass
-  local out = { "PARAM,COUPMASS,1" }
+  local out = { "PARAM,COUPMASS," .. coupmass(d) }
   for _, n in ipairs(m:nodes()) do
     card(out, "GRID", { I(n.index), "", R(n[1]), R(n[2]), R(n[3]) })
   end
@@ -1892,6 +2061,21 @@ function B.write(m, path, opts)
   local head = { "$ Nastran SOL 145 input written by ttail m:write_bdf", "SOL 145", "CEND",
     "TITLE = " .. m.name, "ECHO = NONE" }
   if clamped then head[#head + 1] = "SPC = 1" end
+  -- the deck parameters read (m:bdf_params): damping, KDAMP, VREF
+  local dp = dparams[m]
+  if dp then
+    if dp.kdamp ~= 1 then card(out, "PARAM", { "KDAMP", I(dp.kdamp) }) end
+    if dp.vref ~= 1 then card(out, "PARAM", { "VREF", R(dp.vref) }) end
+    for _, s in ipairs(dp.suport or {}) do card(out, "SUPORT", { I(grid_of(m, "g" .. s.grid)), I(s.component) }) end
+    local t = dp.tabdmp1
+    if t then
+      local f = { I(t.id), t.type, "", "", "", "", "", "" }
+      for i = 1, #t.f do f[#f + 1], f[#f + 2] = R(t.f[i]), R(t.v[i]) end
+      f[#f + 1] = "ENDT"
+      card(out, "TABDMP1", f)
+      head[#head + 1] = "SDAMP = " .. t.id
+    end
+  end
   for _, l in ipairs { "METHOD = 1", "FMETHOD = 1", "BEGIN BULK" } do head[#head + 1] = l end
   -- a full disk shows at the write or only at the close: check both
   local f, err = io.open(path, "w")
@@ -2115,7 +2299,7 @@ return function(mod, methods, cards, set_defaults)
     if not l[i] then error(("m:flutter_defaults: %d is not 1 to %d"):format(i, #l), 2) end
     return copy(l[i]), #l
   end
-  for _, name in ipairs { "beam", "mass", "spring", "scalar", "link", "rbe3", "clamp", "chain", "surface", "shell" } do
+  for _, name in ipairs { "beam", "mass", "spring", "scalar", "link", "rbe3", "clamp", "chain", "plate_spline", "surface", "shell" } do
     wrap(methods, name)
   end
 end
