@@ -1073,7 +1073,12 @@ end
 -- as many components as the structure has rigid-body modes, as Nastran
 -- needs.
 function Reader:suport()
-  local sid, list, first = tonumber(self.case.SUPORT1), {}, nil
+  local sid, list, first
+  for _, l in ipairs(self.deck.case) do
+    local v = l.text:upper():match("^%s*SUPORT1%s*=%s*(%d+)%s*$")
+    if v then sid = tonumber(v) end
+  end
+  list = {}
   local function take(c, k0)
     for k = k0, c.n, 2 do
       if c[k] ~= nil then

@@ -96,8 +96,8 @@ t:raises(function() quiet(deck(pt, "", "PARAM,VREF,0.\n")) end, "PARAM VREF fiel
 
 -- SUPORT on the free-free BAH wing (SPC1 1246 at the root: plunge and pitch free)
 local bah = data .. "bah_plane/bah_plane.bdf"
-local function bahdeck(bulk)
-  local s = slurp(bah):gsub("ENDDATA", bulk .. "ENDDATA", 1)
+local function bahdeck(bulk, case)
+  local s = slurp(bah):gsub("ENDDATA", bulk .. "ENDDATA", 1):gsub("BEGIN BULK", (case or "") .. "BEGIN BULK", 1)
   local p = data .. "bah_plane/suport_tmp_" .. tostring(os.time()) .. "_" .. tostring(math.random(1e9)) .. ".bdf"
   tmp[#tmp + 1] = p
   local f = assert(io.open(p, "w"))
@@ -112,6 +112,9 @@ t:ok(#sp == 2 and sp[1].grid == 1 and sp[1].component == 3 and sp[2].component =
   and mds.frequency[1] == 0 and mds.frequency[2] == 0, "SUPORT 1 35: two reference components, the two rigid-body modes")
 t:raises(function() quiet(bahdeck("SUPORT,1,3\n")) end,
   "SUPORT 1 field 2 %(C1%): 1 reference component, but the structure has 2 rigid%-body modes", "too few SUPORT components")
+local m1 = quiet(bahdeck("SUPORT1,5,1,35\nSUPORT1,6,1,3\n", "SUPORT1 = 5\n"))
+t:ok(#m1:bdf_params().suport == 2, "SUPORT1 of the set case control selects (5), the other not read")
+t:ok(quiet(bahdeck("SUPORT1,6,1,3\n")):bdf_params().suport == nil, "SUPORT1 without a case-control selection: not read")
 t:raises(function() quiet(bahdeck("SUPORT,99,35\n")) end, "SUPORT 99 field 1 %(ID1%): grid 99 is not defined",
   "a SUPORT grid not defined")
 
