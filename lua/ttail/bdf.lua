@@ -316,6 +316,12 @@ function Reader:case_control()
   for _, l in ipairs(self.deck.case) do
     local key, val = l.text:match("^%s*(%a+)%s*=%s*(.-)%s*$")
     if key then self.case[key:upper()] = val end
+    -- a PARAM the reader takes would be passed over in case control
+    local pname = l.text:upper():match("^%s*PARAM%s*,%s*(%w+)")
+    if pname and (PARAMS[pname] or PARAM_REFUSED[pname]) then
+      error(("%s: %s:%d: PARAM %s in case control: ttail reads it in the bulk data only"):format(FN,
+        self.deck.files[1], l.line, pname), 0)
+    end
     -- requests that would change the flutter solution
     local k = key and key:upper()
     if k == "KDAMP" or k == "DMIGK" or k == "K2PP" or k == "M2PP" or k == "B2PP" or k == "K2GG"

@@ -77,6 +77,8 @@ t:raises(function() quiet(deck(goland, "SDAMP = 7\n", "TABDMP1,7,G,,,,,,,+T\n+T,
   "TABDMP1 7 field 9 %(F1%): the damping of mode 1 %(7.66478 Hz%) is negative %(g = %-0.010659", "a negative extrapolated g")
 t:raises(function() quiet(deck(goland, "", "PARAM,KDAMP,2\n")) end,
   ":%d+: PARAM KDAMP field 2 %(V1%): KDAMP must be 1 %(viscous%) or %-1 %(complex stiffness%), got 2", "KDAMP 2")
+t:raises(function() quiet(deck(goland, "PARAM,KDAMP,-1\n")) end,
+  ":%d+: PARAM KDAMP in case control: ttail reads it in the bulk data only", "a PARAM in case control is not passed over")
 -- a table no SDAMP selects is not used, and said so
 local warned = {}
 ttail.read_bdf(deck(goland, "", table_g), { warn = function(w) warned[#warned + 1] = w end })
