@@ -98,13 +98,24 @@ t:raises(function() quiet(deck(pt, "", "PARAM,VREF,0.\n")) end, "PARAM VREF fiel
 
 -- SUPORT on the free-free BAH wing (SPC1 1246 at the root: plunge and pitch free)
 local bah = data .. "bah_plane/bah_plane.bdf"
-local function bahdeck(bulk, case)
-  local s = slurp(bah):gsub("ENDDATA", bulk .. "ENDDATA", 1):gsub("BEGIN BULK", (case or "") .. "BEGIN BULK", 1)
-  local p = data .. "bah_plane/suport_tmp_" .. tostring(os.time()) .. "_" .. tostring(math.random(1e9)) .. ".bdf"
-  tmp[#tmp + 1] = p
+-- the deck and its INCLUDE files copied to temporary files beside each
+-- other (the source tree is not written)
+local function write(p, text)
   local f = assert(io.open(p, "w"))
-  f:write(s)
+  f:write(text)
   f:close()
+end
+local function bahdeck(bulk, case)
+  local p = os.tmpname()
+  tmp[#tmp + 1] = p
+  local s = slurp(bah):gsub("ENDDATA", bulk .. "ENDDATA", 1):gsub("BEGIN BULK", (case or "") .. "BEGIN BULK", 1)
+  s = s:gsub("INCLUDE '([%w_]+%.inc)'", function(inc)
+    local q = p .. "_" .. inc
+    tmp[#tmp + 1] = q
+    write(q, slurp(data .. "bah_plane/" .. inc))
+    return "INCLUDE '" .. q:match("([^/]*)$") .. "'"
+  end)
+  write(p, s)
   return p
 end
 local ms = quiet(bahdeck("SUPORT,1,35\n"))
