@@ -12,7 +12,9 @@ local B = {}
 local U = require("ttail.util")
 
 local defs = setmetatable({}, { __mode = "k" })       -- model -> what built it
+local aux_grid, clamp_axes                            -- the writer's helper grids (below)
 local fdefaults = setmetatable({}, { __mode = "k" })  -- model -> flutter defaults
+local dparams = setmetatable({}, { __mode = "k" })    -- model -> {vref=, kdamp=, tabdmp1=}
 
 local RIGID = 1e30        -- a stiffness this large is rigid (ttail eliminates it)
 local FN = "ttail.read_bdf"
@@ -45,6 +47,7 @@ local FIELDS = {
   PMASS = { "PID", "M" },
   RBE2 = { "EID", "GN", "CM" },
   RBAR = { "EID", "GA", "GB", "CNA", "CNB", "CMA", "CMB" },
+  RBE3 = { "EID", "", "REFGRID", "REFC", "WT1", "C1", "G1,1", "G1,2" },
   SPC = { "SID", "G1", "C1", "D1", "G2", "C2", "D2" },
   SPC1 = { "SID", "C" },
   CAERO1 = { "EID", "PID", "CP", "NSPAN", "NCHORD", "LSPAN", "LCHORD", "IGID", "X1", "Y1", "Z1",
@@ -66,6 +69,9 @@ local FIELDS = {
   EIGRL = { "SID", "V1", "V2", "ND", "MSGLVL", "MAXSET", "SHFSCL", "NORM" },
   EIGR = { "SID", "METHOD", "F1", "F2", "NE", "ND", "", "", "NORM", "G", "C" },
   PARAM = { "N", "V1", "V2" },
+  SUPORT = { "ID1", "C1", "ID2", "C2", "ID3", "C3", "ID4", "C4" },
+  SUPORT1 = { "SID", "ID1", "C1", "ID2", "C2", "ID3", "C3" },
+  TABDMP1 = { "TID", "TYPE", "", "", "", "", "", "", "F1", "G1", "F2", "G2" },
 }
 FIELDS.CBEAM = FIELDS.CBAR
 FIELDS.CORD2C = FIELDS.CORD2R
@@ -153,24 +159,23 @@ local SPACE = {
   PSHELL = "property",
   -- masses and rigid elements have id spaces of their own (as Nastran's)
   CBAR = "element", CBEAM = "element", CROD = "element", CONM2 = "mass", CONM1 = "mass",
-  CELAS1 = "element", CELAS2 = "element", RBE2 = "rigid element", RBAR = "rigid element", CMASS1 = "mass",
+  CELAS1 = "element", CELAS2 = "element", RBE2 = "rigid element", RBAR = "rigid element", RBE3 = "rigid element", CMASS1 = "mass",
   CMASS2 = "mass", PMASS = "property",
   PBAR = "property", PBEAM = "property", PBARL = "property", PBEAML = "property", PELAS = "property",
   PAERO1 = "aero property", CAERO1 = "panel", AEFACT = "aefact", FLFACT = "flfact",
   SPLINE1 = "spline", SPLINE2 = "spline", SET1 = "set", SET2 = "set", FLUTTER = "flutter",
-  EIGRL = "eigrl", EIGR = "eigrl", ["$PIVOT"] = "pivot",
+  EIGRL = "eigrl", EIGR = "eigrl", ["$PIVOT"] = "pivot", TABDMP1 = "tabdmp1",
 }
-local USED = { SPC = true, SPC1 = true, AERO = true, MKAERO1 = true, MKAERO2 = true }
+local USED = { SPC = true, SPC1 = true, AERO = true, MKAERO1 = true, MKAERO2 = true, SUPORT = true, SUPORT1 = true }
 
 -- PARAMs by name: read (true), or refused where a value other than the
 -- default would change the answer and ttail cannot honour it (the default
 -- given, and why).
-local PARAMS = { WTMASS = true, COUPMASS = true, LMODES = true }
+local PARAMS = { WTMASS = true, COUPMASS = true, LMODES = true, KDAMP = true, VREF = true }
 local PARAM_REFUSED = {
   G = { 0, "uniform structural damping (PARAM G) is not supported" },
   LFREQ = { 0, "choosing the modes by frequency (PARAM LFREQ) is not supported: give LMODES" },
   HFREQ = { 1e30, "choosing the modes by frequency (PARAM HFREQ) is not supported: give LMODES" },
-  VREF = { 1, "VREF is not supported: ttail's velocities are the true ones (Nastran prints V / VREF)" },
 }
 
 -- Cards that would change the answer and that ttail cannot represent:
@@ -187,8 +192,8 @@ for _, n in ipairs { "CBUSH", "CBUSH1D", "CGAP", "CVISC", "CDAMP1", "CDAMP2", "C
   "CMASS3", "CMASS4", "GENEL", "CBEND", "CWELD", "CFAST", "CBEAM3", "PBUSH" } do
   REFUSED[n] = "this element is not supported"
 end
-for _, n in ipairs { "MPC", "RBE1", "RBE3", "RSPLINE", "RROD", "RTRPLT", "RJOINT", "RBE2A" } do
-  REFUSED[n] = "this constraint is not supported (RBE2, RBAR, SPC, SPC1 are)"
+for _, n in ipairs { "MPC", "RBE1", "RSPLINE", "RROD", "RTRPLT", "RJOINT", "RBE2A" } do
+  REFUSED[n] = "this constraint is not supported (RBE2, RBE3, RBAR, SPC, SPC1 are)"
 end
 for _, n in ipairs { "ASET", "ASET1", "OMIT", "OMIT1", "QSET", "QSET1", "CSET", "CSET1", "BSET", "BSET1" } do
   REFUSED[n] = "a reduction of the model (Guyan, component modes) is not supported: ttail solves the whole model"
@@ -208,9 +213,12 @@ function Reader:index()
   self.by_id, self.by_name, self.unused, self.params = {}, {}, {}, {}
   for _, s in pairs(SPACE) do self.by_id[s] = {} end
   local order = {}
+  local sdamp = self:sdamp()
   for i = 1, self.deck.n do
     local c = self.deck[i]
     local space = SPACE[c.name]
+    -- a TABDMP1 that SDAMP does not select is not used (warned as such)
+    if c.name == "TABDMP1" and c[1] ~= sdamp then space = nil end
     if space then
       local id = self:int(c, 1)
       local old = self.by_id[space][id]
@@ -286,19 +294,40 @@ function Reader:wtmass_param()
   end)
 end
 
+-- The TABDMP1 id that case control's SDAMP selects, or nil (read before
+-- the cards are indexed: an unselected table is an unused card).
+function Reader:sdamp()
+  for _, l in ipairs(self.deck.case) do
+    local key, val = l.text:match("^%s*(%a+)%s*%(?%a*%)?%s*=%s*(.-)%s*$")
+    if key and key:upper() == "SDAMP" then
+      local id = math.tointeger(tonumber(val))
+      if not id then
+        error(("%s: %s:%d: SDAMP = %s: the id of a TABDMP1 is required"):format(FN, self.deck.files[1], l.line, val), 0)
+      end
+      self.sdamp_at = l
+      return id
+    end
+  end
+end
+
 -- Case control: SPC = n, METHOD = n, FMETHOD = n, TITLE = text.
 function Reader:case_control()
   self.case = {}
   for _, l in ipairs(self.deck.case) do
     local key, val = l.text:match("^%s*(%a+)%s*=%s*(.-)%s*$")
     if key then self.case[key:upper()] = val end
+    -- a PARAM the reader takes would be passed over in case control
+    local pname = l.text:upper():match("^%s*PARAM%s*,%s*(%w+)")
+    if pname and (PARAMS[pname] or PARAM_REFUSED[pname]) then
+      error(("%s: %s:%d: PARAM %s in case control: ttail reads it in the bulk data only"):format(FN,
+        self.deck.files[1], l.line, pname), 0)
+    end
     -- requests that would change the flutter solution
     local k = key and key:upper()
-    if k == "SDAMP" or k == "KDAMP" or k == "DMIGK" or k == "K2PP" or k == "M2PP" or k == "B2PP" or k == "K2GG"
+    if k == "KDAMP" or k == "DMIGK" or k == "K2PP" or k == "M2PP" or k == "B2PP" or k == "K2GG"
         or k == "M2GG" or k == "B2GG" or k == "A2GG" or k == "TFL" or k == "MPC" then
       error(("%s: %s:%d: %s = %s: %s"):format(FN, self.deck.files[1], l.line, k, val,
-        k == "SDAMP" and "structural damping (SDAMP, TABDMP1) is not supported"
-          or k == "MPC" and "multipoint constraints are not supported"
+        k == "MPC" and "multipoint constraints are not supported"
           or "direct matrix input and transfer functions are not supported"), 0)
     end
   end
@@ -978,6 +1007,46 @@ function Reader:rbar(c)
   end
 end
 
+-- RBE3: REFGRID's components REFC follow the weighted least-squares rigid
+-- fit of the translations of the groups WTi Ci Gi,j (m:rbe3,
+-- ttail-methods(7) 2.7). Components in a grid's own axes must be all of
+-- them (123 of a group, 123456 of REFC) unless its axes are the model's.
+function Reader:rbe3(c)
+  self:only(c, 2, "must be blank")
+  local ref = self:grid(self:int(c, 3), c, 3)
+  local refc = digits(self, c, 4, self:int(c, 4))
+  if refc ~= "123456" and not is_basic(self.cd[c[3]]) then
+    self:fail(c, 4, "components of a grid whose displacement system is not the model's must be 123456")
+  end
+  local nodes, w, comps, k, wt, ci = {}, {}, {}, 5, nil, nil
+  while k <= c.n do
+    local v = c[k]
+    if v == "UM" then self:fail(c, k, "dependent components moved to the independent grids (UM) are not supported") end
+    if v == "ALPHA" then break end   -- thermal expansion: not a term of the modes
+    if math.type(v) == "float" then
+      wt = v
+      if not (wt > 0) then self:fail(c, k, "the weight must be positive (got %s)", tostring(wt)) end
+      ci = digits(self, c, k + 1, self:int(c, k + 1))
+      if ci:find("[456]") then
+        self:fail(c, k + 1, "rotations of the independent grids (components 4 to 6) are not supported")
+      end
+      k = k + 2
+    elseif v ~= nil then
+      if not wt then self:fail(c, k, "a weight WT1 (a real) is required before the grids") end
+      local id = self:int(c, k)
+      nodes[#nodes + 1], w[#w + 1], comps[#comps + 1] = self:grid(id, c, k), wt, ci
+      if ci ~= "123" and not is_basic(self.cd[id]) then
+        self:fail(c, k, "components of a grid whose displacement system is not the model's must be 123")
+      end
+      k = k + 1
+    else
+      k = k + 1
+    end
+  end
+  if #nodes == 0 then self:fail(c, 5, "no independent grids") end
+  self:call(c, 3, self.m.rbe3, self.m, ref, nodes, w, comps, refc)
+end
+
 -- SPC and SPC1 of the set that case control selects (all when none does).
 function Reader:constraints()
   local sid = tonumber(self.case.SPC)
@@ -1002,6 +1071,42 @@ function Reader:constraints()
       end
     end
   end
+end
+
+-- SUPORT, and SUPORT1 of the set case control selects: the reference
+-- components of a free-free model. ttail's modes find its rigid-body
+-- modes (zero frequency, first, md.nzero) without them; they are checked:
+-- as many components as the structure has rigid-body modes, as Nastran
+-- needs.
+function Reader:suport()
+  local sid, list, first
+  for _, l in ipairs(self.deck.case) do
+    local v = l.text:upper():match("^%s*SUPORT1%s*=%s*(%d+)%s*$")
+    if v then sid = tonumber(v) end
+  end
+  list = {}
+  local function take(c, k0)
+    for k = k0, c.n, 2 do
+      if c[k] ~= nil then
+        local id = self:int(c, k)
+        self:grid(id, c, k)
+        local comps = digits(self, c, k + 1, self:int(c, k + 1))
+        for d in comps:gmatch("%d") do list[#list + 1] = { grid = id, component = tonumber(d) } end
+        first = first or { c, k + 1 }
+      end
+    end
+  end
+  for _, c in ipairs(self:cards("SUPORT")) do take(c, 1) end
+  for _, c in ipairs(self:cards("SUPORT1")) do if sid and c[1] == sid then take(c, 2) end end
+  if #list == 0 then return end
+  local ok, md = pcall(self.m.modes, self.m, { n = #list + 1 })
+  if not ok then ok, md = pcall(self.m.modes, self.m, { n = #list }) end
+  if not ok then self:fail(first[1], first[2], "%s", tostring(md):gsub("^[%w_.:]+: ", "")) end
+  if md.nzero ~= #list then
+    self:fail(first[1], first[2], "%d reference component%s, but the structure has %d rigid-body mode%s",
+      #list, #list == 1 and "" or "s", md.nzero, md.nzero == 1 and "" or "s")
+  end
+  self.suported = list
 end
 
 -- Ids from field k on: integers, with "THRU" ranges; blanks skipped.
@@ -1307,7 +1412,7 @@ end
 function Reader:flutter()
   self:modal()
   local fl = self:selected("flutter", "FLUTTER", "FMETHOD")
-  if not fl then return end
+  if not fl then self:damping({}) return end
   local method = self:str(fl, 2, "")
   -- PKS, the p-k sweep, takes PK's input
   local solver = ({ PK = "pk", PKS = "pk", PKNL = "pk", K = "k", KE = "ke" })[method]
@@ -1356,8 +1461,80 @@ function Reader:flutter()
     end
   end
   fdefaults[self.m] = list
+  self:damping(list)
   -- the first density and Mach number are the model's m:flutter defaults
   if list[1] then B.set_defaults(self.m, list[1]) end
+end
+
+-- TABDMP1 as g against f [Hz]: linear between the points, extrapolated
+-- linearly beyond them (Nastran's rule); TYPE CRIT gives g = 2 zeta, Q
+-- g = 1 / Q.
+local function tabdmp1_g(t, f)
+  local n, x, y = #t.f, t.f, t.g
+  if n == 1 then return y[1] end
+  local i = 1
+  while i < n - 1 and f > x[i + 1] do i = i + 1 end
+  if x[i + 1] == x[i] then return y[i + 1] end
+  return y[i] + (y[i + 1] - y[i]) * (f - x[i]) / (x[i + 1] - x[i])
+end
+
+function Reader:tabdmp1(tab)
+  local ty = self:str(tab, 2, "G"):upper()
+  if ty ~= "G" and ty ~= "CRIT" and ty ~= "Q" then self:fail(tab, 2, "TYPE must be G, CRIT or Q (got '%s')", ty) end
+  local t = { id = tab[1], type = ty, f = {}, g = {}, v = {} }
+  local k = 9
+  while k <= tab.n and tab[k] ~= "ENDT" do
+    if tab[k] ~= nil or tab[k + 1] ~= nil then
+      local f, v = self:real(tab, k), self:real(tab, k + 1)
+      if #t.f > 0 and f < t.f[#t.f] then self:fail(tab, k, "the frequencies must not decrease (%s after %s)", f, t.f[#t.f]) end
+      if ty == "Q" and not (v > 0) then self:fail(tab, k + 1, "a quality factor Q must be positive (got %s)", v) end
+      t.f[#t.f + 1], t.v[#t.v + 1] = f, v
+      t.g[#t.g + 1] = ty == "G" and v or ty == "CRIT" and 2 * v or 1 / v
+    end
+    k = k + 2
+  end
+  if #t.f == 0 then self:fail(tab, 9, "the table has no points") end
+  return t
+end
+
+-- Modal structural damping, as Nastran's SOL 145 takes it: g of the table
+-- SDAMP selects at each mode's natural frequency, as a viscous damping
+-- g omega_i M_i (KDAMP 1) or an imaginary stiffness i g K_i (KDAMP -1);
+-- the flutter defaults carry it (damping = {g = ...}, damping_as). VREF
+-- is what Nastran divides its printed speeds by (m:bdf_params, compare_f06).
+function Reader:damping(list)
+  local info = { vref = 1.0, kdamp = 1, suport = self.suported }
+  dparams[self.m] = info
+  info.kdamp = self:param("KDAMP", 1, function(c, v)
+    if v ~= 1 and v ~= -1 then self:fail(c, 2, "KDAMP must be 1 (viscous) or -1 (complex stiffness), got %d", v) end
+  end)
+  info.vref = self:param("VREF", 1.0, function(c, v)
+    if not (v > 0) then self:fail(c, 2, "VREF must be positive (got %s)", tostring(v)) end
+  end)
+  local sid = self:sdamp()
+  if not sid then return end
+  local tab = self.by_id.tabdmp1[sid]
+  if not tab then
+    error(("%s: %s:%d: SDAMP = %d: TABDMP1 %d is not defined"):format(FN, self.deck.files[1], self.sdamp_at.line, sid, sid), 0)
+  end
+  local t = self:tabdmp1(tab)
+  info.tabdmp1 = t
+  for _, d in ipairs(list) do
+    -- g of 20 modes at least, so that a run with more modes than the
+    -- deck's finds theirs
+    local n = d.nmodes or 6
+    local ok, md = pcall(self.m.modes, self.m, { n = math.max(n, 20) })
+    if not ok then ok, md = pcall(self.m.modes, self.m, { n = n }) end
+    if not ok then self:fail(tab, 1, "%s", tostring(md):gsub("^[%w_.:]+: ", "")) end
+    local g = {}
+    for i = 1, md.n do
+      g[i] = tabdmp1_g(t, md.frequency[i])
+      if g[i] < 0 then
+        self:fail(tab, 9, "the damping of mode %d (%.6g Hz) is negative (g = %.6g)", i, md.frequency[i], g[i])
+      end
+    end
+    d.damping, d.damping_as = { g = g }, info.kdamp == -1 and "structural" or "viscous"
+  end
 end
 
 -- ---- Reading: the driver -------------------------------------------------
@@ -1391,8 +1568,9 @@ function B.read(path, opts)
   r:elements()
   r:each { CQUAD4 = Reader.shell, CTRIA3 = Reader.shell, CONM2 = Reader.conm2, CONM1 = Reader.conm1, CELAS1 = Reader.celas1, CELAS2 = Reader.celas2,
     CMASS1 = Reader.cmass1, CMASS2 = Reader.cmass2,
-    RBE2 = Reader.rbe2, RBAR = Reader.rbar }
+    RBE2 = Reader.rbe2, RBAR = Reader.rbar, RBE3 = Reader.rbe3 }
   r:constraints()
+  r:suport()
   r:surfaces()
   r:flutter()
   return r.m
@@ -1472,7 +1650,17 @@ local function conditions(m, opts)
   local fo = opts or (fdefaults[m] and fdefaults[m][1])
   if not fo then error("m:write_bdf: the flutter conditions are required (options V and rho)", 3) end
   for k in pairs(fo) do
-    if not FLUTTER_OPTS[k] then error(("m:write_bdf: unknown option '%s'"):format(tostring(k)), 3) end
+    if not FLUTTER_OPTS[k] and k ~= "damping" and k ~= "damping_as" then
+      error(("m:write_bdf: unknown option '%s'"):format(tostring(k)), 3)
+    end
+  end
+  -- the damping of the defaults is the deck's TABDMP1, written as read
+  if fo.damping ~= nil or fo.damping_as ~= nil then
+    local d = fdefaults[m] and fdefaults[m][1] or {}
+    local same = d.damping and type(fo.damping) == "table" and type(fo.damping.g) == "table"
+      and #fo.damping.g == #d.damping.g and fo.damping_as == d.damping_as
+    for i = 1, same and #d.damping.g or 0 do same = same and fo.damping.g[i] == d.damping.g[i] end
+    if not same then error("m:write_bdf: a damping other than the deck's (its TABDMP1) cannot be written", 3) end
   end
   if fo.method and fo.method ~= "dlm" then error("m:write_bdf: a deck describes method \"dlm\" only", 3) end
   local solver = ({ pk = "PK", k = "K", ke = "KE" })[fo.solver or "pk"]
@@ -1485,6 +1673,68 @@ local function conditions(m, opts)
 end
 
 local function grid_of(m, node) return m:node(node).index end
+
+-- A grid for a component along a direction that is no global axis (a
+-- translation or a rotation): at the node's point, its displacement
+-- system's x axis the direction, moving rigidly with the node (an RBE2
+-- of which it is the dependent grid). Returns the grid, its component
+-- (1 or 4) and the last element id; nil for a mixed direction.
+aux_grid = function(out, m, node, dir, eid)
+  local rot = dir[1] == 0 and dir[2] == 0 and dir[3] == 0
+  local o = rot and 3 or 0
+  local v = { dir[o + 1], dir[o + 2], dir[o + 3] }
+  for k = 1, 3 do if dir[3 - o + k] ~= 0 then return nil end end
+  local n = math.sqrt(v[1] ^ 2 + v[2] ^ 2 + v[3] ^ 2)
+  for k = 1, 3 do v[k] = v[k] / n end
+  -- z normal to v and to the global axis least along it
+  local h = 1
+  for k = 2, 3 do if math.abs(v[k]) < math.abs(v[h]) then h = k end end
+  local e = { 0, 0, 0 }
+  e[h] = 1
+  local z = { v[2] * e[3] - v[3] * e[2], v[3] * e[1] - v[1] * e[3], v[1] * e[2] - v[2] * e[1] }
+  local nz = math.sqrt(z[1] ^ 2 + z[2] ^ 2 + z[3] ^ 2)
+  out.naux = (out.naux or 0) + 1
+  local id = 800000 + out.naux
+  card(out, "CORD2R", { I(id), "", R(0), R(0), R(0), R(z[1] / nz), R(z[2] / nz), R(z[3] / nz), R(v[1]), R(v[2]), R(v[3]) })
+  local p = m:node(node)
+  card(out, "GRID", { I(id), "", R(p[1]), R(p[2]), R(p[3]), I(id) })
+  card(out, "RBE2", { I(eid + 1), I(grid_of(m, node)), I(123456), I(id) })
+  return id, rot and 4 or 1, eid + 1
+end
+
+-- A clamp along axes that are no global ones: an SPC1 on a grid at the
+-- node's point whose displacement system has those axes, the node moving
+-- rigidly with it (an RBE2 of which the node is the dependent grid, so the
+-- node must not be one already); further clamps of the node along the
+-- same axes are on that grid.
+clamp_axes = function(out, m, node, comps, ax, eid)
+  local nm = m:node(node).name
+  out.clamp_aux = out.clamp_aux or {}
+  local old = out.clamp_aux[nm]
+  if old then
+    local same = true
+    for i = 1, 3 do for k = 1, 3 do same = same and math.abs(old.ax[i][k] - ax[i][k]) < 1e-12 end end
+    if same then
+      card(out, "SPC1", { I(1), I(tonumber(comps)), I(old.id) })
+      return eid
+    end
+  end
+  if out.slaves[nm] then
+    error(("m:write_bdf: a clamp of node '%s' along axes other than the global ones cannot be written: "
+      .. "the node moves rigidly with another (a link)"):format(tostring(node)), 5)
+  end
+  out.naux = (out.naux or 0) + 1
+  local id = 800000 + out.naux
+  local x, z = ax[1], ax[3]
+  card(out, "CORD2R", { I(id), "", R(0), R(0), R(0), R(z[1]), R(z[2]), R(z[3]), R(x[1]), R(x[2]), R(x[3]) })
+  local p = m:node(node)
+  card(out, "GRID", { I(id), "", R(p[1]), R(p[2]), R(p[3]), I(id) })
+  card(out, "RBE2", { I(eid + 1), I(id), I(123456), I(grid_of(m, node)) })
+  out.slaves[nm] = true
+  out.clamp_aux[nm] = { id = id, ax = ax }
+  card(out, "SPC1", { I(1), I(tonumber(comps)), I(id) })
+  return eid + 1
+end
 
 local function write_beams(out, m, d, eid)
   local beams = {}
@@ -1545,6 +1795,23 @@ local PARTS = {
     card(out, "RBE2", { I(eid + 1), I(grid_of(m, ma)), I(123456), I(grid_of(m, sl)) })
     return eid + 1
   end,
+  -- m:rbe3(REF, NODES, WEIGHTS, COMPONENTS, REFC): groups of equal
+  -- weight and components in their order
+  rbe3 = function(out, m, a, eid)
+    local f = { I(eid + 1), "", I(grid_of(m, a[1])), I(tonumber(a[5] or "123456")) }
+    local last
+    for i, nd in ipairs(a[2]) do
+      local w = type(a[3]) == "table" and a[3][i] or a[3] or 1
+      local c = type(a[4]) == "table" and a[4][i] or a[4] or "123"
+      local key = R(w) .. " " .. c
+      if key ~= last then
+        f[#f + 1], f[#f + 2], last = R(w), I(tonumber(c)), key
+      end
+      f[#f + 1] = I(grid_of(m, nd))
+    end
+    card(out, "RBE3", f)
+    return eid + 1
+  end,
   clamp = function(out, m, a, eid)
     local comps = a[2] or "123456"
     if a[3] then
@@ -1552,10 +1819,7 @@ local PARTS = {
       local map = {}
       for k = 1, 3 do
         for i = 1, 3 do if math.abs(math.abs(a[3][k][i]) - 1) < 1e-12 then map[k] = i end end
-        if not map[k] then
-          error(("m:write_bdf: a clamp of node '%s' along axes other than the global ones cannot be written"):format(
-            tostring(a[1])), 4)
-        end
+        if not map[k] then return clamp_axes(out, m, a[1], comps, a[3], eid) end
       end
       comps = comps:gsub("%d", function(c)
         local k = tonumber(c)
@@ -1565,36 +1829,129 @@ local PARTS = {
     card(out, "SPC1", { I(1), I(tonumber(comps)), I(grid_of(m, a[1])) })
     return eid
   end,
-  -- a scalar element along global components: CELAS2 and CMASS2
+  -- a scalar element: CELAS2 and CMASS2 on global components, or on
+  -- component 1 or 4 of a grid whose x axis is the direction (aux_grid)
   scalar = function(out, m, a, eid)
     local t = a[1]
-    local function comp(dir, grounded)
+    local function comp(node, dir, grounded)
       local c
       for i = 1, 6 do
         if dir[i] == 1 or grounded and dir[i] == -1 then c = c and -1 or i elseif dir[i] ~= 0 then c = -1 end
       end
-      if not c or c < 0 then
-        error(("m:write_bdf: a scalar element at node '%s' on other than one global component cannot be written"):format(
-          tostring(t.at)), 5)
+      if c and c > 0 then return I(grid_of(m, node)), I(c) end
+      local id, cc
+      id, cc, eid = aux_grid(out, m, node, dir, eid)
+      if not id then
+        error(("m:write_bdf: a scalar element at node '%s' on a mixed translation and rotation cannot be written"):format(
+          tostring(node)), 6)
       end
-      return c
+      return I(id), I(cc)
     end
-    local c1 = comp(t.dir, not t.to)
+    local g1, c1 = comp(t.at, t.dir, not t.to)
     local g2, c2 = "", ""
-    if t.to then g2, c2 = I(grid_of(m, t.to)), I(comp(t.dir2, false)) end
+    if t.to then g2, c2 = comp(t.to, t.dir2, false) end
     for _, kv in ipairs { { "CELAS2", t.k }, { "CMASS2", t.mass } } do
       if kv[2] and kv[2] ~= 0 then
         eid = eid + 1
-        card(out, kv[1], { I(eid), R(kv[2]), I(grid_of(m, t.at)), I(c1), g2, c2 })
+        card(out, kv[1], { I(eid), R(kv[2]), g1, c1, g2, c2 })
       end
     end
     return eid
   end,
 }
 
+-- A shell's general form (m:shell's isotropic one turned into it as the
+-- engine does, shell.c): membrane, bending and shear per unit length and
+-- the mass per area.
+local function shell_form(t)
+  if not t.membrane then
+    local E, nu, h = t.E, t.nu or 0.3, t.thickness
+    local G, c = t.G or E / (2 * (1 + nu)), E / (1 - nu * nu)
+    local Q = { c, nu * c, 0, nu * c, c, 0, 0, 0, E / (2 * (1 + nu)) }
+    local A, D = {}, {}
+    for i = 1, 9 do A[i], D[i] = Q[i] * h, Q[i] * h * h * h / 12 end
+    local s = 5.0 / 6.0 * G * h
+    return A, D, { s, 0, 0, s }, (t.density or 0) * h + (t.nsm or 0)
+  end
+  local function flat(x)
+    if type(x[1]) ~= "table" then return x end
+    local f = {}
+    for _, row in ipairs(x) do for _, v in ipairs(row) do f[#f + 1] = v end end
+    return f
+  end
+  return flat(t.membrane), flat(t.bending), flat(t.shear), t.mass_area or 0
+end
+
+-- CQUAD4/CTRIA3 on a PSHELL of three MAT2 (membrane, bending, transverse
+-- shear in G33 with TS/T 1) of the equivalent thickness sqrt(12 D11 / A11);
+-- equal properties share their cards.
+local function write_shell(out, m, a, eid, props)
+  local t = a[1]
+  local A, D, S, mu = shell_form(t)
+  if S[2] ~= 0 or S[3] ~= 0 or S[1] ~= S[4] then
+    error("m:write_bdf: a shell with anisotropic transverse shear cannot be written", 4)
+  end
+  local h = math.sqrt(12 * D[1] / A[1])
+  local function mat2(Q, s, rho)
+    return { R(Q[1] / s), R(Q[2] / s), R(Q[3] / s), R(Q[5] / s), R(Q[6] / s), R(Q[9] / s), rho and R(rho) or "" }
+  end
+  local fm, fb = mat2(A, h, mu / h), mat2(D, h ^ 3 / 12)
+  local g = S[1] / h
+  local fs = { R(2 * g), R(0), R(0), R(2 * g), R(0), R(g), "" }
+  local key = table.concat(fm, ",") .. ";" .. table.concat(fb, ",") .. ";" .. table.concat(fs, ",")
+  local pid = props[key]
+  if not pid then
+    props.n = (props.n or 0) + 1
+    pid = 900000 + props.n
+    props[key] = pid
+    local mid = 900000 + 3 * props.n
+    for i, f in ipairs { fm, fb, fs } do
+      local c = { I(mid + i - 1) }
+      for _, x in ipairs(f) do c[#c + 1] = x end
+      card(out, "MAT2", c)
+    end
+    card(out, "PSHELL", { I(pid), I(mid), R(h), I(mid + 1), R(1), I(mid + 2), R(1) })
+  end
+  local f = { I(eid + 1), I(pid) }
+  for _, nd in ipairs(t.nodes) do f[#f + 1] = I(grid_of(m, nd)) end
+  card(out, #t.nodes == 4 and "CQUAD4" or "CTRIA3", f)
+  return eid + 1
+end
+
+-- Nastran's COUPMASS for the written deck: ttail's beams have a consistent
+-- (coupled) mass, shells either; a lumped shell needs -1, which a beam
+-- with mass cannot take.
+local function coupmass(d)
+  local lumped, coupled, massive
+  for _, def in ipairs(d) do
+    local t = def.args[1]
+    if def.kind == "shell" then
+      if t.lumped then lumped = true else coupled = true end
+    elseif def.kind == "beam" and (t.mass or 0) > 0 then
+      massive = true
+    end
+  end
+  if lumped and (coupled or massive) then
+    error("m:write_bdf: lumped-mass shells beside consistent-mass shells or beams with mass cannot be written "
+      .. "(Nastran's COUPMASS is one for the deck)", 3)
+  end
+  return lumped and -1 or 1
+end
+
 local function write_parts(out, m, d, eid)
-  local clamped = false
-  for _, kind in ipairs { "mass", "spring", "scalar", "link", "clamp" } do
+  local clamped, props = false, {}
+  -- the nodes that move rigidly with another
+  out.slaves = {}
+  for _, def in ipairs(d) do
+    if def.kind == "link" then
+      local a = def.args
+      out.slaves[m:node(a.n == 1 and a[1][2] or a[2]).name] = true
+    end
+  end
+  for _, def in ipairs(d) do
+    if def.kind == "shell" then eid = write_shell(out, m, def.args, eid, props) end
+  end
+  for _, kind in ipairs { "mass", "spring", "scalar", "link", "rbe3", "clamp" } do
     for _, def in ipairs(d) do
       if def.kind == kind then
         eid = PARTS[kind](out, m, def.args, eid)
@@ -1616,6 +1973,10 @@ end
 local function write_surfaces(out, m, d)
   local beams = {}
   for _, b in ipairs(m:beams()) do beams[b.name] = b end
+  local plates = {}
+  for _, def in ipairs(d) do
+    if def.kind == "plate_spline" then plates[def.args[1][1]] = { table.unpack(def.args[1], 2) } end
+  end
   -- a chain's set is the nodes of its beams
   for _, def in ipairs(d) do
     if def.kind == "chain" then
@@ -1651,7 +2012,13 @@ local function write_surfaces(out, m, d)
         -- a comment to Nastran, the surface's incidence pivot to ttail
         out[#out + 1] = ("$TTAIL PIVOT*,%s,%s,%s,%s"):format(I(eid), R(t.pivot[1]), R(t.pivot[2]), R(t.pivot[3]))
       end
-      if t.structure then
+      if t.structure and plates[t.structure] then
+        -- an infinite plate spline (m:plate_spline): SPLINE1 over its grids
+        local set = { I(eid) }
+        for _, nm in ipairs(plates[t.structure]) do set[#set + 1] = I(grid_of(m, nm)) end
+        card(out, "SPLINE1", { I(eid), I(eid), I(eid), I(eid + nbox - 1), I(eid), R(0) })
+        card(out, "SET1", set)
+      elseif t.structure then
         local b = beams[t.structure]
         local set = { I(eid) }
         if b then
@@ -1693,13 +2060,9 @@ function B.write(m, path, opts)
   U.path("m:write_bdf", path, 2)
   if opts ~= nil and type(opts) ~= "table" then error("m:write_bdf: OPTS must be a table", 2) end
   local d = defs[m] or {}
-  for _, e in ipairs(d) do
-    if e.kind == "shell" then error("m:write_bdf: the model has shell elements, which the writer does not write yet", 2) end
-  end
   -- a plain copy: the caller's __pairs or __index do not run here
   local fo = conditions(m, opts and U.plain(opts))
-  -- ttail's beams have a consistent (Nastran's coupled) mass
-  local out = { "PARAM,COUPMASS,1" }
+  local out = { "PARAM,COUPMASS," .. coupmass(d) }
   for _, n in ipairs(m:nodes()) do
     card(out, "GRID", { I(n.index), "", R(n[1]), R(n[2]), R(n[3]) })
   end
@@ -1709,6 +2072,21 @@ function B.write(m, path, opts)
   local head = { "$ Nastran SOL 145 input written by ttail m:write_bdf", "SOL 145", "CEND",
     "TITLE = " .. m.name, "ECHO = NONE" }
   if clamped then head[#head + 1] = "SPC = 1" end
+  -- the deck parameters read (m:bdf_params): damping, KDAMP, VREF
+  local dp = dparams[m]
+  if dp then
+    if dp.kdamp ~= 1 then card(out, "PARAM", { "KDAMP", I(dp.kdamp) }) end
+    if dp.vref ~= 1 then card(out, "PARAM", { "VREF", R(dp.vref) }) end
+    for _, s in ipairs(dp.suport or {}) do card(out, "SUPORT", { I(grid_of(m, "g" .. s.grid)), I(s.component) }) end
+    local t = dp.tabdmp1
+    if t then
+      local f = { I(t.id), t.type, "", "", "", "", "", "" }
+      for i = 1, #t.f do f[#f + 1], f[#f + 2] = R(t.f[i]), R(t.v[i]) end
+      f[#f + 1] = "ENDT"
+      card(out, "TABDMP1", f)
+      head[#head + 1] = "SDAMP = " .. t.id
+    end
+  end
   for _, l in ipairs { "METHOD = 1", "FMETHOD = 1", "BEGIN BULK" } do head[#head + 1] = l end
   -- a full disk shows at the write or only at the close: check both
   local f, err = io.open(path, "w")
@@ -1863,6 +2241,9 @@ function B.compare_f06(m, path, r)
       if not r then error(F .. ": " .. tostring(e), 2) end
     end
     lines[#lines + 1] = ""
+    -- Nastran prints V / VREF: ttail's speeds are divided by it too
+    local vref = (dparams[m] or {}).vref or 1.0
+    if vref ~= 1 then lines[#lines + 1] = ("  speeds divided by PARAM VREF = %.6g, as Nastran prints them"):format(vref) end
     lines[#lines + 1] = ("  %5s %8s %12s %12s %9s %9s %9s %10s %10s %7s"):format("point", "k", "V Nastran", "V ttail",
       "diff %", "g Nastran", "g ttail", "f Nastran", "f ttail", "diff %")
     for p, b in ipairs(f06) do
@@ -1874,9 +2255,10 @@ function B.compare_f06(m, path, r)
           local row = { point = b.mode or p, k = b.k[j], V = b.V[j], g = b.g[j], f = b.f[j] }
           if byk then
             row.tV, row.tg, row.tf = along(c, "k", "V", b.k[j]), along(c, "k", "g", b.k[j]), along(c, "k", "f", b.k[j])
+            row.tV = row.tV and row.tV / vref
           else
-            local V = math.abs(b.V[j])
-            row.tV, row.tg, row.tf = V, along(c, "V", "g", V), along(c, "V", "f", V)
+            local V = math.abs(b.V[j]) * vref
+            row.tV, row.tg, row.tf = V / vref, along(c, "V", "g", V), along(c, "V", "f", V)
           end
           out.flutter[#out.flutter + 1] = row
           local function num(x, fmt) return x and fmt:format(x) or "-" end
@@ -1904,7 +2286,7 @@ function B.compare_f06(m, path, r)
     out.crossing = best
     lines[#lines + 1] = ""
     lines[#lines + 1] = ("  flutter: ttail %s; Nastran %s (g interpolated between its points)"):format(
-      r.speed and ("%.6g at %.5g Hz, mode %d"):format(r.speed, r.frequency, r.mode) or "none",
+      r.speed and ("%.6g at %.5g Hz, mode %d"):format(r.speed / ((dparams[m] or {}).vref or 1.0), r.frequency, r.mode) or "none",
       best and ("%.6g at %.5g Hz, point %d"):format(best.V, best.f, best.point or 0) or "none")
   end
   out.text = table.concat(lines, "\n")
@@ -1917,6 +2299,10 @@ return function(mod, methods, cards, set_defaults)
   mod.read_bdf = B.read
   mod.compare_f06 = B.compare_f06
   methods.write_bdf = B.write
+  methods.bdf_params = function(m)
+    local p = dparams[m]
+    return p and copy(p) or { vref = 1.0, kdamp = 1 }
+  end
   methods.flutter_defaults = function(m, i)
     local l = fdefaults[m]
     if not l then return nil end
@@ -1924,7 +2310,7 @@ return function(mod, methods, cards, set_defaults)
     if not l[i] then error(("m:flutter_defaults: %d is not 1 to %d"):format(i, #l), 2) end
     return copy(l[i]), #l
   end
-  for _, name in ipairs { "beam", "mass", "spring", "scalar", "link", "clamp", "chain", "surface", "shell" } do
+  for _, name in ipairs { "beam", "mass", "spring", "scalar", "link", "rbe3", "clamp", "chain", "plate_spline", "surface", "shell" } do
     wrap(methods, name)
   end
 end
