@@ -3,7 +3,7 @@
 # so work on one area never edits another's lists.
 #
 # Three libraries keep the layering honest. libttail.a is the engine
-# (src/core, structure, aero, tterms, flutter, uvlm, io) and is compiled
+# (src/core, structure, aero, model, tterms, flutter, uvlm, io) and is compiled
 # without the Lua, readline and curses headers, so an engine file that
 # includes one does not build. libttail_lua.a is the bindings (src/lua) and
 # the program (src/app) adds the REPL.
@@ -44,6 +44,7 @@ CLEANFILES = src/lua/embedded_lua.c
 include $(srcdir)/mk/core.am
 include $(srcdir)/mk/structure.am
 include $(srcdir)/mk/aero.am
+include $(srcdir)/mk/model.am
 include $(srcdir)/mk/tterms.am
 include $(srcdir)/mk/flutter.am
 include $(srcdir)/mk/uvlm.am

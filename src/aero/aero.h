@@ -19,8 +19,6 @@
 
 #include "structure/structure.h"
 
-struct tt_model;
-
 typedef struct tt_aero tt_aero;
 
 /* A trapezoidal lifting surface as the user defined it (CAERO1-like). Strips
@@ -213,6 +211,18 @@ int tt_aero_gaf_from_lu(const tt_boxes *b, const tt_boxmodes *bm, const tt_clu *
  * default in 4 MB but at least one per OpenMP thread. */
 int tt_aero_gaf_batch(int n, int nk, const tt_aero_opts *o);
 
+/* What the GAFs of a model read from it (the model area fills it,
+ * tt_model_aero_src): its surfaces, which keep the caches below, the
+ * structure they are splined to, the reference semi-chord of k, and the
+ * revisions that key the caches (revision: every edit; aero_revision:
+ * the edits that can change the aerodynamic geometry). */
+typedef struct tt_aero_src {
+    tt_aero *aero;
+    const struct tt_struct *st;
+    double bref;
+    unsigned long revision, aero_revision;
+} tt_aero_src;
+
 /* Generalised aerodynamic forces per unit dynamic pressure,
  * force = q Q(k) xi, for the first nmodes modes at each reduced frequency
  * k[i] = omega bref / V (Q[i] is nmodes x nmodes, allocated by the callee).
@@ -220,9 +230,9 @@ int tt_aero_gaf_batch(int n, int nk, const tt_aero_opts *o);
  * the AIC assembled for batches of k (tt_aero_gaf_batch) and factored per k
  * (standard DLM, opts->quartic for the quartic scheme; never inverted),
  * progress per k through opts->progress; results
- * are cached per model revision, modes (a hash of omega and phi), nmodes,
+ * are cached per revision, modes (a hash of omega and phi), nmodes,
  * Mach, toggles (floor, ysym, scheme), incidences, aoa and k. */
-int tt_aero_gaf(const struct tt_model *m, const struct tt_modes *md, int nmodes,
+int tt_aero_gaf(const tt_aero_src *m, const struct tt_modes *md, int nmodes,
                 const double *k, int nk, const tt_aero_opts *opts, tt_cmat **Q, tt_err *err);
 /* tt_aero_gaf keeps the LU factors of A(k) per model aero_revision (the
  * geometry: an edit of the structure alone keeps them), Mach, toggles,
@@ -233,9 +243,9 @@ void tt_aero_lu_cache_stats(const tt_aero *a, int *held, unsigned long *hits, un
 /* The LU factors of A(kdim) (tt_dlm_ajj, solve with op 'N') of boxes b,
  * which are those of the model's surfaces for the box options of o,
  * taken from or kept with the factors above: *lu is borrowed, valid until
- * the next call that computes aerodynamics on m; when the cache cannot
+ * the next call that computes aerodynamics on m's surfaces; when the cache cannot
  * keep them, *own = *lu is the caller's to free. */
-int tt_aero_lu_kept(const struct tt_model *m, const tt_boxes *b, double kdim, const tt_aero_opts *o,
+int tt_aero_lu_kept(const tt_aero_src *m, const tt_boxes *b, double kdim, const tt_aero_opts *o,
                     const tt_clu **lu, tt_clu **own, tt_err *err);
 
 #endif

@@ -5,7 +5,6 @@
 #include <stdlib.h>
 #include <string.h>
 #include "aero_priv.h"
-#include "core/model.h"
 #ifdef _OPENMP
 #include <omp.h>
 #endif
@@ -186,7 +185,7 @@ void tt_aero_lu_cache_stats(const tt_aero *a, int *held, unsigned long *hits, un
     *misses = c ? c->lu_misses : 0;
 }
 
-int tt_aero_lu_kept(const struct tt_model *m, const tt_boxes *b, double kdim, const tt_aero_opts *o,
+int tt_aero_lu_kept(const tt_aero_src *m, const tt_boxes *b, double kdim, const tt_aero_opts *o,
                     const tt_clu **lu, tt_clu **own, tt_err *err)
 {
     *lu = NULL;
@@ -482,7 +481,7 @@ static void keep_factors(tt_aero *a, gaf_ws *w, int i, int n, const gaf_entry *k
  * factors of A(k) where the geometry has them, else AICs assembled a batch
  * at a time (only the rows H for mirror-symmetric boxes), each factored
  * once, solved for the modes and its factors kept. */
-static int gaf_solve(const tt_model *m, const tt_boxes *b, const tt_boxmodes *bm, const double *k,
+static int gaf_solve(const tt_aero_src *m, const tt_boxes *b, const tt_boxmodes *bm, const double *k,
                      const int *idx, int nu, const tt_aero_opts *opts, unsigned long long mh,
                      tt_cmat **Q, tt_err *err)
 {
@@ -533,7 +532,7 @@ done:
     return rc;
 }
 
-int tt_aero_gaf(const struct tt_model *m, const struct tt_modes *md, int nmodes,
+int tt_aero_gaf(const tt_aero_src *m, const struct tt_modes *md, int nmodes,
                 const double *k, int nk, const tt_aero_opts *opts, tt_cmat **Q, tt_err *err)
 {
     for (int i = 0; i < nk; i++) Q[i] = NULL;

@@ -10,7 +10,7 @@
 #include "l_flutter.h"
 #include "core/qtab.h"
 #include "aero/aero.h"
-#include "core/model.h"
+#include "model/model.h"
 #include "structure/structure.h"
 #include "uvlm/uvlm_model.h"
 
@@ -590,7 +590,7 @@ int tt_l_gaf_dlm(lua_State *L)
     if (tt_modes_compute(m->st, nmodes, &md, &err)) return tt_l_fail(L, func, &err);
     tt_l_progress ps;
     o.progress = tt_l_progress_start(&ps, func, 1);
-    int rc = tt_aero_gaf(m, md, nmodes, k, nk, &o, Q, &err);
+    int rc = tt_model_gaf(m, md, nmodes, k, nk, &o, Q, &err);
     tt_l_progress_end(&ps);
     tt_modes_free(md);
     if (rc) return tt_l_fail(L, func, &err);

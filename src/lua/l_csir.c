@@ -10,7 +10,7 @@
 #include "lbind.h"
 #include "lutil.h"
 #include "l_flutter.h"
-#include "core/model.h"
+#include "model/model.h"
 #include "structure/structure.h"
 #include "aero/aero.h"
 #include "tterms/tterms.h"

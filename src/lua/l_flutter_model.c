@@ -11,7 +11,7 @@
 #include <lauxlib.h>
 #include "lbind.h"
 #include "lutil.h"
-#include "core/model.h"
+#include "model/model.h"
 #include "structure/structure.h"
 #include "aero/aero.h"
 #include "flutter/flutter.h"
@@ -280,7 +280,7 @@ static const tt_qtab *gaf_table(lua_State *L, tt_model *m, const tt_modes *md, c
         rc = tt_tterms_gaf(m, md, n, a->fa.kref, nk, &a->ao, &a->tto, Q, &err);
     } else {
         a->geo.progress = bar;
-        rc = tt_aero_gaf(m, md, n, a->fa.kref, nk, &a->geo, Q, &err);
+        rc = tt_model_gaf(m, md, n, a->fa.kref, nk, &a->geo, Q, &err);
     }
     tt_l_progress_end(&ps);
     if (!rc) *tab = tt_qtab_alloc(n, nk, a->fa.kref, Q, a->fa.interp, &err);

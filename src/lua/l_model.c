@@ -9,7 +9,7 @@
 #include "lutil.h"
 #include "structure/structure.h"
 #include "aero/aero.h"
-#include "core/model.h"
+#include "model/model.h"
 
 typedef struct { tt_model *m; } model_ud;
 

@@ -8,7 +8,7 @@
 #include <lauxlib.h>
 #include "lbind.h"
 #include "lutil.h"
-#include "core/model.h"
+#include "model/model.h"
 #include "structure/structure.h"
 
 #define TT_MODES_MT "ttail.modes"

@@ -6,7 +6,7 @@
 #define TT_LBIND_H
 
 #include <lua.h>
-#include "core/model.h"
+#include "model/model.h"
 
 int luaopen_ttail(lua_State *L);
 /* require("ttail.curses"): the explorer's screen (l_curses.c), preloaded by

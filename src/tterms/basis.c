@@ -6,7 +6,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include "core/vec3.h"
-#include "core/model.h"
+#include "model/model.h"
 #include "tterms_priv.h"
 
 #define DEG (3.14159265358979323846 / 180)

@@ -12,15 +12,15 @@
  * Kutta-Joukowski loads, 4.3-4.4); the quadratic-mode term is in the basis. Here: Q(angles, toggles) is a sum
  * of cached coefficient matrices.
  *
- * The cache (one per model, in m->tterms) holds bases keyed by revision,
- * modes, nmodes, Mach, floor and scheme, and under each basis the
+ * The cache (one per model, in its slot "tterms") holds bases keyed by
+ * revision, modes, nmodes, Mach, floor and scheme, and under each basis the
  * coefficients per k and method; an edit (a new revision) drops them all. */
 #include <complex.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
 #include "core/vec3.h"
-#include "core/model.h"
+#include "model/model.h"
 #include "tterms_priv.h"
 
 #define MAX_BASES 4
@@ -81,7 +81,7 @@ static void cache_free(void *data)
  * there is none and it cannot be made. */
 static tcache *cache_of(const tt_model *m)
 {
-    tt_model_slot *slot = m->tterms;
+    tt_model_slot *slot = tt_model_slot_of(m, "tterms");
     if (!slot) return NULL;
     if (!slot->data) {
         if (!(slot->data = calloc(1, sizeof(tcache)))) return NULL;
@@ -140,7 +140,7 @@ static void coef_add(basis_entry *e, double k, int method, tt_coef *cf)
 void tt_tterms_cache_stats(const struct tt_model *m, tt_tterms_stats *s)
 {
     memset(s, 0, sizeof *s);
-    tcache *c = m->tterms ? cache_of(m) : NULL;
+    tcache *c = cache_of(m);
     if (!c) return;
     s->bases = c->nb;
     for (int i = 0; i < c->nb; i++) s->coefs += c->e[i]->nc;
@@ -274,8 +274,8 @@ static int gaf_cached(const tt_model *m, const tt_modes *md, int nm, const doubl
             tt_clu *own;
             TT_CHECK_INTERRUPT(err);
             /* the DLM's factors depend on the geometry alone: kept across
-             * an edit of the structure (tt_aero_lu_kept) */
-            if (tt_aero_lu_kept(m, e->b->boxes, k[i] / m->bref, o, &lu, &own, err)) return err->code;
+             * an edit of the structure (tt_model_lu_kept) */
+            if (tt_model_lu_kept(m, e->b->boxes, k[i] / m->bref, o, &lu, &own, err)) return err->code;
             int rc = tt_tterms_coef(e->b, k[i] / m->bref, o, t->method, lu, &nc, err);
             tt_clu_free(own);
             if (rc) return rc;

@@ -2,7 +2,7 @@
  * DLM: the "AiM" supplementary terms (ttail-methods(7) 4.2) and the CSIR
  * enhanced DLM (ttail-methods(7) 4.3, 4.4). Both are reconstructions (the original
  * papers were not available); tterms.c lists which terms each includes.
- * Both reduce exactly to the DLM (tt_aero_gaf) when the steady load is
+ * Both reduce exactly to the DLM (tt_model_gaf) when the steady load is
  * zero. Owner: the csir area (tterms.c, field.c, basis.c, coef.c, l_csir.c). */
 #ifndef TT_CSIR_H
 #define TT_CSIR_H
@@ -35,10 +35,10 @@ void tt_tterms_opts_init(tt_tterms_opts *o);
 
 /* Q(k) = Q_DLM(k) + T-tail terms, per unit dynamic pressure, for the first
  * nmodes modes at k[i] = omega bref / V (Q[i] nmodes x nmodes, allocated
- * here): tt_aero_gaf's signature plus the method and toggles in t. The
+ * here): tt_model_gaf's signature plus the method and toggles in t. The
  * steady load is the linearised VLM at o's incidences and aoa; Q_DLM and
  * the terms use the boxes without incidence and aoa (small-angle frame), so
- * Q_DLM is tt_aero_gaf at zero incidence. o->ysym (half models) is refused.
+ * Q_DLM is tt_model_gaf at zero incidence. o->ysym (half models) is refused.
  * Q is a polynomial of degree 2 in the angles (ttail-methods(7) 4.7): the
  * model keeps its coefficients per modes, Mach, floor, scheme, method and
  * k until the next edit, so a new incidence, aoa or toggle is a sum of

@@ -88,7 +88,7 @@ typedef struct tt_coef {
     double complex *grp;        /* [((g (na+1) + a) (na+1) + b) nm nm] */
 } tt_coef;
 
-/* lu: the factors of the DLM's A(kd) on the basis's boxes (tt_aero_lu_kept),
+/* lu: the factors of the DLM's A(kd) on the basis's boxes (tt_model_lu_kept),
  * or NULL to assemble and factor A here. */
 int tt_tterms_coef(const tt_basis *b, double kd, const tt_aero_opts *o, int method, const tt_clu *lu,
                    tt_coef **out, tt_err *err);

@@ -6,7 +6,7 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
-#include "core/model.h"
+#include "model/model.h"
 #include "uvlm.h"
 #include "uvlm_model.h"
 
@@ -135,7 +135,8 @@ static tt_uvlm_geo *geo_copy(const tt_uvlm_geo *G)
  * dropped: its modes are gone). */
 static cache_entry *cache_find(tt_model *m, const cache_key *key, tt_uvlm_geo **donor)
 {
-    uvlm_cache *c = m->uvlm->data;
+    tt_model_slot *slot = tt_model_slot_of(m, "uvlm");
+    uvlm_cache *c = slot ? slot->data : NULL;
     *donor = NULL;
     if (!c) return NULL;
     for (int i = c->n - 1; i >= 0; i--)
@@ -171,11 +172,13 @@ static int cache_add(tt_model *m, cache_key *key, tt_uvlm_model *um, const tt_uv
 {
     double bytes = geo_bytes(um->lat, um->md->n);
     if (bytes > o->cache_bytes) return 0;
-    if (!m->uvlm->data) {
-        if (!(m->uvlm->data = calloc(1, sizeof(uvlm_cache)))) return 0;
-        m->uvlm->free = cache_free;
+    tt_model_slot *slot = tt_model_slot_of(m, "uvlm");
+    if (!slot) return 0;
+    if (!slot->data) {
+        if (!(slot->data = calloc(1, sizeof(uvlm_cache)))) return 0;
+        slot->free = cache_free;
     }
-    uvlm_cache *c = m->uvlm->data;
+    uvlm_cache *c = slot->data;
     double total = bytes;
     for (int i = 0; i < c->n; i++) total += c->e[i].bytes;
     while (c->n > 0 && (c->n == CACHE_MAX || total > o->cache_bytes)) {
@@ -194,7 +197,8 @@ static int cache_add(tt_model *m, cache_key *key, tt_uvlm_model *um, const tt_uv
 
 void tt_uvlm_cache_stats(const tt_model *m, int *entries, unsigned long *geo_reused)
 {
-    const uvlm_cache *c = m->uvlm ? m->uvlm->data : NULL;
+    const tt_model_slot *slot = tt_model_slot_of(m, "uvlm");
+    const uvlm_cache *c = slot ? slot->data : NULL;
     *entries = c ? c->n : 0;
     *geo_reused = c ? c->geo_reused : 0;
 }

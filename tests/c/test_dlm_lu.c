@@ -10,7 +10,7 @@
 #ifdef _OPENMP
 #include <omp.h>
 #endif
-#include "core/model.h"
+#include "model/model.h"
 #include "aero/aero.h"
 #include "structure/structure.h"
 #include "tap.h"
@@ -202,7 +202,7 @@ static void gaf_progress(void)
     o.progress = (tt_progress){ progress, NULL };
     double k[5] = { 0, 0.1, 0.2, 0.5, 1 };
     tt_cmat *Q[5];
-    int rc = tt_aero_gaf(m, md, 2, k, 5, &o, Q, &err);
+    int rc = tt_model_gaf(m, md, 2, k, 5, &o, Q, &err);
     tap_ok(rc == TT_OK && calls == 6 && last_done == 5 && last_total == 5 && !bad_stage,
            "progress: stage GAFs, 0 then one step per k (%d calls, %d of %d)", calls, last_done, last_total);
     /* one k at a time gives the same GAFs (a fresh model revision: no cache) */
@@ -210,7 +210,7 @@ static void gaf_progress(void)
     tt_model_touch(m);
     for (int i = 0; i < 5 && rc == TT_OK; i++) {
         tt_cmat *Qi;
-        tt_aero_gaf(m, md, 2, &k[i], 1, &o, &Qi, &err);
+        tt_model_gaf(m, md, 2, &k[i], 1, &o, &Qi, &err);
         same &= maxdiff(Qi, Q[i], NULL) == 0;
         tt_cmat_free(Qi);
     }
@@ -238,7 +238,7 @@ static void gaf_progress(void)
     o.batch_bytes = 1;   /* one AIC at a time */
     tt_model_touch(m);
     tt_cmat *Q1[5];
-    tt_aero_gaf(m, md, 2, k, 5, &o, Q1, &err);
+    tt_model_gaf(m, md, 2, k, 5, &o, Q1, &err);
     same = 1;
     for (int i = 0; i < 5; i++) { same &= maxdiff(Q1[i], Q[i], NULL) == 0; tt_cmat_free(Q1[i]); }
     tap_ok(same && tt_aero_gaf_batch(1000, 12, &o) == 1, "batches of one AIC: the same GAFs");

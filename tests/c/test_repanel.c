@@ -6,7 +6,7 @@
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
-#include "core/model.h"
+#include "model/model.h"
 #include "aero/aero.h"
 #include "structure/structure.h"
 #include "tap.h"

@@ -1,14 +1,17 @@
 /* A ttail model: a structure (beams, masses, clamps), lifting surfaces
  * splined to it, and the caches derived from them. Each part is owned by
- * its engine module; this struct only ties them together. */
+ * its engine module; this struct only ties them together.
+ * Owner: the model area (src/model), above structure and aero, whose
+ * objects it holds, and below every area that computes on a whole model
+ * (tterms, uvlm). */
 #ifndef TT_MODEL_H
 #define TT_MODEL_H
 
 #include <stddef.h>
 #include "core/error.h"
+#include "aero/aero.h"
 
-struct tt_struct;   /* structure.h */
-struct tt_aero;     /* aero.h */
+struct tt_model_slots;   /* the cache registry, private to model.c */
 
 /* A cache an engine area keeps with the model: its data and the function
  * that frees it (tt_model_free calls it). The owner keys its entries by
@@ -28,10 +31,10 @@ typedef struct tt_model {
     unsigned long aero_revision; /* bumped by edits that can change the aerodynamic
                                     geometry; the caches of geometry alone (AICs,
                                     their factors) compare it instead */
-    /* Caches of engine areas, allocated with the model (so that an area can
-     * fill its slot through a const model): */
-    tt_model_slot *tterms;    /* the T-tail terms (src/tterms) */
-    tt_model_slot *uvlm;      /* the UVLM's geometric parts (src/uvlm/uvlm_couple.c) */
+    /* The caches of the areas above, one slot per key (tt_model_slot_of),
+     * in a table allocated with the model so that an area can fill its
+     * slot through a const model. */
+    struct tt_model_slots *slots;
     /* A repanelled copy (tt_model_repanel) shares its original's structure:
      * st_owner is the original, which lists its copies (copies, linked by
      * next_copy) and lives on, released, until the last of them is freed;
@@ -55,5 +58,21 @@ void tt_model_touch_structure(tt_model *m);
  * ttail-methods(7) 6.12). Freed with tt_model_free, in any order with m;
  * an edit of either (tt_model_touch) drops the caches of both. */
 int tt_model_repanel(tt_model *m, double fchord, double fspan, tt_model **out, tt_err *err);
+
+/* The cache slot of m named key (an area names its own: "tterms",
+ * "uvlm"), empty ({NULL, NULL}) until its owner fills it; NULL when the
+ * table is full (TT_MODEL_SLOTS keys), which the owner treats as having no
+ * cache. A repanelled copy has slots of its own. */
+#define TT_MODEL_SLOTS 8
+tt_model_slot *tt_model_slot_of(const tt_model *m, const char *key);
+
+/* The parts of m the GAFs of the DLM read (aero.h): its surfaces, which
+ * keep the GAF and A(k) caches, its structure, bref and revisions. */
+tt_aero_src tt_model_aero_src(const tt_model *m);
+/* tt_aero_gaf and tt_aero_lu_kept (aero.h) on the parts of m. */
+int tt_model_gaf(const tt_model *m, const struct tt_modes *md, int nmodes,
+                 const double *k, int nk, const tt_aero_opts *opts, tt_cmat **Q, tt_err *err);
+int tt_model_lu_kept(const tt_model *m, const tt_boxes *b, double kdim, const tt_aero_opts *o,
+                     const tt_clu **lu, tt_clu **own, tt_err *err);
 
 #endif

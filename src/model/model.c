@@ -3,7 +3,32 @@
 #include <string.h>
 #include "model.h"
 #include "structure/structure.h"
-#include "aero/aero.h"
+
+/* The registry of the areas' caches: a slot per key, claimed on first use. */
+struct tt_model_slots {
+    int n;
+    const char *key[TT_MODEL_SLOTS];   /* string literals of the owners */
+    tt_model_slot slot[TT_MODEL_SLOTS];
+};
+
+static void slots_free(struct tt_model_slots *t)
+{
+    if (!t) return;
+    for (int i = 0; i < t->n; i++)
+        if (t->slot[i].free) t->slot[i].free(t->slot[i].data);
+    free(t);
+}
+
+tt_model_slot *tt_model_slot_of(const tt_model *m, const char *key)
+{
+    struct tt_model_slots *t = m->slots;
+    if (!t) return NULL;
+    for (int i = 0; i < t->n; i++)
+        if (!strcmp(t->key[i], key)) return &t->slot[i];
+    if (t->n == TT_MODEL_SLOTS) return NULL;
+    t->key[t->n] = key;
+    return &t->slot[t->n++];
+}
 
 tt_model *tt_model_alloc(const char *name, double bref)
 {
@@ -13,9 +38,8 @@ tt_model *tt_model_alloc(const char *name, double bref)
     m->bref = bref;
     m->st = tt_struct_alloc();
     m->aero = tt_aero_alloc();
-    m->tterms = calloc(1, sizeof *m->tterms);
-    m->uvlm = calloc(1, sizeof *m->uvlm);
-    if (!m->st || !m->aero || !m->tterms || !m->uvlm) { tt_model_free(m); return NULL; }
+    m->slots = calloc(1, sizeof *m->slots);
+    if (!m->st || !m->aero || !m->slots) { tt_model_free(m); return NULL; }
     return m;
 }
 
@@ -29,11 +53,7 @@ void tt_model_free(tt_model *m)
         for (tt_model **p = &owner->copies; *p; p = &(*p)->next_copy)
             if (*p == m) { *p = m->next_copy; break; }
     tt_aero_free(m->aero);
-    tt_model_slot *slots[] = { m->tterms, m->uvlm };
-    for (int i = 0; i < 2; i++) {
-        if (slots[i] && slots[i]->free) slots[i]->free(slots[i]->data);
-        free(slots[i]);
-    }
+    slots_free(m->slots);
     free(m);
     if (owner && !owner->copies && owner->released) {
         owner->released = 0;
@@ -66,9 +86,8 @@ int tt_model_repanel(tt_model *m, double fchord, double fspan, tt_model **out, t
     if (!c) return TT_ERR(err, TT_ENOMEM, "out of memory");
     snprintf(c->name, sizeof c->name, "%s", m->name);
     c->bref = m->bref;
-    c->tterms = calloc(1, sizeof *c->tterms);
-    c->uvlm = calloc(1, sizeof *c->uvlm);
-    int rc = (!c->tterms || !c->uvlm) ? TT_ERR(err, TT_ENOMEM, "out of memory")
+    c->slots = calloc(1, sizeof *c->slots);
+    int rc = !c->slots ? TT_ERR(err, TT_ENOMEM, "out of memory")
                                      : tt_aero_repanel(m->aero, fchord, fspan, &c->aero, err);
     if (rc) {
         tt_model_free(c);     /* no owner yet: frees its NULL structure only */
@@ -82,4 +101,23 @@ int tt_model_repanel(tt_model *m, double fchord, double fspan, tt_model **out, t
     owner->copies = c;
     *out = c;
     return TT_OK;
+}
+
+tt_aero_src tt_model_aero_src(const tt_model *m)
+{
+    return (tt_aero_src){ m->aero, m->st, m->bref, m->revision, m->aero_revision };
+}
+
+int tt_model_gaf(const tt_model *m, const struct tt_modes *md, int nmodes,
+                 const double *k, int nk, const tt_aero_opts *opts, tt_cmat **Q, tt_err *err)
+{
+    tt_aero_src s = tt_model_aero_src(m);
+    return tt_aero_gaf(&s, md, nmodes, k, nk, opts, Q, err);
+}
+
+int tt_model_lu_kept(const tt_model *m, const tt_boxes *b, double kdim, const tt_aero_opts *o,
+                     const tt_clu **lu, tt_clu **own, tt_err *err)
+{
+    tt_aero_src s = tt_model_aero_src(m);
+    return tt_aero_lu_kept(&s, b, kdim, o, lu, own, err);
 }
