@@ -337,22 +337,27 @@ int tt_flutter_solve(const tt_flutter_sys *sys, const tt_flutter_opts *o,
     if (check_square(sys->K, n, "K", err) || check_square(sys->C, n, "C", err)
         || check_square(sys->KI, n, "structural damping", err))
         return err->code;
-    if (!(sys->rho > 0)) return TT_ERR(err, TT_EINVAL, "option 'rho' must be positive (got %g)", sys->rho);
-    if (!(sys->bref > 0)) return TT_ERR(err, TT_EINVAL, "option 'bref' must be positive (got %g)", sys->bref);
-    if (!sys->tab && !sys->fn) return TT_ERR(err, TT_EINVAL, "option 'Q' is required");
+    /* neutral words: the binding checks its options first and names them */
+    if (!(sys->rho > 0)) return TT_ERR(err, TT_EINVAL, "the air density must be positive (got %g)", sys->rho);
+    if (!(sys->bref > 0))
+        return TT_ERR(err, TT_EINVAL, "the reference semi-chord must be positive (got %g)", sys->bref);
+    if (!sys->tab && !sys->fn)
+        return TT_ERR(err, TT_EINVAL, "the aerodynamic forces Q(k) are required (a table or a function)");
     if (sys->tab && sys->tab->n != n)
         return TT_ERR(err, TT_EINVAL, "Q is %dx%d, expected %dx%d", sys->tab->n, sys->tab->n, n, n);
     if (o->solver < TT_SOLVER_PK || o->solver > TT_SOLVER_G)
         return TT_ERR(err, TT_EINVAL, "unknown solver %d", o->solver);
     int ksw = tt_flutter_solver_is_ksweep(o->solver);
-    if (!ksw && o->nV < 1) return TT_ERR(err, TT_EINVAL, "option 'V': empty speed list");
+    if (!ksw && o->nV < 1) return TT_ERR(err, TT_EINVAL, "the speed list is empty");
     for (int i = 0; i < o->nV; i++) {
         if (!(o->V[i] > 0) || !isfinite(o->V[i]))
-            return TT_ERR(err, TT_EINVAL, "option 'V': speed %d is %g (speeds must be positive)", i + 1, o->V[i]);
+            return TT_ERR(err, TT_EINVAL, "speed %d is %g: speeds must be positive", i + 1, o->V[i]);
         if (i > 0 && !(o->V[i] > o->V[i - 1]))
-            return TT_ERR(err, TT_EINVAL, "option 'V': speeds must be increasing (%g after %g)", o->V[i], o->V[i - 1]);
+            return TT_ERR(err, TT_EINVAL, "the speeds must be increasing (%g after %g)", o->V[i],
+                          o->V[i - 1]);
     }
-    if (ksw && o->nksweep < 2) return TT_ERR(err, TT_EINVAL, "option 'nk': at least 2 reduced frequencies");
+    if (ksw && o->nksweep < 2)
+        return TT_ERR(err, TT_EINVAL, "the k sweep needs at least 2 reduced frequencies");
     if (ksw && !sys->tab && !(o->khi > o->klo && o->klo >= 0))
         return TT_ERR(err, TT_EINVAL, "K and KE with a Q function need a reduced-frequency range (kref)");
 
