@@ -400,7 +400,8 @@ static int senders_build(const tt_boxes *b, const tt_aero_opts *o, senders *s, t
  * Biot-Savart, trailing legs to +infinity along x) times dx/2
  * (ttail-methods(7) 3.3). Only the y and z components of the velocity enter. Contributions
  * of a segment closer than 1e-5 to the point are dropped, as in PanelAero.
- * Branch-free over the senders so that it vectorises. */
+ * Branch-free over the senders so that it vectorises: a second Biot-Savart
+ * kernel beside core/biot.h, whose header says why. */
 TT_CLONES static void vlm_row(const senders *s, const double p[3], const double n[3], double *d0)
 {
     const double cut2 = 1e-10, f4 = 1 / (4 * M_PI);

@@ -1,6 +1,16 @@
-/* The Biot-Savart law of a straight vortex segment: the one kernel of the
- * vortex lattices (UVLM rings and wakes, the steady horseshoes of the
- * T-tail terms). */
+/* The Biot-Savart law of a straight vortex segment: the kernel of the
+ * vortex lattices of the UVLM (rings and wakes) and of the steady
+ * horseshoes of the T-tail terms.
+ *
+ * The one other Biot-Savart kernel is the steady VLM part D0 of the DLM
+ * (aero/dlm.c, vlm_row): a horseshoe (bound segment and two legs to
+ * infinity) in a branch-free loop over all senders that the compiler
+ * vectorises, with PanelAero's cut-off. It stays separate because the
+ * AIC assembly is the DLM's hot loop and the branches here would stop its
+ * vectorisation, and because its results differ from this kernel's in the
+ * last digits (measured: the DLM's flutter speed at -3 deg moves from
+ * 194.86033746023898 to 194.86033746023219 m/s), which would break the
+ * bit-identity of every DLM result. */
 #ifndef TT_BIOT_H
 #define TT_BIOT_H
 

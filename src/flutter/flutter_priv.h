@@ -1,6 +1,6 @@
 /* Internals shared by the flutter solver files (not a contract). */
-#ifndef TT_FLUTTER_INT_H
-#define TT_FLUTTER_INT_H
+#ifndef TT_FLUTTER_PRIV_H
+#define TT_FLUTTER_PRIV_H
 
 #include "flutter.h"
 

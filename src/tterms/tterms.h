@@ -3,9 +3,9 @@
  * enhanced DLM (ttail-methods(7) 4.3, 4.4). Both are reconstructions (the original
  * papers were not available); tterms.c lists which terms each includes.
  * Both reduce exactly to the DLM (tt_model_gaf) when the steady load is
- * zero. Owner: the csir area (tterms.c, field.c, basis.c, coef.c, l_csir.c). */
-#ifndef TT_CSIR_H
-#define TT_CSIR_H
+ * zero. Owner: the tterms area (tterms.c, field.c, basis.c, coef.c). */
+#ifndef TT_TTERMS_H
+#define TT_TTERMS_H
 
 #include "aero/aero.h"
 #include "core/progress.h"

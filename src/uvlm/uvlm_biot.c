@@ -4,7 +4,7 @@
 #include <stdlib.h>
 #include "core/biot.h"
 #include "core/vec3.h"
-#include "uvlm.h"
+#include "uvlm_priv.h"
 
 static void polygon_real(const double (*q)[3], int nq, const double p[3], double core, double u[3])
 {

@@ -7,7 +7,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include "model/model.h"
-#include "uvlm.h"
+#include "uvlm_priv.h"
 #include "uvlm_model.h"
 
 /* ---- the per-model cache of geometric parts ---- */

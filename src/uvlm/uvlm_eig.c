@@ -9,7 +9,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include "uvlm.h"
+#include "uvlm_priv.h"
 #include "flutter/flutter.h"
 #ifdef _OPENMP
 #include <omp.h>

@@ -7,7 +7,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include "core/vec3.h"
-#include "uvlm.h"
+#include "uvlm_priv.h"
 
 void tt_uvlm_opts_init(tt_uvlm_opts *o)
 {

@@ -21,7 +21,7 @@
 #include <string.h>
 #include "core/biot.h"
 #include "core/vec3.h"
-#include "uvlm.h"
+#include "uvlm_priv.h"
 #ifdef _OPENMP
 #include <omp.h>
 #else

@@ -1,5 +1,9 @@
 /* The UVLM of a whole ttail model (uvlm_couple.c): lattice, modes at the
- * lattice vertices and the linear model, built together. */
+ * lattice vertices and the linear model, built together and kept in the
+ * model's cache slot "uvlm". A second public header because it is the
+ * only part of the UVLM that needs a tt_model (model/model.h): uvlm.h works
+ * on a lattice alone, as the time march (uvlm_sim.h) and the C tests use
+ * it, and does not pull in the model. */
 #ifndef TT_UVLM_MODEL_H
 #define TT_UVLM_MODEL_H
 

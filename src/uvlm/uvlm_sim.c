@@ -11,6 +11,7 @@
 #include <string.h>
 #include "core/biot.h"
 #include "core/vec3.h"
+#include "uvlm_priv.h"
 #include "uvlm_sim.h"
 
 void tt_uvlm_sim_opts_init(tt_uvlm_sim_opts *o)

@@ -7,7 +7,7 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
-#include "uvlm.h"
+#include "uvlm_priv.h"
 
 /* Past modal coordinates xi(n-1) .. xi(n-mw+1) kept for the convected
  * wake's shape (none when it is frozen or the lattice unloaded). */

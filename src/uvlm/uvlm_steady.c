@@ -4,7 +4,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include "core/vec3.h"
-#include "uvlm.h"
+#include "uvlm_priv.h"
 
 /* Trailing-edge ring of global strip t. */
 int tt_uvlm_te_ring(const tt_uvlm_lattice *lat, int t)

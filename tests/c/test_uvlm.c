@@ -8,7 +8,7 @@
 #include <string.h>
 #include "core/biot.h"
 #include "flutter/flutter.h"
-#include "uvlm/uvlm.h"
+#include "uvlm/uvlm_priv.h"
 #include "tap.h"
 
 /* NEAR is relative to |want| with no floor (tap_near floors the scale at 1). */

@@ -10,7 +10,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include "uvlm/uvlm.h"
+#include "uvlm/uvlm_priv.h"
 #include "tap.h"
 
 static tt_surface surf(const char *name, const double a[3], const double b[3], double c0, double c1,
