@@ -24,6 +24,27 @@ static const double desm_b = 0.009054814793;
 /* 1 for x >= 0, 0 for x < 0, without a branch (vectorises) */
 static inline double step(double x) { return 0.5 * (1 + copysign(1.0, x)); }
 
+/* A receiver within this fraction of |x0| of the sending line's axis is on
+ * it (r1 = 0 included): the kernel's limit on the line, not 0/0. */
+static const double TT_DLM_ON_LINE = 1e-12;
+/* The steady VLM part D0: a segment nearer the point than 1e-5 m adds
+ * nothing, PanelAero's cut-off, so that its results are reproduced; the
+ * kernel compares squares (this, the literal: (1e-5)^2 rounds otherwise). */
+static const double TT_VLM_CUT2 = 1e-10;
+/* The spanwise integrals (ttail-methods(7) 3.6) take their planar form
+ * when the receiver's offset normal to the sending line's plane is at
+ * most this fraction of its half-span, and the series form of the arctangent
+ * for |rho| = |2 e zbar / den| at most TT_DLM_SERIES_RHO, and count the
+ * receiver as far from the plane for |1/rho| at most TT_DLM_FAR_RHO: the
+ * thresholds of Rodden, Taylor and McIntosh's refined DLM, where the
+ * closed forms lose their digits to cancellation. */
+static const double TT_DLM_PLANAR = 0.001;
+static const double TT_DLM_SERIES_RHO = 0.3;
+static const double TT_DLM_FAR_RHO = 0.1;
+/* Sending lines at one point whose dihedral cosines and sines agree to
+ * this (unit quantities: rounding only) are one and evaluated once. */
+static const double TT_DLM_SAME_DIHEDRAL = 1e-12;
+
 typedef struct fit {
     int n;
     int quartic;            /* powers 2^n (Desmarais) instead of n (Laschka) */
@@ -139,7 +160,7 @@ TT_CLONES static void kernel_geometry(const dpoints *dp, const double pr[3], dou
     #pragma omp simd
     for (int u = 0; u < dp->n; u++) {
         double x0 = xr - px[u], r1l = w->r1l[u];
-        double sp = step(1e-12 * fabs(x0) - r1l);   /* r1 <= 1e-12 |x0|, r1 = 0 included */
+        double sp = step(TT_DLM_ON_LINE * fabs(x0) - r1l);   /* r1 <= TT_DLM_ON_LINE |x0|, r1 = 0 too */
         double r1 = sp + (1 - sp) * r1l;
         double r1sq = sp + (1 - sp) * r1l * r1l;
         double R = sqrt(x0 * x0 + b2 * r1sq);
@@ -399,12 +420,12 @@ static int senders_build(const tt_boxes *b, const tt_aero_opts *o, senders *s, t
  * sender: the normalwash of a unit horseshoe (bound segment P1->P3 by
  * Biot-Savart, trailing legs to +infinity along x) times dx/2
  * (ttail-methods(7) 3.3). Only the y and z components of the velocity enter. Contributions
- * of a segment closer than 1e-5 to the point are dropped, as in PanelAero.
+ * of a segment closer than 1e-5 m (TT_VLM_CUT2) to the point are dropped, as in PanelAero.
  * Branch-free over the senders so that it vectorises: a second Biot-Savart
  * kernel beside core/biot.h, whose header says why. */
 TT_CLONES static void vlm_row(const senders *s, const double p[3], const double n[3], double *d0)
 {
-    const double cut2 = 1e-10, f4 = 1 / (4 * M_PI);
+    const double cut2 = TT_VLM_CUT2, f4 = 1 / (4 * M_PI);
     const double px = p[0], py = p[1], pz = p[2], ny = n[1], nz = n[2];
     const double *ax = s->ax, *ay = s->ay, *az = s->az, *bx = s->bx, *by = s->by, *bz = s->bz;
     const double *dx = s->dx;
@@ -480,7 +501,7 @@ int tt_vlm_d0(const tt_boxes *b, const tt_aero_opts *o, tt_mat *D0, tt_err *err)
     return TT_OK;
 }
 
-/* (1 - atan(rho)/rho) / rho^2 by its series, for |rho| <= 0.3 where the
+/* (1 - atan(rho)/rho) / rho^2 by its series, for |rho| <= TT_DLM_SERIES_RHO where the
  * closed form loses digits to cancellation. */
 static double atan_series(double rho)
 {
@@ -512,7 +533,7 @@ static span span_of(double yb, double zb, double e)
  * para_eval combines it with the kernel numerators of one box. */
 typedef struct pgeom {
     double yb, e, e2, y2, z2, den, L, F, alpha, yp, ym;
-    int planar, farz;       /* farz: |1/rho| <= 0.1 */
+    int planar, farz;       /* farz: |1/rho| <= TT_DLM_FAR_RHO */
 } pgeom;
 
 static void para_geom(double yb, double zb, double e, pgeom *p)
@@ -520,14 +541,14 @@ static void para_geom(double yb, double zb, double e, pgeom *p)
     span g = span_of(yb, zb, e);
     double e2 = g.e2, y2 = g.y2, z2 = g.z2, az = g.az, den = g.den;
     *p = (pgeom){ .yb = yb, .e = e, .e2 = e2, .y2 = y2, .z2 = z2, .den = den, .L = g.L };
-    p->planar = az / e <= 0.001;
+    p->planar = az / e <= TT_DLM_PLANAR;
     if (p->planar) {
         p->F = 2 * e / (y2 - e2);
         return;
     }
     double rho = 2 * e * az / den;
     int near = 0;
-    if (fabs(rho) <= 0.3) {
+    if (fabs(rho) <= TT_DLM_SERIES_RHO) {
         near = 1;
         p->alpha = 4 * e2 * e2 / (den * den) * atan_series(rho);
         p->F = 2 * e / den * (1 - p->alpha * z2 / e2);
@@ -536,7 +557,7 @@ static void para_geom(double yb, double zb, double e, pgeom *p)
     }
     p->yp = (yb + e) * (yb + e) + z2;
     p->ym = (yb - e) * (yb - e) + z2;
-    p->farz = fabs(1 / rho) <= 0.1;
+    p->farz = fabs(1 / rho) <= TT_DLM_FAR_RHO;
     if (!p->farz && !near) p->alpha = (1 - p->F * den / (2 * e)) * e2 / z2;
 }
 
@@ -583,7 +604,7 @@ static void quart_geom(double yb, double zb, double e, qgeom *p)
     span g = span_of(yb, zb, e);
     double e2 = g.e2, y2 = g.y2, z2 = g.z2, az = g.az, den = g.den;
     *p = (qgeom){ .yb = yb, .e = e, .e2 = e2, .y2 = y2, .z2 = z2, .L = g.L };
-    p->planar = az / e <= 0.001;
+    p->planar = az / e <= TT_DLM_PLANAR;
     double d1, d2;
     if (den > 0) { d1 = 1; d2 = 0; } else if (den == 0) { d1 = 0; d2 = 0.5; } else { d1 = 1; d2 = 1; }
     if (p->planar) {
@@ -591,7 +612,7 @@ static void quart_geom(double yb, double zb, double e, qgeom *p)
         return;
     }
     double rho = 2 * e * az / den, eps;
-    if (fabs(rho) <= 0.3) {
+    if (fabs(rho) <= TT_DLM_SERIES_RHO) {
         eps = 4 * e2 * e2 / (den * den) * atan_series(rho);
     } else {
         eps = e2 / z2 * (1 - atan(rho) / rho);
@@ -680,7 +701,8 @@ static int dpoints_merge(const senders *s, int npt, dpoints *d, cand *ord)
             int c = ord[i].c, m = c / npt, found = -1;
             for (size_t j = g; j < i && found < 0; j++) {
                 int u = d->id[ord[j].c];
-                if (fabs(d->cg[u] - s->cg[m]) < 1e-12 && fabs(d->sg[u] - s->sg[m]) < 1e-12) found = u;
+                if (fabs(d->cg[u] - s->cg[m]) < TT_DLM_SAME_DIHEDRAL && fabs(d->sg[u] - s->sg[m]) < TT_DLM_SAME_DIHEDRAL)
+                    found = u;
             }
             if (found >= 0) { d->id[c] = found; continue; }
             int u = d->n++;

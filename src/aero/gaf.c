@@ -45,6 +45,14 @@ struct tt_gaf_cache {
 /* Memory for the kept factors, the oldest dropped first. */
 #define GAF_LU_CACHE_BYTES (128.0 * 1024 * 1024)
 
+/* Boxes are mirror images in y = 0 when their points agree to this
+ * fraction of the model's size and their unit normals to this: a mesh
+ * built symmetric agrees to rounding (1e-16), a deliberately asymmetric
+ * one by far more. Areas agree to tol^2 TT_MIRROR_AREA, this fraction of
+ * the size squared (the literal 1 / TT_MIRROR_TOL, as the test was). */
+static const double TT_MIRROR_TOL = 1e-13;
+static const double TT_MIRROR_AREA = 1e13;
+
 static void lu_entry_free(lu_entry *e)
 {
     tt_clu_free(e->lu);
@@ -290,14 +298,14 @@ static int near3(const double a[3], const double b[3], double tol)
  * the doublet line's ends swapped. */
 static int mirrored(const tt_boxes *b, int i, int j, double tol)
 {
-    return near3(b->ctrl[i], b->ctrl[j], tol) && near3(b->normal[i], b->normal[j], 1e-13) &&
+    return near3(b->ctrl[i], b->ctrl[j], tol) && near3(b->normal[i], b->normal[j], TT_MIRROR_TOL) &&
            near3(b->P1[i], b->P3[j], tol) && near3(b->P3[i], b->P1[j], tol) &&
            near3(b->load[i], b->load[j], tol) && fabs(b->dx[i] - b->dx[j]) <= tol &&
-           fabs(b->area[i] - b->area[j]) <= tol * tol * 1e13;
+           fabs(b->area[i] - b->area[j]) <= tol * tol * TT_MIRROR_AREA;
 }
 
 /* The mirror partner of every box, or NULL when the boxes are not mirror
- * symmetric in y = 0 to 1e-13 of the model's size, or a box is its own
+ * symmetric in y = 0 to TT_MIRROR_TOL of the model's size, or a box is its own
  * mirror (a fin in the plane). A then commutes with the exchange of
  * partners and splits into two halves (ttail-methods(7) 3.8). */
 static int *mirror_partners(const tt_boxes *b, const tt_aero_opts *o)
@@ -307,7 +315,7 @@ static int *mirror_partners(const tt_boxes *b, const tt_aero_opts *o)
     double scale = 0;
     for (int j = 0; j < n; j++)
         for (int c = 0; c < 3; c++) scale = fmax(scale, fabs(b->ctrl[j][c]));
-    double tol = 1e-13 * (scale > 0 ? scale : 1);
+    double tol = TT_MIRROR_TOL * (scale > 0 ? scale : 1);
     int *sig = malloc((size_t)n * sizeof *sig);
     if (!sig) return NULL;
     for (int j = 0; j < n; j++) sig[j] = -1;

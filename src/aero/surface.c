@@ -8,6 +8,27 @@
 
 #define DEG (M_PI / 180.0)
 
+/* Span and chord fractions must start at 0 and end at 1 to this: the
+ * rounding of fractions a user or a deck computed. */
+static const double TT_SURF_FRAC_TOL = 1e-12;
+/* PanelAero's alignment rule applies to surfaces whose normals are within
+ * this angle [deg] and whose planes are within TT_SURF_COPLANAR_GAP of the
+ * longer chord: where a misaligned box edge makes the AIC inaccurate. */
+static const double TT_SURF_COPLANAR_DEG = 5;
+static const double TT_SURF_COPLANAR_GAP = 0.05;
+/* Box edges of two such surfaces line up when within this fraction of the
+ * narrower strip: far below any intended strip width. */
+static const double TT_SURF_EDGE_TOL = 1e-3;
+/* A positive floor under a length scale, so that a zero chord gives a
+ * tolerance and not 0 (the smallest normal double is 2e-308). */
+static const double TT_SURF_SCALE_MIN = 1e-300;
+/* A box whose area is below this fraction of the chord squared has zero
+ * area (rounding of a zero chord or span): its AIC row would be singular. */
+static const double TT_SURF_ZERO_AREA = 1e-12;
+/* A surface lies in a plane (y = 0, z = 0), or a hinge is normal to x,
+ * when its offset is below this fraction of its chord (or the axis' length). */
+static const double TT_SURF_IN_PLANE = 1e-9;
+
 static double *fracs_copy(const double *f, int n)
 {
     double *r = malloc((size_t)(n + 1) * sizeof *r);
@@ -18,7 +39,7 @@ static double *fracs_copy(const double *f, int n)
 
 static int fracs_check(const double *f, int n, const char *sname, const char *what, tt_err *err)
 {
-    if (fabs(f[0]) > 1e-12 || fabs(f[n] - 1) > 1e-12)
+    if (fabs(f[0]) > TT_SURF_FRAC_TOL || fabs(f[n] - 1) > TT_SURF_FRAC_TOL)
         return TT_ERR(err, TT_EINVAL, "surface '%s': %s must run from 0 to 1", sname, what);
     for (int i = 0; i < n; i++)
         if (!(f[i + 1] > f[i]))
@@ -76,8 +97,8 @@ static void check_alignment(const tt_aero *a, const tt_surface *s)
         tt_v3_sub(o->le[1], o->le[0], sp2);
         tt_v3_cross(xs, sp2, n2);
         unit(n2);
-        if (fabs(tt_v3_dot(n, n2)) < cos(5 * DEG)) continue;
-        double tol = 0.05 * fmax(cmax, fmax(o->chord[0], o->chord[1]));
+        if (fabs(tt_v3_dot(n, n2)) < cos(TT_SURF_COPLANAR_DEG * DEG)) continue;
+        double tol = TT_SURF_COPLANAR_GAP * fmax(cmax, fmax(o->chord[0], o->chord[1]));
         int near = 1;
         for (int k = 0; k < 2; k++) {
             tt_v3_sub(s->le[k], o->le[0], d);
@@ -95,7 +116,7 @@ static void check_alignment(const tt_aero *a, const tt_surface *s)
         double lo1 = fmin(e1[0], e1[s->nspan]), hi1 = fmax(e1[0], e1[s->nspan]);
         double lo2 = fmin(e2[0], e2[o->nspan]), hi2 = fmax(e2[0], e2[o->nspan]);
         double lo = fmax(lo1, lo2), hi = fmin(hi1, hi2);
-        double etol = 1e-3 * fmin((hi1 - lo1) / s->nspan, (hi2 - lo2) / o->nspan);
+        double etol = TT_SURF_EDGE_TOL * fmin((hi1 - lo1) / s->nspan, (hi2 - lo2) / o->nspan);
         int bad = 0;
         if (hi - lo > etol) {
             for (int i = 0; i <= s->nspan; i++)
@@ -139,7 +160,7 @@ int tt_aero_add_surface(tt_aero *a, const tt_surface *in, tt_err *err)
     s.attach.kind = TT_ATTACH_NONE;
     s.attach.id = 0;
     /* Zero-area boxes (zero chord at a side, zero span) make the AIC singular. */
-    double scale = fmax(fmax(s.chord[0], s.chord[1]), 1e-300);
+    double scale = fmax(fmax(s.chord[0], s.chord[1]), TT_SURF_SCALE_MIN);
     for (int i = 0; i < s.nspan; i++)
         for (int r = 0; r < s.nchord; r++) {
             double c[4][3], l1[3], b1[3], l2[3], b2[3], lm[3], bm[3], x[3];
@@ -150,7 +171,7 @@ int tt_aero_add_surface(tt_aero *a, const tt_surface *in, tt_err *err)
             tt_v3_cross(lm, bm, x);
             double A = sqrt(tt_v3_dot(x, x));
             tt_v3_cross(l1, b1, x);
-            if (!(A > 1e-12 * scale * scale) || !(tt_v3_dot(x, x) > 0)) {
+            if (!(A > TT_SURF_ZERO_AREA * scale * scale) || !(tt_v3_dot(x, x) > 0)) {
                 free(s.span_frac); free(s.chord_frac);
                 return TT_ERR(err, TT_EINVAL, "surface '%s': box %d (strip %d, row %d) has zero area",
                               s.name, i * s.nchord + r + 1, i + 1, r + 1);
@@ -258,7 +279,7 @@ static int check_images(const tt_aero *a, const tt_aero_opts *o, const tt_boxes 
                 zmax = fmax(zmax, fabs(p[2]));
                 ylo = fmin(ylo, p[1]); yhi = fmax(yhi, p[1]);
             }
-        double tol = 1e-9 * fmax(fmax(s->chord[0], s->chord[1]), 1e-300);
+        double tol = TT_SURF_IN_PLANE * fmax(fmax(s->chord[0], s->chord[1]), TT_SURF_SCALE_MIN);
         if (o->ysym && ylo < -tol && yhi > tol)
             return TT_ERR(err, TT_EINVAL, "surface '%s' crosses the symmetry plane y = 0 (y from %.6g to %.6g) "
                           "and overlaps its mirror image: a half model (sym) takes one side only; "
@@ -298,7 +319,7 @@ void tt_surface_hinge(const tt_surface *s, double ax[3])
     /* the hinge of an all-moving surface is normal to the free stream: a
      * swept surface turns about its span's projection on the y-z plane, so
      * the two swept halves of one tailplane turn as one body */
-    if (hypot(ax[1], ax[2]) > 1e-9 * tt_v3_norm(ax)) ax[0] = 0;
+    if (hypot(ax[1], ax[2]) > TT_SURF_IN_PLANE * tt_v3_norm(ax)) ax[0] = 0;
     unit(ax);
 }
 

@@ -6,6 +6,30 @@
 #include <string.h>
 #include "flutter_priv.h"
 
+/* Defaults of the options vtol (relative speed tolerance of a refined
+ * flutter point: 0.01 m/s at 100 m/s, far below a model's uncertainty) and
+ * ktol (the relative change of k at which the p-k iteration has converged:
+ * three orders below vtol, so that it does not limit a refined point). */
+#define TT_FLUTTER_VTOL 1e-4
+#define TT_FLUTTER_KTOL 1e-7
+/* omega^2 of M^-1 K below this fraction of the largest is a rigid-body
+ * mode: zero to the rounding of the eigensolver (ttail-methods(7) 6.1). */
+static const double TT_FLUTTER_RIGID = 1e-9;
+/* The lowest k a solver uses when no k of the table is positive or when Q
+ * is a function: above 0, where p-k's k = Im(p) b / V would stall a rigid mode,
+ * and below any flutter frequency of interest. */
+static const double TT_FLUTTER_KFLOOR_TABLE = 1e-4;
+static const double TT_FLUTTER_KFLOOR_FN = 1e-5;
+/* dQ/dk by central differences of step TT_FLUTTER_DK k, but not less than
+ * TT_FLUTTER_DK TT_FLUTTER_DK_MIN: a step in the splines' smooth range
+ * that leaves the truncation (1e-8) above the interpolation's rounding. */
+static const double TT_FLUTTER_DK = 1e-4;
+static const double TT_FLUTTER_DK_MIN = 0.01;
+/* A divergence root q of K x = q Re Q(0) x is real when its imaginary
+ * part is below this fraction of it: rounding of the generalised
+ * eigensolver, far below any oscillatory root. */
+static const double TT_FLUTTER_REAL_EIG = 1e-8;
+
 tt_flutter_result *tt_flutter_result_alloc(int nmodes, int nV)
 {
     if (nmodes < 0 || nV < 0) return NULL;
@@ -91,8 +115,8 @@ void tt_flutter_opts_init(tt_flutter_opts *o)
     memset(o, 0, sizeof *o);
     o->solver = TT_SOLVER_PK;
     o->nksweep = 200;
-    o->vtol = 1e-4;
-    o->ktol = 1e-7;
+    o->vtol = TT_FLUTTER_VTOL;
+    o->ktol = TT_FLUTTER_KTOL;
     o->maxit = 60;
 }
 
@@ -165,7 +189,7 @@ static int invacuo(tt_flutter_ws *w, tt_err *err)
     double lmax = creal(ev[ord[n - 1]]);
     for (int i = 0; i < n; i++) {
         double l = creal(ev[ord[i]]);
-        if (fabs(l) <= 1e-9 * lmax) l = 0;
+        if (fabs(l) <= TT_FLUTTER_RIGID * lmax) l = 0;
         if (!(l >= 0) || (l == 0 && i == n - 1)) {
             rc = TT_ERR(err, TT_EINVAL, "in-vacuo mode %d has omega^2 = %g (K must be positive definite)",
                         i + 1, l);
@@ -216,13 +240,13 @@ int tt_flutter_ws_init(tt_flutter_ws *w, const tt_flutter_sys *sys, const tt_flu
     if (sys->tab) {
         w->kmin = sys->tab->k[0];
         w->kmax = sys->tab->k[sys->tab->nk - 1];
-        w->kfloor = 1e-4;
+        w->kfloor = TT_FLUTTER_KFLOOR_TABLE;
         for (int i = 0; i < sys->tab->nk; i++)
             if (sys->tab->k[i] > 0) { w->kfloor = sys->tab->k[i]; break; }
     } else {
         w->kmin = o->klo;
         w->kmax = o->khi;
-        w->kfloor = 1e-5;
+        w->kfloor = TT_FLUTTER_KFLOOR_FN;
     }
     /* K, KE take damping as complex stiffness: the viscous matrix becomes
      * C_ij sqrt(omega_i omega_j), exact for modal damping at resonance */
@@ -256,7 +280,7 @@ int tt_flutter_ws_gaf(tt_flutter_ws *w, double k, int deriv, tt_err *err)
     int rc = gaf_fn(w, k, w->Q, err);
     if (rc || !deriv) return rc;
     /* central difference, one-sided at k = 0 */
-    double h = 1e-4 * (k > 0.01 ? k : 0.01);
+    double h = TT_FLUTTER_DK * (k > TT_FLUTTER_DK_MIN ? k : TT_FLUTTER_DK_MIN);
     double k0 = k - h > 0 ? k - h : k;
     if ((rc = gaf_fn(w, k + h, w->dQ, err)) || (rc = gaf_fn(w, k0, w->Qh, err))) return rc;
     int nn = w->n * w->n;
@@ -295,7 +319,7 @@ static int static_divergence(tt_flutter_ws *w, tt_flutter_result *r, tt_err *err
     for (int c = 0; c < n; c++) {
         if (cabs(be[c]) == 0) continue;
         double complex q = al[c] / be[c];
-        if (!(creal(q) > 0) || fabs(cimag(q)) > 1e-8 * cabs(q)) continue;
+        if (!(creal(q) > 0) || fabs(cimag(q)) > TT_FLUTTER_REAL_EIG * cabs(q)) continue;
         double Vd = sqrt(2 * creal(q) / s->rho);
         if (!(Vd >= lo && Vd <= hi)) continue;
         int best = 0, bi = 0;

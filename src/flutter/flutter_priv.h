@@ -4,6 +4,11 @@
 
 #include "flutter.h"
 
+/* Relative slack of a speed or a reduced frequency compared with the end
+ * of its range: a value refined onto the end itself is inside, whatever
+ * the rounding of the refinement (1e-16) or of the user's list. */
+#define TT_FLUTTER_SLACK 1e-9
+
 /* Workspace of one flutter solution (DLM-type solvers): aerodynamic
  * scratch, eigen scratch and the in-vacuo reference modes. */
 typedef struct tt_flutter_ws {

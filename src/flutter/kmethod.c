@@ -6,6 +6,15 @@
 #include <string.h>
 #include "flutter_priv.h"
 
+/* The k sweep's lowest k without a floor from the table or the user: this
+ * fraction of its highest, low enough for the slowest mode at the highest
+ * speed of any practical range. */
+static const double TT_KSWEEP_KLO = 1e-3;
+/* The sweep covers the reduced frequencies the speed range can reach, the
+ * in-vacuo frequencies widened by this factor either way: a flutter
+ * frequency moves from them by far less. */
+static const double TT_KSWEEP_MARGIN = 4;
+
 /* All n roots at reduced frequency k into w->cand (pseudo-root
  * omega (g/2 + i)), w->cg (g), w->cspeed (V), w->cvec. */
 static int roots_at_k(tt_flutter_ws *w, double k, tt_err *err)
@@ -138,7 +147,8 @@ static int refine(tt_flutter_ws *w, tt_flutter_result *r, int j, int i, tt_err *
     int conv;
     rc = tt_flutter_refine_root(&rf, a, b, &ks, &conv, err);
     double Vs = rc ? NAN : w->cspeed[br.pick];
-    int in_range = o->nV == 0 || (Vs >= o->V[0] * (1 - 1e-9) && Vs <= o->V[o->nV - 1] * (1 + 1e-9));
+    int in_range = o->nV == 0 || (Vs >= o->V[0] * (1 - TT_FLUTTER_SLACK)
+                                  && Vs <= o->V[o->nV - 1] * (1 + TT_FLUTTER_SLACK));
     if (!rc && in_range) {
         int up = cv->V[i + 1] > cv->V[i];      /* does speed grow along the sweep here? */
         double g0 = up ? cv->g[i] : cv->g[i + 1], g1 = up ? cv->g[i + 1] : cv->g[i];
@@ -158,11 +168,11 @@ int tt_flutter_ksweep(tt_flutter_ws *w, tt_flutter_result *r, tt_err *err)
     const tt_flutter_opts *o = w->o;
     int n = w->n, nk = o->nksweep, rc = TT_OK;
     double b = w->sys->bref;
-    double klo = o->klo > 0 ? o->klo : (w->kfloor > 0 ? w->kfloor : 1e-3 * w->kmax);
+    double klo = o->klo > 0 ? o->klo : (w->kfloor > 0 ? w->kfloor : TT_KSWEEP_KLO * w->kmax);
     double khi = o->khi > 0 ? o->khi : w->kmax;
     if (o->nV > 0) {   /* only the reduced frequencies the speed range can reach */
-        khi = fmin(khi, 4 * w->omega0[n - 1] * b / o->V[0]);
-        klo = fmax(klo, 0.25 * w->omega0[0] * b / o->V[o->nV - 1]);
+        khi = fmin(khi, TT_KSWEEP_MARGIN * w->omega0[n - 1] * b / o->V[0]);
+        klo = fmax(klo, (1 / TT_KSWEEP_MARGIN) * w->omega0[0] * b / o->V[o->nV - 1]);
     }
     if (!(klo > 0 && khi > klo))
         return TT_ERR(err, TT_EINVAL, "no reduced frequencies to sweep (k from %g to %g)", klo, khi);

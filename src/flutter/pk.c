@@ -8,6 +8,12 @@
 #include <string.h>
 #include "flutter_priv.h"
 
+/* A candidate root within this fraction of its size of a root another
+ * mode has claimed at this speed is that root: penalised, so that two
+ * tracked modes do not collapse onto one (roots of distinct modes lie far
+ * apart, one root found twice agrees to the iteration's convergence). */
+static const double TT_PK_CLAIMED = 1e-6;
+
 /* Keep the displacement half of an eigenvector, unit norm. */
 static void take_vec(const tt_cmat *X, int col, int n, double complex *v)
 {
@@ -137,7 +143,7 @@ static int iterate(tt_flutter_ws *w, double V, double complex ppred, const doubl
             double complex p = w->cand[c];
             double sc = tt_track_score(vref, w->cvec + (size_t)c * n, n, ppred, p, scale);
             for (int l = 0; l < nclaimed; l++)
-                if (cabs(p - claimed[l]) <= 1e-6 * (cabs(p) + w0)) sc -= 2;
+                if (cabs(p - claimed[l]) <= TT_PK_CLAIMED * (cabs(p) + w0)) sc -= 2;
             if (sc > bs) { bs = sc; best = c; }
         }
         if (best < 0) return TT_ERR(err, TT_ECONV, "no root at V = %g", V);

@@ -1,7 +1,7 @@
 /* The reduced frequencies a mesh and a Q table resolve, the flutter points
  * beyond them, and the speeds too low for any (ttail-methods(7) 6.11). */
 #include <math.h>
-#include "flutter.h"
+#include "flutter_priv.h"
 
 double tt_flutter_mesh_kmax(double box_chord, double bref, double bpw)
 {
@@ -23,8 +23,8 @@ void tt_flutter_result_resolve(tt_flutter_result *r, double kmesh, double ktable
         p->unresolved = 0;
         if (p->kind != TT_POINT_FLUTTER) continue;
         /* a hair of relative slack: a point refined onto the limit itself */
-        if (p->k > kmesh * (1 + 1e-9)) p->unresolved |= TT_UNRESOLVED_MESH;
-        if (p->k > ktable * (1 + 1e-9)) p->unresolved |= TT_UNRESOLVED_TABLE;
+        if (p->k > kmesh * (1 + TT_FLUTTER_SLACK)) p->unresolved |= TT_UNRESOLVED_MESH;
+        if (p->k > ktable * (1 + TT_FLUTTER_SLACK)) p->unresolved |= TT_UNRESOLVED_TABLE;
     }
 }
 

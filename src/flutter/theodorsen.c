@@ -2,11 +2,13 @@
 #include <math.h>
 #include "flutter.h"
 
+/* Below this k, 1 - C(k) is under 1e-99: C = 1 to the last digit, and
+ * K1(k) ~ 1/k would overflow for a denormal k. */
+static const double TT_THEODORSEN_K0 = 1e-100;
+
 double complex tt_theodorsen(double k)
 {
-    /* below 1e-100, 1 - C(k) is under 1e-99: C = 1 to the last digit, and
-     * K1(k) ~ 1/k would overflow for a denormal k */
-    if (k <= 1e-100) return 1.0;
+    if (k <= TT_THEODORSEN_K0) return 1.0;
     if (isinf(k)) return 0.5;   /* the limit; the Bessel functions give 0/0 there */
     /* H_n^(2) = J_n - i Y_n */
     double complex h1 = j1(k) - I * y1(k);

@@ -14,7 +14,7 @@
 
 double tt_index_tol(const tt_struct *st, const double x[3])
 {
-    return 1e-9 * fmax(st->extent, fmax(fabs(x[0]), fmax(fabs(x[1]), fabs(x[2]))));
+    return TT_STRUCT_RELTOL * fmax(st->extent, fmax(fabs(x[0]), fmax(fabs(x[1]), fabs(x[2]))));
 }
 
 static unsigned long cell_hash(long long i, long long j, long long k)
@@ -52,7 +52,7 @@ static void grid_build(tt_struct *st)
     ix->next = next;
     ix->nhead = nh;
     ix->capnext = st->capnodes;
-    ix->h = TT_CELL_TOLS * 1e-9 * st->extent;
+    ix->h = TT_CELL_TOLS * TT_STRUCT_RELTOL * st->extent;
     for (int b = 0; b < nh; b++) head[b] = -1;
     for (int i = 0; i < st->nnodes; i++) {
         unsigned long b = node_bucket(ix, st->nodes[i].x);
@@ -67,7 +67,7 @@ void tt_index_add_node(tt_struct *st, int i)
     tt_index *ix = &st->ix;
     const double *x = st->nodes[i].x;
     st->extent = fmax(st->extent, fmax(fabs(x[0]), fmax(fabs(x[1]), fabs(x[2]))));
-    if (!ix->head || 2e-9 * st->extent > ix->h || 2 * st->nnodes > ix->nhead ||
+    if (!ix->head || 2 * TT_STRUCT_RELTOL * st->extent > ix->h || 2 * st->nnodes > ix->nhead ||
         st->capnodes > ix->capnext || ix->ngrid != i) {
         grid_build(st);
         return;

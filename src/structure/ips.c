@@ -11,6 +11,11 @@
 #include <string.h>
 #include "structure_priv.h"
 
+/* The nodes of a plate spline span a plane when the middle eigenvalue of
+ * their scatter is above this fraction of the largest (a
+ * collinear set leaves rounding, about 1e-16). */
+static const double TT_IPS_FLAT = 1e-12;
+
 static double kernel(double r2) { return r2 > 0 ? r2 * log(r2) : 0; }
 
 /* The plane: centroid and the eigenvectors of the nodes' scatter (the
@@ -38,7 +43,7 @@ static int fit_plane(const tt_struct *st, const int *node, int n, double c[3], d
         e[0][k] = TT_AT(V, k, 2);
     }
     tt_v3_cross(e[2], e[0], e[1]);
-    if (!(w[1] > 1e-12 * w[2]))
+    if (!(w[1] > TT_IPS_FLAT * w[2]))
         rc = TT_ERR(err, TT_EINVAL, "the nodes of a plate spline lie on a line (they must span a plane)");
 done:
     tt_mat_free(S);

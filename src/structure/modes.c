@@ -9,11 +9,35 @@
 
 static const char *const dofname[6] = { "ux", "uy", "uz", "rx", "ry", "rz" };
 
+/* Default relative tolerance of the subspace iteration's eigenvalues
+ * (m:modes option tol): converged to a few digits above rounding. */
+#define TT_MODES_TOL 1e-12
+/* With mechanisms (rigid-body modes), K - sigma M is factored with sigma
+ * this fraction of the mean K/M ratio below zero: positive definite, and
+ * too small a shift to move the rounding of the lowest eigenvalues. */
+static const double TT_MODES_SHIFT = 1e-6;
+/* An eigenvalue nu of -M x = nu (K - sigma M) x not below minus this
+ * fraction of the first is zero to rounding: a motion without mass, an infinite
+ * frequency. */
+static const double TT_MODES_MASSLESS = 1e-13;
+/* A diagonal below this fraction of the largest is zero to rounding: a DOF
+ * with neither mass nor stiffness, or, in the shifted factorisation, a
+ * pivot that is only rounding. */
+static const double TT_MODES_EMPTY = 1e-14;
+/* A pivot of K below this fraction of its diagonal is a mechanism (a
+ * rigid-body or unrestrained motion): well above the rounding of a
+ * singular stiffness, well below the softest real spring. */
+static const double TT_MODES_MECHANISM = 1e-11;
+/* Each mode's sign makes its largest component positive; a component wins
+ * only when larger by this fraction, so that equal ones (a symmetric mode)
+ * pick the first whatever the rounding. */
+static const double TT_MODES_SIGN_TIE = 1e-9;
+
 void tt_modes_opts_init(tt_modes_opts *o)
 {
     o->method = TT_MODES_AUTO;
     o->dense_limit = 600;
-    o->tol = 1e-12;
+    o->tol = TT_MODES_TOL;
     o->maxiter = 500;
 }
 
@@ -129,7 +153,7 @@ static int dense_solve(const tt_band *K, const tt_band *M, int nmech, int n, dou
     if (nmech) {
         double tk = 0, tm = 0;
         for (int j = 0; j < N; j++) { tk += K->a[(size_t)j * (K->kd + 1)]; tm += M->a[(size_t)j * (M->kd + 1)]; }
-        sigma = -1e-6 * tk / tm;
+        sigma = -TT_MODES_SHIFT * tk / tm;
     }
     for (int pass = 0; pass < (nmech ? 2 : 1); pass++) {
         for (int j = 0; j < N; j++)
@@ -144,7 +168,7 @@ static int dense_solve(const tt_band *K, const tt_band *M, int nmech, int n, dou
             goto done;
         }
         /* mu = 0 (to rounding): a motion without mass, an infinite frequency */
-        for (int j = 0; j < n; j++) lam[j] = nu[j] < -1e-13 * fabs(nu[0]) ? sigma - 1 / nu[j] : INFINITY;
+        for (int j = 0; j < n; j++) lam[j] = nu[j] < -TT_MODES_MASSLESS * fabs(nu[0]) ? sigma - 1 / nu[j] : INFINITY;
         if (pass == 0 && nmech && nmech < n && lam[nmech] > 0) sigma = -lam[nmech];
         else if (pass == 0 && nmech) break;
     }
@@ -198,7 +222,8 @@ static int assemble(const tt_struct *st, const tt_reduction *R, int dense, tt_ba
     double mmax = 0, kmax = 0;
     for (int j = 0; j < N; j++) mmax = fmax(mmax, *tt_band_at(M, j, j)), kmax = fmax(kmax, *tt_band_at(K, j, j));
     for (int j = 0; j < N; j++)
-        if (!(*tt_band_at(M, j, j) > 1e-14 * mmax) && !(*tt_band_at(K, j, j) > 1e-14 * kmax)) {
+        if (!(*tt_band_at(M, j, j) > TT_MODES_EMPTY * mmax)
+            && !(*tt_band_at(K, j, j) > TT_MODES_EMPTY * kmax)) {
             char lab[128];
             dof_label(st, R->dof[j], lab, sizeof lab);
             return TT_ERR(err, TT_EINVAL, "%s has neither mass nor stiffness (give the beam an inertia, add a "
@@ -215,7 +240,7 @@ static int eigenpairs(const tt_band *K, const tt_band *M, tt_band *F, int dense,
                       tt_err *err)
 {
     int N = K->n;
-    *nmech = tt_band_ldlt(F, 1e-11, which, 4);
+    *nmech = tt_band_ldlt(F, TT_MODES_MECHANISM, which, 4);
     if (*nmech > N) *nmech = N;
     if (dense) return dense_solve(K, M, *nmech, n, lam, X, err);
     double sigma = 0;
@@ -223,11 +248,11 @@ static int eigenpairs(const tt_band *K, const tt_band *M, tt_band *F, int dense,
         /* Shift below zero so K - sigma M is positive definite. */
         double tk = 0, tm = 0;
         for (int j = 0; j < N; j++) { tk += *tt_band_at((tt_band *)K, j, j); tm += *tt_band_at((tt_band *)M, j, j); }
-        sigma = -1e-6 * tk / tm;
+        sigma = -TT_MODES_SHIFT * tk / tm;
         size_t sz = (size_t)(K->kd + 1) * N;
         for (size_t i = 0; i < sz; i++) F->a[i] = K->a[i] - sigma * M->a[i];
         int w2[1];
-        tt_band_ldlt(F, 1e-14, w2, 1);
+        tt_band_ldlt(F, TT_MODES_EMPTY, w2, 1);
     }
     return subspace(F, M, sigma, n, o, lam, X, err);
 }
@@ -266,7 +291,7 @@ static int fill_modes(const tt_struct *st, const tt_reduction *R, const tt_band 
             const tt_srow *r = &R->T[d];
             for (int e = 0; e < r->n; e++) v += r->v[e] * x[r->c[e]];
             TT_AT(md->phi, d, j) = v;
-            if (fabs(v) > fabs(big) * (1 + 1e-9)) big = v;
+            if (fabs(v) > fabs(big) * (1 + TT_MODES_SIGN_TIE)) big = v;
         }
         if (big < 0)
             for (int d = 0; d < R->ndof; d++) TT_AT(md->phi, d, j) = -TT_AT(md->phi, d, j);

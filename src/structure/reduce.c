@@ -8,6 +8,14 @@
 #include <string.h>
 #include "structure_priv.h"
 
+/* A constraint whose coefficients on the remaining DOFs are below this
+ * fraction of its own (cref) is a combination of earlier ones: redundant,
+ * skipped (rounding leaves about 1e-16 of it). */
+static const double TT_REDUCE_REDUNDANT = 1e-9;
+/* Coefficients below this (of rows of order 1) are exact cancellations
+ * left as rounding: dropped so that rows stay short. */
+static const double TT_REDUCE_CANCEL = 1e-15;
+
 static int srow_add(tt_srow *r, int c, double v)
 {
     for (int k = 0; k < r->n; k++)
@@ -88,7 +96,7 @@ static int eliminate(tt_reduction *R, const constraint *cn, elim_ws *w, tt_err *
     double gmax = 0;
     for (int e = 0; e < nl; e++) gmax = fmax(gmax, fabs(g[list[e]]));
     int piv = -1;
-    if (gmax > 1e-9 * cref)
+    if (gmax > TT_REDUCE_REDUNDANT * cref)
         for (int e = 0; e < nl; e++) {
             int f = list[e];
             if (fabs(g[f]) >= 0.5 * gmax && f > piv) piv = f;
@@ -117,7 +125,7 @@ static int eliminate(tt_reduction *R, const constraint *cn, elim_ws *w, tt_err *
             }
             /* Drop exact cancellations so rows stay short. */
             for (int e = 0; e < r->n;)
-                if (fabs(r->v[e]) < 1e-15) { r->c[e] = r->c[r->n - 1]; r->v[e] = r->v[r->n - 1]; r->n--; }
+                if (fabs(r->v[e]) < TT_REDUCE_CANCEL) { r->c[e] = r->c[r->n - 1]; r->v[e] = r->v[r->n - 1]; r->n--; }
                 else e++;
         }
     }

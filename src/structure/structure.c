@@ -6,6 +6,14 @@
 #include <string.h>
 #include "structure_priv.h"
 
+/* The sine of the angle below which a beam's chord_axis is parallel to the
+ * beam: its component normal to the beam would be mostly rounding. */
+static const double TT_CHORD_AXIS_SINE = 1e-6;
+/* The beam nearest a point: a later beam wins only when nearer by more
+ * than this fraction, so that a tie (a point at a shared node) keeps the
+ * first beam whatever the rounding of the distances. */
+static const double TT_NEAREST_TIE = 1e-12;
+
 /* Grow a dynamic array to hold one more element. */
 static int grow(void **p, int *cap, int n, size_t size)
 {
@@ -206,7 +214,7 @@ int tt_struct_add_beam(tt_struct *st, const tt_beam_def *d, tt_err *err)
     double ax[3] = { d->to[0] - d->from[0], d->to[1] - d->from[1], d->to[2] - d->from[2] };
     double L = sqrt(tt_v3_dot(ax, ax));
     double scale = fmax(st->extent, sqrt(tt_v3_dot(d->from, d->from)));
-    if (!(L > 1e-9 * scale))
+    if (!(L > TT_STRUCT_RELTOL * scale))
         return TT_ERR(err, TT_EINVAL, "beam '%s': zero length (from and to coincide)", d->name);
     tt_beam bm;
     memset(&bm, 0, sizeof bm);
@@ -224,7 +232,7 @@ int tt_struct_add_beam(tt_struct *st, const tt_beam_def *d, tt_err *err)
     double cn = sqrt(tt_v3_dot(c, c)), p = tt_v3_dot(c, bm.e[0]);
     for (int k = 0; k < 3; k++) c[k] -= p * bm.e[0][k];
     double cl = sqrt(tt_v3_dot(c, c));
-    if (!(cl > 1e-6 * cn))
+    if (!(cl > TT_CHORD_AXIS_SINE * cn))
         return TT_ERR(err, TT_EINVAL, "beam '%s': 'chord_axis' must not be parallel to the beam", d->name);
     for (int k = 0; k < 3; k++) bm.e[1][k] = c[k] / cl;
     tt_v3_cross(bm.e[0], bm.e[1], bm.e[2]);
@@ -375,7 +383,7 @@ int tt_struct_clamp_axes(tt_struct *st, int node, int mask, const double R[3][3]
     if (mask <= 0 || mask > 63) return TT_ERR(err, TT_EINVAL, "no degree of freedom selected");
     for (int i = 0; i < 3; i++)
         for (int j = 0; j < 3; j++)
-            if (!(fabs(tt_v3_dot(R[i], R[j]) - (i == j)) < 1e-9))
+            if (!(fabs(tt_v3_dot(R[i], R[j]) - (i == j)) < TT_STRUCT_RELTOL))
                 return TT_ERR(err, TT_EINVAL, "the clamp's axes are not orthonormal");
     if (GROW(st, clamps, nclamps, capclamps)) return TT_ERR(err, TT_ENOMEM, "out of memory");
     tt_clampc *c = &st->clamps[st->nclamps++];
@@ -437,7 +445,7 @@ int tt_struct_add_shell(tt_struct *st, const tt_shell_def *d, tt_err *err)
         int j = (i + 1) % d->nn, k = (i + 2) % d->nn;
         double cr = (xl[j] - xl[i]) * (yl[k] - yl[j]) - (yl[j] - yl[i]) * (xl[k] - xl[j]);
         double s = (xl[j] - xl[i]) * (xl[j] - xl[i]) + (yl[j] - yl[i]) * (yl[j] - yl[i]);
-        if (!(cr > 1e-9 * s)) return TT_ERR(err, TT_EINVAL, "a shell element's nodes must make a convex polygon");
+        if (!(cr > TT_STRUCT_RELTOL * s)) return TT_ERR(err, TT_EINVAL, "a shell element's nodes must make a convex polygon");
     }
     if (GROW(st, shells, nshells, capshells)) return TT_ERR(err, TT_ENOMEM, "out of memory");
     st->shells[st->nshells++] = *d;
@@ -465,7 +473,7 @@ int tt_struct_nearest_beam(const tt_struct *st, const double p[3])
     double bd = INFINITY;
     for (int b = 0; b < st->nbeams; b++) {
         double d = seg_dist(&st->beams[b], p);
-        if (d < bd * (1 - 1e-12)) { bd = d; best = b; }
+        if (d < bd * (1 - TT_NEAREST_TIE)) { bd = d; best = b; }
     }
     return best;
 }
@@ -508,7 +516,7 @@ int tt_struct_chain_pick(const tt_struct *st, int chain, const double p[3])
     double bd = INFINITY;
     for (int i = 0; i < c->n; i++) {
         double d = seg_dist(&st->beams[c->beam[i]], p);
-        if (d < bd * (1 - 1e-12)) { bd = d; best = c->beam[i]; }
+        if (d < bd * (1 - TT_NEAREST_TIE)) { bd = d; best = c->beam[i]; }
     }
     return best;
 }

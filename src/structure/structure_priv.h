@@ -8,6 +8,12 @@
 #include "structure.h"
 #include "core/vec3.h"
 
+/* Relative size below which the structure's geometry counts as zero (a
+ * merged node, a zero-length beam, axes not orthonormal, a degenerate
+ * shell), times the model's extent or the quantity's own scale: far above
+ * rounding (1e-16) and far below any real dimension. */
+#define TT_STRUCT_RELTOL 1e-9
+
 typedef struct tt_node {
     double x[3];
     int beam, index;        /* creator: beam and position on it (beam -1: named node) */

@@ -11,6 +11,14 @@
 
 #define DEG (3.14159265358979323846 / 180)
 
+/* Central differences of the steady field: the step of the modal
+ * coordinate when the horseshoes move with a mode, and that of the
+ * gradient at a control point as a fraction of its box chord. Small
+ * against the field's variation, so the O(h^2) error is ~1e-6 and 1e-8 of
+ * it, and large enough that rounding (1e-16 / h) stays below that. */
+static const double TT_TTERMS_MODE_STEP = 1e-3;
+static const double TT_TTERMS_GRAD_STEP = 1e-4;
+
 void tt_tterms_basis_free(tt_basis *b)
 {
     if (!b) return;
@@ -299,7 +307,7 @@ static int moving_horseshoes(const tt_model *m, const tt_modes *md, tt_basis *b,
 {
     const tt_boxes *bx = b->boxes;
     int n = b->n, ns = b->nseg, nm = b->nm, na = b->na, rc = TT_OK;
-    const double hg = 1e-3;
+    const double hg = TT_TTERMS_MODE_STEP;
     double (*pts)[3] = malloc(8 * (size_t)n * sizeof *pts);
     if (!pts) return TT_ERR(err, TT_ENOMEM, "out of memory");
     for (int h = 0; h < nm && !rc; h++) {
@@ -343,7 +351,7 @@ static int enhanced_bc(tt_basis *b, tt_err *err)
     #pragma omp parallel for schedule(dynamic, 8)
     for (int p = 0; p < n; p++) {
         if (stopped(&stop)) continue;
-        double hd = 1e-4 * fabs(bx->dx[p]), v0[na][3], G[na][3][3];
+        double hd = TT_TTERMS_GRAD_STEP * fabs(bx->dx[p]), v0[na][3], G[na][3][3];
         const double (*eL)[3] = (const double (*)[3])b->eL, (*eR)[3] = (const double (*)[3])b->eR;
         tt_tterms_hs_field(bx, eL, eR, &own, b->g0, na, b->floor, bx->ctrl[p], NULL, v0);
         for (int e = 0; e < 3; e++) {

@@ -11,6 +11,38 @@
 #include <string.h>
 #include "uvlm_priv.h"
 #include "flutter/flutter.h"
+
+/* The root scale (root_scale): this fraction of the lowest in-vacuo
+ * frequency, or TT_UVLM_ROOT_SCALE_NONE [rad/s] without an elastic mode. */
+static const double TT_UVLM_ROOT_SCALE = 0.1;
+static const double TT_UVLM_ROOT_SCALE_NONE = 1e-3;
+/* Newton on the small eigenproblem: at most this many steps; the step h of
+ * the forward difference of T' (relative, plus an absolute floor for
+ * p = 0), small enough for a fast last step and large enough for the
+ * rounding of T; converged when the correction is below TT_UVLM_NEWTON_TOL
+ * of the root (near rounding), accepted when it stalls below
+ * TT_UVLM_NEWTON_STALL (the square root of rounding, where Newton ends at a
+ * double root). */
+#define TT_UVLM_NEWTON_MAXIT 60
+static const double TT_UVLM_NEWTON_DH = 1e-7;
+static const double TT_UVLM_NEWTON_DH0 = 1e-9;
+static const double TT_UVLM_NEWTON_TOL = 1e-12;
+static const double TT_UVLM_NEWTON_STALL = 1e-7;
+/* A root whose imaginary part is below this fraction of it is real (an
+ * aperiodic mode): its imaginary part is rounding. */
+static const double TT_UVLM_REAL_ROOT = 1e-8;
+/* Tracking a root over speed: the end of the interval is reached within
+ * TT_UVLM_TRACK_END of it, after at most TT_UVLM_TRACK_MAXSTEPS steps; a
+ * step whose root moves by more than TT_UVLM_TRACK_JUMP of its size jumped
+ * to another mode and is halved, down to TT_UVLM_TRACK_MINSTEP of the
+ * speed, where the mode is lost. */
+static const double TT_UVLM_TRACK_END = 1e-12;
+#define TT_UVLM_TRACK_MAXSTEPS 200
+static const double TT_UVLM_TRACK_JUMP = 0.25;
+static const double TT_UVLM_TRACK_MINSTEP = 1e-6;
+/* Two modes whose roots at the first speed agree to this are one root:
+ * an error (tracking them would report one mode twice). */
+static const double TT_UVLM_SAME_ROOT = 1e-8;
 #ifdef _OPENMP
 #include <omp.h>
 #else
@@ -214,14 +246,14 @@ static int flutter_matrix_scaled(const tt_uvlm_sys *S, double V, double rho, dou
 /* Newton's method of successive linear problems: T(p) x = mu T'(p) x,
  * p <- p - mu with the smallest |mu|. */
 /* A scale of the roots below which |p| is no longer the measure of a
- * change: a tenth of the lowest in-vacuo frequency. An aperiodic root that
+ * change: a tenth (TT_UVLM_ROOT_SCALE) of the lowest in-vacuo frequency. An aperiodic root that
  * crosses p = 0 (divergence) is followed through it with this floor. */
 static double root_scale(const tt_uvlm_sys *S)
 {
     double w = INFINITY;
     for (int j = 0; j < S->n; j++)
         if (S->omega[j] > 0) w = fmin(w, S->omega[j]);
-    return isfinite(w) ? 0.1 * w : 1e-3;
+    return isfinite(w) ? TT_UVLM_ROOT_SCALE * w : TT_UVLM_ROOT_SCALE_NONE;
 }
 
 static int root_newton(const tt_uvlm_sys *S, double V, double rho, double lam, double complex *p,
@@ -234,10 +266,10 @@ static int root_newton(const tt_uvlm_sys *S, double V, double rho, double lam, d
     double complex z = *p;
     double last = INFINITY, scale = root_scale(S);
     int it;
-    for (it = 0; it < 60; it++) {
+    for (it = 0; it < TT_UVLM_NEWTON_MAXIT; it++) {
         /* T' by a forward difference: its O(h) error slows only the last
          * Newton step, the root is where T itself is singular */
-        double h = 1e-7 * cabs(z) + 1e-9;
+        double h = TT_UVLM_NEWTON_DH * cabs(z) + TT_UVLM_NEWTON_DH0;
         if ((rc = flutter_matrix_scaled(S, V, rho, lam, z, T, err)) ||
             (rc = flutter_matrix_scaled(S, V, rho, lam, z + h, Tp, err)))
             goto done;
@@ -253,16 +285,16 @@ static int root_newton(const tt_uvlm_sys *S, double V, double rho, double lam, d
         if (!isfinite(best)) { rc = TT_ERR(err, TT_ESING, "flutter matrix derivative is singular"); goto done; }
         z -= mu;
         last = best;
-        if (best < 1e-12 * fmax(cabs(z), scale)) break;
+        if (best < TT_UVLM_NEWTON_TOL * fmax(cabs(z), scale)) break;
     }
     /* next to a double root (a complex pair meeting on the real axis)
      * Newton converges only linearly and stalls near the square root of
      * the rounding error: accept what it reaches there */
-    if (it == 60 && !(last < 1e-7 * fmax(cabs(z), scale)))
+    if (it == TT_UVLM_NEWTON_MAXIT && !(last < TT_UVLM_NEWTON_STALL * fmax(cabs(z), scale)))
         rc = TT_ERR(err, TT_ECONV, "root at V = %g m/s did not converge", V);
     if (cimag(z) < 0) z = conj(z);
     /* an aperiodic root: its imaginary part is rounding */
-    if (cimag(z) < 1e-8 * fmax(cabs(z), scale)) z = creal(z);
+    if (cimag(z) < TT_UVLM_REAL_ROOT * fmax(cabs(z), scale)) z = creal(z);
     *p = z;
 done:
     tt_cmat_free(T);
@@ -285,7 +317,7 @@ static int track(const tt_uvlm_sys *S, double rho, double V0, double complex p0,
     double Va = V0, step = V1 - V0, scale = root_scale(S);
     double complex pa = p0, dp = slope ? *slope : 0;
     int guard = 0;
-    while (Va < V1 - 1e-12 * V1 && guard++ < 200) {
+    while (Va < V1 - TT_UVLM_TRACK_END * V1 && guard++ < TT_UVLM_TRACK_MAXSTEPS) {
         double Vb = fmin(V1, Va + step);
         /* Newton starts from the root extrapolated along the curve's slope */
         double complex pb = pa + dp * (Vb - Va);
@@ -293,9 +325,13 @@ static int track(const tt_uvlm_sys *S, double rho, double V0, double complex p0,
         tt_err_clear(&e2);
         int rc = tt_uvlm_root(S, Vb, rho, &pb, &e2);
         if (rc == TT_EINTR || rc == TT_ENOMEM) { *err = e2; return rc; }
-        if (rc || cabs(pb - pa) > 0.25 * fmax(cabs(pa), scale)) {
+        if (rc || cabs(pb - pa) > TT_UVLM_TRACK_JUMP * fmax(cabs(pa), scale)) {
             step *= 0.5;
-            if (step < 1e-6 * V1) { *err = e2; if (!rc) TT_ERR(err, TT_ECONV, "mode lost at %g m/s", Vb); return err->code; }
+            if (step < TT_UVLM_TRACK_MINSTEP * V1) {
+                *err = e2;
+                if (!rc) TT_ERR(err, TT_ECONV, "mode lost at %g m/s", Vb);
+                return err->code;
+            }
             continue;
         }
         dp = (pb - pa) / (Vb - Va);
@@ -376,7 +412,7 @@ static int sweep_modes(const tt_uvlm_sys *S, const double *V, int nV, double rho
     for (int j = 0; j < n; j++) r->nonconverged += lost[j];
     for (int j = 0; j < n && !rc; j++)
         for (int i = 0; i < j && !rc; i++)
-            if (cabs(start[i] - start[j]) < 1e-8 * cabs(start[j]))
+            if (cabs(start[i] - start[j]) < TT_UVLM_SAME_ROOT * cabs(start[j]))
                 rc = TT_ERR(err, TT_ECONV, "modes %d and %d converge to the same root at %g m/s", i + 1,
                             j + 1, V[0]);
 done:

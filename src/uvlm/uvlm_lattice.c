@@ -9,6 +9,21 @@
 #include "core/vec3.h"
 #include "uvlm_priv.h"
 
+/* Default vortex core radius (option core), a fraction of the longest
+ * chord: only a guard against the kernel's singularity on a segment, far
+ * inside any box, so that it changes no result. */
+#define TT_UVLM_CORE 1e-6
+/* A wake length that is a whole number of rows to this (rounding of
+ * wake * cref / dxw) takes that number, not one more. */
+static const double TT_UVLM_WHOLE = 1e-9;
+/* The lattice's geometric tolerance, a fraction of the longest chord
+ * (points that coincide, surfaces that cross): far above rounding, far
+ * below a box. A side edge touches another surface's outline within
+ * TT_UVLM_TOUCH times it (1e-6 of the chord: surfaces a user joined by
+ * hand, with their rounding). */
+static const double TT_UVLM_GEOM_TOL = 1e-9;
+static const double TT_UVLM_TOUCH = 1e3;
+
 void tt_uvlm_opts_init(tt_uvlm_opts *o)
 {
     o->wake = 10.0;
@@ -19,7 +34,7 @@ void tt_uvlm_opts_init(tt_uvlm_opts *o)
     o->order = 2;
     o->convection = TT_UVLM_EXACT;
     o->newmark_damp = 0.0;
-    o->core = 1e-6;
+    o->core = TT_UVLM_CORE;
     o->junction = TT_UVLM_JFLAT;
     o->junction_core = 0.25;
     o->wake_motion = 1;
@@ -161,7 +176,7 @@ static void chord_scales(const tt_surface *S, double *cref, double *dxw)
  * chord, as a double (a long wake over a fine lattice overflows an int). */
 static double wake_rows(const tt_uvlm_opts *o, double cref, double dxw)
 {
-    return ceil(o->wake * cref / dxw - 1e-9);
+    return ceil(o->wake * cref / dxw - TT_UVLM_WHOLE);
 }
 
 void tt_uvlm_lattice_size(const tt_surface *const *surf, int nsurf, const tt_uvlm_opts *o,
@@ -219,7 +234,8 @@ static int edges_on(const tt_surface *SA, const double *GA, const double q0[4][3
             const double *g = GA + 3 * (i * (N + 1) + j);
             double d[3];
             tt_v3_sub(g, q0[0], d);
-            if (fabs(tt_v3_dot(d, n0)) > 1e3 * tol || !inside_quad(q0, n0, g, -1e3 * tol)) touch = 0;
+            if (fabs(tt_v3_dot(d, n0)) > TT_UVLM_TOUCH * tol || !inside_quad(q0, n0, g, -TT_UVLM_TOUCH * tol))
+                touch = 0;
         }
         if (touch) bits |= 1 << side;
     }
@@ -442,7 +458,7 @@ int tt_uvlm_lattice_build(const tt_surface *const *surf, int nsurf, const double
     if (!G || !pair || !lat->zeta || !lat->seg) goto nomem;
     surface_frames(surf, lat);
     for (int s = 0; s < nsurf; s++) surface_grid(surf[s], G + 3 * lat->s[s].v0);
-    double tol = 1e-9 * cref;
+    double tol = TT_UVLM_GEOM_TOL * cref;
     if ((rc = incline_surfaces(surf, lat, incidence, o->junction, G, pair, tol, err)) ||
         (rc = check_crossings(surf, lat, G, pair, o->junction == TT_UVLM_JEXACT, tol, err)))
         goto fail;

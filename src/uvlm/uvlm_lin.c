@@ -22,6 +22,12 @@
 #include "core/biot.h"
 #include "core/vec3.h"
 #include "uvlm_priv.h"
+
+/* The central differences of the boundary condition and the loads along a
+ * mode move its largest vertex by this fraction of the longest chord: the
+ * O(eps^2) truncation (1e-10) and the rounding (1e-16 / eps) both stay far
+ * below the terms. */
+static const double TT_UVLM_LIN_STEP = 1e-5;
 #ifdef _OPENMP
 #include <omp.h>
 #else
@@ -207,7 +213,7 @@ static int geometry_terms(tt_uvlm_sys *S, const tt_uvlm_modal *md, lin_ws *w, tt
         for (int v = 0; v < nv; v++)
             for (int k = 0; k < 3; k++) umax = fmax(umax, fabs(UV(md->u, j, v)[k]));
         if (umax == 0) continue;
-        double eps = 1e-5 * lat->cref / umax;
+        double eps = TT_UVLM_LIN_STEP * lat->cref / umax;
         for (int q = 0; q < 2; q++) {
             double e = q ? -eps : eps;
             for (int v = 0; v < 3 * nv; v++) w->zeta[v] = lat->zeta[v] + e * md->u[3 * (size_t)j * nv + v];

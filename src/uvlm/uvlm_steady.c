@@ -6,6 +6,11 @@
 #include "core/vec3.h"
 #include "uvlm_priv.h"
 
+/* A steady circulation below this times the longest chord (at V = 1) is
+ * zero: the rounding of an unloaded solve, set to 0 so that an unloaded
+ * lattice is recognised as such. */
+static const double TT_UVLM_UNLOADED = 1e-12;
+
 /* Trailing-edge ring of global strip t. */
 int tt_uvlm_te_ring(const tt_uvlm_lattice *lat, int t)
 {
@@ -117,7 +122,7 @@ static int steady_finish(const tt_uvlm_lattice *lat, double *gamma, tt_uvlm_stea
     }
     st->loaded = 0;
     for (int i = 0; i < K; i++) {
-        if (fabs(st->gamma[i]) > 1e-12 * lat->cref) st->loaded = 1;
+        if (fabs(st->gamma[i]) > TT_UVLM_UNLOADED * lat->cref) st->loaded = 1;
         else st->gamma[i] = 0.0;
     }
     tt_uvlm_kj_forces(lat, lat->zeta, st->gamma, fseg, st->f);
