@@ -59,10 +59,11 @@ void tt_model_touch_structure(tt_model *m);
  * an edit of either (tt_model_touch) drops the caches of both. */
 int tt_model_repanel(tt_model *m, double fchord, double fspan, tt_model **out, tt_err *err);
 
-/* The cache slot of m named key (an area names its own: "tterms",
- * "uvlm"), empty ({NULL, NULL}) until its owner fills it; NULL when the
- * table is full (TT_MODEL_SLOTS keys), which the owner treats as having no
- * cache. A repanelled copy has slots of its own. */
+/* The cache slot of m named key (a string that outlives m, a literal: an
+ * area names its own, "tterms", "uvlm"), empty ({NULL, NULL}) until its
+ * owner fills it; NULL when the table is full (TT_MODEL_SLOTS keys), which
+ * the owner treats as having no cache. A repanelled copy has slots of its
+ * own. (The table's size: twice the areas that keep a cache today.) */
 #define TT_MODEL_SLOTS 8
 tt_model_slot *tt_model_slot_of(const tt_model *m, const char *key);
 
