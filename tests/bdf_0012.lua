@@ -17,31 +17,36 @@ for i = 1, 2 do
   t:near(md.frequency[i], tab.cycles[i], 0.01, ("mode %d: %.4f Hz (Nastran %.4f) within 1 %%"):format(
     i, md.frequency[i], tab.cycles[i]))
 end
--- PKNL: point i of the sweep is density i, Mach i, speed i, each a set of
--- flutter defaults of one speed, in the order of Nastran's summary rows.
-local first, nsets = m:flutter_defaults(1)
-t:ok(nsets == #f06[1].rows and first.mach == 0.5 and #first.V == 1 and first.nmodes == 2,
-  ("PKNL: %d sets of one density and speed at Mach 0.5, as Nastran's %d rows; 2 modes (EIGRL ND 20 finds 2)"):format(
-    nsets, #f06[1].rows))
--- Each of Nastran's two roots against the nearer of ttail's (each point is
--- solved on its own, so ttail's curves are not tracked along the sweep).
+-- PKNL: the deck's 93 points (density i, Mach i, speed i) are one set of
+-- flutter defaults for solver "pknl" at Mach 0.5, in Nastran's row order.
+local d, nsets = m:flutter_defaults(1)
+t:ok(nsets == 1 and d.solver == "pknl" and d.mach == 0.5 and #d.V == #f06[1].rows and #d.rho == #d.V
+  and d.nmodes == 2, ("PKNL: one set of %d paired (density, speed) points at Mach 0.5, as Nastran's %d rows; "
+  .. "2 modes (EIGRL ND 20 finds 2)"):format(#d.V, #f06[1].rows))
+local r = assert(m:flutter(d))
+local same = r.solver == "pknl" and #r.curves[1].V == #d.V
+for i, row in ipairs(f06[1].rows) do
+  same = same and math.abs(row.density / r.curves[1].rho[i] - 1) < 1e-4
+    and math.abs(math.abs(row.velocity) / r.curves[1].V[i] - 1) < 1e-5
+end
+t:ok(same, "every point of the result has the density and speed of Nastran's row")
+-- Each of Nastran's two roots against the nearer of ttail's at that point.
 -- Not yet the acceptance of issue 24 (2 %): at low density (ratio up to
 -- 0.1) f is within 1 % and g within 0.01 (measured 0.60 % and 0.0059);
--- towards the coalescence (ratio 0.3, row 53) the roots differ by 3.4 % in
--- f and 0.03 in g, and ttail's crossing comes at a lower density.
-local wf, wg, rows, same = 0, 0, 0, true
-for i = 1, nsets do
-  local d = m:flutter_defaults(i)
-  local r = assert(m:flutter(d))
+-- towards the coalescence (density 0.33, row 53) the roots differ by 3.4 % in
+-- f. The Q interpolation is not the cause: Q computed at 26 k around the
+-- roots, linear or spline, moves these by less than 0.1 %; the pitch
+-- mode's aerodynamic damping at Mach 0.5 is (ttail-methods(7) 6.13).
+local wf, wg, rows = 0, 0, 0
+for i = 1, #d.V do
   for p = 1, 2 do
     local row = f06[p].rows[i]
-    same = same and math.abs(row.density / d.rho - 1) < 1e-4 and math.abs(math.abs(row.velocity) / d.V[1] - 1) < 1e-5
-    if d.rho <= 0.1 then
+    if row.density <= 0.1 then
       local best, bf, bg = math.huge
       for q = 1, 2 do
         local c = r.curves[q]
-        local e = math.abs(c.f[1] / row.frequency - 1) + math.abs(c.g[1] - row.damping)
-        if e < best then best, bf, bg = e, c.f[1], c.g[1] end
+        local e = math.abs(c.f[i] / row.frequency - 1) + math.abs(c.g[i] - row.damping)
+        if e < best then best, bf, bg = e, c.f[i], c.g[i] end
       end
       rows = rows + 1
       wf = math.max(wf, math.abs(bf / row.frequency - 1))
@@ -49,9 +54,26 @@ for i = 1, nsets do
     end
   end
 end
-t:ok(same, "every set has the density and speed of Nastran's row")
 t:ok(rows == 62 and wf < 0.01 and wg < 0.01,
   ("density ratio up to 0.1 (%d roots): f within 1 %% (%.2f %%), g within 0.01 (%.4f)"):format(rows, 100 * wf, wg))
+-- the crossing: Nastran's by linear interpolation of g between rows 57 and
+-- 58 (density 0.4068, 149.29 m/s); ttail's refined between its points
+local cmp = ttail.compare_f06(m, dir .. "0012_flutter.f06", r)
+local pt = r.points[1]
+t:ok(#r.points == 1 and pt.kind == "flutter" and pt.converged and math.abs(pt.speed / 149.29 - 1) < 0.01
+  and math.abs(pt.rho / 0.40678 - 1) < 0.04 and math.abs(cmp.crossing.V / 149.2903 - 1) < 1e-5,
+  ("PKNL crossing at %.2f m/s, density %.4f (Nastran 149.29, 0.4068: %.2f %%, %.2f %%)"):format(pt.speed, pt.rho,
+  100 * (pt.speed / 149.29 - 1), 100 * (pt.rho / 0.40678 - 1)))
+t:ok(#cmp.flutter == 2 * #d.V and cmp.flutter[1].tV == r.curves[1].V[1] and cmp.flutter[1].tf == r.curves[1].f[1],
+  "compare_f06: PKNL's rows point by point against ttail's entries")
+-- the f06 writer prints each point's density
+local path = os.tmpname()
+assert(r:write(path, "f06"))
+local back = assert(ttail.read_f06(path))
+os.remove(path)
+t:ok(back[1].method == "PKNL" and #back[1].rows == #d.V and math.abs(back[1].rows[40].density / d.rho[40] - 1) < 1e-5
+  and math.abs(back[1].rows[40].velocity / d.V[40] - 1) < 1e-5,
+  "r:write f06: METHOD = PKNL, each row with its point's density and speed")
 
 -- SPLINE1 as the infinite plate spline over the plate's 116 grids (the
 -- deck's set, which moves rigidly with grid 117, so the reader attaches the

@@ -99,9 +99,8 @@ do
   local path = deck(nil, { "FLUTTER,1,PKNL,1,2,3", "FLFACT,1,1.,1.,0.5", "FLFACT,2,0.", "FLFACT,3,10.,-20.,30." })
   local m = ttail.read_bdf(path, { warn = function() end })
   local a, n = m:flutter_defaults(1)
-  local b = m:flutter_defaults(2)
-  t:ok(n == 2 and a.rho == 1 and #a.V == 2 and a.V[2] == 20 and b.rho == 0.5 and #b.V == 1 and b.V[1] == 30,
-    "PKNL: point i of density i and speed i, one set per density")
+  t:ok(n == 1 and a.solver == "pknl" and #a.rho == 3 and a.rho[2] == 1 and a.rho[3] == 0.5 and #a.V == 3
+    and a.V[2] == 20 and a.V[3] == 30, "PKNL: point i of density i and speed i, in order, one set per Mach number")
   os.remove(path)
 end
 do

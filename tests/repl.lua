@@ -140,7 +140,7 @@ for _, c in ipairs(C.list) do
 end
 t:ok(all, "help lists every command's synopsis", out)
 out = captured(function() C.help("so") end)
-t:ok(out:find("^solver %[pk|pkb|k|ke|g|eig%]") and out:find("Lua: ttail.options.solver", 1, true),
+t:ok(out:find("^solver %[pk|pkb|k|ke|g|eig|pknl%]") and out:find("Lua: ttail.options.solver", 1, true),
   "help CMD describes one command", out)
 
 -- Completion
@@ -159,7 +159,7 @@ t:ok(not has(got, "floor"), "command names only at the start of a line")
 got = R.complete("a", "method ")
 t:ok(#got == 1 and got[1] == "aim", "a command's words complete", table.concat(got, " "))
 got = R.complete("", "so ")
-t:ok(#got == 6, "solver completes its six choices")
+t:ok(#got == 7, "solver completes its seven choices")
 got = R.complete("q", "help ")
 t:ok(#got == 2 and has(got, "quit") and has(got, "quadratic"), "help completes command names")
 s_demo = "text"

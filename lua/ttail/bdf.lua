@@ -1310,7 +1310,7 @@ function Reader:flutter()
   if not fl then return end
   local method = self:str(fl, 2, "")
   -- PKS, the p-k sweep, takes PK's input
-  local solver = ({ PK = "pk", PKS = "pk", PKNL = "pk", K = "k", KE = "ke" })[method]
+  local solver = ({ PK = "pk", PKS = "pk", PKNL = "pknl", K = "k", KE = "ke" })[method]
   if not solver then self:fail(fl, 2, "method '%s' is not supported (PK, PKS, PKNL, K, KE)", method) end
   local dens = self:flfact(self:int(fl, 3), fl, 3)
   local machs = self:flfact(self:int(fl, 4), fl, 4)
@@ -1318,23 +1318,23 @@ function Reader:flutter()
   local list = {}
   if method == "PKNL" then
     -- no looping: point i is density i, Mach number i and speed i; the
-    -- points of one density and Mach number make one set of defaults
+    -- points of one Mach number, in the deck's order, make one set of
+    -- defaults for solver "pknl" (ttail-methods(7) 6.13)
     if #dens ~= #rf and #dens ~= 1 then self:fail(fl, 3, "PKNL needs as many densities as speeds (or one)") end
     if #machs ~= #rf and #machs ~= 1 then self:fail(fl, 4, "PKNL needs as many Mach numbers as speeds (or one)") end
     local sets = {}
     for i, v in ipairs(rf) do
       local d, mach = dens[#dens == 1 and 1 or i], machs[#machs == 1 and 1 or i]
-      local key = d .. " " .. mach
-      local t = sets[key]
+      local t = sets[mach]
       if not t then
-        t = { method = "dlm", solver = "pk", rho = d * self.rhoref, mach = mach, floor = self.floor, sym = self.sym,
+        t = { method = "dlm", solver = "pknl", rho = {}, mach = mach, floor = self.floor, sym = self.sym,
           nmodes = self.nmodes, kref = self.kref, V = {} }
-        sets[key] = t
+        sets[mach] = t
         list[#list + 1] = t
       end
       t.V[#t.V + 1] = math.abs(v)
+      t.rho[#t.rho + 1] = d * self.rhoref
     end
-    for _, t in ipairs(list) do t.V = sorted_unique(t.V) end
     dens, machs = {}, {}
   end
   for _, mach in ipairs(machs) do
@@ -1870,9 +1870,13 @@ function B.compare_f06(m, path, r)
       local c = (not b.mach or not r.mach or math.abs(b.mach - r.mach) < 1e-6) and r.curves[b.mode or p]
       if c then
         local byk = b.method == "K" or b.method == "KE"
+        -- PKNL: row j is point j of the list, as ttail's entry j
+        local bypoint = b.method == "PKNL" and c.rho and #c.V == #b.V
         for j = 1, #b.V do
           local row = { point = b.mode or p, k = b.k[j], V = b.V[j], g = b.g[j], f = b.f[j] }
-          if byk then
+          if bypoint then
+            row.tV, row.tg, row.tf = c.V[j], c.g[j], c.f[j]
+          elseif byk then
             row.tV, row.tg, row.tf = along(c, "k", "V", b.k[j]), along(c, "k", "g", b.k[j]), along(c, "k", "f", b.k[j])
           else
             local V = math.abs(b.V[j])

@@ -565,7 +565,7 @@ local function f06_rows(r, c, ksolver)
         rows[#rows + 1] = ("    %7.4f %15.7E %15.7E %15.7E %15.7E %15.7E %15.7E\n"):format(
           k, ik, V, g, c.f[i], re, im)
       else
-        rows[#rows + 1] = ("  %7.4f %s %s %s %s %s %s %s %s\n"):format(k, e5(ik), e5(r.rho), e5(r.mach),
+        rows[#rows + 1] = ("  %7.4f %s %s %s %s %s %s %s %s\n"):format(k, e5(ik), e5(c.rho and c.rho[i] or r.rho), e5(r.mach),
           e5(V), e5(g), e5(c.f[i]), e5(c.re[i]), e5(c.im[i]))
       end
     end

@@ -40,6 +40,7 @@ void tt_flutter_result_free(tt_flutter_result *r)
         tt_flutter_curve *c = &r->curves[i];
         free(c->V); free(c->g); free(c->f); free(c->k); free(c->p); free(c->vec);
     }
+    free(r->rho_pt);
     free(r->curves);
     free(r->points);
     free(r);
@@ -67,7 +68,7 @@ int tt_flutter_result_keep_vectors(tt_flutter_result *r, int nvec, tt_err *err)
     return TT_OK;
 }
 
-static const char *const solver_names[TT_SOLVER_COUNT + 1] = { "pk", "pkb", "k", "ke", "g", "eig", NULL };
+static const char *const solver_names[TT_SOLVER_COUNT + 1] = { "pk", "pkb", "k", "ke", "g", "eig", "pknl", NULL };
 
 int tt_flutter_solver_from_name(const char *name)
 {
@@ -342,14 +343,22 @@ int tt_flutter_solve(const tt_flutter_sys *sys, const tt_flutter_opts *o,
     if (!sys->tab && !sys->fn) return TT_ERR(err, TT_EINVAL, "option 'Q' is required");
     if (sys->tab && sys->tab->n != n)
         return TT_ERR(err, TT_EINVAL, "Q is %dx%d, expected %dx%d", sys->tab->n, sys->tab->n, n, n);
-    if (o->solver < TT_SOLVER_PK || o->solver > TT_SOLVER_G)
+    int pknl = o->solver == TT_SOLVER_PKNL;
+    if ((o->solver < TT_SOLVER_PK || o->solver > TT_SOLVER_G) && !pknl)
         return TT_ERR(err, TT_EINVAL, "unknown solver %d", o->solver);
     int ksw = tt_flutter_solver_is_ksweep(o->solver);
     if (!ksw && o->nV < 1) return TT_ERR(err, TT_EINVAL, "option 'V': empty speed list");
+    if (pknl && !o->rho_pt) return TT_ERR(err, TT_EINVAL, "PKNL needs the density of every point");
+    double vlow = o->nV > 0 ? o->V[0] : 0;
     for (int i = 0; i < o->nV; i++) {
         if (!(o->V[i] > 0) || !isfinite(o->V[i]))
             return TT_ERR(err, TT_EINVAL, "option 'V': speed %d is %g (speeds must be positive)", i + 1, o->V[i]);
-        if (i > 0 && !(o->V[i] > o->V[i - 1]))
+        if (pknl && !(o->rho_pt[i] > 0 && isfinite(o->rho_pt[i])))
+            return TT_ERR(err, TT_EINVAL, "option 'rho': density %d is %g (densities must be positive)", i + 1,
+                          o->rho_pt[i]);
+        vlow = fmin(vlow, o->V[i]);
+        /* PKNL's points are paired with their densities, in any order */
+        if (i > 0 && !pknl && !(o->V[i] > o->V[i - 1]))
             return TT_ERR(err, TT_EINVAL, "option 'V': speeds must be increasing (%g after %g)", o->V[i], o->V[i - 1]);
     }
     if (ksw && o->nksweep < 2) return TT_ERR(err, TT_EINVAL, "option 'nk': at least 2 reduced frequencies");
@@ -359,7 +368,7 @@ int tt_flutter_solve(const tt_flutter_sys *sys, const tt_flutter_opts *o,
     tt_flutter_ws w;
     if (tt_flutter_ws_init(&w, sys, o, err)) return err->code;
     if (!ksw && o->kceiling > 0
-        && tt_flutter_check_low_speed(w.omega0, n, sys->bref, o->V[0], o->kceiling, err)) {
+        && tt_flutter_check_low_speed(w.omega0, n, sys->bref, vlow, o->kceiling, err)) {
         tt_flutter_ws_free(&w);
         return err->code;
     }
@@ -371,8 +380,10 @@ int tt_flutter_solve(const tt_flutter_sys *sys, const tt_flutter_opts *o,
         r->rho = sys->rho;
         r->mach = sys->mach;
         r->bref = sys->bref;
-        rc = ksw ? tt_flutter_ksweep(&w, r, err) : tt_flutter_vsweep(&w, r, err);
-        if (!rc && o->solver != TT_SOLVER_PK) rc = static_divergence(&w, r, err);
+        rc = ksw ? tt_flutter_ksweep(&w, r, err) : pknl ? tt_flutter_pknl_sweep(&w, r, err)
+                                                        : tt_flutter_vsweep(&w, r, err);
+        /* PKNL, like p-k, follows the aperiodic roots itself */
+        if (!rc && o->solver != TT_SOLVER_PK && !pknl) rc = static_divergence(&w, r, err);
         /* beyond the table Q is extrapolated (ttail-methods(7) 6.11) */
         if (!rc) tt_flutter_result_resolve(r, r->kmesh, sys->tab ? w.kmax : INFINITY);
     }

@@ -28,6 +28,7 @@ typedef struct tt_flutter_point {
     int restabilising;          /* damping goes from + to - (hump mode ending) */
     int converged;              /* refinement met its tolerance */
     int unresolved;             /* TT_UNRESOLVED_* bits: k beyond what the mesh or table resolves */
+    double rho;                 /* PKNL: the density at the point (0 for the other solvers) */
 } tt_flutter_point;
 
 /* Why a point is not resolved (ttail-methods(7) 6.11). */
@@ -39,6 +40,7 @@ typedef struct tt_flutter_result {
     char mesh[128];             /* "fin 12x8, htp 24x8; wake 10 chords" */
     double rho, mach, bref;
     int nmodes, nV;             /* curves[nmodes], each with nV entries */
+    double *rho_pt;             /* PKNL: the density of each of the nV points, else NULL */
     tt_flutter_curve *curves;
     int npoints;
     tt_flutter_point *points;
@@ -92,10 +94,11 @@ typedef enum {
     TT_SOLVER_KE,               /* Nastran KE */
     TT_SOLVER_G,                /* g method (Chen): first-order damping term in Q */
     TT_SOLVER_EIG,              /* the UVLM's own: roots of the coupled system (not tt_flutter_solve) */
+    TT_SOLVER_PKNL,             /* Nastran PKNL: p-k at paired (density, speed) points, no looping */
     TT_SOLVER_COUNT
 } tt_flutter_solver;
 
-/* Name <-> solver ("pk", "pkb", "k", "ke", "g", "eig"); -1 for an unknown name. */
+/* Name <-> solver ("pk", "pkb", "k", "ke", "g", "eig", "pknl"); -1 for an unknown name. */
 int tt_flutter_solver_from_name(const char *name);
 const char *tt_flutter_solver_name(int solver);
 /* 1 for the methods that sweep reduced frequency (K, KE). */
@@ -115,8 +118,10 @@ typedef struct tt_flutter_sys {
 
 typedef struct tt_flutter_opts {
     int solver;                 /* tt_flutter_solver */
-    const double *V;            /* speeds, ascending (p-k, g); range filter for K, KE */
+    const double *V;            /* speeds, ascending (p-k, g); range filter for K, KE;
+                                   PKNL: the points' speeds, in the points' order */
     int nV;
+    const double *rho_pt;       /* PKNL: the density of each point (nV), paired with V */
     int nksweep;                /* K, KE: reduced frequencies swept (default 200) */
     double klo, khi;            /* K, KE sweep range (0: from the aerodynamics and V) */
     double vtol;                /* relative speed tolerance of refined crossings (1e-4) */

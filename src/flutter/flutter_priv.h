@@ -44,8 +44,22 @@ double tt_track_score(const double complex *vref, const double complex *v, int n
  * (score[i + j*nm], reference i, candidate j); assign[i] = candidate. */
 void tt_track_assign(const double *score, int nm, int nc, int *assign, int *used);
 
-/* Sweeps (pk.c, kmethod.c). */
+/* One root of the p-k iteration at a speed (pk.c). */
+typedef struct tt_flutter_root {
+    double V, k, g;
+    double complex p;
+    double complex *vec;        /* n, owned by the caller */
+    int converged;
+} tt_flutter_root;
+/* Iterate one tracked p-k root at speed V (density w->sys->rho) from a
+ * predicted root and shape; candidates equal to the nclaimed roots already
+ * claimed are penalised. */
+int tt_flutter_pk_iterate(tt_flutter_ws *w, double V, double complex ppred, const double complex *vref,
+                          const double complex *claimed, int nclaimed, tt_flutter_root *out, tt_err *err);
+
+/* Sweeps (pk.c, kmethod.c, pknl.c). */
 int tt_flutter_vsweep(tt_flutter_ws *w, tt_flutter_result *r, tt_err *err);
 int tt_flutter_ksweep(tt_flutter_ws *w, tt_flutter_result *r, tt_err *err);
+int tt_flutter_pknl_sweep(tt_flutter_ws *w, tt_flutter_result *r, tt_err *err);
 
 #endif

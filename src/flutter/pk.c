@@ -29,7 +29,7 @@ static int roots_at(tt_flutter_ws *w, double V, double k, tt_err *err)
     double b = s->bref, q = 0.5 * s->rho * V * V, vb = V / b;
     int rc;
     w->ncand = 0;
-    if (solver == TT_SOLVER_PK) {
+    if (solver == TT_SOLVER_PK || solver == TT_SOLVER_PKNL) {   /* PKNL: p-k at each point (6.13) */
         /* Q_I/k is finite as k -> 0; below the first tabulated k it is held
          * there, while the stiffness part keeps Q_R(k) */
         double ke = k > w->kfloor ? k : w->kfloor;
@@ -108,18 +108,13 @@ static int roots_at(tt_flutter_ws *w, double V, double k, tt_err *err)
     return TT_OK;
 }
 
-typedef struct root {
-    double V, k, g;
-    double complex p;
-    double complex *vec;        /* n, owned by the caller */
-    int converged;
-} root;
+typedef tt_flutter_root root;
 
 /* Iterate one tracked root at speed V from a predicted root and shape.
  * Candidates equal to roots already claimed at this speed are penalised
  * so two tracked modes do not collapse onto one root. */
-static int iterate(tt_flutter_ws *w, double V, double complex ppred, const double complex *vref,
-                   const double complex *claimed, int nclaimed, root *out, tt_err *err)
+int tt_flutter_pk_iterate(tt_flutter_ws *w, double V, double complex ppred, const double complex *vref,
+                          const double complex *claimed, int nclaimed, root *out, tt_err *err)
 {
     int n = w->n;
     double b = w->sys->bref;
@@ -180,7 +175,7 @@ typedef struct vbracket {
 static int vbracket_solve(void *ctx, double V, double t, double *g, double *Vout, tt_err *err)
 {
     vbracket *br = ctx;
-    int rc = iterate(br->w, V, br->pa + t * (br->pb - br->pa), t < 0.5 ? br->va : br->vb, NULL, 0,
+    int rc = tt_flutter_pk_iterate(br->w, V, br->pa + t * (br->pb - br->pa), t < 0.5 ? br->va : br->vb, NULL, 0,
                      &br->trial, err);
     if (rc) return rc;
     br->allconv &= br->trial.converged;
@@ -248,7 +243,7 @@ int tt_flutter_vsweep(tt_flutter_ws *w, tt_flutter_result *r, tt_err *err)
                 vref = c->vec + (size_t)(iv - 1) * n;
             }
             root rt = { .vec = vec };
-            if ((rc = iterate(w, V, pp, vref, claimed, j, &rt, err))) goto out;
+            if ((rc = tt_flutter_pk_iterate(w, V, pp, vref, claimed, j, &rt, err))) goto out;
             claimed[j] = rt.p;
             store(r, j, iv, &rt);
         }

@@ -108,6 +108,7 @@ static void push_points(lua_State *L, const tt_flutter_result *r)
         lua_pushboolean(L, p->restabilising); lua_setfield(L, -2, "restabilising");
         lua_pushboolean(L, p->converged); lua_setfield(L, -2, "converged");
         lua_pushboolean(L, !p->unresolved); lua_setfield(L, -2, "resolved");
+        if (p->rho > 0) { lua_pushnumber(L, p->rho); lua_setfield(L, -2, "rho"); }   /* PKNL */
         if (p->unresolved) {
             int both = p->unresolved == (TT_UNRESOLVED_MESH | TT_UNRESOLVED_TABLE);
             lua_pushstring(L, both ? "mesh and table" : p->unresolved == TT_UNRESOLVED_MESH ? "mesh" : "table");
@@ -127,6 +128,7 @@ static void push_curves(lua_State *L, const tt_flutter_result *r)
         numlist(L, c->g, r->nV); lua_setfield(L, -2, "g");
         numlist(L, c->f, r->nV); lua_setfield(L, -2, "f");
         numlist(L, c->k, r->nV); lua_setfield(L, -2, "k");
+        if (r->rho_pt) { numlist(L, r->rho_pt, r->nV); lua_setfield(L, -2, "rho"); }   /* PKNL */
         lua_createtable(L, r->nV, 0);
         lua_createtable(L, r->nV, 0);
         for (int i = 0; i < r->nV; i++) {
@@ -323,6 +325,17 @@ double tt_l_flutter_density(lua_State *L, int opt, const char *func, double def)
     lua_pop(L, 2);
     if (has_alt && has_rho) luaL_error(L, "%s: give 'rho' or 'altitude', not both", func);
     double rho;
+    /* PKNL's list of densities (tt_l_flutter_read reads it): the first here */
+    if (has_rho && !has_alt && lua_getfield(L, opt, "rho") == LUA_TTABLE) {
+        lua_geti(L, -1, 1);
+        rho = lua_tonumber(L, -1);
+        lua_pop(L, 2);
+        if (!(rho >= TT_L_RHO_MIN && rho <= TT_L_RHO_MAX))
+            tt_l_error(L, "%s: option 'rho': entry 1 must be in [%g, %g] kg/m3 (got %g)", func, TT_L_RHO_MIN,
+                       TT_L_RHO_MAX, rho);
+        return rho;
+    }
+    if (has_rho && !has_alt) lua_pop(L, 1);
     if (has_alt) {
         tt_isa a;
         tt_err err;
@@ -421,13 +434,52 @@ static void read_kref(lua_State *L, int opt, const char *func, tt_l_flutter_args
     a->nk = nk;
 }
 
+/* PKNL's points (ttail-methods(7) 6.13): the speeds V in their order, each
+ * paired with its density, rho a list as long as V or one number. */
+static void read_points(lua_State *L, int opt, const char *func, tt_l_flutter_args *a)
+{
+    double *V, *rho;
+    int nV = tt_l_flutter_list(L, opt, func, "V", &V);
+    if (nV < 0) luaL_error(L, "%s: option 'V' is required", func);
+    if (nV == 0) luaL_error(L, "%s: option 'V': empty speed list", func);
+    for (int i = 0; i < nV; i++)
+        if (!(V[i] >= TT_L_V_MIN && V[i] <= TT_L_V_MAX))
+            tt_l_error(L, "%s: option 'V': speed %g is not in [%g, %g] m/s", func, V[i], TT_L_V_MIN, TT_L_V_MAX);
+    int list = lua_getfield(L, opt, "rho") == LUA_TTABLE;
+    lua_pop(L, 1);
+    if (list) {
+        int nr = tt_l_flutter_list(L, opt, func, "rho", &rho);
+        if (nr != nV)
+            tt_l_error(L, "%s: solver \"pknl\": option 'rho' has %d densities for %d speeds (pair them, or "
+                       "give one number)", func, nr, nV);
+    } else {
+        double r0 = tt_l_flutter_density(L, opt, func, -1);
+        rho = lua_newuserdatauv(L, (size_t)nV * sizeof *rho, 0);
+        for (int i = 0; i < nV; i++) rho[i] = r0;
+    }
+    for (int i = 0; i < nV; i++)
+        if (!(rho[i] >= TT_L_RHO_MIN && rho[i] <= TT_L_RHO_MAX))
+            tt_l_error(L, "%s: option 'rho': entry %d must be in [%g, %g] kg/m3 (got %g)", func, i + 1,
+                       TT_L_RHO_MIN, TT_L_RHO_MAX, rho[i]);
+    a->o.nV = nV;
+    a->o.V = V;
+    a->o.rho_pt = rho;
+}
+
 void tt_l_flutter_read(lua_State *L, int opt, const char *func, unsigned solvers, tt_l_flutter_args *a)
 {
     tt_flutter_opts_init(&a->o);
     a->o.solver = tt_l_flutter_solver(L, opt, func, solvers);
     double *V;
-    a->o.nV = tt_l_flutter_speeds(L, opt, func, !tt_flutter_solver_is_ksweep(a->o.solver), &V);
-    a->o.V = a->o.nV ? V : NULL;
+    if (a->o.solver == TT_SOLVER_PKNL) {
+        read_points(L, opt, func, a);
+    } else {
+        if (lua_getfield(L, opt, "rho") == LUA_TTABLE)
+            luaL_error(L, "%s: option 'rho': a list of densities is for solver \"pknl\"", func);
+        lua_pop(L, 1);
+        a->o.nV = tt_l_flutter_speeds(L, opt, func, !tt_flutter_solver_is_ksweep(a->o.solver), &V);
+        a->o.V = a->o.nV ? V : NULL;
+    }
     read_kref(L, opt, func, a);
     char interp[32];
     tt_l_optstr(L, opt, func, "interp", "linear", interp, sizeof interp);

@@ -47,7 +47,8 @@ static const tt_l_method methods[] = {
 static const char *const solver_doc[TT_SOLVER_COUNT] = {
     [TT_SOLVER_PK] = "p-k (Nastran, split Q)", [TT_SOLVER_PKB] = "British p-k",
     [TT_SOLVER_K] = "k method (V-g)", [TT_SOLVER_KE] = "Nastran KE", [TT_SOLVER_G] = "g method",
-    [TT_SOLVER_EIG] = "eigenvalues of the state-space system (the solver for uvlm)" };
+    [TT_SOLVER_EIG] = "eigenvalues of the state-space system (the solver for uvlm)",
+    [TT_SOLVER_PKNL] = "Nastran PKNL: p-k at paired (rho, V) points" };
 
 const tt_l_method *tt_l_method_find(const char *name)
 {

@@ -288,7 +288,7 @@ static void check_value(lua_State *L, const struct session_key *d, int v)
         break;
     case S_SOLVER:
         check_choice(L, k, v, lua_type(L, v) == LUA_TSTRING && tt_flutter_solver_from_name(lua_tostring(L, v)) >= 0,
-                     "pk, pkb, k, ke, g, eig");
+                     "pk, pkb, k, ke, g, eig, pknl");
         break;
     case S_JUNCTION: {
         int ok = 0;
