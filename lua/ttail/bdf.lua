@@ -1790,6 +1790,42 @@ local function f06_eigenvalues(text)
 end
 B.f06_eigenvalues = f06_eigenvalues
 
+-- The REAL EIGENVECTOR blocks of an f06: a list of sets (a set ends where
+-- the mode number goes down: another subcase), each a list by mode number
+-- of {mode=, eigenvalue=, cycles=, ids = {grid or scalar point ids in
+-- print order}, [id] = {T1, T2, T3, R1, R2, R3} (one value for a scalar
+-- point)}. A block that goes on over a page repeats its heading: one vector.
+local function f06_eigenvectors(text)
+  local sets, set, cur, last, eig = {}, nil, nil, 0, nil
+  for line in text:gmatch("[^\n]*") do
+    local e = line:match("EIGENVALUE =%s*(%S+)")
+    if e then eig = tonumber(e) end
+    local no = line:match("R E A L   E I G E N V E C T O R   N O %.%s+(%d+)")
+    if no then
+      no = tonumber(no)
+      if no == last and set then
+        cur = set[no]
+      else
+        if not set or no < last then set = {}; sets[#sets + 1] = set end
+        cur = { mode = no, eigenvalue = eig, cycles = tonumber(line:match("CYCLES =%s*(%S+)")), ids = {} }
+        set[no], last = cur, no
+      end
+    elseif cur then
+      local id, kind, rest = line:match("^%s+(%d+)%s+([GS])%s+(.-)%s*$")
+      if id then
+        local v = {}
+        for x in rest:gmatch("%S+") do v[#v + 1] = tonumber(x) end
+        id = tonumber(id)
+        if not cur[id] then cur.ids[#cur.ids + 1] = id end
+        cur[id] = v
+      elseif line:find("^1") then
+        cur = nil   -- a new page: the next heading says whose rows follow
+      end
+    end
+  end
+  return sets
+end
+
 -- ttail.read_f06 with the eigenvalue tables: the flutter summary blocks as
 -- before, and .eigenvalues, the tables, .modes the one of the modes the
 -- flutter analysis used (the last), or the only one.
@@ -1804,6 +1840,7 @@ local function read_f06_with_modes(read)
     local text = f and f:read("a")
     if f then f:close() end
     blocks.eigenvalues = text and f06_eigenvalues(text) or {}
+    blocks.eigenvectors = text and f06_eigenvectors(text) or {}
     blocks.modes = blocks.eigenvalues[#blocks.eigenvalues]
     return blocks
   end
