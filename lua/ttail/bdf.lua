@@ -1312,6 +1312,13 @@ function Reader:flutter()
   -- PKS, the p-k sweep, takes PK's input
   local solver = ({ PK = "pk", PKS = "pk", PKNL = "pknl", K = "k", KE = "ke" })[method]
   if not solver then self:fail(fl, 2, "method '%s' is not supported (PK, PKS, PKNL, K, KE)", method) end
+  -- IMETH: p-k's Q between the MKAERO k, linear (L) or termwise cubic
+  -- (TCUB, ttail's spline); K and KE compute Q at every KFREQ (any IMETH)
+  local interp
+  if solver == "pk" or solver == "pknl" then
+    self:only(fl, 6, "IMETH must be L or TCUB for PK, PKS and PKNL", "L", "TCUB")
+    interp = self:str(fl, 6, "L") == "TCUB" and "spline" or nil
+  end
   local dens = self:flfact(self:int(fl, 3), fl, 3)
   local machs = self:flfact(self:int(fl, 4), fl, 4)
   local rf = self:flfact(self:int(fl, 5), fl, 5)
@@ -1328,7 +1335,7 @@ function Reader:flutter()
       local t = sets[mach]
       if not t then
         t = { method = "dlm", solver = "pknl", rho = {}, mach = mach, floor = self.floor, sym = self.sym,
-          nmodes = self.nmodes, kref = self.kref, V = {} }
+          nmodes = self.nmodes, kref = self.kref, interp = interp, V = {} }
         sets[mach] = t
         list[#list + 1] = t
       end
@@ -1340,7 +1347,7 @@ function Reader:flutter()
   for _, mach in ipairs(machs) do
     for _, d in ipairs(dens) do
       local t = { method = "dlm", solver = solver, rho = d * self.rhoref, mach = mach, floor = self.floor,
-        sym = self.sym, nmodes = self.nmodes, kref = self.kref }
+        sym = self.sym, nmodes = self.nmodes, kref = self.kref, interp = interp }
       if solver == "pk" then
         local v = {}
         for i, x in ipairs(rf) do v[i] = math.abs(x) end

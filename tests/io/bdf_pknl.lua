@@ -52,4 +52,29 @@ t:raises(function() m:flutter { method = "dlm", solver = "pknl", rho = { 0.3, -1
   "m:flutter: option 'rho': entry 2 must be in", "a negative density")
 t:ok(ttail.solvers and (function() for _, s in ipairs(ttail.solvers) do if s.name == "pknl" or s == "pknl" then return true end end end)(),
   "ttail.solvers lists pknl")
+-- FLUTTER IMETH: TCUB is the termwise spline, S is refused for PKNL
+local function deck(imeth)
+  local tmp = os.tmpname()
+  os.remove(tmp)
+  assert(os.execute(("mkdir '%s'"):format(tmp)))
+  for _, name in ipairs { "0012_flutter.bdf", "aero_cards.inc", "flutter_cards.inc", "geom.inc", "rigid_modes.inc" } do
+    local text = assert(io.open(dir .. name)):read("a")
+    if name == "aero_cards.inc" then
+      text = text:gsub("FLUTTER       50    PKNL      51      52      53", "%0" .. ("%8s"):format(imeth))
+    end
+    local f = assert(io.open(tmp .. "/" .. name, "w"))
+    f:write(text)
+    f:close()
+  end
+  return tmp
+end
+local tmp = deck("TCUB")
+local mt = ttail.read_bdf(tmp .. "/0012_flutter.bdf", { warn = function() end })
+t:ok(mt:flutter_defaults().interp == "spline" and m:flutter_defaults().interp == nil,
+  "IMETH TCUB: Q interpolated by the spline (blank: linear)")
+os.execute(("rm -r '%s'"):format(tmp))
+tmp = deck("S")
+t:raises(function() ttail.read_bdf(tmp .. "/0012_flutter.bdf", { warn = function() end }) end,
+  "aero_cards.inc:1: FLUTTER 50 field 6 %(IMETH%): IMETH must be L or TCUB for PK, PKS and PKNL", "IMETH S with PKNL")
+os.execute(("rm -r '%s'"):format(tmp))
 t:done()
