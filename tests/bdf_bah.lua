@@ -50,6 +50,46 @@ local b, c = blocks[2], r.curves[1]
 local wf = 0
 for j = 1, #b.V do if b.V[j] < 300 then wf = math.max(wf, math.abs(c.f[j] / b.f[j] - 1)) end end
 t:ok(wf < 0.01, ("the rigid-body short-period root below 300 m/s within 1 %% in f (%.2f %%)"):format(100 * wf))
+-- the rigid-body roots at every speed. Nastran's point 1 is the free-free
+-- model's zero root (real, |g| < 0.001 at every speed); ttail's second
+-- curve is the same root now that the deck's Q table holds k = 0 (before,
+-- Q_R extrapolated from MKAERO's 0.001 and 0.05 split the double zero
+-- root into +-0.2 1/s at 146 m/s, and the stable half turned into a
+-- spurious flutter at 392 m/s).
+local zero, zf = 0, true
+for j = 1, #blocks[1].V - 1 do
+  zero = math.max(zero, math.abs(r.curves[2].g[j]), math.abs(blocks[1].g[j]))
+  zf = zf and r.curves[2].f[j] == 0 and blocks[1].f[j] < 1e-6
+end
+t:ok(zf and zero < 1e-3, ("point 1: the zero root, real up to 435.5 m/s, |g| < 0.001 in both (%.1e); at 450 "
+  .. "m/s Nastran's is a slow oscillation of 0.012 Hz"):format(zero))
+-- Nastran's point 2, the short period, turns real at 348.6 m/s (where
+-- Nastran's point 2 follows the other zero root and ttail's curve 1 the
+-- fast subsidence root: both real, f = 0); between 300 m/s and the split,
+-- where the root is near critical damping, f differs by 1.5 % (305 m/s),
+-- 4.0 % (320) and 13 % (334).
+local real = true
+for j = 1, #blocks[2].V do
+  if blocks[2].V[j] >= 348 and blocks[2].V[j] < 449 then
+    real = real and blocks[2].f[j] < 1e-6 and r.curves[1].f[j] == 0
+  end
+end
+t:ok(real, "point 2: real in both from 348.6 m/s to 435.5 m/s")
+-- the one flutter crossing: point 4 (3.7 Hz) at 393 m/s, as Nastran's
+local nV, nf
+do
+  local b4 = blocks[4]
+  for j = 1, #b4.V - 1 do
+    if b4.g[j] < 0 and b4.g[j + 1] >= 0 then
+      local s0 = b4.g[j] / (b4.g[j] - b4.g[j + 1])
+      nV, nf = b4.V[j] + s0 * (b4.V[j + 1] - b4.V[j]), b4.f[j] + s0 * (b4.f[j + 1] - b4.f[j])
+    end
+  end
+end
+t:ok(#r.points == 1 and r.points[1].mode == 4 and math.abs(r.points[1].speed / nV - 1) < 0.01
+  and math.abs(r.points[1].frequency / nf - 1) < 0.01,
+  ("one crossing, point 4 at %.2f m/s and %.3f Hz (Nastran %.2f m/s, %.3f Hz, g interpolated)"):format(
+  r.points[1].speed, r.points[1].frequency, nV, nf))
 -- compare_f06 takes the summaries of the result's Mach number only
 local cmp = ttail.compare_f06(m, dir .. "bah_plane.f06", r)
 t:ok(#cmp.flutter == 300 and #cmp.modes == 8, "compare_f06: the 10 points of Mach 0.2 at 30 speeds, 8 modes")

@@ -91,7 +91,8 @@ local d, n = fm:flutter_defaults()
 t:ok(n == 2 and d.rho == 0.6 and d.mach == 0.3 and d.nmodes == 4 and d.solver == "pk" and d.floor == false,
   "two densities: two sets of defaults; density ratios times RHOREF, Mach, EIGRL ND")
 t:ok(#d.V == 5 and d.V[1] == 10 and d.V[3] == 30 and d.V[5] == 50, "FLFACT THRU: evenly spaced when FMID is blank")
-t:ok(#d.kref == 3 and d.kref[1] == 0.01 and d.kref[3] == 0.5, "MKAERO2 reduced frequencies, sorted")
+t:ok(#d.kref == 4 and d.kref[1] == 0 and d.kref[2] == 0.01 and d.kref[4] == 0.5,
+  "MKAERO2 reduced frequencies, sorted, and k = 0 for p-k (the steady Q)")
 t:ok(fm:flutter_defaults(2).rho == 1.2, "the second density")
 t:ok(assert(fm:flutter(fm:flutter_defaults())).method == "dlm", "m:flutter takes the defaults as they are")
 t:ok(wing:flutter_defaults() == nil, "no FLUTTER card, no defaults")

@@ -1319,6 +1319,14 @@ function Reader:flutter()
     self:only(fl, 6, "IMETH must be L or TCUB for PK, PKS and PKNL", "L", "TCUB")
     interp = self:str(fl, 6, "L") == "TCUB" and "spline" or nil
   end
+  -- p-k's Q at k = 0 is the steady lattice's: without it the real roots
+  -- see Q_R extrapolated from the two lowest MKAERO k, which splits a
+  -- free-free model's double zero root into a real pair of +-0.2 1/s (the
+  -- BAH wing at 146 m/s; +-2e-5 with Q(0)), one of them unstable
+  local kref = self.kref
+  if kref and (solver == "pk" or solver == "pknl") and kref[1] > 0 then
+    kref = { 0, table.unpack(kref) }
+  end
   local dens = self:flfact(self:int(fl, 3), fl, 3)
   local machs = self:flfact(self:int(fl, 4), fl, 4)
   local rf = self:flfact(self:int(fl, 5), fl, 5)
@@ -1335,7 +1343,7 @@ function Reader:flutter()
       local t = sets[mach]
       if not t then
         t = { method = "dlm", solver = "pknl", rho = {}, mach = mach, floor = self.floor, sym = self.sym,
-          nmodes = self.nmodes, kref = self.kref, interp = interp, V = {} }
+          nmodes = self.nmodes, kref = kref, interp = interp, V = {} }
         sets[mach] = t
         list[#list + 1] = t
       end
@@ -1347,7 +1355,7 @@ function Reader:flutter()
   for _, mach in ipairs(machs) do
     for _, d in ipairs(dens) do
       local t = { method = "dlm", solver = solver, rho = d * self.rhoref, mach = mach, floor = self.floor,
-        sym = self.sym, nmodes = self.nmodes, kref = self.kref, interp = interp }
+        sym = self.sym, nmodes = self.nmodes, kref = kref, interp = interp }
       if solver == "pk" then
         local v = {}
         for i, x in ipairs(rf) do v[i] = math.abs(x) end
