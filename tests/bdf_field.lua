@@ -12,8 +12,10 @@ end
 -- (0012_flutter is read and solved: tests/bdf_0012.lua)
 refused("ha145z.bdf", "ha145z.bdf:203: ASET1 3: a reduction of the model (Guyan, component modes) is not supported: "
   .. "ttail solves the whole model", "ha145z: its plates read, refused at its ASET1")
-refused("freedlm/freedlm.bdf", "freedlm/freedlm.bdf:8411: SPLINE4 7: this aerodynamic card is not supported "
-  .. "(CAERO1 panels with SPLINE1 or SPLINE2 are)", "freedlm: its plates read, refused at its SPLINE4")
+-- (SPLINE4 is read now; freedlm's are by the finite plate method, FPS,
+-- which is refused once its structure reads)
+refused("freedlm/freedlm.bdf", "freedlm/freedlm.bdf:74: CBAR 55533 field 3 (GA): grid 62505 lies at an earlier "
+  .. "grid's point, which a beam end cannot tell apart", "freedlm: refused at its first beam on coincident grids")
 refused("aerobeam.bdf", "aerobeam.bdf:366: SPLINE2 1601 field 9 (DTHX): only a rigid attachment (DTHX 0.0) is supported",
   "aerobeam (DEQATN, MONPNT-free text and PBEAML BOX read): refused at its flexible SPLINE2 attachment")
 

@@ -54,6 +54,10 @@ local FIELDS = {
   SPLINE1 = { "EID", "CAERO", "BOX1", "BOX2", "SETG", "DZ", "METH", "USAGE" },
   SPLINE2 = { "EID", "CAERO", "ID1", "ID2", "SETG", "DZ", "DTOR", "CID", "DTHX", "DTHY", "",
     "USAGE" },
+  SPLINE4 = { "EID", "CAERO", "AELIST", "", "SETG", "DZ", "METH", "USAGE", "NELEM", "MELEM" },
+  SPLINE5 = { "EID", "CAERO", "AELIST", "", "SETG", "DZ", "DTOR", "CID", "DTHX", "DTHY", "", "USAGE",
+    "METH", "FTYPE", "RCORE" },
+  AELIST = { "SID" },
   SET1 = { "SID" },
   ["$PIVOT"] = { "EID", "X", "Y", "Z" },
   SET2 = { "SID", "MACRO", "SP1", "SP2", "CH1", "CH2", "ZMAX", "ZMIN" },
@@ -158,6 +162,7 @@ local SPACE = {
   PBAR = "property", PBEAM = "property", PBARL = "property", PBEAML = "property", PELAS = "property",
   PAERO1 = "aero property", CAERO1 = "panel", AEFACT = "aefact", FLFACT = "flfact",
   SPLINE1 = "spline", SPLINE2 = "spline", SET1 = "set", SET2 = "set", FLUTTER = "flutter",
+  SPLINE4 = "spline", SPLINE5 = "spline", AELIST = "aelist",
   EIGRL = "eigrl", EIGR = "eigrl", ["$PIVOT"] = "pivot",
 }
 local USED = { SPC = true, SPC1 = true, AERO = true, MKAERO1 = true, MKAERO2 = true }
@@ -194,9 +199,9 @@ for _, n in ipairs { "ASET", "ASET1", "OMIT", "OMIT1", "QSET", "QSET1", "CSET", 
   REFUSED[n] = "a reduction of the model (Guyan, component modes) is not supported: ttail solves the whole model"
 end
 for _, n in ipairs { "SPOINT", "EPOINT" } do REFUSED[n] = "scalar points are not supported" end
-for _, n in ipairs { "CAERO2", "CAERO3", "CAERO4", "CAERO5", "CAERO7", "PAERO2", "SPLINE3", "SPLINE4", "SPLINE5",
+for _, n in ipairs { "CAERO2", "CAERO3", "CAERO4", "CAERO5", "CAERO7", "PAERO2", "SPLINE3",
   "SPLINE6", "SPLINE7" } do
-  REFUSED[n] = "this aerodynamic card is not supported (CAERO1 panels with SPLINE1 or SPLINE2 are)"
+  REFUSED[n] = "this aerodynamic card is not supported (CAERO1 panels with SPLINE1, 2, 4 or 5 are)"
 end
 for _, n in ipairs { "DMIG", "DMIGDR", "DMIGROT", "DMIK", "DMIJ", "DMIJI" } do
   REFUSED[n] = "direct matrix input is not supported"
@@ -1132,7 +1137,7 @@ function Reader:attach(sp, k)
   local rigid = true
   for _, id in ipairs(ids) do rigid = rigid and self:rigid_root(self.node[id]) == root end
   if rigid then return root, true end
-  if sp.name == "SPLINE1" then
+  if sp.name == "SPLINE1" or sp.name == "SPLINE4" then
     -- the infinite plate spline over the set's grids; grids on a line,
     -- which it cannot take (nor can Nastran's), are splined as SPLINE2
     local list = { "spline" .. sp[1] }
@@ -1174,15 +1179,43 @@ function Reader:rigid_root(nm)
   return nm
 end
 
+-- SPLINE4 and SPLINE5 name their boxes by an AELIST: it must hold every
+-- box of the panel (ttail splines a surface whole), each once.
+function Reader:aelist_boxes(sp, P)
+  local l = self:ref("aelist", self:int(sp, 3), sp, 3, "AELIST")
+  local seen, n = {}, 0
+  for _, e in ipairs(self:idlist(l, 2)) do
+    if e.id < P.id or e.id > P.id + P.nbox - 1 then
+      self:fail(l, e.k, "box %d is not a box of CAERO1 %d (%d to %d)", e.id, P.id, P.id, P.id + P.nbox - 1)
+    end
+    if seen[e.id] then self:fail(l, e.k, "box %d is listed twice", e.id) end
+    seen[e.id], n = true, n + 1
+  end
+  if n ~= P.nbox then
+    self:fail(sp, 3, "the spline must take every box of CAERO1 %d (%d to %d): AELIST %d holds %d of %d", P.id, P.id,
+      P.id + P.nbox - 1, l[1], n, P.nbox)
+  end
+end
+
 function Reader:spline(sp)
   local P = self.panels[self:int(sp, 2)] or self:fail(sp, 2, "CAERO1 %d is not defined", sp[2])
   if P.structure then self:fail(sp, 2, "CAERO1 %d already has a spline", P.id) end
-  if self:int(sp, 3) ~= P.id or self:int(sp, 4) ~= P.id + P.nbox - 1 then
+  if sp.name == "SPLINE4" or sp.name == "SPLINE5" then
+    self:aelist_boxes(sp, P)
+  elseif self:int(sp, 3) ~= P.id or self:int(sp, 4) ~= P.id + P.nbox - 1 then
     self:fail(sp, 3, "the spline must take every box of CAERO1 %d (%d to %d)", P.id, P.id, P.id + P.nbox - 1)
   end
-  if sp.name == "SPLINE1" then
+  if sp.name == "SPLINE1" or sp.name == "SPLINE4" then
     self:only(sp, 7, "only the infinite plate method (IPS) is supported", "IPS")
     self:only(sp, 8, "only USAGE BOTH is supported", "BOTH")
+  elseif sp.name == "SPLINE5" then
+    -- the beam spline of SPLINE2, with SPLINE5's field places
+    self:only(sp, 7, "only DTOR 1.0 is supported", 1)
+    if (sp[8] or 0) ~= 0 then sp.axis = self:coord(self:int(sp, 8), sp, 8).e[2] end
+    self:only(sp, 9, "only a rigid attachment (DTHX 0.0) is supported", 0)
+    self:only(sp, 10, "only a rigid attachment (DTHY 0.0) is supported", 0)
+    self:only(sp, 12, "only USAGE BOTH is supported", "BOTH")
+    self:only(sp, 13, "only the beam spline (METH BEAM) is supported", "BEAM")
   else
     self:only(sp, 7, "only DTOR 1.0 is supported", 1)
     if (sp[8] or 0) ~= 0 then sp.axis = self:coord(self:int(sp, 8), sp, 8).e[2] end
@@ -1222,7 +1255,7 @@ function Reader:surfaces()
   end
   for i = 1, self.deck.n do
     local c = self.deck[i]
-    if c.name == "SPLINE1" or c.name == "SPLINE2" then self:spline(c) end
+    if c.name == "SPLINE1" or c.name == "SPLINE2" or c.name == "SPLINE4" or c.name == "SPLINE5" then self:spline(c) end
   end
   for _, P in ipairs(order) do
     local t = { "caero" .. P.id, le = { P.p1, P.p4 }, chord = { P.c1, P.c4 }, structure = P.structure }
