@@ -13,6 +13,7 @@ local U = require("ttail.util")
 
 local defs = setmetatable({}, { __mode = "k" })       -- model -> what built it
 local fdefaults = setmetatable({}, { __mode = "k" })  -- model -> flutter defaults
+local gaxes = setmetatable({}, { __mode = "k" })      -- model -> {[grid id] = its CD axes in the model's}
 
 local RIGID = 1e30        -- a stiffness this large is rigid (ttail eliminates it)
 local FN = "ttail.read_bdf"
@@ -1436,6 +1437,9 @@ function B.read(path, opts)
   local name = opts.name or r.case.TITLE or (path:match("([^/]*)$"):gsub("%.[^.]*$", ""))
   r.m = B.ttail.model { name = name:sub(1, 127), bref = r.bref }
   r:grids()
+  -- the axes Nastran prints a grid's displacements in (its CD system; nil:
+  -- the model's), for compare_f06's MAC
+  gaxes[r.m] = r.cd
   r:elements()
   r:each { CQUAD4 = Reader.shell, CTRIA3 = Reader.shell, CONM2 = Reader.conm2, CONM1 = Reader.conm1, CELAS1 = Reader.celas1, CELAS2 = Reader.celas2,
     CMASS1 = Reader.cmass1, CMASS2 = Reader.cmass2,
@@ -1931,12 +1935,31 @@ function B.compare_f06(m, path, r)
     local n = #tab.cycles
     local ok, md = pcall(m.modes, m, { n = n })
     if not ok then n = math.min(n, (m:flutter_defaults() or {}).nmodes or 6); md = m:modes { n = n } end
-    lines[#lines + 1] = ("  %4s %14s %14s %9s"):format("mode", "ttail [Hz]", "Nastran [Hz]", "diff %")
+    -- the MAC of the translations at the grids of both, where Nastran
+    -- printed the eigenvectors (in each grid's CD axes)
+    local vecs, axes = f06.eigenvectors and f06.eigenvectors[1], gaxes[m]
+    local function mac(i)
+      local v = vecs and axes and vecs[i]
+      if not v then return nil end
+      local ab, aa, bb = 0, 0, 0
+      for _, id in ipairs(v.ids) do
+        local ok, u = pcall(md.shape, md, i, "g" .. id)
+        if ok and #v[id] >= 3 then
+          local w = from_axes(axes[id], { v[id][1], v[id][2], v[id][3] })
+          for c = 1, 3 do ab, aa, bb = ab + u[c] * w[c], aa + u[c] * u[c], bb + w[c] * w[c] end
+        end
+      end
+      if aa > 0 and bb > 0 then return ab * ab / (aa * bb) end
+    end
+    local withmac = vecs and axes and true
+    lines[#lines + 1] = ("  %4s %14s %14s %9s%s"):format("mode", "ttail [Hz]", "Nastran [Hz]", "diff %",
+      withmac and "       MAC" or "")
     for i = 1, n do
       local a, b = md.frequency[i], tab.cycles[i]
-      local row = { mode = i, ttail = a, nastran = b, diff = b ~= 0 and 100 * (a / b - 1) or nil }
+      local row = { mode = i, ttail = a, nastran = b, diff = b ~= 0 and 100 * (a / b - 1) or nil, mac = mac(i) }
       out.modes[i] = row
-      lines[#lines + 1] = ("  %4d %14.6g %14.6g %9s"):format(i, a, b, row.diff and ("%.3f"):format(row.diff) or "-")
+      lines[#lines + 1] = ("  %4d %14.6g %14.6g %9s%s"):format(i, a, b, row.diff and ("%.3f"):format(row.diff) or "-",
+        withmac and (" %9s"):format(row.mac and ("%.4f"):format(row.mac) or "-") or "")
     end
   end
   if #f06 > 0 then
