@@ -63,6 +63,7 @@ local FIELDS = {
   ["$PIVOT"] = { "EID", "X", "Y", "Z" },
   SET2 = { "SID", "MACRO", "SP1", "SP2", "CH1", "CH2", "ZMAX", "ZMIN" },
   AERO = { "ACSID", "VELOCITY", "REFC", "RHOREF", "SYMXZ", "SYMXY" },
+  AEROS = { "ACSID", "RCSID", "REFC", "REFB", "REFS", "SYMXZ", "SYMXY" },
   MKAERO1 = { "M1", "M2", "M3", "M4", "M5", "M6", "M7", "M8", "K1", "K2", "K3", "K4", "K5", "K6",
     "K7", "K8" },
   MKAERO2 = { "M1", "K1", "M2", "K2", "M3", "K3", "M4", "K4" },
@@ -166,7 +167,7 @@ local SPACE = {
   SPLINE4 = "spline", SPLINE5 = "spline", AELIST = "aelist",
   EIGRL = "eigrl", EIGR = "eigrl", ["$PIVOT"] = "pivot",
 }
-local USED = { SPC = true, SPC1 = true, AERO = true, MKAERO1 = true, MKAERO2 = true }
+local USED = { SPC = true, SPC1 = true, AERO = true, AEROS = true, MKAERO1 = true, MKAERO2 = true }
 
 -- PARAMs by name: read (true), or refused where a value other than the
 -- default would change the answer and ttail cannot honour it (the default
@@ -1030,10 +1031,35 @@ end
 
 -- ---- Reading: aerodynamics -----------------------------------------------
 
+-- AEROS (static aeroelasticity) stands in for a missing AERO: its ACSID,
+-- REFC and symmetry keys as AERO's, RHOREF 1.0; RCSID (the axes of the
+-- rigid-body motions of trim) must be rectangular, REFB and REFS (span and
+-- area of the trim coefficients) positive, and are not used by flutter.
+-- Beside an AERO, which governs flutter, it is named as not used.
+function Reader:aeros()
+  local l = self:cards("AEROS")
+  if #l > 1 then self:fail(l[2], nil, "more than one AEROS card") end
+  local c = l[1]
+  if not c then return end
+  if #self:cards("AERO") > 0 then
+    self.warn(("%s: %s:%d: 1 AEROS card not used by ttail (the first here)"):format(FN, self.deck.files[c.file], c.line))
+    return
+  end
+  local rc = self:int(c, 2, 0)
+  -- (the systems' caches, as AERO's ACSID makes them before the grids)
+  self.coords, self.pos, self.placing = self.coords or {}, self.pos or {}, self.placing or {}
+  if rc ~= 0 and self:coord(rc, c, 2).kind ~= "R" then self:fail(c, 2, "the reference system must be rectangular") end
+  for k = 4, 5 do
+    if c[k] ~= nil and not (self:real(c, k) > 0) then self:fail(c, k, "%s must be positive", FIELDS.AEROS[k]) end
+  end
+  return c
+end
+
 function Reader:aero()
   local l = self:cards("AERO")
   if #l > 1 then self:fail(l[2], nil, "more than one AERO card") end
-  local c = l[1]
+  local c = l[1] or self:aeros()
+  if l[1] then self:aeros() end
   self.rhoref, self.floor, self.bref = 1.0, false, 1.0
   if not c then return end
   local acsid = self:int(c, 1, 0)
@@ -1048,7 +1074,7 @@ function Reader:aero()
   self.bref = self:real(c, 3) / 2
   -- the model would refuse it with its own name (ttail.model)
   if not (self.bref > 0 and self.bref < math.huge) then self:fail(c, 3, "REFC must be positive and finite") end
-  self.rhoref = self:real(c, 4, 1.0)
+  self.rhoref = c.name == "AERO" and self:real(c, 4, 1.0) or 1.0
   if not (self.rhoref >= 1e-6 and self.rhoref <= 1e4) then
     -- Consistent units whose density ttail's range does not take (slinch:
     -- 1.1e-7 lbf s2/in4): the mass unit becomes RHOREF times a length
@@ -1061,10 +1087,11 @@ function Reader:aero()
       self:where(c, 4), tostring(self.rhoref)))
     self.rhoref = 1.0
   end
-  local xz = self:int(c, 5, 0)
+  local kxz = c.name == "AERO" and 5 or 6   -- AEROS: SYMXZ and SYMXY one field on
+  local xz = self:int(c, kxz, 0)
   if xz ~= 0 then self.sym = xz > 0 and "symmetric" or "antisymmetric" end
-  local xy = self:int(c, 6, 0)
-  if xy > 0 then self:fail(c, 6, "an antisymmetric image in the x-y plane is not supported (-1 is the floor)") end
+  local xy = self:int(c, kxz + 1, 0)
+  if xy > 0 then self:fail(c, kxz + 1, "an antisymmetric image in the x-y plane is not supported (-1 is the floor)") end
   self.floor = xy < 0
 end
 

@@ -1,0 +1,46 @@
+-- AERO and AEROS: AEROS stands in for a missing AERO (its ACSID, REFC and
+-- symmetry keys, one field on from AERO's); beside an AERO, which governs
+-- flutter, it is named as not used; SYMXY -1 is the floor.
+local t = require("ttail.tap").new()
+local function read(lines)
+  local path = os.tmpname()
+  local f = assert(io.open(path, "w"))
+  f:write(table.concat(lines, "\n"), "\n")
+  f:close()
+  local warnings = {}
+  local ok, m = pcall(ttail.read_bdf, path, { warn = function(w) warnings[#warnings + 1] = w end })
+  os.remove(path)
+  if not ok then error(m, 0) end
+  return m, table.concat(warnings, "\n")
+end
+local function cat(...)
+  local out = {}
+  for _, l in ipairs { ... } do for _, s in ipairs(l) do out[#out + 1] = s end end
+  return out
+end
+local beam = { "GRID,1,,0.,0.,0.", "GRID,2,,0.,1.,0.", "GRID,3,,0.,2.,0.", "CBAR,1,1,1,2,1.,0.,0.",
+  "CBAR,2,1,2,3,1.,0.,0.", "MAT1,1,7.+10,2.6+10,,2700.", "PBAR,1,1,5.5e-4,1.7e-7,1.7e-7,3.4e-7,0.5",
+  "SPC1,1,123456,1", "PAERO1,1", "CAERO1,100,1,,2,2,,,1,+C", "+C,-0.25,0.,0.5,1.,-0.25,2.,0.5,1.",
+  "SET1,1,1,THRU,3", "SPLINE2,100,100,100,103,1,0.,1.,,+S", "+S,0.,0." }
+local fl = { "FLUTTER,1,PK,1,2,3", "FLFACT,1,1.", "FLFACT,2,0.", "FLFACT,3,50.,100.", "MKAERO1,0.,,,,,,,,+M",
+  "+M,0.1,0.5", "EIGRL,1,,,2" }
+local a = read(cat(beam, fl, { "AERO,,,1.6,1.,1,-1" }))
+local b, wb = read(cat(beam, fl, { "AEROS,,,1.6,4.,6.4,1,-1" }))
+local da, db = a:flutter_defaults(), b:flutter_defaults()
+local ra, rb = assert(a:flutter(da)), assert(b:flutter(db))
+t:ok(a.bref == 0.8 and b.bref == 0.8 and ra.curves[1].g[2] == rb.curves[1].g[2] and wb == "",
+  "AEROS alone: REFC 1.6 gives bref 0.8, and the flutter solution of the AERO of the same keys")
+t:ok(da.sym == "symmetric" and da.floor == true and db.sym == "symmetric" and db.floor == true and db.rho == 1,
+  "SYMXZ 1 and SYMXY -1 (AERO fields 5 and 6, AEROS 6 and 7): a half model over the floor; AEROS's density 1.0")
+local _, w = read(cat(beam, { "AERO,,,1.6,1.2", "AEROS,,,1.6,4.,6.4" }))
+t:ok(w:find("1 AEROS card not used by ttail", 1, true), "beside AERO, AEROS is named as not used", w)
+local function refused(name, lines, msg)
+  local ok, err = pcall(read, lines)
+  t:ok(not ok and tostring(err):find(msg, 1, true), name, tostring(err))
+end
+refused("AEROS RCSID cylindrical", cat(beam, { "AEROS,,5,1.6,4.,6.4", "CORD2C,5,,0.,0.,0.,0.,0.,1.,+C5", "+C5,1.,0.,0." }),
+  "AEROS field 2 (RCSID): the reference system must be rectangular")
+refused("AEROS REFB negative", cat(beam, { "AEROS,,,1.6,-4.,6.4" }), "AEROS field 4 (REFB): REFB must be positive")
+refused("AEROS SYMXY +1", cat(beam, { "AEROS,,,1.6,4.,6.4,0,1" }),
+  "AEROS field 7 (SYMXY): an antisymmetric image in the x-y plane is not supported")
+t:done()
