@@ -15,6 +15,7 @@ local defs = setmetatable({}, { __mode = "k" })       -- model -> what built it
 local aux_grid, clamp_axes                            -- the writer's helper grids (below)
 local fdefaults = setmetatable({}, { __mode = "k" })  -- model -> flutter defaults
 local dparams = setmetatable({}, { __mode = "k" })    -- model -> {vref=, kdamp=, tabdmp1=}
+local gaxes = setmetatable({}, { __mode = "k" })      -- model -> {[grid id] = its CD axes in the model's}
 
 local RIGID = 1e30        -- a stiffness this large is rigid (ttail eliminates it)
 local FN = "ttail.read_bdf"
@@ -57,10 +58,15 @@ local FIELDS = {
   SPLINE1 = { "EID", "CAERO", "BOX1", "BOX2", "SETG", "DZ", "METH", "USAGE" },
   SPLINE2 = { "EID", "CAERO", "ID1", "ID2", "SETG", "DZ", "DTOR", "CID", "DTHX", "DTHY", "",
     "USAGE" },
+  SPLINE4 = { "EID", "CAERO", "AELIST", "", "SETG", "DZ", "METH", "USAGE", "NELEM", "MELEM" },
+  SPLINE5 = { "EID", "CAERO", "AELIST", "", "SETG", "DZ", "DTOR", "CID", "DTHX", "DTHY", "", "USAGE",
+    "METH", "FTYPE", "RCORE" },
+  AELIST = { "SID" },
   SET1 = { "SID" },
   ["$PIVOT"] = { "EID", "X", "Y", "Z" },
   SET2 = { "SID", "MACRO", "SP1", "SP2", "CH1", "CH2", "ZMAX", "ZMIN" },
   AERO = { "ACSID", "VELOCITY", "REFC", "RHOREF", "SYMXZ", "SYMXY" },
+  AEROS = { "ACSID", "RCSID", "REFC", "REFB", "REFS", "SYMXZ", "SYMXY" },
   MKAERO1 = { "M1", "M2", "M3", "M4", "M5", "M6", "M7", "M8", "K1", "K2", "K3", "K4", "K5", "K6",
     "K7", "K8" },
   MKAERO2 = { "M1", "K1", "M2", "K2", "M3", "K3", "M4", "K4" },
@@ -164,9 +170,11 @@ local SPACE = {
   PBAR = "property", PBEAM = "property", PBARL = "property", PBEAML = "property", PELAS = "property",
   PAERO1 = "aero property", CAERO1 = "panel", AEFACT = "aefact", FLFACT = "flfact",
   SPLINE1 = "spline", SPLINE2 = "spline", SET1 = "set", SET2 = "set", FLUTTER = "flutter",
+  SPLINE4 = "spline", SPLINE5 = "spline", AELIST = "aelist",
   EIGRL = "eigrl", EIGR = "eigrl", ["$PIVOT"] = "pivot", TABDMP1 = "tabdmp1",
 }
-local USED = { SPC = true, SPC1 = true, AERO = true, MKAERO1 = true, MKAERO2 = true, SUPORT = true, SUPORT1 = true }
+local USED = { SPC = true, SPC1 = true, AERO = true, AEROS = true, MKAERO1 = true, MKAERO2 = true, SUPORT = true,
+  SUPORT1 = true }
 
 -- PARAMs by name: read (true), or refused where a value other than the
 -- default would change the answer and ttail cannot honour it (the default
@@ -199,9 +207,9 @@ for _, n in ipairs { "ASET", "ASET1", "OMIT", "OMIT1", "QSET", "QSET1", "CSET", 
   REFUSED[n] = "a reduction of the model (Guyan, component modes) is not supported: ttail solves the whole model"
 end
 for _, n in ipairs { "SPOINT", "EPOINT" } do REFUSED[n] = "scalar points are not supported" end
-for _, n in ipairs { "CAERO2", "CAERO3", "CAERO4", "CAERO5", "CAERO7", "PAERO2", "SPLINE3", "SPLINE4", "SPLINE5",
+for _, n in ipairs { "CAERO2", "CAERO3", "CAERO4", "CAERO5", "CAERO7", "PAERO2", "SPLINE3",
   "SPLINE6", "SPLINE7" } do
-  REFUSED[n] = "this aerodynamic card is not supported (CAERO1 panels with SPLINE1 or SPLINE2 are)"
+  REFUSED[n] = "this aerodynamic card is not supported (CAERO1 panels with SPLINE1, 2, 4 or 5 are)"
 end
 for _, n in ipairs { "DMIG", "DMIGDR", "DMIGROT", "DMIK", "DMIJ", "DMIJI" } do
   REFUSED[n] = "direct matrix input is not supported"
@@ -1129,10 +1137,35 @@ end
 
 -- ---- Reading: aerodynamics -----------------------------------------------
 
+-- AEROS (static aeroelasticity) stands in for a missing AERO: its ACSID,
+-- REFC and symmetry keys as AERO's, RHOREF 1.0; RCSID (the axes of the
+-- rigid-body motions of trim) must be rectangular, REFB and REFS (span and
+-- area of the trim coefficients) positive, and are not used by flutter.
+-- Beside an AERO, which governs flutter, it is named as not used.
+function Reader:aeros()
+  local l = self:cards("AEROS")
+  if #l > 1 then self:fail(l[2], nil, "more than one AEROS card") end
+  local c = l[1]
+  if not c then return end
+  if #self:cards("AERO") > 0 then
+    self.warn(("%s: %s:%d: 1 AEROS card not used by ttail (the first here)"):format(FN, self.deck.files[c.file], c.line))
+    return
+  end
+  local rc = self:int(c, 2, 0)
+  -- (the systems' caches, as AERO's ACSID makes them before the grids)
+  self.coords, self.pos, self.placing = self.coords or {}, self.pos or {}, self.placing or {}
+  if rc ~= 0 and self:coord(rc, c, 2).kind ~= "R" then self:fail(c, 2, "the reference system must be rectangular") end
+  for k = 4, 5 do
+    if c[k] ~= nil and not (self:real(c, k) > 0) then self:fail(c, k, "%s must be positive", FIELDS.AEROS[k]) end
+  end
+  return c
+end
+
 function Reader:aero()
   local l = self:cards("AERO")
   if #l > 1 then self:fail(l[2], nil, "more than one AERO card") end
-  local c = l[1]
+  local c = l[1] or self:aeros()
+  if l[1] then self:aeros() end
   self.rhoref, self.floor, self.bref = 1.0, false, 1.0
   if not c then return end
   local acsid = self:int(c, 1, 0)
@@ -1147,7 +1180,7 @@ function Reader:aero()
   self.bref = self:real(c, 3) / 2
   -- the model would refuse it with its own name (ttail.model)
   if not (self.bref > 0 and self.bref < math.huge) then self:fail(c, 3, "REFC must be positive and finite") end
-  self.rhoref = self:real(c, 4, 1.0)
+  self.rhoref = c.name == "AERO" and self:real(c, 4, 1.0) or 1.0
   if not (self.rhoref >= 1e-6 and self.rhoref <= 1e4) then
     -- Consistent units whose density ttail's range does not take (slinch:
     -- 1.1e-7 lbf s2/in4): the mass unit becomes RHOREF times a length
@@ -1160,10 +1193,11 @@ function Reader:aero()
       self:where(c, 4), tostring(self.rhoref)))
     self.rhoref = 1.0
   end
-  local xz = self:int(c, 5, 0)
+  local kxz = c.name == "AERO" and 5 or 6   -- AEROS: SYMXZ and SYMXY one field on
+  local xz = self:int(c, kxz, 0)
   if xz ~= 0 then self.sym = xz > 0 and "symmetric" or "antisymmetric" end
-  local xy = self:int(c, 6, 0)
-  if xy > 0 then self:fail(c, 6, "an antisymmetric image in the x-y plane is not supported (-1 is the floor)") end
+  local xy = self:int(c, kxz + 1, 0)
+  if xy > 0 then self:fail(c, kxz + 1, "an antisymmetric image in the x-y plane is not supported (-1 is the floor)") end
   self.floor = xy < 0
 end
 
@@ -1237,7 +1271,7 @@ function Reader:attach(sp, k)
   local rigid = true
   for _, id in ipairs(ids) do rigid = rigid and self:rigid_root(self.node[id]) == root end
   if rigid then return root, true end
-  if sp.name == "SPLINE1" then
+  if sp.name == "SPLINE1" or sp.name == "SPLINE4" then
     -- the infinite plate spline over the set's grids; grids on a line,
     -- which it cannot take (nor can Nastran's), are splined as SPLINE2
     local list = { "spline" .. sp[1] }
@@ -1279,15 +1313,43 @@ function Reader:rigid_root(nm)
   return nm
 end
 
+-- SPLINE4 and SPLINE5 name their boxes by an AELIST: it must hold every
+-- box of the panel (ttail splines a surface whole), each once.
+function Reader:aelist_boxes(sp, P)
+  local l = self:ref("aelist", self:int(sp, 3), sp, 3, "AELIST")
+  local seen, n = {}, 0
+  for _, e in ipairs(self:idlist(l, 2)) do
+    if e.id < P.id or e.id > P.id + P.nbox - 1 then
+      self:fail(l, e.k, "box %d is not a box of CAERO1 %d (%d to %d)", e.id, P.id, P.id, P.id + P.nbox - 1)
+    end
+    if seen[e.id] then self:fail(l, e.k, "box %d is listed twice", e.id) end
+    seen[e.id], n = true, n + 1
+  end
+  if n ~= P.nbox then
+    self:fail(sp, 3, "the spline must take every box of CAERO1 %d (%d to %d): AELIST %d holds %d of %d", P.id, P.id,
+      P.id + P.nbox - 1, l[1], n, P.nbox)
+  end
+end
+
 function Reader:spline(sp)
   local P = self.panels[self:int(sp, 2)] or self:fail(sp, 2, "CAERO1 %d is not defined", sp[2])
   if P.structure then self:fail(sp, 2, "CAERO1 %d already has a spline", P.id) end
-  if self:int(sp, 3) ~= P.id or self:int(sp, 4) ~= P.id + P.nbox - 1 then
+  if sp.name == "SPLINE4" or sp.name == "SPLINE5" then
+    self:aelist_boxes(sp, P)
+  elseif self:int(sp, 3) ~= P.id or self:int(sp, 4) ~= P.id + P.nbox - 1 then
     self:fail(sp, 3, "the spline must take every box of CAERO1 %d (%d to %d)", P.id, P.id, P.id + P.nbox - 1)
   end
-  if sp.name == "SPLINE1" then
+  if sp.name == "SPLINE1" or sp.name == "SPLINE4" then
     self:only(sp, 7, "only the infinite plate method (IPS) is supported", "IPS")
     self:only(sp, 8, "only USAGE BOTH is supported", "BOTH")
+  elseif sp.name == "SPLINE5" then
+    -- the beam spline of SPLINE2, with SPLINE5's field places
+    self:only(sp, 7, "only DTOR 1.0 is supported", 1)
+    if (sp[8] or 0) ~= 0 then sp.axis = self:coord(self:int(sp, 8), sp, 8).e[2] end
+    self:only(sp, 9, "only a rigid attachment (DTHX 0.0) is supported", 0)
+    self:only(sp, 10, "only a rigid attachment (DTHY 0.0) is supported", 0)
+    self:only(sp, 12, "only USAGE BOTH is supported", "BOTH")
+    self:only(sp, 13, "only the beam spline (METH BEAM) is supported", "BEAM")
   else
     self:only(sp, 7, "only DTOR 1.0 is supported", 1)
     if (sp[8] or 0) ~= 0 then sp.axis = self:coord(self:int(sp, 8), sp, 8).e[2] end
@@ -1327,7 +1389,7 @@ function Reader:surfaces()
   end
   for i = 1, self.deck.n do
     local c = self.deck[i]
-    if c.name == "SPLINE1" or c.name == "SPLINE2" then self:spline(c) end
+    if c.name == "SPLINE1" or c.name == "SPLINE2" or c.name == "SPLINE4" or c.name == "SPLINE5" then self:spline(c) end
   end
   for _, P in ipairs(order) do
     local t = { "caero" .. P.id, le = { P.p1, P.p4 }, chord = { P.c1, P.c4 }, structure = P.structure }
@@ -1415,37 +1477,52 @@ function Reader:flutter()
   if not fl then self:damping({}) return end
   local method = self:str(fl, 2, "")
   -- PKS, the p-k sweep, takes PK's input
-  local solver = ({ PK = "pk", PKS = "pk", PKNL = "pk", K = "k", KE = "ke" })[method]
+  local solver = ({ PK = "pk", PKS = "pk", PKNL = "pknl", K = "k", KE = "ke" })[method]
   if not solver then self:fail(fl, 2, "method '%s' is not supported (PK, PKS, PKNL, K, KE)", method) end
+  -- IMETH: p-k's Q between the MKAERO k, linear (L) or termwise cubic
+  -- (TCUB, ttail's spline); K and KE compute Q at every KFREQ (any IMETH)
+  local interp
+  if solver == "pk" or solver == "pknl" then
+    self:only(fl, 6, "IMETH must be L or TCUB for PK, PKS and PKNL", "L", "TCUB")
+    interp = self:str(fl, 6, "L") == "TCUB" and "spline" or nil
+  end
+  -- p-k's Q at k = 0 is the steady lattice's: without it the real roots
+  -- see Q_R extrapolated from the two lowest MKAERO k, which splits a
+  -- free-free model's double zero root into a real pair of +-0.2 1/s (the
+  -- BAH wing at 146 m/s; +-2e-5 with Q(0)), one of them unstable
+  local kref = self.kref
+  if kref and (solver == "pk" or solver == "pknl") and kref[1] > 0 then
+    kref = { 0, table.unpack(kref) }
+  end
   local dens = self:flfact(self:int(fl, 3), fl, 3)
   local machs = self:flfact(self:int(fl, 4), fl, 4)
   local rf = self:flfact(self:int(fl, 5), fl, 5)
   local list = {}
   if method == "PKNL" then
     -- no looping: point i is density i, Mach number i and speed i; the
-    -- points of one density and Mach number make one set of defaults
+    -- points of one Mach number, in the deck's order, make one set of
+    -- defaults for solver "pknl" (ttail-methods(7) 6.13)
     if #dens ~= #rf and #dens ~= 1 then self:fail(fl, 3, "PKNL needs as many densities as speeds (or one)") end
     if #machs ~= #rf and #machs ~= 1 then self:fail(fl, 4, "PKNL needs as many Mach numbers as speeds (or one)") end
     local sets = {}
     for i, v in ipairs(rf) do
       local d, mach = dens[#dens == 1 and 1 or i], machs[#machs == 1 and 1 or i]
-      local key = d .. " " .. mach
-      local t = sets[key]
+      local t = sets[mach]
       if not t then
-        t = { method = "dlm", solver = "pk", rho = d * self.rhoref, mach = mach, floor = self.floor, sym = self.sym,
-          nmodes = self.nmodes, kref = self.kref, V = {} }
-        sets[key] = t
+        t = { method = "dlm", solver = "pknl", rho = {}, mach = mach, floor = self.floor, sym = self.sym,
+          nmodes = self.nmodes, kref = kref, interp = interp, V = {} }
+        sets[mach] = t
         list[#list + 1] = t
       end
       t.V[#t.V + 1] = math.abs(v)
+      t.rho[#t.rho + 1] = d * self.rhoref
     end
-    for _, t in ipairs(list) do t.V = sorted_unique(t.V) end
     dens, machs = {}, {}
   end
   for _, mach in ipairs(machs) do
     for _, d in ipairs(dens) do
       local t = { method = "dlm", solver = solver, rho = d * self.rhoref, mach = mach, floor = self.floor,
-        sym = self.sym, nmodes = self.nmodes, kref = self.kref }
+        sym = self.sym, nmodes = self.nmodes, kref = kref, interp = interp }
       if solver == "pk" then
         local v = {}
         for i, x in ipairs(rf) do v[i] = math.abs(x) end
@@ -1565,6 +1642,9 @@ function B.read(path, opts)
   local name = opts.name or r.case.TITLE or (path:match("([^/]*)$"):gsub("%.[^.]*$", ""))
   r.m = B.ttail.model { name = name:sub(1, 127), bref = r.bref }
   r:grids()
+  -- the axes Nastran prints a grid's displacements in (its CD system; nil:
+  -- the model's), for compare_f06's MAC
+  gaxes[r.m] = r.cd
   r:elements()
   r:each { CQUAD4 = Reader.shell, CTRIA3 = Reader.shell, CONM2 = Reader.conm2, CONM1 = Reader.conm1, CELAS1 = Reader.celas1, CELAS2 = Reader.celas2,
     CMASS1 = Reader.cmass1, CMASS2 = Reader.cmass2,
@@ -2168,6 +2248,42 @@ local function f06_eigenvalues(text)
 end
 B.f06_eigenvalues = f06_eigenvalues
 
+-- The REAL EIGENVECTOR blocks of an f06: a list of sets (a set ends where
+-- the mode number goes down: another subcase), each a list by mode number
+-- of {mode=, eigenvalue=, cycles=, ids = {grid or scalar point ids in
+-- print order}, [id] = {T1, T2, T3, R1, R2, R3} (one value for a scalar
+-- point)}. A block that goes on over a page repeats its heading: one vector.
+local function f06_eigenvectors(text)
+  local sets, set, cur, last, eig = {}, nil, nil, 0, nil
+  for line in text:gmatch("[^\n]*") do
+    local e = line:match("EIGENVALUE =%s*(%S+)")
+    if e then eig = tonumber(e) end
+    local no = line:match("R E A L   E I G E N V E C T O R   N O %.%s+(%d+)")
+    if no then
+      no = tonumber(no)
+      if no == last and set then
+        cur = set[no]
+      else
+        if not set or no < last then set = {}; sets[#sets + 1] = set end
+        cur = { mode = no, eigenvalue = eig, cycles = tonumber(line:match("CYCLES =%s*(%S+)")), ids = {} }
+        set[no], last = cur, no
+      end
+    elseif cur then
+      local id, kind, rest = line:match("^%s+(%d+)%s+([GS])%s+(.-)%s*$")
+      if id then
+        local v = {}
+        for x in rest:gmatch("%S+") do v[#v + 1] = tonumber(x) end
+        id = tonumber(id)
+        if not cur[id] then cur.ids[#cur.ids + 1] = id end
+        cur[id] = v
+      elseif line:find("^1") then
+        cur = nil   -- a new page: the next heading says whose rows follow
+      end
+    end
+  end
+  return sets
+end
+
 -- ttail.read_f06 with the eigenvalue tables: the flutter summary blocks as
 -- before, and .eigenvalues, the tables, .modes the one of the modes the
 -- flutter analysis used (the last), or the only one.
@@ -2182,6 +2298,7 @@ local function read_f06_with_modes(read)
     local text = f and f:read("a")
     if f then f:close() end
     blocks.eigenvalues = text and f06_eigenvalues(text) or {}
+    blocks.eigenvectors = text and f06_eigenvectors(text) or {}
     blocks.modes = blocks.eigenvalues[#blocks.eigenvalues]
     return blocks
   end
@@ -2224,12 +2341,31 @@ function B.compare_f06(m, path, r)
     local n = #tab.cycles
     local ok, md = pcall(m.modes, m, { n = n })
     if not ok then n = math.min(n, (m:flutter_defaults() or {}).nmodes or 6); md = m:modes { n = n } end
-    lines[#lines + 1] = ("  %4s %14s %14s %9s"):format("mode", "ttail [Hz]", "Nastran [Hz]", "diff %")
+    -- the MAC of the translations at the grids of both, where Nastran
+    -- printed the eigenvectors (in each grid's CD axes)
+    local vecs, axes = f06.eigenvectors and f06.eigenvectors[1], gaxes[m]
+    local function mac(i)
+      local v = vecs and axes and vecs[i]
+      if not v then return nil end
+      local ab, aa, bb = 0, 0, 0
+      for _, id in ipairs(v.ids) do
+        local ok, u = pcall(md.shape, md, i, "g" .. id)
+        if ok and #v[id] >= 3 then
+          local w = from_axes(axes[id], { v[id][1], v[id][2], v[id][3] })
+          for c = 1, 3 do ab, aa, bb = ab + u[c] * w[c], aa + u[c] * u[c], bb + w[c] * w[c] end
+        end
+      end
+      if aa > 0 and bb > 0 then return ab * ab / (aa * bb) end
+    end
+    local withmac = vecs and axes and true
+    lines[#lines + 1] = ("  %4s %14s %14s %9s%s"):format("mode", "ttail [Hz]", "Nastran [Hz]", "diff %",
+      withmac and "       MAC" or "")
     for i = 1, n do
       local a, b = md.frequency[i], tab.cycles[i]
-      local row = { mode = i, ttail = a, nastran = b, diff = b ~= 0 and 100 * (a / b - 1) or nil }
+      local row = { mode = i, ttail = a, nastran = b, diff = b ~= 0 and 100 * (a / b - 1) or nil, mac = mac(i) }
       out.modes[i] = row
-      lines[#lines + 1] = ("  %4d %14.6g %14.6g %9s"):format(i, a, b, row.diff and ("%.3f"):format(row.diff) or "-")
+      lines[#lines + 1] = ("  %4d %14.6g %14.6g %9s%s"):format(i, a, b, row.diff and ("%.3f"):format(row.diff) or "-",
+        withmac and (" %9s"):format(row.mac and ("%.4f"):format(row.mac) or "-") or "")
     end
   end
   if #f06 > 0 then
@@ -2251,9 +2387,13 @@ function B.compare_f06(m, path, r)
       local c = (not b.mach or not r.mach or math.abs(b.mach - r.mach) < 1e-6) and r.curves[b.mode or p]
       if c then
         local byk = b.method == "K" or b.method == "KE"
+        -- PKNL: row j is point j of the list, as ttail's entry j
+        local bypoint = b.method == "PKNL" and c.rho and #c.V == #b.V
         for j = 1, #b.V do
           local row = { point = b.mode or p, k = b.k[j], V = b.V[j], g = b.g[j], f = b.f[j] }
-          if byk then
+          if bypoint then
+            row.tV, row.tg, row.tf = c.V[j] / vref, c.g[j], c.f[j]
+          elseif byk then
             row.tV, row.tg, row.tf = along(c, "k", "V", b.k[j]), along(c, "k", "g", b.k[j]), along(c, "k", "f", b.k[j])
             row.tV = row.tV and row.tV / vref
           else
