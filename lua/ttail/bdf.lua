@@ -1743,13 +1743,22 @@ local function conditions(m, opts)
     if not same then error("m:write_bdf: a damping other than the deck's (its TABDMP1) cannot be written", 3) end
   end
   if fo.method and fo.method ~= "dlm" then error("m:write_bdf: a deck describes method \"dlm\" only", 3) end
-  local solver = ({ pk = "PK", k = "K", ke = "KE" })[fo.solver or "pk"]
+  local solver = ({ pk = "PK", pknl = "PKNL", k = "K", ke = "KE" })[fo.solver or "pk"]
   if not solver then error(("m:write_bdf: solver '%s' has no Nastran method"):format(tostring(fo.solver)), 3) end
   local rho = fo.rho or (fo.altitude and B.ttail.isa(fo.altitude).rho)
   if not rho then error("m:write_bdf: option 'rho' (or 'altitude') is required", 3) end
   local kref = fo.kref or DEFAULT_KREF
+  local V = (solver == "PK" or solver == "PKNL") and speeds(fo.V or error("m:write_bdf: option 'V' is required", 3)) or kref
+  -- PKNL's points pair a density with each speed
+  if solver == "PKNL" then
+    if type(rho) == "number" then rho = { rho } end
+    if #rho == 1 then for i = 2, #V do rho[i] = rho[1] end end
+    if #rho ~= #V then
+      error(("m:write_bdf: solver 'pknl' needs a density per speed (%d densities, %d speeds)"):format(#rho, #V), 3)
+    end
+  end
   return { solver = solver, rho = rho, mach = fo.mach or 0, nmodes = fo.nmodes or 6, kref = kref,
-    floor = fo.floor == true, sym = fo.sym, V = solver == "PK" and speeds(fo.V or error("m:write_bdf: option 'V' is required", 3)) or kref }
+    floor = fo.floor == true, sym = fo.sym, V = V }
 end
 
 local function grid_of(m, node) return m:node(node).index end
@@ -2115,15 +2124,23 @@ local function write_surfaces(out, m, d)
 end
 
 local function write_flutter(out, m, fo)
-  card(out, "AERO", { "", "", R(2 * m.bref), R(fo.rho),
+  -- PKNL: densities as ratios to the first, one Mach number per point
+  local pknl = fo.solver == "PKNL"
+  local rhoref = pknl and fo.rho[1] or fo.rho
+  card(out, "AERO", { "", "", R(2 * m.bref), R(rhoref),
     fo.sym and I(fo.sym == "symmetric" and 1 or -1) or "", fo.floor and I(-1) or "" })
   for i = 1, #fo.kref, 8 do
     local f = { R(fo.mach), "", "", "", "", "", "", "" }
     for j = i, math.min(i + 7, #fo.kref) do f[#f + 1] = R(fo.kref[j]) end
     card(out, "MKAERO1", f)
   end
-  card(out, "FLFACT", { I(1), R(1) })
-  card(out, "FLFACT", { I(2), R(fo.mach) })
+  local d, mc = { I(1) }, { I(2) }
+  for i = 1, pknl and #fo.V or 1 do
+    d[#d + 1] = R(pknl and fo.rho[i] / rhoref or 1)
+    mc[#mc + 1] = R(fo.mach)
+  end
+  card(out, "FLFACT", d)
+  card(out, "FLFACT", mc)
   local v = { I(3) }
   for _, x in ipairs(fo.V) do v[#v + 1] = R(x) end
   card(out, "FLFACT", v)
