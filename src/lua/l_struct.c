@@ -1,6 +1,7 @@
 /* Lua binding of the structure: m:beam, m:mass, m:spring, m:link, m:clamp,
  * m:node, m:nodes, m:beams, m:modes, and the ttail.modes userdata (its
- * printing, CSV and plots are Lua policy in lua/ttail/modes.lua). */
+ * printing, CSV and plots are Lua policy in lua/ttail/modes.lua; the
+ * builders' option checks and defaults in lua/ttail/structure.lua). */
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
@@ -17,27 +18,6 @@
  * option table's __index may return a string that is collected once popped,
  * and may close the model, so the bindings read all their arguments first
  * and then take the model again with tt_l_checkmodel. */
-
-/* Option key as a number: NaN is never a value; math.huge only where it
- * means rigid (inf set). def is returned when absent and not required. */
-static double num_opt(lua_State *L, int idx, const char *func, const char *key, double def, int required,
-                      int inf)
-{
-    if (lua_getfield(L, idx, key) == LUA_TNIL) {
-        if (required) luaL_error(L, "%s: option '%s' is required", func, key);
-        lua_pop(L, 1);
-        return def;
-    }
-    if (!lua_isnumber(L, -1)) luaL_error(L, "%s: option '%s' must be a number", func, key);
-    double v = lua_tonumber(L, -1);
-    lua_pop(L, 1);
-    if (isnan(v) || (isinf(v) && !(inf && v > 0))) {
-        char got[32];
-        luaL_error(L, "%s: option '%s' must be %s (got %s)", func, key,
-                   inf ? "a finite number or math.huge" : "a finite number", tt_l_numstr(got, v));
-    }
-    return v;
-}
 
 /* The point {x, y, z} at idx, three finite numbers; what names it ("option
  * 'at'", "a point"). */
@@ -59,15 +39,27 @@ static void read_point(lua_State *L, int idx, const char *func, const char *what
     }
 }
 
-/* Option key as a point; returns 0 when absent. */
-static int point_opt(lua_State *L, int idx, const char *func, const char *key, double x[3])
+/* Reader NAME of lua/ttail/structure.lua (the builders' option checks and
+ * defaults) called on the arguments first..last; its nres plain results
+ * stay on the stack. Returns the index of the first. */
+static int read_opts(lua_State *L, const char *name, int first, int last, int nres)
 {
-    if (lua_getfield(L, idx, key) == LUA_TNIL) { lua_pop(L, 1); return 0; }
-    char what[64];
-    snprintf(what, sizeof what, "option '%s'", key);
-    read_point(L, -1, func, what, x);
-    lua_pop(L, 1);
-    return 1;
+    tt_l_require(L, "ttail.structure");
+    lua_getfield(L, -1, name);
+    lua_remove(L, -2);
+    for (int i = first; i <= last; i++) lua_pushvalue(L, i);
+    lua_call(L, last - first + 1, nres);
+    return lua_gettop(L) - nres + 1;
+}
+
+/* n numbers of the plain list at idx (one the reader made). */
+static void numbers_at(lua_State *L, int idx, double *x, int n)
+{
+    for (int i = 0; i < n; i++) {
+        lua_rawgeti(L, idx, i + 1);
+        x[i] = lua_tonumber(L, -1);
+        lua_pop(L, 1);
+    }
 }
 
 /* A node as read from Lua, looked up once every argument is read. */
@@ -81,14 +73,21 @@ static void read_node(lua_State *L, int idx, const char *func, const char *what,
     else luaL_error(L, "%s: a node must be a name (\"fin.tip\") or a point {x, y, z}", func);
 }
 
-/* Field key of the table at idx as a node (required). */
-static void node_field(lua_State *L, int idx, const char *func, const char *key, node_spec *s)
+/* Field key of the plain table at idx as a number. */
+static double field_num(lua_State *L, int idx, const char *key)
 {
-    if (lua_getfield(L, idx, key) == LUA_TNIL) luaL_error(L, "%s: option '%s' is required", func, key);
-    char what[64];
-    snprintf(what, sizeof what, "option '%s'", key);
-    read_node(L, -1, func, what, s);
+    lua_getfield(L, idx, key);
+    double v = lua_tonumber(L, -1);
     lua_pop(L, 1);
+    return v;
+}
+
+/* A node the reader checked: a name or a plain {x, y, z}. */
+static void node_at(lua_State *L, int idx, node_spec *s)
+{
+    s->by_name = lua_type(L, idx) == LUA_TSTRING;
+    if (s->by_name) snprintf(s->name, sizeof s->name, "%s", lua_tostring(L, idx));
+    else numbers_at(L, idx, s->x, 3);
 }
 
 /* The node s names; raises "FUNC: unknown node ..." / "no node at ...". */
@@ -122,43 +121,21 @@ static void end_point(lua_State *L, const tt_struct *st, const char *key, const 
     tt_struct_node_pos(st, n, x);
 }
 
-/* The beam's name, ends and properties: everything m:beam reads from Lua. */
-static void beam_opts(lua_State *L, tt_beam_def *d, char *name, size_t n, node_spec ends[2], int *axis)
-{
-    static const char *const known[] = { "from", "to", "elements", "EA", "GJ", "EI_flap",
-        "EI_chord", "chord_axis", "mass", "inertia", "cg", NULL };
-    const char *F = "m:beam";
-    luaL_checktype(L, 2, LUA_TTABLE);
-    tt_l_checkopts(L, 2, F, known, 1);
-    if (lua_geti(L, 2, 1) != LUA_TSTRING) luaL_error(L, "m:beam: the first entry must be the beam's name");
-    tt_l_checkname(L, -1, F, "the beam's name", name, n);
-    lua_pop(L, 1);
-    d->name = name;
-    node_field(L, 2, F, "from", &ends[0]);
-    node_field(L, 2, F, "to", &ends[1]);
-    d->elements = tt_l_optint(L, 2, F, "elements", 10);
-    d->EA = num_opt(L, 2, F, "EA", HUGE_VAL, 0, 1);
-    d->GJ = num_opt(L, 2, F, "GJ", 0, 1, 1);
-    d->EI_flap = num_opt(L, 2, F, "EI_flap", 0, 1, 1);
-    d->EI_chord = num_opt(L, 2, F, "EI_chord", 0, 1, 1);
-    d->mass = num_opt(L, 2, F, "mass", 0, 1, 0);
-    d->inertia = num_opt(L, 2, F, "inertia", 0, 1, 0);
-    d->cg = num_opt(L, 2, F, "cg", 0.0, 0, 0);
-    double c[3] = { 1, 0, 0 };
-    *axis = point_opt(L, 2, F, "chord_axis", c);
-    memcpy(d->chord_axis, c, sizeof c);
-}
-
 static int l_beam(lua_State *L)
 {
     const char *F = "m:beam";
     tt_l_checkmodel(L, 1);
-    tt_beam_def d;
-    memset(&d, 0, sizeof d);
-    char name[128];
+    luaL_checktype(L, 2, LUA_TTABLE);
+    int o = read_opts(L, "beam", 2, 2, 12);
+    tt_beam_def d = { .name = lua_tostring(L, o), .elements = (int)lua_tointeger(L, o + 3),
+        .EA = lua_tonumber(L, o + 4), .GJ = lua_tonumber(L, o + 5), .EI_flap = lua_tonumber(L, o + 6),
+        .EI_chord = lua_tonumber(L, o + 7), .mass = lua_tonumber(L, o + 8),
+        .inertia = lua_tonumber(L, o + 9), .cg = lua_tonumber(L, o + 10), .chord_axis = { 1, 0, 0 } };
     node_spec ends[2];
-    int axis;
-    beam_opts(L, &d, name, sizeof name, ends, &axis);
+    node_at(L, o + 1, &ends[0]);
+    node_at(L, o + 2, &ends[1]);
+    int axis = lua_istable(L, o + 11);
+    if (axis) numbers_at(L, o + 11, d.chord_axis, 3);
     tt_model *m = tt_l_checkmodel(L, 1);
     end_point(L, m->st, "from", &ends[0], d.from);
     end_point(L, m->st, "to", &ends[1], d.to);
@@ -179,36 +156,17 @@ static int l_beam(lua_State *L)
     return 0;
 }
 
-static void inertia_field(lua_State *L, int idx, const char *func, double J[6])
-{
-    for (int k = 0; k < 6; k++) J[k] = 0;
-    lua_getfield(L, idx, "inertia");
-    if (!lua_isnil(L, -1)) {
-        int n = lua_istable(L, -1) ? (int)luaL_len(L, -1) : -1;
-        if (n != 3 && n != 6)
-            luaL_error(L, "%s: option 'inertia' must be {Ixx, Iyy, Izz [, Ixy, Ixz, Iyz]}", func);
-        for (int k = 0; k < n; k++) {
-            lua_geti(L, -1, k + 1);
-            if (!lua_isnumber(L, -1)) luaL_error(L, "%s: option 'inertia' must hold numbers", func);
-            J[k] = lua_tonumber(L, -1);
-            lua_pop(L, 1);
-            if (!isfinite(J[k])) luaL_error(L, "%s: option 'inertia' must hold finite numbers", func);
-        }
-    }
-    lua_pop(L, 1);
-}
-
 static int l_mass(lua_State *L)
 {
-    static const char *const known[] = { "at", "mass", "inertia", "cg", NULL };
     const char *F = "m:mass";
     tt_l_checkmodel(L, 1);
-    tt_l_checkopts(L, 2, F, known, 0);
+    luaL_checktype(L, 2, LUA_TTABLE);
+    int o = read_opts(L, "mass", 2, 2, 4);
     node_spec at;
-    node_field(L, 2, F, "at", &at);
-    double mass = num_opt(L, 2, F, "mass", 0, 1, 0), J[6], cg[3] = { 0, 0, 0 };
-    inertia_field(L, 2, F, J);
-    point_opt(L, 2, F, "cg", cg);
+    node_at(L, o, &at);
+    double mass = lua_tonumber(L, o + 1), J[6], cg[3];
+    numbers_at(L, o + 2, J, 6);
+    numbers_at(L, o + 3, cg, 3);
     tt_model *m = tt_l_checkmodel(L, 1);
     int node = find_node(L, m->st, F, &at);
     tt_err err;
@@ -219,32 +177,19 @@ static int l_mass(lua_State *L)
 
 static int l_spring(lua_State *L)
 {
-    static const char *const known[] = { "at", "k", NULL };
     const char *F = "m:spring";
     tt_l_checkmodel(L, 1);
-    tt_l_checkopts(L, 2, F, known, 1);
-    char name[128];
-    int named = lua_geti(L, 2, 1) == LUA_TSTRING;
-    if (named) tt_l_checkname(L, -1, F, "the spring's name", name, sizeof name);
-    lua_pop(L, 1);
+    luaL_checktype(L, 2, LUA_TTABLE);
+    int o = read_opts(L, "spring", 2, 2, 3);
+    const char *name = lua_tostring(L, o);   /* NULL: unnamed */
     node_spec at;
-    node_field(L, 2, F, "at", &at);
+    node_at(L, o + 1, &at);
     double k[6];
-    lua_getfield(L, 2, "k");
-    if (!lua_istable(L, -1) || luaL_len(L, -1) != 6)
-        luaL_error(L, "m:spring: option 'k' must be {kx, ky, kz, krx, kry, krz}");
-    for (int i = 0; i < 6; i++) {
-        lua_geti(L, -1, i + 1);
-        if (!lua_isnumber(L, -1)) luaL_error(L, "m:spring: option 'k' must hold numbers");
-        k[i] = lua_tonumber(L, -1);
-        lua_pop(L, 1);
-        if (isnan(k[i])) luaL_error(L, "m:spring: option 'k' must not hold nan (stiffness %d)", i + 1);
-    }
-    lua_pop(L, 1);
+    numbers_at(L, o + 2, k, 6);
     tt_model *m = tt_l_checkmodel(L, 1);
     int node = find_node(L, m->st, F, &at);
     tt_err err;
-    if (tt_struct_add_spring(m->st, named ? name : NULL, node, k, &err)) return tt_l_fail(L, F, &err);
+    if (tt_struct_add_spring(m->st, name, node, k, &err)) return tt_l_fail(L, F, &err);
     tt_model_touch(m);
     return 0;
 }
@@ -365,38 +310,21 @@ static int l_plate_spline(lua_State *L)
     return 0;
 }
 
-/* A 6-DOF direction {ux, uy, uz, rx, ry, rz} in option key. */
-static void dir_opt(lua_State *L, int idx, const char *func, const char *key, double a[6])
-{
-    lua_getfield(L, idx, key);
-    if (!lua_istable(L, -1) || luaL_len(L, -1) != 6)
-        luaL_error(L, "%s: option '%s' must be {ux, uy, uz, rx, ry, rz}", func, key);
-    for (int i = 0; i < 6; i++) {
-        lua_geti(L, -1, i + 1);
-        if (!lua_isnumber(L, -1)) luaL_error(L, "%s: option '%s' must hold numbers", func, key);
-        a[i] = lua_tonumber(L, -1);
-        lua_pop(L, 1);
-    }
-    lua_pop(L, 1);
-}
-
 /* m:scalar{ at=, dir=, to=, dir2=, k=, mass= }: a scalar spring and mass
  * on dir . q(at) - dir2 . q(to) (Nastran's CELAS and CMASS). */
 static int l_scalar(lua_State *L)
 {
-    static const char *const known[] = { "at", "dir", "to", "dir2", "k", "mass", NULL };
     const char *F = "m:scalar";
     tt_l_checkmodel(L, 1);
-    tt_l_checkopts(L, 2, F, known, 0);
+    luaL_checktype(L, 2, LUA_TTABLE);
+    int o = read_opts(L, "scalar", 2, 2, 6);
     node_spec at, to;
-    node_field(L, 2, F, "at", &at);
-    int two = lua_getfield(L, 2, "to") != LUA_TNIL;
-    lua_pop(L, 1);
-    if (two) node_field(L, 2, F, "to", &to);
-    double a1[6], a2[6] = { 0 };
-    dir_opt(L, 2, F, "dir", a1);
-    if (two) dir_opt(L, 2, F, "dir2", a2);
-    double k = num_opt(L, 2, F, "k", 0, 0, 0), mass = num_opt(L, 2, F, "mass", 0, 0, 0);
+    node_at(L, o, &at);
+    int two = !lua_isnil(L, o + 1);
+    if (two) node_at(L, o + 1, &to);
+    double a1[6], a2[6], k = lua_tonumber(L, o + 4), mass = lua_tonumber(L, o + 5);
+    numbers_at(L, o + 2, a1, 6);
+    numbers_at(L, o + 3, a2, 6);
     tt_model *m = tt_l_checkmodel(L, 1);
     int n1 = find_node(L, m->st, F, &at), n2 = two ? find_node(L, m->st, F, &to) : -1;
     tt_err err;
@@ -405,73 +333,37 @@ static int l_scalar(lua_State *L)
     return 0;
 }
 
-/* The n x n matrix at option key, a flat table of n*n numbers by rows. */
-static int matrix_opt(lua_State *L, int idx, const char *func, const char *key, int n, double *a)
-{
-    if (lua_getfield(L, idx, key) == LUA_TNIL) { lua_pop(L, 1); return 0; }
-    if (!lua_istable(L, -1) || luaL_len(L, -1) != n * n)
-        luaL_error(L, "%s: option '%s' must be a %dx%d matrix by rows (%d numbers)", func, key, n, n, n * n);
-    for (int i = 0; i < n * n; i++) {
-        lua_geti(L, -1, i + 1);
-        if (!lua_isnumber(L, -1)) luaL_error(L, "%s: option '%s' must hold numbers", func, key);
-        a[i] = lua_tonumber(L, -1);
-        lua_pop(L, 1);
-    }
-    lua_pop(L, 1);
-    return 1;
-}
-
 /* m:shell{ nodes=, thickness=, E=, nu=, G=, density=, nsm=, membrane=,
  * bending=, shear=, mass_area=, lumped= }: a CQUAD4/CTRIA3-like plate. */
 static int l_shell(lua_State *L)
 {
-    static const char *const known[] = { "nodes", "thickness", "E", "nu", "G", "density", "nsm",
-        "membrane", "bending", "shear", "mass_area", "lumped", NULL };
     const char *F = "m:shell";
     tt_l_checkmodel(L, 1);
-    tt_l_checkopts(L, 2, F, known, 0);
+    luaL_checktype(L, 2, LUA_TTABLE);
+    int o = read_opts(L, "shell", 2, 2, 3);
     tt_shell_def d;
     memset(&d, 0, sizeof d);
-    if (lua_getfield(L, 2, "nodes") != LUA_TTABLE) luaL_error(L, "%s: option 'nodes' must list 3 or 4 nodes", F);
-    int nn = (int)luaL_len(L, -1);
-    if (nn != 3 && nn != 4) luaL_error(L, "%s: option 'nodes' must list 3 or 4 nodes (got %d)", F, nn);
+    int nn = d.nn = (int)lua_rawlen(L, o);
     node_spec ns[4];
     for (int i = 0; i < nn; i++) {
-        lua_geti(L, -1, i + 1);
-        read_node(L, -1, F, "a node", &ns[i]);
+        lua_rawgeti(L, o, i + 1);
+        node_at(L, -1, &ns[i]);
         lua_pop(L, 1);
     }
-    lua_pop(L, 1);
-    d.nn = nn;
-    int mats = matrix_opt(L, 2, F, "membrane", 3, &d.A[0][0]);
-    if (mats) {
-        static const char *const iso[] = { "thickness", "E", "nu", "G", "density", "nsm" };
-        for (int i = 0; i < 6; i++) {
-            if (lua_getfield(L, 2, iso[i]) != LUA_TNIL)
-                luaL_error(L, "%s: option '%s' and option 'membrane' exclude each other", F, iso[i]);
-            lua_pop(L, 1);
-        }
-        if (!matrix_opt(L, 2, F, "bending", 3, &d.D[0][0]))
-            luaL_error(L, "%s: option 'bending' is required with option 'membrane'", F);
-        if (!matrix_opt(L, 2, F, "shear", 2, &d.S[0][0]))
-            luaL_error(L, "%s: option 'shear' is required with option 'membrane'", F);
-        d.mu = num_opt(L, 2, F, "mass_area", 0, 0, 0);
+    d.lumped = lua_toboolean(L, o + 1);
+    int mat = o + 2;
+    if (lua_getfield(L, mat, "A") == LUA_TTABLE) {   /* the matrix form */
+        numbers_at(L, -1, &d.A[0][0], 9);
+        lua_getfield(L, mat, "D");
+        numbers_at(L, -1, &d.D[0][0], 9);
+        lua_getfield(L, mat, "S");
+        numbers_at(L, -1, &d.S[0][0], 4);
+        d.mu = field_num(L, mat, "mu");
     } else {
-        static const char *const gen[] = { "bending", "shear", "mass_area" };
-        for (int i = 0; i < 3; i++) {
-            if (lua_getfield(L, 2, gen[i]) != LUA_TNIL)
-                luaL_error(L, "%s: option '%s' needs option 'membrane'", F, gen[i]);
-            lua_pop(L, 1);
-        }
-        double t = num_opt(L, 2, F, "thickness", 0, 1, 0), E = num_opt(L, 2, F, "E", 0, 1, 0);
-        double nu = num_opt(L, 2, F, "nu", 0.3, 0, 0);
-        double G = num_opt(L, 2, F, "G", E / (2 * (1 + nu)), 0, 0);
-        double rho = num_opt(L, 2, F, "density", 0, 0, 0), nsm = num_opt(L, 2, F, "nsm", 0, 0, 0);
-        if (!(t > 0) || !(E > 0) || !(G > 0) || !(nu > -1 && nu < 0.5) || rho < 0 || nsm < 0)
-            luaL_error(L, "%s: needs thickness, E and G positive, nu in (-1, 0.5), density and nsm not negative", F);
-        tt_shell_isotropic(E, nu, G, t, rho, nsm, &d);
+        double E = field_num(L, mat, "E"), nu = field_num(L, mat, "nu"), G = field_num(L, mat, "G");
+        tt_shell_isotropic(E, nu, G, field_num(L, mat, "t"), field_num(L, mat, "rho"),
+                           field_num(L, mat, "nsm"), &d);
     }
-    d.lumped = tt_l_optbool(L, 2, F, "lumped", 0);
     tt_model *m = tt_l_checkmodel(L, 1);
     for (int i = 0; i < nn; i++) d.node[i] = find_node(L, m->st, F, &ns[i]);
     tt_err err;
@@ -502,15 +394,11 @@ static int l_node(lua_State *L)
 {
     tt_l_checkmodel(L, 1);
     if (lua_istable(L, 2) && luaL_len(L, 2) < 3) {
-        static const char *const known[] = { "at", "coincident", NULL };
-        tt_l_checkopts(L, 2, "m:node", known, 1);
-        if (lua_geti(L, 2, 1) != LUA_TSTRING) luaL_error(L, "m:node: the first entry must be the node's name");
-        char name[128];
-        tt_l_checkname(L, -1, "m:node", "the node's name", name, sizeof name);
-        lua_pop(L, 1);
+        int o = read_opts(L, "node", 2, 2, 3);
+        const char *name = lua_tostring(L, o);
         double x[3];
-        if (!point_opt(L, 2, "m:node", "at", x)) luaL_error(L, "m:node: option 'at' is required");
-        int coincident = tt_l_optbool(L, 2, "m:node", "coincident", 0);
+        numbers_at(L, o + 1, x, 3);
+        int coincident = lua_toboolean(L, o + 2);
         tt_model *m = tt_l_checkmodel(L, 1);
         tt_err err;
         int n = tt_struct_add_node_at(m->st, name, x, coincident, &err);
@@ -567,13 +455,13 @@ static int l_beam_set(lua_State *L)
     char name[128];
     tt_l_checkname(L, 2, F, "the beam's name", name, sizeof name);
     luaL_checktype(L, 3, LUA_TTABLE);
-    tt_l_checkopts(L, 3, F, beam_prop_keys, 0);
+    int o = read_opts(L, "beam_set", 3, 3, 1);
     double v[6];
     int given[6];
     for (int i = 0; beam_prop_keys[i]; i++) {
-        given[i] = lua_getfield(L, 3, beam_prop_keys[i]) != LUA_TNIL;
+        given[i] = lua_getfield(L, o, beam_prop_keys[i]) != LUA_TNIL;
+        v[i] = lua_tonumber(L, -1);
         lua_pop(L, 1);
-        v[i] = given[i] ? num_opt(L, 3, F, beam_prop_keys[i], 0, 1, i < 4) : 0;
     }
     tt_model *m = tt_l_checkmodel(L, 1);
     int b = tt_struct_find_beam(m->st, name);
@@ -620,18 +508,14 @@ static int l_masses(lua_State *L)
  * mass I (1-based, as m:masses lists them) in place, as m:beam_set. */
 static int l_mass_set(lua_State *L)
 {
-    static const char *const known[] = { "mass", "inertia", NULL };
     const char *F = "m:mass_set";
     tt_l_checkmodel(L, 1);
     lua_Integer i = luaL_checkinteger(L, 2);
     luaL_checktype(L, 3, LUA_TTABLE);
-    tt_l_checkopts(L, 3, F, known, 0);
-    int has_mass = lua_getfield(L, 3, "mass") != LUA_TNIL;
-    lua_pop(L, 1);
-    int has_J = lua_getfield(L, 3, "inertia") != LUA_TNIL;
-    lua_pop(L, 1);
-    double mass = has_mass ? num_opt(L, 3, F, "mass", 0, 1, 0) : 0, J[6];
-    inertia_field(L, 3, F, J);
+    int o = read_opts(L, "mass_set", 3, 3, 2);
+    int has_mass = !lua_isnil(L, o), has_J = !lua_isnil(L, o + 1);
+    double mass = lua_tonumber(L, o), J[6];
+    if (has_J) numbers_at(L, o + 1, J, 6);
     tt_model *m = tt_l_checkmodel(L, 1);
     int n = tt_struct_nmasses(m->st);
     if (i < 1 || i > n)
@@ -888,29 +772,27 @@ static void load_policy(lua_State *L)
     lua_pop(L, 1);
 }
 
-/* The options of m:modes; returns whether they give n. */
-static int modes_opts(lua_State *L, const char *F, tt_modes_opts *o, int *n)
+/* The options of m:modes over the defaults in o and *n; returns whether
+ * they give n. */
+static int modes_opts(lua_State *L, tt_modes_opts *o, int *n)
 {
-    static const char *const known[] = { "n", "method", "dense_limit", "tol", "maxiter", NULL };
-    static const char *const methods[] = { "auto", "dense", "subspace", NULL };
     if (lua_isnoneornil(L, 2)) return 0;
-    tt_l_checkopts(L, 2, F, known, 0);
-    int given = lua_getfield(L, 2, "n") != LUA_TNIL;
-    lua_pop(L, 1);
-    *n = tt_l_optint(L, 2, F, "n", *n);
-    if (lua_getfield(L, 2, "method") != LUA_TNIL) {
-        if (lua_type(L, -1) != LUA_TSTRING) luaL_error(L, "%s: option 'method' must be a string", F);
-        const char *s = lua_tostring(L, -1);   /* compared while still on the stack */
-        int k;
-        for (k = 0; methods[k] && strcmp(methods[k], s); k++) {}
-        if (!methods[k]) luaL_error(L, "m:modes: option 'method' must be \"auto\", \"dense\" or \"subspace\" (got '%s')", s);
-        o->method = k;
-    }
-    lua_pop(L, 1);
-    o->dense_limit = tt_l_optint(L, 2, F, "dense_limit", o->dense_limit);
-    o->tol = num_opt(L, 2, F, "tol", o->tol, 0, 0);
-    o->maxiter = tt_l_optint(L, 2, F, "maxiter", o->maxiter);
-    if (!(o->tol > 0) || o->maxiter < 1) luaL_error(L, "m:modes: options 'tol' and 'maxiter' must be positive");
+    luaL_checktype(L, 2, LUA_TTABLE);
+    int first = lua_gettop(L) + 1;
+    lua_pushvalue(L, 2);
+    lua_pushinteger(L, *n);
+    lua_pushinteger(L, o->method);
+    lua_pushinteger(L, o->dense_limit);
+    lua_pushnumber(L, o->tol);
+    lua_pushinteger(L, o->maxiter);
+    int r = read_opts(L, "modes", first, first + 5, 6);
+    *n = (int)lua_tointeger(L, r + 1);
+    o->method = (int)lua_tointeger(L, r + 2);
+    o->dense_limit = (int)lua_tointeger(L, r + 3);
+    o->tol = lua_tonumber(L, r + 4);
+    o->maxiter = (int)lua_tointeger(L, r + 5);
+    int given = lua_toboolean(L, r);
+    lua_settop(L, first - 1);
     return given;
 }
 
@@ -920,7 +802,7 @@ static int l_modes(lua_State *L)
     tt_l_checkmodel(L, 1);
     tt_modes_opts o;
     tt_modes_opts_init(&o);
-    int n = 10, nfree = 0, given = modes_opts(L, F, &o, &n);
+    int n = 10, nfree = 0, given = modes_opts(L, &o, &n);
     tt_model *m = tt_l_checkmodel(L, 1);
     tt_err err;
     if (tt_reduce_nfree(m->st, &nfree, &err)) return tt_l_fail(L, F, &err);

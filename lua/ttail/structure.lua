@@ -1,0 +1,370 @@
+-- The option readers of the structure's builders (m:beam, m:mass, m:spring,
+-- m:scalar, m:shell, m:beam_set, m:mass_set, m:modes): which keys a call
+-- takes, their defaults and what each value must be. The bindings
+-- (src/lua/l_struct.c) call reader NAME with the call's arguments after the
+-- model and get plain values back: numbers, names, and nodes as a name or
+-- a fresh {x, y, z}. Every message is the binding's own ("FUNC: option
+-- 'KEY' must be ..."), raised where the binding would raise it.
+
+local R = {}
+
+local getinfo = debug.getinfo
+
+-- The message raised as the binding's luaL_error raises it: at the position
+-- of the binding's caller (the level above the first C function), and
+-- with C's %s, which stops at a NUL byte.
+local function fail(fmt, ...)
+  local a = table.pack(...)
+  for i = 1, a.n do
+    if type(a[i]) == "string" then a[i] = a[i]:match("^[^\0]*") end
+  end
+  local level = 2
+  while getinfo(level, "S").what ~= "C" do level = level + 1 end
+  error(fmt:format(table.unpack(a, 1, a.n)), level + 1)
+end
+
+-- A number as the bindings print it: %g, and "nan" for any NaN.
+local function numstr(v)
+  if v ~= v then return "nan" end
+  return ("%g"):format(v)
+end
+
+-- lua_isnumber: a number or a string that converts to one.
+local function tonum(v)
+  if type(v) == "number" then return v end
+  if type(v) == "string" then return tonumber(v) end
+  return nil
+end
+
+-- luaL_len: the length (__len included) as an integer.
+local function len(t)
+  local n = #t
+  local i = math.tointeger(n)
+  if i == nil and type(n) == "string" then i = math.tointeger(tonumber(n)) end
+  if i == nil then fail("object length is not an integer") end
+  return i
+end
+
+-- (int) of a Lua integer, as the C readers store it.
+local function int32(v)
+  v = v & 0xffffffff
+  if v >= 0x80000000 then v = v - 0x100000000 end
+  return v
+end
+
+-- Edit distance of a and b capped as the C check caps it (only "within two
+-- edits" matters), and the known key nearest a misspelt one: the first
+-- strictly nearest, as tt_l_checkopts picks it.
+local function edits(a, b)
+  if #a > 40 or #b > 40 then return 99 end
+  local prev = {}
+  for j = 0, #b do prev[j] = j end
+  for i = 1, #a do
+    local cur = { [0] = i }
+    for j = 1, #b do
+      local d = prev[j - 1] + (a:byte(i) ~= b:byte(j) and 1 or 0)
+      if prev[j] + 1 < d then d = prev[j] + 1 end
+      if cur[j - 1] + 1 < d then d = cur[j - 1] + 1 end
+      cur[j] = d
+    end
+    prev = cur
+  end
+  return prev[#b]
+end
+
+-- tt_l_checkopts: every string key known, other keys only array indices
+-- where allowed.
+local function checkopts(t, func, known, array)
+  for k in next, t do
+    if type(k) == "string" then
+      k = k:match("^[^\0]*")   -- the C check compared the key up to a NUL
+      local ok = false
+      for _, n in ipairs(known) do if n == k then ok = true break end end
+      if not ok then
+        local best, bd = nil, 3
+        for _, n in ipairs(known) do
+          local d = edits(k, n)
+          if d < bd and d < #n then best, bd = n, d end
+        end
+        if best then fail("%s: unknown option '%s'; did you mean '%s'?", func, k, best) end
+        fail("%s: unknown option '%s'", func, k)
+      end
+    elseif not array or math.type(k) ~= "integer" then
+      fail("%s: option keys must be names", func)
+    end
+  end
+end
+
+-- tt_l_checkname: a string (a number is converted), no NUL, under 128 bytes.
+local function name(v, func, what)
+  if type(v) == "number" then v = tostring(v) end
+  if type(v) ~= "string" then fail("%s: %s must be a string", func, what) end
+  if v:find("\0", 1, true) then fail("%s: %s must not contain a NUL byte", func, what) end
+  if #v >= 128 then fail("%s: %s is longer than 127 characters", func, what) end
+  return v
+end
+
+-- Option key as a number: NaN is never a value; math.huge only where it
+-- means rigid (inf set). def when absent and not required.
+local function num(t, func, key, def, required, inf)
+  local v = t[key]
+  if v == nil then
+    if required then fail("%s: option '%s' is required", func, key) end
+    return def
+  end
+  v = tonum(v)
+  if not v then fail("%s: option '%s' must be a number", func, key) end
+  if v ~= v or ((v == math.huge or v == -math.huge) and not (inf and v > 0)) then
+    fail("%s: option '%s' must be %s (got %s)", func, key,
+         inf and "a finite number or math.huge" or "a finite number", numstr(v))
+  end
+  return v + 0.0
+end
+
+local function int(t, func, key, def)
+  local v = t[key]
+  if v == nil then return def end
+  if math.type(v) ~= "integer" then fail("%s: option '%s' must be an integer", func, key) end
+  return int32(v)
+end
+
+local function bool(t, func, key, def)
+  local v = t[key]
+  if v == nil then return def end
+  if type(v) ~= "boolean" then fail("%s: option '%s' must be true or false", func, key) end
+  return v
+end
+
+-- The point {x, y, z} v, three finite numbers; what names it.
+local function point(v, func, what)
+  if type(v) ~= "table" or len(v) ~= 3 then fail("%s: %s must be a point {x, y, z}", func, what) end
+  local x = {}
+  for k = 1, 3 do
+    x[k] = tonum(v[k])
+    if not x[k] then fail("%s: %s must be a point {x, y, z}", func, what) end
+  end
+  for k = 1, 3 do
+    if x[k] ~= x[k] or x[k] == math.huge or x[k] == -math.huge then
+      fail("%s: %s must be a point of finite numbers (got {%s, %s, %s})", func, what,
+           numstr(x[1]), numstr(x[2]), numstr(x[3]))
+    end
+  end
+  return x
+end
+
+local function point_opt(t, func, key)
+  local v = t[key]
+  if v == nil then return nil end
+  return point(v, func, ("option '%s'"):format(key))
+end
+
+-- A node: a name ("fin.tip") or a point {x, y, z}.
+local function node(v, func, what)
+  if type(v) == "string" then return name(v, func, what) end
+  if type(v) == "table" then return point(v, func, what) end
+  fail('%s: a node must be a name ("fin.tip") or a point {x, y, z}', func)
+end
+
+local function node_field(t, func, key)
+  local v = t[key]
+  if v == nil then fail("%s: option '%s' is required", func, key) end
+  return node(v, func, ("option '%s'"):format(key))
+end
+
+-- A list of n numbers at key; msg the message of a wrong shape, what of a
+-- wrong entry; check(x, i) may refuse an entry.
+local function numbers(v, n, shape, entry, check)
+  local m = type(v) == "table" and len(v) or -1
+  if not (m == n or (type(n) == "table" and (m == n[1] or m == n[2]))) then fail("%s", shape) end
+  local x = {}
+  for i = 1, m do
+    x[i] = tonum(v[i])
+    if not x[i] then fail("%s", entry) end
+    if check then check(x[i], i) end
+  end
+  return x
+end
+
+function R.beam(t)
+  local F = "m:beam"
+  checkopts(t, F, { "from", "to", "elements", "EA", "GJ", "EI_flap", "EI_chord", "chord_axis",
+                    "mass", "inertia", "cg" }, true)
+  if type(t[1]) ~= "string" then fail("m:beam: the first entry must be the beam's name") end
+  local nm = name(t[1], F, "the beam's name")
+  local from, to = node_field(t, F, "from"), node_field(t, F, "to")
+  local elements = int(t, F, "elements", 10)
+  local EA = num(t, F, "EA", math.huge, false, true)
+  local GJ = num(t, F, "GJ", 0, true, true)
+  local EIf = num(t, F, "EI_flap", 0, true, true)
+  local EIc = num(t, F, "EI_chord", 0, true, true)
+  local mass = num(t, F, "mass", 0, true, false)
+  local inertia = num(t, F, "inertia", 0, true, false)
+  local cg = num(t, F, "cg", 0, false, false)
+  return nm, from, to, elements, EA, GJ, EIf, EIc, mass, inertia, cg, point_opt(t, F, "chord_axis")
+end
+
+-- {Ixx, Iyy, Izz [, Ixy, Ixz, Iyz]}, zeros when absent.
+local function inertia(t, func)
+  local v = t.inertia
+  local J = { 0, 0, 0, 0, 0, 0 }
+  if v == nil then return J end
+  local shape = ("%s: option 'inertia' must be {Ixx, Iyy, Izz [, Ixy, Ixz, Iyz]}"):format(func)
+  local x = numbers(v, { 3, 6 }, shape, ("%s: option 'inertia' must hold numbers"):format(func),
+    function(x)
+      if x ~= x or x == math.huge or x == -math.huge then
+        fail("%s: option 'inertia' must hold finite numbers", func)
+      end
+    end)
+  for k = 1, #x do J[k] = x[k] end
+  return J
+end
+
+function R.mass(t)
+  local F = "m:mass"
+  checkopts(t, F, { "at", "mass", "inertia", "cg" }, false)
+  local at = node_field(t, F, "at")
+  local mass = num(t, F, "mass", 0, true, false)
+  local J = inertia(t, F)
+  return at, mass, J, point_opt(t, F, "cg") or { 0, 0, 0 }
+end
+
+function R.spring(t)
+  local F = "m:spring"
+  checkopts(t, F, { "at", "k" }, true)
+  local nm = t[1]
+  if type(nm) == "string" then nm = name(nm, F, "the spring's name") else nm = nil end
+  local at = node_field(t, F, "at")
+  local k = numbers(t.k, 6, "m:spring: option 'k' must be {kx, ky, kz, krx, kry, krz}",
+    "m:spring: option 'k' must hold numbers", function(x, i)
+      if x ~= x then fail("m:spring: option 'k' must not hold nan (stiffness %d)", i) end
+    end)
+  return nm, at, k
+end
+
+-- A 6-DOF direction {ux, uy, uz, rx, ry, rz}.
+local function dir(t, func, key)
+  return numbers(t[key], 6, ("%s: option '%s' must be {ux, uy, uz, rx, ry, rz}"):format(func, key),
+                 ("%s: option '%s' must hold numbers"):format(func, key))
+end
+
+function R.scalar(t)
+  local F = "m:scalar"
+  checkopts(t, F, { "at", "dir", "to", "dir2", "k", "mass" }, false)
+  local at = node_field(t, F, "at")
+  local to = t.to ~= nil and node_field(t, F, "to") or nil
+  local a1 = dir(t, F, "dir")
+  local a2 = to and dir(t, F, "dir2") or { 0, 0, 0, 0, 0, 0 }
+  local k = num(t, F, "k", 0, false, false)
+  return at, to, a1, a2, k, num(t, F, "mass", 0, false, false)
+end
+
+-- The n x n matrix at key, a flat list of n*n numbers by rows; nil when absent.
+local function matrix(t, func, key, n)
+  local v = t[key]
+  if v == nil then return nil end
+  return numbers(v, n * n,
+                 ("%s: option '%s' must be a %dx%d matrix by rows (%d numbers)"):format(func, key, n, n, n * n),
+                 ("%s: option '%s' must hold numbers"):format(func, key))
+end
+
+-- m:shell: the nodes, then either the isotropic material (thickness, E, nu,
+-- G = E / (2 (1 + nu)) by default, density, nsm) or the matrices membrane,
+-- bending, shear and mass_area; returns the nodes, the lumping and either
+-- the matrices or the material.
+function R.shell(t)
+  local F = "m:shell"
+  checkopts(t, F, { "nodes", "thickness", "E", "nu", "G", "density", "nsm", "membrane", "bending",
+                    "shear", "mass_area", "lumped" }, false)
+  local nv = t.nodes
+  if type(nv) ~= "table" then fail("%s: option 'nodes' must list 3 or 4 nodes", F) end
+  local nn = len(nv)
+  if nn ~= 3 and nn ~= 4 then fail("%s: option 'nodes' must list 3 or 4 nodes (got %d)", F, nn) end
+  local nodes = {}
+  for i = 1, nn do nodes[i] = node(nv[i], F, "a node") end
+  local A, mat = matrix(t, F, "membrane", 3), nil
+  if A then
+    for _, k in ipairs({ "thickness", "E", "nu", "G", "density", "nsm" }) do
+      if t[k] ~= nil then fail("%s: option '%s' and option 'membrane' exclude each other", F, k) end
+    end
+    local D = matrix(t, F, "bending", 3)
+    if not D then fail("%s: option 'bending' is required with option 'membrane'", F) end
+    local S = matrix(t, F, "shear", 2)
+    if not S then fail("%s: option 'shear' is required with option 'membrane'", F) end
+    mat = { A = A, D = D, S = S, mu = num(t, F, "mass_area", 0, false, false) }
+  else
+    for _, k in ipairs({ "bending", "shear", "mass_area" }) do
+      if t[k] ~= nil then fail("%s: option '%s' needs option 'membrane'", F, k) end
+    end
+    local th, E = num(t, F, "thickness", 0, true, false), num(t, F, "E", 0, true, false)
+    local nu = num(t, F, "nu", 0.3, false, false)
+    local G = num(t, F, "G", E / (2 * (1 + nu)), false, false)
+    local rho, nsm = num(t, F, "density", 0, false, false), num(t, F, "nsm", 0, false, false)
+    if not (th > 0) or not (E > 0) or not (G > 0) or not (nu > -1 and nu < 0.5) or rho < 0 or nsm < 0 then
+      fail("%s: needs thickness, E and G positive, nu in (-1, 0.5), density and nsm not negative", F)
+    end
+    mat = { E = E, nu = nu, G = G, t = th, rho = rho, nsm = nsm }
+  end
+  return nodes, bool(t, F, "lumped", false), mat
+end
+
+-- m:node{NAME, at = {x, y, z} [, coincident = true]}: a new node.
+function R.node(t)
+  local F = "m:node"
+  checkopts(t, F, { "at", "coincident" }, true)
+  if type(t[1]) ~= "string" then fail("m:node: the first entry must be the node's name") end
+  local nm = name(t[1], F, "the node's name")
+  local at = point_opt(t, F, "at")
+  if not at then fail("m:node: option 'at' is required") end
+  return nm, at, bool(t, F, "coincident", false)
+end
+
+-- The properties m:beam_set may change, in the order of tt_beam_props;
+-- the stiffnesses may be math.huge (rigid).
+local beam_props = { "EA", "GJ", "EI_flap", "EI_chord", "mass", "inertia" }
+
+function R.beam_set(t)
+  local F = "m:beam_set"
+  checkopts(t, F, beam_props, false)
+  local v = {}
+  for i, k in ipairs(beam_props) do
+    if t[k] ~= nil then v[k] = num(t, F, k, 0, true, i <= 4) end
+  end
+  return v
+end
+
+function R.mass_set(t)
+  local F = "m:mass_set"
+  checkopts(t, F, { "mass", "inertia" }, false)
+  local has_mass, has_J = t.mass ~= nil, t.inertia ~= nil
+  local mass = has_mass and num(t, F, "mass", 0, true, false) or nil
+  local J = inertia(t, F)
+  return mass, has_J and J or nil
+end
+
+-- m:modes{n=, method=, dense_limit=, tol=, maxiter=}: the fields given,
+-- over the engine's defaults o (n, method, dense_limit, tol, maxiter);
+-- returns them and whether n was given.
+local methods = { auto = 0, dense = 1, subspace = 2 }
+
+function R.modes(t, n, method, dense_limit, tol, maxiter)
+  local F = "m:modes"
+  if t == nil then return false, n, method, dense_limit, tol, maxiter end
+  checkopts(t, F, { "n", "method", "dense_limit", "tol", "maxiter" }, false)
+  local given = t.n ~= nil
+  n = int(t, F, "n", n)
+  local m = t.method
+  if m ~= nil then
+    if type(m) ~= "string" then fail("%s: option 'method' must be a string", F) end
+    method = methods[m:match("^[^\0]*")]   -- compared as C compares it
+    if not method then
+      fail("m:modes: option 'method' must be \"auto\", \"dense\" or \"subspace\" (got '%s')", m)
+    end
+  end
+  dense_limit = int(t, F, "dense_limit", dense_limit)
+  tol = num(t, F, "tol", tol, false, false)
+  maxiter = int(t, F, "maxiter", maxiter)
+  if not (tol > 0) or maxiter < 1 then fail("m:modes: options 'tol' and 'maxiter' must be positive") end
+  return given, n, method, dense_limit, tol, maxiter
+end
+
+return R
