@@ -247,73 +247,53 @@ static int result_tostring(lua_State *L)
 
 /* ---- reading the options ---- */
 
-/* A speed or k list: {v1, v2, ...} or {from=, to=, step=}, into a userdata
- * buffer (so errors raised later cannot leak it); returns its length. */
-int tt_l_flutter_list(lua_State *L, int opt, const char *func, const char *key, double **out)
+/* Reader NAME of lua/ttail/flutter_opts.lua (the options' checks and
+ * defaults): pushes it with the options at opt and func as its first two
+ * arguments; the caller pushes the others and calls it. */
+static void reader(lua_State *L, const char *name, int opt, const char *func)
+{
+    opt = lua_absindex(L, opt);
+    tt_l_require(L, "ttail.flutter_opts");
+    lua_getfield(L, -1, name);
+    lua_remove(L, -2);
+    lua_pushvalue(L, opt);
+    lua_pushstring(L, func);
+}
+
+/* The plain list at idx (n entries, n < 0 as an empty one) into a userdata
+ * buffer pushed on the stack, so that errors raised later cannot leak it. */
+static double *tobuffer(lua_State *L, int idx, int n)
+{
+    idx = lua_absindex(L, idx);
+    double *v = lua_newuserdatauv(L, (size_t)(n > 0 ? n : 1) * sizeof *v, 0);
+    for (int i = 0; i < n; i++) {
+        lua_rawgeti(L, idx, i + 1);
+        v[i] = lua_tonumber(L, -1);
+        lua_pop(L, 1);
+    }
+    return v;
+}
+
+/* Results r (a list or nil) and r + 1 (its length) of a reader as a
+ * buffer pushed on the stack; -1 and nothing pushed for nil. */
+static int list_at(lua_State *L, int r, double **out)
 {
     *out = NULL;
-    int t = lua_getfield(L, opt, key);
-    if (t == LUA_TNIL) { lua_pop(L, 1); return -1; }
-    if (t == LUA_TNUMBER) {
-        double *v = lua_newuserdatauv(L, sizeof *v, 0);
-        *v = lua_tonumber(L, -2);
-        if (!(*v >= 0 && isfinite(*v)))
-            tt_l_error(L, "%s: option '%s' = %g must be finite and >= 0", func, key, *v);
-        lua_remove(L, -2);
-        *out = v;
-        return 1;
-    }
-    if (t != LUA_TTABLE) luaL_error(L, "%s: option '%s' must be a list or {from=, to=, step=}", func, key);
-    int idx = lua_gettop(L);
-    int n;
-    double *v;
-    lua_getfield(L, idx, "from");
-    int range = !lua_isnil(L, -1);
-    lua_pop(L, 1);
-    if (range) {
-        static const char *const known[] = { "from", "to", "step", "n", NULL };
-        char who[96];
-        snprintf(who, sizeof who, "%s: option '%s'", func, key);
-        tt_l_checkopts(L, idx, who, known, 0);
-        double a = tt_l_reqnum(L, idx, func, "from"), b = tt_l_reqnum(L, idx, func, "to");
-        double st = tt_l_optnum(L, idx, func, "step", 0);
-        int nn = tt_l_optint(L, idx, func, "n", 0);
-        if (!isfinite(a) || !isfinite(b) || !isfinite(st))
-            return tt_l_error(L, "%s: option '%s': from, to and step must be finite (got %g, %g, %g)",
-                                      func, key, a, b, st);
-        double count;   /* as a double: a tiny step would overflow an int */
-        if (st > 0) count = floor((b - a) / st * (1 + 1e-12)) + 1;
-        else if (nn >= 2) { count = nn; st = (b - a) / (nn - 1); }
-        else return luaL_error(L, "%s: option '%s' needs step > 0 or n >= 2", func, key);
-        if (!(b >= a) || count < 1)
-            return tt_l_error(L, "%s: option '%s': empty range from %g to %g", func, key, a, b);
-        if (count > TT_L_LIST_MAX)
-            return tt_l_error(L, "%s: option '%s': %g entries, more than %d", func, key, count,
-                                      TT_L_LIST_MAX);
-        n = (int)count;
-        v = lua_newuserdatauv(L, (size_t)n * sizeof *v, 0);
-        for (int i = 0; i < n; i++) v[i] = a + i * st;
-    } else {
-        n = (int)luaL_len(L, idx);
-        v = lua_newuserdatauv(L, (size_t)(n > 0 ? n : 1) * sizeof *v, 0);
-        for (int i = 0; i < n; i++) {
-            lua_geti(L, idx, i + 1);
-            if (!lua_isnumber(L, -1)) luaL_error(L, "%s: option '%s': entry %d is not a number", func, key, i + 1);
-            v[i] = lua_tonumber(L, -1);
-            if (!isfinite(v[i]))
-                tt_l_error(L, "%s: option '%s': entry %d = %g is not finite", func, key, i + 1, v[i]);
-            lua_pop(L, 1);
-        }
-    }
-    lua_remove(L, idx);
-    *out = v;
+    if (lua_isnil(L, r)) return -1;
+    int n = (int)lua_tointeger(L, r + 1);
+    *out = tobuffer(L, r, n);
     return n;
 }
 
-static int cmp_double(const void *a, const void *b)
+int tt_l_flutter_list(lua_State *L, int opt, const char *func, const char *key, double **out)
 {
-    double x = *(const double *)a, y = *(const double *)b;
-    return (x > y) - (x < y);
+    reader(L, "list", opt, func);
+    lua_pushstring(L, key);
+    lua_call(L, 3, 2);
+    int n = list_at(L, -2, out);
+    if (*out) lua_rotate(L, -3, 1);   /* the buffer below the results, which go */
+    lua_pop(L, 2);
+    return n;
 }
 
 double tt_l_flutter_density(lua_State *L, int opt, const char *func, double def)
@@ -340,27 +320,18 @@ double tt_l_flutter_density(lua_State *L, int opt, const char *func, double def)
     return rho;
 }
 
-/* Sort the speeds and drop repeats; returns the new length. */
-static int sort_speeds(double *v, int n)
-{
-    qsort(v, (size_t)n, sizeof *v, cmp_double);
-    int m = 0;
-    for (int i = 0; i < n; i++)
-        if (m == 0 || v[i] > v[m - 1]) v[m++] = v[i];
-    return m;
-}
-
 int tt_l_flutter_speeds(lua_State *L, int opt, const char *func, int required, double **V)
 {
-    int nV = tt_l_flutter_list(L, opt, func, "V", V);
-    if (nV < 0 && required) luaL_error(L, "%s: option 'V' is required", func);
-    if (nV < 0) return 0;
-    if (nV == 0) luaL_error(L, "%s: option 'V': empty speed list", func);
-    for (int i = 0; i < nV; i++)
-        if (!((*V)[i] >= TT_L_V_MIN && (*V)[i] <= TT_L_V_MAX))
-            tt_l_error(L, "%s: option 'V': speed %g is not in [%g, %g] m/s", func, (*V)[i],
-                               TT_L_V_MIN, TT_L_V_MAX);
-    return sort_speeds(*V, nV);
+    reader(L, "speeds", opt, func);
+    lua_pushboolean(L, required);
+    lua_pushnumber(L, TT_L_V_MIN);
+    lua_pushnumber(L, TT_L_V_MAX);
+    lua_call(L, 5, 2);
+    int n = list_at(L, -2, V);
+    if (n < 0) { lua_pop(L, 2); return 0; }
+    lua_rotate(L, -3, 1);
+    lua_pop(L, 2);
+    return n;
 }
 
 /* "pk, pkb, k, ke or g": the names of the solvers in the mask. */
@@ -400,17 +371,34 @@ int tt_l_flutter_solver(lua_State *L, int opt, const char *func, unsigned solver
 
 static const double default_kref[] = TT_L_DEFAULT_KREF;
 
-static void read_kref(lua_State *L, int opt, const char *func, tt_l_flutter_args *a)
+void tt_l_flutter_read(lua_State *L, int opt, const char *func, unsigned solvers, tt_l_flutter_args *a)
 {
-    double *kref;
-    int nk = tt_l_flutter_list(L, opt, func, "kref", &kref);
-    if (nk == 0) luaL_error(L, "%s: option 'kref': empty list", func);
-    a->kref_given = nk > 0;
-    if (nk < 0) { kref = (double *)default_kref; nk = sizeof default_kref / sizeof default_kref[0]; }
+    tt_flutter_opts_init(&a->o);
+    a->o.solver = tt_l_flutter_solver(L, opt, func, solvers);
+    reader(L, "table", opt, func);
+    lua_pushboolean(L, !tt_flutter_solver_is_ksweep(a->o.solver));
+    lua_pushinteger(L, a->o.nksweep);
+    lua_pushnumber(L, a->o.vtol);
+    lua_pushnumber(L, TT_L_V_MIN);
+    lua_pushnumber(L, TT_L_V_MAX);
+    lua_pushnumber(L, TT_L_K_MAX);
+    lua_call(L, 8, 8);
+    int r = lua_gettop(L) - 7;
+    a->interp = lua_toboolean(L, r + 4) ? TT_QTAB_SPLINE : TT_QTAB_LINEAR;
+    a->o.nksweep = (int)lua_tointeger(L, r + 5);
+    a->o.vtol = lua_tonumber(L, r + 6);
+    a->progress = lua_toboolean(L, r + 7);
+    double *V, *kref;
+    a->o.nV = list_at(L, r, &V);
+    if (a->o.nV < 0) a->o.nV = 0;
+    a->o.V = a->o.nV ? V : NULL;
+    a->nk = list_at(L, r + 2, &kref);     /* the buffers go below the results */
+    a->kref_given = a->nk > 0;
+    if (a->nk < 0) { kref = (double *)default_kref; a->nk = sizeof default_kref / sizeof default_kref[0]; }
+    lua_rotate(L, r, (V != NULL) + (lua_isnil(L, r + 2) ? 0 : 1));
+    lua_settop(L, lua_gettop(L) - 8);
     double klo = INFINITY, khi = 0;
-    for (int i = 0; i < nk; i++) {
-        if (!(kref[i] >= 0 && kref[i] <= TT_L_K_MAX))
-            tt_l_error(L, "%s: option 'kref': k = %g must be from 0 to %g", func, kref[i], TT_L_K_MAX);
+    for (int i = 0; i < a->nk; i++) {
         if (kref[i] > 0 && kref[i] < klo) klo = kref[i];
         if (kref[i] > khi) khi = kref[i];
     }
@@ -418,85 +406,25 @@ static void read_kref(lua_State *L, int opt, const char *func, tt_l_flutter_args
     a->o.klo = isfinite(klo) ? klo : 0;
     a->o.khi = khi;
     a->kref = kref;
-    a->nk = nk;
-}
-
-void tt_l_flutter_read(lua_State *L, int opt, const char *func, unsigned solvers, tt_l_flutter_args *a)
-{
-    tt_flutter_opts_init(&a->o);
-    a->o.solver = tt_l_flutter_solver(L, opt, func, solvers);
-    double *V;
-    a->o.nV = tt_l_flutter_speeds(L, opt, func, !tt_flutter_solver_is_ksweep(a->o.solver), &V);
-    a->o.V = a->o.nV ? V : NULL;
-    read_kref(L, opt, func, a);
-    char interp[32];
-    tt_l_optstr(L, opt, func, "interp", "linear", interp, sizeof interp);
-    if (strcmp(interp, "linear") && strcmp(interp, "spline"))
-        luaL_error(L, "%s: option 'interp' must be \"linear\" or \"spline\" (got \"%s\")", func, interp);
-    a->interp = interp[0] == 's' ? TT_QTAB_SPLINE : TT_QTAB_LINEAR;
-    a->o.nksweep = tt_l_optint(L, opt, func, "nk", a->o.nksweep);
-    if (a->o.nksweep < 2) luaL_error(L, "%s: option 'nk' must be at least 2", func);
-    a->o.vtol = tt_l_optnum(L, opt, func, "vtol", a->o.vtol);
-    if (!(a->o.vtol > 0 && a->o.vtol < 0.1)) luaL_error(L, "%s: option 'vtol' must be in (0, 0.1)", func);
-    a->progress = tt_l_optbool(L, opt, func, "progress", 1);
 }
 
 /* damping = zeta | {zeta={...}} | {g={...}} | {alpha=, beta=}; damping_as. */
 void tt_l_flutter_damping(lua_State *L, int opt, const char *func, tt_flutter_damping *d)
 {
     memset(d, 0, sizeof *d);
-    char as[32];
-    tt_l_optstr(L, opt, func, "damping_as", "viscous", as, sizeof as);
-    if (strcmp(as, "viscous") && strcmp(as, "structural"))
-        luaL_error(L, "%s: option 'damping_as' must be \"viscous\" or \"structural\" (got \"%s\")", func, as);
-    d->structural = as[0] == 's';
-    int t = lua_getfield(L, opt, "damping");
-    if (t == LUA_TNIL) { lua_pop(L, 1); return; }
-    if (t == LUA_TNUMBER) {
-        double *v = lua_newuserdatauv(L, sizeof *v, 0);
-        *v = lua_tonumber(L, -2);
-        if (!(*v >= 0 && isfinite(*v)))
-            tt_l_error(L, "%s: option 'damping' = %g must be finite and >= 0", func, *v);
-        lua_replace(L, -2);
-        d->kind = TT_DAMP_ZETA;
-        d->nval = 1;
-        d->val = v;
-        return;
-    }
-    if (t != LUA_TTABLE) luaL_error(L, "%s: option 'damping' must be a number or a table", func);
-    int idx = lua_gettop(L);
-    static const char *const known[] = { "zeta", "g", "alpha", "beta", NULL };
-    char who[64];
-    snprintf(who, sizeof who, "%s: option 'damping'", func);
-    tt_l_checkopts(L, idx, who, known, 0);
-    for (int w = 0; w < 2; w++) {
-        const char *key = w ? "g" : "zeta";
-        double *v;
-        int n = tt_l_flutter_list(L, idx, func, key, &v);
-        if (n < 0) continue;
-        if (d->kind) luaL_error(L, "%s: option 'damping': give one of zeta, g or alpha/beta", func);
-        if (n < 1) luaL_error(L, "%s: option 'damping': empty %s list", func, key);
-        for (int i = 0; i < n; i++)
-            if (!(v[i] >= 0)) tt_l_error(L, "%s: option 'damping': %s[%d] = %g must be >= 0", func, key, i + 1, v[i]);
-        lua_insert(L, idx++);   /* the values stay below the damping table */
-        d->kind = w ? TT_DAMP_G : TT_DAMP_ZETA;
-        d->val = v;
-        d->nval = n;
-    }
-    lua_getfield(L, idx, "alpha");
-    lua_getfield(L, idx, "beta");
-    int ray = !lua_isnil(L, -1) || !lua_isnil(L, -2);
-    lua_pop(L, 2);
-    if (ray) {
-        if (d->kind) luaL_error(L, "%s: option 'damping': give one of zeta, g or alpha/beta", func);
-        d->kind = TT_DAMP_RAYLEIGH;
-        d->alpha = tt_l_optnum(L, idx, func, "alpha", 0);
-        d->beta = tt_l_optnum(L, idx, func, "beta", 0);
-        if (!isfinite(d->alpha) || !isfinite(d->beta))
-            tt_l_error(L, "%s: option 'damping': alpha = %g and beta = %g must be finite", func,
-                               d->alpha, d->beta);
-    }
-    lua_pop(L, 1);
+    reader(L, "damping", opt, func);
+    lua_call(L, 2, 6);
+    int r = lua_gettop(L) - 5;
+    d->structural = lua_toboolean(L, r);
+    d->kind = (tt_damp_kind)lua_tointeger(L, r + 1);
+    d->alpha = lua_tonumber(L, r + 4);
+    d->beta = lua_tonumber(L, r + 5);
+    double *v;
+    d->nval = list_at(L, r + 2, &v);     /* the values go below the results */
+    if (d->nval < 0) d->nval = 0;
+    d->val = v;
+    lua_rotate(L, r, v != NULL);
+    lua_settop(L, lua_gettop(L) - 6);
 }
 
 /* ---- the common solve ---- */

@@ -1,0 +1,147 @@
+-- The option readers of the flutter solvers (ttail.flutter, m:flutter and
+-- the UVLM's): the lists of speeds and reduced frequencies, the table
+-- options and the damping, their defaults and what each value must be.
+-- src/lua/l_flutter.c calls them and copies the plain values they return
+-- into the solver's buffers; the messages are the binding's (lua/ttail/check.lua).
+
+local C = require("ttail.check")
+local fail, tonum, len, checkopts = C.fail, C.tonum, C.len, C.checkopts
+local int, bool, optnum, reqnum, optstr = C.int, C.bool, C.optnum, C.reqnum, C.optstr
+
+local O = {}
+
+-- A list option ({v1, v2, ...}, {from=, to=, step=|n=} or one number) has
+-- at most this many entries.
+local LIST_MAX = 1000000
+
+local function finite(x) return x == x and x ~= math.huge and x ~= -math.huge end
+
+-- The range {from=, to=, step=|n=} of option key as a list.
+local function range(v, func, key)
+  checkopts(v, ("%s: option '%s'"):format(func, key), { "from", "to", "step", "n" }, false)
+  local a, b = reqnum(v, func, "from"), reqnum(v, func, "to")
+  local st = optnum(v, func, "step", 0.0)
+  local nn = int(v, func, "n", 0)
+  if not finite(a) or not finite(b) or not finite(st) then
+    fail("%s: option '%s': from, to and step must be finite (got %g, %g, %g)", func, key, a, b, st)
+  end
+  local count   -- a float: a tiny step would overflow an integer
+  if st > 0 then count = math.floor((b - a) / st * (1 + 1e-12)) + 1.0
+  elseif nn >= 2 then count, st = nn + 0.0, (b - a) / (nn - 1)
+  else fail("%s: option '%s' needs step > 0 or n >= 2", func, key) end
+  if not (b >= a) or count < 1 then fail("%s: option '%s': empty range from %g to %g", func, key, a, b) end
+  if count > LIST_MAX then fail("%s: option '%s': %g entries, more than %d", func, key, count, LIST_MAX) end
+  local n, list = math.tointeger(count), {}
+  for i = 0, n - 1 do list[i + 1] = a + i * st end
+  return list, n
+end
+
+--- O.list(t, func, key) -> list, n: the list option key of t; nil when absent.
+function O.list(t, func, key)
+  local v = t[key]
+  if v == nil then return nil end
+  if type(v) == "number" then
+    v = v + 0.0
+    if not (v >= 0 and finite(v)) then fail("%s: option '%s' = %g must be finite and >= 0", func, key, v) end
+    return { v }, 1
+  end
+  if type(v) ~= "table" then fail("%s: option '%s' must be a list or {from=, to=, step=}", func, key) end
+  if v.from ~= nil then return range(v, func, key) end
+  local n, list = C.int32(len(v)), {}
+  for i = 1, n do
+    local x = tonum(v[i])
+    if not x then fail("%s: option '%s': entry %d is not a number", func, key, i) end
+    x = x + 0.0
+    if not finite(x) then fail("%s: option '%s': entry %d = %g is not finite", func, key, i, x) end
+    list[i] = x
+  end
+  return list, n
+end
+
+--- O.speeds(t, func, required, vmin, vmax) -> V, n: option V, sorted and
+--- without repeats; nil when absent and not required.
+function O.speeds(t, func, required, vmin, vmax)
+  local V, n = O.list(t, func, "V")
+  if (not V or n < 0) and required then fail("%s: option 'V' is required", func) end
+  if not V or n < 0 then return nil end
+  if n == 0 then fail("%s: option 'V': empty speed list", func) end
+  for i = 1, n do
+    if not (V[i] >= vmin and V[i] <= vmax) then
+      fail("%s: option 'V': speed %g is not in [%g, %g] m/s", func, V[i], vmin, vmax)
+    end
+  end
+  table.sort(V)
+  local m = 0
+  for i = 1, n do
+    if m == 0 or V[i] > V[m] then m = m + 1; V[m] = V[i] end
+  end
+  for i = m + 1, n do V[i] = nil end
+  return V, m
+end
+
+-- One of the words of choices (C compares up to a NUL byte), else the
+-- message naming them.
+local function choice(t, func, key, def, a, b)
+  local s = optstr(t, func, key, def, 32):match("^[^\0]*")
+  if s ~= a and s ~= b then fail('%s: option \'%s\' must be "%s" or "%s" (got "%s")', func, key, a, b, s) end
+  return s
+end
+
+--- O.table(t, func, V_required, nk, vtol, vmin, vmax, kmax) -> V, nV, kref,
+--- nkref, spline, nk, vtol, progress: the options of a tabulated solve
+--- after the solver (kref nil: the default table).
+function O.table(t, func, V_required, nk, vtol, vmin, vmax, kmax)
+  local V, nV = O.speeds(t, func, V_required, vmin, vmax)
+  local kref, nkref = O.list(t, func, "kref")
+  if nkref == 0 then fail("%s: option 'kref': empty list", func) end
+  if kref and nkref < 0 then kref = nil end
+  for i = 1, kref and nkref or 0 do
+    if not (kref[i] >= 0 and kref[i] <= kmax) then
+      fail("%s: option 'kref': k = %g must be from 0 to %g", func, kref[i], kmax)
+    end
+  end
+  local spline = choice(t, func, "interp", "linear", "linear", "spline") == "spline"
+  nk = int(t, func, "nk", nk)
+  if nk < 2 then fail("%s: option 'nk' must be at least 2", func) end
+  vtol = optnum(t, func, "vtol", vtol)
+  if not (vtol > 0 and vtol < 0.1) then fail("%s: option 'vtol' must be in (0, 0.1)", func) end
+  return V, nV or 0, kref, nkref, spline, nk, vtol, bool(t, func, "progress", true)
+end
+
+--- O.damping(t, func) -> structural, kind, values, n, alpha, beta: damping =
+--- zeta | {zeta={...}} | {g={...}} | {alpha=, beta=} and damping_as; kind
+--- 0 none, 1 zeta, 2 g, 3 rayleigh (tt_flutter_damping's).
+function O.damping(t, func)
+  local structural = choice(t, func, "damping_as", "viscous", "viscous", "structural") == "structural"
+  local d = t.damping
+  if d == nil then return structural, 0 end
+  if type(d) == "number" then
+    d = d + 0.0
+    if not (d >= 0 and finite(d)) then fail("%s: option 'damping' = %g must be finite and >= 0", func, d) end
+    return structural, 1, { d }, 1
+  end
+  if type(d) ~= "table" then fail("%s: option 'damping' must be a number or a table", func) end
+  checkopts(d, ("%s: option 'damping'"):format(func), { "zeta", "g", "alpha", "beta" }, false)
+  local kind, vals, nvals = 0, nil, 0
+  for w, key in ipairs({ "zeta", "g" }) do
+    local v, n = O.list(d, func, key)
+    if v then
+      if kind ~= 0 then fail("%s: option 'damping': give one of zeta, g or alpha/beta", func) end
+      if n < 1 then fail("%s: option 'damping': empty %s list", func, key) end
+      for i = 1, n do
+        if not (v[i] >= 0) then fail("%s: option 'damping': %s[%d] = %g must be >= 0", func, key, i, v[i]) end
+      end
+      kind, vals, nvals = w, v, n
+    end
+  end
+  local a, b = d.alpha, d.beta
+  if a == nil and b == nil then return structural, kind, vals, nvals end
+  if kind ~= 0 then fail("%s: option 'damping': give one of zeta, g or alpha/beta", func) end
+  a, b = optnum(d, func, "alpha", 0.0), optnum(d, func, "beta", 0.0)
+  if not finite(a) or not finite(b) then
+    fail("%s: option 'damping': alpha = %g and beta = %g must be finite", func, a, b)
+  end
+  return structural, 3, nil, 0, a, b
+end
+
+return O
