@@ -125,21 +125,50 @@ static int checkdim(lua_State *L, int idx, const char *who)
 
 /* ---- constructors ---- */
 
-/* Rows of ROWS at idx: count and common length, with messages naming the
- * offending row. */
-static void rows_shape(lua_State *L, int idx, const char *who, int *rows, int *cols)
+/* Reader NAME of lua/ttail/matrix.lua on ROWS (argument 1) and who, with
+ * more arguments above; its results stay on the stack. */
+static void rows_reader(lua_State *L, const char *name, const char *who, int nmore, int nres)
 {
-    lua_Integer r = luaL_len(L, idx), c = 0;
-    for (lua_Integer i = 1; i <= r; i++) {
-        if (lua_geti(L, idx, i) != LUA_TTABLE) luaL_error(L, "%s: row %I is not a table", who, i);
-        lua_Integer len = luaL_len(L, -1);
-        lua_pop(L, 1);
-        if (i == 1) c = len;
-        else if (len != c) luaL_error(L, "%s: row %I has %I entries, row 1 has %I", who, i, len, c);
-    }
-    if (r > 1000000 || c > 1000000) luaL_error(L, "%s: too many rows or columns", who);
-    *rows = (int)r;
-    *cols = (int)c;
+    tt_l_require(L, "ttail.matrix");
+    lua_getfield(L, -1, name);
+    lua_remove(L, -2);
+    lua_pushvalue(L, 1);
+    lua_pushstring(L, who);
+    lua_rotate(L, -3 - nmore, 3);
+    lua_call(L, 2 + nmore, nres);
+}
+
+/* The matrix of the table of rows at 1, complex or real, on the stack:
+ * its shape checked, then allocated, then its entries read (lua/ttail). */
+static void from_rows(lua_State *L, const char *who, int cplx)
+{
+    luaL_argexpected(L, lua_istable(L, 1), 1,
+                     cplx ? "table of rows, dimensions or ttail.matrix" : "table of rows or dimensions");
+    rows_reader(L, "shape", who, 0, 2);
+    int r = (int)lua_tointeger(L, -2), c = (int)lua_tointeger(L, -1);
+    lua_pop(L, 2);
+    tt_mat *A = cplx ? NULL : newmat(L, r, c);
+    tt_cmat *Z = cplx ? newcmat(L, r, c) : NULL;
+    lua_pushinteger(L, r);
+    lua_pushinteger(L, c);
+    lua_pushboolean(L, cplx);
+    rows_reader(L, "entries", who, 3, 1);
+    for (int i = 0; i < r; i++)
+        for (int j = 0; j < c; j++) {
+            size_t e = (size_t)i * c + j;
+            if (cplx) {
+                lua_rawgeti(L, -1, (lua_Integer)(2 * e + 1));
+                lua_rawgeti(L, -2, (lua_Integer)(2 * e + 2));
+                double re = lua_tonumber(L, -2);
+                TT_AT(Z, i, j) = lua_isboolean(L, -1) ? re : re + I * lua_tonumber(L, -1);
+                lua_pop(L, 2);
+            } else {
+                lua_rawgeti(L, -1, (lua_Integer)(e + 1));
+                TT_AT(A, i, j) = lua_tonumber(L, -1);
+                lua_pop(L, 1);
+            }
+        }
+    lua_pop(L, 1);
 }
 
 static int matrix_new(lua_State *L)
@@ -150,40 +179,8 @@ static int matrix_new(lua_State *L)
         newmat(L, r, c);
         return 1;
     }
-    luaL_argexpected(L, lua_istable(L, 1), 1, "table of rows or dimensions");
-    int r, c;
-    rows_shape(L, 1, who, &r, &c);
-    tt_mat *A = newmat(L, r, c);
-    for (int i = 0; i < r; i++) {
-        lua_geti(L, 1, i + 1);
-        for (int j = 0; j < c; j++) {
-            lua_geti(L, -1, j + 1);
-            int ok;
-            TT_AT(A, i, j) = lua_tonumberx(L, -1, &ok);
-            if (!ok) luaL_error(L, "%s: entry (%d, %d) is not a number", who, i + 1, j + 1);
-            lua_pop(L, 1);
-        }
-        lua_pop(L, 1);
-    }
+    from_rows(L, who, 0);
     return 1;
-}
-
-/* A complex entry: a number or {re, im}. */
-static double complex centry(lua_State *L, const char *who, int i, int j)
-{
-    int ok;
-    double re = lua_tonumberx(L, -1, &ok), im = 0;
-    if (ok) return re;
-    if (lua_istable(L, -1)) {
-        int okr, oki;
-        lua_geti(L, -1, 1);
-        lua_geti(L, -2, 2);
-        re = lua_tonumberx(L, -2, &okr);
-        im = lua_isnil(L, -1) ? (oki = 1, 0) : lua_tonumberx(L, -1, &oki);
-        lua_pop(L, 2);
-        if (okr && oki) return re + I * im;
-    }
-    return luaL_error(L, "%s: entry (%d, %d) is not a number or {re, im}", who, i, j);
 }
 
 static int cmatrix_new(lua_State *L)
@@ -194,24 +191,11 @@ static int cmatrix_new(lua_State *L)
         newcmat(L, r, c);
         return 1;
     }
-    mat_ud *u = luaL_testudata(L, 1, TT_MATRIX_MT);
-    if (u) {
+    if (luaL_testudata(L, 1, TT_MATRIX_MT)) {
         tocomplex(L, tt_l_checkmatrix(L, 1));
         return 1;
     }
-    luaL_argexpected(L, lua_istable(L, 1), 1, "table of rows, dimensions or ttail.matrix");
-    int r, c;
-    rows_shape(L, 1, who, &r, &c);
-    tt_cmat *A = newcmat(L, r, c);
-    for (int i = 0; i < r; i++) {
-        lua_geti(L, 1, i + 1);
-        for (int j = 0; j < c; j++) {
-            lua_geti(L, -1, j + 1);
-            TT_AT(A, i, j) = centry(L, who, i + 1, j + 1);
-            lua_pop(L, 1);
-        }
-        lua_pop(L, 1);
-    }
+    from_rows(L, who, 1);
     return 1;
 }
 
@@ -231,60 +215,6 @@ static int cmatrix_gc(lua_State *L)
     tt_cmat_free(u->m);
     u->m = NULL;
     return 0;
-}
-
-/* Display limits: beyond them the listing is cut and "..." shown. */
-enum { SHOW_ROWS = 12, SHOW_COLS = 8 };
-
-static int cell(char *buf, size_t n, int cplx, const tt_mat *R, const tt_cmat *C, int i, int j)
-{
-    if (!cplx) return snprintf(buf, n, "%.6g", TT_AT(R, i, j));
-    double complex z = TT_AT(C, i, j);
-    return snprintf(buf, n, "%.5g%+.5gi", creal(z), cimag(z));
-}
-
-/* Rows aligned column by column under a "ttail.matrix RxC" header. */
-static int show(lua_State *L, const char *name, int rows, int cols, const tt_mat *R, const tt_cmat *C)
-{
-    int cplx = C != NULL;
-    int nr = rows > SHOW_ROWS ? SHOW_ROWS - 2 : rows, nc = cols > SHOW_COLS ? SHOW_COLS - 1 : cols;
-    int width[SHOW_COLS] = { 0 };
-    char buf[64];
-    for (int i = 0; i < nr; i++)
-        for (int j = 0; j < nc; j++) {
-            int w = cell(buf, sizeof buf, cplx, R, C, i, j);
-            if (w > width[j]) width[j] = w;
-        }
-    luaL_Buffer b;
-    luaL_buffinit(L, &b);
-    snprintf(buf, sizeof buf, "%s %dx%d", name, rows, cols);
-    luaL_addstring(&b, buf);
-    for (int i = 0; i < nr; i++) {
-        luaL_addchar(&b, '\n');
-        for (int j = 0; j < nc; j++) {
-            int w = cell(buf, sizeof buf, cplx, R, C, i, j);
-            for (int k = w; k < width[j] + 2; k++) luaL_addchar(&b, ' ');
-            luaL_addstring(&b, buf);
-        }
-        if (nc < cols) luaL_addstring(&b, "  ...");
-    }
-    if (nr < rows) luaL_addstring(&b, "\n  ...");
-    luaL_pushresult(&b);
-    return 1;
-}
-
-static int matrix_tostring(lua_State *L)
-{
-    mat_ud *u = luaL_checkudata(L, 1, TT_MATRIX_MT);
-    if (!u->m) { lua_pushliteral(L, "ttail.matrix (closed)"); return 1; }
-    return show(L, "ttail.matrix", u->m->rows, u->m->cols, u->m, NULL);
-}
-
-static int cmatrix_tostring(lua_State *L)
-{
-    cmat_ud *u = luaL_checkudata(L, 1, TT_CMATRIX_MT);
-    if (!u->m) { lua_pushliteral(L, "ttail.cmatrix (closed)"); return 1; }
-    return show(L, "ttail.cmatrix", u->m->rows, u->m->cols, NULL, u->m);
 }
 
 /* A.rows, A.cols, then the methods (upvalue 1). A closed matrix still
@@ -680,7 +610,7 @@ static int m_eig(lua_State *L)
 void tt_l_matrix_open(lua_State *L, int mod)
 {
     static const luaL_Reg rmeta[] = {
-        { "__gc", matrix_gc }, { "__tostring", matrix_tostring }, { "__index", matrix_index },
+        { "__gc", matrix_gc }, { "__index", matrix_index },
         { "__add", m_add }, { "__sub", m_sub }, { "__mul", m_mul }, { "__unm", m_unm },
         { NULL, NULL } };
     static const luaL_Reg rmethods[] = {
@@ -689,7 +619,7 @@ void tt_l_matrix_open(lua_State *L, int mod)
         { "totable", matrix_totable }, { "inv", matrix_inv }, { "solve", m_solve }, { "eig", m_eig },
         { NULL, NULL } };
     static const luaL_Reg cmeta[] = {
-        { "__gc", cmatrix_gc }, { "__tostring", cmatrix_tostring }, { "__index", cmatrix_index },
+        { "__gc", cmatrix_gc }, { "__index", cmatrix_index },
         { "__add", m_add }, { "__sub", m_sub }, { "__mul", m_mul }, { "__unm", m_unm },
         { NULL, NULL } };
     static const luaL_Reg cmethods[] = {
@@ -698,9 +628,13 @@ void tt_l_matrix_open(lua_State *L, int mod)
         { "totable", cmatrix_totable }, { "inv", cmatrix_inv }, { "solve", m_solve }, { "eig", m_eig },
         { NULL, NULL } };
 
+    /* __tostring is Lua policy (lua/ttail/matrix.lua) */
+    tt_l_require(L, "ttail.matrix");
+    lua_getfield(L, -1, "attach");
     tt_l_newclass(L, TT_MATRIX_MT, rmeta, rmethods);
     tt_l_newclass(L, TT_CMATRIX_MT, cmeta, cmethods);
-    lua_pop(L, 2);
+    lua_call(L, 2, 0);
+    lua_pop(L, 1);
 
     lua_pushcfunction(L, matrix_new);
     lua_setfield(L, mod, "matrix");
