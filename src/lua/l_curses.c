@@ -30,26 +30,21 @@
  *   s:close()                        also __close and __gc: back to the
  *                                    normal terminal
  *
- * The watcher never calls curses (not thread-safe): it only polls stdin,
- * reads the window size and writes the spinner with cursor save/restore
- * sequences prepared beforehand; curses redraws that line afterwards. */
+ * The watcher (io/watch.h) never calls curses (not thread-safe): it only
+ * polls stdin, reads the window size and writes the spinner with cursor
+ * save/restore sequences prepared here; curses redraws that line
+ * afterwards. */
 #include <curses.h>
 #include <term.h>
-#include <errno.h>
 #include <fcntl.h>
-#include <poll.h>
-#include <pthread.h>
-#include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/ioctl.h>
 #include <unistd.h>
 #include <lua.h>
 #include <lauxlib.h>
-#include "lbind.h"
 #include "lutil.h"
-#include "core/error.h"
+#include "io/watch.h"
 
 #define TT_SCREEN_MT "ttail.screen"
 
@@ -225,74 +220,22 @@ static int l_key(lua_State *L)
     return 1;
 }
 
-/* ---- the watcher ---- */
+/* ---- the watcher (io/watch.h) ---- */
 
-typedef struct watch {
-    int pipe[2];            /* the main thread writes to stop the watcher */
-    int fired;              /* set by the watcher: it raised the interrupt */
-    unsigned short rows, cols;
-    char pre[64], post[16]; /* move to the mark and back (terminfo sc, cup, rc) */
-} watch;
-
-static void winsize(unsigned short *rows, unsigned short *cols)
+/* The escape sequences that put the spinner at (y, x) and come back
+ * (terminfo sc, cup, rc); empty when the terminal has none. */
+static void prepare_mark(char pre[64], char post[16], int y, int x)
 {
-    struct winsize ws;
-    *rows = *cols = 0;
-    if (ioctl(STDOUT_FILENO, TIOCGWINSZ, &ws) == 0) { *rows = ws.ws_row; *cols = ws.ws_col; }
-}
-
-static ssize_t put_all(const char *s, size_t n)
-{
-    while (n > 0) {
-        ssize_t w = write(STDOUT_FILENO, s, n);
-        if (w < 0 && errno == EINTR) continue;
-        if (w <= 0) return -1;
-        s += w;
-        n -= (size_t)w;
-    }
-    return 0;
-}
-
-static void *watcher(void *arg)
-{
-    watch *w = arg;
-    static const char frames[] = "|/-\\";
-    for (int tick = 0;; tick++) {
-        struct pollfd p[2] = { { STDIN_FILENO, POLLIN, 0 }, { w->pipe[0], POLLIN, 0 } };
-        int n = poll(p, 2, 120);
-        if (n < 0 && errno == EINTR) continue;
-        if (n < 0 || (p[1].revents & (POLLIN | POLLHUP))) return NULL;
-        unsigned short r, c;
-        winsize(&r, &c);
-        if ((p[0].revents & (POLLIN | POLLHUP | POLLERR)) || r != w->rows || c != w->cols) {
-            w->fired = 1;
-            tt_interrupt_raise();
-            /* Wait for the main thread to stop us; nothing more to draw. */
-            struct pollfd q = { w->pipe[0], POLLIN, 0 };
-            while (poll(&q, 1, -1) < 0 && errno == EINTR) {}
-            return NULL;
-        }
-        if (w->pre[0]) {
-            char buf[96];
-            int len = snprintf(buf, sizeof buf, "%s%c%s", w->pre, frames[tick % 4], w->post);
-            if (len > 0 && (size_t)len < sizeof buf) put_all(buf, (size_t)len);
-        }
-    }
-}
-
-/* The escape sequences that put the spinner at (y, x) and come back. */
-static void prepare_mark(watch *w, int y, int x)
-{
-    w->pre[0] = w->post[0] = '\0';
+    pre[0] = post[0] = '\0';
     const char *sc = tigetstr("sc"), *rc = tigetstr("rc"), *cup = tigetstr("cup");
     if (!sc || sc == (char *)-1 || !rc || rc == (char *)-1 || !cup || cup == (char *)-1) return;
     if (y < 0 || x < 0 || y >= LINES || x >= COLS) return;
     const char *to = tiparm(cup, y, x);
     size_t nsc = strlen(sc), nto = to ? strlen(to) : 0, nrc = strlen(rc);
-    if (!to || nsc + nto >= sizeof w->pre || nrc >= sizeof w->post) return;
-    memcpy(w->pre, sc, nsc);
-    memcpy(w->pre + nsc, to, nto + 1);
-    memcpy(w->post, rc, nrc + 1);
+    if (!to || nsc + nto >= 64 || nrc >= 16) return;
+    memcpy(pre, sc, nsc);
+    memcpy(pre + nsc, to, nto + 1);
+    memcpy(post, rc, nrc + 1);
 }
 
 static int l_busy(lua_State *L)
@@ -301,37 +244,23 @@ static int l_busy(lua_State *L)
     int y = (int)luaL_checkinteger(L, 2), x = (int)luaL_checkinteger(L, 3);
     luaL_checktype(L, 4, LUA_TFUNCTION);
     refresh();
-    watch w = { .fired = 0 };
-    prepare_mark(&w, y, x);
-    winsize(&w.rows, &w.cols);
-    if (pipe(w.pipe) != 0) return luaL_error(L, "s:busy: %s", strerror(errno));
+    char pre[64], post[16];
+    prepare_mark(pre, post, y, x);
+    tt_watch *w;
+    tt_err err;
+    if (tt_watch_start(&w, pre, post, &err)) return luaL_error(L, "s:busy: %s", err.msg);
     fflush(stderr);
     int saved = dup(STDERR_FILENO), null = open("/dev/null", O_WRONLY);
     if (saved >= 0 && null >= 0) dup2(null, STDERR_FILENO);
     if (null >= 0) close(null);
-    /* Signals (SIGINT, SIGWINCH) stay with the main thread: the watcher
-     * starts with all of them blocked. */
-    sigset_t all, old;
-    sigfillset(&all);
-    pthread_sigmask(SIG_BLOCK, &all, &old);
-    pthread_t th;
-    int started = pthread_create(&th, NULL, watcher, &w) == 0;
-    pthread_sigmask(SIG_SETMASK, &old, NULL);
     int nargs = lua_gettop(L) - 4;
     int status = lua_pcall(L, nargs, LUA_MULTRET, 0);
-    if (started) {
-        ssize_t rc;
-        do rc = write(w.pipe[1], "x", 1); while (rc < 0 && errno == EINTR);
-        pthread_join(th, NULL);
-    }
-    close(w.pipe[0]);
-    close(w.pipe[1]);
+    int fired = tt_watch_stop(w);
     fflush(stderr);
     if (saved >= 0) { dup2(saved, STDERR_FILENO); close(saved); }
-    if (w.fired) tt_interrupt_clear();
     if (y >= 0 && y < LINES) wredrawln(stdscr, y, 1);
     int nres = lua_gettop(L) - 3;
-    lua_pushboolean(L, w.fired);
+    lua_pushboolean(L, fired);
     lua_pushboolean(L, status == LUA_OK);
     lua_rotate(L, 4, 2);
     return nres + 2;
@@ -342,7 +271,7 @@ static int l_busy(lua_State *L)
 static int l_winsize(lua_State *L)
 {
     unsigned short r, c;
-    winsize(&r, &c);
+    tt_watch_winsize(&r, &c);
     if (r == 0 || c == 0) { luaL_pushfail(L); return 1; }
     lua_pushinteger(L, r);
     lua_pushinteger(L, c);

@@ -14,13 +14,13 @@
  *   ttail.plot{...}                      (plot.lua) built on the above */
 #include <stdlib.h>
 #include <string.h>
-#include <sys/ioctl.h>
 #include <unistd.h>
 #include <lua.h>
 #include <lauxlib.h>
 #include "lbind.h"
 #include "lutil.h"
 #include "io/plot.h"
+#include "io/watch.h"
 
 #define TT_GNUPLOT_MT "ttail.gnuplot"
 
@@ -146,12 +146,8 @@ static int gp_console(lua_State *L)
     checkgp(L, 1);
     int tty = isatty(STDOUT_FILENO);
     const char *d = getenv("DISPLAY"), *w = getenv("WAYLAND_DISPLAY");
-    struct winsize ws;
-    int cols = 0, lines = 0;
-    if (tty && ioctl(STDOUT_FILENO, TIOCGWINSZ, &ws) == 0) {
-        cols = ws.ws_col;
-        lines = ws.ws_row;
-    }
+    unsigned short lines = 0, cols = 0;
+    if (tty) tt_watch_winsize(&lines, &cols);
     lua_createtable(L, 0, 4);
     lua_pushboolean(L, tty);
     lua_setfield(L, -2, "tty");
