@@ -42,6 +42,13 @@ local function node(v, func, what)
   fail('%s: a node must be a name ("fin.tip") or a point {x, y, z}', func)
 end
 
+--- R.node_arg(v, func, what, point) -> a node (name or {x, y, z}), or
+--- with point the point: an argument of m:link, m:clamp, m:node, ...
+function R.node_arg(v, func, what, only_point)
+  if only_point then return point(v, func, what) end
+  return node(v, func, what)
+end
+
 local function node_field(t, func, key)
   local v = t[key]
   if v == nil then fail("%s: option '%s' is required", func, key) end

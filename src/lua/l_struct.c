@@ -19,26 +19,6 @@
  * and may close the model, so the bindings read all their arguments first
  * and then take the model again with tt_l_checkmodel. */
 
-/* The point {x, y, z} at idx, three finite numbers; what names it ("option
- * 'at'", "a point"). */
-static void read_point(lua_State *L, int idx, const char *func, const char *what, double x[3])
-{
-    idx = lua_absindex(L, idx);
-    if (!lua_istable(L, idx) || luaL_len(L, idx) != 3)
-        luaL_error(L, "%s: %s must be a point {x, y, z}", func, what);
-    for (int k = 0; k < 3; k++) {
-        lua_geti(L, idx, k + 1);
-        if (!lua_isnumber(L, -1)) luaL_error(L, "%s: %s must be a point {x, y, z}", func, what);
-        x[k] = lua_tonumber(L, -1);
-        lua_pop(L, 1);
-    }
-    if (!isfinite(x[0]) || !isfinite(x[1]) || !isfinite(x[2])) {
-        char a[32], b[32], c[32];
-        luaL_error(L, "%s: %s must be a point of finite numbers (got {%s, %s, %s})", func, what,
-                   tt_l_numstr(a, x[0]), tt_l_numstr(b, x[1]), tt_l_numstr(c, x[2]));
-    }
-}
-
 /* Reader NAME of lua/ttail/structure.lua (the builders' option checks and
  * defaults) called on the arguments first..last; its nres plain results
  * stay on the stack. Returns the index of the first. */
@@ -65,14 +45,6 @@ static void numbers_at(lua_State *L, int idx, double *x, int n)
 /* A node as read from Lua, looked up once every argument is read. */
 typedef struct { int by_name; char name[128]; double x[3]; } node_spec;
 
-static void read_node(lua_State *L, int idx, const char *func, const char *what, node_spec *s)
-{
-    s->by_name = lua_type(L, idx) == LUA_TSTRING;
-    if (s->by_name) tt_l_checkname(L, idx, func, what, s->name, sizeof s->name);
-    else if (lua_istable(L, idx)) read_point(L, idx, func, what, s->x);
-    else luaL_error(L, "%s: a node must be a name (\"fin.tip\") or a point {x, y, z}", func);
-}
-
 /* Field key of the plain table at idx as a number. */
 static double field_num(lua_State *L, int idx, const char *key)
 {
@@ -88,6 +60,20 @@ static void node_at(lua_State *L, int idx, node_spec *s)
     s->by_name = lua_type(L, idx) == LUA_TSTRING;
     if (s->by_name) snprintf(s->name, sizeof s->name, "%s", lua_tostring(L, idx));
     else numbers_at(L, idx, s->x, 3);
+}
+
+/* The node at idx (a name or a point {x, y, z}) or, with point set, the
+ * point, as reader "node_arg" checks it; what names it in messages. */
+static void read_arg(lua_State *L, int idx, const char *func, const char *what, int point, node_spec *s)
+{
+    idx = lua_absindex(L, idx);
+    lua_pushvalue(L, idx);
+    lua_pushstring(L, func);
+    lua_pushstring(L, what);
+    lua_pushboolean(L, point);
+    int top = lua_gettop(L);
+    node_at(L, read_opts(L, "node_arg", top - 3, top, 1), s);
+    lua_settop(L, top - 4);
 }
 
 /* The node s names; raises "FUNC: unknown node ..." / "no node at ...". */
@@ -202,11 +188,11 @@ static int l_link(lua_State *L)
     if (lua_istable(L, 2) && lua_gettop(L) == 2 && luaL_len(L, 2) == 2) {
         lua_geti(L, 2, 1);
         lua_geti(L, 2, 2);
-        read_node(L, 3, "m:link", "the master node", &a);
-        read_node(L, 4, "m:link", "the slave node", &b);
+        read_arg(L, 3, "m:link", "the master node", 0, &a);
+        read_arg(L, 4, "m:link", "the slave node", 0, &b);
     } else {
-        read_node(L, 2, "m:link", "the master node", &a);
-        read_node(L, 3, "m:link", "the slave node", &b);
+        read_arg(L, 2, "m:link", "the master node", 0, &a);
+        read_arg(L, 3, "m:link", "the slave node", 0, &b);
     }
     tt_model *m = tt_l_checkmodel(L, 1);
     int na = find_node(L, m->st, "m:link", &a), nb = find_node(L, m->st, "m:link", &b);
@@ -222,7 +208,7 @@ static int l_clamp(lua_State *L)
 {
     tt_l_checkmodel(L, 1);
     node_spec at;
-    read_node(L, 2, "m:clamp", "the node", &at);
+    read_arg(L, 2, "m:clamp", "the node", 0, &at);
     size_t len;
     const char *dofs = luaL_optlstring(L, 3, "123456", &len);
     int mask = 0;
@@ -237,7 +223,9 @@ static int l_clamp(lua_State *L)
             luaL_argerror(L, 4, "axes must be {e1, e2, e3}, three unit vectors");
         for (int i = 0; i < 3; i++) {
             lua_geti(L, 4, i + 1);
-            read_point(L, -1, "m:clamp", "an axis", R[i]);
+            node_spec ax;
+            read_arg(L, -1, "m:clamp", "an axis", 1, &ax);
+            memcpy(R[i], ax.x, sizeof ax.x);
             lua_pop(L, 1);
         }
     }
@@ -299,7 +287,7 @@ static int l_plate_spline(lua_State *L)
     for (int i = 0; i < n; i++) {
         node_spec s;
         lua_geti(L, 2, i + 2);
-        read_node(L, -1, F, "a node", &s);
+        read_arg(L, -1, F, "a node", 0, &s);
         lua_pop(L, 1);
         nd[i] = find_node(L, tt_l_checkmodel(L, 1)->st, F, &s);
     }
@@ -408,7 +396,7 @@ static int l_node(lua_State *L)
         return 1;
     }
     node_spec s;
-    read_node(L, 2, "m:node", "a point", &s);
+    read_arg(L, 2, "m:node", "a point", 0, &s);
     tt_model *m = tt_l_checkmodel(L, 1);
     push_node(L, m->st, find_node(L, m->st, "m:node", &s));
     return 1;
