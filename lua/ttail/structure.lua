@@ -191,6 +191,25 @@ function R.shell(t)
   return nodes, bool(t, F, "lumped", false), mat
 end
 
+--- R.model(opts) -> name, bref: the options of ttail.model (name "model",
+--- reference length 1 m by default).
+function R.model(t)
+  local F = "ttail.model"
+  local nm, bref = "model", 1.0
+  if t == nil then return nm, bref end
+  checkopts(t, F, { "name", "bref" }, false)
+  local v = t.name
+  if v ~= nil then
+    if type(v) ~= "string" then fail("%s: option 'name' must be a string", F) end
+    nm = name(v, F, "option 'name'")
+  end
+  bref = C.optnum(t, F, "bref", bref)
+  if not (bref > 0) or bref == math.huge then
+    fail("%s: option 'bref' must be positive and finite (got %s)", F, numstr(bref))
+  end
+  return nm, bref
+end
+
 -- m:node{NAME, at = {x, y, z} [, coincident = true]}: a new node.
 function R.node(t)
   local F = "m:node"

@@ -1,6 +1,5 @@
 /* The ttail.model userdata. Its methods come from each engine area's
  * binding file (structure, aero, flutter, uvlm), collected here. */
-#include <math.h>
 #include <stdio.h>
 #include <string.h>
 #include <lua.h>
@@ -26,25 +25,19 @@ tt_model *tt_l_checkmodel(lua_State *L, int idx)
     return u->m;
 }
 
+/* ttail.model{name=, bref=}: the options' checks and defaults are Lua
+ * (lua/ttail/structure.lua). */
 static int model_new(lua_State *L)
 {
-    static const char *const known[] = { "name", "bref", NULL };
-    const char *F = "ttail.model";
-    char name[sizeof ((tt_model *)0)->name] = "model";
-    double bref = 1.0;
-    if (!lua_isnoneornil(L, 1)) {
-        tt_l_checkopts(L, 1, F, known, 0);
-        if (lua_getfield(L, 1, "name") != LUA_TNIL) {
-            if (lua_type(L, -1) != LUA_TSTRING) luaL_error(L, "%s: option 'name' must be a string", F);
-            tt_l_checkname(L, -1, F, "option 'name'", name, sizeof name);
-        }
-        lua_pop(L, 1);
-        bref = tt_l_optnum(L, 1, F, "bref", bref);
-        if (!(bref > 0) || !isfinite(bref)) {
-            char got[32];
-            luaL_error(L, "%s: option 'bref' must be positive and finite (got %s)", F, tt_l_numstr(got, bref));
-        }
-    }
+    if (!lua_isnoneornil(L, 1)) luaL_checktype(L, 1, LUA_TTABLE);
+    lua_settop(L, 1);
+    tt_l_require(L, "ttail.structure");
+    lua_getfield(L, -1, "model");
+    lua_pushvalue(L, 1);
+    lua_call(L, 1, 2);
+    char name[sizeof ((tt_model *)0)->name];
+    snprintf(name, sizeof name, "%s", lua_tostring(L, -2));
+    double bref = lua_tonumber(L, -1);
     model_ud *u = lua_newuserdatauv(L, sizeof *u, 1);
     u->m = NULL;
     luaL_setmetatable(L, TT_MODEL_MT);
