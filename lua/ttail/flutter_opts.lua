@@ -79,6 +79,17 @@ function O.speeds(t, func, required, vmin, vmax)
   return V, m
 end
 
+--- O.solver(t, func, names, def) -> name: option solver, one of names
+--- (the solvers the method takes), def when absent.
+function O.solver(t, func, names, def)
+  local s = optstr(t, func, "solver", def, 32):match("^[^\0]*")
+  for _, n in ipairs(names) do if n == s then return s end end
+  local q = {}
+  for i, n in ipairs(names) do q[i] = '"' .. n .. '"' end
+  local list = #q == 1 and q[1] or table.concat(q, ", ", 1, #q - 1) .. " or " .. q[#q]
+  fail("%s: option 'solver' must be %s (got \"%s\")", func, list, s)
+end
+
 -- One of the words of choices (C compares up to a NUL byte), else the
 -- message naming them.
 local function choice(t, func, key, def, a, b)

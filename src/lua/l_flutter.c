@@ -334,38 +334,23 @@ int tt_l_flutter_speeds(lua_State *L, int opt, const char *func, int required, d
     return n;
 }
 
-/* "pk, pkb, k, ke or g": the names of the solvers in the mask. */
-static void push_solver_names(lua_State *L, unsigned solvers)
-{
-    luaL_Buffer b;
-    luaL_buffinit(L, &b);
-    int left = 0;
-    for (int s = 0; s < TT_SOLVER_COUNT; s++) left += (solvers >> s) & 1;
-    for (int s = 0; s < TT_SOLVER_COUNT; s++) {
-        if (!((solvers >> s) & 1)) continue;
-        luaL_addchar(&b, '"');
-        luaL_addstring(&b, tt_flutter_solver_name(s));
-        luaL_addchar(&b, '"');
-        left--;
-        if (left) luaL_addstring(&b, left == 1 ? " or " : ", ");
-    }
-    luaL_pushresult(&b);
-}
-
 int tt_l_flutter_solver(lua_State *L, int opt, const char *func, unsigned solvers)
 {
     int first = 0;
     while (!((solvers >> first) & 1)) first++;
     /* the session solver when this method has it, else the method's first */
     int session = tt_flutter_solver_from_name(tt_l_option_str(L, "solver"));
-    const char *def = tt_flutter_solver_name(session >= 0 && ((solvers >> session) & 1) ? session : first);
-    char name[32];
-    tt_l_optstr(L, opt, func, "solver", def, name, sizeof name);
-    int s = tt_flutter_solver_from_name(name);
-    if (s < 0 || !((solvers >> s) & 1)) {
-        push_solver_names(L, solvers);
-        luaL_error(L, "%s: option 'solver' must be %s (got \"%s\")", func, lua_tostring(L, -1), name);
+    reader(L, "solver", opt, func);
+    lua_newtable(L);                     /* the names of the solvers in the mask */
+    for (int s = 0, k = 0; s < TT_SOLVER_COUNT; s++) {
+        if (!((solvers >> s) & 1)) continue;
+        lua_pushstring(L, tt_flutter_solver_name(s));
+        lua_rawseti(L, -2, ++k);
     }
+    lua_pushstring(L, tt_flutter_solver_name(session >= 0 && ((solvers >> session) & 1) ? session : first));
+    lua_call(L, 4, 1);
+    int s = tt_flutter_solver_from_name(lua_tostring(L, -1));
+    lua_pop(L, 1);
     return s;
 }
 
