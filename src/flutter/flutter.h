@@ -56,6 +56,13 @@ void tt_flutter_result_free(tt_flutter_result *r);
 int tt_flutter_result_add_point(tt_flutter_result *r, const tt_flutter_point *pt, tt_err *err);
 /* Give every curve room for nvec-long eigenvectors (zeroed). */
 int tt_flutter_result_keep_vectors(tt_flutter_result *r, int nvec, tt_err *err);
+/* The flutter onset a result reports (result_first.c): the lowest-speed
+ * flutter point that is not a re-stabilisation and is resolved by the mesh
+ * and the table (6.11); NULL when there is none. */
+const tt_flutter_point *tt_flutter_result_first(const tt_flutter_result *r);
+/* What leaves a point unresolved: "mesh", "table", "mesh and table";
+ * NULL for a resolved one (unresolved = 0). */
+const char *tt_flutter_unresolved_name(int unresolved);
 
 /* ---- Resolved reduced frequencies (ttail-methods(7) 6.11) --------------- */
 

@@ -70,20 +70,6 @@ tt_flutter_result *tt_l_toflutter(lua_State *L, int idx)
     return u ? u->r : NULL;
 }
 
-/* The first flutter onset in the range: lowest speed, not a re-stabilisation,
- * resolved by the mesh and the table (ttail-methods(7) 6.11). */
-static const tt_flutter_point *first_flutter(const tt_flutter_result *r)
-{
-    const tt_flutter_point *best = NULL;
-    for (int i = 0; i < r->npoints; i++) {
-        const tt_flutter_point *p = &r->points[i];
-        if (p->kind == TT_POINT_FLUTTER && !p->restabilising && !p->unresolved
-            && (!best || p->speed < best->speed))
-            best = p;
-    }
-    return best;
-}
-
 static void numlist(lua_State *L, const double *v, int n)
 {
     lua_createtable(L, n, 0);
@@ -109,8 +95,7 @@ static void push_points(lua_State *L, const tt_flutter_result *r)
         lua_pushboolean(L, p->converged); lua_setfield(L, -2, "converged");
         lua_pushboolean(L, !p->unresolved); lua_setfield(L, -2, "resolved");
         if (p->unresolved) {
-            int both = p->unresolved == (TT_UNRESOLVED_MESH | TT_UNRESOLVED_TABLE);
-            lua_pushstring(L, both ? "mesh and table" : p->unresolved == TT_UNRESOLVED_MESH ? "mesh" : "table");
+            lua_pushstring(L, tt_flutter_unresolved_name(p->unresolved));
             lua_setfield(L, -2, "unresolved");
         }
         lua_rawseti(L, -2, i + 1);
@@ -160,7 +145,7 @@ static int result_index(lua_State *L)
     const char *k = lua_tostring(L, 2);
     if (!k) { lua_pushnil(L); return 1; }
     if (!r) return result_method(L);   /* the methods say that the result is closed */
-    const tt_flutter_point *p = first_flutter(r);
+    const tt_flutter_point *p = tt_flutter_result_first(r);
     if (!strcmp(k, "speed") || !strcmp(k, "frequency") || !strcmp(k, "k") || !strcmp(k, "mode")) {
         if (!p) lua_pushnil(L);
         else if (k[0] == 's') lua_pushnumber(L, p->speed);
