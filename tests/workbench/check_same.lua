@@ -1,0 +1,47 @@
+-- lua/ttail/check.lua copies the C option checks of src/lua/lutil.c (so
+-- that a binding's checks can move to Lua with nothing user-visible
+-- changed): the same input must give the same message from both. The C
+-- side is reached through bindings that still check in C (ttail.gnuplot's
+-- options, m:beam_set's name, ttail.flutter's exact and method).
+local t = require("ttail.tap").new()
+local C = require("ttail.check")
+
+-- The message of f(...), without the position a Lua caller adds.
+local function msg(f, ...)
+  local ok, e = pcall(f, ...)
+  if ok then return "no error" end
+  return (tostring(e):gsub("^[^:]*:%d+: ", ""))
+end
+
+local known = { "program", "timeout" }
+for _, k in ipairs({ "progam", "timeot", "x", "programs", "Timeout", "tim", "pro\0gram", ("p"):rep(45), "timeout_s" }) do
+  t:ok(msg(ttail.gnuplot, { [k] = 1 }) == msg(C.checkopts, { [k] = 1 }, "ttail.gnuplot", known, false),
+       ("unknown option %q: the same message from C and Lua"):format(k))
+end
+t:ok(msg(ttail.gnuplot, { 5 }) == msg(C.checkopts, { 5 }, "ttail.gnuplot", known, false),
+     "a key that is no name: the same message")
+for _, v in ipairs({ "x", true, {} }) do
+  t:ok(msg(ttail.gnuplot, { timeout = v }) == msg(C.optnum, { timeout = v }, "ttail.gnuplot", "timeout", 30),
+       ("a number option given %s: the same message"):format(type(v)))
+end
+t:ok(msg(ttail.gnuplot, { program = 5 }) == msg(C.optstr, { program = 5 }, "ttail.gnuplot", "program", nil, 4096),
+     "a string option given a number: the same message")
+
+local m <close> = ttail.model()
+for _, v in ipairs({ "a\0b", ("b"):rep(128), {}, true }) do
+  t:ok(msg(m.beam_set, m, v, {}) == msg(C.name, v, "m:beam_set", "the beam's name"),
+       ("a name given %q: the same message"):format(tostring(v):sub(1, 12)))
+end
+
+local M = ttail.matrix{ { 1 } }
+local sys = { M = M, K = M, Q = function() return ttail.cmatrix(1) end, bref = 1, rho = 1, V = 1, progress = false }
+for _, v in ipairs({ 5, "true", {} }) do
+  sys.exact = v
+  t:ok(msg(ttail.flutter, sys) == msg(C.bool, { exact = v }, "ttail.flutter", "exact", false),
+       ("a boolean option given %s: the same message"):format(type(v)))
+end
+sys.exact = nil
+sys.method = ("m"):rep(70)
+t:ok(msg(ttail.flutter, sys) == msg(C.optstr, { method = sys.method }, "ttail.flutter", "method", "user", 16),
+     "a string option too long: the same message")
+t:done()
