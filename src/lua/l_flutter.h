@@ -1,5 +1,6 @@
 /* Shared by the flutter binding files (l_flutter.c, l_flutter_model.c,
- * l_uvlm.c): the one reader of each flutter option. */
+ * l_uvlm.c): the one reader of each flutter option (their checks and
+ * defaults are lua/ttail/flutter_opts.lua's; these copy the values). */
 #ifndef TT_L_FLUTTER_H
 #define TT_L_FLUTTER_H
 
@@ -8,8 +9,8 @@
 #include "lbind.h"
 
 /* Speeds, densities and reduced frequencies share the ranges of lbind.h;
- * a list option (speeds, k values) has at most this many entries. */
-#define TT_L_LIST_MAX 1000000
+ * a list option (speeds, k values) has at most flutter_opts.lua's LIST_MAX
+ * entries. */
 
 /* A list option ({v1, ...} or {from=, to=, step=|n=}, or one number) read
  * into a userdata buffer left on the stack; -1 when absent (nothing pushed). */
