@@ -47,6 +47,7 @@ include $(srcdir)/mk/aero.am
 include $(srcdir)/mk/tterms.am
 include $(srcdir)/mk/flutter.am
 include $(srcdir)/mk/uvlm.am
+include $(srcdir)/mk/analysis.am
 include $(srcdir)/mk/io.am
 include $(srcdir)/mk/lua.am
 include $(srcdir)/mk/app.am

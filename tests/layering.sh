@@ -5,7 +5,7 @@
 # Engine files include other areas only through their public headers.
 . "$top_srcdir/tests/tap.sh"
 src=$top_srcdir/src
-areas="core structure aero tterms flutter uvlm io"
+areas="core structure aero tterms flutter uvlm analysis io"
 for a in $areas; do
     test -d "$src/$a"; ok $? "src/$a exists"
     bad=$(grep -lE '#include *[<"](lua|lauxlib|lualib|readline/|curses|ncurses)' "$src/$a"/*.[ch] 2>/dev/null)

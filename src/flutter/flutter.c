@@ -67,23 +67,29 @@ int tt_flutter_result_keep_vectors(tt_flutter_result *r, int nvec, tt_err *err)
     return TT_OK;
 }
 
-static const char *const solver_names[TT_SOLVER_COUNT + 1] = { "pk", "pkb", "k", "ke", "g", "eig", NULL };
+const tt_flutter_solver_spec tt_flutter_solvers[TT_SOLVER_COUNT] = {
+    [TT_SOLVER_PK] = { "pk", "p-k (Nastran, split Q)", 1, 0 },
+    [TT_SOLVER_PKB] = { "pkb", "British p-k", 1, 0 },
+    [TT_SOLVER_K] = { "k", "k method (V-g)", 1, 1 },
+    [TT_SOLVER_KE] = { "ke", "Nastran KE", 1, 1 },
+    [TT_SOLVER_G] = { "g", "g method", 1, 0 },
+    [TT_SOLVER_EIG] = { "eig", "eigenvalues of the state-space system (the solver for uvlm)", 0, 0 } };
 
 int tt_flutter_solver_from_name(const char *name)
 {
-    for (int i = 0; solver_names[i]; i++)
-        if (strcmp(name, solver_names[i]) == 0) return i;
+    for (int i = 0; i < TT_SOLVER_COUNT; i++)
+        if (strcmp(name, tt_flutter_solvers[i].name) == 0) return i;
     return -1;
 }
 
 const char *tt_flutter_solver_name(int solver)
 {
-    return solver >= 0 && solver < TT_SOLVER_COUNT ? solver_names[solver] : "?";
+    return solver >= 0 && solver < TT_SOLVER_COUNT ? tt_flutter_solvers[solver].name : "?";
 }
 
 int tt_flutter_solver_is_ksweep(int solver)
 {
-    return solver == TT_SOLVER_K || solver == TT_SOLVER_KE;
+    return solver >= 0 && solver < TT_SOLVER_COUNT && tt_flutter_solvers[solver].ksweep;
 }
 
 void tt_flutter_opts_init(tt_flutter_opts *o)
@@ -342,7 +348,7 @@ int tt_flutter_solve(const tt_flutter_sys *sys, const tt_flutter_opts *o,
     if (!sys->tab && !sys->fn) return TT_ERR(err, TT_EINVAL, "option 'Q' is required");
     if (sys->tab && sys->tab->n != n)
         return TT_ERR(err, TT_EINVAL, "Q is %dx%d, expected %dx%d", sys->tab->n, sys->tab->n, n, n);
-    if (o->solver < TT_SOLVER_PK || o->solver > TT_SOLVER_G)
+    if (o->solver < 0 || o->solver >= TT_SOLVER_COUNT || !tt_flutter_solvers[o->solver].qtable)
         return TT_ERR(err, TT_EINVAL, "unknown solver %d", o->solver);
     int ksw = tt_flutter_solver_is_ksweep(o->solver);
     if (!ksw && o->nV < 1) return TT_ERR(err, TT_EINVAL, "option 'V': empty speed list");

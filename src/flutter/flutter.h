@@ -95,7 +95,20 @@ typedef enum {
     TT_SOLVER_COUNT
 } tt_flutter_solver;
 
-/* Name <-> solver ("pk", "pkb", "k", "ke", "g", "eig"); -1 for an unknown name. */
+/* The solvers, one row each, indexed by tt_flutter_solver: the one table
+ * of their names (ttail.solvers, the REPL, the man page read it). qtable:
+ * 1 for a solver of tt_flutter_solve (a modal system with a Q table), 0
+ * for a state-space method's own; ksweep: it sweeps reduced frequency
+ * rather than speed. Adding a solver is its enum value, its row and its
+ * implementation. */
+typedef struct tt_flutter_solver_spec {
+    const char *name;
+    const char *doc;
+    int qtable, ksweep;
+} tt_flutter_solver_spec;
+extern const tt_flutter_solver_spec tt_flutter_solvers[TT_SOLVER_COUNT];
+
+/* Name <-> solver (the rows' names); -1 for an unknown name. */
 int tt_flutter_solver_from_name(const char *name);
 const char *tt_flutter_solver_name(int solver);
 /* 1 for the methods that sweep reduced frequency (K, KE). */

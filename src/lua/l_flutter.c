@@ -723,7 +723,7 @@ static int l_flutter(lua_State *L)
     tt_flutter_sys sys;
     read_system(L, 1, func, &sys);
     tt_l_flutter_args a;
-    tt_l_flutter_read(L, 1, func, TT_L_DLM_SOLVERS, &a);
+    tt_l_flutter_read(L, 1, func, tt_l_solvers_of(1), &a);
     int exact = tt_l_optbool(L, 1, func, "exact", 0);
     char label[sizeof ((tt_flutter_result *)0)->method];
     tt_l_optstr(L, 1, func, "method", "user", label, sizeof label);

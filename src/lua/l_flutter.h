@@ -41,8 +41,6 @@ typedef struct tt_l_flutter_args {
     tt_qtab_interp interp;
     int progress;
 } tt_l_flutter_args;
-#define TT_L_DLM_SOLVERS ((1u << TT_SOLVER_PK) | (1u << TT_SOLVER_PKB) | (1u << TT_SOLVER_K) \
-                          | (1u << TT_SOLVER_KE) | (1u << TT_SOLVER_G))
 void tt_l_flutter_read(lua_State *L, int opt, const char *func, unsigned solvers, tt_l_flutter_args *a);
 /* Option 'solver' alone, for methods that read no table options. */
 int tt_l_flutter_solver(lua_State *L, int opt, const char *func, unsigned solvers);

@@ -17,6 +17,7 @@
 #include "flutter/flutter.h"
 #include "l_flutter.h"
 #include "tterms/tterms.h"
+#include "analysis/analysis.h"
 
 #define DLM_DEFAULT_NMODES 6
 
@@ -26,32 +27,19 @@ static int flutter_csir(lua_State *L);
 static int gaf_dlm(lua_State *L);
 static void overlay(lua_State *L, int src);
 
-/* The one table of methods: m:flutter and m:gaf dispatch through it, and it
- * is ttail.methods (the REPL's method command and help read that). The
- * last column is the order p of the flutter speed's mesh convergence when
- * every box count is doubled, which the error estimate assumes
- * (ttail-methods(7) 6.12): the DLM family's 1.2 is the lower of the two
- * orders measured on the canonical T-tail (1.4 and 1.2 from 2..16
- * chordwise boxes; chordwise alone it converges at second order, spanwise
- * slower); the UVLM's 1 is its spanwise first order (5.14; 1.4 and 1.1
- * measured refined together). */
-static const tt_l_method methods[] = {
-    { "dlm", "doublet lattice", flutter_dlm, gaf_dlm, TT_L_DLM_SOLVERS, 1.2 },
-    { "aim", "DLM with appended T-tail terms", flutter_aim, tt_l_gaf_aim, TT_L_DLM_SOLVERS, 1.2 },
-    { "csir", "enhanced DLM", flutter_csir, tt_l_gaf_csir, TT_L_DLM_SOLVERS, 1.2 },
-    { "uvlm", "linearised unsteady vortex lattice in discrete-time state space", tt_l_flutter_uvlm,
-      tt_l_gaf_uvlm, 1u << TT_SOLVER_EIG, 1.0 },
-    { NULL, NULL, NULL, NULL, 0, 0 } };
-
-/* What the solvers are, for help. */
-static const char *const solver_doc[TT_SOLVER_COUNT] = {
-    [TT_SOLVER_PK] = "p-k (Nastran, split Q)", [TT_SOLVER_PKB] = "British p-k",
-    [TT_SOLVER_K] = "k method (V-g)", [TT_SOLVER_KE] = "Nastran KE", [TT_SOLVER_G] = "g method",
-    [TT_SOLVER_EIG] = "eigenvalues of the state-space system (the solver for uvlm)" };
+/* The functions that run each method of the engine's table (analysis.h,
+ * tt_methods), by name: m:flutter and m:gaf dispatch through them. */
+static const tt_l_method runs[] = {
+    { "dlm", flutter_dlm, gaf_dlm },
+    { "aim", flutter_aim, tt_l_gaf_aim },
+    { "csir", flutter_csir, tt_l_gaf_csir },
+    { "uvlm", tt_l_flutter_uvlm, tt_l_gaf_uvlm },
+    { NULL, NULL, NULL } };
 
 const tt_l_method *tt_l_method_find(const char *name)
 {
-    for (const tt_l_method *mt = methods; mt->name; mt++)
+    if (!tt_method_find(name, NULL)) return NULL;
+    for (const tt_l_method *mt = runs; mt->name; mt++)
         if (strcmp(mt->name, name) == 0) return mt;
     return NULL;
 }
@@ -61,12 +49,20 @@ int tt_l_method_unknown(lua_State *L, const char *func, const char *name)
 {
     luaL_Buffer b;
     luaL_buffinit(L, &b);
-    for (const tt_l_method *mt = methods; mt->name; mt++) {
-        if (mt != methods) luaL_addstring(&b, ", ");
+    for (const tt_method_spec *mt = tt_methods; mt->name; mt++) {
+        if (mt != tt_methods) luaL_addstring(&b, ", ");
         luaL_addstring(&b, mt->name);
     }
     luaL_pushresult(&b);
     return luaL_error(L, "%s: unknown method '%s' (available: %s)", func, name, lua_tostring(L, -1));
+}
+
+unsigned tt_l_solvers_of(int qtable)
+{
+    unsigned mask = 0;
+    for (int s = 0; s < TT_SOLVER_COUNT; s++)
+        if (tt_flutter_solvers[s].qtable == qtable) mask |= 1u << s;
+    return mask;
 }
 
 static void push_names(lua_State *L, unsigned solvers)
@@ -79,31 +75,33 @@ static void push_names(lua_State *L, unsigned solvers)
         }
 }
 
-/* ttail.methods = { {name=, doc=, solvers={...}}, ... } and ttail.solvers
- * = { {name=, doc=}, ... }. */
+/* ttail.methods = { {name=, doc=, solvers={...}, order=}, ... } and
+ * ttail.solvers = { {name=, doc=, ksweep=}, ... }: the engine's tables. */
 void tt_l_methods_open(lua_State *L, int mod)
 {
     lua_newtable(L);
-    for (int i = 0; methods[i].name; i++) {
+    for (int i = 0; tt_methods[i].name; i++) {
         lua_createtable(L, 0, 4);
-        lua_pushstring(L, methods[i].name);
+        lua_pushstring(L, tt_methods[i].name);
         lua_setfield(L, -2, "name");
-        lua_pushstring(L, methods[i].doc);
+        lua_pushstring(L, tt_methods[i].doc);
         lua_setfield(L, -2, "doc");
-        push_names(L, methods[i].solvers);
+        push_names(L, tt_l_solvers_of(tt_methods[i].qtable));
         lua_setfield(L, -2, "solvers");
-        lua_pushnumber(L, methods[i].order);
+        lua_pushnumber(L, tt_methods[i].order);
         lua_setfield(L, -2, "order");
         lua_rawseti(L, -2, i + 1);
     }
     lua_setfield(L, mod, "methods");
     lua_newtable(L);
     for (int s = 0; s < TT_SOLVER_COUNT; s++) {
-        lua_createtable(L, 0, 2);
-        lua_pushstring(L, tt_flutter_solver_name(s));
+        lua_createtable(L, 0, 3);
+        lua_pushstring(L, tt_flutter_solvers[s].name);
         lua_setfield(L, -2, "name");
-        lua_pushstring(L, solver_doc[s]);
+        lua_pushstring(L, tt_flutter_solvers[s].doc);
         lua_setfield(L, -2, "doc");
+        lua_pushboolean(L, tt_flutter_solvers[s].ksweep);
+        lua_setfield(L, -2, "ksweep");
         lua_rawseti(L, -2, s + 1);
     }
     lua_setfield(L, mod, "solvers");
@@ -205,7 +203,7 @@ static void read_dlm_args(lua_State *L, const char *func, dlm_args *a)
     a->tto.method = a->tmethod;
     a->tto.cv = tt_l_optnum(L, 2, func, "cv", a->tto.cv);
     tt_l_aim_terms(L, 2, func, a->tmethod, &a->tto);
-    tt_l_flutter_read(L, 2, func, TT_L_DLM_SOLVERS, &a->fa);
+    tt_l_flutter_read(L, 2, func, tt_l_solvers_of(1), &a->fa);
     a->rho = tt_l_flutter_density(L, 2, func, -1);
     a->nmodes = tt_l_optint(L, 2, func, "nmodes", DLM_DEFAULT_NMODES);
     if (a->nmodes < 1) luaL_error(L, "%s: option 'nmodes' must be at least 1 (got %d)", func, a->nmodes);
@@ -545,7 +543,7 @@ double tt_l_box_chord(const tt_aero *a)
 static double run_kmax(lua_State *L, tt_model *m, const tt_l_method *mt, double bpw)
 {
     double k = tt_flutter_mesh_kmax(tt_l_box_chord(m->aero), m->bref, bpw);
-    if (mt->solvers & TT_L_DLM_SOLVERS) {
+    if (tt_method_find(mt->name, NULL)->qtable) {
         static const double def[] = TT_L_DEFAULT_KREF;
         double top = def[sizeof def / sizeof def[0] - 1];
         double *kref;
@@ -567,6 +565,7 @@ static void cut_default_range(lua_State *L, tt_model *m, const tt_l_method *mt, 
                               char *note, size_t nnote)
 {
     double kmax = run_kmax(L, m, mt, bpw);
+    int qtable = tt_method_find(mt->name, NULL)->qtable;
     double *V;
     int nV = tt_l_flutter_list(L, 2, "m:flutter", "V", &V);
     if (nV < 1 || !isfinite(kmax)) { if (nV >= 0) lua_pop(L, 1); return; }
@@ -590,8 +589,7 @@ static void cut_default_range(lua_State *L, tt_model *m, const tt_l_method *mt, 
     lua_pop(L, 1);
     snprintf(note, nnote, "speeds below %.4g m/s left out of the default range: there mode 1 "
              "(%.4g Hz) has k above %.4g, beyond what the mesh%s resolve%s", Vres, omega / (2 * M_PI),
-             kmax, mt->solvers & TT_L_DLM_SOLVERS ? " and the Q table" : "",
-             mt->solvers & TT_L_DLM_SOLVERS ? "" : "s");
+             kmax, qtable ? " and the Q table" : "", qtable ? "" : "s");
 }
 
 /* Marks the result's points beyond the mesh (and table) and files the

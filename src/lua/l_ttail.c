@@ -15,6 +15,7 @@
 #include "lutil.h"
 #include "core/error.h"
 #include "flutter/flutter.h"
+#include "analysis/analysis.h"
 
 static const struct tt_embedded *find_embedded(const char *name)
 {
@@ -66,60 +67,27 @@ static void add_searcher(lua_State *L)
 /* ---- the session: ttail.options ----
  *
  * ttail.options is a proxy: reads go to a store table, every write is
- * checked against the one table of session keys below (an unknown key or a
- * wrong value raises an error naming it), and `nil` restores the default.
- * m:flutter and m:gaf take what the caller leaves out from here
- * (tt_l_session_apply). */
+ * checked against the session rows of the option table (analysis.h: an
+ * unknown key or a wrong value raises an error naming it), and `nil`
+ * restores the default. m:flutter and m:gaf take what the caller leaves
+ * out from here, by each row's session rule (tt_l_session_apply). */
 
-enum session_kind {
-    S_BOOL, S_METHOD, S_SOLVER, S_ANGLE, S_INCIDENCE, S_MACH, S_RHO, S_ALTITUDE, S_RANGE,
-    S_NMODES, S_JUNCTION, S_CASE, S_CASEOPTS, S_POSITIVE };
-
-/* A NULL text with kind S_BOOL is a boolean default `on`; num is a number
- * default (has_num); the V default is the range {from, to, step}. */
-static const struct session_key {
-    const char *key;
-    enum session_kind kind;
-    const char *text;
-    int on, has_num;
-    double num;
-} session_keys[] = {
-    { "floor", S_BOOL, NULL, 0, 0, 0 }, { "quadratic", S_BOOL, NULL, 1, 0, 0 },
-    { "chordwise", S_BOOL, NULL, 1, 0, 0 }, { "method", S_METHOD, "dlm", 0, 0, 0 },
-    { "solver", S_SOLVER, "pk", 0, 0, 0 },
-    { "incidence", S_INCIDENCE, NULL, 0, 1, 0 }, { "aoa", S_ANGLE, NULL, 0, 1, 0 },
-    { "mach", S_MACH, NULL, 0, 1, 0 },
-    { "rho", S_RHO, NULL, 0, 1, 1.225 },         /* ISA sea level */
-    { "altitude", S_ALTITUDE, NULL, 0, 0, 0 },
-    { "V", S_RANGE, NULL, 0, 0, 0 }, { "nmodes", S_NMODES, NULL, 0, 0, 0 },
-    { "junction", S_JUNCTION, NULL, 0, 0, 0 },
-    { "case", S_CASE, NULL, 0, 0, 0 }, { "case_options", S_CASEOPTS, NULL, 0, 0, 0 },
-    { "memory_limit", S_POSITIVE, NULL, 0, 0, 0 },
-    { "error", S_BOOL, NULL, 0, 0, 0 },
-    { NULL, 0, NULL, 0, 0, 0 } };
-
-/* The default speed range of m:flutter {from, to, step} [m/s]. */
-static const double default_V[3] = { 10, 400, 10 };
-
-static const char *const junctions[] = { "flat", "extend", "exact", NULL };
-
-static const struct session_key *session_key(const char *key)
+static const tt_option_spec *session_key(const char *key)
 {
-    for (const struct session_key *d = session_keys; d->key; d++)
-        if (strcmp(d->key, key) == 0) return d;
-    return NULL;
+    const tt_option_spec *d = tt_option_find(key);
+    return d && (d->callers & TT_FOR_SESSION) ? d : NULL;
 }
 
 int tt_l_option_bool(lua_State *L, const char *key)
 {
-    const struct session_key *d = session_key(key);
-    return tt_l_session_bool(L, key, d ? d->on : 0);
+    const tt_option_spec *d = session_key(key);
+    return tt_l_session_bool(L, key, d ? d->def_bool : 0);
 }
 
 const char *tt_l_option_str(lua_State *L, const char *key)
 {
-    const struct session_key *d = session_key(key);
-    return tt_l_session_str(L, key, d ? d->text : NULL);
+    const tt_option_spec *d = session_key(key);
+    return tt_l_session_str(L, key, d ? d->def_text : NULL);
 }
 
 /* Half the physical memory, in bytes: a case that would need more is refused
@@ -140,13 +108,15 @@ static void push_range(lua_State *L, const double r[3])
     }
 }
 
-static void push_default(lua_State *L, const struct session_key *d)
+static void push_default(lua_State *L, const tt_option_spec *d)
 {
-    if (d->kind == S_BOOL) lua_pushboolean(L, d->on);
-    else if (d->text) lua_pushstring(L, d->text);
-    else if (d->has_num) lua_pushnumber(L, d->num);
-    else if (d->kind == S_RANGE) push_range(L, default_V);
-    else if (d->kind == S_POSITIVE) lua_pushnumber(L, default_memory_limit());
+    if (d->type == TT_OPT_BOOL) lua_pushboolean(L, d->def_bool);
+    else if (d->def_text) lua_pushstring(L, d->def_text);
+    else if (d->has_default && !d->session_own) lua_pushnumber(L, d->def_num);
+    else if (d->type == TT_OPT_SPEEDS) {
+        const tt_speed_range *r = tt_speed_range_find("flutter");
+        push_range(L, (const double[3]){ r->from, r->to, r->step });
+    } else if (d->type == TT_OPT_POSITIVE) lua_pushnumber(L, default_memory_limit());
     else lua_pushnil(L);
 }
 
@@ -173,16 +143,16 @@ static double number_in(lua_State *L, const char *key, int v, double lo, double 
 }
 
 /* V = {from=, to=, step=} or a list of speeds [m/s]: pushes a copy. */
-static void check_range(lua_State *L, int v)
+static void check_range(lua_State *L, const tt_option_spec *d, int v)
 {
-    const char *want = "{from = V0, to = V1, step = dV} or a list of speeds in m/s";
-    if (!lua_istable(L, v)) bad_value(L, "V", want, v);
+    const char *want = d->want;
+    if (!lua_istable(L, v)) bad_value(L, d->name, want, v);
     if (lua_rawlen(L, v) > 0) {
         lua_Integer n = (lua_Integer)lua_rawlen(L, v);
         lua_createtable(L, (int)n, 0);
         for (lua_Integer i = 1; i <= n; i++) {
             lua_rawgeti(L, v, i);
-            number_in(L, "V", lua_gettop(L), TT_L_V_MIN, TT_L_V_MAX, want);
+            number_in(L, d->name, lua_gettop(L), d->lo, d->hi, want);
             lua_rawseti(L, -2, i);
         }
         return;
@@ -191,7 +161,7 @@ static void check_range(lua_State *L, int v)
     static const char *const names[] = { "from", "to", "step" };
     for (int i = 0; i < 3; i++) {
         lua_getfield(L, v, names[i]);
-        r[i] = number_in(L, "V", lua_gettop(L), i < 2 ? TT_L_V_MIN : 1e-9, TT_L_V_MAX, want);
+        r[i] = number_in(L, d->name, lua_gettop(L), i < 2 ? d->lo : 1e-9, d->hi, want);
         lua_pop(L, 1);
     }
     lua_pushnil(L);
@@ -199,29 +169,30 @@ static void check_range(lua_State *L, int v)
         lua_pop(L, 1);
         const char *k = lua_type(L, -1) == LUA_TSTRING ? lua_tostring(L, -1) : "?";
         if (strcmp(k, "from") && strcmp(k, "to") && strcmp(k, "step"))
-            luaL_error(L, "ttail.options: option 'V': unknown field '%s' (known: from, to, step)", k);
+            luaL_error(L, "ttail.options: option '%s': unknown field '%s' (known: from, to, step)", d->name, k);
     }
-    if (!(r[1] > r[0])) luaL_error(L, "ttail.options: option 'V': 'to' must exceed 'from'");
+    if (!(r[1] > r[0])) luaL_error(L, "ttail.options: option '%s': 'to' must exceed 'from'", d->name);
     push_range(L, r);
 }
 
 /* incidence = deg | {SURFACE = deg}: pushes the value (a copy of a table).
  * The surfaces are checked by the analysis, which has the model. */
-static void check_incidence(lua_State *L, int v)
+static void check_angles(lua_State *L, const tt_option_spec *d, int v)
 {
-    const char *want = "a number of degrees or a table {SURFACE = deg}";
+    char one[64], each[80];
+    snprintf(one, sizeof one, "an angle in degrees within %g", d->hi);
+    snprintf(each, sizeof each, "%s per surface", one);
     if (lua_type(L, v) == LUA_TNUMBER) {
-        number_in(L, "incidence", v, -TT_L_ANGLE_MAX, TT_L_ANGLE_MAX, "an angle in degrees within 30");
+        number_in(L, d->name, v, d->lo, d->hi, one);
         lua_pushvalue(L, v);
         return;
     }
-    if (!lua_istable(L, v)) bad_value(L, "incidence", want, v);
+    if (!lua_istable(L, v)) bad_value(L, d->name, d->want, v);
     lua_newtable(L);
     lua_pushnil(L);
     while (lua_next(L, v)) {
-        if (lua_type(L, -2) != LUA_TSTRING) bad_value(L, "incidence", want, v);
-        number_in(L, "incidence", lua_gettop(L), -TT_L_ANGLE_MAX, TT_L_ANGLE_MAX,
-                  "an angle in degrees within 30 per surface");
+        if (lua_type(L, -2) != LUA_TSTRING) bad_value(L, d->name, d->want, v);
+        number_in(L, d->name, lua_gettop(L), d->lo, d->hi, each);
         lua_pushvalue(L, -2);
         lua_insert(L, -2);
         lua_rawset(L, -4);
@@ -229,105 +200,82 @@ static void check_incidence(lua_State *L, int v)
 }
 
 /* case_options = {KEY = number | string | boolean}: pushes a copy. */
-static void check_caseopts(lua_State *L, int v)
+static void check_table(lua_State *L, const tt_option_spec *d, int v)
 {
-    const char *want = "a table {KEY = value} of the case's options";
-    if (!lua_istable(L, v)) bad_value(L, "case_options", want, v);
+    if (!lua_istable(L, v)) bad_value(L, d->name, d->want, v);
     lua_newtable(L);
     lua_pushnil(L);
     while (lua_next(L, v)) {
         int t = lua_type(L, -1);
         if (lua_type(L, -2) != LUA_TSTRING || (t != LUA_TNUMBER && t != LUA_TSTRING && t != LUA_TBOOLEAN))
-            bad_value(L, "case_options", want, v);
+            bad_value(L, d->name, d->want, v);
         lua_pushvalue(L, -2);
         lua_insert(L, -2);
         lua_rawset(L, -4);
     }
 }
 
-static void check_choice(lua_State *L, const char *key, int v, int ok, const char *list)
+/* "one of a, b, c": the names of a choice, the methods or the solvers;
+ * a row without a default says nil is the method's own. */
+static void check_choice(lua_State *L, const tt_option_spec *d, int v)
 {
-    if (lua_type(L, v) != LUA_TSTRING || !ok) {
-        char want[160];
-        snprintf(want, sizeof want, "one of %s", list);
-        bad_value(L, key, want, v);
+    const char *name = lua_type(L, v) == LUA_TSTRING ? lua_tostring(L, v) : NULL;
+    int ok = 0;
+    luaL_Buffer b;
+    luaL_buffinit(L, &b);
+    luaL_addstring(&b, "one of ");
+    for (int i = 0; ; i++) {
+        const char *c = d->type == TT_OPT_METHOD ? tt_methods[i].name
+                      : d->type == TT_OPT_SOLVER ? (i < TT_SOLVER_COUNT ? tt_flutter_solvers[i].name : NULL)
+                      : d->choices[i];
+        if (!c) break;
+        if (i) luaL_addstring(&b, ", ");
+        luaL_addstring(&b, c);
+        ok = ok || (name && strcmp(name, c) == 0);
     }
+    if (!d->has_default) luaL_addstring(&b, " (nil: the method's own)");
+    luaL_pushresult(&b);
+    if (!ok) bad_value(L, d->name, lua_tostring(L, -1), v);
+    lua_pop(L, 1);
     lua_pushvalue(L, v);
 }
 
-static const char *method_list(lua_State *L)
+/* Pushes the checked value v of row d (v is not nil). */
+static void check_value(lua_State *L, const tt_option_spec *d, int v)
 {
-    luaL_Buffer b;
-    luaL_buffinit(L, &b);
-    for (int i = 0; ; i++) {
-        lua_getfield(L, LUA_REGISTRYINDEX, "ttail.methods");
-        int t = lua_rawgeti(L, -1, i + 1);
-        if (t != LUA_TTABLE) { lua_pop(L, 2); break; }
-        lua_getfield(L, -1, "name");
-        const char *n = lua_tostring(L, -1);
-        lua_pop(L, 3);
-        if (i) luaL_addstring(&b, ", ");
-        luaL_addstring(&b, n ? n : "?");
-    }
-    luaL_pushresult(&b);
-    return lua_tostring(L, -1);
-}
-
-/* Pushes the checked value v of key d (v is not nil). */
-static void check_value(lua_State *L, const struct session_key *d, int v)
-{
-    const char *k = d->key;
-    switch (d->kind) {
-    case S_BOOL:
-        if (!lua_isboolean(L, v)) bad_value(L, k, "true or false", v);
+    const char *k = d->name;
+    switch (d->type) {
+    case TT_OPT_BOOL:
+        if (!lua_isboolean(L, v)) bad_value(L, k, d->want, v);
         lua_pushvalue(L, v);
         break;
-    case S_METHOD:
-        check_choice(L, k, v, lua_type(L, v) == LUA_TSTRING && tt_l_method_find(lua_tostring(L, v)),
-                     method_list(L));
-        break;
-    case S_SOLVER:
-        check_choice(L, k, v, lua_type(L, v) == LUA_TSTRING && tt_flutter_solver_from_name(lua_tostring(L, v)) >= 0,
-                     "pk, pkb, k, ke, g, eig");
-        break;
-    case S_JUNCTION: {
-        int ok = 0;
-        for (int i = 0; junctions[i] && lua_type(L, v) == LUA_TSTRING; i++)
-            ok = ok || strcmp(junctions[i], lua_tostring(L, v)) == 0;
-        check_choice(L, k, v, ok, "flat, extend, exact (nil: the method's own)");
-        break;
-    }
-    case S_ANGLE:
-        number_in(L, k, v, -TT_L_ANGLE_MAX, TT_L_ANGLE_MAX, "an angle in degrees within 30");
-        lua_pushvalue(L, v);
-        break;
-    case S_INCIDENCE: check_incidence(L, v); break;
-    case S_MACH: number_in(L, k, v, 0, 0.99, "a Mach number in [0, 0.99]"); lua_pushvalue(L, v); break;
-    case S_RHO:
-        number_in(L, k, v, TT_L_RHO_MIN, TT_L_RHO_MAX, "a density in kg/m3");
-        lua_pushvalue(L, v);
-        break;
-    case S_ALTITUDE: {
+    case TT_OPT_METHOD: case TT_OPT_SOLVER: case TT_OPT_CHOICE: check_choice(L, d, v); break;
+    case TT_OPT_ANGLES: check_angles(L, d, v); break;
+    case TT_OPT_ALTITUDE: {
         tt_isa a;
         tt_err err;
         tt_err_clear(&err);
-        double h = number_in(L, k, v, -1e5, 1e6, "an altitude in m");
-        if (tt_isa_eval(h, &a, &err)) luaL_error(L, "ttail.options: option 'altitude': %s", err.msg);
+        double h = number_in(L, k, v, d->lo, d->hi, d->want);
+        if (tt_isa_eval(h, &a, &err)) luaL_error(L, "ttail.options: option '%s': %s", k, err.msg);
         lua_pushvalue(L, v);
         break;
     }
-    case S_RANGE: check_range(L, v); break;
-    case S_NMODES:
-        if (!lua_isinteger(L, v) || lua_tointeger(L, v) < 1 || lua_tointeger(L, v) > 1000)
-            bad_value(L, k, "a whole number of modes >= 1", v);
+    case TT_OPT_SPEEDS: check_range(L, d, v); break;
+    case TT_OPT_INTEGER:
+        if (!lua_isinteger(L, v) || lua_tointeger(L, v) < d->lo || lua_tointeger(L, v) > d->hi)
+            bad_value(L, k, d->want, v);
         lua_pushvalue(L, v);
         break;
-    case S_CASE:
-        if (lua_type(L, v) != LUA_TSTRING) bad_value(L, k, "a case name", v);
+    case TT_OPT_NAME:
+        if (lua_type(L, v) != LUA_TSTRING) bad_value(L, k, d->want, v);
         lua_pushvalue(L, v);
         break;
-    case S_CASEOPTS: check_caseopts(L, v); break;
-    case S_POSITIVE: number_in(L, k, v, 1e-300, HUGE_VAL, "a positive number"); lua_pushvalue(L, v); break;
+    case TT_OPT_TABLE: check_table(L, d, v); break;
+    case TT_OPT_POSITIVE: number_in(L, k, v, 1e-300, HUGE_VAL, d->want); lua_pushvalue(L, v); break;
+    case TT_OPT_NUMBER: case TT_OPT_LIST:
+        number_in(L, k, v, d->lo, d->hi, d->want);
+        lua_pushvalue(L, v);
+        break;
     }
 }
 
@@ -335,9 +283,12 @@ static int known_keys(lua_State *L)
 {
     luaL_Buffer b;
     luaL_buffinit(L, &b);
-    for (const struct session_key *d = session_keys; d->key; d++) {
-        if (d != session_keys) luaL_addstring(&b, ", ");
-        luaL_addstring(&b, d->key);
+    int first = 1;
+    for (const tt_option_spec *d = tt_option_specs; d->name; d++) {
+        if (!(d->callers & TT_FOR_SESSION)) continue;
+        if (!first) luaL_addstring(&b, ", ");
+        luaL_addstring(&b, d->name);
+        first = 0;
     }
     luaL_pushresult(&b);
     return 1;
@@ -347,7 +298,7 @@ static int known_keys(lua_State *L)
 static int options_set(lua_State *L)
 {
     const char *key = lua_type(L, 2) == LUA_TSTRING ? lua_tostring(L, 2) : NULL;
-    const struct session_key *d = key ? session_key(key) : NULL;
+    const tt_option_spec *d = key ? session_key(key) : NULL;
     if (!d) {
         known_keys(L);
         if (!key) return luaL_error(L, "ttail.options: option names are strings (got %s; known: %s)",
@@ -361,7 +312,7 @@ static int options_set(lua_State *L)
     else check_value(L, d, 3);
     lua_setfield(L, store, key);
     /* one density: a value of rho clears altitude and the other way round */
-    int rho = d->kind == S_RHO, alt = d->kind == S_ALTITUDE;
+    int rho = strcmp(key, "rho") == 0, alt = d->type == TT_OPT_ALTITUDE;
     if ((rho || alt) && !lua_isnil(L, 3)) {
         lua_pushnil(L);
         lua_setfield(L, store, rho ? "altitude" : "rho");
@@ -403,9 +354,10 @@ static void new_options(lua_State *L, int mod)
     lua_newtable(L);                    /* the proxy */
     lua_createtable(L, 0, 6);           /* its metatable */
     lua_newtable(L);                    /* the store */
-    for (const struct session_key *d = session_keys; d->key; d++) {
+    for (const tt_option_spec *d = tt_option_specs; d->name; d++) {
+        if (!(d->callers & TT_FOR_SESSION)) continue;
         push_default(L, d);
-        lua_setfield(L, -2, d->key);
+        lua_setfield(L, -2, d->name);
     }
     lua_setfield(L, -2, "__index");
     lua_pushcfunction(L, options_set);
@@ -446,6 +398,14 @@ static int has(lua_State *L, int idx, const char *key)
     return t != LUA_TNIL;
 }
 
+static int is_density(const tt_option_spec *d)
+{
+    return d->type == TT_OPT_ALTITUDE || strcmp(d->name, "rho") == 0;
+}
+
+/* Each row's session rule: analysis values everywhere, flutter values in
+ * m:flutter (one density: the call's rho or altitude, else the session's
+ * altitude, else its rho), a method's own values in its m:flutter. */
 void tt_l_session_apply(lua_State *L, int idx, int flutter, const char *method)
 {
     idx = lua_absindex(L, idx);
@@ -459,20 +419,23 @@ void tt_l_session_apply(lua_State *L, int idx, int flutter, const char *method)
     int t = lua_gettop(L);
     /* an option table with metamethods keeps them: its __index still answers */
     if (lua_getmetatable(L, idx)) lua_setmetatable(L, t);
-    static const char *const common[] = { "incidence", "aoa", "mach", "nmodes", NULL };
-    for (int i = 0; common[i]; i++) take(L, t, common[i]);
+    unsigned bit = 0;
+    if (method) tt_method_find(method, &bit);
+    const tt_option_spec *d;
+    for (d = tt_option_specs; d->name; d++)
+        if (d->session == TT_SESSION_ANALYSIS) take(L, t, d->name);
     if (flutter) {
-        take(L, t, "V");
+        for (d = tt_option_specs; d->name; d++)
+            if (d->session == TT_SESSION_FLUTTER && !is_density(d)) take(L, t, d->name);
         if (!has(L, t, "rho") && !has(L, t, "altitude")) {
             take(L, t, "altitude");
             if (!has(L, t, "altitude")) take(L, t, "rho");
         }
-        /* the junction remedy belongs to the vortex lattice of uvlm */
-        if (method && strcmp(method, "uvlm") == 0) take(L, t, "junction");
+        for (d = tt_option_specs; d->name; d++)
+            if (d->session == TT_SESSION_METHODS && (d->session_methods & bit)) take(L, t, d->name);
     }
     lua_replace(L, idx);
 }
-
 
 /* ttail.flutter.provenance(model, options) is kept in the registry while
  * the method runs, then tag(result, it) files it with the result: a
@@ -576,6 +539,77 @@ static int l_listdir(lua_State *L)
     return 1;
 }
 
+/* The names of the bits of mask, in a list: the methods, or the callers. */
+static void push_bits(lua_State *L, unsigned mask, const char *const *names)
+{
+    lua_newtable(L);
+    for (int i = 0, n = 0; names[i]; i++)
+        if ((mask >> i) & 1) {
+            lua_pushstring(L, names[i]);
+            lua_rawseti(L, -2, ++n);
+        }
+}
+
+/* ttail.option_specs = { {name=, type=, lo=, hi=, choices=, default=, unit=,
+ * methods={...}, callers={...}, session=, session_methods={...}, doc=}, ... }
+ * in the order of the rows, and by name. */
+static void push_option_specs(lua_State *L)
+{
+    static const char *const types[] = { "bool", "number", "integer", "choice", "method", "solver",
+        "speeds", "angles", "altitude", "list", "table", "name", "positive" };
+    static const char *const rules[] = { "none", "self", "store", "analysis", "flutter", "methods" };
+    static const char *const callers[] = { "flutter", "gaf", "steady", "session", NULL };
+    const char *methods[8] = { NULL };
+    for (int i = 0; tt_methods[i].name && i < 7; i++) methods[i] = tt_methods[i].name;
+    lua_newtable(L);
+    int n = 0;
+    for (const tt_option_spec *d = tt_option_specs; d->name; d++) {
+        lua_createtable(L, 0, 12);
+        lua_pushstring(L, d->name); lua_setfield(L, -2, "name");
+        lua_pushstring(L, types[d->type]); lua_setfield(L, -2, "type");
+        if (d->type == TT_OPT_NUMBER || d->type == TT_OPT_INTEGER || d->type == TT_OPT_SPEEDS
+            || d->type == TT_OPT_ANGLES || d->type == TT_OPT_ALTITUDE) {
+            lua_pushnumber(L, d->lo); lua_setfield(L, -2, "lo");
+            lua_pushnumber(L, d->hi); lua_setfield(L, -2, "hi");
+        }
+        if (d->choices) {
+            lua_newtable(L);
+            for (int i = 0; d->choices[i]; i++) {
+                lua_pushstring(L, d->choices[i]);
+                lua_rawseti(L, -2, i + 1);
+            }
+            lua_setfield(L, -2, "choices");
+        }
+        if (d->type == TT_OPT_BOOL) lua_pushboolean(L, d->def_bool);
+        else if (d->def_text) lua_pushstring(L, d->def_text);
+        else if (d->has_default) lua_pushnumber(L, d->def_num);
+        else lua_pushnil(L);
+        lua_setfield(L, -2, "default");
+        lua_pushstring(L, d->unit); lua_setfield(L, -2, "unit");
+        push_bits(L, d->methods, methods); lua_setfield(L, -2, "methods");
+        push_bits(L, d->callers, callers); lua_setfield(L, -2, "callers");
+        lua_pushstring(L, rules[d->session]); lua_setfield(L, -2, "session");
+        push_bits(L, d->session_methods, methods); lua_setfield(L, -2, "session_methods");
+        lua_pushboolean(L, d->session_own); lua_setfield(L, -2, "session_own");
+        lua_pushstring(L, d->doc); lua_setfield(L, -2, "doc");
+        lua_pushvalue(L, -1);
+        lua_setfield(L, -3, d->name);
+        lua_rawseti(L, -2, ++n);
+    }
+}
+
+/* ttail.speed_ranges = { NAME = {from=, to=, step=, why=}, ... } */
+static void push_speed_ranges(lua_State *L)
+{
+    lua_newtable(L);
+    for (const tt_speed_range *r = tt_speed_ranges; r->name; r++) {
+        push_range(L, (const double[3]){ r->from, r->to, r->step });
+        lua_pushstring(L, r->why);
+        lua_setfield(L, -2, "why");
+        lua_setfield(L, -2, r->name);
+    }
+}
+
 int luaopen_ttail(lua_State *L)
 {
     add_searcher(L);
@@ -595,8 +629,10 @@ int luaopen_ttail(lua_State *L)
     lua_pushcfunction(L, l_rusage);
     lua_setfield(L, mod, "rusage");
     tt_l_methods_open(L, mod);
-    lua_getfield(L, mod, "methods");     /* for the messages of ttail.options */
-    lua_setfield(L, LUA_REGISTRYINDEX, "ttail.methods");
+    push_option_specs(L);
+    lua_setfield(L, mod, "option_specs");
+    push_speed_ranges(L);
+    lua_setfield(L, mod, "speed_ranges");
     tt_l_matrix_open(L, mod);
     tt_l_plot_open(L, mod);
     tt_l_model_open(L, mod);

@@ -109,7 +109,7 @@ static void read_args(lua_State *L, int idx, const char *func, uvlm_args *a,
     a->progress = tt_l_optbool(L, idx, func, "progress", 1);
     a->o.cache = tt_l_optbool(L, idx, func, "cache", 1);
     read_junction(L, idx, func, &a->o);
-    tt_l_flutter_solver(L, idx, func, 1u << TT_SOLVER_EIG);
+    tt_l_flutter_solver(L, idx, func, tt_l_solvers_of(0));
     a->inc = tt_l_incidence(L, idx, func, 1);
     tt_l_flutter_damping(L, idx, func, &a->damp);
 }

@@ -30,21 +30,20 @@ void tt_l_uvlm_methods(lua_State *L);            /* m:statespace                
 void tt_l_sim_methods(lua_State *L);             /* m:_simulate, ttail.simulation (l_sim.c) */
 void tt_l_csir_methods(lua_State *L);            /* m:_steady_gforce (tests)     (l_csir.c) */
 
-/* The aerodynamic methods (l_flutter_model.c): one table that m:flutter and
- * m:gaf dispatch through and that is ttail.methods. Adding a method is one
- * row. Each function takes (model, options) at stack indices 1, 2 and names
- * itself "m:flutter" / "m:gaf" in its errors. */
+/* The functions that run the engine's methods (analysis.h, tt_methods;
+ * l_flutter_model.c): m:flutter and m:gaf dispatch through them. Each takes
+ * (model, options) at stack indices 1, 2 and names itself "m:flutter" /
+ * "m:gaf" in its errors. */
 typedef struct tt_l_method {
     const char *name;
-    const char *doc;                /* one phrase, for help */
     lua_CFunction flutter;          /* m:flutter{method = name} */
     lua_CFunction gaf;              /* m:gaf{method = name} */
-    unsigned solvers;               /* mask of 1 << tt_flutter_solver */
-    double order;                   /* observed order of mesh convergence (ttail-methods(7) 6.12) */
 } tt_l_method;
 const tt_l_method *tt_l_method_find(const char *name);
 /* Raises "FUNC: unknown method 'NAME' (available: dlm, ...)". */
 int tt_l_method_unknown(lua_State *L, const char *func, const char *name);
+/* The mask (1 << tt_flutter_solver) of the solvers whose qtable is this. */
+unsigned tt_l_solvers_of(int qtable);
 void tt_l_methods_open(lua_State *L, int mod);   /* ttail.methods, ttail.solvers */
 
 int tt_l_flutter_uvlm(lua_State *L);             /* (l_uvlm.c) */

@@ -1,0 +1,112 @@
+/* The vocabulary of an analysis, declared once: the options, the methods
+ * and their ranges, defaults, units and one line of documentation each.
+ * Data and look-ups only. Every reader takes its words from here: the
+ * option checks of the bindings, the session ttail.options, the REPL's
+ * commands and their man page, the explorer and the bulk-data reader
+ * (through ttail.option_specs and ttail.methods). The solvers are the
+ * flutter area's table (flutter.h, tt_flutter_solvers). */
+#ifndef TT_ANALYSIS_H
+#define TT_ANALYSIS_H
+
+#include "flutter/flutter.h"
+
+/* The methods, one bit each (the index of their row in tt_methods). */
+#define TT_M_DLM (1u << 0)
+#define TT_M_AIM (1u << 1)
+#define TT_M_CSIR (1u << 2)
+#define TT_M_UVLM (1u << 3)
+#define TT_M_DOUBLET (TT_M_DLM | TT_M_AIM | TT_M_CSIR)
+#define TT_M_ALL (TT_M_DOUBLET | TT_M_UVLM)
+
+/* Who reads an option: m:flutter, m:gaf, m:steady, the session. */
+#define TT_FOR_FLUTTER (1u << 0)
+#define TT_FOR_GAF (1u << 1)
+#define TT_FOR_STEADY (1u << 2)
+#define TT_FOR_SESSION (1u << 3)
+
+typedef enum {
+    TT_OPT_BOOL, TT_OPT_NUMBER, TT_OPT_INTEGER,
+    TT_OPT_CHOICE,              /* one of choices[] */
+    TT_OPT_METHOD,              /* a name of tt_methods */
+    TT_OPT_SOLVER,              /* a name of tt_flutter_solvers */
+    TT_OPT_SPEEDS,              /* {from, to, step} or a list of speeds, each in [lo, hi] */
+    TT_OPT_ANGLES,              /* degrees, or a table {SURFACE = deg}, each in [lo, hi] */
+    TT_OPT_ALTITUDE,            /* a number the standard atmosphere takes */
+    TT_OPT_LIST,                /* a list of numbers */
+    TT_OPT_TABLE,               /* a table read by its own reader (damping, error, ...) */
+    TT_OPT_NAME,                /* a string */
+    TT_OPT_POSITIVE             /* a number > 0 */
+} tt_option_type;
+
+/* How a session value reaches an analysis that leaves the key out. */
+typedef enum {
+    TT_SESSION_NO,              /* not a session key */
+    TT_SESSION_SELF,            /* read where it is needed (method, solver, the toggles, error) */
+    TT_SESSION_STORE,           /* kept for the commands (case, case_options, memory_limit) */
+    TT_SESSION_ANALYSIS,        /* merged into m:flutter and m:gaf */
+    TT_SESSION_FLUTTER,         /* merged into m:flutter */
+    TT_SESSION_METHODS          /* merged into m:flutter of the methods `session_methods` only */
+} tt_session_rule;
+
+typedef struct tt_option_spec {
+    const char *name;
+    tt_option_type type;
+    double lo, hi;              /* range of a number (of each speed, each angle) */
+    const char *const *choices; /* NULL-terminated, TT_OPT_CHOICE */
+    int has_default;            /* def_bool, def_num or def_text holds the default */
+    int def_bool;
+    double def_num;
+    const char *def_text;
+    const char *unit;           /* SI, degrees for angles; "" for none */
+    unsigned methods;           /* TT_M_*: the methods that take it */
+    unsigned callers;           /* TT_FOR_*: who reads it */
+    tt_session_rule session;
+    unsigned session_methods;   /* TT_SESSION_METHODS: the methods the session value goes to */
+    int session_own;            /* the session starts at nil: the method's own default */
+    const char *want;           /* what a value must be, for messages ("a density in kg/m3") */
+    const char *doc;            /* one line */
+} tt_option_spec;
+
+/* The rows, ended by a row with a NULL name. */
+extern const tt_option_spec tt_option_specs[];
+const tt_option_spec *tt_option_find(const char *name);
+
+/* The junction models of the lifting surfaces (ttail-methods(7) 7.2), in
+ * the order of the choices of the option junction. */
+typedef enum { TT_JUNCTION_FLAT, TT_JUNCTION_EXTEND, TT_JUNCTION_EXACT } tt_junction;
+extern const char *const tt_junction_names[];
+
+/* The methods are linearised about the undeformed geometry: an angle
+ * beyond this [deg] means nothing. */
+#define TT_ANGLE_MAX 30.0
+
+/* A named speed range {from, to, step} [m/s] and why it is what it is. */
+typedef struct tt_speed_range {
+    const char *name;
+    double from, to, step;
+    const char *why;
+} tt_speed_range;
+extern const tt_speed_range tt_speed_ranges[];
+const tt_speed_range *tt_speed_range_find(const char *name);
+
+/* The methods: name, doc, the family of solvers they take (a modal system
+ * with a Q table, or their own state space: tt_flutter_solvers' qtable),
+ * the order p of the flutter speed's mesh convergence when every box count
+ * is doubled, which the error estimate assumes (ttail-methods(7) 6.12).
+ * The functions that run them are the bindings' (one per row, by name). */
+typedef struct tt_method_spec {
+    const char *name;
+    const char *doc;
+    int qtable;                 /* takes the solvers whose qtable is this */
+    double order;
+} tt_method_spec;
+extern const tt_method_spec tt_methods[];
+/* The row of name, its bit (1 << index) in *bit when bit is not NULL; NULL
+ * for an unknown name. */
+const tt_method_spec *tt_method_find(const char *name, unsigned *bit);
+/* Does method take solver s (a tt_flutter_solver)? Its default solver is
+ * the first it takes. */
+int tt_method_takes_solver(const tt_method_spec *mt, int s);
+int tt_method_default_solver(const tt_method_spec *mt);
+
+#endif

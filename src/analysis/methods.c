@@ -1,0 +1,39 @@
+/* The aerodynamic methods, one row each (analysis.h). The last column is
+ * the order p of the flutter speed's mesh convergence when every box count
+ * is doubled, which the error estimate assumes (ttail-methods(7) 6.12):
+ * the DLM family's 1.2 is the lower of the two orders measured on the
+ * canonical T-tail (1.4 and 1.2 from 2..16 chordwise boxes; chordwise
+ * alone it converges at second order, spanwise slower); the UVLM's 1 is
+ * its spanwise first order (5.14; 1.4 and 1.1 measured refined together).
+ * The bit of a row (TT_M_*) is 1 << its index. */
+#include <string.h>
+#include "analysis.h"
+
+const tt_method_spec tt_methods[] = {
+    { "dlm", "doublet lattice", 1, 1.2 },
+    { "aim", "DLM with appended T-tail terms", 1, 1.2 },
+    { "csir", "enhanced DLM", 1, 1.2 },
+    { "uvlm", "linearised unsteady vortex lattice in discrete-time state space", 0, 1.0 },
+    { NULL, NULL, 0, 0 } };
+
+const tt_method_spec *tt_method_find(const char *name, unsigned *bit)
+{
+    for (int i = 0; tt_methods[i].name; i++)
+        if (strcmp(tt_methods[i].name, name) == 0) {
+            if (bit) *bit = 1u << i;
+            return &tt_methods[i];
+        }
+    return NULL;
+}
+
+int tt_method_takes_solver(const tt_method_spec *mt, int s)
+{
+    return s >= 0 && s < TT_SOLVER_COUNT && tt_flutter_solvers[s].qtable == mt->qtable;
+}
+
+int tt_method_default_solver(const tt_method_spec *mt)
+{
+    for (int s = 0; s < TT_SOLVER_COUNT; s++)
+        if (tt_method_takes_solver(mt, s)) return s;
+    return -1;
+}

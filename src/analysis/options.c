@@ -1,0 +1,136 @@
+/* The analysis options, one row each (analysis.h). The order is the order
+ * of help and of the man page; a reader's set of keys is the rows it is a
+ * caller of and whose methods include its method. */
+#include <string.h>
+#include "analysis.h"
+
+const char *const tt_junction_names[] = { "flat", "extend", "exact", NULL };
+
+static const char *const damping_as[] = { "viscous", "structural", NULL };
+static const char *const interps[] = { "linear", "spline", NULL };
+static const char *const schemes[] = { "parabolic", "quartic", NULL };
+static const char *const syms[] = { "none", "symmetric", "antisymmetric", NULL };
+static const char *const aim_terms[] = { "strip", "paper", NULL };
+static const char *const convections[] = { "exact", "discrete", NULL };
+static const char *const wake_motions[] = { "frozen", "convected", NULL };
+static const char *const te_loads[] = { "lattice", "surface", NULL };
+
+#define F TT_FOR_FLUTTER
+#define G TT_FOR_GAF
+#define S TT_FOR_STEADY
+#define SS TT_FOR_SESSION
+#define NUM(lo, hi) TT_OPT_NUMBER, lo, hi, NULL
+#define INT(lo, hi) TT_OPT_INTEGER, lo, hi, NULL
+#define CHOICE(list) TT_OPT_CHOICE, 0, 0, list
+#define OF(type) type, 0, 0, NULL
+#define NODEF 0, 0, 0, NULL
+#define BOOLDEF(b) 1, b, 0, NULL
+#define NUMDEF(x) 1, 0, x, NULL
+#define TEXTDEF(s) 1, 0, 0, s
+
+const tt_option_spec tt_option_specs[] = {
+    { "floor", OF(TT_OPT_BOOL), BOOLDEF(0), "", TT_M_ALL, F | G | S | SS, TT_SESSION_SELF, 0, 0,
+      "true or false", "the mirror image of the lifting surfaces in a ground plane (the wind-tunnel floor)" },
+    { "quadratic", OF(TT_OPT_BOOL), BOOLDEF(1), "", TT_M_ALL, F | G | SS, TT_SESSION_SELF, 0, 0,
+      "true or false", "the quadratic components of the mode shapes in the T-tail terms" },
+    { "chordwise", OF(TT_OPT_BOOL), BOOLDEF(1), "", TT_M_ALL, F | G | SS, TT_SESSION_SELF, 0, 0,
+      "true or false", "the chordwise components of the mode shapes in the T-tail terms" },
+    { "method", OF(TT_OPT_METHOD), TEXTDEF("dlm"), "", TT_M_ALL, F | G | SS, TT_SESSION_SELF, 0, 0,
+      NULL, "the aerodynamic method (the rows of ttail.methods)" },
+    { "solver", OF(TT_OPT_SOLVER), TEXTDEF("pk"), "", TT_M_ALL, F | SS, TT_SESSION_SELF, 0, 0,
+      NULL, "the flutter solver (the rows of ttail.solvers; a method that lacks it runs its first)" },
+    { "incidence", TT_OPT_ANGLES, -TT_ANGLE_MAX, TT_ANGLE_MAX, NULL, NUMDEF(0), "deg", TT_M_ALL,
+      F | G | S | SS, TT_SESSION_ANALYSIS, 0, 0, "a number of degrees or a table {SURFACE = deg}",
+      "the incidence of the surfaces with a pivot, one angle or one per surface" },
+    { "aoa", NUM(-TT_ANGLE_MAX, TT_ANGLE_MAX), NUMDEF(0), "deg", TT_M_ALL, F | G | S | SS,
+      TT_SESSION_ANALYSIS, 0, 0, "an angle in degrees within 30", "the angle of attack of the whole aircraft" },
+    { "mach", NUM(0, 0.99), NUMDEF(0), "", TT_M_ALL, F | G | S | SS, TT_SESSION_ANALYSIS, 0, 0,
+      "a Mach number in [0, 0.99]", "the Mach number (subsonic; the UVLM is incompressible)" },
+    { "rho", NUM(1e-6, 1e4), NUMDEF(1.225), "kg/m3", TT_M_ALL, F | S | SS, TT_SESSION_FLUTTER, 0, 0,
+      "a density in kg/m3", "the air density (ISA sea level by default; setting it clears altitude)" },
+    { "altitude", TT_OPT_ALTITUDE, -1e5, 1e6, NULL, NODEF, "m", TT_M_ALL, F | SS, TT_SESSION_FLUTTER, 0, 0,
+      "an altitude in m", "the ISA altitude whose density the analysis takes (clears rho)" },
+    { "V", TT_OPT_SPEEDS, 1e-3, 1e5, NULL, NODEF, "m/s", TT_M_ALL, F | S | SS, TT_SESSION_FLUTTER, 0, 0,
+      "{from = V0, to = V1, step = dV} or a list of speeds in m/s",
+      "the speeds of the sweep (the range \"flutter\" of ttail.speed_ranges by default)" },
+    { "nmodes", INT(1, 1000), NUMDEF(6), "", TT_M_ALL, F | G | SS, TT_SESSION_ANALYSIS, 0, 1,
+      "a whole number of modes >= 1", "the number of structural modes kept" },
+    { "junction", CHOICE(tt_junction_names), NODEF, "", TT_M_ALL, F | S | SS, TT_SESSION_METHODS,
+      TT_M_UVLM, 0, NULL,
+      "the junction model of the lifting surfaces (ttail-methods(7) 7.2); the session's goes to uvlm only" },
+    { "case", OF(TT_OPT_NAME), NODEF, "", 0, SS, TT_SESSION_STORE, 0, 0,
+      "a case name", "the case the REPL loads" },
+    { "case_options", OF(TT_OPT_TABLE), NODEF, "", 0, SS, TT_SESSION_STORE, 0, 0,
+      "a table {KEY = value} of the case's options", "the options of that case" },
+    { "memory_limit", OF(TT_OPT_POSITIVE), NODEF, "bytes", 0, SS, TT_SESSION_STORE, 0, 0,
+      "a positive number", "the largest memory an analysis may ask for (half the physical memory by default)" },
+    { "error", OF(TT_OPT_BOOL), BOOLDEF(0), "", TT_M_ALL, F | SS, TT_SESSION_SELF, 0, 0,
+      "true or false", "the error estimate of the flutter speed from a coarser mesh, true or a table (ttail-methods(7) 6.12)" },
+    { "damping", OF(TT_OPT_TABLE), NODEF, "", TT_M_ALL, F, TT_SESSION_NO, 0, 0,
+      NULL, "modal damping: zeta, {zeta = {...}}, {g = {...}} or {alpha =, beta =}" },
+    { "damping_as", CHOICE(damping_as), TEXTDEF("viscous"), "", TT_M_ALL, F, TT_SESSION_NO, 0, 0,
+      NULL, "whether damping is viscous or structural (g = 2 zeta)" },
+    { "kref", OF(TT_OPT_LIST), NODEF, "", TT_M_DOUBLET, F, TT_SESSION_NO, 0, 0,
+      NULL, "the reduced frequencies of the Q table" },
+    { "interp", CHOICE(interps), TEXTDEF("linear"), "", TT_M_DOUBLET, F | G, TT_SESSION_NO, 0, 0,
+      NULL, "the interpolation of the Q table in k" },
+    { "nk", INT(2, 1e6), NUMDEF(200), "", TT_M_DOUBLET, F, TT_SESSION_NO, 0, 0,
+      NULL, "the number of reduced frequencies of a k sweep (solvers k, ke)" },
+    { "vtol", NUM(0, 0.1), NODEF, "", TT_M_ALL, F, TT_SESSION_NO, 0, 0,
+      NULL, "the relative tolerance of the flutter speed" },
+    { "progress", OF(TT_OPT_BOOL), BOOLDEF(1), "", TT_M_ALL, F, TT_SESSION_NO, 0, 0,
+      NULL, "a progress bar on a terminal" },
+    { "scheme", CHOICE(schemes), TEXTDEF("parabolic"), "", TT_M_DOUBLET, F | G, TT_SESSION_NO, 0, 0,
+      NULL, "the DLM kernel's approximation along a box's span" },
+    { "sym", CHOICE(syms), TEXTDEF("none"), "", TT_M_DOUBLET, F | G | S, TT_SESSION_NO, 0, 0,
+      NULL, "a half model about y = 0" },
+    { "cv", NUM(-1e300, 1e300), NODEF, "", TT_M_AIM, F | G, TT_SESSION_NO, 0, 0,
+      NULL, "AiM's correction factor of the sideslip term (ttail-methods(7) 4.2)" },
+    { "terms", CHOICE(aim_terms), TEXTDEF("strip"), "", TT_M_AIM, F | G, TT_SESSION_NO, 0, 0,
+      NULL, "AiM's terms: the strip terms, or the paper's (tilt, qvel, sideslip)" },
+    { "cache", OF(TT_OPT_BOOL), BOOLDEF(1), "", TT_M_AIM | TT_M_CSIR | TT_M_UVLM, G | F, TT_SESSION_NO, 0, 0,
+      NULL, "keep the model's cache of the method" },
+    { "boxes_per_wavelength", NUM(2, 1000), NUMDEF(TT_FLUTTER_BOXES_PER_WAVELENGTH), "", TT_M_ALL, F,
+      TT_SESSION_NO, 0, 0, NULL, "boxes per wavelength V/f a resolved root needs (ttail-methods(7) 6.11)" },
+    { "wake", NUM(2, 100), NUMDEF(10), "chords", TT_M_UVLM, F | G, TT_SESSION_NO, 0, 0,
+      NULL, "the UVLM wake length" },
+    { "convection", CHOICE(convections), NODEF, "", TT_M_UVLM, F | G, TT_SESSION_NO, 0, 0,
+      NULL, "the UVLM wake convection" },
+    { "order", INT(1, 2), NUMDEF(2), "", TT_M_UVLM, F | G, TT_SESSION_NO, 0, 0,
+      NULL, "the order of the UVLM time scheme" },
+    { "newmark", NUM(0, 0.5), NUMDEF(0), "", TT_M_UVLM, F | G, TT_SESSION_NO, 0, 0,
+      NULL, "the Newmark damping of the UVLM structure" },
+    { "core", NUM(0, 0.1), NUMDEF(1e-6), "", TT_M_UVLM, F | G, TT_SESSION_NO, 0, 0,
+      NULL, "the vortex core of the UVLM" },
+    { "junction_core", NUM(0, 1), NUMDEF(0.25), "junction gaps", TT_M_UVLM, F | G, TT_SESSION_NO, 0, 0,
+      NULL, "the vortex core at a junction" },
+    { "wake_motion", CHOICE(wake_motions), TEXTDEF("convected"), "", TT_M_UVLM, F | G, TT_SESSION_NO, 0, 0,
+      NULL, "whether the wake moves with the structure" },
+    { "te_loads", CHOICE(te_loads), TEXTDEF("surface"), "", TT_M_UVLM, F | G, TT_SESSION_NO, 0, 0,
+      NULL, "where the trailing edge's loads go" },
+    { "k", OF(TT_OPT_LIST), NODEF, "", TT_M_ALL, G, TT_SESSION_NO, 0, 0,
+      NULL, "the reduced frequency or frequencies of m:gaf" },
+    { NULL, 0, 0, 0, NULL, 0, 0, 0, NULL, NULL, 0, 0, 0, 0, 0, NULL, NULL } };
+
+const tt_option_spec *tt_option_find(const char *name)
+{
+    for (const tt_option_spec *o = tt_option_specs; o->name; o++)
+        if (strcmp(o->name, name) == 0) return o;
+    return NULL;
+}
+
+/* "flutter": what m:flutter sweeps when neither the call nor the session
+ * gives V. "explore": the explorer's own, narrower so that a redraw on
+ * each key stays quick; its plots and every explorer result were made on
+ * it. */
+const tt_speed_range tt_speed_ranges[] = {
+    { "flutter", 10, 400, 10, "m:flutter's default sweep" },
+    { "explore", 50, 350, 10, "the explorer's sweep: narrower, so a redraw on each key stays quick" },
+    { NULL, 0, 0, 0, NULL } };
+
+const tt_speed_range *tt_speed_range_find(const char *name)
+{
+    for (const tt_speed_range *r = tt_speed_ranges; r->name; r++)
+        if (strcmp(r->name, name) == 0) return r;
+    return NULL;
+}
