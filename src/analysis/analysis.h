@@ -10,6 +10,13 @@
 
 #include "flutter/flutter.h"
 
+/* The junction models of the lifting surfaces (ttail-methods(7) 7.2), in
+ * the order of the choices of the option junction. */
+typedef enum { TT_JUNCTION_FLAT, TT_JUNCTION_EXTEND, TT_JUNCTION_EXACT } tt_junction;
+extern const char *const tt_junction_names[];
+
+/* The methods are linearised about the undeformed geometry: an angle
+ * beyond this [deg] means nothing. */
 /* The methods, one bit each (the index of their row in tt_methods). */
 #define TT_M_DLM (1u << 0)
 #define TT_M_AIM (1u << 1)
@@ -17,12 +24,6 @@
 #define TT_M_UVLM (1u << 3)
 #define TT_M_DOUBLET (TT_M_DLM | TT_M_AIM | TT_M_CSIR)
 #define TT_M_ALL (TT_M_DOUBLET | TT_M_UVLM)
-
-/* Who reads an option: m:flutter, m:gaf, m:steady, the session. */
-#define TT_FOR_FLUTTER (1u << 0)
-#define TT_FOR_GAF (1u << 1)
-#define TT_FOR_STEADY (1u << 2)
-#define TT_FOR_SESSION (1u << 3)
 
 typedef enum {
     TT_OPT_BOOL, TT_OPT_NUMBER, TT_OPT_INTEGER,
@@ -58,8 +59,11 @@ typedef struct tt_option_spec {
     double def_num;
     const char *def_text;
     const char *unit;           /* SI, degrees for angles; "" for none */
-    unsigned methods;           /* TT_M_*: the methods that take it */
-    unsigned callers;           /* TT_FOR_*: who reads it */
+    /* TT_M_*: the methods whose m:flutter, m:gaf, m:steady take it (steady:
+     * any bit); wrapper: m:flutter reads it before the method runs */
+    unsigned flutter, gaf, steady;
+    int wrapper;
+    int in_session;             /* a key of ttail.options */
     tt_session_rule session;
     unsigned session_methods;   /* TT_SESSION_METHODS: the methods the session value goes to */
     int session_own;            /* the session starts at nil: the method's own default */
@@ -71,13 +75,6 @@ typedef struct tt_option_spec {
 extern const tt_option_spec tt_option_specs[];
 const tt_option_spec *tt_option_find(const char *name);
 
-/* The junction models of the lifting surfaces (ttail-methods(7) 7.2), in
- * the order of the choices of the option junction. */
-typedef enum { TT_JUNCTION_FLAT, TT_JUNCTION_EXTEND, TT_JUNCTION_EXACT } tt_junction;
-extern const char *const tt_junction_names[];
-
-/* The methods are linearised about the undeformed geometry: an angle
- * beyond this [deg] means nothing. */
 #define TT_ANGLE_MAX 30.0
 
 /* A named speed range {from, to, step} [m/s] and why it is what it is. */
@@ -99,11 +96,20 @@ typedef struct tt_method_spec {
     const char *doc;
     int qtable;                 /* takes the solvers whose qtable is this */
     double order;
+    /* the junction models it takes (1 << tt_junction), its default, and
+     * why it lacks the others (ttail-methods(7) 7.2) */
+    unsigned junctions;
+    tt_junction junction;
+    const char *junction_why;
 } tt_method_spec;
 extern const tt_method_spec tt_methods[];
 /* The row of name, its bit (1 << index) in *bit when bit is not NULL; NULL
  * for an unknown name. */
 const tt_method_spec *tt_method_find(const char *name, unsigned *bit);
+/* m:steady's junction models: the VLM on the boxes turned by the angles
+ * by default, or in the small-angle frame of aim, csir and the flat
+ * junction; the box geometry has no exact one. */
+extern const tt_method_spec tt_steady_method;
 /* Does method take solver s (a tt_flutter_solver)? Its default solver is
  * the first it takes. */
 int tt_method_takes_solver(const tt_method_spec *mt, int s);

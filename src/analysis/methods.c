@@ -9,12 +9,20 @@
 #include <string.h>
 #include "analysis.h"
 
+#define J(j) (1u << TT_JUNCTION_##j)
+#define BOXES "the box geometry has no junction treatment"
+
 const tt_method_spec tt_methods[] = {
-    { "dlm", "doublet lattice", 1, 1.2 },
-    { "aim", "DLM with appended T-tail terms", 1, 1.2 },
-    { "csir", "enhanced DLM", 1, 1.2 },
-    { "uvlm", "linearised unsteady vortex lattice in discrete-time state space", 0, 1.0 },
-    { NULL, NULL, 0, 0 } };
+    { "dlm", "doublet lattice", 1, 1.2, J(FLAT) | J(EXTEND), TT_JUNCTION_FLAT, BOXES },
+    { "aim", "DLM with appended T-tail terms", 1, 1.2, J(FLAT), TT_JUNCTION_FLAT,
+      "works in the small-angle frame" },
+    { "csir", "enhanced DLM", 1, 1.2, J(FLAT), TT_JUNCTION_FLAT, "works in the small-angle frame" },
+    { "uvlm", "linearised unsteady vortex lattice in discrete-time state space", 0, 1.0,
+      J(FLAT) | J(EXTEND) | J(EXACT), TT_JUNCTION_FLAT, NULL },
+    { NULL, NULL, 0, 0, 0, 0, NULL } };
+
+const tt_method_spec tt_steady_method = { "steady", "the steady vortex lattice", 0, 0,
+    J(FLAT) | J(EXTEND), TT_JUNCTION_EXTEND, BOXES };
 
 const tt_method_spec *tt_method_find(const char *name, unsigned *bit)
 {

@@ -7,6 +7,7 @@
 #include <lauxlib.h>
 #include "lbind.h"
 #include "lutil.h"
+#include "analysis/analysis.h"
 #include "l_flutter.h"
 #include "core/qtab.h"
 #include "aero/aero.h"
@@ -310,20 +311,20 @@ static void push_strips(lua_State *L, const tt_steady *st, const tt_surface *s, 
 
 static int l_steady(lua_State *L)
 {
-    static const char *const known[] = { "V", "rho", "mach", "incidence", "aoa", "floor", "sym",
-        "junction", NULL };
-    /* "flat": the small-angle frame of aim, csir and the flat junction;
-     * "extend": the VLM on the boxes turned by the angles */
-    static const char *const junctions[] = { "extend", "flat", NULL };
     tt_l_checkmodel(L, 1);
     if (lua_isnoneornil(L, 2)) { lua_settop(L, 1); lua_newtable(L); }
     luaL_checktype(L, 2, LUA_TTABLE);
-    tt_l_checkopts(L, 2, "m:steady", known, 0);
+    tt_l_checkopts_for(L, 2, "m:steady", TT_L_STEADY, TT_M_ALL);
     tt_aero_opts o;
     tt_l_aero_opts(L, 2, "m:steady", 1, &o);
-    o.linear = tt_l_optchoice(L, 2, "m:steady", "junction", junctions, 0);
+    /* "flat": the small-angle frame of aim, csir and the flat junction;
+     * "extend": the VLM on the boxes turned by the angles */
+    o.linear = tt_l_junction(L, 2, "m:steady", &tt_steady_method, tt_steady_method.junction)
+               == TT_JUNCTION_FLAT;
+    /* V = 1: the loads per unit speed squared unless a speed is given */
     double V = tt_l_optrange(L, 2, "m:steady", "V", 1, TT_L_V_MIN, TT_L_V_MAX, " m/s");
-    double rho = tt_l_optrange(L, 2, "m:steady", "rho", 1.225, TT_L_RHO_MIN, TT_L_RHO_MAX, " kg/m3");
+    double rho = tt_l_optrange(L, 2, "m:steady", "rho", tt_option_find("rho")->def_num, TT_L_RHO_MIN,
+                               TT_L_RHO_MAX, " kg/m3");
     tt_model *m = tt_l_checkmodel(L, 1);
     /* the real influence matrix and its factors */
     double nb = tt_aero_nboxes(m->aero);
@@ -564,11 +565,9 @@ int tt_l_gaf_push(lua_State *L, tt_cmat **Q, int nk, int single)
 int tt_l_gaf_dlm(lua_State *L)
 {
     const char *func = "m:gaf";
-    static const char *const known[] = { "method", "k", "nmodes", "mach", "floor", "scheme", "sym",
-        "incidence", "aoa", "interp", NULL };
-    static const char *const interps[] = { "linear", "spline", NULL };
+    const char *const *interps = tt_option_find("interp")->choices;
     static const int itypes[] = { TT_QTAB_LINEAR, TT_QTAB_SPLINE };
-    tt_l_checkopts(L, 2, func, known, 0);
+    tt_l_checkopts_for(L, 2, func, TT_L_GAF, TT_M_DLM);
     tt_aero_opts o;
     tt_l_aero_opts(L, 2, func, 1, &o);
     int nmodes = tt_l_optint(L, 2, func, "nmodes", -1);

@@ -14,6 +14,7 @@
 #include "structure/structure.h"
 #include "aero/aero.h"
 #include "tterms/tterms.h"
+#include "analysis/analysis.h"
 
 /* The analysis options as m:gaf reads them; half models do not apply. */
 static void read_aero_opts(lua_State *L, int idx, const char *func, tt_aero_opts *o)
@@ -42,12 +43,9 @@ static tt_modes *push_modes(lua_State *L, int nmodes, const char *func)
 static int gaf_tterms(lua_State *L, int method)
 {
     const char *func = "m:gaf";
-    static const char *const known[] = { "method", "k", "nmodes", "mach", "floor", "scheme", "sym",
-        "incidence", "aoa", "quadratic", "chordwise", "cv", "terms", "cache",
-        NULL };
     luaL_checktype(L, 2, LUA_TTABLE);
     lua_settop(L, 2);
-    tt_l_checkopts(L, 2, func, known, 0);
+    tt_l_checkopts_for(L, 2, func, TT_L_GAF, method == TT_TTERMS_AIM ? TT_M_AIM : TT_M_CSIR);
     tt_tterms_opts t;
     tt_tterms_opts_init(&t);
     t.method = method;

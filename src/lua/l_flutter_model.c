@@ -133,7 +133,7 @@ tt_modes *tt_l_model_modes(lua_State *L, tt_model *m, int nmodes, const char *fu
 typedef struct dlm_args {
     tt_l_flutter_args fa;
     int tmethod;                /* 0 for the standard DLM, else TT_TTERMS_AIM / TT_TTERMS_CSIR */
-    int junction;               /* JUNCTION_*: the geometry of the DLM part */
+    int junction;               /* tt_junction: the geometry of the DLM part */
     tt_tterms_opts tto;
     tt_aero_opts ao;            /* as run; incidence array on the stack */
     tt_aero_opts geo;           /* the standard DLM's geometry (ao, or zero angles for "flat") */
@@ -147,26 +147,18 @@ static const char *tmethod_name(int tmethod)
     return tmethod == TT_TTERMS_AIM ? "aim" : tmethod == TT_TTERMS_CSIR ? "csir" : "dlm";
 }
 
-/* Junction models (ttail-methods(7) 7.2). For the doublet-lattice methods:
- * "flat", the boxes without incidence and aoa (the small-angle frame: the
- * standard DLM has no steady-load terms, so its GAFs do not change with the
- * angles; aim and csir add the terms of the load in that frame); "extend",
- * the standard DLM on the boxes rotated by incidence and aoa. The box
- * geometry has no exact junction model. Read from the call only, not from
- * the session: the rotated-geometry DLM is there only when asked for. */
-enum { JUNCTION_FLAT, JUNCTION_EXTEND, JUNCTION_EXACT };
-
+/* The junction model (ttail-methods(7) 7.2, the methods' rows in
+ * analysis.h). For the doublet-lattice methods: "flat", the boxes without
+ * incidence and aoa (the small-angle frame: the standard DLM has no
+ * steady-load terms, so its GAFs do not change with the angles; aim and
+ * csir add the terms of the load in that frame); "extend", the standard
+ * DLM on the boxes rotated by incidence and aoa. Read from the call only,
+ * not from the session (the row's session rule): the rotated-geometry DLM
+ * is there only when asked for. */
 static int read_junction(lua_State *L, int idx, const char *func, int tmethod)
 {
-    static const char *const names[] = { "flat", "extend", "exact", NULL };
-    int j = tt_l_optchoice(L, idx, func, "junction", names, JUNCTION_FLAT);
-    if (j == JUNCTION_EXACT)
-        luaL_error(L, "%s: junction \"exact\" is not available for method \"%s\": the box geometry "
-                   "has no junction treatment (choices: \"flat\", \"extend\")", func, tmethod_name(tmethod));
-    if (j != JUNCTION_FLAT && tmethod)
-        luaL_error(L, "%s: method \"%s\" works in the small-angle frame: junction must be \"flat\" "
-                   "(got \"%s\")", func, tmethod_name(tmethod), names[j]);
-    return j;
+    const tt_method_spec *mt = tt_method_find(tmethod_name(tmethod), NULL);
+    return tt_l_junction(L, idx, func, mt, mt->junction);
 }
 
 /* The note of a standard-DLM result: why incidence and aoa do not move it. */
@@ -190,10 +182,9 @@ static void zero_angles(lua_State *L, const tt_aero_opts *o, tt_aero_opts *flat)
 /* Every option but the aerodynamic ones, which need the model. */
 static void read_dlm_args(lua_State *L, const char *func, dlm_args *a)
 {
-    static const char *const known[] = { "method", "solver", "V", "rho", "altitude", "mach",
-        "nmodes", "damping", "damping_as", "floor", "quadratic", "chordwise", "incidence", "aoa",
-        "kref", "interp", "nk", "vtol", "progress", "scheme", "sym", "cv", "terms", "junction", NULL };
-    tt_l_checkopts(L, 2, func, known, 0);
+    unsigned bit;
+    tt_method_find(tmethod_name(a->tmethod), &bit);
+    tt_l_checkopts_for(L, 2, func, TT_L_FLUTTER, bit);
     a->junction = read_junction(L, 2, func, a->tmethod);
     lua_getfield(L, 2, "cv");
     if (!lua_isnil(L, -1) && a->tmethod != TT_TTERMS_AIM)
@@ -232,7 +223,7 @@ static tt_model *model_and_aero(lua_State *L, const char *func, dlm_args *a)
 {
     int view = aero_options(L);
     tt_l_aero_opts(L, view, func, 1, &a->ao);
-    if (a->junction == JUNCTION_FLAT) zero_angles(L, &a->ao, &a->geo);
+    if (a->junction == TT_JUNCTION_FLAT) zero_angles(L, &a->ao, &a->geo);
     else a->geo = a->ao;
     tt_model *m = tt_l_checkmodel(L, 1);
     if (tt_aero_nsurfaces(m->aero) < 1) luaL_error(L, "%s: the model has no lifting surfaces", func);
@@ -322,7 +313,7 @@ static void describe(tt_flutter_result *r, const tt_model *m, const dlm_args *a)
     else if (len < (int)cap)
         len += snprintf(r->toggles + len, cap - len,
                         " junction=%s (quadratic=%s chordwise=%s: no effect on dlm)",
-                        a->junction == JUNCTION_FLAT ? "flat" : "extend", quad ? "on" : "off",
+                        tt_junction_names[a->junction], quad ? "on" : "off",
                         chord ? "on" : "off");
     if (a->damp.kind && len < (int)cap)
         snprintf(r->toggles + len, cap - len, " damping=%s", a->damp.structural ? "structural" : "viscous");
@@ -423,7 +414,7 @@ int tt_l_flutter_annotate(lua_State *L, int nret, const char *func, const char *
 static int flutter_dlm(lua_State *L)
 {
     int nret = flutter_doublet(L, 0);
-    int flat = read_junction(L, 2, "m:flutter", 0) == JUNCTION_FLAT;
+    int flat = read_junction(L, 2, "m:flutter", 0) == TT_JUNCTION_FLAT;
     return tt_l_flutter_annotate(L, nret, "m:flutter", flat ? DLM_FLAT_NOTE : DLM_EXTEND_NOTE, flat);
 }
 static int flutter_aim(lua_State *L)
@@ -442,7 +433,7 @@ static int flutter_csir(lua_State *L)
 static int gaf_dlm(lua_State *L)
 {
     const char *func = "m:gaf";
-    int flat = read_junction(L, 2, func, 0) == JUNCTION_FLAT;
+    int flat = read_junction(L, 2, func, 0) == TT_JUNCTION_FLAT;
     if (flat) {
         tt_aero_opts o;
         tt_l_aero_opts(L, 2, func, 1, &o);

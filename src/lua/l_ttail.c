@@ -75,7 +75,7 @@ static void add_searcher(lua_State *L)
 static const tt_option_spec *session_key(const char *key)
 {
     const tt_option_spec *d = tt_option_find(key);
-    return d && (d->callers & TT_FOR_SESSION) ? d : NULL;
+    return d && d->in_session ? d : NULL;
 }
 
 int tt_l_option_bool(lua_State *L, const char *key)
@@ -285,7 +285,7 @@ static int known_keys(lua_State *L)
     luaL_buffinit(L, &b);
     int first = 1;
     for (const tt_option_spec *d = tt_option_specs; d->name; d++) {
-        if (!(d->callers & TT_FOR_SESSION)) continue;
+        if (!d->in_session) continue;
         if (!first) luaL_addstring(&b, ", ");
         luaL_addstring(&b, d->name);
         first = 0;
@@ -355,7 +355,7 @@ static void new_options(lua_State *L, int mod)
     lua_createtable(L, 0, 6);           /* its metatable */
     lua_newtable(L);                    /* the store */
     for (const tt_option_spec *d = tt_option_specs; d->name; d++) {
-        if (!(d->callers & TT_FOR_SESSION)) continue;
+        if (!d->in_session) continue;
         push_default(L, d);
         lua_setfield(L, -2, d->name);
     }
@@ -551,14 +551,14 @@ static void push_bits(lua_State *L, unsigned mask, const char *const *names)
 }
 
 /* ttail.option_specs = { {name=, type=, lo=, hi=, choices=, default=, unit=,
- * methods={...}, callers={...}, session=, session_methods={...}, doc=}, ... }
- * in the order of the rows, and by name. */
+ * methods={...}, flutter={...}, gaf={...}, steady=, wrapper=, in_session=,
+ * session=, session_methods={...}, session_own=, doc=}, ... } in the order
+ * of the rows, and by name. */
 static void push_option_specs(lua_State *L)
 {
     static const char *const types[] = { "bool", "number", "integer", "choice", "method", "solver",
         "speeds", "angles", "altitude", "list", "table", "name", "positive" };
     static const char *const rules[] = { "none", "self", "store", "analysis", "flutter", "methods" };
-    static const char *const callers[] = { "flutter", "gaf", "steady", "session", NULL };
     const char *methods[8] = { NULL };
     for (int i = 0; tt_methods[i].name && i < 7; i++) methods[i] = tt_methods[i].name;
     lua_newtable(L);
@@ -586,8 +586,12 @@ static void push_option_specs(lua_State *L)
         else lua_pushnil(L);
         lua_setfield(L, -2, "default");
         lua_pushstring(L, d->unit); lua_setfield(L, -2, "unit");
-        push_bits(L, d->methods, methods); lua_setfield(L, -2, "methods");
-        push_bits(L, d->callers, callers); lua_setfield(L, -2, "callers");
+        push_bits(L, d->flutter | d->gaf | d->steady, methods); lua_setfield(L, -2, "methods");
+        push_bits(L, d->flutter, methods); lua_setfield(L, -2, "flutter");
+        push_bits(L, d->gaf, methods); lua_setfield(L, -2, "gaf");
+        lua_pushboolean(L, d->steady != 0); lua_setfield(L, -2, "steady");
+        lua_pushboolean(L, d->wrapper); lua_setfield(L, -2, "wrapper");
+        lua_pushboolean(L, d->in_session); lua_setfield(L, -2, "in_session");
         lua_pushstring(L, rules[d->session]); lua_setfield(L, -2, "session");
         push_bits(L, d->session_methods, methods); lua_setfield(L, -2, "session_methods");
         lua_pushboolean(L, d->session_own); lua_setfield(L, -2, "session_own");

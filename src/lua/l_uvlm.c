@@ -15,16 +15,9 @@
 #include "uvlm/uvlm.h"
 #include "uvlm/uvlm_model.h"
 #include "l_sim.h"
+#include "analysis/analysis.h"
 
 #define TT_SS_MT "ttail.statespace"
-
-/* Options shared by every UVLM entry point (m:flutter passes its whole table). */
-static const char *const common_opts[] = {
-    "method", "solver", "V", "rho", "altitude", "mach", "nmodes", "damping", "damping_as", "floor",
-    "quadratic", "chordwise", "incidence", "aoa", "wake", "convection", "order", "newmark", "core",
-    "junction", "junction_core", "wake_motion", "te_loads", "cache", "vtol", "progress", "k", "kref", "interp", "nk", "scheme", "sym", NULL };
-/* m:flutter's DLM-only options, rejected by name */
-static const char *const dlm_only[] = { "kref", "interp", "nk", "scheme", "sym", NULL };
 
 typedef struct {
     tt_uvlm_opts o;
@@ -34,23 +27,54 @@ typedef struct {
     tt_flutter_damping damp;
 } uvlm_args;
 
-static const char *const junctions[] = { "flat", "extend", "exact", NULL };
-static const tt_uvlm_junction junction_models[] = { TT_UVLM_JFLAT, TT_UVLM_JEXTEND, TT_UVLM_JEXACT };
+/* tt_junction -> the lattice's junction model */
+static const tt_uvlm_junction junction_models[] = {
+    [TT_JUNCTION_FLAT] = TT_UVLM_JFLAT, [TT_JUNCTION_EXTEND] = TT_UVLM_JEXTEND,
+    [TT_JUNCTION_EXACT] = TT_UVLM_JEXACT };
 
-/* junction (the session's, else the default of tt_uvlm_opts_init) and
- * junction_core. */
+static const char *junction_name(tt_uvlm_junction j)
+{
+    int i = 0;
+    while (junction_models[i] != j) i++;
+    return tt_junction_names[i];
+}
+
+/* junction (the session's, by the row's session rule, else the default of
+ * tt_uvlm_opts_init) and junction_core. */
 static void read_junction(lua_State *L, int idx, const char *func, tt_uvlm_opts *o)
 {
     int def = 0;
     while (junction_models[def] != o->junction) def++;
     const char *session = tt_l_option_str(L, "junction");
-    for (int i = 0; session && junctions[i]; i++)
-        if (!strcmp(session, junctions[i])) def = i;
-    o->junction = junction_models[tt_l_optchoice(L, idx, func, "junction", junctions, def)];
+    for (int i = 0; session && tt_junction_names[i]; i++)
+        if (!strcmp(session, tt_junction_names[i])) def = i;
+    o->junction = junction_models[tt_l_junction(L, idx, func, tt_method_find("uvlm", NULL), def)];
     o->junction_core = tt_l_optnum(L, idx, func, "junction_core", o->junction_core);
     if (!(o->junction_core > 0 && o->junction_core <= 1))
         tt_l_error(L, "%s: option 'junction_core' must be in (0, 1] junction gaps (got %g)", func,
                    o->junction_core);
+}
+
+/* The choices of the option key (analysis.h), in the order of
+ * convection[] and of the lattice's flags. */
+static const char *const *choices(const char *key) { return tt_option_find(key)->choices; }
+static const tt_uvlm_convection convection[] = { TT_UVLM_EXACT, TT_UVLM_DISCRETE };
+
+/* The keys of the UVLM (the rows of analysis.h it takes); those of the
+ * doublet-lattice methods rejected by name; k for m:gaf only. */
+static void check_keys(lua_State *L, int idx, const char *func, int with_k)
+{
+    tt_l_checkopts_for(L, idx, func, TT_L_FLUTTER | TT_L_GAF, TT_M_ALL);
+    for (const tt_option_spec *d = tt_option_specs; d->name; d++) {
+        if (d->wrapper) continue;
+        int given = lua_getfield(L, idx, d->name) != LUA_TNIL;
+        lua_pop(L, 1);
+        if (!given) continue;
+        if (!tt_l_spec_takes(d->name, TT_L_FLUTTER | TT_L_GAF, TT_M_UVLM))
+            luaL_error(L, "%s: option '%s' does not apply to the UVLM", func, d->name);
+        if (!with_k && !tt_l_spec_takes(d->name, TT_L_FLUTTER, TT_M_UVLM))
+            luaL_error(L, "%s: unknown option '%s'", func, d->name);
+    }
 }
 
 /* The UVLM's options; with_k for m:gaf, which takes the option k. The
@@ -60,17 +84,7 @@ static void read_args(lua_State *L, int idx, const char *func, uvlm_args *a,
                       tt_uvlm_convection def_convection, int with_k)
 {
     static const char *const methods[] = { "uvlm", NULL };
-    static const char *const schemes[] = { "exact", "discrete", NULL };
-    static const tt_uvlm_convection convection[] = { TT_UVLM_EXACT, TT_UVLM_DISCRETE };
-    tt_l_checkopts(L, idx, func, common_opts, 0);
-    if (!with_k) {
-        if (lua_getfield(L, idx, "k") != LUA_TNIL) luaL_error(L, "%s: unknown option 'k'", func);
-        lua_pop(L, 1);
-    }
-    for (int i = 0; dlm_only[i]; i++)
-        if (lua_getfield(L, idx, dlm_only[i]) != LUA_TNIL)
-            luaL_error(L, "%s: option '%s' does not apply to the UVLM", func, dlm_only[i]);
-        else lua_pop(L, 1);
+    check_keys(L, idx, func, with_k);
     tt_uvlm_opts_init(&a->o);
     tt_l_optchoice(L, idx, func, "method", methods, 0);
     double mach = tt_l_optnum(L, idx, func, "mach", 0);
@@ -95,15 +109,13 @@ static void read_args(lua_State *L, int idx, const char *func, uvlm_args *a,
     if (!(a->o.newmark_damp >= 0 && a->o.newmark_damp < 0.5)) luaL_error(L, "%s: option 'newmark' must be in [0, 0.5)", func);
     a->o.core = tt_l_optnum(L, idx, func, "core", a->o.core);
     if (!(a->o.core > 0 && a->o.core < 0.1)) luaL_error(L, "%s: option 'core' must be in (0, 0.1)", func);
-    a->o.convection = convection[tt_l_optchoice(L, idx, func, "convection", schemes,
+    a->o.convection = convection[tt_l_optchoice(L, idx, func, "convection", choices("convection"),
                                                 def_convection == TT_UVLM_EXACT ? 0 : 1)];
-    static const char *const wake_motions[] = { "frozen", "convected", NULL };
-    a->o.wake_motion = tt_l_optchoice(L, idx, func, "wake_motion", wake_motions, 1);
-    static const char *const te_loads[] = { "lattice", "surface", NULL };
-    a->o.te_share = tt_l_optchoice(L, idx, func, "te_loads", te_loads, 1);
-    a->nmodes = tt_l_optint(L, idx, func, "nmodes", 6);
+    a->o.wake_motion = tt_l_optchoice(L, idx, func, "wake_motion", choices("wake_motion"), 1);
+    a->o.te_share = tt_l_optchoice(L, idx, func, "te_loads", choices("te_loads"), 1);
+    a->nmodes = tt_l_optint(L, idx, func, "nmodes", (int)tt_option_find("nmodes")->def_num);
     if (a->nmodes < 1) luaL_error(L, "%s: option 'nmodes' must be at least 1", func);
-    a->rho = tt_l_flutter_density(L, idx, func, 1.225);
+    a->rho = tt_l_flutter_density(L, idx, func, tt_option_find("rho")->def_num);
     a->vtol = tt_l_optnum(L, idx, func, "vtol", 1e-6);
     if (!(a->vtol > 0 && a->vtol < 0.1)) luaL_error(L, "%s: option 'vtol' must be in (0, 0.1)", func);
     a->progress = tt_l_optbool(L, idx, func, "progress", 1);
@@ -203,7 +215,7 @@ static void set_steady_fields(lua_State *L, const tt_uvlm_model *um, const uvlm_
     lua_setfield(L, -2, "incidence");
     lua_pushnumber(L, a->o.aoa);
     lua_setfield(L, -2, "aoa");
-    lua_pushstring(L, junctions[a->o.junction]);
+    lua_pushstring(L, junction_name(a->o.junction));
     lua_setfield(L, -2, "junction");
     lua_pop(L, 1);
 }
@@ -236,8 +248,8 @@ int tt_l_flutter_uvlm(lua_State *L)
         snprintf(r->toggles, sizeof r->toggles,
                  "floor=%s quadratic=%s chordwise=%s convection=%s incidence=%s aoa=%g junction=%s wake=%s",
                  a.o.floor ? "on" : "off", a.o.quadratic ? "on" : "off", a.o.chordwise ? "on" : "off",
-                 a.o.convection == TT_UVLM_EXACT ? "exact" : "discrete", inc, a.o.aoa,
-                 junctions[a.o.junction], a.o.wake_motion ? "convected" : "frozen");
+                 choices("convection")[a.o.convection == TT_UVLM_EXACT ? 0 : 1], inc, a.o.aoa,
+                 junction_name(a.o.junction), choices("wake_motion")[a.o.wake_motion ? 1 : 0]);
         if (!a.o.te_share) {
             size_t used = strlen(r->toggles);
             snprintf(r->toggles + used, sizeof r->toggles - used, " te_loads=lattice");

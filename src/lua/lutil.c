@@ -5,6 +5,7 @@
 #include <time.h>
 #include <unistd.h>
 #include "lutil.h"
+#include "analysis/analysis.h"
 
 /* Edit distance of a and b, capped: only "within two edits" matters. */
 static size_t edits(const char *a, const char *b)
@@ -60,6 +61,51 @@ void tt_l_checkopts(lua_State *L, int idx, const char *func, const char *const k
             luaL_error(L, "%s: option keys must be names", func);
         }
     }
+}
+
+static unsigned reader_mask(const tt_option_spec *d, unsigned readers)
+{
+    if (d->wrapper) return 0;
+    return ((readers & TT_L_FLUTTER) ? d->flutter : 0) | ((readers & TT_L_GAF) ? d->gaf : 0)
+         | ((readers & TT_L_STEADY) ? d->steady : 0);
+}
+
+int tt_l_spec_takes(const char *key, unsigned readers, unsigned methods)
+{
+    const tt_option_spec *d = tt_option_find(key);
+    return d && (reader_mask(d, readers) & methods);
+}
+
+void tt_l_checkopts_for(lua_State *L, int idx, const char *func, unsigned readers, unsigned methods)
+{
+    const char *known[128];
+    int n = 0;
+    for (const tt_option_spec *d = tt_option_specs; d->name && n < 127; d++)
+        if (reader_mask(d, readers) & methods) known[n++] = d->name;
+    known[n] = NULL;
+    tt_l_checkopts(L, idx, func, known, 0);
+}
+
+int tt_l_junction(lua_State *L, int idx, const char *func, const tt_method_spec *mt, int def)
+{
+    int j = tt_l_optchoice(L, idx, func, "junction", tt_junction_names, def);
+    if ((mt->junctions >> j) & 1) return j;
+    luaL_Buffer b;
+    luaL_buffinit(L, &b);
+    int n = 0, only = 0;
+    for (int i = 0; tt_junction_names[i]; i++)
+        if ((mt->junctions >> i) & 1) {
+            if (n++) luaL_addstring(&b, ", ");
+            lua_pushfstring(L, "\"%s\"", tt_junction_names[i]);
+            luaL_addvalue(&b);
+            only = i;
+        }
+    luaL_pushresult(&b);
+    if (n == 1)
+        return luaL_error(L, "%s: method \"%s\" %s: junction must be \"%s\" (got \"%s\")", func, mt->name,
+                          mt->junction_why, tt_junction_names[only], tt_junction_names[j]);
+    return luaL_error(L, "%s: junction \"%s\" is not available for method \"%s\": %s (choices: %s)", func,
+                      tt_junction_names[j], mt->name, mt->junction_why, lua_tostring(L, -1));
 }
 
 static void field(lua_State *L, int idx, const char *key) { lua_getfield(L, idx, key); }

@@ -46,6 +46,17 @@ void tt_l_closed(lua_State *L, const char *receiver, const char *tname);
 
 /* The index of string option KEY among the NULL-terminated choices (def
  * when absent), else "FUNC: option 'KEY' must be "a", "b" or "c" (got ...)". */
+/* The readers of the option table (analysis.h), for tt_l_checkopts_for. */
+enum { TT_L_FLUTTER = 1, TT_L_GAF = 2, TT_L_STEADY = 4 };
+struct tt_method_spec;
+/* tt_l_checkopts with the keys of the rows that one of readers takes for
+ * one of methods (TT_M_*), the wrapper's keys left out. */
+void tt_l_checkopts_for(lua_State *L, int idx, const char *func, unsigned readers, unsigned methods);
+/* Does a row that readers take for methods have key? */
+int tt_l_spec_takes(const char *key, unsigned readers, unsigned methods);
+/* The option junction for method mt: its default, and an error saying why
+ * when it lacks the one asked for. Returns a tt_junction. */
+int tt_l_junction(lua_State *L, int idx, const char *func, const struct tt_method_spec *mt, int def);
 int tt_l_optchoice(lua_State *L, int idx, const char *func, const char *key,
                    const char *const choices[], int def);
 
