@@ -17,9 +17,9 @@ local function onoff(v) return v and "on" or "off" end
 
 -- A session value as the commands show it.
 local function value_text(key, v)
+  local spec = ttail.option_specs[key]
   if v == nil then
-    if key == "junction" then return "default (the method's own)" end
-    if key == "nmodes" then return "default (the method's own)" end
+    if spec and spec.session_own then return "default (the method's own)" end
     return "unset"
   end
   if type(v) == "boolean" then return onoff(v) end
@@ -52,17 +52,16 @@ local function value_text(key, v)
     for _, k in ipairs(keys) do out[#out + 1] = ("%s=%s"):format(k, tostring(v[k])) end
     return table.concat(out, " ")
   end
-  local unit = ({ incidence = " deg", aoa = " deg", rho = " kg/m3", altitude = " m",
-                  memory_limit = " bytes" })[key] or ""
+  local unit = spec and spec.unit ~= "" and " " .. spec.unit or ""
   return ("%s%s"):format(type(v) == "number" and ("%.6g"):format(v) or tostring(v), unit)
 end
 
 local function show(key)
   local v, note = ttail.options[key], ""
-  if v and (key == "quadratic" or key == "chordwise" or key == "junction")
-    and not C.applies(ttail.options.method, key) then
+  local spec = ttail.option_specs[key]
+  if v and not C.applies(ttail.options.method, key) then
     note = (" (no effect on method %s%s)"):format(ttail.options.method,
-      key == "junction" and ": uvlm only" or "")
+      spec.session == "methods" and ": " .. table.concat(spec.session_methods, ", ") .. " only" or "")
   end
   print(("%s %s%s"):format(key, value_text(key, v), note))
 end
@@ -151,17 +150,25 @@ function C.solver_of(method, solver)
   return solver
 end
 
--- The session toggles a method does not use (its result's toggles say
--- "no effect on dlm"; the doublet-lattice methods take a junction from the
--- call only, ttail-methods(7) 7.2).
-local NOT_APPLYING = { dlm = { quadratic = true, chordwise = true, junction = true },
-  aim = { junction = true }, csir = { junction = true } }
-
---- C.applies(method, key): does the session value key change method's result?
-function C.applies(method, key)
-  return not (NOT_APPLYING[method] or {})[key]
+local function has(list, x)
+  for _, y in ipairs(list) do if y == x then return true end end
+  return false
 end
-local junctions = { "flat", "extend", "exact" }
+
+--- C.applies(method, key): does the session value key change method's
+--- result? By the option's row (ttail.option_specs): a value the session
+--- gives to some methods only goes to those (junction: uvlm, the others
+--- take it from the call, ttail-methods(7) 7.2); a toggle changes the
+--- result of the methods whose m:gaf takes it, those whose Q(k) it changes
+--- (quadratic and chordwise: not dlm's, its result's toggles say so).
+function C.applies(method, key)
+  local spec = ttail.option_specs[key]
+  if not spec then return true end
+  if spec.session == "methods" then return has(spec.session_methods, method) end
+  if spec.type == "bool" and not spec.wrapper then return has(spec.gaf, method) end
+  return true
+end
+local junctions = ttail.option_specs.junction.choices
 
 -- A case file checks its options with ttail.case_opts and returns a
 -- model; a file among the cases that does not is a study (cases/demo.lua),
@@ -664,9 +671,17 @@ local function lua_value(v)
   return "{ " .. table.concat(out, ", ") .. " }"
 end
 
--- The session keys that save writes, in order (case last: it loads).
-local saved_keys = { "method", "solver", "floor", "quadratic", "chordwise", "incidence", "aoa",
-  "mach", "rho", "altitude", "V", "nmodes", "junction", "error" }
+-- The session keys that save writes: the analysis values of the option
+-- table, the method and solver first (the case, loaded, comes last).
+local saved_keys = {}
+for _, first in ipairs({ true, false }) do
+  for _, spec in ipairs(ttail.option_specs) do
+    if spec.in_session and spec.session ~= "store"
+      and ((spec.type == "method" or spec.type == "solver") == first) then
+      saved_keys[#saved_keys + 1] = spec.name
+    end
+  end
+end
 
 --- C.script() -> text: a Lua script that rebuilds the session.
 function C.script()
@@ -757,8 +772,8 @@ C.list = {
       for k in pairs(ttail.options) do keys[#keys + 1] = k end
       table.sort(keys)
       for _, k in ipairs(keys) do show(k) end
-      for _, k in ipairs({ "rho", "altitude", "nmodes", "junction", "case", "case_options" }) do
-        if ttail.options[k] == nil then show(k) end
+      for _, spec in ipairs(ttail.option_specs) do
+        if spec.in_session and ttail.options[spec.name] == nil then show(spec.name) end
       end
     end },
   { name = "load", abbrev = "l", aliases = { "case" }, arg = "CASE [key=value ...]", min = 1,

@@ -15,7 +15,10 @@ local ttail = require("ttail")
 
 local E = {}
 
-local DEFAULT_V = { from = 50, to = 350, step = 10 }
+-- The explorer's speeds and the ranges of its settings are the option
+-- table's (ttail.speed_ranges, ttail.option_specs).
+local DEFAULT_V = ttail.speed_ranges.explore
+local SPEC = ttail.option_specs
 local CACHE_MAX = 64
 
 -- ---- the model and its scaled versions ----
@@ -32,12 +35,7 @@ local MASSES = "masses_scale"
 
 -- ---- settings ----
 
-local function copy(t)
-  if type(t) ~= "table" then return t end
-  local c = {}
-  for k, v in pairs(t) do c[k] = copy(v) end
-  return c
-end
+local copy = require("ttail.util").plain
 
 -- A stable text of a value: the cache key of a setting.
 local function key_of(v)
@@ -69,8 +67,8 @@ local function initial(opts, o)
   local s = {
     incidence = copy(opts.incidence or o.incidence or 0), aoa = opts.aoa or o.aoa or 0,
     floor = opts.floor, quadratic = opts.quadratic, chordwise = opts.chordwise,
-    method = opts.method or o.method or "dlm", solver = opts.solver or o.solver or "pk",
-    rho = rho or 1.225, V = { from = V.from, to = V.to, step = V.step },
+    method = opts.method or o.method or SPEC.method.default, solver = opts.solver or o.solver or SPEC.solver.default,
+    rho = rho or SPEC.rho.default, V = { from = V.from, to = V.to, step = V.step },
     junction = opts.junction or o.junction, scales = {},
   }
   -- the factors the session's model was loaded with, then those asked for
@@ -120,12 +118,13 @@ local function rows_for(st)
     table.sort(names)
     for _, n in ipairs(names) do
       num("incidence " .. n, "deg", 0.5, function(s) return s.incidence[n] end,
-        function(s, v) s.incidence[n] = v end, -30, 30)
+        function(s, v) s.incidence[n] = v end, SPEC.incidence.lo, SPEC.incidence.hi)
     end
   else
-    num("incidence", "deg", 0.5, function(s) return s.incidence end, function(s, v) s.incidence = v end, -30, 30)
+    num("incidence", "deg", 0.5, function(s) return s.incidence end, function(s, v) s.incidence = v end,
+      SPEC.incidence.lo, SPEC.incidence.hi)
   end
-  num("aoa", "deg", 0.5, function(s) return s.aoa end, function(s, v) s.aoa = v end, -30, 30)
+  num("aoa", "deg", 0.5, function(s) return s.aoa end, function(s, v) s.aoa = v end, SPEC.aoa.lo, SPEC.aoa.hi)
   for _, k in ipairs { "floor", "quadratic", "chordwise" } do
     rows[#rows + 1] = { label = k, kind = "bool", get = function(s) return s[k] end,
       set = function(s, v) s[k] = v end }
@@ -654,12 +653,18 @@ local function set_typed(st, text)
   change(st, t)
 end
 
-local SESSION = { "floor", "quadratic", "chordwise", "method", "solver", "incidence", "aoa", "rho", "V" }
-
--- The ttail.options keys the explorer sets on q (and the saved script).
+-- The ttail.options keys the explorer sets on q (and the saved script):
+-- the session rows of the option table that are settings of the explorer
+-- (its toggles and the values it holds), in the table's order; junction
+-- when a method takes one and it is set.
 local function session_keys(st)
   local keys = {}
-  for _, k in ipairs(SESSION) do keys[#keys + 1] = k end
+  for _, spec in ipairs(SPEC) do
+    local k = spec.name
+    if spec.in_session and k ~= "junction" and (st.s[k] ~= nil or (spec.type == "bool" and not spec.wrapper)) then
+      keys[#keys + 1] = k
+    end
+  end
   if st.junctions and st.s.junction then keys[#keys + 1] = "junction" end
   return keys
 end
@@ -891,7 +896,7 @@ local function state(opts)
     st.takes[mth] = { quadratic = accepts(st.model, mth, "quadratic", true),
       chordwise = accepts(st.model, mth, "chordwise", true),
       junction = accepts(st.model, mth, "junction", "flat") }
-    if st.takes[mth].junction then st.junctions = { "flat", "extend", "exact" } end
+    if st.takes[mth].junction then st.junctions = SPEC.junction.choices end
   end
   rebuildable(st, opts)
   st.s = initial(opts, ttail.options)

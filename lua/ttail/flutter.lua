@@ -21,8 +21,12 @@ local function check_self(r, func)
   if not is_open(r) then error(func .. ": the flutter result is closed", 3) end
 end
 
+-- Does r come from a solver that sweeps k (its row in ttail.solvers)?
 local function is_k_solver(r)
-  return r.solver == "k" or r.solver == "ke"
+  for _, s in ipairs(ttail.solvers) do
+    if s.name == r.solver then return s.ksweep end
+  end
+  return false
 end
 
 local function fmt_speed_range(r)

@@ -480,7 +480,9 @@ function M.result(r, opts)
   if not ok2 then error(modes, 2) end
   local ax = AXES[kind]
   local series = {}
-  local with = (r.solver == "k" or r.solver == "ke") and "lines" or "linespoints"
+  local ksweep = false
+  for _, s in ipairs(require("ttail").solvers) do ksweep = ksweep or (s.name == r.solver and s.ksweep) end
+  local with = ksweep and "lines" or "linespoints"
   local flo, fhi = math.huge, 0
   for _, m in ipairs(modes) do
     local c = r.curves[m]

@@ -223,11 +223,11 @@ end
 R.option_choices = {
   method = function() return commands.names.methods end,
   solver = function() return commands.names.solvers end,
-  junction = { "flat", "extend", "exact" },
+  junction = ttail.option_specs.junction.choices,
   kind = { "vg", "vf", "root" },
   term = { "dumb", "png", "svg", "window" },
-  scheme = { "parabolic", "quartic" },
-  interp = { "linear", "spline" },
+  scheme = ttail.option_specs.scheme.choices,
+  interp = ttail.option_specs.interp.choices,
   htp = { "lumped", "beam" },
 }
 

@@ -8,8 +8,6 @@
 #ifndef TT_ANALYSIS_H
 #define TT_ANALYSIS_H
 
-#include "flutter/flutter.h"
-
 /* The junction models of the lifting surfaces (ttail-methods(7) 7.2), in
  * the order of the choices of the option junction. */
 typedef enum { TT_JUNCTION_FLAT, TT_JUNCTION_EXTEND, TT_JUNCTION_EXACT } tt_junction;
@@ -76,6 +74,11 @@ extern const tt_option_spec tt_option_specs[];
 const tt_option_spec *tt_option_find(const char *name);
 
 #define TT_ANGLE_MAX 30.0
+/* The speed and density bounds keep q = rho V^2 / 2 a normal number. */
+#define TT_SPEED_MIN 1e-3       /* [m/s] */
+#define TT_SPEED_MAX 1e5
+#define TT_RHO_MIN 1e-6         /* [kg/m3] */
+#define TT_RHO_MAX 1e4
 
 /* A named speed range {from, to, step} [m/s] and why it is what it is. */
 typedef struct tt_speed_range {
@@ -110,7 +113,7 @@ const tt_method_spec *tt_method_find(const char *name, unsigned *bit);
  * by default, or in the small-angle frame of aim, csir and the flat
  * junction; the box geometry has no exact one. */
 extern const tt_method_spec tt_steady_method;
-/* Does method take solver s (a tt_flutter_solver)? Its default solver is
+/* Does method take solver s (a tt_flutter_solver of flutter.h)? Its default solver is
  * the first it takes. */
 int tt_method_takes_solver(const tt_method_spec *mt, int s);
 int tt_method_default_solver(const tt_method_spec *mt);

@@ -7,6 +7,7 @@
  * its spanwise first order (5.14; 1.4 and 1.1 measured refined together).
  * The bit of a row (TT_M_*) is 1 << its index. */
 #include <string.h>
+#include "flutter/flutter.h"
 #include "analysis.h"
 
 #define J(j) (1u << TT_JUNCTION_##j)

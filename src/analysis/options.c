@@ -2,6 +2,7 @@
  * of help and of the man page; a reader's set of keys is the rows it is a
  * caller of and whose methods include its method. */
 #include <string.h>
+#include "flutter/flutter.h"
 #include "analysis.h"
 
 const char *const tt_junction_names[] = { "flat", "extend", "exact", NULL };
@@ -53,17 +54,17 @@ const tt_option_spec tt_option_specs[] = {
       "an angle in degrees within 30", "the angle of attack of the whole aircraft" },
     { "mach", NUM(0, 0.99), NUMDEF(0), "", READ(ALL, ALL, ALL), SESSION(ANALYSIS),
       "a Mach number in [0, 0.99]", "the Mach number (subsonic; the UVLM is incompressible)" },
-    { "rho", NUM(1e-6, 1e4), NUMDEF(1.225), "kg/m3", READ(ALL, UVLM, ALL), SESSION(FLUTTER),
+    { "rho", NUM(TT_RHO_MIN, TT_RHO_MAX), NUMDEF(1.225), "kg/m3", READ(ALL, UVLM, ALL), SESSION(FLUTTER),
       "a density in kg/m3", "the air density, ISA sea level by default (setting it clears altitude)" },
     { "altitude", TT_OPT_ALTITUDE, -1e5, 1e6, NULL, NODEF, "m", READ(ALL, UVLM, 0), SESSION(FLUTTER),
       "an altitude in m", "the ISA altitude whose density the analysis takes (clears rho)" },
-    { "V", TT_OPT_SPEEDS, 1e-3, 1e5, NULL, NODEF, "m/s", READ(ALL, UVLM, ALL), SESSION(FLUTTER),
+    { "V", TT_OPT_SPEEDS, TT_SPEED_MIN, TT_SPEED_MAX, NULL, NODEF, "m/s", READ(ALL, UVLM, ALL), SESSION(FLUTTER),
       "{from = V0, to = V1, step = dV} or a list of speeds in m/s",
       "the speeds of the sweep (the range \"flutter\" of ttail.speed_ranges by default)" },
     { "nmodes", INT(1, 1000), NUMDEF(6), "", READ(ALL, ALL, 0), 1, TT_SESSION_ANALYSIS, 0, 1,
       "a whole number of modes >= 1", "the number of structural modes kept" },
     { "junction", CHOICE(tt_junction_names), NODEF, "", READ(ALL, TT_M_DLM | UVLM, ALL),
-      1, TT_SESSION_METHODS, TT_M_UVLM, 0, NULL,
+      1, TT_SESSION_METHODS, TT_M_UVLM, 1, NULL,
       "the junction model of the lifting surfaces (ttail-methods(7) 7.2); the session's goes to uvlm only" },
     { "case", OF(TT_OPT_NAME), NODEF, "", READ(0, 0, 0), SESSION(STORE), "a case name",
       "the case the REPL loads" },

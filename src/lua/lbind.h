@@ -7,6 +7,7 @@
 
 #include <lua.h>
 #include "core/model.h"
+#include "analysis/analysis.h"
 
 int luaopen_ttail(lua_State *L);
 /* require("ttail.curses"): the explorer's screen (l_curses.c), preloaded by
@@ -72,17 +73,16 @@ int tt_l_session_flutter(lua_State *L, lua_CFunction run);
 struct tt_modes;
 struct tt_modes *tt_l_model_modes(lua_State *L, tt_model *m, int nmodes, const char *func);
 
-/* Ranges of the analysis options, shared by every aerodynamic binding. The
- * methods are linearised about the undeformed geometry, so an angle beyond
- * TT_L_ANGLE_MAX means nothing; no box lattice resolves a wave beyond
- * TT_L_K_MAX; the speed and density bounds keep q = rho V^2 / 2 a normal
- * number; the counts bound the lattice before its memory is estimated. */
-#define TT_L_ANGLE_MAX 30.0     /* |aoa|, |incidence| [deg] */
+/* Ranges of the analysis options, shared by every aerodynamic binding:
+ * the angle, speed and density bounds are the option table's
+ * (analysis.h); no box lattice resolves a wave beyond TT_L_K_MAX; the
+ * counts bound the lattice before its memory is estimated. */
+#define TT_L_ANGLE_MAX TT_ANGLE_MAX     /* |aoa|, |incidence| [deg] */
 #define TT_L_K_MAX 100.0        /* reduced frequency */
-#define TT_L_V_MIN 1e-3         /* [m/s] */
-#define TT_L_V_MAX 1e5
-#define TT_L_RHO_MIN 1e-6       /* [kg/m3] */
-#define TT_L_RHO_MAX 1e4
+#define TT_L_V_MIN TT_SPEED_MIN         /* [m/s] */
+#define TT_L_V_MAX TT_SPEED_MAX
+#define TT_L_RHO_MIN TT_RHO_MIN         /* [kg/m3] */
+#define TT_L_RHO_MAX TT_RHO_MAX
 #define TT_L_COUNT_MAX 1000     /* nspan, nchord of one surface */
 #define TT_L_WAKE_MAX 100.0     /* UVLM wake length [chords] */
 
