@@ -150,24 +150,9 @@ function C.solver_of(method, solver)
   return solver
 end
 
-local function has(list, x)
-  for _, y in ipairs(list) do if y == x then return true end end
-  return false
-end
-
 --- C.applies(method, key): does the session value key change method's
---- result? By the option's row (ttail.option_specs): a value the session
---- gives to some methods only goes to those (junction: uvlm, the others
---- take it from the call, ttail-methods(7) 7.2); a toggle changes the
---- result of the methods whose m:gaf takes it, those whose Q(k) it changes
---- (quadratic and chordwise: not dlm's, its result's toggles say so).
-function C.applies(method, key)
-  local spec = ttail.option_specs[key]
-  if not spec then return true end
-  if spec.session == "methods" then return has(spec.session_methods, method) end
-  if spec.type == "bool" and not spec.wrapper then return has(spec.gaf, method) end
-  return true
-end
+--- result? (ttail.option_applies: by the option's row)
+C.applies = ttail.option_applies
 local junctions = ttail.option_specs.junction.choices
 
 -- A case file checks its options with ttail.case_opts and returns a

@@ -21,12 +21,8 @@ local function check_self(r, func)
   if not is_open(r) then error(func .. ": the flutter result is closed", 3) end
 end
 
--- Does r come from a solver that sweeps k (its row in ttail.solvers)?
 local function is_k_solver(r)
-  for _, s in ipairs(ttail.solvers) do
-    if s.name == r.solver then return s.ksweep end
-  end
-  return false
+  return ttail.solver_sweeps_k(r.solver)
 end
 
 local function fmt_speed_range(r)

@@ -15,6 +15,40 @@ local function exists(path)
   return false
 end
 
+local function has(list, x)
+  for _, y in ipairs(list) do if y == x then return true end end
+  return false
+end
+
+--- ttail.toggle_changes(method, key): does toggle key (a boolean option
+--- of ttail.option_specs) change a result of method? Those whose m:gaf
+--- takes it, whose Q(k) it changes (quadratic and chordwise: not dlm's,
+--- its toggles say so); true for any other key.
+function M.toggle_changes(method, key)
+  local spec = M.option_specs[key]
+  if not (spec and spec.type == "bool" and not spec.wrapper) then return true end
+  return has(spec.gaf, method)
+end
+
+--- ttail.option_applies(method, key): does the session value key change a
+--- result of method? A value the session gives to some methods only goes
+--- to those (its row's session rule; junction: uvlm, the others take it
+--- from the call, ttail-methods(7) 7.2); a toggle as toggle_changes.
+function M.option_applies(method, key)
+  local spec = M.option_specs[key]
+  if spec and spec.session == "methods" then return has(spec.session_methods, method) end
+  return M.toggle_changes(method, key)
+end
+
+--- ttail.solver_sweeps_k(name): does solver name sweep k rather than V
+--- (its row of ttail.solvers, the C table's)?
+function M.solver_sweeps_k(name)
+  for _, s in ipairs(M.solvers) do
+    if s.name == name then return s.ksweep end
+  end
+  return false
+end
+
 --- Directories searched by ttail.case, in order.
 function M.case_path()
   local dirs = split_path(os.getenv("TTAIL_PATH"))

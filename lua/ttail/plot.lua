@@ -369,7 +369,7 @@ local function conditions(r)
     local k, v = tok:match("^([%w_]+)=([^%s:()]+)$")
     if k and (TITLE_KEYS[k] or v:match("deg$")) then
       if k == "aoa" then v = v .. "deg" end
-      if not (r.method == "dlm" and (k == "quadratic" or k == "chordwise")) then
+      if require("ttail").toggle_changes(r.method, k) then
         out[#out + 1] = k .. " " .. v:gsub("deg$", " deg")
       end
     end
@@ -480,9 +480,7 @@ function M.result(r, opts)
   if not ok2 then error(modes, 2) end
   local ax = AXES[kind]
   local series = {}
-  local ksweep = false
-  for _, s in ipairs(require("ttail").solvers) do ksweep = ksweep or (s.name == r.solver and s.ksweep) end
-  local with = ksweep and "lines" or "linespoints"
+  local with = require("ttail").solver_sweeps_k(r.solver) and "lines" or "linespoints"
   local flo, fhi = math.huge, 0
   for _, m in ipairs(modes) do
     local c = r.curves[m]
