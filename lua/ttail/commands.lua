@@ -1209,4 +1209,68 @@ function C.mdoc()
   return table.concat(out, "\n") .. "\n"
 end
 
+-- The range or the choices of an option row, as the man page says it.
+local function spec_values(spec)
+  if spec.choices then return table.concat(spec.choices, ", ") end
+  if spec.type == "method" then return table.concat(methods, ", ") end
+  if spec.type == "solver" then return table.concat(solvers, ", ") end
+  if spec.lo then
+    return ("%s in [%g, %g]%s"):format(spec.type == "speeds" and "each speed" or spec.type == "angles"
+      and "each angle" or spec.type == "integer" and "an integer" or "a number", spec.lo, spec.hi,
+      spec.unit ~= "" and " " .. spec.unit or "")
+  end
+  return ({ bool = "true or false", name = "a string", table = "a table",
+    positive = "a positive number" })[spec.type] or spec.type
+end
+
+-- The default of an option row, as the man page says it; nil when the
+-- row's doc says it (a computed default).
+local function spec_default(spec)
+  local d, unit = spec.default, spec.unit ~= "" and " " .. spec.unit or ""
+  if type(d) == "boolean" then return onoff(d) end
+  if type(d) == "string" then return d end
+  if type(d) == "number" and not spec.session_own then return ("%g%s"):format(d, unit) end
+  if spec.session_own then return "the method's own" end
+  if spec.type == "speeds" then
+    local r = ttail.speed_ranges.flutter
+    return ("%g to %g step %g%s"):format(r.from, r.to, r.step, unit)
+  end
+  if ttail.options[spec.name] == nil then return "unset" end
+  return nil
+end
+
+--- C.session_mdoc() -> the SESSION OPTIONS list of man/ttail.1, from the
+--- option table (ttail.option_specs): every key of ttail.options with its
+--- values, default and line of doc.
+function C.session_mdoc()
+  local out = { ".Bl -tag -width Ds" }
+  for _, spec in ipairs(ttail.option_specs) do
+    if spec.in_session then
+      out[#out + 1] = ".It Va " .. spec.name
+      out[#out + 1] = roff(spec.doc:sub(1, 1):upper() .. spec.doc:sub(2)) .. "."
+      local d = spec_default(spec)
+      out[#out + 1] = roff(("Values: %s%s."):format(spec_values(spec), d and "; default: " .. d or ""))
+    end
+  end
+  out[#out + 1] = ".El"
+  return table.concat(out, "\n") .. "\n"
+end
+
+--- C.methods_mdoc() -> the METHODS AND SOLVERS list of man/ttail.1, from
+--- the engine's tables (ttail.methods, ttail.solvers).
+function C.methods_mdoc()
+  local out = { ".Bl -tag -width Ds" }
+  for _, e in ipairs(ttail.methods) do
+    out[#out + 1] = ".It Cm " .. e.name
+    out[#out + 1] = roff(("Method: %s; solvers %s; mesh convergence of order %g."):format(e.doc,
+      table.concat(e.solvers, ", "), e.order))
+  end
+  for _, e in ipairs(ttail.solvers) do
+    out[#out + 1] = ".It Cm " .. e.name
+    out[#out + 1] = roff(("Solver: %s%s."):format(e.doc, e.ksweep and "; sweeps k rather than V" or ""))
+  end
+  out[#out + 1] = ".El"
+  return table.concat(out, "\n") .. "\n"
+end
+
 return C
