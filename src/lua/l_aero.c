@@ -309,6 +309,13 @@ static void push_strips(lua_State *L, const tt_steady *st, const tt_surface *s, 
     }
 }
 
+static void steady_release(void *slot)
+{
+    tt_steady **s = slot;
+    tt_steady_free(*s);
+    *s = NULL;
+}
+
 static int l_steady(lua_State *L)
 {
     tt_l_checkmodel(L, 1);
@@ -329,9 +336,11 @@ static int l_steady(lua_State *L)
     /* the real influence matrix and its factors */
     double nb = tt_aero_nboxes(m->aero);
     tt_l_memory_check(L, "m:steady", "the vortex lattice matrices", 16.0 * nb * nb);
-    tt_steady *st;
+    /* owned by a box: building the tables below can raise */
+    tt_steady **box = tt_l_newbox(L, steady_release);
     tt_err err = { 0 };
-    if (tt_vlm_steady(m->aero, &o, V, rho, &st, &err)) return tt_l_fail(L, "m:steady", &err);
+    if (tt_vlm_steady(m->aero, &o, V, rho, box, &err)) return tt_l_fail(L, "m:steady", &err);
+    const tt_steady *st = *box;
     const tt_boxes *b = st->boxes;
     lua_createtable(L, 0, 12);
     lua_pushnumber(L, st->q); lua_setfield(L, -2, "q");
@@ -369,7 +378,6 @@ static int l_steady(lua_State *L)
     }
     lua_setfield(L, -3, "boxloads");
     lua_setfield(L, -2, "dcp");
-    tt_steady_free(st);
     /* methods and printing: lua/ttail/aero.lua */
     tt_l_require(L, "ttail.aero");
     lua_getfield(L, -1, "steady");
