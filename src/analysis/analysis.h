@@ -118,4 +118,16 @@ extern const tt_method_spec tt_steady_method;
 int tt_method_takes_solver(const tt_method_spec *mt, int s);
 int tt_method_default_solver(const tt_method_spec *mt);
 
+/* The terms each T-tail reconstruction adds (ttail-methods(7) 4.2, 4.3)
+ * and what it lacks (7.3), as a result's toggles name them: one row per
+ * method and variant (aim's option terms; NULL: the method's only one). */
+typedef struct tt_term_set {
+    const char *method;
+    const char *variant;
+    const char *terms;          /* "kj,v0,dv,follow" */
+    const char *unvalidated;    /* what is left out, or NULL */
+} tt_term_set;
+extern const tt_term_set tt_term_sets[];
+const tt_term_set *tt_term_set_find(const char *method, const char *variant);
+
 #endif

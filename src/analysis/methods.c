@@ -46,3 +46,20 @@ int tt_method_default_solver(const tt_method_spec *mt)
         if (tt_method_takes_solver(mt, s)) return s;
     return -1;
 }
+
+/* AiM's strip terms (4.2): the Kutta-Joukowski load, the steady and the
+ * perturbation velocity, the follower force; the paper's (tilt, the
+ * q-velocity term, sideslip); CSIR's boundary condition and load (4.3). */
+const tt_term_set tt_term_sets[] = {
+    { "aim", "strip", "kj,v0,dv,follow", "no-bc,no-sweep,no-lag" },
+    { "aim", "paper", "tilt,qvel,sideslip", "cv-at-aoa,no-T2-T4,no-v0" },
+    { "csir", NULL, "bc(v0,grad,geom),kj(bound,chord,dv)", NULL },
+    { NULL, NULL, NULL, NULL } };
+
+const tt_term_set *tt_term_set_find(const char *method, const char *variant)
+{
+    for (const tt_term_set *t = tt_term_sets; t->method; t++)
+        if (strcmp(t->method, method) == 0 && (!t->variant || (variant && strcmp(t->variant, variant) == 0)))
+            return t;
+    return NULL;
+}

@@ -86,7 +86,7 @@ static int gaf_tterms(lua_State *L, int method)
  * Refused for the other methods. */
 void tt_l_aim_terms(lua_State *L, int idx, const char *func, int method, tt_tterms_opts *t)
 {
-    static const char *const names[] = { "strip", "paper", NULL };
+    const char *const *names = tt_option_find("terms")->choices;   /* strip, paper */
     lua_getfield(L, idx, "terms");
     int has = !lua_isnil(L, -1);
     lua_pop(L, 1);

@@ -299,17 +299,17 @@ static void describe(tt_flutter_result *r, const tt_model *m, const dlm_args *a)
         if (ao->incidence[i] != 0)
             len += snprintf(r->toggles + len, cap - len, " %s=%gdeg", tt_aero_surface(m->aero, i)->name,
                             ao->incidence[i]);
-    /* AiM's terms (ttail-methods(7) 4.2) and what they lack (7.3) */
+    /* the terms of the reconstruction and what they lack (the rows of
+     * tt_term_sets, ttail-methods(7) 4.2, 4.3, 7.3) */
+    const char *variant = tt_option_find("terms")->choices[a->tto.paper ? 1 : 0];
+    const tt_term_set *ts = a->tmethod ? tt_term_set_find(tmethod_name(a->tmethod), variant) : NULL;
     if (len < (int)cap && a->tmethod == TT_TTERMS_AIM)
-        len += snprintf(r->toggles + len, cap - len, " quadratic=%s chordwise=%s cv=%g terms=%s%s unvalidated=%s",
-                        quad ? "on" : "off", chord ? "on" : "off", a->tto.cv,
-                        a->tto.paper ? "paper(tilt,qvel,sideslip)" : "strip(kj,v0,dv,follow)",
-                        quad ? ",quad" : "",
-                        a->tto.paper ? "cv-at-aoa,no-T2-T4,no-v0" : "no-bc,no-sweep,no-lag");
+        len += snprintf(r->toggles + len, cap - len, " quadratic=%s chordwise=%s cv=%g terms=%s(%s)%s unvalidated=%s",
+                        quad ? "on" : "off", chord ? "on" : "off", a->tto.cv, variant, ts->terms,
+                        quad ? ",quad" : "", ts->unvalidated);
     else if (len < (int)cap && a->tmethod == TT_TTERMS_CSIR)
-        len += snprintf(r->toggles + len, cap - len,
-                        " quadratic=%s chordwise=%s terms=bc(v0,grad,geom),kj(bound,chord,dv)%s",
-                        quad ? "on" : "off", chord ? "on" : "off", quad ? ",quad" : "");
+        len += snprintf(r->toggles + len, cap - len, " quadratic=%s chordwise=%s terms=%s%s",
+                        quad ? "on" : "off", chord ? "on" : "off", ts->terms, quad ? ",quad" : "");
     else if (len < (int)cap)
         len += snprintf(r->toggles + len, cap - len,
                         " junction=%s (quadratic=%s chordwise=%s: no effect on dlm)",
