@@ -1309,8 +1309,8 @@ function Reader:flutter()
   local fl = self:selected("flutter", "FLUTTER", "FMETHOD")
   if not fl then return end
   local method = self:str(fl, 2, "")
-  -- PKS, the p-k sweep, takes PK's input
-  local solver = ({ PK = "pk", PKS = "pk", PKNL = "pk", K = "k", KE = "ke" })[method]
+  -- PKS, the p-k sweep, and PKNL take PK's input
+  local solver = B.ttail.solver_of_card(({ PKS = "PK", PKNL = "PK" })[method] or method)
   if not solver then self:fail(fl, 2, "method '%s' is not supported (PK, PKS, PKNL, K, KE)", method) end
   local dens = self:flfact(self:int(fl, 3), fl, 3)
   local machs = self:flfact(self:int(fl, 4), fl, 4)
@@ -1327,7 +1327,7 @@ function Reader:flutter()
       local key = d .. " " .. mach
       local t = sets[key]
       if not t then
-        t = { method = "dlm", solver = "pk", rho = d * self.rhoref, mach = mach, floor = self.floor, sym = self.sym,
+        t = { method = "dlm", solver = solver, rho = d * self.rhoref, mach = mach, floor = self.floor, sym = self.sym,
           nmodes = self.nmodes, kref = self.kref, V = {} }
         sets[key] = t
         list[#list + 1] = t
@@ -1341,7 +1341,7 @@ function Reader:flutter()
     for _, d in ipairs(dens) do
       local t = { method = "dlm", solver = solver, rho = d * self.rhoref, mach = mach, floor = self.floor,
         sym = self.sym, nmodes = self.nmodes, kref = self.kref }
-      if solver == "pk" then
+      if solver == B.ttail.solver_of_card("PK") then
         local v = {}
         for i, x in ipairs(rf) do v[i] = math.abs(x) end
         t.V = sorted_unique(v)
@@ -1475,7 +1475,7 @@ local function conditions(m, opts)
     if not FLUTTER_OPTS[k] then error(("m:write_bdf: unknown option '%s'"):format(tostring(k)), 3) end
   end
   if fo.method and fo.method ~= "dlm" then error("m:write_bdf: a deck describes method \"dlm\" only", 3) end
-  local solver = ({ pk = "PK", k = "K", ke = "KE" })[fo.solver or "pk"]
+  local solver = B.ttail.card_of_solver(fo.solver or B.ttail.option_specs.solver.default)
   if not solver then error(("m:write_bdf: solver '%s' has no Nastran method"):format(tostring(fo.solver)), 3) end
   local rho = fo.rho or (fo.altitude and B.ttail.isa(fo.altitude).rho)
   if not rho then error("m:write_bdf: option 'rho' (or 'altitude') is required", 3) end

@@ -154,6 +154,13 @@ end
 --- result? (ttail.option_applies: by the option's row)
 C.applies = ttail.option_applies
 local junctions = ttail.option_specs.junction.choices
+-- The choices of a session command: the row's, then "default" (nil).
+local function with_default(list)
+  local out = {}
+  for i, x in ipairs(list) do out[i] = x end
+  out[#out + 1] = "default"
+  return out
+end
 
 -- A case file checks its options with ttail.case_opts and returns a
 -- model; a file among the cases that does not is a study (cases/demo.lua),
@@ -337,7 +344,7 @@ local function flutter_cmd()
   if r.speed then
     -- equivalent airspeed, as Nastran prints it: the same dynamic pressure at sea level
     print(("flutter: V_F = %.5g m/s TAS (EAS %.5g m/s), f_F = %.5g Hz, mode %d, k = %.4f  [%s]"):format(
-      r.speed, r.speed * math.sqrt(r.rho / 1.225), r.frequency, r.mode, r.k, r:describe()))
+      r.speed, r.speed * math.sqrt(r.rho / ttail.option_specs.rho.default), r.frequency, r.mode, r.k, r:describe()))
   elseif require("ttail.flutter").why_unresolved(r) then
     print(("flutter: no resolved flutter point in the speed range  [%s]"):format(r:describe()))
   else
@@ -616,7 +623,7 @@ local function write_cmd(file)
     -- the deck's FLUTTER card: the session's conditions
     local cond = { V = o.V, rho = o.rho, altitude = o.altitude, mach = o.mach, nmodes = o.nmodes,
                    floor = o.floor }
-    if o.solver == "pk" or o.solver == "k" or o.solver == "ke" then cond.solver = o.solver end
+    if ttail.card_of_solver(o.solver) then cond.solver = o.solver end
     local ok, err = pcall(m.write_bdf, m, file, cond)
     if not ok then fail("write: %s", plain(err)) end
   elseif ext == "f06" or ext == "csv" then
@@ -851,10 +858,10 @@ C.list = {
       end
       show("nmodes")
     end },
-  { name = "junction", abbrev = "j", choices = { "flat", "extend", "exact", "default" }, optional = true,
+  { name = "junction", abbrev = "j", choices = with_default(junctions), optional = true,
     option = "junction",
     help = "fin-HTP junction model of the vortex lattice (uvlm); default: the method's own",
-    lua = "ttail.options.junction = \"flat|extend|exact\" (nil: the method's own)",
+    lua = ("ttail.options.junction = \"%s\" (nil: the method's own)"):format(table.concat(junctions, "|")),
     run = choose("junction", junctions, "default") },
   { name = "modes", abbrev = "mo", arg = "N", optional = true,
     help = "the first N normal modes of m (the session's nmodes, else 6) into md",

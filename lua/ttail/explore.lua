@@ -895,7 +895,7 @@ local function state(opts)
   for _, mth in ipairs(st.methods) do
     st.takes[mth] = { quadratic = accepts(st.model, mth, "quadratic", true),
       chordwise = accepts(st.model, mth, "chordwise", true),
-      junction = accepts(st.model, mth, "junction", "flat") }
+      junction = accepts(st.model, mth, "junction", SPEC.junction.choices[1]) }
     if st.takes[mth].junction then st.junctions = SPEC.junction.choices end
   end
   rebuildable(st, opts)

@@ -49,6 +49,20 @@ function M.solver_sweeps_k(name)
   return false
 end
 
+--- ttail.solver_of_card(METHOD) -> the solver of a Nastran FLUTTER card's
+--- method, and ttail.card_of_solver(name) -> that method, or nil (the
+--- rows' nastran of ttail.solvers).
+function M.solver_of_card(method)
+  for _, s in ipairs(M.solvers) do
+    if s.nastran and s.nastran == method then return s.name end
+  end
+end
+function M.card_of_solver(name)
+  for _, s in ipairs(M.solvers) do
+    if s.name == name then return s.nastran end
+  end
+end
+
 --- Directories searched by ttail.case, in order.
 function M.case_path()
   local dirs = split_path(os.getenv("TTAIL_PATH"))

@@ -68,12 +68,12 @@ int tt_flutter_result_keep_vectors(tt_flutter_result *r, int nvec, tt_err *err)
 }
 
 const tt_flutter_solver_spec tt_flutter_solvers[TT_SOLVER_COUNT] = {
-    [TT_SOLVER_PK] = { "pk", "p-k (Nastran, split Q)", 1, 0 },
-    [TT_SOLVER_PKB] = { "pkb", "British p-k", 1, 0 },
-    [TT_SOLVER_K] = { "k", "k method (V-g)", 1, 1 },
-    [TT_SOLVER_KE] = { "ke", "Nastran KE", 1, 1 },
-    [TT_SOLVER_G] = { "g", "g method", 1, 0 },
-    [TT_SOLVER_EIG] = { "eig", "eigenvalues of the state-space system (the solver for uvlm)", 0, 0 } };
+    [TT_SOLVER_PK] = { "pk", "p-k (Nastran, split Q)", 1, 0, "PK" },
+    [TT_SOLVER_PKB] = { "pkb", "British p-k", 1, 0, NULL },
+    [TT_SOLVER_K] = { "k", "k method (V-g)", 1, 1, "K" },
+    [TT_SOLVER_KE] = { "ke", "Nastran KE", 1, 1, "KE" },
+    [TT_SOLVER_G] = { "g", "g method", 1, 0, NULL },
+    [TT_SOLVER_EIG] = { "eig", "eigenvalues of the state-space system (the solver for uvlm)", 0, 0, NULL } };
 
 int tt_flutter_solver_from_name(const char *name)
 {

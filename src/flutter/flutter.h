@@ -99,12 +99,13 @@ typedef enum {
  * of their names (ttail.solvers, the REPL, the man page read it). qtable:
  * 1 for a solver of tt_flutter_solve (a modal system with a Q table), 0
  * for a state-space method's own; ksweep: it sweeps reduced frequency
- * rather than speed. Adding a solver is its enum value, its row and its
- * implementation. */
+ * rather than speed; nastran: the FLUTTER card's name of it. Adding a
+ * solver is its enum value, its row and its implementation. */
 typedef struct tt_flutter_solver_spec {
     const char *name;
     const char *doc;
     int qtable, ksweep;
+    const char *nastran;        /* its method of a Nastran FLUTTER card, or NULL */
 } tt_flutter_solver_spec;
 extern const tt_flutter_solver_spec tt_flutter_solvers[TT_SOLVER_COUNT];
 

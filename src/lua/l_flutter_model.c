@@ -76,7 +76,8 @@ static void push_names(lua_State *L, unsigned solvers)
 }
 
 /* ttail.methods = { {name=, doc=, solvers={...}, order=}, ... } and
- * ttail.solvers = { {name=, doc=, ksweep=}, ... }: the engine's tables. */
+ * ttail.solvers = { {name=, doc=, ksweep=, nastran=}, ... }: the engine's
+ * tables. */
 void tt_l_methods_open(lua_State *L, int mod)
 {
     lua_newtable(L);
@@ -102,6 +103,10 @@ void tt_l_methods_open(lua_State *L, int mod)
         lua_setfield(L, -2, "doc");
         lua_pushboolean(L, tt_flutter_solvers[s].ksweep);
         lua_setfield(L, -2, "ksweep");
+        if (tt_flutter_solvers[s].nastran) {
+            lua_pushstring(L, tt_flutter_solvers[s].nastran);
+            lua_setfield(L, -2, "nastran");
+        }
         lua_rawseti(L, -2, s + 1);
     }
     lua_setfield(L, mod, "solvers");

@@ -262,7 +262,7 @@ static int l_simulate(lua_State *L)
     }
     for (int s = 0; s < lat->nsurf; s++) snprintf(u->names[s], sizeof u->names[s], "%s", lat->s[s].name);
     snprintf(u->desc, sizeof u->desc, "wake %s, junction %s, K %d rings, wake %d rows x %d strips%s",
-             u->wake, o.junction == TT_UVLM_JFLAT ? "flat" : o.junction == TT_UVLM_JEXTEND ? "extend" : "exact",
+             u->wake, tt_l_uvlm_junction_name(o.junction),
              lat->K, lat->mw, lat->nstrip, so.near * lat->cref < lat->mw * lat->dxw ? " (far wake kept at its steady shape)" : "");
     if (tt_uvlm_sim_alloc(lat, u->um->md, u->um->sys->st, u->um->geo->A0w, &o, &so, &u->sim, &err))
         return tt_l_fail(L, func, &err);

@@ -12,4 +12,7 @@
 tt_uvlm_model *tt_l_uvlm_build(lua_State *L, int idx, const char *func, tt_uvlm_opts *o, double *rho,
                                tt_err *err);
 
+/* The option table's name of a lattice junction model (l_uvlm.c). */
+const char *tt_l_uvlm_junction_name(tt_uvlm_junction j);
+
 #endif

@@ -32,7 +32,7 @@ static const tt_uvlm_junction junction_models[] = {
     [TT_JUNCTION_FLAT] = TT_UVLM_JFLAT, [TT_JUNCTION_EXTEND] = TT_UVLM_JEXTEND,
     [TT_JUNCTION_EXACT] = TT_UVLM_JEXACT };
 
-static const char *junction_name(tt_uvlm_junction j)
+const char *tt_l_uvlm_junction_name(tt_uvlm_junction j)
 {
     int i = 0;
     while (junction_models[i] != j) i++;
@@ -215,7 +215,7 @@ static void set_steady_fields(lua_State *L, const tt_uvlm_model *um, const uvlm_
     lua_setfield(L, -2, "incidence");
     lua_pushnumber(L, a->o.aoa);
     lua_setfield(L, -2, "aoa");
-    lua_pushstring(L, junction_name(a->o.junction));
+    lua_pushstring(L, tt_l_uvlm_junction_name(a->o.junction));
     lua_setfield(L, -2, "junction");
     lua_pop(L, 1);
 }
@@ -249,7 +249,7 @@ int tt_l_flutter_uvlm(lua_State *L)
                  "floor=%s quadratic=%s chordwise=%s convection=%s incidence=%s aoa=%g junction=%s wake=%s",
                  a.o.floor ? "on" : "off", a.o.quadratic ? "on" : "off", a.o.chordwise ? "on" : "off",
                  choices("convection")[a.o.convection == TT_UVLM_EXACT ? 0 : 1], inc, a.o.aoa,
-                 junction_name(a.o.junction), choices("wake_motion")[a.o.wake_motion ? 1 : 0]);
+                 tt_l_uvlm_junction_name(a.o.junction), choices("wake_motion")[a.o.wake_motion ? 1 : 0]);
         if (!a.o.te_share) {
             size_t used = strlen(r->toggles);
             snprintf(r->toggles + used, sizeof r->toggles - used, " te_loads=lattice");
