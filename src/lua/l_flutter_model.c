@@ -19,8 +19,6 @@
 #include "tterms/tterms.h"
 #include "analysis/analysis.h"
 
-#define DLM_DEFAULT_NMODES 6
-
 static int flutter_dlm(lua_State *L);
 static int flutter_aim(lua_State *L);
 static int flutter_csir(lua_State *L);
@@ -201,7 +199,7 @@ static void read_dlm_args(lua_State *L, const char *func, dlm_args *a)
     tt_l_aim_terms(L, 2, func, a->tmethod, &a->tto);
     tt_l_flutter_read(L, 2, func, tt_l_solvers_of(1), &a->fa);
     a->rho = tt_l_flutter_density(L, 2, func, -1);
-    a->nmodes = tt_l_optint(L, 2, func, "nmodes", DLM_DEFAULT_NMODES);
+    a->nmodes = tt_l_optint(L, 2, func, "nmodes", (int)tt_option_find("nmodes")->def_num);
     if (a->nmodes < 1) luaL_error(L, "%s: option 'nmodes' must be at least 1 (got %d)", func, a->nmodes);
     a->tto.quadratic = tt_l_optbool(L, 2, func, "quadratic", tt_l_option_bool(L, "quadratic"));
     a->tto.chordwise = tt_l_optbool(L, 2, func, "chordwise", tt_l_option_bool(L, "chordwise"));
@@ -565,7 +563,7 @@ static void cut_default_range(lua_State *L, tt_model *m, const tt_l_method *mt, 
     double *V;
     int nV = tt_l_flutter_list(L, 2, "m:flutter", "V", &V);
     if (nV < 1 || !isfinite(kmax)) { if (nV >= 0) lua_pop(L, 1); return; }
-    int nmodes = tt_l_optint(L, 2, "m:flutter", "nmodes", DLM_DEFAULT_NMODES);
+    int nmodes = tt_l_optint(L, 2, "m:flutter", "nmodes", (int)tt_option_find("nmodes")->def_num);
     if (nmodes < 1) { lua_pop(L, 1); return; }     /* the method names the error */
     const tt_modes *md = tt_l_model_modes(L, m, nmodes, "m:flutter");
     double omega = 0;
