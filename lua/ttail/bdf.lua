@@ -1477,7 +1477,7 @@ function Reader:flutter()
   if not fl then self:damping({}) return end
   local method = self:str(fl, 2, "")
   -- PKS, the p-k sweep, takes PK's input
-  local solver = ({ PK = "pk", PKS = "pk", PKNL = "pknl", K = "k", KE = "ke" })[method]
+  local solver = B.ttail.solver_of_card(({ PKS = "PK" })[method] or method)
   if not solver then self:fail(fl, 2, "method '%s' is not supported (PK, PKS, PKNL, K, KE)", method) end
   -- IMETH: p-k's Q between the MKAERO k, linear (L) or termwise cubic
   -- (TCUB, ttail's spline); K and KE compute Q at every KFREQ (any IMETH)
@@ -1523,7 +1523,7 @@ function Reader:flutter()
     for _, d in ipairs(dens) do
       local t = { method = "dlm", solver = solver, rho = d * self.rhoref, mach = mach, floor = self.floor,
         sym = self.sym, nmodes = self.nmodes, kref = kref, interp = interp }
-      if solver == "pk" then
+      if solver == B.ttail.solver_of_card("PK") then
         local v = {}
         for i, x in ipairs(rf) do v[i] = math.abs(x) end
         t.V = sorted_unique(v)
@@ -1743,7 +1743,7 @@ local function conditions(m, opts)
     if not same then error("m:write_bdf: a damping other than the deck's (its TABDMP1) cannot be written", 3) end
   end
   if fo.method and fo.method ~= "dlm" then error("m:write_bdf: a deck describes method \"dlm\" only", 3) end
-  local solver = ({ pk = "PK", pknl = "PKNL", k = "K", ke = "KE" })[fo.solver or "pk"]
+  local solver = B.ttail.card_of_solver(fo.solver or B.ttail.option_specs.solver.default)
   if not solver then error(("m:write_bdf: solver '%s' has no Nastran method"):format(tostring(fo.solver)), 3) end
   local rho = fo.rho or (fo.altitude and B.ttail.isa(fo.altitude).rho)
   if not rho then error("m:write_bdf: option 'rho' (or 'altitude') is required", 3) end

@@ -17,9 +17,9 @@ local function onoff(v) return v and "on" or "off" end
 
 -- A session value as the commands show it.
 local function value_text(key, v)
+  local spec = ttail.option_specs[key]
   if v == nil then
-    if key == "junction" then return "default (the method's own)" end
-    if key == "nmodes" then return "default (the method's own)" end
+    if spec and spec.session_own then return "default (the method's own)" end
     return "unset"
   end
   if type(v) == "boolean" then return onoff(v) end
@@ -52,17 +52,16 @@ local function value_text(key, v)
     for _, k in ipairs(keys) do out[#out + 1] = ("%s=%s"):format(k, tostring(v[k])) end
     return table.concat(out, " ")
   end
-  local unit = ({ incidence = " deg", aoa = " deg", rho = " kg/m3", altitude = " m",
-                  memory_limit = " bytes" })[key] or ""
+  local unit = spec and spec.unit ~= "" and " " .. spec.unit or ""
   return ("%s%s"):format(type(v) == "number" and ("%.6g"):format(v) or tostring(v), unit)
 end
 
 local function show(key)
   local v, note = ttail.options[key], ""
-  if v and (key == "quadratic" or key == "chordwise" or key == "junction")
-    and not C.applies(ttail.options.method, key) then
+  local spec = ttail.option_specs[key]
+  if v and not C.applies(ttail.options.method, key) then
     note = (" (no effect on method %s%s)"):format(ttail.options.method,
-      key == "junction" and ": uvlm only" or "")
+      spec.session == "methods" and ": " .. table.concat(spec.session_methods, ", ") .. " only" or "")
   end
   print(("%s %s%s"):format(key, value_text(key, v), note))
 end
@@ -151,17 +150,17 @@ function C.solver_of(method, solver)
   return solver
 end
 
--- The session toggles a method does not use (its result's toggles say
--- "no effect on dlm"; the doublet-lattice methods take a junction from the
--- call only, ttail-methods(7) 7.2).
-local NOT_APPLYING = { dlm = { quadratic = true, chordwise = true, junction = true },
-  aim = { junction = true }, csir = { junction = true } }
-
---- C.applies(method, key): does the session value key change method's result?
-function C.applies(method, key)
-  return not (NOT_APPLYING[method] or {})[key]
+--- C.applies(method, key): does the session value key change method's
+--- result? (ttail.option_applies: by the option's row)
+C.applies = ttail.option_applies
+local junctions = ttail.option_specs.junction.choices
+-- The choices of a session command: the row's, then "default" (nil).
+local function with_default(list)
+  local out = {}
+  for i, x in ipairs(list) do out[i] = x end
+  out[#out + 1] = "default"
+  return out
 end
-local junctions = { "flat", "extend", "exact" }
 
 -- A case file checks its options with ttail.case_opts and returns a
 -- model; a file among the cases that does not is a study (cases/demo.lua),
@@ -345,7 +344,7 @@ local function flutter_cmd()
   if r.speed then
     -- equivalent airspeed, as Nastran prints it: the same dynamic pressure at sea level
     print(("flutter: V_F = %.5g m/s TAS (EAS %.5g m/s), f_F = %.5g Hz, mode %d, k = %.4f  [%s]"):format(
-      r.speed, r.speed * math.sqrt(r.rho / 1.225), r.frequency, r.mode, r.k, r:describe()))
+      r.speed, r.speed * math.sqrt(r.rho / ttail.option_specs.rho.default), r.frequency, r.mode, r.k, r:describe()))
   elseif require("ttail.flutter").why_unresolved(r) then
     print(("flutter: no resolved flutter point in the speed range  [%s]"):format(r:describe()))
   else
@@ -624,7 +623,7 @@ local function write_cmd(file)
     -- the deck's FLUTTER card: the session's conditions
     local cond = { V = o.V, rho = o.rho, altitude = o.altitude, mach = o.mach, nmodes = o.nmodes,
                    floor = o.floor }
-    if o.solver == "pk" or o.solver == "k" or o.solver == "ke" then cond.solver = o.solver end
+    if ttail.card_of_solver(o.solver) then cond.solver = o.solver end
     local ok, err = pcall(m.write_bdf, m, file, cond)
     if not ok then fail("write: %s", plain(err)) end
   elseif ext == "f06" or ext == "csv" then
@@ -664,9 +663,17 @@ local function lua_value(v)
   return "{ " .. table.concat(out, ", ") .. " }"
 end
 
--- The session keys that save writes, in order (case last: it loads).
-local saved_keys = { "method", "solver", "floor", "quadratic", "chordwise", "incidence", "aoa",
-  "mach", "rho", "altitude", "V", "nmodes", "junction", "error" }
+-- The session keys that save writes: the analysis values of the option
+-- table, the method and solver first (the case, loaded, comes last).
+local saved_keys = {}
+for _, first in ipairs({ true, false }) do
+  for _, spec in ipairs(ttail.option_specs) do
+    if spec.in_session and spec.session ~= "store"
+      and ((spec.type == "method" or spec.type == "solver") == first) then
+      saved_keys[#saved_keys + 1] = spec.name
+    end
+  end
+end
 
 --- C.script() -> text: a Lua script that rebuilds the session.
 function C.script()
@@ -757,8 +764,8 @@ C.list = {
       for k in pairs(ttail.options) do keys[#keys + 1] = k end
       table.sort(keys)
       for _, k in ipairs(keys) do show(k) end
-      for _, k in ipairs({ "rho", "altitude", "nmodes", "junction", "case", "case_options" }) do
-        if ttail.options[k] == nil then show(k) end
+      for _, spec in ipairs(ttail.option_specs) do
+        if spec.in_session and ttail.options[spec.name] == nil then show(spec.name) end
       end
     end },
   { name = "load", abbrev = "l", aliases = { "case" }, arg = "CASE [key=value ...]", min = 1,
@@ -851,10 +858,10 @@ C.list = {
       end
       show("nmodes")
     end },
-  { name = "junction", abbrev = "j", choices = { "flat", "extend", "exact", "default" }, optional = true,
+  { name = "junction", abbrev = "j", choices = with_default(junctions), optional = true,
     option = "junction",
     help = "fin-HTP junction model of the vortex lattice (uvlm); default: the method's own",
-    lua = "ttail.options.junction = \"flat|extend|exact\" (nil: the method's own)",
+    lua = ("ttail.options.junction = \"%s\" (nil: the method's own)"):format(table.concat(junctions, "|")),
     run = choose("junction", junctions, "default") },
   { name = "modes", abbrev = "mo", arg = "N", optional = true,
     help = "the first N normal modes of m (the session's nmodes, else 6) into md",
@@ -1204,6 +1211,70 @@ function C.mdoc()
     end
     if c.abbrev then out[#out + 1] = "Abbreviation:\n.Ic " .. c.abbrev .. " ." end
     if c.lua then out[#out + 1] = "Lua:\n.Ql " .. roff(c.lua) end
+  end
+  out[#out + 1] = ".El"
+  return table.concat(out, "\n") .. "\n"
+end
+
+-- The range or the choices of an option row, as the man page says it.
+local function spec_values(spec)
+  if spec.choices then return table.concat(spec.choices, ", ") end
+  if spec.type == "method" then return table.concat(methods, ", ") end
+  if spec.type == "solver" then return table.concat(solvers, ", ") end
+  if spec.lo then
+    return ("%s in [%g, %g]%s"):format(spec.type == "speeds" and "each speed" or spec.type == "angles"
+      and "each angle" or spec.type == "integer" and "an integer" or "a number", spec.lo, spec.hi,
+      spec.unit ~= "" and " " .. spec.unit or "")
+  end
+  return ({ bool = "true or false", name = "a string", table = "a table",
+    positive = "a positive number" })[spec.type] or spec.type
+end
+
+-- The default of an option row, as the man page says it; nil when the
+-- row's doc says it (a computed default).
+local function spec_default(spec)
+  local d, unit = spec.default, spec.unit ~= "" and " " .. spec.unit or ""
+  if type(d) == "boolean" then return onoff(d) end
+  if type(d) == "string" then return d end
+  if type(d) == "number" and not spec.session_own then return ("%g%s"):format(d, unit) end
+  if spec.session_own then return "the method's own" end
+  if spec.type == "speeds" then
+    local r = ttail.speed_ranges.flutter
+    return ("%g to %g step %g%s"):format(r.from, r.to, r.step, unit)
+  end
+  if ttail.options[spec.name] == nil then return "unset" end
+  return nil
+end
+
+--- C.session_mdoc() -> the SESSION OPTIONS list of man/ttail.1, from the
+--- option table (ttail.option_specs): every key of ttail.options with its
+--- values, default and line of doc.
+function C.session_mdoc()
+  local out = { ".Bl -tag -width Ds" }
+  for _, spec in ipairs(ttail.option_specs) do
+    if spec.in_session then
+      out[#out + 1] = ".It Va " .. spec.name
+      out[#out + 1] = roff(spec.doc:sub(1, 1):upper() .. spec.doc:sub(2)) .. "."
+      local d = spec_default(spec)
+      out[#out + 1] = roff(("Values: %s%s."):format(spec_values(spec), d and "; default: " .. d or ""))
+    end
+  end
+  out[#out + 1] = ".El"
+  return table.concat(out, "\n") .. "\n"
+end
+
+--- C.methods_mdoc() -> the METHODS AND SOLVERS list of man/ttail.1, from
+--- the engine's tables (ttail.methods, ttail.solvers).
+function C.methods_mdoc()
+  local out = { ".Bl -tag -width Ds" }
+  for _, e in ipairs(ttail.methods) do
+    out[#out + 1] = ".It Cm " .. e.name
+    out[#out + 1] = roff(("Method: %s; solvers %s; mesh convergence of order %g."):format(e.doc,
+      table.concat(e.solvers, ", "), e.order))
+  end
+  for _, e in ipairs(ttail.solvers) do
+    out[#out + 1] = ".It Cm " .. e.name
+    out[#out + 1] = roff(("Solver: %s%s."):format(e.doc, e.ksweep and "; sweeps k rather than V" or ""))
   end
   out[#out + 1] = ".El"
   return table.concat(out, "\n") .. "\n"

@@ -22,7 +22,7 @@ local function check_self(r, func)
 end
 
 local function is_k_solver(r)
-  return r.solver == "k" or r.solver == "ke"
+  return ttail.solver_sweeps_k(r.solver)
 end
 
 local function fmt_speed_range(r)

@@ -14,6 +14,7 @@
 #include "structure/structure.h"
 #include "aero/aero.h"
 #include "tterms/tterms.h"
+#include "analysis/analysis.h"
 
 /* The analysis options as m:gaf reads them; half models do not apply. */
 static void read_aero_opts(lua_State *L, int idx, const char *func, tt_aero_opts *o)
@@ -42,12 +43,9 @@ static tt_modes *push_modes(lua_State *L, int nmodes, const char *func)
 static int gaf_tterms(lua_State *L, int method)
 {
     const char *func = "m:gaf";
-    static const char *const known[] = { "method", "k", "nmodes", "mach", "floor", "scheme", "sym",
-        "incidence", "aoa", "quadratic", "chordwise", "cv", "terms", "cache",
-        NULL };
     luaL_checktype(L, 2, LUA_TTABLE);
     lua_settop(L, 2);
-    tt_l_checkopts(L, 2, func, known, 0);
+    tt_l_checkopts_for(L, 2, func, TT_L_GAF, method == TT_TTERMS_AIM ? TT_M_AIM : TT_M_CSIR);
     tt_tterms_opts t;
     tt_tterms_opts_init(&t);
     t.method = method;
@@ -88,7 +86,7 @@ static int gaf_tterms(lua_State *L, int method)
  * Refused for the other methods. */
 void tt_l_aim_terms(lua_State *L, int idx, const char *func, int method, tt_tterms_opts *t)
 {
-    static const char *const names[] = { "strip", "paper", NULL };
+    const char *const *names = tt_option_find("terms")->choices;   /* strip, paper */
     lua_getfield(L, idx, "terms");
     int has = !lua_isnil(L, -1);
     lua_pop(L, 1);

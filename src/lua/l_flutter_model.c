@@ -17,8 +17,7 @@
 #include "flutter/flutter.h"
 #include "l_flutter.h"
 #include "tterms/tterms.h"
-
-#define DLM_DEFAULT_NMODES 6
+#include "analysis/analysis.h"
 
 static int flutter_dlm(lua_State *L);
 static int flutter_aim(lua_State *L);
@@ -26,33 +25,19 @@ static int flutter_csir(lua_State *L);
 static int gaf_dlm(lua_State *L);
 static void overlay(lua_State *L, int src);
 
-/* The one table of methods: m:flutter and m:gaf dispatch through it, and it
- * is ttail.methods (the REPL's method command and help read that). The
- * last column is the order p of the flutter speed's mesh convergence when
- * every box count is doubled, which the error estimate assumes
- * (ttail-methods(7) 6.12): the DLM family's 1.2 is the lower of the two
- * orders measured on the canonical T-tail (1.4 and 1.2 from 2..16
- * chordwise boxes; chordwise alone it converges at second order, spanwise
- * slower); the UVLM's 1 is its spanwise first order (5.14; 1.4 and 1.1
- * measured refined together). */
-static const tt_l_method methods[] = {
-    { "dlm", "doublet lattice", flutter_dlm, gaf_dlm, TT_L_DLM_SOLVERS, 1.2 },
-    { "aim", "DLM with appended T-tail terms", flutter_aim, tt_l_gaf_aim, TT_L_DLM_SOLVERS, 1.2 },
-    { "csir", "enhanced DLM", flutter_csir, tt_l_gaf_csir, TT_L_DLM_SOLVERS, 1.2 },
-    { "uvlm", "linearised unsteady vortex lattice in discrete-time state space", tt_l_flutter_uvlm,
-      tt_l_gaf_uvlm, 1u << TT_SOLVER_EIG, 1.0 },
-    { NULL, NULL, NULL, NULL, 0, 0 } };
-
-/* What the solvers are, for help. */
-static const char *const solver_doc[TT_SOLVER_COUNT] = {
-    [TT_SOLVER_PK] = "p-k (Nastran, split Q)", [TT_SOLVER_PKB] = "British p-k",
-    [TT_SOLVER_K] = "k method (V-g)", [TT_SOLVER_KE] = "Nastran KE", [TT_SOLVER_G] = "g method",
-    [TT_SOLVER_EIG] = "eigenvalues of the state-space system (the solver for uvlm)",
-    [TT_SOLVER_PKNL] = "Nastran PKNL: p-k at paired (rho, V) points" };
+/* The functions that run each method of the engine's table (analysis.h,
+ * tt_methods), by name: m:flutter and m:gaf dispatch through them. */
+static const tt_l_method runs[] = {
+    { "dlm", flutter_dlm, gaf_dlm },
+    { "aim", flutter_aim, tt_l_gaf_aim },
+    { "csir", flutter_csir, tt_l_gaf_csir },
+    { "uvlm", tt_l_flutter_uvlm, tt_l_gaf_uvlm },
+    { NULL, NULL, NULL } };
 
 const tt_l_method *tt_l_method_find(const char *name)
 {
-    for (const tt_l_method *mt = methods; mt->name; mt++)
+    if (!tt_method_find(name, NULL)) return NULL;
+    for (const tt_l_method *mt = runs; mt->name; mt++)
         if (strcmp(mt->name, name) == 0) return mt;
     return NULL;
 }
@@ -62,12 +47,20 @@ int tt_l_method_unknown(lua_State *L, const char *func, const char *name)
 {
     luaL_Buffer b;
     luaL_buffinit(L, &b);
-    for (const tt_l_method *mt = methods; mt->name; mt++) {
-        if (mt != methods) luaL_addstring(&b, ", ");
+    for (const tt_method_spec *mt = tt_methods; mt->name; mt++) {
+        if (mt != tt_methods) luaL_addstring(&b, ", ");
         luaL_addstring(&b, mt->name);
     }
     luaL_pushresult(&b);
     return luaL_error(L, "%s: unknown method '%s' (available: %s)", func, name, lua_tostring(L, -1));
+}
+
+unsigned tt_l_solvers_of(int qtable)
+{
+    unsigned mask = 0;
+    for (int s = 0; s < TT_SOLVER_COUNT; s++)
+        if (tt_flutter_solvers[s].qtable == qtable) mask |= 1u << s;
+    return mask;
 }
 
 static void push_names(lua_State *L, unsigned solvers)
@@ -80,31 +73,38 @@ static void push_names(lua_State *L, unsigned solvers)
         }
 }
 
-/* ttail.methods = { {name=, doc=, solvers={...}}, ... } and ttail.solvers
- * = { {name=, doc=}, ... }. */
+/* ttail.methods = { {name=, doc=, solvers={...}, order=}, ... } and
+ * ttail.solvers = { {name=, doc=, ksweep=, nastran=}, ... }: the engine's
+ * tables. */
 void tt_l_methods_open(lua_State *L, int mod)
 {
     lua_newtable(L);
-    for (int i = 0; methods[i].name; i++) {
+    for (int i = 0; tt_methods[i].name; i++) {
         lua_createtable(L, 0, 4);
-        lua_pushstring(L, methods[i].name);
+        lua_pushstring(L, tt_methods[i].name);
         lua_setfield(L, -2, "name");
-        lua_pushstring(L, methods[i].doc);
+        lua_pushstring(L, tt_methods[i].doc);
         lua_setfield(L, -2, "doc");
-        push_names(L, methods[i].solvers);
+        push_names(L, tt_l_solvers_of(tt_methods[i].qtable));
         lua_setfield(L, -2, "solvers");
-        lua_pushnumber(L, methods[i].order);
+        lua_pushnumber(L, tt_methods[i].order);
         lua_setfield(L, -2, "order");
         lua_rawseti(L, -2, i + 1);
     }
     lua_setfield(L, mod, "methods");
     lua_newtable(L);
     for (int s = 0; s < TT_SOLVER_COUNT; s++) {
-        lua_createtable(L, 0, 2);
-        lua_pushstring(L, tt_flutter_solver_name(s));
+        lua_createtable(L, 0, 3);
+        lua_pushstring(L, tt_flutter_solvers[s].name);
         lua_setfield(L, -2, "name");
-        lua_pushstring(L, solver_doc[s]);
+        lua_pushstring(L, tt_flutter_solvers[s].doc);
         lua_setfield(L, -2, "doc");
+        lua_pushboolean(L, tt_flutter_solvers[s].ksweep);
+        lua_setfield(L, -2, "ksweep");
+        if (tt_flutter_solvers[s].nastran) {
+            lua_pushstring(L, tt_flutter_solvers[s].nastran);
+            lua_setfield(L, -2, "nastran");
+        }
         lua_rawseti(L, -2, s + 1);
     }
     lua_setfield(L, mod, "solvers");
@@ -136,7 +136,7 @@ tt_modes *tt_l_model_modes(lua_State *L, tt_model *m, int nmodes, const char *fu
 typedef struct dlm_args {
     tt_l_flutter_args fa;
     int tmethod;                /* 0 for the standard DLM, else TT_TTERMS_AIM / TT_TTERMS_CSIR */
-    int junction;               /* JUNCTION_*: the geometry of the DLM part */
+    int junction;               /* tt_junction: the geometry of the DLM part */
     tt_tterms_opts tto;
     tt_aero_opts ao;            /* as run; incidence array on the stack */
     tt_aero_opts geo;           /* the standard DLM's geometry (ao, or zero angles for "flat") */
@@ -150,26 +150,18 @@ static const char *tmethod_name(int tmethod)
     return tmethod == TT_TTERMS_AIM ? "aim" : tmethod == TT_TTERMS_CSIR ? "csir" : "dlm";
 }
 
-/* Junction models (ttail-methods(7) 7.2). For the doublet-lattice methods:
- * "flat", the boxes without incidence and aoa (the small-angle frame: the
- * standard DLM has no steady-load terms, so its GAFs do not change with the
- * angles; aim and csir add the terms of the load in that frame); "extend",
- * the standard DLM on the boxes rotated by incidence and aoa. The box
- * geometry has no exact junction model. Read from the call only, not from
- * the session: the rotated-geometry DLM is there only when asked for. */
-enum { JUNCTION_FLAT, JUNCTION_EXTEND, JUNCTION_EXACT };
-
+/* The junction model (ttail-methods(7) 7.2, the methods' rows in
+ * analysis.h). For the doublet-lattice methods: "flat", the boxes without
+ * incidence and aoa (the small-angle frame: the standard DLM has no
+ * steady-load terms, so its GAFs do not change with the angles; aim and
+ * csir add the terms of the load in that frame); "extend", the standard
+ * DLM on the boxes rotated by incidence and aoa. Read from the call only,
+ * not from the session (the row's session rule): the rotated-geometry DLM
+ * is there only when asked for. */
 static int read_junction(lua_State *L, int idx, const char *func, int tmethod)
 {
-    static const char *const names[] = { "flat", "extend", "exact", NULL };
-    int j = tt_l_optchoice(L, idx, func, "junction", names, JUNCTION_FLAT);
-    if (j == JUNCTION_EXACT)
-        luaL_error(L, "%s: junction \"exact\" is not available for method \"%s\": the box geometry "
-                   "has no junction treatment (choices: \"flat\", \"extend\")", func, tmethod_name(tmethod));
-    if (j != JUNCTION_FLAT && tmethod)
-        luaL_error(L, "%s: method \"%s\" works in the small-angle frame: junction must be \"flat\" "
-                   "(got \"%s\")", func, tmethod_name(tmethod), names[j]);
-    return j;
+    const tt_method_spec *mt = tt_method_find(tmethod_name(tmethod), NULL);
+    return tt_l_junction(L, idx, func, mt, mt->junction);
 }
 
 /* The note of a standard-DLM result: why incidence and aoa do not move it. */
@@ -193,10 +185,9 @@ static void zero_angles(lua_State *L, const tt_aero_opts *o, tt_aero_opts *flat)
 /* Every option but the aerodynamic ones, which need the model. */
 static void read_dlm_args(lua_State *L, const char *func, dlm_args *a)
 {
-    static const char *const known[] = { "method", "solver", "V", "rho", "altitude", "mach",
-        "nmodes", "damping", "damping_as", "floor", "quadratic", "chordwise", "incidence", "aoa",
-        "kref", "interp", "nk", "vtol", "progress", "scheme", "sym", "cv", "terms", "junction", NULL };
-    tt_l_checkopts(L, 2, func, known, 0);
+    unsigned bit;
+    tt_method_find(tmethod_name(a->tmethod), &bit);
+    tt_l_checkopts_for(L, 2, func, TT_L_FLUTTER, bit);
     a->junction = read_junction(L, 2, func, a->tmethod);
     lua_getfield(L, 2, "cv");
     if (!lua_isnil(L, -1) && a->tmethod != TT_TTERMS_AIM)
@@ -206,9 +197,9 @@ static void read_dlm_args(lua_State *L, const char *func, dlm_args *a)
     a->tto.method = a->tmethod;
     a->tto.cv = tt_l_optnum(L, 2, func, "cv", a->tto.cv);
     tt_l_aim_terms(L, 2, func, a->tmethod, &a->tto);
-    tt_l_flutter_read(L, 2, func, TT_L_DLM_SOLVERS, &a->fa);
+    tt_l_flutter_read(L, 2, func, tt_l_solvers_of(1), &a->fa);
     a->rho = tt_l_flutter_density(L, 2, func, -1);
-    a->nmodes = tt_l_optint(L, 2, func, "nmodes", DLM_DEFAULT_NMODES);
+    a->nmodes = tt_l_optint(L, 2, func, "nmodes", (int)tt_option_find("nmodes")->def_num);
     if (a->nmodes < 1) luaL_error(L, "%s: option 'nmodes' must be at least 1 (got %d)", func, a->nmodes);
     a->tto.quadratic = tt_l_optbool(L, 2, func, "quadratic", tt_l_option_bool(L, "quadratic"));
     a->tto.chordwise = tt_l_optbool(L, 2, func, "chordwise", tt_l_option_bool(L, "chordwise"));
@@ -235,7 +226,7 @@ static tt_model *model_and_aero(lua_State *L, const char *func, dlm_args *a)
 {
     int view = aero_options(L);
     tt_l_aero_opts(L, view, func, 1, &a->ao);
-    if (a->junction == JUNCTION_FLAT) zero_angles(L, &a->ao, &a->geo);
+    if (a->junction == TT_JUNCTION_FLAT) zero_angles(L, &a->ao, &a->geo);
     else a->geo = a->ao;
     tt_model *m = tt_l_checkmodel(L, 1);
     if (tt_aero_nsurfaces(m->aero) < 1) luaL_error(L, "%s: the model has no lifting surfaces", func);
@@ -311,21 +302,21 @@ static void describe(tt_flutter_result *r, const tt_model *m, const dlm_args *a)
         if (ao->incidence[i] != 0)
             len += snprintf(r->toggles + len, cap - len, " %s=%gdeg", tt_aero_surface(m->aero, i)->name,
                             ao->incidence[i]);
-    /* AiM's terms (ttail-methods(7) 4.2) and what they lack (7.3) */
+    /* the terms of the reconstruction and what they lack (the rows of
+     * tt_term_sets, ttail-methods(7) 4.2, 4.3, 7.3) */
+    const char *variant = tt_option_find("terms")->choices[a->tto.paper ? 1 : 0];
+    const tt_term_set *ts = a->tmethod ? tt_term_set_find(tmethod_name(a->tmethod), variant) : NULL;
     if (len < (int)cap && a->tmethod == TT_TTERMS_AIM)
-        len += snprintf(r->toggles + len, cap - len, " quadratic=%s chordwise=%s cv=%g terms=%s%s unvalidated=%s",
-                        quad ? "on" : "off", chord ? "on" : "off", a->tto.cv,
-                        a->tto.paper ? "paper(tilt,qvel,sideslip)" : "strip(kj,v0,dv,follow)",
-                        quad ? ",quad" : "",
-                        a->tto.paper ? "cv-at-aoa,no-T2-T4,no-v0" : "no-bc,no-sweep,no-lag");
+        len += snprintf(r->toggles + len, cap - len, " quadratic=%s chordwise=%s cv=%g terms=%s(%s)%s unvalidated=%s",
+                        quad ? "on" : "off", chord ? "on" : "off", a->tto.cv, variant, ts->terms,
+                        quad ? ",quad" : "", ts->unvalidated);
     else if (len < (int)cap && a->tmethod == TT_TTERMS_CSIR)
-        len += snprintf(r->toggles + len, cap - len,
-                        " quadratic=%s chordwise=%s terms=bc(v0,grad,geom),kj(bound,chord,dv)%s",
-                        quad ? "on" : "off", chord ? "on" : "off", quad ? ",quad" : "");
+        len += snprintf(r->toggles + len, cap - len, " quadratic=%s chordwise=%s terms=%s%s",
+                        quad ? "on" : "off", chord ? "on" : "off", ts->terms, quad ? ",quad" : "");
     else if (len < (int)cap)
         len += snprintf(r->toggles + len, cap - len,
                         " junction=%s (quadratic=%s chordwise=%s: no effect on dlm)",
-                        a->junction == JUNCTION_FLAT ? "flat" : "extend", quad ? "on" : "off",
+                        tt_junction_names[a->junction], quad ? "on" : "off",
                         chord ? "on" : "off");
     if (a->damp.kind && len < (int)cap)
         snprintf(r->toggles + len, cap - len, " damping=%s", a->damp.structural ? "structural" : "viscous");
@@ -426,7 +417,7 @@ int tt_l_flutter_annotate(lua_State *L, int nret, const char *func, const char *
 static int flutter_dlm(lua_State *L)
 {
     int nret = flutter_doublet(L, 0);
-    int flat = read_junction(L, 2, "m:flutter", 0) == JUNCTION_FLAT;
+    int flat = read_junction(L, 2, "m:flutter", 0) == TT_JUNCTION_FLAT;
     return tt_l_flutter_annotate(L, nret, "m:flutter", flat ? DLM_FLAT_NOTE : DLM_EXTEND_NOTE, flat);
 }
 static int flutter_aim(lua_State *L)
@@ -445,7 +436,7 @@ static int flutter_csir(lua_State *L)
 static int gaf_dlm(lua_State *L)
 {
     const char *func = "m:gaf";
-    int flat = read_junction(L, 2, func, 0) == JUNCTION_FLAT;
+    int flat = read_junction(L, 2, func, 0) == TT_JUNCTION_FLAT;
     if (flat) {
         tt_aero_opts o;
         tt_l_aero_opts(L, 2, func, 1, &o);
@@ -546,7 +537,7 @@ double tt_l_box_chord(const tt_aero *a)
 static double run_kmax(lua_State *L, tt_model *m, const tt_l_method *mt, double bpw)
 {
     double k = tt_flutter_mesh_kmax(tt_l_box_chord(m->aero), m->bref, bpw);
-    if (mt->solvers & TT_L_DLM_SOLVERS) {
+    if (tt_method_find(mt->name, NULL)->qtable) {
         static const double def[] = TT_L_DEFAULT_KREF;
         double top = def[sizeof def / sizeof def[0] - 1];
         double *kref;
@@ -568,10 +559,11 @@ static void cut_default_range(lua_State *L, tt_model *m, const tt_l_method *mt, 
                               char *note, size_t nnote)
 {
     double kmax = run_kmax(L, m, mt, bpw);
+    int qtable = tt_method_find(mt->name, NULL)->qtable;
     double *V;
     int nV = tt_l_flutter_list(L, 2, "m:flutter", "V", &V);
     if (nV < 1 || !isfinite(kmax)) { if (nV >= 0) lua_pop(L, 1); return; }
-    int nmodes = tt_l_optint(L, 2, "m:flutter", "nmodes", DLM_DEFAULT_NMODES);
+    int nmodes = tt_l_optint(L, 2, "m:flutter", "nmodes", (int)tt_option_find("nmodes")->def_num);
     if (nmodes < 1) { lua_pop(L, 1); return; }     /* the method names the error */
     const tt_modes *md = tt_l_model_modes(L, m, nmodes, "m:flutter");
     double omega = 0;
@@ -591,8 +583,7 @@ static void cut_default_range(lua_State *L, tt_model *m, const tt_l_method *mt, 
     lua_pop(L, 1);
     snprintf(note, nnote, "speeds below %.4g m/s left out of the default range: there mode 1 "
              "(%.4g Hz) has k above %.4g, beyond what the mesh%s resolve%s", Vres, omega / (2 * M_PI),
-             kmax, mt->solvers & TT_L_DLM_SOLVERS ? " and the Q table" : "",
-             mt->solvers & TT_L_DLM_SOLVERS ? "" : "s");
+             kmax, qtable ? " and the Q table" : "", qtable ? "" : "s");
 }
 
 /* Marks the result's points beyond the mesh (and table) and files the

@@ -7,6 +7,7 @@
 
 #include <lua.h>
 #include "model/model.h"
+#include "analysis/analysis.h"
 
 int luaopen_ttail(lua_State *L);
 /* require("ttail.curses"): the explorer's screen (l_curses.c), preloaded by
@@ -30,21 +31,20 @@ void tt_l_uvlm_methods(lua_State *L);            /* m:statespace                
 void tt_l_sim_methods(lua_State *L);             /* m:_simulate, ttail.simulation (l_sim.c) */
 void tt_l_csir_methods(lua_State *L);            /* m:_steady_gforce (tests)     (l_csir.c) */
 
-/* The aerodynamic methods (l_flutter_model.c): one table that m:flutter and
- * m:gaf dispatch through and that is ttail.methods. Adding a method is one
- * row. Each function takes (model, options) at stack indices 1, 2 and names
- * itself "m:flutter" / "m:gaf" in its errors. */
+/* The functions that run the engine's methods (analysis.h, tt_methods;
+ * l_flutter_model.c): m:flutter and m:gaf dispatch through them. Each takes
+ * (model, options) at stack indices 1, 2 and names itself "m:flutter" /
+ * "m:gaf" in its errors. */
 typedef struct tt_l_method {
     const char *name;
-    const char *doc;                /* one phrase, for help */
     lua_CFunction flutter;          /* m:flutter{method = name} */
     lua_CFunction gaf;              /* m:gaf{method = name} */
-    unsigned solvers;               /* mask of 1 << tt_flutter_solver */
-    double order;                   /* observed order of mesh convergence (ttail-methods(7) 6.12) */
 } tt_l_method;
 const tt_l_method *tt_l_method_find(const char *name);
 /* Raises "FUNC: unknown method 'NAME' (available: dlm, ...)". */
 int tt_l_method_unknown(lua_State *L, const char *func, const char *name);
+/* The mask (1 << tt_flutter_solver) of the solvers whose qtable is this. */
+unsigned tt_l_solvers_of(int qtable);
 void tt_l_methods_open(lua_State *L, int mod);   /* ttail.methods, ttail.solvers */
 
 int tt_l_flutter_uvlm(lua_State *L);             /* (l_uvlm.c) */
@@ -73,17 +73,16 @@ int tt_l_session_flutter(lua_State *L, lua_CFunction run);
 struct tt_modes;
 struct tt_modes *tt_l_model_modes(lua_State *L, tt_model *m, int nmodes, const char *func);
 
-/* Ranges of the analysis options, shared by every aerodynamic binding. The
- * methods are linearised about the undeformed geometry, so an angle beyond
- * TT_L_ANGLE_MAX means nothing; no box lattice resolves a wave beyond
- * TT_L_K_MAX; the speed and density bounds keep q = rho V^2 / 2 a normal
- * number; the counts bound the lattice before its memory is estimated. */
-#define TT_L_ANGLE_MAX 30.0     /* |aoa|, |incidence| [deg] */
+/* Ranges of the analysis options, shared by every aerodynamic binding:
+ * the angle, speed and density bounds are the option table's
+ * (analysis.h); no box lattice resolves a wave beyond TT_L_K_MAX; the
+ * counts bound the lattice before its memory is estimated. */
+#define TT_L_ANGLE_MAX TT_ANGLE_MAX     /* |aoa|, |incidence| [deg] */
 #define TT_L_K_MAX 100.0        /* reduced frequency */
-#define TT_L_V_MIN 1e-3         /* [m/s] */
-#define TT_L_V_MAX 1e5
-#define TT_L_RHO_MIN 1e-6       /* [kg/m3] */
-#define TT_L_RHO_MAX 1e4
+#define TT_L_V_MIN TT_SPEED_MIN         /* [m/s] */
+#define TT_L_V_MAX TT_SPEED_MAX
+#define TT_L_RHO_MIN TT_RHO_MIN         /* [kg/m3] */
+#define TT_L_RHO_MAX TT_RHO_MAX
 #define TT_L_COUNT_MAX 1000     /* nspan, nchord of one surface */
 #define TT_L_WAKE_MAX 100.0     /* UVLM wake length [chords] */
 

@@ -1,0 +1,145 @@
+/* The analysis options, one row each (analysis.h). The order is the order
+ * of help and of the man page; a reader's set of keys is the rows it is a
+ * caller of and whose methods include its method. */
+#include <string.h>
+#include "flutter/flutter.h"
+#include "analysis.h"
+
+const char *const tt_junction_names[] = { "flat", "extend", "exact", NULL };
+
+static const char *const damping_as[] = { "viscous", "structural", NULL };
+static const char *const interps[] = { "linear", "spline", NULL };
+static const char *const schemes[] = { "parabolic", "quartic", NULL };
+static const char *const syms[] = { "none", "symmetric", "antisymmetric", NULL };
+static const char *const aim_terms[] = { "strip", "paper", NULL };
+static const char *const convections[] = { "exact", "discrete", NULL };
+static const char *const wake_motions[] = { "frozen", "convected", NULL };
+static const char *const te_loads[] = { "lattice", "surface", NULL };
+
+#define NUM(lo, hi) TT_OPT_NUMBER, lo, hi, NULL
+#define INT(lo, hi) TT_OPT_INTEGER, lo, hi, NULL
+#define CHOICE(list) TT_OPT_CHOICE, 0, 0, list
+#define OF(type) type, 0, 0, NULL
+#define NODEF 0, 0, 0, NULL
+#define BOOLDEF(b) 1, b, 0, NULL
+#define NUMDEF(x) 1, 0, x, NULL
+#define TEXTDEF(s) 1, 0, 0, s
+/* who reads it: the methods of m:flutter, m:gaf, m:steady; m:flutter
+ * before the method (W); the session (SESSION, by its rule) */
+#define READ(flutter, gaf, steady) flutter, gaf, steady, 0
+#define W 0, 0, 0, 1
+#define ALL TT_M_ALL
+#define DBL TT_M_DOUBLET
+#define TTERMS (TT_M_AIM | TT_M_CSIR)
+#define UVLM TT_M_UVLM
+#define SESSION(rule) 1, TT_SESSION_##rule, 0, 0
+#define NOSESSION 0, TT_SESSION_NO, 0, 0
+
+const tt_option_spec tt_option_specs[] = {
+    /* the session keys first, in the order of ttail.options */
+    { "floor", OF(TT_OPT_BOOL), BOOLDEF(0), "", READ(ALL, ALL, ALL), SESSION(SELF), "true or false",
+      "the mirror image of the lifting surfaces in a ground plane (the wind-tunnel floor)" },
+    { "quadratic", OF(TT_OPT_BOOL), BOOLDEF(1), "", READ(ALL, TTERMS | UVLM, 0), SESSION(SELF),
+      "true or false", "the quadratic components of the mode shapes in the T-tail terms" },
+    { "chordwise", OF(TT_OPT_BOOL), BOOLDEF(1), "", READ(ALL, TTERMS | UVLM, 0), SESSION(SELF),
+      "true or false", "the chordwise components of the mode shapes in the T-tail terms" },
+    { "method", OF(TT_OPT_METHOD), TEXTDEF("dlm"), "", READ(ALL, ALL, 0), SESSION(SELF), NULL,
+      "the aerodynamic method (a row of ttail.methods)" },
+    { "solver", OF(TT_OPT_SOLVER), TEXTDEF("pk"), "", READ(ALL, UVLM, 0), SESSION(SELF), NULL,
+      "the flutter solver (a row of ttail.solvers; a method that lacks it runs its first)" },
+    { "incidence", TT_OPT_ANGLES, -TT_ANGLE_MAX, TT_ANGLE_MAX, NULL, NUMDEF(0), "deg", READ(ALL, ALL, ALL),
+      SESSION(ANALYSIS), "a number of degrees or a table {SURFACE = deg}",
+      "the incidence of the surfaces with a pivot, one angle or one per surface" },
+    { "aoa", NUM(-TT_ANGLE_MAX, TT_ANGLE_MAX), NUMDEF(0), "deg", READ(ALL, ALL, ALL), SESSION(ANALYSIS),
+      "an angle in degrees within 30", "the angle of attack of the whole aircraft" },
+    { "mach", NUM(0, 0.99), NUMDEF(0), "", READ(ALL, ALL, ALL), SESSION(ANALYSIS),
+      "a Mach number in [0, 0.99]", "the Mach number (subsonic; the UVLM is incompressible)" },
+    { "rho", NUM(TT_RHO_MIN, TT_RHO_MAX), NUMDEF(1.225), "kg/m3", READ(ALL, UVLM, ALL), SESSION(FLUTTER),
+      "a density in kg/m3", "the air density, ISA sea level by default (setting it clears altitude)" },
+    { "altitude", TT_OPT_ALTITUDE, -1e5, 1e6, NULL, NODEF, "m", READ(ALL, UVLM, 0), SESSION(FLUTTER),
+      "an altitude in m", "the ISA altitude whose density the analysis takes (clears rho)" },
+    { "V", TT_OPT_SPEEDS, TT_SPEED_MIN, TT_SPEED_MAX, NULL, NODEF, "m/s", READ(ALL, UVLM, ALL), SESSION(FLUTTER),
+      "{from = V0, to = V1, step = dV} or a list of speeds in m/s",
+      "the speeds of the sweep (the range \"flutter\" of ttail.speed_ranges by default)" },
+    { "nmodes", INT(1, 1000), NUMDEF(6), "", READ(ALL, ALL, 0), 1, TT_SESSION_ANALYSIS, 0, 1,
+      "a whole number of modes >= 1", "the number of structural modes kept" },
+    { "junction", CHOICE(tt_junction_names), NODEF, "", READ(ALL, TT_M_DLM | UVLM, ALL),
+      1, TT_SESSION_METHODS, TT_M_UVLM, 1, NULL,
+      "the junction model of the lifting surfaces (ttail-methods(7) 7.2); the session's goes to uvlm only" },
+    { "case", OF(TT_OPT_NAME), NODEF, "", READ(0, 0, 0), SESSION(STORE), "a case name",
+      "the case the REPL loads" },
+    { "case_options", OF(TT_OPT_TABLE), NODEF, "", READ(0, 0, 0), SESSION(STORE),
+      "a table {KEY = value} of the case's options", "the options of that case" },
+    { "memory_limit", OF(TT_OPT_POSITIVE), NODEF, "bytes", READ(0, 0, 0), SESSION(STORE), "a positive number",
+      "the most memory an analysis may ask for (half the physical memory by default)" },
+    { "error", OF(TT_OPT_BOOL), BOOLDEF(0), "", W, SESSION(SELF), "true or false",
+      "the error estimate of the flutter speed from a coarser mesh, true or a table (ttail-methods(7) 6.12)" },
+    /* the options of a call only */
+    { "boxes_per_wavelength", NUM(2, 1000), NUMDEF(TT_FLUTTER_BOXES_PER_WAVELENGTH), "", W, NOSESSION, NULL,
+      "the boxes per wavelength V/f a root needs to count as resolved (ttail-methods(7) 6.11)" },
+    { "damping", OF(TT_OPT_TABLE), NODEF, "", READ(ALL, UVLM, 0), NOSESSION, NULL,
+      "modal damping: zeta, {zeta = {...}}, {g = {...}} or {alpha =, beta =}" },
+    { "damping_as", CHOICE(damping_as), TEXTDEF("viscous"), "", READ(ALL, UVLM, 0), NOSESSION, NULL,
+      "whether the damping is viscous or structural (g = 2 zeta)" },
+    { "kref", OF(TT_OPT_LIST), NODEF, "", READ(DBL, 0, 0), NOSESSION, NULL,
+      "the reduced frequencies of the Q table" },
+    { "interp", CHOICE(interps), TEXTDEF("linear"), "", READ(DBL, TT_M_DLM, 0), NOSESSION, NULL,
+      "the interpolation of the Q table in k" },
+    { "nk", INT(2, 1e6), NUMDEF(200), "", READ(DBL, 0, 0), NOSESSION, NULL,
+      "the number of reduced frequencies of a k sweep (the solvers that sweep k)" },
+    { "vtol", NUM(0, 0.1), NODEF, "", READ(ALL, UVLM, 0), NOSESSION, NULL,
+      "the relative tolerance of the flutter speed" },
+    { "progress", OF(TT_OPT_BOOL), BOOLDEF(1), "", READ(ALL, UVLM, 0), NOSESSION, NULL,
+      "a progress bar on a terminal" },
+    { "scheme", CHOICE(schemes), TEXTDEF("parabolic"), "", READ(DBL, DBL, 0), NOSESSION, NULL,
+      "the DLM kernel's approximation across a box" },
+    { "sym", CHOICE(syms), TEXTDEF("none"), "", READ(DBL, DBL, ALL), NOSESSION, NULL,
+      "a half model about y = 0" },
+    { "cv", NUM(-100, 100), NODEF, "", READ(DBL, TTERMS, 0), NOSESSION, NULL,
+      "AiM's factor of the sideslip term, method aim only (ttail-methods(7) 4.2)" },
+    { "terms", CHOICE(aim_terms), TEXTDEF("strip"), "", READ(DBL, TTERMS, 0), NOSESSION, NULL,
+      "AiM's terms, method aim only: the strip terms, or the paper's (tilt, qvel, sideslip)" },
+    { "cache", OF(TT_OPT_BOOL), BOOLDEF(1), "", READ(UVLM, TTERMS | UVLM, 0), NOSESSION, NULL,
+      "keep the method's matrices in the model's cache" },
+    { "wake", NUM(2, 100), NUMDEF(10), "chords", READ(UVLM, UVLM, 0), NOSESSION, NULL,
+      "the length of the UVLM wake" },
+    { "convection", CHOICE(convections), NODEF, "", READ(UVLM, UVLM, 0), NOSESSION, NULL,
+      "the convection of the UVLM wake, exact or discrete (m:flutter and m:gaf differ by default)" },
+    { "order", INT(1, 2), NUMDEF(2), "", READ(UVLM, UVLM, 0), NOSESSION, NULL,
+      "the order of the UVLM's circulation rate" },
+    { "newmark", NUM(0, 0.5), NUMDEF(0), "", READ(UVLM, UVLM, 0), NOSESSION, NULL,
+      "the Newmark damping of the UVLM's structure" },
+    { "core", NUM(0, 0.1), NUMDEF(1e-6), "", READ(UVLM, UVLM, 0), NOSESSION, NULL,
+      "the vortex core of the UVLM" },
+    { "junction_core", NUM(0, 1), NUMDEF(0.25), "junction gaps", READ(UVLM, UVLM, 0), NOSESSION, NULL,
+      "the vortex core across a junction" },
+    { "wake_motion", CHOICE(wake_motions), TEXTDEF("convected"), "", READ(UVLM, UVLM, 0), NOSESSION, NULL,
+      "whether the wake moves with the structure" },
+    { "te_loads", CHOICE(te_loads), TEXTDEF("surface"), "", READ(UVLM, UVLM, 0), NOSESSION, NULL,
+      "where the loads of the trailing-edge vortex go" },
+    { "k", OF(TT_OPT_LIST), NODEF, "", READ(0, ALL, 0), NOSESSION, NULL,
+      "the reduced frequency or frequencies of m:gaf" },
+    { NULL, 0, 0, 0, NULL, 0, 0, 0, NULL, NULL, 0, 0, 0, 0, 0, 0, 0, 0, NULL, NULL } };
+
+const tt_option_spec *tt_option_find(const char *name)
+{
+    for (const tt_option_spec *o = tt_option_specs; o->name; o++)
+        if (strcmp(o->name, name) == 0) return o;
+    return NULL;
+}
+
+/* "flutter": what m:flutter sweeps when neither the call nor the session
+ * gives V. "explore": the explorer's own, narrower so that a redraw on
+ * each key stays quick; its plots and every explorer result were made on
+ * it. */
+const tt_speed_range tt_speed_ranges[] = {
+    { "flutter", 10, 400, 10, "m:flutter's default sweep" },
+    { "explore", 50, 350, 10, "the explorer's sweep: narrower, so a redraw on each key stays quick" },
+    { NULL, 0, 0, 0, NULL } };
+
+const tt_speed_range *tt_speed_range_find(const char *name)
+{
+    for (const tt_speed_range *r = tt_speed_ranges; r->name; r++)
+        if (strcmp(r->name, name) == 0) return r;
+    return NULL;
+}
