@@ -74,6 +74,9 @@ extern const tt_option_spec tt_option_specs[];
 const tt_option_spec *tt_option_find(const char *name);
 
 #define TT_ANGLE_MAX 30.0
+/* The one check of an angle of the analysis (incidence, aoa) [deg]: finite
+ * and within TT_ANGLE_MAX, where the linearised methods apply. */
+int tt_option_angle_ok(double deg);
 /* The speed and density bounds keep q = rho V^2 / 2 a normal number. */
 #define TT_SPEED_MIN 1e-3       /* [m/s] */
 #define TT_SPEED_MAX 1e5

@@ -1,6 +1,7 @@
 /* The analysis options, one row each (analysis.h). The order is the order
  * of help and of the man page; a reader's set of keys is the rows it is a
  * caller of and whose methods include its method. */
+#include <math.h>
 #include <string.h>
 #include "flutter/flutter.h"
 #include "analysis.h"
@@ -120,6 +121,8 @@ const tt_option_spec tt_option_specs[] = {
     { "k", OF(TT_OPT_LIST), NODEF, "", READ(0, ALL, 0), NOSESSION, NULL,
       "the reduced frequency or frequencies of m:gaf" },
     { NULL, 0, 0, 0, NULL, 0, 0, 0, NULL, NULL, 0, 0, 0, 0, 0, 0, 0, 0, NULL, NULL } };
+
+int tt_option_angle_ok(double deg) { return isfinite(deg) && fabs(deg) <= TT_ANGLE_MAX; }
 
 const tt_option_spec *tt_option_find(const char *name)
 {

@@ -18,7 +18,7 @@
 /* An angle in degrees where the linearised methods apply. */
 static double check_angle(lua_State *L, const char *func, const char *what, double v)
 {
-    if (!(isfinite(v) && fabs(v) <= TT_L_ANGLE_MAX))
+    if (!tt_option_angle_ok(v))
         tt_l_error(L, "%s: %s must be within +-%g deg: the methods are linearised about "
                            "small angles and mean nothing beyond (got %g)", func, what,
                            TT_L_ANGLE_MAX, v);

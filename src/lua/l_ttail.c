@@ -183,7 +183,7 @@ static void check_angles(lua_State *L, const tt_option_spec *d, int v)
     snprintf(one, sizeof one, "an angle in degrees within %g", d->hi);
     snprintf(each, sizeof each, "%s per surface", one);
     if (lua_type(L, v) == LUA_TNUMBER) {
-        number_in(L, d->name, v, d->lo, d->hi, one);
+        if (!tt_option_angle_ok(lua_tonumber(L, v))) bad_value(L, d->name, one, v);
         lua_pushvalue(L, v);
         return;
     }
@@ -192,7 +192,8 @@ static void check_angles(lua_State *L, const tt_option_spec *d, int v)
     lua_pushnil(L);
     while (lua_next(L, v)) {
         if (lua_type(L, -2) != LUA_TSTRING) bad_value(L, d->name, d->want, v);
-        number_in(L, d->name, lua_gettop(L), d->lo, d->hi, each);
+        if (lua_type(L, -1) != LUA_TNUMBER || !tt_option_angle_ok(lua_tonumber(L, -1)))
+            bad_value(L, d->name, each, lua_gettop(L));
         lua_pushvalue(L, -2);
         lua_insert(L, -2);
         lua_rawset(L, -4);

@@ -93,7 +93,7 @@ static void read_args(lua_State *L, int idx, const char *func, uvlm_args *a,
     a->o.quadratic = tt_l_optbool(L, idx, func, "quadratic", tt_l_option_bool(L, "quadratic"));
     a->o.chordwise = tt_l_optbool(L, idx, func, "chordwise", tt_l_option_bool(L, "chordwise"));
     a->o.aoa = tt_l_optnum(L, idx, func, "aoa", 0);
-    if (!(isfinite(a->o.aoa) && fabs(a->o.aoa) <= TT_L_ANGLE_MAX))
+    if (!tt_option_angle_ok(a->o.aoa))
         tt_l_error(L, "%s: option 'aoa' must be within +-%g deg: the methods are linearised "
                            "about small angles and mean nothing beyond (got %g)", func, TT_L_ANGLE_MAX,
                            a->o.aoa);
