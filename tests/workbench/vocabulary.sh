@@ -94,4 +94,8 @@ is "$copies" "" "no copy of the angle range, rho = 1.225 or a default speed rang
 copies=$(grep -E 'known\[\] = \{[^}]*"junction"|known\[\] = \{[^}]*"method"[^}]*"incidence"' "$tmp/code" | cut -d: -f1,2 | tr '\n' ' ')
 is "$copies" "" "no hand-written list of the keys of m:flutter, m:gaf or m:steady in src/lua (tt_l_checkopts_for)"
 
+# the angle range: checked by one predicate of the engine
+copies=$(grep -E 'fabs\([^)]*\) *<= *TT_(L_)?ANGLE_MAX|<= *TT_(L_)?ANGLE_MAX' "$tmp/code" "$tmp/engine" | grep -v 'tt_option_angle_ok' | cut -d: -f1,2 | tr '\n' ' ')
+is "$copies" "" "the analysis angles are checked by tt_option_angle_ok alone"
+
 tap_done
