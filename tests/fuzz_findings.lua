@@ -167,6 +167,17 @@ do
     t:ok(e and e:find("^ttail%.read_bdf: " .. bad:gsub("%p", "%%%0") .. ":%d+: AERO field 3 %(REFC%): REFC must be positive and finite$") ~= nil,
       "a deck with REFC 0 names the card and field", e)
   end
+  do   -- modes:plot of a model without beams: its surface points move with their
+       -- nearest node (was "bad argument #3 to 'shape' (no beam to attach the
+       -- point to: name a node)" from lua/ttail/modes.lua)
+    local md = m:modes { n = 2 }
+    local okp, ep = pcall(md.plot, md, { term = "dumb", print = false })
+    t:ok(okp and type(ep) == "string" and ep:find("surfaces, mode 1", 1, true) ~= nil,
+      "modes:plot of rigid_htp (no beams) plots its surface", ep)
+    t:raises(function() md:shape(1, { 0, 0, 0 }) end,
+      "fuzz_findings%.lua:%d+: bad argument #3 to 'shape' %(no beam to attach the point to: name a node%)$",
+      "modes:shape of a point without beams asks for a node")
+  end
   getmetatable(m).__gc(m)
   e = msg_of(m.write_bdf, m, p, { V = { 10 }, rho = 1 })
   t:ok(e == "m:write_bdf: the ttail.model is closed", "write_bdf on a closed model names write_bdf", e)

@@ -263,7 +263,8 @@ return function(methods, mt)
   --- ttail.plot (term, output, size and print as there). scale defaults
   --- to a largest motion of 15 % of the structure's size. A surface point
   --- moves with its nearest beam (modes:shape without a beam name), which
-  --- is how a surface on a beam or its end node is carried.
+  --- is how a surface on a beam or its end node is carried; in a model
+  --- without beams, with its nearest node.
   function methods.plot(self, opts)
     check(self, "modes:plot")
     -- a plain copy: the caller's __index or __pairs (which might close the
@@ -283,10 +284,21 @@ return function(methods, mt)
     end
     -- Every point's motion, and the size of the structure and of the motion.
     local size, umax = 0, 0
+    -- without beams (nodes, springs, shells) a surface point moves rigidly
+    -- with its nearest node
+    local carriers = #beam_lines == 0 and model:nodes() or nil
+    local function nearest(p)
+      local best, d = nil, math.huge
+      for _, n in ipairs(carriers) do
+        local dn = (n[1] - p[1]) ^ 2 + (n[2] - p[2]) ^ 2 + (n[3] - p[3]) ^ 2
+        if dn < d then best, d = n.name, dn end
+      end
+      return best
+    end
     local function motions(pts, nodes)
       local us = {}
       for j, p in ipairs(pts) do
-        us[j] = nodes and self:shape(i, nodes[j]) or self:shape(i, p)
+        us[j] = nodes and self:shape(i, nodes[j]) or carriers and self:shape(i, p, nearest(p)) or self:shape(i, p)
         for k = 1, 3 do size = math.max(size, math.abs(p[k])) end
         umax = math.max(umax, math.sqrt(us[j][1] ^ 2 + us[j][2] ^ 2 + us[j][3] ^ 2))
       end
