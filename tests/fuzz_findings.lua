@@ -3,7 +3,8 @@
 -- plane; an f06 number that overflows; a path with a NUL byte, over every
 -- function that takes a path; messages that named an internal file, a Lua
 -- iterator or the wrong method; the REPL's error for a __tostring that
--- fails and for a command without a model.
+-- fails and for a command without a model; and the findings of the
+-- fuzzer's own families since (tests/fuzz/FINDINGS.md).
 local t = require("ttail.tap").new()
 local dir = os.tmpname()
 os.remove(dir)
@@ -90,6 +91,16 @@ do
       "s:run: option 'output' must be a path %(a string without a NUL byte%)" },
     { "ttail.study", function() return ttail.study { name = "x", grid = { a = { 1 } }, output = nul,
       run = function() return {} end } end, "output must be a path %(a string without a NUL byte%)" },
+    { "ttail.study", function() return s:slurm { array = 2, prefix = nul, print = false } end,
+      "s:slurm: option 'prefix' must be a path %(a string without a NUL byte%)" },
+    { "ttail.study", function() return s:slurm { array = 2, script = nul, print = false } end,
+      "s:slurm: option 'script' must be a path %(a string without a NUL byte%)" },
+    { "ttail.study", function() return s:parallel { shards = 2, dir = nul, print = false } end,
+      "s:parallel: option 'dir' must be a path %(a string without a NUL byte%)" },
+    { "--merge", function() return require("ttail.study").merge(nul) end,
+      "DIR must be a directory %(a path without a NUL byte%)" },
+    { "--merge", function() return require("ttail.study").merge(dir, nul) end,
+      "OUT must be a path %(a string without a NUL byte%)" },
     { "write", function() rawset(_G, "r", r); return ttail.command("write " .. dir .. "/x\0.csv") end,
       "an argument must not contain a NUL byte" },
     { "save", function() return ttail.command("save " .. dir .. "/x\0.lua") end, "an argument must not contain a NUL byte" },
@@ -221,6 +232,38 @@ do
     t:ok(out == "ttail: flutter: m is a number, not a model (load CASE first; e.g. load canonical_ttail)\n",
       "piped lines m = 5, flutter: one line", out)
   end
+end
+
+-- 6. Studies (the fuzzer's studies family): a method called on what is not
+-- a study, a grid too fine to list, draws that would overflow, an output
+-- in no directory.
+do
+  local s = ttail.study { name = "fz", grid = { a = { 1, 2 } }, run = function(p) return { y = p.a } end }
+  t:ok(msg_of(s.count, 5) == "ttail.study: s:count: call it on a study, as s:count(...) (got number)",
+    "s.count(5) names s:count", msg_of(s.count, 5))
+  t:ok(msg_of(s.run, "x") == "ttail.study: s:run: call it on a study, as s:run(...) (got string)",
+    "s.run(\"x\") names s:run", msg_of(s.run, "x"))
+  t:ok(msg_of(s.point, {}, 1) == "ttail.study: s:point: call it on a study, as s:point(...) (got table)",
+    "s.point({}, 1) names s:point", msg_of(s.point, {}, 1))
+  local function def(g, random)
+    return { name = "fz", grid = g, random = random, samples = random and 2, seed = random and 1,
+      run = function() return {} end }
+  end
+  t:ok(msg_of(ttail.study, def { a = { from = 0, to = 1e9, step = 1e-3 } })
+    == "ttail.study: grid 'a': 1000000000002 values (at most 1000000): check from, to and step",
+    "a grid of 1e12 values is refused before it is listed", msg_of(ttail.study, def { a = { from = 0, to = 1e9, step = 1e-3 } }))
+  t:ok(msg_of(ttail.study, def { a = { from = 0, to = 1e300, step = 1e-300 } })
+    == "ttail.study: grid 'a': inf values (at most 1000000): check from, to and step",
+    "a grid step that gives infinitely many values is refused")
+  t:ok(msg_of(ttail.study, def({ a = { 1 } }, { u = { "uniform", lo = -1e308, hi = 1e308 } }))
+    == "ttail.study: random 'u' (uniform): needs lo < hi, hi - lo finite",
+    "a uniform whose width overflows is refused (its draws were inf)")
+  t:ok(msg_of(ttail.study, def({ a = { 1 } }, { g = { "normal", mean = 1e308, sd = 1e308 } }))
+    == "ttail.study: random 'g' (normal): needs sd > 0 and mean +- 9 sd finite",
+    "a normal whose draws could overflow is refused")
+  local e = msg_of(s.run, s, { output = dir .. "/none/x.csv", workers = 1, progress = false })
+  t:ok(e == "ttail.study: " .. dir .. "/none/x.csv.tmp: No such file or directory",
+    "an output in no directory: the study's message, no internal line (fuzz seed 1 case 506)", e)
 end
 
 os.execute("rm -rf '" .. dir .. "'")

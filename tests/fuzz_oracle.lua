@@ -23,6 +23,11 @@ for _, m in ipairs { "m:aic: surface 'htp' crosses the symmetry plane y = 0", "t
   "bad argument #2 to 'shape' (number expected)", "(fuzz):1: m:flutter: unknown option 'x'", "(error object is a table value)" } do
   t:ok(O.unclear(m, "", false) == nil, "clear: " .. m)
 end
+t:ok(O.unclear("bad argument #3 to 'shape' (no beam to attach the point to: name a node)", "", false, false, "plot")
+  == "names a function the user did not call ('shape', not 'plot')",
+  "unclear: modes:plot raising a bad argument to 'shape' (its internal call)")
+t:ok(O.unclear("bad argument #3 to 'shape' (no beam to attach the point to: name a node)", "", false, false, "shape") == nil,
+  "clear: the same message from modes:shape itself")
 t:ok(O.unclear("stdin:2: syntax error near 'x'", "", false, true) == nil
   and O.unclear("stdin:2: syntax error near 'x'", "", false, false) == "no function name",
   "a typed line's position is clear at the REPL only")
@@ -76,4 +81,63 @@ planted(O.toggle_applied({ toggles = "floor=on", curves = off.curves }, { toggle
 t:ok(O.toggle_applied({ toggles = "floor=off (quadratic=on: no effect on dlm)", curves = off.curves },
   { toggles = "floor=off (quadratic=off: no effect on dlm)", curves = off.curves }, "quadratic") == nil,
   "a toggle marked 'no effect' may leave the numbers alone")
+
+-- studies: a sound study's file passes; a row that is not its function's,
+-- a missing row, a parameter not s:point's, a draw outside its window, an
+-- error row where a value is due, a non-finite value, a lost worker
+local dir = os.tmpname()
+os.remove(dir)
+assert(os.execute("mkdir -m 700 '" .. dir .. "'"))
+local function read(path)
+  local f = assert(io.open(path, "rb"))
+  local text = f:read("a")
+  f:close()
+  return text
+end
+local function y_of(p) return { y = 10 * p.a + p.u } end
+local st = ttail.study { name = "fzo", grid = { a = { 1, 2 } }, random = { u = { "uniform", lo = 0, hi = 1 } },
+  samples = 2, seed = 5, run = y_of }
+local sum = st:run { output = dir .. "/fzo.csv", workers = 2, progress = false }
+local text = read(sum.output)
+local cls, why, rows = O.study(text, st, y_of)
+t:ok(cls == nil and #rows == 4, ("a sound study passes (%d rows)"):format(rows and #rows or 0), why)
+local function planted_study(want_cls, new_text, name, expect)
+  local c, w = O.study(new_text, st, expect or y_of)
+  t:ok(c == want_cls, ("%s: %s"):format(want_cls, name), w or "not flagged")
+end
+local lines = {}
+for l in text:gmatch("([^\n]*)\n") do lines[#lines + 1] = l end
+local last = #lines
+local function with_row(f)
+  local l = { table.unpack(lines) }
+  l[last] = f(l[last])
+  return table.concat(l, "\n") .. "\n"
+end
+planted_study("implausible", with_row(function(l) return (l:gsub(",([^,]*),$", ",7,")) end),
+  "a study row that is not its function's value")
+planted_study("implausible", table.concat(lines, "\n", 1, last - 1) .. "\n", "a study's point missing")
+planted_study("implausible", with_row(function(l) return (l:gsub("^4,2,", "4,3,")) end),
+  "a study row whose parameter is not s:point's")
+-- a study whose draws leave their window (its file agrees with it)
+local stub = { def = st.def, count = function() return st:count() end,
+  point = function(_, id) local p = st:point(id); p.u = p.u + 1 return p end }
+local shifted = text:gsub("\n(%d+),(%d+),([^,]*),", function(id, a, u)
+  return ("\n%s,%s,%.17g,"):format(id, a, tonumber(u) + 1)
+end)
+local c_d, w_d = O.study(shifted, stub, function() return nil end)
+t:ok(c_d == "implausible" and w_d:find("draw .* outside %[0, 1%]") ~= nil, "implausible: a uniform draw outside [0, 1]", w_d)
+planted_study("implausible", text, "a value where an error was due", function() return "fuzz-callback-error" end)
+planted_study("nonfinite", with_row(function(l) return (l:gsub(",([^,]*),$", ",inf,")) end), "a study value inf")
+local lost = ttail.study { name = "fzlost", grid = { a = { 1, 2 } }, run = function(p)
+  if p.a == 2 then os.execute("kill -9 $PPID") end
+  return { y = p.a }
+end }
+local saved, err = io.stderr, {}
+io.stderr = { write = function(self, x) err[#err + 1] = x return self end, flush = function() end }
+local okl, el = pcall(lost.run, lost, { output = dir .. "/fzlost.csv", workers = 1, progress = false })
+io.stderr = saved
+cls, why = O.study_stderr(table.concat(err))
+t:ok(not okl and cls == "crash", "crash: a study's worker killed (" .. tostring(why) .. ")", el)
+t:ok(O.study_stderr("") == nil, "a study that wrote nothing to stderr passes")
+os.execute("rm -rf '" .. dir .. "'")
 t:done()

@@ -15,6 +15,13 @@ local FLUTTER_COLUMNS = { "speed", "frequency", "k", "mode", "divergence", "nonc
 
 local function fail(fmt, ...) error("ttail.study: " .. fmt:format(...), 0) end
 
+-- A method called on what is not a study (s.run(x) for s:run()).
+local function check_study(s, func)
+  if getmetatable(s) ~= study_mt then
+    fail("%s: call it on a study, as s:%s(...) (got %s)", func, func:sub(3), type(s))
+  end
+end
+
 -- ---- Text --------------------------------------------------------------
 
 -- The shortest decimal that reads back as the same double: rows and the
@@ -85,7 +92,8 @@ local function dirname(path) return path:match("^(.*)/[^/]*$") or "." end
 local function write_atomic(path, text)
   local tmp = path .. ".tmp"
   os.remove(tmp)
-  local fd = assert(proc.open_append(tmp))
+  local fd, oerr = proc.open_append(tmp)
+  if not fd then fail("%s", oerr) end
   local ok, err = proc.write(fd, text)
   if ok then ok, err = proc.fsync(fd) end
   if ok then proc.fsync(fd) end
@@ -129,19 +137,24 @@ end
 
 local TRUNC_TRIES = 10000
 
+-- A Box-Muller draw is within 8.7 sd of the mean (a uniform draw is at
+-- least 2^-54): with mean +- 9 sd finite, so is every normal draw.
+local function finite_tails(d) return math.abs(d.mean) + 9 * d.sd < math.huge end
+
 local distributions = {
   uniform = { keys = { "lo", "hi" },
-    check = function(d) return d.lo < d.hi, "lo < hi" end,
+    check = function(d) return d.lo < d.hi and d.hi - d.lo < math.huge, "lo < hi, hi - lo finite" end,
     draw = function(d, u) return d.lo + (d.hi - d.lo) * u(0) end },
   normal = { keys = { "mean", "sd" },
-    check = function(d) return d.sd > 0, "sd > 0" end,
+    check = function(d) return d.sd > 0 and finite_tails(d), "sd > 0 and mean +- 9 sd finite" end,
     draw = function(d, u) return d.mean + d.sd * gauss(u, 0) end },
   -- By rejection on successive pairs; the window must not be far out in a
   -- tail, so the first few pairs nearly always land in it.
   truncnormal = { keys = { "mean", "sd", "lo", "hi" },
     check = function(d)
-      return d.sd > 0 and d.lo < d.hi and (d.lo - d.mean) / d.sd < 4 and (d.hi - d.mean) / d.sd > -4,
-        "sd > 0, lo < hi and the window [lo, hi] within 4 sd of the mean"
+      return d.sd > 0 and finite_tails(d) and d.lo < d.hi and (d.lo - d.mean) / d.sd < 4
+        and (d.hi - d.mean) / d.sd > -4,
+        "sd > 0, mean +- 9 sd finite, lo < hi and the window [lo, hi] within 4 sd of the mean"
     end,
     draw = function(d, u, name)
       for k = 0, TRUNC_TRIES - 1 do
@@ -176,6 +189,10 @@ end
 
 -- ---- Grids -------------------------------------------------------------
 
+-- A grid's values are kept as a list (its points are not): more than this
+-- many values of one parameter is a mistake in from, to and step, not a study.
+local MAX_GRID = 1000000
+
 local function grid_values(name, g)
   if type(g) ~= "table" then fail("grid '%s' must be a list or { from=, to=, step= | n= }", name) end
   if g.from == nil then
@@ -209,6 +226,9 @@ local function grid_values(name, g)
     end
     n = math.floor((b - a) / h * (1 + 1e-12) + 1e-9) + 1
     if n < 1 then fail("grid '%s': to is below from", name) end
+  end
+  if n > MAX_GRID then
+    fail("grid '%s': %s values (at most %d): check from, to and step", name, numstr(n + 0.0), MAX_GRID)
   end
   local v = {}
   for i = 1, n do
@@ -282,6 +302,7 @@ end
 --- s:model(p): the study's model for the parameters p (case options and
 --- scales taken from p, the rest ignored).
 function methods:model(p)
+  check_study(self, "s:model")
   return scale_model(case_model(self, p), point_scales(self, p))
 end
 
@@ -437,11 +458,15 @@ function S.new(def)
 end
 
 --- s:count() -> the number of points.
-function methods:count() return self.total end
+function methods:count()
+  check_study(self, "s:count")
+  return self.total
+end
 
 --- s:point(id) -> the parameters of point id (1 .. s:count()): grid
 --- values, the first grid name varying slowest, then random draws.
 function methods:point(id)
+  check_study(self, "s:point")
   if math.type(id) ~= "integer" or id < 1 or id > self.total then
     fail("s:point: id must be an integer from 1 to %d (got %s)", self.total, tostring(id))
   end
@@ -462,6 +487,7 @@ function methods:point(id)
 end
 
 local function tostring_study(s)
+  check_study(s, "s:__tostring")
   return ("ttail.study %s: %d points (%s%s%s), run %s"):format(s.def.name, s.total,
     #s.gridnames > 0 and ("grid " .. table.concat(s.gridnames, " x ")) or "",
     #s.gridnames > 0 and #s.randnames > 0 and ", " or "",
@@ -556,7 +582,10 @@ local function open_results(path, header, mine)
   end
   local last = #text
   while last > #header and text:byte(last) ~= 10 do last = last - 1 end
-  if last < #text then assert(proc.truncate(path, last)) end
+  if last < #text then
+    local ok, err = proc.truncate(path, last)
+    if not ok then fail("%s", err) end
+  end
   local done, cols, lineno = {}, nil, 0
   for line in text:sub(#header + 1, last):gmatch("([^\n]*)\n") do
     lineno = lineno + 1
@@ -805,6 +834,7 @@ end
 
 --- s:run{ output=, workers=, shard=, progress=, fsync= } -> summary table.
 function methods:run(o)
+  check_study(self, "s:run")
   o = o or {}
   if type(o) ~= "table" then fail("s:run: expected a table of options") end
   for k in pairs(o) do
@@ -904,7 +934,10 @@ function mfail(fmt, ...) error("--merge: " .. fmt:format(...), 0) end
 --- S.merge(dir [, out]) -> out, points: the shard files of dir (*.csv)
 --- into one CSV sorted by point id; every point exactly once.
 function S.merge(dir, out)
-  if type(dir) ~= "string" then mfail("DIR must be a directory") end
+  if type(dir) ~= "string" or dir:find("\0", 1, true) then mfail("DIR must be a directory (a path without a NUL byte)") end
+  if out ~= nil and (type(out) ~= "string" or out:find("\0", 1, true)) then
+    mfail("OUT must be a path (a string without a NUL byte)")
+  end
   dir = dir:gsub("/+$", "")
   out = out or (dir:gsub("%.shards$", "")) .. ".csv"
   local names, err = proc.dir(dir)
@@ -956,7 +989,17 @@ end
 
 -- ---- Cluster recipes ---------------------------------------------------
 
+-- A path option: a string without a NUL byte (the C library would cut the
+-- name there).
+local function check_path(o, func, key)
+  local v = o[key]
+  if v ~= nil and (type(v) ~= "string" or v:find("\0", 1, true)) then
+    fail("%s: option '%s' must be a path (a string without a NUL byte)", func, key)
+  end
+end
+
 local function recipe_paths(s, o, func)
+  for _, k in ipairs { "script", "ttail", "dir", "prefix" } do check_path(o, func, k) end
   local script = o.script or (arg and arg[0])
   if type(script) ~= "string" then fail("%s: option 'script' (the study file) is required", func) end
   local abs = proc.realpath(script)
@@ -989,14 +1032,26 @@ end
 
 --- s:slurm{ array = N, ... } -> { array =, merge =, submit = } paths.
 function methods:slurm(o)
+  check_study(self, "s:slurm")
   check_opts(o, "s:slurm", { array = true, script = true, ttail = true, dir = true, prefix = true,
     cpus = true, time = true, partition = true, mem = true, account = true, sbatch = true, print = true })
   local n = o.array
   if math.type(n) ~= "integer" or n < 1 then fail("s:slurm: array must be a positive integer") end
   local r = recipe_paths(self, o, "s:slurm")
   local cpus = o.cpus or 1
+  if math.type(cpus) ~= "integer" or cpus < 1 then fail("s:slurm: cpus must be a positive integer") end
+  for _, k in ipairs { "time", "partition", "mem", "account" } do
+    if o[k] ~= nil and type(o[k]) ~= "string" and type(o[k]) ~= "number" then
+      fail("s:slurm: option '%s' must be a string", k)
+    end
+  end
+  if o.sbatch ~= nil and type(o.sbatch) ~= "table" then fail("s:slurm: sbatch must be a list of lines") end
+  for _, l in ipairs(o.sbatch or {}) do
+    if type(l) ~= "string" then fail("s:slurm: sbatch must be a list of lines (got a %s)", type(l)) end
+  end
   local prefix = o.prefix or (r.output:gsub("%.csv$", ""))
-  assert(proc.mkdir(r.shards))
+  local okd, derr = proc.mkdir(r.shards)
+  if not okd then fail("s:slurm: %s", derr) end
   local opt = {}
   for _, k in ipairs { "time", "partition", "mem", "account" } do
     if o[k] then opt[#opt + 1] = ("#SBATCH --%s=%s\n"):format(k, o[k]) end
@@ -1031,6 +1086,7 @@ end
 --- s:parallel{ shards=, jobs=, hosts=, ... } -> the GNU parallel command
 --- line (printed unless print = false).
 function methods:parallel(o)
+  check_study(self, "s:parallel")
   o = o or {}
   check_opts(o, "s:parallel", { shards = true, jobs = true, hosts = true, script = true, ttail = true,
     dir = true, print = true })
@@ -1038,6 +1094,12 @@ function methods:parallel(o)
   local hosts = o.hosts
   if hosts ~= nil and (type(hosts) ~= "table" or #hosts == 0) then
     fail("s:parallel: hosts must be a list of ssh logins")
+  end
+  for _, h in ipairs(hosts or {}) do
+    if type(h) ~= "string" then fail("s:parallel: hosts must be a list of ssh logins (got a %s)", type(h)) end
+  end
+  if o.jobs ~= nil and (math.type(o.jobs) ~= "integer" or o.jobs < 1) then
+    fail("s:parallel: jobs must be a positive integer")
   end
   local jobs = o.jobs or (not hosts and proc.ncpu() or nil)
   local n = o.shards or (hosts and 4 * #hosts * (jobs or 1) or jobs)

@@ -136,10 +136,15 @@ local MAKE = {
   matrix = function() return ttail.matrix{ { 2, 1 }, { 1, 3 } } end,
   cmatrix = function() return ttail.cmatrix{ { { 1, 1 }, 2 }, { 0, { 0, -1 } } } end,
   gnuplot = function() return assert(ttail.gnuplot{ timeout = 30 }) end,
+  -- its file and recipes in DIR under fzapi.*, removed after each case
+  study = function()
+    return ttail.study{ name = "fzapi", grid = { a = { 1, 2 } }, output = DIR .. "/fzapi.csv",
+      run = function(p) return { y = 10 * p.a } end }
+  end,
 }
 local CLASS_OF = { ["ttail.model"] = "model", ["ttail.modes"] = "modes", ["ttail.gaftable"] = "gaftable",
   ["ttail.statespace"] = "statespace", ["ttail.flutter"] = "flutter", ["ttail.matrix"] = "matrix",
-  ["ttail.cmatrix"] = "cmatrix", ["ttail.gnuplot"] = "gnuplot" }
+  ["ttail.cmatrix"] = "cmatrix", ["ttail.gnuplot"] = "gnuplot", ["ttail.study"] = "study" }
 
 -- A path inside DIR: the only place the fuzzer lets the API write.
 local PATHS = { "out.csv", "out.f06", "out.txt", "out.png", "out.svg", "out.mtx", "a\0b", "none/x", ".", "" }
@@ -317,6 +322,17 @@ T["flutter:eigen"] = function() return { 1, 1 } end
 T["flutter:write"] = function(r) return { path(r), r.pick{ "csv", "f06" } } end
 T["flutter:plot"] = function(r) return { { kind = r.pick{ "vg", "vf", "rootlocus" }, term = "dumb", print = false, timeout = 30 } } end
 T["statespace:write"] = function(r) return { path(r) } end
+T["ttail.study"] = function(r)
+  local def = { name = "fzapi", grid = { a = r.chance(0.5) and { 1, 2 } or { from = 0, to = 1, n = 3 } },
+    run = function(p) return { y = p.a } end }
+  if r.chance(0.5) then def.random, def.samples, def.seed = { u = { "uniform", lo = 0, hi = 1 } }, 2, 1 end
+  return { def }
+end
+T["study:run"] = function(r) return { { workers = r.int(2), progress = false, shard = r.chance(0.2) and "1/2" or nil } } end
+T["study:point"] = function(r) return { r.int(2) } end
+T["study:model"] = function() return { { a = 1 } } end
+T["study:slurm"] = function() return { { array = 2, print = false } } end
+T["study:parallel"] = function() return { { shards = 2, jobs = 1, print = false } } end
 
 local function deep_copy(v, seen)
   if type(v) ~= "table" or getmetatable(v) then return v end
@@ -382,7 +398,7 @@ local function confine_paths(name, args)
     if seen[t] or depth > 4 or getmetatable(t) then return end
     seen[t] = true
     for k, v in pairs(t) do
-      if k == "output" and type(v) == "string" then t[k] = inside(v)
+      if (k == "output" or k == "prefix") and type(v) == "string" then t[k] = inside(v)
       elseif type(v) == "table" then walk(v, depth + 1) end
     end
   end
@@ -550,9 +566,13 @@ local function nonfinite_expected(ctx, extreme)
   return extreme and (ctx.name:find("^c?matrix:") or ctx.name:find("^ttail%.c?matrix$")) ~= nil
 end
 
-local function unclear_reason(msg, args_text, ctx) return O.unclear(msg, args_text, ctx.callbacks) end
+local function unclear_reason(msg, args_text, ctx)
+  -- (a metamethod is called by an operator, which names no function)
+  local called = ctx.name:match("[%w_]+$")
+  return O.unclear(msg, args_text, ctx.callbacks, false, called:sub(1, 2) ~= "__" and called or nil)
+end
 
-local stats = { cases = 0, clean = 0, ok = 0, nonfinite = 0, unclear = 0, slow = 0, implausible = 0 }
+local stats = { cases = 0, clean = 0, ok = 0, nonfinite = 0, unclear = 0, slow = 0, implausible = 0, crash = 0 }
 
 local function finding(class, ctx, detail)
   stats[class] = stats[class] + 1
@@ -955,31 +975,173 @@ local function f06(r, ctx)
   stats.ok = stats.ok + 1
 end
 
--- A study of a known function: every point done, every row its own value.
+-- Studies (ttail.study): a grid, Monte Carlo samples or both, of a known
+-- function or a tiny flutter analysis; definition and run options mutated
+-- (unknown keys, wrong types, bad grids and distributions); a run resumed
+-- from a cut file or again on a finished one, another study on the same
+-- file, a shard; paths with a NUL byte, in no directory, or a directory.
+-- One or two workers and a few points, so that a case stays fast. The file
+-- is judged by the oracle (O.study): one row per point, the parameters of
+-- s:point, the function's value, draws in their window; a flutter row by
+-- O.flutter against the model's mesh and modes; a worker lost is a crash.
+local STUDY_GRIDS = {
+  { 1, 2, 3 }, { from = 0, to = 1, step = 0.25 }, { from = 0, to = 1, n = 3 }, { -1 }, { 0.1, -0.0, 1e300 },
+  { "x", "y" }, {}, 5, { from = 1, to = 0, step = 1 }, { from = 0, to = 1, step = 0 }, { from = 0, to = 1, n = 1 },
+  { 1, x = 2 }, { from = 0 / 0, to = 1, step = 0.5 }, { from = 0, to = 1, step = 0.5, n = 3 },
+  { from = 0, to = 1e9, step = 1e-3 }, { from = 0, to = 1e300, step = 1e-300 }, { from = 0, to = 1, step = math.huge },
+  { from = -1, to = 1, n = 2 ^ 31 }, { from = -1, to = 1, n = math.maxinteger }, { from = 0, to = 1, n = 0 } }
+local STUDY_RANDOM = {
+  { "uniform", lo = 0, hi = 1 }, { "uniform", lo = -3, hi = -2 }, { "normal", mean = 1, sd = 0.1 },
+  { "truncnormal", mean = 0, sd = 1, lo = -1, hi = 1 }, { "truncnormal", mean = 0, sd = 1, lo = 2.5, hi = 5 },
+  { "uniform", lo = 1, hi = 0 }, { "normal", mean = 0, sd = 0 }, { "truncnormal", mean = 0, sd = 1, lo = 5, hi = 6 },
+  { "uniform", lo = 0 / 0, hi = 1 }, { "gamma", k = 1 }, "uniform", { "uniform", lo = 0, hi = 1, x = 1 },
+  { "uniform", lo = -1e308, hi = 1e308 }, { "normal", mean = 1e308, sd = 1e308 }, { "normal", mean = 0, sd = -1 } }
+local WEIGHTS = { a = 10, b = 1, u = 100, g = 1000 }
+
+-- The known function of a study's point, and what its row must hold: the
+-- value, or the text of its error.
+local function known(p)
+  local y = 0
+  for n, w in pairs(WEIGHTS) do if p[n] ~= nil then y = y + w * p[n] end end
+  return { y = y }
+end
+local function expect_of(run)
+  return function(p)
+    local ok, row, msg = pcall(run, p)
+    if not ok then return (tostring(row):gsub("^.-:%d+: ", "")) end
+    if row == nil then return msg or "no result" end
+    return row
+  end
+end
+
+local function study_def(r, ctx)
+  local def = { name = "fz" .. r.int(3) }
+  local kind = r.pick { "grid", "grid", "random", "both" }
+  if kind ~= "random" then
+    def.grid = { a = r.chance(0.8) and r.pick { STUDY_GRIDS[1], STUDY_GRIDS[2], STUDY_GRIDS[3] } or r.pick(STUDY_GRIDS) }
+    if r.chance(0.4) then def.grid.b = r.chance(0.8) and { 0.5, 2 } or r.pick(STUDY_GRIDS) end
+  end
+  if kind ~= "grid" then
+    def.random = { u = r.chance(0.8) and r.pick { STUDY_RANDOM[1], STUDY_RANDOM[2], STUDY_RANDOM[4], STUDY_RANDOM[5] }
+      or r.pick(STUDY_RANDOM) }
+    if r.chance(0.3) then def.random.g = r.chance(0.7) and STUDY_RANDOM[3] or r.pick(STUDY_RANDOM) end
+    def.samples = r.chance(0.9) and r.int(4) or r.pick { 0, 1.5, "3", -1 }
+    def.seed = r.chance(0.9) and r.int(1000) or r.pick { 1.5, "7", 0 / 0 }
+  end
+  local run = r.pick { "known", "known", "known", "known", "flutter", "error", "nil", "badkey", "badvalue" }
+  ctx.run_kind = run
+  if run == "flutter" then
+    -- the 2 x 2 box wing at two densities or stiffness scales
+    def.run, def.case = "flutter", function() return wing_model() end
+    def.flutter = { V = { from = 10, to = 60, step = 10 }, rho = 1.225, nmodes = 2 }
+    def.grid, def.random, def.samples, def.seed = { [r.pick { "rho", "EI_scale", "GJ_scale", "incidence" }] = { 0.8, 1.2 } }, nil, nil, nil
+  elseif run == "known" then def.run = known
+  elseif run == "error" then def.run = function() error("fuzz-callback-error") end
+  elseif run == "nil" then def.run = function() return nil, "fuzz-no-result" end
+  elseif run == "badkey" then def.run = function() return { [1] = 2 } end
+  else def.run = function() return { y = {} } end end
+  local expect = ({ flutter = function() return nil end,
+    badkey = function() return "the row has a key 1 that is not a column name" end,
+    badvalue = function() return "the row's 'y' is a table (numbers, strings, booleans)" end })[run] or expect_of(def.run)
+  if r.chance(0.1) then def[r.pick(KEYS)] = gen_value(r, ctx, 1) end
+  if r.chance(0.05) then def.fuzz_unknown = 1 end
+  if r.chance(0.05) then def.columns = r.pick { { "y" }, { "z" }, {}, "y", { "a" }, { "id" } } end
+  return def, expect
+end
+
+local function read_text(path)
+  local f = io.open(path, "rb")
+  if not f then return nil end
+  local t = f:read("a")
+  f:close()
+  return t
+end
+
+-- s:run with stderr kept: the summary or the error, and what it wrote.
+local function run_study(s, o)
+  local saved, text = io.stderr, {}
+  io.stderr = { write = function(self, ...) for _, x in ipairs { ... } do text[#text + 1] = tostring(x) end return self end,
+                flush = function() end }
+  local ok, sum = pcall(s.run, s, o)
+  io.stderr = saved
+  return ok, sum, table.concat(text)
+end
+
 local function study(r, ctx)
   ctx.name = "study"
-  local grid = { a = r.pick { { 1, 2, 3 }, { from = 0, to = 1, step = 0.25 }, { -1 }, {}, { from = 1, to = 0, step = 1 }, 5 } }
-  if r.chance(0.5) then grid.b = r.pick { { 0.5, 2 }, { from = 1, to = 3, step = 1 }, "x" } end
-  local def = { name = "fz" .. r.int(3), grid = grid, run = function(p) return { y = p.a * 10 + (p.b or 0) } end }
-  if r.chance(0.2) then def.run = function() error("fuzz-callback-error") end end
-  if r.chance(0.1) then def[r.pick(KEYS)] = gen_value(r, ctx, 1) end
-  ctx.args_text = "(" .. describe(def):sub(2, -2) .. ")"
+  ctx.callbacks = true   -- the run function's own messages
+  local def, expect = study_def(r, ctx)
   local out_path = DIR .. "/study" .. ctx.case .. ".csv"
+  local o = { output = out_path, workers = r.int(2), progress = false }
+  if r.chance(0.15) then o.shard = r.pick { "0/2", "1/2", "2/2", "x", "1/0" } end
+  if r.chance(0.1) then o.fsync = r.pick { true, false, 0, -1, "x" } end
+  if r.chance(0.05) then o.workers = r.pick { 0, 1.5, "2", -1 } end
+  if r.chance(0.05) then o[r.pick { "fuzz_unknown", "seed", "grid" }] = 1 end
+  if r.chance(0.08) then o.output = DIR .. r.pick { "/a\0b.csv", "/none/x.csv", "", "/" } end
+  if r.chance(0.05) then def.output, o.output = o.output, nil end
+  ctx.args_text = "(" .. describe(def):sub(2, -2) .. "):run(" .. describe(o):sub(2, -2) .. ")"
   local ok, s = pcall(ttail.study, def)
   if not ok then return judge_error(ctx, s) end
-  local saved = io.stderr
-  local okr, sum = pcall(s.run, s, { output = out_path, workers = r.int(2), progress = false })
-  os.remove(out_path)
-  io.stderr = saved
-  if not okr then return judge_error(ctx, sum) end
-  if sum.done ~= sum.points then
-    if sum.failed > 0 and sum.done + sum.failed >= sum.points then stats.ok = stats.ok + 1 return end
-    return finding("implausible", ctx, ("%d of %d points done, %d failed"):format(sum.done, sum.points, sum.failed))
+  local okr, sum, err = run_study(s, o)
+  local function cleanup() os.execute("rm -rf '" .. DIR .. "'/study" .. ctx.case .. ".*") end
+  local cls, why = O.study_stderr(err)
+  if cls then cleanup() return finding(cls, ctx, why) end
+  if not okr then cleanup() return judge_error(ctx, sum) end
+  local bad = scan(sum)
+  if bad then cleanup() return finding("nonfinite", ctx, "summary " .. bad) end
+  local shard
+  if o.shard then
+    local i, n = o.shard:match("^(%d+)/(%d+)$")
+    shard = { i = tonumber(i), n = tonumber(n) }
   end
+  local text = read_text(sum.output)
+  if not text then cleanup() return finding("implausible", ctx, "no file " .. tostring(sum.output)) end
+  local rows
+  cls, why, rows = O.study(text, s, expect, shard)
+  if cls then cleanup() return finding(cls, ctx, why) end
+  if def.run == "flutter" then
+    local info = model_info(wing_model(), 2)
+    for _, row in ipairs(rows) do
+      why = type(row.speed) == "number" and O.flutter(row, info)
+      if why then cleanup() return finding("implausible", ctx, why) end
+    end
+  end
+  -- resumed: again on the finished file, or from the file cut anywhere
+  -- after its header: the same file, and only the missing points run
+  local again = r.pick { "none", "none", "again", "cut", "other" }
+  if again == "again" or again == "cut" then
+    if again == "cut" then
+      local body = text:find("\nid,", 1, true) or #text
+      local f = assert(io.open(sum.output, "wb"))
+      f:write(text:sub(1, body + r.int(#text - body + 1) - 1))
+      f:close()
+    end
+    local ok2, sum2, err2 = run_study(s, o)
+    cls, why = O.study_stderr(err2)
+    if cls then cleanup() return finding(cls, ctx, "resumed: " .. why) end
+    if not ok2 then cleanup() return finding("implausible", ctx, "the resumed run raised: " .. tostring(sum2)) end
+    local text2 = read_text(sum2.output)
+    if text2 ~= text then cleanup() return finding("implausible", ctx, "the resumed run's file differs from the first") end
+    if again == "again" and sum2.ran ~= 0 then
+      cleanup() return finding("implausible", ctx, ("the finished study ran %d points again"):format(sum2.ran))
+    end
+  elseif again == "other" then
+    local d2 = {}
+    for k, v in pairs(def) do d2[k] = v end
+    d2.name = def.name .. "x"
+    local ok2, s2 = pcall(ttail.study, d2)
+    if ok2 then
+      local ok3, e3 = run_study(s2, o)
+      if ok3 then cleanup() return finding("implausible", ctx, "another study ran on this study's file") end
+      why = O.unclear(e3, ctx.args_text, true)
+      if why then cleanup() return finding("unclear", ctx, why .. ": " .. tostring(e3)) end
+    end
+  end
+  cleanup()
   stats.ok = stats.ok + 1
 end
 
-local FAMILIES = { { 12, physics }, { 8, repl_lines }, { 5, bdf }, { 4, f06 }, { 1, study } }
+local FAMILIES = { { 12, physics }, { 8, repl_lines }, { 5, bdf }, { 4, f06 }, { 3, study } }
 
 local function family_case(seed, case)
   local r = new_rng(seed + 0x5DEECE66D, case)
@@ -1074,5 +1236,5 @@ for case = FIRST, FIRST + COUNT - 1 do
   run_case(SEED, case)
   collectgarbage()
 end
-out:write(("@@totals cases=%d clean=%d ok=%d nonfinite=%d unclear=%d slow=%d implausible=%d targets=%d\n"):format(
-  stats.cases, stats.clean, stats.ok, stats.nonfinite, stats.unclear, stats.slow, stats.implausible, #TARGETS))
+out:write(("@@totals cases=%d clean=%d ok=%d nonfinite=%d unclear=%d slow=%d implausible=%d crash=%d targets=%d\n"):format(
+  stats.cases, stats.clean, stats.ok, stats.nonfinite, stats.unclear, stats.slow, stats.implausible, stats.crash, #TARGETS))

@@ -9,7 +9,10 @@
 --                from every modal frequency, a matrix norm that jumps by
 --                orders of magnitude under a symmetry option, a result
 --                that contradicts its own provenance (an incidence given
---                but not shown, a toggle shown but not applied).
+--                but not shown, a toggle shown but not applied), a study
+--                whose file is not one row per point of its known
+--                function, or whose draws leave their window;
+--   crash        (besides run.sh's) a study's worker killed or failing.
 -- Each check returns nil or a one-line reason; tests/fuzz_oracle.lua plants
 -- an example of each class.
 local O = {}
@@ -22,7 +25,10 @@ local O = {}
 -- typed: the message of lines typed at the REPL or given with -e, where the
 -- position of the typed line ("stdin:2: ", "(command line):1: ") names the
 -- user's own code and is clear by itself (a syntax error, a nil indexed).
-function O.unclear(msg, args_text, callbacks, typed)
+-- called: the name of the function the user called (its last part:
+-- "plot" for modes:plot), when known: a "bad argument" to another function
+-- is an internal call's (unless a callback or metamethod ran).
+function O.unclear(msg, args_text, callbacks, typed, called)
   if type(msg) ~= "string" then return "error value is a " .. type(msg) end
   local at_typed = msg:find("^stdin:%d+: ") or msg:find("^%(command line%):%d+: ")
   msg = msg:gsub("^%(fuzz%):%d+: ", ""):gsub("^stdin:%d+: ", ""):gsub("^%(command line%):%d+: ", "")
@@ -44,7 +50,11 @@ function O.unclear(msg, args_text, callbacks, typed)
   -- the REPL's own word for a line that is no command (also through
   -- ttail.command)
   if msg:find("^no command '[^']*'; did you mean '") then return nil end
-  if msg:find("^bad argument #%d+ to '[%w_.:]+'") then return nil end
+  local fname = msg:match("^bad argument #%d+ to '([%w_.:]+)'")
+  if fname and called and not callbacks and fname ~= called and fname:match("[%w_]+$") ~= called then
+    return ("names a function the user did not call ('%s', not '%s')"):format(fname, called)
+  end
+  if fname then return nil end
   if callbacks and msg:find("attempt to yield", 1, true) then return nil end
   if msg:find("^%(error object is a %a+ value%)$") then return nil end
   return "no function name"
@@ -191,6 +201,106 @@ function O.toggle_applied(r_on, r_off, toggle)
   if same_numbers(r_on, r_off) then
     return ("toggle %s shown (%s against %s) but the results are identical"):format(toggle, ton, toff)
   end
+  return nil
+end
+
+---------------------------------------------------------------- studies
+-- The fields of one CSV line of a study (fields quoted as study.lua
+-- writes them: "..." with "" for a quote).
+local function csv_fields(line)
+  local f, pos = {}, 1
+  while pos <= #line + 1 do
+    if line:sub(pos, pos) == '"' then
+      local j, buf = pos + 1, {}
+      while true do
+        local q = line:find('"', j, true)
+        if not q then return nil end
+        buf[#buf + 1] = line:sub(j, q - 1)
+        if line:sub(q + 1, q + 1) == '"' then buf[#buf + 1] = '"'; j = q + 2
+        else pos = q + 1; break end
+      end
+      f[#f + 1] = table.concat(buf)
+      if pos <= #line and line:sub(pos, pos) ~= "," then return nil end
+      pos = pos + 1
+    else
+      local c = line:find(",", pos, true) or #line + 1
+      f[#f + 1] = line:sub(pos, c - 1)
+      pos = c + 1
+    end
+  end
+  return f
+end
+
+-- how study.lua writes a NaN or an infinity
+local NONFINITE_TEXT = { nan = true, inf = true, ["-inf"] = true }
+
+local function same_number(a, b) return a == b or math.abs(a - b) <= 1e-12 * math.max(math.abs(a), math.abs(b)) end
+
+-- A finished study's CSV text against the study: the points of its shard
+-- (every one when shard is nil) once each in id order, each draw of
+-- s:point(id) of a uniform or truncated normal inside its window, each
+-- row's parameters those of s:point(id), and each row what expect(p) says: a table of
+-- column -> number (the row's values), a string (an error row whose
+-- message holds it) or nil (anything). Non-finite parameters or values are
+-- "nonfinite". Returns the class and a one-line reason, or nil, nil and
+-- the rows (column -> number, or the field's text).
+function O.study(text, s, expect, shard)
+  local lines = {}
+  for l in text:gmatch("([^\n]*)\n") do if l:sub(1, 1) ~= "#" then lines[#lines + 1] = l end end
+  local cols = csv_fields(lines[1] or "")
+  if not cols or cols[1] ~= "id" or cols[#cols] ~= "error" then return "implausible", "no column line" end
+  local ids = {}
+  for id = shard and shard.i + 1 or 1, s:count(), shard and shard.n or 1 do ids[#ids + 1] = id end
+  if #lines - 1 ~= #ids then
+    return "implausible", ("%d rows for %d points"):format(#lines - 1, #ids)
+  end
+  local random, rows = s.def.random or {}, {}
+  for i, id in ipairs(ids) do
+    local f = csv_fields(lines[i + 1])
+    if not f or #f ~= #cols then return "implausible", ("row %d: %s fields, %d columns"):format(i, f and #f or "bad", #cols) end
+    if tonumber(f[1]) ~= id then return "implausible", ("row %d is point %s, not %d"):format(i, f[1], id) end
+    local p = s:point(id)
+    local row = {}
+    rows[i] = row
+    for j = 2, #cols - 1 do
+      local v = tonumber(f[j])
+      if (v and (v ~= v or math.abs(v) == math.huge)) or NONFINITE_TEXT[f[j]] then
+        return "nonfinite", ("point %d: %s = %s"):format(id, cols[j], f[j])
+      end
+      row[cols[j]] = v or f[j]
+      local pv = p[cols[j]]
+      local d = random[cols[j]]
+      if type(pv) == "number" and d and (d[1] == "uniform" or d[1] == "truncnormal") and not (pv >= d.lo and pv <= d.hi) then
+        return "implausible", ("point %d: %s draw %s outside [%s, %s]"):format(id, cols[j], fmt(pv), fmt(d.lo), fmt(d.hi))
+      end
+      if pv ~= nil and not (type(pv) == "number" and v and same_number(v, pv)) and tostring(pv) ~= f[j] then
+        return "implausible", ("point %d: %s = %s in the file, s:point gives %s"):format(id, cols[j], f[j], tostring(pv))
+      end
+    end
+    local want = expect(p)
+    if want == nil then
+    elseif type(want) == "string" then
+      if f[#f] == "" or not f[#f]:find(want, 1, true) then
+        return "implausible", ("point %d: error %q, expected one with %q"):format(id, f[#f], want)
+      end
+    else
+      if f[#f] ~= "" then return "implausible", ("point %d failed: %s"):format(id, f[#f]) end
+      for c, x in pairs(want) do
+        local v = row[c]
+        if type(v) ~= "number" or not same_number(v, x) then
+          return "implausible", ("point %d: %s = %s, the function gives %s"):format(id, c, tostring(v), fmt(x))
+        end
+      end
+    end
+  end
+  return nil, nil, rows
+end
+
+-- What a study run wrote to stderr: a worker killed or failing is a crash
+-- of the program (the point is lost, and the run raises "not done").
+function O.study_stderr(text)
+  local w = text:match("worker %d+ %(pid %d+%) ([^\n]-) at point %d+")
+  if w then return "crash", "a worker " .. w end
   return nil
 end
 

@@ -74,6 +74,7 @@ add_totals() {
             unclear=*) unclear=$((unclear + ${kv#*=})) ;;
             slow=*) slow=$((slow + ${kv#*=})) ;;
             implausible=*) implausible=$((implausible + ${kv#*=})) ;;
+            crash=*) crashes=$((crashes + ${kv#*=})) ;;   # a study's worker lost
         esac
     done
 }
