@@ -1231,10 +1231,17 @@ if os.getenv("FUZZ_LIST") then
   for _, t in ipairs(TARGETS) do out:write(t.name, "\n") end
   return
 end
+-- What the study fixture's runs and recipes left in DIR (fzapi.*): removed
+-- after each case, so that a case does not resume an earlier one's file.
+local function remove_study_files()
+  local f = io.open(DIR .. "/fzapi.csv") or io.open(DIR .. "/fzapi.shards")
+  if f then f:close() os.execute("rm -rf '" .. DIR .. "'/fzapi.*") end
+end
 for case = FIRST, FIRST + COUNT - 1 do
   out:write("@@begin ", case, "\n")
   run_case(SEED, case)
   collectgarbage()
+  remove_study_files()
 end
 out:write(("@@totals cases=%d clean=%d ok=%d nonfinite=%d unclear=%d slow=%d implausible=%d crash=%d targets=%d\n"):format(
   stats.cases, stats.clean, stats.ok, stats.nonfinite, stats.unclear, stats.slow, stats.implausible, stats.crash, #TARGETS))
