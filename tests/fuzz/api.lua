@@ -1083,7 +1083,8 @@ local function study(r, ctx)
   local ok, s = pcall(ttail.study, def)
   if not ok then return judge_error(ctx, s) end
   local okr, sum, err = run_study(s, o)
-  local function cleanup() os.execute("rm -rf '" .. DIR .. "'/study" .. ctx.case .. ".*") end
+  -- (an output DIR itself has its shard folder beside DIR, DIR.shards)
+  local function cleanup() os.execute("rm -rf '" .. DIR .. "'/study" .. ctx.case .. ".* '" .. DIR .. ".shards'") end
   local cls, why = O.study_stderr(err)
   if cls then cleanup() return finding(cls, ctx, why) end
   if not okr then cleanup() return judge_error(ctx, sum) end
