@@ -255,6 +255,12 @@ do
   t:ok(msg_of(ttail.study, def { a = { from = 0, to = 1e300, step = 1e-300 } })
     == "ttail.study: grid 'a': inf values (at most 1000000): check from, to and step",
     "a grid step that gives infinitely many values is refused")
+  t:ok(msg_of(ttail.study, def { a = { from = 0, to = 1.7976931348623157e308, n = 3 } })
+    == "ttail.study: grid 'a': from = 0 to 1.7976931348623157e+308 in 3 values overflows",
+    "a grid whose values would overflow is refused (its third was inf; fuzz seed 1 case 12675 under ASan)",
+    msg_of(ttail.study, def { a = { from = 0, to = 1.7976931348623157e308, n = 3 } }))
+  t:ok(msg_of(ttail.study, def { a = { from = 0, to = math.huge, n = 3 } })
+    == "ttail.study: grid 'a': from and to must be finite numbers", "a grid to infinity is refused")
   t:ok(msg_of(ttail.study, def({ a = { 1 } }, { u = { "uniform", lo = -1e308, hi = 1e308 } }))
     == "ttail.study: random 'u' (uniform): needs lo < hi, hi - lo finite",
     "a uniform whose width overflows is refused (its draws were inf)")

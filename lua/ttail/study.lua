@@ -210,8 +210,8 @@ local function grid_values(name, g)
     end
   end
   local a, b = g.from, g.to
-  if type(a) ~= "number" or type(b) ~= "number" or a ~= a or b ~= b then
-    fail("grid '%s': from and to must be numbers", name)
+  if type(a) ~= "number" or type(b) ~= "number" or not (math.abs(a) < math.huge and math.abs(b) < math.huge) then
+    fail("grid '%s': from and to must be finite numbers", name)
   end
   local n
   if g.n ~= nil then
@@ -229,6 +229,10 @@ local function grid_values(name, g)
   end
   if n > MAX_GRID then
     fail("grid '%s': %s values (at most %d): check from, to and step", name, numstr(n + 0.0), MAX_GRID)
+  end
+  -- the values a + (b - a) (i - 1) / (n - 1) must not overflow on the way
+  if not g.step and not (math.abs((b - a) * (n - 1)) < math.huge) then
+    fail("grid '%s': from = %s to %s in %d values overflows", name, numstr(a), numstr(b), n)
   end
   local v = {}
   for i = 1, n do
