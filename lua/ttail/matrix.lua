@@ -39,9 +39,23 @@ local function show(A, name, cell)
   return table.concat(out)
 end
 
+-- The argument check luaL_checkudata made when C printed the matrix.
+local function check(A, mt, name)
+  if getmetatable(A) == mt then return end
+  local got = getmetatable(A)
+  got = type(got) == "table" and type(rawget(got, "__name")) == "string" and rawget(got, "__name") or type(A)
+  error(("bad argument #1 to '__tostring' (%s expected, got %s)"):format(name, got), 3)
+end
+
 function X.attach(real, complex)
-  real.__tostring = function(A) return show(A, "ttail.matrix", real_cell) end
-  complex.__tostring = function(A) return show(A, "ttail.cmatrix", complex_cell) end
+  real.__tostring = function(A)
+    check(A, real, "ttail.matrix")
+    return show(A, "ttail.matrix", real_cell)
+  end
+  complex.__tostring = function(A)
+    check(A, complex, "ttail.cmatrix")
+    return show(A, "ttail.cmatrix", complex_cell)
+  end
 end
 
 --- X.shape(ROWS, who) -> rows, cols: the table of rows has rows of one length.

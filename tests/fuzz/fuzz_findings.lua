@@ -272,5 +272,15 @@ do
     "an output in no directory: the study's message, no internal line (fuzz seed 1 case 506)", e)
 end
 
+-- a matrix's __tostring on what is not one (fuzz seed 1 case 1522, after
+-- the listing moved to lua/ttail/matrix.lua): the binding's argument check
+do
+  local A, B = ttail.matrix { { 1, 2 } }, ttail.cmatrix(1, 1)
+  t:raises(function() return getmetatable(A).__tostring({ print, "htp" }) end,
+    "bad argument #1 to '__tostring' %(ttail%.matrix expected, got table%)", "matrix __tostring on a table")
+  t:raises(function() return getmetatable(B).__tostring(A) end,
+    "bad argument #1 to '__tostring' %(ttail%.cmatrix expected, got ttail%.matrix%)", "cmatrix __tostring on a matrix")
+end
+
 os.execute("rm -rf '" .. dir .. "'")
 t:done()
