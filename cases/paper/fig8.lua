@@ -47,20 +47,68 @@ local function run(ctx)
     end
   end
   local csv = ctx:csv("fig8.csv", header, crow)
-  local function series(rows, suffix)
+  -- the paper's own approximations as named variants, beside ttail's
+  -- answer: SHARP as the UVLM with the frozen wake and the extend junction
+  -- (5.11), the paper's CSIR as csir_model = "published" (4.8)
+  local pv = {
+    { key = "sharp", label = "SHARP's model (uvlm, frozen wake, extend)", opts = { method = "uvlm",
+      wake_motion = "frozen", junction = "extend" } },
+    { key = "pub", label = "CSIR, published model", opts = { method = "csir", quadratic = true, chordwise = true,
+      csir_model = "published" } },
+    { key = "pubnono", label = "CSIR, published model (no hij, no Fx)", opts = { method = "csir",
+      quadratic = false, chordwise = false, csir_model = "published" } } }
+  for _, v in ipairs(pv) do
+    if v.opts.method ~= "uvlm" then report.high_k(ctx, v.opts) end
+  end
+  local paoa = report.sweep(ctx, m, { param = "aoa", angles = angles, variants = pv, base = base, uvlm_model = mu })
+  local pinc = report.sweep(ctx, m, { param = "incidence", angles = angles, variants = pv, base = base,
+    uvlm_model = mu })
+  local pheader, prow = { "angle" }, {}
+  for _, w in ipairs { "aoa", "inc" } do
+    for _, v in ipairs(pv) do
+      pheader[#pheader + 1] = ("V_%s_%s"):format(v.key, w)
+      pheader[#pheader + 1] = ("f_%s_%s"):format(v.key, w)
+    end
+  end
+  for i = 1, #angles do
+    prow[i] = { angles[i] }
+    for _, rows in ipairs { paoa, pinc } do
+      for _, v in ipairs(pv) do
+        prow[i][#prow[i] + 1] = rows[i][v.key]
+        prow[i][#prow[i] + 1] = rows[i][v.key .. "_f"]
+      end
+    end
+  end
+  local pcsv = ctx:csv("fig8_paper_models.csv", pheader, prow)
+  -- the time-domain check at -9 deg (ttail-methods(7) 9.5, 7.1)
+  local mrows, ms = report.march_check(ctx, { incidence = -9, k = 0.06 })
+  local mcsv = ctx:csv("fig8_march.csv", report.MARCH_HEADER, mrows)
+  local function spd(l) return ms.V[l] and ("%.1f"):format(ms.V[l]) or "-" end
+  local march = ("The time-marched nonlinear UVLM (m:simulate, ttail-methods(7) 9.5) at -9 deg HTP incidence, "
+    .. "k = 0.06, on the coarse canonical mesh meets each junction's own linear GAF within %.2f %% of the column, "
+    .. "the frozen wake the frozen linearisation as well, while the convected and frozen GAFs differ by up to "
+    .. "%.0f %%: the linearisations are right and the wake's shape is not a detail. The nonlinear model gives each "
+    .. "junction its linear -9 deg speed (flat %s, extend %s, exact %s m/s on that mesh): the spread is the "
+    .. "junction's geometry, not the linearisation's, and the flat junction (the default) stands"):format(
+      ms.worst, ms.gap or 0, spd("flat"), spd("extend"), spd("exact"))
+  local function series(rows, suffix, prows)
     local s, x = {}, report.column(rows, "angle")
     for i, v in ipairs(variants) do
       s[i] = { x = x, y = report.column(rows, v.key .. suffix), title = v.label, dash = v.key == "uvlm" and 2 or nil }
     end
+    for _, v in ipairs(pv) do
+      s[#s + 1] = { x = x, y = report.column(prows, v.key .. suffix), title = v.label, dash = 3 }
+    end
     return s
   end
   local fig = ctx:figure("fig8.png", { size = { 1100, 820 }, layout = { 2, 2 }, panels = {
-    { title = "(a)", xlabel = "T-tail angle of attack [deg]", ylabel = "Flutter speed [m/s]", series = series(aoa, "") },
-    { title = "(b)", xlabel = "HTP incidence [deg]", ylabel = "Flutter speed [m/s]", series = series(inc, "") },
+    { title = "(a)", xlabel = "T-tail angle of attack [deg]", ylabel = "Flutter speed [m/s]",
+      series = series(aoa, "", paoa) },
+    { title = "(b)", xlabel = "HTP incidence [deg]", ylabel = "Flutter speed [m/s]", series = series(inc, "", pinc) },
     { title = "(c)", xlabel = "T-tail angle of attack [deg]", ylabel = "Flutter frequency [Hz]",
-      series = series(aoa, "_f"), logy = true },
-    { title = "(d)", xlabel = "HTP incidence [deg]", ylabel = "Flutter frequency [Hz]", series = series(inc, "_f"),
-      logy = true } } })
+      series = series(aoa, "_f", paoa), logy = true },
+    { title = "(d)", xlabel = "HTP incidence [deg]", ylabel = "Flutter frequency [Hz]",
+      series = series(inc, "_f", pinc), logy = true } } })
 
   local checks = {}
   -- the trend with AoA: reversed by Fx over most of the range
@@ -82,7 +130,9 @@ local function run(ctx)
     agree = fu > fd and nd > nu,
     why = "with Fx ttail's speed rises with AoA as the paper's does, but without hij and Fx it is nearly flat "
       .. "(within 10 % of its zero-AoA value) instead of falling; the UVLM on the same toggles gives the same "
-      .. "flat curve (ttail-methods(7) 8.9): the steady wake follows the free stream, not the surface (4.3)" }
+      .. "flat curve (ttail-methods(7) 8.9): the steady wake follows the free stream, not the surface (4.3). "
+      .. march .. "; the paper's CSIR reconstructed (csir_model = \"published\", no hij, no Fx) gives "
+      .. report.line(paoa, "pubnono") .. " m/s against AoA" }
   checks[#checks + 1] = { key = "nono_falls",
     statement = "Ignoring chordwise forces (and hij), the flutter speed falls as the angle rises (AoA and incidence)",
     paper = "decreases with increasing angle, the conventional trend",
@@ -91,7 +141,7 @@ local function run(ctx)
   if not checks[#checks].agree then
     checks[#checks].reason = "ttail's curve against AoA is nearly flat, rising to zero AoA and falling beyond, "
       .. "as the UVLM's on the same toggles (ttail-methods(7) 8.9); against incidence it rises at negative angles, "
-      .. "where the critical mode of CSIR without hij and Fx becomes a high-frequency one (figure 7)"
+      .. "where the critical mode of CSIR without hij and Fx becomes a high-frequency one (figure 7). " .. march
   end
   -- dropping both terms: about 100 m/s (conservative) at AoA >= 3, 180 m/s (non-conservative) at -9
   local diffs, okpos = {}, true
@@ -120,12 +170,22 @@ local function run(ctx)
     ttail = ("uvlm %s m/s (rising %d, falling %d); CSIR rising %d, falling %d"):format(report.line(aoa, "uvlm"),
       uu, ud, fu, fd), agree = (uu > ud) == (fu > fd),
     why = "ttail's uvlm and csir trends part: see the values" }
+  checks[#checks].ttail = checks[#checks].ttail .. ("; SHARP's model (frozen wake, extend junction) %s m/s")
+    :format(report.line(paoa, "sharp"))
   return { setup = ("canonical_ttail (%s; the uvlm on %d chordwise boxes), floor off, rho 1.225 kg/m3, "
       .. "V 40..420 m/s step %g."):format(report.mesh_text(mesh), unc, V.step),
     figures = { { file = fig, caption = "Figure 8: T-tail angle of attack against HTP incidence, floor off: "
       .. "(a) speed against AoA, (b) against incidence, (c), (d) frequency" } },
-    tables = { { caption = "Figure 8 data", header = header, rows = crow } }, csv = { csv }, checks = checks,
-    data = { aoa = aoa, incidence = inc } }
+    tables = { { caption = "Figure 8 data", header = header, rows = crow },
+      { caption = "The paper's models as named variants (dashed in the figure): SHARP as ttail's UVLM with the "
+        .. "frozen wake and the extend junction, the paper's CSIR as csir_model = \"published\" (its horseshoes "
+        .. "turned whole with the surface, the box pressure taken as circulation; ttail-methods(7) 4.8)",
+        header = pheader, rows = prow },
+      { caption = "Time-domain check at -9 deg HTP incidence, k = 0.06 (ttail-methods(7) 9.5): " .. march,
+        header = report.MARCH_HEADER, rows = mrows } },
+    csv = { csv, pcsv, mcsv }, checks = checks,
+    data = { aoa = aoa, incidence = inc, paper_models = { aoa = paoa, incidence = pinc }, march = mrows,
+      march_summary = ms } }
 end
 
 return report.study({ name = "fig8", title = "Figure 8: T-tail angle of attack against HTP incidence",

@@ -423,6 +423,71 @@ function R.line(rows, key, f)
   return table.concat(t, " / ")
 end
 
+--- report.march_check(ctx, {incidence =, k =}) -> rows, summary: the
+--- time-domain check of ttail-methods(7) 9.5 at one HTP incidence, on the
+--- coarse canonical T-tail (nspan 6, nchord 4, htp_nspan 12; floor off):
+--- m:simulate with a small prescribed harmonic motion (modal amplitude
+--- 1e-3, two cycles, the last fitted) in each junction of 5.9 with the
+--- prescribed wake, and the flat junction with the frozen wake, against the
+--- linear discrete GAF of the same lattice and wake model; beside each, the
+--- linear flutter speed of that model on that mesh. Rows {label, junction,
+--- wake, mode, deviation [% of the column], V_F, f_F}; quick: the fin
+--- bending mode only. summary.worst is the largest deviation, summary.gap
+--- the convected and frozen GAFs' difference (% of the column) and
+--- summary.V the speeds by label.
+function R.march_check(ctx, o)
+  local m = require("ttail").case("canonical_ttail", { nspan = 6, nchord = 4, htp_nspan = 12 })
+  local inc, k = o.incidence, o.k
+  local models = { { label = "flat", junction = "flat", wake = "prescribed", wake_motion = "convected" },
+    { label = "extend", junction = "extend", wake = "prescribed", wake_motion = "convected" },
+    { label = "exact", junction = "exact", wake = "prescribed", wake_motion = "convected" },
+    { label = "flat, frozen wake", junction = "flat", wake = "frozen", wake_motion = "frozen" } }
+  local modes = ctx.quick and { 2 } or { 1, 2 }
+  local rows, summary = {}, { worst = 0, V = {} }
+  local function rel(H, Q, j)
+    local num, den = 0, 0
+    for i = 1, Q.rows do
+      local hr, hi = H:get(i, 1)
+      local qr, qi = Q:get(i, j)
+      num, den = num + (hr - qr) ^ 2 + (hi - qi) ^ 2, den + qr ^ 2 + qi ^ 2
+    end
+    return math.sqrt(num / den)
+  end
+  local Qlin = {}
+  for _, md in ipairs(models) do
+    local lin = { method = "uvlm", convection = "discrete", incidence = inc, junction = md.junction,
+      wake_motion = md.wake_motion, floor = false, nmodes = 2 }
+    local g = {}
+    for kk, v in pairs(lin) do g[kk] = v end
+    g.k = k
+    local Q = ctx:gaf(m, g, ("gaf %s %+g"):format(md.label, inc))
+    Qlin[md.label] = Q
+    lin.rho, lin.V = 1.225, { from = 40, to = 340, step = 5 }
+    local r = ctx:flutter(m, lin, ("uvlm %s %+g"):format(md.label, inc))
+    summary.V[md.label] = r and r.speed
+    for _, j in ipairs(modes) do
+      local s = ctx:solve(m.simulate, m, { V = 150, rho = 1.225, incidence = inc, nmodes = 2, floor = false,
+        junction = md.junction, wake = md.wake, motion = { mode = j, k = k, amplitude = 1e-3 }, cycles = 2,
+        progress = false }, ("march %s %+g mode %d"):format(md.label, inc, j))
+      local d = (s and Q) and 100 * rel(s:harmonic(), Q, j) or nil
+      if d then summary.worst = math.max(summary.worst, d) end
+      rows[#rows + 1] = { md.label, md.junction, md.wake, j, d, r and r.speed, r and r.frequency }
+    end
+  end
+  local qc, qf = Qlin.flat, Qlin["flat, frozen wake"]
+  if qc and qf then
+    summary.gap = 0
+    for j = 1, 2 do
+      local col = ttail.cmatrix(2, 1)
+      for i = 1, 2 do col:set(i, 1, qf:get(i, j)) end
+      summary.gap = math.max(summary.gap, 100 * rel(col, qc, j))
+    end
+  end
+  return rows, summary
+end
+R.MARCH_HEADER = { "model", "junction", "wake", "mode", "march - linear GAF [% of column]", "linear V_F [m/s]",
+  "linear f_F [Hz]" }
+
 --- Is the finite part of a column monotonic? (false also when too short)
 function R.monotonic(rows, key)
   local up, down, last, n = true, true, nil, 0

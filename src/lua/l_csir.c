@@ -43,7 +43,7 @@ static int gaf_tterms(lua_State *L, int method)
 {
     const char *func = "m:gaf";
     static const char *const known[] = { "method", "k", "nmodes", "mach", "floor", "scheme", "sym",
-        "incidence", "aoa", "quadratic", "chordwise", "cv", "terms", "cache",
+        "incidence", "aoa", "quadratic", "chordwise", "cv", "terms", "cache", "csir_model",
         NULL };
     luaL_checktype(L, 2, LUA_TTABLE);
     lua_settop(L, 2);
@@ -60,6 +60,7 @@ static int gaf_tterms(lua_State *L, int method)
     if (has_cv && method != TT_TTERMS_AIM) luaL_error(L, "%s: option 'cv' applies to method \"aim\" only", func);
     if (has_cv) t.cv = tt_l_optrange(L, 2, func, "cv", t.cv, -100, 100, "");
     tt_l_aim_terms(L, 2, func, method, &t);
+    tt_l_csir_model(L, 2, func, method, &t);
     tt_aero_opts o;
     read_aero_opts(L, 2, func, &o);
     int nmodes = tt_l_optint(L, 2, func, "nmodes", -1);
@@ -94,6 +95,20 @@ void tt_l_aim_terms(lua_State *L, int idx, const char *func, int method, tt_tter
     lua_pop(L, 1);
     if (has && method != TT_TTERMS_AIM) luaL_error(L, "%s: option 'terms' applies to method \"aim\" only", func);
     t->paper = tt_l_optchoice(L, idx, func, "terms", names, 0);
+}
+
+/* Option 'csir_model' of method "csir" (ttail-methods(7) 4.8) into t:
+ * "ttail" (the default) or "published" (the paper's approximation as
+ * ttail had it before). Refused for the other methods. */
+void tt_l_csir_model(lua_State *L, int idx, const char *func, int method, tt_tterms_opts *t)
+{
+    static const char *const names[] = { "ttail", "published", NULL };
+    lua_getfield(L, idx, "csir_model");
+    int has = !lua_isnil(L, -1);
+    lua_pop(L, 1);
+    if (has && method != TT_TTERMS_CSIR)
+        luaL_error(L, "%s: option 'csir_model' applies to method \"csir\" only", func);
+    t->published = tt_l_optchoice(L, idx, func, "csir_model", names, 0);
 }
 
 int tt_l_gaf_aim(lua_State *L) { return gaf_tterms(L, TT_TTERMS_AIM); }

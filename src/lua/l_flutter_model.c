@@ -194,7 +194,7 @@ static void read_dlm_args(lua_State *L, const char *func, dlm_args *a)
 {
     static const char *const known[] = { "method", "solver", "V", "rho", "altitude", "mach",
         "nmodes", "damping", "damping_as", "floor", "quadratic", "chordwise", "incidence", "aoa",
-        "kref", "interp", "nk", "vtol", "progress", "scheme", "sym", "cv", "terms", "junction", NULL };
+        "kref", "interp", "nk", "vtol", "progress", "scheme", "sym", "cv", "terms", "junction", "csir_model", NULL };
     tt_l_checkopts(L, 2, func, known, 0);
     a->junction = read_junction(L, 2, func, a->tmethod);
     lua_getfield(L, 2, "cv");
@@ -205,6 +205,7 @@ static void read_dlm_args(lua_State *L, const char *func, dlm_args *a)
     a->tto.method = a->tmethod;
     a->tto.cv = tt_l_optnum(L, 2, func, "cv", a->tto.cv);
     tt_l_aim_terms(L, 2, func, a->tmethod, &a->tto);
+    tt_l_csir_model(L, 2, func, a->tmethod, &a->tto);
     tt_l_flutter_read(L, 2, func, TT_L_DLM_SOLVERS, &a->fa);
     a->rho = tt_l_flutter_density(L, 2, func, -1);
     a->nmodes = tt_l_optint(L, 2, func, "nmodes", DLM_DEFAULT_NMODES);

@@ -52,6 +52,7 @@ int tt_l_gaf_dlm(lua_State *L);                  /* (l_aero.c) */
 int tt_l_gaf_aim(lua_State *L);                  /* (l_csir.c) */
 struct tt_tterms_opts;
 void tt_l_aim_terms(lua_State *L, int idx, const char *func, int method, struct tt_tterms_opts *t); /* (l_csir.c) */
+void tt_l_csir_model(lua_State *L, int idx, const char *func, int method, struct tt_tterms_opts *t); /* (l_csir.c) */
 int tt_l_gaf_csir(lua_State *L);                 /* (l_csir.c) */
 int tt_l_gaf_uvlm(lua_State *L);                 /* (l_uvlm.c) */
 

@@ -231,6 +231,41 @@ static int unit_velocities(tt_basis *b, tt_err *err)
     return TT_OK;
 }
 
+/* The published model's horseshoes (4.8): the bound ends displaced by
+ * +hg, -hg times mode h and the legs turned whole with the surface, along
+ * e + hg theta x e from there. pts: 8 n points. */
+static int turn_horseshoes(const tt_model *m, const tt_modes *md, const tt_basis *b, int h, double hg,
+                           double (*pts)[3], tt_hs hs[2], tt_err *err)
+{
+    const tt_boxes *bx = b->boxes;
+    int n = b->n;
+    for (int q = 0; q < 2; q++) {
+        hs[q] = (tt_hs){ (const double (*)[3])(pts + (4 * q) * n), (const double (*)[3])(pts + (4 * q + 1) * n),
+                         NULL, NULL, (const double (*)[3])(pts + (4 * q + 2) * n),
+                         (const double (*)[3])(pts + (4 * q + 3) * n) };
+    }
+    for (int p = 0; p < n; p++) {
+        tt_attach at = tt_aero_surface(m->aero, bx->surf[p])->attach;
+        double u1[3] = { 0, 0, 0 }, u3[3] = { 0, 0, 0 }, t1[3] = { 0, 0, 0 }, t3[3] = { 0, 0, 0 }, tL[3], tR[3];
+        if (at.kind != TT_ATTACH_NONE &&
+            (tt_modes_point(m->st, md, h, at, bx->P1[p], u1, t1, err) ||
+             tt_modes_point(m->st, md, h, at, bx->P3[p], u3, t3, err)))
+            return err->code;
+        tt_v3_cross(t1, b->eL[p], tL);
+        tt_v3_cross(t3, b->eR[p], tR);
+        for (int q = 0; q < 2; q++) {
+            double e = q ? -hg : hg;
+            for (int d = 0; d < 3; d++) {
+                pts[4 * q * n + p][d] = bx->P1[p][d] + e * u1[d];
+                pts[(4 * q + 1) * n + p][d] = bx->P3[p][d] + e * u3[d];
+                pts[(4 * q + 2) * n + p][d] = b->eL[p][d] + e * tL[d];
+                pts[(4 * q + 3) * n + p][d] = b->eR[p][d] + e * tR[d];
+            }
+        }
+    }
+    return TT_OK;
+}
+
 /* The steady horseshoes carried by mode h by +hg (hs[0]) and -hg (hs[1]):
  * bound ends and the strips' trailing-edge points displaced with the
  * surface, the trailing legs along the free stream from there. pts: 8 n
@@ -240,7 +275,9 @@ static int move_horseshoes(const tt_model *m, const tt_modes *md, const tt_basis
 {
     const tt_boxes *bx = b->boxes;
     int n = b->n;
+    if (b->published) return turn_horseshoes(m, md, b, h, hg, pts, hs, err);
     for (int q = 0; q < 2; q++) {
+        hs[q].EL = hs[q].ER = NULL;
         hs[q].P1 = (const double (*)[3])(pts + (4 * q) * n);
         hs[q].P3 = (const double (*)[3])(pts + (4 * q + 1) * n);
         hs[q].TL = (const double (*)[3])(pts + (4 * q + 2) * n);
@@ -338,7 +375,7 @@ static int moving_horseshoes(const tt_model *m, const tt_modes *md, tt_basis *b,
 static int enhanced_bc(tt_basis *b, tt_err *err)
 {
     const tt_boxes *bx = b->boxes;
-    tt_hs own = { (const double (*)[3])bx->P1, (const double (*)[3])bx->P3, NULL, NULL };
+    tt_hs own = { (const double (*)[3])bx->P1, (const double (*)[3])bx->P3, NULL, NULL, NULL, NULL };
     int n = b->n, nm = b->nm, na = b->na, stop = 0;
     #pragma omp parallel for schedule(dynamic, 8)
     for (int p = 0; p < n; p++) {
@@ -387,7 +424,7 @@ static int csir_fields(const tt_model *m, const tt_modes *md, tt_basis *b, const
 }
 
 int tt_tterms_basis_build(const tt_model *m, const tt_modes *md, int nm, const tt_aero_opts *o,
-                          int csir, const double *dirs, int na, const tt_progress *pr, int *done,
+                          int csir, int published, const double *dirs, int na, const tt_progress *pr, int *done,
                           int total, tt_basis **out, tt_err *err)
 {
     *out = NULL;
@@ -405,6 +442,7 @@ int tt_tterms_basis_build(const tt_model *m, const tt_modes *md, int nm, const t
     b->nm = nm;
     b->na = na;
     b->csir = csir;
+    b->published = csir && published;
     b->floor = o->floor;
     if ((rc = tt_aero_spline(m->aero, m->st, b->boxes, md, nm, &b->bm, err))) goto fail;
     if (!basis_alloc(b)) { rc = TT_ERR(err, TT_ENOMEM, "out of memory"); goto fail; }

@@ -233,13 +233,36 @@ static void add_kj(const tt_basis *b, const double complex *DG, const double com
     }
 }
 
+/* CSIR's published model (4.8): the whole box pressure taken as
+ * circulation, DG = dcp dx / 2, no unsteady-Bernoulli part (NC = 0); ACC
+ * as circulation_split. */
+static void pressure_as_circulation(const tt_basis *b, const tt_cmat *P, int ncol, double complex *DG,
+                                    double complex *NC, double complex *ACC)
+{
+    const tt_boxes *bx = b->boxes;
+    int n = b->n;
+    for (int c = 0; c < ncol; c++) {
+        double complex up = 0;
+        for (int p = 0; p < n; p++) {
+            if (bx->row[p] == 0) up = 0;
+            double complex g = TT_AT(P, p, c) * bx->dx[p] / 2;
+            DG[(size_t)c * n + p] = g;
+            NC[(size_t)c * n + p] = 0;
+            up += g;
+            ACC[(size_t)c * n + p] = up;
+        }
+    }
+}
+
 /* The circulation split of the first nslot slots of P into one block:
- * DG, NC, ACC (n x nslot nm each); NULL when out of memory. */
-static double complex *split(const tt_basis *b, const tt_cmat *P, int nslot, double kd)
+ * DG, NC, ACC (n x nslot nm each), of the published model when published;
+ * NULL when out of memory. */
+static double complex *split(const tt_basis *b, const tt_cmat *P, int nslot, double kd, int published)
 {
     size_t nb = (size_t)b->n * nslot * b->nm;
     double complex *DG = malloc(3 * nb * sizeof *DG);
-    if (DG) circulation_split(b, P, nslot * b->nm, kd, DG, DG + nb, DG + 2 * nb);
+    if (DG && published) pressure_as_circulation(b, P, nslot * b->nm, DG, DG + nb, DG + 2 * nb);
+    else if (DG) circulation_split(b, P, nslot * b->nm, kd, DG, DG + nb, DG + 2 * nb);
     return DG;
 }
 
@@ -250,9 +273,9 @@ static int add_csir(const tt_basis *b, const tt_cmat *P, double kd, tt_coef *c, 
     for (int s = 1; s < S; s++) project(b, P, s * nm, mono(c, TT_GRP_PRESS, 0, s));
     tt_mat *dVr, *dVi;
     size_t nb = (size_t)n * S * nm;
-    double complex *DG = split(b, P, S, kd);
+    double complex *DG = split(b, P, S, kd, b->published);
     if (!DG) return TT_ERR(err, TT_ENOMEM, "out of memory");
-    add_tilted_pressure(b, DG + nb, S, c);
+    if (!b->published) add_tilted_pressure(b, DG + nb, S, c);
     if (induced_changes(b, DG, S * nm, &dVr, &dVi, err)) {
         free(DG);
         return err->code;
@@ -328,7 +351,7 @@ static int add_aim(const tt_basis *b, const tt_cmat *P, double kd, tt_coef *c, t
     int n = b->n, nm = b->nm, na = b->na;
     size_t nb = (size_t)n * nm;
     tt_mat *dVr, *dVi;
-    double complex *DG = split(b, P, 1, kd);
+    double complex *DG = split(b, P, 1, kd, 0);
     if (!DG) return TT_ERR(err, TT_ENOMEM, "out of memory");
     if (induced_changes(b, DG, nm, &dVr, &dVi, err)) {
         free(DG);

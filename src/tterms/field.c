@@ -50,7 +50,7 @@ static void source_vel(const tt_boxes *b, const double (*eL0)[3], const double (
                        const tt_hs *h, int s, int floor, const double p[3], const double *p0,
                        double v[3])
 {
-    const double *eL = eL0[s], *eR = eR0[s];
+    const double *eL = h->EL ? h->EL[s] : eL0[s], *eR = h->ER ? h->ER[s] : eR0[s];
     v[0] = v[1] = v[2] = 0;
     for (int im = 0; im <= (floor ? 1 : 0); im++) {
         /* the image swaps the sides: in from infinity to A, out from B;
@@ -115,6 +115,6 @@ void tt_tterms_hs_field(const tt_boxes *b, const double (*eL0)[3], const double 
 void tt_tterms_hs_unit(const tt_boxes *b, const double (*eL0)[3], const double (*eR0)[3], int s,
                        int floor, const double p[3], double v[3])
 {
-    tt_hs own = { (const double (*)[3])b->P1, (const double (*)[3])b->P3, NULL, NULL };
+    tt_hs own = { (const double (*)[3])b->P1, (const double (*)[3])b->P3, NULL, NULL, NULL, NULL };
     source_vel(b, eL0, eR0, &own, s, floor, p, NULL, v);
 }

@@ -97,12 +97,15 @@ static tcache *cache_of(const tt_model *m)
     return c;
 }
 
-static basis_entry *basis_find(tcache *c, const basis_entry *key, int csir)
+/* A basis for these settings; for CSIR (csir) one with its fields, of
+ * the published model (4.8) or not as published says. */
+static basis_entry *basis_find(tcache *c, const basis_entry *key, int csir, int published)
 {
     for (int i = 0; i < c->nb; i++) {
         basis_entry *e = c->e[i];
         if (e->mhash == key->mhash && e->nmodes == key->nmodes && e->floor == key->floor &&
-            e->quartic == key->quartic && e->mach == key->mach && (e->b->csir || !csir))
+            e->quartic == key->quartic && e->mach == key->mach &&
+            (!csir || (e->b->csir && e->b->published == published)))
             return e;
     }
     return NULL;
@@ -199,7 +202,7 @@ static int gaf_direct(const tt_model *m, const tt_modes *md, int nm, const doubl
     int total = tt_tterms_basis_steps(nm, csir) + nk;
     double one = 1;
     tt_basis *b;
-    if (tt_tterms_basis_build(m, md, nm, o, csir, ang, 1, &t->progress, &done, total, &b, err))
+    if (tt_tterms_basis_build(m, md, nm, o, csir, t->published, ang, 1, &t->progress, &done, total, &b, err))
         return err->code;
     int rc = TT_OK;
     for (int i = 0; i < nk && !rc; i++) {
@@ -223,7 +226,7 @@ static basis_entry *cached_basis(const tt_model *m, const tt_modes *md, int nm, 
     int csir = t->method == TT_TTERMS_CSIR, ns = tt_aero_nsurfaces(m->aero);
     basis_entry key = { .revision = m->revision, .mhash = tt_modes_hash(md, nm), .nmodes = nm,
                         .floor = o->floor, .quartic = o->quartic, .mach = o->mach };
-    basis_entry *e = basis_find(c, &key, csir);
+    basis_entry *e = basis_find(c, &key, csir, t->published);
     *total = nnew;
     *done = 0;
     if (e) return e;
@@ -237,13 +240,14 @@ static basis_entry *cached_basis(const tt_model *m, const tt_modes *md, int nm, 
     *e = key;
     int na = unit_directions(m, NULL, dirs, NULL);
     *total += tt_tterms_basis_steps(nm, csir);
-    int rc = tt_tterms_basis_build(m, md, nm, o, csir, dirs, na, &t->progress, done, *total, &e->b, err);
+    int rc = tt_tterms_basis_build(m, md, nm, o, csir, t->published, dirs, na, &t->progress, done, *total,
+                                   &e->b, err);
     free(dirs);
     if (rc) { free(e); return NULL; }
     c->basis_builds++;
     /* a CSIR basis serves AiM too: one for AiM alone gives way to it */
-    basis_entry *old = basis_find(c, &key, 0);
-    if (old) {
+    basis_entry *old = basis_find(c, &key, 0, 0);
+    if (old && !old->b->csir) {
         memcpy(e->c, old->c, (size_t)old->nc * sizeof *old->c);
         e->nc = old->nc;
         old->nc = 0;
@@ -262,7 +266,7 @@ static int gaf_cached(const tt_model *m, const tt_modes *md, int nm, const doubl
     unit_directions(m, ang, NULL, alpha);
     basis_entry key = { .mhash = tt_modes_hash(md, nm), .nmodes = nm, .floor = o->floor,
                         .quartic = o->quartic, .mach = o->mach };
-    basis_entry *e = basis_find(c, &key, t->method == TT_TTERMS_CSIR);
+    basis_entry *e = basis_find(c, &key, t->method == TT_TTERMS_CSIR, t->published);
     for (int i = 0; i < nk; i++) nnew += !(e && coef_find(e, k[i], t->method));
     if (!(e = cached_basis(m, md, nm, o, t, c, nnew, &done, &total, err))) return err->code;
     for (int i = 0; i < nk; i++) {

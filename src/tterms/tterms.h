@@ -26,6 +26,9 @@ typedef struct tt_tterms_opts {
     int paper;              /* AiM: the paper's terms (tilting of F0, cv on every load, the
                              * sideslip's normal force only) instead of the strip-theory set */
     int cache;              /* 0: compute at the angles directly, bypassing the model's cache */
+    int published;          /* CSIR: the paper's model as ttail had it before (ttail-methods(7)
+                             * 4.8): steady horseshoes turned whole with the surface, the DLM's
+                             * box pressure taken as circulation */
     tt_progress progress;   /* stage "T-tail terms": basis fields, then one step per new k */
 } tt_tterms_opts;
 

@@ -25,6 +25,9 @@ struct tt_model;
 typedef struct tt_hs {
     const double (*P1)[3], (*P3)[3];
     const double (*TL)[3], (*TR)[3];
+    /* the published model (4.8): no TL, TR; the legs from the bound ends
+     * along EL, ER, turned with the surface (NULL: the boxes' own) */
+    const double (*EL)[3], (*ER)[3];
 } tt_hs;
 
 /* v[a] = sum_s g0[a n + s] (velocity of unit horseshoe s of h at p), a < ng,
@@ -43,6 +46,8 @@ void tt_tterms_hs_unit(const tt_boxes *b, const double (*eL0)[3], const double (
  * that direction's, per unit V and q. Arrays [a][...] are direction-major. */
 typedef struct tt_basis {
     int n, nseg, nm, na, csir, floor;
+    int published;              /* CSIR's published model (4.8): horseshoes turned whole, box
+                                 * pressure as circulation */
     tt_boxes *boxes;            /* without incidence and aoa: every term lives here */
     tt_boxmodes *bm;
     double *block;              /* one allocation for the arrays below */
@@ -66,9 +71,9 @@ typedef struct tt_basis {
 
 /* The basis of the model's loaded equilibrium for the directions dirs
  * (na angle vectors of 1 + nsurf entries: aoa, then incidence by surface).
- * CSIR fields only when csir. */
+ * CSIR fields only when csir; published: those of CSIR's published model (4.8). */
 int tt_tterms_basis_build(const struct tt_model *m, const struct tt_modes *md, int nm,
-                          const tt_aero_opts *o, int csir, const double *dirs, int na,
+                          const tt_aero_opts *o, int csir, int published, const double *dirs, int na,
                           const tt_progress *pr, int *done, int total, tt_basis **out, tt_err *err);
 void tt_tterms_basis_free(tt_basis *b);
 /* Progress steps of a basis build. */
