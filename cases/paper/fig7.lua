@@ -98,7 +98,11 @@ local function run(ctx)
     why = "ttail's switch is below -7 deg rather than -3: the steady wake follows the free stream from the "
       .. "moving trailing edge (ttail-methods(7) 4.3, 5.2), which keeps the low-frequency mode critical to lower "
       .. "incidence; the UVLM with a frozen wake (SHARPy's linearisation) switches already at -3 deg, and so "
-      .. "did ttail's earlier CSIR, whose steady horseshoes turned whole with the surface (8.9)" }
+      .. "did ttail's earlier CSIR, whose steady horseshoes turned whole with the surface (8.9). The "
+      .. "time-marched nonlinear UVLM (9.5, and figure 8's time-domain check at -9 deg) meets the convected "
+      .. "linearisation with its wake shed from the moving trailing edge and the frozen one with the frozen "
+      .. "wake, the two GAFs differing by what the linearisations differ by: within potential flow the "
+      .. "convected wake is the model's own small-amplitude limit" }
   checks[#checks + 1] = { key = "fx_noswitch", statement = "With chordwise forces the switch does not occur",
     paper = "no switch with Fx", ttail = ("f_F [Hz] no hij with Fx %s; CSIR %s"):format(
       report.line(rows, "nofx_f", "%.3g"), report.line(rows, "full_f", "%.3g")), agree = nojump,
