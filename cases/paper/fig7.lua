@@ -37,13 +37,31 @@ local function run(ctx)
     g[v[1]] = report.gafs(ctx, m, { param = "incidence", angles = angles, k = 0.1,
       base = { method = v[2], nmodes = 2, floor = true, quadratic = false, chordwise = v[3] } })
   end
+  -- the paper's CSIR reconstructed (csir_model = "published", ttail-methods(7) 4.8) beside ttail's
+  local pv = {
+    { key = "pubnono", label = "CSIR published model (no hij, no Fx)", opts = { method = "csir", quadratic = false,
+      chordwise = false, csir_model = "published" } },
+    { key = "pub", label = "CSIR published model", opts = { method = "csir", quadratic = true, chordwise = true,
+      csir_model = "published" } } }
+  local prows = report.sweep(ctx, m, { param = "incidence", angles = angles, variants = pv, base = base })
+  local pheader, pcrow = { "incidence" }, {}
+  for _, v in ipairs(pv) do pheader[#pheader + 1] = "V_" .. v.key; pheader[#pheader + 1] = "f_" .. v.key end
+  for i, r in ipairs(prows) do
+    pcrow[i] = { r.angle }
+    for _, v in ipairs(pv) do pcrow[i][#pcrow[i] + 1] = r[v.key]; pcrow[i][#pcrow[i] + 1] = r[v.key .. "_f"] end
+  end
+  local pswitch
+  for i = 2, #prows do
+    local a, b = prows[i - 1], prows[i]
+    if a.pubnono_f and b.pubnono_f and a.pubnono_f > 10 * b.pubnono_f then pswitch = { a.angle, b.angle } end
+  end
   local header, crow = { "incidence" }, {}
   for _, v in ipairs(variants) do header[#header + 1] = "V_" .. v.key; header[#header + 1] = "f_" .. v.key end
   for i, r in ipairs(rows) do
     crow[i] = { r.angle }
     for _, v in ipairs(variants) do crow[i][#crow[i] + 1] = r[v.key]; crow[i][#crow[i] + 1] = r[v.key .. "_f"] end
   end
-  local csv = { ctx:csv("fig7.csv", header, crow) }
+  local csv = { ctx:csv("fig7.csv", header, crow), ctx:csv("fig7_paper_models.csv", pheader, pcrow) }
   if b then
     b:write(ctx.dir .. "/fig7_boundary.csv")
     csv[#csv + 1] = "fig7_boundary.csv"
@@ -53,6 +71,10 @@ local function run(ctx)
   for i, v in ipairs(variants) do
     sv[i] = { x = x, y = report.column(rows, v.key), title = v.label }
     sf[i] = { x = x, y = report.column(rows, v.key .. "_f"), title = v.label }
+  end
+  for _, v in ipairs(pv) do
+    sv[#sv + 1] = { x = x, y = report.column(prows, v.key), title = v.label, dash = 3 }
+    sf[#sf + 1] = { x = x, y = report.column(prows, v.key .. "_f"), title = v.label, dash = 3 }
   end
   local vlines, labels = {}, {}
   if b then
@@ -102,7 +124,10 @@ local function run(ctx)
       .. "time-marched nonlinear UVLM (9.5, and figure 8's time-domain check at -9 deg) meets the convected "
       .. "linearisation with its wake shed from the moving trailing edge and the frozen one with the frozen "
       .. "wake, the two GAFs differing by what the linearisations differ by: within potential flow the "
-      .. "convected wake is the model's own small-amplitude limit" }
+      .. "convected wake is the model's own small-amplitude limit. The paper's CSIR reconstructed (csir_model = "
+      .. "\"published\": horseshoes turned whole, box pressure as circulation, 4.8) gives f_F [Hz] "
+      .. report.line(prows, "pubnono_f", "%.3g") .. (pswitch and (", switching between %+g and %+g deg"):format(
+        pswitch[1], pswitch[2]) or ", no switch") .. " (fig7_paper_models.csv)" }
   checks[#checks + 1] = { key = "fx_noswitch", statement = "With chordwise forces the switch does not occur",
     paper = "no switch with Fx", ttail = ("f_F [Hz] no hij with Fx %s; CSIR %s"):format(
       report.line(rows, "nofx_f", "%.3g"), report.line(rows, "full_f", "%.3g")), agree = nojump,
@@ -142,8 +167,11 @@ local function run(ctx)
     figures = { { file = fig, caption = "Figure 7: influence of chordwise forces: (a) speed, (b) frequency (log "
       .. "scale; the dashed line is the switch located by continuation), (c) Im Q_ij / k without quadratic modes "
       .. "and chordwise forces, (d) without quadratic modes, with chordwise forces, k = 0.1" } },
-    tables = { { caption = "Figure 7 data", header = header, rows = crow } }, csv = csv, checks = checks,
-    data = rows, boundary = b }
+    tables = { { caption = "Figure 7 data", header = header, rows = crow },
+      { caption = "The paper's CSIR as a named variant (dashed in the figure): csir_model = \"published\", its "
+        .. "horseshoes turned whole with the surface and the box pressure taken as circulation (ttail-methods(7) "
+        .. "4.8)", header = pheader, rows = pcrow } }, csv = csv, checks = checks,
+    data = rows, boundary = b, paper_models = prows }
 end
 
 return report.study({ name = "fig7", title = "Figure 7: chordwise forces",

@@ -937,6 +937,39 @@ C.list = {
   { name = "quit", abbrev = "q",
     help = "leave ttail (end of input does the same)",
     run = function() C.quit = true end },
+  { name = "simulate", abbrev = "si", arg = "V K [MODE]", min = 2, max = 3,
+    help = "march the nonlinear UVLM at V in mode MODE (1) at reduced frequency K and compare with the linear GAF",
+    doc = "A prescribed harmonic motion of modal amplitude 1e-3, two cycles, the session's incidence, aoa, "
+      .. "junction and floor; prints the first harmonic of the generalised forces beside the column of "
+      .. "m:gaf{method = \"uvlm\", convection = \"discrete\"} and their difference (ttail-methods(7) 9.5), "
+      .. "and leaves the march in s.",
+    lua = "s = m:simulate{ V = V, motion = { mode = MODE, k = K, amplitude = 1e-3 }, cycles = 2 } print(s:harmonic())",
+    run = function(v, k, mode)
+      local m = model("simulate")
+      local V, K = number("simulate", "V", v), number("simulate", "K", k)
+      local j = mode and math.tointeger(number("simulate", "MODE", mode)) or 1
+      if not j or j < 1 then fail("simulate: MODE must be a mode number (got '%s')", mode) end
+      local n = math.max(ttail.options.nmodes or 2, j)
+      local ok, s, err = pcall(m.simulate, m, { V = V, nmodes = n, cycles = 2,
+        motion = { mode = j, k = K, amplitude = 1e-3 } })
+      if not ok then fail("simulate: %s", plain(s)) end
+      if not s then fail("simulate: %s", plain(err)) end
+      rawset(_G, "s", s)
+      local okq, Q, qerr = pcall(m.gaf, m, { method = "uvlm", convection = "discrete", k = K, nmodes = n })
+      if not okq or not Q then fail("simulate: %s", plain(okq and qerr or Q)) end
+      local H = s:harmonic()
+      print(tostring(s))
+      print(("mode %d, k = %g: first harmonic of Q (march) against the linear discrete GAF"):format(j, K))
+      print(("%4s  %24s  %24s"):format("i", "march", "linear"))
+      local num, den = 0, 0
+      for i = 1, n do
+        local hr, hi = H:get(i, 1)
+        local qr, qi = Q:get(i, j)
+        num, den = num + (hr - qr) ^ 2 + (hi - qi) ^ 2, den + qr ^ 2 + qi ^ 2
+        print(("%4d  %11.4e %+11.4ei  %11.4e %+11.4ei"):format(i, hr, hi, qr, qi))
+      end
+      print(("difference: %.3g %% of the column"):format(100 * math.sqrt(num / math.max(den, 1e-300))))
+    end },
 }
 
 --- The command named by word, any case: its name, an alias, its

@@ -14,7 +14,7 @@ end
 -- m:simulate's own options; the rest are the UVLM's (as m:flutter's)
 local own = { wake = true, steps = true, cycles = true, time = true, V = true, near = true,
   free = true, xi0 = true, xidot0 = true, motion = true, gust = true, progress = true,
-  wake_length = true }
+  wake_length = true, wake_steps = true }
 -- UVLM options that mean nothing for the march
 local refused = { convection = "the march is its own time discretisation",
   wake_motion = "use wake = \"prescribed\" or \"frozen\"",
@@ -140,13 +140,28 @@ local function check(s, func)
   end
 end
 
---- s:harmonic{ cycles = 1 } -> n x 1 cmatrix: the first harmonic of the
---- generalised forces (per q) over the last cycles, per unit complex
---- amplitude of the motion (its largest modal coordinate), as a column of m:gaf.
+--- s:harmonic{ cycles = 1, base = s0 } -> n x 1 cmatrix: the first
+--- harmonic of the generalised forces (per q) over the last cycles, per
+--- unit complex amplitude of the motion (its largest modal coordinate), as
+--- a column of m:gaf. base: a march of the same steps whose generalised
+--- forces are subtracted first (at zero amplitude: the start-up transient
+--- that the steady state's rounding leaves, ttail-methods(7) 9.5).
 local function harmonic(s, o)
   check(s, "simulation:harmonic")
   o = o or {}
-  for k in pairs(o) do if k ~= "cycles" then fail("simulation:harmonic", "unknown option '%s'", tostring(k)) end end
+  for k in pairs(o) do
+    if k ~= "cycles" and k ~= "base" then fail("simulation:harmonic", "unknown option '%s'", tostring(k)) end
+  end
+  local base
+  if o.base ~= nil then
+    if type(o.base) ~= "userdata" or getmetatable(o.base) ~= debug.getregistry()["ttail.simulation"] then
+      fail("simulation:harmonic", "option 'base' must be a result of m:simulate")
+    end
+    if o.base.steps ~= s.steps or o.base.dt ~= s.dt or o.base.nmodes ~= s.nmodes then
+      fail("simulation:harmonic", "option 'base' must be a march of the same steps, time step and modes")
+    end
+    base = o.base:series().Q
+  end
   local k = s.k
   if not k then fail("simulation:harmonic", "the simulation has no harmonic motion") end
   local ser = s:series()
@@ -174,7 +189,12 @@ local function harmonic(s, o)
   local den = xr * xr + xim * xim
   local H = ttail.cmatrix(s.nmodes, 1)
   for j = 1, s.nmodes do
-    local c = lsq(basis, ser.Q[j], n0, n1)
+    local y = ser.Q[j]
+    if base then
+      y = {}
+      for i = n0, n1 do y[i] = ser.Q[j][i] - base[j][i] end
+    end
+    local c = lsq(basis, y, n0, n1)
     local qr, qi = c[2], -c[3]
     H:set(j, 1, (qr * xr + qi * xim) / den, (qi * xr - qr * xim) / den)
   end
@@ -265,11 +285,41 @@ local function write(s, path)
   return true
 end
 
---- s:plot{ what = "xi" | "Q" | "CL", ... (ttail.plot's options) }
+-- The lattice and wake of a recorded step as ttail.plot's options: a
+-- 3-D view, or projected on the x-z (side) or x-y (top) plane.
+local views = { ["3d"] = true, side = true, top = true }
+local function geometry_plot(s, o, func)
+  for k in pairs(o) do
+    if k ~= "what" and k ~= "step" and k ~= "view" and k ~= "title" and k ~= "term" and k ~= "output"
+      and k ~= "size" and k ~= "print" and k ~= "xrange" and k ~= "yrange" and k ~= "zrange" then
+      fail(func, "unknown option '%s' for the lattice and wake", tostring(k))
+    end
+  end
+  local view = o.view or "3d"
+  if not views[view] then fail(func, "option 'view' must be \"3d\", \"side\" or \"top\" (got %s)", tostring(view)) end
+  if math.type(o.step) ~= "integer" then fail(func, "option 'step' must be a recorded step (s:geometry())") end
+  local g = s:geometry(o.step)
+  local function series(part, title)
+    local p = g[part]
+    if view == "3d" then return { x = p.x, y = p.y, z = p.z, title = title } end
+    return { x = p.x, y = view == "side" and p.z or p.y, title = title }
+  end
+  local p = { title = o.title or ("UVLM simulation, t = %.4g s (step %d): %s"):format(g.t, g.step, s.description),
+    xlabel = "x [m]", ylabel = view == "side" and "z [m]" or "y [m]", zlabel = view == "3d" and "z [m]" or nil,
+    series = { series("lattice", "lattice"), series("wake", "wake") }, term = o.term, output = o.output,
+    size = o.size, print = o.print, xrange = o.xrange, yrange = o.yrange, zrange = o.zrange }
+  if view ~= "3d" then p.commands = { "set size ratio -1" } end
+  return p
+end
+
+--- s:plot{ what = "xi" | "Q" | "CL", ... (ttail.plot's options) }, or
+--- s:plot{ what = "wake", step = N, view = "3d" | "side" | "top", ... }:
+--- the lattice and wake at a step recorded by option wake_steps.
 local function plot(s, o)
   check(s, "simulation:plot")
   o = o or {}
   local what = o.what or "xi"
+  if what == "wake" then return ttail.plot(geometry_plot(s, o, "simulation:plot")) end
   local ser = s:series()
   local series = {}
   if what == "xi" or what == "Q" then
@@ -282,7 +332,7 @@ local function plot(s, o)
     table.sort(names)
     for _, name in ipairs(names) do series[#series + 1] = { x = ser.t, y = ser.CL[name], title = name } end
   else
-    fail("simulation:plot", "option 'what' must be \"xi\", \"Q\" or \"CL\" (got %s)", tostring(what))
+    fail("simulation:plot", "option 'what' must be \"xi\", \"Q\", \"CL\" or \"wake\" (got %s)", tostring(what))
   end
   local p = { title = o.title or ("UVLM simulation: " .. s.description), xlabel = "t [s]",
     ylabel = what == "xi" and "modal coordinate" or what == "Q" and "generalised force / q" or "CL",
@@ -291,10 +341,57 @@ local function plot(s, o)
   return ttail.plot(p)
 end
 
+--- s:animate{ dir = DIR, view =, size =, prefix = "wake" } -> list of PNG
+--- files, one per step recorded by option wake_steps (DIR/wake_0000.png,
+--- ...), the axes the same in every frame; nil, message without gnuplot.
+local function animate(s, o)
+  check(s, "simulation:animate")
+  o = o or {}
+  for k in pairs(o) do
+    if k ~= "dir" and k ~= "view" and k ~= "size" and k ~= "prefix" then
+      fail("simulation:animate", "unknown option '%s'", tostring(k))
+    end
+  end
+  if type(o.dir) ~= "string" then fail("simulation:animate", "option 'dir' (a folder) is required") end
+  require("ttail.util").path("simulation:animate", o.dir, 2)
+  local steps = s:geometry()
+  if #steps == 0 then fail("simulation:animate", "no step recorded: give m:simulate option wake_steps") end
+  local probe, err = ttail.gnuplot()
+  if not probe then return nil, "simulation:animate: " .. tostring(err) end
+  probe:close()
+  -- one box for every frame: the extent of the lattice and wake over all
+  local lo, hi = { math.huge, math.huge, math.huge }, { -math.huge, -math.huge, -math.huge }
+  for _, n in ipairs(steps) do
+    local g = s:geometry(n)
+    for _, part in ipairs { "lattice", "wake" } do
+      for k, a in ipairs { "x", "y", "z" } do
+        for _, v in ipairs(g[part][a]) do
+          if v == v then lo[k], hi[k] = math.min(lo[k], v), math.max(hi[k], v) end
+        end
+      end
+    end
+  end
+  local function pad(k)
+    local d = math.max(hi[k] - lo[k], 1e-3) * 0.05
+    return { lo[k] - d, hi[k] + d }
+  end
+  local view = o.view or "side"
+  local files = {}
+  for i, n in ipairs(steps) do
+    local path = ("%s/%s_%04d.png"):format(o.dir, o.prefix or "wake", i - 1)
+    local p = geometry_plot(s, { step = n, view = view, output = path, size = o.size }, "simulation:animate")
+    p.xrange = pad(1)
+    if view == "side" then p.yrange = pad(3) elseif view == "top" then p.yrange = pad(2)
+    else p.yrange, p.zrange = pad(2), pad(3) end
+    files[#files + 1] = ttail.plot(p)
+  end
+  return files
+end
+
 function S.attach(methods)
   methods.simulate = S.simulate
   local cls = debug.getregistry()["ttail.simulation"].methods
-  cls.harmonic, cls.damping, cls.write, cls.plot = harmonic, damping, write, plot
+  cls.harmonic, cls.damping, cls.write, cls.plot, cls.animate = harmonic, damping, write, plot, animate
 end
 
 return S

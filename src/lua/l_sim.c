@@ -26,7 +26,108 @@ typedef struct sim_ud {
     double *t, *xi, *Q, *cl; /* per step 0..nsteps: t, xi[n], Q[n] (per q), cl[nsurf] */
     double *work;           /* the march's modal vectors */
     char wake[16], desc[320];
+    /* the geometry at the steps of option wake_steps: per snapshot its
+     * step, and the lattice's then the wake's lines as points (x, y, z),
+     * the lines separated by a NaN point */
+    int ngeo, geo_cap, *geo_step, *geo_nlat, *geo_nwake;
+    double **geo;
+    int geo_every;          /* wake_steps = N: every N steps */
+    int *geo_list, geo_nlist;
 } sim_ud;
+
+static void geo_free(sim_ud *u)
+{
+    for (int i = 0; i < u->ngeo; i++) free(u->geo[i]);
+    free(u->geo);
+    free(u->geo_step);
+    free(u->geo_nlat);
+    free(u->geo_nwake);
+    free(u->geo_list);
+    u->geo = NULL;
+    u->geo_step = u->geo_nlat = u->geo_nwake = u->geo_list = NULL;
+    u->ngeo = u->geo_cap = 0;
+}
+
+/* Is step one of option wake_steps? */
+static int geo_wanted(const sim_ud *u, int step)
+{
+    if (u->geo_every > 0) return step % u->geo_every == 0;
+    for (int i = 0; i < u->geo_nlist; i++)
+        if (u->geo_list[i] == step) return 1;
+    return 0;
+}
+
+static double *put(double *p, const double *x)
+{
+    memcpy(p, x, 3 * sizeof(double));
+    return p + 3;
+}
+
+static double *put_gap(double *p)
+{
+    p[0] = p[1] = p[2] = NAN;
+    return p + 3;
+}
+
+/* The committed geometry of the march as lines: every surface's spanwise
+ * and chordwise lattice lines, then the wake's rows and trailing lines. 0,
+ * or -1 when out of memory. */
+static int geo_snapshot(sim_ud *u, const tt_uvlm_lattice *lat, int step)
+{
+    const double *zeta, *zw;
+    const int *teoff;
+    int nrows, nte, nl = 0, nw = 0;
+    tt_uvlm_sim_geometry(u->sim, &zeta, &zw, &nrows, &nte, &teoff);
+    for (int q = 0; q < lat->nsurf; q++) {
+        int M = lat->s[q].M, N = lat->s[q].N;
+        nl += (M + 1) * (N + 2) + (N + 1) * (M + 2);
+        nw += nrows * (N + 2) + (N + 1) * (nrows + 1);
+    }
+    if (u->ngeo == u->geo_cap) {
+        int cap = u->geo_cap ? 2 * u->geo_cap : 8;
+        double **g = realloc(u->geo, sizeof *g * (size_t)cap);
+        if (g) u->geo = g;
+        int *a = g ? realloc(u->geo_step, sizeof(int) * (size_t)cap) : NULL;
+        if (a) u->geo_step = a;
+        int *b = a ? realloc(u->geo_nlat, sizeof(int) * (size_t)cap) : NULL;
+        if (b) u->geo_nlat = b;
+        int *c = b ? realloc(u->geo_nwake, sizeof(int) * (size_t)cap) : NULL;
+        if (c) u->geo_nwake = c;
+        if (!c) return -1;
+        u->geo_cap = cap;
+    }
+    double *p0 = malloc(sizeof(double) * 3 * ((size_t)nl + nw)), *p = p0;
+    if (!p0) return -1;
+    for (int q = 0; q < lat->nsurf; q++) {
+        const tt_uvlm_surf *ls = &lat->s[q];
+        int N1 = ls->N + 1;
+        for (int i = 0; i <= ls->M; i++) {
+            for (int j = 0; j <= ls->N; j++) p = put(p, zeta + 3 * (ls->v0 + i * N1 + j));
+            p = put_gap(p);
+        }
+        for (int j = 0; j <= ls->N; j++) {
+            for (int i = 0; i <= ls->M; i++) p = put(p, zeta + 3 * (ls->v0 + i * N1 + j));
+            p = put_gap(p);
+        }
+    }
+    for (int q = 0; q < lat->nsurf; q++) {
+        int N = lat->s[q].N, e0 = teoff[q];
+        for (int r = 0; r < nrows; r++) {
+            for (int j = 0; j <= N; j++) p = put(p, zw + 3 * ((size_t)r * nte + e0 + j));
+            p = put_gap(p);
+        }
+        for (int j = 0; j <= N; j++) {
+            for (int r = 0; r < nrows; r++) p = put(p, zw + 3 * ((size_t)r * nte + e0 + j));
+            p = put_gap(p);
+        }
+    }
+    u->geo[u->ngeo] = p0;
+    u->geo_step[u->ngeo] = step;
+    u->geo_nlat[u->ngeo] = nl;
+    u->geo_nwake[u->ngeo] = nw;
+    u->ngeo++;
+    return 0;
+}
 
 static void sim_release(sim_ud *u)
 {
@@ -49,6 +150,7 @@ static int sim_gc(lua_State *L)
     free(u->cl);
     free(u->omega);
     free(u->umax);
+    geo_free(u);
     memset(u, 0, sizeof *u);
     return 0;
 }
@@ -112,6 +214,51 @@ static int sim_series(lua_State *L)
     return 1;
 }
 
+static void push_xyz(lua_State *L, const double *p, int np)
+{
+    static const char *const axis[] = { "x", "y", "z" };
+    lua_createtable(L, 0, 3);
+    for (int k = 0; k < 3; k++) {
+        lua_createtable(L, np, 0);
+        for (int i = 0; i < np; i++) {
+            lua_pushnumber(L, p[3 * i + k]);
+            lua_rawseti(L, -2, i + 1);
+        }
+        lua_setfield(L, -2, axis[k]);
+    }
+}
+
+/* s:geometry(step) -> { step =, t =, lattice = {x =, y =, z =}, wake = {...} }
+ * (lines separated by NaN points), or with no argument the list of the
+ * steps recorded (option wake_steps). */
+static int sim_geometry(lua_State *L)
+{
+    sim_ud *u = check_sim(L, "simulation:geometry");
+    if (lua_isnoneornil(L, 2)) {
+        lua_createtable(L, u->ngeo, 0);
+        for (int i = 0; i < u->ngeo; i++) {
+            lua_pushinteger(L, u->geo_step[i]);
+            lua_rawseti(L, -2, i + 1);
+        }
+        return 1;
+    }
+    lua_Integer step = luaL_checkinteger(L, 2);
+    for (int i = 0; i < u->ngeo; i++) {
+        if (u->geo_step[i] != step) continue;
+        lua_createtable(L, 0, 4);
+        lua_pushinteger(L, step);
+        lua_setfield(L, -2, "step");
+        lua_pushnumber(L, step * u->dt);
+        lua_setfield(L, -2, "t");
+        push_xyz(L, u->geo[i], u->geo_nlat[i]);
+        lua_setfield(L, -2, "lattice");
+        push_xyz(L, u->geo[i] + 3 * (size_t)u->geo_nlat[i], u->geo_nwake[i]);
+        lua_setfield(L, -2, "wake");
+        return 1;
+    }
+    return luaL_error(L, "simulation:geometry: step %d was not recorded (option wake_steps of m:simulate)", (int)step);
+}
+
 static int sim_index(lua_State *L)
 {
     sim_ud *u = luaL_checkudata(L, 1, TT_SIM_MT);
@@ -168,8 +315,9 @@ static void call_motion(lua_State *L, int fidx, double t, int n, double *xi)
     lua_pop(L, 1);
 }
 
-static void record(sim_ud *u, int step, const double *xi, const double *Q)
+static int record(sim_ud *u, const tt_uvlm_lattice *lat, int step, const double *xi, const double *Q)
 {
+    if (geo_wanted(u, step) && geo_snapshot(u, lat, step)) return -1;
     u->t[step] = step * u->dt;
     for (int j = 0; j < u->n; j++) {
         u->xi[(size_t)step * u->n + j] = xi[j];
@@ -177,21 +325,23 @@ static void record(sim_ud *u, int step, const double *xi, const double *Q)
     }
     tt_uvlm_sim_cl(u->sim, u->cl + (size_t)step * u->nsurf);
     u->done = step;
+    return 0;
 }
 
 static const char *const sim_keys[] = { "wake", "steps", "cycles", "time", "V", "near", "free", "xi0", "xidot0", "k",
-    "amplitude", "motion", "gust", "gust_length", "gust_start", "progress", NULL };
+    "amplitude", "motion", "gust", "gust_length", "gust_start", "progress", "wake_steps", NULL };
 
 /* Reads the simulation options, builds the model and the march in the
  * result userdata u (at the top of the stack). */
 static void setup(lua_State *L, sim_ud *u, tt_uvlm_sim_opts *so, int *nsteps)
 {
     const char *func = "m:simulate";
-    static const char *const wakes[] = { "prescribed", "frozen", NULL };
+    static const char *const wakes[] = { "prescribed", "frozen", "free", NULL };
+    static const tt_uvlm_wake_model models[] = { TT_UVLM_WAKE_PRESCRIBED, TT_UVLM_WAKE_FROZEN, TT_UVLM_WAKE_FREE };
     tt_l_checkopts(L, 3, func, sim_keys, 0);
     tt_uvlm_sim_opts_init(so);
     int w = tt_l_optchoice(L, 3, func, "wake", wakes, 0);
-    so->wake = w ? TT_UVLM_WAKE_FROZEN : TT_UVLM_WAKE_PRESCRIBED;
+    so->wake = models[w];
     snprintf(u->wake, sizeof u->wake, "%s", wakes[w]);
     *nsteps = tt_l_optint(L, 3, func, "steps", 0);
     u->cycles = tt_l_optnum(L, 3, func, "cycles", 0);
@@ -203,6 +353,25 @@ static void setup(lua_State *L, sim_ud *u, tt_uvlm_sim_opts *so, int *nsteps)
     so->near = tt_l_optnum(L, 3, func, "near", so->near);
     if (!(so->near > 0)) luaL_error(L, "%s: option 'near' must be positive (chords)", func);
     u->free = tt_l_optbool(L, 3, func, "free", 0);
+    lua_getfield(L, 3, "wake_steps");
+    if (lua_isinteger(L, -1)) {
+        u->geo_every = (int)lua_tointeger(L, -1);
+        if (u->geo_every < 1) luaL_error(L, "%s: option 'wake_steps' must be a positive step interval or a list of steps", func);
+    } else if (lua_istable(L, -1)) {
+        int n = (int)lua_rawlen(L, -1);
+        u->geo_list = malloc(sizeof(int) * ((size_t)n + 1));
+        if (!u->geo_list) luaL_error(L, "%s: out of memory", func);
+        u->geo_nlist = n;
+        for (int i = 0; i < n; i++) {
+            lua_rawgeti(L, -1, i + 1);
+            if (!lua_isinteger(L, -1) || lua_tointeger(L, -1) < 0)
+                luaL_error(L, "%s: option 'wake_steps': entry %d must be a step number >= 0", func, i + 1);
+            u->geo_list[i] = (int)lua_tointeger(L, -1);
+            lua_pop(L, 1);
+        }
+    } else if (!lua_isnil(L, -1))
+        luaL_error(L, "%s: option 'wake_steps' must be a positive step interval or a list of steps", func);
+    lua_pop(L, 1);
     u->k = tt_l_optnum(L, 3, func, "k", 0);
     double gv[3] = {0, 0, 0};
     if (tt_l_optvec3(L, 3, func, "gust", gv)) {
@@ -219,6 +388,12 @@ static int l_simulate(lua_State *L)
     tt_l_checkmodel(L, 1);
     luaL_checktype(L, 2, LUA_TTABLE);
     luaL_checktype(L, 3, LUA_TTABLE);
+    /* what the caller leaves out comes from the session, as for m:flutter
+     * (incidence, aoa, mach, nmodes, rho or altitude, junction); the speed
+     * is the march's own option */
+    tt_l_session_apply(L, 2, 1, "uvlm");
+    lua_pushnil(L);
+    lua_setfield(L, 2, "V");
     sim_ud *u = lua_newuserdatauv(L, sizeof *u, 0);
     memset(u, 0, sizeof *u);
     luaL_setmetatable(L, TT_SIM_MT);
@@ -282,7 +457,7 @@ static int l_simulate(lua_State *L)
         }
     } else if (hasfn) call_motion(L, fidx, 0.0, n, xi);
     tt_uvlm_sim_q0(u->sim, Q);
-    record(u, 0, xi, Q);
+    if (record(u, lat, 0, xi, Q)) return luaL_error(L, "%s: out of memory for the wake geometry", func);
     tt_l_progress ps;
     tt_progress pr = tt_l_progress_start(&ps, func, tt_l_optbool(L, 3, func, "progress", 1));
     double wk = u->k / u->bref;
@@ -306,7 +481,7 @@ static int l_simulate(lua_State *L)
             rc = tt_uvlm_sim_eval(u->sim, xi, xid, Q, &err);
             if (!rc) tt_uvlm_sim_commit(u->sim);
         }
-        if (!rc) record(u, step, xi, Q);
+        if (!rc && record(u, lat, step, xi, Q)) rc = TT_ERR(&err, TT_ENOMEM, "out of memory for the wake geometry");
         tt_progress_report(&pr, "UVLM time march", step, nsteps);
     }
     tt_l_progress_end(&ps);
@@ -320,7 +495,7 @@ void tt_l_sim_methods(lua_State *L)
 {
     static const luaL_Reg meta[] = { { "__gc", sim_gc }, { "__tostring", sim_tostring },
                                      { "__index", sim_index }, { NULL, NULL } };
-    static const luaL_Reg methods[] = { { "series", sim_series }, { NULL, NULL } };
+    static const luaL_Reg methods[] = { { "series", sim_series }, { "geometry", sim_geometry }, { NULL, NULL } };
     tt_l_newclass(L, TT_SIM_MT, meta, methods);
     lua_pop(L, 1);
     lua_pushcfunction(L, l_simulate);

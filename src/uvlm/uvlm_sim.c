@@ -48,6 +48,7 @@ struct tt_uvlm_sim {
     double *fseg;           /* 3 nseg */
     double *cp;             /* 6 K collocation points and normals */
     double *Mf;             /* 3 nseg x far wake rings: steady-shape velocity at the segments */
+    double *vw;             /* free wake: induced velocity at the committed wake vertices */
     vseg *bs, *ws;          /* bound segments (nseg), near wake segments */
     int nws;
     tt_mat *A, *b;
@@ -60,14 +61,39 @@ struct tt_uvlm_sim {
 
 #define UV(arr, j, v) ((arr) + 3 * ((size_t)(j) * s->nv + (v)))
 
+/* The march's segment kernel (ttail-methods(7) 9.3): the Biot-Savart law
+ * of tt_biot_segment in its well-conditioned form,
+ *   u = (r1 x r2) (|r1| + |r2|) / (4 pi |r1| |r2| (|r1| |r2| + r1 . r2)),
+ * with nothing within core of the segment itself or of an end, but no cut
+ * beyond its ends. A wake line continues the chordwise lines of the
+ * surface, whose midpoints lie on its extension: there the difference
+ * form's cancellation and the cut of a point within core of the line made
+ * the march's loads non-smooth at displacements of 1e-6 to 1e-4 m, which
+ * the amplitude check of 9.5 needs smooth. */
+static void march_segment(const double a[3], const double b[3], const double p[3], double core, double u[3])
+{
+    double r0[3], r1[3], r2[3], c[3];
+    tt_v3_sub(b, a, r0);
+    tt_v3_sub(p, a, r1);
+    tt_v3_sub(p, b, r2);
+    tt_v3_cross(r1, r2, c);
+    double n1 = tt_v3_norm(r1), n2 = tt_v3_norm(r2), d = tt_v3_dot(r1, r2);
+    if (n1 < core || n2 < core || n1 == 0 || n2 == 0) return;
+    if (d < 0 && tt_v3_dot(c, c) <= core * core * tt_v3_dot(r0, r0)) return;
+    double den = n1 * n2 * (n1 * n2 + d);
+    if (!(den > 0)) return;
+    double f = (n1 + n2) / (4 * M_PI * den);
+    for (int k = 0; k < 3; k++) u[k] += f * c[k];
+}
+
 static void seg_vel(const double a[3], const double b[3], const double p[3], double core, int floor, double u[3])
 {
-    if (core >= 0) tt_biot_segment(a, b, p, core, u);
+    if (core >= 0) march_segment(a, b, p, core, u);
     else tt_biot_segment_smooth(a, b, p, -core, u);
     if (!floor) return;
     /* the image in z = 0, as tt_uvlm_polygon_vel */
     double pm[3] = {p[0], p[1], -p[2]}, v[3] = {0, 0, 0};
-    if (core >= 0) tt_biot_segment(a, b, pm, core, v);
+    if (core >= 0) march_segment(a, b, pm, core, v);
     else tt_biot_segment_smooth(a, b, pm, -core, v);
     u[0] += v[0];
     u[1] += v[1];
@@ -97,7 +123,7 @@ void tt_uvlm_sim_free(tt_uvlm_sim *s)
 {
     if (!s) return;
     void *p[] = {s->tev, s->teoff, s->te, s->Pu, s->zeta, s->zw, s->zwn, s->g, s->gp, s->gn, s->gw, s->gwn,
-                 s->gs, s->F, s->Fc, s->fseg, s->cp, s->Mf, s->bs, s->ws, s->Q0, s->aprev, s->J};
+                 s->gs, s->F, s->Fc, s->fseg, s->cp, s->Mf, s->bs, s->ws, s->Q0, s->aprev, s->J, s->vw};
     for (size_t i = 0; i < sizeof p / sizeof p[0]; i++) free(p[i]);
     tt_mat_free(s->A);
     tt_mat_free(s->b);
@@ -159,6 +185,10 @@ int tt_uvlm_sim_alloc(const tt_uvlm_lattice *lat, const tt_uvlm_modal *md, const
     for (int q = 0; q < lat->nsurf; q++) s->nte += lat->s[q].N + 1;
     double rows = so->near * lat->cref / lat->dxw;
     s->pfar = rows >= s->mw ? s->mw : rows < 1 ? 1 : (int)ceil(rows);
+    if (so->wake == TT_UVLM_WAKE_FREE && s->pfar < s->mw) {
+        free(s);
+        return TT_ERR(err, TT_EINVAL, "a free wake moves every row: the whole wake must be near");
+    }
     size_t nv3 = 3 * (size_t)lat->nv, nw3 = 3 * (size_t)(s->mw + 1) * s->nte, Kw = (size_t)s->mw * s->N;
     size_t nws = (size_t)s->pfar * (s->N + s->nte);
     s->tev = malloc(sizeof(int) * (size_t)s->nte);
@@ -183,6 +213,10 @@ int tt_uvlm_sim_alloc(const tt_uvlm_lattice *lat, const tt_uvlm_modal *md, const
     s->A = tt_mat_alloc(s->K, s->K);
     s->b = tt_mat_alloc(s->K, 1);
     s->Q0 = calloc((size_t)s->n + 1, sizeof(double));
+    if (so->wake == TT_UVLM_WAKE_FREE && !(s->vw = calloc(nw3, sizeof(double)))) {
+        tt_uvlm_sim_free(s);
+        return TT_ERR(err, TT_ENOMEM, "out of memory for the free wake");
+    }
     s->aprev = calloc((size_t)s->n + 1, sizeof(double));
     if (!s->Q0 || !s->aprev || !s->tev || !s->teoff || !s->te || !s->Pu || !s->zeta || !s->zw || !s->zwn || !s->g || !s->gp ||
         !s->gn || !s->gw || !s->gwn || !s->gs || !s->F || !s->Fc || !s->fseg || !s->cp || !s->bs ||
@@ -220,6 +254,7 @@ int tt_uvlm_sim_alloc(const tt_uvlm_lattice *lat, const tt_uvlm_modal *md, const
         for (int e = 0; e < s->nte; e++)
             for (int k = 0; k < 3; k++)
                 s->zw[3 * ((size_t)p * s->nte + e) + k] = lat->zeta[3 * s->tev[e] + k] + p * lat->dxw * lat->wdir[k];
+    memcpy(s->zeta, lat->zeta, sizeof(double) * nv3);
     memcpy(s->Fc, st->f, sizeof(double) * nv3);
     memcpy(s->F, st->f, sizeof(double) * nv3);
     double *zero = calloc((size_t)s->n + 1, sizeof(double));
@@ -257,7 +292,8 @@ static void next_geometry(tt_uvlm_sim *s, const double *xi)
             for (int k = 0; k < 3; k++)
                 W(s->zwn, p, e)[k] = s->so.wake == TT_UVLM_WAKE_FROZEN
                                          ? lat->zeta[3 * s->tev[e] + k] + p * lat->dxw * lat->wdir[k]
-                                         : W(s->zw, p - 1, e)[k] + lat->dxw * lat->wdir[k];
+                                         : W(s->zw, p - 1, e)[k] + lat->dxw * (lat->wdir[k] +
+                                               (s->vw ? W(s->vw, p - 1, e)[k] : 0.0));
     }
     for (int t = 0; t < s->N; t++) s->gwn[t] = s->g[s->te[t]];
     memcpy(s->gwn + s->N, s->gw, sizeof(double) * (size_t)(s->mw - 1) * s->N);
@@ -443,8 +479,29 @@ int tt_uvlm_sim_eval(tt_uvlm_sim *s, const double *xi, const double *xid, double
     return TT_OK;
 }
 
+/* The free wake (9.2): the velocity induced at every committed wake
+ * vertex by the bound and wake segments of the committed step (the last
+ * evaluation's), and the gust; the rows of the next step convect with the
+ * free stream plus it. */
+static void free_wake_velocity(tt_uvlm_sim *s)
+{
+    const tt_uvlm_lattice *lat = s->lat;
+    int nv = (s->mw + 1) * s->nte;
+    double x = (s->step + 1) * lat->dxw;
+#pragma omp parallel for schedule(dynamic, 16)
+    for (int q = 0; q < nv; q++) {
+        const double *p = s->zwn + 3 * (size_t)q;
+        double u[3] = {0, 0, 0}, g[3] = {0, 0, 0};
+        segs_vel(lat, s->bs, lat->nseg, p, -1, u);
+        segs_vel(lat, s->ws, s->nws, p, -1, u);
+        gust_at(s, p, x, g);
+        for (int k = 0; k < 3; k++) s->vw[3 * (size_t)q + k] = u[k] + g[k];
+    }
+}
+
 void tt_uvlm_sim_commit(tt_uvlm_sim *s)
 {
+    if (s->vw) free_wake_velocity(s);
     double *t = s->gp;
     s->gp = s->g;
     s->g = s->gn;
@@ -542,6 +599,16 @@ int tt_uvlm_sim_step_free(tt_uvlm_sim *s, double V, double rho, const double *da
 done:
     free(w);
     return rc;
+}
+
+void tt_uvlm_sim_geometry(const tt_uvlm_sim *s, const double **zeta, const double **zw, int *nrows, int *nte,
+                          const int **teoff)
+{
+    *zeta = s->zeta;
+    *zw = s->zw;
+    *nrows = s->mw + 1;
+    *nte = s->nte;
+    *teoff = s->teoff;
 }
 
 void tt_uvlm_sim_q0(const tt_uvlm_sim *s, double *Q) { memcpy(Q, s->Q0, sizeof(double) * s->n); }

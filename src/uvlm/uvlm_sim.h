@@ -14,7 +14,9 @@
 
 typedef enum {
     TT_UVLM_WAKE_PRESCRIBED = 0,  /* each shed row convects with the free stream from where it was shed */
-    TT_UVLM_WAKE_FROZEN           /* rows beyond the first keep the steady wake's shape */
+    TT_UVLM_WAKE_FROZEN,          /* rows beyond the first keep the steady wake's shape */
+    TT_UVLM_WAKE_FREE             /* each row convects with the free stream plus the velocity
+                                     induced at its vertices at the step before */
 } tt_uvlm_wake_model;
 
 typedef struct tt_uvlm_sim_opts {
@@ -57,6 +59,13 @@ void tt_uvlm_sim_commit(tt_uvlm_sim *s);
  * and are advanced; Q gets the forces. */
 int tt_uvlm_sim_step_free(tt_uvlm_sim *s, double V, double rho, const double *damp, double *xi,
                           double *xid, double *xidd, double *Q, tt_err *err);
+
+/* The last committed step's geometry (the steady state before the first):
+ * the lattice's vertices (3 nv, as lat->zeta) and the wake's vertex rows
+ * (row 0 on the trailing edge; 3 (nrows) nte, row-major; the trailing-edge
+ * vertices of surface q from teoff[q], N + 1 of them). */
+void tt_uvlm_sim_geometry(const tt_uvlm_sim *s, const double **zeta, const double **zw, int *nrows, int *nte,
+                          const int **teoff);
 
 /* Generalised forces of the steady state (n, per rho V^2): the loads the
  * free structure's modal equations take as their equilibrium. */
