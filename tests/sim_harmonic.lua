@@ -85,9 +85,8 @@ end
 -- amplitude: the first harmonic departs from the march's own small-amplitude
 -- limit (amplitude 1e-3 bref) as the square of the amplitude. Amplitudes are
 -- the largest vertex displacement over bref; measured departure / a**2 =
--- 0.00392, 0.00375, 0.00375 at 1e-2, 1e-1, 2e-1. Below 1e-2 the departure
--- from the linear GAF (3e-5 of the column) is the two models' difference
--- at zero amplitude, not a nonlinearity.
+-- 0.00392, 0.00375, 0.00375 at 1e-2, 1e-1, 2e-1. From 1e-4 to 1e-2 the
+-- same square law, measured from the 1e-5 run: tests/uvlm/sim_amplitude.lua.
 local umax = run(m, { motion = { mode = 1, k = 0.1, amplitude = 0 }, steps = 1 }).umax[1]
 local H = {}
 local amps = { 1e-3, 1e-2, 1e-1, 2e-1 }
@@ -131,7 +130,7 @@ t:raises(function() s:plot { what = "gamma" } end, "option 'what' must be", "plo
 -- bad input named
 t:raises(function() m:simulate { V = 150, steps = 5, motion = { mode = 1, k = 0.1, amplitude = 1e-4 }, convection = "exact" } end,
   "m:simulate: option 'convection' does not apply", "convection refused")
-t:raises(function() m:simulate { V = 150, steps = 5, motion = { mode = 1, k = 0.1, amplitude = 1e-4 }, wake = "free" } end,
+t:raises(function() m:simulate { V = 150, steps = 5, motion = { mode = 1, k = 0.1, amplitude = 1e-4 }, wake = "rolled" } end,
   "m:simulate: option 'wake' must be", "unknown wake model")
 t:raises(function() m:simulate { V = 150, steps = 5, motion = { mode = 1, k = 0.1, amplitude = 1e-4 }, bogus = 1 } end,
   "m:simulate: unknown option 'bogus'", "unknown option named")
