@@ -320,8 +320,9 @@ static void describe(tt_flutter_result *r, const tt_model *m, const dlm_args *a)
                         a->tto.paper ? "cv-at-aoa,no-T2-T4,no-v0" : "no-bc,no-sweep,no-lag");
     else if (len < (int)cap && a->tmethod == TT_TTERMS_CSIR)
         len += snprintf(r->toggles + len, cap - len,
-                        " quadratic=%s chordwise=%s terms=bc(v0,grad,geom),kj(bound,chord,dv)%s",
-                        quad ? "on" : "off", chord ? "on" : "off", quad ? ",quad" : "");
+                        " quadratic=%s chordwise=%s terms=bc(v0,grad,geom),kj(bound,chord,dv)%s%s",
+                        quad ? "on" : "off", chord ? "on" : "off", quad ? ",quad" : "",
+                        a->tto.published ? " csir_model=published(turned-horseshoes,pressure-as-circulation)" : "");
     else if (len < (int)cap)
         len += snprintf(r->toggles + len, cap - len,
                         " junction=%s (quadratic=%s chordwise=%s: no effect on dlm)",
