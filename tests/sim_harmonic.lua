@@ -28,7 +28,7 @@ local function run(model, o)
 end
 
 -- the convected linearisation at k = 0.05, 0.1, 0.3, both modes (measured:
--- 0.056/0.063 %, 0.058/0.081 %, 0.11/0.25 %; the k**2 growth is the
+-- 0.0004/0.0040 %, 0.0032/0.019 %, 0.076/0.19 %; the k**2 growth is the
 -- trapezoidal modal velocity of m:gaf's discrete model against the march's
 -- exact one)
 local Qk = {}
@@ -41,7 +41,7 @@ for _, k in ipairs { 0.05, 0.1, 0.3 } do
   end
 end
 
--- the frozen linearisation at k = 0.1 (measured 0.029 and 0.078 %), and the
+-- the frozen linearisation at k = 0.1 (measured 0.0033 and 0.018 %), and the
 -- claim of 5.2 at k != 0: the two marches differ by what the two
 -- linearisations differ by (2.5 and 7.4 % of the column)
 local Qf = m:gaf { method = "uvlm", convection = "discrete", incidence = 3, k = 0.1, nmodes = 2, wake_motion = "frozen" }
@@ -74,7 +74,7 @@ local s9 = run(m, { incidence = -9, motion = { mode = 2, k = 0.06, amplitude = 1
 t:ok(rel(s9:harmonic(), Q9, 2) < 0.01, "-9 deg, fin bending: within 1 % of the GAF", rel(s9:harmonic(), Q9, 2))
 
 -- a loaded rigid HTP in yaw (mode 1) and roll (mode 2), k = 0.1 (measured
--- 0.35 and 0.085 %)
+-- 0.021 and 0.021 %)
 local r = ttail.case("rigid_htp")
 local Qr = r:gaf { method = "uvlm", convection = "discrete", incidence = 3, k = 0.1, nmodes = 2 }
 for j, name in ipairs { "yaw", "roll" } do
