@@ -68,7 +68,8 @@ for _, jn in ipairs { "extend", "exact" } do
 end
 
 -- -9 deg, flat junction, fin bending at k = 0.06: the largest departure of
--- the junction check of 9.5 (measured 0.40 %)
+-- the junction check of 9.5 (measured 0.0071 %; 0.40 % before the march's
+-- kernel of 9.3)
 local Q9 = m:gaf { method = "uvlm", convection = "discrete", incidence = -9, k = 0.06, nmodes = 2 }
 local s9 = run(m, { incidence = -9, motion = { mode = 2, k = 0.06, amplitude = 1e-3 }, cycles = 2 })
 t:ok(rel(s9:harmonic(), Q9, 2) < 0.01, "-9 deg, fin bending: within 1 % of the GAF", rel(s9:harmonic(), Q9, 2))

@@ -85,12 +85,13 @@ local function run(ctx)
   local mcsv = ctx:csv("fig8_march.csv", report.MARCH_HEADER, mrows)
   local function spd(l) return ms.V[l] and ("%.1f"):format(ms.V[l]) or "-" end
   local march = ("The time-marched nonlinear UVLM (m:simulate, ttail-methods(7) 9.5) at -9 deg HTP incidence, "
-    .. "k = 0.06, on the coarse canonical mesh meets each junction's own linear GAF within %.2f %% of the column, "
+    .. "k = 0.06, on the coarse canonical mesh meets each junction's own linear GAF within %.2g %% of the column, "
     .. "the frozen wake the frozen linearisation as well, while the convected and frozen GAFs differ by up to "
-    .. "%.0f %%: the linearisations are right and the wake's shape is not a detail. The nonlinear model gives each "
-    .. "junction its linear -9 deg speed (flat %s, extend %s, exact %s m/s on that mesh): the spread is the "
-    .. "junction's geometry, not the linearisation's, and the flat junction (the default) stands"):format(
-      ms.worst, ms.gap or 0, spd("flat"), spd("extend"), spd("exact"))
+    .. "%.0f %% of a column (floor off at -9 deg with little effect on the speed: %s m/s frozen): the "
+    .. "linearisations about the loaded state are verified. The nonlinear model gives each junction its linear "
+    .. "-9 deg speed (flat %s, extend %s, exact %s m/s on that mesh): the spread is the junction's geometry, not "
+    .. "the linearisation's, and the flat junction (the default) stands"):format(
+      ms.worst, ms.gap or 0, spd("flat, frozen wake"), spd("flat"), spd("extend"), spd("exact"))
   local function series(rows, suffix, prows)
     local s, x = {}, report.column(rows, "angle")
     for i, v in ipairs(variants) do
