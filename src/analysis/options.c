@@ -13,6 +13,7 @@ static const char *const interps[] = { "linear", "spline", NULL };
 static const char *const schemes[] = { "parabolic", "quartic", NULL };
 static const char *const syms[] = { "none", "symmetric", "antisymmetric", NULL };
 static const char *const aim_terms[] = { "strip", "paper", NULL };
+static const char *const csir_models[] = { "ttail", "published", NULL };
 static const char *const convections[] = { "exact", "discrete", NULL };
 static const char *const wake_motions[] = { "frozen", "convected", NULL };
 static const char *const te_loads[] = { "lattice", "surface", NULL };
@@ -100,6 +101,8 @@ const tt_option_spec tt_option_specs[] = {
       "AiM's factor of the sideslip term, method aim only (ttail-methods(7) 4.2)" },
     { "terms", CHOICE(aim_terms), TEXTDEF("strip"), "", READ(DBL, TTERMS, 0), NOSESSION, NULL,
       "AiM's terms, method aim only: the strip terms, or the paper's (tilt, qvel, sideslip)" },
+    { "csir_model", CHOICE(csir_models), TEXTDEF("ttail"), "", READ(DBL, TTERMS, 0), NOSESSION, NULL,
+      "CSIR's model, method csir only: ttail's, or the reconstruction of the paper's (ttail-methods(7) 4.8)" },
     { "cache", OF(TT_OPT_BOOL), BOOLDEF(1), "", READ(UVLM, TTERMS | UVLM, 0), NOSESSION, NULL,
       "keep the method's matrices in the model's cache" },
     { "wake", NUM(2, 100), NUMDEF(10), "chords", READ(UVLM, UVLM, 0), NOSESSION, NULL,

@@ -197,6 +197,7 @@ static void read_dlm_args(lua_State *L, const char *func, dlm_args *a)
     a->tto.method = a->tmethod;
     a->tto.cv = tt_l_optnum(L, 2, func, "cv", a->tto.cv);
     tt_l_aim_terms(L, 2, func, a->tmethod, &a->tto);
+    tt_l_csir_model(L, 2, func, a->tmethod, &a->tto);
     tt_l_flutter_read(L, 2, func, tt_l_solvers_of(1), &a->fa);
     a->rho = tt_l_flutter_density(L, 2, func, -1);
     a->nmodes = tt_l_optint(L, 2, func, "nmodes", (int)tt_option_find("nmodes")->def_num);
@@ -311,8 +312,9 @@ static void describe(tt_flutter_result *r, const tt_model *m, const dlm_args *a)
                         quad ? "on" : "off", chord ? "on" : "off", a->tto.cv, variant, ts->terms,
                         quad ? ",quad" : "", ts->unvalidated);
     else if (len < (int)cap && a->tmethod == TT_TTERMS_CSIR)
-        len += snprintf(r->toggles + len, cap - len, " quadratic=%s chordwise=%s terms=%s%s",
-                        quad ? "on" : "off", chord ? "on" : "off", ts->terms, quad ? ",quad" : "");
+        len += snprintf(r->toggles + len, cap - len, " quadratic=%s chordwise=%s terms=%s%s%s",
+                        quad ? "on" : "off", chord ? "on" : "off", ts->terms, quad ? ",quad" : "",
+                        a->tto.published ? " csir_model=published(turned-horseshoes,pressure-as-circulation)" : "");
     else if (len < (int)cap)
         len += snprintf(r->toggles + len, cap - len,
                         " junction=%s (quadratic=%s chordwise=%s: no effect on dlm)",

@@ -28,7 +28,7 @@ local function run(model, o)
 end
 
 -- the convected linearisation at k = 0.05, 0.1, 0.3, both modes (measured:
--- 0.056/0.063 %, 0.058/0.081 %, 0.11/0.25 %; the k**2 growth is the
+-- 0.0004/0.0040 %, 0.0032/0.019 %, 0.076/0.19 %; the k**2 growth is the
 -- trapezoidal modal velocity of m:gaf's discrete model against the march's
 -- exact one)
 local Qk = {}
@@ -41,7 +41,7 @@ for _, k in ipairs { 0.05, 0.1, 0.3 } do
   end
 end
 
--- the frozen linearisation at k = 0.1 (measured 0.029 and 0.078 %), and the
+-- the frozen linearisation at k = 0.1 (measured 0.0033 and 0.018 %), and the
 -- claim of 5.2 at k != 0: the two marches differ by what the two
 -- linearisations differ by (2.5 and 7.4 % of the column)
 local Qf = m:gaf { method = "uvlm", convection = "discrete", incidence = 3, k = 0.1, nmodes = 2, wake_motion = "frozen" }
@@ -68,13 +68,14 @@ for _, jn in ipairs { "extend", "exact" } do
 end
 
 -- -9 deg, flat junction, fin bending at k = 0.06: the largest departure of
--- the junction check of 9.5 (measured 0.40 %)
+-- the junction check of 9.5 (measured 0.0071 %; 0.40 % before the march's
+-- kernel of 9.3)
 local Q9 = m:gaf { method = "uvlm", convection = "discrete", incidence = -9, k = 0.06, nmodes = 2 }
 local s9 = run(m, { incidence = -9, motion = { mode = 2, k = 0.06, amplitude = 1e-3 }, cycles = 2 })
 t:ok(rel(s9:harmonic(), Q9, 2) < 0.01, "-9 deg, fin bending: within 1 % of the GAF", rel(s9:harmonic(), Q9, 2))
 
 -- a loaded rigid HTP in yaw (mode 1) and roll (mode 2), k = 0.1 (measured
--- 0.35 and 0.085 %)
+-- 0.021 and 0.021 %)
 local r = ttail.case("rigid_htp")
 local Qr = r:gaf { method = "uvlm", convection = "discrete", incidence = 3, k = 0.1, nmodes = 2 }
 for j, name in ipairs { "yaw", "roll" } do
@@ -85,9 +86,8 @@ end
 -- amplitude: the first harmonic departs from the march's own small-amplitude
 -- limit (amplitude 1e-3 bref) as the square of the amplitude. Amplitudes are
 -- the largest vertex displacement over bref; measured departure / a**2 =
--- 0.00392, 0.00375, 0.00375 at 1e-2, 1e-1, 2e-1. Below 1e-2 the departure
--- from the linear GAF (3e-5 of the column) is the two models' difference
--- at zero amplitude, not a nonlinearity.
+-- 0.00392, 0.00375, 0.00375 at 1e-2, 1e-1, 2e-1. From 1e-4 to 1e-2 the
+-- same square law, measured from the 1e-5 run: tests/uvlm/sim_amplitude.lua.
 local umax = run(m, { motion = { mode = 1, k = 0.1, amplitude = 0 }, steps = 1 }).umax[1]
 local H = {}
 local amps = { 1e-3, 1e-2, 1e-1, 2e-1 }
@@ -131,7 +131,7 @@ t:raises(function() s:plot { what = "gamma" } end, "option 'what' must be", "plo
 -- bad input named
 t:raises(function() m:simulate { V = 150, steps = 5, motion = { mode = 1, k = 0.1, amplitude = 1e-4 }, convection = "exact" } end,
   "m:simulate: option 'convection' does not apply", "convection refused")
-t:raises(function() m:simulate { V = 150, steps = 5, motion = { mode = 1, k = 0.1, amplitude = 1e-4 }, wake = "free" } end,
+t:raises(function() m:simulate { V = 150, steps = 5, motion = { mode = 1, k = 0.1, amplitude = 1e-4 }, wake = "rolled" } end,
   "m:simulate: option 'wake' must be", "unknown wake model")
 t:raises(function() m:simulate { V = 150, steps = 5, motion = { mode = 1, k = 0.1, amplitude = 1e-4 }, bogus = 1 } end,
   "m:simulate: unknown option 'bogus'", "unknown option named")
