@@ -438,10 +438,16 @@ end
 function R.march_check(ctx, o)
   local m = require("ttail").case("canonical_ttail", { nspan = 6, nchord = 4, htp_nspan = 12 })
   local inc, k = o.incidence, o.k
-  local models = { { label = "flat", junction = "flat", wake = "prescribed", wake_motion = "convected" },
-    { label = "extend", junction = "extend", wake = "prescribed", wake_motion = "convected" },
-    { label = "exact", junction = "exact", wake = "prescribed", wake_motion = "convected" },
-    { label = "flat, frozen wake", junction = "flat", wake = "frozen", wake_motion = "frozen" } }
+  local specs = require("ttail").option_specs
+  local rho = specs.rho.default
+  -- each junction of the option's choices (flat first, the default), then
+  -- the flat one with the frozen wake
+  local models = {}
+  for _, jn in ipairs(specs.junction.choices) do
+    models[#models + 1] = { label = jn, junction = jn, wake = "prescribed", wake_motion = "convected" }
+  end
+  local flat = specs.junction.choices[1]
+  models[#models + 1] = { label = flat .. ", frozen wake", junction = flat, wake = "frozen", wake_motion = "frozen" }
   local modes = ctx.quick and { 2 } or { 1, 2 }
   local rows, summary = {}, { worst = 0, V = {} }
   local function rel(H, Q, j)
@@ -462,11 +468,11 @@ function R.march_check(ctx, o)
     g.k = k
     local Q = ctx:gaf(m, g, ("gaf %s %+g"):format(md.label, inc))
     Qlin[md.label] = Q
-    lin.rho, lin.V = 1.225, { from = 40, to = 340, step = 5 }
+    lin.rho, lin.V = rho, { from = 40, to = 340, step = 5 }
     local r = ctx:flutter(m, lin, ("uvlm %s %+g"):format(md.label, inc))
     summary.V[md.label] = r and r.speed
     for _, j in ipairs(modes) do
-      local s = ctx:solve(m.simulate, m, { V = 150, rho = 1.225, incidence = inc, nmodes = 2, floor = false,
+      local s = ctx:solve(m.simulate, m, { V = 150, rho = rho, incidence = inc, nmodes = 2, floor = false,
         junction = md.junction, wake = md.wake, motion = { mode = j, k = k, amplitude = 1e-3 }, cycles = 2,
         progress = false }, ("march %s %+g mode %d"):format(md.label, inc, j))
       local d = (s and Q) and 100 * rel(s:harmonic(), Q, j) or nil
@@ -474,7 +480,7 @@ function R.march_check(ctx, o)
       rows[#rows + 1] = { md.label, md.junction, md.wake, j, d, r and r.speed, r and r.frequency }
     end
   end
-  local qc, qf = Qlin.flat, Qlin["flat, frozen wake"]
+  local qc, qf = Qlin[flat], Qlin[flat .. ", frozen wake"]
   if qc and qf then
     summary.gap = 0
     for j = 1, 2 do
