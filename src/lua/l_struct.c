@@ -129,7 +129,7 @@ static int l_beam(lua_State *L)
         double ax[3] = { d.to[0] - d.from[0], d.to[1] - d.from[1], d.to[2] - d.from[2] };
         double l = sqrt(ax[0] * ax[0] + ax[1] * ax[1] + ax[2] * ax[2]);
         if (l > 0 && fabs(ax[0]) > 0.99 * l)
-            luaL_error(L, "m:beam '%s': option 'chord_axis' is required for a beam along x", d.name);
+            luaL_error(L, "m:beam: beam '%s': option 'chord_axis' is required for a beam along x", d.name);
     }
     if (d.elements >= 1) {
         char what[64];

@@ -282,5 +282,14 @@ do
     "bad argument #1 to '__tostring' %(ttail%.cmatrix expected, got ttail%.matrix%)", "cmatrix __tostring on a matrix")
 end
 
+-- a beam along x without chord_axis (fuzz seed 1 case 2292 under ASan):
+-- the message starts with the function's name, as every other
+do
+  local m = ttail.model { name = "x" }
+  t:raises(function() m:beam { "b2", from = { 0, 0, 0 }, to = { 1, 0, 0 }, elements = 2, EA = 1, GJ = 1,
+    EI_flap = 1, EI_chord = 1, mass = 1, inertia = 0.1 } end,
+    ": m:beam: beam 'b2': option 'chord_axis' is required for a beam along x$", "a beam along x without chord_axis")
+end
+
 os.execute("rm -rf '" .. dir .. "'")
 t:done()
