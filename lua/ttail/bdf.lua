@@ -1749,13 +1749,17 @@ local function conditions(m, opts)
   if not rho then error("m:write_bdf: option 'rho' (or 'altitude') is required", 3) end
   local kref = fo.kref or DEFAULT_KREF
   local V = (solver == "PK" or solver == "PKNL") and speeds(fo.V or error("m:write_bdf: option 'V' is required", 3)) or kref
-  -- PKNL's points pair a density with each speed
+  -- PKNL's points pair a density with each speed (a copy: the caller's
+  -- list and the deck's defaults stay as they are)
   if solver == "PKNL" then
-    if type(rho) == "number" then rho = { rho } end
-    if #rho == 1 then for i = 2, #V do rho[i] = rho[1] end end
-    if #rho ~= #V then
-      error(("m:write_bdf: solver 'pknl' needs a density per speed (%d densities, %d speeds)"):format(#rho, #V), 3)
+    local given = type(rho) == "number" and { rho } or rho
+    if #given ~= 1 and #given ~= #V then
+      error(("m:write_bdf: solver 'pknl' needs a density per speed (%d densities, %d speeds)"):format(#given, #V), 3)
     end
+    rho = {}
+    for i = 1, #V do rho[i] = given[#given == 1 and 1 or i] end
+  elseif type(rho) ~= "number" then
+    error("m:write_bdf: option 'rho' must be a number (a list of densities is for solver 'pknl')", 3)
   end
   return { solver = solver, rho = rho, mach = fo.mach or 0, nmodes = fo.nmodes or 6, kref = kref,
     floor = fo.floor == true, sym = fo.sym, V = V }

@@ -136,5 +136,16 @@ t:ok(pb.kdamp == -1 and pb.vref == 3 and pb.tabdmp1.type == "CRIT" and db.dampin
 t:raises(function() g:write_bdf(tmpname(), { rho = 1.225, V = { 100 }, damping = { g = { 0.1 } } }) end,
   "m:write_bdf: a damping other than the deck's %(its TABDMP1%) cannot be written", "a damping the deck has not")
 
+-- PKNL's densities: one for every speed is copied, the caller's list kept
+local rl = { 1.2 }
+local pk_path = tmpname()
+g:write_bdf(pk_path, { solver = "pknl", V = { 100, 150, 200 }, rho = rl })
+local pk_text = io.open(pk_path):read("a")
+t:ok(#rl == 1 and pk_text:find("PKNL", 1, true) ~= nil, "pknl with one density: written, the caller's list unchanged")
+t:raises(function() g:write_bdf(tmpname(), { solver = "pknl", V = { 100, 150 }, rho = { 1, 2, 3 } }) end,
+  "m:write_bdf: solver 'pknl' needs a density per speed %(3 densities, 2 speeds%)", "pknl: densities not paired")
+t:raises(function() g:write_bdf(tmpname(), { solver = "pk", V = { 100 }, rho = { 1, 2 } }) end,
+  "m:write_bdf: option 'rho' must be a number %(a list of densities is for solver 'pknl'%)", "a density list for pk")
+
 for _, q in ipairs(tmp) do os.remove(q) end
 t:done()
