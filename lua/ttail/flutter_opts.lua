@@ -58,9 +58,10 @@ function O.list(t, func, key)
   return list, n
 end
 
---- O.speeds(t, func, required, vmin, vmax) -> V, n: option V, sorted and
---- without repeats; nil when absent and not required.
-function O.speeds(t, func, required, vmin, vmax)
+--- O.speeds(t, func, required, vmin, vmax, paired) -> V, n: option V, sorted and
+--- without repeats (paired: in the order given, each point paired with its
+--- density, for pknl); nil when absent and not required.
+function O.speeds(t, func, required, vmin, vmax, paired)
   local V, n = O.list(t, func, "V")
   if (not V or n < 0) and required then fail("%s: option 'V' is required", func) end
   if not V or n < 0 then return nil end
@@ -70,6 +71,7 @@ function O.speeds(t, func, required, vmin, vmax)
       fail("%s: option 'V': speed %g is not in [%g, %g] m/s", func, V[i], vmin, vmax)
     end
   end
+  if paired then return V, n end
   table.sort(V)
   local m = 0
   for i = 1, n do
@@ -98,11 +100,11 @@ local function choice(t, func, key, def, a, b)
   return s
 end
 
---- O.table(t, func, V_required, nk, vtol, vmin, vmax, kmax) -> V, nV, kref,
---- nkref, spline, nk, vtol, progress: the options of a tabulated solve
---- after the solver (kref nil: the default table).
-function O.table(t, func, V_required, nk, vtol, vmin, vmax, kmax)
-  local V, nV = O.speeds(t, func, V_required, vmin, vmax)
+--- O.table(t, func, V_required, nk, vtol, vmin, vmax, kmax, paired) -> V, nV,
+--- kref, nkref, spline, nk, vtol, progress: the options of a tabulated solve
+--- after the solver (kref nil: the default table; paired: V as O.speeds).
+function O.table(t, func, V_required, nk, vtol, vmin, vmax, kmax, paired)
+  local V, nV = O.speeds(t, func, V_required, vmin, vmax, paired)
   local kref, nkref = O.list(t, func, "kref")
   if nkref == 0 then fail("%s: option 'kref': empty list", func) end
   if kref and nkref < 0 then kref = nil end

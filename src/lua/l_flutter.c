@@ -352,17 +352,12 @@ int tt_l_flutter_solver(lua_State *L, int opt, const char *func, unsigned solver
     return s;
 }
 
-/* PKNL's points (ttail-methods(7) 6.13): the speeds V in their order, each
- * paired with its density, rho a list as long as V or one number. */
+/* PKNL's densities (ttail-methods(7) 6.13), paired with the speeds the
+ * table reader kept in their order: rho a list as long as V or one number. */
 static void read_points(lua_State *L, int opt, const char *func, tt_l_flutter_args *a)
 {
-    double *V, *rho;
-    int nV = tt_l_flutter_list(L, opt, func, "V", &V);
-    if (nV < 0) luaL_error(L, "%s: option 'V' is required", func);
-    if (nV == 0) luaL_error(L, "%s: option 'V': empty speed list", func);
-    for (int i = 0; i < nV; i++)
-        if (!(V[i] >= TT_L_V_MIN && V[i] <= TT_L_V_MAX))
-            tt_l_error(L, "%s: option 'V': speed %g is not in [%g, %g] m/s", func, V[i], TT_L_V_MIN, TT_L_V_MAX);
+    double *rho;
+    int nV = a->o.nV;
     int list = lua_getfield(L, opt, "rho") == LUA_TTABLE;
     lua_pop(L, 1);
     if (list) {
@@ -379,8 +374,6 @@ static void read_points(lua_State *L, int opt, const char *func, tt_l_flutter_ar
         if (!(rho[i] >= TT_L_RHO_MIN && rho[i] <= TT_L_RHO_MAX))
             tt_l_error(L, "%s: option 'rho': entry %d must be in [%g, %g] kg/m3 (got %g)", func, i + 1,
                        TT_L_RHO_MIN, TT_L_RHO_MAX, rho[i]);
-    a->o.nV = nV;
-    a->o.V = V;
     a->o.rho_pt = rho;
 }
 
@@ -397,7 +390,8 @@ void tt_l_flutter_read(lua_State *L, int opt, const char *func, unsigned solvers
     lua_pushnumber(L, TT_L_V_MIN);
     lua_pushnumber(L, TT_L_V_MAX);
     lua_pushnumber(L, TT_L_K_MAX);
-    lua_call(L, 8, 8);
+    lua_pushboolean(L, a->o.solver == TT_SOLVER_PKNL);   /* V in its order, paired with rho */
+    lua_call(L, 9, 8);
     int r = lua_gettop(L) - 7;
     a->interp = lua_toboolean(L, r + 4) ? TT_QTAB_SPLINE : TT_QTAB_LINEAR;
     a->o.nksweep = (int)lua_tointeger(L, r + 5);
@@ -422,7 +416,7 @@ void tt_l_flutter_read(lua_State *L, int opt, const char *func, unsigned solvers
     a->o.khi = khi;
     a->kref = kref;
     if (a->o.solver == TT_SOLVER_PKNL) {
-        read_points(L, opt, func, a);   /* V in its order, each with its density */
+        read_points(L, opt, func, a);
     } else {
         if (lua_getfield(L, opt, "rho") == LUA_TTABLE)
             luaL_error(L, "%s: option 'rho': a list of densities is for solver \"pknl\"", func);
